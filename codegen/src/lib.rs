@@ -1,0 +1,19 @@
+//! lagrangen derives the equations of motion `tau = M(q) q̈ + C(q, q̇) + G(q) a` of a
+//! planar robot from its Lagrangian, exactly, in a trigonometric-polynomial normal
+//! form, and emits them as branch-free code and as LaTeX in a paper's notation.
+//!
+//! The flow is one-directional: [`model`] reads and validates a model file,
+//! [`lagrange`] derives [`Dynamics`], and the emitters print it.
+
+#![warn(missing_docs)]
+
+pub mod diag;
+pub mod normal;
+pub mod parse;
+pub mod rational;
+pub mod symbols;
+
+pub use diag::{Diagnostic, Error, ErrorKind, SourceFile};
+pub use normal::{Angle, Func, Key, Monomial, Poly};
+pub use rational::Rational;
+pub use symbols::{Role, SymId, Symbol, SymbolKind, Symbols};

@@ -1,0 +1,636 @@
+//! The trigonometric-polynomial normal form.
+//!
+//! Every quantity of planar rigid-body mechanics is a sum of terms
+//! `rational × monomial(symbols) × f(Σ nᵢ·qᵢ)` with `f ∈ {1, sin, cos}` and integer
+//! `nᵢ` over coordinates. Products of trigonometric factors are turned into sums,
+//! angles get a canonical sign (first coefficient positive, `sin(−x) = −sin x`), and
+//! like terms are merged, so two equal expressions have equal normal forms and
+//! `sin² + cos² = 1` holds by construction. Differentiation stays in the form.
+
+use crate::parse::{BinOp, Expr, ExprKind};
+use crate::rational::{Overflow, Rational};
+use crate::symbols::{Rate, SymId, Symbols};
+use std::collections::BTreeMap;
+use std::ops::Range;
+
+/// Polynomials with more terms than this are rejected as a [`OpError::TooLarge`],
+/// so a hostile model cannot exhaust memory.
+pub const MAX_TERMS: usize = 200_000;
+
+/// A product of symbols with positive integer exponents, sorted by symbol.
+#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
+pub struct Monomial(pub Vec<(SymId, u32)>);
+
+/// An integer combination of coordinates, sorted by symbol, no zero coefficients.
+/// Canonical angles have a positive first coefficient.
+#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
+pub struct Angle(pub Vec<(SymId, i64)>);
+
+/// The trigonometric factor of a term.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub enum Func {
+    /// No trigonometric factor (the angle is empty).
+    One,
+    /// `cos(angle)`.
+    Cos,
+    /// `sin(angle)`.
+    Sin,
+}
+
+/// The non-coefficient part of a term: the key under which like terms merge.
+#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub struct Key {
+    /// The symbols.
+    pub mono: Monomial,
+    /// `1`, `sin` or `cos`.
+    pub func: Func,
+    /// The angle of `func` (empty for [`Func::One`]).
+    pub angle: Angle,
+}
+
+/// An expression in normal form: a sum of `coefficient × key` with no zero coefficients.
+#[derive(Clone, PartialEq, Eq, Hash, Debug, Default)]
+pub struct Poly {
+    terms: BTreeMap<Key, Rational>,
+}
+
+/// Why an operation on the normal form failed.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum OpError {
+    /// A coefficient overflowed.
+    Overflow,
+    /// The result would have more than [`MAX_TERMS`] terms.
+    TooLarge,
+    /// A time derivative needs the derivative of this symbol, which the model lacks.
+    NoRate(SymId),
+}
+
+impl From<Overflow> for OpError {
+    fn from(_: Overflow) -> OpError {
+        OpError::Overflow
+    }
+}
+
+impl Monomial {
+    /// The empty product.
+    pub fn one() -> Monomial {
+        Monomial(Vec::new())
+    }
+
+    fn mul(&self, other: &Monomial) -> Result<Monomial, OpError> {
+        let (a, b) = (&self.0, &other.0);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                std::cmp::Ordering::Less => {
+                    out.push(a[i]);
+                    i += 1;
+                }
+                std::cmp::Ordering::Greater => {
+                    out.push(b[j]);
+                    j += 1;
+                }
+                std::cmp::Ordering::Equal => {
+                    out.push((a[i].0, a[i].1.checked_add(b[j].1).ok_or(OpError::Overflow)?));
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend_from_slice(&b[j..]);
+        Ok(Monomial(out))
+    }
+
+    /// The exponent of a symbol (0 if absent).
+    pub fn degree(&self, s: SymId) -> u32 {
+        self.0.iter().find(|(x, _)| *x == s).map_or(0, |&(_, e)| e)
+    }
+
+    /// The monomial with one power of `s` removed; `None` if `s` is absent.
+    fn without_one(&self, s: SymId) -> Option<(u32, Monomial)> {
+        let pos = self.0.iter().position(|(x, _)| *x == s)?;
+        let mut out = self.0.clone();
+        let e = out[pos].1;
+        if e == 1 {
+            out.remove(pos);
+        } else {
+            out[pos].1 = e - 1;
+        }
+        Some((e, Monomial(out)))
+    }
+}
+
+impl Angle {
+    /// The angle of one symbol.
+    pub fn of(s: SymId) -> Angle {
+        Angle(vec![(s, 1)])
+    }
+
+    /// Whether this is the zero angle.
+    pub fn is_zero(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// The coefficient of a symbol.
+    pub fn coefficient(&self, s: SymId) -> i64 {
+        self.0.iter().find(|(x, _)| *x == s).map_or(0, |&(_, n)| n)
+    }
+
+    fn combine(&self, other: &Angle, sign: i64) -> Result<Angle, OpError> {
+        let mut map: BTreeMap<SymId, i64> = self.0.iter().copied().collect();
+        for &(s, n) in &other.0 {
+            let e = map.entry(s).or_insert(0);
+            *e = e.checked_add(n.checked_mul(sign).ok_or(OpError::Overflow)?).ok_or(OpError::Overflow)?;
+        }
+        Ok(Angle(map.into_iter().filter(|&(_, n)| n != 0).collect()))
+    }
+
+    /// `(sign, canonical angle)` with `self = sign · canonical`.
+    fn canonical(self) -> (i64, Angle) {
+        match self.0.first() {
+            Some(&(_, n)) if n < 0 => (-1, Angle(self.0.into_iter().map(|(s, n)| (s, -n)).collect())),
+            _ => (1, self),
+        }
+    }
+}
+
+/// `f(angle)` as `(coefficient, func, canonical angle)`, or `None` when it is zero.
+fn trig(func: Func, angle: Angle) -> Option<(Rational, Func, Angle)> {
+    let (sign, angle) = angle.canonical();
+    match func {
+        _ if angle.is_zero() => match func {
+            Func::Sin => None,
+            Func::Cos | Func::One => Some((Rational::ONE, Func::One, angle)),
+        },
+        Func::One => Some((Rational::ONE, Func::One, Angle::default())),
+        Func::Cos => Some((Rational::ONE, Func::Cos, angle)),
+        Func::Sin => Some((Rational::int(sign as i128), Func::Sin, angle)),
+    }
+}
+
+/// The product of two trigonometric factors as a sum of at most two factors.
+fn trig_mul(f: Func, a: &Angle, g: Func, b: &Angle) -> Result<Vec<(Rational, Func, Angle)>, OpError> {
+    let half = Rational::new(1, 2)?;
+    let neg_half = half.neg()?;
+    let (diff, sum) = || -> Result<(Angle, Angle), OpError> { Ok((a.combine(b, -1)?, a.combine(b, 1)?)) }()?;
+    let parts: Vec<(Rational, Func, Angle)> = match (f, g) {
+        (Func::One, _) => vec![(Rational::ONE, g, b.clone())],
+        (_, Func::One) => vec![(Rational::ONE, f, a.clone())],
+        // cos a cos b = ½cos(a−b) + ½cos(a+b)
+        (Func::Cos, Func::Cos) => vec![(half, Func::Cos, diff), (half, Func::Cos, sum)],
+        // sin a sin b = ½cos(a−b) − ½cos(a+b)
+        (Func::Sin, Func::Sin) => vec![(half, Func::Cos, diff), (neg_half, Func::Cos, sum)],
+        // sin a cos b = ½sin(a+b) + ½sin(a−b)
+        (Func::Sin, Func::Cos) => vec![(half, Func::Sin, sum), (half, Func::Sin, diff)],
+        // cos a sin b = ½sin(a+b) − ½sin(a−b)
+        (Func::Cos, Func::Sin) => vec![(half, Func::Sin, sum), (neg_half, Func::Sin, diff)],
+    };
+    let mut out = Vec::with_capacity(2);
+    for (c, func, angle) in parts {
+        if let Some((s, func, angle)) = trig(func, angle) {
+            out.push((c.mul(s)?, func, angle));
+        }
+    }
+    Ok(out)
+}
+
+impl Poly {
+    /// Zero.
+    pub fn zero() -> Poly {
+        Poly::default()
+    }
+
+    /// A rational constant.
+    pub fn constant(c: Rational) -> Poly {
+        let mut p = Poly::zero();
+        p.insert(Key { mono: Monomial::one(), func: Func::One, angle: Angle::default() }, c);
+        p
+    }
+
+    /// A symbol.
+    pub fn symbol(s: SymId) -> Poly {
+        let mut p = Poly::zero();
+        p.insert(Key { mono: Monomial(vec![(s, 1)]), func: Func::One, angle: Angle::default() }, Rational::ONE);
+        p
+    }
+
+    /// `sin(angle)`, `cos(angle)` (or `1`).
+    pub fn trig(func: Func, angle: Angle) -> Poly {
+        let mut p = Poly::zero();
+        if let Some((c, func, angle)) = trig(func, angle) {
+            p.insert(Key { mono: Monomial::one(), func, angle }, c);
+        }
+        p
+    }
+
+    fn insert(&mut self, key: Key, c: Rational) {
+        if !c.is_zero() {
+            self.terms.insert(key, c);
+        }
+    }
+
+    fn accumulate(map: &mut BTreeMap<Key, Rational>, key: Key, c: Rational) -> Result<(), OpError> {
+        use std::collections::btree_map::Entry;
+        match map.entry(key) {
+            Entry::Vacant(v) => {
+                v.insert(c);
+            }
+            Entry::Occupied(mut o) => {
+                let sum = o.get().add(c)?;
+                if sum.is_zero() {
+                    o.remove();
+                } else {
+                    *o.get_mut() = sum;
+                }
+            }
+        }
+        if map.len() > MAX_TERMS {
+            return Err(OpError::TooLarge);
+        }
+        Ok(())
+    }
+
+    /// The terms in key order.
+    pub fn terms(&self) -> impl Iterator<Item = (&Key, Rational)> {
+        self.terms.iter().map(|(k, &c)| (k, c))
+    }
+
+    /// The number of terms.
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// Whether this is zero.
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The value if this is a constant.
+    pub fn as_constant(&self) -> Option<Rational> {
+        match self.terms.len() {
+            0 => Some(Rational::ZERO),
+            1 => {
+                let (k, &c) = self.terms.iter().next()?;
+                (k.mono.0.is_empty() && k.func == Func::One).then_some(c)
+            }
+            _ => None,
+        }
+    }
+
+    /// `self + other`.
+    pub fn add(&self, other: &Poly) -> Result<Poly, OpError> {
+        let mut out = self.terms.clone();
+        for (k, &c) in &other.terms {
+            Poly::accumulate(&mut out, k.clone(), c)?;
+        }
+        Ok(Poly { terms: out })
+    }
+
+    /// `self - other`.
+    pub fn sub(&self, other: &Poly) -> Result<Poly, OpError> {
+        self.add(&other.neg()?)
+    }
+
+    /// `-self`.
+    pub fn neg(&self) -> Result<Poly, OpError> {
+        self.scale(Rational::int(-1))
+    }
+
+    /// `c · self`.
+    pub fn scale(&self, c: Rational) -> Result<Poly, OpError> {
+        if c.is_zero() {
+            return Ok(Poly::zero());
+        }
+        let mut out = BTreeMap::new();
+        for (k, &v) in &self.terms {
+            out.insert(k.clone(), v.mul(c)?);
+        }
+        Ok(Poly { terms: out })
+    }
+
+    /// `self · other`, with products of sines and cosines turned into sums.
+    pub fn mul(&self, other: &Poly) -> Result<Poly, OpError> {
+        let mut out = BTreeMap::new();
+        for (ka, &ca) in &self.terms {
+            for (kb, &cb) in &other.terms {
+                let mono = ka.mono.mul(&kb.mono)?;
+                let c = ca.mul(cb)?;
+                for (f, func, angle) in trig_mul(ka.func, &ka.angle, kb.func, &kb.angle)? {
+                    Poly::accumulate(&mut out, Key { mono: mono.clone(), func, angle }, c.mul(f)?)?;
+                }
+            }
+        }
+        Ok(Poly { terms: out })
+    }
+
+    /// `self ^ exp`.
+    pub fn pow(&self, exp: u32) -> Result<Poly, OpError> {
+        let mut out = Poly::constant(Rational::ONE);
+        for _ in 0..exp {
+            out = out.mul(self)?;
+        }
+        Ok(out)
+    }
+
+    /// `∂self/∂s`, through monomials and through the angles of `sin`/`cos`.
+    pub fn diff(&self, s: SymId) -> Result<Poly, OpError> {
+        let mut out = BTreeMap::new();
+        for (k, &c) in &self.terms {
+            if let Some((e, mono)) = k.mono.without_one(s) {
+                Poly::accumulate(&mut out, Key { mono, func: k.func, angle: k.angle.clone() }, c.mul(Rational::int(e.into()))?)?;
+            }
+            let n = k.angle.coefficient(s);
+            if n != 0 {
+                // d sin(θ)/ds = n cos θ, d cos(θ)/ds = −n sin θ; the angle stays canonical.
+                let (func, f) = match k.func {
+                    Func::Sin => (Func::Cos, Rational::int(n.into())),
+                    Func::Cos => (Func::Sin, Rational::int(i128::from(n).checked_neg().ok_or(Overflow)?)),
+                    Func::One => unreachable!("a term without trigonometry has an empty angle"),
+                };
+                Poly::accumulate(&mut out, Key { mono: k.mono.clone(), func, angle: k.angle.clone() }, c.mul(f)?)?;
+            }
+        }
+        Ok(Poly { terms: out })
+    }
+
+    /// The total time derivative: the chain rule through every symbol, with each
+    /// symbol's derivative taken from the table (`th1 → th1_dot → th1_ddot`).
+    pub fn time_derivative(&self, symbols: &Symbols) -> Result<Poly, OpError> {
+        let mut out = Poly::zero();
+        for s in self.symbols() {
+            match symbols.rate(s) {
+                Rate::Zero => {}
+                Rate::Symbol(ds) => out = out.add(&self.diff(s)?.mul(&Poly::symbol(ds))?)?,
+                Rate::Unknown => return Err(OpError::NoRate(s)),
+            }
+        }
+        Ok(out)
+    }
+
+    /// Every symbol that occurs, in monomials or in angles, in id order.
+    pub fn symbols(&self) -> Vec<SymId> {
+        let mut seen: Vec<SymId> = Vec::new();
+        for k in self.terms.keys() {
+            seen.extend(k.mono.0.iter().map(|&(s, _)| s));
+            seen.extend(k.angle.0.iter().map(|&(s, _)| s));
+        }
+        seen.sort_unstable();
+        seen.dedup();
+        seen
+    }
+
+    /// Whether `s` occurs anywhere.
+    pub fn contains(&self, s: SymId) -> bool {
+        self.terms.keys().any(|k| k.mono.degree(s) > 0 || k.angle.coefficient(s) != 0)
+    }
+
+    /// The value at a point: `values[id]` is the value of symbol `id`.
+    pub fn eval(&self, values: &[f64]) -> f64 {
+        self.terms
+            .iter()
+            .map(|(k, c)| {
+                let mono: f64 = k.mono.0.iter().map(|&(s, e)| values[s.index()].powi(e as i32)).product();
+                let angle: f64 = k.angle.0.iter().map(|&(s, n)| n as f64 * values[s.index()]).sum();
+                let f = match k.func {
+                    Func::One => 1.0,
+                    Func::Sin => angle.sin(),
+                    Func::Cos => angle.cos(),
+                };
+                c.to_f64() * mono * f
+            })
+            .sum()
+    }
+
+    /// Builds a polynomial from terms (used by readers of other notations).
+    pub fn from_terms(terms: impl IntoIterator<Item = (Key, Rational)>) -> Result<Poly, OpError> {
+        let mut out = BTreeMap::new();
+        for (k, c) in terms {
+            Poly::accumulate(&mut out, k, c)?;
+        }
+        Ok(Poly { terms: out })
+    }
+}
+
+/// Why a parsed expression has no normal form.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum ConvertErrorKind {
+    /// The name is not a symbol of the model.
+    UnknownSymbol(String),
+    /// The normal form cannot hold this (with the reason).
+    Unsupported(String),
+    /// A coefficient overflowed.
+    Overflow,
+    /// The result has too many terms.
+    TooLarge,
+}
+
+/// A failed conversion, with the span of the offending sub-expression.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct ConvertError {
+    /// What went wrong.
+    pub kind: ConvertErrorKind,
+    /// Byte range in the expression string.
+    pub span: Range<usize>,
+}
+
+/// The largest exponent `x ^ n` accepted; larger ones are almost surely a mistake
+/// and could blow up the term count.
+pub const MAX_EXPONENT: u32 = 32;
+
+/// Converts a parsed expression, resolving names in `symbols`; only coordinates
+/// may appear inside `sin` and `cos`, as integer combinations.
+pub fn from_expr(expr: &Expr, symbols: &Symbols) -> Result<Poly, ConvertError> {
+    let err = |kind| ConvertError { kind, span: expr.span.clone() };
+    let op = |r: Result<Poly, OpError>| {
+        r.map_err(|e| {
+            err(match e {
+                OpError::TooLarge => ConvertErrorKind::TooLarge,
+                _ => ConvertErrorKind::Overflow,
+            })
+        })
+    };
+    match &expr.kind {
+        ExprKind::Number(r) => Ok(Poly::constant(*r)),
+        ExprKind::Symbol(name) => match symbols.lookup(name) {
+            Some(s) => Ok(Poly::symbol(s)),
+            None => Err(err(ConvertErrorKind::UnknownSymbol(name.clone()))),
+        },
+        ExprKind::Neg(x) => op(from_expr(x, symbols)?.neg()),
+        ExprKind::Binary(bin, a, b) => {
+            let a = from_expr(a, symbols)?;
+            let bp = from_expr(b, symbols)?;
+            match bin {
+                BinOp::Add => op(a.add(&bp)),
+                BinOp::Sub => op(a.sub(&bp)),
+                BinOp::Mul => op(a.mul(&bp)),
+                BinOp::Div => match bp.as_constant() {
+                    Some(c) if c.is_zero() => Err(ConvertError {
+                        kind: ConvertErrorKind::Unsupported("division by zero".into()),
+                        span: b.span.clone(),
+                    }),
+                    Some(c) => op(a.scale(c.recip().map_err(|_| err(ConvertErrorKind::Overflow))?)),
+                    None => Err(ConvertError {
+                        kind: ConvertErrorKind::Unsupported(
+                            "division by a non-constant expression: only numbers may divide".into(),
+                        ),
+                        span: b.span.clone(),
+                    }),
+                },
+            }
+        }
+        ExprKind::Pow(base, exp) => {
+            let unsupported = |why: &str| ConvertError {
+                kind: ConvertErrorKind::Unsupported(why.to_string()),
+                span: exp.span.clone(),
+            };
+            let e = from_expr(exp, symbols)?
+                .as_constant()
+                .filter(|c| c.is_integer())
+                .ok_or_else(|| unsupported("an exponent must be an integer number"))?;
+            let b = from_expr(base, symbols)?;
+            let n = u32::try_from(e.numer().unsigned_abs())
+                .ok()
+                .filter(|&n| n <= MAX_EXPONENT)
+                .ok_or_else(|| unsupported(&format!("an exponent larger than {MAX_EXPONENT}")))?;
+            if e.is_negative() {
+                match b.as_constant() {
+                    Some(c) if !c.is_zero() => {
+                        let inv = c.recip().map_err(|_| err(ConvertErrorKind::Overflow))?;
+                        op(Poly::constant(inv).pow(n))
+                    }
+                    _ => Err(unsupported("a negative exponent of a non-constant expression")),
+                }
+            } else {
+                op(b.pow(n))
+            }
+        }
+        ExprKind::Call(name, name_span, arg) => {
+            let func = match name.as_str() {
+                "sin" => Func::Sin,
+                "cos" => Func::Cos,
+                _ => {
+                    return Err(ConvertError {
+                        kind: ConvertErrorKind::Unsupported(format!(
+                            "the function `{name}` cannot be held in the normal form (only `sin` and `cos` can)"
+                        )),
+                        span: name_span.clone(),
+                    });
+                }
+            };
+            let inner = from_expr(arg, symbols)?;
+            let angle = as_angle(&inner, symbols).ok_or_else(|| ConvertError {
+                kind: ConvertErrorKind::Unsupported(format!(
+                    "the argument of `{name}` must be an integer combination of coordinates"
+                )),
+                span: arg.span.clone(),
+            })?;
+            Ok(Poly::trig(func, angle))
+        }
+    }
+}
+
+/// Reads a polynomial as an integer combination of coordinates, if it is one.
+pub fn as_angle(p: &Poly, symbols: &Symbols) -> Option<Angle> {
+    let mut out = Vec::new();
+    for (k, c) in p.terms() {
+        match (k.func, k.mono.0.as_slice()) {
+            (Func::One, &[(s, 1)]) if c.is_integer() && symbols.is_coordinate(s) => {
+                out.push((s, i64::try_from(c.numer()).ok()?));
+            }
+            _ => return None,
+        }
+    }
+    // Terms are ordered by monomial, and single-symbol monomials by symbol id.
+    Some(Angle(out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::parse::parse_expr;
+    use crate::symbols::{Role, SymbolKind};
+
+    fn table() -> Symbols {
+        let mut s = Symbols::new();
+        for p in ["m", "l", "k"] {
+            s.add(p, SymbolKind::Parameter);
+        }
+        for q in ["a", "b", "c"] {
+            s.add_coordinate(q, Role::Generalized).unwrap();
+        }
+        s
+    }
+
+    fn nf(text: &str) -> Poly {
+        from_expr(&parse_expr(text).unwrap(), &table()).unwrap()
+    }
+
+    /// Both sides must have the same normal form.
+    fn check_equal(lhs: &str, rhs: &str) {
+        assert_eq!(nf(lhs), nf(rhs), "{lhs}  vs  {rhs}");
+    }
+
+    #[test]
+    fn identities_hold_by_construction() {
+        check_equal("sin(a)^2 + cos(a)^2", "1");
+        check_equal("sin(-a)", "-sin(a)");
+        check_equal("cos(-a + b)", "cos(a - b)");
+        check_equal("2*sin(a)*cos(a)", "sin(2*a)");
+        check_equal("cos(a)*cos(b) - sin(a)*sin(b)", "cos(a + b)");
+        check_equal("sin(a + b)", "sin(a)*cos(b) + cos(a)*sin(b)");
+        check_equal("(m + l)^2 - m^2 - 2*m*l", "l^2");
+        check_equal("m*a - a*m", "0");
+    }
+
+    #[test]
+    fn derivatives() {
+        let s = table();
+        let a = s.lookup("a").unwrap();
+        assert_eq!(nf("m*sin(2*a - b)").diff(a).unwrap(), nf("2*m*cos(2*a - b)"));
+        assert_eq!(nf("cos(a + b)*l^3").diff(s.lookup("l").unwrap()).unwrap(), nf("3*l^2*cos(a + b)"));
+        assert_eq!(nf("l*sin(a + b)").time_derivative(&s).unwrap(), nf("l*cos(a + b)*(a_dot + b_dot)"));
+        assert_eq!(nf("m*a_dot^2").time_derivative(&s).unwrap(), nf("2*m*a_dot*a_ddot"));
+        assert_eq!(nf("a_ddot").time_derivative(&s), Err(OpError::NoRate(s.lookup("a_ddot").unwrap())));
+    }
+
+    fn check_unsupported(text: &str, span: Range<usize>) {
+        let e = from_expr(&parse_expr(text).unwrap(), &table()).unwrap_err();
+        assert!(matches!(e.kind, ConvertErrorKind::Unsupported(_)), "{text}: {e:?}");
+        assert_eq!(e.span, span, "{text}");
+    }
+
+    #[test]
+    fn what_the_form_cannot_hold_is_an_error() {
+        check_unsupported("sqrt(a)", 0..4);
+        check_unsupported("m / l", 4..5);
+        check_unsupported("sin(a/2)", 4..7);
+        check_unsupported("sin(m)", 4..5);
+        check_unsupported("cos(a + 1)", 4..9);
+        check_unsupported("a^l", 2..3);
+        check_unsupported("a^-1", 2..4);
+        check_unsupported("m / (l - l)", 4..11);
+        assert_eq!(nf("2^-2"), nf("1/4"));
+    }
+
+    #[test]
+    fn unknown_symbols_and_overflow() {
+        let e = from_expr(&parse_expr("m + zz").unwrap(), &table()).unwrap_err();
+        assert_eq!((e.kind, e.span), (ConvertErrorKind::UnknownSymbol("zz".into()), 4..6));
+        let big = format!("{}*{}*{}", "1".repeat(30), "1".repeat(30), "1".repeat(30));
+        let e = from_expr(&parse_expr(&big).unwrap(), &table()).unwrap_err();
+        assert_eq!(e.kind, ConvertErrorKind::Overflow);
+    }
+
+    #[test]
+    fn evaluates_numerically() {
+        let s = table();
+        let mut v = vec![0.0; s.len()];
+        v[s.lookup("m").unwrap().index()] = 2.0;
+        v[s.lookup("a").unwrap().index()] = 0.3;
+        v[s.lookup("b").unwrap().index()] = -1.1;
+        let want = 2.0 * (0.3f64).sin() * (-1.1f64).cos();
+        assert!((nf("m*sin(a)*cos(b)").eval(&v) - want).abs() < 1e-15);
+    }
+}
