@@ -8,11 +8,16 @@
 #![warn(missing_docs)]
 
 pub mod diag;
+pub mod lagrange;
+pub mod latex;
+pub mod model;
 pub mod normal;
 pub mod parse;
 pub mod rational;
 pub mod symbols;
 
+pub use lagrange::{Dynamics, derive};
+pub use model::{Model, load};
 pub use diag::{Diagnostic, Error, ErrorKind, SourceFile};
 pub use normal::{Angle, Func, Key, Monomial, Poly};
 pub use rational::Rational;

@@ -1,0 +1,648 @@
+//! Model files: the serde types of `model/*.toml` and their validation into a [`Model`]
+//! whose expressions are already in normal form.
+//!
+//! Validation collects every problem it finds before failing (like serde's `Ctxt`),
+//! so an engineer fixing a model sees the whole list at once.
+
+use crate::diag::{Diagnostic, Error, ErrorKind, SourceFile, nearest};
+use crate::normal::{self, Angle, ConvertErrorKind, Func, Poly};
+use crate::parse::parse_expr;
+use crate::rational::Rational;
+use crate::symbols::{ACCELERATION_SUFFIX, Role, SymId, SymbolKind, Symbols, VELOCITY_SUFFIX};
+use serde::Deserialize;
+use std::ops::Range;
+use toml::Spanned;
+
+/// Model files larger than this are rejected before parsing.
+pub const MAX_FILE_BYTES: usize = 1024 * 1024;
+
+/// A validated model: symbols, parameters and bodies, expressions in normal form.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// The model's name: a C identifier, the prefix of every emitted C name.
+    pub name: String,
+    /// A one-line title.
+    pub title: String,
+    /// Free text on the model's conventions, copied into generated documentation.
+    pub notes: Option<String>,
+    /// The file it was read from.
+    pub source: SourceFile,
+    /// Every symbol.
+    pub symbols: Symbols,
+    /// Generalized coordinates `q`, in order.
+    pub generalized: Vec<SymId>,
+    /// Prescribed coordinates `r`, in order.
+    pub prescribed: Vec<SymId>,
+    /// Parameters in declaration order.
+    pub parameters: Vec<Parameter>,
+    /// The uniform acceleration field `(a1, a2)`, if the model has one.
+    pub field: Option<[SymId; 2]>,
+    /// The input vector `a` of the `G a` term.
+    pub inputs: Vec<SymId>,
+    /// The velocity basis `w` in which `C = H · w²` is printed (linear in velocities).
+    pub velocity_basis: Vec<Poly>,
+    /// The rigid bodies.
+    pub bodies: Vec<Body>,
+    /// Spans of declarations that derivation errors point at.
+    pub spans: ModelSpans,
+}
+
+/// Byte ranges in the model file of the declarations that later stages report on.
+#[derive(Clone, Debug, Default)]
+pub struct ModelSpans {
+    /// The `name` value.
+    pub name: Range<usize>,
+    /// The `inputs` array.
+    pub inputs: Range<usize>,
+    /// The `velocity_basis` array, or `inputs` when it is implied.
+    pub velocity_basis: Range<usize>,
+    /// The kinetic-energy declarations: the chain, or the first body.
+    pub bodies: Range<usize>,
+}
+
+/// A physical parameter.
+#[derive(Clone, Debug)]
+pub struct Parameter {
+    /// Its symbol.
+    pub symbol: SymId,
+    /// Its name.
+    pub name: String,
+    /// The model file's value.
+    pub value: f64,
+    /// The unit, as written.
+    pub unit: String,
+    /// A one-line description.
+    pub description: String,
+}
+
+/// A rigid body in the plane.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// Its name.
+    pub name: String,
+    /// Mass.
+    pub mass: Poly,
+    /// Moment of inertia about the centre of mass.
+    pub inertia: Poly,
+    /// Absolute angle.
+    pub angle: Poly,
+    /// Centre of mass `(x, y)` in the base frame.
+    pub position: [Poly; 2],
+}
+
+// ---- The file format (serde) ----
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawModel {
+    name: Spanned<String>,
+    title: Option<String>,
+    notes: Option<String>,
+    coordinates: RawCoordinates,
+    parameters: OrderedMap<Spanned<RawParameter>>,
+    field: Option<RawField>,
+    dynamics: Spanned<RawDynamics>,
+    chain: Option<Spanned<RawChain>>,
+    #[serde(default)]
+    body: Vec<Spanned<RawBody>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCoordinates {
+    generalized: Vec<Spanned<String>>,
+    #[serde(default)]
+    prescribed: Vec<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawParameter {
+    value: Spanned<f64>,
+    unit: String,
+    description: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawField {
+    components: Spanned<Vec<Spanned<String>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDynamics {
+    inputs: Spanned<Vec<Spanned<String>>>,
+    velocity_basis: Option<Spanned<Vec<Spanned<String>>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawChain {
+    base_angle: Option<Spanned<String>>,
+    link: Vec<Spanned<RawLink>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLink {
+    name: Option<String>,
+    joint: Spanned<String>,
+    mass: Spanned<String>,
+    inertia: Spanned<String>,
+    length: Option<Spanned<String>>,
+    com: Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBody {
+    name: String,
+    mass: Spanned<String>,
+    inertia: Spanned<String>,
+    angle: Spanned<String>,
+    position: Spanned<Vec<Spanned<String>>>,
+}
+
+/// A TOML table read in document order (serde maps would sort it), so that
+/// parameters keep the order the model file gives them.
+struct OrderedMap<V>(Vec<(Spanned<String>, V)>);
+
+impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor<V>(std::marker::PhantomData<V>);
+        impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Visitor<V> {
+            type Value = OrderedMap<V>;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a table")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<OrderedMap<V>, A::Error> {
+                let mut entries = Vec::new();
+                while let Some(entry) = map.next_entry()? {
+                    entries.push(entry);
+                }
+                Ok(OrderedMap(entries))
+            }
+        }
+        d.deserialize_map(Visitor(std::marker::PhantomData))
+    }
+}
+
+// ---- Loading and validation ----
+
+/// Reads a model from the bytes of a file; `path` is only used in diagnostics.
+pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
+    let whole = |kind, msg: String| Error::from(Diagnostic::new(kind, format!("{path}: {msg}")));
+    if bytes.len() > MAX_FILE_BYTES {
+        return Err(whole(
+            ErrorKind::Limit,
+            format!("the model file is {} bytes; the limit is {MAX_FILE_BYTES}", bytes.len()),
+        ));
+    }
+    let text = match std::str::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            return Err(whole(ErrorKind::Io, format!("the model file is not UTF-8 text (invalid byte at offset {})", e.valid_up_to())));
+        }
+    };
+    if text.trim().is_empty() {
+        return Err(whole(ErrorKind::Schema, "the model file is empty".into()));
+    }
+    let source = SourceFile::new(path, text);
+    let raw: RawModel = toml::from_str(text).map_err(|e| {
+        let message = e.message().trim_end_matches('.').to_string();
+        let schema = ["unknown field", "missing field", "invalid type", "invalid value", "invalid length", "unknown variant"];
+        let kind = if schema.iter().any(|p| message.starts_with(p)) { ErrorKind::Schema } else { ErrorKind::Toml };
+        match e.span() {
+            Some(span) => Error::from(Diagnostic::at(kind, message, &source, span)),
+            None => Error::from(Diagnostic::new(kind, format!("{path}: {message}"))),
+        }
+    })?;
+    Validator { source: &source, errors: Vec::new(), symbols: Symbols::new(), values: Vec::new() }.run(raw, source.clone())
+}
+
+struct Validator<'a> {
+    source: &'a SourceFile,
+    errors: Vec<Diagnostic>,
+    symbols: Symbols,
+    /// The parameters' values, for checking masses and inertias.
+    values: Vec<(SymId, f64)>,
+}
+
+const RESERVED: &[&str] = &[
+    "sin", "cos", "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if",
+    "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static",
+    "struct", "super", "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract",
+    "become", "box", "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
+    "auto", "case", "char", "default", "double", "float", "goto", "int", "long", "register", "restrict", "short",
+    "signed", "sizeof", "switch", "typedef", "union", "unsigned", "void", "volatile", "inline", "k", "p", "q", "qd",
+    "qdd", "r", "rd", "a", "tau", "M", "C", "G", "T", "f32", "f64",
+];
+
+impl Validator<'_> {
+    fn error(&mut self, kind: ErrorKind, message: String, span: Range<usize>) {
+        self.errors.push(Diagnostic::at(kind, message, self.source, span));
+    }
+
+    /// The byte range of a string value's content, without its quotes, when the
+    /// raw text shows the value verbatim (no escapes); else the whole value.
+    fn content_span(&self, s: &Spanned<String>) -> Range<usize> {
+        let span = s.span();
+        let raw = self.source.text.get(span.clone()).unwrap_or("");
+        if raw.len() == s.get_ref().len() + 2 && &raw[1..raw.len() - 1] == s.get_ref() {
+            span.start + 1..span.end - 1
+        } else {
+            span
+        }
+    }
+
+    fn check_name(&mut self, name: &Spanned<String>, what: &str) -> bool {
+        let n = name.get_ref();
+        let ident = n.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        let span = self.content_span(name);
+        if !ident {
+            self.error(ErrorKind::Model, format!("{what} `{n}` is not a valid name: use letters, digits and `_`, starting with a letter"), span);
+            false
+        } else if RESERVED.contains(&n.as_str()) {
+            self.error(ErrorKind::Model, format!("{what} `{n}` is a reserved name in the expression grammar or the generated code"), span);
+            false
+        } else if n.ends_with(VELOCITY_SUFFIX) || n.ends_with(ACCELERATION_SUFFIX) {
+            self.error(ErrorKind::Model, format!("{what} `{n}` ends in `{VELOCITY_SUFFIX}` or `{ACCELERATION_SUFFIX}`, which name the derivatives of coordinates"), span);
+            false
+        } else {
+            true
+        }
+    }
+
+    fn duplicate(&mut self, name: &Spanned<String>, what: &str) {
+        let n = name.get_ref();
+        let earlier = match self.symbols.lookup(n).map(|s| self.symbols.get(s).kind) {
+            Some(SymbolKind::Parameter) => "a parameter",
+            Some(SymbolKind::Coordinate(_)) => "a coordinate",
+            Some(SymbolKind::Field) => "a field component",
+            _ => "another symbol",
+        };
+        let span = self.content_span(name);
+        let kind = ErrorKind::Duplicate;
+        if earlier.ends_with(what) {
+            self.error(kind, format!("`{n}` is declared twice as {what}"), span);
+        } else {
+            self.error(kind, format!("`{n}` is declared as {what} but is already {earlier}"), span);
+        }
+    }
+
+    /// Parses an expression string and converts it to normal form, reporting failures.
+    fn expr(&mut self, s: &Spanned<String>) -> Option<Poly> {
+        let base = self.content_span(s);
+        let offset = |r: Range<usize>| base.start + r.start..base.start + r.end.max(r.start + 1);
+        let at = |r: Range<usize>, whole: bool| if whole { base.clone() } else { offset(r) };
+        let verbatim = base != s.span();
+        let expr = match parse_expr(s.get_ref()) {
+            Ok(e) => e,
+            Err(e) => {
+                let kind = if e.is_limit { ErrorKind::Limit } else { ErrorKind::Syntax };
+                let span = at(e.span, !verbatim);
+                self.error(kind, e.message, span);
+                return None;
+            }
+        };
+        match normal::from_expr(&expr, &self.symbols) {
+            Ok(p) => Some(p),
+            Err(e) => {
+                let span = at(e.span, !verbatim);
+                match e.kind {
+                    ConvertErrorKind::UnknownSymbol(name) => {
+                        let names: Vec<String> = self.symbols.iter().map(|(_, s)| s.name.clone()).collect();
+                        let guess = nearest(&name, names.iter().map(String::as_str)).map(str::to_string);
+                        let mut d = Diagnostic::at(ErrorKind::UnknownSymbol, format!("unknown symbol `{name}`"), self.source, span);
+                        if let Some(g) = guess {
+                            d.message.push_str(&format!(" (did you mean `{g}`?)"));
+                        } else {
+                            d = d.with_help("declare it under [parameters] or [coordinates]");
+                        }
+                        self.errors.push(d);
+                    }
+                    ConvertErrorKind::Unsupported(why) => {
+                        self.error(ErrorKind::Unsupported, format!("cannot be held in the normal form: {why}"), span)
+                    }
+                    ConvertErrorKind::Overflow => self.error(
+                        ErrorKind::Overflow,
+                        "rational overflow: an exact coefficient of this expression does not fit in 128 bits".into(),
+                        span,
+                    ),
+                    ConvertErrorKind::TooLarge => self.error(
+                        ErrorKind::Limit,
+                        format!("this expression expands to more than {} terms", normal::MAX_TERMS),
+                        span,
+                    ),
+                }
+                None
+            }
+        }
+    }
+
+    fn run(mut self, raw: RawModel, source: SourceFile) -> Result<Model, Error> {
+        self.check_name(&raw.name, "the model name");
+
+        // Parameters first, so their ids lead every monomial.
+        let mut parameters = Vec::new();
+        for (name, p) in &raw.parameters.0 {
+            let value_span = p.get_ref().value.span();
+            let p = p.get_ref();
+            if !self.check_name(name, "parameter") {
+                continue;
+            }
+            if !p.value.get_ref().is_finite() {
+                self.error(ErrorKind::InvalidValue, format!("parameter `{}` has the non-finite value {}", name.get_ref(), p.value.get_ref()), value_span);
+                continue;
+            }
+            match self.symbols.add(name.get_ref(), SymbolKind::Parameter) {
+                Some(symbol) => {
+                    self.values.push((symbol, *p.value.get_ref()));
+                    parameters.push(Parameter {
+                    symbol,
+                    name: name.get_ref().clone(),
+                    value: *p.value.get_ref(),
+                    unit: p.unit.clone(),
+                    description: p.description.clone(),
+                    })
+                }
+                None => self.duplicate(name, "a parameter"),
+            }
+        }
+
+        // Prescribed coordinates get the lower ids, so angles read `th0 + th1 + …`.
+        let coordinate = |this: &mut Self, names: &[Spanned<String>], role| {
+            let mut out = Vec::new();
+            for n in names {
+                if !this.check_name(n, "coordinate") {
+                    continue;
+                }
+                match this.symbols.add_coordinate(n.get_ref(), role) {
+                    Ok(id) => out.push(id),
+                    Err(_) => this.duplicate(n, "a coordinate"),
+                }
+            }
+            out
+        };
+        let prescribed = coordinate(&mut self, &raw.coordinates.prescribed, Role::Prescribed);
+        let generalized = coordinate(&mut self, &raw.coordinates.generalized, Role::Generalized);
+        if raw.coordinates.generalized.is_empty() {
+            let span = self.find_key("generalized");
+            self.error(ErrorKind::Model, "the model has no generalized coordinates".into(), span);
+        }
+
+        let mut field = None;
+        if let Some(f) = &raw.field {
+            let comps = f.components.get_ref();
+            if comps.len() != 2 {
+                self.error(ErrorKind::Model, format!("the field has {} components; a planar field has two, (x, y)", comps.len()), f.components.span());
+            } else {
+                let ids: Vec<Option<SymId>> = comps
+                    .iter()
+                    .map(|c| {
+                        if !self.check_name(c, "field component") {
+                            return None;
+                        }
+                        let id = self.symbols.add(c.get_ref(), SymbolKind::Field);
+                        if id.is_none() {
+                            self.duplicate(c, "a field component");
+                        }
+                        id
+                    })
+                    .collect();
+                if let [Some(a), Some(b)] = ids[..] {
+                    field = Some([a, b]);
+                }
+            }
+        }
+
+        // Inputs: field components and accelerations of prescribed coordinates.
+        let dynamics = raw.dynamics.get_ref();
+        let mut inputs = Vec::new();
+        for input in dynamics.inputs.get_ref() {
+            let span = self.content_span(input);
+            match self.symbols.lookup(input.get_ref()).map(|s| (s, self.symbols.get(s).kind)) {
+                Some((s, SymbolKind::Field)) => inputs.push(s),
+                Some((s, SymbolKind::Acceleration(q))) if prescribed.contains(&q) => inputs.push(s),
+                Some(_) => self.error(
+                    ErrorKind::Model,
+                    format!("input `{}` must be a field component or the acceleration of a prescribed coordinate", input.get_ref()),
+                    span,
+                ),
+                None => {
+                    let names: Vec<String> = self.symbols.iter().map(|(_, s)| s.name.clone()).collect();
+                    let guess = nearest(input.get_ref(), names.iter().map(String::as_str));
+                    let hint = guess.map(|g| format!(" (did you mean `{g}`?)")).unwrap_or_default();
+                    self.error(ErrorKind::UnknownSymbol, format!("unknown symbol `{}`{hint}", input.get_ref()), span);
+                }
+            }
+            if inputs.iter().filter(|&&s| Some(s) == self.symbols.lookup(input.get_ref())).count() > 1 {
+                self.error(ErrorKind::Duplicate, format!("input `{}` is listed twice", input.get_ref()), self.content_span(input));
+                inputs.pop();
+            }
+        }
+
+        // Bodies: the chain shorthand expands to explicit bodies.
+        let mut bodies = Vec::new();
+        let mut bodies_span = 0..0;
+        if let Some(chain) = &raw.chain {
+            bodies_span = chain.span();
+            self.chain(chain, &mut bodies);
+        }
+        for b in &raw.body {
+            if bodies_span == (0..0) {
+                bodies_span = b.span();
+            }
+            self.body(b, &mut bodies);
+        }
+        if raw.chain.is_none() && raw.body.is_empty() {
+            self.errors.push(Diagnostic::new(
+                ErrorKind::Model,
+                format!("{}: the model has no bodies: add a [chain] with [[chain.link]] entries, or [[body]] tables", source.path),
+            ));
+        }
+
+        // The velocity basis: given, or for a chain the absolute angular velocities.
+        let mut velocity_basis = Vec::new();
+        let basis_span;
+        match &dynamics.velocity_basis {
+            Some(list) => {
+                basis_span = list.span();
+                for w in list.get_ref() {
+                    let Some(p) = self.expr(w) else { continue };
+                    let linear = p.terms().all(|(k, _)| {
+                        k.func == Func::One
+                            && matches!(k.mono.0.as_slice(), &[(s, 1)] if matches!(self.symbols.get(s).kind, SymbolKind::Velocity(_)))
+                    });
+                    if linear && !p.is_zero() {
+                        velocity_basis.push(p);
+                    } else {
+                        self.error(ErrorKind::Model, format!("velocity basis entry `{}` must be a non-zero linear combination of velocities with numeric coefficients", w.get_ref()), self.content_span(w));
+                    }
+                }
+            }
+            None => {
+                basis_span = dynamics.inputs.span();
+                for b in &bodies {
+                    if let Ok(w) = b.angle.time_derivative(&self.symbols) {
+                        if !w.is_zero() && !velocity_basis.contains(&w) {
+                            velocity_basis.push(w);
+                        }
+                    }
+                }
+            }
+        }
+
+        if !self.errors.is_empty() {
+            return Err(Error { diagnostics: self.errors });
+        }
+        Ok(Model {
+            name: raw.name.get_ref().clone(),
+            title: raw.title.unwrap_or_else(|| raw.name.get_ref().clone()),
+            notes: raw.notes,
+            spans: ModelSpans {
+                name: raw.name.span(),
+                inputs: raw.dynamics.get_ref().inputs.span(),
+                velocity_basis: basis_span,
+                bodies: bodies_span,
+            },
+            source,
+            symbols: self.symbols,
+            generalized,
+            prescribed,
+            parameters,
+            field,
+            inputs,
+            velocity_basis,
+            bodies,
+        })
+    }
+
+    /// The span of the first occurrence of `key =` in the file, for errors about a key.
+    fn find_key(&self, key: &str) -> Range<usize> {
+        self.source.text.find(key).map_or(0..0, |i| i..i + key.len())
+    }
+
+    /// Mass and inertia must be made of parameters, with positive (inertia: non-negative) values.
+    fn mass_like(&mut self, s: &Spanned<String>, what: &str, body: &str) -> Option<Poly> {
+        let p = self.expr(s)?;
+        if let Some(bad) = p.symbols().into_iter().find(|&x| self.symbols.get(x).kind != SymbolKind::Parameter) {
+            let name = self.symbols.name(bad).to_string();
+            self.error(ErrorKind::Model, format!("the {what} of `{body}` depends on `{name}`; it may only use parameters"), self.content_span(s));
+            return None;
+        }
+        let mut values = vec![0.0; self.symbols.len()];
+        for (id, value) in &self.values {
+            values[id.index()] = *value;
+        }
+        let v = p.eval(&values);
+        let bad = !v.is_finite() || if what == "mass" { v <= 0.0 } else { v < 0.0 };
+        if bad {
+            let need = if what == "mass" { "positive" } else { "non-negative" };
+            self.error(ErrorKind::InvalidValue, format!("the {what} of `{body}` is {v} with the model's parameter values; it must be finite and {need}"), self.content_span(s));
+            return None;
+        }
+        Some(p)
+    }
+
+    fn chain(&mut self, chain: &Spanned<RawChain>, bodies: &mut Vec<Body>) {
+        let c = chain.get_ref();
+        if c.link.is_empty() {
+            self.error(ErrorKind::Model, "the chain is empty: add at least one [[chain.link]]".into(), chain.span());
+            return;
+        }
+        let mut angle = Angle::default();
+        if let Some(base) = &c.base_angle {
+            match self.expr(base).map(|p| normal::as_angle(&p, &self.symbols)) {
+                Some(Some(a)) => angle = a,
+                Some(None) => {
+                    self.error(ErrorKind::Unsupported, "the chain's base angle must be an integer combination of coordinates".into(), self.content_span(base));
+                    return;
+                }
+                None => return,
+            }
+        }
+        let mut joint_position = [Poly::zero(), Poly::zero()];
+        let mut seen_joints: Vec<SymId> = Vec::new();
+        for (i, link) in c.link.iter().enumerate() {
+            let l = link.get_ref();
+            let name = l.name.clone().unwrap_or_else(|| format!("link{}", i + 1));
+            let joint = match self.symbols.lookup(l.joint.get_ref()) {
+                Some(j) if self.symbols.is_coordinate(j) => j,
+                _ => {
+                    let names: Vec<String> = self.symbols.iter().filter(|(_, s)| matches!(s.kind, SymbolKind::Coordinate(_))).map(|(_, s)| s.name.clone()).collect();
+                    let guess = nearest(l.joint.get_ref(), names.iter().map(String::as_str));
+                    let hint = guess.map(|g| format!(" (did you mean `{g}`?)")).unwrap_or_default();
+                    self.error(ErrorKind::UnknownSymbol, format!("the joint `{}` of `{name}` is not a declared coordinate{hint}", l.joint.get_ref()), self.content_span(&l.joint));
+                    continue;
+                }
+            };
+            if seen_joints.contains(&joint) {
+                self.error(ErrorKind::Duplicate, format!("the joint `{}` drives two links of the chain", l.joint.get_ref()), self.content_span(&l.joint));
+            }
+            seen_joints.push(joint);
+            let (mass, inertia, com) = (self.mass_like(&l.mass, "mass", &name), self.mass_like(&l.inertia, "inertia", &name), self.expr(&l.com));
+            let length = match &l.length {
+                Some(len) => self.expr(len),
+                None if i + 1 < c.link.len() => {
+                    self.error(ErrorKind::Schema, format!("missing field `length` on `{name}`: every link but the last needs one"), link.span());
+                    None
+                }
+                None => Some(Poly::zero()),
+            };
+            angle = Angle(merge(angle.0, (joint, 1)));
+            let (Some(mass), Some(inertia), Some(com), Some(length)) = (mass, inertia, com, length) else { continue };
+            let (sin, cos) = (Poly::trig(Func::Sin, angle.clone()), Poly::trig(Func::Cos, angle.clone()));
+            // Link axis e = (−sin φ, cos φ): angles are measured from the upward vertical.
+            let along = |d: &Poly| -> Result<[Poly; 2], normal::OpError> { Ok([d.mul(&sin)?.neg()?, d.mul(&cos)?]) };
+            let result = (|| -> Result<(Body, [Poly; 2]), normal::OpError> {
+                let c = along(&com)?;
+                let position = [joint_position[0].add(&c[0])?, joint_position[1].add(&c[1])?];
+                let e = along(&length)?;
+                let next = [joint_position[0].add(&e[0])?, joint_position[1].add(&e[1])?];
+                let angle_poly = angle.0.iter().try_fold(Poly::zero(), |acc, &(s, n)| acc.add(&Poly::symbol(s).scale(Rational::int(n.into()))?))?;
+                Ok((Body { name: name.clone(), mass, inertia, angle: angle_poly, position }, next))
+            })();
+            match result {
+                Ok((body, next)) => {
+                    bodies.push(body);
+                    joint_position = next;
+                }
+                Err(_) => self.error(ErrorKind::Overflow, format!("rational overflow while placing `{name}`"), link.span()),
+            }
+        }
+    }
+
+    fn body(&mut self, b: &Spanned<RawBody>, bodies: &mut Vec<Body>) {
+        let r = b.get_ref();
+        let mass = self.mass_like(&r.mass, "mass", &r.name);
+        let inertia = self.mass_like(&r.inertia, "inertia", &r.name);
+        let angle = self.expr(&r.angle);
+        let pos = r.position.get_ref();
+        if pos.len() != 2 {
+            self.error(ErrorKind::Model, format!("the position of `{}` has {} entries; it needs two, [x, y]", r.name, pos.len()), r.position.span());
+            return;
+        }
+        let (x, y) = (self.expr(&pos[0]), self.expr(&pos[1]));
+        if let (Some(mass), Some(inertia), Some(angle), Some(x), Some(y)) = (mass, inertia, angle, x, y) {
+            bodies.push(Body { name: r.name.clone(), mass, inertia, angle, position: [x, y] });
+        }
+    }
+}
+
+/// Adds `n · s` to a sorted angle.
+fn merge(mut angle: Vec<(SymId, i64)>, (s, n): (SymId, i64)) -> Vec<(SymId, i64)> {
+    match angle.binary_search_by_key(&s, |&(x, _)| x) {
+        Ok(i) => {
+            angle[i].1 += n;
+            if angle[i].1 == 0 {
+                angle.remove(i);
+            }
+        }
+        Err(i) => angle.insert(i, (s, n)),
+    }
+    angle
+}
+
