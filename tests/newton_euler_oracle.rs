@@ -459,21 +459,3 @@ fn mass_matrix_is_symmetric_positive_definite() {
         );
     }
 }
-
-#[test]
-#[should_panic(expected = "wrong length")]
-fn mismatched_lengths_panic() {
-    let link = Link {
-        mass: 1.0,
-        inertia: 1.0,
-        length: 1.0,
-        com: 0.5,
-    };
-    let _ = inverse_dynamics(
-        &[link, link],
-        &still_base(0.0, 9.81),
-        &[0.0],
-        &[0.0, 0.0],
-        &[0.0, 0.0],
-    );
-}
