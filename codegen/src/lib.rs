@@ -7,15 +7,20 @@
 
 #![warn(missing_docs)]
 
+pub mod appendix;
 pub mod diag;
+pub mod emit_md;
+pub mod generate;
 pub mod lagrange;
 pub mod latex;
 pub mod model;
 pub mod normal;
 pub mod parse;
+pub mod project;
 pub mod rational;
 pub mod symbols;
 
+pub use generate::{Generated, Provenance, generate};
 pub use lagrange::{Dynamics, derive};
 pub use model::{Model, load};
 pub use diag::{Diagnostic, Error, ErrorKind, SourceFile};

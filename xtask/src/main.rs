@@ -1,1 +1,77 @@
-fn main() {}
+//! `cargo xtask regenerate [--check]`: renders every model in `model/` into
+//! `generated/`, or with `--check` fails when the committed files are stale.
+
+use lagrangen::project::{self, Output};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+const USAGE: &str = "usage: cargo xtask regenerate [--check]
+
+  regenerate          render every model in model/ into generated/
+  regenerate --check  write nothing; fail if generated/ is not what the models give";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+        ["regenerate"] => regenerate(false),
+        ["regenerate", "--check"] => regenerate(true),
+        ["-h" | "--help" | "help"] => {
+            println!("{USAGE}");
+            ExitCode::SUCCESS
+        }
+        _ => {
+            eprintln!("{USAGE}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace root").to_path_buf()
+}
+
+fn regenerate(check: bool) -> ExitCode {
+    let root = root();
+    let start = Instant::now();
+    let models = match project::render_all(&root) {
+        Ok(m) => m,
+        Err(e) => {
+            eprint!("{e}");
+            return ExitCode::from(1);
+        }
+    };
+    let mut stale = Vec::new();
+    for m in &models {
+        let stages: Vec<String> =
+            m.timings.iter().map(|(name, t)| format!("{name} {:.2} ms", t.as_secs_f64() * 1e3)).collect();
+        println!("{}: {}", m.model_path, stages.join(", "));
+        for Output { path, contents } in &m.outputs {
+            let file = root.join(path);
+            if check {
+                if std::fs::read(&file).ok().as_deref() != Some(contents.as_bytes()) {
+                    stale.push(path.clone());
+                }
+                continue;
+            }
+            match project::write_if_changed(&file, contents) {
+                Ok(true) => println!("  wrote {path}"),
+                Ok(false) => println!("  unchanged {path}"),
+                Err(e) => {
+                    eprintln!("error: cannot write `{path}`: {e}");
+                    return ExitCode::from(2);
+                }
+            }
+        }
+    }
+    if !stale.is_empty() {
+        eprintln!("error: generated/ is stale; these files differ from what the models give:");
+        for s in &stale {
+            eprintln!("  {s}");
+        }
+        eprintln!("run `cargo xtask regenerate` and commit the result");
+        return ExitCode::from(1);
+    }
+    println!("{} model(s) in {:.1} ms{}", models.len(), start.elapsed().as_secs_f64() * 1e3, if check { ", generated/ is fresh" } else { "" });
+    ExitCode::SUCCESS
+}
