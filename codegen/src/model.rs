@@ -140,6 +140,8 @@ struct RawDynamics {
 #[serde(deny_unknown_fields)]
 struct RawChain {
     base_angle: Option<Spanned<String>>,
+    // Defaulted so that a chain without links gets the "chain is empty" message.
+    #[serde(default)]
     link: Vec<Spanned<RawLink>>,
 }
 
@@ -354,7 +356,13 @@ impl Validator<'_> {
                 continue;
             }
             if !p.value.get_ref().is_finite() {
+                // Still declared below, so that its uses are not also reported as unknown.
                 self.error(ErrorKind::InvalidValue, format!("parameter `{}` has the non-finite value {}", name.get_ref(), p.value.get_ref()), value_span);
+            }
+            // Coordinates are added after parameters but usually declared before them:
+            // report the clash here, and keep the coordinate, which the chain relies on.
+            if raw.coordinates.generalized.iter().chain(&raw.coordinates.prescribed).any(|c| c.get_ref() == name.get_ref()) {
+                self.error(ErrorKind::Duplicate, format!("`{}` is declared as a parameter but is already a coordinate", name.get_ref()), self.content_span(name));
                 continue;
             }
             match self.symbols.add(name.get_ref(), SymbolKind::Parameter) {
@@ -537,6 +545,9 @@ impl Validator<'_> {
         for (id, value) in &self.values {
             values[id.index()] = *value;
         }
+        if p.symbols().iter().any(|x| !values[x.index()].is_finite()) {
+            return None; // a non-finite parameter value, already reported
+        }
         let v = p.eval(&values);
         let bad = !v.is_finite() || if what == "mass" { v <= 0.0 } else { v < 0.0 };
         if bad {
@@ -571,11 +582,13 @@ impl Validator<'_> {
             let name = l.name.clone().unwrap_or_else(|| format!("link{}", i + 1));
             let joint = match self.symbols.lookup(l.joint.get_ref()) {
                 Some(j) if self.symbols.is_coordinate(j) => j,
-                _ => {
+                other => {
+                    // A declared symbol of another kind is a model error, not an unknown name.
+                    let kind = if other.is_some() { ErrorKind::Model } else { ErrorKind::UnknownSymbol };
                     let names: Vec<String> = self.symbols.iter().filter(|(_, s)| matches!(s.kind, SymbolKind::Coordinate(_))).map(|(_, s)| s.name.clone()).collect();
                     let guess = nearest(l.joint.get_ref(), names.iter().map(String::as_str));
                     let hint = guess.map(|g| format!(" (did you mean `{g}`?)")).unwrap_or_default();
-                    self.error(ErrorKind::UnknownSymbol, format!("the joint `{}` of `{name}` is not a declared coordinate{hint}", l.joint.get_ref()), self.content_span(&l.joint));
+                    self.error(kind, format!("the joint `{}` of `{name}` is not a declared coordinate{hint}", l.joint.get_ref()), self.content_span(&l.joint));
                     continue;
                 }
             };

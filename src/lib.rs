@@ -1,1 +1,0 @@
-//! Holds nothing: this package exists for the integration tests in `tests/`.

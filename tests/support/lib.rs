@@ -1,0 +1,1 @@
+//! Holds nothing: the root package exists for the integration tests in `tests/`.
