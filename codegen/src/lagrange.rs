@@ -176,9 +176,9 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
             ));
         }
     }
-    for i in 0..mass_matrix.len() {
-        for j in 0..i {
-            if mass_matrix[i][j] != mass_matrix[j][i] {
+    for (i, row) in mass_matrix.iter().enumerate() {
+        for (j, entry) in row.iter().enumerate().take(i) {
+            if *entry != mass_matrix[j][i] {
                 return Err(fail(
                     bodies_span.clone(),
                     ErrorKind::Mechanics,
@@ -281,8 +281,8 @@ fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Err
             .iter()
             .map(|w| {
                 let (cp, cq) = (w.get(&p).copied().unwrap_or(Rational::ZERO), w.get(&q).copied().unwrap_or(Rational::ZERO));
-                let prod = cp.mul(cq)?;
-                if p == q { Ok(prod) } else { prod.mul(Rational::int(2)) }
+                let prod = cp.checked_mul(cq)?;
+                if p == q { Ok(prod) } else { prod.checked_mul(Rational::int(2)) }
             })
             .collect::<Result<Vec<_>, _>>()
             .map_err(|_| fail(ErrorKind::Overflow, "rational overflow in the velocity basis".into()))?;
@@ -300,7 +300,7 @@ fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Err
         b.swap(next, pr);
         let inv = a[next][col].recip().map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
         for x in a[next].iter_mut() {
-            *x = x.mul(inv).map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
+            *x = x.checked_mul(inv).map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
         }
         for x in b[next].iter_mut() {
             *x = x.scale(inv).map_err(overflow)?;
@@ -310,11 +310,12 @@ fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Err
                 continue;
             }
             let f = a[r][col];
-            for c in 0..nw {
-                a[r][c] = a[r][c].sub(f.mul(a[next][c]).map_err(|_| fail(ErrorKind::Overflow, "overflow".into()))?).map_err(|_| fail(ErrorKind::Overflow, "overflow".into()))?;
+            let (pivot_a, pivot_b) = (a[next].clone(), b[next].clone());
+            for (x, p) in a[r].iter_mut().zip(&pivot_a) {
+                *x = f.checked_mul(*p).and_then(|fp| x.checked_sub(fp)).map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
             }
-            for i in 0..coriolis.len() {
-                b[r][i] = b[r][i].sub(&b[next][i].scale(f).map_err(overflow)?).map_err(overflow)?;
+            for (x, p) in b[r].iter_mut().zip(&pivot_b) {
+                *x = x.sub(&p.scale(f).map_err(overflow)?).map_err(overflow)?;
             }
         }
         pivot_rows.push(next);

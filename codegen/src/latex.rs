@@ -144,7 +144,7 @@ impl<'a> Printer<'a> {
         }
         let mut out = String::new();
         for (i, (k, c)) in terms.into_iter().enumerate() {
-            let magnitude = if c.is_negative() { c.neg().expect("negating a reduced i128 numerator") } else { c };
+            let magnitude = if c.is_negative() { c.checked_neg().expect("negating a reduced i128 numerator") } else { c };
             let body = self.term(k, magnitude);
             match (i, c.is_negative()) {
                 (0, false) => out.push_str(&body),

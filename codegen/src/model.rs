@@ -494,10 +494,11 @@ impl Validator<'_> {
             None => {
                 basis_span = dynamics.inputs.span();
                 for b in &bodies {
-                    if let Ok(w) = b.angle.time_derivative(&self.symbols) {
-                        if !w.is_zero() && !velocity_basis.contains(&w) {
-                            velocity_basis.push(w);
-                        }
+                    if let Ok(w) = b.angle.time_derivative(&self.symbols)
+                        && !w.is_zero()
+                        && !velocity_basis.contains(&w)
+                    {
+                        velocity_basis.push(w);
                     }
                 }
             }
@@ -548,7 +549,7 @@ impl Validator<'_> {
         if p.symbols().iter().any(|x| !values[x.index()].is_finite()) {
             return None; // a non-finite parameter value, already reported
         }
-        let v = p.eval(&values);
+        let v = p.eval(&values) + 0.0; // `+ 0.0` turns the empty sum's -0 into 0 for the message
         let bad = !v.is_finite() || if what == "mass" { v <= 0.0 } else { v < 0.0 };
         if bad {
             let need = if what == "mass" { "positive" } else { "non-negative" };

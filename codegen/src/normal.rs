@@ -173,7 +173,7 @@ fn trig(func: Func, angle: Angle) -> Option<(Rational, Func, Angle)> {
 /// The product of two trigonometric factors as a sum of at most two factors.
 fn trig_mul(f: Func, a: &Angle, g: Func, b: &Angle) -> Result<Vec<(Rational, Func, Angle)>, OpError> {
     let half = Rational::new(1, 2)?;
-    let neg_half = half.neg()?;
+    let neg_half = half.checked_neg()?;
     let (diff, sum) = || -> Result<(Angle, Angle), OpError> { Ok((a.combine(b, -1)?, a.combine(b, 1)?)) }()?;
     let parts: Vec<(Rational, Func, Angle)> = match (f, g) {
         (Func::One, _) => vec![(Rational::ONE, g, b.clone())],
@@ -190,7 +190,7 @@ fn trig_mul(f: Func, a: &Angle, g: Func, b: &Angle) -> Result<Vec<(Rational, Fun
     let mut out = Vec::with_capacity(2);
     for (c, func, angle) in parts {
         if let Some((s, func, angle)) = trig(func, angle) {
-            out.push((c.mul(s)?, func, angle));
+            out.push((c.checked_mul(s)?, func, angle));
         }
     }
     Ok(out)
@@ -238,7 +238,7 @@ impl Poly {
                 v.insert(c);
             }
             Entry::Occupied(mut o) => {
-                let sum = o.get().add(c)?;
+                let sum = o.get().checked_add(c)?;
                 if sum.is_zero() {
                     o.remove();
                 } else {
@@ -258,7 +258,7 @@ impl Poly {
     }
 
     /// The number of terms.
-    pub fn len(&self) -> usize {
+    pub fn term_count(&self) -> usize {
         self.terms.len()
     }
 
@@ -305,7 +305,7 @@ impl Poly {
         }
         let mut out = BTreeMap::new();
         for (k, &v) in &self.terms {
-            out.insert(k.clone(), v.mul(c)?);
+            out.insert(k.clone(), v.checked_mul(c)?);
         }
         Ok(Poly { terms: out })
     }
@@ -316,9 +316,9 @@ impl Poly {
         for (ka, &ca) in &self.terms {
             for (kb, &cb) in &other.terms {
                 let mono = ka.mono.mul(&kb.mono)?;
-                let c = ca.mul(cb)?;
+                let c = ca.checked_mul(cb)?;
                 for (f, func, angle) in trig_mul(ka.func, &ka.angle, kb.func, &kb.angle)? {
-                    Poly::accumulate(&mut out, Key { mono: mono.clone(), func, angle }, c.mul(f)?)?;
+                    Poly::accumulate(&mut out, Key { mono: mono.clone(), func, angle }, c.checked_mul(f)?)?;
                 }
             }
         }
@@ -339,7 +339,7 @@ impl Poly {
         let mut out = BTreeMap::new();
         for (k, &c) in &self.terms {
             if let Some((e, mono)) = k.mono.without_one(s) {
-                Poly::accumulate(&mut out, Key { mono, func: k.func, angle: k.angle.clone() }, c.mul(Rational::int(e.into()))?)?;
+                Poly::accumulate(&mut out, Key { mono, func: k.func, angle: k.angle.clone() }, c.checked_mul(Rational::int(e.into()))?)?;
             }
             let n = k.angle.coefficient(s);
             if n != 0 {
@@ -349,7 +349,7 @@ impl Poly {
                     Func::Cos => (Func::Sin, Rational::int(i128::from(n).checked_neg().ok_or(Overflow)?)),
                     Func::One => unreachable!("a term without trigonometry has an empty angle"),
                 };
-                Poly::accumulate(&mut out, Key { mono: k.mono.clone(), func, angle: k.angle.clone() }, c.mul(f)?)?;
+                Poly::accumulate(&mut out, Key { mono: k.mono.clone(), func, angle: k.angle.clone() }, c.checked_mul(f)?)?;
             }
         }
         Ok(Poly { terms: out })

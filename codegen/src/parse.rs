@@ -290,7 +290,7 @@ impl Parser<'_> {
         }
         let ten = Rational::int(10).pow(scale.unsigned_abs() as u32).map_err(|_| overflow())?;
         let m = Rational::int(mantissa);
-        let value = if scale >= 0 { m.mul(ten) } else { m.mul(ten.recip().map_err(|_| overflow())?) };
+        let value = if scale >= 0 { m.checked_mul(ten) } else { m.checked_mul(ten.recip().map_err(|_| overflow())?) };
         Ok(Expr { kind: ExprKind::Number(value.map_err(|_| overflow())?), span })
     }
 }

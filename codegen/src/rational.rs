@@ -88,17 +88,17 @@ impl Rational {
     }
 
     /// `-self`.
-    pub fn neg(self) -> Result<Rational, Overflow> {
+    pub fn checked_neg(self) -> Result<Rational, Overflow> {
         Ok(Rational { num: self.num.checked_neg().ok_or(Overflow)?, den: self.den })
     }
 
     /// `|self|`.
     pub fn abs(self) -> Result<Rational, Overflow> {
-        if self.num < 0 { self.neg() } else { Ok(self) }
+        if self.num < 0 { self.checked_neg() } else { Ok(self) }
     }
 
     /// `self + other`.
-    pub fn add(self, other: Rational) -> Result<Rational, Overflow> {
+    pub fn checked_add(self, other: Rational) -> Result<Rational, Overflow> {
         if self.den == other.den {
             return Rational::new(self.num.checked_add(other.num).ok_or(Overflow)?, self.den);
         }
@@ -110,12 +110,12 @@ impl Rational {
     }
 
     /// `self - other`.
-    pub fn sub(self, other: Rational) -> Result<Rational, Overflow> {
-        self.add(other.neg()?)
+    pub fn checked_sub(self, other: Rational) -> Result<Rational, Overflow> {
+        self.checked_add(other.checked_neg()?)
     }
 
     /// `self * other`, cross-reducing first so that small results never overflow.
-    pub fn mul(self, other: Rational) -> Result<Rational, Overflow> {
+    pub fn checked_mul(self, other: Rational) -> Result<Rational, Overflow> {
         let g1 = gcd(self.num, other.den).max(1);
         let g2 = gcd(other.num, self.den).max(1);
         let num = (self.num / g1).checked_mul(other.num / g2).ok_or(Overflow)?;
@@ -132,7 +132,7 @@ impl Rational {
     pub fn pow(self, exp: u32) -> Result<Rational, Overflow> {
         let mut out = Rational::ONE;
         for _ in 0..exp {
-            out = out.mul(self)?;
+            out = out.checked_mul(self)?;
         }
         Ok(out)
     }
@@ -183,9 +183,9 @@ mod tests {
 
     #[test]
     fn arithmetic_is_exact() {
-        assert_eq!(r(1, 2).add(r(1, 3)).unwrap(), r(5, 6));
-        assert_eq!(r(1, 6).sub(r(1, 6)).unwrap(), Rational::ZERO);
-        assert_eq!(r(2, 3).mul(r(9, 4)).unwrap(), r(3, 2));
+        assert_eq!(r(1, 2).checked_add(r(1, 3)).unwrap(), r(5, 6));
+        assert_eq!(r(1, 6).checked_sub(r(1, 6)).unwrap(), Rational::ZERO);
+        assert_eq!(r(2, 3).checked_mul(r(9, 4)).unwrap(), r(3, 2));
         assert_eq!(r(-3, 4).recip().unwrap(), r(-4, 3));
         assert_eq!(r(-2, 3).pow(3).unwrap(), r(-8, 27));
     }
@@ -193,10 +193,10 @@ mod tests {
     #[test]
     fn overflow_is_an_error() {
         let big = Rational::int(i128::MAX / 2 + 1);
-        assert_eq!(big.add(big), Err(Overflow));
-        assert_eq!(big.mul(Rational::int(3)), Err(Overflow));
-        assert_eq!(Rational::int(i128::MIN).neg(), Err(Overflow));
-        assert_eq!(Rational::ONE.sub(Rational::ONE).unwrap().recip(), Err(Overflow));
+        assert_eq!(big.checked_add(big), Err(Overflow));
+        assert_eq!(big.checked_mul(Rational::int(3)), Err(Overflow));
+        assert_eq!(Rational::int(i128::MIN).checked_neg(), Err(Overflow));
+        assert_eq!(Rational::ONE.checked_sub(Rational::ONE).unwrap().recip(), Err(Overflow));
     }
 
     #[test]
