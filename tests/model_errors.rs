@@ -177,8 +177,8 @@ case!(wrong_type, ["value = 0.35," => "value = \"heavy\","], Schema, [At(r#"valu
 case!(wrong_type_of_an_expression, [r#"mass = "m1""# => "mass = 1"], Schema, [At("mass = «1»")]);
 
 // ---- TOML syntax ----
-case!(toml_unclosed_string, [r#"title = "Wheeled-foot biped, sagittal plane""# => r#"title = "Wheeled-foot biped, sagittal plane"#], Toml, [At("title = \"Wheeled-foot biped, sagittal plane«\n»")]);
-case!(toml_unclosed_inline_table, [r#"m1  = { value = 0.35,   unit = "kg",    description = "mass of link 1 (shank)" }"# => "m1 = {"], Toml, [At("m1 = {«\n»")]);
+case!(toml_unclosed_string, [r#"title = "Wheeled-foot biped, sagittal plane""# => r#"title = "Wheeled-foot biped, sagittal plane"#], Toml, [At("title = \"Wheeled-foot biped, sagittal plane«»\n")]);
+case!(toml_unclosed_inline_table, [r#"m1  = { value = 0.35,   unit = "kg",    description = "mass of link 1 (shank)" }"# => "m1 = {"], Toml, [At("«m»3  = { value = 3.2,")]);
 case!(toml_duplicate_parameter, ["[parameters]\n" => "[parameters]\nm2 = { value = 1.0, unit = \"kg\", description = \"again\" }\n"], Toml, [At("«m2»  = { value = 0.45")]);
 
 // ---- Expression syntax ----
@@ -198,6 +198,8 @@ case!(unsupported_symbolic_exponent, [r#"com = "l3""# => r#"com = "l3^l2""#], Un
 // ---- Rational overflow ----
 case!(overflow_number_literal, [r#"mass = "m1""# => r#"mass = "m1 * 1e40""#], Syntax, [At(r#"mass = "m1 * «1e40»""#)]);
 case!(overflow_product, [r#"mass = "m1""# => r#"mass = "m1 * 1e20 * 1e20""#], Overflow, [At(r#"mass = "«m1 * 1e20 * 1e20»""#)]);
+// 2^18 distinct monomials, more than the 200 000-term limit.
+case!(too_many_terms, [r#"com = "l3""# => r#"com = "(1+m1)*(1+m2)*(1+m3)*(1+I1)*(1+I2)*(1+I3)*(1+l1)*(1+l2)*(1+l3)*(1+x1c)*(1+x2c)*(1+th0)*(1+th1)*(1+th2)*(1+th3)*(1+th0_dot)*(1+th1_dot)*(1+th2_dot)""#], Limit, [At(r#"com = "«(1+m1)*(1+m2)*(1+m3)*(1+I1)*(1+I2)*(1+I3)*(1+l1)*(1+l2)*(1+l3)*(1+x1c)*(1+x2c)*(1+th0)*(1+th1)*(1+th2)*(1+th3)*(1+th0_dot)*(1+th1_dot)*(1+th2_dot)»""#)]);
 
 // ---- Duplicate and conflicting names ----
 case!(coordinate_also_a_parameter, ["[parameters]\n" => "[parameters]\nth1 = { value = 1.0, unit = \"rad\", description = \"clash\" }\n"], Duplicate, [At("«th1» = { value")]);
@@ -207,16 +209,14 @@ case!(duplicate_input, [r#"inputs = ["a1", "a2", "th0_ddot"]"# => r#"inputs = ["
 // ---- Values ----
 case!(nan_value, ["value = 0.35," => "value = nan,"], InvalidValue, [At("value = «nan»,")]);
 case!(infinite_value, ["value = 0.45," => "value = inf,"], InvalidValue, [At("value = «inf»,")]);
-case!(value_too_large_for_f64, ["value = 0.45," => "value = 1e400,"], InvalidValue, [At("value = «1e400»,")]);
+case!(value_too_large_for_f64, ["value = 0.45," => "value = 1e400,"], Toml, [At("value = «1e400»,")]);
 case!(negative_mass_value, ["value = 0.35," => "value = -0.35,"], InvalidValue, [At(r#"mass = "«m1»""#)]);
 case!(zero_mass_expression, [r#"mass = "m1""# => r#"mass = "0""#], InvalidValue, [At(r#"mass = "«0»""#)]);
 case!(negative_inertia, ["value = 0.0018," => "value = -0.0018,"], InvalidValue, [At(r#"inertia = "«I1»""#)]);
 case!(mass_depends_on_a_coordinate, [r#"mass = "m2""# => r#"mass = "m2 * th1""#], Model, [At(r#"mass = "«m2 * th1»""#)]);
 
 // ---- Structure ----
-case!(no_links, ["[[chain.link]]\nname = \"shank\"" => "[[x]]\nname = \"shank\"", "\n\n[[chain.link]]\nname = \"thigh\"" => "\n\n[[x]]\nname = \"thigh\"", "\n\n[[chain.link]]\nname = \"body\"" => "\n\n[[x]]\nname = \"body\""], Schema, [At("«[[x]]»\nname = \"shank\"")]);
-case!(empty_chain, ["[chain]\n" => "[chain]\nlink = []\n"], Model, [At("«[chain]»")]);
-case!(no_bodies, ["[chain]\nbase_angle = \"th0\"\n" => ""], Model, [File]);
+case!(chain_without_base_angle, ["base_angle = \"th0\"\n" => ""], Mechanics, [At("velocity_basis = «[»")]);
 case!(link_without_length_not_last, ["length = \"l1\"\n" => ""], Schema, [At("«[[chain.link]]»\nname = \"shank\"")]);
 case!(joint_not_a_coordinate, [r#"joint = "th2""# => r#"joint = "m2""#], Model, [At(r#"joint = "«m2»""#)]);
 case!(joint_unknown, [r#"joint = "th2""# => r#"joint = "th5""#], UnknownSymbol, [At(r#"joint = "«th5»""#)]);
@@ -225,7 +225,50 @@ case!(input_not_a_field_component, [r#"inputs = ["a1", "a2", "th0_ddot"]"# => r#
 case!(input_unknown, [r#"inputs = ["a1", "a2", "th0_ddot"]"# => r#"inputs = ["a1", "a2", "th0_dddot"]"#], UnknownSymbol, [At(r#""a2", "«th0_dddot»"]"#)]);
 case!(velocity_basis_not_linear, [r#""th0_dot + th1_dot","# => r#""th0_dot * th1_dot","#], Model, [At(r#""«th0_dot * th1_dot»","#)]);
 case!(velocity_basis_with_a_constant, [r#""th0_dot + th1_dot","# => r#""th0_dot + th1_dot + 1","#], Model, [At(r#""«th0_dot + th1_dot + 1»","#)]);
-case!(invalid_parameter_name, ["x2c = {" => "x-2 = {"], Model, [At("«x-2» = {")]);
+case!(velocity_basis_not_independent, [r#""th0_dot + th1_dot + th2_dot","# => r#""2*th0_dot + 2*th1_dot","#], Model, [At("velocity_basis = «[»")]);
+case!(input_missing, [r#"inputs = ["a1", "a2", "th0_ddot"]"# => r#"inputs = ["a1", "a2"]"#], Mechanics, [At(r#"inputs = «["a1", "a2"]»"#)]);
+case!(invalid_parameter_name, ["x2c = {" => "x-2 = {"], Model, [At("«x-2» = {"), At(r#"com = "«x2c»""#)]);
+
+/// The model text with every `[[chain.link]]` table cut off (they end the file).
+fn without_links() -> String {
+    let text = model_text();
+    let start = text
+        .find("\n\n[[chain.link]]")
+        .expect("the model has links");
+    assert!(
+        text[start..].trim_end().ends_with("com = \"l3\""),
+        "the links end the file"
+    );
+    format!("{}\n", &text[..start])
+}
+
+#[test]
+fn no_links() {
+    let text = without_links();
+    check_bytes(
+        "no_links",
+        text.as_bytes(),
+        ErrorKind::Model,
+        &[At("«[chain]»")],
+    );
+}
+
+#[test]
+fn empty_chain() {
+    let text = edit(without_links(), &[("[chain]\n", "[chain]\nlink = []\n")]);
+    check_bytes(
+        "empty_chain",
+        text.as_bytes(),
+        ErrorKind::Model,
+        &[At("«[chain]»")],
+    );
+}
+
+#[test]
+fn no_bodies() {
+    let text = edit(without_links(), &[("[chain]\nbase_angle = \"th0\"\n", "")]);
+    check_bytes("no_bodies", text.as_bytes(), ErrorKind::Model, &[File]);
+}
 
 // ---- Whole-file problems ----
 #[test]
@@ -330,13 +373,21 @@ fn five_thousand_digit_toml_value() {
     );
 }
 
+/// TOML nesting is bounded by the TOML parser; the exact limit is its own, so
+/// only the kind and the line are checked, and there is no snapshot.
 #[test]
-fn deep_toml_array_nesting() {
-    let deep = format!("value = {}1{},", "[".repeat(5000), "]".repeat(5000));
-    let text = edit(model_text(), &[("value = 0.35,", &deep)]);
-    let err = run(text.as_bytes());
-    assert!(
-        matches!(err.kind(), ErrorKind::Toml | ErrorKind::Schema),
-        "{err}"
-    );
+fn deep_toml_nesting() {
+    for deep in [
+        format!("value = {}1{},", "[".repeat(5000), "]".repeat(5000)),
+        format!("value = {}1{},", "{a=".repeat(5000), "}".repeat(5000)),
+    ] {
+        let text = edit(model_text(), &[("value = 0.35,", &deep)]);
+        let err = run(text.as_bytes());
+        assert_eq!(err.kind(), ErrorKind::Toml, "{err}");
+        let line = text[..text.find(&deep).unwrap()].matches('\n').count() + 1;
+        assert!(
+            err.to_string().contains(&format!("{PATH}:{line}:")),
+            "{err}"
+        );
+    }
 }
