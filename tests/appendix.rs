@@ -11,7 +11,8 @@ use lagrangen::appendix::{self, Verdict};
 const REFERENCE: &str = "tests/reference/wheeled_biped.appendix.md";
 
 fn appendix_text() -> String {
-    std::fs::read_to_string(biped::root().join(REFERENCE)).expect("the verbatim appendix is in tests/reference")
+    std::fs::read_to_string(biped::root().join(REFERENCE))
+        .expect("the verbatim appendix is in tests/reference")
 }
 
 #[test]
@@ -19,7 +20,11 @@ fn reference_is_a_verbatim_copy_of_the_seed() {
     // The seed lives beside the repository on development machines and in CI.
     let seed = biped::root().join("../shared/seed/appendix.md");
     if let Ok(original) = std::fs::read(&seed) {
-        assert!(original == appendix_text().into_bytes(), "{REFERENCE} differs from {}; copy it again, do not retype it", seed.display());
+        assert!(
+            original == appendix_text().into_bytes(),
+            "{REFERENCE} differs from {}; copy it again, do not retype it",
+            seed.display()
+        );
     }
 }
 
@@ -27,7 +32,10 @@ fn reference_is_a_verbatim_copy_of_the_seed() {
 fn appendix_comparison_report() {
     let d = biped::dynamics();
     let comparison = appendix::compare(&d, &appendix_text()).unwrap();
-    insta::assert_snapshot!("appendix_check", appendix::render(&comparison, &d, "", REFERENCE));
+    insta::assert_snapshot!(
+        "appendix_check",
+        appendix::render(&comparison, &d, "", REFERENCE)
+    );
 }
 
 /// By hand (README, "The appendix's typos"): `m_{21}` uses an undeclared `x_{3c}`
@@ -38,7 +46,11 @@ fn appendix_comparison_report() {
 fn exactly_the_hand_checked_entries_differ() {
     let d = biped::dynamics();
     let c = appendix::compare(&d, &appendix_text()).unwrap();
-    assert_eq!(c.rows.len(), 27, "one row per printed entry of M, of the C matrix and of G");
+    assert_eq!(
+        c.rows.len(),
+        27,
+        "one row per printed entry of M, of the C matrix and of G"
+    );
     assert_eq!(c.differing(), ["m_{21}", "C_{12}", "C_{23}"]);
     assert!(c.g_transposed);
     assert_eq!(c.g_matches, (9, 3));
@@ -50,7 +62,11 @@ fn exactly_the_hand_checked_entries_differ() {
 fn a_new_typo_is_detected() {
     let d = biped::dynamics();
     let text = appendix_text();
-    let typo = text.replacen("$$m_{33} = I_3 + m_3 l_3^2$$", "$$m_{33} = I_3 + m_3 l_2^2$$", 1);
+    let typo = text.replacen(
+        "$$m_{33} = I_3 + m_3 l_3^2$$",
+        "$$m_{33} = I_3 + m_3 l_2^2$$",
+        1,
+    );
     assert_ne!(text, typo, "the replacement must apply");
     let c = appendix::compare(&d, &typo).unwrap();
     assert_eq!(c.differing(), ["m_{21}", "m_{33}", "C_{12}", "C_{23}"]);
@@ -62,7 +78,11 @@ fn a_new_typo_is_detected() {
 #[test]
 fn unreadable_latex_is_an_error_with_its_line() {
     let d = biped::dynamics();
-    let text = appendix_text().replacen("$$m_{33} = I_3 + m_3 l_3^2$$", "$$m_{33} = I_3 + m_3 l_3^2 + ?$$", 1);
+    let text = appendix_text().replacen(
+        "$$m_{33} = I_3 + m_3 l_3^2$$",
+        "$$m_{33} = I_3 + m_3 l_3^2 + ?$$",
+        1,
+    );
     let e = appendix::compare(&d, &text).unwrap_err();
     let line = text.lines().position(|l| l.contains("m_{33} =")).unwrap() + 1;
     assert_eq!(e.line, line);

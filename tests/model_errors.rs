@@ -196,7 +196,7 @@ case!(unsupported_sin_of_a_parameter, [r#"com = "x1c""# => r#"com = "x1c * sin(l
 case!(unsupported_symbolic_exponent, [r#"com = "l3""# => r#"com = "l3^l2""#], Unsupported, [At(r#"com = "l3^«l2»""#)]);
 
 // ---- Rational overflow ----
-case!(overflow_number_literal, [r#"mass = "m1""# => r#"mass = "m1 * 1e40""#], Syntax, [At(r#"mass = "m1 * «1e40»""#)]);
+case!(overflow_number_literal, [r#"mass = "m1""# => r#"mass = "m1 * 1e40""#], Overflow, [At(r#"mass = "m1 * «1e40»""#)]);
 case!(overflow_product, [r#"mass = "m1""# => r#"mass = "m1 * 1e20 * 1e20""#], Overflow, [At(r#"mass = "«m1 * 1e20 * 1e20»""#)]);
 // 2^18 distinct monomials, more than the 200 000-term limit.
 case!(too_many_terms, [r#"com = "l3""# => r#"com = "(1+m1)*(1+m2)*(1+m3)*(1+I1)*(1+I2)*(1+I3)*(1+l1)*(1+l2)*(1+l3)*(1+x1c)*(1+x2c)*(1+th0)*(1+th1)*(1+th2)*(1+th3)*(1+th0_dot)*(1+th1_dot)*(1+th2_dot)""#], Limit, [At(r#"com = "«(1+m1)*(1+m2)*(1+m3)*(1+I1)*(1+I2)*(1+I3)*(1+l1)*(1+l2)*(1+l3)*(1+x1c)*(1+x2c)*(1+th0)*(1+th1)*(1+th2)*(1+th3)*(1+th0_dot)*(1+th1_dot)*(1+th2_dot)»""#)]);
@@ -355,7 +355,7 @@ fn forty_digit_number() {
     check_bytes(
         "forty_digit_number",
         text.as_bytes(),
-        ErrorKind::Syntax,
+        ErrorKind::Overflow,
         &[At(snippet)],
     );
 }

@@ -2,6 +2,9 @@
 //! numeric Newton–Euler evaluation of the same robot on a moving, rotating base, at
 //! 100 seeded random states with random positive parameters.
 
+// Row and column indices read best as indices in matrix code.
+#![allow(clippy::needless_range_loop)]
+
 #[path = "support/biped.rs"]
 mod biped;
 #[path = "support/newton_euler.rs"]
@@ -31,18 +34,48 @@ struct State {
 fn random_state(rng: &mut SplitMix64) -> State {
     let mut link = |com_is_length: bool| {
         let length = rng.uniform(0.05, 1.0);
-        Link { mass: rng.uniform(0.1, 5.0), inertia: rng.uniform(0.001, 0.5), length, com: if com_is_length { length } else { rng.uniform(0.01, 1.0) } }
+        Link {
+            mass: rng.uniform(0.1, 5.0),
+            inertia: rng.uniform(0.001, 0.5),
+            length,
+            com: if com_is_length {
+                length
+            } else {
+                rng.uniform(0.01, 1.0)
+            },
+        }
     };
     // Link 3's centre of mass sits at l3 from joint 3, as in the appendix.
     let links = [link(false), link(false), link(true)];
-    let mut v = |lo, hi| [rng.uniform(lo, hi), rng.uniform(lo, hi), rng.uniform(lo, hi)];
+    let mut v = |lo, hi| {
+        [
+            rng.uniform(lo, hi),
+            rng.uniform(lo, hi),
+            rng.uniform(lo, hi),
+        ]
+    };
     let (q, qd, qdd, a) = (v(-3.2, 3.2), v(-6.0, 6.0), v(-20.0, 20.0), v(-15.0, 15.0));
-    State { links, q, qd, qdd, th0: rng.uniform(-3.2, 3.2), th0_dot: rng.uniform(-6.0, 6.0), a }
+    State {
+        links,
+        q,
+        qd,
+        qdd,
+        th0: rng.uniform(-3.2, 3.2),
+        th0_dot: rng.uniform(-6.0, 6.0),
+        a,
+    }
 }
 
 /// Newton–Euler torques with the given accelerations, velocities and inputs.
 fn newton_euler(s: &State, qd: [f64; 3], th0_dot: f64, qdd: [f64; 3], a: [f64; 3]) -> Vec<f64> {
-    let base = BaseMotion { th0: s.th0, th0_dot, th0_ddot: a[2], ax: a[0], ay: a[1] - G, g: G };
+    let base = BaseMotion {
+        th0: s.th0,
+        th0_dot,
+        th0_ddot: a[2],
+        ax: a[0],
+        ay: a[1] - G,
+        g: G,
+    };
     inverse_dynamics(&s.links, &base, &s.q, &qd, &qdd)
 }
 
@@ -65,7 +98,11 @@ fn values<'a>(d: &'a lagrangen::Dynamics, s: &State) -> biped::Values<'a> {
 }
 
 fn assert_close(what: &str, state: usize, derived: f64, oracle: f64) {
-    assert!(close(derived, oracle), "state {state}: {what}: derived {derived:e}, Newton–Euler {oracle:e}, difference {:e}", derived - oracle);
+    assert!(
+        close(derived, oracle),
+        "state {state}: {what}: derived {derived:e}, Newton–Euler {oracle:e}, difference {:e}",
+        derived - oracle
+    );
 }
 
 #[test]
@@ -84,8 +121,18 @@ fn mass_matrix_coriolis_and_input_matrix_match_newton_euler() {
             // Column j of G: unit input j, at rest.
             let gcol = newton_euler(&s, zero, 0.0, zero, e);
             for i in 0..3 {
-                assert_close(&format!("M[{i}][{j}]"), n, v.eval(&d.mass_matrix[i][j]), col[i]);
-                assert_close(&format!("G[{i}][{j}]"), n, v.eval(&d.input_matrix[i][j]), gcol[i]);
+                assert_close(
+                    &format!("M[{i}][{j}]"),
+                    n,
+                    v.eval(&d.mass_matrix[i][j]),
+                    col[i],
+                );
+                assert_close(
+                    &format!("G[{i}][{j}]"),
+                    n,
+                    v.eval(&d.input_matrix[i][j]),
+                    gcol[i],
+                );
             }
         }
         // C: the state's velocities, no accelerations, no field.
@@ -95,7 +142,9 @@ fn mass_matrix_coriolis_and_input_matrix_match_newton_euler() {
         let w = [w1, w1 + s.qd[1], w1 + s.qd[1] + s.qd[2]];
         for i in 0..3 {
             assert_close(&format!("C[{i}]"), n, v.eval(&d.coriolis[i]), c[i]);
-            let hw2: f64 = (0..3).map(|k| v.eval(&d.centrifugal[i][k]) * w[k] * w[k]).sum();
+            let hw2: f64 = (0..3)
+                .map(|k| v.eval(&d.centrifugal[i][k]) * w[k] * w[k])
+                .sum();
             assert_close(&format!("(H w²)[{i}]"), n, hw2, c[i]);
         }
     }
@@ -118,9 +167,13 @@ fn full_inverse_dynamics_matches_newton_euler() {
         for i in 0..3 {
             // The Euler–Lagrange tau itself, and M q̈ + C + G a assembled from the parts.
             assert_close(&format!("tau[{i}]"), n, v.eval(&d.tau[i]), tau[i]);
-            let assembled = (0..3).map(|j| v.eval(&d.mass_matrix[i][j]) * s.qdd[j]).sum::<f64>()
+            let assembled = (0..3)
+                .map(|j| v.eval(&d.mass_matrix[i][j]) * s.qdd[j])
+                .sum::<f64>()
                 + v.eval(&d.coriolis[i])
-                + (0..3).map(|k| v.eval(&d.input_matrix[i][k]) * s.a[k]).sum::<f64>();
+                + (0..3)
+                    .map(|k| v.eval(&d.input_matrix[i][k]) * s.a[k])
+                    .sum::<f64>();
             assert_close(&format!("(M q̈ + C + G a)[{i}]"), n, assembled, tau[i]);
         }
     }

@@ -75,7 +75,11 @@ pub struct Comparison {
 impl Comparison {
     /// The names of the entries that differ.
     pub fn differing(&self) -> Vec<&str> {
-        self.rows.iter().filter(|r| r.verdict == Verdict::Differs).map(|r| r.name.as_str()).collect()
+        self.rows
+            .iter()
+            .filter(|r| r.verdict == Verdict::Differs)
+            .map(|r| r.name.as_str())
+            .collect()
     }
 }
 
@@ -92,7 +96,10 @@ fn blocks(text: &str) -> Vec<Block> {
         let after = &rest[start + 2..];
         let Some(end) = after.find("$$") else { break };
         let line = text[..offset + start].matches('\n').count() + 1;
-        out.push(Block { line, text: after[..end].to_string() });
+        out.push(Block {
+            line,
+            text: after[..end].to_string(),
+        });
         let consumed = start + 2 + end + 2;
         offset += consumed;
         rest = &rest[consumed..];
@@ -106,9 +113,14 @@ fn matrices(text: &str) -> Vec<Vec<Vec<String>>> {
     let mut rest = text;
     while let Some(s) = rest.find("\\begin{pmatrix}") {
         let body_start = s + "\\begin{pmatrix}".len();
-        let Some(e) = rest[body_start..].find("\\end{pmatrix}") else { break };
+        let Some(e) = rest[body_start..].find("\\end{pmatrix}") else {
+            break;
+        };
         let body = &rest[body_start..body_start + e];
-        let rows = body.split("\\\\").map(|r| r.split('&').map(|c| c.trim().to_string()).collect()).collect();
+        let rows = body
+            .split("\\\\")
+            .map(|r| r.split('&').map(|c| c.trim().to_string()).collect())
+            .collect();
         out.push(rows);
         rest = &rest[body_start + e..];
     }
@@ -136,13 +148,20 @@ pub struct Reader {
 impl Reader {
     /// A reader for the symbols of a model; unknown names become free symbols.
     pub fn new(symbols: &Symbols) -> Reader {
-        let names = symbols.iter().map(|(id, _)| (LatexName::of(symbols, id), id)).collect();
+        let names = symbols
+            .iter()
+            .map(|(id, _)| (LatexName::of(symbols, id), id))
+            .collect();
         let coordinates_by_sub = symbols
             .iter()
             .filter(|(_, s)| matches!(s.kind, SymbolKind::Coordinate(_)))
             .map(|(id, s)| (LatexName::of_name(&s.name).sub, id))
             .collect();
-        Reader { symbols: symbols.clone(), names, coordinates_by_sub }
+        Reader {
+            symbols: symbols.clone(),
+            names,
+            coordinates_by_sub,
+        }
     }
 
     /// The symbol table, including any free symbols read so far.
@@ -159,11 +178,21 @@ impl Reader {
             .replace('&', " ")
             .replace("\\left", "")
             .replace("\\right", "");
-        let mut p = LatexParser { text: cleaned.as_bytes(), pos: 0, reader: self };
+        let mut p = LatexParser {
+            text: cleaned.as_bytes(),
+            pos: 0,
+            reader: self,
+        };
         let out = p.sum()?;
         p.skip_ws();
         if p.pos < p.text.len() {
-            return Err(format!("unexpected `{}`", String::from_utf8_lossy(&p.text[p.pos..]).chars().take(12).collect::<String>()));
+            return Err(format!(
+                "unexpected `{}`",
+                String::from_utf8_lossy(&p.text[p.pos..])
+                    .chars()
+                    .take(12)
+                    .collect::<String>()
+            ));
         }
         Ok(out)
     }
@@ -174,8 +203,11 @@ impl Reader {
         }
         // `s_{23}` is sin(θ2 + θ3) when every subscript character names a coordinate.
         if name.dots == 0 && (name.base == "s" || name.base == "c") && !name.sub.is_empty() {
-            let coords: Option<Vec<SymId>> =
-                name.sub.chars().map(|c| self.coordinates_by_sub.get(&c.to_string()).copied()).collect();
+            let coords: Option<Vec<SymId>> = name
+                .sub
+                .chars()
+                .map(|c| self.coordinates_by_sub.get(&c.to_string()).copied())
+                .collect();
             if let Some(coords) = coords {
                 let mut angle: Vec<(SymId, i64)> = Vec::new();
                 for c in coords {
@@ -185,14 +217,21 @@ impl Reader {
                     }
                 }
                 angle.sort_unstable();
-                let func = if name.base == "s" { Func::Sin } else { Func::Cos };
+                let func = if name.base == "s" {
+                    Func::Sin
+                } else {
+                    Func::Cos
+                };
                 return Ok(Poly::trig(func, Angle(angle)));
             }
         }
         let plain = format!("{}{}", name.base.trim_start_matches('\\'), name.sub);
         let id = match self.symbols.lookup(&plain) {
             Some(id) => id,
-            None => self.symbols.add(&plain, SymbolKind::Free).expect("checked the name is free"),
+            None => self
+                .symbols
+                .add(&plain, SymbolKind::Free)
+                .expect("checked the name is free"),
         };
         self.names.insert(name, id);
         Ok(Poly::symbol(id))
@@ -244,7 +283,12 @@ impl LatexParser<'_> {
             };
             first = false;
             let term = self.product()?;
-            total = if sign > 0 { total.add(&term) } else { total.sub(&term) }.map_err(op)?;
+            total = if sign > 0 {
+                total.add(&term)
+            } else {
+                total.sub(&term)
+            }
+            .map_err(op)?;
         }
         Ok(total)
     }
@@ -276,7 +320,10 @@ impl LatexParser<'_> {
         if self.peek() == Some(b'^') {
             self.pos += 1;
             let exp = self.group_or_char()?;
-            let n: u32 = exp.trim().parse().map_err(|_| format!("the exponent `{exp}` is not a small integer"))?;
+            let n: u32 = exp
+                .trim()
+                .parse()
+                .map_err(|_| format!("the exponent `{exp}` is not a small integer"))?;
             return base.pow(n).map_err(op);
         }
         Ok(base)
@@ -287,7 +334,11 @@ impl LatexParser<'_> {
         match self.peek() {
             Some(b'{') => {
                 let start = self.pos + 1;
-                let end = self.text[start..].iter().position(|&c| c == b'}').ok_or("unclosed `{`")? + start;
+                let end = self.text[start..]
+                    .iter()
+                    .position(|&c| c == b'}')
+                    .ok_or("unclosed `{`")?
+                    + start;
                 self.pos = end + 1;
                 Ok(String::from_utf8_lossy(&self.text[start..end]).into_owned())
             }
@@ -315,7 +366,10 @@ impl LatexParser<'_> {
                 while self.pos < self.text.len() && self.text[self.pos].is_ascii_digit() {
                     self.pos += 1;
                 }
-                let n: i128 = std::str::from_utf8(&self.text[start..self.pos]).expect("digits").parse().map_err(|_| "number too large")?;
+                let n: i128 = std::str::from_utf8(&self.text[start..self.pos])
+                    .expect("digits")
+                    .parse()
+                    .map_err(|_| "number too large")?;
                 Ok(Poly::constant(Rational::int(n)))
             }
             Some(b'\\') => {
@@ -331,7 +385,10 @@ impl LatexParser<'_> {
                     while self.pos < self.text.len() && self.text[self.pos].is_ascii_alphabetic() {
                         self.pos += 1;
                     }
-                    (0, String::from_utf8_lossy(&self.text[start..self.pos]).into_owned())
+                    (
+                        0,
+                        String::from_utf8_lossy(&self.text[start..self.pos]).into_owned(),
+                    )
                 };
                 self.name(dots, base.trim().to_string())
             }
@@ -363,20 +420,37 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
     let mut velocity_vector_matches = Vec::new();
     let mut h_printed: Vec<Vec<(String, Poly)>> = Vec::new();
     for block in blocks(appendix) {
-        let err = |message: String| ReadError { line: block.line, message };
+        let err = |message: String| ReadError {
+            line: block.line,
+            message,
+        };
         let stripped = block.text.replace("\\begin{aligned}", "");
         let text = stripped.trim();
         // `m_{11} = …` and `g_{21} = …` entries.
         if let Some((lhs, rhs)) = text.split_once('=') {
             let lhs = lhs.trim();
-            let entry = ["m_{", "g_{"].iter().find(|p| lhs.starts_with(**p) && lhs.ends_with('}') && lhs.len() == 6);
+            let entry = ["m_{", "g_{"]
+                .iter()
+                .find(|p| lhs.starts_with(**p) && lhs.ends_with('}') && lhs.len() == 6);
             if let Some(prefix) = entry {
-                let digits: Vec<usize> = lhs[3..5].chars().filter_map(|c| c.to_digit(10)).map(|d| d as usize).collect();
+                let digits: Vec<usize> = lhs[3..5]
+                    .chars()
+                    .filter_map(|c| c.to_digit(10))
+                    .map(|d| d as usize)
+                    .collect();
                 if digits.len() != 2 || digits.contains(&0) {
                     return Err(err(format!("cannot read the entry name `{lhs}`")));
                 }
-                let value = reader.read(rhs).map_err(|m| err(format!("in `{lhs}`: {m}")))?;
-                entries.push((prefix.as_bytes()[0] as char, digits[0], digits[1], collapse(rhs.trim()), value));
+                let value = reader
+                    .read(rhs)
+                    .map_err(|m| err(format!("in `{lhs}`: {m}")))?;
+                entries.push((
+                    prefix.as_bytes()[0] as char,
+                    digits[0],
+                    digits[1],
+                    collapse(rhs.trim()),
+                    value,
+                ));
                 continue;
             }
         }
@@ -387,13 +461,25 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
                 for row in &ms[0] {
                     let mut cells = Vec::new();
                     for cell in row {
-                        cells.push((collapse(cell), reader.read(cell).map_err(|m| err(format!("in the C matrix: {m}")))?));
+                        cells.push((
+                            collapse(cell),
+                            reader
+                                .read(cell)
+                                .map_err(|m| err(format!("in the C matrix: {m}")))?,
+                        ));
                     }
                     h_printed.push(cells);
                 }
                 for (k, row) in ms[1].iter().enumerate() {
-                    let printed = reader.read(&row[0]).map_err(|m| err(format!("in the velocity vector: {m}")))?;
-                    let expected = model.velocity_basis.get(k).map(|w| w.mul(w)).transpose().map_err(|e| err(op(e)))?;
+                    let printed = reader
+                        .read(&row[0])
+                        .map_err(|m| err(format!("in the velocity vector: {m}")))?;
+                    let expected = model
+                        .velocity_basis
+                        .get(k)
+                        .map(|w| w.mul(w))
+                        .transpose()
+                        .map_err(|e| err(op(e)))?;
                     velocity_vector_matches.push(expected.is_some_and(|w2| w2 == printed));
                 }
             }
@@ -402,10 +488,17 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
 
     let printer_symbols = reader.symbols().clone();
     let printer = Printer::new(&printer_symbols);
-    let row = |name: String, printed: String, value: &Poly, derived: Option<&Poly>| -> Result<Row, ReadError> {
+    let row = |name: String,
+               printed: String,
+               value: &Poly,
+               derived: Option<&Poly>|
+     -> Result<Row, ReadError> {
         let zero = Poly::zero();
         let d = derived.unwrap_or(&zero);
-        let difference = value.sub(d).map_err(|e| ReadError { line: 0, message: op(e) })?;
+        let difference = value.sub(d).map_err(|e| ReadError {
+            line: 0,
+            message: op(e),
+        })?;
         let undeclared = value
             .symbols()
             .into_iter()
@@ -415,7 +508,11 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
         Ok(Row {
             name,
             undeclared,
-            verdict: if derived.is_some() && difference.is_zero() { Verdict::Matches } else { Verdict::Differs },
+            verdict: if derived.is_some() && difference.is_zero() {
+                Verdict::Matches
+            } else {
+                Verdict::Differs
+            },
             printed,
             derived: derived.map_or_else(|| "(no such entry)".to_string(), |p| printer.poly(p)),
             difference: printer.poly(&difference),
@@ -426,22 +523,37 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
     for (kind, i, j, printed, value) in entries.iter().filter(|e| e.0 == 'm') {
         let _ = kind;
         let derived = dynamics.mass_matrix.get(i - 1).and_then(|r| r.get(j - 1));
-        rows.push(row(format!("m_{{{i}{j}}}"), printed.clone(), value, derived)?);
+        rows.push(row(
+            format!("m_{{{i}{j}}}"),
+            printed.clone(),
+            value,
+            derived,
+        )?);
     }
     for (r, cells) in h_printed.iter().enumerate() {
         for (c, (printed, value)) in cells.iter().enumerate() {
             let derived = dynamics.centrifugal.get(r).and_then(|row| row.get(c));
-            rows.push(row(format!("C_{{{}{}}}", r + 1, c + 1), printed.clone(), value, derived)?);
+            rows.push(row(
+                format!("C_{{{}{}}}", r + 1, c + 1),
+                printed.clone(),
+                value,
+                derived,
+            )?);
         }
     }
     // The printed G may be joints × inputs or inputs × joints; compare both ways and
     // keep the orientation in which more entries match.
-    let g: Vec<&(char, usize, usize, String, Poly)> = entries.iter().filter(|e| e.0 == 'g').collect();
+    let g: Vec<&(char, usize, usize, String, Poly)> =
+        entries.iter().filter(|e| e.0 == 'g').collect();
     let count = |transposed: bool| {
         g.iter()
             .filter(|(_, i, j, _, v)| {
                 let (r, c) = if transposed { (j, i) } else { (i, j) };
-                dynamics.input_matrix.get(r - 1).and_then(|row| row.get(c - 1)) == Some(v)
+                dynamics
+                    .input_matrix
+                    .get(r - 1)
+                    .and_then(|row| row.get(c - 1))
+                    == Some(v)
             })
             .count()
     };
@@ -449,20 +561,43 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
     let g_transposed = g_matches.0 > g_matches.1;
     for (_, i, j, printed, value) in g {
         let (r, c) = if g_transposed { (*j, *i) } else { (*i, *j) };
-        let derived = dynamics.input_matrix.get(r - 1).and_then(|row| row.get(c - 1));
-        rows.push(row(format!("g_{{{i}{j}}}"), printed.clone(), value, derived)?);
+        let derived = dynamics
+            .input_matrix
+            .get(r - 1)
+            .and_then(|row| row.get(c - 1));
+        rows.push(row(
+            format!("g_{{{i}{j}}}"),
+            printed.clone(),
+            value,
+            derived,
+        )?);
     }
-    Ok(Comparison { rows, g_transposed, g_matches, velocity_vector_matches })
+    Ok(Comparison {
+        rows,
+        g_transposed,
+        g_matches,
+        velocity_vector_matches,
+    })
 }
 
 /// Renders the comparison as the Markdown report committed to `generated/`.
-pub fn render(comparison: &Comparison, dynamics: &Dynamics, header: &str, appendix_path: &str) -> String {
+pub fn render(
+    comparison: &Comparison,
+    dynamics: &Dynamics,
+    header: &str,
+    appendix_path: &str,
+) -> String {
     let model = &dynamics.model;
     let mut out = String::new();
     out.push_str(header);
     let differing = comparison.differing();
     let total = comparison.rows.len();
-    writeln!(out, "# {}: the published appendix checked against the derivation\n", model.title).unwrap();
+    writeln!(
+        out,
+        "# {}: the published appendix checked against the derivation\n",
+        model.title
+    )
+    .unwrap();
     writeln!(
         out,
         "Every printed entry of `M`, of the matrix of the `C` term and of `G` in `{appendix_path}` was read from its \
@@ -470,8 +605,25 @@ pub fn render(comparison: &Comparison, dynamics: &Dynamics, header: &str, append
         model.source.path
     )
     .unwrap();
-    writeln!(out, "**{} of {total} printed entries match; {} differ**{}\n", total - differing.len(), differing.len(),
-        if differing.is_empty() { ".".to_string() } else { format!(": {}.", differing.iter().map(|d| format!("${d}$")).collect::<Vec<_>>().join(", ")) }).unwrap();
+    writeln!(
+        out,
+        "**{} of {total} printed entries match; {} differ**{}\n",
+        total - differing.len(),
+        differing.len(),
+        if differing.is_empty() {
+            ".".to_string()
+        } else {
+            format!(
+                ": {}.",
+                differing
+                    .iter()
+                    .map(|d| format!("${d}$"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
+    )
+    .unwrap();
     let (t, p) = comparison.g_matches;
     if comparison.g_transposed {
         writeln!(
@@ -496,17 +648,39 @@ pub fn render(comparison: &Comparison, dynamics: &Dynamics, header: &str, append
     .unwrap();
     out.push_str("| entry | result | printed − derived |\n| --- | --- | --- |\n");
     for r in &comparison.rows {
-        let verdict = if r.verdict == Verdict::Matches { "matches" } else { "**differs**" };
-        let diff = if r.verdict == Verdict::Matches { String::new() } else { format!("${}$", r.difference) };
+        let verdict = if r.verdict == Verdict::Matches {
+            "matches"
+        } else {
+            "**differs**"
+        };
+        let diff = if r.verdict == Verdict::Matches {
+            String::new()
+        } else {
+            format!("${}$", r.difference)
+        };
         writeln!(out, "| ${}$ | {verdict} | {diff} |", r.name).unwrap();
     }
     if !differing.is_empty() {
         out.push_str("\n## The differing entries\n");
-        for r in comparison.rows.iter().filter(|r| r.verdict == Verdict::Differs) {
-            writeln!(out, "\n${}$\n\n- printed: ${}$\n- derived: ${}$\n- printed − derived: ${}$", r.name, r.printed, r.derived, r.difference).unwrap();
+        for r in comparison
+            .rows
+            .iter()
+            .filter(|r| r.verdict == Verdict::Differs)
+        {
+            writeln!(
+                out,
+                "\n${}$\n\n- printed: ${}$\n- derived: ${}$\n- printed − derived: ${}$",
+                r.name, r.printed, r.derived, r.difference
+            )
+            .unwrap();
             if !r.undeclared.is_empty() {
                 let names: Vec<String> = r.undeclared.iter().map(|n| format!("${n}$")).collect();
-                writeln!(out, "- the printed entry uses {}, which the model does not declare", names.join(", ")).unwrap();
+                writeln!(
+                    out,
+                    "- the printed entry uses {}, which the model does not declare",
+                    names.join(", ")
+                )
+                .unwrap();
             }
         }
     }

@@ -65,12 +65,27 @@ pub struct Diagnostic {
 impl Diagnostic {
     /// A diagnostic without a location.
     pub fn new(kind: ErrorKind, message: impl Into<String>) -> Diagnostic {
-        Diagnostic { kind, message: message.into(), location: None, help: None }
+        Diagnostic {
+            kind,
+            message: message.into(),
+            location: None,
+            help: None,
+        }
     }
 
     /// A diagnostic at a byte range of a source file.
-    pub fn at(kind: ErrorKind, message: impl Into<String>, source: &SourceFile, span: Range<usize>) -> Diagnostic {
-        Diagnostic { kind, message: message.into(), location: Some(source.locate(span)), help: None }
+    pub fn at(
+        kind: ErrorKind,
+        message: impl Into<String>,
+        source: &SourceFile,
+        span: Range<usize>,
+    ) -> Diagnostic {
+        Diagnostic {
+            kind,
+            message: message.into(),
+            location: Some(source.locate(span)),
+            help: None,
+        }
     }
 
     /// Adds a hint.
@@ -98,8 +113,12 @@ impl fmt::Display for Diagnostic {
             writeln!(f, "{pad}--> {}:{}:{}", l.path, l.line, l.column)?;
             writeln!(f, "{pad} |")?;
             writeln!(f, "{} | {}", l.line, l.line_text)?;
-            let lead: String =
-                l.line_text.chars().take(l.column - 1).map(|c| if c == '\t' { '\t' } else { ' ' }).collect();
+            let lead: String = l
+                .line_text
+                .chars()
+                .take(l.column - 1)
+                .map(|c| if c == '\t' { '\t' } else { ' ' })
+                .collect();
             writeln!(f, "{pad} | {lead}{}", "^".repeat(l.width.max(1)))?;
         }
         if let Some(help) = &self.help {
@@ -125,7 +144,9 @@ impl Error {
 
 impl From<Diagnostic> for Error {
     fn from(d: Diagnostic) -> Error {
-        Error { diagnostics: vec![d] }
+        Error {
+            diagnostics: vec![d],
+        }
     }
 }
 
@@ -158,7 +179,10 @@ pub struct SourceFile {
 impl SourceFile {
     /// Wraps a text read from `path`.
     pub fn new(path: impl Into<String>, text: impl Into<String>) -> SourceFile {
-        SourceFile { path: path.into(), text: text.into() }
+        SourceFile {
+            path: path.into(),
+            text: text.into(),
+        }
     }
 
     /// The line, column and line text of a byte range (clamped to the text).
@@ -166,15 +190,21 @@ impl SourceFile {
         let start = floor_char_boundary(&self.text, span.start.min(self.text.len()));
         let end = floor_char_boundary(&self.text, span.end.clamp(start, self.text.len()));
         let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
-        let line_end = self.text[start..].find('\n').map_or(self.text.len(), |i| start + i);
+        let line_end = self.text[start..]
+            .find('\n')
+            .map_or(self.text.len(), |i| start + i);
         let line = self.text[..start].matches('\n').count() + 1;
         let column = self.text[line_start..start].chars().count() + 1;
-        let width = self.text[start..end.min(line_end).max(start)].chars().count();
+        let width = self.text[start..end.min(line_end).max(start)]
+            .chars()
+            .count();
         Location {
             path: self.path.clone(),
             line,
             column,
-            line_text: self.text[line_start..line_end].trim_end_matches('\r').to_string(),
+            line_text: self.text[line_start..line_end]
+                .trim_end_matches('\r')
+                .to_string(),
             width: width.max(1),
         }
     }

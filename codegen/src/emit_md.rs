@@ -11,7 +11,12 @@ pub fn render(d: &Dynamics, header: &str) -> String {
     let s = &m.symbols;
     let p = Printer::new(s);
     let tex = |id| LatexName::of(s, id).render();
-    let list = |ids: &[crate::SymId]| ids.iter().map(|&i| format!("${}$", tex(i))).collect::<Vec<_>>().join(", ");
+    let list = |ids: &[crate::SymId]| {
+        ids.iter()
+            .map(|&i| format!("${}$", tex(i)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let mut out = String::new();
     out.push_str(header);
     writeln!(out, "# {}\n", m.title).unwrap();
@@ -22,20 +27,44 @@ pub fn render(d: &Dynamics, header: &str) -> String {
     if let Some(notes) = &m.notes {
         writeln!(out, "{}\n", notes.trim()).unwrap();
     }
-    writeln!(out, "- generalized coordinates $q = ({})$; their torques are the outputs $\\tau$", list(&m.generalized)).unwrap();
+    writeln!(
+        out,
+        "- generalized coordinates $q = ({})$; their torques are the outputs $\\tau$",
+        list(&m.generalized)
+    )
+    .unwrap();
     if !m.prescribed.is_empty() {
-        writeln!(out, "- prescribed coordinates $r = ({})$: value, velocity and acceleration are inputs", list(&m.prescribed)).unwrap();
+        writeln!(
+            out,
+            "- prescribed coordinates $r = ({})$: value, velocity and acceleration are inputs",
+            list(&m.prescribed)
+        )
+        .unwrap();
     }
     if let Some([a1, a2]) = m.field {
         writeln!(out, "- the uniform acceleration field $({}, {})$ enters through $V = \\sum_k m_k ({} x_k + {} y_k)$", tex(a1), tex(a2), tex(a1), tex(a2)).unwrap();
     }
     writeln!(out, "- inputs $a = ({})$; $G$ is joints × inputs, so $G_{{ij}} = \\partial \\tau_i / \\partial a_j$", list(&m.inputs)).unwrap();
     let basis: Vec<String> = m.velocity_basis.iter().map(|w| p.poly(w)).collect();
-    writeln!(out, "- $C = H(q, r)\\, w^2$ with $w = ({})$, squared entry by entry\n", basis.join(",\\ ")).unwrap();
+    writeln!(
+        out,
+        "- $C = H(q, r)\\, w^2$ with $w = ({})$, squared entry by entry\n",
+        basis.join(",\\ ")
+    )
+    .unwrap();
 
     out.push_str("## Parameters\n\n| symbol | name | value | unit | description |\n| --- | --- | --- | --- | --- |\n");
     for par in &m.parameters {
-        writeln!(out, "| ${}$ | `{}` | {:?} | {} | {} |", tex(par.symbol), par.name, par.value, par.unit, par.description).unwrap();
+        writeln!(
+            out,
+            "| ${}$ | `{}` | {:?} | {} | {} |",
+            tex(par.symbol),
+            par.name,
+            par.value,
+            par.unit,
+            par.description
+        )
+        .unwrap();
     }
 
     out.push_str("\n## Mass matrix $M$\n\n");

@@ -52,14 +52,23 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
         let span = span.clone();
         let what = what.to_string();
         move |e: OpError| match e {
-            OpError::Overflow => fail(span.clone(), ErrorKind::Overflow, format!("rational overflow while deriving {what}")),
-            OpError::TooLarge => {
-                fail(span.clone(), ErrorKind::Limit, format!("{what} has more than {} terms", crate::normal::MAX_TERMS))
-            }
+            OpError::Overflow => fail(
+                span.clone(),
+                ErrorKind::Overflow,
+                format!("rational overflow while deriving {what}"),
+            ),
+            OpError::TooLarge => fail(
+                span.clone(),
+                ErrorKind::Limit,
+                format!("{what} has more than {} terms", crate::normal::MAX_TERMS),
+            ),
             OpError::NoRate(x) => fail(
                 span.clone(),
                 ErrorKind::Mechanics,
-                format!("{what} needs the time derivative of `{}`, which is not a symbol of the model", s.name(x)),
+                format!(
+                    "{what} needs the time derivative of `{}`, which is not a symbol of the model",
+                    s.name(x)
+                ),
             ),
         }
     };
@@ -74,10 +83,15 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
             let vx = b.position[0].time_derivative(s)?;
             let vy = b.position[1].time_derivative(s)?;
             let w = b.angle.time_derivative(s)?;
-            let t = b.mass.mul(&vx.mul(&vx)?.add(&vy.mul(&vy)?)?)?.add(&b.inertia.mul(&w.mul(&w)?)?)?;
+            let t = b
+                .mass
+                .mul(&vx.mul(&vx)?.add(&vy.mul(&vy)?)?)?
+                .add(&b.inertia.mul(&w.mul(&w)?)?)?;
             kinetic = kinetic.add(&t.scale(half)?)?;
             if let Some([a1, a2]) = m.field {
-                let v = Poly::symbol(a1).mul(&b.position[0])?.add(&Poly::symbol(a2).mul(&b.position[1])?)?;
+                let v = Poly::symbol(a1)
+                    .mul(&b.position[0])?
+                    .add(&Poly::symbol(a2).mul(&b.position[1])?)?;
                 potential = potential.add(&b.mass.mul(&v)?)?;
             }
         }
@@ -91,7 +105,11 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
         let qd = s.velocity(q);
         let what = format!("the equation of `{}`", s.name(q));
         let t = (|| -> Result<Poly, OpError> {
-            kinetic.diff(qd)?.time_derivative(s)?.sub(&kinetic.diff(q)?)?.add(&potential.diff(q)?)
+            kinetic
+                .diff(qd)?
+                .time_derivative(s)?
+                .sub(&kinetic.diff(q)?)?
+                .add(&potential.diff(q)?)
         })()
         .map_err(op(bodies_span.clone(), &what))?;
         tau.push(t);
@@ -115,8 +133,17 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
             .collect::<Result<_, _>>()
             .map_err(op(m.spans.inputs.clone(), "G"))?;
         let mut c = t.clone();
-        for (mij, &a) in row.iter().zip(&accelerations).chain(g_row.iter().zip(&m.inputs)) {
-            c = c.sub(&mij.mul(&Poly::symbol(a)).map_err(op(bodies_span.clone(), "C"))?).map_err(op(bodies_span.clone(), "C"))?;
+        for (mij, &a) in row
+            .iter()
+            .zip(&accelerations)
+            .chain(g_row.iter().zip(&m.inputs))
+        {
+            c = c
+                .sub(
+                    &mij.mul(&Poly::symbol(a))
+                        .map_err(op(bodies_span.clone(), "C"))?,
+                )
+                .map_err(op(bodies_span.clone(), "C"))?;
         }
         mass_matrix.push(row);
         input_matrix.push(g_row);
@@ -136,7 +163,13 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
                 return Err(fail(
                     bodies_span.clone(),
                     ErrorKind::Mechanics,
-                    format!("M[{}][{}] (joint `{}`) depends on `{}`: {why}", i + 1, j + 1, joint(i), s.name(bad)),
+                    format!(
+                        "M[{}][{}] (joint `{}`) depends on `{}`: {why}",
+                        i + 1,
+                        j + 1,
+                        joint(i),
+                        s.name(bad)
+                    ),
                 ));
             }
         }
@@ -161,18 +194,29 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
     }
     for (i, c) in coriolis.iter().enumerate() {
         if let Some(bad) = c.symbols().into_iter().find(|&x| {
-            matches!(s.get(x).kind, SymbolKind::Acceleration(_) | SymbolKind::Field)
+            matches!(
+                s.get(x).kind,
+                SymbolKind::Acceleration(_) | SymbolKind::Field
+            )
         }) {
             let declared = m.inputs.contains(&bad) || accelerations.contains(&bad);
             let why = if declared {
                 "tau is not affine in the accelerations and inputs".to_string()
             } else {
-                format!("`{}` is not a declared input; add it to `inputs` under [dynamics]", s.name(bad))
+                format!(
+                    "`{}` is not a declared input; add it to `inputs` under [dynamics]",
+                    s.name(bad)
+                )
             };
             return Err(fail(
                 m.spans.inputs.clone(),
                 ErrorKind::Mechanics,
-                format!("C[{}] (joint `{}`) still depends on `{}`: {why}", i + 1, joint(i), s.name(bad)),
+                format!(
+                    "C[{}] (joint `{}`) still depends on `{}`: {why}",
+                    i + 1,
+                    joint(i),
+                    s.name(bad)
+                ),
             ));
         }
     }
@@ -182,23 +226,44 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
                 return Err(fail(
                     bodies_span.clone(),
                     ErrorKind::Mechanics,
-                    format!("M is not symmetric: M[{}][{}] differs from M[{}][{}]", i + 1, j + 1, j + 1, i + 1),
+                    format!(
+                        "M is not symmetric: M[{}][{}] differs from M[{}][{}]",
+                        i + 1,
+                        j + 1,
+                        j + 1,
+                        i + 1
+                    ),
                 ));
             }
         }
     }
 
     let centrifugal = in_velocity_basis(m, &coriolis)?;
-    Ok(Dynamics { model, kinetic, potential, tau, mass_matrix, coriolis, input_matrix, centrifugal })
+    Ok(Dynamics {
+        model,
+        kinetic,
+        potential,
+        tau,
+        mass_matrix,
+        coriolis,
+        input_matrix,
+        centrifugal,
+    })
 }
 
 /// Parameters and coordinates: what `M` and `G` may depend on.
 fn is_configuration(m: &Model, x: SymId) -> bool {
-    matches!(m.symbols.get(x).kind, SymbolKind::Parameter | SymbolKind::Coordinate(_))
+    matches!(
+        m.symbols.get(x).kind,
+        SymbolKind::Parameter | SymbolKind::Coordinate(_)
+    )
 }
 
 fn is_affine_input(m: &Model, x: SymId) -> bool {
-    matches!(m.symbols.get(x).kind, SymbolKind::Acceleration(_) | SymbolKind::Field)
+    matches!(
+        m.symbols.get(x).kind,
+        SymbolKind::Acceleration(_) | SymbolKind::Field
+    )
 }
 
 /// Solves `C_i = Σ_k H_ik w_k²` exactly: each `C_i` is a quadratic form in the
@@ -209,8 +274,15 @@ fn is_affine_input(m: &Model, x: SymId) -> bool {
 fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Error> {
     let s = &m.symbols;
     let span = m.spans.velocity_basis.clone();
-    let fail = |kind, message: String| -> Error { Diagnostic::at(kind, message, &m.source, span.clone()).into() };
-    let overflow = |_| fail(ErrorKind::Overflow, "rational overflow while expressing C in the velocity basis".into());
+    let fail = |kind, message: String| -> Error {
+        Diagnostic::at(kind, message, &m.source, span.clone()).into()
+    };
+    let overflow = |_| {
+        fail(
+            ErrorKind::Overflow,
+            "rational overflow while expressing C in the velocity basis".into(),
+        )
+    };
     let is_velocity = |x: SymId| matches!(s.get(x).kind, SymbolKind::Velocity(_));
     type Pair = (SymId, SymId);
 
@@ -230,10 +302,17 @@ fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Err
             if vel.len() != 2 {
                 return Err(fail(
                     ErrorKind::Mechanics,
-                    format!("{row} has a term of degree {} in the velocities; C = H·w² needs every term quadratic", vel.len()),
+                    format!(
+                        "{row} has a term of degree {} in the velocities; C = H·w² needs every term quadratic",
+                        vel.len()
+                    ),
                 ));
             }
-            let key = Key { mono: Monomial(rest), func: k.func, angle: k.angle.clone() };
+            let key = Key {
+                mono: Monomial(rest),
+                func: k.func,
+                angle: k.angle.clone(),
+            };
             out.entry((vel[0], vel[1])).or_default().push((key, c));
         }
         out.into_iter()
@@ -265,8 +344,11 @@ fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Err
             }
         }
     }
-    let rhs: Vec<BTreeMap<Pair, Poly>> =
-        coriolis.iter().enumerate().map(|(i, c)| split(c, &format!("C[{}]", i + 1))).collect::<Result<_, _>>()?;
+    let rhs: Vec<BTreeMap<Pair, Poly>> = coriolis
+        .iter()
+        .enumerate()
+        .map(|(i, c)| split(c, &format!("C[{}]", i + 1)))
+        .collect::<Result<_, _>>()?;
     for r in &rhs {
         pairs.extend(r.keys().copied());
     }
@@ -280,27 +362,53 @@ fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Err
         let row = basis
             .iter()
             .map(|w| {
-                let (cp, cq) = (w.get(&p).copied().unwrap_or(Rational::ZERO), w.get(&q).copied().unwrap_or(Rational::ZERO));
+                let (cp, cq) = (
+                    w.get(&p).copied().unwrap_or(Rational::ZERO),
+                    w.get(&q).copied().unwrap_or(Rational::ZERO),
+                );
                 let prod = cp.checked_mul(cq)?;
-                if p == q { Ok(prod) } else { prod.checked_mul(Rational::int(2)) }
+                if p == q {
+                    Ok(prod)
+                } else {
+                    prod.checked_mul(Rational::int(2))
+                }
             })
             .collect::<Result<Vec<_>, _>>()
-            .map_err(|_| fail(ErrorKind::Overflow, "rational overflow in the velocity basis".into()))?;
+            .map_err(|_| {
+                fail(
+                    ErrorKind::Overflow,
+                    "rational overflow in the velocity basis".into(),
+                )
+            })?;
         a.push(row);
-        b.push(rhs.iter().map(|r| r.get(&(p, q)).cloned().unwrap_or_default()).collect());
+        b.push(
+            rhs.iter()
+                .map(|r| r.get(&(p, q)).cloned().unwrap_or_default())
+                .collect(),
+        );
     }
 
     let mut pivot_rows = Vec::new();
     let mut next = 0;
     for col in 0..nw {
         let Some(pr) = (next..a.len()).find(|&r| !a[r][col].is_zero()) else {
-            return Err(fail(ErrorKind::Model, format!("the velocity basis is not independent: the square of entry {} is a combination of the others", col + 1)));
+            return Err(fail(
+                ErrorKind::Model,
+                format!(
+                    "the velocity basis is not independent: the square of entry {} is a combination of the others",
+                    col + 1
+                ),
+            ));
         };
         a.swap(next, pr);
         b.swap(next, pr);
-        let inv = a[next][col].recip().map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
+        let inv = a[next][col]
+            .recip()
+            .map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
         for x in a[next].iter_mut() {
-            *x = x.checked_mul(inv).map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
+            *x = x
+                .checked_mul(inv)
+                .map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
         }
         for x in b[next].iter_mut() {
             *x = x.scale(inv).map_err(overflow)?;
@@ -312,7 +420,10 @@ fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Err
             let f = a[r][col];
             let (pivot_a, pivot_b) = (a[next].clone(), b[next].clone());
             for (x, p) in a[r].iter_mut().zip(&pivot_a) {
-                *x = f.checked_mul(*p).and_then(|fp| x.checked_sub(fp)).map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
+                *x = f
+                    .checked_mul(*p)
+                    .and_then(|fp| x.checked_sub(fp))
+                    .map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
             }
             for (x, p) in b[r].iter_mut().zip(&pivot_b) {
                 *x = x.sub(&p.scale(f).map_err(overflow)?).map_err(overflow)?;
@@ -325,17 +436,22 @@ fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Err
         for (i, leftover) in b[r].iter().enumerate() {
             if !leftover.is_zero() {
                 let (p, q) = pairs[r];
+                let term = if p == q {
+                    format!("`{}²`", s.name(p))
+                } else {
+                    format!("`{}·{}`", s.name(p), s.name(q))
+                };
                 return Err(fail(
                     ErrorKind::Mechanics,
                     format!(
-                        "C[{}] is not of the form H·w² in the declared velocity basis: a `{}·{}` cross term remains",
-                        i + 1,
-                        s.name(p),
-                        s.name(q)
+                        "C[{}] is not of the form H·w² in the declared velocity basis: a {term} term remains that no combination of the basis squares produces",
+                        i + 1
                     ),
                 ));
             }
         }
     }
-    Ok((0..coriolis.len()).map(|i| pivot_rows.iter().map(|&r| b[r][i].clone()).collect()).collect())
+    Ok((0..coriolis.len())
+        .map(|i| pivot_rows.iter().map(|&r| b[r][i].clone()).collect())
+        .collect())
 }

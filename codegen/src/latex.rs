@@ -39,7 +39,9 @@ impl LatexName {
         let (base, sub) = match name.split_once('_') {
             Some((b, s)) => (b, s),
             None => {
-                let cut = name.find(|c: char| !c.is_ascii_alphabetic()).unwrap_or(name.len());
+                let cut = name
+                    .find(|c: char| !c.is_ascii_alphabetic())
+                    .unwrap_or(name.len());
                 name.split_at(cut)
             }
         };
@@ -48,14 +50,24 @@ impl LatexName {
             None if base.chars().count() == 1 => base.to_string(),
             None => format!("\\mathrm{{{base}}}"),
         };
-        LatexName { dots: 0, base, sub: sub.to_string() }
+        LatexName {
+            dots: 0,
+            base,
+            sub: sub.to_string(),
+        }
     }
 
     /// The LaTeX name of a symbol of a table (derivatives get dots).
     pub fn of(symbols: &Symbols, id: SymId) -> LatexName {
         match symbols.get(id).kind {
-            SymbolKind::Velocity(q) => LatexName { dots: 1, ..LatexName::of_name(symbols.name(q)) },
-            SymbolKind::Acceleration(q) => LatexName { dots: 2, ..LatexName::of_name(symbols.name(q)) },
+            SymbolKind::Velocity(q) => LatexName {
+                dots: 1,
+                ..LatexName::of_name(symbols.name(q))
+            },
+            SymbolKind::Acceleration(q) => LatexName {
+                dots: 2,
+                ..LatexName::of_name(symbols.name(q))
+            },
             _ => LatexName::of_name(symbols.name(id)),
         }
     }
@@ -90,19 +102,38 @@ impl<'a> Printer<'a> {
     /// `s_{23}` / `c_{0123}` when the angle is a plain sum of coordinates with
     /// one-character subscripts, else `\sin(\theta_1 - 2\theta_2)`.
     pub fn trig(&self, func: Func, angle: &Angle) -> String {
-        let names: Vec<LatexName> = angle.0.iter().map(|&(s, _)| LatexName::of(self.symbols, s)).collect();
-        let plain_sum = angle.0.iter().all(|&(_, n)| n == 1) && names.iter().all(|n| n.sub.chars().count() == 1);
+        let names: Vec<LatexName> = angle
+            .0
+            .iter()
+            .map(|&(s, _)| LatexName::of(self.symbols, s))
+            .collect();
+        let plain_sum = angle.0.iter().all(|&(_, n)| n == 1)
+            && names.iter().all(|n| n.sub.chars().count() == 1);
         let letter = if func == Func::Sin { "s" } else { "c" };
         if plain_sum {
             let subs: String = names.iter().map(|n| n.sub.as_str()).collect();
-            return if subs.chars().count() == 1 { format!("{letter}_{subs}") } else { format!("{letter}_{{{subs}}}") };
+            return if subs.chars().count() == 1 {
+                format!("{letter}_{subs}")
+            } else {
+                format!("{letter}_{{{subs}}}")
+            };
         }
         let mut arg = String::new();
         for (i, (&(_, n), name)) in angle.0.iter().zip(&names).enumerate() {
-            let sign = if n < 0 { "-" } else if i > 0 { "+" } else { "" };
+            let sign = if n < 0 {
+                "-"
+            } else if i > 0 {
+                "+"
+            } else {
+                ""
+            };
             let sep = if i > 0 { " " } else { "" };
             let mag = n.unsigned_abs();
-            let coef = if mag == 1 { String::new() } else { mag.to_string() };
+            let coef = if mag == 1 {
+                String::new()
+            } else {
+                mag.to_string()
+            };
             if i > 0 {
                 write!(arg, "{sep}{sign} {coef}{}", name.render()).unwrap();
             } else {
@@ -138,13 +169,24 @@ impl<'a> Printer<'a> {
     /// (constants first), `0` when empty.
     pub fn poly(&self, p: &Poly) -> String {
         let mut terms: Vec<(&Key, Rational)> = p.terms().collect();
-        terms.sort_by(|(a, _), (b, _)| (a.func != Func::One, &a.angle, a.func, &a.mono).cmp(&(b.func != Func::One, &b.angle, b.func, &b.mono)));
+        terms.sort_by(|(a, _), (b, _)| {
+            (a.func != Func::One, &a.angle, a.func, &a.mono).cmp(&(
+                b.func != Func::One,
+                &b.angle,
+                b.func,
+                &b.mono,
+            ))
+        });
         if terms.is_empty() {
             return "0".to_string();
         }
         let mut out = String::new();
         for (i, (k, c)) in terms.into_iter().enumerate() {
-            let magnitude = if c.is_negative() { c.checked_neg().expect("negating a reduced i128 numerator") } else { c };
+            let magnitude = if c.is_negative() {
+                c.checked_neg().expect("negating a reduced i128 numerator")
+            } else {
+                c
+            };
             let body = self.term(k, magnitude);
             match (i, c.is_negative()) {
                 (0, false) => out.push_str(&body),
@@ -163,7 +205,15 @@ mod tests {
 
     #[test]
     fn names_follow_the_appendix() {
-        let cases = [("m3", "m_3"), ("x1c", "x_{1c}"), ("I2", "I_2"), ("th0", "\\theta_0"), ("l_thigh", "l_{thigh}"), ("g", "g"), ("mass", "\\mathrm{mass}")];
+        let cases = [
+            ("m3", "m_3"),
+            ("x1c", "x_{1c}"),
+            ("I2", "I_2"),
+            ("th0", "\\theta_0"),
+            ("l_thigh", "l_{thigh}"),
+            ("g", "g"),
+            ("mass", "\\mathrm{mass}"),
+        ];
         for (name, latex) in cases {
             assert_eq!(LatexName::of_name(name).render(), latex, "{name}");
         }

@@ -20,10 +20,10 @@ pub mod project;
 pub mod rational;
 pub mod symbols;
 
+pub use diag::{Diagnostic, Error, ErrorKind, SourceFile};
 pub use generate::{Generated, Provenance, generate};
 pub use lagrange::{Dynamics, derive};
 pub use model::{Model, load};
-pub use diag::{Diagnostic, Error, ErrorKind, SourceFile};
 pub use normal::{Angle, Func, Key, Monomial, Poly};
 pub use rational::Rational;
 pub use symbols::{Role, SymId, Symbol, SymbolKind, Symbols};

@@ -6,7 +6,7 @@
 
 use crate::diag::{Diagnostic, Error, ErrorKind, SourceFile, nearest};
 use crate::normal::{self, Angle, ConvertErrorKind, Func, Poly};
-use crate::parse::parse_expr;
+use crate::parse::{SyntaxErrorKind, parse_expr};
 use crate::rational::Rational;
 use crate::symbols::{ACCELERATION_SUFFIX, Role, SymId, SymbolKind, Symbols, VELOCITY_SUFFIX};
 use serde::Deserialize;
@@ -178,7 +178,10 @@ impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
             fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
                 f.write_str("a table")
             }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<OrderedMap<V>, A::Error> {
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<OrderedMap<V>, A::Error> {
                 let mut entries = Vec::new();
                 while let Some(entry) = map.next_entry()? {
                     entries.push(entry);
@@ -198,13 +201,22 @@ pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
     if bytes.len() > MAX_FILE_BYTES {
         return Err(whole(
             ErrorKind::Limit,
-            format!("the model file is {} bytes; the limit is {MAX_FILE_BYTES}", bytes.len()),
+            format!(
+                "the model file is {} bytes; the limit is {MAX_FILE_BYTES}",
+                bytes.len()
+            ),
         ));
     }
     let text = match std::str::from_utf8(bytes) {
         Ok(t) => t,
         Err(e) => {
-            return Err(whole(ErrorKind::Io, format!("the model file is not UTF-8 text (invalid byte at offset {})", e.valid_up_to())));
+            return Err(whole(
+                ErrorKind::Io,
+                format!(
+                    "the model file is not UTF-8 text (invalid byte at offset {})",
+                    e.valid_up_to()
+                ),
+            ));
         }
     };
     if text.trim().is_empty() {
@@ -212,15 +224,42 @@ pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
     }
     let source = SourceFile::new(path, text);
     let raw: RawModel = toml::from_str(text).map_err(|e| {
-        let message = e.message().trim_end_matches('.').to_string();
-        let schema = ["unknown field", "missing field", "invalid type", "invalid value", "invalid length", "unknown variant"];
-        let kind = if schema.iter().any(|p| message.starts_with(p)) { ErrorKind::Schema } else { ErrorKind::Toml };
+        // Say what serde's Rust type names mean in a model file.
+        let mut message = e
+            .message()
+            .trim_end_matches('.')
+            .replace("expected f64", "expected a number")
+            .replace("a sequence", "an array");
+        if message == "duplicate key"
+            && let Some(key) = e.span().and_then(|s| text.get(s))
+        {
+            message = format!("duplicate key `{}`", key.trim().trim_matches('"'));
+        }
+        let schema = [
+            "unknown field",
+            "missing field",
+            "invalid type",
+            "invalid value",
+            "invalid length",
+            "unknown variant",
+        ];
+        let kind = if schema.iter().any(|p| message.starts_with(p)) {
+            ErrorKind::Schema
+        } else {
+            ErrorKind::Toml
+        };
         match e.span() {
             Some(span) => Error::from(Diagnostic::at(kind, message, &source, span)),
             None => Error::from(Diagnostic::new(kind, format!("{path}: {message}"))),
         }
     })?;
-    Validator { source: &source, errors: Vec::new(), symbols: Symbols::new(), values: Vec::new() }.run(raw, source.clone())
+    Validator {
+        source: &source,
+        errors: Vec::new(),
+        symbols: Symbols::new(),
+        values: Vec::new(),
+    }
+    .run(raw, source.clone())
 }
 
 struct Validator<'a> {
@@ -232,18 +271,20 @@ struct Validator<'a> {
 }
 
 const RESERVED: &[&str] = &[
-    "sin", "cos", "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if",
-    "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static",
-    "struct", "super", "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract",
-    "become", "box", "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
-    "auto", "case", "char", "default", "double", "float", "goto", "int", "long", "register", "restrict", "short",
-    "signed", "sizeof", "switch", "typedef", "union", "unsigned", "void", "volatile", "inline", "k", "p", "q", "qd",
-    "qdd", "r", "rd", "a", "tau", "M", "C", "G", "T", "f32", "f64",
+    "sin", "cos", "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false",
+    "fn", "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref",
+    "return", "self", "Self", "static", "struct", "super", "trait", "true", "type", "unsafe",
+    "use", "where", "while", "async", "await", "dyn", "abstract", "become", "box", "do", "final",
+    "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try", "auto", "case",
+    "char", "default", "double", "float", "goto", "int", "long", "register", "restrict", "short",
+    "signed", "sizeof", "switch", "typedef", "union", "unsigned", "void", "volatile", "inline",
+    "k", "p", "q", "qd", "qdd", "r", "rd", "a", "tau", "M", "C", "G", "T", "f32", "f64",
 ];
 
 impl Validator<'_> {
     fn error(&mut self, kind: ErrorKind, message: String, span: Range<usize>) {
-        self.errors.push(Diagnostic::at(kind, message, self.source, span));
+        self.errors
+            .push(Diagnostic::at(kind, message, self.source, span));
     }
 
     /// The byte range of a string value's content, without its quotes, when the
@@ -260,7 +301,10 @@ impl Validator<'_> {
 
     fn check_name(&mut self, name: &Spanned<String>, what: &str) -> bool {
         let n = name.get_ref();
-        let ident = n.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        let ident = n
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
             && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
         let span = self.content_span(name);
         if !ident {
@@ -290,7 +334,11 @@ impl Validator<'_> {
         if earlier.ends_with(what) {
             self.error(kind, format!("`{n}` is declared twice as {what}"), span);
         } else {
-            self.error(kind, format!("`{n}` is declared as {what} but is already {earlier}"), span);
+            self.error(
+                kind,
+                format!("`{n}` is declared as {what} but is already {earlier}"),
+                span,
+            );
         }
     }
 
@@ -303,7 +351,11 @@ impl Validator<'_> {
         let expr = match parse_expr(s.get_ref()) {
             Ok(e) => e,
             Err(e) => {
-                let kind = if e.is_limit { ErrorKind::Limit } else { ErrorKind::Syntax };
+                let kind = match e.kind {
+                    SyntaxErrorKind::Grammar => ErrorKind::Syntax,
+                    SyntaxErrorKind::Limit => ErrorKind::Limit,
+                    SyntaxErrorKind::Overflow => ErrorKind::Overflow,
+                };
                 let span = at(e.span, !verbatim);
                 self.error(kind, e.message, span);
                 return None;
@@ -326,7 +378,7 @@ impl Validator<'_> {
                         self.errors.push(d);
                     }
                     ConvertErrorKind::Unsupported(why) => {
-                        self.error(ErrorKind::Unsupported, format!("cannot be held in the normal form: {why}"), span)
+                        self.error(ErrorKind::Unsupported, format!("this expression cannot be held in the normal form: {why}"), span)
                     }
                     ConvertErrorKind::Overflow => self.error(
                         ErrorKind::Overflow,
@@ -357,23 +409,44 @@ impl Validator<'_> {
             }
             if !p.value.get_ref().is_finite() {
                 // Still declared below, so that its uses are not also reported as unknown.
-                self.error(ErrorKind::InvalidValue, format!("parameter `{}` has the non-finite value {}", name.get_ref(), p.value.get_ref()), value_span);
+                self.error(
+                    ErrorKind::InvalidValue,
+                    format!(
+                        "parameter `{}` has the non-finite value {}",
+                        name.get_ref(),
+                        p.value.get_ref()
+                    ),
+                    value_span,
+                );
             }
             // Coordinates are added after parameters but usually declared before them:
             // report the clash here, and keep the coordinate, which the chain relies on.
-            if raw.coordinates.generalized.iter().chain(&raw.coordinates.prescribed).any(|c| c.get_ref() == name.get_ref()) {
-                self.error(ErrorKind::Duplicate, format!("`{}` is declared as a parameter but is already a coordinate", name.get_ref()), self.content_span(name));
+            if raw
+                .coordinates
+                .generalized
+                .iter()
+                .chain(&raw.coordinates.prescribed)
+                .any(|c| c.get_ref() == name.get_ref())
+            {
+                self.error(
+                    ErrorKind::Duplicate,
+                    format!(
+                        "`{}` is declared as a parameter but is already a coordinate",
+                        name.get_ref()
+                    ),
+                    self.content_span(name),
+                );
                 continue;
             }
             match self.symbols.add(name.get_ref(), SymbolKind::Parameter) {
                 Some(symbol) => {
                     self.values.push((symbol, *p.value.get_ref()));
                     parameters.push(Parameter {
-                    symbol,
-                    name: name.get_ref().clone(),
-                    value: *p.value.get_ref(),
-                    unit: p.unit.clone(),
-                    description: p.description.clone(),
+                        symbol,
+                        name: name.get_ref().clone(),
+                        value: *p.value.get_ref(),
+                        unit: p.unit.clone(),
+                        description: p.description.clone(),
                     })
                 }
                 None => self.duplicate(name, "a parameter"),
@@ -398,14 +471,25 @@ impl Validator<'_> {
         let generalized = coordinate(&mut self, &raw.coordinates.generalized, Role::Generalized);
         if raw.coordinates.generalized.is_empty() {
             let span = self.find_key("generalized");
-            self.error(ErrorKind::Model, "the model has no generalized coordinates".into(), span);
+            self.error(
+                ErrorKind::Model,
+                "the model has no generalized coordinates".into(),
+                span,
+            );
         }
 
         let mut field = None;
         if let Some(f) = &raw.field {
             let comps = f.components.get_ref();
             if comps.len() != 2 {
-                self.error(ErrorKind::Model, format!("the field has {} components; a planar field has two, (x, y)", comps.len()), f.components.span());
+                self.error(
+                    ErrorKind::Model,
+                    format!(
+                        "the field has {} components; a planar field has two, (x, y)",
+                        comps.len()
+                    ),
+                    f.components.span(),
+                );
             } else {
                 let ids: Vec<Option<SymId>> = comps
                     .iter()
@@ -446,8 +530,17 @@ impl Validator<'_> {
                     self.error(ErrorKind::UnknownSymbol, format!("unknown symbol `{}`{hint}", input.get_ref()), span);
                 }
             }
-            if inputs.iter().filter(|&&s| Some(s) == self.symbols.lookup(input.get_ref())).count() > 1 {
-                self.error(ErrorKind::Duplicate, format!("input `{}` is listed twice", input.get_ref()), self.content_span(input));
+            if inputs
+                .iter()
+                .filter(|&&s| Some(s) == self.symbols.lookup(input.get_ref()))
+                .count()
+                > 1
+            {
+                self.error(
+                    ErrorKind::Duplicate,
+                    format!("input `{}` is listed twice", input.get_ref()),
+                    self.content_span(input),
+                );
                 inputs.pop();
             }
         }
@@ -505,7 +598,9 @@ impl Validator<'_> {
         }
 
         if !self.errors.is_empty() {
-            return Err(Error { diagnostics: self.errors });
+            return Err(Error {
+                diagnostics: self.errors,
+            });
         }
         Ok(Model {
             name: raw.name.get_ref().clone(),
@@ -531,15 +626,26 @@ impl Validator<'_> {
 
     /// The span of the first occurrence of `key =` in the file, for errors about a key.
     fn find_key(&self, key: &str) -> Range<usize> {
-        self.source.text.find(key).map_or(0..0, |i| i..i + key.len())
+        self.source
+            .text
+            .find(key)
+            .map_or(0..0, |i| i..i + key.len())
     }
 
     /// Mass and inertia must be made of parameters, with positive (inertia: non-negative) values.
     fn mass_like(&mut self, s: &Spanned<String>, what: &str, body: &str) -> Option<Poly> {
         let p = self.expr(s)?;
-        if let Some(bad) = p.symbols().into_iter().find(|&x| self.symbols.get(x).kind != SymbolKind::Parameter) {
+        if let Some(bad) = p
+            .symbols()
+            .into_iter()
+            .find(|&x| self.symbols.get(x).kind != SymbolKind::Parameter)
+        {
             let name = self.symbols.name(bad).to_string();
-            self.error(ErrorKind::Model, format!("the {what} of `{body}` depends on `{name}`; it may only use parameters"), self.content_span(s));
+            self.error(
+                ErrorKind::Model,
+                format!("the {what} of `{body}` depends on `{name}`; it may only use parameters"),
+                self.content_span(s),
+            );
             return None;
         }
         let mut values = vec![0.0; self.symbols.len()];
@@ -552,7 +658,11 @@ impl Validator<'_> {
         let v = p.eval(&values) + 0.0; // `+ 0.0` turns the empty sum's -0 into 0 for the message
         let bad = !v.is_finite() || if what == "mass" { v <= 0.0 } else { v < 0.0 };
         if bad {
-            let need = if what == "mass" { "positive" } else { "non-negative" };
+            let need = if what == "mass" {
+                "positive"
+            } else {
+                "non-negative"
+            };
             self.error(ErrorKind::InvalidValue, format!("the {what} of `{body}` is {v} with the model's parameter values; it must be finite and {need}"), self.content_span(s));
             return None;
         }
@@ -562,7 +672,11 @@ impl Validator<'_> {
     fn chain(&mut self, chain: &Spanned<RawChain>, bodies: &mut Vec<Body>) {
         let c = chain.get_ref();
         if c.link.is_empty() {
-            self.error(ErrorKind::Model, "the chain is empty: add at least one [[chain.link]]".into(), chain.span());
+            self.error(
+                ErrorKind::Model,
+                "the chain is empty: add at least one [[chain.link]]".into(),
+                chain.span(),
+            );
             return;
         }
         let mut angle = Angle::default();
@@ -570,7 +684,12 @@ impl Validator<'_> {
             match self.expr(base).map(|p| normal::as_angle(&p, &self.symbols)) {
                 Some(Some(a)) => angle = a,
                 Some(None) => {
-                    self.error(ErrorKind::Unsupported, "the chain's base angle must be an integer combination of coordinates".into(), self.content_span(base));
+                    self.error(
+                        ErrorKind::Unsupported,
+                        "the chain's base angle must be an integer combination of coordinates"
+                            .into(),
+                        self.content_span(base),
+                    );
                     return;
                 }
                 None => return,
@@ -585,46 +704,104 @@ impl Validator<'_> {
                 Some(j) if self.symbols.is_coordinate(j) => j,
                 other => {
                     // A declared symbol of another kind is a model error, not an unknown name.
-                    let kind = if other.is_some() { ErrorKind::Model } else { ErrorKind::UnknownSymbol };
-                    let names: Vec<String> = self.symbols.iter().filter(|(_, s)| matches!(s.kind, SymbolKind::Coordinate(_))).map(|(_, s)| s.name.clone()).collect();
+                    let kind = if other.is_some() {
+                        ErrorKind::Model
+                    } else {
+                        ErrorKind::UnknownSymbol
+                    };
+                    let names: Vec<String> = self
+                        .symbols
+                        .iter()
+                        .filter(|(_, s)| matches!(s.kind, SymbolKind::Coordinate(_)))
+                        .map(|(_, s)| s.name.clone())
+                        .collect();
                     let guess = nearest(l.joint.get_ref(), names.iter().map(String::as_str));
-                    let hint = guess.map(|g| format!(" (did you mean `{g}`?)")).unwrap_or_default();
-                    self.error(kind, format!("the joint `{}` of `{name}` is not a declared coordinate{hint}", l.joint.get_ref()), self.content_span(&l.joint));
+                    let hint = guess
+                        .map(|g| format!(" (did you mean `{g}`?)"))
+                        .unwrap_or_default();
+                    self.error(
+                        kind,
+                        format!(
+                            "the joint `{}` of `{name}` is not a declared coordinate{hint}",
+                            l.joint.get_ref()
+                        ),
+                        self.content_span(&l.joint),
+                    );
                     continue;
                 }
             };
             if seen_joints.contains(&joint) {
-                self.error(ErrorKind::Duplicate, format!("the joint `{}` drives two links of the chain", l.joint.get_ref()), self.content_span(&l.joint));
+                self.error(
+                    ErrorKind::Duplicate,
+                    format!(
+                        "the joint `{}` drives two links of the chain",
+                        l.joint.get_ref()
+                    ),
+                    self.content_span(&l.joint),
+                );
             }
             seen_joints.push(joint);
-            let (mass, inertia, com) = (self.mass_like(&l.mass, "mass", &name), self.mass_like(&l.inertia, "inertia", &name), self.expr(&l.com));
+            let (mass, inertia, com) = (
+                self.mass_like(&l.mass, "mass", &name),
+                self.mass_like(&l.inertia, "inertia", &name),
+                self.expr(&l.com),
+            );
             let length = match &l.length {
                 Some(len) => self.expr(len),
                 None if i + 1 < c.link.len() => {
-                    self.error(ErrorKind::Schema, format!("missing field `length` on `{name}`: every link but the last needs one"), link.span());
+                    self.error(
+                        ErrorKind::Schema,
+                        format!(
+                            "missing field `length` on `{name}`: every link but the last needs one"
+                        ),
+                        link.span(),
+                    );
                     None
                 }
                 None => Some(Poly::zero()),
             };
             angle = Angle(merge(angle.0, (joint, 1)));
-            let (Some(mass), Some(inertia), Some(com), Some(length)) = (mass, inertia, com, length) else { continue };
-            let (sin, cos) = (Poly::trig(Func::Sin, angle.clone()), Poly::trig(Func::Cos, angle.clone()));
+            let (Some(mass), Some(inertia), Some(com), Some(length)) = (mass, inertia, com, length)
+            else {
+                continue;
+            };
+            let (sin, cos) = (
+                Poly::trig(Func::Sin, angle.clone()),
+                Poly::trig(Func::Cos, angle.clone()),
+            );
             // Link axis e = (−sin φ, cos φ): angles are measured from the upward vertical.
-            let along = |d: &Poly| -> Result<[Poly; 2], normal::OpError> { Ok([d.mul(&sin)?.neg()?, d.mul(&cos)?]) };
+            let along = |d: &Poly| -> Result<[Poly; 2], normal::OpError> {
+                Ok([d.mul(&sin)?.neg()?, d.mul(&cos)?])
+            };
             let result = (|| -> Result<(Body, [Poly; 2]), normal::OpError> {
                 let c = along(&com)?;
                 let position = [joint_position[0].add(&c[0])?, joint_position[1].add(&c[1])?];
                 let e = along(&length)?;
                 let next = [joint_position[0].add(&e[0])?, joint_position[1].add(&e[1])?];
-                let angle_poly = angle.0.iter().try_fold(Poly::zero(), |acc, &(s, n)| acc.add(&Poly::symbol(s).scale(Rational::int(n.into()))?))?;
-                Ok((Body { name: name.clone(), mass, inertia, angle: angle_poly, position }, next))
+                let angle_poly = angle.0.iter().try_fold(Poly::zero(), |acc, &(s, n)| {
+                    acc.add(&Poly::symbol(s).scale(Rational::int(n.into()))?)
+                })?;
+                Ok((
+                    Body {
+                        name: name.clone(),
+                        mass,
+                        inertia,
+                        angle: angle_poly,
+                        position,
+                    },
+                    next,
+                ))
             })();
             match result {
                 Ok((body, next)) => {
                     bodies.push(body);
                     joint_position = next;
                 }
-                Err(_) => self.error(ErrorKind::Overflow, format!("rational overflow while placing `{name}`"), link.span()),
+                Err(_) => self.error(
+                    ErrorKind::Overflow,
+                    format!("rational overflow while placing `{name}`"),
+                    link.span(),
+                ),
             }
         }
     }
@@ -636,12 +813,28 @@ impl Validator<'_> {
         let angle = self.expr(&r.angle);
         let pos = r.position.get_ref();
         if pos.len() != 2 {
-            self.error(ErrorKind::Model, format!("the position of `{}` has {} entries; it needs two, [x, y]", r.name, pos.len()), r.position.span());
+            self.error(
+                ErrorKind::Model,
+                format!(
+                    "the position of `{}` has {} entries; it needs two, [x, y]",
+                    r.name,
+                    pos.len()
+                ),
+                r.position.span(),
+            );
             return;
         }
         let (x, y) = (self.expr(&pos[0]), self.expr(&pos[1]));
-        if let (Some(mass), Some(inertia), Some(angle), Some(x), Some(y)) = (mass, inertia, angle, x, y) {
-            bodies.push(Body { name: r.name.clone(), mass, inertia, angle, position: [x, y] });
+        if let (Some(mass), Some(inertia), Some(angle), Some(x), Some(y)) =
+            (mass, inertia, angle, x, y)
+        {
+            bodies.push(Body {
+                name: r.name.clone(),
+                mass,
+                inertia,
+                angle,
+                position: [x, y],
+            });
         }
     }
 }
@@ -659,4 +852,3 @@ fn merge(mut angle: Vec<(SymId, i64)>, (s, n): (SymId, i64)) -> Vec<(SymId, i64)
     }
     angle
 }
-

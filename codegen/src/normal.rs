@@ -142,7 +142,9 @@ impl Angle {
         let mut map: BTreeMap<SymId, i64> = self.0.iter().copied().collect();
         for &(s, n) in &other.0 {
             let e = map.entry(s).or_insert(0);
-            *e = e.checked_add(n.checked_mul(sign).ok_or(OpError::Overflow)?).ok_or(OpError::Overflow)?;
+            *e = e
+                .checked_add(n.checked_mul(sign).ok_or(OpError::Overflow)?)
+                .ok_or(OpError::Overflow)?;
         }
         Ok(Angle(map.into_iter().filter(|&(_, n)| n != 0).collect()))
     }
@@ -150,7 +152,10 @@ impl Angle {
     /// `(sign, canonical angle)` with `self = sign · canonical`.
     fn canonical(self) -> (i64, Angle) {
         match self.0.first() {
-            Some(&(_, n)) if n < 0 => (-1, Angle(self.0.into_iter().map(|(s, n)| (s, -n)).collect())),
+            Some(&(_, n)) if n < 0 => (
+                -1,
+                Angle(self.0.into_iter().map(|(s, n)| (s, -n)).collect()),
+            ),
             _ => (1, self),
         }
     }
@@ -171,10 +176,16 @@ fn trig(func: Func, angle: Angle) -> Option<(Rational, Func, Angle)> {
 }
 
 /// The product of two trigonometric factors as a sum of at most two factors.
-fn trig_mul(f: Func, a: &Angle, g: Func, b: &Angle) -> Result<Vec<(Rational, Func, Angle)>, OpError> {
+fn trig_mul(
+    f: Func,
+    a: &Angle,
+    g: Func,
+    b: &Angle,
+) -> Result<Vec<(Rational, Func, Angle)>, OpError> {
     let half = Rational::new(1, 2)?;
     let neg_half = half.checked_neg()?;
-    let (diff, sum) = || -> Result<(Angle, Angle), OpError> { Ok((a.combine(b, -1)?, a.combine(b, 1)?)) }()?;
+    let (diff, sum) =
+        || -> Result<(Angle, Angle), OpError> { Ok((a.combine(b, -1)?, a.combine(b, 1)?)) }()?;
     let parts: Vec<(Rational, Func, Angle)> = match (f, g) {
         (Func::One, _) => vec![(Rational::ONE, g, b.clone())],
         (_, Func::One) => vec![(Rational::ONE, f, a.clone())],
@@ -205,14 +216,28 @@ impl Poly {
     /// A rational constant.
     pub fn constant(c: Rational) -> Poly {
         let mut p = Poly::zero();
-        p.insert(Key { mono: Monomial::one(), func: Func::One, angle: Angle::default() }, c);
+        p.insert(
+            Key {
+                mono: Monomial::one(),
+                func: Func::One,
+                angle: Angle::default(),
+            },
+            c,
+        );
         p
     }
 
     /// A symbol.
     pub fn symbol(s: SymId) -> Poly {
         let mut p = Poly::zero();
-        p.insert(Key { mono: Monomial(vec![(s, 1)]), func: Func::One, angle: Angle::default() }, Rational::ONE);
+        p.insert(
+            Key {
+                mono: Monomial(vec![(s, 1)]),
+                func: Func::One,
+                angle: Angle::default(),
+            },
+            Rational::ONE,
+        );
         p
     }
 
@@ -220,7 +245,14 @@ impl Poly {
     pub fn trig(func: Func, angle: Angle) -> Poly {
         let mut p = Poly::zero();
         if let Some((c, func, angle)) = trig(func, angle) {
-            p.insert(Key { mono: Monomial::one(), func, angle }, c);
+            p.insert(
+                Key {
+                    mono: Monomial::one(),
+                    func,
+                    angle,
+                },
+                c,
+            );
         }
         p
     }
@@ -318,7 +350,15 @@ impl Poly {
                 let mono = ka.mono.mul(&kb.mono)?;
                 let c = ca.checked_mul(cb)?;
                 for (f, func, angle) in trig_mul(ka.func, &ka.angle, kb.func, &kb.angle)? {
-                    Poly::accumulate(&mut out, Key { mono: mono.clone(), func, angle }, c.checked_mul(f)?)?;
+                    Poly::accumulate(
+                        &mut out,
+                        Key {
+                            mono: mono.clone(),
+                            func,
+                            angle,
+                        },
+                        c.checked_mul(f)?,
+                    )?;
                 }
             }
         }
@@ -339,17 +379,36 @@ impl Poly {
         let mut out = BTreeMap::new();
         for (k, &c) in &self.terms {
             if let Some((e, mono)) = k.mono.without_one(s) {
-                Poly::accumulate(&mut out, Key { mono, func: k.func, angle: k.angle.clone() }, c.checked_mul(Rational::int(e.into()))?)?;
+                Poly::accumulate(
+                    &mut out,
+                    Key {
+                        mono,
+                        func: k.func,
+                        angle: k.angle.clone(),
+                    },
+                    c.checked_mul(Rational::int(e.into()))?,
+                )?;
             }
             let n = k.angle.coefficient(s);
             if n != 0 {
                 // d sin(θ)/ds = n cos θ, d cos(θ)/ds = −n sin θ; the angle stays canonical.
                 let (func, f) = match k.func {
                     Func::Sin => (Func::Cos, Rational::int(n.into())),
-                    Func::Cos => (Func::Sin, Rational::int(i128::from(n).checked_neg().ok_or(Overflow)?)),
+                    Func::Cos => (
+                        Func::Sin,
+                        Rational::int(i128::from(n).checked_neg().ok_or(Overflow)?),
+                    ),
                     Func::One => unreachable!("a term without trigonometry has an empty angle"),
                 };
-                Poly::accumulate(&mut out, Key { mono: k.mono.clone(), func, angle: k.angle.clone() }, c.checked_mul(f)?)?;
+                Poly::accumulate(
+                    &mut out,
+                    Key {
+                        mono: k.mono.clone(),
+                        func,
+                        angle: k.angle.clone(),
+                    },
+                    c.checked_mul(f)?,
+                )?;
             }
         }
         Ok(Poly { terms: out })
@@ -383,7 +442,9 @@ impl Poly {
 
     /// Whether `s` occurs anywhere.
     pub fn contains(&self, s: SymId) -> bool {
-        self.terms.keys().any(|k| k.mono.degree(s) > 0 || k.angle.coefficient(s) != 0)
+        self.terms
+            .keys()
+            .any(|k| k.mono.degree(s) > 0 || k.angle.coefficient(s) != 0)
     }
 
     /// The value at a point: `values[id]` is the value of symbol `id`.
@@ -391,8 +452,18 @@ impl Poly {
         self.terms
             .iter()
             .map(|(k, c)| {
-                let mono: f64 = k.mono.0.iter().map(|&(s, e)| values[s.index()].powi(e as i32)).product();
-                let angle: f64 = k.angle.0.iter().map(|&(s, n)| n as f64 * values[s.index()]).sum();
+                let mono: f64 = k
+                    .mono
+                    .0
+                    .iter()
+                    .map(|&(s, e)| values[s.index()].powi(e as i32))
+                    .product();
+                let angle: f64 = k
+                    .angle
+                    .0
+                    .iter()
+                    .map(|&(s, n)| n as f64 * values[s.index()])
+                    .sum();
                 let f = match k.func {
                     Func::One => 1.0,
                     Func::Sin => angle.sin(),
@@ -442,7 +513,10 @@ pub const MAX_EXPONENT: u32 = 32;
 /// Converts a parsed expression, resolving names in `symbols`; only coordinates
 /// may appear inside `sin` and `cos`, as integer combinations.
 pub fn from_expr(expr: &Expr, symbols: &Symbols) -> Result<Poly, ConvertError> {
-    let err = |kind| ConvertError { kind, span: expr.span.clone() };
+    let err = |kind| ConvertError {
+        kind,
+        span: expr.span.clone(),
+    };
     let op = |r: Result<Poly, OpError>| {
         r.map_err(|e| {
             err(match e {
@@ -500,7 +574,9 @@ pub fn from_expr(expr: &Expr, symbols: &Symbols) -> Result<Poly, ConvertError> {
                         let inv = c.recip().map_err(|_| err(ConvertErrorKind::Overflow))?;
                         op(Poly::constant(inv).pow(n))
                     }
-                    _ => Err(unsupported("a negative exponent of a non-constant expression")),
+                    _ => Err(unsupported(
+                        "a negative exponent of a non-constant expression",
+                    )),
                 }
             } else {
                 op(b.pow(n))
@@ -513,7 +589,7 @@ pub fn from_expr(expr: &Expr, symbols: &Symbols) -> Result<Poly, ConvertError> {
                 _ => {
                     return Err(ConvertError {
                         kind: ConvertErrorKind::Unsupported(format!(
-                            "the function `{name}` cannot be held in the normal form (only `sin` and `cos` can)"
+                            "the function `{name}` is not supported (only `sin` and `cos` are)"
                         )),
                         span: name_span.clone(),
                     });
@@ -588,16 +664,34 @@ mod tests {
     fn derivatives() {
         let s = table();
         let a = s.lookup("a").unwrap();
-        assert_eq!(nf("m*sin(2*a - b)").diff(a).unwrap(), nf("2*m*cos(2*a - b)"));
-        assert_eq!(nf("cos(a + b)*l^3").diff(s.lookup("l").unwrap()).unwrap(), nf("3*l^2*cos(a + b)"));
-        assert_eq!(nf("l*sin(a + b)").time_derivative(&s).unwrap(), nf("l*cos(a + b)*(a_dot + b_dot)"));
-        assert_eq!(nf("m*a_dot^2").time_derivative(&s).unwrap(), nf("2*m*a_dot*a_ddot"));
-        assert_eq!(nf("a_ddot").time_derivative(&s), Err(OpError::NoRate(s.lookup("a_ddot").unwrap())));
+        assert_eq!(
+            nf("m*sin(2*a - b)").diff(a).unwrap(),
+            nf("2*m*cos(2*a - b)")
+        );
+        assert_eq!(
+            nf("cos(a + b)*l^3").diff(s.lookup("l").unwrap()).unwrap(),
+            nf("3*l^2*cos(a + b)")
+        );
+        assert_eq!(
+            nf("l*sin(a + b)").time_derivative(&s).unwrap(),
+            nf("l*cos(a + b)*(a_dot + b_dot)")
+        );
+        assert_eq!(
+            nf("m*a_dot^2").time_derivative(&s).unwrap(),
+            nf("2*m*a_dot*a_ddot")
+        );
+        assert_eq!(
+            nf("a_ddot").time_derivative(&s),
+            Err(OpError::NoRate(s.lookup("a_ddot").unwrap()))
+        );
     }
 
     fn check_unsupported(text: &str, span: Range<usize>) {
         let e = from_expr(&parse_expr(text).unwrap(), &table()).unwrap_err();
-        assert!(matches!(e.kind, ConvertErrorKind::Unsupported(_)), "{text}: {e:?}");
+        assert!(
+            matches!(e.kind, ConvertErrorKind::Unsupported(_)),
+            "{text}: {e:?}"
+        );
         assert_eq!(e.span, span, "{text}");
     }
 
@@ -617,7 +711,10 @@ mod tests {
     #[test]
     fn unknown_symbols_and_overflow() {
         let e = from_expr(&parse_expr("m + zz").unwrap(), &table()).unwrap_err();
-        assert_eq!((e.kind, e.span), (ConvertErrorKind::UnknownSymbol("zz".into()), 4..6));
+        assert_eq!(
+            (e.kind, e.span),
+            (ConvertErrorKind::UnknownSymbol("zz".into()), 4..6)
+        );
         let big = format!("{}*{}*{}", "1".repeat(30), "1".repeat(30), "1".repeat(30));
         let e = from_expr(&parse_expr(&big).unwrap(), &table()).unwrap_err();
         assert_eq!(e.kind, ConvertErrorKind::Overflow);

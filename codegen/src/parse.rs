@@ -59,6 +59,17 @@ pub enum BinOp {
     Div,
 }
 
+/// What went wrong in an expression string.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum SyntaxErrorKind {
+    /// It does not follow the grammar.
+    Grammar,
+    /// A size limit (length, nesting depth) was exceeded.
+    Limit,
+    /// A number does not fit in an exact 128-bit rational.
+    Overflow,
+}
+
 /// A syntax error in an expression string.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct SyntaxError {
@@ -66,20 +77,27 @@ pub struct SyntaxError {
     pub message: String,
     /// Byte range in the expression string.
     pub span: Range<usize>,
-    /// Whether a size limit, not the grammar, was the problem.
-    pub is_limit: bool,
+    /// What kind of problem it is.
+    pub kind: SyntaxErrorKind,
 }
 
 /// Parses one expression string.
 pub fn parse_expr(text: &str) -> Result<Expr, SyntaxError> {
     if text.len() > MAX_LEN {
         return Err(SyntaxError {
-            message: format!("expression is {} bytes long; the limit is {MAX_LEN}", text.len()),
+            message: format!(
+                "expression is {} bytes long; the limit is {MAX_LEN}",
+                text.len()
+            ),
             span: 0..0,
-            is_limit: true,
+            kind: SyntaxErrorKind::Limit,
         });
     }
-    let mut p = Parser { text, pos: 0, depth: 0 };
+    let mut p = Parser {
+        text,
+        pos: 0,
+        depth: 0,
+    };
     p.skip_ws();
     if p.pos == text.len() {
         return Err(p.error("empty expression", 0..0));
@@ -88,7 +106,10 @@ pub fn parse_expr(text: &str) -> Result<Expr, SyntaxError> {
     p.skip_ws();
     if p.pos < text.len() {
         let c = p.peek_char().unwrap_or(' ');
-        return Err(p.error(&format!("unexpected `{c}` after a complete expression"), p.pos..p.pos + c.len_utf8()));
+        return Err(p.error(
+            &format!("unexpected `{c}` after a complete expression"),
+            p.pos..p.pos + c.len_utf8(),
+        ));
     }
     Ok(e)
 }
@@ -101,7 +122,11 @@ struct Parser<'a> {
 
 impl Parser<'_> {
     fn error(&self, message: &str, span: Range<usize>) -> SyntaxError {
-        SyntaxError { message: message.to_string(), span, is_limit: false }
+        SyntaxError {
+            message: message.to_string(),
+            span,
+            kind: SyntaxErrorKind::Grammar,
+        }
     }
 
     fn peek_char(&self) -> Option<char> {
@@ -133,7 +158,7 @@ impl Parser<'_> {
             return Err(SyntaxError {
                 message: format!("expression nests deeper than {MAX_DEPTH} levels"),
                 span: self.pos..self.pos + 1,
-                is_limit: true,
+                kind: SyntaxErrorKind::Limit,
             });
         }
         Ok(())
@@ -152,7 +177,10 @@ impl Parser<'_> {
             };
             let rhs = self.term()?;
             let span = lhs.span.start..rhs.span.end;
-            lhs = Expr { kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)), span };
+            lhs = Expr {
+                kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
+                span,
+            };
         }
         self.depth -= 1;
         Ok(lhs)
@@ -170,7 +198,10 @@ impl Parser<'_> {
             };
             let rhs = self.unary()?;
             let span = lhs.span.start..rhs.span.end;
-            lhs = Expr { kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)), span };
+            lhs = Expr {
+                kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
+                span,
+            };
         }
         Ok(lhs)
     }
@@ -183,7 +214,10 @@ impl Parser<'_> {
             let inner = self.unary()?;
             self.depth -= 1;
             let span = start..inner.span.end;
-            return Ok(Expr { kind: ExprKind::Neg(Box::new(inner)), span });
+            return Ok(Expr {
+                kind: ExprKind::Neg(Box::new(inner)),
+                span,
+            });
         }
         self.power()
     }
@@ -195,7 +229,10 @@ impl Parser<'_> {
             let exp = self.unary()?;
             self.depth -= 1;
             let span = base.span.start..exp.span.end;
-            return Ok(Expr { kind: ExprKind::Pow(Box::new(base), Box::new(exp)), span });
+            return Ok(Expr {
+                kind: ExprKind::Pow(Box::new(base), Box::new(exp)),
+                span,
+            });
         }
         Ok(base)
     }
@@ -204,14 +241,20 @@ impl Parser<'_> {
         self.skip_ws();
         let start = self.pos;
         match self.peek_char() {
-            None => Err(self.error("expected a number, a name or `(` but the expression ended", start..start)),
+            None => Err(self.error(
+                "expected a number, a name or `(` but the expression ended",
+                start..start,
+            )),
             Some('(') => {
                 self.pos += 1;
                 let inner = self.expr()?;
                 if !self.eat(')') {
                     return Err(self.error("unclosed `(`", start..start + 1));
                 }
-                Ok(Expr { kind: inner.kind, span: start..self.pos })
+                Ok(Expr {
+                    kind: inner.kind,
+                    span: start..self.pos,
+                })
             }
             Some(c) if c.is_ascii_digit() || c == '.' => self.number(),
             Some(c) if c.is_alphabetic() || c == '_' => {
@@ -228,9 +271,15 @@ impl Parser<'_> {
                     if !self.eat(')') {
                         return Err(self.error(&format!("unclosed `(` after `{name}`"), name_span));
                     }
-                    return Ok(Expr { kind: ExprKind::Call(name, name_span, Box::new(arg)), span: start..self.pos });
+                    return Ok(Expr {
+                        kind: ExprKind::Call(name, name_span, Box::new(arg)),
+                        span: start..self.pos,
+                    });
                 }
-                Ok(Expr { kind: ExprKind::Symbol(name), span: name_span })
+                Ok(Expr {
+                    kind: ExprKind::Symbol(name),
+                    span: name_span,
+                })
             }
             Some(c) => Err(self.error(&format!("unexpected `{c}`"), start..start + c.len_utf8())),
         }
@@ -275,11 +324,17 @@ impl Parser<'_> {
         self.pos = p;
         let span = start..p;
         let overflow = || SyntaxError {
-            message: format!("the number `{}` does not fit in an exact 128-bit rational", &self.text[span.clone()]),
+            message: format!(
+                "the number `{}` does not fit in an exact 128-bit rational",
+                &self.text[span.clone()]
+            ),
             span: span.clone(),
-            is_limit: false,
+            kind: SyntaxErrorKind::Overflow,
         };
-        let mantissa: String = self.text[start..mantissa_end].chars().filter(|c| *c != '.').collect();
+        let mantissa: String = self.text[start..mantissa_end]
+            .chars()
+            .filter(|c| *c != '.')
+            .collect();
         if mantissa.len() > 38 {
             return Err(overflow());
         }
@@ -288,10 +343,19 @@ impl Parser<'_> {
         if scale.unsigned_abs() > 38 {
             return Err(overflow());
         }
-        let ten = Rational::int(10).pow(scale.unsigned_abs() as u32).map_err(|_| overflow())?;
+        let ten = Rational::int(10)
+            .pow(scale.unsigned_abs() as u32)
+            .map_err(|_| overflow())?;
         let m = Rational::int(mantissa);
-        let value = if scale >= 0 { m.checked_mul(ten) } else { m.checked_mul(ten.recip().map_err(|_| overflow())?) };
-        Ok(Expr { kind: ExprKind::Number(value.map_err(|_| overflow())?), span })
+        let value = if scale >= 0 {
+            m.checked_mul(ten)
+        } else {
+            m.checked_mul(ten.recip().map_err(|_| overflow())?)
+        };
+        Ok(Expr {
+            kind: ExprKind::Number(value.map_err(|_| overflow())?),
+            span,
+        })
     }
 }
 
@@ -325,7 +389,11 @@ mod tests {
 
     fn check_err(input: &str, message: &str, span: Range<usize>) {
         let e = parse_expr(input).unwrap_err();
-        assert_eq!((e.message.as_str(), e.span), (message, span), "input: {input}");
+        assert_eq!(
+            (e.message.as_str(), e.span),
+            (message, span),
+            "input: {input}"
+        );
     }
 
     #[test]
@@ -350,25 +418,50 @@ mod tests {
     #[test]
     fn syntax_errors_point_at_the_problem() {
         check_err("", "empty expression", 0..0);
-        check_err("a +", "expected a number, a name or `(` but the expression ended", 3..3);
+        check_err(
+            "a +",
+            "expected a number, a name or `(` but the expression ended",
+            3..3,
+        );
         check_err("(a + b", "unclosed `(`", 0..1);
         check_err("a b", "unexpected `b` after a complete expression", 2..3);
         check_err("a $ b", "unexpected `$` after a complete expression", 2..3);
         check_err("1e", "missing digits after the exponent", 0..2);
-        check_err("m1 * 1e99", "the number `1e99` does not fit in an exact 128-bit rational", 5..9);
+        check_err(
+            "m1 * 1e99",
+            "the number `1e99` does not fit in an exact 128-bit rational",
+            5..9,
+        );
     }
 
     #[test]
     fn hostile_nesting_is_a_clean_error() {
         let deep = format!("{}x{}", "(".repeat(1000), ")".repeat(1000));
-        assert_eq!(parse_expr(&deep).unwrap_err().message, "expression nests deeper than 64 levels");
+        assert_eq!(
+            parse_expr(&deep).unwrap_err().message,
+            "expression nests deeper than 64 levels"
+        );
         let minus = format!("{}x", "-".repeat(1000));
-        assert_eq!(parse_expr(&minus).unwrap_err().message, "expression nests deeper than 64 levels");
+        assert_eq!(
+            parse_expr(&minus).unwrap_err().message,
+            "expression nests deeper than 64 levels"
+        );
         let power = format!("x{}", "^x".repeat(1000));
-        assert_eq!(parse_expr(&power).unwrap_err().message, "expression nests deeper than 64 levels");
+        assert_eq!(
+            parse_expr(&power).unwrap_err().message,
+            "expression nests deeper than 64 levels"
+        );
         let digits = "9".repeat(2000);
-        assert!(parse_expr(&digits).unwrap_err().message.contains("does not fit"));
+        assert!(
+            parse_expr(&digits)
+                .unwrap_err()
+                .message
+                .contains("does not fit")
+        );
         let long = "x+".repeat(3000) + "x";
-        assert_eq!(parse_expr(&long).unwrap_err().message, "expression is 6001 bytes long; the limit is 4096");
+        assert_eq!(
+            parse_expr(&long).unwrap_err().message,
+            "expression is 6001 bytes long; the limit is 4096"
+        );
     }
 }

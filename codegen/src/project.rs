@@ -36,7 +36,12 @@ pub fn appendix_path(model_name: &str) -> String {
 /// The model files of a workspace, sorted by name.
 pub fn model_files(root: &Path) -> Result<Vec<PathBuf>, Error> {
     let dir = root.join("model");
-    let io = |e: std::io::Error| Error::from(Diagnostic::new(ErrorKind::Io, format!("cannot read `model/`: {e}")));
+    let io = |e: std::io::Error| {
+        Error::from(Diagnostic::new(
+            ErrorKind::Io,
+            format!("cannot read `model/`: {e}"),
+        ))
+    };
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .map_err(io)?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -52,35 +57,67 @@ pub fn render_all(root: &Path) -> Result<Vec<ModelOutputs>, Error> {
     let mut all = Vec::new();
     let mut errors = Vec::new();
     for file in model_files(root)? {
-        let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = file
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let rel = format!("model/{name}");
         match render_model(root, &rel) {
             Ok(o) => all.push(o),
             Err(e) => errors.extend(e.diagnostics),
         }
     }
-    if errors.is_empty() { Ok(all) } else { Err(Error { diagnostics: errors }) }
+    if errors.is_empty() {
+        Ok(all)
+    } else {
+        Err(Error {
+            diagnostics: errors,
+        })
+    }
 }
 
 /// Renders the outputs of one model file, given relative to `root`.
 pub fn render_model(root: &Path, rel: &str) -> Result<ModelOutputs, Error> {
-    let io = |what: &str, e: std::io::Error| Error::from(Diagnostic::new(ErrorKind::Io, format!("cannot read `{what}`: {e}")));
+    let io = |what: &str, e: std::io::Error| {
+        Error::from(Diagnostic::new(
+            ErrorKind::Io,
+            format!("cannot read `{what}`: {e}"),
+        ))
+    };
     let bytes = std::fs::read(root.join(rel)).map_err(|e| io(rel, e))?;
-    let Generated { dynamics, provenance, markdown, mut timings } = generate(rel, &bytes)?;
+    let Generated {
+        dynamics,
+        provenance,
+        markdown,
+        mut timings,
+    } = generate(rel, &bytes)?;
     let name = dynamics.model.name.clone();
-    let mut outputs = vec![Output { path: format!("generated/{name}.md"), contents: markdown }];
+    let mut outputs = vec![Output {
+        path: format!("generated/{name}.md"),
+        contents: markdown,
+    }];
     let reference = appendix_path(&name);
     if root.join(&reference).exists() {
         let start = Instant::now();
         let text = std::fs::read_to_string(root.join(&reference)).map_err(|e| io(&reference, e))?;
         let comparison = appendix::compare(&dynamics, &text).map_err(|e| {
-            Error::from(Diagnostic::new(ErrorKind::Syntax, format!("{reference}: cannot read the appendix: {e}")))
+            Error::from(Diagnostic::new(
+                ErrorKind::Syntax,
+                format!("{reference}: cannot read the appendix: {e}"),
+            ))
         })?;
         let contents = appendix::render(&comparison, &dynamics, &provenance.markdown(), &reference);
-        outputs.push(Output { path: format!("generated/{name}.appendix-check.md"), contents });
+        outputs.push(Output {
+            path: format!("generated/{name}.appendix-check.md"),
+            contents,
+        });
         timings.push(("appendix check", start.elapsed()));
     }
-    Ok(ModelOutputs { model_path: rel.to_string(), outputs, timings })
+    Ok(ModelOutputs {
+        model_path: rel.to_string(),
+        outputs,
+        timings,
+    })
 }
 
 /// Writes `contents` to `path` through a temporary file in the same folder and a
@@ -92,7 +129,10 @@ pub fn write_if_changed(path: &Path, contents: &str) -> std::io::Result<bool> {
     }
     let dir = path.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
     std::fs::write(&tmp, contents)?;
     std::fs::rename(&tmp, path).inspect_err(|_| {

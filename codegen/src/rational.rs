@@ -89,12 +89,19 @@ impl Rational {
 
     /// `-self`.
     pub fn checked_neg(self) -> Result<Rational, Overflow> {
-        Ok(Rational { num: self.num.checked_neg().ok_or(Overflow)?, den: self.den })
+        Ok(Rational {
+            num: self.num.checked_neg().ok_or(Overflow)?,
+            den: self.den,
+        })
     }
 
     /// `|self|`.
     pub fn abs(self) -> Result<Rational, Overflow> {
-        if self.num < 0 { self.checked_neg() } else { Ok(self) }
+        if self.num < 0 {
+            self.checked_neg()
+        } else {
+            Ok(self)
+        }
     }
 
     /// `self + other`.
@@ -118,8 +125,12 @@ impl Rational {
     pub fn checked_mul(self, other: Rational) -> Result<Rational, Overflow> {
         let g1 = gcd(self.num, other.den).max(1);
         let g2 = gcd(other.num, self.den).max(1);
-        let num = (self.num / g1).checked_mul(other.num / g2).ok_or(Overflow)?;
-        let den = (self.den / g2).checked_mul(other.den / g1).ok_or(Overflow)?;
+        let num = (self.num / g1)
+            .checked_mul(other.num / g2)
+            .ok_or(Overflow)?;
+        let den = (self.den / g2)
+            .checked_mul(other.den / g1)
+            .ok_or(Overflow)?;
         Rational::new(num, den)
     }
 
@@ -147,7 +158,10 @@ impl Ord for Rational {
     fn cmp(&self, other: &Self) -> Ordering {
         // Compare a/b with c/d as a*d with c*b; fall back to f64 only if that overflows,
         // which cannot change the order of two distinct reduced fractions of this size.
-        match (self.num.checked_mul(other.den), other.num.checked_mul(self.den)) {
+        match (
+            self.num.checked_mul(other.den),
+            other.num.checked_mul(self.den),
+        ) {
             (Some(l), Some(r)) => l.cmp(&r),
             _ => self.to_f64().total_cmp(&other.to_f64()),
         }
@@ -162,7 +176,11 @@ impl PartialOrd for Rational {
 
 impl fmt::Display for Rational {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.den == 1 { write!(f, "{}", self.num) } else { write!(f, "{}/{}", self.num, self.den) }
+        if self.den == 1 {
+            write!(f, "{}", self.num)
+        } else {
+            write!(f, "{}/{}", self.num, self.den)
+        }
     }
 }
 
@@ -196,7 +214,10 @@ mod tests {
         assert_eq!(big.checked_add(big), Err(Overflow));
         assert_eq!(big.checked_mul(Rational::int(3)), Err(Overflow));
         assert_eq!(Rational::int(i128::MIN).checked_neg(), Err(Overflow));
-        assert_eq!(Rational::ONE.checked_sub(Rational::ONE).unwrap().recip(), Err(Overflow));
+        assert_eq!(
+            Rational::ONE.checked_sub(Rational::ONE).unwrap().recip(),
+            Err(Overflow)
+        );
     }
 
     #[test]

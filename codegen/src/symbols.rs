@@ -87,7 +87,10 @@ impl Symbols {
             return None;
         }
         let id = SymId(u32::try_from(self.list.len()).expect("fewer than 2^32 symbols"));
-        self.list.push(Symbol { name: name.to_string(), kind });
+        self.list.push(Symbol {
+            name: name.to_string(),
+            kind,
+        });
         self.by_name.insert(name.to_string(), id);
         Some(id)
     }
@@ -102,9 +105,12 @@ impl Symbols {
                 return Err(n.to_string());
             }
         }
-        let q = self.add(name, SymbolKind::Coordinate(role)).expect("checked");
+        let q = self
+            .add(name, SymbolKind::Coordinate(role))
+            .expect("checked");
         self.add(&vel, SymbolKind::Velocity(q)).expect("checked");
-        self.add(&acc, SymbolKind::Acceleration(q)).expect("checked");
+        self.add(&acc, SymbolKind::Acceleration(q))
+            .expect("checked");
         Ok(q)
     }
 
@@ -135,12 +141,16 @@ impl Symbols {
 
     /// All ids with their symbols, in id order.
     pub fn iter(&self) -> impl Iterator<Item = (SymId, &Symbol)> {
-        self.list.iter().enumerate().map(|(i, s)| (SymId(i as u32), s))
+        self.list
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (SymId(i as u32), s))
     }
 
     /// The velocity symbol of a coordinate.
     pub fn velocity(&self, coordinate: SymId) -> SymId {
-        self.lookup(&format!("{}{VELOCITY_SUFFIX}", self.name(coordinate))).expect("every coordinate has a velocity")
+        self.lookup(&format!("{}{VELOCITY_SUFFIX}", self.name(coordinate)))
+            .expect("every coordinate has a velocity")
     }
 
     /// The acceleration symbol of a coordinate.

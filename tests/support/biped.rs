@@ -31,12 +31,20 @@ pub struct Values<'a> {
 impl<'a> Values<'a> {
     /// All zero.
     pub fn new(dynamics: &'a Dynamics) -> Values<'a> {
-        Values { dynamics, values: vec![0.0; dynamics.model.symbols.len()] }
+        Values {
+            dynamics,
+            values: vec![0.0; dynamics.model.symbols.len()],
+        }
     }
 
     /// Sets a symbol by name; panics on a name the model lacks (a test bug).
     pub fn set(&mut self, name: &str, value: f64) {
-        let id = self.dynamics.model.symbols.lookup(name).unwrap_or_else(|| panic!("no symbol `{name}`"));
+        let id = self
+            .dynamics
+            .model
+            .symbols
+            .lookup(name)
+            .unwrap_or_else(|| panic!("no symbol `{name}`"));
         self.values[id.index()] = value;
     }
 

@@ -13,7 +13,12 @@ const USAGE: &str = "usage: cargo xtask regenerate [--check]
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+    match args
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .as_slice()
+    {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
         ["-h" | "--help" | "help"] => {
@@ -28,7 +33,10 @@ fn main() -> ExitCode {
 }
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace root").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace root")
+        .to_path_buf()
 }
 
 fn regenerate(check: bool) -> ExitCode {
@@ -43,8 +51,11 @@ fn regenerate(check: bool) -> ExitCode {
     };
     let mut stale = Vec::new();
     for m in &models {
-        let stages: Vec<String> =
-            m.timings.iter().map(|(name, t)| format!("{name} {:.2} ms", t.as_secs_f64() * 1e3)).collect();
+        let stages: Vec<String> = m
+            .timings
+            .iter()
+            .map(|(name, t)| format!("{name} {:.2} ms", t.as_secs_f64() * 1e3))
+            .collect();
         println!("{}: {}", m.model_path, stages.join(", "));
         for Output { path, contents } in &m.outputs {
             let file = root.join(path);
@@ -72,6 +83,11 @@ fn regenerate(check: bool) -> ExitCode {
         eprintln!("run `cargo xtask regenerate` and commit the result");
         return ExitCode::from(1);
     }
-    println!("{} model(s) in {:.1} ms{}", models.len(), start.elapsed().as_secs_f64() * 1e3, if check { ", generated/ is fresh" } else { "" });
+    println!(
+        "{} model(s) in {:.1} ms{}",
+        models.len(),
+        start.elapsed().as_secs_f64() * 1e3,
+        if check { ", generated/ is fresh" } else { "" }
+    );
     ExitCode::SUCCESS
 }
