@@ -8,10 +8,10 @@ use std::path::Path;
 #[test]
 fn generated_files_are_fresh() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let models =
+    let rendered =
         project::render_all(root).unwrap_or_else(|e| panic!("the models must render:\n{e}"));
     let mut stale = Vec::new();
-    for output in models.iter().flat_map(|m| &m.outputs) {
+    for output in rendered.outputs() {
         let committed = std::fs::read_to_string(root.join(&output.path)).unwrap_or_default();
         if committed != output.contents {
             let line = committed

@@ -1,9 +1,11 @@
 //! The one library call every front end (xtask, CLI, proc-macro) makes: model
-//! bytes in, derived dynamics and every rendered output back, with stage timings.
+//! bytes in, derived dynamics and programs back, with stage timings, and the
+//! emitters as methods on the result.
 
 use crate::diag::Error;
 use crate::lagrange::{Dynamics, derive};
 use crate::model::load;
+use crate::program::Programs;
 use std::time::{Duration, Instant};
 
 /// The generator's version, written into every output's provenance line.
@@ -52,20 +54,44 @@ impl Provenance {
     }
 }
 
-/// Everything derived and rendered from one model.
+/// Everything derived from one model, ready to be emitted.
 #[derive(Clone, Debug)]
 pub struct Generated {
     /// The derived dynamics.
     pub dynamics: Dynamics,
+    /// The straight-line programs of the emitted functions.
+    pub programs: Programs,
     /// Where it came from.
     pub provenance: Provenance,
-    /// `generated/<model>.md`.
-    pub markdown: String,
     /// Each stage's name and wall time, in order.
     pub timings: Vec<(&'static str, Duration)>,
 }
 
-/// Loads, validates and derives a model, and renders its outputs.
+impl Generated {
+    /// `generated/<model>.md`: the derived equations in the appendix's notation.
+    pub fn markdown(&self) -> String {
+        crate::emit_md::render(&self.dynamics, &self.provenance.markdown())
+    }
+
+    /// The C header; `f32_only` leaves out the `double` set.
+    pub fn c_header(&self, f32_only: bool) -> String {
+        crate::emit_c::render(&self.dynamics, &self.programs, &self.provenance, f32_only)
+    }
+
+    /// The Rust module's items as tokens (what the proc-macro expands to).
+    pub fn rust_tokens(&self) -> proc_macro2::TokenStream {
+        crate::emit_rust::tokens(&self.dynamics, &self.programs)
+    }
+
+    /// The formatted Rust module for `generated/src/`.
+    #[cfg(feature = "render")]
+    pub fn rust_module(&self) -> String {
+        crate::emit_rust::render(&self.dynamics, &self.programs, &self.provenance)
+    }
+}
+
+/// Loads, validates and derives a model and builds its programs: the one call
+/// every front end makes.
 pub fn generate(model_path: &str, bytes: &[u8]) -> Result<Generated, Error> {
     let mut timings = Vec::new();
     let mut clock = Instant::now();
@@ -78,16 +104,16 @@ pub fn generate(model_path: &str, bytes: &[u8]) -> Result<Generated, Error> {
     lap("parse", &mut timings);
     let dynamics = derive(model)?;
     lap("derive", &mut timings);
+    let programs = crate::program::build(&dynamics);
+    lap("program", &mut timings);
     let provenance = Provenance {
         model_path: model_path.to_string(),
         hash: model_hash(bytes),
     };
-    let markdown = crate::emit_md::render(&dynamics, &provenance.markdown());
-    lap("emit", &mut timings);
     Ok(Generated {
         dynamics,
+        programs,
         provenance,
-        markdown,
         timings,
     })
 }

@@ -9,13 +9,17 @@
 
 pub mod appendix;
 pub mod diag;
+pub mod emit;
+pub mod emit_c;
 pub mod emit_md;
+pub mod emit_rust;
 pub mod generate;
 pub mod lagrange;
 pub mod latex;
 pub mod model;
 pub mod normal;
 pub mod parse;
+pub mod program;
 pub mod project;
 pub mod rational;
 pub mod symbols;

@@ -96,7 +96,7 @@ impl Rational {
     }
 
     /// `|self|`.
-    pub fn abs(self) -> Result<Rational, Overflow> {
+    pub fn checked_abs(self) -> Result<Rational, Overflow> {
         if self.num < 0 {
             self.checked_neg()
         } else {

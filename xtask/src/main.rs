@@ -42,36 +42,36 @@ fn root() -> PathBuf {
 fn regenerate(check: bool) -> ExitCode {
     let root = root();
     let start = Instant::now();
-    let models = match project::render_all(&root) {
-        Ok(m) => m,
+    let rendered = match project::render_all(&root) {
+        Ok(r) => r,
         Err(e) => {
             eprint!("{e}");
             return ExitCode::from(1);
         }
     };
     let mut stale = Vec::new();
-    for m in &models {
+    for m in &rendered.models {
         let stages: Vec<String> = m
             .timings
             .iter()
             .map(|(name, t)| format!("{name} {:.2} ms", t.as_secs_f64() * 1e3))
             .collect();
         println!("{}: {}", m.model_path, stages.join(", "));
-        for Output { path, contents } in &m.outputs {
-            let file = root.join(path);
-            if check {
-                if std::fs::read(&file).ok().as_deref() != Some(contents.as_bytes()) {
-                    stale.push(path.clone());
-                }
-                continue;
+    }
+    for Output { path, contents } in rendered.outputs() {
+        let file = root.join(path);
+        if check {
+            if std::fs::read(&file).ok().as_deref() != Some(contents.as_bytes()) {
+                stale.push(path.clone());
             }
-            match project::write_if_changed(&file, contents) {
-                Ok(true) => println!("  wrote {path}"),
-                Ok(false) => println!("  unchanged {path}"),
-                Err(e) => {
-                    eprintln!("error: cannot write `{path}`: {e}");
-                    return ExitCode::from(2);
-                }
+            continue;
+        }
+        match project::write_if_changed(&file, contents) {
+            Ok(true) => println!("  wrote {path}"),
+            Ok(false) => println!("  unchanged {path}"),
+            Err(e) => {
+                eprintln!("error: cannot write `{path}`: {e}");
+                return ExitCode::from(2);
             }
         }
     }
@@ -85,7 +85,7 @@ fn regenerate(check: bool) -> ExitCode {
     }
     println!(
         "{} model(s) in {:.1} ms{}",
-        models.len(),
+        rendered.models.len(),
         start.elapsed().as_secs_f64() * 1e3,
         if check { ", generated/ is fresh" } else { "" }
     );

@@ -1,0 +1,148 @@
+//! What every code emitter shares: the list of emitted functions with their
+//! arguments in the contract's order, and how the header comments describe them.
+
+use crate::lagrange::Dynamics;
+use crate::program::{Arg, Node, Program, Programs};
+
+/// One emitted hot function.
+pub struct Function<'a> {
+    /// Its name without the model prefix (`mass_matrix`).
+    pub name: &'static str,
+    /// Input arrays after `k`, in the C contract's order.
+    pub inputs: &'static [Arg],
+    /// The program (its outputs come after the inputs).
+    pub program: &'a Program,
+    /// A one-line description.
+    pub doc: &'static str,
+}
+
+/// The hot functions in the order of the contract.
+pub fn functions(p: &Programs) -> [Function<'_>; 5] {
+    use Arg::*;
+    [
+        Function {
+            name: "mass_matrix",
+            inputs: &[Q, R],
+            program: &p.mass_matrix,
+            doc: "M(q, r), row-major",
+        },
+        Function {
+            name: "coriolis",
+            inputs: &[Q, Qd, R, Rd],
+            program: &p.coriolis,
+            doc: "C(q, qd, r, rd) = H(q, r) w^2",
+        },
+        Function {
+            name: "gravity",
+            inputs: &[Q, R],
+            program: &p.gravity,
+            doc: "G(q, r), row-major, joints x inputs",
+        },
+        Function {
+            name: "dynamics",
+            inputs: &[Q, Qd, R, Rd],
+            program: &p.dynamics,
+            doc: "M, C and G at once, sharing the trigonometry",
+        },
+        Function {
+            name: "inverse_dynamics",
+            inputs: &[Q, Qd, Qdd, R, Rd, A],
+            program: &p.inverse_dynamics,
+            doc: "tau = M qdd + C + G a",
+        },
+    ]
+}
+
+/// The argument name of an input array.
+pub fn arg_name(a: Arg) -> &'static str {
+    match a {
+        Arg::Param => "p",
+        Arg::Coeff => "k",
+        Arg::Q => "q",
+        Arg::Qd => "qd",
+        Arg::Qdd => "qdd",
+        Arg::R => "r",
+        Arg::Rd => "rd",
+        Arg::A => "a",
+    }
+}
+
+/// The length of an input array.
+pub fn arg_len(d: &Dynamics, a: Arg) -> usize {
+    let m = &d.model;
+    match a {
+        Arg::Param => m.parameters.len(),
+        Arg::Coeff => 0,
+        Arg::Q | Arg::Qd | Arg::Qdd => m.generalized.len(),
+        Arg::R | Arg::Rd => m.prescribed.len(),
+        Arg::A => m.inputs.len(),
+    }
+}
+
+/// Whether a program reads an input array.
+pub fn uses(program: &Program, a: Arg) -> bool {
+    program
+        .nodes()
+        .iter()
+        .zip(program.live())
+        .any(|(n, live)| live && matches!(n, Node::Input(x, _) if *x == a))
+}
+
+/// The header lines on conventions and operation counts shared by the C and Rust outputs.
+pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
+    let m = &d.model;
+    let s = &m.symbols;
+    let names = |ids: &[crate::SymId]| {
+        ids.iter()
+            .map(|&i| s.name(i))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut out = vec![
+        m.title.clone(),
+        String::new(),
+        "tau = M(q, r) qdd + C(q, qd, r, rd) + G(q, r) a".to_string(),
+        String::new(),
+        format!("q = ({}): generalized coordinates; tau has one entry per q", names(&m.generalized)),
+        format!("r = ({}): prescribed coordinates (value rd and acceleration are inputs)", names(&m.prescribed)),
+        format!("a = ({}): inputs of the G a term", names(&m.inputs)),
+        format!("params = ({})", m.parameters.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(", ")),
+        "M is row-major NQ x NQ; G is row-major NQ x NA (joints x inputs, so tau = M qdd + C + G a).".to_string(),
+        format!("C = H(q, r) w^2 with w = ({}), squared entry by entry.", m.velocity_basis.iter().map(|w| plain(d, w)).collect::<Vec<_>>().join(", ")),
+        "k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.".to_string(),
+    ];
+    if let Some(notes) = &m.notes {
+        out.push(String::new());
+        out.extend(notes.trim().lines().map(str::to_string));
+    }
+    out.push(String::new());
+    out.push("Floating-point operations per call:".to_string());
+    out.push(format!("  {:<18} {}", "coeffs", p.coeffs.count()));
+    for f in functions(p) {
+        out.push(format!("  {:<18} {}", f.name, f.program.count()));
+    }
+    out
+}
+
+/// A velocity basis entry in model-file syntax (`th0_dot + th1_dot`).
+fn plain(d: &Dynamics, w: &crate::Poly) -> String {
+    let s = &d.model.symbols;
+    let mut out = String::new();
+    for (i, (k, c)) in w.terms().enumerate() {
+        let name = s.name(k.mono.0[0].0);
+        let mag = c.checked_abs().expect("small basis coefficients");
+        let term = if mag == crate::Rational::ONE {
+            name.to_string()
+        } else {
+            format!("{mag}*{name}")
+        };
+        out.push_str(match (i, c.is_negative()) {
+            (0, false) => "",
+            (0, true) => "-",
+            (_, false) => " + ",
+            (_, true) => " - ",
+        });
+        out.push_str(&term);
+    }
+    out
+}
