@@ -20,6 +20,7 @@ pub mod model;
 pub mod normal;
 pub mod parse;
 pub mod program;
+#[cfg(feature = "render")]
 pub mod project;
 pub mod rational;
 pub mod symbols;

@@ -15,6 +15,9 @@
 //! torque joint j applies on link j (counter-clockwise positive), i.e. the
 //! generalized force conjugate to th_j.
 
+// Each test binary that includes this module uses a different part of it.
+#![allow(dead_code)]
+
 use nalgebra::Vector2;
 
 /// One rigid link of the chain.
