@@ -1,0 +1,151 @@
+//! The emitted Rust and C, read as code: no branches, loops or divisions in the
+//! hot functions, operation counts within the targets, parameter values only in
+//! the default parameters, and snapshots so every change in emitted code is reviewed.
+
+use lagrangen::program::OpCount;
+use proc_macro2::{TokenStream, TokenTree};
+
+const MODEL: &str = "model/wheeled_biped.toml";
+
+fn model_text() -> String {
+    std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(MODEL)).unwrap()
+}
+
+fn generate(text: &str) -> lagrangen::Generated {
+    lagrangen::generate(MODEL, text.as_bytes()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Every identifier and punctuation character in a token stream, recursing into groups.
+fn walk(tokens: TokenStream, out: &mut Vec<String>) {
+    for t in tokens {
+        match t {
+            TokenTree::Group(g) => walk(g.stream(), out),
+            TokenTree::Ident(i) => out.push(i.to_string()),
+            TokenTree::Punct(p) => out.push(p.as_char().to_string()),
+            TokenTree::Literal(_) => {}
+        }
+    }
+}
+
+/// The bodies of the emitted functions: `(name, tokens)`.
+fn rust_functions(tokens: TokenStream) -> Vec<(String, TokenStream)> {
+    let mut out = Vec::new();
+    let mut name = None;
+    for t in tokens {
+        match t {
+            TokenTree::Ident(i) if name == Some(String::new()) => name = Some(i.to_string()),
+            TokenTree::Ident(i) if i == "fn" => name = Some(String::new()),
+            TokenTree::Group(g) if g.delimiter() == proc_macro2::Delimiter::Brace && name.is_some() => {
+                out.push((name.take().unwrap(), g.stream()));
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+#[test]
+fn rust_has_no_branch_loop_or_division() {
+    let functions = rust_functions(generate(&model_text()).rust_tokens());
+    let names: Vec<&str> = functions.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["coeffs", "mass_matrix", "coriolis", "gravity", "dynamics", "inverse_dynamics"]);
+    for (name, body) in functions {
+        let mut tokens = Vec::new();
+        walk(body, &mut tokens);
+        assert!(tokens.len() > 20, "`{name}` has a body");
+        for bad in ["if", "match", "while", "for", "loop", "/"] {
+            assert!(!tokens.iter().any(|t| t == bad), "`{name}` contains `{bad}`");
+        }
+    }
+}
+
+/// The C functions' bodies with comments removed: `(name, body)`.
+fn c_functions(header: &str) -> Vec<(String, String)> {
+    let mut text = String::new();
+    let mut rest = header;
+    while let Some(start) = rest.find("/*") {
+        text.push_str(&rest[..start]);
+        rest = &rest[start + 2 + rest[start + 2..].find("*/").expect("closed comment") + 2..];
+    }
+    text.push_str(rest);
+    let mut out = Vec::new();
+    for chunk in text.split("static inline ").skip(1) {
+        let name = chunk.split('(').next().unwrap().split_whitespace().last().unwrap().to_string();
+        let body = &chunk[chunk.find('{').unwrap()..];
+        out.push((name, body.to_string()));
+    }
+    out
+}
+
+#[test]
+fn c_has_no_branch_loop_or_division() {
+    let functions = c_functions(&generate(&model_text()).c_header(false));
+    assert_eq!(functions.len(), 14, "params, coeffs and five hot functions, in double and float");
+    for (name, body) in &functions {
+        let words: Vec<&str> = body.split(|c: char| !(c.is_alphanumeric() || c == '_')).collect();
+        for bad in ["if", "else", "switch", "case", "for", "while", "do", "goto"] {
+            assert!(!words.contains(&bad), "`{name}` contains `{bad}`");
+        }
+        assert!(!body.contains('?'), "`{name}` contains a conditional expression");
+        assert!(!body.contains('/'), "`{name}` divides");
+    }
+}
+
+/// The targets of the emitting issue: fewer than 100 additions and
+/// multiplications, and at most three sine/cosine pairs, per combined function.
+#[test]
+fn operation_counts_are_within_the_targets() {
+    let g = generate(&model_text());
+    let within = |name: &str, c: OpCount| {
+        assert!(c.arithmetic() < 100, "{name}: {c}");
+        assert!(c.sin <= 3 && c.cos <= 3, "{name}: {c}");
+    };
+    within("dynamics", g.programs.dynamics.count());
+    within("inverse_dynamics", g.programs.inverse_dynamics.count());
+    // The header states the counts it was generated with.
+    let header = g.c_header(false);
+    assert!(header.contains(&format!("inverse_dynamics   {}", g.programs.inverse_dynamics.count())), "{header}");
+}
+
+/// Changing a parameter's value changes its default value and the model hash,
+/// and nothing else in either output.
+#[test]
+fn a_parameter_value_only_changes_the_defaults() {
+    let text = model_text();
+    let edited = text.replacen("value = 3.2,", "value = 3.45,", 1);
+    assert_ne!(text, edited, "the biped's m3 is 3.2");
+    let (before, after) = (generate(&text), generate(&edited));
+    let changed = |a: &str, b: &str| -> Vec<String> {
+        assert_eq!(a.lines().count(), b.lines().count());
+        a.lines().zip(b.lines()).filter(|(x, y)| x != y).map(|(_, y)| y.trim().to_string()).collect()
+    };
+    let hash = |g: &lagrangen::Generated| format!("{:016x}", g.provenance.hash);
+    let h = hash(&after);
+    let c = changed(&before.c_header(false), &after.c_header(false));
+    assert_eq!(c.len(), 3, "{c:#?}");
+    assert!(c[0].contains(&h));
+    assert_eq!(c[1..], ["p.m3 = 3.45;", "p.m3 = 3.45f;"]);
+    let r = changed(&before.rust_module(), &after.rust_module());
+    assert_eq!(r.len(), 2, "{r:#?}");
+    assert!(r[0].contains(&h));
+    assert_eq!(r[1], "m3: 3.45f64,");
+}
+
+#[test]
+fn c_header_snapshot() {
+    insta::assert_snapshot!("wheeled_biped_h", generate(&model_text()).c_header(false));
+}
+
+#[test]
+fn rust_module_snapshot() {
+    insta::assert_snapshot!("wheeled_biped_rs", generate(&model_text()).rust_module());
+}
+
+/// Emission is deterministic: two runs give the same bytes.
+#[test]
+fn output_is_deterministic() {
+    let (a, b) = (generate(&model_text()), generate(&model_text()));
+    assert_eq!(a.c_header(false), b.c_header(false));
+    assert_eq!(a.rust_module(), b.rust_module());
+    assert_eq!(a.markdown(), b.markdown());
+}
