@@ -35,7 +35,9 @@ fn rust_functions(tokens: TokenStream) -> Vec<(String, TokenStream)> {
         match t {
             TokenTree::Ident(i) if name == Some(String::new()) => name = Some(i.to_string()),
             TokenTree::Ident(i) if i == "fn" => name = Some(String::new()),
-            TokenTree::Group(g) if g.delimiter() == proc_macro2::Delimiter::Brace && name.is_some() => {
+            TokenTree::Group(g)
+                if g.delimiter() == proc_macro2::Delimiter::Brace && name.is_some() =>
+            {
                 out.push((name.take().unwrap(), g.stream()));
             }
             _ => {}
@@ -48,13 +50,26 @@ fn rust_functions(tokens: TokenStream) -> Vec<(String, TokenStream)> {
 fn rust_has_no_branch_loop_or_division() {
     let functions = rust_functions(generate(&model_text()).rust_tokens());
     let names: Vec<&str> = functions.iter().map(|(n, _)| n.as_str()).collect();
-    assert_eq!(names, ["coeffs", "mass_matrix", "coriolis", "gravity", "dynamics", "inverse_dynamics"]);
+    assert_eq!(
+        names,
+        [
+            "coeffs",
+            "mass_matrix",
+            "coriolis",
+            "gravity",
+            "dynamics",
+            "inverse_dynamics"
+        ]
+    );
     for (name, body) in functions {
         let mut tokens = Vec::new();
         walk(body, &mut tokens);
         assert!(tokens.len() > 20, "`{name}` has a body");
         for bad in ["if", "match", "while", "for", "loop", "/"] {
-            assert!(!tokens.iter().any(|t| t == bad), "`{name}` contains `{bad}`");
+            assert!(
+                !tokens.iter().any(|t| t == bad),
+                "`{name}` contains `{bad}`"
+            );
         }
     }
 }
@@ -70,7 +85,14 @@ fn c_functions(header: &str) -> Vec<(String, String)> {
     text.push_str(rest);
     let mut out = Vec::new();
     for chunk in text.split("static inline ").skip(1) {
-        let name = chunk.split('(').next().unwrap().split_whitespace().last().unwrap().to_string();
+        let name = chunk
+            .split('(')
+            .next()
+            .unwrap()
+            .split_whitespace()
+            .last()
+            .unwrap()
+            .to_string();
         let body = &chunk[chunk.find('{').unwrap()..];
         out.push((name, body.to_string()));
     }
@@ -80,13 +102,22 @@ fn c_functions(header: &str) -> Vec<(String, String)> {
 #[test]
 fn c_has_no_branch_loop_or_division() {
     let functions = c_functions(&generate(&model_text()).c_header(false));
-    assert_eq!(functions.len(), 14, "params, coeffs and five hot functions, in double and float");
+    assert_eq!(
+        functions.len(),
+        14,
+        "params, coeffs and five hot functions, in double and float"
+    );
     for (name, body) in &functions {
-        let words: Vec<&str> = body.split(|c: char| !(c.is_alphanumeric() || c == '_')).collect();
+        let words: Vec<&str> = body
+            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .collect();
         for bad in ["if", "else", "switch", "case", "for", "while", "do", "goto"] {
             assert!(!words.contains(&bad), "`{name}` contains `{bad}`");
         }
-        assert!(!body.contains('?'), "`{name}` contains a conditional expression");
+        assert!(
+            !body.contains('?'),
+            "`{name}` contains a conditional expression"
+        );
         assert!(!body.contains('/'), "`{name}` divides");
     }
 }
@@ -104,7 +135,13 @@ fn operation_counts_are_within_the_targets() {
     within("inverse_dynamics", g.programs.inverse_dynamics.count());
     // The header states the counts it was generated with.
     let header = g.c_header(false);
-    assert!(header.contains(&format!("inverse_dynamics   {}", g.programs.inverse_dynamics.count())), "{header}");
+    assert!(
+        header.contains(&format!(
+            "inverse_dynamics   {}",
+            g.programs.inverse_dynamics.count()
+        )),
+        "{header}"
+    );
 }
 
 /// Changing a parameter's value changes its default value and the model hash,
@@ -117,7 +154,11 @@ fn a_parameter_value_only_changes_the_defaults() {
     let (before, after) = (generate(&text), generate(&edited));
     let changed = |a: &str, b: &str| -> Vec<String> {
         assert_eq!(a.lines().count(), b.lines().count());
-        a.lines().zip(b.lines()).filter(|(x, y)| x != y).map(|(_, y)| y.trim().to_string()).collect()
+        a.lines()
+            .zip(b.lines())
+            .filter(|(x, y)| x != y)
+            .map(|(_, y)| y.trim().to_string())
+            .collect()
     };
     let hash = |g: &lagrangen::Generated| format!("{:016x}", g.provenance.hash);
     let h = hash(&after);

@@ -7,8 +7,10 @@ use std::ops::Range;
 /// What kind of mistake a diagnostic reports; tests and front ends match on it.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum ErrorKind {
-    /// The file could not be read (missing, a folder, not UTF-8, too large).
+    /// The file could not be read (missing, a folder).
     Io,
+    /// The file is not UTF-8 text.
+    Encoding,
     /// The file is not valid TOML.
     Toml,
     /// A field is unknown, missing or of the wrong type.

@@ -18,6 +18,7 @@ pub mod lagrange;
 pub mod latex;
 pub mod model;
 pub mod normal;
+pub mod output;
 pub mod parse;
 pub mod program;
 #[cfg(feature = "render")]

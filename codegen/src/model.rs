@@ -195,6 +195,23 @@ impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
 
 // ---- Loading and validation ----
 
+/// Reads a model file's bytes, at most [`MAX_FILE_BYTES`] + 1 of them, so that an
+/// absurdly large file is rejected by [`load`] without being read whole.
+pub fn read_file(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)?;
+    if file.metadata()?.is_dir() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "it is a folder, not a model file",
+        ));
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)?;
+    Ok(bytes)
+}
+
 /// Reads a model from the bytes of a file; `path` is only used in diagnostics.
 pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
     let whole = |kind, msg: String| Error::from(Diagnostic::new(kind, format!("{path}: {msg}")));

@@ -132,7 +132,7 @@ pub fn render_model(root: &Path, rel: &str) -> Result<ModelOutputs, Error> {
             format!("cannot read `{what}`: {e}"),
         ))
     };
-    let bytes = std::fs::read(root.join(rel)).map_err(|e| io(rel, e))?;
+    let bytes = crate::model::read_file(&root.join(rel)).map_err(|e| io(rel, e))?;
     let generated = generate(rel, &bytes)?;
     let mut timings = generated.timings.clone();
     let start = Instant::now();
@@ -179,25 +179,4 @@ pub fn render_model(root: &Path, rel: &str) -> Result<ModelOutputs, Error> {
         outputs,
         timings,
     })
-}
-
-/// Writes `contents` to `path` through a temporary file in the same folder and a
-/// rename, so a reader never sees a half-written file; does nothing when the file
-/// already has exactly these contents. Returns whether it wrote.
-pub fn write_if_changed(path: &Path, contents: &str) -> std::io::Result<bool> {
-    if std::fs::read(path).is_ok_and(|old| old == contents.as_bytes()) {
-        return Ok(false);
-    }
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    std::fs::write(&tmp, contents)?;
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })?;
-    Ok(true)
 }

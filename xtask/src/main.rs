@@ -58,19 +58,34 @@ fn regenerate(check: bool) -> ExitCode {
             .collect();
         println!("{}: {}", m.model_path, stages.join(", "));
     }
+    let mut files = Vec::new();
     for Output { path, contents } in rendered.outputs() {
         let file = root.join(path);
         if check {
             if std::fs::read(&file).ok().as_deref() != Some(contents.as_bytes()) {
                 stale.push(path.clone());
             }
-            continue;
+        } else {
+            files.push((file, contents.clone()));
         }
-        match project::write_if_changed(&file, contents) {
-            Ok(true) => println!("  wrote {path}"),
-            Ok(false) => println!("  unchanged {path}"),
+    }
+    if !check {
+        match lagrangen::output::write_all(&files) {
+            Ok(written) => {
+                for (file, _) in &files {
+                    let rel = file.strip_prefix(&root).unwrap_or(file).display();
+                    println!(
+                        "  {} {rel}",
+                        if written.contains(file) {
+                            "wrote"
+                        } else {
+                            "unchanged"
+                        }
+                    );
+                }
+            }
             Err(e) => {
-                eprintln!("error: cannot write `{path}`: {e}");
+                eprintln!("error: {e}; generated/ was left as it was");
                 return ExitCode::from(2);
             }
         }

@@ -1,0 +1,176 @@
+//! `lagrangen`: derive a planar robot's equations of motion from a model file and
+//! write them as a C header, a Rust module and Markdown. A thin layer over
+//! [`lagrangen::generate`], the same call `cargo xtask regenerate` makes.
+
+use clap::{Parser, Subcommand};
+use lagrangen::Generated;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Exit code for a model with mistakes (the diagnostics are printed).
+const MODEL_ERROR: u8 = 1;
+/// Exit code for usage and I/O errors.
+const IO_ERROR: u8 = 2;
+
+#[derive(Parser)]
+#[command(
+    name = "lagrangen",
+    version,
+    about = "Equations of motion of planar robots, from the Lagrangian to branch-free C and Rust",
+    after_help = "Exit codes: 0 success, 1 the model is wrong (diagnostics printed), 2 usage or I/O error."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Derive a model and write the chosen outputs (all or none: on any error no file changes).
+    #[command(
+        after_help = "Example:\n  lagrangen generate model/wheeled_biped.toml --c out/wheeled_biped.h --rust out/wheeled_biped.rs --markdown out/wheeled_biped.md"
+    )]
+    Generate {
+        /// The model file (TOML).
+        model: PathBuf,
+        /// Write the Rust module here.
+        #[arg(long, value_name = "OUT.rs")]
+        rust: Option<PathBuf>,
+        /// Write the C header here.
+        #[arg(long, value_name = "OUT.h")]
+        c: Option<PathBuf>,
+        /// Write the derived equations as Markdown with LaTeX here.
+        #[arg(long, value_name = "OUT.md")]
+        markdown: Option<PathBuf>,
+        /// Emit only the single-precision (`_f32`) set in the C header.
+        #[arg(long)]
+        f32_only: bool,
+    },
+    /// Parse and derive a model, report the sizes of M, C and G, the operation counts and the
+    /// time of each stage; write nothing.
+    #[command(after_help = "Example:\n  lagrangen check model/wheeled_biped.toml")]
+    Check {
+        /// The model file (TOML).
+        model: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Check { model } => check(&model),
+        Command::Generate {
+            model,
+            rust,
+            c,
+            markdown,
+            f32_only,
+        } => generate(&model, rust, c, markdown, f32_only),
+    }
+}
+
+/// Reads and derives a model, printing diagnostics on failure.
+fn load(model: &Path) -> Result<Generated, ExitCode> {
+    let shown = model.display().to_string();
+    let bytes = lagrangen::model::read_file(model).map_err(|e| {
+        eprintln!("error: cannot read `{shown}`: {e}");
+        ExitCode::from(IO_ERROR)
+    })?;
+    lagrangen::generate(&shown, &bytes).map_err(|e| {
+        eprint!("{e}");
+        ExitCode::from(MODEL_ERROR)
+    })
+}
+
+fn check(model: &Path) -> ExitCode {
+    let start = Instant::now();
+    let g = match load(model) {
+        Ok(g) => g,
+        Err(code) => return code,
+    };
+    let d = &g.dynamics;
+    let m = &d.model;
+    let (nq, na, nw) = (m.generalized.len(), m.inputs.len(), m.velocity_basis.len());
+    println!("{}: model `{}`, {}", model.display(), m.name, m.title);
+    println!(
+        "  {nq} generalized and {} prescribed coordinates, {na} inputs, {} parameters, {} bodies, {} lumped coefficients",
+        m.prescribed.len(),
+        m.parameters.len(),
+        m.bodies.len(),
+        g.programs.coefficients.len()
+    );
+    println!("  M {nq}×{nq}, C {nq} (= H·w², H {nq}×{nw}), G {nq}×{na} (joints × inputs)");
+    println!("  operations per call:");
+    println!("    {:<18} {}", "coeffs", g.programs.coeffs.count());
+    for f in lagrangen::emit::functions(&g.programs) {
+        println!("    {:<18} {}", f.name, f.program.count());
+    }
+    let stages: Vec<String> = g
+        .timings
+        .iter()
+        .map(|(n, t)| format!("{n} {:.2} ms", t.as_secs_f64() * 1e3))
+        .collect();
+    println!(
+        "  stages: {}; total {:.2} ms",
+        stages.join(", "),
+        start.elapsed().as_secs_f64() * 1e3
+    );
+    ExitCode::SUCCESS
+}
+
+fn generate(
+    model: &Path,
+    rust: Option<PathBuf>,
+    c: Option<PathBuf>,
+    markdown: Option<PathBuf>,
+    f32_only: bool,
+) -> ExitCode {
+    if rust.is_none() && c.is_none() && markdown.is_none() {
+        eprintln!(
+            "error: nothing to write: pass --rust OUT.rs, --c OUT.h and/or --markdown OUT.md"
+        );
+        return ExitCode::from(IO_ERROR);
+    }
+    let start = Instant::now();
+    let g = match load(model) {
+        Ok(g) => g,
+        Err(code) => return code,
+    };
+    // Render everything before writing anything.
+    let mut files = Vec::new();
+    if let Some(p) = rust {
+        files.push((p, g.rust_module()));
+    }
+    if let Some(p) = c {
+        files.push((p, g.c_header(f32_only)));
+    }
+    if let Some(p) = markdown {
+        files.push((p, g.markdown()));
+    }
+    match lagrangen::output::write_all(&files) {
+        Ok(written) => {
+            for (p, _) in &files {
+                println!(
+                    "{} {}",
+                    if written.contains(p) {
+                        "wrote"
+                    } else {
+                        "unchanged"
+                    },
+                    p.display()
+                );
+            }
+            eprintln!(
+                "{}: done in {:.2} ms",
+                model.display(),
+                start.elapsed().as_secs_f64() * 1e3
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}; no output file was changed");
+            ExitCode::from(IO_ERROR)
+        }
+    }
+}

@@ -1,0 +1,103 @@
+//! Writing outputs safely: every file goes to a temporary file in its own folder
+//! first and is renamed into place only after all of them were written, so a
+//! failure never leaves a half-written file or a mix of old and new outputs.
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// Writes every `(path, contents)` or none: on an error before the renames, the
+/// temporary files are removed and every existing file is left as it was.
+/// Files whose contents are already exactly right are not touched. Returns the
+/// paths that were written.
+pub fn write_all(files: &[(PathBuf, String)]) -> io::Result<Vec<PathBuf>> {
+    let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
+    let cleanup = |staged: &[(PathBuf, PathBuf)]| {
+        for (tmp, _) in staged {
+            let _ = std::fs::remove_file(tmp);
+        }
+    };
+    for (path, contents) in files {
+        if std::fs::read(path).is_ok_and(|old| old == contents.as_bytes()) {
+            continue;
+        }
+        match stage(path, contents) {
+            Ok(tmp) => staged.push((tmp, path.clone())),
+            Err(e) => {
+                cleanup(&staged);
+                return Err(io::Error::new(
+                    e.kind(),
+                    format!("cannot write `{}`: {e}", path.display()),
+                ));
+            }
+        }
+    }
+    let mut written = Vec::new();
+    for (i, (tmp, path)) in staged.iter().enumerate() {
+        if let Err(e) = std::fs::rename(tmp, path) {
+            cleanup(&staged[i..]);
+            return Err(io::Error::new(
+                e.kind(),
+                format!("cannot replace `{}`: {e}", path.display()),
+            ));
+        }
+        written.push(path.clone());
+    }
+    Ok(written)
+}
+
+/// Writes `contents` to a temporary file beside `path` (same folder, so the
+/// rename is atomic) and returns the temporary path.
+fn stage(path: &Path, contents: &str) -> io::Result<PathBuf> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if path.is_dir() {
+        return Err(io::Error::new(
+            io::ErrorKind::IsADirectory,
+            "it is a folder",
+        ));
+    }
+    std::fs::create_dir_all(&dir)?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.lagrangen-{}.tmp", std::process::id()));
+    std::fs::write(&tmp, contents).inspect_err(|_| {
+        let _ = std::fs::remove_file(&tmp);
+    })?;
+    Ok(tmp)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writes_all_or_nothing() {
+        let dir = std::env::temp_dir().join(format!("lagrangen-output-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b) = (dir.join("a.txt"), dir.join("b.txt"));
+        std::fs::write(&a, "old a").unwrap();
+        // The second target is a folder: nothing may change, no temporary file may remain.
+        std::fs::create_dir_all(&b).unwrap();
+        let err =
+            write_all(&[(a.clone(), "new a".into()), (b.clone(), "new b".into())]).unwrap_err();
+        assert!(err.to_string().contains("b.txt"), "{err}");
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "old a");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
+        std::fs::remove_dir(&b).unwrap();
+        let written =
+            write_all(&[(a.clone(), "new a".into()), (b.clone(), "new b".into())]).unwrap();
+        assert_eq!(written.len(), 2);
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "new b");
+        assert!(
+            write_all(&[(a.clone(), "new a".into())])
+                .unwrap()
+                .is_empty(),
+            "unchanged files are not rewritten"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
