@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 pub mod appendix;
+pub mod catalog;
 pub mod diag;
 pub mod emit;
 pub mod emit_c;

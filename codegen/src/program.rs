@@ -197,6 +197,27 @@ impl Program {
         c
     }
 
+    /// Runs the program in `f64`: `input(arg, i)` gives argument elements; the
+    /// result has one vector per output, row-major. For tests and tools that check
+    /// the straight-line code without compiling it.
+    pub fn eval(&self, input: impl Fn(Arg, usize) -> f64) -> Vec<Vec<f64>> {
+        let mut v = vec![0.0; self.nodes.len()];
+        for (i, node) in self.nodes.iter().enumerate() {
+            let x = |id: Id| v[id.0 as usize];
+            v[i] = match *node {
+                Node::Input(a, j) => input(a, j as usize),
+                Node::Const(n, d) => n as f64 / d as f64,
+                Node::Add(a, b) => x(a) + x(b),
+                Node::Sub(a, b) => x(a) - x(b),
+                Node::Mul(a, b) => x(a) * x(b),
+                Node::Neg(a) => -x(a),
+                Node::Sin(a) => x(a).sin(),
+                Node::Cos(a) => x(a).cos(),
+            };
+        }
+        self.outputs.iter().map(|o| o.values.iter().map(|id| v[id.0 as usize]).collect()).collect()
+    }
+
     // ---- Signed arithmetic that folds signs into Sub ----
 
     fn materialize(&mut self, s: Signed) -> Id {

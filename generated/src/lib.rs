@@ -7,4 +7,13 @@
 #![no_std]
 
 #[rustfmt::skip]
+pub mod cart_pole;
+
+#[rustfmt::skip]
+pub mod planar_chain_3;
+
+#[rustfmt::skip]
 pub mod wheeled_biped;
+
+#[rustfmt::skip]
+pub mod wheeled_biped_bodies;

@@ -6,10 +6,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-const USAGE: &str = "usage: cargo xtask regenerate [--check]
+const USAGE: &str = "usage: cargo xtask <task>
 
   regenerate          render every model in model/ into generated/
-  regenerate --check  write nothing; fail if generated/ is not what the models give";
+  regenerate --check  write nothing; fail if generated/ is not what the models give
+  chain N             print the model file of a planar N-link chain (N = 1 … 30)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -21,6 +22,16 @@ fn main() -> ExitCode {
     {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
+        ["chain", n] => match n.parse().ok().and_then(lagrangen::catalog::planar_chain) {
+            Some(text) => {
+                print!("{text}");
+                ExitCode::SUCCESS
+            }
+            None => {
+                eprintln!("error: `{n}` is not a chain length from 1 to {}", lagrangen::catalog::MAX_CHAIN_LINKS);
+                ExitCode::from(2)
+            }
+        },
         ["-h" | "--help" | "help"] => {
             println!("{USAGE}");
             ExitCode::SUCCESS
