@@ -22,7 +22,10 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 
 #[test]
 fn explicit_bodies_give_exactly_the_chain_normal_form() {
-    let (chain, bodies) = (model("model/wheeled_biped.toml").dynamics, model("model/wheeled_biped_bodies.toml").dynamics);
+    let (chain, bodies) = (
+        model("model/wheeled_biped.toml").dynamics,
+        model("model/wheeled_biped_bodies.toml").dynamics,
+    );
     assert_eq!(chain.kinetic, bodies.kinetic);
     assert_eq!(chain.potential, bodies.potential);
     assert_eq!(chain.tau, bodies.tau);
@@ -42,19 +45,32 @@ fn cart_pole_matches_its_closed_form() {
     use lagrangen_generated::cart_pole as cp;
     let mut rng = SplitMix64::new(11);
     for _ in 0..100 {
-        let p = cp::Params { mc: rng.uniform(0.1, 5.0), mp: rng.uniform(0.1, 5.0), Ip: rng.uniform(0.001, 0.5), lc: rng.uniform(0.05, 1.0) };
+        let p = cp::Params {
+            mc: rng.uniform(0.1, 5.0),
+            mp: rng.uniform(0.1, 5.0),
+            Ip: rng.uniform(0.001, 0.5),
+            lc: rng.uniform(0.05, 1.0),
+        };
         let k = cp::coeffs(&p);
         let mut v = |n: f64| Vector2::new(rng.uniform(-n, n), rng.uniform(-n, n));
         let (q, qd, qdd, a) = (v(3.2), v(6.0), v(20.0), v(15.0));
         let (none, th, thd) = (SVector::<f64, 0>::zeros(), q[1], qd[1]);
         let (s, c) = th.sin_cos();
         let want = Vector2::new(
-            (p.mc + p.mp) * qdd[0] - p.mp * p.lc * c * qdd[1] + p.mp * p.lc * s * thd * thd + (p.mc + p.mp) * a[0],
-            -p.mp * p.lc * c * qdd[0] + (p.Ip + p.mp * p.lc * p.lc) * qdd[1] - p.mp * p.lc * (a[0] * c + a[1] * s),
+            (p.mc + p.mp) * qdd[0] - p.mp * p.lc * c * qdd[1]
+                + p.mp * p.lc * s * thd * thd
+                + (p.mc + p.mp) * a[0],
+            -p.mp * p.lc * c * qdd[0] + (p.Ip + p.mp * p.lc * p.lc) * qdd[1]
+                - p.mp * p.lc * (a[0] * c + a[1] * s),
         );
         let tau = cp::inverse_dynamics(&k, &q, &qd, &qdd, &none, &none, &a);
         for i in 0..2 {
-            assert!(close(tau[i], want[i], 1e-12), "tau[{i}] = {} but the closed form gives {}", tau[i], want[i]);
+            assert!(
+                close(tau[i], want[i], 1e-12),
+                "tau[{i}] = {} but the closed form gives {}",
+                tau[i],
+                want[i]
+            );
         }
         let (m, cc, g) = cp::dynamics(&k, &q, &qd, &none, &none);
         assert!(close(m[(0, 1)], -p.mp * p.lc * c, 1e-12) && close(m[(0, 0)], p.mc + p.mp, 1e-12));
@@ -66,8 +82,14 @@ fn cart_pole_matches_its_closed_form() {
 /// The committed chain model is what `cargo xtask chain 3` writes.
 #[test]
 fn committed_chain_model_is_the_generators_output() {
-    let committed = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("model/planar_chain_3.toml")).unwrap();
-    assert!(committed == lagrangen::catalog::planar_chain(3).unwrap(), "run `cargo xtask chain 3 > model/planar_chain_3.toml`");
+    let committed = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("model/planar_chain_3.toml"),
+    )
+    .unwrap();
+    assert!(
+        committed == lagrangen::catalog::planar_chain(3).unwrap(),
+        "run `cargo xtask chain 3 > model/planar_chain_3.toml`"
+    );
 }
 
 /// Every chain length derives, builds its programs and emits; the straight-line
@@ -77,12 +99,21 @@ fn planar_chains_up_to_ten_links_match_newton_euler() {
     let mut rng = SplitMix64::new(2024);
     for n in 2..=10 {
         let text = lagrangen::catalog::planar_chain(n).unwrap();
-        let g = lagrangen::generate("planar_chain.toml", text.as_bytes()).unwrap_or_else(|e| panic!("N = {n}: {e}"));
-        assert!(g.c_header(false).contains(&format!("planar_chain_{n}_inverse_dynamics(")));
+        let g = lagrangen::generate("planar_chain.toml", text.as_bytes())
+            .unwrap_or_else(|e| panic!("N = {n}: {e}"));
+        assert!(
+            g.c_header(false)
+                .contains(&format!("planar_chain_{n}_inverse_dynamics("))
+        );
         assert!(g.rust_module().contains("pub fn inverse_dynamics"));
         for _ in 0..10 {
             let links: Vec<Link> = (0..n)
-                .map(|_| Link { mass: rng.uniform(0.1, 5.0), inertia: rng.uniform(0.001, 0.5), length: rng.uniform(0.05, 1.0), com: rng.uniform(0.01, 1.0) })
+                .map(|_| Link {
+                    mass: rng.uniform(0.1, 5.0),
+                    inertia: rng.uniform(0.001, 0.5),
+                    length: rng.uniform(0.05, 1.0),
+                    com: rng.uniform(0.01, 1.0),
+                })
                 .collect();
             // Parameters in the model's order: m, I, l (not for the last link), d per link.
             let mut params = Vec::new();
@@ -105,7 +136,14 @@ fn planar_chains_up_to_ten_links_match_newton_euler() {
                 Arg::A => a[i],
                 _ => unreachable!("a fixed-base chain has no prescribed coordinates"),
             };
-            let base = BaseMotion { th0: 0.0, th0_dot: 0.0, th0_ddot: 0.0, ax: a[0], ay: a[1] - 9.81, g: 9.81 };
+            let base = BaseMotion {
+                th0: 0.0,
+                th0_dot: 0.0,
+                th0_ddot: 0.0,
+                ax: a[0],
+                ay: a[1] - 9.81,
+                g: 9.81,
+            };
             let want = inverse_dynamics(&links, &base, &q, &qd, &qdd);
             let tau = &g.programs.inverse_dynamics.eval(input)[0];
             let mcg = g.programs.dynamics.eval(input);
@@ -113,8 +151,17 @@ fn planar_chains_up_to_ten_links_match_newton_euler() {
                 let assembled = (0..n).map(|j| mcg[0][i * n + j] * qdd[j]).sum::<f64>()
                     + mcg[1][i]
                     + (0..2).map(|j| mcg[2][i * 2 + j] * a[j]).sum::<f64>();
-                assert!(close(tau[i], want[i], 1e-11), "N = {n}, tau[{i}]: {} vs Newton–Euler {}", tau[i], want[i]);
-                assert!(close(assembled, want[i], 1e-11), "N = {n}, (M q̈ + C + G a)[{i}]: {assembled} vs {}", want[i]);
+                assert!(
+                    close(tau[i], want[i], 1e-11),
+                    "N = {n}, tau[{i}]: {} vs Newton–Euler {}",
+                    tau[i],
+                    want[i]
+                );
+                assert!(
+                    close(assembled, want[i], 1e-11),
+                    "N = {n}, (M q̈ + C + G a)[{i}]: {assembled} vs {}",
+                    want[i]
+                );
             }
         }
     }

@@ -18,27 +18,52 @@ pub fn planar_chain(n: usize) -> Option<String> {
     }
     let mut s = String::new();
     let w = &mut s;
-    writeln!(w, "# A planar {n}-link chain on a fixed base, written by `cargo xtask chain {n}`.").unwrap();
-    writeln!(w, "name = \"planar_chain_{n}\"\ntitle = \"Planar {n}-link chain on a fixed base\"").unwrap();
+    writeln!(
+        w,
+        "# A planar {n}-link chain on a fixed base, written by `cargo xtask chain {n}`."
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "name = \"planar_chain_{n}\"\ntitle = \"Planar {n}-link chain on a fixed base\""
+    )
+    .unwrap();
     writeln!(w, "notes = \"Angles from the upward vertical, counter-clockwise positive; link k's absolute angle is q1 + … + qk.\"").unwrap();
     let qs: Vec<String> = (1..=n).map(|k| format!("\"q{k}\"")).collect();
-    writeln!(w, "\n[coordinates]\ngeneralized = [{}]\n\n[parameters]", qs.join(", ")).unwrap();
+    writeln!(
+        w,
+        "\n[coordinates]\ngeneralized = [{}]\n\n[parameters]",
+        qs.join(", ")
+    )
+    .unwrap();
     for k in 1..=n {
         // Plausible, distinct values: links get shorter and lighter towards the tip.
         let (m, l) = (2.0 - 0.1 * k as f64, 0.5 - 0.02 * k as f64);
         let (m, l) = ((m * 100.0).round() / 100.0, (l * 100.0).round() / 100.0);
         let i = ((m * l * l / 12.0) * 1e5).round() / 1e5;
-        writeln!(w, "m{k} = {{ value = {m:?}, unit = \"kg\", description = \"mass of link {k}\" }}").unwrap();
+        writeln!(
+            w,
+            "m{k} = {{ value = {m:?}, unit = \"kg\", description = \"mass of link {k}\" }}"
+        )
+        .unwrap();
         writeln!(w, "I{k} = {{ value = {i:?}, unit = \"kg m^2\", description = \"inertia of link {k} about its centre of mass\" }}").unwrap();
         if k < n {
-            writeln!(w, "l{k} = {{ value = {l:?}, unit = \"m\", description = \"length of link {k}\" }}").unwrap();
+            writeln!(
+                w,
+                "l{k} = {{ value = {l:?}, unit = \"m\", description = \"length of link {k}\" }}"
+            )
+            .unwrap();
         }
         writeln!(w, "d{k} = {{ value = {:?}, unit = \"m\", description = \"distance from joint {k} to the centre of mass of link {k}\" }}", l / 2.0).unwrap();
     }
     writeln!(w, "\n[field]\n# Gravity (and any base acceleration): a1 = ẍ0, a2 = ÿ0 + g.\ncomponents = [\"a1\", \"a2\"]").unwrap();
     writeln!(w, "\n[dynamics]\ninputs = [\"a1\", \"a2\"]\n\n[chain]").unwrap();
     for k in 1..=n {
-        writeln!(w, "\n[[chain.link]]\njoint = \"q{k}\"\nmass = \"m{k}\"\ninertia = \"I{k}\"").unwrap();
+        writeln!(
+            w,
+            "\n[[chain.link]]\njoint = \"q{k}\"\nmass = \"m{k}\"\ninertia = \"I{k}\""
+        )
+        .unwrap();
         if k < n {
             writeln!(w, "length = \"l{k}\"").unwrap();
         }
@@ -56,7 +81,10 @@ mod tests {
         for n in [1, 2, 5] {
             let text = planar_chain(n).unwrap();
             let m = crate::load("chain.toml", text.as_bytes()).unwrap_or_else(|e| panic!("{e}"));
-            assert_eq!((m.generalized.len(), m.parameters.len(), m.bodies.len()), (n, 4 * n - 1, n));
+            assert_eq!(
+                (m.generalized.len(), m.parameters.len(), m.bodies.len()),
+                (n, 4 * n - 1, n)
+            );
         }
         assert_eq!(planar_chain(0), None);
         assert_eq!(planar_chain(MAX_CHAIN_LINKS + 1), None);

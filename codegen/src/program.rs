@@ -215,7 +215,10 @@ impl Program {
                 Node::Cos(a) => x(a).cos(),
             };
         }
-        self.outputs.iter().map(|o| o.values.iter().map(|id| v[id.0 as usize]).collect()).collect()
+        self.outputs
+            .iter()
+            .map(|o| o.values.iter().map(|id| v[id.0 as usize]).collect())
+            .collect()
     }
 
     // ---- Signed arithmetic that folds signs into Sub ----
