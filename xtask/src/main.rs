@@ -28,7 +28,10 @@ fn main() -> ExitCode {
                 ExitCode::SUCCESS
             }
             None => {
-                eprintln!("error: `{n}` is not a chain length from 1 to {}", lagrangen::catalog::MAX_CHAIN_LINKS);
+                eprintln!(
+                    "error: `{n}` is not a chain length from 1 to {}",
+                    lagrangen::catalog::MAX_CHAIN_LINKS
+                );
                 ExitCode::from(2)
             }
         },
