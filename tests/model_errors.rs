@@ -126,15 +126,33 @@ fn check_bytes(name: &str, bytes: &[u8], kind: ErrorKind, locs: &[Loc]) {
                 // The caret sits under the marked text of the quoted line.
                 let line_text = text.lines().nth(line - 1).expect("the line exists");
                 let pad = " ".repeat(line.to_string().len());
-                let quote = format!(
-                    "\n{line} | {line_text}\n{pad} | {}{}\n",
-                    " ".repeat(column - 1),
-                    "^".repeat(width)
-                );
-                assert!(
-                    shown.contains(&quote),
-                    "quoted line and caret\n{shown}\nexpected{quote}"
-                );
+                if line_text.chars().count() <= 100 {
+                    let quote = format!(
+                        "\n{line} | {line_text}\n{pad} | {}{}\n",
+                        " ".repeat(column - 1),
+                        "^".repeat(width)
+                    );
+                    assert!(
+                        shown.contains(&quote),
+                        "quoted line and caret\n{shown}\nexpected{quote}"
+                    );
+                } else {
+                    // Long lines are quoted as a window around the caret: the caret
+                    // must still sit under the first marked character.
+                    let lines: Vec<&str> = rendered.lines().collect();
+                    let q = lines
+                        .iter()
+                        .position(|l| l.starts_with(&format!("{line} | ")))
+                        .expect("quoted line");
+                    let quoted: Vec<char> = lines[q].chars().collect();
+                    let caret = lines[q + 1].chars().position(|c| c == '^').expect("caret");
+                    let marked = line_text.chars().nth(column - 1);
+                    assert_eq!(
+                        quoted.get(caret).copied(),
+                        marked,
+                        "caret position\n{rendered}"
+                    );
+                }
             }
         }
     }
@@ -213,6 +231,8 @@ case!(value_too_large_for_f64, ["value = 0.45," => "value = 1e400,"], Toml, [At(
 case!(negative_mass_value, ["value = 0.35," => "value = -0.35,"], InvalidValue, [At(r#"mass = "«m1»""#)]);
 case!(zero_mass_expression, [r#"mass = "m1""# => r#"mass = "0""#], InvalidValue, [At(r#"mass = "«0»""#)]);
 case!(negative_inertia, ["value = 0.0018," => "value = -0.0018,"], InvalidValue, [At(r#"inertia = "«I1»""#)]);
+case!(geometry_depends_on_a_velocity, [r#"com = "x1c""# => r#"com = "x1c * th1_dot""#], Model, [At(r#"com = "«x1c * th1_dot»""#)]);
+case!(geometry_depends_on_the_field, [r#"com = "x2c""# => r#"com = "x2c + a1""#], Model, [At(r#"com = "«x2c + a1»""#)]);
 case!(mass_depends_on_a_coordinate, [r#"mass = "m2""# => r#"mass = "m2 * th1""#], Model, [At(r#"mass = "«m2 * th1»""#)]);
 
 // ---- Structure ----
@@ -390,4 +410,22 @@ fn deep_toml_nesting() {
             "{err}"
         );
     }
+}
+
+/// A kinetic energy that is not quadratic in the velocities cannot come from a
+/// validated model file (geometry depends on the configuration only, see
+/// `geometry_depends_on_a_velocity`), so the derivation's own check is exercised
+/// on a model changed after validation: an inertia that depends on a velocity
+/// makes `M` depend on it.
+#[test]
+fn kinetic_energy_not_quadratic_in_the_velocities() {
+    let mut model = lagrangen::load("model/wheeled_biped.toml", model_text().as_bytes()).unwrap();
+    let th1_dot = model.symbols.lookup("th1_dot").unwrap();
+    model.bodies[2].inertia = lagrangen::Poly::symbol(th1_dot);
+    let err = lagrangen::derive(model).unwrap_err();
+    assert_eq!(err.kind(), ErrorKind::Mechanics);
+    insta::assert_snapshot!(
+        "kinetic_energy_not_quadratic_in_the_velocities",
+        err.to_string()
+    );
 }

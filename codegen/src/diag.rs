@@ -114,14 +114,25 @@ impl fmt::Display for Diagnostic {
             let pad = " ".repeat(gutter);
             writeln!(f, "{pad}--> {}:{}:{}", l.path, l.line, l.column)?;
             writeln!(f, "{pad} |")?;
-            writeln!(f, "{} | {}", l.line, l.line_text)?;
-            let lead: String = l
-                .line_text
-                .chars()
-                .take(l.column - 1)
-                .map(|c| if c == '\t' { '\t' } else { ' ' })
+            // Quote at most a window of the line around the caret, so a hostile
+            // 5000-character line does not flood the terminal.
+            const WINDOW: usize = 100;
+            let chars: Vec<char> = l.line_text.chars().collect();
+            let start = (l.column - 1).saturating_sub(WINDOW / 2).min(chars.len());
+            let end = (start + WINDOW).min(chars.len());
+            let (pre, post) = (
+                if start > 0 { "…" } else { "" },
+                if end < chars.len() { "…" } else { "" },
+            );
+            let quoted: String = chars[start..end].iter().collect();
+            writeln!(f, "{} | {pre}{quoted}{post}", l.line)?;
+            let lead: String = chars[start..(l.column - 1).min(chars.len())]
+                .iter()
+                .map(|&c| if c == '\t' { '\t' } else { ' ' })
+                .chain(pre.chars().map(|_| ' '))
                 .collect();
-            writeln!(f, "{pad} | {lead}{}", "^".repeat(l.width.max(1)))?;
+            let width = l.width.max(1).min(end.saturating_sub(l.column - 1).max(1));
+            writeln!(f, "{pad} | {lead}{}", "^".repeat(width))?;
         }
         if let Some(help) = &self.help {
             writeln!(f, "  = help: {help}")?;
@@ -265,6 +276,21 @@ mod tests {
             d.to_string(),
             "error: unknown symbol `m9`\n --> m.toml:1:9\n  |\n1 | mass = \"m9\"\n  |         ^^\n"
         );
+    }
+
+    #[test]
+    fn quotes_a_window_of_a_long_line() {
+        let line = format!("x = \"{}y{}\"", "a".repeat(300), "b".repeat(300));
+        let src = SourceFile::new("m.toml", line.clone());
+        let at = line.find('y').unwrap();
+        let rendered = Diagnostic::at(ErrorKind::Syntax, "bad", &src, at..at + 1).to_string();
+        let lines: Vec<&str> = rendered.lines().collect();
+        assert!(
+            lines[3].starts_with("1 | …a") && lines[3].ends_with("b…"),
+            "{rendered}"
+        );
+        let caret = lines[4].find('^').unwrap();
+        assert_eq!(lines[3].chars().nth(caret), Some('y'), "{rendered}");
     }
 
     #[test]

@@ -57,7 +57,13 @@ pub fn render(d: &Dynamics, p: &Programs, provenance: &Provenance, f32_only: boo
     }
     writeln!(
         out,
-        " *\n * Usage (link with -lm):\n *   {name}_params_t p = {name}_default_params();\n *   {name}_coeffs_t k;\n *   {name}_coeffs(&p, &k);                 once per parameter set\n *   {name}_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);\n * The _f32 set ({name}_params_f32_t, {name}_coeffs_f32, …) does the same in float.\n */"
+        " *\n * Usage (link with -lm):\n *   {name}_params{s}_t p = {name}_default_params{s}();\n *   {name}_coeffs{s}_t k;\n *   {name}_coeffs{s}(&p, &k);                 once per parameter set\n *   {name}_inverse_dynamics{s}(&k, q, qd, qdd, r, rd, a, tau);\n{}\n */",
+        if f32_only {
+            " * This header holds only the single-precision (_f32) set.".to_string()
+        } else {
+            format!(" * The _f32 set ({name}_params_f32_t, {name}_coeffs_f32, …) does the same in float.")
+        },
+        s = if f32_only { "_f32" } else { "" },
     )
     .unwrap();
     writeln!(out, "#ifndef {guard}\n#define {guard}\n\n#include <math.h>\n\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n").unwrap();

@@ -218,10 +218,7 @@ pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
     if bytes.len() > MAX_FILE_BYTES {
         return Err(whole(
             ErrorKind::Limit,
-            format!(
-                "the model file is {} bytes; the limit is {MAX_FILE_BYTES}",
-                bytes.len()
-            ),
+            format!("the model file is larger than the limit of {MAX_FILE_BYTES} bytes"),
         ));
     }
     let text = match std::str::from_utf8(bytes) {
@@ -686,6 +683,34 @@ impl Validator<'_> {
         Some(p)
     }
 
+    /// A body's angle, position or a link's length: functions of the configuration
+    /// (coordinates and parameters) only, so that the kinetic energy is quadratic in
+    /// the velocities and `tau` is affine in the accelerations and inputs.
+    fn configuration(&mut self, s: &Spanned<String>, what: &str, body: &str) -> Option<Poly> {
+        let p = self.expr(s)?;
+        let bad = p.symbols().into_iter().find(|&x| {
+            !matches!(
+                self.symbols.get(x).kind,
+                SymbolKind::Parameter | SymbolKind::Coordinate(_)
+            )
+        });
+        if let Some(bad) = bad {
+            let name = self.symbols.name(bad).to_string();
+            let span = self.content_span(s);
+            self.errors.push(
+                Diagnostic::at(
+                    ErrorKind::Model,
+                    format!("the {what} of `{body}` depends on `{name}`; it may only use coordinates and parameters"),
+                    self.source,
+                    span,
+                )
+                .with_help("geometry is a function of the configuration; velocities come from its time derivative"),
+            );
+            return None;
+        }
+        Some(p)
+    }
+
     fn chain(&mut self, chain: &Spanned<RawChain>, bodies: &mut Vec<Body>) {
         let c = chain.get_ref();
         if c.link.is_empty() {
@@ -761,10 +786,10 @@ impl Validator<'_> {
             let (mass, inertia, com) = (
                 self.mass_like(&l.mass, "mass", &name),
                 self.mass_like(&l.inertia, "inertia", &name),
-                self.expr(&l.com),
+                self.configuration(&l.com, "centre-of-mass distance", &name),
             );
             let length = match &l.length {
-                Some(len) => self.expr(len),
+                Some(len) => self.configuration(len, "length", &name),
                 None if i + 1 < c.link.len() => {
                     self.error(
                         ErrorKind::Schema,
@@ -827,7 +852,7 @@ impl Validator<'_> {
         let r = b.get_ref();
         let mass = self.mass_like(&r.mass, "mass", &r.name);
         let inertia = self.mass_like(&r.inertia, "inertia", &r.name);
-        let angle = self.expr(&r.angle);
+        let angle = self.configuration(&r.angle, "angle", &r.name);
         let pos = r.position.get_ref();
         if pos.len() != 2 {
             self.error(
@@ -841,7 +866,10 @@ impl Validator<'_> {
             );
             return;
         }
-        let (x, y) = (self.expr(&pos[0]), self.expr(&pos[1]));
+        let (x, y) = (
+            self.configuration(&pos[0], "position", &r.name),
+            self.configuration(&pos[1], "position", &r.name),
+        );
         if let (Some(mass), Some(inertia), Some(angle), Some(x), Some(y)) =
             (mass, inertia, angle, x, y)
         {
