@@ -61,3 +61,69 @@ fn expand(lit: &LitStr) -> Result<proc_macro2::TokenStream, syn::Error> {
         }
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn expand_file(name: &str, text: &str) -> Result<proc_macro2::TokenStream, syn::Error> {
+        let path =
+            std::env::temp_dir().join(format!("lagrangen-macros-{}-{name}", std::process::id()));
+        std::fs::write(&path, text).unwrap();
+        // An absolute path replaces CARGO_MANIFEST_DIR when joined to it.
+        let out = expand(&LitStr::new(
+            &path.to_string_lossy(),
+            proc_macro2::Span::call_site(),
+        ));
+        std::fs::remove_file(&path).unwrap();
+        out
+    }
+
+    fn biped() -> String {
+        std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../model/wheeled_biped.toml"
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn a_bad_model_is_a_compile_error_with_line_and_column() {
+        let bad = biped().replacen("com = \"x1c\"", "com = \"x3c\"", 1);
+        let err = expand_file("bad.toml", &bad).unwrap_err().to_string();
+        assert!(
+            err.contains("bad.toml:60:8: unknown symbol `x3c` (did you mean `x1c`?)"),
+            "{err}"
+        );
+        let tokens = expand_file("bad2.toml", &bad)
+            .unwrap_err()
+            .to_compile_error()
+            .to_string();
+        assert!(tokens.contains("compile_error"), "{tokens}");
+    }
+
+    #[test]
+    fn a_good_model_expands_to_a_module_that_tracks_the_file() {
+        let tokens = expand_file("good.toml", &biped()).unwrap().to_string();
+        assert!(tokens.starts_with("pub mod wheeled_biped"), "{tokens}");
+        assert!(
+            tokens.contains("include_bytes"),
+            "the expansion makes Cargo track the model file"
+        );
+        assert!(tokens.contains("pub fn inverse_dynamics"));
+    }
+
+    #[test]
+    fn a_missing_file_is_a_compile_error_naming_it() {
+        let err = expand(&LitStr::new(
+            "model/nope.toml",
+            proc_macro2::Span::call_site(),
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("cannot read model file") && err.contains("nope.toml"),
+            "{err}"
+        );
+    }
+}
