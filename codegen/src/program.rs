@@ -113,6 +113,8 @@ pub struct Output {
 pub struct Program {
     nodes: Vec<Node>,
     memo: HashMap<Node, Id>,
+    /// Linear combinations built so far, for [`Program::lincomb`].
+    combos: Vec<(BTreeMap<Id, Rational>, Id)>,
     /// The outputs, in argument order.
     pub outputs: Vec<Output>,
 }
@@ -257,6 +259,54 @@ impl Program {
         }
     }
 
+    /// `Σ cᵢ·xᵢ` with rational `cᵢ`, reusing the largest combination built before
+    /// whose terms are a subset (so `w₂ = w₁ + q̇₂` and `tau₁ = tau₂ + Q₁` share work).
+    fn lincomb(&mut self, terms: Vec<(Rational, Id)>) -> Signed {
+        let mut want: BTreeMap<Id, Rational> = BTreeMap::new();
+        for (c, x) in terms {
+            let e = want.entry(x).or_insert(Rational::ZERO);
+            *e = e.checked_add(c).expect("small combination coefficients");
+        }
+        want.retain(|_, c| !c.is_zero());
+        let best = self
+            .combos
+            .iter()
+            .filter(|(have, _)| {
+                have.len() < want.len() && have.iter().all(|(x, c)| want.get(x) == Some(c))
+            })
+            .max_by_key(|(have, _)| have.len())
+            .cloned();
+        let mut parts = Vec::new();
+        let mut rest = want.clone();
+        if let Some((have, id)) = best {
+            for x in have.keys() {
+                rest.remove(x);
+            }
+            parts.push(Signed {
+                id,
+                negative: false,
+            });
+        }
+        for (x, c) in rest {
+            let mag = c.checked_abs().expect("small combination coefficients");
+            let id = if mag == Rational::ONE {
+                x
+            } else {
+                let k = self.constant(mag);
+                self.add_node(Node::Mul(k, x))
+            };
+            parts.push(Signed {
+                id,
+                negative: c.is_negative(),
+            });
+        }
+        let out = self.sum(parts);
+        if !out.negative && want.len() > 1 {
+            self.combos.push((want, out.id));
+        }
+        out
+    }
+
     fn mul(&mut self, a: Signed, b: Signed) -> Signed {
         Signed {
             id: self.add_node(Node::Mul(a.id, b.id)),
@@ -272,9 +322,24 @@ pub struct Coefficients {
     /// `k[i]` as a polynomial in the parameters.
     pub polys: Vec<Poly>,
     index: HashMap<Poly, usize>,
+    negations: HashMap<usize, usize>,
 }
 
 impl Coefficients {
+    /// The index of a coefficient equal to `−k[i]`, added on first use: an entry
+    /// whose every term is negative uses these instead of a negation at run time.
+    fn negated(&mut self, i: usize) -> usize {
+        if let Some(&j) = self.negations.get(&i) {
+            return j;
+        }
+        let p = self.polys[i]
+            .neg()
+            .expect("negating a reduced coefficient cannot overflow");
+        self.polys.push(p);
+        self.negations.insert(i, self.polys.len() - 1);
+        self.polys.len() - 1
+    }
+
     /// `(index, negative)` with `p = ±k[index]`.
     fn lump(&mut self, p: Poly) -> (usize, bool) {
         let negative = p.terms().next().is_some_and(|(_, c)| c.is_negative());
@@ -296,17 +361,202 @@ impl Coefficients {
 /// A configuration factor: a monomial in coordinates times `1`, `sin` or `cos`.
 type Config = (Monomial, Func, Angle);
 
-/// A state variable a term is linear in: `q̈ⱼ`, `aⱼ` or `wⱼ²`, or none.
+/// A state variable a term is linear in: `q̈ⱼ`, `aⱼ`, `wⱼ²`, the basis
+/// acceleration `ẇⱼ`, or none.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Debug)]
 enum State {
     One,
     Qdd(usize),
     A(usize),
     W2(usize),
+    Alpha(usize),
 }
 
 /// The entries of one output: each entry is a list of `(polynomial, state)` parts to be summed.
-type Entries<'p> = Vec<Vec<(&'p Poly, State)>>;
+type Entries = Vec<Vec<(Poly, State)>>;
+
+/// One output of a function: factored entries, optionally recombined as
+/// `value_i = Σ c · entry_j` (the transpose of the basis map, for `tau = Bᵀ Q`).
+struct OutSpec {
+    name: &'static str,
+    shape: (usize, usize),
+    entries: Entries,
+    combine: Option<Vec<Vec<(Rational, usize)>>>,
+}
+
+/// The equations in the velocity basis `w = B_q q̇ + B_r ṙ`, when `B_q` is square and
+/// invertible: with `ẇ = α`, `tau = B_qᵀ Q` where `Q = M̃ α + G̃ a + H̃ w²`. For a chain
+/// whose basis is the absolute angular velocities, `M̃` couples each pair of links
+/// by one cosine and `H̃` by one sine, so this form needs far fewer operations.
+struct BasisForm {
+    /// `B_q`, `nq × nq`.
+    bq: Vec<Vec<Rational>>,
+    /// `B_r`, `nq × nr`.
+    br: Vec<Vec<Rational>>,
+    /// For each prescribed coordinate, the input index of its acceleration.
+    prescribed_input: Vec<Option<usize>>,
+    /// `M̃ = B_q⁻ᵀ M B_q⁻¹`.
+    mass: Vec<Vec<Poly>>,
+    /// `G̃ = B_q⁻ᵀ (G − M B_q⁻¹ B_r S)`.
+    input: Vec<Vec<Poly>>,
+    /// `H̃ = B_q⁻ᵀ H`.
+    centrifugal: Vec<Vec<Poly>>,
+}
+
+impl BasisForm {
+    /// `None` when the basis is not square or not invertible over `q`, a
+    /// prescribed acceleration the basis needs is not an input, or an exact
+    /// coefficient would overflow; the functions then use the plain form.
+    fn new(d: &Dynamics) -> Option<BasisForm> {
+        let m = &d.model;
+        let (nq, nr) = (m.generalized.len(), m.prescribed.len());
+        if m.velocity_basis.len() != nq {
+            return None;
+        }
+        let mut bq = vec![vec![Rational::ZERO; nq]; nq];
+        let mut br = vec![vec![Rational::ZERO; nr]; nq];
+        for (k, w) in m.velocity_basis.iter().enumerate() {
+            for (key, c) in w.terms() {
+                let SymbolKind::Velocity(coord) = m.symbols.get(key.mono.0[0].0).kind else {
+                    return None;
+                };
+                if let Some(j) = m.generalized.iter().position(|&x| x == coord) {
+                    bq[k][j] = c;
+                } else {
+                    br[k][m.prescribed.iter().position(|&x| x == coord)?] = c;
+                }
+            }
+        }
+        let prescribed_input: Vec<Option<usize>> = m
+            .prescribed
+            .iter()
+            .map(|&r| {
+                m.inputs
+                    .iter()
+                    .position(|&a| a == m.symbols.acceleration(r))
+            })
+            .collect();
+        for j in 0..nr {
+            if (0..nq).any(|k| !br[k][j].is_zero()) && prescribed_input[j].is_none() {
+                return None;
+            }
+        }
+        let binv = invert(&bq)?;
+        let lin = |rows: &[Vec<Poly>],
+                   coef: &dyn Fn(usize, usize) -> Rational,
+                   i: usize,
+                   j: usize,
+                   n: usize| {
+            (0..n).try_fold(Poly::zero(), |acc, l| {
+                let c = coef(i, l);
+                if c.is_zero() {
+                    Ok(acc)
+                } else {
+                    acc.add(&rows[l][j].scale(c)?)
+                }
+            })
+        };
+        let transpose_inv = |x: &[Vec<Poly>]| -> Option<Vec<Vec<Poly>>> {
+            let cols = x.first().map_or(0, Vec::len);
+            (0..nq)
+                .map(|i| {
+                    (0..cols)
+                        .map(|j| lin(x, &|i, l| binv[l][i], i, j, nq).ok())
+                        .collect()
+                })
+                .collect()
+        };
+        // X = M B_q⁻¹.
+        let x: Vec<Vec<Poly>> = (0..nq)
+            .map(|i| {
+                (0..nq)
+                    .map(|j| {
+                        (0..nq).try_fold(Poly::zero(), |acc, l| {
+                            if binv[l][j].is_zero() {
+                                Ok(acc)
+                            } else {
+                                acc.add(&d.mass_matrix[i][l].scale(binv[l][j])?)
+                            }
+                        })
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+                    .ok()
+            })
+            .collect::<Option<_>>()?;
+        let mut geff = d.input_matrix.clone();
+        for (j, input) in prescribed_input.iter().enumerate() {
+            let Some(col) = *input else { continue };
+            for i in 0..nq {
+                for l in 0..nq {
+                    if !br[l][j].is_zero() {
+                        geff[i][col] = geff[i][col].sub(&x[i][l].scale(br[l][j]).ok()?).ok()?;
+                    }
+                }
+            }
+        }
+        Some(BasisForm {
+            mass: transpose_inv(&x)?,
+            input: transpose_inv(&geff)?,
+            centrifugal: transpose_inv(&d.centrifugal)?,
+            bq,
+            br,
+            prescribed_input,
+        })
+    }
+
+    /// `value_i = Σ_k B_q[k][i] · entry_k`: `tau = B_qᵀ Q`.
+    fn transpose_combination(&self) -> Vec<Vec<(Rational, usize)>> {
+        let n = self.bq.len();
+        (0..n)
+            .map(|i| {
+                (0..n)
+                    .filter(|&k| !self.bq[k][i].is_zero())
+                    .map(|k| (self.bq[k][i], k))
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// The inverse of a square rational matrix by Gauss–Jordan elimination.
+fn invert(a: &[Vec<Rational>]) -> Option<Vec<Vec<Rational>>> {
+    let n = a.len();
+    let mut m: Vec<Vec<Rational>> = a
+        .iter()
+        .enumerate()
+        .map(|(i, row)| {
+            row.iter()
+                .copied()
+                .chain((0..n).map(|j| {
+                    if i == j {
+                        Rational::ONE
+                    } else {
+                        Rational::ZERO
+                    }
+                }))
+                .collect()
+        })
+        .collect();
+    for col in 0..n {
+        let pivot = (col..n).find(|&r| !m[r][col].is_zero())?;
+        m.swap(col, pivot);
+        let inv = m[col][col].recip().ok()?;
+        for x in m[col].iter_mut() {
+            *x = x.checked_mul(inv).ok()?;
+        }
+        for r in 0..n {
+            let f = m[r][col];
+            if r == col || f.is_zero() {
+                continue;
+            }
+            let pivot_row = m[col].clone();
+            for (x, p) in m[r].iter_mut().zip(&pivot_row) {
+                *x = x.checked_sub(f.checked_mul(*p).ok()?).ok()?;
+            }
+        }
+    }
+    Some(m.into_iter().map(|row| row[n..].to_vec()).collect())
+}
 
 /// One term of a factored sum: `±k[coeff] · config · state`.
 struct Term {
@@ -319,6 +569,7 @@ struct Term {
 /// Builds the programs of one model, sharing one coefficient table.
 pub struct Builder<'a> {
     d: &'a Dynamics,
+    basis: Option<BasisForm>,
     /// The lumped coefficients every function uses.
     pub coefficients: Coefficients,
 }
@@ -328,6 +579,7 @@ impl<'a> Builder<'a> {
     pub fn new(d: &'a Dynamics) -> Builder<'a> {
         Builder {
             d,
+            basis: BasisForm::new(d),
             coefficients: Coefficients::default(),
         }
     }
@@ -382,27 +634,26 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// Builds a function: each output is a list of entries, each entry a list of
-    /// `(entry polynomial, state)` pairs to be summed.
-    fn function(&mut self, outputs: Vec<(&'static str, (usize, usize), Entries<'_>)>) -> Program {
+    /// Builds a function from its outputs' entries.
+    fn function(&mut self, outputs: Vec<OutSpec>) -> Program {
         let mut prog = Program::default();
         let mut split = Vec::new();
-        for (name, shape, entries) in outputs {
+        for spec in outputs {
             let mut terms_of_entries = Vec::new();
-            for parts in entries {
+            for parts in &spec.entries {
                 let mut terms = Vec::new();
                 for (p, state) in parts {
-                    self.split(p, state, &mut terms);
+                    self.split(p, *state, &mut terms);
                 }
                 terms_of_entries.push(terms);
             }
-            split.push((name, shape, terms_of_entries));
+            split.push((spec, terms_of_entries));
         }
         // Plan every needed angle before building, smallest first, so that sums
         // find their parts available and come from addition formulas.
         let mut angles: Vec<Angle> = split
             .iter()
-            .flat_map(|(_, _, es)| es.iter().flatten())
+            .flat_map(|(_, es)| es.iter().flatten())
             .map(|t| t.config.2.clone())
             .filter(|a| !a.is_zero())
             .collect();
@@ -418,15 +669,72 @@ impl<'a> Builder<'a> {
         for a in &angles {
             trig.plan(a);
         }
+        // How many entries use each (coefficient, configuration) pair.
+        let mut shared: HashMap<(usize, Config), usize> = HashMap::new();
+        for (_, entries) in &split {
+            for terms in entries {
+                let pairs: std::collections::BTreeSet<(usize, Config)> =
+                    terms.iter().map(|t| (t.coeff, t.config.clone())).collect();
+                for p in pairs {
+                    *shared.entry(p).or_default() += 1;
+                }
+            }
+        }
+        // Basis velocities and accelerations in order, so each builds on the one before.
+        let mut states: Vec<State> = split
+            .iter()
+            .flat_map(|(_, es)| es.iter().flatten())
+            .map(|t| t.state)
+            .collect();
+        states.sort_unstable();
+        states.dedup();
+        for s in states {
+            self.state(&mut prog, s);
+        }
         let mut built = Vec::new();
-        for (name, shape, entries) in split {
-            let values = entries
+        for (spec, entries) in split {
+            let plain = spec.combine.is_none();
+            let values: Vec<Signed> = entries
                 .into_iter()
-                .map(|terms| self.factor(&mut prog, &mut trig, terms))
+                .map(|mut terms| {
+                    if plain && !terms.is_empty() && terms.iter().all(|t| t.negative) {
+                        for t in &mut terms {
+                            (t.coeff, t.negative) = (self.coefficients.negated(t.coeff), false);
+                        }
+                    }
+                    self.factor(&mut prog, &mut trig, terms, &shared)
+                })
                 .collect();
+            let values: Vec<Id> = match &spec.combine {
+                None => values.into_iter().map(|v| prog.materialize(v)).collect(),
+                Some(rows) => {
+                    // Smallest combinations first, so larger ones build on them (tau₁ = Q₁ + tau₂).
+                    let mut order: Vec<usize> = (0..rows.len()).collect();
+                    order.sort_by_key(|&i| rows[i].len());
+                    let mut out = vec![Id(0); rows.len()];
+                    for i in order {
+                        let terms = rows[i]
+                            .iter()
+                            .map(|&(c, j)| {
+                                (
+                                    if values[j].negative {
+                                        c.checked_neg().expect("small")
+                                    } else {
+                                        c
+                                    },
+                                    values[j].id,
+                                )
+                            })
+                            .collect();
+                        let s = prog.lincomb(terms);
+                        out[i] = prog.materialize(s);
+                    }
+                    out
+                }
+            };
             built.push(Output {
-                name,
-                shape,
+                name: spec.name,
+                shape: spec.shape,
                 values,
             });
         }
@@ -434,10 +742,23 @@ impl<'a> Builder<'a> {
         prog
     }
 
-    /// `Σ ±k · config · state`, factored as `Σ_k k · Σ_config config · Σ_state ±state`.
-    fn factor(&mut self, prog: &mut Program, trig: &mut Trig, terms: Vec<Term>) -> Id {
+    /// `Σ ±k · config · state`, factored as `Σ_k k · Σ_config config · Σ_state ±state`,
+    /// with two refinements: a `(k, config)` pair that other entries of the
+    /// function use too is computed once as `k·config` and multiplied into its
+    /// states, and `cos θ·x + sin θ·y` is a projection of `(x, y)` computed by
+    /// rotation from the projection onto a smaller angle (see [`Trig::projection`]).
+    fn factor(
+        &mut self,
+        prog: &mut Program,
+        trig: &mut Trig,
+        terms: Vec<Term>,
+        shared: &HashMap<(usize, Config), usize>,
+    ) -> Signed {
         if terms.is_empty() {
-            return prog.constant(Rational::ZERO);
+            return Signed {
+                id: prog.constant(Rational::ZERO),
+                negative: false,
+            };
         }
         let mut by_coeff: BTreeMap<usize, BTreeMap<Config, Vec<(bool, State)>>> = BTreeMap::new();
         for t in terms {
@@ -448,42 +769,95 @@ impl<'a> Builder<'a> {
                 .or_default()
                 .push((t.negative, t.state));
         }
+        let positive = |id| Signed {
+            id,
+            negative: false,
+        };
         let mut groups = Vec::new();
-        for (coeff, configs) in by_coeff {
+        for (coeff, mut configs) in by_coeff {
+            let k = prog.input(Arg::Coeff, coeff);
             let mut inner = Vec::new();
+            // Projections: cos θ·x and sin θ·y with the same sign.
+            let pairs: Vec<(Angle, State, State, bool)> = configs
+                .iter()
+                .filter_map(|((mono, func, angle), states)| {
+                    if *func != Func::Cos
+                        || !mono.0.is_empty()
+                        || states.len() != 1
+                        || states[0].1 == State::One
+                    {
+                        return None;
+                    }
+                    // A pair that other entries share is better computed once as k·cos, k·sin.
+                    let single = |f| {
+                        shared
+                            .get(&(coeff, (Monomial::one(), f, angle.clone())))
+                            .is_none_or(|&n| n < 2)
+                    };
+                    if !single(Func::Cos) || !single(Func::Sin) {
+                        return None;
+                    }
+                    let sin = configs.get(&(Monomial::one(), Func::Sin, angle.clone()))?;
+                    (sin.len() == 1
+                        && sin[0].0 == states[0].0
+                        && sin[0].1 != State::One
+                        && sin[0].1 != states[0].1)
+                        .then(|| (angle.clone(), states[0].1, sin[0].1, states[0].0))
+                })
+                .collect();
+            for (angle, x, y, negative) in pairs {
+                configs.remove(&(Monomial::one(), Func::Cos, angle.clone()));
+                configs.remove(&(Monomial::one(), Func::Sin, angle.clone()));
+                let (x, y) = (
+                    self.state(prog, x).expect("a state"),
+                    self.state(prog, y).expect("a state"),
+                );
+                inner.push(Signed {
+                    id: trig.projection(self, prog, &angle, x, y),
+                    negative,
+                });
+            }
             for (config, states) in configs {
                 let cfg = self.config(prog, trig, &config);
-                let lin: Vec<Option<Signed>> = states
-                    .iter()
-                    .map(|&(negative, s)| self.state(prog, s).map(|id| Signed { id, negative }))
-                    .collect();
-                let value = if lin.iter().all(Option::is_some) {
-                    let lin = prog.sum(lin.into_iter().flatten().collect());
-                    match cfg {
-                        Some(c) => prog.mul(
-                            Signed {
-                                id: c,
-                                negative: false,
-                            },
-                            lin,
-                        ),
-                        None => lin,
-                    }
-                } else {
-                    // A state-free term (state `One`): there is exactly one per config.
+                let is_shared = shared.get(&(coeff, config.clone())).is_some_and(|&n| n > 1);
+                if states[0].1 == State::One {
+                    // A state-free term: there is exactly one per config.
                     let negative = states[0].0;
-                    match cfg {
-                        Some(c) => Signed { id: c, negative },
-                        None => Signed {
-                            id: prog.constant(Rational::ONE),
-                            negative,
-                        },
+                    match (cfg, is_shared) {
+                        (Some(c), true) => {
+                            groups.push(prog.mul(positive(k), Signed { id: c, negative }))
+                        }
+                        (None, _) => groups.push(Signed { id: k, negative }),
+                        (Some(c), false) => inner.push(Signed { id: c, negative }),
                     }
-                };
-                inner.push(value);
+                    continue;
+                }
+                let lin: Vec<Signed> = states
+                    .iter()
+                    .map(|&(negative, s)| Signed {
+                        id: self.state(prog, s).expect("a state"),
+                        negative,
+                    })
+                    .collect();
+                let lin = prog.sum(lin);
+                if is_shared {
+                    // (k·config) is computed once for every entry that uses it.
+                    let kc = match cfg {
+                        Some(c) => prog.add_node(Node::Mul(k, c)),
+                        None => k,
+                    };
+                    groups.push(prog.mul(positive(kc), lin));
+                } else {
+                    inner.push(match cfg {
+                        Some(c) => prog.mul(positive(c), lin),
+                        None => lin,
+                    });
+                }
+            }
+            if inner.is_empty() {
+                continue;
             }
             let inner = prog.sum(inner);
-            let k = prog.input(Arg::Coeff, coeff);
             let is_one = prog.nodes[inner.id.0 as usize] == Node::Const(1, 1);
             groups.push(if is_one {
                 Signed {
@@ -491,17 +865,10 @@ impl<'a> Builder<'a> {
                     negative: inner.negative,
                 }
             } else {
-                prog.mul(
-                    Signed {
-                        id: k,
-                        negative: false,
-                    },
-                    inner,
-                )
+                prog.mul(positive(k), inner)
             });
         }
-        let total = prog.sum(groups);
-        prog.materialize(total)
+        prog.sum(groups)
     }
 
     /// The node of a configuration factor, or `None` for the factor 1.
@@ -534,96 +901,155 @@ impl<'a> Builder<'a> {
             State::W2(j) => {
                 // w_j = Σ c·velocity; every velocity basis entry is linear in velocities.
                 let basis = self.d.model.velocity_basis[j].clone();
-                let mut parts = Vec::new();
-                for (k, c) in basis.terms() {
-                    let (arg, i) = self.symbol_input(k.mono.0[0].0);
-                    let v = prog.input(arg, i);
-                    let mag = c.checked_abs().expect("small basis coefficients");
-                    let v = if mag == Rational::ONE {
-                        v
-                    } else {
-                        let c = prog.constant(mag);
-                        prog.add_node(Node::Mul(c, v))
-                    };
-                    parts.push(Signed {
-                        id: v,
-                        negative: c.is_negative(),
-                    });
-                }
-                let w = prog.sum(parts);
+                let parts = basis
+                    .terms()
+                    .map(|(k, c)| {
+                        let (arg, i) = self.symbol_input(k.mono.0[0].0);
+                        (c, prog.input(arg, i))
+                    })
+                    .collect();
+                let w = prog.lincomb(parts);
                 // The sign of w does not matter once squared.
                 Some(prog.add_node(Node::Mul(w.id, w.id)))
+            }
+            State::Alpha(j) => {
+                // ẇ_j = Σ B_q[j][l] q̈_l + Σ B_r[j][l] r̈_l, with r̈_l an input.
+                let b = self
+                    .basis
+                    .as_ref()
+                    .expect("basis states only in the basis form");
+                let mut parts: Vec<(Rational, Id)> = b.bq[j]
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| !c.is_zero())
+                    .map(|(l, &c)| (c, prog.input(Arg::Qdd, l)))
+                    .collect();
+                for (l, &c) in b.br[j].iter().enumerate().filter(|(_, c)| !c.is_zero()) {
+                    let input =
+                        b.prescribed_input[l].expect("checked when the basis form was built");
+                    parts.push((c, prog.input(Arg::A, input)));
+                }
+                let alpha = prog.lincomb(parts);
+                Some(prog.materialize(alpha))
             }
         }
     }
 
-    fn matrix(m: &[Vec<Poly>]) -> Entries<'_> {
-        m.iter().flatten().map(|p| vec![(p, State::One)]).collect()
+    fn matrix(m: &[Vec<Poly>]) -> Entries {
+        m.iter()
+            .flatten()
+            .map(|p| vec![(p.clone(), State::One)])
+            .collect()
     }
 
-    fn coriolis_entries(&self) -> Entries<'a> {
-        self.d
-            .centrifugal
-            .iter()
-            .map(|row| {
-                row.iter()
-                    .enumerate()
-                    .map(|(j, h)| (h, State::W2(j)))
-                    .collect()
-            })
-            .collect()
+    fn plain(name: &'static str, shape: (usize, usize), entries: Entries) -> OutSpec {
+        OutSpec {
+            name,
+            shape,
+            entries,
+            combine: None,
+        }
+    }
+
+    /// `C = H · w²`: through the basis form (`C = B_qᵀ H̃ w²`) when there is one.
+    fn coriolis_spec(&self) -> OutSpec {
+        let n = self.d.nq();
+        let rows = |h: &[Vec<Poly>]| -> Entries {
+            h.iter()
+                .map(|row| {
+                    row.iter()
+                        .enumerate()
+                        .map(|(j, p)| (p.clone(), State::W2(j)))
+                        .collect()
+                })
+                .collect()
+        };
+        match &self.basis {
+            Some(b) => OutSpec {
+                name: "C",
+                shape: (n, 1),
+                entries: rows(&b.centrifugal),
+                combine: Some(b.transpose_combination()),
+            },
+            None => Self::plain("C", (n, 1), rows(&self.d.centrifugal)),
+        }
     }
 
     /// `M` alone.
     pub fn mass_matrix(&mut self) -> Program {
         let n = self.d.nq();
-        self.function(vec![("M", (n, n), Self::matrix(&self.d.mass_matrix))])
+        self.function(vec![Self::plain(
+            "M",
+            (n, n),
+            Self::matrix(&self.d.mass_matrix),
+        )])
     }
 
     /// `C = H · w²` alone.
     pub fn coriolis(&mut self) -> Program {
-        let entries = self.coriolis_entries();
-        self.function(vec![("C", (self.d.nq(), 1), entries)])
+        let spec = self.coriolis_spec();
+        self.function(vec![spec])
     }
 
     /// `G` alone.
     pub fn gravity(&mut self) -> Program {
         let (n, na) = (self.d.nq(), self.d.model.inputs.len());
-        self.function(vec![("G", (n, na), Self::matrix(&self.d.input_matrix))])
+        self.function(vec![Self::plain(
+            "G",
+            (n, na),
+            Self::matrix(&self.d.input_matrix),
+        )])
     }
 
     /// `M`, `C` and `G` together, sharing the trigonometry.
     pub fn dynamics(&mut self) -> Program {
         let (n, na) = (self.d.nq(), self.d.model.inputs.len());
-        let c = self.coriolis_entries();
+        let c = self.coriolis_spec();
         self.function(vec![
-            ("M", (n, n), Self::matrix(&self.d.mass_matrix)),
-            ("C", (n, 1), c),
-            ("G", (n, na), Self::matrix(&self.d.input_matrix)),
+            Self::plain("M", (n, n), Self::matrix(&self.d.mass_matrix)),
+            c,
+            Self::plain("G", (n, na), Self::matrix(&self.d.input_matrix)),
         ])
     }
 
-    /// `tau = M q̈ + C + G a`.
+    /// `tau = M q̈ + C + G a`, through the basis form when there is one.
     pub fn inverse_dynamics(&mut self) -> Program {
         let d = self.d;
-        let entries: Entries = (0..d.nq())
-            .map(|i| {
-                let m = d.mass_matrix[i]
-                    .iter()
-                    .enumerate()
-                    .map(|(j, p)| (p, State::Qdd(j)));
-                let g = d.input_matrix[i]
-                    .iter()
-                    .enumerate()
-                    .map(|(j, p)| (p, State::A(j)));
-                let c = d.centrifugal[i]
-                    .iter()
-                    .enumerate()
-                    .map(|(j, p)| (p, State::W2(j)));
-                m.chain(g).chain(c).collect()
-            })
-            .collect();
-        self.function(vec![("tau", (d.nq(), 1), entries)])
+        let n = d.nq();
+        let rows = |m: &[Vec<Poly>],
+                    g: &[Vec<Poly>],
+                    h: &[Vec<Poly>],
+                    acc: fn(usize) -> State|
+         -> Entries {
+            (0..n)
+                .map(|i| {
+                    let m = m[i].iter().enumerate().map(|(j, p)| (p.clone(), acc(j)));
+                    let g = g[i]
+                        .iter()
+                        .enumerate()
+                        .map(|(j, p)| (p.clone(), State::A(j)));
+                    let c = h[i]
+                        .iter()
+                        .enumerate()
+                        .map(|(j, p)| (p.clone(), State::W2(j)));
+                    m.chain(g).chain(c).filter(|(p, _)| !p.is_zero()).collect()
+                })
+                .collect()
+        };
+        let spec = match &self.basis {
+            Some(b) => OutSpec {
+                name: "tau",
+                shape: (n, 1),
+                entries: rows(&b.mass, &b.input, &b.centrifugal, State::Alpha),
+                combine: Some(b.transpose_combination()),
+            },
+            None => Self::plain(
+                "tau",
+                (n, 1),
+                rows(&d.mass_matrix, &d.input_matrix, &d.centrifugal, State::Qdd),
+            ),
+        };
+        self.function(vec![spec])
     }
 
     /// `k = coeffs(params)`: every lumped coefficient from the physical parameters.
@@ -678,6 +1104,8 @@ struct Trig {
     /// Angles whose sine and cosine are available, and how.
     available: Vec<(Angle, Source)>,
     memo: HashMap<(Func, Angle), Id>,
+    /// Projections and rejections of `(x, y)` onto angles, for [`Trig::projection`].
+    projections: HashMap<(Angle, Id, Id), (Id, Id)>,
 }
 
 #[derive(Clone)]
@@ -757,6 +1185,90 @@ impl Trig {
         };
         self.memo.insert((func, angle.clone()), id);
         id
+    }
+
+    /// `P(θ) = cos θ·x + sin θ·y`. When θ = β + γ with the projection onto β
+    /// already built, `P(θ) = cos γ·P(β) + sin γ·R(β)` with the rejection
+    /// `R(β) = cos β·y − sin β·x`: three operations per angle instead of six for
+    /// `cos θ` and `sin θ` plus three for the projection (the rotation of the field
+    /// into each link's frame, as in recursive Newton–Euler).
+    fn projection(&mut self, b: &Builder, prog: &mut Program, angle: &Angle, x: Id, y: Id) -> Id {
+        self.rotated(b, prog, angle, x, y).0
+    }
+
+    /// `(P(θ), R(θ))` for [`Trig::projection`], memoized.
+    fn rotated(
+        &mut self,
+        b: &Builder,
+        prog: &mut Program,
+        angle: &Angle,
+        x: Id,
+        y: Id,
+    ) -> (Id, Id) {
+        if let Some(&pr) = self.projections.get(&(angle.clone(), x, y)) {
+            return pr;
+        }
+        let source = self
+            .available
+            .iter()
+            .find(|(a, _)| a == angle)
+            .map(|(_, s)| s.clone())
+            .expect("planned");
+        // Rotate from a part whose projection exists already; else project directly.
+        let base = match &source {
+            Source::Sum(u, v, 1) if self.projections.contains_key(&(v.clone(), x, y)) => {
+                Some((v.clone(), u.clone()))
+            }
+            Source::Sum(u, v, 1) if self.projections.contains_key(&(u.clone(), x, y)) => {
+                Some((u.clone(), v.clone()))
+            }
+            _ => None,
+        };
+        // When cos θ and sin θ exist already, projecting directly is as cheap and needs no rejection.
+        let have_trig = self.memo.contains_key(&(Func::Cos, angle.clone()))
+            && self.memo.contains_key(&(Func::Sin, angle.clone()));
+        let base = if have_trig { None } else { base };
+        let pr = match base {
+            Some((from, by)) => {
+                let (p, r) = self.rotated(b, prog, &from, x, y);
+                let (c, s) = (
+                    self.get(b, prog, Func::Cos, &by),
+                    self.get(b, prog, Func::Sin, &by),
+                );
+                let (cp, sr) = (
+                    prog.add_node(Node::Mul(c, p)),
+                    prog.add_node(Node::Mul(s, r)),
+                );
+                let (cr, sp) = (
+                    prog.add_node(Node::Mul(c, r)),
+                    prog.add_node(Node::Mul(s, p)),
+                );
+                (
+                    prog.add_node(Node::Add(cp, sr)),
+                    prog.add_node(Node::Sub(cr, sp)),
+                )
+            }
+            None => {
+                let (c, s) = (
+                    self.get(b, prog, Func::Cos, angle),
+                    self.get(b, prog, Func::Sin, angle),
+                );
+                let (cx, sy) = (
+                    prog.add_node(Node::Mul(c, x)),
+                    prog.add_node(Node::Mul(s, y)),
+                );
+                let (cy, sx) = (
+                    prog.add_node(Node::Mul(c, y)),
+                    prog.add_node(Node::Mul(s, x)),
+                );
+                (
+                    prog.add_node(Node::Add(cx, sy)),
+                    prog.add_node(Node::Sub(cy, sx)),
+                )
+            }
+        };
+        self.projections.insert((angle.clone(), x, y), pr);
+        pr
     }
 
     /// Makes an angle available: from two available angles if possible, else by a call.

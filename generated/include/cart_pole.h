@@ -17,11 +17,11 @@
  * counter-clockwise positive, so its centre of mass is at (x − lc sin th, lc cos th).
  *
  * Floating-point operations per call:
- *   coeffs             2 add, 2 mul, 0 neg, 0 sin, 0 cos
- *   mass_matrix        0 add, 1 mul, 1 neg, 0 sin, 1 cos
+ *   coeffs             2 add, 2 mul, 1 neg, 0 sin, 0 cos
+ *   mass_matrix        0 add, 1 mul, 0 neg, 0 sin, 1 cos
  *   coriolis           0 add, 3 mul, 0 neg, 1 sin, 0 cos
- *   gravity            0 add, 2 mul, 2 neg, 1 sin, 1 cos
- *   dynamics           0 add, 5 mul, 2 neg, 1 sin, 1 cos
+ *   gravity            0 add, 2 mul, 0 neg, 1 sin, 1 cos
+ *   dynamics           0 add, 5 mul, 0 neg, 1 sin, 1 cos
  *   inverse_dynamics   5 add, 9 mul, 0 neg, 1 sin, 1 cos
  *
  * Usage (link with -lm):
@@ -43,7 +43,7 @@ extern "C" {
 #define cart_pole_NQ 2
 #define cart_pole_NR 0
 #define cart_pole_NA 2
-#define cart_pole_NK 3
+#define cart_pole_NK 4
 
 /* ---- double ---- */
 
@@ -74,20 +74,21 @@ static inline void cart_pole_coeffs(const cart_pole_params_t *p, cart_pole_coeff
     const double t1 = p->mp * p->lc;
     const double t2 = p->lc * t1;
     const double t3 = t2 + p->Ip;
+    const double t4 = -t1;
     k->k[0] = t0;
     k->k[1] = t1;
     k->k[2] = t3;
+    k->k[3] = t4;
 }
 
 /* M(q, r), row-major. */
 static inline void cart_pole_mass_matrix(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double *r, double M[cart_pole_NQ * cart_pole_NQ]) {
     (void)r;
     const double t0 = cos(q[1]);
-    const double t1 = t0 * k->k[1];
-    const double t2 = -t1;
+    const double t1 = k->k[3] * t0;
     M[0] = k->k[0];
-    M[1] = t2;
-    M[2] = t2;
+    M[1] = t1;
+    M[2] = t1;
     M[3] = k->k[2];
 }
 
@@ -95,10 +96,10 @@ static inline void cart_pole_mass_matrix(const cart_pole_coeffs_t *k, const doub
 static inline void cart_pole_coriolis(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double *r, const double *rd, double C[cart_pole_NQ]) {
     (void)r;
     (void)rd;
-    const double t0 = sin(q[1]);
-    const double t1 = qd[1] * qd[1];
+    const double t0 = qd[1] * qd[1];
+    const double t1 = sin(q[1]);
     const double t2 = t0 * t1;
-    const double t3 = t2 * k->k[1];
+    const double t3 = k->k[1] * t2;
     C[0] = t3;
     C[1] = 0.0;
 }
@@ -107,63 +108,59 @@ static inline void cart_pole_coriolis(const cart_pole_coeffs_t *k, const double 
 static inline void cart_pole_gravity(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double *r, double G[cart_pole_NQ * cart_pole_NA]) {
     (void)r;
     const double t0 = cos(q[1]);
-    const double t1 = t0 * k->k[1];
-    const double t2 = -t1;
-    const double t3 = sin(q[1]);
-    const double t4 = k->k[1] * t3;
-    const double t5 = -t4;
+    const double t1 = k->k[3] * t0;
+    const double t2 = sin(q[1]);
+    const double t3 = k->k[3] * t2;
     G[0] = k->k[0];
     G[1] = 0.0;
-    G[2] = t2;
-    G[3] = t5;
+    G[2] = t1;
+    G[3] = t3;
 }
 
 /* M, C and G at once, sharing the trigonometry. */
 static inline void cart_pole_dynamics(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double *r, const double *rd, double M[cart_pole_NQ * cart_pole_NQ], double C[cart_pole_NQ], double G[cart_pole_NQ * cart_pole_NA]) {
     (void)r;
     (void)rd;
-    const double t0 = cos(q[1]);
-    const double t1 = t0 * k->k[1];
-    const double t2 = -t1;
+    const double t0 = qd[1] * qd[1];
+    const double t1 = cos(q[1]);
+    const double t2 = k->k[3] * t1;
     const double t3 = sin(q[1]);
-    const double t4 = qd[1] * qd[1];
-    const double t5 = t3 * t4;
-    const double t6 = k->k[1] * t5;
-    const double t7 = k->k[1] * t3;
-    const double t8 = -t7;
+    const double t4 = k->k[1] * t3;
+    const double t5 = t0 * t4;
+    const double t6 = k->k[3] * t3;
     M[0] = k->k[0];
     M[1] = t2;
     M[2] = t2;
     M[3] = k->k[2];
-    C[0] = t6;
+    C[0] = t5;
     C[1] = 0.0;
     G[0] = k->k[0];
     G[1] = 0.0;
     G[2] = t2;
-    G[3] = t8;
+    G[3] = t6;
 }
 
 /* tau = M qdd + C + G a. */
 static inline void cart_pole_inverse_dynamics(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double qdd[cart_pole_NQ], const double *r, const double *rd, const double a[cart_pole_NA], double tau[cart_pole_NQ]) {
     (void)r;
     (void)rd;
-    const double t0 = qdd[0] + a[0];
-    const double t1 = t0 * k->k[0];
-    const double t2 = cos(q[1]);
-    const double t3 = t2 * qdd[1];
-    const double t4 = sin(q[1]);
-    const double t5 = qd[1] * qd[1];
-    const double t6 = t4 * t5;
-    const double t7 = t6 - t3;
-    const double t8 = t7 * k->k[1];
-    const double t9 = t1 + t8;
-    const double t10 = t0 * t2;
-    const double t11 = t4 * a[1];
-    const double t12 = t10 + t11;
-    const double t13 = k->k[1] * t12;
-    const double t14 = qdd[1] * k->k[2];
-    const double t15 = t14 - t13;
-    tau[0] = t9;
+    const double t0 = qd[1] * qd[1];
+    const double t1 = a[0] + qdd[0];
+    const double t2 = k->k[0] * t1;
+    const double t3 = cos(q[1]);
+    const double t4 = k->k[1] * t3;
+    const double t5 = qdd[1] * t4;
+    const double t6 = sin(q[1]);
+    const double t7 = k->k[1] * t6;
+    const double t8 = t0 * t7;
+    const double t9 = t2 + t8;
+    const double t10 = t9 - t5;
+    const double t11 = t1 * t4;
+    const double t12 = a[1] * t7;
+    const double t13 = qdd[1] * k->k[2];
+    const double t14 = t11 + t12;
+    const double t15 = t13 - t14;
+    tau[0] = t10;
     tau[1] = t15;
 }
 
@@ -196,20 +193,21 @@ static inline void cart_pole_coeffs_f32(const cart_pole_params_f32_t *p, cart_po
     const float t1 = p->mp * p->lc;
     const float t2 = p->lc * t1;
     const float t3 = t2 + p->Ip;
+    const float t4 = -t1;
     k->k[0] = t0;
     k->k[1] = t1;
     k->k[2] = t3;
+    k->k[3] = t4;
 }
 
 /* M(q, r), row-major. */
 static inline void cart_pole_mass_matrix_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float *r, float M[cart_pole_NQ * cart_pole_NQ]) {
     (void)r;
     const float t0 = cosf(q[1]);
-    const float t1 = t0 * k->k[1];
-    const float t2 = -t1;
+    const float t1 = k->k[3] * t0;
     M[0] = k->k[0];
-    M[1] = t2;
-    M[2] = t2;
+    M[1] = t1;
+    M[2] = t1;
     M[3] = k->k[2];
 }
 
@@ -217,10 +215,10 @@ static inline void cart_pole_mass_matrix_f32(const cart_pole_coeffs_f32_t *k, co
 static inline void cart_pole_coriolis_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float *r, const float *rd, float C[cart_pole_NQ]) {
     (void)r;
     (void)rd;
-    const float t0 = sinf(q[1]);
-    const float t1 = qd[1] * qd[1];
+    const float t0 = qd[1] * qd[1];
+    const float t1 = sinf(q[1]);
     const float t2 = t0 * t1;
-    const float t3 = t2 * k->k[1];
+    const float t3 = k->k[1] * t2;
     C[0] = t3;
     C[1] = 0.0f;
 }
@@ -229,63 +227,59 @@ static inline void cart_pole_coriolis_f32(const cart_pole_coeffs_f32_t *k, const
 static inline void cart_pole_gravity_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float *r, float G[cart_pole_NQ * cart_pole_NA]) {
     (void)r;
     const float t0 = cosf(q[1]);
-    const float t1 = t0 * k->k[1];
-    const float t2 = -t1;
-    const float t3 = sinf(q[1]);
-    const float t4 = k->k[1] * t3;
-    const float t5 = -t4;
+    const float t1 = k->k[3] * t0;
+    const float t2 = sinf(q[1]);
+    const float t3 = k->k[3] * t2;
     G[0] = k->k[0];
     G[1] = 0.0f;
-    G[2] = t2;
-    G[3] = t5;
+    G[2] = t1;
+    G[3] = t3;
 }
 
 /* M, C and G at once, sharing the trigonometry. */
 static inline void cart_pole_dynamics_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float *r, const float *rd, float M[cart_pole_NQ * cart_pole_NQ], float C[cart_pole_NQ], float G[cart_pole_NQ * cart_pole_NA]) {
     (void)r;
     (void)rd;
-    const float t0 = cosf(q[1]);
-    const float t1 = t0 * k->k[1];
-    const float t2 = -t1;
+    const float t0 = qd[1] * qd[1];
+    const float t1 = cosf(q[1]);
+    const float t2 = k->k[3] * t1;
     const float t3 = sinf(q[1]);
-    const float t4 = qd[1] * qd[1];
-    const float t5 = t3 * t4;
-    const float t6 = k->k[1] * t5;
-    const float t7 = k->k[1] * t3;
-    const float t8 = -t7;
+    const float t4 = k->k[1] * t3;
+    const float t5 = t0 * t4;
+    const float t6 = k->k[3] * t3;
     M[0] = k->k[0];
     M[1] = t2;
     M[2] = t2;
     M[3] = k->k[2];
-    C[0] = t6;
+    C[0] = t5;
     C[1] = 0.0f;
     G[0] = k->k[0];
     G[1] = 0.0f;
     G[2] = t2;
-    G[3] = t8;
+    G[3] = t6;
 }
 
 /* tau = M qdd + C + G a. */
 static inline void cart_pole_inverse_dynamics_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float qdd[cart_pole_NQ], const float *r, const float *rd, const float a[cart_pole_NA], float tau[cart_pole_NQ]) {
     (void)r;
     (void)rd;
-    const float t0 = qdd[0] + a[0];
-    const float t1 = t0 * k->k[0];
-    const float t2 = cosf(q[1]);
-    const float t3 = t2 * qdd[1];
-    const float t4 = sinf(q[1]);
-    const float t5 = qd[1] * qd[1];
-    const float t6 = t4 * t5;
-    const float t7 = t6 - t3;
-    const float t8 = t7 * k->k[1];
-    const float t9 = t1 + t8;
-    const float t10 = t0 * t2;
-    const float t11 = t4 * a[1];
-    const float t12 = t10 + t11;
-    const float t13 = k->k[1] * t12;
-    const float t14 = qdd[1] * k->k[2];
-    const float t15 = t14 - t13;
-    tau[0] = t9;
+    const float t0 = qd[1] * qd[1];
+    const float t1 = a[0] + qdd[0];
+    const float t2 = k->k[0] * t1;
+    const float t3 = cosf(q[1]);
+    const float t4 = k->k[1] * t3;
+    const float t5 = qdd[1] * t4;
+    const float t6 = sinf(q[1]);
+    const float t7 = k->k[1] * t6;
+    const float t8 = t0 * t7;
+    const float t9 = t2 + t8;
+    const float t10 = t9 - t5;
+    const float t11 = t1 * t4;
+    const float t12 = a[1] * t7;
+    const float t13 = qdd[1] * k->k[2];
+    const float t14 = t11 + t12;
+    const float t15 = t13 - t14;
+    tau[0] = t10;
     tau[1] = t15;
 }
 

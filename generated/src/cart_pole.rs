@@ -17,11 +17,11 @@
 //! counter-clockwise positive, so its centre of mass is at (x − lc sin th, lc cos th).
 //!
 //! Floating-point operations per call:
-//!   coeffs             2 add, 2 mul, 0 neg, 0 sin, 0 cos
-//!   mass_matrix        0 add, 1 mul, 1 neg, 0 sin, 1 cos
+//!   coeffs             2 add, 2 mul, 1 neg, 0 sin, 0 cos
+//!   mass_matrix        0 add, 1 mul, 0 neg, 0 sin, 1 cos
 //!   coriolis           0 add, 3 mul, 0 neg, 1 sin, 0 cos
-//!   gravity            0 add, 2 mul, 2 neg, 1 sin, 1 cos
-//!   dynamics           0 add, 5 mul, 2 neg, 1 sin, 1 cos
+//!   gravity            0 add, 2 mul, 0 neg, 1 sin, 1 cos
+//!   dynamics           0 add, 5 mul, 0 neg, 1 sin, 1 cos
 //!   inverse_dynamics   5 add, 9 mul, 0 neg, 1 sin, 1 cos
 #![allow(non_snake_case)]
 /// Number of generalized coordinates `q`.
@@ -31,7 +31,7 @@ pub const NR: usize = 0;
 /// Number of inputs `a`.
 pub const NA: usize = 2;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 3;
+pub const NK: usize = 4;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
@@ -79,7 +79,8 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t1 = p.mp * p.lc;
     let t2 = p.lc * t1;
     let t3 = t2 + p.Ip;
-    Coeffs { k: [t0, t1, t3] }
+    let t4 = -t1;
+    Coeffs { k: [t0, t1, t3, t4] }
 }
 /// M(q, r), row-major.
 pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
@@ -89,9 +90,8 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NQ> {
     let _ = r;
     let t0 = q[1].cos();
-    let t1 = t0 * k.k[1];
-    let t2 = -t1;
-    ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[k.k[0], t2, t2, k.k[2]])
+    let t1 = k.k[3] * t0;
+    ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[k.k[0], t1, t1, k.k[2]])
 }
 /// C(q, qd, r, rd) = H(q, r) w^2.
 pub fn coriolis<T: ::nalgebra::RealField + Copy>(
@@ -103,10 +103,10 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SVector<T, NQ> {
     let _ = r;
     let _ = rd;
-    let t0 = q[1].sin();
-    let t1 = qd[1] * qd[1];
+    let t0 = qd[1] * qd[1];
+    let t1 = q[1].sin();
     let t2 = t0 * t1;
-    let t3 = t2 * k.k[1];
+    let t3 = k.k[1] * t2;
     ::nalgebra::SVector::<
         T,
         NQ,
@@ -120,16 +120,14 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NA> {
     let _ = r;
     let t0 = q[1].cos();
-    let t1 = t0 * k.k[1];
-    let t2 = -t1;
-    let t3 = q[1].sin();
-    let t4 = k.k[1] * t3;
-    let t5 = -t4;
+    let t1 = k.k[3] * t0;
+    let t2 = q[1].sin();
+    let t3 = k.k[3] * t2;
     ::nalgebra::SMatrix::<
         T,
         NQ,
         NA,
-    >::from_row_slice(&[k.k[0], ::nalgebra::convert::<f64, T>(0f64), t2, t5])
+    >::from_row_slice(&[k.k[0], ::nalgebra::convert::<f64, T>(0f64), t1, t3])
 }
 /// M, C and G at once, sharing the trigonometry.
 pub fn dynamics<T: ::nalgebra::RealField + Copy>(
@@ -145,26 +143,24 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
 ) {
     let _ = r;
     let _ = rd;
-    let t0 = q[1].cos();
-    let t1 = t0 * k.k[1];
-    let t2 = -t1;
+    let t0 = qd[1] * qd[1];
+    let t1 = q[1].cos();
+    let t2 = k.k[3] * t1;
     let t3 = q[1].sin();
-    let t4 = qd[1] * qd[1];
-    let t5 = t3 * t4;
-    let t6 = k.k[1] * t5;
-    let t7 = k.k[1] * t3;
-    let t8 = -t7;
+    let t4 = k.k[1] * t3;
+    let t5 = t0 * t4;
+    let t6 = k.k[3] * t3;
     (
         ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[k.k[0], t2, t2, k.k[2]]),
         ::nalgebra::SVector::<
             T,
             NQ,
-        >::from_column_slice(&[t6, ::nalgebra::convert::<f64, T>(0f64)]),
+        >::from_column_slice(&[t5, ::nalgebra::convert::<f64, T>(0f64)]),
         ::nalgebra::SMatrix::<
             T,
             NQ,
             NA,
-        >::from_row_slice(&[k.k[0], ::nalgebra::convert::<f64, T>(0f64), t2, t8]),
+        >::from_row_slice(&[k.k[0], ::nalgebra::convert::<f64, T>(0f64), t2, t6]),
     )
 }
 /// tau = M qdd + C + G a.
@@ -179,21 +175,21 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SVector<T, NQ> {
     let _ = r;
     let _ = rd;
-    let t0 = qdd[0] + a[0];
-    let t1 = t0 * k.k[0];
-    let t2 = q[1].cos();
-    let t3 = t2 * qdd[1];
-    let t4 = q[1].sin();
-    let t5 = qd[1] * qd[1];
-    let t6 = t4 * t5;
-    let t7 = t6 - t3;
-    let t8 = t7 * k.k[1];
-    let t9 = t1 + t8;
-    let t10 = t0 * t2;
-    let t11 = t4 * a[1];
-    let t12 = t10 + t11;
-    let t13 = k.k[1] * t12;
-    let t14 = qdd[1] * k.k[2];
-    let t15 = t14 - t13;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t9, t15])
+    let t0 = qd[1] * qd[1];
+    let t1 = a[0] + qdd[0];
+    let t2 = k.k[0] * t1;
+    let t3 = q[1].cos();
+    let t4 = k.k[1] * t3;
+    let t5 = qdd[1] * t4;
+    let t6 = q[1].sin();
+    let t7 = k.k[1] * t6;
+    let t8 = t0 * t7;
+    let t9 = t2 + t8;
+    let t10 = t9 - t5;
+    let t11 = t1 * t4;
+    let t12 = a[1] * t7;
+    let t13 = qdd[1] * k.k[2];
+    let t14 = t11 + t12;
+    let t15 = t13 - t14;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t10, t15])
 }

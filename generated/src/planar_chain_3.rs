@@ -16,12 +16,12 @@
 //! Angles from the upward vertical, counter-clockwise positive; link k's absolute angle is q1 + … + qk.
 //!
 //! Floating-point operations per call:
-//!   coeffs             18 add, 29 mul, 0 neg, 0 sin, 0 cos
+//!   coeffs             18 add, 29 mul, 3 neg, 0 sin, 0 cos
 //!   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
-//!   coriolis           11 add, 17 mul, 0 neg, 2 sin, 2 cos
-//!   gravity            8 add, 6 mul, 6 neg, 3 sin, 3 cos
-//!   dynamics           31 add, 39 mul, 6 neg, 3 sin, 3 cos
-//!   inverse_dynamics   44 add, 50 mul, 0 neg, 3 sin, 3 cos
+//!   coriolis           8 add, 14 mul, 0 neg, 2 sin, 2 cos
+//!   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
+//!   dynamics           28 add, 36 mul, 0 neg, 3 sin, 3 cos
+//!   inverse_dynamics   27 add, 39 mul, 0 neg, 3 sin, 3 cos
 #![allow(non_snake_case)]
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
@@ -30,7 +30,7 @@ pub const NR: usize = 0;
 /// Number of inputs `a`.
 pub const NA: usize = 2;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 12;
+pub const NK: usize = 17;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
@@ -149,8 +149,29 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t44 = t0 + t34;
     let t45 = t39 + t44;
     let t46 = t5 + t42;
+    let t47 = -t45;
+    let t48 = -t46;
+    let t49 = -t9;
     Coeffs {
-        k: [t18, t24, t26, t29, t33, t38, t40, t41, t43, t45, t46, t9],
+        k: [
+            t18,
+            t24,
+            t26,
+            t29,
+            t33,
+            t38,
+            t40,
+            t41,
+            t43,
+            t45,
+            t46,
+            t9,
+            t47,
+            t48,
+            t49,
+            t13,
+            t31,
+        ],
     }
 }
 /// M(q, r), row-major.
@@ -161,14 +182,14 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NQ> {
     let _ = r;
     let t0 = q[1].cos();
-    let t1 = t0 * k.k[1];
+    let t1 = k.k[1] * t0;
     let t2 = q[1].sin();
     let t3 = q[2].sin();
     let t4 = q[2].cos();
     let t5 = t0 * t4;
     let t6 = t2 * t3;
     let t7 = t5 - t6;
-    let t8 = t7 * k.k[2];
+    let t8 = k.k[2] * t7;
     let t9 = t4 * k.k[3];
     let t10 = k.k[0] + t1;
     let t11 = t8 + t10;
@@ -198,39 +219,33 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SVector<T, NQ> {
     let _ = r;
     let _ = rd;
-    let t0 = q[1].sin();
-    let t1 = qd[0] * qd[0];
-    let t2 = qd[0] + qd[1];
-    let t3 = t2 * t2;
-    let t4 = t1 - t3;
-    let t5 = t0 * t4;
-    let t6 = t5 * k.k[5];
-    let t7 = q[1].cos();
-    let t8 = q[2].sin();
-    let t9 = q[2].cos();
-    let t10 = t0 * t9;
-    let t11 = t7 * t8;
-    let t12 = t10 + t11;
-    let t13 = t2 + qd[2];
-    let t14 = t13 * t13;
-    let t15 = t1 - t14;
-    let t16 = t12 * t15;
-    let t17 = t16 * k.k[6];
-    let t18 = t3 - t14;
-    let t19 = t8 * t18;
-    let t20 = t19 * k.k[8];
-    let t21 = t6 + t17;
-    let t22 = t20 + t21;
-    let t23 = t0 * t1;
-    let t24 = k.k[5] * t23;
-    let t25 = t1 * t12;
-    let t26 = k.k[6] * t25;
-    let t27 = t20 + t24;
-    let t28 = t26 + t27;
-    let t29 = t3 * t8;
-    let t30 = k.k[8] * t29;
-    let t31 = t26 + t30;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t22, t28, t31])
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[2];
+    let t4 = t3 * t3;
+    let t5 = q[1].sin();
+    let t6 = k.k[5] * t5;
+    let t7 = t2 * t6;
+    let t8 = q[1].cos();
+    let t9 = q[2].sin();
+    let t10 = q[2].cos();
+    let t11 = t5 * t10;
+    let t12 = t8 * t9;
+    let t13 = t11 + t12;
+    let t14 = k.k[6] * t13;
+    let t15 = t4 * t14;
+    let t16 = t7 + t15;
+    let t17 = t0 * t6;
+    let t18 = t9 * k.k[8];
+    let t19 = t4 * t18;
+    let t20 = t17 - t19;
+    let t21 = t0 * t14;
+    let t22 = t2 * t18;
+    let t23 = t21 + t22;
+    let t24 = t20 + t23;
+    let t25 = t24 - t16;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t25, t24, t23])
 }
 /// G(q, r), row-major, joints x inputs.
 pub fn gravity<T: ::nalgebra::RealField + Copy>(
@@ -240,32 +255,26 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NA> {
     let _ = r;
     let t0 = q[0].cos();
-    let t1 = t0 * k.k[9];
+    let t1 = k.k[12] * t0;
     let t2 = q[0] + q[1];
     let t3 = t2.cos();
-    let t4 = t3 * k.k[10];
+    let t4 = k.k[13] * t3;
     let t5 = t2 + q[2];
     let t6 = t5.cos();
-    let t7 = t6 * k.k[11];
+    let t7 = k.k[14] * t6;
     let t8 = t1 + t4;
     let t9 = t7 + t8;
-    let t10 = -t9;
-    let t11 = q[0].sin();
-    let t12 = k.k[9] * t11;
-    let t13 = t2.sin();
-    let t14 = k.k[10] * t13;
-    let t15 = t5.sin();
-    let t16 = k.k[11] * t15;
-    let t17 = t12 + t14;
-    let t18 = t16 + t17;
-    let t19 = -t18;
-    let t20 = t4 + t7;
-    let t21 = -t20;
-    let t22 = t14 + t16;
-    let t23 = -t22;
-    let t24 = -t7;
-    let t25 = -t16;
-    ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t10, t19, t21, t23, t24, t25])
+    let t10 = q[0].sin();
+    let t11 = k.k[12] * t10;
+    let t12 = t2.sin();
+    let t13 = k.k[13] * t12;
+    let t14 = t5.sin();
+    let t15 = k.k[14] * t14;
+    let t16 = t11 + t13;
+    let t17 = t15 + t16;
+    let t18 = t4 + t7;
+    let t19 = t13 + t15;
+    ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t9, t17, t18, t19, t7, t15])
 }
 /// M, C and G at once, sharing the trigonometry.
 pub fn dynamics<T: ::nalgebra::RealField + Copy>(
@@ -281,96 +290,84 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
 ) {
     let _ = r;
     let _ = rd;
-    let t0 = q[1].cos();
-    let t1 = t0 * k.k[1];
-    let t2 = q[1].sin();
-    let t3 = q[2].sin();
-    let t4 = q[2].cos();
-    let t5 = t0 * t4;
-    let t6 = t2 * t3;
-    let t7 = t5 - t6;
-    let t8 = t7 * k.k[2];
-    let t9 = t4 * k.k[3];
-    let t10 = k.k[0] + t1;
-    let t11 = t8 + t10;
-    let t12 = t9 + t11;
-    let t13 = t0 * k.k[5];
-    let t14 = t7 * k.k[6];
-    let t15 = t9 + k.k[4];
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[2];
+    let t4 = t3 * t3;
+    let t5 = q[1].cos();
+    let t6 = k.k[1] * t5;
+    let t7 = q[1].sin();
+    let t8 = q[2].sin();
+    let t9 = q[2].cos();
+    let t10 = t5 * t9;
+    let t11 = t7 * t8;
+    let t12 = t10 - t11;
+    let t13 = k.k[2] * t12;
+    let t14 = t9 * k.k[3];
+    let t15 = k.k[0] + t6;
     let t16 = t13 + t15;
     let t17 = t14 + t16;
-    let t18 = t4 * k.k[8];
-    let t19 = t14 + k.k[7];
-    let t20 = t18 + t19;
-    let t21 = k.k[7] + t18;
-    let t22 = qd[0] * qd[0];
-    let t23 = qd[0] + qd[1];
-    let t24 = t23 * t23;
-    let t25 = t22 - t24;
-    let t26 = t2 * t25;
-    let t27 = k.k[5] * t26;
-    let t28 = t2 * t4;
-    let t29 = t0 * t3;
-    let t30 = t28 + t29;
-    let t31 = t23 + qd[2];
-    let t32 = t31 * t31;
-    let t33 = t22 - t32;
-    let t34 = t30 * t33;
-    let t35 = k.k[6] * t34;
-    let t36 = t24 - t32;
-    let t37 = t3 * t36;
-    let t38 = k.k[8] * t37;
-    let t39 = t27 + t35;
-    let t40 = t38 + t39;
-    let t41 = t2 * t22;
-    let t42 = k.k[5] * t41;
-    let t43 = t22 * t30;
-    let t44 = k.k[6] * t43;
-    let t45 = t38 + t42;
-    let t46 = t44 + t45;
-    let t47 = t3 * t24;
-    let t48 = k.k[8] * t47;
-    let t49 = t44 + t48;
-    let t50 = q[0].cos();
-    let t51 = t50 * k.k[9];
-    let t52 = q[0].sin();
-    let t53 = t0 * t50;
-    let t54 = t2 * t52;
-    let t55 = t53 - t54;
-    let t56 = t55 * k.k[10];
-    let t57 = t7 * t50;
-    let t58 = t30 * t52;
-    let t59 = t57 - t58;
-    let t60 = t59 * k.k[11];
-    let t61 = t51 + t56;
-    let t62 = t60 + t61;
-    let t63 = -t62;
-    let t64 = k.k[9] * t52;
-    let t65 = t0 * t52;
-    let t66 = t2 * t50;
+    let t18 = t5 * k.k[5];
+    let t19 = t12 * k.k[6];
+    let t20 = t14 + k.k[4];
+    let t21 = t18 + t20;
+    let t22 = t19 + t21;
+    let t23 = t9 * k.k[8];
+    let t24 = t19 + k.k[7];
+    let t25 = t23 + t24;
+    let t26 = k.k[7] + t23;
+    let t27 = t7 * k.k[5];
+    let t28 = t2 * t27;
+    let t29 = t7 * t9;
+    let t30 = t5 * t8;
+    let t31 = t29 + t30;
+    let t32 = k.k[6] * t31;
+    let t33 = t4 * t32;
+    let t34 = t28 + t33;
+    let t35 = t0 * t27;
+    let t36 = t8 * k.k[8];
+    let t37 = t4 * t36;
+    let t38 = t35 - t37;
+    let t39 = t0 * t32;
+    let t40 = t2 * t36;
+    let t41 = t39 + t40;
+    let t42 = t38 + t41;
+    let t43 = t42 - t34;
+    let t44 = q[0].cos();
+    let t45 = k.k[12] * t44;
+    let t46 = q[0].sin();
+    let t47 = t5 * t44;
+    let t48 = t7 * t46;
+    let t49 = t47 - t48;
+    let t50 = k.k[13] * t49;
+    let t51 = t12 * t44;
+    let t52 = t31 * t46;
+    let t53 = t51 - t52;
+    let t54 = k.k[14] * t53;
+    let t55 = t45 + t50;
+    let t56 = t54 + t55;
+    let t57 = k.k[12] * t46;
+    let t58 = t5 * t46;
+    let t59 = t7 * t44;
+    let t60 = t58 + t59;
+    let t61 = k.k[13] * t60;
+    let t62 = t12 * t46;
+    let t63 = t31 * t44;
+    let t64 = t62 + t63;
+    let t65 = k.k[14] * t64;
+    let t66 = t57 + t61;
     let t67 = t65 + t66;
-    let t68 = k.k[10] * t67;
-    let t69 = t7 * t52;
-    let t70 = t30 * t50;
-    let t71 = t69 + t70;
-    let t72 = k.k[11] * t71;
-    let t73 = t64 + t68;
-    let t74 = t72 + t73;
-    let t75 = -t74;
-    let t76 = t56 + t60;
-    let t77 = -t76;
-    let t78 = t68 + t72;
-    let t79 = -t78;
-    let t80 = -t60;
-    let t81 = -t72;
+    let t68 = t50 + t54;
+    let t69 = t61 + t65;
     (
         ::nalgebra::SMatrix::<
             T,
             NQ,
             NQ,
-        >::from_row_slice(&[t12, t17, t20, t17, t15, t21, t20, t21, k.k[7]]),
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t40, t46, t49]),
-        ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t63, t75, t77, t79, t80, t81]),
+        >::from_row_slice(&[t17, t22, t25, t22, t20, t26, t25, t26, k.k[7]]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t43, t42, t41]),
+        ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t56, t67, t68, t69, t54, t65]),
     )
 }
 /// tau = M qdd + C + G a.
@@ -385,105 +382,77 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SVector<T, NQ> {
     let _ = r;
     let _ = rd;
-    let t0 = qdd[0] * k.k[0];
-    let t1 = q[1].cos();
-    let t2 = qdd[0] * t1;
-    let t3 = t2 * k.k[1];
-    let t4 = q[1].sin();
-    let t5 = q[2].sin();
-    let t6 = q[2].cos();
-    let t7 = t1 * t6;
-    let t8 = t4 * t5;
-    let t9 = t7 - t8;
-    let t10 = qdd[0] * t9;
-    let t11 = t10 * k.k[2];
-    let t12 = qdd[0] + qdd[1];
-    let t13 = t6 * t12;
-    let t14 = t13 * k.k[3];
-    let t15 = qdd[1] * k.k[4];
-    let t16 = t1 * qdd[1];
-    let t17 = qd[0] * qd[0];
-    let t18 = qd[0] + qd[1];
-    let t19 = t18 * t18;
-    let t20 = t17 - t19;
-    let t21 = t4 * t20;
-    let t22 = t16 + t21;
-    let t23 = t22 * k.k[5];
-    let t24 = qdd[1] + qdd[2];
-    let t25 = t9 * t24;
-    let t26 = t4 * t6;
-    let t27 = t1 * t5;
-    let t28 = t26 + t27;
-    let t29 = t18 + qd[2];
-    let t30 = t29 * t29;
-    let t31 = t17 - t30;
-    let t32 = t28 * t31;
-    let t33 = t25 + t32;
-    let t34 = t33 * k.k[6];
-    let t35 = qdd[2] * k.k[7];
-    let t36 = t6 * qdd[2];
-    let t37 = t19 - t30;
-    let t38 = t5 * t37;
-    let t39 = t36 + t38;
-    let t40 = t39 * k.k[8];
-    let t41 = q[0].cos();
-    let t42 = t41 * a[0];
-    let t43 = q[0].sin();
-    let t44 = t43 * a[1];
-    let t45 = t42 + t44;
-    let t46 = t45 * k.k[9];
-    let t47 = t1 * t41;
-    let t48 = t4 * t43;
-    let t49 = t47 - t48;
-    let t50 = a[0] * t49;
-    let t51 = t1 * t43;
-    let t52 = t4 * t41;
-    let t53 = t51 + t52;
-    let t54 = a[1] * t53;
-    let t55 = t50 + t54;
-    let t56 = t55 * k.k[10];
-    let t57 = t9 * t41;
-    let t58 = t28 * t43;
-    let t59 = t57 - t58;
-    let t60 = a[0] * t59;
-    let t61 = t9 * t43;
-    let t62 = t28 * t41;
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[2];
+    let t4 = t3 * t3;
+    let t5 = qdd[0] + qdd[1];
+    let t6 = t5 + qdd[2];
+    let t7 = q[1].cos();
+    let t8 = k.k[5] * t7;
+    let t9 = t5 * t8;
+    let t10 = q[1].sin();
+    let t11 = k.k[5] * t10;
+    let t12 = t2 * t11;
+    let t13 = q[2].sin();
+    let t14 = q[2].cos();
+    let t15 = t7 * t14;
+    let t16 = t10 * t13;
+    let t17 = t15 - t16;
+    let t18 = k.k[6] * t17;
+    let t19 = t6 * t18;
+    let t20 = t10 * t14;
+    let t21 = t7 * t13;
+    let t22 = t20 + t21;
+    let t23 = k.k[6] * t22;
+    let t24 = t4 * t23;
+    let t25 = q[0].cos();
+    let t26 = q[0].sin();
+    let t27 = a[0] * t25;
+    let t28 = a[1] * t26;
+    let t29 = a[1] * t25;
+    let t30 = a[0] * t26;
+    let t31 = t27 + t28;
+    let t32 = t29 - t30;
+    let t33 = k.k[9] * t31;
+    let t34 = qdd[0] * k.k[15];
+    let t35 = t9 + t19;
+    let t36 = t34 + t35;
+    let t37 = t12 + t24;
+    let t38 = t33 + t37;
+    let t39 = t36 - t38;
+    let t40 = qdd[0] * t8;
+    let t41 = t0 * t11;
+    let t42 = t14 * k.k[8];
+    let t43 = t6 * t42;
+    let t44 = t13 * k.k[8];
+    let t45 = t4 * t44;
+    let t46 = t7 * t31;
+    let t47 = t10 * t32;
+    let t48 = t46 + t47;
+    let t49 = k.k[10] * t48;
+    let t50 = t5 * k.k[16];
+    let t51 = t40 + t41;
+    let t52 = t43 + t51;
+    let t53 = t50 + t52;
+    let t54 = t45 + t49;
+    let t55 = t53 - t54;
+    let t56 = qdd[0] * t18;
+    let t57 = t0 * t23;
+    let t58 = t6 * k.k[7];
+    let t59 = t5 * t42;
+    let t60 = t2 * t44;
+    let t61 = t17 * t31;
+    let t62 = t22 * t32;
     let t63 = t61 + t62;
-    let t64 = a[1] * t63;
-    let t65 = t60 + t64;
-    let t66 = t65 * k.k[11];
-    let t67 = t0 + t3;
-    let t68 = t11 + t67;
-    let t69 = t14 + t68;
-    let t70 = t15 + t69;
-    let t71 = t23 + t70;
-    let t72 = t34 + t71;
-    let t73 = t35 + t72;
-    let t74 = t40 + t73;
-    let t75 = t46 + t56;
-    let t76 = t66 + t75;
-    let t77 = t74 - t76;
-    let t78 = t12 * k.k[4];
-    let t79 = t4 * t17;
-    let t80 = t2 + t79;
-    let t81 = k.k[5] * t80;
-    let t82 = t17 * t28;
-    let t83 = t10 + t82;
-    let t84 = k.k[6] * t83;
-    let t85 = t14 + t35;
-    let t86 = t40 + t85;
-    let t87 = t78 + t86;
-    let t88 = t81 + t87;
-    let t89 = t84 + t88;
-    let t90 = t56 + t66;
-    let t91 = t89 - t90;
-    let t92 = t12 + qdd[2];
-    let t93 = k.k[7] * t92;
-    let t94 = t5 * t19;
-    let t95 = t13 + t94;
-    let t96 = k.k[8] * t95;
-    let t97 = t84 + t93;
-    let t98 = t96 + t97;
-    let t99 = t98 - t66;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t77, t91, t99])
+    let t64 = k.k[11] * t63;
+    let t65 = t56 + t57;
+    let t66 = t58 + t65;
+    let t67 = t59 + t66;
+    let t68 = t60 + t67;
+    let t69 = t68 - t64;
+    let t70 = t55 + t69;
+    let t71 = t39 + t70;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t71, t70, t69])
 }

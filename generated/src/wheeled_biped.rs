@@ -21,12 +21,12 @@
 //! the base angle's acceleration.
 //!
 //! Floating-point operations per call:
-//!   coeffs             18 add, 25 mul, 0 neg, 0 sin, 0 cos
+//!   coeffs             21 add, 25 mul, 3 neg, 0 sin, 0 cos
 //!   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
-//!   coriolis           12 add, 17 mul, 0 neg, 2 sin, 2 cos
-//!   gravity            20 add, 22 mul, 6 neg, 3 sin, 3 cos
-//!   dynamics           33 add, 39 mul, 6 neg, 3 sin, 3 cos
-//!   inverse_dynamics   47 add, 50 mul, 0 neg, 3 sin, 3 cos
+//!   coriolis           9 add, 14 mul, 0 neg, 2 sin, 2 cos
+//!   gravity            20 add, 22 mul, 0 neg, 3 sin, 3 cos
+//!   dynamics           30 add, 36 mul, 0 neg, 3 sin, 3 cos
+//!   inverse_dynamics   31 add, 41 mul, 0 neg, 3 sin, 3 cos
 #![allow(non_snake_case)]
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
@@ -35,7 +35,7 @@ pub const NR: usize = 1;
 /// Number of inputs `a`.
 pub const NA: usize = 3;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 12;
+pub const NK: usize = 17;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
@@ -150,8 +150,32 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t40 = t0 + t2;
     let t41 = t6 + t40;
     let t42 = t4 + t8;
+    let t43 = -t41;
+    let t44 = -t42;
+    let t45 = -t10;
+    let t46 = t7 + t12;
+    let t47 = p.I1 + t46;
+    let t48 = p.I2 + t30;
     Coeffs {
-        k: [t19, t26, t27, t29, t33, t36, t37, t38, t39, t41, t42, t10],
+        k: [
+            t19,
+            t26,
+            t27,
+            t29,
+            t33,
+            t36,
+            t37,
+            t38,
+            t39,
+            t41,
+            t42,
+            t10,
+            t43,
+            t44,
+            t45,
+            t47,
+            t48,
+        ],
     }
 }
 /// M(q, r), row-major.
@@ -162,14 +186,14 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NQ> {
     let _ = r;
     let t0 = q[1].cos();
-    let t1 = t0 * k.k[1];
+    let t1 = k.k[1] * t0;
     let t2 = q[1].sin();
     let t3 = q[2].sin();
     let t4 = q[2].cos();
     let t5 = t0 * t4;
     let t6 = t2 * t3;
     let t7 = t5 - t6;
-    let t8 = t7 * k.k[2];
+    let t8 = k.k[2] * t7;
     let t9 = t4 * k.k[3];
     let t10 = k.k[0] + t1;
     let t11 = t8 + t10;
@@ -198,40 +222,34 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     rd: &::nalgebra::SVector<T, NR>,
 ) -> ::nalgebra::SVector<T, NQ> {
     let _ = r;
-    let t0 = q[1].sin();
-    let t1 = rd[0] + qd[0];
-    let t2 = t1 * t1;
-    let t3 = t1 + qd[1];
-    let t4 = t3 * t3;
-    let t5 = t2 - t4;
-    let t6 = t0 * t5;
-    let t7 = t6 * k.k[5];
-    let t8 = q[1].cos();
-    let t9 = q[2].sin();
-    let t10 = q[2].cos();
-    let t11 = t0 * t10;
-    let t12 = t8 * t9;
-    let t13 = t11 + t12;
-    let t14 = t3 + qd[2];
-    let t15 = t14 * t14;
-    let t16 = t2 - t15;
-    let t17 = t13 * t16;
-    let t18 = t17 * k.k[6];
-    let t19 = t4 - t15;
-    let t20 = t9 * t19;
-    let t21 = t20 * k.k[8];
-    let t22 = t7 + t18;
-    let t23 = t21 + t22;
-    let t24 = t0 * t2;
-    let t25 = k.k[5] * t24;
-    let t26 = t2 * t13;
-    let t27 = k.k[6] * t26;
-    let t28 = t21 + t25;
-    let t29 = t27 + t28;
-    let t30 = t4 * t9;
-    let t31 = k.k[8] * t30;
-    let t32 = t27 + t31;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t23, t29, t32])
+    let t0 = rd[0] + qd[0];
+    let t1 = t0 * t0;
+    let t2 = t0 + qd[1];
+    let t3 = t2 * t2;
+    let t4 = t2 + qd[2];
+    let t5 = t4 * t4;
+    let t6 = q[1].sin();
+    let t7 = k.k[5] * t6;
+    let t8 = t3 * t7;
+    let t9 = q[1].cos();
+    let t10 = q[2].sin();
+    let t11 = q[2].cos();
+    let t12 = t6 * t11;
+    let t13 = t9 * t10;
+    let t14 = t12 + t13;
+    let t15 = k.k[6] * t14;
+    let t16 = t5 * t15;
+    let t17 = t8 + t16;
+    let t18 = t1 * t7;
+    let t19 = t10 * k.k[8];
+    let t20 = t5 * t19;
+    let t21 = t18 - t20;
+    let t22 = t1 * t15;
+    let t23 = t3 * t19;
+    let t24 = t22 + t23;
+    let t25 = t21 + t24;
+    let t26 = t25 - t17;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t26, t25, t24])
 }
 /// G(q, r), row-major, joints x inputs.
 pub fn gravity<T: ::nalgebra::RealField + Copy>(
@@ -241,14 +259,14 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NA> {
     let t0 = r[0] + q[0];
     let t1 = t0.cos();
-    let t2 = t1 * k.k[9];
+    let t2 = k.k[12] * t1;
     let t3 = q[1].sin();
     let t4 = q[1].cos();
     let t5 = t0.sin();
     let t6 = t1 * t4;
     let t7 = t3 * t5;
     let t8 = t6 - t7;
-    let t9 = t8 * k.k[10];
+    let t9 = k.k[13] * t8;
     let t10 = q[2].sin();
     let t11 = q[2].cos();
     let t12 = t1 * t3;
@@ -257,47 +275,41 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
     let t15 = t8 * t11;
     let t16 = t10 * t14;
     let t17 = t15 - t16;
-    let t18 = t17 * k.k[11];
+    let t18 = k.k[14] * t17;
     let t19 = t2 + t9;
     let t20 = t18 + t19;
-    let t21 = -t20;
-    let t22 = k.k[9] * t5;
-    let t23 = k.k[10] * t14;
-    let t24 = t8 * t10;
-    let t25 = t11 * t14;
-    let t26 = t24 + t25;
-    let t27 = k.k[11] * t26;
-    let t28 = t22 + t23;
-    let t29 = t27 + t28;
-    let t30 = -t29;
-    let t31 = t4 * k.k[1];
-    let t32 = t4 * t11;
-    let t33 = t3 * t10;
-    let t34 = t32 - t33;
-    let t35 = t34 * k.k[2];
-    let t36 = t11 * k.k[3];
-    let t37 = k.k[0] + t31;
-    let t38 = t35 + t37;
-    let t39 = t36 + t38;
-    let t40 = t9 + t18;
-    let t41 = -t40;
-    let t42 = t23 + t27;
-    let t43 = -t42;
-    let t44 = t4 * k.k[5];
-    let t45 = t34 * k.k[6];
-    let t46 = t36 + k.k[4];
-    let t47 = t44 + t46;
-    let t48 = t45 + t47;
-    let t49 = -t18;
-    let t50 = -t27;
-    let t51 = t11 * k.k[8];
-    let t52 = t45 + k.k[7];
-    let t53 = t51 + t52;
+    let t21 = k.k[12] * t5;
+    let t22 = k.k[13] * t14;
+    let t23 = t8 * t10;
+    let t24 = t11 * t14;
+    let t25 = t23 + t24;
+    let t26 = k.k[14] * t25;
+    let t27 = t21 + t22;
+    let t28 = t26 + t27;
+    let t29 = t4 * k.k[1];
+    let t30 = t4 * t11;
+    let t31 = t3 * t10;
+    let t32 = t30 - t31;
+    let t33 = k.k[2] * t32;
+    let t34 = t11 * k.k[3];
+    let t35 = k.k[0] + t29;
+    let t36 = t33 + t35;
+    let t37 = t34 + t36;
+    let t38 = t9 + t18;
+    let t39 = t22 + t26;
+    let t40 = t4 * k.k[5];
+    let t41 = t32 * k.k[6];
+    let t42 = t34 + k.k[4];
+    let t43 = t40 + t42;
+    let t44 = t41 + t43;
+    let t45 = t11 * k.k[8];
+    let t46 = t41 + k.k[7];
+    let t47 = t45 + t46;
     ::nalgebra::SMatrix::<
         T,
         NQ,
         NA,
-    >::from_row_slice(&[t21, t30, t39, t41, t43, t48, t49, t50, t53])
+    >::from_row_slice(&[t20, t28, t37, t38, t39, t44, t18, t26, t47])
 }
 /// M, C and G at once, sharing the trigonometry.
 pub fn dynamics<T: ::nalgebra::RealField + Copy>(
@@ -311,102 +323,90 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     ::nalgebra::SVector<T, NQ>,
     ::nalgebra::SMatrix<T, NQ, NA>,
 ) {
-    let t0 = q[1].cos();
-    let t1 = t0 * k.k[1];
-    let t2 = q[1].sin();
-    let t3 = q[2].sin();
-    let t4 = q[2].cos();
-    let t5 = t0 * t4;
-    let t6 = t2 * t3;
-    let t7 = t5 - t6;
-    let t8 = t7 * k.k[2];
-    let t9 = t4 * k.k[3];
-    let t10 = k.k[0] + t1;
-    let t11 = t8 + t10;
-    let t12 = t9 + t11;
-    let t13 = t0 * k.k[5];
-    let t14 = t7 * k.k[6];
-    let t15 = t9 + k.k[4];
-    let t16 = t13 + t15;
+    let t0 = rd[0] + qd[0];
+    let t1 = t0 * t0;
+    let t2 = t0 + qd[1];
+    let t3 = t2 * t2;
+    let t4 = t2 + qd[2];
+    let t5 = t4 * t4;
+    let t6 = q[1].cos();
+    let t7 = k.k[1] * t6;
+    let t8 = q[1].sin();
+    let t9 = q[2].sin();
+    let t10 = q[2].cos();
+    let t11 = t6 * t10;
+    let t12 = t8 * t9;
+    let t13 = t11 - t12;
+    let t14 = k.k[2] * t13;
+    let t15 = t10 * k.k[3];
+    let t16 = k.k[0] + t7;
     let t17 = t14 + t16;
-    let t18 = t4 * k.k[8];
-    let t19 = t14 + k.k[7];
-    let t20 = t18 + t19;
-    let t21 = k.k[7] + t18;
-    let t22 = rd[0] + qd[0];
-    let t23 = t22 * t22;
-    let t24 = t22 + qd[1];
-    let t25 = t24 * t24;
-    let t26 = t23 - t25;
-    let t27 = t2 * t26;
-    let t28 = k.k[5] * t27;
-    let t29 = t2 * t4;
-    let t30 = t0 * t3;
-    let t31 = t29 + t30;
-    let t32 = t24 + qd[2];
-    let t33 = t32 * t32;
-    let t34 = t23 - t33;
-    let t35 = t31 * t34;
-    let t36 = k.k[6] * t35;
-    let t37 = t25 - t33;
-    let t38 = t3 * t37;
-    let t39 = k.k[8] * t38;
-    let t40 = t28 + t36;
-    let t41 = t39 + t40;
-    let t42 = t2 * t23;
-    let t43 = k.k[5] * t42;
-    let t44 = t23 * t31;
-    let t45 = k.k[6] * t44;
-    let t46 = t39 + t43;
-    let t47 = t45 + t46;
-    let t48 = t3 * t25;
-    let t49 = k.k[8] * t48;
-    let t50 = t45 + t49;
-    let t51 = r[0] + q[0];
-    let t52 = t51.cos();
-    let t53 = t52 * k.k[9];
-    let t54 = t51.sin();
-    let t55 = t0 * t52;
-    let t56 = t2 * t54;
-    let t57 = t55 - t56;
-    let t58 = t57 * k.k[10];
-    let t59 = t2 * t52;
-    let t60 = t0 * t54;
+    let t18 = t15 + t17;
+    let t19 = t6 * k.k[5];
+    let t20 = t13 * k.k[6];
+    let t21 = t15 + k.k[4];
+    let t22 = t19 + t21;
+    let t23 = t20 + t22;
+    let t24 = t10 * k.k[8];
+    let t25 = t20 + k.k[7];
+    let t26 = t24 + t25;
+    let t27 = k.k[7] + t24;
+    let t28 = t8 * k.k[5];
+    let t29 = t3 * t28;
+    let t30 = t8 * t10;
+    let t31 = t6 * t9;
+    let t32 = t30 + t31;
+    let t33 = k.k[6] * t32;
+    let t34 = t5 * t33;
+    let t35 = t29 + t34;
+    let t36 = t1 * t28;
+    let t37 = t9 * k.k[8];
+    let t38 = t5 * t37;
+    let t39 = t36 - t38;
+    let t40 = t1 * t33;
+    let t41 = t3 * t37;
+    let t42 = t40 + t41;
+    let t43 = t39 + t42;
+    let t44 = t43 - t35;
+    let t45 = r[0] + q[0];
+    let t46 = t45.cos();
+    let t47 = k.k[12] * t46;
+    let t48 = t45.sin();
+    let t49 = t6 * t46;
+    let t50 = t8 * t48;
+    let t51 = t49 - t50;
+    let t52 = k.k[13] * t51;
+    let t53 = t8 * t46;
+    let t54 = t6 * t48;
+    let t55 = t53 + t54;
+    let t56 = t10 * t51;
+    let t57 = t9 * t55;
+    let t58 = t56 - t57;
+    let t59 = k.k[14] * t58;
+    let t60 = t47 + t52;
     let t61 = t59 + t60;
-    let t62 = t4 * t57;
-    let t63 = t3 * t61;
-    let t64 = t62 - t63;
-    let t65 = t64 * k.k[11];
-    let t66 = t53 + t58;
-    let t67 = t65 + t66;
-    let t68 = -t67;
-    let t69 = k.k[9] * t54;
-    let t70 = k.k[10] * t61;
-    let t71 = t3 * t57;
-    let t72 = t4 * t61;
-    let t73 = t71 + t72;
-    let t74 = k.k[11] * t73;
-    let t75 = t69 + t70;
-    let t76 = t74 + t75;
-    let t77 = -t76;
-    let t78 = t58 + t65;
-    let t79 = -t78;
-    let t80 = t70 + t74;
-    let t81 = -t80;
-    let t82 = -t65;
-    let t83 = -t74;
+    let t62 = k.k[12] * t48;
+    let t63 = k.k[13] * t55;
+    let t64 = t9 * t51;
+    let t65 = t10 * t55;
+    let t66 = t64 + t65;
+    let t67 = k.k[14] * t66;
+    let t68 = t62 + t63;
+    let t69 = t67 + t68;
+    let t70 = t52 + t59;
+    let t71 = t63 + t67;
     (
         ::nalgebra::SMatrix::<
             T,
             NQ,
             NQ,
-        >::from_row_slice(&[t12, t17, t20, t17, t15, t21, t20, t21, k.k[7]]),
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t41, t47, t50]),
+        >::from_row_slice(&[t18, t23, t26, t23, t21, t27, t26, t27, k.k[7]]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t44, t43, t42]),
         ::nalgebra::SMatrix::<
             T,
             NQ,
             NA,
-        >::from_row_slice(&[t68, t77, t12, t79, t81, t17, t82, t83, t20]),
+        >::from_row_slice(&[t61, t69, t18, t70, t71, t23, t59, t67, t26]),
     )
 }
 /// tau = M qdd + C + G a.
@@ -419,108 +419,83 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     rd: &::nalgebra::SVector<T, NR>,
     a: &::nalgebra::SVector<T, NA>,
 ) -> ::nalgebra::SVector<T, NQ> {
-    let t0 = qdd[0] + a[2];
-    let t1 = t0 * k.k[0];
-    let t2 = q[1].cos();
-    let t3 = t0 * t2;
-    let t4 = t3 * k.k[1];
-    let t5 = q[1].sin();
-    let t6 = q[2].sin();
-    let t7 = q[2].cos();
-    let t8 = t2 * t7;
-    let t9 = t5 * t6;
-    let t10 = t8 - t9;
-    let t11 = t0 * t10;
-    let t12 = t11 * k.k[2];
-    let t13 = t0 + qdd[1];
-    let t14 = t7 * t13;
-    let t15 = t14 * k.k[3];
-    let t16 = qdd[1] * k.k[4];
-    let t17 = t2 * qdd[1];
-    let t18 = rd[0] + qd[0];
-    let t19 = t18 * t18;
-    let t20 = t18 + qd[1];
-    let t21 = t20 * t20;
-    let t22 = t19 - t21;
-    let t23 = t5 * t22;
-    let t24 = t17 + t23;
-    let t25 = t24 * k.k[5];
-    let t26 = qdd[1] + qdd[2];
-    let t27 = t10 * t26;
-    let t28 = t5 * t7;
-    let t29 = t2 * t6;
-    let t30 = t28 + t29;
-    let t31 = t20 + qd[2];
-    let t32 = t31 * t31;
-    let t33 = t19 - t32;
-    let t34 = t30 * t33;
-    let t35 = t27 + t34;
-    let t36 = t35 * k.k[6];
-    let t37 = qdd[2] * k.k[7];
-    let t38 = t7 * qdd[2];
-    let t39 = t21 - t32;
-    let t40 = t6 * t39;
-    let t41 = t38 + t40;
-    let t42 = t41 * k.k[8];
-    let t43 = r[0] + q[0];
-    let t44 = t43.cos();
-    let t45 = t44 * a[0];
-    let t46 = t43.sin();
-    let t47 = t46 * a[1];
-    let t48 = t45 + t47;
-    let t49 = t48 * k.k[9];
-    let t50 = t2 * t44;
-    let t51 = t5 * t46;
-    let t52 = t50 - t51;
-    let t53 = a[0] * t52;
-    let t54 = t5 * t44;
-    let t55 = t2 * t46;
-    let t56 = t54 + t55;
-    let t57 = a[1] * t56;
-    let t58 = t53 + t57;
-    let t59 = t58 * k.k[10];
-    let t60 = t7 * t52;
-    let t61 = t6 * t56;
-    let t62 = t60 - t61;
-    let t63 = a[0] * t62;
-    let t64 = t6 * t52;
-    let t65 = t7 * t56;
-    let t66 = t64 + t65;
-    let t67 = a[1] * t66;
-    let t68 = t63 + t67;
-    let t69 = t68 * k.k[11];
-    let t70 = t1 + t4;
-    let t71 = t12 + t70;
-    let t72 = t15 + t71;
-    let t73 = t16 + t72;
-    let t74 = t25 + t73;
-    let t75 = t36 + t74;
-    let t76 = t37 + t75;
+    let t0 = rd[0] + qd[0];
+    let t1 = t0 * t0;
+    let t2 = t0 + qd[1];
+    let t3 = t2 * t2;
+    let t4 = t2 + qd[2];
+    let t5 = t4 * t4;
+    let t6 = qdd[0] + a[2];
+    let t7 = t6 + qdd[1];
+    let t8 = t7 + qdd[2];
+    let t9 = q[1].cos();
+    let t10 = k.k[5] * t9;
+    let t11 = t7 * t10;
+    let t12 = q[1].sin();
+    let t13 = k.k[5] * t12;
+    let t14 = t3 * t13;
+    let t15 = q[2].sin();
+    let t16 = q[2].cos();
+    let t17 = t9 * t16;
+    let t18 = t12 * t15;
+    let t19 = t17 - t18;
+    let t20 = k.k[6] * t19;
+    let t21 = t8 * t20;
+    let t22 = t12 * t16;
+    let t23 = t9 * t15;
+    let t24 = t22 + t23;
+    let t25 = k.k[6] * t24;
+    let t26 = t5 * t25;
+    let t27 = r[0] + q[0];
+    let t28 = t27.cos();
+    let t29 = t27.sin();
+    let t30 = a[0] * t28;
+    let t31 = a[1] * t29;
+    let t32 = a[1] * t28;
+    let t33 = a[0] * t29;
+    let t34 = t30 + t31;
+    let t35 = t32 - t33;
+    let t36 = k.k[9] * t34;
+    let t37 = t6 * k.k[15];
+    let t38 = t11 + t21;
+    let t39 = t37 + t38;
+    let t40 = t14 + t26;
+    let t41 = t36 + t40;
+    let t42 = t39 - t41;
+    let t43 = t6 * t10;
+    let t44 = t1 * t13;
+    let t45 = t16 * k.k[8];
+    let t46 = t8 * t45;
+    let t47 = t15 * k.k[8];
+    let t48 = t5 * t47;
+    let t49 = t9 * t34;
+    let t50 = t12 * t35;
+    let t51 = t9 * t35;
+    let t52 = t12 * t34;
+    let t53 = t49 + t50;
+    let t54 = t51 - t52;
+    let t55 = k.k[10] * t53;
+    let t56 = t7 * k.k[16];
+    let t57 = t43 + t44;
+    let t58 = t46 + t57;
+    let t59 = t56 + t58;
+    let t60 = t48 + t55;
+    let t61 = t59 - t60;
+    let t62 = t6 * t20;
+    let t63 = t1 * t25;
+    let t64 = t8 * k.k[7];
+    let t65 = t7 * t45;
+    let t66 = t3 * t47;
+    let t67 = t16 * t53;
+    let t68 = t15 * t54;
+    let t69 = t67 + t68;
+    let t70 = k.k[11] * t69;
+    let t71 = t62 + t63;
+    let t72 = t64 + t71;
+    let t73 = t65 + t72;
+    let t74 = t66 + t73;
+    let t75 = t74 - t70;
+    let t76 = t61 + t75;
     let t77 = t42 + t76;
-    let t78 = t49 + t59;
-    let t79 = t69 + t78;
-    let t80 = t77 - t79;
-    let t81 = t13 * k.k[4];
-    let t82 = t5 * t19;
-    let t83 = t3 + t82;
-    let t84 = k.k[5] * t83;
-    let t85 = t19 * t30;
-    let t86 = t11 + t85;
-    let t87 = k.k[6] * t86;
-    let t88 = t15 + t37;
-    let t89 = t42 + t88;
-    let t90 = t81 + t89;
-    let t91 = t84 + t90;
-    let t92 = t87 + t91;
-    let t93 = t59 + t69;
-    let t94 = t92 - t93;
-    let t95 = t13 + qdd[2];
-    let t96 = k.k[7] * t95;
-    let t97 = t6 * t21;
-    let t98 = t14 + t97;
-    let t99 = k.k[8] * t98;
-    let t100 = t87 + t96;
-    let t101 = t99 + t100;
-    let t102 = t101 - t69;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t80, t94, t102])
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t77, t76, t75])
 }
