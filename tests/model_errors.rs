@@ -231,6 +231,10 @@ case!(value_too_large_for_f64, ["value = 0.45," => "value = 1e400,"], Toml, [At(
 case!(negative_mass_value, ["value = 0.35," => "value = -0.35,"], InvalidValue, [At(r#"mass = "«m1»""#)]);
 case!(zero_mass_expression, [r#"mass = "m1""# => r#"mass = "0""#], InvalidValue, [At(r#"mass = "«0»""#)]);
 case!(negative_inertia, ["value = 0.0018," => "value = -0.0018,"], InvalidValue, [At(r#"inertia = "«I1»""#)]);
+// Found by review of what fuzzing could reach: these once panicked or wrapped.
+case!(angle_coefficient_too_large, [r#"base_angle = "th0""# => r#"base_angle = "2000*th0""#], Unsupported, [At(r#"base_angle = "«2000*th0»""#)]);
+case!(coefficient_at_the_edge_of_i128, [r#"com = "x1c""# => r#"com = "x1c - x1c*9223372036854775808*18446744073709551616""#], Overflow, [At(r#"com = "x1c - «x1c*9223372036854775808*18446744073709551616»""#)]);
+case!(velocity_basis_with_a_huge_coefficient, [r#""th0_dot + th1_dot","# => r#""1e6*th0_dot + th1_dot","#], Model, [At(r#""«1e6*th0_dot + th1_dot»","#)]);
 case!(geometry_depends_on_a_velocity, [r#"com = "x1c""# => r#"com = "x1c * th1_dot""#], Model, [At(r#"com = "«x1c * th1_dot»""#)]);
 case!(geometry_depends_on_the_field, [r#"com = "x2c""# => r#"com = "x2c + a1""#], Model, [At(r#"com = "«x2c + a1»""#)]);
 case!(mass_depends_on_a_coordinate, [r#"mass = "m2""# => r#"mass = "m2 * th1""#], Model, [At(r#"mass = "«m2 * th1»""#)]);

@@ -587,14 +587,10 @@ impl Validator<'_> {
                 basis_span = list.span();
                 for w in list.get_ref() {
                     let Some(p) = self.expr(w) else { continue };
-                    let linear = p.terms().all(|(k, _)| {
-                        k.func == Func::One
-                            && matches!(k.mono.0.as_slice(), &[(s, 1)] if matches!(self.symbols.get(s).kind, SymbolKind::Velocity(_)))
-                    });
-                    if linear && !p.is_zero() {
+                    if is_velocity_combination(&p, &self.symbols) {
                         velocity_basis.push(p);
                     } else {
-                        self.error(ErrorKind::Model, format!("velocity basis entry `{}` must be a non-zero linear combination of velocities with numeric coefficients", w.get_ref()), self.content_span(w));
+                        self.error(ErrorKind::Model, format!("velocity basis entry `{}` must be a non-zero linear combination of velocities with numeric coefficients (numerators and denominators up to {MAX_BASIS_COEFFICIENT})", w.get_ref()), self.content_span(w));
                     }
                 }
             }
@@ -602,7 +598,7 @@ impl Validator<'_> {
                 basis_span = dynamics.inputs.span();
                 for b in &bodies {
                     if let Ok(w) = b.angle.time_derivative(&self.symbols)
-                        && !w.is_zero()
+                        && is_velocity_combination(&w, &self.symbols)
                         && !velocity_basis.contains(&w)
                     {
                         velocity_basis.push(w);
@@ -728,8 +724,10 @@ impl Validator<'_> {
                 Some(None) => {
                     self.error(
                         ErrorKind::Unsupported,
-                        "the chain's base angle must be an integer combination of coordinates"
-                            .into(),
+                        format!(
+                            "the chain's base angle must be an integer combination of coordinates, with coefficients up to {}",
+                            normal::MAX_ANGLE_COEFFICIENT
+                        ),
                         self.content_span(base),
                     );
                     return;
@@ -882,6 +880,20 @@ impl Validator<'_> {
             });
         }
     }
+}
+
+/// The largest numerator or denominator of a velocity basis coefficient.
+pub const MAX_BASIS_COEFFICIENT: i128 = 1000;
+
+/// Whether `p` is a non-zero `Σ c·velocity` with small rational `c`.
+fn is_velocity_combination(p: &Poly, symbols: &Symbols) -> bool {
+    !p.is_zero()
+        && p.terms().all(|(k, c)| {
+            k.func == Func::One
+                && c.numer().abs() <= MAX_BASIS_COEFFICIENT
+                && c.denom() <= MAX_BASIS_COEFFICIENT
+                && matches!(k.mono.0.as_slice(), &[(s, 1)] if matches!(symbols.get(s).kind, SymbolKind::Velocity(_)))
+        })
 }
 
 /// Adds `n · s` to a sorted angle.

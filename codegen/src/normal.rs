@@ -598,7 +598,7 @@ pub fn from_expr(expr: &Expr, symbols: &Symbols) -> Result<Poly, ConvertError> {
             let inner = from_expr(arg, symbols)?;
             let angle = as_angle(&inner, symbols).ok_or_else(|| ConvertError {
                 kind: ConvertErrorKind::Unsupported(format!(
-                    "the argument of `{name}` must be an integer combination of coordinates"
+                    "the argument of `{name}` must be an integer combination of coordinates, with coefficients up to {MAX_ANGLE_COEFFICIENT}"
                 )),
                 span: arg.span.clone(),
             })?;
@@ -607,12 +607,21 @@ pub fn from_expr(expr: &Expr, symbols: &Symbols) -> Result<Poly, ConvertError> {
     }
 }
 
-/// Reads a polynomial as an integer combination of coordinates, if it is one.
+/// The largest coefficient of a coordinate inside `sin`/`cos` in a model
+/// (`sin(3*th1)` is fine; `sin(1e9*th1)` is almost surely a mistake).
+pub const MAX_ANGLE_COEFFICIENT: u128 = 1000;
+
+/// Reads a polynomial as an integer combination of coordinates (each coefficient
+/// at most [`MAX_ANGLE_COEFFICIENT`] in size), if it is one.
 pub fn as_angle(p: &Poly, symbols: &Symbols) -> Option<Angle> {
     let mut out = Vec::new();
     for (k, c) in p.terms() {
         match (k.func, k.mono.0.as_slice()) {
-            (Func::One, &[(s, 1)]) if c.is_integer() && symbols.is_coordinate(s) => {
+            (Func::One, &[(s, 1)])
+                if c.is_integer()
+                    && symbols.is_coordinate(s)
+                    && c.numer().unsigned_abs() <= MAX_ANGLE_COEFFICIENT =>
+            {
                 out.push((s, i64::try_from(c.numer()).ok()?));
             }
             _ => return None,

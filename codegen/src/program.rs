@@ -1279,7 +1279,9 @@ impl Trig {
         for (x, _) in self.available.clone() {
             for sign in [1i64, -1] {
                 // angle = x + sign·y  ⇒  y = sign·(angle − x)
-                let y = scale(&combine(angle, &x, -1), sign);
+                let Some(y) = combine(angle, &x, -1).and_then(|d| scale(&d, sign)) else {
+                    continue;
+                };
                 if !y.0.is_empty() && y.0[0].1 > 0 && self.available.iter().any(|(a, _)| *a == y) {
                     self.available
                         .push((angle.clone(), Source::Sum(x, y, sign)));
@@ -1291,16 +1293,22 @@ impl Trig {
     }
 }
 
-fn combine(a: &Angle, b: &Angle, sign: i64) -> Angle {
+/// `a + sign·b`, or `None` if a coefficient overflows (then no formula is used).
+fn combine(a: &Angle, b: &Angle, sign: i64) -> Option<Angle> {
     let mut map: BTreeMap<SymId, i64> = a.0.iter().copied().collect();
     for &(s, n) in &b.0 {
-        *map.entry(s).or_insert(0) += sign * n;
+        let e = map.entry(s).or_insert(0);
+        *e = e.checked_add(n.checked_mul(sign)?)?;
     }
-    Angle(map.into_iter().filter(|&(_, n)| n != 0).collect())
+    Some(Angle(map.into_iter().filter(|&(_, n)| n != 0).collect()))
 }
 
-fn scale(a: &Angle, sign: i64) -> Angle {
-    Angle(a.0.iter().map(|&(s, n)| (s, n * sign)).collect())
+fn scale(a: &Angle, sign: i64) -> Option<Angle> {
+    Some(Angle(
+        a.0.iter()
+            .map(|&(s, n)| Some((s, n.checked_mul(sign)?)))
+            .collect::<Option<_>>()?,
+    ))
 }
 
 /// The programs of one model: the coefficient function and the five hot functions.

@@ -59,6 +59,11 @@ impl Rational {
             n = n.checked_neg().ok_or(Overflow)?;
             d = d.checked_neg().ok_or(Overflow)?;
         }
+        // `i128::MIN` has no negation; excluding it makes `checked_neg` and
+        // `checked_abs` of every constructed rational succeed.
+        if n == i128::MIN {
+            return Err(Overflow);
+        }
         Ok(Rational { num: n, den: d })
     }
 
