@@ -122,17 +122,21 @@ fn c_has_no_branch_loop_or_division() {
     }
 }
 
-/// The targets of the emitting issue: fewer than 100 additions and
-/// multiplications, and at most three sine/cosine pairs, per combined function.
+/// The operation-count targets for the biped: `inverse_dynamics` at most 72
+/// additions and multiplications, `dynamics` (M, C, G) at most 80, each with at
+/// most three sine/cosine pairs and no negation or division.
 #[test]
 fn operation_counts_are_within_the_targets() {
     let g = generate(&model_text());
-    let within = |name: &str, c: OpCount| {
-        assert!(c.arithmetic() < 100, "{name}: {c}");
+    let within = |name: &str, c: OpCount, limit: usize| {
+        assert!(
+            c.add + c.mul <= limit && c.neg == 0,
+            "{name}: {c}, limit {limit}"
+        );
         assert!(c.sin <= 3 && c.cos <= 3, "{name}: {c}");
     };
-    within("dynamics", g.programs.dynamics.count());
-    within("inverse_dynamics", g.programs.inverse_dynamics.count());
+    within("inverse_dynamics", g.programs.inverse_dynamics.count(), 72);
+    within("dynamics", g.programs.dynamics.count(), 80);
     // The header states the counts it was generated with.
     let header = g.c_header(false);
     assert!(
