@@ -1,0 +1,45 @@
+//! Derivation and emission time: the biped, and the planar N-link chains for
+//! N = 2 … 10 so that the growth with N shows. `cargo bench -p lagrangen`.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+/// Everything a front end does in-process except writing files and formatting
+/// Rust with prettyplease: parse, derive, build the programs, emit C and Rust tokens.
+fn derive_and_emit(path: &str, bytes: &[u8]) -> (String, usize) {
+    let g = lagrangen::generate(path, bytes).expect("the model derives");
+    (g.c_header(false), g.rust_tokens().into_iter().count())
+}
+
+fn biped(c: &mut Criterion) {
+    let bytes = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../model/wheeled_biped.toml"
+    ))
+    .unwrap();
+    c.bench_function("biped/derive", |b| {
+        b.iter(|| lagrangen::generate("model/wheeled_biped.toml", black_box(&bytes)).unwrap())
+    });
+    c.bench_function("biped/derive_and_emit", |b| {
+        b.iter(|| derive_and_emit("model/wheeled_biped.toml", black_box(&bytes)))
+    });
+    let g = lagrangen::generate("model/wheeled_biped.toml", &bytes).unwrap();
+    c.bench_function("biped/render_rust_module", |b| {
+        b.iter(|| black_box(&g).rust_module())
+    });
+}
+
+fn chains(c: &mut Criterion) {
+    let mut group = c.benchmark_group("planar_chain/derive_and_emit");
+    group.sample_size(10);
+    for n in 2..=10 {
+        let text = lagrangen::catalog::planar_chain(n).unwrap();
+        group.bench_with_input(BenchmarkId::from_parameter(n), &text, |b, text| {
+            b.iter(|| derive_and_emit("planar_chain.toml", black_box(text.as_bytes())))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, biped, chains);
+criterion_main!(benches);
