@@ -166,3 +166,38 @@ fn planar_chains_up_to_ten_links_match_newton_euler() {
         }
     }
 }
+
+/// Deriving in the velocity basis (the fast route) gives exactly the normal form
+/// of the derivation in the model's own coordinates, for every model.
+#[test]
+fn both_derivation_routes_agree_exactly() {
+    let mut texts: Vec<(String, String)> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("model"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .map(|p| {
+                (
+                    p.display().to_string(),
+                    std::fs::read_to_string(&p).unwrap(),
+                )
+            })
+            .collect();
+    texts.push((
+        "chain 6".into(),
+        lagrangen::catalog::planar_chain(6).unwrap(),
+    ));
+    for (name, text) in texts {
+        let fast = lagrangen::derive(lagrangen::load(&name, text.as_bytes()).unwrap()).unwrap();
+        let reference = lagrangen::lagrange::derive_in_model_coordinates(
+            lagrangen::load(&name, text.as_bytes()).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(fast.mass_matrix, reference.mass_matrix, "{name}: M");
+        assert_eq!(fast.input_matrix, reference.input_matrix, "{name}: G");
+        assert_eq!(fast.centrifugal, reference.centrifugal, "{name}: H");
+        assert_eq!(fast.coriolis, reference.coriolis, "{name}: C");
+        assert_eq!(fast.tau, reference.tau, "{name}: tau");
+        assert_eq!(fast.kinetic, reference.kinetic, "{name}: T");
+        assert_eq!(fast.potential, reference.potential, "{name}: V");
+    }
+}

@@ -41,9 +41,55 @@ impl Dynamics {
     }
 }
 
-/// Derives the dynamics of a validated model.
+/// The Euler–Lagrange equations of a model split into their parts.
+pub(crate) struct Parts {
+    pub kinetic: Poly,
+    pub potential: Poly,
+    pub tau: Vec<Poly>,
+    pub mass_matrix: Vec<Vec<Poly>>,
+    pub coriolis: Vec<Poly>,
+    pub input_matrix: Vec<Vec<Poly>>,
+}
+
+/// Derives the dynamics of a validated model. When the velocity basis is a
+/// linear change of coordinates (a chain's absolute angles), the derivation runs
+/// in those coordinates, where the kinetic energy has one term per pair of
+/// bodies instead of one per pair of joint-velocity products, and is mapped back
+/// exactly (see [`crate::basis`]); else, and on any failure there, it runs in
+/// the model's coordinates, which gives the diagnostics their names.
 pub fn derive(model: Model) -> Result<Dynamics, Error> {
-    let m = &model;
+    if let Some((parts, centrifugal)) = crate::basis::derive(&model) {
+        check_shape(&model, &parts)?;
+        return Ok(assemble(model, parts, centrifugal));
+    }
+    derive_in_model_coordinates(model)
+}
+
+/// The reference route: Euler–Lagrange in the model's own coordinates.
+pub fn derive_in_model_coordinates(model: Model) -> Result<Dynamics, Error> {
+    let parts = lagrangian_parts(&model)?;
+    check_shape(&model, &parts)?;
+    let centrifugal = in_velocity_basis(&model, &parts.coriolis)?;
+    Ok(assemble(model, parts, centrifugal))
+}
+
+fn assemble(model: Model, p: Parts, centrifugal: Vec<Vec<Poly>>) -> Dynamics {
+    Dynamics {
+        model,
+        kinetic: p.kinetic,
+        potential: p.potential,
+        tau: p.tau,
+        mass_matrix: p.mass_matrix,
+        coriolis: p.coriolis,
+        input_matrix: p.input_matrix,
+        centrifugal,
+    }
+}
+
+/// Kinetic and potential energy, Euler–Lagrange, and the split of `tau` into
+/// `M q̈ + C + G a`.
+pub(crate) fn lagrangian_parts(model: &Model) -> Result<Parts, Error> {
+    let m = model;
     let s = &m.symbols;
     let fail = |span: Range<usize>, kind: ErrorKind, message: String| -> Error {
         Diagnostic::at(kind, message, &m.source, span).into()
@@ -150,7 +196,26 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
         coriolis.push(c);
     }
 
-    // Shape checks.
+    Ok(Parts {
+        kinetic,
+        potential,
+        tau,
+        mass_matrix,
+        coriolis,
+        input_matrix,
+    })
+}
+
+/// Checks the shape of the parts: `M` and `G` depend on configuration and
+/// parameters only, `C` holds no acceleration or input, `M` is symmetric.
+pub(crate) fn check_shape(m: &Model, p: &Parts) -> Result<(), Error> {
+    let s = &m.symbols;
+    let fail = |span: Range<usize>, kind: ErrorKind, message: String| -> Error {
+        Diagnostic::at(kind, message, &m.source, span).into()
+    };
+    let bodies_span = m.spans.bodies.clone();
+    let accelerations: Vec<SymId> = m.generalized.iter().map(|&q| s.acceleration(q)).collect();
+    let (mass_matrix, input_matrix, coriolis) = (&p.mass_matrix, &p.input_matrix, &p.coriolis);
     let joint = |i: usize| s.name(m.generalized[i]).to_string();
     for (i, row) in mass_matrix.iter().enumerate() {
         for (j, e) in row.iter().enumerate() {
@@ -238,17 +303,7 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
         }
     }
 
-    let centrifugal = in_velocity_basis(m, &coriolis)?;
-    Ok(Dynamics {
-        model,
-        kinetic,
-        potential,
-        tau,
-        mass_matrix,
-        coriolis,
-        input_matrix,
-        centrifugal,
-    })
+    Ok(())
 }
 
 /// Parameters and coordinates: what `M` and `G` may depend on.
@@ -271,7 +326,7 @@ fn is_affine_input(m: &Model, x: SymId) -> bool {
 /// product gives a linear system with rational matrix and symbolic right-hand
 /// side. Gaussian elimination solves it; equations left over after elimination
 /// must hold with zero right-hand side, or a cross term remains.
-fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Error> {
+pub(crate) fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Error> {
     let s = &m.symbols;
     let span = m.spans.velocity_basis.clone();
     let fail = |kind, message: String| -> Error {

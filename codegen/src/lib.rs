@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 pub mod appendix;
+mod basis;
 pub mod catalog;
 pub mod diag;
 pub mod emit;

@@ -10,7 +10,6 @@
 use crate::parse::{BinOp, Expr, ExprKind};
 use crate::rational::{Overflow, Rational};
 use crate::symbols::{Rate, SymId, Symbols};
-use std::collections::BTreeMap;
 use std::ops::Range;
 
 /// Polynomials with more terms than this are rejected as a [`OpError::TooLarge`],
@@ -51,7 +50,8 @@ pub struct Key {
 /// An expression in normal form: a sum of `coefficient × key` with no zero coefficients.
 #[derive(Clone, PartialEq, Eq, Hash, Debug, Default)]
 pub struct Poly {
-    terms: BTreeMap<Key, Rational>,
+    /// Sorted by key, no two equal keys, no zero coefficients.
+    terms: Vec<(Key, Rational)>,
 }
 
 /// Why an operation on the normal form failed.
@@ -138,15 +138,34 @@ impl Angle {
         self.0.iter().find(|(x, _)| *x == s).map_or(0, |&(_, n)| n)
     }
 
+    /// `self + sign·other`, merging the two sorted coefficient lists.
     fn combine(&self, other: &Angle, sign: i64) -> Result<Angle, OpError> {
-        let mut map: BTreeMap<SymId, i64> = self.0.iter().copied().collect();
-        for &(s, n) in &other.0 {
-            let e = map.entry(s).or_insert(0);
-            *e = e
-                .checked_add(n.checked_mul(sign).ok_or(OpError::Overflow)?)
-                .ok_or(OpError::Overflow)?;
+        let (a, b) = (&self.0, &other.0);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        let scaled = |n: i64| n.checked_mul(sign).ok_or(OpError::Overflow);
+        while i < a.len() || j < b.len() {
+            let take_a = j == b.len() || (i < a.len() && a[i].0 < b[j].0);
+            let take_b = i == a.len() || (j < b.len() && b[j].0 < a[i].0);
+            if take_a {
+                out.push(a[i]);
+                i += 1;
+            } else if take_b {
+                out.push((b[j].0, scaled(b[j].1)?));
+                j += 1;
+            } else {
+                let n = a[i]
+                    .1
+                    .checked_add(scaled(b[j].1)?)
+                    .ok_or(OpError::Overflow)?;
+                if n != 0 {
+                    out.push((a[i].0, n));
+                }
+                i += 1;
+                j += 1;
+            }
         }
-        Ok(Angle(map.into_iter().filter(|&(_, n)| n != 0).collect()))
+        Ok(Angle(out))
     }
 
     /// `(sign, canonical angle)` with `self = sign · canonical`.
@@ -259,34 +278,37 @@ impl Poly {
 
     fn insert(&mut self, key: Key, c: Rational) {
         if !c.is_zero() {
-            self.terms.insert(key, c);
+            self.terms.push((key, c));
         }
     }
 
-    fn accumulate(map: &mut BTreeMap<Key, Rational>, key: Key, c: Rational) -> Result<(), OpError> {
-        use std::collections::btree_map::Entry;
-        match map.entry(key) {
-            Entry::Vacant(v) => {
-                v.insert(c);
-            }
-            Entry::Occupied(mut o) => {
-                let sum = o.get().checked_add(c)?;
-                if sum.is_zero() {
-                    o.remove();
-                } else {
-                    *o.get_mut() = sum;
+    /// Sorts terms by key, merges like terms and drops zeros: the normal form.
+    fn normalize(mut terms: Vec<(Key, Rational)>) -> Result<Poly, OpError> {
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        let mut out: Vec<(Key, Rational)> = Vec::with_capacity(terms.len());
+        for (k, c) in terms {
+            match out.last_mut() {
+                Some((last, sum)) if *last == k => *sum = sum.checked_add(c)?,
+                _ => {
+                    if out.last().is_some_and(|(_, sum)| sum.is_zero()) {
+                        out.pop();
+                    }
+                    out.push((k, c));
                 }
             }
         }
-        if map.len() > MAX_TERMS {
+        if out.last().is_some_and(|(_, sum)| sum.is_zero()) {
+            out.pop();
+        }
+        if out.len() > MAX_TERMS {
             return Err(OpError::TooLarge);
         }
-        Ok(())
+        Ok(Poly { terms: out })
     }
 
     /// The terms in key order.
     pub fn terms(&self) -> impl Iterator<Item = (&Key, Rational)> {
-        self.terms.iter().map(|(k, &c)| (k, c))
+        self.terms.iter().map(|(k, c)| (k, *c))
     }
 
     /// The number of terms.
@@ -301,28 +323,56 @@ impl Poly {
 
     /// The value if this is a constant.
     pub fn as_constant(&self) -> Option<Rational> {
-        match self.terms.len() {
-            0 => Some(Rational::ZERO),
-            1 => {
-                let (k, &c) = self.terms.iter().next()?;
-                (k.mono.0.is_empty() && k.func == Func::One).then_some(c)
-            }
+        match self.terms.as_slice() {
+            [] => Some(Rational::ZERO),
+            [(k, c)] => (k.mono.0.is_empty() && k.func == Func::One).then_some(*c),
             _ => None,
         }
     }
 
-    /// `self + other`.
-    pub fn add(&self, other: &Poly) -> Result<Poly, OpError> {
-        let mut out = self.terms.clone();
-        for (k, &c) in &other.terms {
-            Poly::accumulate(&mut out, k.clone(), c)?;
+    /// `self + c·other` by merging the two sorted term lists.
+    fn merge(&self, other: &Poly, c: Rational) -> Result<Poly, OpError> {
+        let (a, b) = (&self.terms, &other.terms);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                std::cmp::Ordering::Less => {
+                    out.push(a[i].clone());
+                    i += 1;
+                }
+                std::cmp::Ordering::Greater => {
+                    out.push((b[j].0.clone(), b[j].1.checked_mul(c)?));
+                    j += 1;
+                }
+                std::cmp::Ordering::Equal => {
+                    let sum = a[i].1.checked_add(b[j].1.checked_mul(c)?)?;
+                    if !sum.is_zero() {
+                        out.push((a[i].0.clone(), sum));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        for (k, v) in &b[j..] {
+            out.push((k.clone(), v.checked_mul(c)?));
+        }
+        if out.len() > MAX_TERMS {
+            return Err(OpError::TooLarge);
         }
         Ok(Poly { terms: out })
     }
 
+    /// `self + other`.
+    pub fn add(&self, other: &Poly) -> Result<Poly, OpError> {
+        self.merge(other, Rational::ONE)
+    }
+
     /// `self - other`.
     pub fn sub(&self, other: &Poly) -> Result<Poly, OpError> {
-        self.add(&other.neg()?)
+        self.merge(other, Rational::int(-1))
     }
 
     /// `-self`.
@@ -335,34 +385,37 @@ impl Poly {
         if c.is_zero() {
             return Ok(Poly::zero());
         }
-        let mut out = BTreeMap::new();
-        for (k, &v) in &self.terms {
-            out.insert(k.clone(), v.checked_mul(c)?);
-        }
-        Ok(Poly { terms: out })
+        let terms = self
+            .terms
+            .iter()
+            .map(|(k, v)| Ok((k.clone(), v.checked_mul(c)?)))
+            .collect::<Result<_, OpError>>()?;
+        Ok(Poly { terms })
     }
 
     /// `self · other`, with products of sines and cosines turned into sums.
     pub fn mul(&self, other: &Poly) -> Result<Poly, OpError> {
-        let mut out = BTreeMap::new();
-        for (ka, &ca) in &self.terms {
-            for (kb, &cb) in &other.terms {
+        if self.terms.len().saturating_mul(other.terms.len()) > 2 * MAX_TERMS {
+            return Err(OpError::TooLarge);
+        }
+        let mut out = Vec::with_capacity(2 * self.terms.len() * other.terms.len());
+        for (ka, ca) in &self.terms {
+            for (kb, cb) in &other.terms {
                 let mono = ka.mono.mul(&kb.mono)?;
-                let c = ca.checked_mul(cb)?;
+                let c = ca.checked_mul(*cb)?;
                 for (f, func, angle) in trig_mul(ka.func, &ka.angle, kb.func, &kb.angle)? {
-                    Poly::accumulate(
-                        &mut out,
+                    out.push((
                         Key {
                             mono: mono.clone(),
                             func,
                             angle,
                         },
                         c.checked_mul(f)?,
-                    )?;
+                    ));
                 }
             }
         }
-        Ok(Poly { terms: out })
+        Poly::normalize(out)
     }
 
     /// `self ^ exp`.
@@ -374,20 +427,29 @@ impl Poly {
         Ok(out)
     }
 
-    /// `∂self/∂s`, through monomials and through the angles of `sin`/`cos`.
-    pub fn diff(&self, s: SymId) -> Result<Poly, OpError> {
-        let mut out = BTreeMap::new();
-        for (k, &c) in &self.terms {
+    /// The terms of `∂self/∂s` times `factor`, unsorted.
+    fn diff_terms(
+        &self,
+        s: SymId,
+        factor: Option<SymId>,
+        out: &mut Vec<(Key, Rational)>,
+    ) -> Result<(), OpError> {
+        let times = |mono: Monomial| -> Result<Monomial, OpError> {
+            match factor {
+                Some(f) => mono.mul(&Monomial(vec![(f, 1)])),
+                None => Ok(mono),
+            }
+        };
+        for (k, c) in &self.terms {
             if let Some((e, mono)) = k.mono.without_one(s) {
-                Poly::accumulate(
-                    &mut out,
+                out.push((
                     Key {
-                        mono,
+                        mono: times(mono)?,
                         func: k.func,
                         angle: k.angle.clone(),
                     },
                     c.checked_mul(Rational::int(e.into()))?,
-                )?;
+                ));
             }
             let n = k.angle.coefficient(s);
             if n != 0 {
@@ -400,38 +462,109 @@ impl Poly {
                     ),
                     Func::One => unreachable!("a term without trigonometry has an empty angle"),
                 };
-                Poly::accumulate(
-                    &mut out,
+                out.push((
                     Key {
-                        mono: k.mono.clone(),
+                        mono: times(k.mono.clone())?,
                         func,
                         angle: k.angle.clone(),
                     },
                     c.checked_mul(f)?,
-                )?;
+                ));
             }
         }
-        Ok(Poly { terms: out })
+        Ok(())
+    }
+
+    /// `∂self/∂s`, through monomials and through the angles of `sin`/`cos`.
+    pub fn diff(&self, s: SymId) -> Result<Poly, OpError> {
+        let mut out = Vec::with_capacity(self.terms.len());
+        self.diff_terms(s, None, &mut out)?;
+        Poly::normalize(out)
     }
 
     /// The total time derivative: the chain rule through every symbol, with each
     /// symbol's derivative taken from the table (`th1 → th1_dot → th1_ddot`).
     pub fn time_derivative(&self, symbols: &Symbols) -> Result<Poly, OpError> {
-        let mut out = Poly::zero();
+        let mut out = Vec::new();
         for s in self.symbols() {
             match symbols.rate(s) {
                 Rate::Zero => {}
-                Rate::Symbol(ds) => out = out.add(&self.diff(s)?.mul(&Poly::symbol(ds))?)?,
+                Rate::Symbol(ds) => self.diff_terms(s, Some(ds), &mut out)?,
                 Rate::Unknown => return Err(OpError::NoRate(s)),
             }
         }
-        Ok(out)
+        Poly::normalize(out)
+    }
+
+    /// Maps every angle through `f` (a linear change of coordinates), keeping the
+    /// normal form canonical; `Ok(None)` when `f` declines an angle.
+    pub fn map_angles(&self, f: &dyn Fn(&Angle) -> Option<Angle>) -> Result<Option<Poly>, OpError> {
+        let mut out = Vec::with_capacity(self.terms.len());
+        for (k, c) in &self.terms {
+            if k.func == Func::One {
+                out.push((k.clone(), *c));
+                continue;
+            }
+            let Some(angle) = f(&k.angle) else {
+                return Ok(None);
+            };
+            if let Some((sign, func, angle)) = trig(k.func, angle) {
+                out.push((
+                    Key {
+                        mono: k.mono.clone(),
+                        func,
+                        angle,
+                    },
+                    c.checked_mul(sign)?,
+                ));
+            }
+        }
+        Poly::normalize(out).map(Some)
+    }
+
+    /// Replaces symbols in monomials by polynomials (angles are left alone).
+    pub fn substitute(
+        &self,
+        map: &std::collections::HashMap<SymId, Poly>,
+    ) -> Result<Poly, OpError> {
+        let mut parts = Vec::with_capacity(self.terms.len());
+        for (k, c) in &self.terms {
+            let (mapped, kept): (Vec<_>, Vec<_>) =
+                k.mono.0.iter().partition(|(s, _)| map.contains_key(s));
+            let mut term = Poly {
+                terms: vec![(
+                    Key {
+                        mono: Monomial(kept),
+                        func: k.func,
+                        angle: k.angle.clone(),
+                    },
+                    *c,
+                )],
+            };
+            for (s, e) in mapped {
+                term = term.mul(&map[&s].pow(e)?)?;
+            }
+            parts.push(term);
+        }
+        Poly::sum(parts)
+    }
+
+    /// The sum of many polynomials at once (one sort instead of a merge per term).
+    pub fn sum(parts: impl IntoIterator<Item = Poly>) -> Result<Poly, OpError> {
+        let mut terms = Vec::new();
+        for p in parts {
+            terms.extend(p.terms);
+            if terms.len() > 8 * MAX_TERMS {
+                return Err(OpError::TooLarge);
+            }
+        }
+        Poly::normalize(terms)
     }
 
     /// Every symbol that occurs, in monomials or in angles, in id order.
     pub fn symbols(&self) -> Vec<SymId> {
         let mut seen: Vec<SymId> = Vec::new();
-        for k in self.terms.keys() {
+        for (k, _) in &self.terms {
             seen.extend(k.mono.0.iter().map(|&(s, _)| s));
             seen.extend(k.angle.0.iter().map(|&(s, _)| s));
         }
@@ -443,8 +576,8 @@ impl Poly {
     /// Whether `s` occurs anywhere.
     pub fn contains(&self, s: SymId) -> bool {
         self.terms
-            .keys()
-            .any(|k| k.mono.degree(s) > 0 || k.angle.coefficient(s) != 0)
+            .iter()
+            .any(|(k, _)| k.mono.degree(s) > 0 || k.angle.coefficient(s) != 0)
     }
 
     /// The value at a point: `values[id]` is the value of symbol `id`.
@@ -476,11 +609,7 @@ impl Poly {
 
     /// Builds a polynomial from terms (used by readers of other notations).
     pub fn from_terms(terms: impl IntoIterator<Item = (Key, Rational)>) -> Result<Poly, OpError> {
-        let mut out = BTreeMap::new();
-        for (k, c) in terms {
-            Poly::accumulate(&mut out, k, c)?;
-        }
-        Ok(Poly { terms: out })
+        Poly::normalize(terms.into_iter().filter(|(_, c)| !c.is_zero()).collect())
     }
 }
 

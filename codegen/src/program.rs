@@ -519,7 +519,7 @@ impl BasisForm {
 }
 
 /// The inverse of a square rational matrix by Gauss–Jordan elimination.
-fn invert(a: &[Vec<Rational>]) -> Option<Vec<Vec<Rational>>> {
+pub(crate) fn invert(a: &[Vec<Rational>]) -> Option<Vec<Vec<Rational>>> {
     let n = a.len();
     let mut m: Vec<Vec<Rational>> = a
         .iter()

@@ -67,6 +67,15 @@ impl Rational {
         Ok(Rational { num: n, den: d })
     }
 
+    /// The integer `n`, an error for `i128::MIN` (see [`Rational::new`]).
+    fn integer(n: i128) -> Result<Rational, Overflow> {
+        if n == i128::MIN {
+            Err(Overflow)
+        } else {
+            Ok(Rational { num: n, den: 1 })
+        }
+    }
+
     /// The numerator (carries the sign).
     pub fn numer(self) -> i128 {
         self.num
@@ -111,6 +120,10 @@ impl Rational {
 
     /// `self + other`.
     pub fn checked_add(self, other: Rational) -> Result<Rational, Overflow> {
+        // Integers are the common case; they need no gcd (i128 division is slow).
+        if self.den == 1 && other.den == 1 {
+            return Rational::integer(self.num.checked_add(other.num).ok_or(Overflow)?);
+        }
         if self.den == other.den {
             return Rational::new(self.num.checked_add(other.num).ok_or(Overflow)?, self.den);
         }
@@ -128,6 +141,9 @@ impl Rational {
 
     /// `self * other`, cross-reducing first so that small results never overflow.
     pub fn checked_mul(self, other: Rational) -> Result<Rational, Overflow> {
+        if self.den == 1 && other.den == 1 {
+            return Rational::integer(self.num.checked_mul(other.num).ok_or(Overflow)?);
+        }
         let g1 = gcd(self.num, other.den).max(1);
         let g2 = gcd(other.num, self.den).max(1);
         let num = (self.num / g1)

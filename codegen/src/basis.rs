@@ -1,0 +1,364 @@
+//! Deriving in the velocity basis: when the basis `w = B_q q̇ + B_r ṙ` is the time
+//! derivative of a linear change of coordinates `φ = B_q q + B_r r` (a chain's
+//! absolute angles), the bodies are rewritten in `φ`, Euler–Lagrange runs there,
+//! and the result is mapped back exactly:
+//!
+//! ```text
+//! M = B_qᵀ M̃ B_q,   H = B_qᵀ H̃,   G = B_qᵀ G̃ (+ B_qᵀ M̃ B_r for r̈ inputs),   C = H w²
+//! ```
+//!
+//! In `φ` the kinetic energy of a chain has one term per pair of links instead of
+//! one per pair of joint-velocity products, so this is much cheaper; the result
+//! is the same normal form as the derivation in the model's coordinates (tested).
+
+use crate::lagrange::{Parts, in_velocity_basis, lagrangian_parts};
+use crate::model::{Body, Model};
+use crate::normal::{Angle, OpError, Poly};
+use crate::rational::Rational;
+use crate::symbols::{Role, SymId, SymbolKind};
+use std::collections::HashMap;
+
+/// The parts and `H`, in the model's coordinates.
+type Derived = (Parts, Vec<Vec<Poly>>);
+
+/// The change of coordinates, with integer matrices so angles stay integer.
+struct Change {
+    /// `B_q` (`nq × nq`) and `B_r` (`nq × nr`), and `B_q⁻¹`.
+    bq: Vec<Vec<Rational>>,
+    br: Vec<Vec<Rational>>,
+    binv: Vec<Vec<Rational>>,
+    /// The new coordinates `φ`, in the extended symbol table.
+    phi: Vec<SymId>,
+}
+
+/// The parts and `H` in the model's coordinates, or `None` when the basis is not
+/// such a change of coordinates or anything on this route fails (the caller
+/// then derives in the model's coordinates, which reports errors by name).
+pub(crate) fn derive(m: &Model) -> Option<Derived> {
+    let (nq, nr) = (m.generalized.len(), m.prescribed.len());
+    if m.velocity_basis.len() != nq {
+        return None;
+    }
+    let mut bq = vec![vec![Rational::ZERO; nq]; nq];
+    let mut br = vec![vec![Rational::ZERO; nr]; nq];
+    for (k, w) in m.velocity_basis.iter().enumerate() {
+        for (key, c) in w.terms() {
+            if !c.is_integer() {
+                return None;
+            }
+            let SymbolKind::Velocity(coord) = m.symbols.get(key.mono.0[0].0).kind else {
+                return None;
+            };
+            match m.generalized.iter().position(|&x| x == coord) {
+                Some(j) => bq[k][j] = c,
+                None => br[k][m.prescribed.iter().position(|&x| x == coord)?] = c,
+            }
+        }
+    }
+    // A prescribed acceleration the basis involves must be an input, or its
+    // contribution M̃ B_r r̈ would have nowhere to go (the model's coordinates then
+    // report the missing input).
+    for (l, &r) in m.prescribed.iter().enumerate() {
+        if (0..nq).any(|k| !br[k][l].is_zero()) && !m.inputs.contains(&m.symbols.acceleration(r)) {
+            return None;
+        }
+    }
+    let binv = crate::program::invert(&bq)?;
+    if binv.iter().flatten().any(|c| !c.is_integer()) {
+        return None;
+    }
+    // Coordinates may only appear inside sin/cos of the bodies' positions.
+    let coordinate = |s: SymId| matches!(m.symbols.get(s).kind, SymbolKind::Coordinate(_));
+    if m.bodies.iter().any(|b| {
+        b.position.iter().any(|p| {
+            p.terms()
+                .any(|(k, _)| k.mono.0.iter().any(|&(s, _)| coordinate(s)))
+        })
+    }) {
+        return None;
+    }
+
+    let mut symbols = m.symbols.clone();
+    let phi: Vec<SymId> = (1..=nq)
+        .map(|k| {
+            symbols
+                .add_coordinate(&format!("φ{k}"), Role::Generalized)
+                .ok()
+        })
+        .collect::<Option<_>>()?;
+    let change = Change { bq, br, binv, phi };
+
+    // The bodies in φ.
+    let to_phi = |a: &Angle| change.to_phi(m, a);
+    let mut linear: HashMap<SymId, Poly> = HashMap::new();
+    for (j, &q) in m.generalized.iter().enumerate() {
+        // q_j = Σ_k B_q⁻¹[j][k] (φ_k − Σ_l B_r[k][l] r_l)
+        let mut p = Poly::zero();
+        for k in 0..nq {
+            let c = change.binv[j][k];
+            if c.is_zero() {
+                continue;
+            }
+            p = p.add(&Poly::symbol(change.phi[k]).scale(c).ok()?).ok()?;
+            for (l, &r) in m.prescribed.iter().enumerate() {
+                p = p
+                    .sub(
+                        &Poly::symbol(r)
+                            .scale(c.checked_mul(change.br[k][l]).ok()?)
+                            .ok()?,
+                    )
+                    .ok()?;
+            }
+        }
+        linear.insert(q, p);
+    }
+    let mut bodies = Vec::new();
+    for b in &m.bodies {
+        let [x, y] = &b.position;
+        bodies.push(Body {
+            name: b.name.clone(),
+            mass: b.mass.clone(),
+            inertia: b.inertia.clone(),
+            angle: b
+                .angle
+                .substitute(&linear)
+                .ok()?
+                .map_angles(&to_phi)
+                .ok()??,
+            position: [x.map_angles(&to_phi).ok()??, y.map_angles(&to_phi).ok()??],
+        });
+    }
+    let transformed = Model {
+        symbols: symbols.clone(),
+        generalized: change.phi.clone(),
+        velocity_basis: change
+            .phi
+            .iter()
+            .map(|&p| Poly::symbol(symbols.velocity(p)))
+            .collect(),
+        bodies,
+        ..m.clone()
+    };
+    let parts = lagrangian_parts(&transformed).ok()?;
+    let h = in_velocity_basis(&transformed, &parts.coriolis).ok()?;
+    change.back(m, &symbols, parts, h).ok()?
+}
+
+impl Change {
+    /// An angle over (q, r) as an angle over (φ, r); `None` if not integer.
+    fn to_phi(&self, m: &Model, a: &Angle) -> Option<Angle> {
+        let nq = self.phi.len();
+        let mut out: Vec<(SymId, i64)> = Vec::new();
+        let coef = |s: SymId| a.coefficient(s);
+        for k in 0..nq {
+            let mut c = Rational::ZERO;
+            for (j, &q) in m.generalized.iter().enumerate() {
+                c = c
+                    .checked_add(
+                        Rational::int(coef(q).into())
+                            .checked_mul(self.binv[j][k])
+                            .ok()?,
+                    )
+                    .ok()?;
+            }
+            push(&mut out, self.phi[k], c)?;
+        }
+        for (l, &r) in m.prescribed.iter().enumerate() {
+            let mut c = Rational::int(coef(r).into());
+            for (j, &q) in m.generalized.iter().enumerate() {
+                for k in 0..nq {
+                    let t = Rational::int(coef(q).into())
+                        .checked_mul(self.binv[j][k])
+                        .ok()?
+                        .checked_mul(self.br[k][l])
+                        .ok()?;
+                    c = c.checked_sub(t).ok()?;
+                }
+            }
+            push(&mut out, r, c)?;
+        }
+        out.sort_unstable();
+        Some(Angle(out))
+    }
+
+    /// An angle over (φ, r) back over (q, r), in integer arithmetic (`B` is integer).
+    fn back_from_phi(&self, m: &Model, a: &Angle) -> Option<Angle> {
+        let int = |c: Rational| i64::try_from(c.numer()).ok();
+        let mut out: Vec<(SymId, i64)> = Vec::new();
+        let phi: Vec<(usize, i64)> = self
+            .phi
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| (k, a.coefficient(p)))
+            .filter(|&(_, n)| n != 0)
+            .collect();
+        for (j, &q) in m.generalized.iter().enumerate() {
+            let mut c: i64 = 0;
+            for &(k, n) in &phi {
+                c = c.checked_add(n.checked_mul(int(self.bq[k][j])?)?)?;
+            }
+            if c != 0 {
+                out.push((q, c));
+            }
+        }
+        for (l, &r) in m.prescribed.iter().enumerate() {
+            let mut c = a.coefficient(r);
+            for &(k, n) in &phi {
+                c = c.checked_add(n.checked_mul(int(self.br[k][l])?)?)?;
+            }
+            if c != 0 {
+                out.push((r, c));
+            }
+        }
+        out.sort_unstable();
+        Some(Angle(out))
+    }
+
+    /// Maps the parts derived in φ back to the model's coordinates.
+    fn back(
+        &self,
+        m: &Model,
+        symbols: &crate::Symbols,
+        p: Parts,
+        h: Vec<Vec<Poly>>,
+    ) -> Result<Option<Derived>, OpError> {
+        let nq = self.phi.len();
+        // The same few angles recur in thousands of terms.
+        let memo: std::cell::RefCell<HashMap<Angle, Option<Angle>>> = Default::default();
+        let from_phi = |a: &Angle| {
+            if let Some(x) = memo.borrow().get(a) {
+                return x.clone();
+            }
+            let x = self.back_from_phi(m, a);
+            memo.borrow_mut().insert(a.clone(), x.clone());
+            x
+        };
+        let map = |x: &Poly| -> Result<Poly, OpError> {
+            x.map_angles(&from_phi)?.ok_or(OpError::Overflow)
+        };
+        let map_matrix = |x: &[Vec<Poly>]| -> Result<Vec<Vec<Poly>>, OpError> {
+            x.iter().map(|row| row.iter().map(map).collect()).collect()
+        };
+        let (mt, gt, ht) = (
+            map_matrix(&p.mass_matrix)?,
+            map_matrix(&p.input_matrix)?,
+            map_matrix(&h)?,
+        );
+        // Σ_a B_q[a][i] X[a][·]: the transpose of the basis map applied to rows.
+        let bt_rows = |x: &[Vec<Poly>], i: usize, col: usize| -> Result<Poly, OpError> {
+            (0..nq).try_fold(Poly::zero(), |acc, a| {
+                let c = self.bq[a][i];
+                if c.is_zero() {
+                    Ok(acc)
+                } else {
+                    acc.add(&x[a][col].scale(c)?)
+                }
+            })
+        };
+        let mut mass_matrix = vec![vec![Poly::zero(); nq]; nq];
+        // M = B_qᵀ (M̃ B_q).
+        let mtb: Vec<Vec<Poly>> = (0..nq)
+            .map(|a| {
+                (0..nq)
+                    .map(|j| {
+                        (0..nq).try_fold(Poly::zero(), |acc, b| {
+                            let c = self.bq[b][j];
+                            if c.is_zero() {
+                                Ok(acc)
+                            } else {
+                                acc.add(&mt[a][b].scale(c)?)
+                            }
+                        })
+                    })
+                    .collect()
+            })
+            .collect::<Result<_, _>>()?;
+        for (i, row) in mass_matrix.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                *e = bt_rows(&mtb, i, j)?;
+            }
+        }
+        let na = m.inputs.len();
+        let mut input_matrix = vec![vec![Poly::zero(); na]; nq];
+        for (c, &input) in m.inputs.iter().enumerate() {
+            // A prescribed acceleration enters through φ̈ = B_q q̈ + B_r r̈ as well.
+            let prescribed = m
+                .prescribed
+                .iter()
+                .position(|&r| m.symbols.acceleration(r) == input);
+            let mut column: Vec<Vec<Poly>> = gt.iter().map(|row| vec![row[c].clone()]).collect();
+            if let Some(l) = prescribed {
+                for (entry, mt_row) in column.iter_mut().zip(&mt) {
+                    for (coef, x) in self.br.iter().map(|row| row[l]).zip(mt_row) {
+                        if !coef.is_zero() {
+                            entry[0] = entry[0].add(&x.scale(coef)?)?;
+                        }
+                    }
+                }
+            }
+            for (i, row) in input_matrix.iter_mut().enumerate() {
+                row[c] = bt_rows(&column, i, 0)?;
+            }
+        }
+        let nw = h.first().map_or(0, Vec::len);
+        let centrifugal: Vec<Vec<Poly>> = (0..nq)
+            .map(|i| (0..nw).map(|k| bt_rows(&ht, i, k)).collect())
+            .collect::<Result<_, _>>()?;
+        let squares: Vec<Poly> = m
+            .velocity_basis
+            .iter()
+            .map(|w| w.mul(w))
+            .collect::<Result<_, _>>()?;
+        let mut coriolis = Vec::new();
+        let mut tau = Vec::new();
+        for i in 0..nq {
+            let c = Poly::sum(
+                (0..nw)
+                    .map(|k| centrifugal[i][k].mul(&squares[k]))
+                    .collect::<Result<Vec<_>, _>>()?,
+            )?;
+            let mut parts = vec![c.clone()];
+            for (j, &q) in m.generalized.iter().enumerate() {
+                parts.push(mass_matrix[i][j].mul(&Poly::symbol(m.symbols.acceleration(q)))?);
+            }
+            for (k, &a) in m.inputs.iter().enumerate() {
+                parts.push(input_matrix[i][k].mul(&Poly::symbol(a))?);
+            }
+            coriolis.push(c);
+            tau.push(Poly::sum(parts)?);
+        }
+        // The energies: φ̇ back to the basis expressions, angles back.
+        let velocities: HashMap<SymId, Poly> = self
+            .phi
+            .iter()
+            .zip(&m.velocity_basis)
+            .map(|(&p, w)| (symbols.velocity(p), w.clone()))
+            .collect();
+        let kinetic = map(&p.kinetic.substitute(&velocities)?)?;
+        let potential = map(&p.potential)?;
+        Ok(Some((
+            Parts {
+                kinetic,
+                potential,
+                tau,
+                mass_matrix,
+                coriolis,
+                input_matrix,
+            },
+            centrifugal,
+        )))
+    }
+}
+
+/// Appends `(s, c)` to an angle when `c` is a non-zero integer; `None` if it is
+/// not an integer or too large.
+fn push(out: &mut Vec<(SymId, i64)>, s: SymId, c: Rational) -> Option<()> {
+    if !c.is_integer() {
+        return None;
+    }
+    let n = i64::try_from(c.numer()).ok()?;
+    if n != 0 {
+        out.push((s, n));
+    }
+    Some(())
+}
