@@ -49,9 +49,9 @@ def derive():
     """tau = d/dt dL/dqd - dL/dq, with d/dt by the chain rule over (q, r)."""
     params = sp.symbols("m1 m2 m3 I1 I2 I3 l1 l2 l3 x1c x2c")
     m1, m2, m3, I1, I2, I3, l1, l2, l3, x1c, x2c = params
-    q = sp.symbols("th1:4")
-    qd = sp.symbols("th1_dot:4")
-    qdd = sp.symbols("th1_ddot:4")
+    q = sp.symbols("th1 th2 th3")
+    qd = sp.symbols("th1_dot th2_dot th3_dot")
+    qdd = sp.symbols("th1_ddot th2_ddot th3_ddot")
     th0, th0_dot = sp.symbols("th0 th0_dot")
     a = sp.symbols("a1 a2 th0_ddot")
     m, inertia, length, d = (m1, m2, m3), (I1, I2, I3), (l1, l2, l3), (x1c, x2c, l3)
