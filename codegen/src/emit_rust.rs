@@ -139,74 +139,116 @@ fn dim(a: Arg) -> TokenStream {
     }
 }
 
+/// An operand of a statement, written into the statement's tokens directly
+/// (building and cloning a `TokenStream` per operand is what made emission slow).
+#[derive(Clone)]
+enum Operand {
+    /// A temporary `tN`.
+    Temp(Ident),
+    /// `p.m1`, `k.k[3]`, `q[1]`: an argument element.
+    Field(Ident, Ident),
+    Index(Ident, Option<Ident>, Literal),
+    /// `::nalgebra::convert::<f64, T>(0.5f64)`.
+    Const(Literal),
+}
+
+impl quote::ToTokens for Operand {
+    fn to_tokens(&self, out: &mut TokenStream) {
+        match self {
+            Operand::Temp(t) => t.to_tokens(out),
+            Operand::Field(a, f) => {
+                quote::quote_spanned!(Span::call_site() => #a.#f).to_tokens(out)
+            }
+            Operand::Index(a, None, i) => quote!(#a[#i]).to_tokens(out),
+            Operand::Index(a, Some(f), i) => quote!(#a.#f[#i]).to_tokens(out),
+            Operand::Const(x) => quote!(::nalgebra::convert::<f64, T>(#x)).to_tokens(out),
+        }
+    }
+}
+
 fn body(d: &Dynamics, prog: &Program, unused: &[Arg]) -> TokenStream {
     let live = prog.live();
-    let mut names: Vec<TokenStream> = vec![TokenStream::new(); prog.nodes().len()];
-    let mut stmts = Vec::new();
+    let mut names: Vec<Option<Operand>> = vec![None; prog.nodes().len()];
+    let mut out = TokenStream::new();
     for &a in unused {
         let n = format_ident!("{}", arg_name(a));
-        stmts.push(quote!(let _ = #n;));
+        out.extend(quote!(let _ = #n;));
     }
+    let ident = |s: &str| Ident::new(s, Span::call_site());
+    let k = ident("k");
     let mut next = 0usize;
     for (i, node) in prog.nodes().iter().enumerate() {
-        let n = |id: Id| names[id.0 as usize].clone();
-        let expr = match *node {
+        let n = |id: Id| names[id.0 as usize].clone().expect("operands come first");
+        let stmt = |t: &Ident, expr: TokenStream| quote!(let #t = #expr;);
+        let t = format_ident!("t{}", next);
+        let tokens = match *node {
             Node::Input(Arg::Param, j) => {
-                let f = format_ident!("{}", d.model.parameters[j as usize].name);
-                names[i] = quote!(p.#f);
+                names[i] = Some(Operand::Field(
+                    ident("p"),
+                    ident(&d.model.parameters[j as usize].name),
+                ));
                 continue;
             }
             Node::Input(Arg::Coeff, j) => {
-                let j = Literal::u32_unsuffixed(j);
-                names[i] = quote!(k.k[#j]);
+                names[i] = Some(Operand::Index(
+                    k.clone(),
+                    Some(k.clone()),
+                    Literal::u32_unsuffixed(j),
+                ));
                 continue;
             }
             Node::Input(a, j) => {
-                let (a, j) = (format_ident!("{}", arg_name(a)), Literal::u32_unsuffixed(j));
-                names[i] = quote!(#a[#j]);
+                names[i] = Some(Operand::Index(
+                    ident(arg_name(a)),
+                    None,
+                    Literal::u32_unsuffixed(j),
+                ));
                 continue;
             }
             Node::Const(num, den) => {
-                let x = Literal::f64_suffixed(num as f64 / den as f64);
-                names[i] = quote!(::nalgebra::convert::<f64, T>(#x));
+                names[i] = Some(Operand::Const(Literal::f64_suffixed(
+                    num as f64 / den as f64,
+                )));
                 continue;
             }
             _ if !live[i] => continue,
             Node::Add(a, b) => {
                 let (a, b) = (n(a), n(b));
-                quote!(#a + #b)
+                stmt(&t, quote!(#a + #b))
             }
             Node::Sub(a, b) => {
                 let (a, b) = (n(a), n(b));
-                quote!(#a - #b)
+                stmt(&t, quote!(#a - #b))
             }
             Node::Mul(a, b) => {
                 let (a, b) = (n(a), n(b));
-                quote!(#a * #b)
+                stmt(&t, quote!(#a * #b))
             }
             Node::Neg(a) => {
                 let a = n(a);
-                quote!(-#a)
+                stmt(&t, quote!(-#a))
             }
             Node::Sin(a) => {
                 let a = n(a);
-                quote!(#a.sin())
+                stmt(&t, quote!(#a.sin()))
             }
             Node::Cos(a) => {
                 let a = n(a);
-                quote!(#a.cos())
+                stmt(&t, quote!(#a.cos()))
             }
         };
-        let t = format_ident!("t{}", next);
+        out.extend(tokens);
+        names[i] = Some(Operand::Temp(t));
         next += 1;
-        stmts.push(quote!(let #t = #expr;));
-        names[i] = quote!(#t);
     }
     let results: Vec<TokenStream> = prog
         .outputs
         .iter()
         .map(|o| {
-            let vals = o.values.iter().map(|v| names[v.0 as usize].clone());
+            let vals = o
+                .values
+                .iter()
+                .map(|v| names[v.0 as usize].clone().expect("outputs are built"));
             match o.name {
                 "k" => quote!(Coeffs { k: [#(#vals),*] }),
                 "M" => quote!(::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[#(#vals),*])),
@@ -215,12 +257,12 @@ fn body(d: &Dynamics, prog: &Program, unused: &[Arg]) -> TokenStream {
             }
         })
         .collect();
-    let result = if results.len() == 1 {
-        quote!(#(#results)*)
+    if results.len() == 1 {
+        out.extend(results);
     } else {
-        quote!((#(#results),*))
-    };
-    quote! { #(#stmts)* #result }
+        out.extend(quote!((#(#results),*)));
+    }
+    out
 }
 
 /// The formatted file `generated/src/<model>.rs`: the provenance comment, then the

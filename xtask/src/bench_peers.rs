@@ -1,0 +1,856 @@
+//! `cargo xtask bench-peers`: lagrangen's wheeled biped next to the same inverse
+//! dynamics derived with sympy and with CasADi.
+//!
+//! 1. `venv`: a Python virtual environment in `target/bench-peers/venv` with the pins of
+//!    `xtask/peers/requirements.txt` (reused when it already has them).
+//! 2. `sympy`, `casadi`: `xtask/peers/{sympy,casadi}_biped.py` derive the biped and write
+//!    C into `target/bench-peers/`, reporting their own timings.
+//! 3. `lagrangen`: the release `lagrangen` binary's `check` and `generate` on
+//!    `model/wheeled_biped.toml`, median of several runs.
+//! 4. `compile`, `harness`: `xtask/peers/harness.c` with `gcc -O2` against
+//!    `generated/include/wheeled_biped.h` and the peers' C; it checks that all three agree
+//!    and times them.
+//! 5. `report`: a Markdown table on stdout and in `target/bench-peers/results.md`.
+//!
+//! Not part of `.ci/run`: it needs PyPI. Progress goes to stderr, the table to stdout.
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode, Stdio};
+use std::time::Instant;
+
+/// Runs of the `lagrangen` binary whose median is reported.
+const LAGRANGEN_RUNS: usize = 7;
+/// Timing rounds of the harness (the median over rounds is reported).
+const ROUNDS: usize = 31;
+const MODEL: &str = "model/wheeled_biped.toml";
+const HEADER_DIR: &str = "generated/include";
+const CFLAGS: &[&str] = &["-O2", "-std=c11"];
+
+/// A failed step: its name and what went wrong.
+struct Failure {
+    step: &'static str,
+    message: String,
+}
+
+type Result<T> = std::result::Result<T, Failure>;
+
+fn fail<T>(step: &'static str, message: impl Into<String>) -> Result<T> {
+    Err(Failure {
+        step,
+        message: message.into(),
+    })
+}
+
+pub fn run() -> ExitCode {
+    match bench() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure { step, message }) => {
+            eprintln!("error: bench-peers: step `{step}` failed: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+struct Paths {
+    root: PathBuf,
+    out: PathBuf,
+    peers: PathBuf,
+    python: PathBuf,
+}
+
+fn bench() -> Result<()> {
+    let start = Instant::now();
+    let root = crate::root();
+    let out = root.join("target/bench-peers");
+    let paths = Paths {
+        peers: root.join("xtask/peers"),
+        python: out.join("venv/bin/python"),
+        out,
+        root,
+    };
+    if let Err(e) = std::fs::create_dir_all(&paths.out) {
+        return fail(
+            "venv",
+            format!("cannot create {}: {e}", paths.out.display()),
+        );
+    }
+
+    progress("venv", "Python virtual environment");
+    let versions = venv(&paths)?;
+
+    progress("sympy", "derivation and C with sympy");
+    let sympy = peer_script(&paths, "sympy", "sympy_biped.py")?;
+    progress("casadi", "derivation and C with CasADi");
+    let casadi = peer_script(&paths, "casadi", "casadi_biped.py")?;
+
+    progress("lagrangen", "release build, then check and generate");
+    let lagrangen = lagrangen(&paths)?;
+
+    progress("compile", "gcc the timing harness");
+    let (harness, compile_commands) = compile(&paths)?;
+
+    progress("harness", "agreement check and timing");
+    let timing = run_harness(&harness)?;
+
+    progress("report", "results table");
+    let machine = machine_info();
+    let table = report(&Report {
+        versions: &versions,
+        sympy: &sympy,
+        casadi: &casadi,
+        lagrangen: &lagrangen,
+        timing: &timing,
+        machine: &machine,
+        compile_commands: &compile_commands,
+    })?;
+    print!("{table}");
+    let results = paths.out.join("results.md");
+    if let Err(e) = std::fs::write(&results, &table) {
+        return fail("report", format!("cannot write {}: {e}", results.display()));
+    }
+    eprintln!(
+        "bench-peers: wrote {} ({:.1} s in all)",
+        rel(&paths.root, &results),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn progress(step: &str, what: &str) {
+    eprintln!("bench-peers: [{step}] {what}");
+}
+
+fn rel(root: &Path, p: &Path) -> String {
+    p.strip_prefix(root).unwrap_or(p).display().to_string()
+}
+
+/// Runs a command to completion, capturing stdout and stderr; a spawn failure or a
+/// non-zero exit fails `step`, showing the command and its stderr.
+fn output(step: &'static str, cmd: &mut Command) -> Result<(String, String)> {
+    let shown = show(cmd);
+    let out = match cmd.stdin(Stdio::null()).output() {
+        Ok(o) => o,
+        Err(e) => return fail(step, format!("cannot run `{shown}`: {e}")),
+    };
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    if !out.status.success() {
+        return fail(
+            step,
+            format!(
+                "`{shown}` exited with {}\n--- stderr ---\n{}\n--- stdout ---\n{}",
+                out.status,
+                tail(&stderr, 60),
+                tail(&stdout, 30)
+            ),
+        );
+    }
+    Ok((stdout, stderr))
+}
+
+/// Runs a command with its output going to our stderr (for pip and cargo's progress).
+fn status(step: &'static str, cmd: &mut Command) -> Result<()> {
+    let shown = show(cmd);
+    match cmd.stdin(Stdio::null()).stdout(std::io::stderr()).status() {
+        Ok(s) if s.success() => Ok(()),
+        Ok(s) => fail(step, format!("`{shown}` exited with {s}")),
+        Err(e) => fail(step, format!("cannot run `{shown}`: {e}")),
+    }
+}
+
+fn show(cmd: &Command) -> String {
+    std::iter::once(cmd.get_program())
+        .chain(cmd.get_args())
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn tail(s: &str, lines: usize) -> String {
+    let all: Vec<&str> = s.lines().collect();
+    all[all.len().saturating_sub(lines)..].join("\n")
+}
+
+// ---- venv ----
+
+/// The `name==version` pins of the requirements file.
+fn pins(requirements: &Path) -> Result<Vec<(String, String)>> {
+    let text = match std::fs::read_to_string(requirements) {
+        Ok(t) => t,
+        Err(e) => {
+            return fail(
+                "venv",
+                format!("cannot read {}: {e}", requirements.display()),
+            );
+        }
+    };
+    let mut pins = Vec::new();
+    for line in text.lines() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        match line.split_once("==") {
+            Some((name, version)) => {
+                pins.push((name.trim().to_string(), version.trim().to_string()))
+            }
+            None => {
+                return fail(
+                    "venv",
+                    format!(
+                        "{}: `{line}` is not an exact `name==version` pin",
+                        requirements.display()
+                    ),
+                );
+            }
+        }
+    }
+    Ok(pins)
+}
+
+/// Installed versions of `names` in the venv, or None when its Python does not run.
+fn installed(python: &Path, names: &[&str]) -> Option<HashMap<String, String>> {
+    const SCRIPT: &str = "import importlib.metadata as m, sys\n\
+        for n in sys.argv[1:]:\n    \
+            try:\n        print(n, m.version(n))\n    \
+            except m.PackageNotFoundError:\n        print(n, '-')\n";
+    let out = Command::new(python)
+        .arg("-c")
+        .arg(SCRIPT)
+        .args(names)
+        .stdin(Stdio::null())
+        .stderr(Stdio::null())
+        .output()
+        .ok()?;
+    if !out.status.success() {
+        return None;
+    }
+    Some(
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter_map(|l| l.split_once(' '))
+            .map(|(n, v)| (n.to_string(), v.to_string()))
+            .collect(),
+    )
+}
+
+fn missing_pins(python: &Path, pins: &[(String, String)]) -> Option<Vec<String>> {
+    let names: Vec<&str> = pins.iter().map(|(n, _)| n.as_str()).collect();
+    let have = installed(python, &names)?;
+    Some(
+        pins.iter()
+            .filter(|(n, v)| have.get(n) != Some(v))
+            .map(|(n, v)| {
+                format!(
+                    "{n}=={v} (have {})",
+                    have.get(n).map_or("-", String::as_str)
+                )
+            })
+            .collect(),
+    )
+}
+
+/// Makes sure the venv has the pinned versions; returns (name, version) of each pin and
+/// the Python version.
+fn venv(paths: &Paths) -> Result<Vec<(String, String)>> {
+    let requirements = paths.peers.join("requirements.txt");
+    let pins = pins(&requirements)?;
+    let venv_dir = paths.out.join("venv");
+    match missing_pins(&paths.python, &pins) {
+        Some(missing) if missing.is_empty() => {
+            eprintln!("bench-peers: reusing {}", rel(&paths.root, &venv_dir));
+        }
+        state => {
+            if state.is_none() {
+                let python3 = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+                eprintln!(
+                    "bench-peers: creating {} with {python3} -m venv",
+                    rel(&paths.root, &venv_dir)
+                );
+                status(
+                    "venv",
+                    Command::new(&python3)
+                        .args(["-m", "venv", "--clear"])
+                        .arg(&venv_dir),
+                )?;
+            } else if let Some(missing) = state {
+                eprintln!("bench-peers: installing {}", missing.join(", "));
+            }
+            status(
+                "venv",
+                Command::new(&paths.python)
+                    .args([
+                        "-m",
+                        "pip",
+                        "install",
+                        "--disable-pip-version-check",
+                        "--no-input",
+                        "--only-binary=:all:",
+                        "-r",
+                    ])
+                    .arg(&requirements),
+            )?;
+            match missing_pins(&paths.python, &pins) {
+                Some(m) if m.is_empty() => {}
+                Some(m) => {
+                    return fail(
+                        "venv",
+                        format!("after pip install, still not installed: {}", m.join(", ")),
+                    );
+                }
+                None => return fail("venv", "the venv's python does not run after pip install"),
+            }
+        }
+    }
+    let (py_out, py_err) = output("venv", Command::new(&paths.python).arg("--version"))?;
+    let mut versions = pins;
+    versions.push((
+        "python".into(),
+        format!("{}{}", py_out.trim(), py_err.trim()),
+    ));
+    Ok(versions)
+}
+
+// ---- peers ----
+
+/// What a peer script printed as `result KEY VALUE`, plus its process wall time.
+struct Peer {
+    results: HashMap<String, String>,
+    wall_ms: f64,
+}
+
+impl Peer {
+    fn get(&self, step: &'static str, key: &str) -> Result<&str> {
+        match self.results.get(key) {
+            Some(v) => Ok(v),
+            None => fail(step, format!("the script printed no `result {key} …` line")),
+        }
+    }
+
+    fn ms(&self, step: &'static str, key: &str) -> Result<f64> {
+        let v = self.get(step, key)?;
+        match v.parse() {
+            Ok(x) => Ok(x),
+            Err(_) => fail(step, format!("`result {key} {v}` is not a number")),
+        }
+    }
+}
+
+fn peer_script(paths: &Paths, step: &'static str, script: &str) -> Result<Peer> {
+    let start = Instant::now();
+    let (stdout, stderr) = output(
+        step,
+        Command::new(&paths.python)
+            .arg(paths.peers.join(script))
+            .arg(&paths.out),
+    )?;
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    if !stderr.trim().is_empty() {
+        eprintln!("{}", stderr.trim_end());
+    }
+    let results: HashMap<String, String> = stdout
+        .lines()
+        .filter_map(|l| l.strip_prefix("result "))
+        .filter_map(|l| l.split_once(' '))
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let peer = Peer { results, wall_ms };
+    eprintln!(
+        "bench-peers: {step}: {:.1} ms in-process ({:.1} ms with interpreter start and import)",
+        peer.ms(step, "total_ms")?,
+        wall_ms
+    );
+    Ok(peer)
+}
+
+// ---- lagrangen ----
+
+struct Lagrangen {
+    version: String,
+    /// Median of `generate --c`'s own "done in X ms" (parse, derive, program, render, write).
+    generate_ms: f64,
+    /// Median process wall time of `generate --c`.
+    generate_wall_ms: f64,
+    /// Median of each stage of `check`, in the order printed.
+    stages: Vec<(String, f64)>,
+    ops: String,
+    coeffs_ops: String,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn lagrangen(paths: &Paths) -> Result<Lagrangen> {
+    const STEP: &str = "lagrangen";
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    status(
+        STEP,
+        Command::new(&cargo)
+            .args([
+                "build",
+                "--release",
+                "-p",
+                "lagrangen",
+                "--bin",
+                "lagrangen",
+            ])
+            .current_dir(&paths.root),
+    )?;
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .map_or_else(|| paths.root.join("target"), |t| paths.root.join(t));
+    let exe = target.join("release/lagrangen");
+    if !exe.is_file() {
+        return fail(
+            STEP,
+            format!("no binary at {} after the build", exe.display()),
+        );
+    }
+    let (version, _) = output(STEP, Command::new(&exe).arg("--version"))?;
+
+    // `check`: the operation counts and the stage timings.
+    let mut stage_runs: Vec<Vec<(String, f64)>> = Vec::new();
+    let mut ops = None;
+    let mut coeffs_ops = None;
+    for _ in 0..LAGRANGEN_RUNS {
+        let (stdout, _) = output(
+            STEP,
+            Command::new(&exe)
+                .args(["check", MODEL])
+                .current_dir(&paths.root),
+        )?;
+        let Some(line) = stdout
+            .lines()
+            .find_map(|l| l.trim().strip_prefix("stages: "))
+        else {
+            return fail(
+                STEP,
+                format!("`lagrangen check` printed no `stages:` line:\n{stdout}"),
+            );
+        };
+        // "parse X ms, derive Y ms, program Z ms; total T ms"
+        let mut stages = Vec::new();
+        for part in line.split([',', ';']) {
+            let words: Vec<&str> = part.split_whitespace().collect();
+            match words.as_slice() {
+                [name, ms, "ms"] => match ms.parse::<f64>() {
+                    Ok(x) => stages.push((name.to_string(), x)),
+                    Err(_) => return fail(STEP, format!("cannot read the stages line `{line}`")),
+                },
+                _ => return fail(STEP, format!("cannot read the stages line `{line}`")),
+            }
+        }
+        stage_runs.push(stages);
+        for l in stdout.lines() {
+            if let Some(rest) = l.trim().strip_prefix("inverse_dynamics ") {
+                ops = Some(rest.trim().to_string());
+            }
+            if let Some(rest) = l.trim().strip_prefix("coeffs ") {
+                coeffs_ops = Some(rest.trim().to_string());
+            }
+        }
+    }
+    let (Some(ops), Some(coeffs_ops)) = (ops, coeffs_ops) else {
+        return fail(
+            STEP,
+            "`lagrangen check` printed no inverse_dynamics/coeffs operation counts",
+        );
+    };
+    let names: Vec<String> = stage_runs[0].iter().map(|(n, _)| n.clone()).collect();
+    if stage_runs
+        .iter()
+        .any(|r| r.iter().map(|(n, _)| n).ne(names.iter()))
+    {
+        return fail(
+            STEP,
+            "`lagrangen check` printed different stages from run to run",
+        );
+    }
+    let stages = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            (
+                n.clone(),
+                median(stage_runs.iter().map(|r| r[i].1).collect()),
+            )
+        })
+        .collect();
+
+    // `generate --c`: what the Python scripts do, derive and write C.
+    let header = paths.out.join("lagrangen_wheeled_biped.h");
+    let mut inproc = Vec::new();
+    let mut wall = Vec::new();
+    for _ in 0..LAGRANGEN_RUNS {
+        let _ = std::fs::remove_file(&header);
+        let start = Instant::now();
+        let (_, stderr) = output(
+            STEP,
+            Command::new(&exe)
+                .args(["generate", MODEL, "--c"])
+                .arg(&header)
+                .current_dir(&paths.root),
+        )?;
+        wall.push(start.elapsed().as_secs_f64() * 1e3);
+        let done = stderr.lines().find_map(|l| {
+            l.split_once("done in ")
+                .and_then(|(_, r)| r.trim().strip_suffix(" ms"))
+                .and_then(|x| x.parse::<f64>().ok())
+        });
+        match done {
+            Some(ms) => inproc.push(ms),
+            None => {
+                return fail(
+                    STEP,
+                    format!("`lagrangen generate` printed no `done in X ms`:\n{stderr}"),
+                );
+            }
+        }
+    }
+    Ok(Lagrangen {
+        version: version
+            .trim()
+            .trim_start_matches("lagrangen")
+            .trim()
+            .to_string(),
+        generate_ms: median(inproc),
+        generate_wall_ms: median(wall),
+        stages,
+        ops,
+        coeffs_ops,
+    })
+}
+
+// ---- compile and run the harness ----
+
+fn compile(paths: &Paths) -> Result<(PathBuf, Vec<String>)> {
+    const STEP: &str = "compile";
+    let gcc = std::env::var("CC").unwrap_or_else(|_| "gcc".into());
+    let include = paths.root.join(HEADER_DIR);
+    let mut commands = Vec::new();
+    let mut objects = Vec::new();
+    let sources = [
+        (paths.peers.join("harness.c"), true),
+        (paths.out.join("sympy_biped.c"), false),
+        (paths.out.join("casadi_biped.c"), false),
+        (paths.out.join("casadi_biped_f32.c"), false),
+    ];
+    for (src, ours) in &sources {
+        let obj = paths
+            .out
+            .join(src.file_name().unwrap_or_default())
+            .with_extension("o");
+        let mut cmd = Command::new(&gcc);
+        cmd.args(CFLAGS);
+        if *ours {
+            cmd.args(["-Wall", "-Wextra"]);
+        }
+        cmd.arg("-I")
+            .arg(&include)
+            .arg("-I")
+            .arg(&paths.out)
+            .arg("-c")
+            .arg(src)
+            .arg("-o")
+            .arg(&obj)
+            .current_dir(&paths.root);
+        commands.push(show_rel(&paths.root, &cmd));
+        let (_, stderr) = output(STEP, &mut cmd)?;
+        if *ours && !stderr.trim().is_empty() {
+            eprintln!("{}", stderr.trim_end());
+        }
+        objects.push(obj);
+    }
+    let exe = paths.out.join("harness");
+    let mut cmd = Command::new(&gcc);
+    cmd.args(&objects)
+        .arg("-lm")
+        .arg("-o")
+        .arg(&exe)
+        .current_dir(&paths.root);
+    commands.push(show_rel(&paths.root, &cmd));
+    output(STEP, &mut cmd)?;
+    Ok((exe, commands))
+}
+
+fn show_rel(root: &Path, cmd: &Command) -> String {
+    let root = format!("{}/", root.display());
+    show(cmd).replace(&root, "")
+}
+
+/// ns per evaluation: (precision, implementation) -> (median, min); and the agreement
+/// check's largest relative error per (precision, implementation).
+struct Timing {
+    ns: HashMap<(String, String), (f64, f64)>,
+    max_err: Vec<(String, String, String)>,
+}
+
+fn run_harness(exe: &Path) -> Result<Timing> {
+    const STEP: &str = "harness";
+    let (stdout, stderr) = output(STEP, Command::new(exe).arg(ROUNDS.to_string()))?;
+    if !stderr.trim().is_empty() {
+        eprintln!("{}", stderr.trim_end());
+    }
+    let mut ns = HashMap::new();
+    let mut max_err = Vec::new();
+    for line in stdout.lines() {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        match w.as_slice() {
+            ["time", prec, imp, med, min] => match (med.parse(), min.parse()) {
+                (Ok(med), Ok(min)) => {
+                    ns.insert((prec.to_string(), imp.to_string()), (med, min));
+                }
+                _ => return fail(STEP, format!("cannot read `{line}`")),
+            },
+            ["check", prec, imp, err] => {
+                max_err.push((prec.to_string(), imp.to_string(), err.to_string()));
+            }
+            _ => {}
+        }
+    }
+    if ns.len() != 8 {
+        return fail(
+            STEP,
+            format!("expected 8 timings, got {}:\n{stdout}", ns.len()),
+        );
+    }
+    Ok(Timing { ns, max_err })
+}
+
+// ---- report ----
+
+fn machine_info() -> Vec<(String, String)> {
+    let run = |prog: &str, args: &[&str]| -> Option<String> {
+        let o = Command::new(prog)
+            .args(args)
+            .stdin(Stdio::null())
+            .output()
+            .ok()?;
+        o.status
+            .success()
+            .then(|| String::from_utf8_lossy(&o.stdout).into_owned())
+    };
+    let cpu = run("lscpu", &[])
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("Model name:").map(|m| m.trim().to_string()))
+        })
+        .unwrap_or_else(|| "unknown (no lscpu)".into());
+    let cores = std::thread::available_parallelism().map_or(0, usize::from);
+    let gcc = std::env::var("CC").unwrap_or_else(|_| "gcc".into());
+    let gcc_version = run(&gcc, &["--version"])
+        .and_then(|s| s.lines().next().map(str::to_string))
+        .unwrap_or_default();
+    let rustc = run("rustc", &["--version"])
+        .map(|s| s.trim().to_string())
+        .unwrap_or_default();
+    let os = std::fs::read_to_string("/etc/os-release")
+        .ok()
+        .and_then(|s| {
+            s.lines().find_map(|l| {
+                l.strip_prefix("PRETTY_NAME=")
+                    .map(|v| v.trim_matches('"').to_string())
+            })
+        })
+        .unwrap_or_default();
+    vec![
+        ("CPU".into(), format!("{cpu} ({cores} cores available)")),
+        ("OS".into(), os),
+        ("C compiler".into(), gcc_version),
+        ("Rust".into(), rustc),
+    ]
+}
+
+struct Report<'a> {
+    versions: &'a [(String, String)],
+    sympy: &'a Peer,
+    casadi: &'a Peer,
+    lagrangen: &'a Lagrangen,
+    timing: &'a Timing,
+    machine: &'a [(String, String)],
+    compile_commands: &'a [String],
+}
+
+/// Adds operation counts written as "21 add, 25 mul, 3 neg, 0 sin, 0 cos".
+fn add_ops(a: &str, b: &str) -> String {
+    let mut order: Vec<String> = Vec::new();
+    let mut sum: HashMap<String, u64> = HashMap::new();
+    for part in a.split(',').chain(b.split(',')) {
+        if let Some((n, name)) = part.trim().split_once(' ')
+            && let Ok(n) = n.parse::<u64>()
+        {
+            if !sum.contains_key(name) {
+                order.push(name.to_string());
+            }
+            *sum.entry(name.to_string()).or_default() += n;
+        }
+    }
+    order
+        .iter()
+        .map(|name| format!("{} {name}", sum[name]))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn report(r: &Report) -> Result<String> {
+    const STEP: &str = "report";
+    let version = |name: &str| {
+        r.versions
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or("?", |(_, v)| v.as_str())
+    };
+    let ns = |prec: &str, imp: &str| -> String {
+        r.timing
+            .ns
+            .get(&(prec.to_string(), imp.to_string()))
+            .map_or("?".into(), |(med, _)| format!("{med:.1}"))
+    };
+    let l = r.lagrangen;
+    let mut s = String::new();
+    let _ = writeln!(s, "# Peer benchmark: wheeled biped inverse dynamics\n");
+    let _ = writeln!(
+        s,
+        "tau = M(q, r) qdd + C(q, qd, r, rd) + G(q, r) a for `{MODEL}` (3 joints, prescribed base \
+         angle, 11 parameters), derived from the same Lagrangian by each tool and emitted as C.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| tool | version | derive + emit C, in-process (ms) | same, whole process (ms) | ns/eval f64 | ns/eval f32 | operations per evaluation |"
+    );
+    let _ = writeln!(s, "| --- | --- | ---: | ---: | ---: | ---: | --- |");
+    let _ = writeln!(
+        s,
+        "| lagrangen (k = coeffs(params) once) | {} | {:.2} | {:.1} | {} | {} | {} |",
+        l.version,
+        l.generate_ms,
+        l.generate_wall_ms,
+        ns("f64", "lagrangen"),
+        ns("f32", "lagrangen"),
+        l.ops
+    );
+    let _ = writeln!(
+        s,
+        "| lagrangen, coeffs(params) every evaluation | | | | {} | {} | {} |",
+        ns("f64", "lagrangen+coeffs"),
+        ns("f32", "lagrangen+coeffs"),
+        add_ops(&l.ops, &l.coeffs_ops)
+    );
+    let _ = writeln!(
+        s,
+        "| sympy (expand + cse + ccode) | {} | {:.1} | {:.1} | {} | {} | {} |",
+        r.sympy.get(STEP, "version")?,
+        r.sympy.ms(STEP, "total_ms")?,
+        r.sympy.wall_ms,
+        ns("f64", "sympy"),
+        ns("f32", "sympy"),
+        r.sympy.get(STEP, "ops")?
+    );
+    let _ = writeln!(
+        s,
+        "| CasADi (SX + cse + CodeGenerator) | {} | {:.1} | {:.1} | {} | {} | {} |",
+        r.casadi.get(STEP, "version")?,
+        r.casadi.ms(STEP, "total_ms")?,
+        r.casadi.wall_ms,
+        ns("f64", "casadi"),
+        ns("f32", "casadi"),
+        r.casadi.get(STEP, "ops")?
+    );
+
+    let stages: Vec<String> = l
+        .stages
+        .iter()
+        .map(|(n, ms)| format!("{n} {ms:.2} ms"))
+        .collect();
+    let _ = writeln!(s, "\n## How the numbers were taken\n");
+    let _ = writeln!(
+        s,
+        "- ns/eval: median over {ROUNDS} interleaved rounds (order rotated each round) of the \
+         mean over 1000 random states (fixed seed), default parameters, one out-of-line call per \
+         evaluation; `gcc {}`, no `-march`, no `-ffast-math`.",
+        CFLAGS.join(" ")
+    );
+    let mins: Vec<String> = ["lagrangen", "lagrangen+coeffs", "sympy", "casadi"]
+        .iter()
+        .flat_map(|imp| ["f64", "f32"].map(|p| (p, *imp)))
+        .filter_map(|(p, imp)| {
+            r.timing
+                .ns
+                .get(&(p.to_string(), imp.to_string()))
+                .map(|(_, min)| format!("{imp} {p} {min:.1}"))
+        })
+        .collect();
+    let _ = writeln!(s, "- fastest round (ns/eval): {}.", mins.join(", "));
+    let _ = writeln!(
+        s,
+        "- derive + emit C: lagrangen is the median of {LAGRANGEN_RUNS} runs of \
+         `lagrangen generate {MODEL} --c OUT.h` (release build; its own `done in` time: parse, \
+         derive, program, render both f64 and f32, write); `lagrangen check` stages (median): {}. \
+         sympy and CasADi are one run each, timed inside the script after `import` (derivation, \
+         simplification, CSE, C for f64 and f32, writing the files); the whole-process column adds \
+         interpreter start and import.",
+        stages.join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "- sympy {:.0} ms: Euler–Lagrange {} ms, expand {} ms, cse {} ms, ccode {} ms; {} temporaries. \
+         CasADi {:.0} ms: SX Lagrangian and Euler–Lagrange {} ms, cse + Function {} ms, \
+         CodeGenerator {} ms.",
+        r.sympy.ms(STEP, "total_ms")?,
+        r.sympy.get(STEP, "derive_ms")?,
+        r.sympy.get(STEP, "simplify_ms")?,
+        r.sympy.get(STEP, "cse_ms")?,
+        r.sympy.get(STEP, "ccode_ms")?,
+        r.sympy.get(STEP, "temporaries")?,
+        r.casadi.ms(STEP, "total_ms")?,
+        r.casadi.get(STEP, "derive_ms")?,
+        r.casadi.get(STEP, "function_ms")?,
+        r.casadi.get(STEP, "codegen_ms")?,
+    );
+    let _ = writeln!(
+        s,
+        "- operations: lagrangen's from `lagrangen check`; sympy's counted on the CSE'd \
+         expressions (x^n as n-1 products); CasADi's from the Function's SX instructions. \
+         CasADi's float code keeps double literals and calls double `sin`/`cos`."
+    );
+    let errs: Vec<String> = r
+        .timing
+        .max_err
+        .iter()
+        .map(|(p, imp, e)| format!("{imp} {p} {e}"))
+        .collect();
+    let _ = writeln!(
+        s,
+        "- agreement (checked before timing, at the default and at randomly scaled parameters; \
+         f64 tolerance 1e-9, f32 1e-3, relative to max(1, |tau|) of lagrangen f64): largest \
+         error {}.",
+        errs.join(", ")
+    );
+    let _ = writeln!(s, "\n## Machine and versions\n");
+    for (k, v) in r.machine {
+        let _ = writeln!(s, "- {k}: {v}");
+    }
+    let pins: Vec<String> = r
+        .versions
+        .iter()
+        .filter(|(n, _)| n != "python")
+        .map(|(n, v)| format!("{n} {v}"))
+        .collect();
+    let _ = writeln!(
+        s,
+        "- {}; {} (`xtask/peers/requirements.txt`)",
+        version("python"),
+        pins.join(", ")
+    );
+    let _ = writeln!(s, "\n## Command\n\n```\ncargo xtask bench-peers\n```\n");
+    let _ = writeln!(s, "which compiles the harness with\n\n```");
+    for c in r.compile_commands {
+        let _ = writeln!(s, "{c}");
+    }
+    let _ = writeln!(s, "```");
+    Ok(s)
+}
