@@ -146,3 +146,27 @@ fn plain(d: &Dynamics, w: &crate::Poly) -> String {
     }
     out
 }
+
+/// For inline trigonometry: for every live `sin`/`cos` node, the indices of the
+/// `sin` and the `cos` node of the same argument (either may be missing), so one
+/// call computes both.
+pub fn trig_pairs(program: &Program) -> Vec<Option<(Option<usize>, Option<usize>)>> {
+    let live = program.live();
+    let mut by_arg: std::collections::HashMap<crate::program::Id, (Option<usize>, Option<usize>)> =
+        Default::default();
+    for (i, node) in program.nodes().iter().enumerate() {
+        match *node {
+            Node::Sin(a) if live[i] => by_arg.entry(a).or_default().0 = Some(i),
+            Node::Cos(a) if live[i] => by_arg.entry(a).or_default().1 = Some(i),
+            _ => {}
+        }
+    }
+    program
+        .nodes()
+        .iter()
+        .map(|node| match node {
+            Node::Sin(a) | Node::Cos(a) => by_arg.get(a).copied(),
+            _ => None,
+        })
+        .collect()
+}

@@ -1,10 +1,11 @@
 //! The C header: header-only C99, `static inline` functions of the contract in
 //! DESIGN.md, in `double` and (with `_f32` names) in `float`.
 
-use crate::emit::{Function, arg_len, arg_name, description, functions, uses};
+use crate::emit::{Function, arg_len, arg_name, description, functions, trig_pairs, uses};
 use crate::generate::Provenance;
 use crate::lagrange::Dynamics;
 use crate::program::{Arg, Node, Program, Programs};
+use crate::trig::{self, TrigMode};
 use std::fmt::Write;
 
 /// Which float type a set of functions uses.
@@ -39,7 +40,13 @@ pub fn literal(x: f64, precision: Precision) -> String {
 }
 
 /// Renders the whole header.
-pub fn render(d: &Dynamics, p: &Programs, provenance: &Provenance, f32_only: bool) -> String {
+pub fn render(
+    d: &Dynamics,
+    p: &Programs,
+    provenance: &Provenance,
+    f32_only: bool,
+    trig: TrigMode,
+) -> String {
     let m = &d.model;
     let name = &m.name;
     let guard = format!("{}_H", name.to_uppercase());
@@ -66,7 +73,11 @@ pub fn render(d: &Dynamics, p: &Programs, provenance: &Provenance, f32_only: boo
         s = if f32_only { "_f32" } else { "" },
     )
     .unwrap();
-    writeln!(out, "#ifndef {guard}\n#define {guard}\n\n#include <math.h>\n\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n").unwrap();
+    let includes = match trig {
+        TrigMode::Libm => "#include <math.h>\n",
+        TrigMode::Inline => "#include <stdint.h>\n#include <string.h>\n",
+    };
+    writeln!(out, "#ifndef {guard}\n#define {guard}\n\n{includes}\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n").unwrap();
     writeln!(out, "#define {name}_NQ {}", m.generalized.len()).unwrap();
     writeln!(out, "#define {name}_NR {}", m.prescribed.len()).unwrap();
     writeln!(out, "#define {name}_NA {}", m.inputs.len()).unwrap();
@@ -77,7 +88,7 @@ pub fn render(d: &Dynamics, p: &Programs, provenance: &Provenance, f32_only: boo
         &[Precision::F64, Precision::F32]
     };
     for &prec in precisions {
-        render_set(&mut out, d, p, prec);
+        render_set(&mut out, d, p, prec, trig);
     }
     writeln!(
         out,
@@ -87,7 +98,7 @@ pub fn render(d: &Dynamics, p: &Programs, provenance: &Provenance, f32_only: boo
     out
 }
 
-fn render_set(out: &mut String, d: &Dynamics, p: &Programs, prec: Precision) {
+fn render_set(out: &mut String, d: &Dynamics, p: &Programs, prec: Precision, trig: TrigMode) {
     let m = &d.model;
     let name = &m.name;
     let (ty, sfx) = (prec.ty(), prec.suffix());
@@ -116,15 +127,18 @@ fn render_set(out: &mut String, d: &Dynamics, p: &Programs, prec: Precision) {
     )
     .unwrap();
     writeln!(out, "static inline void {name}_coeffs{sfx}(const {name}_params{sfx}_t *p, {name}_coeffs{sfx}_t *k) {{").unwrap();
-    body(out, d, &p.coeffs, prec, &[]);
+    body(out, d, &p.coeffs, prec, &[], trig);
     writeln!(out, "}}").unwrap();
 
+    if trig == TrigMode::Inline {
+        sincos(out, name, prec);
+    }
     for f in functions(p) {
-        function(out, d, &f, prec);
+        function(out, d, &f, prec, trig);
     }
 }
 
-fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision) {
+fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig: TrigMode) {
     let name = &d.model.name;
     let (ty, sfx) = (prec.ty(), prec.suffix());
     let mut params = vec![format!("const {name}_coeffs{sfx}_t *k")];
@@ -153,7 +167,7 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision) {
         .copied()
         .filter(|&a| !uses(f.program, a))
         .collect();
-    body(out, d, f.program, prec, &unused);
+    body(out, d, f.program, prec, &unused, trig);
     writeln!(out, "}}").unwrap();
 }
 
@@ -174,7 +188,14 @@ fn array_param(d: &Dynamics, a: Arg, prec: Precision) -> String {
 }
 
 /// The statements of a program: one `const` per live node, then the outputs.
-fn body(out: &mut String, d: &Dynamics, prog: &Program, prec: Precision, unused: &[Arg]) {
+fn body(
+    out: &mut String,
+    d: &Dynamics,
+    prog: &Program,
+    prec: Precision,
+    unused: &[Arg],
+    trig: TrigMode,
+) {
     for &a in unused {
         writeln!(out, "    (void){};", arg_name(a)).unwrap();
     }
@@ -186,8 +207,35 @@ fn body(out: &mut String, d: &Dynamics, prog: &Program, prec: Precision, unused:
     } else {
         ("sinf", "cosf")
     };
+    let pairs = if trig == TrigMode::Inline {
+        trig_pairs(prog)
+    } else {
+        Vec::new()
+    };
     for (i, node) in prog.nodes().iter().enumerate() {
         let n = |id: crate::program::Id| names[id.0 as usize].clone();
+        if let (Node::Sin(a) | Node::Cos(a), Some(Some((s, c)))) = (*node, pairs.get(i)) {
+            // One inline call gives both; the second node of the pair is named already.
+            if names[i].is_empty() {
+                let (ts, tc) = (format!("t{next}"), format!("t{}", next + 1));
+                next += 2;
+                writeln!(
+                    out,
+                    "    {} {ts}, {tc};\n    {}_sincos{}({}, &{ts}, &{tc});",
+                    prec.ty(),
+                    d.model.name,
+                    prec.suffix(),
+                    n(a)
+                )
+                .unwrap();
+                for (idx, t) in [(*s, ts), (*c, tc)] {
+                    if let Some(idx) = idx {
+                        names[idx] = t;
+                    }
+                }
+            }
+            continue;
+        }
         let expr = match *node {
             Node::Input(Arg::Param, j) => {
                 names[i] = format!("p->{}", d.model.parameters[j as usize].name);
@@ -227,4 +275,47 @@ fn body(out: &mut String, d: &Dynamics, prog: &Program, prec: Precision, unused:
             writeln!(out, "    {target}[{j}] = {};", names[v.0 as usize]).unwrap();
         }
     }
+}
+
+/// The inline sine/cosine helper of [`crate::trig`] in C.
+fn sincos(out: &mut String, name: &str, prec: Precision) {
+    let (k, ty, sfx) = match prec {
+        Precision::F64 => (&trig::F64, "double", ""),
+        Precision::F32 => (&trig::F32, "float", "_f32"),
+    };
+    let (bits, int, sign) = match prec {
+        Precision::F64 => ("uint64_t", "int64_t", 62),
+        Precision::F32 => ("uint32_t", "int32_t", 30),
+    };
+    let lit = |x: f64| literal(x, prec);
+    let [p1, p2, p3] = k.pio2.map(lit);
+    writeln!(
+        out,
+        "\n/* sin(x) and cos(x) with no branch and no library call: k = round(x·2/π) by adding and\n \
+         * subtracting {shift}, r = x − k·π/2 in three parts, polynomials on |r| ≤ π/4, then the\n \
+         * quadrant k mod 4 picks and negates with bit masks. Valid for |x| < {valid}. */\n\
+         static inline void {name}_sincos{sfx}({ty} x, {ty} *s, {ty} *c) {{\n    \
+         const {ty} k = (x * {two_over_pi} + {shift}) - {shift};\n    \
+         const {ty} r = ((x - k * {p1}) - k * {p2}) - k * {p3};\n    \
+         const {ty} z = r * r;\n    \
+         const {ty} sr = r + r * z * ({sin});\n    \
+         const {ty} cr = ({one} - {half} * z) + z * z * ({cos});\n    \
+         const {bits} q = ({bits})({int})k;\n    \
+         const {bits} swap = ({bits})0 - (q & 1u);\n    \
+         {bits} bs, bc, bsin, bcos;\n    \
+         memcpy(&bs, &sr, sizeof bs);\n    \
+         memcpy(&bc, &cr, sizeof bc);\n    \
+         bsin = ((bs & ~swap) | (bc & swap)) ^ ((q & 2u) << {sign});\n    \
+         bcos = ((bc & ~swap) | (bs & swap)) ^ (((q + 1u) & 2u) << {sign});\n    \
+         memcpy(s, &bsin, sizeof bsin);\n    \
+         memcpy(c, &bcos, sizeof bcos);\n}}",
+        shift = lit(k.shift),
+        valid = if prec == Precision::F64 { "1.6e6" } else { "1e4" },
+        two_over_pi = lit(k.two_over_pi),
+        sin = trig::horner(k.sin, "z", &lit),
+        cos = trig::horner(k.cos, "z", &lit),
+        one = lit(1.0),
+        half = lit(0.5),
+    )
+    .unwrap();
 }

@@ -1,14 +1,15 @@
 //! The Rust module: tokens built with `quote` (what the proc-macro expands to),
 //! and with the `render` feature a formatted file for `generated/src/`.
 
-use crate::emit::{Function, arg_name, description, functions, uses};
+use crate::emit::{Function, arg_name, description, functions, trig_pairs, uses};
 use crate::lagrange::Dynamics;
 use crate::program::{Arg, Id, Node, Program, Programs};
+use crate::trig::{self, TrigMode};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 /// The module's items (without a `mod` wrapper); the API mirrors the C header.
-pub fn tokens(d: &Dynamics, p: &Programs) -> TokenStream {
+pub fn tokens(d: &Dynamics, p: &Programs, trig: TrigMode) -> TokenStream {
     let m = &d.model;
     let nq = m.generalized.len();
     let nr = m.prescribed.len();
@@ -39,12 +40,18 @@ pub fn tokens(d: &Dynamics, p: &Programs) -> TokenStream {
         .iter()
         .map(|p| Literal::f64_suffixed(p.value))
         .collect();
-    let coeffs_body = body(d, &p.coeffs, &[]);
-    let fns = functions(p).map(|f| function(d, &f));
+    let coeffs_body = body(d, &p.coeffs, &[], trig);
+    let fns = functions(p).map(|f| function(d, &f, trig));
+    let inline_trig = if trig == TrigMode::Inline {
+        inline_trig_items()
+    } else {
+        TokenStream::new()
+    };
     quote! {
         #(#![doc = #docs])*
-        // Parameter names follow the model file (`I1`), not Rust's case conventions.
-        #![allow(non_snake_case)]
+        // Parameter names follow the model file (`I1`), not Rust's case conventions;
+        // the inline sine's constants are written to full precision on purpose.
+        #![allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]
 
         /// Number of generalized coordinates `q`.
         pub const NQ: usize = #nq;
@@ -89,11 +96,13 @@ pub fn tokens(d: &Dynamics, p: &Programs) -> TokenStream {
             #coeffs_body
         }
 
+        #inline_trig
+
         #(#fns)*
     }
 }
 
-fn function(d: &Dynamics, f: &Function) -> TokenStream {
+fn function(d: &Dynamics, f: &Function, trig: TrigMode) -> TokenStream {
     let name = format_ident!("{}", f.name);
     let doc = format!(" {}.", f.doc);
     let args = f.inputs.iter().map(|&a| {
@@ -122,10 +131,14 @@ fn function(d: &Dynamics, f: &Function) -> TokenStream {
         .copied()
         .filter(|&a| !uses(f.program, a))
         .collect();
-    let body = body(d, f.program, &unused);
+    let body = body(d, f.program, &unused, trig);
+    let bound = match trig {
+        TrigMode::Libm => quote!(::nalgebra::RealField + Copy),
+        TrigMode::Inline => quote!(::nalgebra::RealField + Copy + InlineTrig),
+    };
     quote! {
         #[doc = #doc]
-        pub fn #name<T: ::nalgebra::RealField + Copy>(k: &Coeffs<T>, #(#args),*) -> #ret {
+        pub fn #name<T: #bound>(k: &Coeffs<T>, #(#args),*) -> #ret {
             #body
         }
     }
@@ -166,7 +179,7 @@ impl quote::ToTokens for Operand {
     }
 }
 
-fn body(d: &Dynamics, prog: &Program, unused: &[Arg]) -> TokenStream {
+fn body(d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) -> TokenStream {
     let live = prog.live();
     let mut names: Vec<Option<Operand>> = vec![None; prog.nodes().len()];
     let mut out = TokenStream::new();
@@ -177,8 +190,28 @@ fn body(d: &Dynamics, prog: &Program, unused: &[Arg]) -> TokenStream {
     let ident = |s: &str| Ident::new(s, Span::call_site());
     let k = ident("k");
     let mut next = 0usize;
+    let pairs = if trig == TrigMode::Inline {
+        trig_pairs(prog)
+    } else {
+        Vec::new()
+    };
     for (i, node) in prog.nodes().iter().enumerate() {
         let n = |id: Id| names[id.0 as usize].clone().expect("operands come first");
+        if let (Node::Sin(a) | Node::Cos(a), Some(Some((s, c)))) = (*node, pairs.get(i)) {
+            // One inline call gives both; the second node of the pair is named already.
+            if names[i].is_none() {
+                let (ts, tc) = (format_ident!("t{}", next), format_ident!("t{}", next + 1));
+                next += 2;
+                let a = n(a);
+                out.extend(quote!(let (#ts, #tc) = #a.sin_cos_inline();));
+                for (idx, t) in [(*s, ts), (*c, tc)] {
+                    if let Some(idx) = idx {
+                        names[idx] = Some(Operand::Temp(t));
+                    }
+                }
+            }
+            continue;
+        }
         let stmt = |t: &Ident, expr: TokenStream| quote!(let #t = #expr;);
         let t = format_ident!("t{}", next);
         let tokens = match *node {
@@ -269,8 +302,88 @@ fn body(d: &Dynamics, prog: &Program, unused: &[Arg]) -> TokenStream {
 /// module's items through `syn` (which doubles as a check that the tokens are
 /// valid Rust) and `prettyplease`.
 #[cfg(feature = "render")]
-pub fn render(d: &Dynamics, p: &Programs, provenance: &crate::generate::Provenance) -> String {
-    let file: syn::File = syn::parse2(tokens(d, p)).expect("the emitter produces valid Rust");
+pub fn render(
+    d: &Dynamics,
+    p: &Programs,
+    provenance: &crate::generate::Provenance,
+    trig: TrigMode,
+) -> String {
+    let file: syn::File = syn::parse2(tokens(d, p, trig)).expect("the emitter produces valid Rust");
     let [l1, l2] = provenance.lines();
     format!("// {l1}\n// {l2}\n\n{}", prettyplease::unparse(&file))
+}
+
+/// The inline sine/cosine of [`crate::trig`] as a trait implemented for `f64` and
+/// `f32` in the emitted module.
+fn inline_trig_items() -> TokenStream {
+    let imp = |k: &trig::Kernel,
+               ty: TokenStream,
+               bits: TokenStream,
+               int: TokenStream,
+               sign: u32,
+               lit: &dyn Fn(f64) -> Literal| {
+        let (shift, two_over_pi) = (lit(k.shift), lit(k.two_over_pi));
+        let [p1, p2, p3] = k.pio2.map(lit);
+        let horner = |cs: &[f64]| {
+            let mut e = {
+                let c = lit(*cs.last().expect("coefficients"));
+                quote!(#c)
+            };
+            for &c in cs.iter().rev().skip(1) {
+                let c = lit(c);
+                e = quote!(#c + z * (#e));
+            }
+            e
+        };
+        let (sin, cos) = (horner(k.sin), horner(k.cos));
+        let (one, half) = (lit(1.0), lit(0.5));
+        quote! {
+            impl InlineTrig for #ty {
+                #[inline]
+                fn sin_cos_inline(self) -> (Self, Self) {
+                    let x = self;
+                    let k = (x * #two_over_pi + #shift) - #shift;
+                    let r = ((x - k * #p1) - k * #p2) - k * #p3;
+                    let z = r * r;
+                    let sr = r + r * z * (#sin);
+                    let cr = (#one - #half * z) + z * z * (#cos);
+                    let q = k as #int as #bits;
+                    let swap = (0 as #bits).wrapping_sub(q & 1);
+                    let (bs, bc) = (sr.to_bits(), cr.to_bits());
+                    let s = ((bs & !swap) | (bc & swap)) ^ ((q & 2) << #sign);
+                    let c = ((bc & !swap) | (bs & swap)) ^ ((q.wrapping_add(1) & 2) << #sign);
+                    (<#ty>::from_bits(s), <#ty>::from_bits(c))
+                }
+            }
+        }
+    };
+    let f64_impl = imp(
+        &trig::F64,
+        quote!(f64),
+        quote!(u64),
+        quote!(i64),
+        62,
+        &Literal::f64_suffixed,
+    );
+    let f32_impl = imp(
+        &trig::F32,
+        quote!(f32),
+        quote!(u32),
+        quote!(i32),
+        30,
+        &|x| Literal::f32_suffixed(x as f32),
+    );
+    quote! {
+        /// `sin` and `cos` at once with no branch and no library call: `k = round(x·2/π)`
+        /// by adding and subtracting 1.5·2^52 (2^23 for `f32`), `r = x − k·π/2` in three
+        /// parts, minimax polynomials on |r| ≤ π/4, and the quadrant `k mod 4` applied
+        /// with bit masks. Valid for |x| < 1.6e6 (`f64`), 1e4 (`f32`).
+        pub trait InlineTrig: Copy {
+            /// `(sin x, cos x)`.
+            fn sin_cos_inline(self) -> (Self, Self);
+        }
+
+        #f64_impl
+        #f32_impl
+    }
 }

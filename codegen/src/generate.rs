@@ -65,6 +65,9 @@ pub struct Generated {
     pub provenance: Provenance,
     /// Each stage's name and wall time, in order.
     pub timings: Vec<(&'static str, Duration)>,
+    /// How the emitted code computes sines and cosines (the model file's
+    /// `[emit] trig`, which a front end may override).
+    pub trig: crate::trig::TrigMode,
 }
 
 impl Generated {
@@ -75,18 +78,24 @@ impl Generated {
 
     /// The C header; `f32_only` leaves out the `double` set.
     pub fn c_header(&self, f32_only: bool) -> String {
-        crate::emit_c::render(&self.dynamics, &self.programs, &self.provenance, f32_only)
+        crate::emit_c::render(
+            &self.dynamics,
+            &self.programs,
+            &self.provenance,
+            f32_only,
+            self.trig,
+        )
     }
 
     /// The Rust module's items as tokens (what the proc-macro expands to).
     pub fn rust_tokens(&self) -> proc_macro2::TokenStream {
-        crate::emit_rust::tokens(&self.dynamics, &self.programs)
+        crate::emit_rust::tokens(&self.dynamics, &self.programs, self.trig)
     }
 
     /// The formatted Rust module for `generated/src/`.
     #[cfg(feature = "render")]
     pub fn rust_module(&self) -> String {
-        crate::emit_rust::render(&self.dynamics, &self.programs, &self.provenance)
+        crate::emit_rust::render(&self.dynamics, &self.programs, &self.provenance, self.trig)
     }
 }
 
@@ -110,10 +119,12 @@ pub fn generate(model_path: &str, bytes: &[u8]) -> Result<Generated, Error> {
         model_path: model_path.to_string(),
         hash: model_hash(bytes),
     };
+    let trig = dynamics.model.trig;
     Ok(Generated {
         dynamics,
         programs,
         provenance,
         timings,
+        trig,
     })
 }

@@ -27,6 +27,7 @@ pub mod program;
 pub mod project;
 pub mod rational;
 pub mod symbols;
+pub mod trig;
 
 pub use diag::{Diagnostic, Error, ErrorKind, SourceFile};
 pub use generate::{Generated, Provenance, generate};

@@ -46,6 +46,10 @@ enum Command {
         /// Emit only the single-precision (`_f32`) set in the C header.
         #[arg(long)]
         f32_only: bool,
+        /// How the emitted code computes sin/cos: `libm` calls, or `inline` (branch-free
+        /// polynomials, no library); overrides the model file's `[emit] trig`.
+        #[arg(long, value_name = "libm|inline", value_parser = parse_trig)]
+        trig: Option<lagrangen::trig::TrigMode>,
     },
     /// Parse and derive a model, report the sizes of M, C and G, the operation counts and the
     /// time of each stage; write nothing.
@@ -66,7 +70,8 @@ fn main() -> ExitCode {
             c,
             markdown,
             f32_only,
-        } => generate(&model, rust, c, markdown, f32_only),
+            trig,
+        } => generate(&model, rust, c, markdown, f32_only, trig),
     }
 }
 
@@ -125,6 +130,7 @@ fn generate(
     c: Option<PathBuf>,
     markdown: Option<PathBuf>,
     f32_only: bool,
+    trig: Option<lagrangen::trig::TrigMode>,
 ) -> ExitCode {
     if rust.is_none() && c.is_none() && markdown.is_none() {
         eprintln!(
@@ -133,10 +139,13 @@ fn generate(
         return ExitCode::from(IO_ERROR);
     }
     let start = Instant::now();
-    let g = match load(model) {
+    let mut g = match load(model) {
         Ok(g) => g,
         Err(code) => return code,
     };
+    if let Some(t) = trig {
+        g.trig = t;
+    }
     // Render everything before writing anything.
     let mut files = Vec::new();
     if let Some(p) = rust {
@@ -173,4 +182,9 @@ fn generate(
             ExitCode::from(IO_ERROR)
         }
     }
+}
+
+fn parse_trig(s: &str) -> Result<lagrangen::trig::TrigMode, String> {
+    lagrangen::trig::TrigMode::parse(s)
+        .ok_or_else(|| format!("`{s}` is not a trig mode: use `libm` or `inline`"))
 }

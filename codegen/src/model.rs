@@ -45,6 +45,8 @@ pub struct Model {
     pub bodies: Vec<Body>,
     /// Spans of declarations that derivation errors point at.
     pub spans: ModelSpans,
+    /// How emitted code computes sines and cosines (`[emit] trig`).
+    pub trig: crate::trig::TrigMode,
 }
 
 /// Byte ranges in the model file of the declarations that later stages report on.
@@ -105,6 +107,14 @@ struct RawModel {
     chain: Option<Spanned<RawChain>>,
     #[serde(default)]
     body: Vec<Spanned<RawBody>>,
+    emit: Option<RawEmit>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEmit {
+    /// `"libm"` (the default) or `"inline"`.
+    trig: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -607,6 +617,24 @@ impl Validator<'_> {
             }
         }
 
+        let mut trig = crate::trig::TrigMode::default();
+        if let Some(t) = raw.emit.as_ref().and_then(|e| e.trig.as_ref()) {
+            match crate::trig::TrigMode::parse(t.get_ref()) {
+                Some(mode) => trig = mode,
+                None => {
+                    let span = self.content_span(t);
+                    self.error(
+                        ErrorKind::Schema,
+                        format!(
+                            "unknown trig mode `{}`: use \"libm\" or \"inline\"",
+                            t.get_ref()
+                        ),
+                        span,
+                    );
+                }
+            }
+        }
+
         if !self.errors.is_empty() {
             return Err(Error {
                 diagnostics: self.errors,
@@ -631,6 +659,7 @@ impl Validator<'_> {
             inputs,
             velocity_basis,
             bodies,
+            trig,
         })
     }
 

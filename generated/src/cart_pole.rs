@@ -23,7 +23,7 @@
 //!   gravity            0 add, 2 mul, 0 neg, 1 sin, 1 cos
 //!   dynamics           0 add, 5 mul, 0 neg, 1 sin, 1 cos
 //!   inverse_dynamics   5 add, 9 mul, 0 neg, 1 sin, 1 cos
-#![allow(non_snake_case)]
+#![allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 2;
 /// Number of prescribed coordinates `r`.

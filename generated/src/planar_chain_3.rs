@@ -22,7 +22,7 @@
 //!   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
 //!   dynamics           28 add, 36 mul, 0 neg, 3 sin, 3 cos
 //!   inverse_dynamics   27 add, 39 mul, 0 neg, 3 sin, 3 cos
-#![allow(non_snake_case)]
+#![allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
 /// Number of prescribed coordinates `r`.

@@ -27,7 +27,7 @@
 //!   gravity            20 add, 22 mul, 0 neg, 3 sin, 3 cos
 //!   dynamics           30 add, 36 mul, 0 neg, 3 sin, 3 cos
 //!   inverse_dynamics   31 add, 41 mul, 0 neg, 3 sin, 3 cos
-#![allow(non_snake_case)]
+#![allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
 /// Number of prescribed coordinates `r`.

@@ -105,35 +105,51 @@ def emit(name, ctype, printer, replacements, reduced):
 
 
 def count_ops(replacements, reduced):
-    """Operations as the C code performs them (x**n printed as n-1 products)."""
+    """Operations as the printed C performs them: x**n (n = 2 … 4) as n-1 products, a
+    negative term of a sum as a subtraction (an add), a negation only where it stands
+    alone or every term of a sum is negative."""
     counts = {"add": 0, "mul": 0, "neg": 0, "div": 0, "sin": 0, "cos": 0, "other": 0}
-    exprs = [e for _, e in replacements] + list(reduced)
-    for e in exprs:
-        for node in sp.preorder_traversal(e):
-            if node.is_Add:
-                counts["add"] += len(node.args) - 1
-            elif node.is_Mul:
-                coeff, rest = node.as_coeff_Mul()
-                factors = len(sp.Mul.make_args(rest))
-                if coeff == -1:
-                    counts["neg"] += 1  # printed as -x*y (or folded into a subtraction)
-                    counts["mul"] += factors - 1
-                else:
-                    counts["mul"] += len(node.args) - 1
-            elif node.is_Pow:
-                b, ex = node.as_base_exp()
-                if ex.is_Integer and 2 <= int(ex) <= 4:
-                    counts["mul"] += int(ex) - 1
-                elif ex == -1:
-                    counts["div"] += 1
-                else:
-                    counts["other"] += 1
-            elif isinstance(node, sp.sin):
-                counts["sin"] += 1
-            elif isinstance(node, sp.cos):
-                counts["cos"] += 1
-            elif isinstance(node, sp.Function):
+
+    def visit(node, in_add):
+        if node.is_Add:
+            counts["add"] += len(node.args) - 1
+            if all(t.could_extract_minus_sign() for t in node.args):
+                counts["neg"] += 1
+            for t in node.args:
+                visit(t, True)
+            return
+        if node.is_Mul:
+            coeff, rest = node.as_coeff_Mul()
+            factors = sp.Mul.make_args(rest)
+            if coeff == -1:
+                counts["mul"] += len(factors) - 1
+                counts["neg"] += 0 if in_add else 1
+            else:
+                counts["mul"] += len(node.args) - 1
+            for t in factors:
+                visit(t, False)
+            return
+        if node.is_Pow:
+            b, ex = node.as_base_exp()
+            if ex.is_Integer and 2 <= int(ex) <= 4:
+                counts["mul"] += int(ex) - 1
+            elif ex == -1:
+                counts["div"] += 1
+            else:
                 counts["other"] += 1
+            visit(b, False)
+            return
+        if isinstance(node, sp.sin):
+            counts["sin"] += 1
+        elif isinstance(node, sp.cos):
+            counts["cos"] += 1
+        elif isinstance(node, sp.Function):
+            counts["other"] += 1
+        for t in node.args:
+            visit(t, False)
+
+    for e in [e for _, e in replacements] + list(reduced):
+        visit(e, False)
     return counts
 
 

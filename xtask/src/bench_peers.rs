@@ -20,6 +20,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 use std::time::Instant;
 
+/// Runs of each peer script (fresh processes); the median run is reported.
+const PEER_RUNS: usize = 3;
 /// Runs of the `lagrangen` binary whose median is reported.
 const LAGRANGEN_RUNS: usize = 7;
 /// Timing rounds of the harness (the median over rounds is reported).
@@ -338,31 +340,40 @@ impl Peer {
     }
 }
 
+/// Runs a peer script `PEER_RUNS` times (each a fresh interpreter, so no warm caches) and
+/// keeps the run with the median in-process time. PYTHONHASHSEED is fixed so that every
+/// run writes the same C.
 fn peer_script(paths: &Paths, step: &'static str, script: &str) -> Result<Peer> {
-    let start = Instant::now();
-    let (stdout, stderr) = output(
-        step,
-        Command::new(&paths.python)
-            .arg(paths.peers.join(script))
-            .arg(&paths.out),
-    )?;
-    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    if !stderr.trim().is_empty() {
-        eprintln!("{}", stderr.trim_end());
+    let mut runs = Vec::new();
+    for _ in 0..PEER_RUNS {
+        let start = Instant::now();
+        let (stdout, stderr) = output(
+            step,
+            Command::new(&paths.python)
+                .arg(paths.peers.join(script))
+                .arg(&paths.out)
+                .env("PYTHONHASHSEED", "0"),
+        )?;
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        if !stderr.trim().is_empty() {
+            eprintln!("{}", stderr.trim_end());
+        }
+        let results: HashMap<String, String> = stdout
+            .lines()
+            .filter_map(|l| l.strip_prefix("result "))
+            .filter_map(|l| l.split_once(' '))
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        let peer = Peer { results, wall_ms };
+        let total = peer.ms(step, "total_ms")?;
+        eprintln!(
+            "bench-peers: {step}: {total:.1} ms in-process ({wall_ms:.1} ms with interpreter start and import)"
+        );
+        runs.push((total, peer));
     }
-    let results: HashMap<String, String> = stdout
-        .lines()
-        .filter_map(|l| l.strip_prefix("result "))
-        .filter_map(|l| l.split_once(' '))
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    let peer = Peer { results, wall_ms };
-    eprintln!(
-        "bench-peers: {step}: {:.1} ms in-process ({:.1} ms with interpreter start and import)",
-        peer.ms(step, "total_ms")?,
-        wall_ms
-    );
-    Ok(peer)
+    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mid = runs.len() / 2;
+    Ok(runs.swap_remove(mid).1)
 }
 
 // ---- lagrangen ----
@@ -375,8 +386,23 @@ struct Lagrangen {
     generate_wall_ms: f64,
     /// Median of each stage of `check`, in the order printed.
     stages: Vec<(String, f64)>,
+    /// Operation counts of inverse_dynamics and coeffs in the header the harness times
+    /// (from its comment), else from `lagrangen check`.
     ops: String,
     coeffs_ops: String,
+    /// Set when `lagrangen check` (the working tree) counts differently from the header.
+    ops_note: Option<String>,
+}
+
+/// The "Floating-point operations per call" entry `name` of the generated header.
+fn header_ops(header: &str, name: &str) -> Option<String> {
+    header.lines().find_map(|l| {
+        let rest = l.trim_start().strip_prefix('*')?.trim_start();
+        let rest = rest.strip_prefix(name)?;
+        rest.starts_with(' ')
+            .then(|| rest.trim().to_string())
+            .filter(|r| r.contains(" add"))
+    })
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -511,6 +537,25 @@ fn lagrangen(paths: &Paths) -> Result<Lagrangen> {
             }
         }
     }
+    // The harness times the committed header; count what it contains.
+    let timed = std::fs::read_to_string(paths.root.join(HEADER_DIR).join("wheeled_biped.h"))
+        .unwrap_or_default();
+    let (ops, coeffs_ops, ops_note) = match (
+        header_ops(&timed, "inverse_dynamics"),
+        header_ops(&timed, "coeffs"),
+    ) {
+        (Some(h_ops), Some(h_coeffs)) => {
+            let note = (h_ops != ops || h_coeffs != coeffs_ops).then(|| {
+                format!(
+                    "`lagrangen check` on the working tree counts inverse_dynamics {ops}, coeffs \
+                     {coeffs_ops}; the timed {HEADER_DIR}/wheeled_biped.h says inverse_dynamics \
+                     {h_ops}, coeffs {h_coeffs} (regenerate to compare like with like)"
+                )
+            });
+            (h_ops, h_coeffs, note)
+        }
+        _ => (ops, coeffs_ops, None),
+    };
     Ok(Lagrangen {
         version: version
             .trim()
@@ -522,6 +567,7 @@ fn lagrangen(paths: &Paths) -> Result<Lagrangen> {
         stages,
         ops,
         coeffs_ops,
+        ops_note,
     })
 }
 
@@ -790,9 +836,10 @@ fn report(r: &Report) -> Result<String> {
         "- derive + emit C: lagrangen is the median of {LAGRANGEN_RUNS} runs of \
          `lagrangen generate {MODEL} --c OUT.h` (release build; its own `done in` time: parse, \
          derive, program, render both f64 and f32, write); `lagrangen check` stages (median): {}. \
-         sympy and CasADi are one run each, timed inside the script after `import` (derivation, \
-         simplification, CSE, C for f64 and f32, writing the files); the whole-process column adds \
-         interpreter start and import.",
+         sympy and CasADi: the median of {PEER_RUNS} runs of each script, each in a fresh \
+         interpreter, timed inside the script after `import` (derivation, simplification, CSE, \
+         C for f64 and f32, writing the files); the whole-process column is that run's wall time \
+         with interpreter start and import.",
         stages.join(", ")
     );
     let _ = writeln!(
@@ -813,10 +860,13 @@ fn report(r: &Report) -> Result<String> {
     );
     let _ = writeln!(
         s,
-        "- operations: lagrangen's from `lagrangen check`; sympy's counted on the CSE'd \
+        "- operations: lagrangen's from the timed header's comment (the same as `lagrangen check`); sympy's counted on the CSE'd \
          expressions (x^n as n-1 products); CasADi's from the Function's SX instructions. \
          CasADi's float code keeps double literals and calls double `sin`/`cos`."
     );
+    if let Some(note) = &l.ops_note {
+        let _ = writeln!(s, "- note: {note}.");
+    }
     let errs: Vec<String> = r
         .timing
         .max_err

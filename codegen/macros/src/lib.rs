@@ -11,17 +11,58 @@ use quote::{format_ident, quote};
 use std::path::PathBuf;
 use syn::LitStr;
 
-/// Expands to `pub mod <model name> { … }` for the model file at the given path.
+/// Expands to `pub mod <model name> { … }` for the model file at the given path;
+/// `model!("path", trig = "inline")` emits the branch-free inline sine/cosine
+/// instead of `T::sin`/`T::cos` (overriding the model file's `[emit] trig`).
 #[proc_macro]
 pub fn model(input: TokenStream) -> TokenStream {
-    let lit = match syn::parse::<LitStr>(input) {
-        Ok(l) => l,
+    let args = match syn::parse::<Args>(input) {
+        Ok(a) => a,
         Err(e) => return e.to_compile_error().into(),
     };
-    expand(&lit).unwrap_or_else(|e| e.to_compile_error()).into()
+    expand(&args.path, args.trig)
+        .unwrap_or_else(|e| e.to_compile_error())
+        .into()
 }
 
-fn expand(lit: &LitStr) -> Result<proc_macro2::TokenStream, syn::Error> {
+/// `"path"` or `"path", trig = "inline"`.
+struct Args {
+    path: LitStr,
+    trig: Option<lagrangen::trig::TrigMode>,
+}
+
+impl syn::parse::Parse for Args {
+    fn parse(input: syn::parse::ParseStream) -> syn::Result<Args> {
+        let path: LitStr = input.parse()?;
+        let mut trig = None;
+        if input.peek(syn::Token![,]) {
+            input.parse::<syn::Token![,]>()?;
+            if !input.is_empty() {
+                let key: syn::Ident = input.parse()?;
+                if key != "trig" {
+                    return Err(syn::Error::new(
+                        key.span(),
+                        "unknown option: the only option is `trig = \"libm\" | \"inline\"`",
+                    ));
+                }
+                input.parse::<syn::Token![=]>()?;
+                let value: LitStr = input.parse()?;
+                trig = Some(
+                    lagrangen::trig::TrigMode::parse(&value.value()).ok_or_else(|| {
+                        syn::Error::new(value.span(), "`trig` is `\"libm\"` or `\"inline\"`")
+                    })?,
+                );
+                let _ = input.parse::<Option<syn::Token![,]>>()?;
+            }
+        }
+        Ok(Args { path, trig })
+    }
+}
+
+fn expand(
+    lit: &LitStr,
+    trig: Option<lagrangen::trig::TrigMode>,
+) -> Result<proc_macro2::TokenStream, syn::Error> {
     let rel = lit.value();
     let dir = std::env::var_os("CARGO_MANIFEST_DIR")
         .map(PathBuf::from)
@@ -50,6 +91,10 @@ fn expand(lit: &LitStr) -> Result<proc_macro2::TokenStream, syn::Error> {
             format!("the model is wrong:\n{}", lines.join("\n")),
         )
     })?;
+    let mut generated = generated;
+    if let Some(t) = trig {
+        generated.trig = t;
+    }
     let name = format_ident!("{}", generated.dynamics.model.name);
     let body = generated.rust_tokens();
     let tracked = path.to_string_lossy().into_owned();
@@ -71,10 +116,8 @@ mod tests {
             std::env::temp_dir().join(format!("lagrangen-macros-{}-{name}", std::process::id()));
         std::fs::write(&path, text).unwrap();
         // An absolute path replaces CARGO_MANIFEST_DIR when joined to it.
-        let out = expand(&LitStr::new(
-            &path.to_string_lossy(),
-            proc_macro2::Span::call_site(),
-        ));
+        let lit = LitStr::new(&path.to_string_lossy(), proc_macro2::Span::call_site());
+        let out = expand(&lit, None);
         std::fs::remove_file(&path).unwrap();
         out
     }
@@ -115,12 +158,8 @@ mod tests {
 
     #[test]
     fn a_missing_file_is_a_compile_error_naming_it() {
-        let err = expand(&LitStr::new(
-            "model/nope.toml",
-            proc_macro2::Span::call_site(),
-        ))
-        .unwrap_err()
-        .to_string();
+        let lit = LitStr::new("model/nope.toml", proc_macro2::Span::call_site());
+        let err = expand(&lit, None).unwrap_err().to_string();
         assert!(
             err.contains("cannot read model file") && err.contains("nope.toml"),
             "{err}"
