@@ -5,7 +5,7 @@ use crate::emit::{Function, arg_name, description, functions, trig_pairs, uses};
 use crate::lagrange::Dynamics;
 use crate::program::{Arg, Id, Node, Program, Programs};
 use crate::trig::{self, TrigMode};
-use proc_macro2::{Ident, Literal, Span, TokenStream};
+use proc_macro2::{Delimiter, Group, Ident, Literal, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
 /// The module's items (without a `mod` wrapper); the API mirrors the C header.
@@ -167,25 +167,79 @@ enum Operand {
 
 impl quote::ToTokens for Operand {
     fn to_tokens(&self, out: &mut TokenStream) {
+        let mut trees = Vec::new();
+        self.push(&mut trees);
+        out.extend(trees);
+    }
+}
+
+impl Operand {
+    /// Appends the operand's token trees (cheaper than building a stream per operand).
+    fn push(&self, out: &mut Vec<TokenTree>) {
+        let dot = || TokenTree::Punct(Punct::new('.', Spacing::Alone));
+        let index = |i: &Literal| {
+            TokenTree::Group(Group::new(
+                Delimiter::Bracket,
+                TokenTree::Literal(i.clone()).into(),
+            ))
+        };
         match self {
-            Operand::Temp(t) => t.to_tokens(out),
-            Operand::Field(a, f) => {
-                quote::quote_spanned!(Span::call_site() => #a.#f).to_tokens(out)
-            }
-            Operand::Index(a, None, i) => quote!(#a[#i]).to_tokens(out),
-            Operand::Index(a, Some(f), i) => quote!(#a.#f[#i]).to_tokens(out),
-            Operand::Const(x) => quote!(::nalgebra::convert::<f64, T>(#x)).to_tokens(out),
+            Operand::Temp(t) => out.push(TokenTree::Ident(t.clone())),
+            Operand::Field(a, f) => out.extend([
+                TokenTree::Ident(a.clone()),
+                dot(),
+                TokenTree::Ident(f.clone()),
+            ]),
+            Operand::Index(a, None, i) => out.extend([TokenTree::Ident(a.clone()), index(i)]),
+            Operand::Index(a, Some(f), i) => out.extend([
+                TokenTree::Ident(a.clone()),
+                dot(),
+                TokenTree::Ident(f.clone()),
+                index(i),
+            ]),
+            Operand::Const(x) => out.extend(quote!(::nalgebra::convert::<f64, T>(#x))),
         }
     }
+}
+
+/// `let t = a op b;` (or `let t = -a;`, `let t = a.sin();`) as token trees.
+fn statement(out: &mut Vec<TokenTree>, t: &Ident, expr: &[Piece]) {
+    let punct = |c| TokenTree::Punct(Punct::new(c, Spacing::Alone));
+    out.push(TokenTree::Ident(Ident::new("let", Span::call_site())));
+    out.push(TokenTree::Ident(t.clone()));
+    out.push(punct('='));
+    for piece in expr {
+        match piece {
+            Piece::Operand(o) => o.push(out),
+            Piece::Punct(c) => out.push(punct(*c)),
+            Piece::Call(name) => {
+                out.push(punct('.'));
+                out.push(TokenTree::Ident(Ident::new(name, Span::call_site())));
+                out.push(TokenTree::Group(Group::new(
+                    Delimiter::Parenthesis,
+                    TokenStream::new(),
+                )));
+            }
+        }
+    }
+    out.push(punct(';'));
+}
+
+/// A piece of a statement's right-hand side.
+enum Piece {
+    Operand(Operand),
+    Punct(char),
+    /// `.name()`.
+    Call(&'static str),
 }
 
 fn body(d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) -> TokenStream {
     let live = prog.live();
     let mut names: Vec<Option<Operand>> = vec![None; prog.nodes().len()];
-    let mut out = TokenStream::new();
+    let mut trees: Vec<TokenTree> = Vec::new();
     for &a in unused {
         let n = format_ident!("{}", arg_name(a));
-        out.extend(quote!(let _ = #n;));
+        trees.extend(quote!(let _ = #n;));
     }
     let ident = |s: &str| Ident::new(s, Span::call_site());
     let k = ident("k");
@@ -203,7 +257,7 @@ fn body(d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) -> TokenSt
                 let (ts, tc) = (format_ident!("t{}", next), format_ident!("t{}", next + 1));
                 next += 2;
                 let a = n(a);
-                out.extend(quote!(let (#ts, #tc) = #a.sin_cos_inline();));
+                trees.extend(quote!(let (#ts, #tc) = #a.sin_cos_inline();));
                 for (idx, t) in [(*s, ts), (*c, tc)] {
                     if let Some(idx) = idx {
                         names[idx] = Some(Operand::Temp(t));
@@ -212,7 +266,6 @@ fn body(d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) -> TokenSt
             }
             continue;
         }
-        let stmt = |t: &Ident, expr: TokenStream| quote!(let #t = #expr;);
         let t = format_ident!("t{}", next);
         let tokens = match *node {
             Node::Input(Arg::Param, j) => {
@@ -245,32 +298,26 @@ fn body(d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) -> TokenSt
                 continue;
             }
             _ if !live[i] => continue,
-            Node::Add(a, b) => {
-                let (a, b) = (n(a), n(b));
-                stmt(&t, quote!(#a + #b))
-            }
-            Node::Sub(a, b) => {
-                let (a, b) = (n(a), n(b));
-                stmt(&t, quote!(#a - #b))
-            }
-            Node::Mul(a, b) => {
-                let (a, b) = (n(a), n(b));
-                stmt(&t, quote!(#a * #b))
-            }
-            Node::Neg(a) => {
-                let a = n(a);
-                stmt(&t, quote!(-#a))
-            }
-            Node::Sin(a) => {
-                let a = n(a);
-                stmt(&t, quote!(#a.sin()))
-            }
-            Node::Cos(a) => {
-                let a = n(a);
-                stmt(&t, quote!(#a.cos()))
-            }
+            Node::Add(a, b) => vec![
+                Piece::Operand(n(a)),
+                Piece::Punct('+'),
+                Piece::Operand(n(b)),
+            ],
+            Node::Sub(a, b) => vec![
+                Piece::Operand(n(a)),
+                Piece::Punct('-'),
+                Piece::Operand(n(b)),
+            ],
+            Node::Mul(a, b) => vec![
+                Piece::Operand(n(a)),
+                Piece::Punct('*'),
+                Piece::Operand(n(b)),
+            ],
+            Node::Neg(a) => vec![Piece::Punct('-'), Piece::Operand(n(a))],
+            Node::Sin(a) => vec![Piece::Operand(n(a)), Piece::Call("sin")],
+            Node::Cos(a) => vec![Piece::Operand(n(a)), Piece::Call("cos")],
         };
-        out.extend(tokens);
+        statement(&mut trees, &t, &tokens);
         names[i] = Some(Operand::Temp(t));
         next += 1;
     }
@@ -290,6 +337,7 @@ fn body(d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) -> TokenSt
             }
         })
         .collect();
+    let mut out: TokenStream = trees.into_iter().collect();
     if results.len() == 1 {
         out.extend(results);
     } else {
