@@ -1,9 +1,15 @@
-//! The generated functions of the biped in f64 and f32: `cargo bench -p lagrangen-generated`.
+//! The generated functions of the biped in f64 and f32, with library `sin`/`cos` (the
+//! committed module) and with the inline branch-free ones (the proc-macro with
+//! `trig = "inline"`): `cargo bench -p lagrangen-generated`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use lagrangen_generated::wheeled_biped as biped;
 use nalgebra::{RealField, SVector, Vector3};
 use std::hint::black_box;
+
+mod inline {
+    lagrangen_macros::model!("../model/wheeled_biped.toml", trig = "inline");
+}
 
 fn bench_precision<T: RealField + Copy>(c: &mut Criterion, name: &str, k: biped::Coeffs<T>) {
     let v = |a: f64, b: f64, cc: f64| {
@@ -78,6 +84,63 @@ fn functions(c: &mut Criterion) {
     c.bench_function("biped_coeffs_f64", |b| {
         b.iter(|| biped::coeffs(black_box(&biped::PARAMS)))
     });
+    inline_trig(c);
+}
+
+/// `dynamics` and `inverse_dynamics` with the inline sine/cosine.
+fn inline_trig(c: &mut Criterion) {
+    use inline::wheeled_biped as bi;
+    fn run<T: RealField + Copy + bi::InlineTrig>(c: &mut Criterion, name: &str, k: bi::Coeffs<T>) {
+        let v = |a: f64, b: f64, cc: f64| {
+            Vector3::new(
+                nalgebra::convert(a),
+                nalgebra::convert(b),
+                nalgebra::convert(cc),
+            )
+        };
+        let (q, qd, qdd, a) = (
+            v(0.1, -0.4, 0.3),
+            v(0.5, 0.2, -0.2),
+            v(1.0, -2.0, 0.5),
+            v(0.3, 9.81, 0.1),
+        );
+        let (r, rd) = (
+            SVector::<T, 1>::new(nalgebra::convert(0.05)),
+            SVector::<T, 1>::new(nalgebra::convert(0.4)),
+        );
+        let mut g = c.benchmark_group(format!("biped_inline_trig_{name}"));
+        g.bench_function("dynamics", |b| {
+            b.iter(|| {
+                bi::dynamics(
+                    black_box(&k),
+                    black_box(&q),
+                    black_box(&qd),
+                    black_box(&r),
+                    black_box(&rd),
+                )
+            })
+        });
+        g.bench_function("inverse_dynamics", |b| {
+            b.iter(|| {
+                bi::inverse_dynamics(
+                    black_box(&k),
+                    black_box(&q),
+                    black_box(&qd),
+                    black_box(&qdd),
+                    black_box(&r),
+                    black_box(&rd),
+                    black_box(&a),
+                )
+            })
+        });
+        g.finish();
+    }
+    run::<f64>(c, "f64", bi::coeffs(&bi::PARAMS));
+    run::<f32>(
+        c,
+        "f32",
+        bi::coeffs(&bi::Params::<f32>::from_f64(&bi::PARAMS)),
+    );
 }
 
 criterion_group!(benches, functions);
