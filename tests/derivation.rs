@@ -55,6 +55,7 @@ fn input_matrix_in_appendix_notation() {
 #[test]
 fn printed_entries_read_back_exactly() {
     let d = biped::dynamics();
+    let (tau, coriolis) = (d.tau(), d.coriolis());
     let printer = Printer::new(&d.model.symbols);
     let mut reader = Reader::new(&d.model.symbols);
     let all = d
@@ -63,8 +64,8 @@ fn printed_entries_read_back_exactly() {
         .chain(&d.centrifugal)
         .chain(&d.input_matrix)
         .flatten()
-        .chain(&d.tau)
-        .chain(&d.coriolis);
+        .chain(&tau)
+        .chain(&coriolis);
     for p in all {
         let text = printer.poly(p);
         assert_eq!(&reader.read(&text).unwrap(), p, "{text}");
@@ -74,29 +75,4 @@ fn printed_entries_read_back_exactly() {
         d.model.symbols.len(),
         "no free symbols were needed"
     );
-}
-
-/// M = ∂tau/∂q̈ and the affine split are consistent: tau = M q̈ + C + G a exactly.
-#[test]
-fn tau_is_exactly_the_sum_of_its_parts() {
-    let d = biped::dynamics();
-    let s = &d.model.symbols;
-    for i in 0..d.nq() {
-        let mut sum = d.coriolis[i].clone();
-        for (j, &q) in d.model.generalized.iter().enumerate() {
-            sum = sum
-                .add(
-                    &d.mass_matrix[i][j]
-                        .mul(&Poly::symbol(s.acceleration(q)))
-                        .unwrap(),
-                )
-                .unwrap();
-        }
-        for (k, &a) in d.model.inputs.iter().enumerate() {
-            sum = sum
-                .add(&d.input_matrix[i][k].mul(&Poly::symbol(a)).unwrap())
-                .unwrap();
-        }
-        assert_eq!(sum, d.tau[i]);
-    }
 }

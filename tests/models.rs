@@ -28,9 +28,7 @@ fn explicit_bodies_give_exactly_the_chain_normal_form() {
     );
     assert_eq!(chain.kinetic, bodies.kinetic);
     assert_eq!(chain.potential, bodies.potential);
-    assert_eq!(chain.tau, bodies.tau);
     assert_eq!(chain.mass_matrix, bodies.mass_matrix);
-    assert_eq!(chain.coriolis, bodies.coriolis);
     assert_eq!(chain.input_matrix, bodies.input_matrix);
     assert_eq!(chain.centrifugal, bodies.centrifugal);
 }
@@ -195,8 +193,6 @@ fn both_derivation_routes_agree_exactly() {
         assert_eq!(fast.mass_matrix, reference.mass_matrix, "{name}: M");
         assert_eq!(fast.input_matrix, reference.input_matrix, "{name}: G");
         assert_eq!(fast.centrifugal, reference.centrifugal, "{name}: H");
-        assert_eq!(fast.coriolis, reference.coriolis, "{name}: C");
-        assert_eq!(fast.tau, reference.tau, "{name}: tau");
         assert_eq!(fast.kinetic, reference.kinetic, "{name}: T");
         assert_eq!(fast.potential, reference.potential, "{name}: V");
     }

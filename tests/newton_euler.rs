@@ -108,6 +108,7 @@ fn assert_close(what: &str, state: usize, derived: f64, oracle: f64) {
 #[test]
 fn mass_matrix_coriolis_and_input_matrix_match_newton_euler() {
     let d = biped::dynamics();
+    let coriolis = d.coriolis();
     let mut rng = SplitMix64::new(0x5eed_b1ed);
     for n in 0..100 {
         let s = random_state(&mut rng);
@@ -141,7 +142,7 @@ fn mass_matrix_coriolis_and_input_matrix_match_newton_euler() {
         let w1 = s.th0_dot + s.qd[0];
         let w = [w1, w1 + s.qd[1], w1 + s.qd[1] + s.qd[2]];
         for i in 0..3 {
-            assert_close(&format!("C[{i}]"), n, v.eval(&d.coriolis[i]), c[i]);
+            assert_close(&format!("C[{i}]"), n, v.eval(&coriolis[i]), c[i]);
             let hw2: f64 = (0..3)
                 .map(|k| v.eval(&d.centrifugal[i][k]) * w[k] * w[k])
                 .sum();
@@ -153,6 +154,7 @@ fn mass_matrix_coriolis_and_input_matrix_match_newton_euler() {
 #[test]
 fn full_inverse_dynamics_matches_newton_euler() {
     let d = biped::dynamics();
+    let (coriolis, tau_poly) = (d.coriolis(), d.tau());
     let mut rng = SplitMix64::new(42);
     for n in 0..100 {
         let s = random_state(&mut rng);
@@ -166,11 +168,11 @@ fn full_inverse_dynamics_matches_newton_euler() {
         let tau = newton_euler(&s, s.qd, s.th0_dot, s.qdd, s.a);
         for i in 0..3 {
             // The Euler–Lagrange tau itself, and M q̈ + C + G a assembled from the parts.
-            assert_close(&format!("tau[{i}]"), n, v.eval(&d.tau[i]), tau[i]);
+            assert_close(&format!("tau[{i}]"), n, v.eval(&tau_poly[i]), tau[i]);
             let assembled = (0..3)
                 .map(|j| v.eval(&d.mass_matrix[i][j]) * s.qdd[j])
                 .sum::<f64>()
-                + v.eval(&d.coriolis[i])
+                + v.eval(&coriolis[i])
                 + (0..3)
                     .map(|k| v.eval(&d.input_matrix[i][k]) * s.a[k])
                     .sum::<f64>();

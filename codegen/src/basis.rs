@@ -11,15 +11,12 @@
 //! one per pair of joint-velocity products, so this is much cheaper; the result
 //! is the same normal form as the derivation in the model's coordinates (tested).
 
-use crate::lagrange::{Parts, in_velocity_basis, lagrangian_parts};
+use crate::lagrange::{Dynamics, Parts, check_shape, in_velocity_basis, lagrangian_parts};
 use crate::model::{Body, Model};
 use crate::normal::{Angle, OpError, Poly};
 use crate::rational::Rational;
 use crate::symbols::{Role, SymId, SymbolKind};
 use std::collections::HashMap;
-
-/// The parts and `H`, in the model's coordinates.
-type Derived = (Parts, Vec<Vec<Poly>>);
 
 /// The change of coordinates, with integer matrices so angles stay integer.
 struct Change {
@@ -34,7 +31,7 @@ struct Change {
 /// The parts and `H` in the model's coordinates, or `None` when the basis is not
 /// such a change of coordinates or anything on this route fails (the caller
 /// then derives in the model's coordinates, which reports errors by name).
-pub(crate) fn derive(m: &Model) -> Option<Derived> {
+pub(crate) fn derive(m: &Model) -> Option<Dynamics> {
     let (nq, nr) = (m.generalized.len(), m.prescribed.len());
     if m.velocity_basis.len() != nq {
         return None;
@@ -140,6 +137,9 @@ pub(crate) fn derive(m: &Model) -> Option<Derived> {
         ..m.clone()
     };
     let parts = lagrangian_parts(&transformed).ok()?;
+    // The shape is checked in φ, where it is equivalent; any failure falls back
+    // to the model's coordinates, which name the problem.
+    check_shape(&transformed, &parts).ok()?;
     let h = in_velocity_basis(&transformed, &parts.coriolis).ok()?;
     change.back(m, &symbols, parts, h).ok()?
 }
@@ -221,7 +221,7 @@ impl Change {
         symbols: &crate::Symbols,
         p: Parts,
         h: Vec<Vec<Poly>>,
-    ) -> Result<Option<Derived>, OpError> {
+    ) -> Result<Option<Dynamics>, OpError> {
         let nq = self.phi.len();
         // The same few angles recur in thousands of terms.
         let memo: std::cell::RefCell<HashMap<Angle, Option<Angle>>> = Default::default();
@@ -304,29 +304,6 @@ impl Change {
         let centrifugal: Vec<Vec<Poly>> = (0..nq)
             .map(|i| (0..nw).map(|k| bt_rows(&ht, i, k)).collect())
             .collect::<Result<_, _>>()?;
-        let squares: Vec<Poly> = m
-            .velocity_basis
-            .iter()
-            .map(|w| w.mul(w))
-            .collect::<Result<_, _>>()?;
-        let mut coriolis = Vec::new();
-        let mut tau = Vec::new();
-        for i in 0..nq {
-            let c = Poly::sum(
-                (0..nw)
-                    .map(|k| centrifugal[i][k].mul(&squares[k]))
-                    .collect::<Result<Vec<_>, _>>()?,
-            )?;
-            let mut parts = vec![c.clone()];
-            for (j, &q) in m.generalized.iter().enumerate() {
-                parts.push(mass_matrix[i][j].mul(&Poly::symbol(m.symbols.acceleration(q)))?);
-            }
-            for (k, &a) in m.inputs.iter().enumerate() {
-                parts.push(input_matrix[i][k].mul(&Poly::symbol(a))?);
-            }
-            coriolis.push(c);
-            tau.push(Poly::sum(parts)?);
-        }
         // The energies: φ̇ back to the basis expressions, angles back.
         let velocities: HashMap<SymId, Poly> = self
             .phi
@@ -336,17 +313,15 @@ impl Change {
             .collect();
         let kinetic = map(&p.kinetic.substitute(&velocities)?)?;
         let potential = map(&p.potential)?;
-        Ok(Some((
-            Parts {
-                kinetic,
-                potential,
-                tau,
-                mass_matrix,
-                coriolis,
-                input_matrix,
-            },
+        Ok(Some(Dynamics {
+            model: m.clone(),
+            kinetic,
+            potential,
+            mass_matrix,
+            input_matrix,
             centrifugal,
-        )))
+            basis: Some([mt, gt, ht]),
+        }))
     }
 }
 

@@ -22,16 +22,15 @@ pub struct Dynamics {
     pub kinetic: Poly,
     /// Potential energy of the field.
     pub potential: Poly,
-    /// `tau`, one entry per generalized coordinate.
-    pub tau: Vec<Poly>,
     /// `M = ∂tau/∂q̈`, `nq × nq`.
     pub mass_matrix: Vec<Vec<Poly>>,
-    /// `C = tau − M q̈ − G a`, `nq`.
-    pub coriolis: Vec<Poly>,
     /// `G = ∂tau/∂a`, `nq × na` (joints × inputs).
     pub input_matrix: Vec<Vec<Poly>>,
     /// `H` with `C = H · w²`, `nq × nw`.
     pub centrifugal: Vec<Vec<Poly>>,
+    /// When derived in the velocity basis: `M̃`, `G̃`, `H̃` there (angles in the
+    /// model's coordinates), which the program stage uses directly.
+    pub(crate) basis: Option<[Vec<Vec<Poly>>; 3]>,
 }
 
 impl Dynamics {
@@ -39,13 +38,62 @@ impl Dynamics {
     pub fn nq(&self) -> usize {
         self.model.generalized.len()
     }
+
+    /// `C = H · w²` in the model's velocities, one entry per generalized coordinate
+    /// (equal to `tau − M q̈ − G a` of the Euler–Lagrange equations: the derivation
+    /// checks that exactly).
+    pub fn coriolis(&self) -> Vec<Poly> {
+        let squares: Vec<Poly> = self
+            .model
+            .velocity_basis
+            .iter()
+            .map(|w| w.mul(w).expect("squares of small combinations"))
+            .collect();
+        self.centrifugal
+            .iter()
+            .map(|row| {
+                Poly::sum(
+                    row.iter()
+                        .zip(&squares)
+                        .map(|(h, w2)| h.mul(w2).expect("derived entries multiply")),
+                )
+                .expect("derived entries add")
+            })
+            .collect()
+    }
+
+    /// `tau = M q̈ + C + G a`, one entry per generalized coordinate.
+    pub fn tau(&self) -> Vec<Poly> {
+        let s = &self.model.symbols;
+        let qdd: Vec<Poly> = self
+            .model
+            .generalized
+            .iter()
+            .map(|&q| Poly::symbol(s.acceleration(q)))
+            .collect();
+        let a: Vec<Poly> = self.model.inputs.iter().map(|&x| Poly::symbol(x)).collect();
+        self.coriolis()
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let m = self.mass_matrix[i]
+                    .iter()
+                    .zip(&qdd)
+                    .map(|(m, x)| m.mul(x).expect("one more symbol"));
+                let g = self.input_matrix[i]
+                    .iter()
+                    .zip(&a)
+                    .map(|(g, x)| g.mul(x).expect("one more symbol"));
+                Poly::sum(std::iter::once(c).chain(m).chain(g)).expect("derived entries add")
+            })
+            .collect()
+    }
 }
 
 /// The Euler–Lagrange equations of a model split into their parts.
 pub(crate) struct Parts {
     pub kinetic: Poly,
     pub potential: Poly,
-    pub tau: Vec<Poly>,
     pub mass_matrix: Vec<Vec<Poly>>,
     pub coriolis: Vec<Poly>,
     pub input_matrix: Vec<Vec<Poly>>,
@@ -58,9 +106,9 @@ pub(crate) struct Parts {
 /// exactly (see [`crate::basis`]); else, and on any failure there, it runs in
 /// the model's coordinates, which gives the diagnostics their names.
 pub fn derive(model: Model) -> Result<Dynamics, Error> {
-    if let Some((parts, centrifugal)) = crate::basis::derive(&model) {
-        check_shape(&model, &parts)?;
-        return Ok(assemble(model, parts, centrifugal));
+    if let Some(mut d) = crate::basis::derive(&model) {
+        d.model = model;
+        return Ok(d);
     }
     derive_in_model_coordinates(model)
 }
@@ -78,11 +126,10 @@ fn assemble(model: Model, p: Parts, centrifugal: Vec<Vec<Poly>>) -> Dynamics {
         model,
         kinetic: p.kinetic,
         potential: p.potential,
-        tau: p.tau,
         mass_matrix: p.mass_matrix,
-        coriolis: p.coriolis,
         input_matrix: p.input_matrix,
         centrifugal,
+        basis: None,
     }
 }
 
@@ -199,7 +246,6 @@ pub(crate) fn lagrangian_parts(model: &Model) -> Result<Parts, Error> {
     Ok(Parts {
         kinetic,
         potential,
-        tau,
         mass_matrix,
         coriolis,
         input_matrix,

@@ -442,6 +442,17 @@ impl BasisForm {
             }
         }
         let binv = invert(&bq)?;
+        // Derived in the basis already: the transformed matrices come with the dynamics.
+        if let Some([mass, input, centrifugal]) = &d.basis {
+            return Some(BasisForm {
+                mass: mass.clone(),
+                input: input.clone(),
+                centrifugal: centrifugal.clone(),
+                bq,
+                br,
+                prescribed_input,
+            });
+        }
         let lin = |rows: &[Vec<Poly>],
                    coef: &dyn Fn(usize, usize) -> Rational,
                    i: usize,
@@ -502,6 +513,29 @@ impl BasisForm {
             br,
             prescribed_input,
         })
+    }
+
+    /// `M_ij = Σ_ab B_q[a][i] B_q[b][j] · M̃_ab` over the row-major entries of `M̃`.
+    fn mass_combination(&self) -> Vec<Vec<(Rational, usize)>> {
+        let n = self.bq.len();
+        let mut rows = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let mut row = Vec::new();
+                for a in (0..n).filter(|&a| !self.bq[a][i].is_zero()) {
+                    for b in (0..n).filter(|&b| !self.bq[b][j].is_zero()) {
+                        row.push((
+                            self.bq[a][i]
+                                .checked_mul(self.bq[b][j])
+                                .expect("small basis coefficients"),
+                            a * n + b,
+                        ));
+                    }
+                }
+                rows.push(row);
+            }
+        }
+        rows
     }
 
     /// `value_i = Σ_k B_q[k][i] · entry_k`: `tau = B_qᵀ Q`.
@@ -977,12 +1011,39 @@ impl<'a> Builder<'a> {
 
     /// `M` alone.
     pub fn mass_matrix(&mut self) -> Program {
+        self.cheaper(|b, m| b.function(vec![m]))
+    }
+
+    /// Builds a function both with `M` from the basis form (`M = B_qᵀ M̃ B_q`) and
+    /// with `M`'s own entries, and keeps the one with fewer operations: for a few
+    /// joints the entries share more with the rest, for many the basis form wins
+    /// by far (so the entries are only tried for up to four joints).
+    fn cheaper(&mut self, build: impl Fn(&mut Self, OutSpec) -> Program) -> Program {
         let n = self.d.nq();
-        self.function(vec![Self::plain(
-            "M",
-            (n, n),
-            Self::matrix(&self.d.mass_matrix),
-        )])
+        let plain = || Self::plain("M", (n, n), Self::matrix(&self.d.mass_matrix));
+        let Some(b) = &self.basis else {
+            return build(self, plain());
+        };
+        let basis = OutSpec {
+            name: "M",
+            shape: (n, n),
+            entries: Self::matrix(&b.mass),
+            combine: Some(b.mass_combination()),
+        };
+        let before = self.coefficients.clone();
+        let via_basis = build(self, basis);
+        if n > 4 {
+            return via_basis;
+        }
+        // The rejected variant must not leave its coefficients in the table.
+        let after_basis = std::mem::replace(&mut self.coefficients, before);
+        let direct = build(self, plain());
+        if direct.count().arithmetic() <= via_basis.count().arithmetic() {
+            direct
+        } else {
+            self.coefficients = after_basis;
+            via_basis
+        }
     }
 
     /// `C = H · w²` alone.
@@ -1004,12 +1065,14 @@ impl<'a> Builder<'a> {
     /// `M`, `C` and `G` together, sharing the trigonometry.
     pub fn dynamics(&mut self) -> Program {
         let (n, na) = (self.d.nq(), self.d.model.inputs.len());
-        let c = self.coriolis_spec();
-        self.function(vec![
-            Self::plain("M", (n, n), Self::matrix(&self.d.mass_matrix)),
-            c,
-            Self::plain("G", (n, na), Self::matrix(&self.d.input_matrix)),
-        ])
+        self.cheaper(|b, m| {
+            let c = b.coriolis_spec();
+            b.function(vec![
+                m,
+                c,
+                Self::plain("G", (n, na), Self::matrix(&b.d.input_matrix)),
+            ])
+        })
     }
 
     /// `tau = M q̈ + C + G a`, through the basis form when there is one.
