@@ -4,6 +4,8 @@
 
 lagrangen_macros::model!("model/wheeled_biped.toml", trig = "inline");
 
+#[path = "support/cortex_m4.rs"]
+mod cortex_m4;
 #[path = "support/newton_euler.rs"]
 mod newton_euler;
 
@@ -200,65 +202,13 @@ int main(void) {
     assert!(w[0] <= F64_NEAR && w[1] <= F32_NEAR, "{text}");
 
     // Cortex-M4F: no call and no branch in inverse_dynamics_f32.
-    let src = dir.join("m4.c");
-    std::fs::write(
-        &src,
-        "#include \"wheeled_biped.h\"\n\
-         void inverse_dynamics(const wheeled_biped_coeffs_f32_t *k, const float q[3], const float qd[3],\n\
-             const float qdd[3], const float r[1], const float rd[1], const float a[3], float tau[3]) {\n\
-             wheeled_biped_inverse_dynamics_f32(k, q, qd, qdd, r, rd, a, tau);\n}\n",
-    )
-    .unwrap();
-    let obj = dir.join("m4.o");
-    let compiled = std::process::Command::new("arm-none-eabi-gcc")
-        .args([
-            "-std=c99",
-            "-O2",
-            "-mcpu=cortex-m4",
-            "-mthumb",
-            "-mfloat-abi=hard",
-            "-mfpu=fpv4-sp-d16",
-            "-Wall",
-            "-Wextra",
-            "-Wconversion",
-            "-Wdouble-promotion",
-            "-Werror",
-            "-c",
-        ])
-        .arg("-I")
-        .arg(&dir)
-        .arg(&src)
-        .arg("-o")
-        .arg(&obj)
-        .output();
-    let compiled = match compiled {
-        Ok(c) => c,
-        Err(e) if std::env::var_os("CI").is_none() => {
-            eprintln!("note: skipped the Cortex-M4F part: arm-none-eabi-gcc cannot be run ({e})");
-            return;
-        }
-        Err(e) => panic!("arm-none-eabi-gcc is required in CI: {e}"),
+    let Some(body) =
+        cortex_m4::instructions(&dir, &dir, cortex_m4::INVERSE_DYNAMICS, "inverse_dynamics")
+    else {
+        return;
     };
-    assert!(
-        compiled.status.success(),
-        "{}",
-        String::from_utf8_lossy(&compiled.stderr)
-    );
-    let dump = std::process::Command::new("arm-none-eabi-objdump")
-        .arg("-d")
-        .arg(&obj)
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&dump.stdout);
-    let body: Vec<&str> = text
-        .lines()
-        .skip_while(|l| !l.ends_with("<inverse_dynamics>:"))
-        .skip(1)
-        .take_while(|l| !l.trim().is_empty())
-        .filter(|l| l.contains(":\t"))
-        .collect();
-    let mnemonic = |l: &&str| l.split('\t').nth(2).unwrap_or("").trim().to_string();
-    let branches: Vec<&&str> = body
+    let mnemonic = |l: &&String| l.split('\t').nth(2).unwrap_or("").trim().to_string();
+    let branches: Vec<&String> = body
         .iter()
         .filter(|l| {
             let m = mnemonic(l);

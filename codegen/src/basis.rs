@@ -28,10 +28,9 @@ struct Change {
     phi: Vec<SymId>,
 }
 
-/// The parts and `H` in the model's coordinates, or `None` when the basis is not
-/// such a change of coordinates or anything on this route fails (the caller
-/// then derives in the model's coordinates, which reports errors by name).
-pub(crate) fn derive(m: &Model) -> Option<Dynamics> {
+/// `(B_q, B_r)` with `w = B_q q̇ + B_r ṙ` for the model's velocity basis, when it
+/// has one entry per generalized coordinate.
+pub(crate) fn basis_matrices(m: &Model) -> Option<(Vec<Vec<Rational>>, Vec<Vec<Rational>>)> {
     let (nq, nr) = (m.generalized.len(), m.prescribed.len());
     if m.velocity_basis.len() != nq {
         return None;
@@ -40,9 +39,6 @@ pub(crate) fn derive(m: &Model) -> Option<Dynamics> {
     let mut br = vec![vec![Rational::ZERO; nr]; nq];
     for (k, w) in m.velocity_basis.iter().enumerate() {
         for (key, c) in w.terms() {
-            if !c.is_integer() {
-                return None;
-            }
             let SymbolKind::Velocity(coord) = m.symbols.get(key.mono.0[0].0).kind else {
                 return None;
             };
@@ -51,6 +47,18 @@ pub(crate) fn derive(m: &Model) -> Option<Dynamics> {
                 None => br[k][m.prescribed.iter().position(|&x| x == coord)?] = c,
             }
         }
+    }
+    Some((bq, br))
+}
+
+/// The dynamics derived in the basis and mapped back, or `None` when the basis is not
+/// such a change of coordinates or anything on this route fails (the caller
+/// then derives in the model's coordinates, which reports errors by name).
+pub(crate) fn derive(m: &Model) -> Option<Dynamics> {
+    let nq = m.generalized.len();
+    let (bq, br) = basis_matrices(m)?;
+    if bq.iter().chain(&br).flatten().any(|c| !c.is_integer()) {
+        return None;
     }
     // A prescribed acceleration the basis involves must be an input, or its
     // contribution M̃ B_r r̈ would have nowhere to go (the model's coordinates then

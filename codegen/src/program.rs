@@ -410,23 +410,7 @@ impl BasisForm {
     fn new(d: &Dynamics) -> Option<BasisForm> {
         let m = &d.model;
         let (nq, nr) = (m.generalized.len(), m.prescribed.len());
-        if m.velocity_basis.len() != nq {
-            return None;
-        }
-        let mut bq = vec![vec![Rational::ZERO; nq]; nq];
-        let mut br = vec![vec![Rational::ZERO; nr]; nq];
-        for (k, w) in m.velocity_basis.iter().enumerate() {
-            for (key, c) in w.terms() {
-                let SymbolKind::Velocity(coord) = m.symbols.get(key.mono.0[0].0).kind else {
-                    return None;
-                };
-                if let Some(j) = m.generalized.iter().position(|&x| x == coord) {
-                    bq[k][j] = c;
-                } else {
-                    br[k][m.prescribed.iter().position(|&x| x == coord)?] = c;
-                }
-            }
-        }
+        let (bq, br) = crate::basis::basis_matrices(m)?;
         let prescribed_input: Vec<Option<usize>> = m
             .prescribed
             .iter()
