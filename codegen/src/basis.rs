@@ -28,9 +28,12 @@ struct Change {
     phi: Vec<SymId>,
 }
 
+/// A rational matrix, row by row.
+pub(crate) type Matrix = Vec<Vec<Rational>>;
+
 /// `(B_q, B_r)` with `w = B_q q̇ + B_r ṙ` for the model's velocity basis, when it
 /// has one entry per generalized coordinate.
-pub(crate) fn basis_matrices(m: &Model) -> Option<(Vec<Vec<Rational>>, Vec<Vec<Rational>>)> {
+pub(crate) fn basis_matrices(m: &Model) -> Option<(Matrix, Matrix)> {
     let (nq, nr) = (m.generalized.len(), m.prescribed.len());
     if m.velocity_basis.len() != nq {
         return None;
