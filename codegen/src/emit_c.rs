@@ -236,7 +236,12 @@ fn body(
             }
             continue;
         }
-        let expr = match *node {
+        let ty = prec.ty();
+        let t = next;
+        // Written straight into the output: formatting each statement into its own
+        // string first was most of the emitter's time.
+        let name = |id: crate::program::Id| names[id.0 as usize].as_str();
+        match *node {
             Node::Input(Arg::Param, j) => {
                 names[i] = format!("p->{}", d.model.parameters[j as usize].name);
                 continue;
@@ -254,16 +259,16 @@ fn body(
                 continue;
             }
             _ if !live[i] => continue,
-            Node::Add(a, b) => format!("{} + {}", n(a), n(b)),
-            Node::Sub(a, b) => format!("{} - {}", n(a), n(b)),
-            Node::Mul(a, b) => format!("{} * {}", n(a), n(b)),
-            Node::Neg(a) => format!("-{}", n(a)),
-            Node::Sin(a) => format!("{sin}({})", n(a)),
-            Node::Cos(a) => format!("{cos}({})", n(a)),
-        };
-        names[i] = format!("t{next}");
+            Node::Add(a, b) => writeln!(out, "    const {ty} t{t} = {} + {};", name(a), name(b)),
+            Node::Sub(a, b) => writeln!(out, "    const {ty} t{t} = {} - {};", name(a), name(b)),
+            Node::Mul(a, b) => writeln!(out, "    const {ty} t{t} = {} * {};", name(a), name(b)),
+            Node::Neg(a) => writeln!(out, "    const {ty} t{t} = -{};", name(a)),
+            Node::Sin(a) => writeln!(out, "    const {ty} t{t} = {sin}({});", name(a)),
+            Node::Cos(a) => writeln!(out, "    const {ty} t{t} = {cos}({});", name(a)),
+        }
+        .unwrap();
+        names[i] = format!("t{t}");
         next += 1;
-        writeln!(out, "    const {} {} = {expr};", prec.ty(), names[i]).unwrap();
     }
     for o in &prog.outputs {
         let target = if o.name == "k" {

@@ -18,6 +18,36 @@ use crate::rational::Rational;
 use crate::symbols::{SymId, SymbolKind};
 use std::collections::{BTreeMap, HashMap};
 
+/// A small multiplicative hasher (like rustc's FxHash) for the hash-consing maps:
+/// their keys are a few machine words, and SipHash's strength is not needed.
+#[derive(Default, Clone, Copy)]
+pub(crate) struct FxHasher(u64);
+
+impl std::hash::Hasher for FxHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_u32(&mut self, x: u32) {
+        self.write_u64(u64::from(x));
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// A `HashMap` with [`FxHasher`].
+pub(crate) type FxMap<K, V> = HashMap<K, V, std::hash::BuildHasherDefault<FxHasher>>;
+
 /// An index into a program's node arena.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
 pub struct Id(pub u32);
@@ -112,7 +142,7 @@ pub struct Output {
 #[derive(Clone, Debug, Default)]
 pub struct Program {
     nodes: Vec<Node>,
-    memo: HashMap<Node, Id>,
+    memo: FxMap<Node, Id>,
     /// Linear combinations built so far, for [`Program::lincomb`].
     combos: Vec<(BTreeMap<Id, Rational>, Id)>,
     /// The outputs, in argument order.
@@ -321,7 +351,7 @@ impl Program {
 pub struct Coefficients {
     /// `k[i]` as a polynomial in the parameters.
     pub polys: Vec<Poly>,
-    index: HashMap<Poly, usize>,
+    index: FxMap<Poly, usize>,
     negations: HashMap<usize, usize>,
 }
 
@@ -1014,6 +1044,11 @@ impl<'a> Builder<'a> {
             entries: Self::matrix(&b.mass),
             combine: Some(b.mass_combination()),
         };
+        if n <= 3 {
+            // The entries share more with the rest for the few joints of the biped
+            // (66 against 76 operations for its dynamics).
+            return build(self, plain());
+        }
         let before = self.coefficients.clone();
         let via_basis = build(self, basis);
         if n > 4 {
