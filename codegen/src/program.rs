@@ -718,7 +718,7 @@ impl<'a> Builder<'a> {
             trig.plan(a);
         }
         // How many entries use each (coefficient, configuration) pair.
-        let mut shared: HashMap<(usize, Config), usize> = HashMap::new();
+        let mut shared: FxMap<(usize, Config), usize> = FxMap::default();
         for (_, entries) in &split {
             for terms in entries {
                 let pairs: std::collections::BTreeSet<(usize, Config)> =
@@ -800,7 +800,7 @@ impl<'a> Builder<'a> {
         prog: &mut Program,
         trig: &mut Trig,
         terms: Vec<Term>,
-        shared: &HashMap<(usize, Config), usize>,
+        shared: &FxMap<(usize, Config), usize>,
     ) -> Signed {
         if terms.is_empty() {
             return Signed {
@@ -1185,9 +1185,9 @@ impl<'a> Builder<'a> {
 struct Trig {
     /// Angles whose sine and cosine are available, and how.
     available: Vec<(Angle, Source)>,
-    memo: HashMap<(Func, Angle), Id>,
+    memo: FxMap<(Func, Angle), Id>,
     /// Projections and rejections of `(x, y)` onto angles, for [`Trig::projection`].
-    projections: HashMap<(Angle, Id, Id), (Id, Id)>,
+    projections: FxMap<(Angle, Id, Id), (Id, Id)>,
 }
 
 #[derive(Clone)]
