@@ -84,7 +84,7 @@ pub fn uses(program: &Program, a: Arg) -> bool {
     program
         .nodes()
         .iter()
-        .zip(program.live())
+        .zip(program.live().iter().copied())
         .any(|(n, live)| live && matches!(n, Node::Input(x, _) if *x == a))
 }
 

@@ -145,8 +145,10 @@ pub struct Program {
     memo: FxMap<Node, Id>,
     /// Linear combinations built so far, for [`Program::lincomb`].
     combos: Vec<(BTreeMap<Id, Rational>, Id)>,
-    /// The outputs, in argument order.
+    /// The outputs, in argument order (set once, when the program is built).
     pub outputs: Vec<Output>,
+    /// Which nodes the outputs need, computed once.
+    live: std::cell::OnceCell<Vec<bool>>,
 }
 
 /// A value with a pending sign, so negations fold into subtractions.
@@ -187,7 +189,11 @@ impl Program {
     }
 
     /// Which nodes the outputs need.
-    pub fn live(&self) -> Vec<bool> {
+    pub fn live(&self) -> &[bool] {
+        self.live.get_or_init(|| self.compute_live())
+    }
+
+    fn compute_live(&self) -> Vec<bool> {
         let mut live = vec![false; self.nodes.len()];
         for o in &self.outputs {
             for v in &o.values {
@@ -213,7 +219,7 @@ impl Program {
     /// The operations the outputs need.
     pub fn count(&self) -> OpCount {
         let mut c = OpCount::default();
-        for (node, live) in self.nodes.iter().zip(self.live()) {
+        for (node, &live) in self.nodes.iter().zip(self.live()) {
             if !live {
                 continue;
             }
