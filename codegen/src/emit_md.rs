@@ -11,12 +11,7 @@ pub fn render(d: &Dynamics, header: &str) -> String {
     let s = &m.symbols;
     let p = Printer::new(s);
     let tex = |id| LatexName::of(s, id).render();
-    let list = |ids: &[crate::SymId]| {
-        ids.iter()
-            .map(|&i| format!("${}$", tex(i)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let list = |ids: &[crate::SymId]| ids.iter().map(|&i| tex(i)).collect::<Vec<_>>().join(", ");
     let mut out = String::new();
     out.push_str(header);
     writeln!(out, "# {}\n", m.title).unwrap();
