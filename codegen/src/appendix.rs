@@ -520,8 +520,7 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
     };
 
     let mut rows = Vec::new();
-    for (kind, i, j, printed, value) in entries.iter().filter(|e| e.0 == 'm') {
-        let _ = kind;
+    for (_, i, j, printed, value) in entries.iter().filter(|e| e.0 == 'm') {
         let derived = dynamics.mass_matrix.get(i - 1).and_then(|r| r.get(j - 1));
         rows.push(row(
             format!("m_{{{i}{j}}}"),
