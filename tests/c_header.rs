@@ -10,6 +10,8 @@
 //! The C sources are in `tests/c/`; every build artifact goes to a directory under
 //! `CARGO_TARGET_TMPDIR`.
 
+#[path = "support/cortex_m4.rs"]
+mod cortex_m4;
 #[path = "support/newton_euler.rs"]
 mod newton_euler;
 
@@ -204,14 +206,7 @@ fn f32_functions_compile_for_cortex_m4f_without_double_precision() {
     run(
         "compiling tests/c/cortex_m4.c (the _f32 functions) for a Cortex-M4F",
         Command::new(gcc)
-            .args([
-                "-std=c99",
-                "-O2",
-                "-mcpu=cortex-m4",
-                "-mthumb",
-                "-mfloat-abi=hard",
-                "-mfpu=fpv4-sp-d16",
-            ])
+            .args(cortex_m4::FLAGS)
             .args(STRICT)
             .arg("-I")
             .arg(include_dir())

@@ -1,6 +1,9 @@
 //! Compiling a C function for a Cortex-M4F and reading its machine code back, for
 //! the instruction-count and no-branch tests.
 
+// Each test binary that includes this module uses a different part of it.
+#![allow(dead_code)]
+
 use std::path::Path;
 use std::process::Command;
 
