@@ -222,7 +222,7 @@ impl Reader {
                 } else {
                     Func::Cos
                 };
-                return Ok(Poly::trig(func, Angle(angle)));
+                return Ok(Poly::trig(func, Angle(angle.into())));
             }
         }
         let plain = format!("{}{}", name.base.trim_start_matches('\\'), name.sub);

@@ -189,7 +189,7 @@ impl Change {
             push(&mut out, r, c)?;
         }
         out.sort_unstable();
-        Some(Angle(out))
+        Some(Angle(out.into()))
     }
 
     /// An angle over (φ, r) back over (q, r), in integer arithmetic (`B` is integer).
@@ -222,7 +222,7 @@ impl Change {
             }
         }
         out.sort_unstable();
-        Some(Angle(out))
+        Some(Angle(out.into()))
     }
 
     /// Maps the parts derived in φ back to the model's coordinates.

@@ -410,7 +410,7 @@ pub(crate) fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<
                 ));
             }
             let key = Key {
-                mono: Monomial(rest),
+                mono: Monomial(rest.into()),
                 func: k.func,
                 angle: k.angle.clone(),
             };

@@ -26,6 +26,7 @@ pub mod program;
 #[cfg(feature = "render")]
 pub mod project;
 pub mod rational;
+pub mod short;
 pub mod symbols;
 pub mod trig;
 

@@ -829,7 +829,7 @@ impl Validator<'_> {
                 }
                 None => Some(Poly::zero()),
             };
-            angle = Angle(merge(angle.0, (joint, 1)));
+            angle = Angle(merge(angle.0.to_vec(), (joint, 1)).into());
             let (Some(mass), Some(inertia), Some(com), Some(length)) = (mass, inertia, com, length)
             else {
                 continue;

@@ -9,6 +9,7 @@
 
 use crate::parse::{BinOp, Expr, ExprKind};
 use crate::rational::{Overflow, Rational};
+use crate::short::Short;
 use crate::symbols::{Rate, SymId, Symbols};
 use std::ops::Range;
 
@@ -18,12 +19,12 @@ pub const MAX_TERMS: usize = 200_000;
 
 /// A product of symbols with positive integer exponents, sorted by symbol.
 #[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
-pub struct Monomial(pub Vec<(SymId, u32)>);
+pub struct Monomial(pub Short<(SymId, u32), 4>);
 
 /// An integer combination of coordinates, sorted by symbol, no zero coefficients.
 /// Canonical angles have a positive first coefficient.
 #[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
-pub struct Angle(pub Vec<(SymId, i64)>);
+pub struct Angle(pub Short<(SymId, i64), 4>);
 
 /// The trigonometric factor of a term.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
@@ -74,7 +75,7 @@ impl From<Overflow> for OpError {
 impl Monomial {
     /// The empty product.
     pub fn one() -> Monomial {
-        Monomial(Vec::new())
+        Monomial(Short::new())
     }
 
     fn mul(&self, other: &Monomial) -> Result<Monomial, OpError> {
@@ -100,7 +101,7 @@ impl Monomial {
         }
         out.extend_from_slice(&a[i..]);
         out.extend_from_slice(&b[j..]);
-        Ok(Monomial(out))
+        Ok(Monomial(out.into()))
     }
 
     /// The exponent of a symbol (0 if absent).
@@ -111,21 +112,24 @@ impl Monomial {
     /// The monomial with one power of `s` removed; `None` if `s` is absent.
     fn without_one(&self, s: SymId) -> Option<(u32, Monomial)> {
         let pos = self.0.iter().position(|(x, _)| *x == s)?;
-        let mut out = self.0.clone();
-        let e = out[pos].1;
-        if e == 1 {
-            out.remove(pos);
-        } else {
-            out[pos].1 = e - 1;
-        }
-        Some((e, Monomial(out)))
+        let e = self.0[pos].1;
+        let out = self
+            .0
+            .iter()
+            .enumerate()
+            .filter_map(|(i, &(x, n))| match i == pos {
+                true if n == 1 => None,
+                true => Some((x, n - 1)),
+                false => Some((x, n)),
+            });
+        Some((e, Monomial(out.collect())))
     }
 }
 
 impl Angle {
     /// The angle of one symbol.
     pub fn of(s: SymId) -> Angle {
-        Angle(vec![(s, 1)])
+        Angle(vec![(s, 1)].into())
     }
 
     /// Whether this is the zero angle.
@@ -165,16 +169,13 @@ impl Angle {
                 j += 1;
             }
         }
-        Ok(Angle(out))
+        Ok(Angle(out.into()))
     }
 
     /// `(sign, canonical angle)` with `self = sign · canonical`.
     fn canonical(self) -> (i64, Angle) {
         match self.0.first() {
-            Some(&(_, n)) if n < 0 => (
-                -1,
-                Angle(self.0.into_iter().map(|(s, n)| (s, -n)).collect()),
-            ),
+            Some(&(_, n)) if n < 0 => (-1, Angle(self.0.iter().map(|&(s, n)| (s, -n)).collect())),
             _ => (1, self),
         }
     }
@@ -251,7 +252,7 @@ impl Poly {
         let mut p = Poly::zero();
         p.insert(
             Key {
-                mono: Monomial(vec![(s, 1)]),
+                mono: Monomial(vec![(s, 1)].into()),
                 func: Func::One,
                 angle: Angle::default(),
             },
@@ -436,7 +437,7 @@ impl Poly {
     ) -> Result<(), OpError> {
         let times = |mono: Monomial| -> Result<Monomial, OpError> {
             match factor {
-                Some(f) => mono.mul(&Monomial(vec![(f, 1)])),
+                Some(f) => mono.mul(&Monomial(vec![(f, 1)].into())),
                 None => Ok(mono),
             }
         };
@@ -534,7 +535,7 @@ impl Poly {
             let mut term = Poly {
                 terms: vec![(
                     Key {
-                        mono: Monomial(kept),
+                        mono: Monomial(kept.into()),
                         func: k.func,
                         angle: k.angle.clone(),
                     },
@@ -757,7 +758,7 @@ pub fn as_angle(p: &Poly, symbols: &Symbols) -> Option<Angle> {
         }
     }
     // Terms are ordered by monomial, and single-symbol monomials by symbol id.
-    Some(Angle(out))
+    Some(Angle(out.into()))
 }
 
 #[cfg(test)]

@@ -649,12 +649,12 @@ impl<'a> Builder<'a> {
             let (params, config): (Vec<_>, Vec<_>) =
                 k.mono.0.iter().partition(|(s, _)| self.is_param(*s));
             let key = Key {
-                mono: Monomial(params),
+                mono: Monomial(params.into()),
                 func: crate::normal::Func::One,
                 angle: Angle::default(),
             };
             by_config
-                .entry((Monomial(config), k.func, k.angle.clone()))
+                .entry((Monomial(config.into()), k.func, k.angle.clone()))
                 .or_default()
                 .push((key, c));
         }

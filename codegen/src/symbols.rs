@@ -6,7 +6,7 @@ use std::fmt;
 /// A symbol's index in its [`Symbols`] table. The order of ids is the order of
 /// monomials and angles in the normal form, so it is chosen to read well:
 /// parameters, then coordinates, velocities, accelerations, field components.
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
 pub struct SymId(pub u32);
 
 impl SymId {
