@@ -213,6 +213,9 @@ fn body(
         Vec::new()
     };
     for (i, node) in prog.nodes().iter().enumerate() {
+        if !live[i] {
+            continue;
+        }
         let n = |id: crate::program::Id| names[id.0 as usize].clone();
         if let (Node::Sin(a) | Node::Cos(a), Some(Some((s, c)))) = (*node, pairs.get(i)) {
             // One inline call gives both; the second node of the pair is named already.

@@ -250,6 +250,9 @@ fn body(d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) -> TokenSt
         Vec::new()
     };
     for (i, node) in prog.nodes().iter().enumerate() {
+        if !live[i] {
+            continue;
+        }
         let n = |id: Id| names[id.0 as usize].clone().expect("operands come first");
         if let (Node::Sin(a) | Node::Cos(a), Some(Some((s, c)))) = (*node, pairs.get(i)) {
             // One inline call gives both; the second node of the pair is named already.
