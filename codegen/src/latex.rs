@@ -45,16 +45,18 @@ impl LatexName {
                 name.split_at(cut)
             }
         };
-        let base = match GREEK.iter().find(|(n, _)| *n == base) {
-            Some((_, g)) => g.to_string(),
-            None if base.chars().count() == 1 => base.to_string(),
-            None => format!("\\mathrm{{{base}}}"),
+        let greek = GREEK
+            .iter()
+            .find(|(n, _)| *n == base)
+            .map(|(_, g)| g.to_string());
+        // Two letters and no subscript read as a letter with a subscript: `mc → m_c`.
+        let (base, sub) = match (greek, base.chars().count(), sub.is_empty()) {
+            (Some(g), _, _) => (g, sub.to_string()),
+            (None, 1, _) => (base.to_string(), sub.to_string()),
+            (None, 2, true) if base.is_ascii() => (base[..1].to_string(), base[1..].to_string()),
+            (None, _, _) => (format!("\\mathrm{{{base}}}"), sub.to_string()),
         };
-        LatexName {
-            dots: 0,
-            base,
-            sub: sub.to_string(),
-        }
+        LatexName { dots: 0, base, sub }
     }
 
     /// The LaTeX name of a symbol of a table (derivatives get dots).
@@ -213,6 +215,8 @@ mod tests {
             ("l_thigh", "l_{thigh}"),
             ("g", "g"),
             ("mass", "\\mathrm{mass}"),
+            ("mc", "m_c"),
+            ("Ip", "I_p"),
         ];
         for (name, latex) in cases {
             assert_eq!(LatexName::of_name(name).render(), latex, "{name}");
