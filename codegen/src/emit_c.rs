@@ -212,6 +212,13 @@ fn body(
     } else {
         Vec::new()
     };
+    let statement_head = if prec == Precision::F64 {
+        "    const double t"
+    } else {
+        "    const float t"
+    };
+    let (sin_open, cos_open) = (format!("{sin}("), format!("{cos}("));
+    let (sin_open, cos_open) = (sin_open.as_str(), cos_open.as_str());
     for (i, node) in prog.nodes().iter().enumerate() {
         if !live[i] {
             continue;
@@ -239,38 +246,55 @@ fn body(
             }
             continue;
         }
-        let ty = prec.ty();
         let t = next;
-        // Written straight into the output: formatting each statement into its own
-        // string first was most of the emitter's time.
-        let name = |id: crate::program::Id| names[id.0 as usize].as_str();
+        // Written straight into the output without `format!`: formatting each
+        // statement was most of the emitter's time.
         match *node {
             Node::Input(Arg::Param, j) => {
                 names[i] = format!("p->{}", d.model.parameters[j as usize].name);
                 continue;
             }
             Node::Input(Arg::Coeff, j) => {
-                names[i] = format!("k->k[{j}]");
+                let mut n = String::from("k->k[");
+                push_number(&mut n, j as usize);
+                n.push(']');
+                names[i] = n;
                 continue;
             }
             Node::Input(a, j) => {
-                names[i] = format!("{}[{j}]", arg_name(a));
+                let mut n = String::from(arg_name(a));
+                n.push('[');
+                push_number(&mut n, j as usize);
+                n.push(']');
+                names[i] = n;
                 continue;
             }
             Node::Const(num, den) => {
                 names[i] = literal(num as f64 / den as f64, prec);
                 continue;
             }
-            _ if !live[i] => continue,
-            Node::Add(a, b) => writeln!(out, "    const {ty} t{t} = {} + {};", name(a), name(b)),
-            Node::Sub(a, b) => writeln!(out, "    const {ty} t{t} = {} - {};", name(a), name(b)),
-            Node::Mul(a, b) => writeln!(out, "    const {ty} t{t} = {} * {};", name(a), name(b)),
-            Node::Neg(a) => writeln!(out, "    const {ty} t{t} = -{};", name(a)),
-            Node::Sin(a) => writeln!(out, "    const {ty} t{t} = {sin}({});", name(a)),
-            Node::Cos(a) => writeln!(out, "    const {ty} t{t} = {cos}({});", name(a)),
+            _ => {}
         }
-        .unwrap();
-        names[i] = format!("t{t}");
+        out.push_str(statement_head);
+        push_number(out, t);
+        out.push_str(" = ");
+        let name = |id: crate::program::Id| names[id.0 as usize].as_str();
+        let (pre, a, op, b, post) = match *node {
+            Node::Add(a, b) => ("", name(a), " + ", name(b), ""),
+            Node::Sub(a, b) => ("", name(a), " - ", name(b), ""),
+            Node::Mul(a, b) => ("", name(a), " * ", name(b), ""),
+            Node::Neg(a) => ("-", name(a), "", "", ""),
+            Node::Sin(a) => (sin_open, name(a), "", "", ")"),
+            Node::Cos(a) => (cos_open, name(a), "", "", ")"),
+            Node::Input(..) | Node::Const(..) => unreachable!("handled above"),
+        };
+        for piece in [pre, a, op, b, post] {
+            out.push_str(piece);
+        }
+        out.push_str(";\n");
+        let mut tn = String::from("t");
+        push_number(&mut tn, t);
+        names[i] = tn;
         next += 1;
     }
     for o in &prog.outputs {
@@ -326,4 +350,19 @@ fn sincos(out: &mut String, name: &str, prec: Precision) {
         half = lit(0.5),
     )
     .unwrap();
+}
+
+/// Appends a decimal number (cheaper than `write!` in the emitter's inner loop).
+fn push_number(out: &mut String, mut n: usize) {
+    let mut digits = [0u8; 20];
+    let mut i = digits.len();
+    loop {
+        i -= 1;
+        digits[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.push_str(std::str::from_utf8(&digits[i..]).expect("ASCII digits"));
 }
