@@ -433,3 +433,11 @@ fn kinetic_energy_not_quadratic_in_the_velocities() {
         err.to_string()
     );
 }
+
+// Every joint prescribed: nothing left to compute a torque for.
+case!(
+    no_generalized_coordinates,
+    [r#"generalized = ["th1", "th2", "th3"]"# => r#"generalized = []"#, r#"prescribed = ["th0"]"# => r#"prescribed = ["th0", "th1", "th2", "th3"]"#],
+    Model,
+    [At(r#"generalized = «[]»"#)]
+);

@@ -120,7 +120,7 @@ struct RawEmit {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawCoordinates {
-    generalized: Vec<Spanned<String>>,
+    generalized: Spanned<Vec<Spanned<String>>>,
     #[serde(default)]
     prescribed: Vec<Spanned<String>>,
 }
@@ -448,6 +448,7 @@ impl Validator<'_> {
             if raw
                 .coordinates
                 .generalized
+                .get_ref()
                 .iter()
                 .chain(&raw.coordinates.prescribed)
                 .any(|c| c.get_ref() == name.get_ref())
@@ -492,9 +493,13 @@ impl Validator<'_> {
             out
         };
         let prescribed = coordinate(&mut self, &raw.coordinates.prescribed, Role::Prescribed);
-        let generalized = coordinate(&mut self, &raw.coordinates.generalized, Role::Generalized);
-        if raw.coordinates.generalized.is_empty() {
-            let span = self.find_key("generalized");
+        let generalized = coordinate(
+            &mut self,
+            raw.coordinates.generalized.get_ref(),
+            Role::Generalized,
+        );
+        if raw.coordinates.generalized.get_ref().is_empty() {
+            let span = raw.coordinates.generalized.span();
             self.error(
                 ErrorKind::Model,
                 "the model has no generalized coordinates".into(),
@@ -661,14 +666,6 @@ impl Validator<'_> {
             bodies,
             trig,
         })
-    }
-
-    /// The span of the first occurrence of `key =` in the file, for errors about a key.
-    fn find_key(&self, key: &str) -> Range<usize> {
-        self.source
-            .text
-            .find(key)
-            .map_or(0..0, |i| i..i + key.len())
     }
 
     /// Mass and inertia must be made of parameters, with positive (inertia: non-negative) values.

@@ -1036,8 +1036,9 @@ impl<'a> Builder<'a> {
 
     /// Builds a function both with `M` from the basis form (`M = B_qᵀ M̃ B_q`) and
     /// with `M`'s own entries, and keeps the one with fewer operations: for a few
-    /// joints the entries share more with the rest, for many the basis form wins
-    /// by far (so the entries are only tried for up to four joints).
+    /// joints the entries can share more with the rest of the function, for many
+    /// the basis form wins by far (so the entries are only tried up to four joints,
+    /// where building them is cheap).
     fn cheaper(&mut self, build: impl Fn(&mut Self, OutSpec) -> Program) -> Program {
         let n = self.d.nq();
         let plain = || Self::plain("M", (n, n), Self::matrix(&self.d.mass_matrix));
@@ -1050,11 +1051,6 @@ impl<'a> Builder<'a> {
             entries: Self::matrix(&b.mass),
             combine: Some(b.mass_combination()),
         };
-        if n <= 3 {
-            // The entries share more with the rest for the few joints of the biped
-            // (66 against 76 operations for its dynamics).
-            return build(self, plain());
-        }
         let before = self.coefficients.clone();
         let via_basis = build(self, basis);
         if n > 4 {
