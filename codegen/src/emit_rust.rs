@@ -40,14 +40,16 @@ pub fn tokens(d: &Dynamics, p: &Programs, trig: TrigMode) -> TokenStream {
         .iter()
         .map(|p| Literal::f64_suffixed(p.value))
         .collect();
-    let coeffs_body = body(d, &p.coeffs, &[], trig);
-    let fns = functions(p).map(|f| function(d, &f, trig));
     let inline_trig = if trig == TrigMode::Inline {
         inline_trig_items()
     } else {
         TokenStream::new()
     };
-    quote! {
+    // The bodies are moved into the output, never interpolated: `quote!` takes
+    // what it interpolates by reference, and copying a shared stream clones
+    // every token in it.
+    let coeffs_body = brace(body(d, &p.coeffs, &[], trig));
+    let mut out = quote! {
         #(#![doc = #docs])*
         // Parameter names follow the model file (`I1`), not Rust's case conventions;
         // the inline sine's constants are written to full precision on purpose.
@@ -92,14 +94,17 @@ pub fn tokens(d: &Dynamics, p: &Programs, trig: TrigMode) -> TokenStream {
         }
 
         /// The lumped coefficients from the physical parameters.
-        pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
-            #coeffs_body
-        }
+        pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T>
+    };
+    out.extend([coeffs_body]);
+    out.extend([inline_trig]);
+    out.extend(functions(p).map(|f| function(d, &f, trig)));
+    out
+}
 
-        #inline_trig
-
-        #(#fns)*
-    }
+/// `{ body }`, taking the body by value.
+fn brace(body: TokenStream) -> TokenTree {
+    TokenTree::Group(Group::new(Delimiter::Brace, body))
 }
 
 fn function(d: &Dynamics, f: &Function, trig: TrigMode) -> TokenStream {
@@ -136,12 +141,12 @@ fn function(d: &Dynamics, f: &Function, trig: TrigMode) -> TokenStream {
         TrigMode::Libm => quote!(::nalgebra::RealField + Copy),
         TrigMode::Inline => quote!(::nalgebra::RealField + Copy + InlineTrig),
     };
-    quote! {
+    let mut out = quote! {
         #[doc = #doc]
-        pub fn #name<T: #bound>(k: &Coeffs<T>, #(#args),*) -> #ret {
-            #body
-        }
-    }
+        pub fn #name<T: #bound>(k: &Coeffs<T>, #(#args),*) -> #ret
+    };
+    out.extend([brace(body)]);
+    out
 }
 
 fn dim(a: Arg) -> TokenStream {

@@ -216,6 +216,62 @@ impl Program {
         live
     }
 
+    /// The program of some of this one's outputs: only the nodes they need,
+    /// renumbered in the same order, so the sharing found for the whole function
+    /// carries over (the separate `M`, `C`, `G` functions come out of `dynamics`).
+    pub fn restrict(&self, names: &[&str]) -> Program {
+        let outputs: Vec<&Output> = self
+            .outputs
+            .iter()
+            .filter(|o| names.contains(&o.name))
+            .collect();
+        let mut live = vec![false; self.nodes.len()];
+        for o in &outputs {
+            for v in &o.values {
+                live[v.0 as usize] = true;
+            }
+        }
+        for i in (0..self.nodes.len()).rev() {
+            if live[i] {
+                match self.nodes[i] {
+                    Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
+                        live[a.0 as usize] = true;
+                        live[b.0 as usize] = true;
+                    }
+                    Node::Neg(a) | Node::Sin(a) | Node::Cos(a) => live[a.0 as usize] = true,
+                    Node::Input(..) | Node::Const(..) => {}
+                }
+            }
+        }
+        let mut new_id = vec![Id(u32::MAX); self.nodes.len()];
+        let mut prog = Program::default();
+        for (i, node) in self.nodes.iter().enumerate() {
+            if !live[i] {
+                continue;
+            }
+            let m = |id: Id| new_id[id.0 as usize];
+            let node = match *node {
+                Node::Add(a, b) => Node::Add(m(a), m(b)),
+                Node::Sub(a, b) => Node::Sub(m(a), m(b)),
+                Node::Mul(a, b) => Node::Mul(m(a), m(b)),
+                Node::Neg(a) => Node::Neg(m(a)),
+                Node::Sin(a) => Node::Sin(m(a)),
+                Node::Cos(a) => Node::Cos(m(a)),
+                n @ (Node::Input(..) | Node::Const(..)) => n,
+            };
+            new_id[i] = prog.add_node(node);
+        }
+        prog.outputs = outputs
+            .into_iter()
+            .map(|o| Output {
+                name: o.name,
+                shape: o.shape,
+                values: o.values.iter().map(|v| new_id[v.0 as usize]).collect(),
+            })
+            .collect();
+        prog
+    }
+
     /// The operations the outputs need.
     pub fn count(&self) -> OpCount {
         let mut c = OpCount::default();
@@ -1029,11 +1085,6 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// `M` alone.
-    pub fn mass_matrix(&mut self) -> Program {
-        self.cheaper(|b, m| b.function(vec![m]))
-    }
-
     /// Builds a function both with `M` from the basis form (`M = B_qᵀ M̃ B_q`) and
     /// with `M`'s own entries, and keeps the one with fewer operations: for a few
     /// joints the entries can share more with the rest of the function, for many
@@ -1065,12 +1116,6 @@ impl<'a> Builder<'a> {
             self.coefficients = after_basis;
             via_basis
         }
-    }
-
-    /// `C = H · w²` alone.
-    pub fn coriolis(&mut self) -> Program {
-        let spec = self.coriolis_spec();
-        self.function(vec![spec])
     }
 
     /// `G` alone.
@@ -1421,8 +1466,13 @@ pub fn build(d: &Dynamics) -> Programs {
     // order of M, G, H entries, which reads well in the header.
     let dynamics = b.dynamics();
     let inverse_dynamics = b.inverse_dynamics();
-    let mass_matrix = b.mass_matrix();
-    let coriolis = b.coriolis();
+    // Built alone, M and C cost what they cost inside `dynamics` (the same counts
+    // for every model in `model/` and the chains up to N = 10 when this changed),
+    // so they are cut out of it rather than built again.
+    // G is not: alone it projects the field by rotations, which is cheaper than
+    // reusing the sines and cosines `dynamics` computes for M.
+    let mass_matrix = dynamics.restrict(&["M"]);
+    let coriolis = dynamics.restrict(&["C"]);
     let gravity = b.gravity();
     let coeffs = b.coeffs();
     Programs {
@@ -1433,5 +1483,29 @@ pub fn build(d: &Dynamics) -> Programs {
         dynamics,
         inverse_dynamics,
         coefficients: b.coefficients.polys,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `restrict` keeps exactly what its outputs need and computes the same values.
+    #[test]
+    fn restrict_keeps_only_the_needed_nodes_and_the_values() {
+        let text = crate::catalog::planar_chain(3).expect("a chain");
+        let g = crate::generate("chain.toml", text.as_bytes()).expect("derives");
+        let full = &g.programs.dynamics;
+        // Inputs from a fixed pseudo-random sequence, the same for both programs.
+        let input = |a: Arg, i: usize| ((a as usize * 7 + i * 13) % 17) as f64 / 5.0 - 1.5;
+        let all = full.eval(input);
+        for (k, name) in ["M", "C", "G"].into_iter().enumerate() {
+            let part = full.restrict(&[name]);
+            assert_eq!(part.outputs.len(), 1);
+            assert_eq!(part.outputs[0].name, name);
+            assert!(part.live().iter().all(|&l| l), "{name} has dead nodes");
+            assert!(part.nodes().len() < full.nodes().len());
+            assert_eq!(part.eval(input)[0], all[k], "{name}");
+        }
     }
 }

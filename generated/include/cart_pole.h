@@ -98,8 +98,8 @@ static inline void cart_pole_coriolis(const cart_pole_coeffs_t *k, const double 
     (void)rd;
     const double t0 = qd[1] * qd[1];
     const double t1 = sin(q[1]);
-    const double t2 = t0 * t1;
-    const double t3 = k->k[1] * t2;
+    const double t2 = k->k[1] * t1;
+    const double t3 = t0 * t2;
     C[0] = t3;
     C[1] = 0.0;
 }
@@ -217,8 +217,8 @@ static inline void cart_pole_coriolis_f32(const cart_pole_coeffs_f32_t *k, const
     (void)rd;
     const float t0 = qd[1] * qd[1];
     const float t1 = sinf(q[1]);
-    const float t2 = t0 * t1;
-    const float t3 = k->k[1] * t2;
+    const float t2 = k->k[1] * t1;
+    const float t3 = t0 * t2;
     C[0] = t3;
     C[1] = 0.0f;
 }

@@ -105,8 +105,8 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     let _ = rd;
     let t0 = qd[1] * qd[1];
     let t1 = q[1].sin();
-    let t2 = t0 * t1;
-    let t3 = k.k[1] * t2;
+    let t2 = k.k[1] * t1;
+    let t3 = t0 * t2;
     ::nalgebra::SVector::<
         T,
         NQ,
