@@ -26,8 +26,7 @@ fn explicit_bodies_give_exactly_the_chain_normal_form() {
         model("model/wheeled_biped.toml").dynamics,
         model("model/wheeled_biped_bodies.toml").dynamics,
     );
-    assert_eq!(chain.kinetic, bodies.kinetic);
-    assert_eq!(chain.potential, bodies.potential);
+    assert_eq!(chain.energies().unwrap(), bodies.energies().unwrap());
     assert_eq!(chain.mass_matrix, bodies.mass_matrix);
     assert_eq!(chain.input_matrix, bodies.input_matrix);
     assert_eq!(chain.centrifugal, bodies.centrifugal);
@@ -193,7 +192,29 @@ fn both_derivation_routes_agree_exactly() {
         assert_eq!(fast.mass_matrix, reference.mass_matrix, "{name}: M");
         assert_eq!(fast.input_matrix, reference.input_matrix, "{name}: G");
         assert_eq!(fast.centrifugal, reference.centrifugal, "{name}: H");
-        assert_eq!(fast.kinetic, reference.kinetic, "{name}: T");
-        assert_eq!(fast.potential, reference.potential, "{name}: V");
+    }
+}
+
+/// The energies the dynamics report are the ones they were derived from: `M` is
+/// the Hessian of `T` in the velocities, for every model (both routes give
+/// `M`; `T` is computed from the bodies directly).
+#[test]
+fn mass_matrix_is_the_velocity_hessian_of_the_kinetic_energy() {
+    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("model")).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let name = path.display().to_string();
+        let d = lagrangen::generate(&name, text.as_bytes())
+            .unwrap()
+            .dynamics;
+        let (kinetic, _) = d.energies().unwrap();
+        let s = &d.model.symbols;
+        for (i, &qi) in d.model.generalized.iter().enumerate() {
+            let row = kinetic.diff(s.velocity(qi)).unwrap();
+            for (j, &qj) in d.model.generalized.iter().enumerate() {
+                let want = row.diff(s.velocity(qj)).unwrap();
+                assert_eq!(d.mass_matrix[i][j], want, "{name}: M[{i}][{j}]");
+            }
+        }
     }
 }

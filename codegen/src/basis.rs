@@ -11,7 +11,7 @@
 //! one per pair of joint-velocity products, so this is much cheaper; the result
 //! is the same normal form as the derivation in the model's coordinates (tested).
 
-use crate::lagrange::{Dynamics, Parts, check_shape, in_velocity_basis, lagrangian_parts};
+use crate::lagrange::{Parts, check_shape, in_velocity_basis, lagrangian_parts};
 use crate::model::{Body, Model};
 use crate::normal::{Angle, OpError, Poly};
 use crate::rational::Rational;
@@ -54,10 +54,19 @@ pub(crate) fn basis_matrices(m: &Model) -> Option<(Matrix, Matrix)> {
     Some((bq, br))
 }
 
+/// What the basis route derives: `M`, `G`, `H` in the model's coordinates, and
+/// `M̃`, `G̃`, `H̃` in the basis.
+pub(crate) struct Derived {
+    pub mass_matrix: Vec<Vec<Poly>>,
+    pub input_matrix: Vec<Vec<Poly>>,
+    pub centrifugal: Vec<Vec<Poly>>,
+    pub in_basis: [Vec<Vec<Poly>>; 3],
+}
+
 /// The dynamics derived in the basis and mapped back, or `None` when the basis is not
 /// such a change of coordinates or anything on this route fails (the caller
 /// then derives in the model's coordinates, which reports errors by name).
-pub(crate) fn derive(m: &Model) -> Option<Dynamics> {
+pub(crate) fn derive(m: &Model) -> Option<Derived> {
     let nq = m.generalized.len();
     let (bq, br) = basis_matrices(m)?;
     if bq.iter().chain(&br).flatten().any(|c| !c.is_integer()) {
@@ -152,7 +161,7 @@ pub(crate) fn derive(m: &Model) -> Option<Dynamics> {
     // to the model's coordinates, which name the problem.
     check_shape(&transformed, &parts).ok()?;
     let h = in_velocity_basis(&transformed, &parts.coriolis).ok()?;
-    change.back(m, &symbols, parts, h).ok()?
+    change.back(m, parts, h).ok()
 }
 
 impl Change {
@@ -226,13 +235,7 @@ impl Change {
     }
 
     /// Maps the parts derived in φ back to the model's coordinates.
-    fn back(
-        &self,
-        m: &Model,
-        symbols: &crate::Symbols,
-        p: Parts,
-        h: Vec<Vec<Poly>>,
-    ) -> Result<Option<Dynamics>, OpError> {
+    fn back(&self, m: &Model, p: Parts, h: Vec<Vec<Poly>>) -> Result<Derived, OpError> {
         let nq = self.phi.len();
         // The same few angles recur in thousands of terms.
         let memo: std::cell::RefCell<HashMap<Angle, Option<Angle>>> = Default::default();
@@ -315,24 +318,12 @@ impl Change {
         let centrifugal: Vec<Vec<Poly>> = (0..nq)
             .map(|i| (0..nw).map(|k| bt_rows(&ht, i, k)).collect())
             .collect::<Result<_, _>>()?;
-        // The energies: φ̇ back to the basis expressions, angles back.
-        let velocities: HashMap<SymId, Poly> = self
-            .phi
-            .iter()
-            .zip(&m.velocity_basis)
-            .map(|(&p, w)| (symbols.velocity(p), w.clone()))
-            .collect();
-        let kinetic = map(&p.kinetic.substitute(&velocities)?)?;
-        let potential = map(&p.potential)?;
-        Ok(Some(Dynamics {
-            model: m.clone(),
-            kinetic,
-            potential,
+        Ok(Derived {
             mass_matrix,
             input_matrix,
             centrifugal,
-            basis: Some([mt, gt, ht]),
-        }))
+            in_basis: [mt, gt, ht],
+        })
     }
 }
 

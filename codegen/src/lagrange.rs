@@ -18,10 +18,6 @@ use std::ops::Range;
 pub struct Dynamics {
     /// The model they were derived from.
     pub model: Model,
-    /// Kinetic energy.
-    pub kinetic: Poly,
-    /// Potential energy of the field.
-    pub potential: Poly,
     /// `M = ∂tau/∂q̈`, `nq × nq`.
     pub mass_matrix: Vec<Vec<Poly>>,
     /// `G = ∂tau/∂a`, `nq × na` (joints × inputs).
@@ -37,6 +33,13 @@ impl Dynamics {
     /// Number of generalized coordinates.
     pub fn nq(&self) -> usize {
         self.model.generalized.len()
+    }
+
+    /// The kinetic energy `T` and the potential energy `V` of the field, in the
+    /// model's coordinates. Computed on demand: no emitted function needs them,
+    /// and the velocity-basis route would otherwise have to map `T` back.
+    pub fn energies(&self) -> Result<(Poly, Poly), OpError> {
+        energies(&self.model)
     }
 
     /// `C = H · w²` in the model's velocities, one entry per generalized coordinate
@@ -92,8 +95,6 @@ impl Dynamics {
 
 /// The Euler–Lagrange equations of a model split into their parts.
 pub(crate) struct Parts {
-    pub kinetic: Poly,
-    pub potential: Poly,
     pub mass_matrix: Vec<Vec<Poly>>,
     pub coriolis: Vec<Poly>,
     pub input_matrix: Vec<Vec<Poly>>,
@@ -106,9 +107,14 @@ pub(crate) struct Parts {
 /// exactly (see [`crate::basis`]); else, and on any failure there, it runs in
 /// the model's coordinates, which gives the diagnostics their names.
 pub fn derive(model: Model) -> Result<Dynamics, Error> {
-    if let Some(mut d) = crate::basis::derive(&model) {
-        d.model = model;
-        return Ok(d);
+    if let Some(b) = crate::basis::derive(&model) {
+        return Ok(Dynamics {
+            model,
+            mass_matrix: b.mass_matrix,
+            input_matrix: b.input_matrix,
+            centrifugal: b.centrifugal,
+            basis: Some(b.in_basis),
+        });
     }
     derive_in_model_coordinates(model)
 }
@@ -124,13 +130,36 @@ pub fn derive_in_model_coordinates(model: Model) -> Result<Dynamics, Error> {
 fn assemble(model: Model, p: Parts, centrifugal: Vec<Vec<Poly>>) -> Dynamics {
     Dynamics {
         model,
-        kinetic: p.kinetic,
-        potential: p.potential,
         mass_matrix: p.mass_matrix,
         input_matrix: p.input_matrix,
         centrifugal,
         basis: None,
     }
+}
+
+/// `T = Σ ½ m |v|² + ½ I ω²` and `V = Σ m (a1 x + a2 y)` of a model's bodies.
+fn energies(m: &Model) -> Result<(Poly, Poly), OpError> {
+    let s = &m.symbols;
+    let half = Rational::new(1, 2)?;
+    let mut kinetic = Poly::zero();
+    let mut potential = Poly::zero();
+    for b in &m.bodies {
+        let vx = b.position[0].time_derivative(s)?;
+        let vy = b.position[1].time_derivative(s)?;
+        let w = b.angle.time_derivative(s)?;
+        let t = b
+            .mass
+            .mul(&vx.mul(&vx)?.add(&vy.mul(&vy)?)?)?
+            .add(&b.inertia.mul(&w.mul(&w)?)?)?;
+        kinetic = kinetic.add(&t.scale(half)?)?;
+        if let Some([a1, a2]) = m.field {
+            let v = Poly::symbol(a1)
+                .mul(&b.position[0])?
+                .add(&Poly::symbol(a2).mul(&b.position[1])?)?;
+            potential = potential.add(&b.mass.mul(&v)?)?;
+        }
+    }
+    Ok((kinetic, potential))
 }
 
 /// Kinetic and potential energy, Euler–Lagrange, and the split of `tau` into
@@ -167,30 +196,8 @@ pub(crate) fn lagrangian_parts(model: &Model) -> Result<Parts, Error> {
     };
     let bodies_span = m.spans.bodies.clone();
 
-    // T = Σ ½ m |v|² + ½ I ω², V = Σ m (a1 x + a2 y).
-    let energies = || -> Result<(Poly, Poly), OpError> {
-        let half = Rational::new(1, 2)?;
-        let mut kinetic = Poly::zero();
-        let mut potential = Poly::zero();
-        for b in &m.bodies {
-            let vx = b.position[0].time_derivative(s)?;
-            let vy = b.position[1].time_derivative(s)?;
-            let w = b.angle.time_derivative(s)?;
-            let t = b
-                .mass
-                .mul(&vx.mul(&vx)?.add(&vy.mul(&vy)?)?)?
-                .add(&b.inertia.mul(&w.mul(&w)?)?)?;
-            kinetic = kinetic.add(&t.scale(half)?)?;
-            if let Some([a1, a2]) = m.field {
-                let v = Poly::symbol(a1)
-                    .mul(&b.position[0])?
-                    .add(&Poly::symbol(a2).mul(&b.position[1])?)?;
-                potential = potential.add(&b.mass.mul(&v)?)?;
-            }
-        }
-        Ok((kinetic, potential))
-    };
-    let (kinetic, potential) = energies().map_err(op(bodies_span.clone(), "the kinetic energy"))?;
+    let (kinetic, potential) =
+        energies(m).map_err(op(bodies_span.clone(), "the kinetic energy"))?;
 
     // Euler–Lagrange: tau_i = d/dt ∂T/∂q̇_i − ∂T/∂q_i + ∂V/∂q_i.
     let mut tau = Vec::new();
@@ -244,8 +251,6 @@ pub(crate) fn lagrangian_parts(model: &Model) -> Result<Parts, Error> {
     }
 
     Ok(Parts {
-        kinetic,
-        potential,
         mass_matrix,
         coriolis,
         input_matrix,
