@@ -3,7 +3,7 @@
 
 use crate::emit::{Function, arg_name, description, functions, trig_pairs, uses};
 use crate::lagrange::Dynamics;
-use crate::program::{Arg, Id, Node, Program, Programs};
+use crate::program::{Arg, Node, Program, Programs};
 use crate::trig::{self, TrigMode};
 use proc_macro2::{Delimiter, Group, Ident, Literal, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::{format_ident, quote};
@@ -157,201 +157,189 @@ fn dim(a: Arg) -> TokenStream {
     }
 }
 
-/// An operand of a statement, written into the statement's tokens directly
-/// (building and cloning a `TokenStream` per operand is what made emission slow).
-#[derive(Clone)]
+/// An operand as the token trees it is written with: `t3`, or `p.m1`, `k.k[3]`,
+/// `q[1]`, `::nalgebra::convert::<f64, T>(0.5f64)`. Built once per node and
+/// cloned on each use (a group clones by reference count; an identifier clone is
+/// one small allocation, the least a token can cost).
+#[derive(Clone, Default)]
 enum Operand {
-    /// A temporary `tN`.
+    #[default]
+    Unset,
     Temp(Ident),
-    /// `p.m1`, `k.k[3]`, `q[1]`: an argument element.
-    Field(Ident, Ident),
-    Index(Ident, Option<Ident>, Literal),
-    /// `::nalgebra::convert::<f64, T>(0.5f64)`.
-    Const(Literal),
-}
-
-impl quote::ToTokens for Operand {
-    fn to_tokens(&self, out: &mut TokenStream) {
-        let mut trees = Vec::new();
-        self.push(&mut trees);
-        out.extend(trees);
-    }
+    Trees(Vec<TokenTree>),
 }
 
 impl Operand {
-    /// Appends the operand's token trees (cheaper than building a stream per operand).
-    fn push(&self, out: &mut Vec<TokenTree>) {
-        let dot = || TokenTree::Punct(Punct::new('.', Spacing::Alone));
-        let index = |i: &Literal| {
-            TokenTree::Group(Group::new(
-                Delimiter::Bracket,
-                TokenTree::Literal(i.clone()).into(),
-            ))
-        };
+    fn push_to(&self, out: &mut Vec<TokenTree>) {
         match self {
+            Operand::Unset => unreachable!("operands come first"),
             Operand::Temp(t) => out.push(TokenTree::Ident(t.clone())),
-            Operand::Field(a, f) => out.extend([
-                TokenTree::Ident(a.clone()),
-                dot(),
-                TokenTree::Ident(f.clone()),
-            ]),
-            Operand::Index(a, None, i) => out.extend([TokenTree::Ident(a.clone()), index(i)]),
-            Operand::Index(a, Some(f), i) => out.extend([
-                TokenTree::Ident(a.clone()),
-                dot(),
-                TokenTree::Ident(f.clone()),
-                index(i),
-            ]),
-            Operand::Const(x) => out.extend(quote!(::nalgebra::convert::<f64, T>(#x))),
+            Operand::Trees(trees) => out.extend(trees.iter().cloned()),
         }
     }
 }
 
-/// `let t = a op b;` (or `let t = -a;`, `let t = a.sin();`) as token trees.
-fn statement(out: &mut Vec<TokenTree>, t: &Ident, expr: &[Piece]) {
-    let punct = |c| TokenTree::Punct(Punct::new(c, Spacing::Alone));
-    out.push(TokenTree::Ident(Ident::new("let", Span::call_site())));
-    out.push(TokenTree::Ident(t.clone()));
-    out.push(punct('='));
-    for piece in expr {
-        match piece {
-            Piece::Operand(o) => o.push(out),
-            Piece::Punct(c) => out.push(punct(*c)),
-            Piece::Call(name) => {
-                out.push(punct('.'));
-                out.push(TokenTree::Ident(Ident::new(name, Span::call_site())));
-                out.push(TokenTree::Group(Group::new(
-                    Delimiter::Parenthesis,
-                    TokenStream::new(),
-                )));
-            }
-        }
-    }
-    out.push(punct(';'));
+fn ident(s: &str) -> TokenTree {
+    TokenTree::Ident(Ident::new(s, Span::call_site()))
 }
 
-/// A piece of a statement's right-hand side.
-enum Piece {
-    Operand(Operand),
-    Punct(char),
-    /// `.name()`.
-    Call(&'static str),
+fn punct(c: char) -> TokenTree {
+    TokenTree::Punct(Punct::new(c, Spacing::Alone))
+}
+
+/// `[i]`.
+fn index(i: u32) -> TokenTree {
+    TokenTree::Group(Group::new(
+        Delimiter::Bracket,
+        TokenTree::Literal(Literal::u32_unsuffixed(i)).into(),
+    ))
+}
+
+/// The identifier `t<n>`, formatted without `format!`.
+fn temp(n: usize) -> Ident {
+    let mut buf = [0u8; 21];
+    let mut i = buf.len();
+    let mut n = n;
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    i -= 1;
+    buf[i] = b't';
+    Ident::new(
+        std::str::from_utf8(&buf[i..]).expect("ASCII"),
+        Span::call_site(),
+    )
 }
 
 fn body(d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) -> TokenStream {
     let live = prog.live();
-    let mut names: Vec<Option<Operand>> = vec![None; prog.nodes().len()];
-    let mut trees: Vec<TokenTree> = Vec::new();
+    let mut names: Vec<Operand> = vec![Operand::Unset; prog.nodes().len()];
+    let mut trees: Vec<TokenTree> = Vec::with_capacity(8 * prog.nodes().len());
     for &a in unused {
-        let n = format_ident!("{}", arg_name(a));
-        trees.extend(quote!(let _ = #n;));
+        trees.extend([
+            ident("let"),
+            ident("_"),
+            punct('='),
+            ident(arg_name(a)),
+            punct(';'),
+        ]);
     }
-    let ident = |s: &str| Ident::new(s, Span::call_site());
-    let k = ident("k");
     let mut next = 0usize;
     let pairs = if trig == TrigMode::Inline {
         trig_pairs(prog)
     } else {
         Vec::new()
     };
+    let (let_, eq, semi) = (ident("let"), punct('='), punct(';'));
     for (i, node) in prog.nodes().iter().enumerate() {
         if !live[i] {
             continue;
         }
-        let n = |id: Id| names[id.0 as usize].clone().expect("operands come first");
         if let (Node::Sin(a) | Node::Cos(a), Some(Some((s, c)))) = (*node, pairs.get(i)) {
             // One inline call gives both; the second node of the pair is named already.
-            if names[i].is_none() {
-                let (ts, tc) = (format_ident!("t{}", next), format_ident!("t{}", next + 1));
+            if matches!(names[i], Operand::Unset) {
+                let (ts, tc) = (temp(next), temp(next + 1));
                 next += 2;
-                let a = n(a);
+                let mut a_trees = Vec::new();
+                names[a.0 as usize].push_to(&mut a_trees);
+                let a = TokenStream::from_iter(a_trees);
                 trees.extend(quote!(let (#ts, #tc) = #a.sin_cos_inline();));
                 for (idx, t) in [(*s, ts), (*c, tc)] {
                     if let Some(idx) = idx {
-                        names[idx] = Some(Operand::Temp(t));
+                        names[idx] = Operand::Temp(t);
                     }
                 }
             }
             continue;
         }
-        let t = format_ident!("t{}", next);
-        let tokens = match *node {
+        let (a, op, b) = match *node {
             Node::Input(Arg::Param, j) => {
-                names[i] = Some(Operand::Field(
+                names[i] = Operand::Trees(vec![
                     ident("p"),
+                    punct('.'),
                     ident(&d.model.parameters[j as usize].name),
-                ));
+                ]);
                 continue;
             }
             Node::Input(Arg::Coeff, j) => {
-                names[i] = Some(Operand::Index(
-                    k.clone(),
-                    Some(k.clone()),
-                    Literal::u32_unsuffixed(j),
-                ));
+                names[i] = Operand::Trees(vec![ident("k"), punct('.'), ident("k"), index(j)]);
                 continue;
             }
             Node::Input(a, j) => {
-                names[i] = Some(Operand::Index(
-                    ident(arg_name(a)),
-                    None,
-                    Literal::u32_unsuffixed(j),
-                ));
+                names[i] = Operand::Trees(vec![ident(arg_name(a)), index(j)]);
                 continue;
             }
             Node::Const(num, den) => {
-                names[i] = Some(Operand::Const(Literal::f64_suffixed(
-                    num as f64 / den as f64,
-                )));
+                let x = Literal::f64_suffixed(num as f64 / den as f64);
+                names[i] = Operand::Trees(
+                    quote!(::nalgebra::convert::<f64, T>(#x))
+                        .into_iter()
+                        .collect(),
+                );
                 continue;
             }
-            _ if !live[i] => continue,
-            Node::Add(a, b) => vec![
-                Piece::Operand(n(a)),
-                Piece::Punct('+'),
-                Piece::Operand(n(b)),
-            ],
-            Node::Sub(a, b) => vec![
-                Piece::Operand(n(a)),
-                Piece::Punct('-'),
-                Piece::Operand(n(b)),
-            ],
-            Node::Mul(a, b) => vec![
-                Piece::Operand(n(a)),
-                Piece::Punct('*'),
-                Piece::Operand(n(b)),
-            ],
-            Node::Neg(a) => vec![Piece::Punct('-'), Piece::Operand(n(a))],
-            Node::Sin(a) => vec![Piece::Operand(n(a)), Piece::Call("sin")],
-            Node::Cos(a) => vec![Piece::Operand(n(a)), Piece::Call("cos")],
+            Node::Add(a, b) => (Some(a), '+', Some(b)),
+            Node::Sub(a, b) => (Some(a), '-', Some(b)),
+            Node::Mul(a, b) => (Some(a), '*', Some(b)),
+            Node::Neg(a) => (None, '-', Some(a)),
+            Node::Sin(a) => (Some(a), 's', None),
+            Node::Cos(a) => (Some(a), 'c', None),
         };
-        statement(&mut trees, &t, &tokens);
-        names[i] = Some(Operand::Temp(t));
+        let t = temp(next);
         next += 1;
+        trees.extend([let_.clone(), TokenTree::Ident(t.clone()), eq.clone()]);
+        if let Some(a) = a {
+            names[a.0 as usize].push_to(&mut trees);
+        }
+        match op {
+            's' | 'c' => trees.extend([
+                punct('.'),
+                ident(if op == 's' { "sin" } else { "cos" }),
+                TokenTree::Group(Group::new(Delimiter::Parenthesis, TokenStream::new())),
+            ]),
+            _ => trees.push(punct(op)),
+        }
+        if let Some(b) = b {
+            names[b.0 as usize].push_to(&mut trees);
+        }
+        trees.push(semi.clone());
+        names[i] = Operand::Temp(t);
     }
     let results: Vec<TokenStream> = prog
         .outputs
         .iter()
         .map(|o| {
-            let vals = o
-                .values
-                .iter()
-                .map(|v| names[v.0 as usize].clone().expect("outputs are built"));
+            // `a, b, c` of the output's values.
+            let mut vals: Vec<TokenTree> = Vec::with_capacity(4 * o.values.len());
+            for (j, v) in o.values.iter().enumerate() {
+                if j > 0 {
+                    vals.push(punct(','));
+                }
+                names[v.0 as usize].push_to(&mut vals);
+            }
+            let list = TokenStream::from_iter(vals);
             match o.name {
-                "k" => quote!(Coeffs { k: [#(#vals),*] }),
-                "M" => quote!(::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[#(#vals),*])),
-                "G" => quote!(::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[#(#vals),*])),
-                _ => quote!(::nalgebra::SVector::<T, NQ>::from_column_slice(&[#(#vals),*])),
+                "k" => quote!(Coeffs { k: [#list] }),
+                "M" => quote!(::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[#list])),
+                "G" => quote!(::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[#list])),
+                _ => quote!(::nalgebra::SVector::<T, NQ>::from_column_slice(&[#list])),
             }
         })
         .collect();
-    let mut out: TokenStream = trees.into_iter().collect();
     if results.len() == 1 {
-        out.extend(results);
+        trees.extend(results.into_iter().flatten());
     } else {
-        out.extend(quote!((#(#results),*)));
+        trees.push(TokenTree::Group(Group::new(
+            Delimiter::Parenthesis,
+            quote!(#(#results),*),
+        )));
     }
-    out
+    trees.into_iter().collect()
 }
 
 /// The formatted file `generated/src/<model>.rs`: the provenance comment, then the
