@@ -50,7 +50,21 @@ pub fn render(
     let m = &d.model;
     let name = &m.name;
     let guard = format!("{}_H", name.to_uppercase());
-    let mut out = String::new();
+    // Growing by doubling would copy the header several times: reserve about
+    // what it takes (a statement is under 48 bytes; the prose is a few kB).
+    let programs = [
+        &p.coeffs,
+        &p.mass_matrix,
+        &p.coriolis,
+        &p.gravity,
+        &p.dynamics,
+    ];
+    let nodes: usize = programs
+        .iter()
+        .chain(&[&p.inverse_dynamics])
+        .map(|prog| prog.nodes().len())
+        .sum();
+    let mut out = String::with_capacity(8 * 1024 + 2 * 48 * nodes);
     let [l1, l2] = provenance.lines();
     writeln!(out, "/* {l1} */\n/* {l2} */\n/*").unwrap();
     for line in description(d, p) {
@@ -200,7 +214,8 @@ fn body(
         writeln!(out, "    (void){};", arg_name(a)).unwrap();
     }
     let live = prog.live();
-    let mut names: Vec<String> = vec![String::new(); prog.nodes().len()];
+    // A temporary is its number, written when used; anything else its text.
+    let mut names: Vec<Name> = vec![Name::Unset; prog.nodes().len()];
     let mut next = 0;
     let (sin, cos) = if prec == Precision::F64 {
         ("sin", "cos")
@@ -223,24 +238,24 @@ fn body(
         if !live[i] {
             continue;
         }
-        let n = |id: crate::program::Id| names[id.0 as usize].clone();
         if let (Node::Sin(a) | Node::Cos(a), Some(Some((s, c)))) = (*node, pairs.get(i)) {
             // One inline call gives both; the second node of the pair is named already.
-            if names[i].is_empty() {
-                let (ts, tc) = (format!("t{next}"), format!("t{}", next + 1));
+            if matches!(names[i], Name::Unset) {
+                let (ts, tc) = (next, next + 1);
                 next += 2;
+                let mut arg = String::new();
+                names[a.0 as usize].push_to(&mut arg);
                 writeln!(
                     out,
-                    "    {} {ts}, {tc};\n    {}_sincos{}({}, &{ts}, &{tc});",
+                    "    {} t{ts}, t{tc};\n    {}_sincos{}({arg}, &t{ts}, &t{tc});",
                     prec.ty(),
                     d.model.name,
                     prec.suffix(),
-                    n(a)
                 )
                 .unwrap();
                 for (idx, t) in [(*s, ts), (*c, tc)] {
                     if let Some(idx) = idx {
-                        names[idx] = t;
+                        names[idx] = Name::Temp(t);
                     }
                 }
             }
@@ -251,14 +266,14 @@ fn body(
         // statement was most of the emitter's time.
         match *node {
             Node::Input(Arg::Param, j) => {
-                names[i] = format!("p->{}", d.model.parameters[j as usize].name);
+                names[i] = Name::Text(format!("p->{}", d.model.parameters[j as usize].name));
                 continue;
             }
             Node::Input(Arg::Coeff, j) => {
                 let mut n = String::from("k->k[");
                 push_number(&mut n, j as usize);
                 n.push(']');
-                names[i] = n;
+                names[i] = Name::Text(n);
                 continue;
             }
             Node::Input(a, j) => {
@@ -266,11 +281,11 @@ fn body(
                 n.push('[');
                 push_number(&mut n, j as usize);
                 n.push(']');
-                names[i] = n;
+                names[i] = Name::Text(n);
                 continue;
             }
             Node::Const(num, den) => {
-                names[i] = literal(num as f64 / den as f64, prec);
+                names[i] = Name::Text(literal(num as f64 / den as f64, prec));
                 continue;
             }
             _ => {}
@@ -278,23 +293,24 @@ fn body(
         out.push_str(statement_head);
         push_number(out, t);
         out.push_str(" = ");
-        let name = |id: crate::program::Id| names[id.0 as usize].as_str();
         let (pre, a, op, b, post) = match *node {
-            Node::Add(a, b) => ("", name(a), " + ", name(b), ""),
-            Node::Sub(a, b) => ("", name(a), " - ", name(b), ""),
-            Node::Mul(a, b) => ("", name(a), " * ", name(b), ""),
-            Node::Neg(a) => ("-", name(a), "", "", ""),
-            Node::Sin(a) => (sin_open, name(a), "", "", ")"),
-            Node::Cos(a) => (cos_open, name(a), "", "", ")"),
+            Node::Add(a, b) => ("", a, " + ", Some(b), ""),
+            Node::Sub(a, b) => ("", a, " - ", Some(b), ""),
+            Node::Mul(a, b) => ("", a, " * ", Some(b), ""),
+            Node::Neg(a) => ("-", a, "", None, ""),
+            Node::Sin(a) => (sin_open, a, "", None, ")"),
+            Node::Cos(a) => (cos_open, a, "", None, ")"),
             Node::Input(..) | Node::Const(..) => unreachable!("handled above"),
         };
-        for piece in [pre, a, op, b, post] {
-            out.push_str(piece);
+        out.push_str(pre);
+        names[a.0 as usize].push_to(out);
+        out.push_str(op);
+        if let Some(b) = b {
+            names[b.0 as usize].push_to(out);
         }
+        out.push_str(post);
         out.push_str(";\n");
-        let mut tn = String::from("t");
-        push_number(&mut tn, t);
-        names[i] = tn;
+        names[i] = Name::Temp(t);
         next += 1;
     }
     for o in &prog.outputs {
@@ -304,7 +320,36 @@ fn body(
             o.name.to_string()
         };
         for (j, v) in o.values.iter().enumerate() {
-            writeln!(out, "    {target}[{j}] = {};", names[v.0 as usize]).unwrap();
+            out.push_str("    ");
+            out.push_str(&target);
+            out.push('[');
+            push_number(out, j);
+            out.push_str("] = ");
+            names[v.0 as usize].push_to(out);
+            out.push_str(";\n");
+        }
+    }
+}
+
+/// How a statement refers to a node's value.
+#[derive(Clone)]
+enum Name {
+    Unset,
+    /// `t<n>`.
+    Temp(usize),
+    /// An argument element or a literal.
+    Text(String),
+}
+
+impl Name {
+    fn push_to(&self, out: &mut String) {
+        match self {
+            Name::Unset => unreachable!("operands come first"),
+            Name::Temp(n) => {
+                out.push('t');
+                push_number(out, *n);
+            }
+            Name::Text(s) => out.push_str(s),
         }
     }
 }
@@ -353,16 +398,9 @@ fn sincos(out: &mut String, name: &str, prec: Precision) {
 }
 
 /// Appends a decimal number (cheaper than `write!` in the emitter's inner loop).
-fn push_number(out: &mut String, mut n: usize) {
-    let mut digits = [0u8; 20];
-    let mut i = digits.len();
-    loop {
-        i -= 1;
-        digits[i] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
-        }
+fn push_number(out: &mut String, n: usize) {
+    if n >= 10 {
+        push_number(out, n / 10);
     }
-    out.push_str(std::str::from_utf8(&digits[i..]).expect("ASCII digits"));
+    out.push(char::from(b'0' + (n % 10) as u8));
 }
