@@ -159,6 +159,14 @@ struct Signed {
 }
 
 impl Program {
+    fn with_capacity(nodes: usize) -> Program {
+        Program {
+            nodes: Vec::with_capacity(nodes),
+            memo: FxMap::with_capacity_and_hasher(nodes, Default::default()),
+            ..Program::default()
+        }
+    }
+
     /// The nodes, in topological order.
     pub fn nodes(&self) -> &[Node] {
         &self.nodes
@@ -432,21 +440,14 @@ impl Coefficients {
         self.polys.len() - 1
     }
 
-    /// `(index, negative)` with `p = ±k[index]`.
-    fn lump(&mut self, p: Poly) -> (usize, bool) {
-        let negative = p.terms().next().is_some_and(|(_, c)| c.is_negative());
-        let p = if negative {
-            p.neg()
-                .expect("negating a reduced coefficient cannot overflow")
-        } else {
-            p
-        };
-        if let Some(&i) = self.index.get(&p) {
-            return (i, negative);
+    /// The index of `p` (whose first term is positive), added on first use.
+    fn lump(&mut self, p: &Poly) -> usize {
+        if let Some(&i) = self.index.get(p) {
+            return i;
         }
         self.polys.push(p.clone());
-        self.index.insert(p, self.polys.len() - 1);
-        (self.polys.len() - 1, negative)
+        self.index.insert(p.clone(), self.polys.len() - 1);
+        self.polys.len() - 1
     }
 }
 
@@ -455,7 +456,7 @@ type Config = (Monomial, Func, Angle);
 
 /// A state variable a term is linear in: `q̈ⱼ`, `aⱼ`, `wⱼ²`, the basis
 /// acceleration `ẇⱼ`, or none.
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
 enum State {
     One,
     Qdd(usize),
@@ -464,15 +465,17 @@ enum State {
     Alpha(usize),
 }
 
-/// The entries of one output: each entry is a list of `(polynomial, state)` parts to be summed.
-type Entries = Vec<Vec<(Poly, State)>>;
+/// The entries of one output: each entry is a list of `(polynomial, state)` parts to be
+/// summed. The polynomials are borrowed from the dynamics (or the basis form), so
+/// that their splits can be cached by address across functions.
+type Entries<'p> = Vec<Vec<(&'p Poly, State)>>;
 
 /// One output of a function: factored entries, optionally recombined as
 /// `value_i = Σ c · entry_j` (the transpose of the basis map, for `tau = Bᵀ Q`).
-struct OutSpec {
+struct OutSpec<'p> {
     name: &'static str,
     shape: (usize, usize),
-    entries: Entries,
+    entries: Entries<'p>,
     combine: Option<Vec<Vec<(Rational, usize)>>>,
 }
 
@@ -676,21 +679,33 @@ struct Term {
     state: State,
 }
 
+/// An entry polynomial split by configuration factor: for each factor, the
+/// parameter polynomial with its sign made canonical (see [`Coefficients::lump`]).
+type Split = Vec<(Poly, bool, Config)>;
+
 /// Builds the programs of one model, sharing one coefficient table.
-pub struct Builder<'a> {
+struct Builder<'a> {
     d: &'a Dynamics,
-    basis: Option<BasisForm>,
+    basis: Option<&'a BasisForm>,
     /// The lumped coefficients every function uses.
-    pub coefficients: Coefficients,
+    coefficients: Coefficients,
+    /// Each entry polynomial's split, by address: every function splits the
+    /// same entries of `d` and the basis form. Keying by address is sound
+    /// because [`Builder::function`] only takes entries borrowed for `'a`, so no
+    /// address is freed and reused while the builder lives.
+    splits: FxMap<*const Poly, Split>,
+    /// The current function's state variables, each built once.
+    states: FxMap<State, Option<Id>>,
 }
 
 impl<'a> Builder<'a> {
-    /// A builder for derived dynamics.
-    pub fn new(d: &'a Dynamics) -> Builder<'a> {
+    fn new(d: &'a Dynamics, basis: Option<&'a BasisForm>) -> Builder<'a> {
         Builder {
             d,
-            basis: BasisForm::new(d),
+            basis,
             coefficients: Coefficients::default(),
+            splits: FxMap::default(),
+            states: FxMap::default(),
         }
     }
 
@@ -700,30 +715,53 @@ impl<'a> Builder<'a> {
 
     /// Splits an entry (parameters and configuration only) into `±k · config` terms.
     fn split(&mut self, p: &Poly, state: State, out: &mut Vec<Term>) {
+        let key: *const Poly = p;
+        if !self.splits.contains_key(&key) {
+            let split = self.split_poly(p);
+            self.splits.insert(key, split);
+        }
+        for (poly, negative, config) in &self.splits[&key] {
+            let coeff = self.coefficients.lump(poly);
+            out.push(Term {
+                negative: *negative,
+                coeff,
+                config: config.clone(),
+                state,
+            });
+        }
+    }
+
+    /// `p = Σ ±P · config` with `P` a parameter polynomial whose first term is positive.
+    fn split_poly(&self, p: &Poly) -> Split {
         let mut by_config: BTreeMap<Config, Vec<(Key, Rational)>> = BTreeMap::new();
         for (k, c) in p.terms() {
-            let (params, config): (Vec<_>, Vec<_>) =
-                k.mono.0.iter().partition(|(s, _)| self.is_param(*s));
+            let params = k.mono.0.iter().filter(|(s, _)| self.is_param(*s)).copied();
+            let config = k.mono.0.iter().filter(|(s, _)| !self.is_param(*s)).copied();
             let key = Key {
-                mono: Monomial(params.into()),
+                mono: Monomial(params.collect()),
                 func: crate::normal::Func::One,
                 angle: Angle::default(),
             };
             by_config
-                .entry((Monomial(config.into()), k.func, k.angle.clone()))
+                .entry((Monomial(config.collect()), k.func, k.angle.clone()))
                 .or_default()
                 .push((key, c));
         }
-        for (config, terms) in by_config {
-            let poly = Poly::from_terms(terms).expect("regrouping existing terms cannot overflow");
-            let (coeff, negative) = self.coefficients.lump(poly);
-            out.push(Term {
-                negative,
-                coeff,
-                config,
-                state,
-            });
-        }
+        by_config
+            .into_iter()
+            .map(|(config, terms)| {
+                let poly =
+                    Poly::from_terms(terms).expect("regrouping existing terms cannot overflow");
+                let negative = poly.terms().next().is_some_and(|(_, c)| c.is_negative());
+                let poly = if negative {
+                    poly.neg()
+                        .expect("negating a reduced coefficient cannot overflow")
+                } else {
+                    poly
+                };
+                (poly, negative, config)
+            })
+            .collect()
     }
 
     fn symbol_input(&self, s: SymId) -> (Arg, usize) {
@@ -745,15 +783,18 @@ impl<'a> Builder<'a> {
     }
 
     /// Builds a function from its outputs' entries.
-    fn function(&mut self, outputs: Vec<OutSpec>) -> Program {
-        let mut prog = Program::default();
+    fn function(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
+        // Sized for a few entries' worth of nodes, so the hash-consing table
+        // does not rehash several times while small.
+        let mut prog = Program::with_capacity(256);
+        self.states.clear();
         let mut split = Vec::new();
         for spec in outputs {
             let mut terms_of_entries = Vec::new();
             for parts in &spec.entries {
                 let mut terms = Vec::new();
-                for (p, state) in parts {
-                    self.split(p, *state, &mut terms);
+                for &(p, state) in parts {
+                    self.split(p, state, &mut terms);
                 }
                 terms_of_entries.push(terms);
             }
@@ -1002,8 +1043,17 @@ impl<'a> Builder<'a> {
             .reduce(|a, b| prog.add_node(Node::Mul(a, b)))
     }
 
-    /// The node of a state variable (`None` for `One`).
+    /// The node of a state variable (`None` for `One`), built once per function.
     fn state(&mut self, prog: &mut Program, s: State) -> Option<Id> {
+        if let Some(&id) = self.states.get(&s) {
+            return id;
+        }
+        let id = self.build_state(prog, s);
+        self.states.insert(s, id);
+        id
+    }
+
+    fn build_state(&mut self, prog: &mut Program, s: State) -> Option<Id> {
         match s {
             State::One => None,
             State::Qdd(j) => Some(prog.input(Arg::Qdd, j)),
@@ -1024,10 +1074,7 @@ impl<'a> Builder<'a> {
             }
             State::Alpha(j) => {
                 // ẇ_j = Σ B_q[j][l] q̈_l + Σ B_r[j][l] r̈_l, with r̈_l an input.
-                let b = self
-                    .basis
-                    .as_ref()
-                    .expect("basis states only in the basis form");
+                let b = self.basis.expect("basis states only in the basis form");
                 let mut parts: Vec<(Rational, Id)> = b.bq[j]
                     .iter()
                     .enumerate()
@@ -1045,14 +1092,11 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn matrix(m: &[Vec<Poly>]) -> Entries {
-        m.iter()
-            .flatten()
-            .map(|p| vec![(p.clone(), State::One)])
-            .collect()
+    fn matrix(m: &[Vec<Poly>]) -> Entries<'_> {
+        m.iter().flatten().map(|p| vec![(p, State::One)]).collect()
     }
 
-    fn plain(name: &'static str, shape: (usize, usize), entries: Entries) -> OutSpec {
+    fn plain<'p>(name: &'static str, shape: (usize, usize), entries: Entries<'p>) -> OutSpec<'p> {
         OutSpec {
             name,
             shape,
@@ -1062,19 +1106,19 @@ impl<'a> Builder<'a> {
     }
 
     /// `C = H · w²`: through the basis form (`C = B_qᵀ H̃ w²`) when there is one.
-    fn coriolis_spec(&self) -> OutSpec {
+    fn coriolis_spec(&self) -> OutSpec<'a> {
         let n = self.d.nq();
-        let rows = |h: &[Vec<Poly>]| -> Entries {
+        let rows = |h: &'a [Vec<Poly>]| -> Entries<'a> {
             h.iter()
                 .map(|row| {
                     row.iter()
                         .enumerate()
-                        .map(|(j, p)| (p.clone(), State::W2(j)))
+                        .map(|(j, p)| (p, State::W2(j)))
                         .collect()
                 })
                 .collect()
         };
-        match &self.basis {
+        match self.basis {
             Some(b) => OutSpec {
                 name: "C",
                 shape: (n, 1),
@@ -1090,10 +1134,11 @@ impl<'a> Builder<'a> {
     /// joints the entries can share more with the rest of the function, for many
     /// the basis form wins by far (so the entries are only tried up to four joints,
     /// where building them is cheap).
-    fn cheaper(&mut self, build: impl Fn(&mut Self, OutSpec) -> Program) -> Program {
+    fn cheaper(&mut self, build: impl Fn(&mut Self, OutSpec<'a>) -> Program) -> Program {
         let n = self.d.nq();
-        let plain = || Self::plain("M", (n, n), Self::matrix(&self.d.mass_matrix));
-        let Some(b) = &self.basis else {
+        let d = self.d;
+        let plain = || Self::plain("M", (n, n), Self::matrix(&d.mass_matrix));
+        let Some(b) = self.basis else {
             return build(self, plain());
         };
         let basis = OutSpec {
@@ -1119,53 +1164,49 @@ impl<'a> Builder<'a> {
     }
 
     /// `G` alone.
-    pub fn gravity(&mut self) -> Program {
-        let (n, na) = (self.d.nq(), self.d.model.inputs.len());
+    fn gravity(&mut self) -> Program {
+        let d = self.d;
+        let (n, na) = (d.nq(), d.model.inputs.len());
         self.function(vec![Self::plain(
             "G",
             (n, na),
-            Self::matrix(&self.d.input_matrix),
+            Self::matrix(&d.input_matrix),
         )])
     }
 
     /// `M`, `C` and `G` together, sharing the trigonometry.
-    pub fn dynamics(&mut self) -> Program {
-        let (n, na) = (self.d.nq(), self.d.model.inputs.len());
+    fn dynamics(&mut self) -> Program {
+        let d = self.d;
+        let (n, na) = (d.nq(), d.model.inputs.len());
         self.cheaper(|b, m| {
             let c = b.coriolis_spec();
             b.function(vec![
                 m,
                 c,
-                Self::plain("G", (n, na), Self::matrix(&b.d.input_matrix)),
+                Self::plain("G", (n, na), Self::matrix(&d.input_matrix)),
             ])
         })
     }
 
     /// `tau = M q̈ + C + G a`, through the basis form when there is one.
-    pub fn inverse_dynamics(&mut self) -> Program {
+    fn inverse_dynamics(&mut self) -> Program {
         let d = self.d;
         let n = d.nq();
-        let rows = |m: &[Vec<Poly>],
-                    g: &[Vec<Poly>],
-                    h: &[Vec<Poly>],
+        let rows = |m: &'a [Vec<Poly>],
+                    g: &'a [Vec<Poly>],
+                    h: &'a [Vec<Poly>],
                     acc: fn(usize) -> State|
-         -> Entries {
+         -> Entries<'a> {
             (0..n)
                 .map(|i| {
-                    let m = m[i].iter().enumerate().map(|(j, p)| (p.clone(), acc(j)));
-                    let g = g[i]
-                        .iter()
-                        .enumerate()
-                        .map(|(j, p)| (p.clone(), State::A(j)));
-                    let c = h[i]
-                        .iter()
-                        .enumerate()
-                        .map(|(j, p)| (p.clone(), State::W2(j)));
+                    let m = m[i].iter().enumerate().map(|(j, p)| (p, acc(j)));
+                    let g = g[i].iter().enumerate().map(|(j, p)| (p, State::A(j)));
+                    let c = h[i].iter().enumerate().map(|(j, p)| (p, State::W2(j)));
                     m.chain(g).chain(c).filter(|(p, _)| !p.is_zero()).collect()
                 })
                 .collect()
         };
-        let spec = match &self.basis {
+        let spec = match self.basis {
             Some(b) => OutSpec {
                 name: "tau",
                 shape: (n, 1),
@@ -1183,7 +1224,7 @@ impl<'a> Builder<'a> {
 
     /// `k = coeffs(params)`: every lumped coefficient from the physical parameters.
     /// Call it after building the hot functions, which define the coefficients.
-    pub fn coeffs(&self) -> Program {
+    fn coeffs(&self) -> Program {
         let mut prog = Program::default();
         let params = &self.d.model.parameters;
         let index: HashMap<SymId, usize> = params
@@ -1405,13 +1446,15 @@ impl Trig {
         if self.available.iter().any(|(a, _)| a == angle) {
             return;
         }
-        for (x, _) in self.available.clone() {
+        for i in 0..self.available.len() {
+            let x = &self.available[i].0;
             for sign in [1i64, -1] {
                 // angle = x + sign·y  ⇒  y = sign·(angle − x)
-                let Some(y) = combine(angle, &x, -1).and_then(|d| scale(&d, sign)) else {
+                let Some(y) = combine(angle, x, -1).and_then(|d| scale(&d, sign)) else {
                     continue;
                 };
                 if !y.0.is_empty() && y.0[0].1 > 0 && self.available.iter().any(|(a, _)| *a == y) {
+                    let x = x.clone();
                     self.available
                         .push((angle.clone(), Source::Sum(x, y, sign)));
                     return;
@@ -1461,7 +1504,8 @@ pub struct Programs {
 
 /// Builds every program of a model.
 pub fn build(d: &Dynamics) -> Programs {
-    let mut b = Builder::new(d);
+    let basis = BasisForm::new(d);
+    let mut b = Builder::new(d, basis.as_ref());
     // inverse_dynamics and dynamics first: they define the coefficients in the
     // order of M, G, H entries, which reads well in the header.
     let dynamics = b.dynamics();
