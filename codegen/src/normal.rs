@@ -80,7 +80,9 @@ impl Monomial {
 
     fn mul(&self, other: &Monomial) -> Result<Monomial, OpError> {
         let (a, b) = (&self.0, &other.0);
-        let mut out = Vec::with_capacity(a.len() + b.len());
+        // Built in place: most monomials fit the inline storage, and this is
+        // the innermost loop of every product.
+        let mut out = Short::new();
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
             match a[i].0.cmp(&b[j].0) {
@@ -99,9 +101,10 @@ impl Monomial {
                 }
             }
         }
-        out.extend_from_slice(&a[i..]);
-        out.extend_from_slice(&b[j..]);
-        Ok(Monomial(out.into()))
+        for &x in a[i..].iter().chain(&b[j..]) {
+            out.push(x);
+        }
+        Ok(Monomial(out))
     }
 
     /// The exponent of a symbol (0 if absent).
@@ -145,7 +148,7 @@ impl Angle {
     /// `self + sign·other`, merging the two sorted coefficient lists.
     fn combine(&self, other: &Angle, sign: i64) -> Result<Angle, OpError> {
         let (a, b) = (&self.0, &other.0);
-        let mut out = Vec::with_capacity(a.len() + b.len());
+        let mut out = Short::new();
         let (mut i, mut j) = (0, 0);
         let scaled = |n: i64| n.checked_mul(sign).ok_or(OpError::Overflow);
         while i < a.len() || j < b.len() {
@@ -169,7 +172,7 @@ impl Angle {
                 j += 1;
             }
         }
-        Ok(Angle(out.into()))
+        Ok(Angle(out))
     }
 
     /// `(sign, canonical angle)` with `self = sign · canonical`.
@@ -195,36 +198,40 @@ fn trig(func: Func, angle: Angle) -> Option<(Rational, Func, Angle)> {
     }
 }
 
-/// The product of two trigonometric factors as a sum of at most two factors.
+/// `c · func(angle)`.
+type TrigTerm = (Rational, Func, Angle);
+
+/// The product of two trigonometric factors as a sum of at most two factors
+/// (`None` marks an absent one; no allocation, as this runs per term pair).
 fn trig_mul(
     f: Func,
     a: &Angle,
     g: Func,
     b: &Angle,
-) -> Result<Vec<(Rational, Func, Angle)>, OpError> {
-    let half = Rational::new(1, 2)?;
-    let neg_half = half.checked_neg()?;
-    let (diff, sum) =
-        || -> Result<(Angle, Angle), OpError> { Ok((a.combine(b, -1)?, a.combine(b, 1)?)) }()?;
-    let parts: Vec<(Rational, Func, Angle)> = match (f, g) {
-        (Func::One, _) => vec![(Rational::ONE, g, b.clone())],
-        (_, Func::One) => vec![(Rational::ONE, f, a.clone())],
-        // cos a cos b = ½cos(a−b) + ½cos(a+b)
-        (Func::Cos, Func::Cos) => vec![(half, Func::Cos, diff), (half, Func::Cos, sum)],
-        // sin a sin b = ½cos(a−b) − ½cos(a+b)
-        (Func::Sin, Func::Sin) => vec![(half, Func::Cos, diff), (neg_half, Func::Cos, sum)],
-        // sin a cos b = ½sin(a+b) + ½sin(a−b)
-        (Func::Sin, Func::Cos) => vec![(half, Func::Sin, sum), (half, Func::Sin, diff)],
-        // cos a sin b = ½sin(a+b) − ½sin(a−b)
-        (Func::Cos, Func::Sin) => vec![(half, Func::Sin, sum), (neg_half, Func::Sin, diff)],
-    };
-    let mut out = Vec::with_capacity(2);
-    for (c, func, angle) in parts {
-        if let Some((s, func, angle)) = trig(func, angle) {
-            out.push((c.checked_mul(s)?, func, angle));
+) -> Result<[Option<TrigTerm>; 2], OpError> {
+    let parts = match (f, g) {
+        (Func::One, _) => return Ok([trig(g, b.clone()), None]),
+        (_, Func::One) => return Ok([trig(f, a.clone()), None]),
+        _ => {
+            let half = Rational::new(1, 2)?;
+            let neg_half = half.checked_neg()?;
+            let (diff, sum) = (a.combine(b, -1)?, a.combine(b, 1)?);
+            match (f, g) {
+                // cos a cos b = ½cos(a−b) + ½cos(a+b)
+                (Func::Cos, Func::Cos) => [(half, Func::Cos, diff), (half, Func::Cos, sum)],
+                // sin a sin b = ½cos(a−b) − ½cos(a+b)
+                (Func::Sin, Func::Sin) => [(half, Func::Cos, diff), (neg_half, Func::Cos, sum)],
+                // sin a cos b = ½sin(a+b) + ½sin(a−b)
+                (Func::Sin, Func::Cos) => [(half, Func::Sin, sum), (half, Func::Sin, diff)],
+                // cos a sin b = ½sin(a+b) − ½sin(a−b)
+                _ => [(half, Func::Sin, sum), (neg_half, Func::Sin, diff)],
+            }
         }
-    }
-    Ok(out)
+    };
+    let [x, y] = parts.map(|(c, func, angle)| {
+        trig(func, angle).map(|(s, func, angle)| Ok::<_, OpError>((c.checked_mul(s)?, func, angle)))
+    });
+    Ok([x.transpose()?, y.transpose()?])
 }
 
 impl Poly {
@@ -404,7 +411,10 @@ impl Poly {
             for (kb, cb) in &other.terms {
                 let mono = ka.mono.mul(&kb.mono)?;
                 let c = ca.checked_mul(*cb)?;
-                for (f, func, angle) in trig_mul(ka.func, &ka.angle, kb.func, &kb.angle)? {
+                for (f, func, angle) in trig_mul(ka.func, &ka.angle, kb.func, &kb.angle)?
+                    .into_iter()
+                    .flatten()
+                {
                     out.push((
                         Key {
                             mono: mono.clone(),
