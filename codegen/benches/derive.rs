@@ -20,6 +20,20 @@ fn biped(c: &mut Criterion) {
     c.bench_function("biped/derive", |b| {
         b.iter(|| lagrangen::generate("model/wheeled_biped.toml", black_box(&bytes)).unwrap())
     });
+    // Each front end emits one language: the CLI and xtask the C header (and
+    // the formatted module), the proc-macro the Rust tokens.
+    c.bench_function("biped/derive_and_emit_c", |b| {
+        b.iter(|| {
+            let g = lagrangen::generate("model/wheeled_biped.toml", black_box(&bytes)).unwrap();
+            g.c_header(false)
+        })
+    });
+    c.bench_function("biped/derive_and_emit_rust_tokens", |b| {
+        b.iter(|| {
+            let g = lagrangen::generate("model/wheeled_biped.toml", black_box(&bytes)).unwrap();
+            g.rust_tokens().into_iter().count()
+        })
+    });
     c.bench_function("biped/derive_and_emit", |b| {
         b.iter(|| derive_and_emit("model/wheeled_biped.toml", black_box(&bytes)))
     });

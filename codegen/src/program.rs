@@ -671,17 +671,27 @@ pub(crate) fn invert(a: &[Vec<Rational>]) -> Option<Vec<Vec<Rational>>> {
     Some(m.into_iter().map(|row| row[n..].to_vec()).collect())
 }
 
+/// The terms of one coefficient and configuration in a factored sum.
+struct ConfigGroup {
+    config: u32,
+    /// `(negative, state)` of each term.
+    states: Vec<(bool, State)>,
+    /// Not yet emitted as part of a projection.
+    pending: bool,
+}
+
 /// One term of a factored sum: `±k[coeff] · config · state`.
 struct Term {
     negative: bool,
     coeff: usize,
-    config: Config,
+    /// Index into [`Builder::configs`].
+    config: u32,
     state: State,
 }
 
 /// An entry polynomial split by configuration factor: for each factor, the
 /// parameter polynomial with its sign made canonical (see [`Coefficients::lump`]).
-type Split = Vec<(Poly, bool, Config)>;
+type Split = Vec<(Poly, bool, u32)>;
 
 /// Builds the programs of one model, sharing one coefficient table.
 struct Builder<'a> {
@@ -696,6 +706,10 @@ struct Builder<'a> {
     splits: FxMap<*const Poly, Split>,
     /// The current function's state variables, each built once.
     states: FxMap<State, Option<Id>>,
+    /// Every configuration factor seen, interned: terms carry an index, so the
+    /// grouping maps are keyed by small integers rather than by monomials and angles.
+    configs: Vec<Config>,
+    config_ids: FxMap<Config, u32>,
 }
 
 impl<'a> Builder<'a> {
@@ -706,6 +720,8 @@ impl<'a> Builder<'a> {
             coefficients: Coefficients::default(),
             splits: FxMap::default(),
             states: FxMap::default(),
+            configs: Vec::new(),
+            config_ids: FxMap::default(),
         }
     }
 
@@ -725,14 +741,14 @@ impl<'a> Builder<'a> {
             out.push(Term {
                 negative: *negative,
                 coeff,
-                config: config.clone(),
+                config: *config,
                 state,
             });
         }
     }
 
     /// `p = Σ ±P · config` with `P` a parameter polynomial whose first term is positive.
-    fn split_poly(&self, p: &Poly) -> Split {
+    fn split_poly(&mut self, p: &Poly) -> Split {
         let mut by_config: BTreeMap<Config, Vec<(Key, Rational)>> = BTreeMap::new();
         for (k, c) in p.terms() {
             let params = k.mono.0.iter().filter(|(s, _)| self.is_param(*s)).copied();
@@ -759,9 +775,24 @@ impl<'a> Builder<'a> {
                 } else {
                     poly
                 };
-                (poly, negative, config)
+                (poly, negative, self.intern(config))
             })
             .collect()
+    }
+
+    fn intern(&mut self, config: Config) -> u32 {
+        if let Some(&i) = self.config_ids.get(&config) {
+            return i;
+        }
+        let i = u32::try_from(self.configs.len()).expect("fewer than 2^32 factors");
+        self.configs.push(config.clone());
+        self.config_ids.insert(config, i);
+        i
+    }
+
+    /// Orders interned configurations as the configurations themselves.
+    fn config_order(&self, a: u32, b: u32) -> std::cmp::Ordering {
+        self.configs[a as usize].cmp(&self.configs[b as usize])
     }
 
     fn symbol_input(&self, s: SymId) -> (Arg, usize) {
@@ -805,7 +836,7 @@ impl<'a> Builder<'a> {
         let mut angles: Vec<Angle> = split
             .iter()
             .flat_map(|(_, es)| es.iter().flatten())
-            .map(|t| t.config.2.clone())
+            .map(|t| self.configs[t.config as usize].2.clone())
             .filter(|a| !a.is_zero())
             .collect();
         angles.sort_by_key(|a| {
@@ -821,12 +852,15 @@ impl<'a> Builder<'a> {
             trig.plan(a);
         }
         // How many entries use each (coefficient, configuration) pair.
-        let mut shared: FxMap<(usize, Config), usize> = FxMap::default();
+        let mut shared: FxMap<(usize, u32), usize> = FxMap::default();
+        let mut pairs: Vec<(usize, u32)> = Vec::new();
         for (_, entries) in &split {
             for terms in entries {
-                let pairs: std::collections::BTreeSet<(usize, Config)> =
-                    terms.iter().map(|t| (t.coeff, t.config.clone())).collect();
-                for p in pairs {
+                pairs.clear();
+                pairs.extend(terms.iter().map(|t| (t.coeff, t.config)));
+                pairs.sort_unstable();
+                pairs.dedup();
+                for &p in &pairs {
                     *shared.entry(p).or_default() += 1;
                 }
             }
@@ -903,7 +937,7 @@ impl<'a> Builder<'a> {
         prog: &mut Program,
         trig: &mut Trig,
         terms: Vec<Term>,
-        shared: &FxMap<(usize, Config), usize>,
+        shared: &FxMap<(usize, u32), usize>,
     ) -> Signed {
         if terms.is_empty() {
             return Signed {
@@ -911,54 +945,75 @@ impl<'a> Builder<'a> {
                 negative: false,
             };
         }
-        let mut by_coeff: BTreeMap<usize, BTreeMap<Config, Vec<(bool, State)>>> = BTreeMap::new();
-        for t in terms {
-            by_coeff
-                .entry(t.coeff)
-                .or_default()
-                .entry(t.config)
-                .or_default()
-                .push((t.negative, t.state));
-        }
+        // By coefficient, then by configuration in the configurations' own order;
+        // the sort is stable, so each group's states keep the entry's order.
+        let mut terms = terms;
+        terms.sort_by(|a, b| {
+            a.coeff
+                .cmp(&b.coeff)
+                .then_with(|| self.config_order(a.config, b.config))
+        });
         let positive = |id| Signed {
             id,
             negative: false,
         };
         let mut groups = Vec::new();
-        for (coeff, mut configs) in by_coeff {
+        for same_coeff in terms.chunk_by(|a, b| a.coeff == b.coeff) {
+            let coeff = same_coeff[0].coeff;
+            let mut configs: Vec<ConfigGroup> = Vec::new();
+            for same in same_coeff.chunk_by(|a, b| a.config == b.config) {
+                configs.push(ConfigGroup {
+                    config: same[0].config,
+                    states: same.iter().map(|t| (t.negative, t.state)).collect(),
+                    pending: true,
+                });
+            }
             let k = prog.input(Arg::Coeff, coeff);
             let mut inner = Vec::new();
+            let id_of = |b: &Self, f: Func, angle: &Angle| {
+                b.config_ids
+                    .get(&(Monomial::one(), f, angle.clone()))
+                    .copied()
+            };
             // Projections: cos θ·x and sin θ·y with the same sign.
-            let pairs: Vec<(Angle, State, State, bool)> = configs
-                .iter()
-                .filter_map(|((mono, func, angle), states)| {
-                    if *func != Func::Cos
-                        || !mono.0.is_empty()
-                        || states.len() != 1
-                        || states[0].1 == State::One
-                    {
-                        return None;
-                    }
-                    // A pair that other entries share is better computed once as k·cos, k·sin.
-                    let single = |f| {
-                        shared
-                            .get(&(coeff, (Monomial::one(), f, angle.clone())))
-                            .is_none_or(|&n| n < 2)
-                    };
-                    if !single(Func::Cos) || !single(Func::Sin) {
-                        return None;
-                    }
-                    let sin = configs.get(&(Monomial::one(), Func::Sin, angle.clone()))?;
-                    (sin.len() == 1
-                        && sin[0].0 == states[0].0
-                        && sin[0].1 != State::One
-                        && sin[0].1 != states[0].1)
-                        .then(|| (angle.clone(), states[0].1, sin[0].1, states[0].0))
-                })
-                .collect();
-            for (angle, x, y, negative) in pairs {
-                configs.remove(&(Monomial::one(), Func::Cos, angle.clone()));
-                configs.remove(&(Monomial::one(), Func::Sin, angle.clone()));
+            let mut pairs: Vec<(Angle, State, State, bool, usize, usize)> = Vec::new();
+            for (ci, group) in configs.iter().enumerate() {
+                let states = &group.states;
+                let (mono, func, angle) = &self.configs[group.config as usize];
+                if *func != Func::Cos
+                    || !mono.0.is_empty()
+                    || states.len() != 1
+                    || states[0].1 == State::One
+                {
+                    continue;
+                }
+                // A pair that other entries share is better computed once as k·cos, k·sin.
+                let single = |f| {
+                    id_of(self, f, angle)
+                        .and_then(|id| shared.get(&(coeff, id)))
+                        .is_none_or(|&n| n < 2)
+                };
+                if !single(Func::Cos) || !single(Func::Sin) {
+                    continue;
+                }
+                let Some(sin_id) = id_of(self, Func::Sin, angle) else {
+                    continue;
+                };
+                let Some(si) = configs.iter().position(|g| g.config == sin_id) else {
+                    continue;
+                };
+                let sin = &configs[si].states;
+                if sin.len() == 1
+                    && sin[0].0 == states[0].0
+                    && sin[0].1 != State::One
+                    && sin[0].1 != states[0].1
+                {
+                    pairs.push((angle.clone(), states[0].1, sin[0].1, states[0].0, ci, si));
+                }
+            }
+            for (angle, x, y, negative, ci, si) in pairs {
+                configs[ci].pending = false;
+                configs[si].pending = false;
                 let (x, y) = (
                     self.state(prog, x).expect("a state"),
                     self.state(prog, y).expect("a state"),
@@ -968,9 +1023,9 @@ impl<'a> Builder<'a> {
                     negative,
                 });
             }
-            for (config, states) in configs {
-                let cfg = self.config(prog, trig, &config);
-                let is_shared = shared.get(&(coeff, config.clone())).is_some_and(|&n| n > 1);
+            for ConfigGroup { config, states, .. } in configs.into_iter().filter(|g| g.pending) {
+                let cfg = self.config(prog, trig, config);
+                let is_shared = shared.get(&(coeff, config)).is_some_and(|&n| n > 1);
                 if states[0].1 == State::One {
                     // A state-free term: there is exactly one per config.
                     let negative = states[0].0;
@@ -1023,12 +1078,8 @@ impl<'a> Builder<'a> {
     }
 
     /// The node of a configuration factor, or `None` for the factor 1.
-    fn config(
-        &mut self,
-        prog: &mut Program,
-        trig: &mut Trig,
-        (mono, func, angle): &Config,
-    ) -> Option<Id> {
+    fn config(&self, prog: &mut Program, trig: &mut Trig, config: u32) -> Option<Id> {
+        let (mono, func, angle) = &self.configs[config as usize];
         let mut factors = Vec::new();
         for &(s, e) in &mono.0 {
             let (arg, i) = self.symbol_input(s);
