@@ -5,10 +5,11 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 /// Everything a front end does in-process except writing files and formatting
-/// Rust with prettyplease: parse, derive, build the programs, emit C and Rust tokens.
-fn derive_and_emit(path: &str, bytes: &[u8]) -> (String, usize) {
+/// Rust with prettyplease: parse, derive, build the programs, write the C header
+/// (both precisions) and the Rust module's source.
+fn derive_and_emit(path: &str, bytes: &[u8]) -> (String, String) {
     let g = lagrangen::generate(path, bytes).expect("the model derives");
-    (g.c_header(false), g.rust_tokens().into_iter().count())
+    (g.c_header(false), g.rust_source())
 }
 
 fn biped(c: &mut Criterion) {
@@ -21,17 +22,18 @@ fn biped(c: &mut Criterion) {
         b.iter(|| lagrangen::generate("model/wheeled_biped.toml", black_box(&bytes)).unwrap())
     });
     // Each front end emits one language: the CLI and xtask the C header (and
-    // the formatted module), the proc-macro the Rust tokens.
+    // the formatted module), the proc-macro the Rust source.
     c.bench_function("biped/derive_and_emit_c", |b| {
         b.iter(|| {
             let g = lagrangen::generate("model/wheeled_biped.toml", black_box(&bytes)).unwrap();
             g.c_header(false)
         })
     });
-    c.bench_function("biped/derive_and_emit_rust_tokens", |b| {
+    // What the proc-macro does before handing the source to rustc's lexer.
+    c.bench_function("biped/derive_and_emit_rust", |b| {
         b.iter(|| {
             let g = lagrangen::generate("model/wheeled_biped.toml", black_box(&bytes)).unwrap();
-            g.rust_tokens().into_iter().count()
+            g.rust_source()
         })
     });
     c.bench_function("biped/derive_and_emit", |b| {

@@ -170,3 +170,150 @@ pub fn trig_pairs(program: &Program) -> Vec<Option<(Option<usize>, Option<usize>
         })
         .collect()
 }
+
+/// How a language writes the statements of a straight-line body; the C and the
+/// Rust emitters differ only in these spellings.
+pub struct Syntax<'a> {
+    /// Text before a temporary's number in its definition (`    const double t`, `let t`).
+    pub define: &'a str,
+    /// Before a parameter's name (`p->`, `p.`).
+    pub param: &'a str,
+    /// Before a coefficient's index (`k->k[`, `k.k[`).
+    pub coeff: &'a str,
+    /// A constant's spelling.
+    pub constant: &'a dyn Fn(f64) -> String,
+    /// Around the argument of `sin` (`("sin(", ")")`, `("", ".sin()")`).
+    pub sin: (&'a str, &'a str),
+    /// Around the argument of `cos`.
+    pub cos: (&'a str, &'a str),
+    /// Marks an input array as deliberately unused.
+    pub unused: &'a dyn Fn(&mut String, &str),
+    /// With inline trigonometry: defines temporaries `s` and `c` as the sine and
+    /// cosine of the argument text, in one call.
+    pub sincos: &'a dyn Fn(&mut String, &str, usize, usize),
+}
+
+/// How a statement refers to a node's value.
+#[derive(Clone)]
+pub enum Name {
+    /// Not defined yet.
+    Unset,
+    /// `t<n>`.
+    Temp(usize),
+    /// An argument element or a literal.
+    Text(String),
+}
+
+impl Name {
+    /// Appends the name.
+    pub fn push_to(&self, out: &mut String) {
+        match self {
+            Name::Unset => unreachable!("operands come first"),
+            Name::Temp(n) => {
+                out.push('t');
+                push_number(out, *n);
+            }
+            Name::Text(s) => out.push_str(s),
+        }
+    }
+}
+
+/// Writes one statement per live operation of a program (`t<n> = a op b`,
+/// numbered in order) and returns every node's name, for the outputs. Written
+/// with `push_str`, not `format!`: this is the emitters' inner loop.
+pub fn statements(
+    out: &mut String,
+    d: &Dynamics,
+    prog: &Program,
+    syntax: &Syntax,
+    unused: &[Arg],
+    trig: crate::trig::TrigMode,
+) -> Vec<Name> {
+    for &a in unused {
+        (syntax.unused)(out, arg_name(a));
+    }
+    let live = prog.live();
+    let mut names: Vec<Name> = vec![Name::Unset; prog.nodes().len()];
+    let mut next = 0;
+    let pairs = if trig == crate::trig::TrigMode::Inline {
+        trig_pairs(prog)
+    } else {
+        Vec::new()
+    };
+    for (i, node) in prog.nodes().iter().enumerate() {
+        if !live[i] {
+            continue;
+        }
+        if let (Node::Sin(a) | Node::Cos(a), Some(Some((s, c)))) = (*node, pairs.get(i)) {
+            // One inline call gives both; the second node of the pair is named already.
+            if matches!(names[i], Name::Unset) {
+                let (ts, tc) = (next, next + 1);
+                next += 2;
+                let mut arg = String::new();
+                names[a.0 as usize].push_to(&mut arg);
+                (syntax.sincos)(out, &arg, ts, tc);
+                for (idx, t) in [(*s, ts), (*c, tc)] {
+                    if let Some(idx) = idx {
+                        names[idx] = Name::Temp(t);
+                    }
+                }
+            }
+            continue;
+        }
+        let (pre, a, op, b, post) = match *node {
+            Node::Input(Arg::Param, j) => {
+                let mut n = String::from(syntax.param);
+                n.push_str(&d.model.parameters[j as usize].name);
+                names[i] = Name::Text(n);
+                continue;
+            }
+            Node::Input(Arg::Coeff, j) => {
+                let mut n = String::from(syntax.coeff);
+                push_number(&mut n, j as usize);
+                n.push(']');
+                names[i] = Name::Text(n);
+                continue;
+            }
+            Node::Input(a, j) => {
+                let mut n = String::from(arg_name(a));
+                n.push('[');
+                push_number(&mut n, j as usize);
+                n.push(']');
+                names[i] = Name::Text(n);
+                continue;
+            }
+            Node::Const(num, den) => {
+                names[i] = Name::Text((syntax.constant)(num as f64 / den as f64));
+                continue;
+            }
+            Node::Add(a, b) => ("", a, " + ", Some(b), ""),
+            Node::Sub(a, b) => ("", a, " - ", Some(b), ""),
+            Node::Mul(a, b) => ("", a, " * ", Some(b), ""),
+            Node::Neg(a) => ("-", a, "", None, ""),
+            Node::Sin(a) => (syntax.sin.0, a, "", None, syntax.sin.1),
+            Node::Cos(a) => (syntax.cos.0, a, "", None, syntax.cos.1),
+        };
+        out.push_str(syntax.define);
+        push_number(out, next);
+        out.push_str(" = ");
+        out.push_str(pre);
+        names[a.0 as usize].push_to(out);
+        out.push_str(op);
+        if let Some(b) = b {
+            names[b.0 as usize].push_to(out);
+        }
+        out.push_str(post);
+        out.push_str(";\n");
+        names[i] = Name::Temp(next);
+        next += 1;
+    }
+    names
+}
+
+/// Appends a decimal number (cheaper than `write!` in the emitters' inner loop).
+pub fn push_number(out: &mut String, n: usize) {
+    if n >= 10 {
+        push_number(out, n / 10);
+    }
+    out.push(char::from(b'0' + (n % 10) as u8));
+}

@@ -1,10 +1,12 @@
 //! The C header: header-only C99, `static inline` functions of the contract in
 //! DESIGN.md, in `double` and (with `_f32` names) in `float`.
 
-use crate::emit::{Function, arg_len, arg_name, description, functions, trig_pairs, uses};
+use crate::emit::{
+    Function, Syntax, arg_len, arg_name, description, functions, push_number, statements, uses,
+};
 use crate::generate::Provenance;
 use crate::lagrange::Dynamics;
-use crate::program::{Arg, Node, Program, Programs};
+use crate::program::{Arg, Program, Programs};
 use crate::trig::{self, TrigMode};
 use std::fmt::Write;
 
@@ -209,146 +211,41 @@ fn body(
     unused: &[Arg],
     trig: TrigMode,
 ) {
-    for &a in unused {
-        writeln!(out, "    (void){};", arg_name(a)).unwrap();
-    }
-    let live = prog.live();
-    // A temporary is its number, written when used; anything else its text.
-    let mut names: Vec<Name> = vec![Name::Unset; prog.nodes().len()];
-    let mut next = 0;
-    let (sin, cos) = if prec == Precision::F64 {
-        ("sin", "cos")
-    } else {
-        ("sinf", "cosf")
-    };
-    let pairs = if trig == TrigMode::Inline {
-        trig_pairs(prog)
-    } else {
-        Vec::new()
-    };
-    let statement_head = if prec == Precision::F64 {
-        "    const double t"
-    } else {
-        "    const float t"
-    };
-    let (sin_open, cos_open) = (format!("{sin}("), format!("{cos}("));
-    let (sin_open, cos_open) = (sin_open.as_str(), cos_open.as_str());
-    for (i, node) in prog.nodes().iter().enumerate() {
-        if !live[i] {
-            continue;
-        }
-        if let (Node::Sin(a) | Node::Cos(a), Some(Some((s, c)))) = (*node, pairs.get(i)) {
-            // One inline call gives both; the second node of the pair is named already.
-            if matches!(names[i], Name::Unset) {
-                let (ts, tc) = (next, next + 1);
-                next += 2;
-                let mut arg = String::new();
-                names[a.0 as usize].push_to(&mut arg);
-                writeln!(
-                    out,
-                    "    {} t{ts}, t{tc};\n    {}_sincos{}({arg}, &t{ts}, &t{tc});",
-                    prec.ty(),
-                    d.model.name,
-                    prec.suffix(),
-                )
-                .unwrap();
-                for (idx, t) in [(*s, ts), (*c, tc)] {
-                    if let Some(idx) = idx {
-                        names[idx] = Name::Temp(t);
-                    }
-                }
-            }
-            continue;
-        }
-        let t = next;
-        // Written straight into the output without `format!`: formatting each
-        // statement was most of the emitter's time.
-        match *node {
-            Node::Input(Arg::Param, j) => {
-                names[i] = Name::Text(format!("p->{}", d.model.parameters[j as usize].name));
-                continue;
-            }
-            Node::Input(Arg::Coeff, j) => {
-                let mut n = String::from("k->k[");
-                push_number(&mut n, j as usize);
-                n.push(']');
-                names[i] = Name::Text(n);
-                continue;
-            }
-            Node::Input(a, j) => {
-                let mut n = String::from(arg_name(a));
-                n.push('[');
-                push_number(&mut n, j as usize);
-                n.push(']');
-                names[i] = Name::Text(n);
-                continue;
-            }
-            Node::Const(num, den) => {
-                names[i] = Name::Text(literal(num as f64 / den as f64, prec));
-                continue;
-            }
-            _ => {}
-        }
-        out.push_str(statement_head);
-        push_number(out, t);
-        out.push_str(" = ");
-        let (pre, a, op, b, post) = match *node {
-            Node::Add(a, b) => ("", a, " + ", Some(b), ""),
-            Node::Sub(a, b) => ("", a, " - ", Some(b), ""),
-            Node::Mul(a, b) => ("", a, " * ", Some(b), ""),
-            Node::Neg(a) => ("-", a, "", None, ""),
-            Node::Sin(a) => (sin_open, a, "", None, ")"),
-            Node::Cos(a) => (cos_open, a, "", None, ")"),
-            Node::Input(..) | Node::Const(..) => unreachable!("handled above"),
-        };
-        out.push_str(pre);
-        names[a.0 as usize].push_to(out);
-        out.push_str(op);
-        if let Some(b) = b {
-            names[b.0 as usize].push_to(out);
-        }
-        out.push_str(post);
-        out.push_str(";\n");
-        names[i] = Name::Temp(t);
-        next += 1;
-    }
-    for o in &prog.outputs {
-        let target = if o.name == "k" {
-            "k->k".to_string()
+    let f64 = prec == Precision::F64;
+    let name = &d.model.name;
+    let syntax = Syntax {
+        define: if f64 {
+            "    const double t"
         } else {
-            o.name.to_string()
-        };
+            "    const float t"
+        },
+        param: "p->",
+        coeff: "k->k[",
+        constant: &|x| literal(x, prec),
+        sin: (if f64 { "sin(" } else { "sinf(" }, ")"),
+        cos: (if f64 { "cos(" } else { "cosf(" }, ")"),
+        unused: &|out, a| writeln!(out, "    (void){a};").unwrap(),
+        sincos: &|out, x, s, c| {
+            writeln!(
+                out,
+                "    {} t{s}, t{c};\n    {name}_sincos{}({x}, &t{s}, &t{c});",
+                prec.ty(),
+                prec.suffix(),
+            )
+            .unwrap()
+        },
+    };
+    let names = statements(out, d, prog, &syntax, unused, trig);
+    for o in &prog.outputs {
+        let target = if o.name == "k" { "k->k" } else { o.name };
         for (j, v) in o.values.iter().enumerate() {
             out.push_str("    ");
-            out.push_str(&target);
+            out.push_str(target);
             out.push('[');
             push_number(out, j);
             out.push_str("] = ");
             names[v.0 as usize].push_to(out);
             out.push_str(";\n");
-        }
-    }
-}
-
-/// How a statement refers to a node's value.
-#[derive(Clone)]
-enum Name {
-    Unset,
-    /// `t<n>`.
-    Temp(usize),
-    /// An argument element or a literal.
-    Text(String),
-}
-
-impl Name {
-    fn push_to(&self, out: &mut String) {
-        match self {
-            Name::Unset => unreachable!("operands come first"),
-            Name::Temp(n) => {
-                out.push('t');
-                push_number(out, *n);
-            }
-            Name::Text(s) => out.push_str(s),
         }
     }
 }
@@ -394,12 +291,4 @@ fn sincos(out: &mut String, name: &str, prec: Precision) {
         half = lit(0.5),
     )
     .unwrap();
-}
-
-/// Appends a decimal number (cheaper than `write!` in the emitter's inner loop).
-fn push_number(out: &mut String, n: usize) {
-    if n >= 10 {
-        push_number(out, n / 10);
-    }
-    out.push(char::from(b'0' + (n % 10) as u8));
 }

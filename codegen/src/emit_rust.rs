@@ -1,349 +1,206 @@
-//! The Rust module: tokens built with `quote` (what the proc-macro expands to),
-//! and with the `render` feature a formatted file for `generated/src/`.
+//! The Rust module, written as source text like the C header: the proc-macro
+//! hands it to the compiler in one `TokenStream::from_str` call, and with the
+//! `render` feature it is parsed by `syn` and formatted by `prettyplease` into
+//! `generated/src/<model>.rs`.
+//!
+//! Text rather than tokens built one by one: inside rustc every token a
+//! proc-macro creates is a call across the proc-macro bridge, and building the
+//! biped's ~4,000 tokens cost more than deriving it (see BENCHMARKS.md).
 
-use crate::emit::{Function, arg_name, description, functions, trig_pairs, uses};
+use crate::emit::{Function, Syntax, arg_name, description, functions, statements, uses};
 use crate::lagrange::Dynamics;
-use crate::program::{Arg, Node, Program, Programs};
+use crate::program::{Arg, Program, Programs};
 use crate::trig::{self, TrigMode};
-use proc_macro2::{Delimiter, Group, Ident, Literal, Punct, Spacing, Span, TokenStream, TokenTree};
-use quote::{format_ident, quote};
+use std::fmt::Write;
 
-/// The module's items (without a `mod` wrapper); the API mirrors the C header.
-pub fn tokens(d: &Dynamics, p: &Programs, trig: TrigMode) -> TokenStream {
+/// The module's items (without a `mod` wrapper) as Rust source; the API mirrors
+/// the C header. Unformatted: one item or statement per line.
+pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
     let m = &d.model;
-    let nq = m.generalized.len();
-    let nr = m.prescribed.len();
-    let na = m.inputs.len();
-    let nk = p.coefficients.len();
-    let docs: Vec<String> = description(d, p)
-        .into_iter()
-        .map(|l| format!(" {l}"))
-        .collect();
-    let (nq, nr, na, nk) = (
-        Literal::usize_unsuffixed(nq),
-        Literal::usize_unsuffixed(nr),
-        Literal::usize_unsuffixed(na),
-        Literal::usize_unsuffixed(nk),
+    let statements: usize = functions(p)
+        .iter()
+        .map(|f| f.program.nodes().len())
+        .sum::<usize>()
+        + p.coeffs.nodes().len();
+    // A statement is under 40 bytes; the items around them a few kB.
+    let mut out = String::with_capacity(8 * 1024 + 40 * statements);
+    for line in description(d, p) {
+        doc(&mut out, "#![doc = ", &format!(" {line}"));
+    }
+    // Parameter names follow the model file (`I1`), not Rust's case conventions;
+    // the inline sine's constants are written to full precision on purpose.
+    out.push_str(
+        "#![allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]\n",
     );
-    let field_names: Vec<Ident> = m
-        .parameters
-        .iter()
-        .map(|p| Ident::new(&p.name, Span::call_site()))
-        .collect();
-    let field_docs: Vec<String> = m
-        .parameters
-        .iter()
-        .map(|p| format!(" {} [{}]", p.description, p.unit))
-        .collect();
-    let values: Vec<Literal> = m
-        .parameters
-        .iter()
-        .map(|p| Literal::f64_suffixed(p.value))
-        .collect();
-    let inline_trig = if trig == TrigMode::Inline {
-        inline_trig_items()
-    } else {
-        TokenStream::new()
-    };
-    // The bodies are moved into the output, never interpolated: `quote!` takes
-    // what it interpolates by reference, and copying a shared stream clones
-    // every token in it.
-    let coeffs_body = brace(body(d, &p.coeffs, &[], trig));
-    let mut out = quote! {
-        #(#![doc = #docs])*
-        // Parameter names follow the model file (`I1`), not Rust's case conventions;
-        // the inline sine's constants are written to full precision on purpose.
-        #![allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]
-
-        /// Number of generalized coordinates `q`.
-        pub const NQ: usize = #nq;
-        /// Number of prescribed coordinates `r`.
-        pub const NR: usize = #nr;
-        /// Number of inputs `a`.
-        pub const NA: usize = #na;
-        /// Number of lumped coefficients `k`.
-        pub const NK: usize = #nk;
-
-        /// The physical parameters.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Params<T> {
-            #(#[doc = #field_docs] pub #field_names: T,)*
-        }
-
-        /// The model file's parameter values.
-        pub const PARAMS: Params<f64> = Params { #(#field_names: #values,)* };
-
-        impl<T: ::nalgebra::RealField + Copy> Params<T> {
-            /// Converts parameters given in `f64` (e.g. [`PARAMS`]).
-            pub fn from_f64(p: &Params<f64>) -> Self {
-                Params { #(#field_names: ::nalgebra::convert(p.#field_names),)* }
-            }
-        }
-
-        impl From<Params<f64>> for Params<f32> {
-            fn from(p: Params<f64>) -> Self {
-                Params::from_f64(&p)
-            }
-        }
-
-        /// The lumped coefficients `k`, computed once per parameter set by [`coeffs`].
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Coeffs<T> {
-            /// `k[i]`.
-            pub k: [T; NK],
-        }
-
-        /// The lumped coefficients from the physical parameters.
-        pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T>
-    };
-    out.extend([coeffs_body]);
-    out.extend([inline_trig]);
-    out.extend(functions(p).map(|f| function(d, &f, trig)));
+    for (name, what, n) in [
+        ("NQ", "generalized coordinates `q`", m.generalized.len()),
+        ("NR", "prescribed coordinates `r`", m.prescribed.len()),
+        ("NA", "inputs `a`", m.inputs.len()),
+        ("NK", "lumped coefficients `k`", p.coefficients.len()),
+    ] {
+        writeln!(
+            out,
+            "#[doc = \" Number of {what}.\"]\npub const {name}: usize = {n};"
+        )
+        .unwrap();
+    }
+    out.push_str(
+        "#[doc = \" The physical parameters.\"]\n\
+         #[derive(Clone, Copy, Debug, PartialEq)]\n\
+         pub struct Params<T> {\n",
+    );
+    for par in &m.parameters {
+        doc(
+            &mut out,
+            "#[doc = ",
+            &format!(" {} [{}]", par.description, par.unit),
+        );
+        writeln!(out, "pub {}: T,", par.name).unwrap();
+    }
+    out.push_str(
+        "}\n#[doc = \" The model file's parameter values.\"]\n\
+         pub const PARAMS: Params<f64> = Params {\n",
+    );
+    for par in &m.parameters {
+        // The spelling of `proc_macro2::Literal::f64_suffixed`.
+        writeln!(out, "{}: {}f64,", par.name, par.value).unwrap();
+    }
+    out.push_str(
+        "};\n\
+         impl<T: ::nalgebra::RealField + Copy> Params<T> {\n\
+         #[doc = \" Converts parameters given in `f64` (e.g. [`PARAMS`]).\"]\n\
+         pub fn from_f64(p: &Params<f64>) -> Self {\n\
+         Params {\n",
+    );
+    for par in &m.parameters {
+        writeln!(out, "{0}: ::nalgebra::convert(p.{0}),", par.name).unwrap();
+    }
+    out.push_str(
+        "}\n}\n}\n\
+         impl From<Params<f64>> for Params<f32> {\n\
+         fn from(p: Params<f64>) -> Self {\n\
+         Params::from_f64(&p)\n\
+         }\n\
+         }\n\
+         #[doc = \" The lumped coefficients `k`, computed once per parameter set by [`coeffs`].\"]\n\
+         #[derive(Clone, Copy, Debug, PartialEq)]\n\
+         pub struct Coeffs<T> {\n\
+         #[doc = \" `k[i]`.\"]\n\
+         pub k: [T; NK],\n\
+         }\n\
+         #[doc = \" The lumped coefficients from the physical parameters.\"]\n\
+         pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {\n",
+    );
+    body(&mut out, d, &p.coeffs, &[], trig);
+    out.push_str("}\n");
+    if trig == TrigMode::Inline {
+        inline_trig_items(&mut out);
+    }
+    for f in functions(p) {
+        function(&mut out, d, &f, trig);
+    }
     out
 }
 
-/// `{ body }`, taking the body by value.
-fn brace(body: TokenStream) -> TokenTree {
-    TokenTree::Group(Group::new(Delimiter::Brace, body))
+/// `{attribute}"text"]` on a line: a doc attribute, the text escaped as
+/// `proc_macro2::Literal::string` escapes it.
+fn doc(out: &mut String, attribute: &str, text: &str) {
+    writeln!(out, "{attribute}{text:?}]").unwrap();
 }
 
-fn function(d: &Dynamics, f: &Function, trig: TrigMode) -> TokenStream {
-    let name = format_ident!("{}", f.name);
-    let doc = format!(" {}.", f.doc);
-    let args = f.inputs.iter().map(|&a| {
-        let n = format_ident!("{}", arg_name(a));
-        let len = dim(a);
-        quote!(#n: &::nalgebra::SVector<T, #len>)
-    });
-    let outs: Vec<TokenStream> = f
+/// The module's items as tokens (what the proc-macro expands to): the source,
+/// lexed. Inside a proc-macro this is one call into the compiler's lexer.
+pub fn tokens(d: &Dynamics, p: &Programs, trig: TrigMode) -> proc_macro2::TokenStream {
+    source(d, p, trig)
+        .parse()
+        .expect("the emitter writes valid Rust tokens")
+}
+
+fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
+    doc(out, "#[doc = ", &format!(" {}.", f.doc));
+    let bound = match trig {
+        TrigMode::Libm => "::nalgebra::RealField + Copy",
+        TrigMode::Inline => "::nalgebra::RealField + Copy + InlineTrig",
+    };
+    write!(out, "pub fn {}<T: {bound}>(k: &Coeffs<T>", f.name).unwrap();
+    for &a in f.inputs {
+        let len = match a {
+            Arg::Q | Arg::Qd | Arg::Qdd => "NQ",
+            Arg::R | Arg::Rd => "NR",
+            _ => "NA",
+        };
+        write!(out, ", {}: &::nalgebra::SVector<T, {len}>", arg_name(a)).unwrap();
+    }
+    out.push_str(") -> ");
+    let outs: Vec<&str> = f
         .program
         .outputs
         .iter()
         .map(|o| match o.name {
-            "M" => quote!(::nalgebra::SMatrix<T, NQ, NQ>),
-            "G" => quote!(::nalgebra::SMatrix<T, NQ, NA>),
-            _ => quote!(::nalgebra::SVector<T, NQ>),
+            "M" => "::nalgebra::SMatrix<T, NQ, NQ>",
+            "G" => "::nalgebra::SMatrix<T, NQ, NA>",
+            _ => "::nalgebra::SVector<T, NQ>",
         })
         .collect();
-    let ret = if outs.len() == 1 {
-        quote!(#(#outs)*)
+    if outs.len() == 1 {
+        out.push_str(outs[0]);
     } else {
-        quote!((#(#outs),*))
-    };
+        write!(out, "({})", outs.join(", ")).unwrap();
+    }
+    out.push_str(" {\n");
     let unused: Vec<Arg> = f
         .inputs
         .iter()
         .copied()
         .filter(|&a| !uses(f.program, a))
         .collect();
-    let body = body(d, f.program, &unused, trig);
-    let bound = match trig {
-        TrigMode::Libm => quote!(::nalgebra::RealField + Copy),
-        TrigMode::Inline => quote!(::nalgebra::RealField + Copy + InlineTrig),
+    body(out, d, f.program, &unused, trig);
+    out.push_str("}\n");
+}
+
+/// The statements of a program, then its outputs as the function's value.
+fn body(out: &mut String, d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) {
+    let syntax = Syntax {
+        define: "let t",
+        param: "p.",
+        coeff: "k.k[",
+        constant: &|x| format!("::nalgebra::convert::<f64, T>({x}f64)"),
+        sin: ("", ".sin()"),
+        cos: ("", ".cos()"),
+        unused: &|out, a| writeln!(out, "let _ = {a};").unwrap(),
+        sincos: &|out, x, s, c| writeln!(out, "let (t{s}, t{c}) = {x}.sin_cos_inline();").unwrap(),
     };
-    let mut out = quote! {
-        #[doc = #doc]
-        pub fn #name<T: #bound>(k: &Coeffs<T>, #(#args),*) -> #ret
-    };
-    out.extend([brace(body)]);
-    out
-}
-
-fn dim(a: Arg) -> TokenStream {
-    match a {
-        Arg::Q | Arg::Qd | Arg::Qdd => quote!(NQ),
-        Arg::R | Arg::Rd => quote!(NR),
-        _ => quote!(NA),
+    let names = statements(out, d, prog, &syntax, unused, trig);
+    let several = prog.outputs.len() > 1;
+    if several {
+        out.push('(');
     }
-}
-
-/// An operand as the token trees it is written with: `t3`, or `p.m1`, `k.k[3]`,
-/// `q[1]`, `::nalgebra::convert::<f64, T>(0.5f64)`. Built once per node and
-/// cloned on each use (a group clones by reference count; an identifier clone is
-/// one small allocation, the least a token can cost).
-#[derive(Clone, Default)]
-enum Operand {
-    #[default]
-    Unset,
-    Temp(Ident),
-    Trees(Vec<TokenTree>),
-}
-
-impl Operand {
-    fn push_to(&self, out: &mut Vec<TokenTree>) {
-        match self {
-            Operand::Unset => unreachable!("operands come first"),
-            Operand::Temp(t) => out.push(TokenTree::Ident(t.clone())),
-            Operand::Trees(trees) => out.extend(trees.iter().cloned()),
+    for (i, o) in prog.outputs.iter().enumerate() {
+        if i > 0 {
+            out.push_str(", ");
         }
+        out.push_str(match o.name {
+            "k" => "Coeffs { k: [",
+            "M" => "::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[",
+            "G" => "::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[",
+            _ => "::nalgebra::SVector::<T, NQ>::from_column_slice(&[",
+        });
+        for (j, v) in o.values.iter().enumerate() {
+            if j > 0 {
+                out.push_str(", ");
+            }
+            names[v.0 as usize].push_to(out);
+        }
+        out.push_str(if o.name == "k" { "] }" } else { "])" });
     }
-}
-
-fn ident(s: &str) -> TokenTree {
-    TokenTree::Ident(Ident::new(s, Span::call_site()))
-}
-
-fn punct(c: char) -> TokenTree {
-    TokenTree::Punct(Punct::new(c, Spacing::Alone))
-}
-
-/// `[i]`.
-fn index(i: u32) -> TokenTree {
-    TokenTree::Group(Group::new(
-        Delimiter::Bracket,
-        TokenTree::Literal(Literal::u32_unsuffixed(i)).into(),
-    ))
-}
-
-/// The identifier `t<n>`, formatted without `format!`.
-fn temp(n: usize) -> Ident {
-    let mut buf = [0u8; 21];
-    let mut i = buf.len();
-    let mut n = n;
-    loop {
-        i -= 1;
-        buf[i] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
-        }
+    if several {
+        out.push(')');
     }
-    i -= 1;
-    buf[i] = b't';
-    Ident::new(
-        std::str::from_utf8(&buf[i..]).expect("ASCII"),
-        Span::call_site(),
-    )
-}
-
-fn body(d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) -> TokenStream {
-    let live = prog.live();
-    let mut names: Vec<Operand> = vec![Operand::Unset; prog.nodes().len()];
-    let mut trees: Vec<TokenTree> = Vec::with_capacity(8 * prog.nodes().len());
-    for &a in unused {
-        trees.extend([
-            ident("let"),
-            ident("_"),
-            punct('='),
-            ident(arg_name(a)),
-            punct(';'),
-        ]);
-    }
-    let mut next = 0usize;
-    let pairs = if trig == TrigMode::Inline {
-        trig_pairs(prog)
-    } else {
-        Vec::new()
-    };
-    let (let_, eq, semi) = (ident("let"), punct('='), punct(';'));
-    for (i, node) in prog.nodes().iter().enumerate() {
-        if !live[i] {
-            continue;
-        }
-        if let (Node::Sin(a) | Node::Cos(a), Some(Some((s, c)))) = (*node, pairs.get(i)) {
-            // One inline call gives both; the second node of the pair is named already.
-            if matches!(names[i], Operand::Unset) {
-                let (ts, tc) = (temp(next), temp(next + 1));
-                next += 2;
-                let mut a_trees = Vec::new();
-                names[a.0 as usize].push_to(&mut a_trees);
-                let a = TokenStream::from_iter(a_trees);
-                trees.extend(quote!(let (#ts, #tc) = #a.sin_cos_inline();));
-                for (idx, t) in [(*s, ts), (*c, tc)] {
-                    if let Some(idx) = idx {
-                        names[idx] = Operand::Temp(t);
-                    }
-                }
-            }
-            continue;
-        }
-        let (a, op, b) = match *node {
-            Node::Input(Arg::Param, j) => {
-                names[i] = Operand::Trees(vec![
-                    ident("p"),
-                    punct('.'),
-                    ident(&d.model.parameters[j as usize].name),
-                ]);
-                continue;
-            }
-            Node::Input(Arg::Coeff, j) => {
-                names[i] = Operand::Trees(vec![ident("k"), punct('.'), ident("k"), index(j)]);
-                continue;
-            }
-            Node::Input(a, j) => {
-                names[i] = Operand::Trees(vec![ident(arg_name(a)), index(j)]);
-                continue;
-            }
-            Node::Const(num, den) => {
-                let x = Literal::f64_suffixed(num as f64 / den as f64);
-                names[i] = Operand::Trees(
-                    quote!(::nalgebra::convert::<f64, T>(#x))
-                        .into_iter()
-                        .collect(),
-                );
-                continue;
-            }
-            Node::Add(a, b) => (Some(a), '+', Some(b)),
-            Node::Sub(a, b) => (Some(a), '-', Some(b)),
-            Node::Mul(a, b) => (Some(a), '*', Some(b)),
-            Node::Neg(a) => (None, '-', Some(a)),
-            Node::Sin(a) => (Some(a), 's', None),
-            Node::Cos(a) => (Some(a), 'c', None),
-        };
-        let t = temp(next);
-        next += 1;
-        trees.extend([let_.clone(), TokenTree::Ident(t.clone()), eq.clone()]);
-        if let Some(a) = a {
-            names[a.0 as usize].push_to(&mut trees);
-        }
-        match op {
-            's' | 'c' => trees.extend([
-                punct('.'),
-                ident(if op == 's' { "sin" } else { "cos" }),
-                TokenTree::Group(Group::new(Delimiter::Parenthesis, TokenStream::new())),
-            ]),
-            _ => trees.push(punct(op)),
-        }
-        if let Some(b) = b {
-            names[b.0 as usize].push_to(&mut trees);
-        }
-        trees.push(semi.clone());
-        names[i] = Operand::Temp(t);
-    }
-    let results: Vec<TokenStream> = prog
-        .outputs
-        .iter()
-        .map(|o| {
-            // `a, b, c` of the output's values.
-            let mut vals: Vec<TokenTree> = Vec::with_capacity(4 * o.values.len());
-            for (j, v) in o.values.iter().enumerate() {
-                if j > 0 {
-                    vals.push(punct(','));
-                }
-                names[v.0 as usize].push_to(&mut vals);
-            }
-            let list = TokenStream::from_iter(vals);
-            match o.name {
-                "k" => quote!(Coeffs { k: [#list] }),
-                "M" => quote!(::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[#list])),
-                "G" => quote!(::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[#list])),
-                _ => quote!(::nalgebra::SVector::<T, NQ>::from_column_slice(&[#list])),
-            }
-        })
-        .collect();
-    if results.len() == 1 {
-        trees.extend(results.into_iter().flatten());
-    } else {
-        trees.push(TokenTree::Group(Group::new(
-            Delimiter::Parenthesis,
-            quote!(#(#results),*),
-        )));
-    }
-    trees.into_iter().collect()
+    out.push('\n');
 }
 
 /// The formatted file `generated/src/<model>.rs`: the provenance comment, then the
-/// module's items through `syn` (which doubles as a check that the tokens are
+/// module's items through `syn` (which doubles as a check that the source is
 /// valid Rust) and `prettyplease`.
 #[cfg(feature = "render")]
 pub fn render(
@@ -352,82 +209,64 @@ pub fn render(
     provenance: &crate::generate::Provenance,
     trig: TrigMode,
 ) -> String {
-    let file: syn::File = syn::parse2(tokens(d, p, trig)).expect("the emitter produces valid Rust");
+    let file = syn::parse_file(&source(d, p, trig)).expect("the emitter writes valid Rust");
     let [l1, l2] = provenance.lines();
     format!("// {l1}\n// {l2}\n\n{}", prettyplease::unparse(&file))
 }
 
 /// The inline sine/cosine of [`crate::trig`] as a trait implemented for `f64` and
 /// `f32` in the emitted module.
-fn inline_trig_items() -> TokenStream {
-    let imp = |k: &trig::Kernel,
-               ty: TokenStream,
-               bits: TokenStream,
-               int: TokenStream,
-               sign: u32,
-               lit: &dyn Fn(f64) -> Literal| {
-        let (shift, two_over_pi) = (lit(k.shift), lit(k.two_over_pi));
+fn inline_trig_items(out: &mut String) {
+    out.push_str(
+        "#[doc = \" `sin` and `cos` at once with no branch and no library call: `k = round(x·2/π)`\"]\n\
+         #[doc = \" by adding and subtracting 1.5·2^52 (2^23 for `f32`), `r = x − k·π/2` in three\"]\n\
+         #[doc = \" parts, minimax polynomials on |r| ≤ π/4, and the quadrant `k mod 4` applied\"]\n\
+         #[doc = \" with bit masks. Valid for |x| < 1.6e6 (`f64`), 1e4 (`f32`).\"]\n\
+         pub trait InlineTrig: Copy {\n\
+         #[doc = \" `(sin x, cos x)`.\"]\n\
+         fn sin_cos_inline(self) -> (Self, Self);\n\
+         }\n",
+    );
+    let f64_lit = |x: f64| format!("{x}f64");
+    let f32_lit = |x: f64| format!("{}f32", x as f32);
+    for (k, ty, bits, int, sign, lit) in [
+        (
+            &trig::F64,
+            "f64",
+            "u64",
+            "i64",
+            62,
+            &f64_lit as &dyn Fn(f64) -> String,
+        ),
+        (&trig::F32, "f32", "u32", "i32", 30, &f32_lit),
+    ] {
         let [p1, p2, p3] = k.pio2.map(lit);
-        let horner = |cs: &[f64]| {
-            let mut e = {
-                let c = lit(*cs.last().expect("coefficients"));
-                quote!(#c)
-            };
-            for &c in cs.iter().rev().skip(1) {
-                let c = lit(c);
-                e = quote!(#c + z * (#e));
-            }
-            e
-        };
-        let (sin, cos) = (horner(k.sin), horner(k.cos));
-        let (one, half) = (lit(1.0), lit(0.5));
-        quote! {
-            impl InlineTrig for #ty {
-                #[inline]
-                fn sin_cos_inline(self) -> (Self, Self) {
-                    let x = self;
-                    let k = (x * #two_over_pi + #shift) - #shift;
-                    let r = ((x - k * #p1) - k * #p2) - k * #p3;
-                    let z = r * r;
-                    let sr = r + r * z * (#sin);
-                    let cr = (#one - #half * z) + z * z * (#cos);
-                    let q = k as #int as #bits;
-                    let swap = (0 as #bits).wrapping_sub(q & 1);
-                    let (bs, bc) = (sr.to_bits(), cr.to_bits());
-                    let s = ((bs & !swap) | (bc & swap)) ^ ((q & 2) << #sign);
-                    let c = ((bc & !swap) | (bs & swap)) ^ ((q.wrapping_add(1) & 2) << #sign);
-                    (<#ty>::from_bits(s), <#ty>::from_bits(c))
-                }
-            }
-        }
-    };
-    let f64_impl = imp(
-        &trig::F64,
-        quote!(f64),
-        quote!(u64),
-        quote!(i64),
-        62,
-        &Literal::f64_suffixed,
-    );
-    let f32_impl = imp(
-        &trig::F32,
-        quote!(f32),
-        quote!(u32),
-        quote!(i32),
-        30,
-        &|x| Literal::f32_suffixed(x as f32),
-    );
-    quote! {
-        /// `sin` and `cos` at once with no branch and no library call: `k = round(x·2/π)`
-        /// by adding and subtracting 1.5·2^52 (2^23 for `f32`), `r = x − k·π/2` in three
-        /// parts, minimax polynomials on |r| ≤ π/4, and the quadrant `k mod 4` applied
-        /// with bit masks. Valid for |x| < 1.6e6 (`f64`), 1e4 (`f32`).
-        pub trait InlineTrig: Copy {
-            /// `(sin x, cos x)`.
-            fn sin_cos_inline(self) -> (Self, Self);
-        }
-
-        #f64_impl
-        #f32_impl
+        writeln!(
+            out,
+            "impl InlineTrig for {ty} {{\n\
+             #[inline]\n\
+             fn sin_cos_inline(self) -> (Self, Self) {{\n\
+             let x = self;\n\
+             let k = (x * {two_over_pi} + {shift}) - {shift};\n\
+             let r = ((x - k * {p1}) - k * {p2}) - k * {p3};\n\
+             let z = r * r;\n\
+             let sr = r + r * z * ({sin});\n\
+             let cr = ({one} - {half} * z) + z * z * ({cos});\n\
+             let q = k as {int} as {bits};\n\
+             let swap = (0 as {bits}).wrapping_sub(q & 1);\n\
+             let (bs, bc) = (sr.to_bits(), cr.to_bits());\n\
+             let s = ((bs & !swap) | (bc & swap)) ^ ((q & 2) << {sign}u32);\n\
+             let c = ((bc & !swap) | (bs & swap)) ^ ((q.wrapping_add(1) & 2) << {sign}u32);\n\
+             (<{ty}>::from_bits(s), <{ty}>::from_bits(c))\n\
+             }}\n\
+             }}",
+            two_over_pi = lit(k.two_over_pi),
+            shift = lit(k.shift),
+            sin = trig::horner(k.sin, "z", lit),
+            cos = trig::horner(k.cos, "z", lit),
+            one = lit(1.0),
+            half = lit(0.5),
+        )
+        .unwrap();
     }
 }

@@ -87,7 +87,13 @@ impl Generated {
         )
     }
 
-    /// The Rust module's items as tokens (what the proc-macro expands to).
+    /// The Rust module's items as unformatted source text.
+    pub fn rust_source(&self) -> String {
+        crate::emit_rust::source(&self.dynamics, &self.programs, self.trig)
+    }
+
+    /// The Rust module's items as tokens (what the proc-macro expands to): the
+    /// source, lexed.
     pub fn rust_tokens(&self) -> proc_macro2::TokenStream {
         crate::emit_rust::tokens(&self.dynamics, &self.programs, self.trig)
     }

@@ -203,12 +203,7 @@ type TrigTerm = (Rational, Func, Angle);
 
 /// The product of two trigonometric factors as a sum of at most two factors
 /// (`None` marks an absent one; no allocation, as this runs per term pair).
-fn trig_mul(
-    f: Func,
-    a: &Angle,
-    g: Func,
-    b: &Angle,
-) -> Result<[Option<TrigTerm>; 2], OpError> {
+fn trig_mul(f: Func, a: &Angle, g: Func, b: &Angle) -> Result<[Option<TrigTerm>; 2], OpError> {
     let parts = match (f, g) {
         (Func::One, _) => return Ok([trig(g, b.clone()), None]),
         (_, Func::One) => return Ok([trig(f, a.clone()), None]),

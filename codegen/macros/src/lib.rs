@@ -20,9 +20,39 @@ pub fn model(input: TokenStream) -> TokenStream {
         Ok(a) => a,
         Err(e) => return e.to_compile_error().into(),
     };
-    expand(&args.path, args.trig)
-        .unwrap_or_else(|e| e.to_compile_error())
-        .into()
+    let e = match expand(&args.path, args.trig) {
+        Ok(e) => e,
+        Err(e) => return e.to_compile_error().into(),
+    };
+    // The items in one call into the compiler's lexer: `proc_macro2`'s
+    // `from_str` would first lex them all again with its own lexer as a check,
+    // and building them token by token crosses the proc-macro bridge per token.
+    // The emitter's source is valid Rust (`generated/` is the same text through `syn`).
+    let items: proc_macro2::TokenStream = e
+        .items
+        .parse::<TokenStream>()
+        .expect("the emitter writes valid Rust tokens")
+        .into();
+    let (name, tracked) = (format_ident!("{}", e.name), e.tracked);
+    quote! {
+        pub mod #name {
+            #items
+            // Makes Cargo rebuild the calling crate when the model file changes.
+            const _: &[u8] = include_bytes!(#tracked);
+        }
+    }
+    .into()
+}
+
+/// What `model!` expands to, before it becomes tokens.
+#[derive(Debug)]
+struct Expansion {
+    /// The module's name (the model's name, an identifier).
+    name: String,
+    /// The module's items as Rust source.
+    items: String,
+    /// The model file, for `include_bytes!`.
+    tracked: String,
 }
 
 /// `"path"` or `"path", trig = "inline"`.
@@ -59,10 +89,7 @@ impl syn::parse::Parse for Args {
     }
 }
 
-fn expand(
-    lit: &LitStr,
-    trig: Option<lagrangen::trig::TrigMode>,
-) -> Result<proc_macro2::TokenStream, syn::Error> {
+fn expand(lit: &LitStr, trig: Option<lagrangen::trig::TrigMode>) -> Result<Expansion, syn::Error> {
     let rel = lit.value();
     let dir = std::env::var_os("CARGO_MANIFEST_DIR")
         .map(PathBuf::from)
@@ -95,15 +122,10 @@ fn expand(
     if let Some(t) = trig {
         generated.trig = t;
     }
-    let name = format_ident!("{}", generated.dynamics.model.name);
-    let body = generated.rust_tokens();
-    let tracked = path.to_string_lossy().into_owned();
-    Ok(quote! {
-        pub mod #name {
-            #body
-            // Makes Cargo rebuild the calling crate when the model file changes.
-            const _: &[u8] = include_bytes!(#tracked);
-        }
+    Ok(Expansion {
+        name: generated.dynamics.model.name.clone(),
+        items: generated.rust_source(),
+        tracked: path.to_string_lossy().into_owned(),
     })
 }
 
@@ -111,7 +133,7 @@ fn expand(
 mod tests {
     use super::*;
 
-    fn expand_file(name: &str, text: &str) -> Result<proc_macro2::TokenStream, syn::Error> {
+    fn expand_file(name: &str, text: &str) -> Result<Expansion, syn::Error> {
         let path =
             std::env::temp_dir().join(format!("lagrangen-macros-{}-{name}", std::process::id()));
         std::fs::write(&path, text).unwrap();
@@ -147,13 +169,15 @@ mod tests {
 
     #[test]
     fn a_good_model_expands_to_a_module_that_tracks_the_file() {
-        let tokens = expand_file("good.toml", &biped()).unwrap().to_string();
-        assert!(tokens.starts_with("pub mod wheeled_biped"), "{tokens}");
+        let e = expand_file("good.toml", &biped()).unwrap();
+        assert_eq!(e.name, "wheeled_biped");
         assert!(
-            tokens.contains("include_bytes"),
+            e.tracked.ends_with("good.toml"),
             "the expansion makes Cargo track the model file"
         );
-        assert!(tokens.contains("pub fn inverse_dynamics"));
+        // Valid Rust, which the proc-macro hands to the compiler unchecked.
+        let items = e.items.parse::<proc_macro2::TokenStream>().unwrap();
+        assert!(items.to_string().contains("pub fn inverse_dynamics"));
     }
 
     #[test]
