@@ -1,6 +1,7 @@
 //! `cargo xtask regenerate [--check]`: renders every model in `model/` into
 //! `generated/`, or with `--check` fails when the committed files are stale.
 
+mod bench_macro;
 mod bench_peers;
 
 use lagrangen::project::{self, Output};
@@ -13,7 +14,8 @@ const USAGE: &str = "usage: cargo xtask <task>
   regenerate          render every model in model/ into generated/
   regenerate --check  write nothing; fail if generated/ is not what the models give
   chain N             print the model file of a planar N-link chain (N = 1 … 30)
-  bench-peers         time the wheeled biped against sympy and CasADi (needs PyPI; see xtask/src/bench_peers.rs)";
+  bench-peers         time the wheeled biped against sympy and CasADi (needs PyPI; see xtask/src/bench_peers.rs)
+  bench-macro         time one model! expansion of the biped inside rustc (needs nightly; see xtask/src/bench_macro.rs)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -26,6 +28,7 @@ fn main() -> ExitCode {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
         ["bench-peers"] => bench_peers::run(),
+        ["bench-macro"] => bench_macro::run(),
         ["chain", n] => match n.parse().ok().and_then(lagrangen::catalog::planar_chain) {
             Some(text) => {
                 print!("{text}");
