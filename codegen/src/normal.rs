@@ -288,25 +288,28 @@ impl Poly {
     /// Sorts terms by key, merges like terms and drops zeros: the normal form.
     fn normalize(mut terms: Vec<(Key, Rational)>) -> Result<Poly, OpError> {
         terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        let mut out: Vec<(Key, Rational)> = Vec::with_capacity(terms.len());
-        for (k, c) in terms {
-            match out.last_mut() {
-                Some((last, sum)) if *last == k => *sum = sum.checked_add(c)?,
-                _ => {
-                    if out.last().is_some_and(|(_, sum)| sum.is_zero()) {
-                        out.pop();
-                    }
-                    out.push((k, c));
-                }
+        // Merged in place: `terms[..kept]` is the result so far.
+        let mut kept = 0;
+        for i in 0..terms.len() {
+            if kept > 0 && terms[kept - 1].0 == terms[i].0 {
+                let c = terms[i].1;
+                terms[kept - 1].1 = terms[kept - 1].1.checked_add(c)?;
+                continue;
             }
+            if kept > 0 && terms[kept - 1].1.is_zero() {
+                kept -= 1;
+            }
+            terms.swap(kept, i);
+            kept += 1;
         }
-        if out.last().is_some_and(|(_, sum)| sum.is_zero()) {
-            out.pop();
+        if kept > 0 && terms[kept - 1].1.is_zero() {
+            kept -= 1;
         }
-        if out.len() > MAX_TERMS {
+        terms.truncate(kept);
+        if terms.len() > MAX_TERMS {
             return Err(OpError::TooLarge);
         }
-        Ok(Poly { terms: out })
+        Ok(Poly { terms })
     }
 
     /// The terms in key order.
