@@ -104,7 +104,7 @@ pub(crate) struct Parts {
 /// linear change of coordinates (a chain's absolute angles), the derivation runs
 /// in those coordinates, where the kinetic energy has one term per pair of
 /// bodies instead of one per pair of joint-velocity products, and is mapped back
-/// exactly (see [`crate::basis`]); else, and on any failure there, it runs in
+/// exactly (see the `basis` module); else, and on any failure there, it runs in
 /// the model's coordinates, which gives the diagnostics their names.
 pub fn derive(model: Model) -> Result<Dynamics, Error> {
     if let Some(b) = crate::basis::derive(&model) {

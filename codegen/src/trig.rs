@@ -37,9 +37,9 @@ pub struct Kernel {
     pub two_over_pi: f64,
     /// π/2 = p1 + p2 + p3, with p1 and p2 short enough that `k·p` is exact.
     pub pio2: [f64; 3],
-    /// sin r ≈ r + r·z·(s[0] + z·(s[1] + …)), z = r².
+    /// `sin r ≈ r + r·z·(s[0] + z·(s[1] + …))`, `z = r²`.
     pub sin: &'static [f64],
-    /// cos r ≈ 1 − z/2 + z²·(c[0] + z·(c[1] + …)).
+    /// `cos r ≈ 1 − z/2 + z²·(c[0] + z·(c[1] + …))`.
     pub cos: &'static [f64],
 }
 
