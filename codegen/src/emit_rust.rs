@@ -50,10 +50,11 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
          pub struct Params<T> {\n",
     );
     for par in &m.parameters {
+        // The unit's brackets escaped: rustdoc would read `[kg]` as a link.
         doc(
             &mut out,
             "#[doc = ",
-            &format!(" {} [{}]", par.description, par.unit),
+            &format!(" {} \\[{}\\]", par.description, par.unit),
         );
         writeln!(out, "pub {}: T,", par.name).unwrap();
     }

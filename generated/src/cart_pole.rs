@@ -35,13 +35,13 @@ pub const NK: usize = 4;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
-    /// mass of the cart [kg]
+    /// mass of the cart \[kg\]
     pub mc: T,
-    /// mass of the pole [kg]
+    /// mass of the pole \[kg\]
     pub mp: T,
-    /// inertia of the pole about its centre of mass [kg m^2]
+    /// inertia of the pole about its centre of mass \[kg m^2\]
     pub Ip: T,
-    /// distance from the pivot to the pole's centre of mass [m]
+    /// distance from the pivot to the pole's centre of mass \[m\]
     pub lc: T,
 }
 /// The model file's parameter values.

@@ -34,27 +34,27 @@ pub const NK: usize = 17;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
-    /// mass of link 1 [kg]
+    /// mass of link 1 \[kg\]
     pub m1: T,
-    /// inertia of link 1 about its centre of mass [kg m^2]
+    /// inertia of link 1 about its centre of mass \[kg m^2\]
     pub I1: T,
-    /// length of link 1 [m]
+    /// length of link 1 \[m\]
     pub l1: T,
-    /// distance from joint 1 to the centre of mass of link 1 [m]
+    /// distance from joint 1 to the centre of mass of link 1 \[m\]
     pub d1: T,
-    /// mass of link 2 [kg]
+    /// mass of link 2 \[kg\]
     pub m2: T,
-    /// inertia of link 2 about its centre of mass [kg m^2]
+    /// inertia of link 2 about its centre of mass \[kg m^2\]
     pub I2: T,
-    /// length of link 2 [m]
+    /// length of link 2 \[m\]
     pub l2: T,
-    /// distance from joint 2 to the centre of mass of link 2 [m]
+    /// distance from joint 2 to the centre of mass of link 2 \[m\]
     pub d2: T,
-    /// mass of link 3 [kg]
+    /// mass of link 3 \[kg\]
     pub m3: T,
-    /// inertia of link 3 about its centre of mass [kg m^2]
+    /// inertia of link 3 about its centre of mass \[kg m^2\]
     pub I3: T,
-    /// distance from joint 3 to the centre of mass of link 3 [m]
+    /// distance from joint 3 to the centre of mass of link 3 \[m\]
     pub d3: T,
 }
 /// The model file's parameter values.

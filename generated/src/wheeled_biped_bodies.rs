@@ -39,27 +39,27 @@ pub const NK: usize = 17;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
-    /// mass of link 1 (shank) [kg]
+    /// mass of link 1 (shank) \[kg\]
     pub m1: T,
-    /// mass of link 2 (thigh) [kg]
+    /// mass of link 2 (thigh) \[kg\]
     pub m2: T,
-    /// mass of link 3 (body) [kg]
+    /// mass of link 3 (body) \[kg\]
     pub m3: T,
-    /// inertia of link 1 about its centre of mass [kg m^2]
+    /// inertia of link 1 about its centre of mass \[kg m^2\]
     pub I1: T,
-    /// inertia of link 2 about its centre of mass [kg m^2]
+    /// inertia of link 2 about its centre of mass \[kg m^2\]
     pub I2: T,
-    /// inertia of link 3 about its centre of mass [kg m^2]
+    /// inertia of link 3 about its centre of mass \[kg m^2\]
     pub I3: T,
-    /// length of link 1, axle to knee [m]
+    /// length of link 1, axle to knee \[m\]
     pub l1: T,
-    /// length of link 2, knee to hip [m]
+    /// length of link 2, knee to hip \[m\]
     pub l2: T,
-    /// distance from the hip to the centre of mass of link 3 [m]
+    /// distance from the hip to the centre of mass of link 3 \[m\]
     pub l3: T,
-    /// distance from the axle to the centre of mass of link 1 [m]
+    /// distance from the axle to the centre of mass of link 1 \[m\]
     pub x1c: T,
-    /// distance from the knee to the centre of mass of link 2 [m]
+    /// distance from the knee to the centre of mass of link 2 \[m\]
     pub x2c: T,
 }
 /// The model file's parameter values.
