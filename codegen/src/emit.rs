@@ -219,17 +219,18 @@ impl Name {
 }
 
 /// Writes one statement per live operation of a program (`t<n> = a op b`,
-/// numbered in order) and returns every node's name, for the outputs. Written
-/// with `push_str`, not `format!`: this is the emitters' inner loop.
+/// numbered in order) and returns every node's name, for the outputs. Each of
+/// the function's `inputs` that the program does not read is marked unused
+/// first. Written with `push_str`, not `format!`: this is the emitters' inner loop.
 pub fn statements(
     out: &mut String,
     d: &Dynamics,
     prog: &Program,
     syntax: &Syntax,
-    unused: &[Arg],
+    inputs: &[Arg],
     trig: crate::trig::TrigMode,
 ) -> Vec<Name> {
-    for &a in unused {
+    for &a in inputs.iter().filter(|&&a| !uses(prog, a)) {
         (syntax.unused)(out, arg_name(a));
     }
     let live = prog.live();

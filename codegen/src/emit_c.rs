@@ -2,7 +2,7 @@
 //! DESIGN.md, in `double` and (with `_f32` names) in `float`.
 
 use crate::emit::{
-    Function, Syntax, arg_len, arg_name, description, functions, push_number, statements, uses,
+    Function, Syntax, arg_len, arg_name, description, functions, push_number, statements,
 };
 use crate::generate::Provenance;
 use crate::lagrange::Dynamics;
@@ -176,13 +176,7 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig:
         params.join(", ")
     )
     .unwrap();
-    let unused: Vec<Arg> = f
-        .inputs
-        .iter()
-        .copied()
-        .filter(|&a| !uses(f.program, a))
-        .collect();
-    body(out, d, f.program, prec, &unused, trig);
+    body(out, d, f.program, prec, f.inputs, trig);
     writeln!(out, "}}").unwrap();
 }
 
@@ -208,7 +202,7 @@ fn body(
     d: &Dynamics,
     prog: &Program,
     prec: Precision,
-    unused: &[Arg],
+    inputs: &[Arg],
     trig: TrigMode,
 ) {
     let f64 = prec == Precision::F64;
@@ -235,7 +229,7 @@ fn body(
             .unwrap()
         },
     };
-    let names = statements(out, d, prog, &syntax, unused, trig);
+    let names = statements(out, d, prog, &syntax, inputs, trig);
     for o in &prog.outputs {
         let target = if o.name == "k" { "k->k" } else { o.name };
         for (j, v) in o.values.iter().enumerate() {

@@ -7,7 +7,7 @@
 //! proc-macro creates is a call across the proc-macro bridge, and building the
 //! biped's ~4,000 tokens cost more than deriving it (see BENCHMARKS.md).
 
-use crate::emit::{Function, Syntax, arg_name, description, functions, statements, uses};
+use crate::emit::{Function, Syntax, arg_name, description, functions, statements};
 use crate::lagrange::Dynamics;
 use crate::program::{Arg, Program, Programs};
 use crate::trig::{self, TrigMode};
@@ -149,18 +149,12 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
         write!(out, "({})", outs.join(", ")).unwrap();
     }
     out.push_str(" {\n");
-    let unused: Vec<Arg> = f
-        .inputs
-        .iter()
-        .copied()
-        .filter(|&a| !uses(f.program, a))
-        .collect();
-    body(out, d, f.program, &unused, trig);
+    body(out, d, f.program, f.inputs, trig);
     out.push_str("}\n");
 }
 
 /// The statements of a program, then its outputs as the function's value.
-fn body(out: &mut String, d: &Dynamics, prog: &Program, unused: &[Arg], trig: TrigMode) {
+fn body(out: &mut String, d: &Dynamics, prog: &Program, inputs: &[Arg], trig: TrigMode) {
     let syntax = Syntax {
         define: "let t",
         param: "p.",
@@ -171,7 +165,7 @@ fn body(out: &mut String, d: &Dynamics, prog: &Program, unused: &[Arg], trig: Tr
         unused: &|out, a| writeln!(out, "let _ = {a};").unwrap(),
         sincos: &|out, x, s, c| writeln!(out, "let (t{s}, t{c}) = {x}.sin_cos_inline();").unwrap(),
     };
-    let names = statements(out, d, prog, &syntax, unused, trig);
+    let names = statements(out, d, prog, &syntax, inputs, trig);
     let several = prog.outputs.len() > 1;
     if several {
         out.push('(');

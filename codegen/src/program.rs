@@ -1456,36 +1456,14 @@ impl Trig {
                     self.get(b, prog, Func::Cos, &by),
                     self.get(b, prog, Func::Sin, &by),
                 );
-                let (cp, sr) = (
-                    prog.add_node(Node::Mul(c, p)),
-                    prog.add_node(Node::Mul(s, r)),
-                );
-                let (cr, sp) = (
-                    prog.add_node(Node::Mul(c, r)),
-                    prog.add_node(Node::Mul(s, p)),
-                );
-                (
-                    prog.add_node(Node::Add(cp, sr)),
-                    prog.add_node(Node::Sub(cr, sp)),
-                )
+                rotate(prog, c, s, p, r)
             }
             None => {
                 let (c, s) = (
                     self.get(b, prog, Func::Cos, angle),
                     self.get(b, prog, Func::Sin, angle),
                 );
-                let (cx, sy) = (
-                    prog.add_node(Node::Mul(c, x)),
-                    prog.add_node(Node::Mul(s, y)),
-                );
-                let (cy, sx) = (
-                    prog.add_node(Node::Mul(c, y)),
-                    prog.add_node(Node::Mul(s, x)),
-                );
-                (
-                    prog.add_node(Node::Add(cx, sy)),
-                    prog.add_node(Node::Sub(cy, sx)),
-                )
+                rotate(prog, c, s, x, y)
             }
         };
         self.projections.insert((angle.clone(), x, y), pr);
@@ -1514,6 +1492,22 @@ impl Trig {
         }
         self.available.push((angle.clone(), Source::Call));
     }
+}
+
+/// `(c·x + s·y, c·y − s·x)`: `(x, y)` rotated by the angle whose cosine and sine are `c`, `s`.
+fn rotate(prog: &mut Program, c: Id, s: Id, x: Id, y: Id) -> (Id, Id) {
+    let (cx, sy) = (
+        prog.add_node(Node::Mul(c, x)),
+        prog.add_node(Node::Mul(s, y)),
+    );
+    let (cy, sx) = (
+        prog.add_node(Node::Mul(c, y)),
+        prog.add_node(Node::Mul(s, x)),
+    );
+    (
+        prog.add_node(Node::Add(cx, sy)),
+        prog.add_node(Node::Sub(cy, sx)),
+    )
 }
 
 /// `a + sign·b`, or `None` if a coefficient overflows (then no formula is used).
