@@ -218,3 +218,50 @@ fn mass_matrix_is_the_velocity_hessian_of_the_kinetic_energy() {
         }
     }
 }
+
+/// A point mass in a field, described in the rotated velocity basis
+/// `w = (ẋ + ẏ, ẋ − ẏ)`. By hand: `T = ½m(ẋ² + ẏ²)` and `V = m(a1 x + a2 y)`, so
+/// `M = m·I`, `C = 0` and `G = m·I`. `H` is zero, and each `C` entry is a
+/// combination of zeros that cancels: the programs must still build.
+#[test]
+fn a_basis_whose_combinations_cancel_gives_zero_coriolis() {
+    let text = r#"
+name = "point"
+title = "Point mass"
+
+[coordinates]
+generalized = ["x", "y"]
+
+[parameters]
+m = { value = 2.0, unit = "kg", description = "mass" }
+
+[field]
+components = ["a1", "a2"]
+
+[dynamics]
+inputs = ["a1", "a2"]
+velocity_basis = ["x_dot + y_dot", "x_dot - y_dot"]
+
+[[body]]
+name = "point"
+mass = "m"
+inertia = "0"
+angle = "0"
+position = ["x", "y"]
+"#;
+    let g = lagrangen::generate("point.toml", text.as_bytes()).unwrap_or_else(|e| panic!("{e}"));
+    let p = &g.programs;
+    let m: f64 = 2.0;
+    let input = |a: Arg, i: usize| match a {
+        Arg::Coeff => p.coefficients[i].terms().fold(0.0, |acc, (k, c)| {
+            // Each coefficient is a rational times a power of `m`.
+            let degree: u32 = k.mono.0.iter().map(|&(_, e)| e).sum();
+            acc + c.to_f64() * m.powi(degree as i32)
+        }),
+        _ => 0.7 + i as f64,
+    };
+    let out = p.dynamics.eval(input);
+    assert_eq!(out[0], [m, 0.0, 0.0, m], "M");
+    assert_eq!(out[1], [0.0, 0.0], "C");
+    assert_eq!(out[2], [m, 0.0, 0.0, m], "G");
+}

@@ -368,6 +368,13 @@ impl Program {
             *e = e.checked_add(c).expect("small combination coefficients");
         }
         want.retain(|_, c| !c.is_zero());
+        if want.is_empty() {
+            // Everything cancelled (`C = B_qᵀ·0` when a column of `B_q` sums to zero).
+            return Signed {
+                id: self.constant(Rational::ZERO),
+                negative: false,
+            };
+        }
         let best = self
             .combos
             .iter()
