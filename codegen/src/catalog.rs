@@ -37,8 +37,9 @@ pub fn planar_chain(n: usize) -> Option<String> {
     )
     .unwrap();
     for k in 1..=n {
-        // Plausible, distinct values: links get shorter and lighter towards the tip.
-        let (m, l) = (2.0 - 0.1 * k as f64, 0.5 - 0.02 * k as f64);
+        // Plausible, distinct values: links get shorter and lighter towards the tip,
+        // and stay positive up to the longest chain (0.5 kg, 0.2 m at link 30).
+        let (m, l) = (2.0 - 0.05 * k as f64, 0.5 - 0.01 * k as f64);
         let (m, l) = ((m * 100.0).round() / 100.0, (l * 100.0).round() / 100.0);
         let i = ((m * l * l / 12.0) * 1e5).round() / 1e5;
         writeln!(
@@ -78,7 +79,7 @@ mod tests {
 
     #[test]
     fn chains_load() {
-        for n in [1, 2, 5] {
+        for n in 1..=MAX_CHAIN_LINKS {
             let text = planar_chain(n).unwrap();
             let m = crate::load("chain.toml", text.as_bytes()).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(
