@@ -333,9 +333,9 @@ fn file_over_one_mib() {
 fn deep_parentheses_in_an_expression() {
     let deep = format!(r#"mass = "{}m1{}""#, "(".repeat(1000), ")".repeat(1000));
     let text = edit(model_text(), &[(r#"mass = "m1""#, &deep)]);
-    // The limit is 64 levels: the caret is under the 65th `(`.
+    // The limit is 256 levels: the caret is under the 257th `(`.
     let snippet: &'static str =
-        format!(r#"mass = "{}«(»{}m1"#, "(".repeat(64), "(".repeat(935)).leak();
+        format!(r#"mass = "{}«(»{}m1"#, "(".repeat(256), "(".repeat(743)).leak();
     check_bytes(
         "deep_parentheses_in_an_expression",
         text.as_bytes(),
@@ -349,7 +349,7 @@ fn deep_unary_minus_in_an_expression() {
     let deep = format!(r#"mass = "{}m1""#, "-".repeat(1000));
     let text = edit(model_text(), &[(r#"mass = "m1""#, &deep)]);
     let snippet: &'static str =
-        format!(r#"mass = "{}«-»{}m1"#, "-".repeat(64), "-".repeat(935)).leak();
+        format!(r#"mass = "{}«-»{}m1"#, "-".repeat(256), "-".repeat(743)).leak();
     check_bytes(
         "deep_unary_minus_in_an_expression",
         text.as_bytes(),

@@ -15,8 +15,11 @@
 use crate::rational::Rational;
 use std::ops::Range;
 
-/// Nesting deeper than this is rejected, so hostile input cannot overflow the stack.
-pub const MAX_DEPTH: usize = 64;
+/// Expression trees deeper than this are rejected, so hostile input cannot
+/// overflow the stack of anything that walks them. Each level of parentheses,
+/// unary minus or power counts, and so does each further term of a sum or
+/// product: `a + b + c` is a left-leaning tree two levels deep.
+pub const MAX_DEPTH: usize = 256;
 /// Expression strings longer than this are rejected.
 pub const MAX_LEN: usize = 4096;
 
@@ -166,6 +169,7 @@ impl Parser<'_> {
 
     fn expr(&mut self) -> Result<Expr, SyntaxError> {
         self.enter()?;
+        let depth = self.depth;
         let mut lhs = self.term()?;
         loop {
             let op = if self.eat('+') {
@@ -175,6 +179,7 @@ impl Parser<'_> {
             } else {
                 break;
             };
+            self.enter()?;
             let rhs = self.term()?;
             let span = lhs.span.start..rhs.span.end;
             lhs = Expr {
@@ -182,11 +187,12 @@ impl Parser<'_> {
                 span,
             };
         }
-        self.depth -= 1;
+        self.depth = depth - 1;
         Ok(lhs)
     }
 
     fn term(&mut self) -> Result<Expr, SyntaxError> {
+        let depth = self.depth;
         let mut lhs = self.unary()?;
         loop {
             let op = if self.eat('*') {
@@ -196,6 +202,7 @@ impl Parser<'_> {
             } else {
                 break;
             };
+            self.enter()?;
             let rhs = self.unary()?;
             let span = lhs.span.start..rhs.span.end;
             lhs = Expr {
@@ -203,6 +210,7 @@ impl Parser<'_> {
                 span,
             };
         }
+        self.depth = depth;
         Ok(lhs)
     }
 
@@ -439,17 +447,27 @@ mod tests {
         let deep = format!("{}x{}", "(".repeat(1000), ")".repeat(1000));
         assert_eq!(
             parse_expr(&deep).unwrap_err().message,
-            "expression nests deeper than 64 levels"
+            "expression nests deeper than 256 levels"
         );
         let minus = format!("{}x", "-".repeat(1000));
         assert_eq!(
             parse_expr(&minus).unwrap_err().message,
-            "expression nests deeper than 64 levels"
+            "expression nests deeper than 256 levels"
         );
+        // A long flat sum or product is as deep a tree as the nesting.
+        for op in ["+", "*"] {
+            let chain = format!("x{}", format!("{op}x").repeat(1000));
+            assert_eq!(
+                parse_expr(&chain).unwrap_err().message,
+                "expression nests deeper than 256 levels"
+            );
+            let fine = format!("x{}", format!("{op}x").repeat(200));
+            assert!(parse_expr(&fine).is_ok());
+        }
         let power = format!("x{}", "^x".repeat(1000));
         assert_eq!(
             parse_expr(&power).unwrap_err().message,
-            "expression nests deeper than 64 levels"
+            "expression nests deeper than 256 levels"
         );
         let digits = "9".repeat(2000);
         assert!(

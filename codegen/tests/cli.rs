@@ -146,7 +146,15 @@ fn absurdly_deep_nesting() {
         "deep_expression",
         Some(biped_with("com = \"x1c\"", &deep)),
         1,
-        "deeper than 64 levels",
+        "deeper than 256 levels",
+    );
+    // A flat sum is a tree as deep as it is long.
+    let sum = format!("mass = \"m1{}\"", " + 1".repeat(1000));
+    check_hostile(
+        "long_sum",
+        Some(biped_with("mass = \"m1\"", &sum)),
+        1,
+        "deeper than 256 levels",
     );
     let toml = format!("name = {}1{}\n", "[".repeat(100_000), "]".repeat(100_000));
     check_hostile("deep_toml", Some(toml.into_bytes()), 1, "error");
