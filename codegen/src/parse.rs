@@ -347,7 +347,8 @@ impl Parser<'_> {
             return Err(overflow());
         }
         let mantissa: i128 = mantissa.parse().map_err(|_| overflow())?;
-        let scale = exponent - frac_digits as i64;
+        // Saturating: a huge exponent is an overflow below, not a wrapped sum.
+        let scale = exponent.saturating_sub(frac_digits as i64);
         if scale.unsigned_abs() > 38 {
             return Err(overflow());
         }
@@ -463,6 +464,13 @@ mod tests {
             );
             let fine = format!("x{}", format!("{op}x").repeat(200));
             assert!(parse_expr(&fine).is_ok());
+        }
+        for huge in ["0.12e-99999999999999999999", "12e99999999999999999999"] {
+            assert_eq!(
+                parse_expr(huge).unwrap_err().kind,
+                SyntaxErrorKind::Overflow,
+                "{huge}"
+            );
         }
         let power = format!("x{}", "^x".repeat(1000));
         assert_eq!(

@@ -4,7 +4,6 @@
 //! operation whose result does not fit is an [`Overflow`] error rather than a
 //! wrap or a float.
 
-use std::cmp::Ordering;
 use std::fmt;
 
 /// A rational number `num / den` in lowest terms with `den > 0`.
@@ -175,26 +174,6 @@ impl Rational {
     }
 }
 
-impl Ord for Rational {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // Compare a/b with c/d as a*d with c*b; fall back to f64 only if that overflows,
-        // which cannot change the order of two distinct reduced fractions of this size.
-        match (
-            self.num.checked_mul(other.den),
-            other.num.checked_mul(self.den),
-        ) {
-            (Some(l), Some(r)) => l.cmp(&r),
-            _ => self.to_f64().total_cmp(&other.to_f64()),
-        }
-    }
-}
-
-impl PartialOrd for Rational {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
 impl fmt::Display for Rational {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.den == 1 {
@@ -239,11 +218,5 @@ mod tests {
             Rational::ONE.checked_sub(Rational::ONE).unwrap().recip(),
             Err(Overflow)
         );
-    }
-
-    #[test]
-    fn orders_by_value() {
-        assert!(r(1, 3) < r(1, 2));
-        assert!(r(-1, 2) < r(-1, 3));
     }
 }
