@@ -178,7 +178,7 @@ fn generate(
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e}; no output file was changed");
+            eprintln!("error: {e}");
             ExitCode::from(IO_ERROR)
         }
     }

@@ -8,8 +8,21 @@ use std::path::{Path, PathBuf};
 /// Writes every `(path, contents)` or none: on an error before the renames, the
 /// temporary files are removed and every existing file is left as it was.
 /// Files whose contents are already exactly right are not touched. Returns the
-/// paths that were written.
+/// paths that were written. The error says which files, if any, were changed.
 pub fn write_all(files: &[(PathBuf, String)]) -> io::Result<Vec<PathBuf>> {
+    let unchanged = |e: io::Error, what: String| {
+        io::Error::new(e.kind(), format!("{what}: {e}; no output file was changed"))
+    };
+    // Two outputs to one file would be staged into one temporary and the last would win.
+    for (i, (path, _)) in files.iter().enumerate() {
+        let same = |p: &Path| std::path::absolute(p).ok() == std::path::absolute(path).ok();
+        if files[..i].iter().any(|(p, _)| same(p)) {
+            return Err(unchanged(
+                io::Error::new(io::ErrorKind::InvalidInput, "it is given for two outputs"),
+                format!("cannot write `{}`", path.display()),
+            ));
+        }
+    }
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
     let cleanup = |staged: &[(PathBuf, PathBuf)]| {
         for (tmp, _) in staged {
@@ -24,10 +37,7 @@ pub fn write_all(files: &[(PathBuf, String)]) -> io::Result<Vec<PathBuf>> {
             Ok(tmp) => staged.push((tmp, path.clone())),
             Err(e) => {
                 cleanup(&staged);
-                return Err(io::Error::new(
-                    e.kind(),
-                    format!("cannot write `{}`: {e}", path.display()),
-                ));
+                return Err(unchanged(e, format!("cannot write `{}`", path.display())));
             }
         }
     }
@@ -35,9 +45,17 @@ pub fn write_all(files: &[(PathBuf, String)]) -> io::Result<Vec<PathBuf>> {
     for (i, (tmp, path)) in staged.iter().enumerate() {
         if let Err(e) = std::fs::rename(tmp, path) {
             cleanup(&staged[i..]);
+            let what = format!("cannot replace `{}`", path.display());
+            if written.is_empty() {
+                return Err(unchanged(e, what));
+            }
+            let done: Vec<String> = written
+                .iter()
+                .map(|p: &PathBuf| format!("`{}`", p.display()))
+                .collect();
             return Err(io::Error::new(
                 e.kind(),
-                format!("cannot replace `{}`: {e}", path.display()),
+                format!("{what}: {e}; already replaced: {}", done.join(", ")),
             ));
         }
         written.push(path.clone());
@@ -98,6 +116,11 @@ mod tests {
                 .is_empty(),
             "unchanged files are not rewritten"
         );
+        // One file named twice, also through a different spelling of the path.
+        let twice = dir.join(".").join("a.txt");
+        let err = write_all(&[(a.clone(), "x".into()), (twice, "y".into())]).unwrap_err();
+        assert!(err.to_string().contains("two outputs"), "{err}");
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "new a");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

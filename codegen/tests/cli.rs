@@ -232,6 +232,25 @@ fn an_unwritable_output_changes_no_other_output() {
 }
 
 #[test]
+fn one_file_for_two_outputs_is_refused() {
+    let s = Scratch::new("same_file");
+    let out = Command::new(BIN)
+        .arg("generate")
+        .arg(biped())
+        .args(["--c", "out.h", "--markdown", "./out.h"])
+        .current_dir(&s.dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("two outputs") && stderr.contains("no output file was changed"),
+        "{stderr}"
+    );
+    s.assert_untouched();
+}
+
+#[test]
 fn generate_writes_every_output() {
     let s = Scratch::new("success");
     let (code, stderr) = s.generate(&biped());

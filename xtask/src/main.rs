@@ -106,7 +106,7 @@ fn regenerate(check: bool) -> ExitCode {
                 }
             }
             Err(e) => {
-                eprintln!("error: {e}; generated/ was left as it was");
+                eprintln!("error: {e}");
                 return ExitCode::from(2);
             }
         }
