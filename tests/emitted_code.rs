@@ -194,3 +194,36 @@ fn output_is_deterministic() {
     assert_eq!(a.rust_module(), b.rust_module());
     assert_eq!(a.markdown(), b.markdown());
 }
+
+/// Every temporary an emitted Rust function defines is read, for every model and
+/// both trigonometry modes (an unread one is a warning in the user's crate).
+#[test]
+fn every_rust_temporary_is_read() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("model");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut g = generate(&text);
+        for trig in [
+            lagrangen::trig::TrigMode::Libm,
+            lagrangen::trig::TrigMode::Inline,
+        ] {
+            g.trig = trig;
+            for (name, body) in rust_functions(g.rust_tokens()) {
+                let mut words = Vec::new();
+                walk(body, &mut words);
+                let is_temp = |w: &str| {
+                    w.len() > 1 && w.starts_with('t') && w[1..].bytes().all(|b| b.is_ascii_digit())
+                };
+                for w in words.iter().filter(|w| is_temp(w)) {
+                    let n = words.iter().filter(|x| *x == w).count();
+                    assert!(
+                        n >= 2,
+                        "{}: {name} ({trig:?}) never reads `{w}`",
+                        path.display()
+                    );
+                }
+            }
+        }
+    }
+}

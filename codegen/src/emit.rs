@@ -171,6 +171,10 @@ pub fn trig_pairs(program: &Program) -> Vec<Option<(Option<usize>, Option<usize>
         .collect()
 }
 
+/// Writes one inline sine/cosine call: the argument's text, the numbers of the
+/// sine and cosine temporaries, and whether the program reads each.
+pub type SinCosWriter<'a> = dyn Fn(&mut String, &str, usize, usize, [bool; 2]) + 'a;
+
 /// How a language writes the statements of a straight-line body; the C and the
 /// Rust emitters differ only in these spellings.
 pub struct Syntax<'a> {
@@ -189,8 +193,9 @@ pub struct Syntax<'a> {
     /// Marks an input array as deliberately unused.
     pub unused: &'a dyn Fn(&mut String, &str),
     /// With inline trigonometry: defines temporaries `s` and `c` as the sine and
-    /// cosine of the argument text, in one call.
-    pub sincos: &'a dyn Fn(&mut String, &str, usize, usize),
+    /// cosine of the argument text, in one call. The flags say whether the
+    /// program reads each (C still needs a variable for an unread one, Rust writes `_`).
+    pub sincos: &'a SinCosWriter<'a>,
 }
 
 /// How a statement refers to a node's value.
@@ -252,7 +257,7 @@ pub fn statements(
                 next += 2;
                 let mut arg = String::new();
                 names[a.0 as usize].push_to(&mut arg);
-                (syntax.sincos)(out, &arg, ts, tc);
+                (syntax.sincos)(out, &arg, ts, tc, [s.is_some(), c.is_some()]);
                 for (idx, t) in [(*s, ts), (*c, tc)] {
                     if let Some(idx) = idx {
                         names[idx] = Name::Temp(t);

@@ -219,7 +219,7 @@ fn body(
         sin: (if f64 { "sin(" } else { "sinf(" }, ")"),
         cos: (if f64 { "cos(" } else { "cosf(" }, ")"),
         unused: &|out, a| writeln!(out, "    (void){a};").unwrap(),
-        sincos: &|out, x, s, c| {
+        sincos: &|out, x, s, c, _| {
             writeln!(
                 out,
                 "    {} t{s}, t{c};\n    {name}_sincos{}({x}, &t{s}, &t{c});",

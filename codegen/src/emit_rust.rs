@@ -163,7 +163,11 @@ fn body(out: &mut String, d: &Dynamics, prog: &Program, inputs: &[Arg], trig: Tr
         sin: ("", ".sin()"),
         cos: ("", ".cos()"),
         unused: &|out, a| writeln!(out, "let _ = {a};").unwrap(),
-        sincos: &|out, x, s, c| writeln!(out, "let (t{s}, t{c}) = {x}.sin_cos_inline();").unwrap(),
+        sincos: &|out, x, s, c, [read_s, read_c]| {
+            let name = |t: usize, read: bool| if read { format!("t{t}") } else { "_".into() };
+            let (s, c) = (name(s, read_s), name(c, read_c));
+            writeln!(out, "let ({s}, {c}) = {x}.sin_cos_inline();").unwrap()
+        },
     };
     let names = statements(out, d, prog, &syntax, inputs, trig);
     let several = prog.outputs.len() > 1;
