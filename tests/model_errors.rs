@@ -313,7 +313,7 @@ fn invalid_utf8() {
         .position(|w| w == b"[dynamics]")
         .expect("[dynamics] occurs");
     bytes.insert(at + 1, 0xff);
-    check_bytes("invalid_utf8", &bytes, ErrorKind::Io, &[File]);
+    check_bytes("invalid_utf8", &bytes, ErrorKind::Encoding, &[File]);
 }
 
 #[test]

@@ -624,12 +624,17 @@ pub fn render(
     )
     .unwrap();
     let (t, p) = comparison.g_matches;
+    let n = comparison
+        .rows
+        .iter()
+        .filter(|r| r.name.starts_with("g_"))
+        .count();
     if comparison.g_transposed {
         writeln!(
             out,
             "Orientation of `G`: the printed `G` is inputs × joints (its row r is input r of $a = ({})$, its column c \
              is joint c), the transpose of the derived `G`, which is joints × inputs so that tau = M q̈ + C + G a. Printed \
-             $g_{{rc}}$ was therefore compared with derived G[c][r]: {t} of 9 match that way, {p} of 9 as printed.\n",
+             $g_{{rc}}$ was therefore compared with derived G[c][r]: {t} of {n} match that way, {p} of {n} as printed.\n",
             model.inputs.iter().map(|&a| LatexName::of(&model.symbols, a).render()).collect::<Vec<_>>().join(", ")
         )
         .unwrap();

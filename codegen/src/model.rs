@@ -235,7 +235,7 @@ pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
         Ok(t) => t,
         Err(e) => {
             return Err(whole(
-                ErrorKind::Io,
+                ErrorKind::Encoding,
                 format!(
                     "the model file is not UTF-8 text (invalid byte at offset {})",
                     e.valid_up_to()
