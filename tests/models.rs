@@ -189,15 +189,25 @@ fn both_derivation_routes_agree_exactly() {
             lagrangen::load(&name, text.as_bytes()).unwrap(),
         )
         .unwrap();
+        // Only the cart-pole (a prismatic coordinate outside sin/cos) falls back
+        // to the model's coordinates; the test would compare a route with itself
+        // if the fast one silently fell back everywhere.
+        assert_eq!(
+            fast.derived_in_basis(),
+            !name.contains("cart_pole"),
+            "{name}: route"
+        );
+        assert!(!reference.derived_in_basis());
         assert_eq!(fast.mass_matrix, reference.mass_matrix, "{name}: M");
         assert_eq!(fast.input_matrix, reference.input_matrix, "{name}: G");
         assert_eq!(fast.centrifugal, reference.centrifugal, "{name}: H");
     }
 }
 
-/// The energies the dynamics report are the ones they were derived from: `M` is
-/// the Hessian of `T` in the velocities, for every model (both routes give
-/// `M`; `T` is computed from the bodies directly).
+/// The reported energies are the ones the dynamics come from: `M` is the Hessian
+/// of `T` in the velocities. Checked where the two are computed apart: `M` by
+/// Euler–Lagrange in the velocity basis and mapped back, `T` from the bodies in
+/// the model's coordinates. (On the other route `M` is that Hessian by construction.)
 #[test]
 fn mass_matrix_is_the_velocity_hessian_of_the_kinetic_energy() {
     for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("model")).unwrap() {
@@ -207,6 +217,9 @@ fn mass_matrix_is_the_velocity_hessian_of_the_kinetic_energy() {
         let d = lagrangen::generate(&name, text.as_bytes())
             .unwrap()
             .dynamics;
+        if !d.derived_in_basis() {
+            continue;
+        }
         let (kinetic, _) = d.energies().unwrap();
         let s = &d.model.symbols;
         for (i, &qi) in d.model.generalized.iter().enumerate() {

@@ -35,6 +35,12 @@ impl Dynamics {
         self.model.generalized.len()
     }
 
+    /// Whether the derivation ran in the velocity basis (see [`derive`]) rather
+    /// than in the model's coordinates.
+    pub fn derived_in_basis(&self) -> bool {
+        self.basis.is_some()
+    }
+
     /// The kinetic energy `T` and the potential energy `V` of the field, in the
     /// model's coordinates. Computed on demand: no emitted function needs them,
     /// and the velocity-basis route would otherwise have to map `T` back.

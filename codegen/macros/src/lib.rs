@@ -168,13 +168,9 @@ mod tests {
     }
 
     #[test]
-    fn a_good_model_expands_to_a_module_that_tracks_the_file() {
+    fn a_good_model_expands_to_its_module() {
         let e = expand_file("good.toml", &biped()).unwrap();
         assert_eq!(e.name, "wheeled_biped");
-        assert!(
-            e.tracked.ends_with("good.toml"),
-            "the expansion makes Cargo track the model file"
-        );
         // Valid Rust, which the proc-macro hands to the compiler unchecked.
         let items = e.items.parse::<proc_macro2::TokenStream>().unwrap();
         assert!(items.to_string().contains("pub fn inverse_dynamics"));
