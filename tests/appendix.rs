@@ -19,12 +19,18 @@ fn appendix_text() -> String {
 fn reference_is_a_verbatim_copy_of_the_seed() {
     // The seed lives beside the repository on development machines and in CI.
     let seed = biped::root().join("../shared/seed/appendix.md");
-    if let Ok(original) = std::fs::read(&seed) {
-        assert!(
+    match std::fs::read(&seed) {
+        Ok(original) => assert!(
             original == appendix_text().into_bytes(),
             "{REFERENCE} differs from {}; copy it again, do not retype it",
             seed.display()
-        );
+        ),
+        // A clone on its own has no seed; CI has it, and must not skip the check.
+        Err(e) => assert!(
+            std::env::var_os("CI").is_none(),
+            "{}: {e} (CI is set, so the seed must be beside the repository)",
+            seed.display()
+        ),
     }
 }
 
