@@ -315,12 +315,7 @@ pub(crate) fn check_shape(m: &Model, p: &Parts) -> Result<(), Error> {
         }
     }
     for (i, c) in coriolis.iter().enumerate() {
-        if let Some(bad) = c.symbols().into_iter().find(|&x| {
-            matches!(
-                s.get(x).kind,
-                SymbolKind::Acceleration(_) | SymbolKind::Field
-            )
-        }) {
+        if let Some(bad) = c.symbols().into_iter().find(|&x| is_affine_input(m, x)) {
             let declared = m.inputs.contains(&bad) || accelerations.contains(&bad);
             let why = if declared {
                 "tau is not affine in the accelerations and inputs".to_string()

@@ -826,7 +826,10 @@ impl Validator<'_> {
                 }
                 None => Some(Poly::zero()),
             };
-            angle = Angle(merge(angle.0.to_vec(), (joint, 1)).into());
+            // A coefficient is at most the number of links: no overflow.
+            angle = angle
+                .combine(&Angle::of(joint), 1)
+                .expect("a coefficient counts links");
             let (Some(mass), Some(inertia), Some(com), Some(length)) = (mass, inertia, com, length)
             else {
                 continue;
@@ -920,18 +923,4 @@ fn is_velocity_combination(p: &Poly, symbols: &Symbols) -> bool {
                 && c.denom() <= MAX_BASIS_COEFFICIENT
                 && matches!(k.mono.0.as_slice(), &[(s, 1)] if matches!(symbols.get(s).kind, SymbolKind::Velocity(_)))
         })
-}
-
-/// Adds `n · s` to a sorted angle.
-fn merge(mut angle: Vec<(SymId, i64)>, (s, n): (SymId, i64)) -> Vec<(SymId, i64)> {
-    match angle.binary_search_by_key(&s, |&(x, _)| x) {
-        Ok(i) => {
-            angle[i].1 += n;
-            if angle[i].1 == 0 {
-                angle.remove(i);
-            }
-        }
-        Err(i) => angle.insert(i, (s, n)),
-    }
-    angle
 }

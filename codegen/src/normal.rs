@@ -146,7 +146,7 @@ impl Angle {
     }
 
     /// `self + sign·other`, merging the two sorted coefficient lists.
-    fn combine(&self, other: &Angle, sign: i64) -> Result<Angle, OpError> {
+    pub(crate) fn combine(&self, other: &Angle, sign: i64) -> Result<Angle, OpError> {
         let (a, b) = (&self.0, &other.0);
         let mut out = Short::new();
         let (mut i, mut j) = (0, 0);

@@ -198,12 +198,13 @@ impl Program {
 
     /// Which nodes the outputs need.
     pub fn live(&self) -> &[bool] {
-        self.live.get_or_init(|| self.compute_live())
+        self.live.get_or_init(|| self.needed_by(&self.outputs))
     }
 
-    fn compute_live(&self) -> Vec<bool> {
+    /// Which nodes the given outputs need.
+    fn needed_by<'o>(&self, outputs: impl IntoIterator<Item = &'o Output>) -> Vec<bool> {
         let mut live = vec![false; self.nodes.len()];
-        for o in &self.outputs {
+        for o in outputs {
             for v in &o.values {
                 live[v.0 as usize] = true;
             }
@@ -233,24 +234,7 @@ impl Program {
             .iter()
             .filter(|o| names.contains(&o.name))
             .collect();
-        let mut live = vec![false; self.nodes.len()];
-        for o in &outputs {
-            for v in &o.values {
-                live[v.0 as usize] = true;
-            }
-        }
-        for i in (0..self.nodes.len()).rev() {
-            if live[i] {
-                match self.nodes[i] {
-                    Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
-                        live[a.0 as usize] = true;
-                        live[b.0 as usize] = true;
-                    }
-                    Node::Neg(a) | Node::Sin(a) | Node::Cos(a) => live[a.0 as usize] = true,
-                    Node::Input(..) | Node::Const(..) => {}
-                }
-            }
-        }
+        let live = self.needed_by(outputs.iter().copied());
         let mut new_id = vec![Id(u32::MAX); self.nodes.len()];
         let mut prog = Program::default();
         for (i, node) in self.nodes.iter().enumerate() {
@@ -527,8 +511,8 @@ impl BasisForm {
                 return None;
             }
         }
-        let binv = invert(&bq)?;
-        // Derived in the basis already: the transformed matrices come with the dynamics.
+        // Derived in the basis already: the transformed matrices come with the
+        // dynamics (and `B_q` is known to be invertible).
         if let Some([mass, input, centrifugal]) = &d.basis {
             return Some(BasisForm {
                 mass: mass.clone(),
@@ -539,6 +523,7 @@ impl BasisForm {
                 prescribed_input,
             });
         }
+        let binv = invert(&bq)?;
         let lin = |rows: &[Vec<Poly>],
                    coef: &dyn Fn(usize, usize) -> Rational,
                    i: usize,
@@ -1486,7 +1471,11 @@ impl Trig {
             let x = &self.available[i].0;
             for sign in [1i64, -1] {
                 // angle = x + sign·y  ⇒  y = sign·(angle − x)
-                let Some(y) = combine(angle, x, -1).and_then(|d| scale(&d, sign)) else {
+                // On overflow no formula is used.
+                let y = angle
+                    .combine(x, -1)
+                    .and_then(|d| Angle::default().combine(&d, sign));
+                let Ok(y) = y else {
                     continue;
                 };
                 if !y.0.is_empty() && y.0[0].1 > 0 && self.available.iter().any(|(a, _)| *a == y) {
@@ -1515,24 +1504,6 @@ fn rotate(prog: &mut Program, c: Id, s: Id, x: Id, y: Id) -> (Id, Id) {
         prog.add_node(Node::Add(cx, sy)),
         prog.add_node(Node::Sub(cy, sx)),
     )
-}
-
-/// `a + sign·b`, or `None` if a coefficient overflows (then no formula is used).
-fn combine(a: &Angle, b: &Angle, sign: i64) -> Option<Angle> {
-    let mut map: BTreeMap<SymId, i64> = a.0.iter().copied().collect();
-    for &(s, n) in &b.0 {
-        let e = map.entry(s).or_insert(0);
-        *e = e.checked_add(n.checked_mul(sign)?)?;
-    }
-    Some(Angle(map.into_iter().filter(|&(_, n)| n != 0).collect()))
-}
-
-fn scale(a: &Angle, sign: i64) -> Option<Angle> {
-    Some(Angle(
-        a.0.iter()
-            .map(|&(s, n)| Some((s, n.checked_mul(sign)?)))
-            .collect::<Option<_>>()?,
-    ))
 }
 
 /// The programs of one model: the coefficient function and the five hot functions.

@@ -106,7 +106,7 @@ fn expand(lit: &LitStr, trig: Option<lagrangen::trig::TrigMode>) -> Result<Expan
             format!("cannot read model file `{}`: {e}", path.display()),
         )
     })?;
-    let generated = lagrangen::generate(&rel, &bytes).map_err(|e| {
+    let mut generated = lagrangen::generate(&rel, &bytes).map_err(|e| {
         // Every diagnostic, each with the model file's line and column.
         let lines: Vec<String> = e
             .diagnostics
@@ -118,7 +118,6 @@ fn expand(lit: &LitStr, trig: Option<lagrangen::trig::TrigMode>) -> Result<Expan
             format!("the model is wrong:\n{}", lines.join("\n")),
         )
     })?;
-    let mut generated = generated;
     if let Some(t) = trig {
         generated.trig = t;
     }
