@@ -50,11 +50,22 @@ fn input_matrix_in_appendix_notation() {
     );
 }
 
-/// Every printed entry reads back to the same normal form, so what the Markdown
-/// shows is exactly what was derived.
+/// Every printed entry reads back to the same normal form, for every model, so
+/// what the Markdown shows is exactly what was derived.
 #[test]
 fn printed_entries_read_back_exactly() {
-    let d = biped::dynamics();
+    let dir = biped::root().join("model");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let d = lagrangen::generate("m.toml", text.as_bytes())
+            .unwrap()
+            .dynamics;
+        reads_back(&d);
+    }
+}
+
+fn reads_back(d: &lagrangen::Dynamics) {
     let (tau, coriolis) = (d.tau(), d.coriolis());
     let printer = Printer::new(&d.model.symbols);
     let mut reader = Reader::new(&d.model.symbols);

@@ -372,6 +372,33 @@ impl LatexParser<'_> {
                     .map_err(|_| "number too large")?;
                 Ok(Poly::constant(Rational::int(n)))
             }
+            // What the printer writes besides the appendix's own notation.
+            Some(b'\\') if self.starts_with("\\frac{") => {
+                self.pos += "\\frac".len();
+                let number = |text: String| -> Result<i128, String> {
+                    text.trim()
+                        .parse()
+                        .map_err(|_| format!("`\\frac` of `{text}`: only numbers are read"))
+                };
+                let numer = number(self.group_or_char()?)?;
+                let denom = number(self.group_or_char()?)?;
+                let c =
+                    Rational::new(numer, denom).map_err(|_| "`\\frac` with a zero denominator")?;
+                Ok(Poly::constant(c))
+            }
+            Some(b'\\') if self.starts_with("\\sin(") || self.starts_with("\\cos(") => {
+                let func = if self.starts_with("\\sin(") {
+                    Func::Sin
+                } else {
+                    Func::Cos
+                };
+                self.pos += "\\sin".len();
+                let arg = self.atom()?;
+                let angle = crate::normal::as_angle(&arg, &self.reader.symbols).ok_or(
+                    "the argument of `\\sin`/`\\cos` is not an integer combination of coordinates",
+                )?;
+                Ok(Poly::trig(func, angle))
+            }
             Some(b'\\') => {
                 let (dots, base) = if self.starts_with("\\ddot{") {
                     self.pos += "\\ddot".len();
