@@ -747,8 +747,31 @@ fn readme_c_example_compiles_and_runs() {
         &format!("running the README's C example\n--- example ---\n{example}---"),
         &mut Command::new(&program),
     );
-    assert!(
-        !String::from_utf8_lossy(&output.stdout).trim().is_empty(),
-        "the README's C example printed nothing\n--- example ---\n{example}---"
+    // What it prints is the Rust module's tau at the README's inputs (`%g`: six digits).
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let printed: Vec<f64> = stdout
+        .trim()
+        .strip_prefix("tau = ")
+        .unwrap_or_else(|| panic!("the README's C example printed `{stdout}`"))
+        .split_whitespace()
+        .map(|x| x.parse().unwrap_or_else(|_| panic!("not a number: `{x}`")))
+        .collect();
+    let k = biped::coeffs(&biped::PARAMS);
+    let want = biped::inverse_dynamics(
+        &k,
+        &SVector::from([0.1, -0.4, 0.3]),
+        &SVector::from([0.5, 0.0, -0.2]),
+        &SVector::zeros(),
+        &SVector::from([0.05]),
+        &SVector::zeros(),
+        &SVector::from([0.0, 9.81, 0.0]),
     );
+    assert_eq!(printed.len(), 3, "{stdout}");
+    for (got, want) in printed.iter().zip(want.iter()) {
+        assert!(
+            (got - want).abs() <= 1e-5 * want.abs().max(1e-3),
+            "the README's C example printed {got}, the Rust module gives {want} (the inputs \
+             here are the README's)\n--- example ---\n{example}---"
+        );
+    }
 }

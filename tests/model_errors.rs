@@ -192,6 +192,7 @@ case!(two_unknown_symbols_in_two_links, [r#"com = "x1c""# => r#"com = "y1c""#, r
 case!(missing_field, ["inertia = \"I2\"\n" => ""], Schema, [At("«[[chain.link]]»\nname = \"thigh\"")]);
 case!(unknown_field, ["name = \"thigh\"\n" => "name = \"thigh\"\ncolour = \"red\"\n"], Schema, [At("«colour» = \"red\"")]);
 case!(wrong_type, ["value = 0.35," => "value = \"heavy\","], Schema, [At(r#"value = «"heavy"»"#)]);
+case!(unknown_trig_mode, ["\n[dynamics]\n" => "\n[emit]\ntrig = \"fast\"\n\n[dynamics]\n"], Schema, [At("trig = \"«fast»\"")]);
 case!(wrong_type_of_an_expression, [r#"mass = "m1""# => "mass = 1"], Schema, [At("mass = «1»")]);
 
 // ---- TOML syntax ----

@@ -157,7 +157,12 @@ fn absurdly_deep_nesting() {
         "deeper than 256 levels",
     );
     let toml = format!("name = {}1{}\n", "[".repeat(100_000), "]".repeat(100_000));
-    check_hostile("deep_toml", Some(toml.into_bytes()), 1, "error");
+    check_hostile(
+        "deep_toml",
+        Some(toml.into_bytes()),
+        1,
+        "max recursion depth met",
+    );
 }
 
 #[test]
@@ -174,7 +179,7 @@ fn five_thousand_digit_number() {
         "digits_in_toml",
         Some(biped_with("value = 0.35,", &format!("value = {digits},"))),
         1,
-        "error",
+        "integer number overflowed",
     );
     check_hostile(
         "digits_in_expression",
@@ -334,4 +339,48 @@ fn usage_errors_exit_with_two() {
             "{sub} --help shows an example"
         );
     }
+}
+
+/// `--trig inline` calls no library sine or cosine, and means the same as the
+/// model file's `[emit] trig = "inline"`; `--trig` overrides the file.
+#[test]
+fn trig_inline_from_the_flag_or_the_model_file() {
+    let s = Scratch::new("trig");
+    let header = |model: &Path, flag: Option<&str>, out: &str| -> String {
+        let mut cmd = Command::new(BIN);
+        cmd.arg("generate").arg(model).args(["--c", out]);
+        if let Some(t) = flag {
+            cmd.args(["--trig", t]);
+        }
+        let run = cmd.current_dir(&s.dir).output().unwrap();
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        std::fs::read_to_string(s.path(out)).unwrap()
+    };
+    let libm = header(&biped(), None, "libm.h");
+    let inline = header(&biped(), Some("inline"), "inline.h");
+    let calls_libm =
+        |h: &str| h.contains("= sin(") || h.contains("= sinf(") || h.contains("= cos(");
+    assert!(calls_libm(&libm) && !libm.contains("_sincos("));
+    assert!(!calls_libm(&inline) && inline.contains("_sincos("));
+    let text = std::fs::read_to_string(biped()).unwrap();
+    let in_file = text.replacen(
+        "\n[dynamics]\n",
+        "\n[emit]\ntrig = \"inline\"\n\n[dynamics]\n",
+        1,
+    );
+    assert_ne!(in_file, text);
+    let model = s.path("inline.toml");
+    std::fs::write(&model, in_file).unwrap();
+    let from_file = header(&model, None, "file.h");
+    // Only the provenance line (model path and hash) differs.
+    let body = |h: &str| h.lines().skip(2).collect::<Vec<_>>().join("\n");
+    assert_eq!(body(&from_file), body(&inline));
+    assert_eq!(
+        body(&header(&model, Some("libm"), "override.h")),
+        body(&libm)
+    );
 }
