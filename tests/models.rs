@@ -278,3 +278,85 @@ position = ["x", "y"]
     assert_eq!(out[1], [0.0, 0.0], "C");
     assert_eq!(out[2], [m, 0.0, 0.0, m], "G");
 }
+
+/// The committed Rust module of the 3-link chain (a `G` of 3 × 2, not square like
+/// the biped's) against Newton–Euler, in `f64` and `f32`: `inverse_dynamics`, and
+/// `M q̈ + C + G a` assembled from `dynamics`.
+#[test]
+fn committed_chain_module_matches_newton_euler() {
+    use lagrangen_generated::planar_chain_3 as chain;
+    let mut rng = SplitMix64::new(31);
+    for _ in 0..100 {
+        let links: Vec<Link> = (0..3)
+            .map(|_| Link {
+                mass: rng.uniform(0.1, 5.0),
+                inertia: rng.uniform(0.001, 0.5),
+                length: rng.uniform(0.05, 1.0),
+                com: rng.uniform(0.01, 1.0),
+            })
+            .collect();
+        let p = chain::Params {
+            m1: links[0].mass,
+            I1: links[0].inertia,
+            l1: links[0].length,
+            d1: links[0].com,
+            m2: links[1].mass,
+            I2: links[1].inertia,
+            l2: links[1].length,
+            d2: links[1].com,
+            m3: links[2].mass,
+            I3: links[2].inertia,
+            d3: links[2].com,
+        };
+        let mut v = |s: f64| SVector::<f64, 3>::from_fn(|_, _| rng.uniform(-s, s));
+        let (q, qd, qdd) = (v(3.2), v(6.0), v(20.0));
+        let a = Vector2::new(rng.uniform(-15.0, 15.0), rng.uniform(-15.0, 15.0));
+        let base = BaseMotion {
+            th0: 0.0,
+            th0_dot: 0.0,
+            th0_ddot: 0.0,
+            ax: a[0],
+            ay: a[1] - 9.81,
+            g: 9.81,
+        };
+        let want = inverse_dynamics(&links, &base, q.as_slice(), qd.as_slice(), qdd.as_slice());
+        let none = SVector::<f64, 0>::zeros();
+        let k = chain::coeffs(&p);
+        let tau = chain::inverse_dynamics(&k, &q, &qd, &qdd, &none, &none, &a);
+        let (m, c, g) = chain::dynamics(&k, &q, &qd, &none, &none);
+        let assembled = m * qdd + c + g * a;
+        // f32: the same call in single precision, against the f64 reference.
+        let k32 = chain::coeffs(&chain::Params::<f32>::from_f64(&p));
+        let f = |x: SVector<f64, 3>| x.map(|e| e as f32);
+        let none32 = SVector::<f32, 0>::zeros();
+        let tau32 = chain::inverse_dynamics(
+            &k32,
+            &f(q),
+            &f(qd),
+            &f(qdd),
+            &none32,
+            &none32,
+            &a.map(|e| e as f32),
+        );
+        for i in 0..3 {
+            assert!(
+                close(tau[i], want[i], 1e-12),
+                "tau[{i}]: {} against {}",
+                tau[i],
+                want[i]
+            );
+            assert!(
+                close(assembled[i], want[i], 1e-12),
+                "M q̈ + C + G a [{i}]: {} against {}",
+                assembled[i],
+                want[i]
+            );
+            assert!(
+                close(f64::from(tau32[i]), want[i], 1e-4),
+                "f32 tau[{i}]: {} against {}",
+                tau32[i],
+                want[i]
+            );
+        }
+    }
+}
