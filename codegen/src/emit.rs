@@ -117,11 +117,17 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
     }
     out.push(String::new());
     out.push("Floating-point operations per call:".to_string());
-    out.push(format!("  {:<18} {}", "coeffs", p.coeffs.count()));
-    for f in functions(p) {
-        out.push(format!("  {:<18} {}", f.name, f.program.count()));
+    for (name, count) in operation_counts(p) {
+        out.push(format!("  {name:<18} {count}"));
     }
     out
+}
+
+/// Every emitted function's name and operation count, `coeffs` first.
+pub fn operation_counts(p: &Programs) -> Vec<(&'static str, crate::program::OpCount)> {
+    std::iter::once(("coeffs", p.coeffs.count()))
+        .chain(functions(p).map(|f| (f.name, f.program.count())))
+        .collect()
 }
 
 /// A velocity basis entry in model-file syntax (`th0_dot + th1_dot`).

@@ -54,6 +54,15 @@ impl Provenance {
     }
 }
 
+/// Stage timings as one line: `parse 0.10 ms, derive 0.24 ms, program 0.27 ms`.
+pub fn format_timings(timings: &[(&'static str, Duration)]) -> String {
+    timings
+        .iter()
+        .map(|(name, t)| format!("{name} {:.2} ms", t.as_secs_f64() * 1e3))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Everything derived from one model, ready to be emitted.
 #[derive(Clone, Debug)]
 pub struct Generated {

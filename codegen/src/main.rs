@@ -107,18 +107,12 @@ fn check(model: &Path) -> ExitCode {
     );
     println!("  M {nq}×{nq}, C {nq} (= H·w², H {nq}×{nw}), G {nq}×{na} (joints × inputs)");
     println!("  operations per call:");
-    println!("    {:<18} {}", "coeffs", g.programs.coeffs.count());
-    for f in lagrangen::emit::functions(&g.programs) {
-        println!("    {:<18} {}", f.name, f.program.count());
+    for (name, count) in lagrangen::emit::operation_counts(&g.programs) {
+        println!("    {name:<18} {count}");
     }
-    let stages: Vec<String> = g
-        .timings
-        .iter()
-        .map(|(n, t)| format!("{n} {:.2} ms", t.as_secs_f64() * 1e3))
-        .collect();
     println!(
         "  stages: {}; total {:.2} ms",
-        stages.join(", "),
+        lagrangen::generate::format_timings(&g.timings),
         start.elapsed().as_secs_f64() * 1e3
     );
     ExitCode::SUCCESS

@@ -72,12 +72,11 @@ fn regenerate(check: bool) -> ExitCode {
     };
     let mut stale = Vec::new();
     for m in &rendered.models {
-        let stages: Vec<String> = m
-            .timings
-            .iter()
-            .map(|(name, t)| format!("{name} {:.2} ms", t.as_secs_f64() * 1e3))
-            .collect();
-        println!("{}: {}", m.model_path, stages.join(", "));
+        println!(
+            "{}: {}",
+            m.model_path,
+            lagrangen::generate::format_timings(&m.timings)
+        );
     }
     let mut files = Vec::new();
     for Output { path, contents } in rendered.outputs() {
