@@ -70,7 +70,6 @@ fn regenerate(check: bool) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let mut stale = Vec::new();
     for m in &rendered.models {
         println!(
             "{}: {}",
@@ -78,18 +77,21 @@ fn regenerate(check: bool) -> ExitCode {
             lagrangen::generate::format_timings(&m.timings)
         );
     }
-    let mut files = Vec::new();
-    for Output { path, contents } in rendered.outputs() {
-        let file = root.join(path);
-        if check {
-            if std::fs::read(&file).ok().as_deref() != Some(contents.as_bytes()) {
-                stale.push(path.clone());
+    if check {
+        let stale = rendered.stale(&root);
+        if !stale.is_empty() {
+            eprintln!("error: generated/ is stale; these files are not what the models give:");
+            for s in &stale {
+                eprintln!("  {s}");
             }
-        } else {
-            files.push((file, contents.clone()));
+            eprintln!("run `cargo xtask regenerate` and commit the result");
+            return ExitCode::from(1);
         }
-    }
-    if !check {
+    } else {
+        let files: Vec<(PathBuf, String)> = rendered
+            .outputs()
+            .map(|Output { path, contents }| (root.join(path), contents.clone()))
+            .collect();
         match lagrangen::output::write_all(&files) {
             Ok(written) => {
                 for (file, _) in &files {
@@ -109,14 +111,18 @@ fn regenerate(check: bool) -> ExitCode {
                 return ExitCode::from(2);
             }
         }
-    }
-    if !stale.is_empty() {
-        eprintln!("error: generated/ is stale; these files differ from what the models give:");
-        for s in &stale {
-            eprintln!("  {s}");
+        // Outputs of a model that was removed or renamed.
+        for s in rendered.stale(&root) {
+            if let project::Stale::Orphan { path } = s {
+                match std::fs::remove_file(root.join(&path)) {
+                    Ok(()) => println!("  removed {path}"),
+                    Err(e) => {
+                        eprintln!("error: cannot remove `{path}`: {e}");
+                        return ExitCode::from(2);
+                    }
+                }
+            }
         }
-        eprintln!("run `cargo xtask regenerate` and commit the result");
-        return ExitCode::from(1);
     }
     println!(
         "{} model(s) in {:.1} ms{}",
