@@ -443,9 +443,10 @@ impl Poly {
         factor: Option<SymId>,
         out: &mut Vec<(Key, Rational)>,
     ) -> Result<(), OpError> {
+        let factor = factor.map(|f| Monomial(std::iter::once((f, 1)).collect()));
         let times = |mono: Monomial| -> Result<Monomial, OpError> {
-            match factor {
-                Some(f) => mono.mul(&Monomial(vec![(f, 1)].into())),
+            match &factor {
+                Some(f) => mono.mul(f),
                 None => Ok(mono),
             }
         };

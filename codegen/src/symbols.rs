@@ -147,16 +147,25 @@ impl Symbols {
             .map(|(i, s)| (SymId(i as u32), s))
     }
 
-    /// The velocity symbol of a coordinate.
+    /// The velocity symbol of a coordinate. [`Symbols::add_coordinate`] adds it
+    /// right after the coordinate (no name lookup: this is on the derivation's path).
     pub fn velocity(&self, coordinate: SymId) -> SymId {
-        self.lookup(&format!("{}{VELOCITY_SUFFIX}", self.name(coordinate)))
-            .expect("every coordinate has a velocity")
+        let v = SymId(coordinate.0 + 1);
+        assert!(
+            matches!(self.list.get(v.index()).map(|s| s.kind), Some(SymbolKind::Velocity(q)) if q == coordinate),
+            "every coordinate has a velocity"
+        );
+        v
     }
 
-    /// The acceleration symbol of a coordinate.
+    /// The acceleration symbol of a coordinate, added right after its velocity.
     pub fn acceleration(&self, coordinate: SymId) -> SymId {
-        self.lookup(&format!("{}{ACCELERATION_SUFFIX}", self.name(coordinate)))
-            .expect("every coordinate has an acceleration")
+        let a = SymId(coordinate.0 + 2);
+        assert!(
+            matches!(self.list.get(a.index()).map(|s| s.kind), Some(SymbolKind::Acceleration(q)) if q == coordinate),
+            "every coordinate has an acceleration"
+        );
+        a
     }
 
     /// How a symbol changes in time.
