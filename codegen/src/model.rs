@@ -311,6 +311,19 @@ impl Validator<'_> {
             .push(Diagnostic::at(kind, message, self.source, span));
     }
 
+    /// ` (did you mean `x`?)` for the declared symbol of the right kind nearest to
+    /// `name`, or nothing.
+    fn did_you_mean(&self, name: &str, kind: impl Fn(&SymbolKind) -> bool) -> String {
+        let candidates = self
+            .symbols
+            .iter()
+            .filter(|(_, s)| kind(&s.kind))
+            .map(|(_, s)| s.name.as_str());
+        nearest(name, candidates)
+            .map(|g| format!(" (did you mean `{g}`?)"))
+            .unwrap_or_default()
+    }
+
     /// The byte range of a string value's content, without its quotes, when the
     /// raw text shows the value verbatim (no escapes); else the whole value.
     fn content_span(&self, s: &Spanned<String>) -> Range<usize> {
@@ -391,12 +404,9 @@ impl Validator<'_> {
                 let span = at(e.span, !verbatim);
                 match e.kind {
                     ConvertErrorKind::UnknownSymbol(name) => {
-                        let names: Vec<String> = self.symbols.iter().map(|(_, s)| s.name.clone()).collect();
-                        let guess = nearest(&name, names.iter().map(String::as_str)).map(str::to_string);
-                        let mut d = Diagnostic::at(ErrorKind::UnknownSymbol, format!("unknown symbol `{name}`"), self.source, span);
-                        if let Some(g) = guess {
-                            d.message.push_str(&format!(" (did you mean `{g}`?)"));
-                        } else {
+                        let hint = self.did_you_mean(&name, |_| true);
+                        let mut d = Diagnostic::at(ErrorKind::UnknownSymbol, format!("unknown symbol `{name}`{hint}"), self.source, span);
+                        if hint.is_empty() {
                             d = d.with_help("declare it under [parameters] or [coordinates]");
                         }
                         self.errors.push(d);
@@ -544,33 +554,39 @@ impl Validator<'_> {
         let mut inputs = Vec::new();
         for input in dynamics.inputs.get_ref() {
             let span = self.content_span(input);
-            match self.symbols.lookup(input.get_ref()).map(|s| (s, self.symbols.get(s).kind)) {
-                Some((s, SymbolKind::Field)) => inputs.push(s),
-                Some((s, SymbolKind::Acceleration(q))) if prescribed.contains(&q) => inputs.push(s),
-                Some(_) => self.error(
-                    ErrorKind::Model,
-                    format!("input `{}` must be a field component or the acceleration of a prescribed coordinate", input.get_ref()),
-                    span,
-                ),
-                None => {
-                    let names: Vec<String> = self.symbols.iter().map(|(_, s)| s.name.clone()).collect();
-                    let guess = nearest(input.get_ref(), names.iter().map(String::as_str));
-                    let hint = guess.map(|g| format!(" (did you mean `{g}`?)")).unwrap_or_default();
-                    self.error(ErrorKind::UnknownSymbol, format!("unknown symbol `{}`{hint}", input.get_ref()), span);
-                }
-            }
-            if inputs
-                .iter()
-                .filter(|&&s| Some(s) == self.symbols.lookup(input.get_ref()))
-                .count()
-                > 1
+            let accepted = match self
+                .symbols
+                .lookup(input.get_ref())
+                .map(|s| (s, self.symbols.get(s).kind))
             {
-                self.error(
+                Some((s, SymbolKind::Field)) => Some(s),
+                Some((s, SymbolKind::Acceleration(q))) if prescribed.contains(&q) => Some(s),
+                Some(_) => {
+                    self.error(
+                        ErrorKind::Model,
+                        format!("input `{}` must be a field component or the acceleration of a prescribed coordinate", input.get_ref()),
+                        span.clone(),
+                    );
+                    None
+                }
+                None => {
+                    let hint = self.did_you_mean(input.get_ref(), |_| true);
+                    self.error(
+                        ErrorKind::UnknownSymbol,
+                        format!("unknown symbol `{}`{hint}", input.get_ref()),
+                        span.clone(),
+                    );
+                    None
+                }
+            };
+            match accepted {
+                Some(s) if inputs.contains(&s) => self.error(
                     ErrorKind::Duplicate,
                     format!("input `{}` is listed twice", input.get_ref()),
-                    self.content_span(input),
-                );
-                inputs.pop();
+                    span,
+                ),
+                Some(s) => inputs.push(s),
+                None => {}
             }
         }
 
@@ -775,16 +791,9 @@ impl Validator<'_> {
                     } else {
                         ErrorKind::UnknownSymbol
                     };
-                    let names: Vec<String> = self
-                        .symbols
-                        .iter()
-                        .filter(|(_, s)| matches!(s.kind, SymbolKind::Coordinate(_)))
-                        .map(|(_, s)| s.name.clone())
-                        .collect();
-                    let guess = nearest(l.joint.get_ref(), names.iter().map(String::as_str));
-                    let hint = guess
-                        .map(|g| format!(" (did you mean `{g}`?)"))
-                        .unwrap_or_default();
+                    let hint = self.did_you_mean(l.joint.get_ref(), |k| {
+                        matches!(k, SymbolKind::Coordinate(_))
+                    });
                     self.error(
                         kind,
                         format!(
