@@ -713,7 +713,8 @@ pub fn from_expr(expr: &Expr, symbols: &Symbols) -> Result<Poly, ConvertError> {
                         let inv = c.recip().map_err(|_| err(ConvertErrorKind::Overflow))?;
                         op(Poly::constant(inv).pow(n))
                     }
-                    _ => Err(unsupported(
+                    Some(_) => Err(unsupported("a negative power of zero (division by zero)")),
+                    None => Err(unsupported(
                         "a negative exponent of a non-constant expression",
                     )),
                 }
@@ -853,6 +854,11 @@ mod tests {
         check_unsupported("a^l", 2..3);
         check_unsupported("a^-1", 2..4);
         check_unsupported("m / (l - l)", 4..11);
+        let zero = from_expr(&parse_expr("0^-1").unwrap(), &table()).unwrap_err();
+        assert!(
+            matches!(&zero.kind, ConvertErrorKind::Unsupported(w) if w.contains("division by zero")),
+            "{zero:?}"
+        );
         assert_eq!(nf("2^-2"), nf("1/4"));
     }
 
