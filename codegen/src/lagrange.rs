@@ -495,7 +495,7 @@ pub(crate) fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<
         );
     }
 
-    let mut pivot_rows = Vec::new();
+    // Rows are swapped with their velocity pair, so a leftover row names its own term.
     let mut next = 0;
     for col in 0..nw {
         let Some(pr) = (next..a.len()).find(|&r| !a[r][col].is_zero()) else {
@@ -509,6 +509,7 @@ pub(crate) fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<
         };
         a.swap(next, pr);
         b.swap(next, pr);
+        pairs.swap(next, pr);
         let inv = a[next][col]
             .recip()
             .map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
@@ -520,12 +521,12 @@ pub(crate) fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<
         for x in b[next].iter_mut() {
             *x = x.scale(inv).map_err(overflow)?;
         }
+        let (pivot_a, pivot_b) = (a[next].clone(), b[next].clone());
         for r in 0..a.len() {
             if r == next || a[r][col].is_zero() {
                 continue;
             }
             let f = a[r][col];
-            let (pivot_a, pivot_b) = (a[next].clone(), b[next].clone());
             for (x, p) in a[r].iter_mut().zip(&pivot_a) {
                 *x = f
                     .checked_mul(*p)
@@ -536,7 +537,6 @@ pub(crate) fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<
                 *x = x.sub(&p.scale(f).map_err(overflow)?).map_err(overflow)?;
             }
         }
-        pivot_rows.push(next);
         next += 1;
     }
     for r in next..a.len() {
@@ -559,6 +559,6 @@ pub(crate) fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<
         }
     }
     Ok((0..coriolis.len())
-        .map(|i| pivot_rows.iter().map(|&r| b[r][i].clone()).collect())
+        .map(|i| (0..nw).map(|r| b[r][i].clone()).collect())
         .collect())
 }

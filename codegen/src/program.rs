@@ -649,13 +649,13 @@ pub(crate) fn invert(a: &[Vec<Rational>]) -> Option<Vec<Vec<Rational>>> {
         for x in m[col].iter_mut() {
             *x = x.checked_mul(inv).ok()?;
         }
-        for r in 0..n {
-            let f = m[r][col];
+        let pivot_row = m[col].clone();
+        for (r, row) in m.iter_mut().enumerate() {
+            let f = row[col];
             if r == col || f.is_zero() {
                 continue;
             }
-            let pivot_row = m[col].clone();
-            for (x, p) in m[r].iter_mut().zip(&pivot_row) {
+            for (x, p) in row.iter_mut().zip(&pivot_row) {
                 *x = x.checked_sub(f.checked_mul(*p).ok()?).ok()?;
             }
         }
