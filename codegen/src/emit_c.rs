@@ -54,18 +54,7 @@ pub fn render(
     let guard = format!("{}_H", name.to_uppercase());
     // Growing by doubling would copy the header several times: reserve about
     // what it takes (a statement is under 48 bytes; the prose is a few kB).
-    let nodes: usize = [
-        &p.coeffs,
-        &p.mass_matrix,
-        &p.coriolis,
-        &p.gravity,
-        &p.dynamics,
-        &p.inverse_dynamics,
-    ]
-    .iter()
-    .map(|prog| prog.nodes().len())
-    .sum();
-    let mut out = String::with_capacity(8 * 1024 + 2 * 48 * nodes);
+    let mut out = String::with_capacity(8 * 1024 + 2 * 48 * p.node_count());
     let [l1, l2] = provenance.lines();
     writeln!(out, "/* {l1} */\n/* {l2} */\n/*").unwrap();
     for line in description(d, p) {

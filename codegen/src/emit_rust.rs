@@ -17,13 +17,8 @@ use std::fmt::Write;
 /// the C header. Unformatted: one item or statement per line.
 pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
     let m = &d.model;
-    let statements: usize = functions(p)
-        .iter()
-        .map(|f| f.program.nodes().len())
-        .sum::<usize>()
-        + p.coeffs.nodes().len();
     // A statement is under 40 bytes; the items around them a few kB.
-    let mut out = String::with_capacity(8 * 1024 + 40 * statements);
+    let mut out = String::with_capacity(8 * 1024 + 40 * p.node_count());
     for line in description(d, p) {
         doc(&mut out, "#![doc = ", &format!(" {line}"));
     }

@@ -1525,6 +1525,23 @@ pub struct Programs {
     pub coefficients: Vec<Poly>,
 }
 
+impl Programs {
+    /// The nodes of all six programs together (emitters size their output by it).
+    pub fn node_count(&self) -> usize {
+        [
+            &self.coeffs,
+            &self.mass_matrix,
+            &self.coriolis,
+            &self.gravity,
+            &self.dynamics,
+            &self.inverse_dynamics,
+        ]
+        .iter()
+        .map(|prog| prog.nodes().len())
+        .sum()
+    }
+}
+
 /// Builds every program of a model.
 pub fn build(d: &Dynamics) -> Programs {
     let basis = BasisForm::new(d);
