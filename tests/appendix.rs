@@ -1,7 +1,10 @@
-//! The published appendix, parsed from its LaTeX, against the derivation.
+//! The published appendix, parsed from its LaTeX, against the derivation of the
+//! frozen biped fixture `tests/fixtures/wheeled_biped.toml`.
 //!
 //! The set of differing entries is a reviewed snapshot: a new difference (or a
 //! fixed one) fails until the snapshot is reviewed and the README explains it.
+//! Editing a value in `model/wheeled_biped.toml` cannot change what is compared;
+//! a test here fails, saying so, if that file stops having the fixture's structure.
 
 #[path = "support/biped.rs"]
 mod biped;
@@ -93,4 +96,47 @@ fn unreadable_latex_is_an_error_with_its_line() {
     let line = text.lines().position(|l| l.contains("m_{33} =")).unwrap() + 1;
     assert_eq!(e.line, line);
     assert!(e.message.contains("m_{33}"), "{e}");
+}
+
+/// `model/wheeled_biped.toml` is the robot the appendix describes as long as it has
+/// the fixture's structure: the same symbols and the same `M`, `H`, `G` in normal
+/// form (values, units and descriptions may differ).
+#[test]
+fn the_model_file_keeps_the_structure_of_the_appendix_fixture() {
+    let path = "model/wheeled_biped.toml";
+    let bytes = std::fs::read(biped::root().join(path)).expect("the biped model is readable");
+    let model = lagrangen::generate(path, &bytes)
+        .unwrap_or_else(|e| panic!("{path} must derive:\n{e}"))
+        .dynamics;
+    let fixture = biped::dynamics();
+    let symbols = |d: &lagrangen::Dynamics| -> Vec<(String, lagrangen::SymbolKind)> {
+        d.model
+            .symbols
+            .iter()
+            .map(|(_, s)| (s.name.clone(), s.kind))
+            .collect()
+    };
+    let mut diverged = Vec::new();
+    if symbols(&model) != symbols(&fixture) {
+        diverged.push("its symbols (parameters, coordinates, field, in order)".to_string());
+    }
+    for (what, a, b) in [
+        ("M", &model.mass_matrix, &fixture.mass_matrix),
+        ("H", &model.centrifugal, &fixture.centrifugal),
+        ("G", &model.input_matrix, &fixture.input_matrix),
+    ] {
+        if a != b {
+            diverged.push(format!("its {what}"));
+        }
+    }
+    assert!(
+        diverged.is_empty(),
+        "{path} no longer has the structure of {} ({} differ), so the appendix comparison \
+         (which uses the fixture) no longer describes it. If the change is meant, \
+         generated/wheeled_biped.appendix-check.md shows how the new model compares with the \
+         appendix; rename the model, or move tests/reference/wheeled_biped.appendix.md \
+         aside, so that it is no longer presented as the appendix's robot.",
+        biped::FIXTURE,
+        diverged.join(", ")
+    );
 }

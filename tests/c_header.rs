@@ -1,9 +1,11 @@
-//! The generated C header, `generated/include/wheeled_biped.h`, compiled and run:
+//! The C header of the biped, emitted from the frozen fixture
+//! `tests/fixtures/wheeled_biped.toml` (what `generated/include/wheeled_biped.h` is for
+//! the model in `model/`), compiled and run:
 //!
 //! - it compiles warning-free as C99 and as C++17 with every function called;
 //! - its `_f32` set compiles warning-free for a Cortex-M4F and calls no double-precision code;
 //! - a C harness built from it agrees bit for bit with the generated Rust module
-//!   (`lagrangen_generated`), in `f64` and `f32`, at 100 seeded random states, and with the
+//!   (expanded by the proc-macro from the same fixture), in `f64` and `f32`, at 100 seeded random states, and with the
 //!   Newton–Euler oracle (`tests/support/newton_euler.rs`);
 //! - the README's C example compiles, runs and prints.
 //!
@@ -15,12 +17,17 @@ mod cortex_m4;
 #[path = "support/newton_euler.rs"]
 mod newton_euler;
 
-use lagrangen_generated::wheeled_biped as biped;
+lagrangen_macros::model!("tests/fixtures/wheeled_biped.toml");
+
+#[path = "support/biped.rs"]
+mod fixture;
+
 use nalgebra::{RealField, SMatrix, SVector};
 use newton_euler::{BaseMotion, Link, SplitMix64};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
+use wheeled_biped as biped;
 
 /// The warning flags every C and C++ compile of the header uses.
 const STRICT: &[&str] = &[
@@ -53,8 +60,13 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The folder holding the fixture's header, written once per test run.
 fn include_dir() -> PathBuf {
-    root().join("generated/include")
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        fixture::header_dir(&Path::new(env!("CARGO_TARGET_TMPDIR")).join("c_header/include"))
+    })
+    .clone()
 }
 
 fn c_source(name: &str) -> PathBuf {

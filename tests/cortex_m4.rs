@@ -4,6 +4,8 @@
 //! (counted from `arm-none-eabi-objdump`). Skipped with a note when the cross
 //! compiler is missing, except in CI, which installs it (`.ci/run`).
 
+#[path = "support/biped.rs"]
+mod biped;
 #[path = "support/cortex_m4.rs"]
 mod cortex_m4;
 
@@ -13,11 +15,11 @@ const LIMIT: usize = 120;
 
 #[test]
 fn inverse_dynamics_f32_fits_the_instruction_budget() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cortex_m4");
+    let include = biped::header_dir(&dir.join("include"));
     let Some(body) = cortex_m4::instructions(
         &dir,
-        &root.join("generated/include"),
+        &include,
         cortex_m4::INVERSE_DYNAMICS,
         "inverse_dynamics",
     ) else {

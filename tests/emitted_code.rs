@@ -1,11 +1,12 @@
 //! The emitted Rust and C, read as code: no branches, loops or divisions in the
 //! hot functions, operation counts within the targets, parameter values only in
 //! the default parameters, and snapshots so every change in emitted code is reviewed.
+//! What is pinned is the frozen biped fixture, never the user-editable `model/`.
 
 use lagrangen::program::OpCount;
 use proc_macro2::{TokenStream, TokenTree};
 
-const MODEL: &str = "model/wheeled_biped.toml";
+const MODEL: &str = "tests/fixtures/wheeled_biped.toml";
 
 fn model_text() -> String {
     std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(MODEL)).unwrap()

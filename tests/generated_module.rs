@@ -1,6 +1,7 @@
-//! The committed generated module `lagrangen_generated::wheeled_biped` (the
-//! branch-free Rust that `cargo xtask regenerate` emits), tested as a user
-//! calls it:
+//! The emitted Rust module of the biped (the branch-free Rust that `cargo xtask
+//! regenerate` commits, here expanded by the proc-macro from the frozen fixture
+//! `tests/fixtures/wheeled_biped.toml`, so editing `model/` cannot change what is
+//! tested), tested as a user calls it:
 //!
 //! 1. in f64 against the independent numeric Newton–Euler oracle in
 //!    `support/newton_euler.rs`, entry by entry (M, G, C) and as a whole
@@ -13,7 +14,7 @@
 //!    column = M's first column;
 //! 4. by the energy balance d/dt(½ q̇ᵀ M q̇) = q̇ᵀ tau on a fixed base with no
 //!    field, which checks C without Newton–Euler;
-//! 5. `PARAMS` against the model file's `[parameters]`, and its f32 conversion.
+//! 5. `PARAMS` against the fixture's `[parameters]`, and its f32 conversion.
 //!
 //! All random states are seeded (SplitMix64), 100 per test, with random
 //! positive parameters. Comparisons use `|a − b| ≤ tol · max(1, |a|, |b|)`:
@@ -25,12 +26,14 @@
 #[path = "support/newton_euler.rs"]
 mod newton_euler;
 
-use lagrangen_generated::wheeled_biped::{
+lagrangen_macros::model!("tests/fixtures/wheeled_biped.toml");
+
+use nalgebra::{SVector, Vector1, Vector3};
+use newton_euler::{BaseMotion, Link, SplitMix64};
+use wheeled_biped::{
     Coeffs, NA, NQ, NR, PARAMS, Params, coeffs, coriolis, dynamics, gravity, inverse_dynamics,
     mass_matrix,
 };
-use nalgebra::{SVector, Vector1, Vector3};
-use newton_euler::{BaseMotion, Link, SplitMix64};
 
 /// Gravity used to split the input a2 = ÿ0 + g for the oracle.
 const G_ACC: f64 = 9.81;
@@ -652,7 +655,10 @@ fn model_parameters(toml: &str) -> Vec<(String, f64)> {
 
 #[test]
 fn params_equal_the_model_file() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/model/wheeled_biped.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/wheeled_biped.toml"
+    );
     let toml = std::fs::read_to_string(path).expect("the model file is readable");
     let model = model_parameters(&toml);
 

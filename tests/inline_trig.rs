@@ -2,7 +2,12 @@
 //! densely over ±4π and at random points up to ±1e4, in `f64` and `f32`; and the
 //! biped's functions emitted with it against those emitted with library calls.
 
-lagrangen_macros::model!("model/wheeled_biped.toml", trig = "inline");
+lagrangen_macros::model!("tests/fixtures/wheeled_biped.toml", trig = "inline");
+
+/// The same fixture with library sine and cosine.
+mod libm {
+    lagrangen_macros::model!("tests/fixtures/wheeled_biped.toml");
+}
 
 #[path = "support/cortex_m4.rs"]
 mod cortex_m4;
@@ -88,7 +93,7 @@ fn exact_at_quadrant_points() {
 
 #[test]
 fn inverse_dynamics_with_inline_trig_matches_the_library_version() {
-    use lagrangen_generated::wheeled_biped as libm;
+    use libm::wheeled_biped as libm;
     use nalgebra::{SVector, Vector3};
     let (k, ki) = (
         libm::coeffs(&libm::PARAMS),
@@ -127,8 +132,8 @@ fn c_inline_trig_matches_libm_and_has_no_call_or_branch() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("inline_trig");
     std::fs::create_dir_all(&dir).unwrap();
-    let bytes = std::fs::read(root.join("model/wheeled_biped.toml")).unwrap();
-    let mut g = lagrangen::generate("model/wheeled_biped.toml", &bytes).unwrap();
+    let bytes = std::fs::read(root.join("tests/fixtures/wheeled_biped.toml")).unwrap();
+    let mut g = lagrangen::generate("tests/fixtures/wheeled_biped.toml", &bytes).unwrap();
     g.trig = lagrangen::trig::TrigMode::Inline;
     let header = g.c_header(false);
     let mut code = String::new();

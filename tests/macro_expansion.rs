@@ -1,4 +1,8 @@
-//! The proc-macro against the committed module: the same functions, the same results.
+//! The proc-macro against the committed module `cargo xtask regenerate` wrote from the
+//! same model file: the same parameters, the same results, bit for bit. Written
+//! against the module's sizes (`NQ`, `NR`, `NA`, `NK`) only, with random lumped
+//! coefficients, so that it holds whatever values or parameters the user's
+//! `model/wheeled_biped.toml` has.
 
 lagrangen_macros::model!("model/wheeled_biped.toml");
 
@@ -11,25 +15,29 @@ use newton_euler::SplitMix64;
 
 #[test]
 fn macro_module_returns_exactly_what_the_generated_module_returns() {
-    assert_eq!(wheeled_biped::PARAMS.m3, committed::PARAMS.m3);
+    use committed::{NA, NK, NQ, NR};
+    assert_eq!(
+        (NQ, NR, NA, NK),
+        (
+            wheeled_biped::NQ,
+            wheeled_biped::NR,
+            wheeled_biped::NA,
+            wheeled_biped::NK
+        )
+    );
+    assert_eq!(
+        committed::coeffs(&committed::PARAMS).k,
+        wheeled_biped::coeffs(&wheeled_biped::PARAMS).k
+    );
     let mut rng = SplitMix64::new(99);
     for _ in 0..50 {
-        let p = committed::Params::<f64> {
-            m1: rng.uniform(0.1, 5.0),
-            ..committed::PARAMS
-        };
-        let p2 = wheeled_biped::Params::<f64> {
-            m1: p.m1,
-            ..wheeled_biped::PARAMS
-        };
-        let (k, k2) = (committed::coeffs(&p), wheeled_biped::coeffs(&p2));
-        assert_eq!(k.k, k2.k);
-        let mut v = |n: f64| SVector::<f64, 3>::from_fn(|_, _| rng.uniform(-n, n));
-        let (q, qd, qdd, a) = (v(3.2), v(5.0), v(9.0), v(9.0));
-        let (r, rd) = (
-            SVector::<f64, 1>::new(rng.uniform(-3.0, 3.0)),
-            SVector::<f64, 1>::new(rng.uniform(-3.0, 3.0)),
-        );
+        let k = std::array::from_fn(|_| rng.uniform(-2.0, 2.0));
+        let (k, k2) = (committed::Coeffs { k }, wheeled_biped::Coeffs { k });
+        let mut v = |n: f64| SVector::<f64, NQ>::from_fn(|_, _| rng.uniform(-n, n));
+        let (q, qd, qdd) = (v(3.2), v(5.0), v(9.0));
+        let r = SVector::<f64, NR>::from_fn(|_, _| rng.uniform(-3.0, 3.0));
+        let rd = SVector::<f64, NR>::from_fn(|_, _| rng.uniform(-3.0, 3.0));
+        let a = SVector::<f64, NA>::from_fn(|_, _| rng.uniform(-9.0, 9.0));
         assert_eq!(
             committed::mass_matrix(&k, &q, &r),
             wheeled_biped::mass_matrix(&k2, &q, &r)

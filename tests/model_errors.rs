@@ -1,10 +1,10 @@
 //! Diagnostics for broken model files.
 //!
-//! Each case takes the real model `model/wheeled_biped.toml`, applies textual
-//! edits (each `from` text must occur exactly once, so a case breaks loudly when
-//! the model changes), loads the result under the relative path
-//! `model/wheeled_biped.toml`, derives it if loading succeeded, and snapshots
-//! the rendered error.
+//! Each case takes the biped fixture `tests/fixtures/wheeled_biped.toml` (a frozen
+//! copy of the real model, so that editing `model/` cannot break these cases),
+//! applies textual edits (each `from` text must occur exactly once, so a case
+//! breaks loudly when the fixture changes), loads the result under the fixture's
+//! relative path, derives it if loading succeeded, and snapshots the rendered error.
 //!
 //! The expected locations are written independently of the code under test:
 //! each is a snippet of the edited file with the underlined text between `«`
@@ -14,7 +14,7 @@
 
 use lagrangen::{Error, ErrorKind, derive, load};
 
-const PATH: &str = "model/wheeled_biped.toml";
+const PATH: &str = "tests/fixtures/wheeled_biped.toml";
 
 /// Where a diagnostic is expected to point.
 #[derive(Clone, Copy, Debug)]
@@ -27,8 +27,11 @@ enum Loc {
 use Loc::{At, File};
 
 fn model_text() -> String {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/model/wheeled_biped.toml");
-    std::fs::read_to_string(path).expect("the model file is readable")
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/wheeled_biped.toml"
+    );
+    std::fs::read_to_string(path).expect("the biped fixture is readable")
 }
 
 /// Applies each edit, checking that its `from` text occurs exactly once.
@@ -424,7 +427,7 @@ fn deep_toml_nesting() {
 /// makes `M` depend on it.
 #[test]
 fn kinetic_energy_not_quadratic_in_the_velocities() {
-    let mut model = lagrangen::load("model/wheeled_biped.toml", model_text().as_bytes()).unwrap();
+    let mut model = lagrangen::load(PATH, model_text().as_bytes()).unwrap();
     let th1_dot = model.symbols.lookup("th1_dot").unwrap();
     model.bodies[2].inertia = lagrangen::Poly::symbol(th1_dot);
     let err = lagrangen::derive(model).unwrap_err();

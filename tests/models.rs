@@ -1,7 +1,11 @@
 //! The models besides the biped, each against an independent reference: the
 //! cart-pole against its hand-derived closed form, the planar N-link chains
 //! (N = 2 … 10) against Newton–Euler, and the biped written with explicit bodies
-//! against the chain version.
+//! against the chain version. Each uses a frozen fixture from `tests/fixtures/`;
+//! what holds for every model in `model/` is in `tests/every_model.rs`.
+
+lagrangen_macros::model!("tests/fixtures/cart_pole.toml");
+lagrangen_macros::model!("tests/fixtures/planar_chain_3.toml");
 
 #[path = "support/newton_euler.rs"]
 mod newton_euler;
@@ -23,8 +27,8 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 #[test]
 fn explicit_bodies_give_exactly_the_chain_normal_form() {
     let (chain, bodies) = (
-        model("model/wheeled_biped.toml").dynamics,
-        model("model/wheeled_biped_bodies.toml").dynamics,
+        model("tests/fixtures/wheeled_biped.toml").dynamics,
+        model("tests/fixtures/wheeled_biped_bodies.toml").dynamics,
     );
     assert_eq!(chain.energies().unwrap(), bodies.energies().unwrap());
     assert_eq!(chain.mass_matrix, bodies.mass_matrix);
@@ -39,7 +43,7 @@ fn explicit_bodies_give_exactly_the_chain_normal_form() {
 /// tau_θ = −mp lc cos θ ẍ + (Ip + mp lc²)θ̈ − mp lc (a1 cos θ + a2 sin θ).
 #[test]
 fn cart_pole_matches_its_closed_form() {
-    use lagrangen_generated::cart_pole as cp;
+    use cart_pole as cp;
     let mut rng = SplitMix64::new(11);
     for _ in 0..100 {
         let p = cp::Params {
@@ -76,16 +80,16 @@ fn cart_pole_matches_its_closed_form() {
     }
 }
 
-/// The committed chain model is what `cargo xtask chain 3` writes.
+/// The chain fixture is what `cargo xtask chain 3` writes.
 #[test]
-fn committed_chain_model_is_the_generators_output() {
-    let committed = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("model/planar_chain_3.toml"),
+fn chain_fixture_is_the_generators_output() {
+    let fixture = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/planar_chain_3.toml"),
     )
     .unwrap();
     assert!(
-        committed == lagrangen::catalog::planar_chain(3).unwrap(),
-        "run `cargo xtask chain 3 > model/planar_chain_3.toml`"
+        fixture == lagrangen::catalog::planar_chain(3).unwrap(),
+        "run `cargo xtask chain 3 > tests/fixtures/planar_chain_3.toml`"
     );
 }
 
@@ -165,70 +169,46 @@ fn planar_chains_up_to_ten_links_match_newton_euler() {
 }
 
 /// Deriving in the velocity basis (the fast route) gives exactly the normal form
-/// of the derivation in the model's own coordinates, for every model.
+/// of the derivation in the model's own coordinates, and each fixture takes the
+/// route it should: the chains on the fast one, the cart-pole (a prismatic
+/// coordinate outside sin/cos) in its own coordinates. (Without the route check the
+/// test would compare a route with itself if the fast one silently fell back.)
+/// `tests/every_model.rs` checks the agreement for every model in `model/`.
 #[test]
 fn both_derivation_routes_agree_exactly() {
-    let mut texts: Vec<(String, String)> =
-        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("model"))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .map(|p| {
-                (
-                    p.display().to_string(),
-                    std::fs::read_to_string(&p).unwrap(),
-                )
-            })
-            .collect();
+    let fixtures = |name: &str| {
+        let rel = format!("tests/fixtures/{name}.toml");
+        let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(&rel));
+        (rel, text.unwrap())
+    };
+    let mut texts: Vec<(String, String, bool)> = [
+        ("wheeled_biped", true),
+        ("wheeled_biped_bodies", true),
+        ("planar_chain_3", true),
+        ("cart_pole", false),
+    ]
+    .into_iter()
+    .map(|(name, fast)| {
+        let (rel, text) = fixtures(name);
+        (rel, text, fast)
+    })
+    .collect();
     texts.push((
         "chain 6".into(),
         lagrangen::catalog::planar_chain(6).unwrap(),
+        true,
     ));
-    for (name, text) in texts {
+    for (name, text, in_basis) in texts {
         let fast = lagrangen::derive(lagrangen::load(&name, text.as_bytes()).unwrap()).unwrap();
         let reference = lagrangen::lagrange::derive_in_model_coordinates(
             lagrangen::load(&name, text.as_bytes()).unwrap(),
         )
         .unwrap();
-        // Only the cart-pole (a prismatic coordinate outside sin/cos) falls back
-        // to the model's coordinates; the test would compare a route with itself
-        // if the fast one silently fell back everywhere.
-        assert_eq!(
-            fast.derived_in_basis(),
-            !name.contains("cart_pole"),
-            "{name}: route"
-        );
+        assert_eq!(fast.derived_in_basis(), in_basis, "{name}: route");
         assert!(!reference.derived_in_basis());
         assert_eq!(fast.mass_matrix, reference.mass_matrix, "{name}: M");
         assert_eq!(fast.input_matrix, reference.input_matrix, "{name}: G");
         assert_eq!(fast.centrifugal, reference.centrifugal, "{name}: H");
-    }
-}
-
-/// The reported energies are the ones the dynamics come from: `M` is the Hessian
-/// of `T` in the velocities. Checked where the two are computed apart: `M` by
-/// Euler–Lagrange in the velocity basis and mapped back, `T` from the bodies in
-/// the model's coordinates. (On the other route `M` is that Hessian by construction.)
-#[test]
-fn mass_matrix_is_the_velocity_hessian_of_the_kinetic_energy() {
-    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("model")).unwrap() {
-        let path = entry.unwrap().path();
-        let text = std::fs::read_to_string(&path).unwrap();
-        let name = path.display().to_string();
-        let d = lagrangen::generate(&name, text.as_bytes())
-            .unwrap()
-            .dynamics;
-        if !d.derived_in_basis() {
-            continue;
-        }
-        let (kinetic, _) = d.energies().unwrap();
-        let s = &d.model.symbols;
-        for (i, &qi) in d.model.generalized.iter().enumerate() {
-            let row = kinetic.diff(s.velocity(qi)).unwrap();
-            for (j, &qj) in d.model.generalized.iter().enumerate() {
-                let want = row.diff(s.velocity(qj)).unwrap();
-                assert_eq!(d.mass_matrix[i][j], want, "{name}: M[{i}][{j}]");
-            }
-        }
     }
 }
 
@@ -279,12 +259,12 @@ position = ["x", "y"]
     assert_eq!(out[2], [m, 0.0, 0.0, m], "G");
 }
 
-/// The committed Rust module of the 3-link chain (a `G` of 3 × 2, not square like
+/// The emitted Rust module of the 3-link chain (a `G` of 3 × 2, not square like
 /// the biped's) against Newton–Euler, in `f64` and `f32`: `inverse_dynamics`, and
 /// `M q̈ + C + G a` assembled from `dynamics`.
 #[test]
-fn committed_chain_module_matches_newton_euler() {
-    use lagrangen_generated::planar_chain_3 as chain;
+fn chain_module_matches_newton_euler() {
+    use planar_chain_3 as chain;
     let mut rng = SplitMix64::new(31);
     for _ in 0..100 {
         let links: Vec<Link> = (0..3)

@@ -7,8 +7,9 @@ use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_lagrangen");
 
+/// The frozen biped fixture (not `model/`, which users edit).
 fn biped() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../model/wheeled_biped.toml")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/wheeled_biped.toml")
 }
 
 /// A scratch folder per test, with three existing output files.

@@ -1,5 +1,6 @@
-//! The wheeled biped as the tests load it: the model file derived once, and
-//! helpers to evaluate normal-form entries numerically by symbol name.
+//! The wheeled biped as the tests load it: the frozen fixture
+//! `tests/fixtures/wheeled_biped.toml` (never the user-editable `model/` copy),
+//! derived, and helpers to evaluate normal-form entries numerically by symbol name.
 
 // Each test binary that includes this module uses a different part of it.
 #![allow(dead_code)]
@@ -11,14 +12,34 @@ pub fn root() -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Derives `model/wheeled_biped.toml`.
-pub fn dynamics() -> Dynamics {
-    let path = "model/wheeled_biped.toml";
-    let bytes = std::fs::read(root().join(path)).expect("the biped model is readable");
-    match lagrangen::generate(path, &bytes) {
-        Ok(g) => g.dynamics,
-        Err(e) => panic!("the biped model must derive:\n{e}"),
+/// The biped fixture, relative to the workspace root.
+pub const FIXTURE: &str = "tests/fixtures/wheeled_biped.toml";
+
+/// The fixture's text.
+pub fn fixture_text() -> String {
+    std::fs::read_to_string(root().join(FIXTURE)).expect("the biped fixture is readable")
+}
+
+/// Derives and builds the fixture.
+pub fn generated() -> lagrangen::Generated {
+    match lagrangen::generate(FIXTURE, fixture_text().as_bytes()) {
+        Ok(g) => g,
+        Err(e) => panic!("the biped fixture must derive:\n{e}"),
     }
+}
+
+/// Derives the fixture.
+pub fn dynamics() -> Dynamics {
+    generated().dynamics
+}
+
+/// Writes the fixture's C header (both precisions, library trigonometry) to
+/// `dir/wheeled_biped.h` and returns `dir`, for `-I`.
+pub fn header_dir(dir: &std::path::Path) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir).expect("a scratch folder");
+    std::fs::write(dir.join("wheeled_biped.h"), generated().c_header(false))
+        .expect("the header is written");
+    dir.to_path_buf()
 }
 
 /// Values for every symbol of a model, set by name.

@@ -146,7 +146,7 @@ mod tests {
     fn biped() -> String {
         std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../../model/wheeled_biped.toml"
+            "/../../tests/fixtures/wheeled_biped.toml"
         ))
         .unwrap()
     }

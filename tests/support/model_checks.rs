@@ -1,0 +1,467 @@
+//! What the tests say about every model file, whoever wrote it: it derives; its
+//! normal form and its straight-line programs agree with the independent oracle
+//! (`oracle.rs`); `M` is the velocity Hessian of `T`; both derivation routes give
+//! the same normal form; its equations print as LaTeX and read back exactly; and
+//! its committed C header compiles warning-free as C99 and C++17 and computes
+//! what the oracle does. `tests/every_model.rs` runs these on `model/` and on a
+//! copy of the workspace with a user's edits and models.
+
+// Each test binary that includes this module uses a different part of it.
+#![allow(dead_code)]
+
+#[path = "newton_euler.rs"]
+mod newton_euler;
+#[path = "oracle.rs"]
+pub mod oracle;
+
+use lagrangen::program::Arg;
+use lagrangen::{Generated, Role, SymbolKind};
+use newton_euler::SplitMix64;
+use oracle::{Oracle, State};
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+/// Random states per model.
+pub const STATES: usize = 20;
+
+/// Agreement with the oracle in `f64`: relative, with an absolute floor of 1.
+const TOL: f64 = 1e-9;
+
+/// Agreement of the `_f32` C functions with the oracle.
+const TOL_F32: f64 = 1e-3;
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * a.abs().max(b.abs()).max(1.0)
+}
+
+/// A model file of a workspace, derived.
+pub struct Subject {
+    /// Relative to the workspace root.
+    pub rel: String,
+    pub text: String,
+    pub generated: Generated,
+    pub oracle: Oracle,
+}
+
+impl Subject {
+    /// Reads and derives `root/rel`; panics with the diagnostics if it does not derive.
+    pub fn load(root: &Path, rel: &str) -> Subject {
+        let text = std::fs::read_to_string(root.join(rel))
+            .unwrap_or_else(|e| panic!("{rel}: cannot read: {e}"));
+        let generated = lagrangen::generate(rel, text.as_bytes())
+            .unwrap_or_else(|e| panic!("{rel} must derive:\n{e}"));
+        let oracle = Oracle::new(&text);
+        Subject {
+            rel: rel.to_string(),
+            text,
+            generated,
+            oracle,
+        }
+    }
+
+    /// Seeded random states: parameters scaled from the model's values, coordinates,
+    /// velocities, accelerations and inputs uniform.
+    pub fn states(&self, seed: u64) -> Vec<State> {
+        let m = &self.generated.dynamics.model;
+        let mut rng = SplitMix64::new(seed);
+        (0..STATES)
+            .map(|_| {
+                let mut v = |n: usize, s: f64| (0..n).map(|_| rng.uniform(-s, s)).collect();
+                let (q, qd, qdd): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+                    v(m.generalized.len(), 3.0),
+                    v(m.generalized.len(), 2.0),
+                    v(m.generalized.len(), 5.0),
+                );
+                let (r, rd, a) = (
+                    v(m.prescribed.len(), 3.0),
+                    v(m.prescribed.len(), 2.0),
+                    v(m.inputs.len(), 10.0),
+                );
+                let params = self
+                    .oracle
+                    .values()
+                    .iter()
+                    .map(|x| x * rng.uniform(0.5, 1.5))
+                    .collect();
+                State {
+                    params,
+                    q,
+                    qd,
+                    qdd,
+                    r,
+                    rd,
+                    a,
+                }
+            })
+            .collect()
+    }
+
+    /// The value of every symbol of the model at a state, by symbol id.
+    fn values(&self, s: &State) -> Vec<f64> {
+        let m = &self.generated.dynamics.model;
+        let sym = &m.symbols;
+        let pos = |list: &[lagrangen::SymId], x| list.iter().position(|&y| y == x);
+        let input = |x| pos(&m.inputs, x).map_or(0.0, |i| s.a[i]);
+        sym.iter()
+            .map(|(id, symbol)| match symbol.kind {
+                SymbolKind::Parameter => {
+                    s.params[m.parameters.iter().position(|p| p.symbol == id).unwrap()]
+                }
+                SymbolKind::Coordinate(Role::Generalized) => s.q[pos(&m.generalized, id).unwrap()],
+                SymbolKind::Coordinate(Role::Prescribed) => s.r[pos(&m.prescribed, id).unwrap()],
+                SymbolKind::Velocity(c) => match pos(&m.generalized, c) {
+                    Some(i) => s.qd[i],
+                    None => s.rd[pos(&m.prescribed, c).unwrap()],
+                },
+                SymbolKind::Acceleration(c) => match pos(&m.generalized, c) {
+                    Some(i) => s.qdd[i],
+                    None => input(id),
+                },
+                SymbolKind::Field => input(id),
+                SymbolKind::Free => 0.0,
+            })
+            .collect()
+    }
+
+    /// The normal form's `tau`, and the `inverse_dynamics` and `dynamics` programs
+    /// (through `coeffs`), against the oracle's `tau`, `M`, `C` and `G`.
+    pub fn check_against_the_oracle(&self) {
+        let (rel, g) = (&self.rel, &self.generated);
+        let d = &g.dynamics;
+        let (nq, na) = (d.nq(), d.model.inputs.len());
+        let tau_nf = d.tau();
+        let (mm, cc, gg) = (&d.mass_matrix, d.coriolis(), &d.input_matrix);
+        for (n, s) in self.states(7).iter().enumerate() {
+            let want = self.oracle.tau(s);
+            let (om, oc, og) = self.oracle.parts(s);
+            let values = self.values(s);
+            let k = &g.programs.coeffs.eval(|_, i| s.params[i])[0];
+            let input = |arg: Arg, i: usize| match arg {
+                Arg::Param => s.params[i],
+                Arg::Coeff => k[i],
+                Arg::Q => s.q[i],
+                Arg::Qd => s.qd[i],
+                Arg::Qdd => s.qdd[i],
+                Arg::R => s.r[i],
+                Arg::Rd => s.rd[i],
+                Arg::A => s.a[i],
+            };
+            let tau = &g.programs.inverse_dynamics.eval(input)[0];
+            let mcg = g.programs.dynamics.eval(input);
+            for i in 0..nq {
+                let checks = [
+                    ("tau (normal form)", tau_nf[i].eval(&values), want[i]),
+                    ("tau (inverse_dynamics)", tau[i], want[i]),
+                    ("C (normal form)", cc[i].eval(&values), oc[i]),
+                    ("C (dynamics)", mcg[1][i], oc[i]),
+                ];
+                for (what, got, want) in checks {
+                    assert!(
+                        close(got, want, TOL),
+                        "{rel}, state {n}: {what}[{i}] = {got:e}, the oracle gives {want:e}"
+                    );
+                }
+                for j in 0..nq {
+                    for (what, got) in [
+                        ("M (normal form)", mm[i][j].eval(&values)),
+                        ("M (dynamics)", mcg[0][i * nq + j]),
+                    ] {
+                        let want = om[i * nq + j];
+                        assert!(
+                            close(got, want, TOL),
+                            "{rel}, state {n}: {what}[{i}][{j}] = {got:e}, the oracle gives {want:e}"
+                        );
+                    }
+                }
+                for j in 0..na {
+                    for (what, got) in [
+                        ("G (normal form)", gg[i][j].eval(&values)),
+                        ("G (dynamics)", mcg[2][i * na + j]),
+                    ] {
+                        let want = og[i * na + j];
+                        assert!(
+                            close(got, want, TOL),
+                            "{rel}, state {n}: {what}[{i}][{j}] = {got:e}, the oracle gives {want:e}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// `M` is the Hessian of the reported kinetic energy in the velocities.
+    pub fn check_mass_matrix_is_the_hessian_of_t(&self) {
+        let d = &self.generated.dynamics;
+        let (kinetic, _) = d.energies().unwrap();
+        let s = &d.model.symbols;
+        for (i, &qi) in d.model.generalized.iter().enumerate() {
+            let row = kinetic.diff(s.velocity(qi)).unwrap();
+            for (j, &qj) in d.model.generalized.iter().enumerate() {
+                let want = row.diff(s.velocity(qj)).unwrap();
+                assert_eq!(d.mass_matrix[i][j], want, "{}: M[{i}][{j}]", self.rel);
+            }
+        }
+    }
+
+    /// The route `derive` takes (in the velocity basis when it can) gives exactly
+    /// the normal form of the derivation in the model's own coordinates.
+    pub fn check_both_routes_agree(&self) {
+        let load = || lagrangen::load(&self.rel, self.text.as_bytes()).unwrap();
+        let fast = lagrangen::derive(load()).unwrap();
+        let reference = lagrangen::lagrange::derive_in_model_coordinates(load())
+            .unwrap_or_else(|e| panic!("{}: the reference route fails:\n{e}", self.rel));
+        let rel = &self.rel;
+        assert_eq!(fast.mass_matrix, reference.mass_matrix, "{rel}: M");
+        assert_eq!(fast.input_matrix, reference.input_matrix, "{rel}: G");
+        assert_eq!(fast.centrifugal, reference.centrifugal, "{rel}: H");
+    }
+
+    /// Every printed entry reads back to the same normal form, so what the
+    /// Markdown shows is exactly what was derived.
+    pub fn check_latex_round_trips(&self) {
+        let d = &self.generated.dynamics;
+        let (tau, coriolis) = (d.tau(), d.coriolis());
+        let notation = lagrangen::latex::Printer::new(&d.model.symbols);
+        let mut reader = lagrangen::appendix::Reader::new(&d.model.symbols);
+        let all = d
+            .mass_matrix
+            .iter()
+            .chain(&d.centrifugal)
+            .chain(&d.input_matrix)
+            .flatten()
+            .chain(&tau)
+            .chain(&coriolis)
+            .chain(&d.model.velocity_basis);
+        for p in all {
+            let text = notation.poly(p);
+            let read = reader
+                .read(&text)
+                .unwrap_or_else(|e| panic!("{}: cannot read back `{text}`: {e}", self.rel));
+            assert_eq!(&read, p, "{}: `{text}` reads back differently", self.rel);
+        }
+        assert_eq!(
+            reader.symbols().len(),
+            d.model.symbols.len(),
+            "{}: reading back needed no free symbols",
+            self.rel
+        );
+    }
+
+    /// The committed header `root/generated/include/<name>.h` compiled with strict
+    /// warnings as C99 and as C++17, every function called, and run against the
+    /// oracle in `double` and `float`. Returns `false` (after a note) when there is
+    /// no C compiler and `CI` is not set.
+    pub fn check_header(&self, root: &Path, scratch: &Path) -> bool {
+        let m = &self.generated.dynamics.model;
+        let name = &m.name;
+        let include = root.join("generated/include");
+        assert!(
+            include.join(format!("{name}.h")).exists(),
+            "{}: generated/include/{name}.h is missing",
+            self.rel
+        );
+        let dir = scratch.join(name);
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let src = dir.join("harness.c");
+        std::fs::write(&src, harness(&self.generated)).unwrap();
+        let mut built = Vec::new();
+        for (compiler, std, lang) in [("cc", "-std=c99", "c"), ("c++", "-std=c++17", "c++")] {
+            let exe = dir.join(format!("harness-{lang}"));
+            let out = Command::new(compiler)
+                .args([std, "-x", lang])
+                .args(STRICT)
+                .arg("-I")
+                .arg(&include)
+                .arg(&src)
+                .args(["-x", "none", "-o"])
+                .arg(&exe)
+                .arg("-lm")
+                .output();
+            match out {
+                Err(e) if std::env::var_os("CI").is_none() => {
+                    eprintln!(
+                        "note: {compiler} cannot run ({e}); the header of {} is not compiled",
+                        self.rel
+                    );
+                    return false;
+                }
+                Err(e) => panic!("{compiler}: {e} (CI is set, so it must be installed)"),
+                Ok(o) => assert!(
+                    o.status.success(),
+                    "{}: generated/include/{name}.h does not compile cleanly as {lang} ({std}):\n{}",
+                    self.rel,
+                    String::from_utf8_lossy(&o.stderr)
+                ),
+            }
+            built.push(exe);
+        }
+        let states = self.states(11);
+        let mut input = format!("{}\n", states.len());
+        for s in &states {
+            for x in s
+                .params
+                .iter()
+                .chain(&s.q)
+                .chain(&s.qd)
+                .chain(&s.qdd)
+                .chain(&s.r)
+                .chain(&s.rd)
+                .chain(&s.a)
+            {
+                input.push_str(&format!("{x:e}\n"));
+            }
+        }
+        for exe in built {
+            let mut child = Command::new(&exe)
+                .stdin(Stdio::piped())
+                .stdout(Stdio::piped())
+                .spawn()
+                .unwrap();
+            use std::io::Write;
+            child
+                .stdin
+                .take()
+                .unwrap()
+                .write_all(input.as_bytes())
+                .unwrap();
+            let out = child.wait_with_output().unwrap();
+            assert!(out.status.success(), "{}: the harness failed", self.rel);
+            let numbers: Vec<f64> = String::from_utf8(out.stdout)
+                .unwrap()
+                .split_whitespace()
+                .map(|x| x.parse().unwrap())
+                .collect();
+            let (nq, na) = (m.generalized.len(), m.inputs.len());
+            let per_state = 2 * nq + 2 * (nq * nq + nq + nq * na);
+            assert_eq!(numbers.len(), states.len() * per_state, "{}", self.rel);
+            for (n, (s, got)) in states.iter().zip(numbers.chunks(per_state)).enumerate() {
+                let tau = self.oracle.tau(s);
+                let (om, oc, og) = self.oracle.parts(s);
+                let want: Vec<(&str, f64, f64)> = tau
+                    .iter()
+                    .map(|&x| ("tau", x, TOL))
+                    .chain(tau.iter().map(|&x| ("tau_f32", x, TOL_F32)))
+                    .chain(om.iter().map(|&x| ("M of dynamics", x, TOL)))
+                    .chain(oc.iter().map(|&x| ("C of dynamics", x, TOL)))
+                    .chain(og.iter().map(|&x| ("G of dynamics", x, TOL)))
+                    .chain(om.iter().map(|&x| ("mass_matrix", x, TOL)))
+                    .chain(oc.iter().map(|&x| ("coriolis", x, TOL)))
+                    .chain(og.iter().map(|&x| ("gravity", x, TOL)))
+                    .collect();
+                for (j, ((what, want, tol), got)) in want.iter().zip(got).enumerate() {
+                    assert!(
+                        close(*got, *want, *tol),
+                        "{}, state {n}: the C header's {what} (value {j}) is {got:e}, the oracle gives {want:e} ({})",
+                        self.rel,
+                        exe.display()
+                    );
+                }
+            }
+        }
+        true
+    }
+}
+
+/// The warning flags of every compile of a header.
+pub const STRICT: &[&str] = &[
+    "-Wall",
+    "-Wextra",
+    "-Wpedantic",
+    "-Wconversion",
+    "-Wdouble-promotion",
+    "-Werror",
+];
+
+/// A C program for a model's header that reads states from stdin (parameters, `q`,
+/// `qd`, `qdd`, `r`, `rd`, `a` per state, after their count) and prints, per
+/// state, `tau`, `tau` in `float`, `M`, `C`, `G` of `dynamics`, then of
+/// `mass_matrix`, `coriolis`, `gravity`; it calls the `float` ones too, so every
+/// body is compiled.
+fn harness(g: &Generated) -> String {
+    let m = &g.dynamics.model;
+    let p = &m.name;
+    let mut set = String::new();
+    let mut set32 = String::new();
+    for (i, par) in m.parameters.iter().enumerate() {
+        set.push_str(&format!("        p.{} = x[{i}];\n", par.name));
+        set32.push_str(&format!("        p32.{} = (float)x[{i}];\n", par.name));
+    }
+    let np = m.parameters.len().max(1);
+    format!(
+        r#"#include <stdio.h>
+#include "{p}.h"
+
+#define NQ {p}_NQ
+#define NR ({p}_NR + 1)
+#define NA ({p}_NA + 1)
+
+static int read_numbers(double *v, int n) {{
+    int i;
+    for (i = 0; i < n; i++) {{
+        if (scanf("%lf", &v[i]) != 1) return 0;
+    }}
+    return 1;
+}}
+
+static void to_float(const double *v, float *out, int n) {{
+    int i;
+    for (i = 0; i < n; i++) out[i] = (float)v[i];
+}}
+
+int main(void) {{
+    int n, s, i;
+    if (scanf("%d", &n) != 1) return 1;
+    for (s = 0; s < n; s++) {{
+        double x[{np}], q[NQ], qd[NQ], qdd[NQ], r[NR], rd[NR], a[NA];
+        double tau[NQ], M[NQ * NQ], C[NQ], G[NQ * NA], M1[NQ * NQ], C1[NQ], G1[NQ * NA];
+        float q32[NQ], qd32[NQ], qdd32[NQ], r32[NR], rd32[NR], a32[NA], tau32[NQ];
+        float M32[NQ * NQ], C32[NQ], G32[NQ * NA];
+        {p}_params_t p = {p}_default_params();
+        {p}_params_f32_t p32 = {p}_default_params_f32();
+        {p}_coeffs_t k;
+        {p}_coeffs_f32_t k32;
+        if (!read_numbers(x, {nparams}) || !read_numbers(q, NQ) || !read_numbers(qd, NQ) || !read_numbers(qdd, NQ) ||
+            !read_numbers(r, {p}_NR) || !read_numbers(rd, {p}_NR) || !read_numbers(a, {p}_NA)) return 1;
+{set}{set32}        {p}_coeffs(&p, &k);
+        {p}_coeffs_f32(&p32, &k32);
+        to_float(q, q32, NQ);
+        to_float(qd, qd32, NQ);
+        to_float(qdd, qdd32, NQ);
+        to_float(r, r32, {p}_NR);
+        to_float(rd, rd32, {p}_NR);
+        to_float(a, a32, {p}_NA);
+        {p}_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);
+        {p}_inverse_dynamics_f32(&k32, q32, qd32, qdd32, r32, rd32, a32, tau32);
+        {p}_dynamics(&k, q, qd, r, rd, M, C, G);
+        {p}_mass_matrix(&k, q, r, M1);
+        {p}_coriolis(&k, q, qd, r, rd, C1);
+        {p}_gravity(&k, q, r, G1);
+        {p}_dynamics_f32(&k32, q32, qd32, r32, rd32, M32, C32, G32);
+        {p}_mass_matrix_f32(&k32, q32, r32, M32);
+        {p}_coriolis_f32(&k32, q32, qd32, r32, rd32, C32);
+        {p}_gravity_f32(&k32, q32, r32, G32);
+        for (i = 0; i < NQ; i++) printf("%.17g\n", tau[i]);
+        for (i = 0; i < NQ; i++) printf("%.9g\n", (double)tau32[i]);
+        for (i = 0; i < NQ * NQ; i++) printf("%.17g\n", M[i]);
+        for (i = 0; i < NQ; i++) printf("%.17g\n", C[i]);
+        for (i = 0; i < NQ * {p}_NA; i++) printf("%.17g\n", G[i]);
+        for (i = 0; i < NQ * NQ; i++) printf("%.17g\n", M1[i]);
+        for (i = 0; i < NQ; i++) printf("%.17g\n", C1[i]);
+        for (i = 0; i < NQ * {p}_NA; i++) printf("%.17g\n", G1[i]);
+    }}
+    return 0;
+}}
+"#,
+        nparams = m.parameters.len(),
+    )
+}
+
+/// The model files of a workspace (`model/*.toml`), relative to its root.
+pub fn model_files(root: &Path) -> Vec<String> {
+    lagrangen::project::model_files(root)
+        .unwrap()
+        .iter()
+        .map(|p| format!("model/{}", p.file_name().unwrap().to_string_lossy()))
+        .collect()
+}
