@@ -9,8 +9,8 @@
 //! comparison reports them instead of failing.
 
 use crate::lagrange::Dynamics;
-use crate::latex::{LatexName, Printer};
-use crate::normal::{Angle, Func, OpError, Poly};
+use crate::latex::{LatexName, Notation};
+use crate::normal::{Func, OpError, Poly};
 use crate::rational::Rational;
 use crate::symbols::{SymId, SymbolKind, Symbols};
 use std::collections::HashMap;
@@ -140,27 +140,20 @@ fn collapse(s: &str) -> String {
 
 /// Reads LaTeX expressions of the appendix's notation into the normal form.
 pub struct Reader {
+    notation: Notation,
+    /// The model's symbols and any free symbols read so far.
     symbols: Symbols,
-    names: HashMap<LatexName, SymId>,
-    coordinates_by_sub: HashMap<String, SymId>,
+    free: HashMap<LatexName, SymId>,
 }
 
 impl Reader {
-    /// A reader for the symbols of a model; unknown names become free symbols.
+    /// A reader for the symbols of a model, in their [`Notation`]; names the
+    /// notation does not have become free symbols.
     pub fn new(symbols: &Symbols) -> Reader {
-        let names = symbols
-            .iter()
-            .map(|(id, _)| (LatexName::of(symbols, id), id))
-            .collect();
-        let coordinates_by_sub = symbols
-            .iter()
-            .filter(|(_, s)| matches!(s.kind, SymbolKind::Coordinate(_)))
-            .map(|(id, s)| (LatexName::of_name(&s.name).sub, id))
-            .collect();
         Reader {
+            notation: Notation::new(symbols),
             symbols: symbols.clone(),
-            names,
-            coordinates_by_sub,
+            free: HashMap::new(),
         }
     }
 
@@ -198,42 +191,44 @@ impl Reader {
     }
 
     fn resolve(&mut self, name: LatexName) -> Result<Poly, String> {
-        if let Some(&id) = self.names.get(&name) {
+        if let Some(id) = self.notation.lookup(&name) {
             return Ok(Poly::symbol(id));
         }
-        // `s_{23}` is sin(θ2 + θ3) when every subscript character names a coordinate.
-        if name.dots == 0 && (name.base == "s" || name.base == "c") && !name.sub.is_empty() {
-            let coords: Option<Vec<SymId>> = name
-                .sub
-                .chars()
-                .map(|c| self.coordinates_by_sub.get(&c.to_string()).copied())
-                .collect();
-            if let Some(coords) = coords {
-                let mut angle: Vec<(SymId, i64)> = Vec::new();
-                for c in coords {
-                    match angle.iter_mut().find(|(s, _)| *s == c) {
-                        Some(e) => e.1 += 1,
-                        None => angle.push((c, 1)),
-                    }
-                }
-                angle.sort_unstable();
-                let func = if name.base == "s" {
-                    Func::Sin
-                } else {
-                    Func::Cos
-                };
-                return Ok(Poly::trig(func, Angle(angle.into())));
-            }
+        // `s_{23}` is sin(θ2 + θ3) when the notation abbreviates those coordinates so.
+        if name.dots == 0
+            && (name.base == "s" || name.base == "c")
+            && let Some(angle) = self.notation.shorthand_angle(&name.sub)
+        {
+            let func = if name.base == "s" {
+                Func::Sin
+            } else {
+                Func::Cos
+            };
+            return Ok(Poly::trig(func, angle));
         }
-        let plain = format!("{}{}", name.base.trim_start_matches('\\'), name.sub);
-        let id = match self.symbols.lookup(&plain) {
-            Some(id) => id,
-            None => self
-                .symbols
-                .add(&plain, SymbolKind::Free)
-                .expect("checked the name is free"),
-        };
-        self.names.insert(name, id);
+        if let Some(&id) = self.free.get(&name) {
+            return Ok(Poly::symbol(id));
+        }
+        // A name the model does not have (a typo such as `x_{3c}`), as plain text.
+        let base = name
+            .base
+            .trim_start_matches("\\mathrm{")
+            .trim_start_matches("\\mathtt{")
+            .trim_start_matches('\\')
+            .trim_end_matches('}')
+            .replace("\\_", "_");
+        let mut plain = format!("{base}{}", name.sub);
+        if name.dots > 0 {
+            plain.push_str(if name.dots == 1 { "_dot" } else { "_ddot" });
+        }
+        while self.symbols.lookup(&plain).is_some() {
+            plain.push('\'');
+        }
+        let id = self
+            .symbols
+            .add(&plain, SymbolKind::Free)
+            .expect("checked the name is free");
+        self.free.insert(name, id);
         Ok(Poly::symbol(id))
     }
 }
@@ -399,33 +394,51 @@ impl LatexParser<'_> {
                 )?;
                 Ok(Poly::trig(func, angle))
             }
-            Some(b'\\') => {
-                let (dots, base) = if self.starts_with("\\ddot{") {
-                    self.pos += "\\ddot".len();
-                    (2, self.group_or_char()?)
-                } else if self.starts_with("\\dot{") {
-                    self.pos += "\\dot".len();
-                    (1, self.group_or_char()?)
-                } else {
-                    let start = self.pos;
-                    self.pos += 1;
-                    while self.pos < self.text.len() && self.text[self.pos].is_ascii_alphabetic() {
-                        self.pos += 1;
-                    }
-                    (
-                        0,
-                        String::from_utf8_lossy(&self.text[start..self.pos]).into_owned(),
-                    )
-                };
-                self.name(dots, base.trim().to_string())
-            }
-            Some(c) if c.is_ascii_alphabetic() => {
+            Some(b'\\') if self.starts_with("\\ddot{") || self.starts_with("\\dot{") => {
+                let dots = if self.starts_with("\\ddot{") { 2 } else { 1 };
+                self.pos += if dots == 2 { "\\ddot{" } else { "\\dot{" }.len();
+                let base = self.base()?;
+                if self.peek() != Some(b'}') {
+                    return Err("unclosed `\\dot{`".into());
+                }
                 self.pos += 1;
-                self.name(0, (c as char).to_string())
+                self.name(dots, base)
+            }
+            Some(c) if c == b'\\' || c.is_ascii_alphabetic() => {
+                let base = self.base()?;
+                self.name(0, base)
             }
             Some(c) => Err(format!("unexpected `{}`", c as char)),
             None => Err("the expression ended early".into()),
         }
+    }
+
+    /// The base of a name: a letter, `\theta`, or `\mathrm{…}` / `\mathtt{…}` with
+    /// its argument.
+    fn base(&mut self) -> Result<String, String> {
+        self.skip_ws();
+        let start = self.pos;
+        if self.text.get(self.pos) != Some(&b'\\') {
+            self.pos += 1;
+            return Ok(String::from_utf8_lossy(&self.text[start..self.pos]).into_owned());
+        }
+        self.pos += 1;
+        while self.pos < self.text.len() && self.text[self.pos].is_ascii_alphabetic() {
+            self.pos += 1;
+        }
+        let command = String::from_utf8_lossy(&self.text[start..self.pos]).into_owned();
+        if command == "\\mathrm" || command == "\\mathtt" {
+            if self.text.get(self.pos) != Some(&b'{') {
+                return Err(format!("`{command}` without an argument"));
+            }
+            let close = self.text[self.pos..]
+                .iter()
+                .position(|&c| c == b'}')
+                .ok_or_else(|| format!("unclosed `{command}{{`"))?;
+            self.pos += close + 1;
+            return Ok(String::from_utf8_lossy(&self.text[start..self.pos]).into_owned());
+        }
+        Ok(command)
     }
 
     fn name(&mut self, dots: u8, base: String) -> Result<Poly, String> {
@@ -514,7 +527,7 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
     }
 
     let printer_symbols = reader.symbols().clone();
-    let printer = Printer::new(&printer_symbols);
+    let printer = Notation::new(&printer_symbols);
     let row = |name: String,
                printed: String,
                value: &Poly,
@@ -530,7 +543,7 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
             .symbols()
             .into_iter()
             .filter(|&x| printer_symbols.get(x).kind == SymbolKind::Free)
-            .map(|x| LatexName::of(&printer_symbols, x).render())
+            .map(|x| printer.render(x))
             .collect();
         Ok(Row {
             name,
@@ -662,7 +675,7 @@ pub fn render(
             "Orientation of `G`: the printed `G` is inputs × joints (its row r is input r of $a = ({})$, its column c \
              is joint c), the transpose of the derived `G`, which is joints × inputs so that tau = M q̈ + C + G a. Printed \
              $g_{{rc}}$ was therefore compared with derived G[c][r]: {t} of {n} match that way, {p} of {n} as printed.\n",
-            model.inputs.iter().map(|&a| LatexName::of(&model.symbols, a).render()).collect::<Vec<_>>().join(", ")
+            { let n = Notation::new(&model.symbols); model.inputs.iter().map(|&a| n.render(a)).collect::<Vec<_>>().join(", ") }
         )
         .unwrap();
     } else {

@@ -1,22 +1,26 @@
-//! The derived model as Markdown with LaTeX, in the appendix's notation, for review
-//! and for the snapshot tests.
+//! The derived model as Markdown with LaTeX, in the appendix's notation (see
+//! [`crate::latex`]), for review and for the snapshot tests.
 
 use crate::lagrange::Dynamics;
-use crate::latex::{LatexName, Printer};
+use crate::latex::Notation;
 use std::fmt::Write;
 
 /// Renders `generated/<model>.md`; `header` is the provenance comment.
 pub fn render(d: &Dynamics, header: &str) -> String {
     let m = &d.model;
-    let s = &m.symbols;
-    let p = Printer::new(s);
-    let tex = |id| LatexName::of(s, id).render();
-    let list = |ids: &[crate::SymId]| ids.iter().map(|&i| tex(i)).collect::<Vec<_>>().join(", ");
+    let n = Notation::new(&m.symbols);
+    let list = |ids: &[crate::SymId]| {
+        ids.iter()
+            .map(|&i| n.render(i))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let mut out = String::new();
     out.push_str(header);
     writeln!(out, "# {}\n", m.title).unwrap();
-    out.push_str("The equations of motion derived by lagrangen from the model's Lagrangian, in the notation of the published appendix (`s_{23}` is $\\sin(\\theta_2 + \\theta_3)$, `c_{0123}` is $\\cos(\\theta_0 + \\theta_1 + \\theta_2 + \\theta_3)$).\n\n");
+    out.push_str("The equations of motion derived by lagrangen from the model's Lagrangian:\n\n");
     out.push_str("$$\\tau = M(q, r)\\,\\ddot{q} + C(q, \\dot{q}, r, \\dot{r}) + G(q, r)\\,a$$\n\n");
+    out.push_str("Entries are numbered from 1 here ($M_{i,j}$ is row $i$, column $j$); the arrays of the C header and the Rust module count from 0.\n\n");
 
     out.push_str("## Conventions\n\n");
     if let Some(notes) = &m.notes {
@@ -37,10 +41,11 @@ pub fn render(d: &Dynamics, header: &str) -> String {
         .unwrap();
     }
     if let Some([a1, a2]) = m.field {
-        writeln!(out, "- the uniform acceleration field $({}, {})$ enters through $V = \\sum_k m_k ({} x_k + {} y_k)$", tex(a1), tex(a2), tex(a1), tex(a2)).unwrap();
+        let (x, y) = (n.render(a1), n.render(a2));
+        writeln!(out, "- the uniform acceleration field $({x}, {y})$ enters through $V = \\sum_k m_k ({x} x_k + {y} y_k)$").unwrap();
     }
-    writeln!(out, "- inputs $a = ({})$; $G$ is joints × inputs, so $G_{{ij}} = \\partial \\tau_i / \\partial a_j$", list(&m.inputs)).unwrap();
-    let basis: Vec<String> = m.velocity_basis.iter().map(|w| p.poly(w)).collect();
+    writeln!(out, "- inputs $a = ({})$; $G$ is joints × inputs, so $G_{{i,j}} = \\partial \\tau_i / \\partial a_j$", list(&m.inputs)).unwrap();
+    let basis: Vec<String> = m.velocity_basis.iter().map(|w| n.poly(w)).collect();
     writeln!(
         out,
         "- $C = H(q, r)\\, w^2$ with $w = ({})$, squared entry by entry\n",
@@ -48,12 +53,32 @@ pub fn render(d: &Dynamics, header: &str) -> String {
     )
     .unwrap();
 
+    let entries = d
+        .mass_matrix
+        .iter()
+        .chain(&d.centrifugal)
+        .chain(&d.input_matrix)
+        .flatten();
+    let shorthands = n.shorthands(entries);
+    if !shorthands.is_empty() {
+        let defs: Vec<String> = shorthands
+            .iter()
+            .map(|(short, full)| format!("${short} = {full}$"))
+            .collect();
+        writeln!(
+            out,
+            "Sines and cosines are abbreviated: {}.\n",
+            defs.join(", ")
+        )
+        .unwrap();
+    }
+
     out.push_str("## Parameters\n\n| symbol | name | value | unit | description |\n| --- | --- | --- | --- | --- |\n");
     for par in &m.parameters {
         writeln!(
             out,
             "| ${}$ | `{}` | {:?} | {} | {} |",
-            tex(par.symbol),
+            n.render(par.symbol),
             par.name,
             par.value,
             par.unit,
@@ -62,22 +87,27 @@ pub fn render(d: &Dynamics, header: &str) -> String {
         .unwrap();
     }
 
-    out.push_str("\n## Mass matrix $M$\n\n");
-    for (i, row) in d.mass_matrix.iter().enumerate() {
-        for (j, e) in row.iter().enumerate() {
-            writeln!(out, "$$m_{{{}{}}} = {}$$\n", i + 1, j + 1, p.poly(e)).unwrap();
-        }
-    }
-    out.push_str("## Coriolis and centrifugal term $C = H w^2$\n\n");
-    for (i, row) in d.centrifugal.iter().enumerate() {
-        for (j, e) in row.iter().enumerate() {
-            writeln!(out, "$$h_{{{}{}}} = {}$$\n", i + 1, j + 1, p.poly(e)).unwrap();
-        }
-    }
-    out.push_str("## Input matrix $G$ (joints × inputs)\n\n");
-    for (i, row) in d.input_matrix.iter().enumerate() {
-        for (j, e) in row.iter().enumerate() {
-            writeln!(out, "$$G_{{{}{}}} = {}$$\n", i + 1, j + 1, p.poly(e)).unwrap();
+    for (title, letter, matrix) in [
+        ("Mass matrix $M$", "M", &d.mass_matrix),
+        (
+            "Coriolis and centrifugal term $C = H w^2$",
+            "H",
+            &d.centrifugal,
+        ),
+        ("Input matrix $G$ (joints × inputs)", "G", &d.input_matrix),
+    ] {
+        writeln!(out, "\n## {title}\n").unwrap();
+        for (i, row) in matrix.iter().enumerate() {
+            for (j, e) in row.iter().enumerate() {
+                writeln!(
+                    out,
+                    "$${letter}_{{{},{}}} = {}$$\n",
+                    i + 1,
+                    j + 1,
+                    n.poly(e)
+                )
+                .unwrap();
+            }
         }
     }
     out.truncate(out.trim_end().len());

@@ -274,7 +274,7 @@ fn generate_writes_every_output() {
     assert!(
         std::fs::read_to_string(s.path("out.md"))
             .unwrap()
-            .contains("m_{11} =")
+            .contains("M_{1,1} =")
     );
     // --f32-only leaves out the double set.
     let out = Command::new(BIN)

@@ -48,6 +48,11 @@ impl Subject {
     pub fn load(root: &Path, rel: &str) -> Subject {
         let text = std::fs::read_to_string(root.join(rel))
             .unwrap_or_else(|e| panic!("{rel}: cannot read: {e}"));
+        Subject::from_text(rel, text)
+    }
+
+    /// Derives a model's text, named `rel` in messages.
+    pub fn from_text(rel: &str, text: String) -> Subject {
         let generated = lagrangen::generate(rel, text.as_bytes())
             .unwrap_or_else(|e| panic!("{rel} must derive:\n{e}"));
         let oracle = Oracle::new(&text);
@@ -221,7 +226,7 @@ impl Subject {
     pub fn check_latex_round_trips(&self) {
         let d = &self.generated.dynamics;
         let (tau, coriolis) = (d.tau(), d.coriolis());
-        let notation = lagrangen::latex::Printer::new(&d.model.symbols);
+        let notation = lagrangen::latex::Notation::new(&d.model.symbols);
         let mut reader = lagrangen::appendix::Reader::new(&d.model.symbols);
         let all = d
             .mass_matrix

@@ -17,6 +17,6 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
         && let Ok(p) = lagrangen::normal::from_expr(&expr, &symbols)
     {
         let _ = p.time_derivative(&symbols).and_then(|d| d.mul(&p));
-        let _ = lagrangen::latex::Printer::new(&symbols).poly(&p);
+        let _ = lagrangen::latex::Notation::new(&symbols).poly(&p);
     }
 });
