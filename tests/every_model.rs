@@ -59,3 +59,291 @@ fn every_committed_header_compiles_and_agrees_with_the_oracle() {
         }
     }
 }
+
+/// The README's two loops, as a user runs them, in a copy of the workspace: every
+/// parameter value of every model in `model/` edited, five models of the user's own
+/// added (a renamed cart-pole, an acrobot with `lc1`/`lc2`, a wheeled inverted
+/// pendulum written as explicit bodies, a leg on a prescribed moving hip and a
+/// telescoping pendulum), then regenerated through the library call `cargo xtask
+/// regenerate` makes; `generated/` is then fresh, and every check above holds for
+/// every model of the copy.
+#[test]
+fn a_users_edited_values_and_own_models_keep_every_check_green() {
+    let copy = Path::new(env!("CARGO_TARGET_TMPDIR")).join("user_workspace");
+    let _ = std::fs::remove_dir_all(&copy);
+    for dir in ["model", "generated", "tests/reference"] {
+        copy_dir(&root().join(dir), &copy.join(dir));
+    }
+    for rel in model_files(&copy) {
+        let path = copy.join(&rel);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let edited = scale_values(&text, 1.1);
+        assert_ne!(text, edited, "{rel} has parameter values to edit");
+        std::fs::write(&path, edited).unwrap();
+    }
+    for (name, text) in USER_MODELS {
+        std::fs::write(copy.join(format!("model/{name}.toml")), text).unwrap();
+    }
+    let rendered = lagrangen::project::render_all(&copy).unwrap_or_else(|e| panic!("{e}"));
+    let changes = rendered.write(&copy).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        changes
+            .iter()
+            .any(|c| c.path == "generated/include/acrobot.h"
+                && c.action == lagrangen::project::Action::Wrote)
+    );
+    let again = lagrangen::project::render_all(&copy).unwrap();
+    assert_eq!(
+        again.stale(&copy),
+        [],
+        "regenerating leaves generated/ fresh"
+    );
+    let scratch = copy.join("build");
+    let files = model_files(&copy);
+    assert_eq!(files.len(), model_files(root()).len() + USER_MODELS.len());
+    for rel in files {
+        let s = Subject::load(&copy, &rel);
+        s.check_against_the_oracle();
+        s.check_mass_matrix_is_the_hessian_of_t();
+        s.check_both_routes_agree();
+        s.check_latex_round_trips();
+        s.check_header(&copy, &scratch);
+    }
+    let stray: Vec<String> = walk(&copy.join("generated"))
+        .into_iter()
+        .filter(|p| p.ends_with(".tmp"))
+        .collect();
+    assert_eq!(stray, Vec::<String>::new(), "temporary files left behind");
+}
+
+/// Every `value = X` of a `[parameters]` entry multiplied by `factor`.
+fn scale_values(text: &str, factor: f64) -> String {
+    let mut out = String::new();
+    for line in text.lines() {
+        let edited = line.find("{ value = ").and_then(|at| {
+            let start = at + "{ value = ".len();
+            let end = start + line[start..].find(',')?;
+            let value: f64 = line[start..end].trim().parse().ok()?;
+            Some(format!(
+                "{}{:?}{}",
+                &line[..start],
+                value * factor,
+                &line[end..]
+            ))
+        });
+        out.push_str(edited.as_deref().unwrap_or(line));
+        out.push('\n');
+    }
+    out
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        let target = to.join(path.file_name().unwrap());
+        if path.is_dir() {
+            copy_dir(&path, &target);
+        } else {
+            std::fs::copy(&path, &target).unwrap();
+        }
+    }
+}
+
+fn walk(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            out.extend(walk(&path));
+        } else {
+            out.push(path.display().to_string());
+        }
+    }
+    out
+}
+
+/// Models a user might add, each written the way the README describes.
+const USER_MODELS: &[(&str, &str)] = &[
+    (
+        "sled_pole",
+        r#"# The cart-pole with every name changed.
+name = "sled_pole"
+title = "Sled with a pole"
+
+[coordinates]
+generalized = ["s", "phi"]
+
+[parameters]
+msled = { value = 2.0, unit = "kg", description = "mass of the sled" }
+mbob = { value = 0.3, unit = "kg", description = "mass of the pole" }
+Ibob = { value = 0.01, unit = "kg m^2", description = "inertia of the pole" }
+lbob = { value = 0.4, unit = "m", description = "pivot to the pole's centre of mass" }
+
+[field]
+components = ["gx", "gy"]
+
+[dynamics]
+inputs = ["gx", "gy"]
+
+[[body]]
+name = "sled"
+mass = "msled"
+inertia = "0"
+angle = "0"
+position = ["s", "0"]
+
+[[body]]
+name = "pole"
+mass = "mbob"
+inertia = "Ibob"
+angle = "phi"
+position = ["s - lbob*sin(phi)", "lbob*cos(phi)"]
+"#,
+    ),
+    (
+        "acrobot",
+        r#"name = "acrobot"
+title = "Acrobot"
+
+[coordinates]
+generalized = ["q1", "q2"]
+
+[parameters]
+m1 = { value = 1.0, unit = "kg", description = "mass of link 1" }
+m2 = { value = 1.0, unit = "kg", description = "mass of link 2" }
+I1 = { value = 0.083, unit = "kg m^2", description = "inertia of link 1" }
+I2 = { value = 0.33, unit = "kg m^2", description = "inertia of link 2" }
+l1 = { value = 1.0, unit = "m", description = "length of link 1" }
+lc1 = { value = 0.5, unit = "m", description = "joint 1 to the centre of mass of link 1" }
+lc2 = { value = 1.0, unit = "m", description = "joint 2 to the centre of mass of link 2" }
+
+[field]
+components = ["a1", "a2"]
+
+[dynamics]
+inputs = ["a1", "a2"]
+
+[chain]
+
+[[chain.link]]
+joint = "q1"
+mass = "m1"
+inertia = "I1"
+length = "l1"
+com = "lc1"
+
+[[chain.link]]
+joint = "q2"
+mass = "m2"
+inertia = "I2"
+com = "lc2"
+"#,
+    ),
+    (
+        "wheeled_pendulum",
+        r#"# A wheeled inverted pendulum: a wheel rolling without slipping and a body on its axle.
+name = "wheeled_pendulum"
+title = "Wheeled inverted pendulum"
+
+[coordinates]
+generalized = ["phi", "th"]
+
+[parameters]
+mw = { value = 0.5, unit = "kg", description = "mass of the wheel" }
+Iw = { value = 0.002, unit = "kg m^2", description = "inertia of the wheel" }
+R = { value = 0.08, unit = "m", description = "wheel radius" }
+mb = { value = 4.0, unit = "kg", description = "mass of the body" }
+Ib = { value = 0.05, unit = "kg m^2", description = "inertia of the body" }
+L = { value = 0.2, unit = "m", description = "axle to the body's centre of mass" }
+
+[field]
+components = ["a1", "a2"]
+
+[dynamics]
+inputs = ["a1", "a2"]
+
+[[body]]
+name = "wheel"
+mass = "mw"
+inertia = "Iw"
+angle = "-phi"
+position = ["R*phi", "R"]
+
+[[body]]
+name = "body"
+mass = "mb"
+inertia = "Ib"
+angle = "th"
+position = ["R*phi - L*sin(th)", "R + L*cos(th)"]
+"#,
+    ),
+    (
+        "hip_leg",
+        r#"# A two-link leg hanging from a hip whose position is prescribed.
+name = "hip_leg"
+title = "Leg on a moving hip"
+
+[coordinates]
+generalized = ["hip", "knee"]
+prescribed = ["hx", "hy"]
+
+[parameters]
+mt = { value = 2.0, unit = "kg", description = "mass of the thigh" }
+It = { value = 0.02, unit = "kg m^2", description = "inertia of the thigh" }
+lt = { value = 0.3, unit = "m", description = "length of the thigh" }
+dt = { value = 0.15, unit = "m", description = "hip to the thigh's centre of mass" }
+ms = { value = 1.0, unit = "kg", description = "mass of the shank" }
+Is = { value = 0.01, unit = "kg m^2", description = "inertia of the shank" }
+ds = { value = 0.12, unit = "m", description = "knee to the shank's centre of mass" }
+
+[field]
+components = ["a1", "a2"]
+
+[dynamics]
+inputs = ["a1", "a2", "hx_ddot", "hy_ddot"]
+
+[[body]]
+name = "thigh"
+mass = "mt"
+inertia = "It"
+angle = "hip"
+position = ["hx + dt*sin(hip)", "hy - dt*cos(hip)"]
+
+[[body]]
+name = "shank"
+mass = "ms"
+inertia = "Is"
+angle = "hip + knee"
+position = ["hx + lt*sin(hip) + ds*sin(hip + knee)", "hy - lt*cos(hip) - ds*cos(hip + knee)"]
+"#,
+    ),
+    (
+        "telescope",
+        r#"# A pendulum whose length is a coordinate (a prismatic joint along the link).
+name = "telescope"
+title = "Telescoping pendulum"
+
+[coordinates]
+generalized = ["th", "ext"]
+
+[parameters]
+m = { value = 1.5, unit = "kg", description = "mass at the tip" }
+I = { value = 0.02, unit = "kg m^2", description = "inertia of the tip" }
+
+[field]
+components = ["a1", "a2"]
+
+[dynamics]
+inputs = ["a1", "a2"]
+velocity_basis = ["th_dot", "ext_dot", "th_dot + ext_dot"]
+
+[[body]]
+name = "tip"
+mass = "m"
+inertia = "I"
+angle = "th"
+position = ["-ext*sin(th)", "ext*cos(th)"]
+"#,
+    ),
+];

@@ -28,6 +28,9 @@ pub struct ModelOutputs {
     pub timings: Vec<(&'static str, Duration)>,
 }
 
+/// The command that writes `generated/`, named in every file it writes.
+pub const REGENERATE: &str = "cargo xtask regenerate";
+
 /// A published appendix for a model is kept verbatim at this path, if the model has one.
 pub fn appendix_path(model_name: &str) -> String {
     format!("tests/reference/{model_name}.appendix.md")
@@ -138,6 +141,75 @@ impl Rendered {
     }
 }
 
+impl Rendered {
+    /// Writes every output under `root` (all or none, see [`crate::output::write_all`])
+    /// and removes the generated files no model produces any more: what `cargo
+    /// xtask regenerate` does. Returns what happened to each file, in order.
+    pub fn write(&self, root: &Path) -> Result<Vec<Change>, Error> {
+        let io = |message: String| Error::from(Diagnostic::new(ErrorKind::Io, message));
+        let files: Vec<(PathBuf, String)> = self
+            .outputs()
+            .map(|o| (root.join(&o.path), o.contents.clone()))
+            .collect();
+        let written = crate::output::write_all(&files).map_err(|e| io(e.to_string()))?;
+        let mut changes: Vec<Change> = self
+            .outputs()
+            .zip(&files)
+            .map(|(o, (file, _))| Change {
+                path: o.path.clone(),
+                action: if written.contains(file) {
+                    Action::Wrote
+                } else {
+                    Action::Unchanged
+                },
+            })
+            .collect();
+        // Outputs of a model that was removed or renamed.
+        for s in self.stale(root) {
+            if let Stale::Orphan { path } = s {
+                std::fs::remove_file(root.join(&path))
+                    .map_err(|e| io(format!("cannot remove `{path}`: {e}")))?;
+                changes.push(Change {
+                    path,
+                    action: Action::Removed,
+                });
+            }
+        }
+        Ok(changes)
+    }
+}
+
+/// What [`Rendered::write`] did to one file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Change {
+    /// Relative to the workspace root.
+    pub path: String,
+    /// What was done.
+    pub action: Action,
+}
+
+/// See [`Change`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Action {
+    /// Written with new contents.
+    Wrote,
+    /// Already right, not touched.
+    Unchanged,
+    /// A generated file of a removed model, deleted.
+    Removed,
+}
+
+impl std::fmt::Display for Change {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let what = match self.action {
+            Action::Wrote => "wrote",
+            Action::Unchanged => "unchanged",
+            Action::Removed => "removed",
+        };
+        write!(f, "{what} {}", self.path)
+    }
+}
+
 /// A difference between `generated/` and what the models give.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Stale {
@@ -216,7 +288,8 @@ pub fn render_model(root: &Path, rel: &str) -> Result<ModelOutputs, Error> {
         ))
     };
     let bytes = crate::model::read_file(&root.join(rel)).map_err(|e| io(rel, e))?;
-    let generated = generate(rel, &bytes)?;
+    let mut generated = generate(rel, &bytes)?;
+    generated.provenance.regenerate = REGENERATE;
     let mut timings = generated.timings.clone();
     let start = Instant::now();
     let name = generated.dynamics.model.name.clone();

@@ -266,6 +266,14 @@ fn generate_writes_every_output() {
         header.contains("static inline void wheeled_biped_inverse_dynamics_f32("),
         "{header}"
     );
+    // A user's own outputs name the command that made them, not this repository's xtask.
+    for f in ["out.h", "out.rs", "out.md"] {
+        let text = std::fs::read_to_string(s.path(f)).unwrap();
+        assert!(
+            text.contains("run `lagrangen generate`") && !text.contains("xtask"),
+            "{f}:\n{text}"
+        );
+    }
     assert!(
         std::fs::read_to_string(s.path("out.rs"))
             .unwrap()

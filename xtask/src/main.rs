@@ -4,7 +4,7 @@
 mod bench_macro;
 mod bench_peers;
 
-use lagrangen::project::{self, Output};
+use lagrangen::project;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -88,39 +88,15 @@ fn regenerate(check: bool) -> ExitCode {
             return ExitCode::from(1);
         }
     } else {
-        let files: Vec<(PathBuf, String)> = rendered
-            .outputs()
-            .map(|Output { path, contents }| (root.join(path), contents.clone()))
-            .collect();
-        match lagrangen::output::write_all(&files) {
-            Ok(written) => {
-                for (file, _) in &files {
-                    let rel = file.strip_prefix(&root).unwrap_or(file).display();
-                    println!(
-                        "  {} {rel}",
-                        if written.contains(file) {
-                            "wrote"
-                        } else {
-                            "unchanged"
-                        }
-                    );
+        match rendered.write(&root) {
+            Ok(changes) => {
+                for c in changes {
+                    println!("  {c}");
                 }
             }
             Err(e) => {
-                eprintln!("error: {e}");
+                eprint!("{e}");
                 return ExitCode::from(2);
-            }
-        }
-        // Outputs of a model that was removed or renamed.
-        for s in rendered.stale(&root) {
-            if let project::Stale::Orphan { path } = s {
-                match std::fs::remove_file(root.join(&path)) {
-                    Ok(()) => println!("  removed {path}"),
-                    Err(e) => {
-                        eprintln!("error: cannot remove `{path}`: {e}");
-                        return ExitCode::from(2);
-                    }
-                }
             }
         }
     }
