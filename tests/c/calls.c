@@ -1,5 +1,5 @@
 /*
- * Calls every function of generated/include/wheeled_biped.h, double and float, from
+ * Calls every function of wheeled_biped.h (the header of the biped fixture, tests/fixtures/wheeled_biped.toml), double and float, from
  * functions with external linkage, so the bodies of its static inline functions are really
  * compiled (and warned about). tests/c_header.rs compiles it with -c as C99 and as C++17.
  */

@@ -1,5 +1,5 @@
 /*
- * Non-inline wrappers around every float (_f32) function of generated/include/wheeled_biped.h,
+ * Non-inline wrappers around every float (_f32) function of wheeled_biped.h (of the biped fixture),
  * as firmware for a Cortex-M4F would define them. tests/c_header.rs compiles it with
  * arm-none-eabi-gcc for -mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16 and checks that the
  * object calls no double-precision routine (the FPU is single precision only).

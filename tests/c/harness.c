@@ -1,5 +1,5 @@
 /*
- * Test harness for generated/include/wheeled_biped.h, driven by tests/c_header.rs: reads
+ * Test harness for wheeled_biped.h (the header of the biped fixture, tests/fixtures/wheeled_biped.toml), driven by tests/c_header.rs: reads
  * parameter sets and states from stdin, calls every function in double and in float, and
  * prints every output with %.17g (exact for double, and for float via its exact promotion).
  *
