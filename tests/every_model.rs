@@ -336,7 +336,6 @@ components = ["a1", "a2"]
 
 [dynamics]
 inputs = ["a1", "a2"]
-velocity_basis = ["th_dot", "ext_dot", "th_dot + ext_dot"]
 
 [[body]]
 name = "tip"

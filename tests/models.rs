@@ -340,3 +340,123 @@ fn chain_module_matches_newton_euler() {
         }
     }
 }
+
+/// The telescoping pendulum (tip at `(−e sin θ, e cos θ)`, `e` a coordinate) by hand:
+/// `T = ½ m (ė² + e² θ̇²) + ½ I θ̇²`, so `C_θ = 2 m e ė θ̇` and `C_e = −m e θ̇²`. The
+/// cross term needs more than the angular velocity `θ̇`: the chosen basis is
+/// `(θ̇, ė, θ̇ + ė)`, and no two squares could do (`span{θ̇², w²}` never holds `θ̇ė`).
+/// With only `θ̇` declared, the error names the term and suggests the two entries.
+const TELESCOPE: &str = r#"
+name = "telescope"
+[coordinates]
+generalized = ["th", "e"]
+[parameters]
+m = { value = 1.5, unit = "kg", description = "tip mass" }
+I = { value = 0.02, unit = "kg m^2", description = "tip inertia" }
+[dynamics]
+inputs = []
+[[body]]
+name = "tip"
+mass = "m"
+inertia = "I"
+angle = "th"
+position = ["-e*sin(th)", "e*cos(th)"]
+"#;
+
+#[test]
+fn a_cross_term_gets_the_smallest_basis_that_expresses_it() {
+    let g = lagrangen::generate("telescope.toml", TELESCOPE.as_bytes())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let d = &g.dynamics;
+    let basis: Vec<String> = d
+        .model
+        .velocity_basis
+        .iter()
+        .map(|w| lagrangen::emit::plain_combination(&d.model.symbols, w))
+        .collect();
+    assert_eq!(basis, ["th_dot", "e_dot", "th_dot + e_dot"]);
+    let s = &d.model.symbols;
+    let mut rng = SplitMix64::new(5);
+    for _ in 0..20 {
+        let mut v = vec![0.0; s.len()];
+        let mut set = |name: &str, x: f64| v[s.lookup(name).unwrap().index()] = x;
+        let (m, e, thd, ed) = (
+            rng.uniform(0.1, 3.0),
+            rng.uniform(-2.0, 2.0),
+            rng.uniform(-3.0, 3.0),
+            rng.uniform(-3.0, 3.0),
+        );
+        set("m", m);
+        set("I", rng.uniform(0.0, 1.0));
+        set("th", rng.uniform(-3.0, 3.0));
+        set("e", e);
+        set("th_dot", thd);
+        set("e_dot", ed);
+        let c = d.coriolis();
+        assert!(close(c[0].eval(&v), 2.0 * m * e * ed * thd, 1e-12));
+        assert!(close(c[1].eval(&v), -m * e * thd * thd, 1e-12));
+    }
+    let why = d
+        .basis_choice
+        .explanation(&d.model, &|x| x.to_string())
+        .unwrap();
+    assert!(
+        why.contains("(th_dot), then e_dot, th_dot + e_dot") && why.contains("th_dot·e_dot"),
+        "{why}"
+    );
+    assert!(g.c_header(false).contains(&why));
+
+    let declared = TELESCOPE.replace("inputs = []", "inputs = []\nvelocity_basis = [\"th_dot\"]");
+    let e = lagrangen::generate("telescope.toml", declared.as_bytes()).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("declared velocity basis: its `th_dot·e_dot` term (in the row of `th`) is no combination"),
+        "{text}"
+    );
+    assert!(
+        text.contains("add \"e_dot\", \"th_dot + e_dot\" to `velocity_basis`"),
+        "{text}"
+    );
+    assert!(
+        text.contains("velocity_basis = [\"th_dot\"]"),
+        "the caret is under the declared basis:\n{text}"
+    );
+}
+
+/// Two bodies turning opposite ways (`φ` and `−φ`): their angular velocities have
+/// the same square, and the default basis keeps one of them instead of failing as
+/// "not independent".
+#[test]
+fn opposite_angular_velocities_give_one_basis_entry() {
+    let text = r#"
+name = "gears"
+[coordinates]
+generalized = ["phi", "x"]
+[parameters]
+m = { value = 1.0, unit = "kg", description = "mass" }
+I1 = { value = 0.1, unit = "kg m^2", description = "inertia" }
+I2 = { value = 0.2, unit = "kg m^2", description = "inertia" }
+[dynamics]
+inputs = []
+[[body]]
+name = "a"
+mass = "m"
+inertia = "I1"
+angle = "phi"
+position = ["x", "0"]
+[[body]]
+name = "b"
+mass = "m"
+inertia = "I2"
+angle = "-phi"
+position = ["x + cos(phi)", "sin(phi)"]
+"#;
+    let g = lagrangen::generate("gears.toml", text.as_bytes()).unwrap_or_else(|e| panic!("{e}"));
+    let d = &g.dynamics;
+    assert_eq!(
+        d.model.velocity_basis.len(),
+        1,
+        "{:?}",
+        d.model.velocity_basis
+    );
+}

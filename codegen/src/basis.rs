@@ -11,7 +11,7 @@
 //! one per pair of joint-velocity products, so this is much cheaper; the result
 //! is the same normal form as the derivation in the model's coordinates (tested).
 
-use crate::lagrange::{Parts, check_shape, in_velocity_basis, lagrangian_parts};
+use crate::lagrange::{Parts, check_shape, lagrangian_parts};
 use crate::model::{Body, Model};
 use crate::normal::{Angle, OpError, Poly};
 use crate::rational::Rational;
@@ -160,7 +160,8 @@ pub(crate) fn derive(m: &Model) -> Option<Derived> {
     // The shape is checked in φ, where it is equivalent; any failure falls back
     // to the model's coordinates, which name the problem.
     check_shape(&transformed, &parts).ok()?;
-    let h = in_velocity_basis(&transformed, &parts.coriolis).ok()?;
+    let rhs = crate::velocity_basis::split(&transformed, &parts.coriolis).ok()?;
+    let h = crate::velocity_basis::solve(&transformed, &transformed.velocity_basis, &rhs).ok()?;
     change.back(m, parts, h).ok()
 }
 

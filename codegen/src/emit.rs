@@ -108,9 +108,12 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         format!("a = ({}): inputs of the G a term", names(&m.inputs)),
         format!("params = ({})", m.parameters.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(", ")),
         "M is row-major NQ x NQ; G is row-major NQ x NA (joints x inputs, so tau = M qdd + C + G a).".to_string(),
-        format!("C = H(q, r) w^2 with w = ({}), squared entry by entry.", m.velocity_basis.iter().map(|w| plain(d, w)).collect::<Vec<_>>().join(", ")),
+        format!("C = H(q, r) w^2 with w = ({}), squared entry by entry.", m.velocity_basis.iter().map(|w| plain_combination(s, w)).collect::<Vec<_>>().join(", ")),
         "k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.".to_string(),
     ];
+    if let Some(why) = d.basis_choice.explanation(m, &|x| x.to_string()) {
+        out.insert(out.len() - 1, why);
+    }
     if let Some(notes) = &m.notes {
         out.push(String::new());
         out.extend(notes.trim().lines().map(str::to_string));
@@ -131,8 +134,7 @@ pub fn operation_counts(p: &Programs) -> Vec<(&'static str, crate::program::OpCo
 }
 
 /// A velocity basis entry in model-file syntax (`th0_dot + th1_dot`).
-fn plain(d: &Dynamics, w: &crate::Poly) -> String {
-    let s = &d.model.symbols;
+pub fn plain_combination(s: &crate::Symbols, w: &crate::Poly) -> String {
     let mut out = String::new();
     for (i, (k, c)) in w.terms().enumerate() {
         let name = s.name(k.mono.0[0].0);

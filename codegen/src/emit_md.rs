@@ -48,10 +48,14 @@ pub fn render(d: &Dynamics, header: &str) -> String {
     let basis: Vec<String> = m.velocity_basis.iter().map(|w| n.poly(w)).collect();
     writeln!(
         out,
-        "- $C = H(q, r)\\, w^2$ with $w = ({})$, squared entry by entry\n",
+        "- $C = H(q, r)\\, w^2$ with $w = ({})$, squared entry by entry",
         basis.join(",\\ ")
     )
     .unwrap();
+    if let Some(why) = d.basis_choice.explanation(m, &|x| format!("`{x}`")) {
+        writeln!(out, "  ({why})").unwrap();
+    }
+    out.push('\n');
 
     let entries = d
         .mass_matrix

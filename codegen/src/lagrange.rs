@@ -1,5 +1,6 @@
 //! Mechanics: bodies → kinetic and potential energy → Euler–Lagrange →
-//! `tau = M q̈ + C + G a`, and `C = H · w²` in the declared velocity basis.
+//! `tau = M q̈ + C + G a`, and `C = H · w²` in a velocity basis (see
+//! [`crate::velocity_basis`]).
 //!
 //! Every shape the result promises is checked, not assumed: `tau` is affine in
 //! `q̈` and in the inputs, `M` and `G` depend on configuration and parameters
@@ -7,10 +8,9 @@
 
 use crate::diag::{Diagnostic, Error, ErrorKind};
 use crate::model::Model;
-use crate::normal::{Func, Key, Monomial, OpError, Poly};
+use crate::normal::{OpError, Poly};
 use crate::rational::Rational;
 use crate::symbols::{SymId, SymbolKind};
-use std::collections::BTreeMap;
 use std::ops::Range;
 
 /// The derived equations of motion of a model, every entry in normal form.
@@ -22,8 +22,10 @@ pub struct Dynamics {
     pub mass_matrix: Vec<Vec<Poly>>,
     /// `G = ∂tau/∂a`, `nq × na` (joints × inputs).
     pub input_matrix: Vec<Vec<Poly>>,
-    /// `H` with `C = H · w²`, `nq × nw`.
+    /// `H` with `C = H · w²`, `nq × nw`, in the basis `model.velocity_basis`.
     pub centrifugal: Vec<Vec<Poly>>,
+    /// How that basis came about.
+    pub basis_choice: crate::velocity_basis::BasisChoice,
     /// When derived in the velocity basis: `M̃`, `G̃`, `H̃` there (angles in the
     /// model's coordinates), which the program stage uses directly.
     pub(crate) basis: Option<[Vec<Vec<Poly>>; 3]>,
@@ -114,11 +116,20 @@ pub(crate) struct Parts {
 /// the model's coordinates, which gives the diagnostics their names.
 pub fn derive(model: Model) -> Result<Dynamics, Error> {
     if let Some(b) = crate::basis::derive(&model) {
+        let basis_choice = if model.velocity_basis_declared {
+            crate::velocity_basis::BasisChoice::Declared
+        } else {
+            crate::velocity_basis::BasisChoice::Chosen {
+                angular: model.velocity_basis.len(),
+                needs: Vec::new(),
+            }
+        };
         return Ok(Dynamics {
             model,
             mass_matrix: b.mass_matrix,
             input_matrix: b.input_matrix,
             centrifugal: b.centrifugal,
+            basis_choice,
             basis: Some(b.in_basis),
         });
     }
@@ -129,18 +140,18 @@ pub fn derive(model: Model) -> Result<Dynamics, Error> {
 pub fn derive_in_model_coordinates(model: Model) -> Result<Dynamics, Error> {
     let parts = lagrangian_parts(&model)?;
     check_shape(&model, &parts)?;
-    let centrifugal = in_velocity_basis(&model, &parts.coriolis)?;
-    Ok(assemble(model, parts, centrifugal))
-}
-
-fn assemble(model: Model, p: Parts, centrifugal: Vec<Vec<Poly>>) -> Dynamics {
-    Dynamics {
+    let (basis, basis_choice, centrifugal) =
+        crate::velocity_basis::express(&model, &parts.coriolis)?;
+    let mut model = model;
+    model.velocity_basis = basis;
+    Ok(Dynamics {
         model,
-        mass_matrix: p.mass_matrix,
-        input_matrix: p.input_matrix,
+        mass_matrix: parts.mass_matrix,
+        input_matrix: parts.input_matrix,
         centrifugal,
+        basis_choice,
         basis: None,
-    }
+    })
 }
 
 /// `T = Σ ½ m |v|² + ½ I ω²` and `V = Σ m (a1 x + a2 y)` of a model's bodies.
@@ -371,194 +382,4 @@ fn is_affine_input(m: &Model, x: SymId) -> bool {
         m.symbols.get(x).kind,
         SymbolKind::Acceleration(_) | SymbolKind::Field
     )
-}
-
-/// Solves `C_i = Σ_k H_ik w_k²` exactly: each `C_i` is a quadratic form in the
-/// velocities, each `w_k²` too, so matching the coefficient of every velocity
-/// product gives a linear system with rational matrix and symbolic right-hand
-/// side. Gaussian elimination solves it; equations left over after elimination
-/// must hold with zero right-hand side, or a cross term remains.
-pub(crate) fn in_velocity_basis(m: &Model, coriolis: &[Poly]) -> Result<Vec<Vec<Poly>>, Error> {
-    let s = &m.symbols;
-    let span = m.spans.velocity_basis.clone();
-    let fail = |kind, message: String| -> Error {
-        Diagnostic::at(kind, message, &m.source, span.clone()).into()
-    };
-    let overflow = |_| {
-        fail(
-            ErrorKind::Overflow,
-            "rational overflow while expressing C in the velocity basis".into(),
-        )
-    };
-    let is_velocity = |x: SymId| matches!(s.get(x).kind, SymbolKind::Velocity(_));
-    type Pair = (SymId, SymId);
-
-    // Split each term into (velocity pair, rest).
-    let split = |p: &Poly, row: &str| -> Result<BTreeMap<Pair, Poly>, Error> {
-        let mut out: BTreeMap<Pair, Vec<(Key, Rational)>> = BTreeMap::new();
-        for (k, c) in p.terms() {
-            let mut vel = Vec::new();
-            let mut rest = Vec::new();
-            for &(x, e) in &k.mono.0 {
-                if is_velocity(x) {
-                    vel.extend(std::iter::repeat_n(x, e as usize));
-                } else {
-                    rest.push((x, e));
-                }
-            }
-            if vel.len() != 2 {
-                return Err(fail(
-                    ErrorKind::Mechanics,
-                    format!(
-                        "{row} has a term of degree {} in the velocities; C = H·w² needs every term quadratic",
-                        vel.len()
-                    ),
-                ));
-            }
-            let key = Key {
-                mono: Monomial(rest.into()),
-                func: k.func,
-                angle: k.angle.clone(),
-            };
-            out.entry((vel[0], vel[1])).or_default().push((key, c));
-        }
-        out.into_iter()
-            .map(|(pair, terms)| Ok((pair, Poly::from_terms(terms).map_err(overflow)?)))
-            .collect()
-    };
-
-    // Basis entries as rational coefficient maps over velocities.
-    let basis: Vec<BTreeMap<SymId, Rational>> = m
-        .velocity_basis
-        .iter()
-        .map(|w| {
-            w.terms()
-                .map(|(k, c)| {
-                    debug_assert_eq!(k.func, Func::One);
-                    (k.mono.0[0].0, c)
-                })
-                .collect()
-        })
-        .collect();
-    let nw = basis.len();
-    let mut pairs: Vec<Pair> = Vec::new();
-    for w in &basis {
-        for &a in w.keys() {
-            for &b in w.keys() {
-                if a <= b {
-                    pairs.push((a, b));
-                }
-            }
-        }
-    }
-    let rhs: Vec<BTreeMap<Pair, Poly>> = coriolis
-        .iter()
-        .enumerate()
-        .map(|(i, c)| split(c, &format!("C[{}]", i + 1)))
-        .collect::<Result<_, _>>()?;
-    for r in &rhs {
-        pairs.extend(r.keys().copied());
-    }
-    pairs.sort_unstable();
-    pairs.dedup();
-
-    // Rows: one equation per velocity pair; columns: H_k; right-hand sides: one per joint.
-    let mut a: Vec<Vec<Rational>> = Vec::new();
-    let mut b: Vec<Vec<Poly>> = Vec::new();
-    for &(p, q) in &pairs {
-        let row = basis
-            .iter()
-            .map(|w| {
-                let (cp, cq) = (
-                    w.get(&p).copied().unwrap_or(Rational::ZERO),
-                    w.get(&q).copied().unwrap_or(Rational::ZERO),
-                );
-                let prod = cp.checked_mul(cq)?;
-                if p == q {
-                    Ok(prod)
-                } else {
-                    prod.checked_mul(Rational::int(2))
-                }
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|_| {
-                fail(
-                    ErrorKind::Overflow,
-                    "rational overflow in the velocity basis".into(),
-                )
-            })?;
-        a.push(row);
-        b.push(
-            rhs.iter()
-                .map(|r| r.get(&(p, q)).cloned().unwrap_or_default())
-                .collect(),
-        );
-    }
-
-    // Rows are swapped with their velocity pair, so a leftover row names its own term.
-    let mut next = 0;
-    for col in 0..nw {
-        let Some(pr) = (next..a.len()).find(|&r| !a[r][col].is_zero()) else {
-            return Err(fail(
-                ErrorKind::Model,
-                format!(
-                    "the velocity basis is not independent: the square of entry {} is a combination of the others",
-                    col + 1
-                ),
-            ));
-        };
-        a.swap(next, pr);
-        b.swap(next, pr);
-        pairs.swap(next, pr);
-        let inv = a[next][col]
-            .recip()
-            .map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
-        for x in a[next].iter_mut() {
-            *x = x
-                .checked_mul(inv)
-                .map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
-        }
-        for x in b[next].iter_mut() {
-            *x = x.scale(inv).map_err(overflow)?;
-        }
-        let (pivot_a, pivot_b) = (a[next].clone(), b[next].clone());
-        for r in 0..a.len() {
-            if r == next || a[r][col].is_zero() {
-                continue;
-            }
-            let f = a[r][col];
-            for (x, p) in a[r].iter_mut().zip(&pivot_a) {
-                *x = f
-                    .checked_mul(*p)
-                    .and_then(|fp| x.checked_sub(fp))
-                    .map_err(|_| fail(ErrorKind::Overflow, "rational overflow".into()))?;
-            }
-            for (x, p) in b[r].iter_mut().zip(&pivot_b) {
-                *x = x.sub(&p.scale(f).map_err(overflow)?).map_err(overflow)?;
-            }
-        }
-        next += 1;
-    }
-    for r in next..a.len() {
-        for (i, leftover) in b[r].iter().enumerate() {
-            if !leftover.is_zero() {
-                let (p, q) = pairs[r];
-                let term = if p == q {
-                    format!("`{}²`", s.name(p))
-                } else {
-                    format!("`{}·{}`", s.name(p), s.name(q))
-                };
-                return Err(fail(
-                    ErrorKind::Mechanics,
-                    format!(
-                        "C[{}] is not of the form H·w² in the declared velocity basis: a {term} term remains that no combination of the basis squares produces",
-                        i + 1
-                    ),
-                ));
-            }
-        }
-    }
-    Ok((0..coriolis.len())
-        .map(|i| (0..nw).map(|r| b[r][i].clone()).collect())
-        .collect())
 }

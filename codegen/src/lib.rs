@@ -18,6 +18,7 @@ pub mod emit_rust;
 pub mod generate;
 pub mod lagrange;
 pub mod latex;
+mod linear;
 pub mod model;
 pub mod normal;
 pub mod output;
@@ -29,6 +30,7 @@ pub mod rational;
 pub mod short;
 pub mod symbols;
 pub mod trig;
+pub mod velocity_basis;
 
 pub use diag::{Diagnostic, Error, ErrorKind, SourceFile};
 pub use generate::{Generated, Provenance, generate};

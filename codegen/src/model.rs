@@ -39,8 +39,12 @@ pub struct Model {
     pub field: Option<[SymId; 2]>,
     /// The input vector `a` of the `G a` term.
     pub inputs: Vec<SymId>,
-    /// The velocity basis `w` in which `C = H · w²` is printed (linear in velocities).
+    /// The velocity basis `w` in which `C = H · w²` is printed (linear in velocities):
+    /// as declared, or else the bodies' absolute angular velocities, which the
+    /// derivation completes when `C` needs more (see [`crate::velocity_basis`]).
     pub velocity_basis: Vec<Poly>,
+    /// Whether the model file declares `velocity_basis`.
+    pub velocity_basis_declared: bool,
     /// The rigid bodies.
     pub bodies: Vec<Body>,
     /// Spans of declarations that derivation errors point at.
@@ -56,7 +60,7 @@ pub struct ModelSpans {
     pub name: Range<usize>,
     /// The `inputs` array.
     pub inputs: Range<usize>,
-    /// The `velocity_basis` array, or `inputs` when it is implied.
+    /// The `velocity_basis` array, or the bodies when it is implied.
     pub velocity_basis: Range<usize>,
     /// The kinetic-energy declarations: the chain, or the first body.
     pub bodies: Range<usize>,
@@ -626,7 +630,7 @@ impl Validator<'_> {
                 }
             }
             None => {
-                basis_span = dynamics.inputs.span();
+                basis_span = bodies_span.clone();
                 for b in &bodies {
                     if let Ok(w) = b.angle.time_derivative(&self.symbols)
                         && is_velocity_combination(&w, &self.symbols)
@@ -679,6 +683,7 @@ impl Validator<'_> {
             field,
             inputs,
             velocity_basis,
+            velocity_basis_declared: dynamics.velocity_basis.is_some(),
             bodies,
             trig,
         })
