@@ -104,7 +104,11 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         "tau = M(q, r) qdd + C(q, qd, r, rd) + G(q, r) a".to_string(),
         String::new(),
         format!("q = ({}): generalized coordinates; tau has one entry per q", names(&m.generalized)),
-        format!("r = ({}): prescribed coordinates (value rd and acceleration are inputs)", names(&m.prescribed)),
+        if m.prescribed.is_empty() {
+            "r = (): the model has no prescribed coordinates (r and rd are unused)".to_string()
+        } else {
+            format!("r = ({0}): prescribed coordinates; their values r and velocities rd are arguments, their accelerations ({1}) enter through a", names(&m.prescribed), m.prescribed.iter().map(|&r| s.name(s.acceleration(r))).collect::<Vec<_>>().join(", "))
+        },
         format!("a = ({}): inputs of the G a term", names(&m.inputs)),
         format!("params = ({})", m.parameters.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(", ")),
         "M is row-major NQ x NQ; G is row-major NQ x NA (joints x inputs, so tau = M qdd + C + G a).".to_string(),
@@ -113,6 +117,9 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
     ];
     if let Some(why) = d.basis_choice.explanation(m, &|x| x.to_string()) {
         out.insert(out.len() - 1, why);
+    }
+    if let Some(sign) = field_sign(d) {
+        out.insert(out.len() - 1, sign);
     }
     if let Some(notes) = &m.notes {
         out.push(String::new());
@@ -124,6 +131,18 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         out.push(format!("  {name:<18} {count}"));
     }
     out
+}
+
+/// What the field's components mean, for every output's comment: `V = Σ m (a1 x + a2 y)`
+/// makes the field the base frame's acceleration minus gravity, so gravity pointing
+/// down gives a positive second component (the trap of passing `−9.81`).
+pub fn field_sign(d: &Dynamics) -> Option<String> {
+    let [a1, a2] = d.model.field?;
+    let s = &d.model.symbols;
+    let (x, y) = (s.name(a1), s.name(a2));
+    Some(format!(
+        "The field ({x}, {y}) enters as V = sum of m ({x} x + {y} y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives {y} = +g (+9.81, not -9.81), and {x} = {y} = 0 means no gravity."
+    ))
 }
 
 /// Every emitted function's name and operation count, `coeffs` first.
@@ -233,8 +252,8 @@ impl Name {
 
 /// Writes one statement per live operation of a program (`t<n> = a op b`,
 /// numbered in order) and returns every node's name, for the outputs. Each of
-/// the function's `inputs` that the program does not read is marked unused
-/// first. Written with `push_str`, not `format!`: this is the emitters' inner loop.
+/// the function's argument arrays `inputs` (`k` or `p` among them) that the
+/// program does not read is marked unused first. Written with `push_str`, not `format!`: this is the emitters' inner loop.
 pub fn statements(
     out: &mut String,
     d: &Dynamics,

@@ -108,6 +108,10 @@ fn render_set(out: &mut String, d: &Dynamics, p: &Programs, prec: Precision, tri
     let (ty, sfx) = (prec.ty(), prec.suffix());
     writeln!(out, "\n/* ---- {ty} ---- */\n").unwrap();
     writeln!(out, "typedef struct {{").unwrap();
+    if m.parameters.is_empty() {
+        // C has no empty structs; the member keeps the contract's types.
+        writeln!(out, "    char _empty; /* the model has no parameters */").unwrap();
+    }
     for par in &m.parameters {
         writeln!(
             out,
@@ -117,9 +121,18 @@ fn render_set(out: &mut String, d: &Dynamics, p: &Programs, prec: Precision, tri
         .unwrap();
     }
     writeln!(out, "}} {name}_params{sfx}_t;\n").unwrap();
-    writeln!(out, "typedef struct {{\n    {ty} k[{name}_NK]; /* lumped coefficients, from {name}_coeffs{sfx} */\n}} {name}_coeffs{sfx}_t;\n").unwrap();
+    // C has no zero-length arrays: a model without coefficients keeps one unused slot.
+    let nk = if p.coefficients.is_empty() {
+        "1".to_string()
+    } else {
+        format!("{name}_NK")
+    };
+    writeln!(out, "typedef struct {{\n    {ty} k[{nk}]; /* lumped coefficients, from {name}_coeffs{sfx} */\n}} {name}_coeffs{sfx}_t;\n").unwrap();
 
     writeln!(out, "/* The model file's parameter values. */\nstatic inline {name}_params{sfx}_t {name}_default_params{sfx}(void) {{\n    {name}_params{sfx}_t p;").unwrap();
+    if m.parameters.is_empty() {
+        writeln!(out, "    p._empty = 0;").unwrap();
+    }
     for par in &m.parameters {
         writeln!(out, "    p.{} = {};", par.name, literal(par.value, prec)).unwrap();
     }
@@ -131,7 +144,10 @@ fn render_set(out: &mut String, d: &Dynamics, p: &Programs, prec: Precision, tri
     )
     .unwrap();
     writeln!(out, "static inline void {name}_coeffs{sfx}(const {name}_params{sfx}_t *p, {name}_coeffs{sfx}_t *k) {{").unwrap();
-    body(out, d, &p.coeffs, prec, &[], trig);
+    if p.coefficients.is_empty() {
+        writeln!(out, "    (void)k;").unwrap();
+    }
+    body(out, d, &p.coeffs, prec, &[Arg::Param], trig);
     writeln!(out, "}}").unwrap();
 
     if trig == TrigMode::Inline {
@@ -149,13 +165,20 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig:
     for &a in f.inputs {
         params.push(array_param(d, a, prec));
     }
+    let mut empty = Vec::new();
     for o in &f.program.outputs {
         let len = match o.name {
             "M" => format!("{name}_NQ * {name}_NQ"),
             "G" => format!("{name}_NQ * {name}_NA"),
             _ => format!("{name}_NQ"),
         };
-        params.push(format!("{ty} {}[{len}]", o.name));
+        // A pointer where the array would be empty (C has no zero-length arrays).
+        if o.values.is_empty() {
+            params.push(format!("{ty} *{}", o.name));
+            empty.push(o.name);
+        } else {
+            params.push(format!("{ty} {}[{len}]", o.name));
+        }
     }
     writeln!(
         out,
@@ -165,7 +188,13 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig:
         params.join(", ")
     )
     .unwrap();
-    body(out, d, f.program, prec, f.inputs, trig);
+    for o in empty {
+        writeln!(out, "    (void){o};").unwrap();
+    }
+    let args: Vec<Arg> = std::iter::once(Arg::Coeff)
+        .chain(f.inputs.iter().copied())
+        .collect();
+    body(out, d, f.program, prec, &args, trig);
     writeln!(out, "}}").unwrap();
 }
 

@@ -42,7 +42,7 @@ pub fn render(d: &Dynamics, header: &str) -> String {
     }
     if let Some([a1, a2]) = m.field {
         let (x, y) = (n.render(a1), n.render(a2));
-        writeln!(out, "- the uniform acceleration field $({x}, {y})$ enters through $V = \\sum_k m_k ({x} x_k + {y} y_k)$").unwrap();
+        writeln!(out, "- the uniform acceleration field $({x}, {y})$ enters through $V = \\sum_k m_k ({x} x_k + {y} y_k)$: it is the base frame's acceleration minus the gravity vector, so gravity $g$ pointing down gives ${y} = +g$ (not $-g$)").unwrap();
     }
     writeln!(out, "- inputs $a = ({})$; $G$ is joints × inputs, so $G_{{i,j}} = \\partial \\tau_i / \\partial a_j$", list(&m.inputs)).unwrap();
     let basis: Vec<String> = m.velocity_basis.iter().map(|w| n.poly(w)).collect();

@@ -19,14 +19,9 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
     let m = &d.model;
     // A statement is under 40 bytes; the items around them a few kB.
     let mut out = String::with_capacity(8 * 1024 + 40 * p.node_count());
-    for line in description(d, p) {
-        doc(&mut out, "#![doc = ", &format!(" {line}"));
-    }
-    // Parameter names follow the model file (`I1`), not Rust's case conventions;
-    // the inline sine's constants are written to full precision on purpose.
-    out.push_str(
-        "#![allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]\n",
-    );
+    // No inner attributes: the file works both as a module file (`mod robot;`) and
+    // through `include!`; the module's documentation is [`module_doc`], for whoever
+    // declares the module.
     for (name, what, n) in [
         ("NQ", "generalized coordinates `q`", m.generalized.len()),
         ("NR", "prescribed coordinates `r`", m.prescribed.len()),
@@ -39,11 +34,23 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
         )
         .unwrap();
     }
+    // Parameter names follow the model file (`I1`), not Rust's case conventions.
     out.push_str(
         "#[doc = \" The physical parameters.\"]\n\
          #[derive(Clone, Copy, Debug, PartialEq)]\n\
+         #[allow(non_snake_case)]\n\
          pub struct Params<T> {\n",
     );
+    // A struct must use its type parameter; names cannot start with `_`, so this
+    // field never clashes with a parameter.
+    let phantom = "_phantom: ::core::marker::PhantomData";
+    if m.parameters.is_empty() {
+        writeln!(
+            out,
+            "#[doc = \" The model has no parameters.\"]\npub {phantom}<T>,"
+        )
+        .unwrap();
+    }
     for par in &m.parameters {
         // The unit's brackets escaped: rustdoc would read `[kg]` as a link.
         doc(
@@ -57,6 +64,9 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
         "}\n#[doc = \" The model file's parameter values.\"]\n\
          pub const PARAMS: Params<f64> = Params {\n",
     );
+    if m.parameters.is_empty() {
+        writeln!(out, "{phantom},").unwrap();
+    }
     for par in &m.parameters {
         // The spelling of `proc_macro2::Literal::f64_suffixed`.
         writeln!(out, "{}: {}f64,", par.name, par.value).unwrap();
@@ -65,9 +75,13 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
         "};\n\
          impl<T: ::nalgebra::RealField + Copy> Params<T> {\n\
          #[doc = \" Converts parameters given in `f64` (e.g. [`PARAMS`]).\"]\n\
-         pub fn from_f64(p: &Params<f64>) -> Self {\n\
-         Params {\n",
+         pub fn from_f64(p: &Params<f64>) -> Self {\n",
     );
+    if m.parameters.is_empty() {
+        writeln!(out, "let _ = p;\nParams {{\n{phantom},").unwrap();
+    } else {
+        out.push_str("Params {\n");
+    }
     for par in &m.parameters {
         writeln!(out, "{0}: ::nalgebra::convert(p.{0}),", par.name).unwrap();
     }
@@ -87,7 +101,7 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
          #[doc = \" The lumped coefficients from the physical parameters.\"]\n\
          pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {\n",
     );
-    body(&mut out, d, &p.coeffs, &[], trig);
+    body(&mut out, d, &p.coeffs, &[Arg::Param], trig);
     out.push_str("}\n");
     if trig == TrigMode::Inline {
         inline_trig_items(&mut out);
@@ -96,6 +110,12 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
         function(&mut out, d, &f, trig);
     }
     out
+}
+
+/// The module's documentation: the conventions and the operation counts (the same
+/// lines as the C header's comment), one line each.
+pub fn module_doc(d: &Dynamics, p: &Programs) -> Vec<String> {
+    description(d, p)
 }
 
 /// `{attribute}"text"]` on a line: a doc attribute, the text escaped as
@@ -144,7 +164,10 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
         write!(out, "({})", outs.join(", ")).unwrap();
     }
     out.push_str(" {\n");
-    body(out, d, f.program, f.inputs, trig);
+    let args: Vec<Arg> = std::iter::once(Arg::Coeff)
+        .chain(f.inputs.iter().copied())
+        .collect();
+    body(out, d, f.program, &args, trig);
     out.push_str("}\n");
 }
 
@@ -205,7 +228,14 @@ pub fn render(
 ) -> String {
     let file = syn::parse_file(&source(d, p, trig)).expect("the emitter writes valid Rust");
     let [l1, l2] = provenance.lines();
-    format!("// {l1}\n// {l2}\n\n{}", prettyplease::unparse(&file))
+    let mut out = format!("// {l1}\n// {l2}\n//\n");
+    for line in module_doc(d, p) {
+        out.push_str(format!("// {line}").trim_end());
+        out.push('\n');
+    }
+    out.push('\n');
+    out.push_str(&prettyplease::unparse(&file));
+    out
 }
 
 /// The inline sine/cosine of [`crate::trig`] as a trait implemented for `f64` and
@@ -237,7 +267,8 @@ fn inline_trig_items(out: &mut String) {
         let [p1, p2, p3] = k.pio2.map(lit);
         writeln!(
             out,
-            "impl InlineTrig for {ty} {{\n\
+            "#[allow(clippy::approx_constant)]\n\
+             impl InlineTrig for {ty} {{\n\
              #[inline]\n\
              fn sin_cos_inline(self) -> (Self, Self) {{\n\
              let x = self;\n\

@@ -114,6 +114,12 @@ impl Generated {
         crate::emit_rust::tokens(&self.dynamics, &self.programs, self.trig)
     }
 
+    /// The Rust module's documentation lines (conventions and operation counts), for
+    /// whoever declares the module: `generated/src/lib.rs`, the proc-macro.
+    pub fn rust_module_doc(&self) -> Vec<String> {
+        crate::emit_rust::module_doc(&self.dynamics, &self.programs)
+    }
+
     /// The formatted Rust module for `generated/src/`.
     #[cfg(feature = "render")]
     pub fn rust_module(&self) -> String {

@@ -115,6 +115,40 @@ pub(crate) struct Parts {
 /// exactly (see the `basis` module); else, and on any failure there, it runs in
 /// the model's coordinates, which gives the diagnostics their names.
 pub fn derive(model: Model) -> Result<Dynamics, Error> {
+    let d = derive_on_either_route(model)?;
+    check_every_coordinate_moves_something(&d)?;
+    Ok(d)
+}
+
+/// A generalized coordinate that moves no mass and no inertia has a zero row in
+/// `M`, which is then singular for every parameter set: refused, with its name.
+fn check_every_coordinate_moves_something(d: &Dynamics) -> Result<(), Error> {
+    let m = &d.model;
+    for (i, &q) in m.generalized.iter().enumerate() {
+        if d.mass_matrix[i][i].is_zero() {
+            let span = m
+                .spans
+                .generalized
+                .get(i)
+                .cloned()
+                .unwrap_or(m.spans.bodies.clone());
+            return Err(Diagnostic::at(
+                ErrorKind::Mechanics,
+                format!(
+                    "the generalized coordinate `{}` moves no mass and no inertia, so M is singular",
+                    m.symbols.name(q)
+                ),
+                &m.source,
+                span,
+            )
+            .with_help("use it in a body's position or angle (or a chain's joint), or remove it")
+            .into());
+        }
+    }
+    Ok(())
+}
+
+fn derive_on_either_route(model: Model) -> Result<Dynamics, Error> {
     if let Some(b) = crate::basis::derive(&model) {
         let basis_choice = if model.velocity_basis_declared {
             crate::velocity_basis::BasisChoice::Declared
@@ -237,7 +271,7 @@ pub(crate) fn lagrangian_parts(model: &Model) -> Result<Parts, Error> {
     let mut input_matrix = Vec::new();
     let mut coriolis = Vec::new();
     for (i, t) in tau.iter().enumerate() {
-        let row_what = format!("row {} of M", i + 1);
+        let row_what = format!("the row of `{}` of M", s.name(m.generalized[i]));
         let row: Vec<Poly> = accelerations
             .iter()
             .map(|&a| t.diff(a))
@@ -297,10 +331,9 @@ pub(crate) fn check_shape(m: &Model, p: &Parts) -> Result<(), Error> {
                     bodies_span.clone(),
                     ErrorKind::Mechanics,
                     format!(
-                        "M[{}][{}] (joint `{}`) depends on `{}`: {why}",
-                        i + 1,
-                        j + 1,
+                        "M (row of `{}`, column of `{}`) depends on `{}`: {why}",
                         joint(i),
+                        joint(j),
                         s.name(bad)
                     ),
                 ));
@@ -314,9 +347,7 @@ pub(crate) fn check_shape(m: &Model, p: &Parts) -> Result<(), Error> {
                     m.spans.inputs.clone(),
                     ErrorKind::Mechanics,
                     format!(
-                        "G[{}][{}] (joint `{}`, input `{}`) depends on `{}`: tau is not affine in the inputs",
-                        i + 1,
-                        k + 1,
+                        "G (row of `{}`, column of input `{}`) depends on `{}`: tau is not affine in the inputs",
                         joint(i),
                         s.name(m.inputs[k]),
                         s.name(bad)
@@ -340,8 +371,7 @@ pub(crate) fn check_shape(m: &Model, p: &Parts) -> Result<(), Error> {
                 m.spans.inputs.clone(),
                 ErrorKind::Mechanics,
                 format!(
-                    "C[{}] (joint `{}`) still depends on `{}`: {why}",
-                    i + 1,
+                    "C (row of `{}`) still depends on `{}`: {why}",
                     joint(i),
                     s.name(bad)
                 ),
@@ -355,11 +385,9 @@ pub(crate) fn check_shape(m: &Model, p: &Parts) -> Result<(), Error> {
                     bodies_span.clone(),
                     ErrorKind::Mechanics,
                     format!(
-                        "M is not symmetric: M[{}][{}] differs from M[{}][{}]",
-                        i + 1,
-                        j + 1,
-                        j + 1,
-                        i + 1
+                        "M is not symmetric: its entries at (`{0}`, `{1}`) and (`{1}`, `{0}`) differ",
+                        joint(i),
+                        joint(j)
                     ),
                 ));
             }

@@ -20,6 +20,7 @@ pub mod lagrange;
 pub mod latex;
 mod linear;
 pub mod model;
+pub mod names;
 pub mod normal;
 pub mod output;
 pub mod parse;

@@ -64,6 +64,8 @@ pub struct ModelSpans {
     pub velocity_basis: Range<usize>,
     /// The kinetic-energy declarations: the chain, or the first body.
     pub bodies: Range<usize>,
+    /// Each generalized coordinate's name in `[coordinates]`.
+    pub generalized: Vec<Range<usize>>,
 }
 
 /// A physical parameter.
@@ -286,6 +288,7 @@ pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
         errors: Vec::new(),
         symbols: Symbols::new(),
         values: Vec::new(),
+        model_name: String::new(),
     }
     .run(raw, source.clone())
 }
@@ -296,18 +299,9 @@ struct Validator<'a> {
     symbols: Symbols,
     /// The parameters' values, for checking masses and inertias.
     values: Vec<(SymId, f64)>,
+    /// The model's name when it is valid (other names may not start with it), else empty.
+    model_name: String,
 }
-
-const RESERVED: &[&str] = &[
-    "sin", "cos", "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false",
-    "fn", "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref",
-    "return", "self", "Self", "static", "struct", "super", "trait", "true", "type", "unsafe",
-    "use", "where", "while", "async", "await", "dyn", "abstract", "become", "box", "do", "final",
-    "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try", "auto", "case",
-    "char", "default", "double", "float", "goto", "int", "long", "register", "restrict", "short",
-    "signed", "sizeof", "switch", "typedef", "union", "unsigned", "void", "volatile", "inline",
-    "k", "p", "q", "qd", "qdd", "r", "rd", "a", "tau", "M", "C", "G", "T", "f32", "f64",
-];
 
 impl Validator<'_> {
     fn error(&mut self, kind: ErrorKind, message: String, span: Range<usize>) {
@@ -340,26 +334,29 @@ impl Validator<'_> {
         }
     }
 
+    /// Reports a name that [`crate::names::refusal`] refuses, or that names a
+    /// derivative; `true` when the name may be used.
     fn check_name(&mut self, name: &Spanned<String>, what: &str) -> bool {
         let n = name.get_ref();
-        let ident = n
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-        let span = self.content_span(name);
-        if !ident {
-            self.error(ErrorKind::Model, format!("{what} `{n}` is not a valid name: use letters, digits and `_`, starting with a letter"), span);
-            false
-        } else if RESERVED.contains(&n.as_str()) {
-            self.error(ErrorKind::Model, format!("{what} `{n}` is a reserved name in the expression grammar or the generated code"), span);
-            false
-        } else if n.ends_with(VELOCITY_SUFFIX) || n.ends_with(ACCELERATION_SUFFIX) {
-            self.error(ErrorKind::Model, format!("{what} `{n}` ends in `{VELOCITY_SUFFIX}` or `{ACCELERATION_SUFFIX}`, which name the derivatives of coordinates"), span);
-            false
-        } else {
-            true
+        let why = crate::names::refusal(n, &self.model_name).or_else(|| {
+            (n.ends_with(VELOCITY_SUFFIX) || n.ends_with(ACCELERATION_SUFFIX)).then(|| {
+                format!("ends in `{VELOCITY_SUFFIX}` or `{ACCELERATION_SUFFIX}`, which name the derivatives of coordinates")
+            })
+        });
+        match why {
+            Some(why) => {
+                let span = self.content_span(name);
+                self.error(ErrorKind::Model, format!("{what} `{n}` {why}"), span);
+                false
+            }
+            None => true,
         }
+    }
+
+    /// Whether a refused name is still declared, so that its uses are not reported
+    /// as unknown too (one mistake, one error): every name but a derivative's.
+    fn declare_anyway(name: &str) -> bool {
+        !(name.ends_with(VELOCITY_SUFFIX) || name.ends_with(ACCELERATION_SUFFIX))
     }
 
     fn duplicate(&mut self, name: &Spanned<String>, what: &str) {
@@ -435,14 +432,16 @@ impl Validator<'_> {
     }
 
     fn run(mut self, raw: RawModel, source: SourceFile) -> Result<Model, Error> {
-        self.check_name(&raw.name, "the model name");
+        if self.check_name(&raw.name, "the model name") {
+            self.model_name = raw.name.get_ref().clone();
+        }
 
         // Parameters first, so their ids lead every monomial.
         let mut parameters = Vec::new();
         for (name, p) in &raw.parameters.0 {
             let value_span = p.get_ref().value.span();
             let p = p.get_ref();
-            if !self.check_name(name, "parameter") {
+            if !self.check_name(name, "parameter") && !Self::declare_anyway(name.get_ref()) {
                 continue;
             }
             if !p.value.get_ref().is_finite() {
@@ -496,7 +495,7 @@ impl Validator<'_> {
         let coordinate = |this: &mut Self, names: &[Spanned<String>], role| {
             let mut out = Vec::new();
             for n in names {
-                if !this.check_name(n, "coordinate") {
+                if !this.check_name(n, "coordinate") && !Self::declare_anyway(n.get_ref()) {
                     continue;
                 }
                 match this.symbols.add_coordinate(n.get_ref(), role) {
@@ -528,28 +527,31 @@ impl Validator<'_> {
                 self.error(
                     ErrorKind::Model,
                     format!(
-                        "the field has {} components; a planar field has two, (x, y)",
-                        comps.len()
+                        "the field has {} component{}; a planar field has two, (x, y)",
+                        comps.len(),
+                        if comps.len() == 1 { "" } else { "s" }
                     ),
                     f.components.span(),
                 );
-            } else {
-                let ids: Vec<Option<SymId>> = comps
-                    .iter()
-                    .map(|c| {
-                        if !self.check_name(c, "field component") {
-                            return None;
-                        }
-                        let id = self.symbols.add(c.get_ref(), SymbolKind::Field);
-                        if id.is_none() {
-                            self.duplicate(c, "a field component");
-                        }
-                        id
-                    })
-                    .collect();
-                if let [Some(a), Some(b)] = ids[..] {
-                    field = Some([a, b]);
-                }
+            }
+            // Declared even when refused or miscounted, so that their uses are not
+            // reported as unknown too.
+            let ids: Vec<Option<SymId>> = comps
+                .iter()
+                .map(|c| {
+                    if !self.check_name(c, "field component") && !Self::declare_anyway(c.get_ref())
+                    {
+                        return None;
+                    }
+                    let id = self.symbols.add(c.get_ref(), SymbolKind::Field);
+                    if id.is_none() {
+                        self.duplicate(c, "a field component");
+                    }
+                    id
+                })
+                .collect();
+            if let [Some(a), Some(b)] = ids[..] {
+                field = Some([a, b]);
             }
         }
 
@@ -665,6 +667,13 @@ impl Validator<'_> {
                 diagnostics: self.errors,
             });
         }
+        let coordinate_spans = raw
+            .coordinates
+            .generalized
+            .get_ref()
+            .iter()
+            .map(|n| self.content_span(n))
+            .collect();
         Ok(Model {
             name: raw.name.get_ref().clone(),
             title: raw.title.unwrap_or_else(|| raw.name.get_ref().clone()),
@@ -674,6 +683,7 @@ impl Validator<'_> {
                 inputs: raw.dynamics.get_ref().inputs.span(),
                 velocity_basis: basis_span,
                 bodies: bodies_span,
+                generalized: coordinate_spans,
             },
             source,
             symbols: self.symbols,
@@ -782,6 +792,7 @@ impl Validator<'_> {
                 None => return,
             }
         }
+        let base_angle = angle.clone();
         let mut joint_position = [Poly::zero(), Poly::zero()];
         let mut seen_joints: Vec<SymId> = Vec::new();
         for (i, link) in c.link.iter().enumerate() {
@@ -821,6 +832,22 @@ impl Validator<'_> {
                 );
             }
             seen_joints.push(joint);
+            if let Some(base) = c
+                .base_angle
+                .as_ref()
+                .filter(|_| base_angle.coefficient(joint) != 0)
+            {
+                // φ1 = base + joint would silently count the joint twice.
+                self.error(
+                    ErrorKind::Model,
+                    format!(
+                        "the chain's base angle uses `{}`, the joint of `{name}`; a link's angle is the base angle plus the joints up to it, so `{}` would count twice",
+                        l.joint.get_ref(),
+                        l.joint.get_ref()
+                    ),
+                    self.content_span(base),
+                );
+            }
             let (mass, inertia, com) = (
                 self.mass_like(&l.mass, "mass", &name),
                 self.mass_like(&l.inertia, "inertia", &name),

@@ -416,10 +416,7 @@ pub(crate) type Expressed = (Vec<Poly>, BasisChoice, Vec<Vec<Poly>>);
 /// `H` for a model's `C`: in the declared basis (an error that names the missing
 /// terms and suggests entries when it cannot express `C`), or in the basis chosen
 /// as the module documentation says. Returns the basis with `H`.
-pub(crate) fn express(
-    m: &Model,
-    coriolis: &[Poly],
-) -> Result<Expressed, Error> {
+pub(crate) fn express(m: &Model, coriolis: &[Poly]) -> Result<Expressed, Error> {
     let rhs = split(m, coriolis)?;
     if m.velocity_basis_declared {
         return match solve(m, &m.velocity_basis, &rhs) {

@@ -33,8 +33,10 @@ pub fn model(input: TokenStream) -> TokenStream {
         .parse::<TokenStream>()
         .expect("the emitter writes valid Rust tokens")
         .into();
-    let (name, tracked) = (format_ident!("{}", e.name), e.tracked);
+    let (name, tracked, doc) = (format_ident!("{}", e.name), e.tracked, e.doc);
     quote! {
+        #(#[doc = #doc])*
+        #[allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]
         pub mod #name {
             #items
             // Makes Cargo rebuild the calling crate when the model file changes.
@@ -51,6 +53,8 @@ struct Expansion {
     name: String,
     /// The module's items as Rust source.
     items: String,
+    /// The module's documentation, one line each.
+    doc: Vec<String>,
     /// The model file, for `include_bytes!`.
     tracked: String,
 }
@@ -124,6 +128,11 @@ fn expand(lit: &LitStr, trig: Option<lagrangen::trig::TrigMode>) -> Result<Expan
     Ok(Expansion {
         name: generated.dynamics.model.name.clone(),
         items: generated.rust_source(),
+        doc: generated
+            .rust_module_doc()
+            .into_iter()
+            .map(|l| format!(" {l}").trim_end().to_string())
+            .collect(),
         tracked: path.to_string_lossy().into_owned(),
     })
 }
