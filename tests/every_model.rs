@@ -60,6 +60,18 @@ fn every_committed_header_compiles_and_agrees_with_the_oracle() {
     }
 }
 
+/// And every other variant of each header: inline trigonometry, `--f32-only`, as C99,
+/// C11 and C++17, with every warning an error.
+#[test]
+fn every_header_variant_compiles_without_a_warning() {
+    let scratch = Path::new(env!("CARGO_TARGET_TMPDIR")).join("every_model_variants");
+    for s in subjects() {
+        if !s.check_header_variants(&scratch) {
+            return;
+        }
+    }
+}
+
 /// The README's two loops, as a user runs them, in a copy of the workspace: every
 /// parameter value of every model in `model/` edited, five models of the user's own
 /// added (a renamed cart-pole, an acrobot with `lc1`/`lc2`, a wheeled inverted

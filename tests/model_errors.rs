@@ -256,6 +256,10 @@ case!(velocity_basis_with_a_constant, [r#""th0_dot + th1_dot","# => r#""th0_dot 
 case!(velocity_basis_not_independent, [r#""th0_dot + th1_dot + th2_dot","# => r#""2*th0_dot + 2*th1_dot","#], Model, [At("velocity_basis = «[»")]);
 case!(input_missing, [r#"inputs = ["a1", "a2", "th0_ddot"]"# => r#"inputs = ["a1", "a2"]"#], Mechanics, [At(r#"inputs = «["a1", "a2"]»"#)]);
 case!(invalid_parameter_name, ["x2c = {" => "x-2 = {"], Model, [At("«x-2» = {"), At(r#"com = "«x2c»""#)]);
+case!(refused_name_is_one_error, ["x2c = {" => "NAN = {", r#"com = "x2c""# => r#"com = "NAN""#], Model, [At("«NAN» = {")]);
+case!(unused_generalized_coordinate, [r#"generalized = ["th1", "th2", "th3"]"# => r#"generalized = ["th1", "th2", "th3", "th4"]"#], Mechanics, [At(r#""th3", "«th4»"]"#)]);
+case!(base_angle_uses_a_joint, [r#"base_angle = "th0""# => r#"base_angle = "th0 + th1""#], Model, [At(r#"base_angle = "«th0 + th1»""#)]);
+case!(field_with_one_component_is_one_error, [r#"components = ["a1", "a2"]"# => r#"components = ["a1"]"#], Model, [At(r#"components = «["a1"]»"#)]);
 
 /// The model text with every `[[chain.link]]` table cut off (they end the file).
 fn without_links() -> String {

@@ -278,7 +278,7 @@ fn inline_trig_items(out: &mut String) {
              let sr = r + r * z * ({sin});\n\
              let cr = ({one} - {half} * z) + z * z * ({cos});\n\
              let q = k as {int} as {bits};\n\
-             let swap = (0 as {bits}).wrapping_sub(q & 1);\n\
+             let swap = 0{bits}.wrapping_sub(q & 1);\n\
              let (bs, bc) = (sr.to_bits(), cr.to_bits());\n\
              let s = ((bs & !swap) | (bc & swap)) ^ ((q & 2) << {sign}u32);\n\
              let c = ((bc & !swap) | (bs & swap)) ^ ((q.wrapping_add(1) & 2) << {sign}u32);\n\

@@ -4,6 +4,8 @@
 
 use clap::{Parser, Subcommand};
 use lagrangen::Generated;
+use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -88,6 +90,19 @@ fn load(model: &Path) -> Result<Generated, ExitCode> {
     })
 }
 
+/// Writes the report to stdout. A reader that went away (`lagrangen check m.toml |
+/// head -1`) is no error; any other failure to write is an I/O error.
+fn print(report: &str) -> ExitCode {
+    match std::io::stdout().lock().write_all(report.as_bytes()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: cannot write to standard output: {e}");
+            ExitCode::from(IO_ERROR)
+        }
+    }
+}
+
 fn check(model: &Path) -> ExitCode {
     let start = Instant::now();
     let g = match load(model) {
@@ -97,25 +112,37 @@ fn check(model: &Path) -> ExitCode {
     let d = &g.dynamics;
     let m = &d.model;
     let (nq, na, nw) = (m.generalized.len(), m.inputs.len(), m.velocity_basis.len());
-    println!("{}: model `{}`, {}", model.display(), m.name, m.title);
-    println!(
+    let mut r = String::new();
+    writeln!(r, "{}: model `{}`, {}", model.display(), m.name, m.title).unwrap();
+    writeln!(
+        r,
         "  {nq} generalized and {} prescribed coordinates, {na} inputs, {} parameters, {} bodies, {} lumped coefficients",
         m.prescribed.len(),
         m.parameters.len(),
         m.bodies.len(),
         g.programs.coefficients.len()
-    );
-    println!("  M {nq}×{nq}, C {nq} (= H·w², H {nq}×{nw}), G {nq}×{na} (joints × inputs)");
-    println!("  operations per call:");
-    for (name, count) in lagrangen::emit::operation_counts(&g.programs) {
-        println!("    {name:<18} {count}");
+    )
+    .unwrap();
+    writeln!(
+        r,
+        "  M {nq}×{nq}, C {nq} (= H·w², H {nq}×{nw}), G {nq}×{na} (joints × inputs)"
+    )
+    .unwrap();
+    if let Some(why) = d.basis_choice.explanation(m, &|x| x.to_string()) {
+        writeln!(r, "  {why}").unwrap();
     }
-    println!(
+    writeln!(r, "  operations per call:").unwrap();
+    for (name, count) in lagrangen::emit::operation_counts(&g.programs) {
+        writeln!(r, "    {name:<18} {count}").unwrap();
+    }
+    writeln!(
+        r,
         "  stages: {}; total {:.2} ms",
         lagrangen::generate::format_timings(&g.timings),
         start.elapsed().as_secs_f64() * 1e3
-    );
-    ExitCode::SUCCESS
+    )
+    .unwrap();
+    print(&r)
 }
 
 fn generate(
@@ -153,23 +180,21 @@ fn generate(
     }
     match lagrangen::output::write_all(&files) {
         Ok(written) => {
+            let mut r = String::new();
             for (p, _) in &files {
-                println!(
-                    "{} {}",
-                    if written.contains(p) {
-                        "wrote"
-                    } else {
-                        "unchanged"
-                    },
-                    p.display()
-                );
+                let what = if written.contains(p) {
+                    "wrote"
+                } else {
+                    "unchanged"
+                };
+                writeln!(r, "{what} {}", p.display()).unwrap();
             }
             eprintln!(
                 "{}: done in {:.2} ms",
                 model.display(),
                 start.elapsed().as_secs_f64() * 1e3
             );
-            ExitCode::SUCCESS
+            print(&r)
         }
         Err(e) => {
             eprintln!("error: {e}");

@@ -289,6 +289,7 @@ pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
         symbols: Symbols::new(),
         values: Vec::new(),
         model_name: String::new(),
+        refused: Default::default(),
     }
     .run(raw, source.clone())
 }
@@ -301,6 +302,8 @@ struct Validator<'a> {
     values: Vec<(SymId, f64)>,
     /// The model's name when it is valid (other names may not start with it), else empty.
     model_name: String,
+    /// Names refused at their declaration.
+    refused: std::collections::HashSet<String>,
 }
 
 impl Validator<'_> {
@@ -347,6 +350,7 @@ impl Validator<'_> {
             Some(why) => {
                 let span = self.content_span(name);
                 self.error(ErrorKind::Model, format!("{what} `{n}` {why}"), span);
+                self.refused.insert(n.clone());
                 false
             }
             None => true,
@@ -404,6 +408,8 @@ impl Validator<'_> {
             Err(e) => {
                 let span = at(e.span, !verbatim);
                 match e.kind {
+                    // A name refused at its declaration is not reported again at its uses.
+                    ConvertErrorKind::UnknownSymbol(name) if self.refused.contains(&name) => {}
                     ConvertErrorKind::UnknownSymbol(name) => {
                         let hint = self.did_you_mean(&name, |_| true);
                         let mut d = Diagnostic::at(ErrorKind::UnknownSymbol, format!("unknown symbol `{name}`{hint}"), self.source, span);
@@ -521,6 +527,10 @@ impl Validator<'_> {
         }
 
         let mut field = None;
+        let field_miscounted = raw
+            .field
+            .as_ref()
+            .is_some_and(|f| f.components.get_ref().len() != 2);
         if let Some(f) = &raw.field {
             let comps = f.components.get_ref();
             if comps.len() != 2 {
@@ -575,6 +585,8 @@ impl Validator<'_> {
                     );
                     None
                 }
+                // A refused name, or a component of a miscounted field: reported already.
+                None if self.refused.contains(input.get_ref()) || field_miscounted => None,
                 None => {
                     let hint = self.did_you_mean(input.get_ref(), |_| true);
                     self.error(
@@ -810,6 +822,9 @@ impl Validator<'_> {
                     let hint = self.did_you_mean(l.joint.get_ref(), |k| {
                         matches!(k, SymbolKind::Coordinate(_))
                     });
+                    if self.refused.contains(l.joint.get_ref()) {
+                        continue;
+                    }
                     self.error(
                         kind,
                         format!(

@@ -393,3 +393,35 @@ fn trig_inline_from_the_flag_or_the_model_file() {
         body(&libm)
     );
 }
+
+/// `lagrangen check m.toml | head -0`: a reader that went away before anything was
+/// written is not a crash (it was "failed printing to stdout: Broken pipe", exit 101).
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    for args in [vec!["check".to_string()], vec!["generate".to_string()]] {
+        let s = Scratch::new(&format!("pipe-{}", args[0]));
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let mut cmd = Command::new(BIN);
+        cmd.args(&args).arg(biped());
+        if args[0] == "generate" {
+            cmd.args(["--c", "out.h"]);
+        }
+        let out = cmd.current_dir(&s.dir).stdout(writer).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+    }
+}
+
+/// A refused name is a model error (exit 1) with its reason, and nothing is written.
+#[test]
+fn a_refused_name_is_a_model_error() {
+    let text = String::from_utf8(biped_with("x2c = {", "NAN = {")).unwrap();
+    check_hostile(
+        "refused_name",
+        Some(text.replace("\"x2c\"", "\"NAN\"").into_bytes()),
+        1,
+        "parameter `NAN` is defined by <math.h>, which the header includes",
+    );
+}

@@ -252,18 +252,103 @@ impl Subject {
         );
     }
 
-    /// The committed header `root/generated/include/<name>.h` compiled with strict
-    /// warnings as C99 and as C++17, every function called, and run against the
-    /// oracle in `double` and `float`. Returns `false` (after a note) when there is
-    /// no C compiler and `CI` is not set.
+    /// The committed header `root/generated/include/<name>.h`: see [`Subject::check_header_in`].
     pub fn check_header(&self, root: &Path, scratch: &Path) -> bool {
+        self.check_header_in(&root.join("generated/include"), scratch)
+    }
+
+    /// Every variant of the header (library and inline trigonometry, with and
+    /// without the `double` set) compiled with [`STRICT`] warnings as C99, C11 and
+    /// C++17; returns `false` (after a note) when there is no C compiler and `CI` is
+    /// not set. Compiles run two at a time.
+    pub fn check_header_variants(&self, scratch: &Path) -> bool {
         let m = &self.generated.dynamics.model;
         let name = &m.name;
-        let include = root.join("generated/include");
+        let mut jobs = Vec::new();
+        for trig in [
+            lagrangen::trig::TrigMode::Libm,
+            lagrangen::trig::TrigMode::Inline,
+        ] {
+            for f32_only in [false, true] {
+                let mut g = self.generated.clone();
+                g.trig = trig;
+                let dir = scratch.join(format!("{name}-{trig:?}-{f32_only}"));
+                let _ = std::fs::remove_dir_all(&dir);
+                std::fs::create_dir_all(&dir).unwrap();
+                std::fs::write(dir.join(format!("{name}.h")), g.c_header(f32_only)).unwrap();
+                let src = dir.join("include.c");
+                std::fs::write(&src, format!("#include \"{name}.h\"\n")).unwrap();
+                for (compiler, std) in [
+                    ("cc", "-std=c99"),
+                    ("cc", "-std=c11"),
+                    ("c++", "-std=c++17"),
+                ] {
+                    let lang = if compiler == "cc" { "c" } else { "c++" };
+                    let mut cmd = Command::new(compiler);
+                    cmd.args([std, "-fsyntax-only", "-x", lang])
+                        .args(STRICT)
+                        .arg("-I")
+                        .arg(&dir)
+                        .arg(&src);
+                    jobs.push((
+                        format!("{trig:?} trigonometry, f32 only: {f32_only}, {compiler} {std}"),
+                        cmd,
+                    ));
+                }
+            }
+        }
+        let mut failures = Vec::new();
+        let mut missing = None;
+        for pair in jobs.chunks_mut(2) {
+            let children: Vec<_> = pair
+                .iter_mut()
+                .map(|(what, cmd)| (what.clone(), cmd.stderr(Stdio::piped()).spawn()))
+                .collect();
+            for (what, child) in children {
+                match child {
+                    Err(e) => missing = Some(e),
+                    Ok(c) => {
+                        let out = c.wait_with_output().unwrap();
+                        if !out.status.success() {
+                            failures
+                                .push(format!("{what}:\n{}", String::from_utf8_lossy(&out.stderr)));
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(e) = missing {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "a C compiler is missing: {e} (CI is set, so it must be installed)"
+            );
+            eprintln!(
+                "note: a C compiler cannot run ({e}); the header variants of {} are not compiled",
+                self.rel
+            );
+            return false;
+        }
+        assert!(
+            failures.is_empty(),
+            "{}: the header does not compile cleanly:\n{}",
+            self.rel,
+            failures.join("\n")
+        );
+        true
+    }
+
+    /// The header `<name>.h` in `include`, compiled with strict warnings as C99 and as
+    /// C++17, every function called, and run against the oracle in `double` and
+    /// `float`. Returns `false` (after a note) when there is no C compiler and `CI`
+    /// is not set.
+    pub fn check_header_in(&self, include: &Path, scratch: &Path) -> bool {
+        let m = &self.generated.dynamics.model;
+        let name = &m.name;
         assert!(
             include.join(format!("{name}.h")).exists(),
-            "{}: generated/include/{name}.h is missing",
-            self.rel
+            "{}: {}/{name}.h is missing",
+            self.rel,
+            include.display()
         );
         let dir = scratch.join(name);
         let _ = std::fs::remove_dir_all(&dir);
@@ -277,7 +362,7 @@ impl Subject {
                 .args([std, "-x", lang])
                 .args(STRICT)
                 .arg("-I")
-                .arg(&include)
+                .arg(include)
                 .arg(&src)
                 .args(["-x", "none", "-o"])
                 .arg(&exe)
@@ -373,6 +458,7 @@ pub const STRICT: &[&str] = &[
     "-Wall",
     "-Wextra",
     "-Wpedantic",
+    "-Wshadow",
     "-Wconversion",
     "-Wdouble-promotion",
     "-Werror",
@@ -397,9 +483,9 @@ fn harness(g: &Generated) -> String {
         r#"#include <stdio.h>
 #include "{p}.h"
 
-#define NQ {p}_NQ
-#define NR ({p}_NR + 1)
-#define NA ({p}_NA + 1)
+#define HARNESS_NQ {p}_NQ
+#define HARNESS_NR ({p}_NR + 1)
+#define HARNESS_NA ({p}_NA + 1)
 
 static int read_numbers(double *v, int n) {{
     int i;
@@ -418,21 +504,21 @@ int main(void) {{
     int n, s, i;
     if (scanf("%d", &n) != 1) return 1;
     for (s = 0; s < n; s++) {{
-        double x[{np}], q[NQ], qd[NQ], qdd[NQ], r[NR], rd[NR], a[NA];
-        double tau[NQ], M[NQ * NQ], C[NQ], G[NQ * NA], M1[NQ * NQ], C1[NQ], G1[NQ * NA];
-        float q32[NQ], qd32[NQ], qdd32[NQ], r32[NR], rd32[NR], a32[NA], tau32[NQ];
-        float M32[NQ * NQ], C32[NQ], G32[NQ * NA];
+        double x[{np}], q[HARNESS_NQ], qd[HARNESS_NQ], qdd[HARNESS_NQ], r[HARNESS_NR], rd[HARNESS_NR], a[HARNESS_NA];
+        double tau[HARNESS_NQ], M[HARNESS_NQ * HARNESS_NQ], C[HARNESS_NQ], G[HARNESS_NQ * HARNESS_NA], M1[HARNESS_NQ * HARNESS_NQ], C1[HARNESS_NQ], G1[HARNESS_NQ * HARNESS_NA];
+        float q32[HARNESS_NQ], qd32[HARNESS_NQ], qdd32[HARNESS_NQ], r32[HARNESS_NR], rd32[HARNESS_NR], a32[HARNESS_NA], tau32[HARNESS_NQ];
+        float M32[HARNESS_NQ * HARNESS_NQ], C32[HARNESS_NQ], G32[HARNESS_NQ * HARNESS_NA];
         {p}_params_t p = {p}_default_params();
         {p}_params_f32_t p32 = {p}_default_params_f32();
         {p}_coeffs_t k;
         {p}_coeffs_f32_t k32;
-        if (!read_numbers(x, {nparams}) || !read_numbers(q, NQ) || !read_numbers(qd, NQ) || !read_numbers(qdd, NQ) ||
+        if (!read_numbers(x, {nparams}) || !read_numbers(q, HARNESS_NQ) || !read_numbers(qd, HARNESS_NQ) || !read_numbers(qdd, HARNESS_NQ) ||
             !read_numbers(r, {p}_NR) || !read_numbers(rd, {p}_NR) || !read_numbers(a, {p}_NA)) return 1;
 {set}{set32}        {p}_coeffs(&p, &k);
         {p}_coeffs_f32(&p32, &k32);
-        to_float(q, q32, NQ);
-        to_float(qd, qd32, NQ);
-        to_float(qdd, qdd32, NQ);
+        to_float(q, q32, HARNESS_NQ);
+        to_float(qd, qd32, HARNESS_NQ);
+        to_float(qdd, qdd32, HARNESS_NQ);
         to_float(r, r32, {p}_NR);
         to_float(rd, rd32, {p}_NR);
         to_float(a, a32, {p}_NA);
@@ -446,14 +532,14 @@ int main(void) {{
         {p}_mass_matrix_f32(&k32, q32, r32, M32);
         {p}_coriolis_f32(&k32, q32, qd32, r32, rd32, C32);
         {p}_gravity_f32(&k32, q32, r32, G32);
-        for (i = 0; i < NQ; i++) printf("%.17g\n", tau[i]);
-        for (i = 0; i < NQ; i++) printf("%.9g\n", (double)tau32[i]);
-        for (i = 0; i < NQ * NQ; i++) printf("%.17g\n", M[i]);
-        for (i = 0; i < NQ; i++) printf("%.17g\n", C[i]);
-        for (i = 0; i < NQ * {p}_NA; i++) printf("%.17g\n", G[i]);
-        for (i = 0; i < NQ * NQ; i++) printf("%.17g\n", M1[i]);
-        for (i = 0; i < NQ; i++) printf("%.17g\n", C1[i]);
-        for (i = 0; i < NQ * {p}_NA; i++) printf("%.17g\n", G1[i]);
+        for (i = 0; i < HARNESS_NQ; i++) printf("%.17g\n", tau[i]);
+        for (i = 0; i < HARNESS_NQ; i++) printf("%.9g\n", (double)tau32[i]);
+        for (i = 0; i < HARNESS_NQ * HARNESS_NQ; i++) printf("%.17g\n", M[i]);
+        for (i = 0; i < HARNESS_NQ; i++) printf("%.17g\n", C[i]);
+        for (i = 0; i < HARNESS_NQ * {p}_NA; i++) printf("%.17g\n", G[i]);
+        for (i = 0; i < HARNESS_NQ * HARNESS_NQ; i++) printf("%.17g\n", M1[i]);
+        for (i = 0; i < HARNESS_NQ; i++) printf("%.17g\n", C1[i]);
+        for (i = 0; i < HARNESS_NQ * {p}_NA; i++) printf("%.17g\n", G1[i]);
     }}
     return 0;
 }}

@@ -175,6 +175,23 @@ mod tests {
         assert!(tokens.contains("compile_error"), "{tokens}");
     }
 
+    /// A refused name gives the CLI's diagnostic: the same message at the same line and column.
+    #[test]
+    fn a_refused_name_is_the_same_diagnostic_as_the_cli() {
+        let bad = biped()
+            .replacen("x2c = {", "NAN = {", 1)
+            .replace("\"x2c\"", "\"NAN\"");
+        let err = expand_file("refused.toml", &bad).unwrap_err().to_string();
+        let path = std::env::temp_dir().join(format!("lagrangen-macros-{}-refused.toml", std::process::id()));
+        let cli = lagrangen::generate(&path.to_string_lossy(), bad.as_bytes()).unwrap_err();
+        assert_eq!(cli.diagnostics.len(), 1);
+        let line = cli.diagnostics[0].one_line();
+        assert!(
+            line.contains("parameter `NAN` is defined by <math.h>") && err.contains(&line),
+            "{err}\nvs the CLI's\n{line}"
+        );
+    }
+
     #[test]
     fn a_good_model_expands_to_its_module() {
         let e = expand_file("good.toml", &biped()).unwrap();
