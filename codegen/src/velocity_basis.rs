@@ -196,6 +196,7 @@ pub(crate) fn solve(m: &Model, basis: &[Poly], rhs: &[Split]) -> Result<Vec<Vec<
             "rational overflow in the velocity basis".into(),
         )
     };
+    let entries = basis;
     let basis: Vec<BTreeMap<SymId, Rational>> = basis.iter().map(coefficients).collect();
     let nw = basis.len();
     let mut pairs: Vec<Pair> = Vec::new();
@@ -238,8 +239,8 @@ pub(crate) fn solve(m: &Model, basis: &[Poly], rhs: &[Split]) -> Result<Vec<Vec<
             return Err(err(
                 ErrorKind::Model,
                 format!(
-                    "the velocity basis is not independent: the square of entry {} is a combination of the others",
-                    col + 1
+                    "the velocity basis is not independent: the square of `{}` is a combination of the squares of the entries before it",
+                    crate::emit::plain_combination(&m.symbols, &entries[col])
                 ),
             ));
         };
