@@ -1,8 +1,8 @@
-//! Arbitrary text in an expression slot of the real biped model, so that the
+//! Arbitrary text in an expression slot of the biped (its frozen test fixture), so that the
 //! fuzzer reaches derivation, program building and emission, not only the parser.
 #![no_main]
 
-const BIPED: &str = include_str!("../../../model/wheeled_biped.toml");
+const BIPED: &str = include_str!("../../../tests/fixtures/wheeled_biped.toml");
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };

@@ -182,7 +182,10 @@ mod tests {
             .replacen("x2c = {", "NAN = {", 1)
             .replace("\"x2c\"", "\"NAN\"");
         let err = expand_file("refused.toml", &bad).unwrap_err().to_string();
-        let path = std::env::temp_dir().join(format!("lagrangen-macros-{}-refused.toml", std::process::id()));
+        let path = std::env::temp_dir().join(format!(
+            "lagrangen-macros-{}-refused.toml",
+            std::process::id()
+        ));
         let cli = lagrangen::generate(&path.to_string_lossy(), bad.as_bytes()).unwrap_err();
         assert_eq!(cli.diagnostics.len(), 1);
         let line = cli.diagnostics[0].one_line();
