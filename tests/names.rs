@@ -4,7 +4,7 @@
 //! and the models using every accepted name (`tests/fixtures/names/`, which must be
 //! what the generator writes) compile warning-free as C99, C11 and C++17 in every
 //! header variant and agree with the oracle. Their Rust modules are compiled with
-//! warnings denied in `tests/names_compile.rs`.
+//! warnings denied in `tests/modules_compile.rs`.
 
 #[path = "support/model_checks.rs"]
 mod model_checks;

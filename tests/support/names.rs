@@ -2,7 +2,7 @@
 //! lagrangen refuses them (README, "Names"), and the small models the tests build
 //! from them: one pendulum per name and role (a parameter, or a coordinate), and
 //! per accepted class one model using every name of the class, which
-//! `tests/fixtures/names/` keeps as files for the proc-macro (`tests/names_compile.rs`).
+//! `tests/fixtures/names/` keeps as files (`tests/modules_compile.rs` compiles their Rust).
 
 // Each test binary that includes this module uses a different part of it.
 #![allow(dead_code)]
