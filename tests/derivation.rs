@@ -5,7 +5,7 @@
 mod biped;
 
 use lagrangen::Poly;
-use lagrangen::latex::Notation;
+use lagrangen::emit::latex::Notation;
 
 fn entries(name: &str, matrix: &[Vec<Poly>], printer: &Notation) -> String {
     let mut out = String::new();

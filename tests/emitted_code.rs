@@ -205,10 +205,7 @@ fn every_rust_temporary_is_read() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
         let mut g = generate(&text);
-        for trig in [
-            lagrangen::trig::TrigMode::Libm,
-            lagrangen::trig::TrigMode::Inline,
-        ] {
+        for trig in [lagrangen::TrigMode::Libm, lagrangen::TrigMode::Inline] {
             g.trig = trig;
             for (name, body) in rust_functions(g.rust_tokens()) {
                 let mut words = Vec::new();

@@ -96,15 +96,15 @@ fn a_users_edited_values_and_own_models_keep_every_check_green() {
     for (name, text) in USER_MODELS {
         std::fs::write(copy.join(format!("model/{name}.toml")), text).unwrap();
     }
-    let rendered = lagrangen::project::render_all(&copy).unwrap_or_else(|e| panic!("{e}"));
+    let rendered = lagrangen::files::project::render_all(&copy).unwrap_or_else(|e| panic!("{e}"));
     let changes = rendered.write(&copy).unwrap_or_else(|e| panic!("{e}"));
     assert!(
         changes
             .iter()
             .any(|c| c.path == "generated/include/acrobot.h"
-                && c.action == lagrangen::project::Action::Wrote)
+                && c.action == lagrangen::files::project::Action::Wrote)
     );
-    let again = lagrangen::project::render_all(&copy).unwrap();
+    let again = lagrangen::files::project::render_all(&copy).unwrap();
     assert_eq!(
         again.stale(&copy),
         [],

@@ -2,7 +2,7 @@
 //! re-renders through the same library call as `cargo xtask regenerate` and
 //! compares, writing nothing.
 
-use lagrangen::project;
+use lagrangen::files::project;
 use std::path::Path;
 
 #[test]

@@ -134,7 +134,7 @@ fn c_inline_trig_matches_libm_and_has_no_call_or_branch() {
     std::fs::create_dir_all(&dir).unwrap();
     let bytes = std::fs::read(root.join("tests/fixtures/wheeled_biped.toml")).unwrap();
     let mut g = lagrangen::generate("tests/fixtures/wheeled_biped.toml", &bytes).unwrap();
-    g.trig = lagrangen::trig::TrigMode::Inline;
+    g.trig = lagrangen::TrigMode::Inline;
     let header = g.c_header(false);
     let mut code = String::new();
     let mut rest = header.as_str();

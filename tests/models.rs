@@ -88,7 +88,7 @@ fn chain_fixture_is_the_generators_output() {
     )
     .unwrap();
     assert!(
-        fixture == lagrangen::catalog::planar_chain(3).unwrap(),
+        fixture == lagrangen::front::catalog::planar_chain(3).unwrap(),
         "run `cargo xtask chain 3 > tests/fixtures/planar_chain_3.toml`"
     );
 }
@@ -99,7 +99,7 @@ fn chain_fixture_is_the_generators_output() {
 fn planar_chains_up_to_ten_links_match_newton_euler() {
     let mut rng = SplitMix64::new(2024);
     for n in 2..=10 {
-        let text = lagrangen::catalog::planar_chain(n).unwrap();
+        let text = lagrangen::front::catalog::planar_chain(n).unwrap();
         let g = lagrangen::generate("planar_chain.toml", text.as_bytes())
             .unwrap_or_else(|e| panic!("N = {n}: {e}"));
         assert!(
@@ -195,12 +195,12 @@ fn both_derivation_routes_agree_exactly() {
     .collect();
     texts.push((
         "chain 6".into(),
-        lagrangen::catalog::planar_chain(6).unwrap(),
+        lagrangen::front::catalog::planar_chain(6).unwrap(),
         true,
     ));
     for (name, text, in_basis) in texts {
         let fast = lagrangen::derive(lagrangen::load(&name, text.as_bytes()).unwrap()).unwrap();
-        let reference = lagrangen::lagrange::derive_in_model_coordinates(
+        let reference = lagrangen::mechanics::derive_in_model_coordinates(
             lagrangen::load(&name, text.as_bytes()).unwrap(),
         )
         .unwrap();
@@ -372,7 +372,7 @@ fn a_cross_term_gets_the_smallest_basis_that_expresses_it() {
         .model
         .velocity_basis
         .iter()
-        .map(|w| lagrangen::emit::plain_combination(&d.model.symbols, w))
+        .map(|w| w.linear_text(&d.model.symbols))
         .collect();
     assert_eq!(basis, ["th_dot", "e_dot", "th_dot + e_dot"]);
     let s = &d.model.symbols;

@@ -49,7 +49,7 @@ fn chains(c: &mut Criterion) {
     let mut group = c.benchmark_group("planar_chain/derive_and_emit");
     group.sample_size(10);
     for n in 2..=10 {
-        let text = lagrangen::catalog::planar_chain(n).unwrap();
+        let text = lagrangen::front::catalog::planar_chain(n).unwrap();
         group.bench_with_input(BenchmarkId::from_parameter(n), &text, |b, text| {
             b.iter(|| derive_and_emit("planar_chain.toml", black_box(text.as_bytes())))
         });

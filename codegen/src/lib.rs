@@ -2,41 +2,36 @@
 //! planar robot from its Lagrangian, exactly, in a trigonometric-polynomial normal
 //! form, and emits them as branch-free code and as LaTeX in a paper's notation.
 //!
-//! The flow is one-directional: [`model`] reads and validates a model file,
-//! [`lagrange`] derives [`Dynamics`], and the emitters print it.
+//! The flow is one-directional, one folder per stage, each importing only from
+//! the stages before it (`tests/tidy.rs` checks):
+//!
+//! ```text
+//! algebra    rationals, symbols, the normal form, exact linear algebra
+//! front      model file bytes   -> Model        (grammar, names, schema, validation, diagnostics)
+//! mechanics  Model              -> Dynamics     (Euler–Lagrange, velocity basis: M, C = H w², G)
+//! program    Dynamics           -> Programs     (straight-line code per emitted function)
+//! emit       Programs           -> text         (C header, Rust module, Markdown, LaTeX)
+//! paper      Dynamics + LaTeX   -> report       (the published appendix, entry by entry)
+//! pipeline   bytes              -> Generated    (the one call every front end makes)
+//! files      model/             -> generated/   (freshness, regenerate, atomic writes)
+//! ```
 
 #![warn(missing_docs)]
 
-pub mod appendix;
-mod basis;
-pub mod catalog;
-pub mod diag;
+pub mod algebra;
 pub mod emit;
-pub mod emit_c;
-pub mod emit_md;
-pub mod emit_rust;
-pub mod generate;
-pub mod lagrange;
-pub mod latex;
-mod linear;
-pub mod model;
-pub mod names;
-pub mod normal;
-pub mod output;
-pub mod parse;
+pub mod files;
+pub mod front;
+pub mod mechanics;
+pub mod paper;
+pub mod pipeline;
 pub mod program;
-#[cfg(feature = "render")]
-pub mod project;
-pub mod rational;
-pub mod short;
-pub mod symbols;
-pub mod trig;
-pub mod velocity_basis;
 
-pub use diag::{Diagnostic, Error, ErrorKind, SourceFile};
-pub use generate::{Generated, Provenance, generate};
-pub use lagrange::{Dynamics, derive};
-pub use model::{Model, load};
-pub use normal::{Angle, Func, Key, Monomial, Poly};
-pub use rational::Rational;
-pub use symbols::{Role, SymId, Symbol, SymbolKind, Symbols};
+pub use algebra::normal::{Angle, Func, Key, Monomial, Poly};
+pub use algebra::rational::Rational;
+pub use algebra::symbols::{Role, SymId, Symbol, SymbolKind, Symbols};
+pub use emit::provenance::Provenance;
+pub use front::diag::{Diagnostic, Error, ErrorKind, SourceFile};
+pub use front::model::{Model, TrigMode, load};
+pub use mechanics::{Dynamics, derive};
+pub use pipeline::{Generated, generate};

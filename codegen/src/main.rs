@@ -51,7 +51,7 @@ enum Command {
         /// How the emitted code computes sin/cos: `libm` calls, or `inline` (branch-free
         /// polynomials, no library); overrides the model file's `[emit] trig`.
         #[arg(long, value_name = "libm|inline", value_parser = parse_trig)]
-        trig: Option<lagrangen::trig::TrigMode>,
+        trig: Option<lagrangen::TrigMode>,
     },
     /// Parse and derive a model, report the sizes of M, C and G, the operation counts and the
     /// time of each stage; write nothing.
@@ -80,7 +80,7 @@ fn main() -> ExitCode {
 /// Reads and derives a model, printing diagnostics on failure.
 fn load(model: &Path) -> Result<Generated, ExitCode> {
     let shown = model.display().to_string();
-    let bytes = lagrangen::model::read_file(model).map_err(|e| {
+    let bytes = lagrangen::front::model::read_file(model).map_err(|e| {
         eprintln!("error: cannot read `{shown}`: {e}");
         ExitCode::from(IO_ERROR)
     })?;
@@ -138,7 +138,7 @@ fn check(model: &Path) -> ExitCode {
     writeln!(
         r,
         "  stages: {}; total {:.2} ms",
-        lagrangen::generate::format_timings(&g.timings),
+        lagrangen::pipeline::format_timings(&g.timings),
         start.elapsed().as_secs_f64() * 1e3
     )
     .unwrap();
@@ -151,7 +151,7 @@ fn generate(
     c: Option<PathBuf>,
     markdown: Option<PathBuf>,
     f32_only: bool,
-    trig: Option<lagrangen::trig::TrigMode>,
+    trig: Option<lagrangen::TrigMode>,
 ) -> ExitCode {
     if rust.is_none() && c.is_none() && markdown.is_none() {
         eprintln!(
@@ -178,7 +178,7 @@ fn generate(
     if let Some(p) = markdown {
         files.push((p, g.markdown()));
     }
-    match lagrangen::output::write_all(&files) {
+    match lagrangen::files::output::write_all(&files) {
         Ok(written) => {
             let mut r = String::new();
             for (p, _) in &files {
@@ -203,7 +203,7 @@ fn generate(
     }
 }
 
-fn parse_trig(s: &str) -> Result<lagrangen::trig::TrigMode, String> {
-    lagrangen::trig::TrigMode::parse(s)
+fn parse_trig(s: &str) -> Result<lagrangen::TrigMode, String> {
+    lagrangen::TrigMode::parse(s)
         .ok_or_else(|| format!("`{s}` is not a trig mode: use `libm` or `inline`"))
 }

@@ -34,8 +34,8 @@ fn main() {
             };
             let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
             for (trig, suffix) in [
-                (lagrangen::trig::TrigMode::Libm, "libm"),
-                (lagrangen::trig::TrigMode::Inline, "inline"),
+                (lagrangen::TrigMode::Libm, "libm"),
+                (lagrangen::TrigMode::Inline, "inline"),
             ] {
                 g.trig = trig;
                 let module = format!("{prefix}_{stem}_{suffix}");

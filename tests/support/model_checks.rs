@@ -213,7 +213,7 @@ impl Subject {
     pub fn check_both_routes_agree(&self) {
         let load = || lagrangen::load(&self.rel, self.text.as_bytes()).unwrap();
         let fast = lagrangen::derive(load()).unwrap();
-        let reference = lagrangen::lagrange::derive_in_model_coordinates(load())
+        let reference = lagrangen::mechanics::derive_in_model_coordinates(load())
             .unwrap_or_else(|e| panic!("{}: the reference route fails:\n{e}", self.rel));
         let rel = &self.rel;
         assert_eq!(fast.mass_matrix, reference.mass_matrix, "{rel}: M");
@@ -226,8 +226,8 @@ impl Subject {
     pub fn check_latex_round_trips(&self) {
         let d = &self.generated.dynamics;
         let (tau, coriolis) = (d.tau(), d.coriolis());
-        let notation = lagrangen::latex::Notation::new(&d.model.symbols);
-        let mut reader = lagrangen::appendix::Reader::new(&d.model.symbols);
+        let notation = lagrangen::emit::latex::Notation::new(&d.model.symbols);
+        let mut reader = lagrangen::paper::reader::Reader::new(&d.model.symbols);
         let all = d
             .mass_matrix
             .iter()
@@ -265,10 +265,7 @@ impl Subject {
         let m = &self.generated.dynamics.model;
         let name = &m.name;
         let mut jobs = Vec::new();
-        for trig in [
-            lagrangen::trig::TrigMode::Libm,
-            lagrangen::trig::TrigMode::Inline,
-        ] {
+        for trig in [lagrangen::TrigMode::Libm, lagrangen::TrigMode::Inline] {
             for f32_only in [false, true] {
                 let mut g = self.generated.clone();
                 g.trig = trig;
@@ -550,7 +547,7 @@ int main(void) {{
 
 /// The model files of a workspace (`model/*.toml`), relative to its root.
 pub fn model_files(root: &Path) -> Vec<String> {
-    lagrangen::project::model_files(root)
+    lagrangen::files::project::model_files(root)
         .unwrap()
         .iter()
         .map(|p| format!("model/{}", p.file_name().unwrap().to_string_lossy()))

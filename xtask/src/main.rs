@@ -4,7 +4,7 @@
 mod bench_macro;
 mod bench_peers;
 
-use lagrangen::project;
+use lagrangen::files::project;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -29,7 +29,11 @@ fn main() -> ExitCode {
         ["regenerate", "--check"] => regenerate(true),
         ["bench-peers"] => bench_peers::run(),
         ["bench-macro"] => bench_macro::run(),
-        ["chain", n] => match n.parse().ok().and_then(lagrangen::catalog::planar_chain) {
+        ["chain", n] => match n
+            .parse()
+            .ok()
+            .and_then(lagrangen::front::catalog::planar_chain)
+        {
             Some(text) => {
                 print!("{text}");
                 ExitCode::SUCCESS
@@ -37,7 +41,7 @@ fn main() -> ExitCode {
             None => {
                 eprintln!(
                     "error: `{n}` is not a chain length from 1 to {}",
-                    lagrangen::catalog::MAX_CHAIN_LINKS
+                    lagrangen::front::catalog::MAX_CHAIN_LINKS
                 );
                 ExitCode::from(2)
             }
@@ -74,7 +78,7 @@ fn regenerate(check: bool) -> ExitCode {
         println!(
             "{}: {}",
             m.model_path,
-            lagrangen::generate::format_timings(&m.timings)
+            lagrangen::pipeline::format_timings(&m.timings)
         );
     }
     if check {

@@ -62,7 +62,7 @@ struct Expansion {
 /// `"path"` or `"path", trig = "inline"`.
 struct Args {
     path: LitStr,
-    trig: Option<lagrangen::trig::TrigMode>,
+    trig: Option<lagrangen::TrigMode>,
 }
 
 impl syn::parse::Parse for Args {
@@ -81,11 +81,9 @@ impl syn::parse::Parse for Args {
                 }
                 input.parse::<syn::Token![=]>()?;
                 let value: LitStr = input.parse()?;
-                trig = Some(
-                    lagrangen::trig::TrigMode::parse(&value.value()).ok_or_else(|| {
-                        syn::Error::new(value.span(), "`trig` is `\"libm\"` or `\"inline\"`")
-                    })?,
-                );
+                trig = Some(lagrangen::TrigMode::parse(&value.value()).ok_or_else(|| {
+                    syn::Error::new(value.span(), "`trig` is `\"libm\"` or `\"inline\"`")
+                })?);
                 let _ = input.parse::<Option<syn::Token![,]>>()?;
             }
         }
@@ -93,7 +91,7 @@ impl syn::parse::Parse for Args {
     }
 }
 
-fn expand(lit: &LitStr, trig: Option<lagrangen::trig::TrigMode>) -> Result<Expansion, syn::Error> {
+fn expand(lit: &LitStr, trig: Option<lagrangen::TrigMode>) -> Result<Expansion, syn::Error> {
     let rel = lit.value();
     let dir = std::env::var_os("CARGO_MANIFEST_DIR")
         .map(PathBuf::from)

@@ -1,7 +1,7 @@
 //! Small exact linear algebra over the rationals: the span of a set of vectors, kept
 //! in reduced row-echelon form, for rank and membership tests.
 
-use crate::rational::{Overflow, Rational};
+use crate::algebra::rational::{Overflow, Rational};
 
 /// The span of the vectors inserted so far, in reduced row-echelon form.
 #[derive(Clone, Debug)]
@@ -68,6 +68,46 @@ impl Span {
     pub(crate) fn basis(&self) -> impl Iterator<Item = &[Rational]> {
         self.rows.iter().map(|(_, r)| r.as_slice())
     }
+}
+
+/// The inverse of a square rational matrix by Gauss–Jordan elimination.
+pub(crate) fn invert(a: &[Vec<Rational>]) -> Option<Vec<Vec<Rational>>> {
+    let n = a.len();
+    let mut m: Vec<Vec<Rational>> = a
+        .iter()
+        .enumerate()
+        .map(|(i, row)| {
+            row.iter()
+                .copied()
+                .chain((0..n).map(|j| {
+                    if i == j {
+                        Rational::ONE
+                    } else {
+                        Rational::ZERO
+                    }
+                }))
+                .collect()
+        })
+        .collect();
+    for col in 0..n {
+        let pivot = (col..n).find(|&r| !m[r][col].is_zero())?;
+        m.swap(col, pivot);
+        let inv = m[col][col].recip().ok()?;
+        for x in m[col].iter_mut() {
+            *x = x.checked_mul(inv).ok()?;
+        }
+        let pivot_row = m[col].clone();
+        for (r, row) in m.iter_mut().enumerate() {
+            let f = row[col];
+            if r == col || f.is_zero() {
+                continue;
+            }
+            for (x, p) in row.iter_mut().zip(&pivot_row) {
+                *x = x.checked_sub(f.checked_mul(*p).ok()?).ok()?;
+            }
+        }
+    }
+    Some(m.into_iter().map(|row| row[n..].to_vec()).collect())
 }
 
 #[cfg(test)]

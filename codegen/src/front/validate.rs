@@ -1,290 +1,24 @@
-//! Model files: the serde types of `model/*.toml` and their validation into a [`Model`]
-//! whose expressions are already in normal form.
-//!
-//! Validation collects every problem it finds before failing (like serde's `Ctxt`),
-//! so an engineer fixing a model sees the whole list at once.
+//! Validation of a model file's contents into a [`Model`] whose expressions are
+//! already in normal form, collecting every problem before failing (like serde's
+//! `Ctxt`), so an engineer fixing a model sees the whole list at once.
 
-use crate::diag::{Diagnostic, Error, ErrorKind, SourceFile, nearest};
-use crate::normal::{self, Angle, ConvertErrorKind, Func, Poly};
-use crate::parse::{SyntaxErrorKind, parse_expr};
-use crate::rational::Rational;
-use crate::symbols::{ACCELERATION_SUFFIX, Role, SymId, SymbolKind, Symbols, VELOCITY_SUFFIX};
-use serde::Deserialize;
+use super::convert::{self, ConvertErrorKind};
+use super::diag::{Diagnostic, Error, ErrorKind, SourceFile, nearest};
+use super::model::{Body, Model, ModelSpans, Parameter, TrigMode};
+use super::parse::{SyntaxErrorKind, parse_expr};
+use super::schema::{RawBody, RawChain, RawModel};
+use crate::algebra::normal::{self, Angle, Func, Poly};
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{
+    ACCELERATION_SUFFIX, Role, SymId, SymbolKind, Symbols, VELOCITY_SUFFIX,
+};
 use std::ops::Range;
 use toml::Spanned;
 
-/// Model files larger than this are rejected before parsing.
-pub const MAX_FILE_BYTES: usize = 1024 * 1024;
-
-/// A validated model: symbols, parameters and bodies, expressions in normal form.
-#[derive(Clone, Debug)]
-pub struct Model {
-    /// The model's name: a C identifier, the prefix of every emitted C name.
-    pub name: String,
-    /// A one-line title.
-    pub title: String,
-    /// Free text on the model's conventions, copied into generated documentation.
-    pub notes: Option<String>,
-    /// The file it was read from.
-    pub source: SourceFile,
-    /// Every symbol.
-    pub symbols: Symbols,
-    /// Generalized coordinates `q`, in order.
-    pub generalized: Vec<SymId>,
-    /// Prescribed coordinates `r`, in order.
-    pub prescribed: Vec<SymId>,
-    /// Parameters in declaration order.
-    pub parameters: Vec<Parameter>,
-    /// The uniform acceleration field `(a1, a2)`, if the model has one.
-    pub field: Option<[SymId; 2]>,
-    /// The input vector `a` of the `G a` term.
-    pub inputs: Vec<SymId>,
-    /// The velocity basis `w` in which `C = H · w²` is printed (linear in velocities):
-    /// as declared, or else the bodies' absolute angular velocities, which the
-    /// derivation completes when `C` needs more (see [`crate::velocity_basis`]).
-    pub velocity_basis: Vec<Poly>,
-    /// Whether the model file declares `velocity_basis`.
-    pub velocity_basis_declared: bool,
-    /// The rigid bodies.
-    pub bodies: Vec<Body>,
-    /// Spans of declarations that derivation errors point at.
-    pub spans: ModelSpans,
-    /// How emitted code computes sines and cosines (`[emit] trig`).
-    pub trig: crate::trig::TrigMode,
-}
-
-/// Byte ranges in the model file of the declarations that later stages report on.
-#[derive(Clone, Debug, Default)]
-pub struct ModelSpans {
-    /// The `name` value.
-    pub name: Range<usize>,
-    /// The `inputs` array.
-    pub inputs: Range<usize>,
-    /// The `velocity_basis` array, or the bodies when it is implied.
-    pub velocity_basis: Range<usize>,
-    /// The kinetic-energy declarations: the chain, or the first body.
-    pub bodies: Range<usize>,
-    /// Each generalized coordinate's name in `[coordinates]`.
-    pub generalized: Vec<Range<usize>>,
-}
-
-/// A physical parameter.
-#[derive(Clone, Debug)]
-pub struct Parameter {
-    /// Its symbol.
-    pub symbol: SymId,
-    /// Its name.
-    pub name: String,
-    /// The model file's value.
-    pub value: f64,
-    /// The unit, as written.
-    pub unit: String,
-    /// A one-line description.
-    pub description: String,
-}
-
-/// A rigid body in the plane.
-#[derive(Clone, Debug)]
-pub struct Body {
-    /// Its name.
-    pub name: String,
-    /// Mass.
-    pub mass: Poly,
-    /// Moment of inertia about the centre of mass.
-    pub inertia: Poly,
-    /// Absolute angle.
-    pub angle: Poly,
-    /// Centre of mass `(x, y)` in the base frame.
-    pub position: [Poly; 2],
-}
-
-// ---- The file format (serde) ----
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawModel {
-    name: Spanned<String>,
-    title: Option<String>,
-    notes: Option<String>,
-    coordinates: RawCoordinates,
-    parameters: OrderedMap<Spanned<RawParameter>>,
-    field: Option<RawField>,
-    dynamics: Spanned<RawDynamics>,
-    chain: Option<Spanned<RawChain>>,
-    #[serde(default)]
-    body: Vec<Spanned<RawBody>>,
-    emit: Option<RawEmit>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawEmit {
-    /// `"libm"` (the default) or `"inline"`.
-    trig: Option<Spanned<String>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawCoordinates {
-    generalized: Spanned<Vec<Spanned<String>>>,
-    #[serde(default)]
-    prescribed: Vec<Spanned<String>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawParameter {
-    value: Spanned<f64>,
-    unit: String,
-    description: String,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawField {
-    components: Spanned<Vec<Spanned<String>>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawDynamics {
-    inputs: Spanned<Vec<Spanned<String>>>,
-    velocity_basis: Option<Spanned<Vec<Spanned<String>>>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawChain {
-    base_angle: Option<Spanned<String>>,
-    // Defaulted so that a chain without links gets the "chain is empty" message.
-    #[serde(default)]
-    link: Vec<Spanned<RawLink>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawLink {
-    name: Option<String>,
-    joint: Spanned<String>,
-    mass: Spanned<String>,
-    inertia: Spanned<String>,
-    length: Option<Spanned<String>>,
-    com: Spanned<String>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawBody {
-    name: String,
-    mass: Spanned<String>,
-    inertia: Spanned<String>,
-    angle: Spanned<String>,
-    position: Spanned<Vec<Spanned<String>>>,
-}
-
-/// A TOML table read in document order (serde maps would sort it), so that
-/// parameters keep the order the model file gives them.
-struct OrderedMap<V>(Vec<(Spanned<String>, V)>);
-
-impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Visitor<V>(std::marker::PhantomData<V>);
-        impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Visitor<V> {
-            type Value = OrderedMap<V>;
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("a table")
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                mut map: A,
-            ) -> Result<OrderedMap<V>, A::Error> {
-                let mut entries = Vec::new();
-                while let Some(entry) = map.next_entry()? {
-                    entries.push(entry);
-                }
-                Ok(OrderedMap(entries))
-            }
-        }
-        d.deserialize_map(Visitor(std::marker::PhantomData))
-    }
-}
-
-// ---- Loading and validation ----
-
-/// Reads a model file's bytes, at most [`MAX_FILE_BYTES`] + 1 of them, so that an
-/// absurdly large file is rejected by [`load`] without being read whole.
-pub fn read_file(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
-    use std::io::Read;
-    let file = std::fs::File::open(path)?;
-    if file.metadata()?.is_dir() {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::IsADirectory,
-            "it is a folder, not a model file",
-        ));
-    }
-    let mut bytes = Vec::new();
-    file.take(MAX_FILE_BYTES as u64 + 1)
-        .read_to_end(&mut bytes)?;
-    Ok(bytes)
-}
-
-/// Reads a model from the bytes of a file; `path` is only used in diagnostics.
-pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
-    let whole = |kind, msg: String| Error::from(Diagnostic::new(kind, format!("{path}: {msg}")));
-    if bytes.len() > MAX_FILE_BYTES {
-        return Err(whole(
-            ErrorKind::Limit,
-            format!("the model file is larger than the limit of {MAX_FILE_BYTES} bytes"),
-        ));
-    }
-    let text = match std::str::from_utf8(bytes) {
-        Ok(t) => t,
-        Err(e) => {
-            return Err(whole(
-                ErrorKind::Encoding,
-                format!(
-                    "the model file is not UTF-8 text (invalid byte at offset {})",
-                    e.valid_up_to()
-                ),
-            ));
-        }
-    };
-    if text.trim().is_empty() {
-        return Err(whole(ErrorKind::Schema, "the model file is empty".into()));
-    }
-    let source = SourceFile::new(path, text);
-    let raw: RawModel = toml::from_str(text).map_err(|e| {
-        // Say what serde's Rust type names mean in a model file.
-        let mut message = e
-            .message()
-            .trim_end_matches('.')
-            .replace("expected f64", "expected a number")
-            .replace("a sequence", "an array");
-        if message == "duplicate key"
-            && let Some(key) = e.span().and_then(|s| text.get(s))
-        {
-            message = format!("duplicate key `{}`", key.trim().trim_matches('"'));
-        }
-        let schema = [
-            "unknown field",
-            "missing field",
-            "invalid type",
-            "invalid value",
-            "invalid length",
-            "unknown variant",
-        ];
-        let kind = if schema.iter().any(|p| message.starts_with(p)) {
-            ErrorKind::Schema
-        } else {
-            ErrorKind::Toml
-        };
-        match e.span() {
-            Some(span) => Error::from(Diagnostic::at(kind, message, &source, span)),
-            None => Error::from(Diagnostic::new(kind, format!("{path}: {message}"))),
-        }
-    })?;
+/// Validates a model file's contents; `source` is the file, for diagnostics.
+pub(crate) fn validate(raw: RawModel, source: &SourceFile) -> Result<Model, Error> {
     Validator {
-        source: &source,
+        source,
         errors: Vec::new(),
         symbols: Symbols::new(),
         values: Vec::new(),
@@ -337,11 +71,11 @@ impl Validator<'_> {
         }
     }
 
-    /// Reports a name that [`crate::names::refusal`] refuses, or that names a
+    /// Reports a name that [`crate::front::names::refusal`] refuses, or that names a
     /// derivative; `true` when the name may be used.
     fn check_name(&mut self, name: &Spanned<String>, what: &str) -> bool {
         let n = name.get_ref();
-        let why = crate::names::refusal(n, &self.model_name).or_else(|| {
+        let why = crate::front::names::refusal(n, &self.model_name).or_else(|| {
             (n.ends_with(VELOCITY_SUFFIX) || n.ends_with(ACCELERATION_SUFFIX)).then(|| {
                 format!("ends in `{VELOCITY_SUFFIX}` or `{ACCELERATION_SUFFIX}`, which name the derivatives of coordinates")
             })
@@ -403,7 +137,7 @@ impl Validator<'_> {
                 return None;
             }
         };
-        match normal::from_expr(&expr, &self.symbols) {
+        match convert::from_expr(&expr, &self.symbols) {
             Ok(p) => Some(p),
             Err(e) => {
                 let span = at(e.span, !verbatim);
@@ -656,9 +390,9 @@ impl Validator<'_> {
             }
         }
 
-        let mut trig = crate::trig::TrigMode::default();
+        let mut trig = TrigMode::default();
         if let Some(t) = raw.emit.as_ref().and_then(|e| e.trig.as_ref()) {
-            match crate::trig::TrigMode::parse(t.get_ref()) {
+            match TrigMode::parse(t.get_ref()) {
                 Some(mode) => trig = mode,
                 None => {
                     let span = self.content_span(t);

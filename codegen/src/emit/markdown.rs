@@ -1,15 +1,15 @@
 //! The derived model as Markdown with LaTeX, in the appendix's notation (see
 //! [`crate::latex`]), for review and for the snapshot tests.
 
-use crate::lagrange::Dynamics;
-use crate::latex::Notation;
+use crate::emit::latex::Notation;
+use crate::mechanics::Dynamics;
 use std::fmt::Write;
 
 /// Renders `generated/<model>.md`; `header` is the provenance comment.
 pub fn render(d: &Dynamics, header: &str) -> String {
     let m = &d.model;
     let n = Notation::new(&m.symbols);
-    let list = |ids: &[crate::SymId]| {
+    let list = |ids: &[crate::algebra::symbols::SymId]| {
         ids.iter()
             .map(|&i| n.render(i))
             .collect::<Vec<_>>()

@@ -2,9 +2,9 @@
 //! `model/`. `cargo xtask regenerate` writes them and the freshness test compares
 //! them, through this one function, so the two cannot disagree.
 
-use crate::appendix;
-use crate::diag::{Diagnostic, Error, ErrorKind};
-use crate::generate::{Generated, generate};
+use crate::front::diag::{Diagnostic, Error, ErrorKind};
+use crate::paper::appendix;
+use crate::pipeline::{Generated, generate};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -137,7 +137,7 @@ impl Rendered {
 }
 
 impl Rendered {
-    /// Writes every output under `root` (all or none, see [`crate::output::write_all`])
+    /// Writes every output under `root` (all or none, see [`crate::files::output::write_all`])
     /// and removes the generated files no model produces any more: what `cargo
     /// xtask regenerate` does. Returns what happened to each file, in order.
     pub fn write(&self, root: &Path) -> Result<Vec<Change>, Error> {
@@ -146,7 +146,7 @@ impl Rendered {
             .outputs()
             .map(|o| (root.join(&o.path), o.contents.clone()))
             .collect();
-        let written = crate::output::write_all(&files).map_err(|e| io(e.to_string()))?;
+        let written = crate::files::output::write_all(&files).map_err(|e| io(e.to_string()))?;
         let mut changes: Vec<Change> = self
             .outputs()
             .zip(&files)
@@ -292,7 +292,7 @@ pub fn render_model(root: &Path, rel: &str) -> Result<ModelOutputs, Error> {
             format!("cannot read `{what}`: {e}"),
         ))
     };
-    let bytes = crate::model::read_file(&root.join(rel)).map_err(|e| io(rel, e))?;
+    let bytes = crate::front::model::read_file(&root.join(rel)).map_err(|e| io(rel, e))?;
     let mut generated = generate(rel, &bytes)?;
     generated.provenance.regenerate = REGENERATE;
     let mut timings = generated.timings.clone();

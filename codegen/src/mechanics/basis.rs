@@ -11,11 +11,11 @@
 //! one per pair of joint-velocity products, so this is much cheaper; the result
 //! is the same normal form as the derivation in the model's coordinates (tested).
 
-use crate::lagrange::{Parts, check_shape, lagrangian_parts};
-use crate::model::{Body, Model};
-use crate::normal::{Angle, OpError, Poly};
-use crate::rational::Rational;
-use crate::symbols::{Role, SymId, SymbolKind};
+use crate::algebra::normal::{Angle, OpError, Poly};
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{Role, SymId, SymbolKind};
+use crate::front::model::{Body, Model};
+use crate::mechanics::lagrange::{Parts, check_shape, lagrangian_parts};
 use std::collections::HashMap;
 
 /// The change of coordinates, with integer matrices so angles stay integer.
@@ -80,7 +80,7 @@ pub(crate) fn derive(m: &Model) -> Option<Derived> {
             return None;
         }
     }
-    let binv = crate::program::invert(&bq)?;
+    let binv = crate::algebra::linear::invert(&bq)?;
     if binv.iter().flatten().any(|c| !c.is_integer()) {
         return None;
     }
@@ -160,8 +160,10 @@ pub(crate) fn derive(m: &Model) -> Option<Derived> {
     // The shape is checked in φ, where it is equivalent; any failure falls back
     // to the model's coordinates, which name the problem.
     check_shape(&transformed, &parts).ok()?;
-    let rhs = crate::velocity_basis::split(&transformed, &parts.coriolis).ok()?;
-    let h = crate::velocity_basis::solve(&transformed, &transformed.velocity_basis, &rhs).ok()?;
+    let rhs = crate::mechanics::velocity_basis::split(&transformed, &parts.coriolis).ok()?;
+    let h =
+        crate::mechanics::velocity_basis::solve(&transformed, &transformed.velocity_basis, &rhs)
+            .ok()?;
     change.back(m, parts, h).ok()
 }
 

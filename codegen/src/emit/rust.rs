@@ -7,10 +7,11 @@
 //! proc-macro creates is a call across the proc-macro bridge, and building the
 //! biped's ~4,000 tokens cost more than deriving it (see BENCHMARKS.md).
 
+use super::inline_trig as trig;
 use crate::emit::{Function, Syntax, arg_name, description, functions, statements};
-use crate::lagrange::Dynamics;
+use crate::front::model::TrigMode;
+use crate::mechanics::Dynamics;
 use crate::program::{Arg, Program, Programs};
-use crate::trig::{self, TrigMode};
 use std::fmt::Write;
 
 /// The module's items (without a `mod` wrapper) as Rust source; the API mirrors
@@ -223,7 +224,7 @@ fn body(out: &mut String, d: &Dynamics, prog: &Program, inputs: &[Arg], trig: Tr
 pub fn render(
     d: &Dynamics,
     p: &Programs,
-    provenance: &crate::generate::Provenance,
+    provenance: &super::provenance::Provenance,
     trig: TrigMode,
 ) -> String {
     let file = syn::parse_file(&source(d, p, trig)).expect("the emitter writes valid Rust");

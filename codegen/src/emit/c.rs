@@ -1,13 +1,14 @@
 //! The C header: header-only C99, `static inline` functions of the contract in
 //! DESIGN.md, in `double` and (with `_f32` names) in `float`.
 
+use super::inline_trig as trig;
+use super::provenance::Provenance;
 use crate::emit::{
     Function, Syntax, arg_len, arg_name, description, functions, push_number, statements,
 };
-use crate::generate::Provenance;
-use crate::lagrange::Dynamics;
+use crate::front::model::TrigMode;
+use crate::mechanics::Dynamics;
 use crate::program::{Arg, Program, Programs};
-use crate::trig::{self, TrigMode};
 use std::fmt::Write;
 
 /// Which float type a set of functions uses.

@@ -16,12 +16,12 @@
 //! so every valid Lagrangian gets its `H`, and no entry of the result can be left
 //! out.
 
-use crate::diag::{Diagnostic, Error, ErrorKind};
-use crate::linear::Span;
-use crate::model::Model;
-use crate::normal::{Func, Key, Monomial, Poly};
-use crate::rational::{Overflow, Rational};
-use crate::symbols::{SymId, SymbolKind};
+use crate::algebra::linear::Span;
+use crate::algebra::normal::{Func, Key, Monomial, Poly};
+use crate::algebra::rational::{Overflow, Rational};
+use crate::algebra::symbols::{SymId, SymbolKind};
+use crate::front::diag::{Diagnostic, Error, ErrorKind};
+use crate::front::model::Model;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// A product of two velocities, the smaller id first (`(a, a)` is a square).
@@ -56,7 +56,7 @@ impl BasisChoice {
         }
         let list = |ws: &[Poly]| {
             ws.iter()
-                .map(|w| quote(&crate::emit::plain_combination(&m.symbols, w)))
+                .map(|w| quote(&w.linear_text(&m.symbols)))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
@@ -240,7 +240,7 @@ pub(crate) fn solve(m: &Model, basis: &[Poly], rhs: &[Split]) -> Result<Vec<Vec<
                 ErrorKind::Model,
                 format!(
                     "the velocity basis is not independent: the square of `{}` is a combination of the squares of the entries before it",
-                    crate::emit::plain_combination(&m.symbols, &entries[col])
+                    entries[col].linear_text(&m.symbols)
                 ),
             ));
         };
@@ -487,7 +487,7 @@ fn not_expressible(m: &Model, terms: &[(usize, Pair)], suggest: &[Poly]) -> Erro
     );
     let add: Vec<String> = suggest
         .iter()
-        .map(|w| format!("\"{}\"", crate::emit::plain_combination(s, w)))
+        .map(|w| format!("\"{}\"", w.linear_text(s)))
         .collect();
     Error::from(
         Diagnostic::at(

@@ -12,7 +12,7 @@
 //! function is decided here (`sin`, `cos` are functions); whether the normal form
 //! can hold the result is decided in [`crate::normal`].
 
-use crate::rational::Rational;
+use crate::algebra::rational::Rational;
 use std::ops::Range;
 
 /// Expression trees deeper than this are rejected, so hostile input cannot

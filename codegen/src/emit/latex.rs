@@ -12,9 +12,9 @@
 //! `q`, `r`, `a`, `T`, `V`, `\tau`) for the document. The trigonometric shorthand
 //! is used only when it cannot be read as a symbol or as another angle.
 
-use crate::normal::{Angle, Func, Key, Poly};
-use crate::rational::Rational;
-use crate::symbols::{SymId, SymbolKind, Symbols};
+use crate::algebra::normal::{Angle, Func, Key, Poly};
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{SymId, SymbolKind, Symbols};
 use std::collections::{BTreeSet, HashMap};
 use std::fmt::Write;
 
@@ -372,7 +372,7 @@ impl Notation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::symbols::Role;
+    use crate::algebra::symbols::Role;
 
     #[test]
     fn names_follow_the_appendix() {

@@ -8,27 +8,6 @@
 //! measured by `tests/inline_trig.rs` against the C library are documented in the
 //! README ("Inline sine and cosine").
 
-/// How the emitted code computes sines and cosines.
-#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
-pub enum TrigMode {
-    /// Calls `sin`/`cos` (`sinf`/`cosf`), or `T::sin`/`T::cos` in Rust.
-    #[default]
-    Libm,
-    /// The inline branch-free polynomial of this module.
-    Inline,
-}
-
-impl TrigMode {
-    /// Reads `"libm"` or `"inline"`.
-    pub fn parse(s: &str) -> Option<TrigMode> {
-        match s {
-            "libm" => Some(TrigMode::Libm),
-            "inline" => Some(TrigMode::Inline),
-            _ => None,
-        }
-    }
-}
-
 /// The constants of one precision.
 pub struct Kernel {
     /// 1.5·2^(mantissa bits): adding and subtracting it rounds to an integer.

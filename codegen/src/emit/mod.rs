@@ -1,7 +1,17 @@
-//! What every code emitter shares: the list of emitted functions with their
-//! arguments in the contract's order, and how the header comments describe them.
+//! The emitters: straight-line programs in, text out: the C header ([`c`]), the
+//! Rust module ([`rust`]), the Markdown ([`markdown`]) in the appendix's LaTeX
+//! notation ([`latex`]), with the inline sine/cosine ([`inline_trig`]) and the
+//! provenance lines ([`provenance`]). This module holds what the code emitters
+//! share: the statement writer and the header comments.
 
-use crate::lagrange::Dynamics;
+pub mod c;
+pub mod inline_trig;
+pub mod latex;
+pub mod markdown;
+pub mod provenance;
+pub mod rust;
+
+use crate::mechanics::Dynamics;
 use crate::program::{Arg, Node, Program, Programs};
 
 /// One emitted hot function.
@@ -92,7 +102,7 @@ pub fn uses(program: &Program, a: Arg) -> bool {
 pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
     let m = &d.model;
     let s = &m.symbols;
-    let names = |ids: &[crate::SymId]| {
+    let names = |ids: &[crate::algebra::symbols::SymId]| {
         ids.iter()
             .map(|&i| s.name(i))
             .collect::<Vec<_>>()
@@ -112,7 +122,7 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         format!("a = ({}): inputs of the G a term", names(&m.inputs)),
         format!("params = ({})", m.parameters.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(", ")),
         "M is row-major NQ x NQ; G is row-major NQ x NA (joints x inputs, so tau = M qdd + C + G a).".to_string(),
-        format!("C = H(q, r) w^2 with w = ({}), squared entry by entry.", m.velocity_basis.iter().map(|w| plain_combination(s, w)).collect::<Vec<_>>().join(", ")),
+        format!("C = H(q, r) w^2 with w = ({}), squared entry by entry.", m.velocity_basis.iter().map(|w| w.linear_text(s)).collect::<Vec<_>>().join(", ")),
         "k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.".to_string(),
     ];
     if let Some(why) = d.basis_choice.explanation(m, &|x| x.to_string()) {
@@ -150,28 +160,6 @@ pub fn operation_counts(p: &Programs) -> Vec<(&'static str, crate::program::OpCo
     std::iter::once(("coeffs", p.coeffs.count()))
         .chain(functions(p).map(|f| (f.name, f.program.count())))
         .collect()
-}
-
-/// A velocity basis entry in model-file syntax (`th0_dot + th1_dot`).
-pub fn plain_combination(s: &crate::Symbols, w: &crate::Poly) -> String {
-    let mut out = String::new();
-    for (i, (k, c)) in w.terms().enumerate() {
-        let name = s.name(k.mono.0[0].0);
-        let mag = c.checked_abs().expect("small basis coefficients");
-        let term = if mag == crate::Rational::ONE {
-            name.to_string()
-        } else {
-            format!("{mag}*{name}")
-        };
-        out.push_str(match (i, c.is_negative()) {
-            (0, false) => "",
-            (0, true) => "-",
-            (_, false) => " + ",
-            (_, true) => " - ",
-        });
-        out.push_str(&term);
-    }
-    out
 }
 
 /// For inline trigonometry: for every live `sin`/`cos` node, the indices of the
@@ -260,7 +248,7 @@ pub fn statements(
     prog: &Program,
     syntax: &Syntax,
     inputs: &[Arg],
-    trig: crate::trig::TrigMode,
+    trig: crate::front::model::TrigMode,
 ) -> Vec<Name> {
     for &a in inputs.iter().filter(|&&a| !uses(prog, a)) {
         (syntax.unused)(out, arg_name(a));
@@ -268,7 +256,7 @@ pub fn statements(
     let live = prog.live();
     let mut names: Vec<Name> = vec![Name::Unset; prog.nodes().len()];
     let mut next = 0;
-    let pairs = if trig == crate::trig::TrigMode::Inline {
+    let pairs = if trig == crate::front::model::TrigMode::Inline {
         trig_pairs(prog)
     } else {
         Vec::new()

@@ -1,0 +1,14 @@
+//! The front end: a model file's bytes in, a validated [`model::Model`] out. The
+//! grammar of expressions ([`parse`]) and their conversion to the normal form
+//! ([`convert`]), the rules for names ([`names`]), the file's schema and its
+//! validation, diagnostics with file, line and column ([`diag`]), and generated
+//! model families ([`catalog`]).
+
+pub mod catalog;
+pub mod convert;
+pub mod diag;
+pub mod model;
+pub mod names;
+pub mod parse;
+mod schema;
+mod validate;

@@ -1,0 +1,396 @@
+//! The arena of a straight-line program, like egg's `RecExpr`: nodes in
+//! topological order, hash-consed so that every common subexpression exists once,
+//! with the outputs, liveness, operation counts, restriction to some outputs and
+//! evaluation in `f64`, and the signed arithmetic that folds negations into
+//! subtractions.
+
+use crate::algebra::rational::Rational;
+use std::collections::{BTreeMap, HashMap};
+
+/// A small multiplicative hasher (like rustc's FxHash) for the hash-consing maps:
+/// their keys are a few machine words, and SipHash's strength is not needed.
+#[derive(Default, Clone, Copy)]
+pub(crate) struct FxHasher(u64);
+
+impl std::hash::Hasher for FxHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_u32(&mut self, x: u32) {
+        self.write_u64(u64::from(x));
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// A `HashMap` with [`FxHasher`].
+pub(crate) type FxMap<K, V> = HashMap<K, V, std::hash::BuildHasherDefault<FxHasher>>;
+
+/// An index into a program's node arena.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub struct Id(pub u32);
+
+/// The argument arrays of the emitted functions.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub enum Arg {
+    /// A physical parameter (only in `coeffs`), by index in the model's parameter list.
+    Param,
+    /// A lumped coefficient `k[i]`.
+    Coeff,
+    /// `q[i]`.
+    Q,
+    /// `qd[i]`.
+    Qd,
+    /// `qdd[i]`.
+    Qdd,
+    /// `r[i]`.
+    R,
+    /// `rd[i]`.
+    Rd,
+    /// `a[i]`.
+    A,
+}
+
+/// One node of a program.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum Node {
+    /// An argument element.
+    Input(Arg, u32),
+    /// A numeric constant (an exact rational, emitted as the nearest float).
+    Const(i128, i128),
+    /// `a + b`.
+    Add(Id, Id),
+    /// `a - b`.
+    Sub(Id, Id),
+    /// `a * b`.
+    Mul(Id, Id),
+    /// `-a`.
+    Neg(Id),
+    /// `sin(a)`.
+    Sin(Id),
+    /// `cos(a)`.
+    Cos(Id),
+}
+
+/// How many operations of each kind a function performs.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
+pub struct OpCount {
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Multiplications.
+    pub mul: usize,
+    /// Negations.
+    pub neg: usize,
+    /// Sine calls.
+    pub sin: usize,
+    /// Cosine calls.
+    pub cos: usize,
+}
+
+impl OpCount {
+    /// Additions, multiplications and negations together: the floating-point
+    /// arithmetic besides `sin`/`cos`.
+    pub fn arithmetic(&self) -> usize {
+        self.add + self.mul + self.neg
+    }
+}
+
+impl std::fmt::Display for OpCount {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} add, {} mul, {} neg, {} sin, {} cos",
+            self.add, self.mul, self.neg, self.sin, self.cos
+        )
+    }
+}
+
+/// A named output array of a function.
+#[derive(Clone, Debug)]
+pub struct Output {
+    /// The array's name (`M`, `C`, `G`, `tau`, `k`).
+    pub name: &'static str,
+    /// Rows and columns (`rows × 1` for vectors); values are row-major.
+    pub shape: (usize, usize),
+    /// One node per element.
+    pub values: Vec<Id>,
+}
+
+/// A straight-line program: nodes in topological order and the outputs.
+#[derive(Clone, Debug, Default)]
+pub struct Program {
+    pub(crate) nodes: Vec<Node>,
+    memo: FxMap<Node, Id>,
+    /// Linear combinations built so far, for [`Program::lincomb`].
+    combos: Vec<(BTreeMap<Id, Rational>, Id)>,
+    /// The outputs, in argument order (set once, when the program is built).
+    pub outputs: Vec<Output>,
+    /// Which nodes the outputs need, computed once.
+    live: std::cell::OnceCell<Vec<bool>>,
+}
+
+/// A value with a pending sign, so negations fold into subtractions.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub(crate) struct Signed {
+    pub(crate) id: Id,
+    pub(crate) negative: bool,
+}
+
+impl Program {
+    pub(crate) fn with_capacity(nodes: usize) -> Program {
+        Program {
+            nodes: Vec::with_capacity(nodes),
+            memo: FxMap::with_capacity_and_hasher(nodes, Default::default()),
+            ..Program::default()
+        }
+    }
+
+    /// The nodes, in topological order.
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
+    pub(crate) fn add_node(&mut self, node: Node) -> Id {
+        // Commutative operations get a canonical operand order, so `a*b` and `b*a` are one node.
+        let node = match node {
+            Node::Add(a, b) if b < a => Node::Add(b, a),
+            Node::Mul(a, b) if b < a => Node::Mul(b, a),
+            n => n,
+        };
+        if let Some(&id) = self.memo.get(&node) {
+            return id;
+        }
+        let id = Id(u32::try_from(self.nodes.len()).expect("fewer than 2^32 nodes"));
+        self.nodes.push(node);
+        self.memo.insert(node, id);
+        id
+    }
+
+    pub(crate) fn input(&mut self, arg: Arg, index: usize) -> Id {
+        self.add_node(Node::Input(arg, index as u32))
+    }
+
+    pub(crate) fn constant(&mut self, c: Rational) -> Id {
+        self.add_node(Node::Const(c.numer(), c.denom()))
+    }
+
+    /// Which nodes the outputs need.
+    pub fn live(&self) -> &[bool] {
+        self.live.get_or_init(|| self.needed_by(&self.outputs))
+    }
+
+    /// Which nodes the given outputs need.
+    pub(crate) fn needed_by<'o>(&self, outputs: impl IntoIterator<Item = &'o Output>) -> Vec<bool> {
+        let mut live = vec![false; self.nodes.len()];
+        for o in outputs {
+            for v in &o.values {
+                live[v.0 as usize] = true;
+            }
+        }
+        for i in (0..self.nodes.len()).rev() {
+            if !live[i] {
+                continue;
+            }
+            match self.nodes[i] {
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
+                    live[a.0 as usize] = true;
+                    live[b.0 as usize] = true;
+                }
+                Node::Neg(a) | Node::Sin(a) | Node::Cos(a) => live[a.0 as usize] = true,
+                Node::Input(..) | Node::Const(..) => {}
+            }
+        }
+        live
+    }
+
+    /// The program of some of this one's outputs: only the nodes they need,
+    /// renumbered in the same order, so the sharing found for the whole function
+    /// carries over (the separate `M`, `C`, `G` functions come out of `dynamics`).
+    pub fn restrict(&self, names: &[&str]) -> Program {
+        let outputs: Vec<&Output> = self
+            .outputs
+            .iter()
+            .filter(|o| names.contains(&o.name))
+            .collect();
+        let live = self.needed_by(outputs.iter().copied());
+        let mut new_id = vec![Id(u32::MAX); self.nodes.len()];
+        let mut prog = Program::default();
+        for (i, node) in self.nodes.iter().enumerate() {
+            if !live[i] {
+                continue;
+            }
+            let m = |id: Id| new_id[id.0 as usize];
+            let node = match *node {
+                Node::Add(a, b) => Node::Add(m(a), m(b)),
+                Node::Sub(a, b) => Node::Sub(m(a), m(b)),
+                Node::Mul(a, b) => Node::Mul(m(a), m(b)),
+                Node::Neg(a) => Node::Neg(m(a)),
+                Node::Sin(a) => Node::Sin(m(a)),
+                Node::Cos(a) => Node::Cos(m(a)),
+                n @ (Node::Input(..) | Node::Const(..)) => n,
+            };
+            new_id[i] = prog.add_node(node);
+        }
+        prog.outputs = outputs
+            .into_iter()
+            .map(|o| Output {
+                name: o.name,
+                shape: o.shape,
+                values: o.values.iter().map(|v| new_id[v.0 as usize]).collect(),
+            })
+            .collect();
+        prog
+    }
+
+    /// The operations the outputs need.
+    pub fn count(&self) -> OpCount {
+        let mut c = OpCount::default();
+        for (node, &live) in self.nodes.iter().zip(self.live()) {
+            if !live {
+                continue;
+            }
+            match node {
+                Node::Add(..) | Node::Sub(..) => c.add += 1,
+                Node::Mul(..) => c.mul += 1,
+                Node::Neg(..) => c.neg += 1,
+                Node::Sin(..) => c.sin += 1,
+                Node::Cos(..) => c.cos += 1,
+                Node::Input(..) | Node::Const(..) => {}
+            }
+        }
+        c
+    }
+
+    /// Runs the program in `f64`: `input(arg, i)` gives argument elements; the
+    /// result has one vector per output, row-major. For tests and tools that check
+    /// the straight-line code without compiling it.
+    pub fn eval(&self, input: impl Fn(Arg, usize) -> f64) -> Vec<Vec<f64>> {
+        let mut v = vec![0.0; self.nodes.len()];
+        for (i, node) in self.nodes.iter().enumerate() {
+            let x = |id: Id| v[id.0 as usize];
+            v[i] = match *node {
+                Node::Input(a, j) => input(a, j as usize),
+                Node::Const(n, d) => n as f64 / d as f64,
+                Node::Add(a, b) => x(a) + x(b),
+                Node::Sub(a, b) => x(a) - x(b),
+                Node::Mul(a, b) => x(a) * x(b),
+                Node::Neg(a) => -x(a),
+                Node::Sin(a) => x(a).sin(),
+                Node::Cos(a) => x(a).cos(),
+            };
+        }
+        self.outputs
+            .iter()
+            .map(|o| o.values.iter().map(|id| v[id.0 as usize]).collect())
+            .collect()
+    }
+
+    // ---- Signed arithmetic that folds signs into Sub ----
+
+    pub(crate) fn materialize(&mut self, s: Signed) -> Id {
+        if s.negative {
+            self.add_node(Node::Neg(s.id))
+        } else {
+            s.id
+        }
+    }
+
+    /// `Σ ±xᵢ`: positives added in a canonical order, negatives subtracted.
+    pub(crate) fn sum(&mut self, mut parts: Vec<Signed>) -> Signed {
+        parts.sort_by_key(|s| s.id);
+        let (pos, neg): (Vec<Signed>, Vec<Signed>) = parts.into_iter().partition(|s| !s.negative);
+        let fold = |p: &mut Program, xs: &[Signed]| {
+            xs.iter()
+                .map(|s| s.id)
+                .reduce(|a, b| p.add_node(Node::Add(a, b)))
+        };
+        match (fold(self, &pos), fold(self, &neg)) {
+            (Some(p), Some(n)) => Signed {
+                id: self.add_node(Node::Sub(p, n)),
+                negative: false,
+            },
+            (Some(p), None) => Signed {
+                id: p,
+                negative: false,
+            },
+            (None, Some(n)) => Signed {
+                id: n,
+                negative: true,
+            },
+            (None, None) => unreachable!("sums are never empty"),
+        }
+    }
+
+    /// `Σ cᵢ·xᵢ` with rational `cᵢ`, reusing the largest combination built before
+    /// whose terms are a subset (so `w₂ = w₁ + q̇₂` and `tau₁ = tau₂ + Q₁` share work).
+    pub(crate) fn lincomb(&mut self, terms: Vec<(Rational, Id)>) -> Signed {
+        let mut want: BTreeMap<Id, Rational> = BTreeMap::new();
+        for (c, x) in terms {
+            let e = want.entry(x).or_insert(Rational::ZERO);
+            *e = e.checked_add(c).expect("small combination coefficients");
+        }
+        want.retain(|_, c| !c.is_zero());
+        if want.is_empty() {
+            // Everything cancelled (`C = B_qᵀ·0` when a column of `B_q` sums to zero).
+            return Signed {
+                id: self.constant(Rational::ZERO),
+                negative: false,
+            };
+        }
+        let best = self
+            .combos
+            .iter()
+            .filter(|(have, _)| {
+                have.len() < want.len() && have.iter().all(|(x, c)| want.get(x) == Some(c))
+            })
+            .max_by_key(|(have, _)| have.len())
+            .cloned();
+        let mut parts = Vec::new();
+        let mut rest = want.clone();
+        if let Some((have, id)) = best {
+            for x in have.keys() {
+                rest.remove(x);
+            }
+            parts.push(Signed {
+                id,
+                negative: false,
+            });
+        }
+        for (x, c) in rest {
+            let mag = c.checked_abs().expect("small combination coefficients");
+            let id = if mag == Rational::ONE {
+                x
+            } else {
+                let k = self.constant(mag);
+                self.add_node(Node::Mul(k, x))
+            };
+            parts.push(Signed {
+                id,
+                negative: c.is_negative(),
+            });
+        }
+        let out = self.sum(parts);
+        if !out.negative && want.len() > 1 {
+            self.combos.push((want, out.id));
+        }
+        out
+    }
+
+    pub(crate) fn mul(&mut self, a: Signed, b: Signed) -> Signed {
+        Signed {
+            id: self.add_node(Node::Mul(a.id, b.id)),
+            negative: a.negative != b.negative,
+        }
+    }
+}

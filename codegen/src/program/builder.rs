@@ -1,0 +1,518 @@
+//! The builder: splits each entry of `M`, `C`, `G` (or of the basis form) into
+//! `±k · configuration · state` terms and factors every output of a function into
+//! one program, sharing coefficients, configuration factors, sines and cosines.
+
+use super::arena::{Arg, FxMap, Id, Node, Output, Program, Signed};
+use super::basis_form::BasisForm;
+use super::coefficients::Coefficients;
+use super::trig_plan::Trig;
+use crate::algebra::normal::{Angle, Func, Key, Monomial, Poly};
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{SymId, SymbolKind};
+use crate::mechanics::Dynamics;
+use std::collections::BTreeMap;
+
+/// A configuration factor: a monomial in coordinates times `1`, `sin` or `cos`.
+pub(crate) type Config = (Monomial, Func, Angle);
+
+/// A state variable a term is linear in: `q̈ⱼ`, `aⱼ`, `wⱼ²`, the basis
+/// acceleration `ẇⱼ`, or none.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub(crate) enum State {
+    One,
+    Qdd(usize),
+    A(usize),
+    W2(usize),
+    Alpha(usize),
+}
+
+/// The entries of one output: each entry is a list of `(polynomial, state)` parts to be
+/// summed. The polynomials are borrowed from the dynamics (or the basis form), so
+/// that their splits can be cached by address across functions.
+pub(crate) type Entries<'p> = Vec<Vec<(&'p Poly, State)>>;
+
+/// One output of a function: factored entries, optionally recombined as
+/// `value_i = Σ c · entry_j` (the transpose of the basis map, for `tau = Bᵀ Q`).
+pub(crate) struct OutSpec<'p> {
+    pub(crate) name: &'static str,
+    pub(crate) shape: (usize, usize),
+    pub(crate) entries: Entries<'p>,
+    pub(crate) combine: Option<Vec<Vec<(Rational, usize)>>>,
+}
+
+/// The terms of one coefficient and configuration in a factored sum.
+pub(crate) struct ConfigGroup {
+    config: u32,
+    /// `(negative, state)` of each term.
+    states: Vec<(bool, State)>,
+    /// Not yet emitted as part of a projection.
+    pending: bool,
+}
+
+/// One term of a factored sum: `±k[coeff] · config · state`.
+pub(crate) struct Term {
+    negative: bool,
+    coeff: usize,
+    /// Index into [`Builder::configs`].
+    config: u32,
+    state: State,
+}
+
+/// An entry polynomial split by configuration factor: for each factor, the
+/// parameter polynomial with its sign made canonical (see [`Coefficients::lump`]).
+pub(crate) type Split = Vec<(Poly, bool, u32)>;
+
+/// Builds the programs of one model, sharing one coefficient table.
+pub(crate) struct Builder<'a> {
+    pub(crate) d: &'a Dynamics,
+    pub(crate) basis: Option<&'a BasisForm>,
+    /// The lumped coefficients every function uses.
+    pub(crate) coefficients: Coefficients,
+    /// Each entry polynomial's split, by address: every function splits the
+    /// same entries of `d` and the basis form. Keying by address is sound
+    /// because [`Builder::function`] only takes entries borrowed for `'a`, so no
+    /// address is freed and reused while the builder lives.
+    pub(crate) splits: FxMap<*const Poly, Split>,
+    /// The current function's state variables, each built once.
+    pub(crate) states: FxMap<State, Option<Id>>,
+    /// Every configuration factor seen, interned: terms carry an index, so the
+    /// grouping maps are keyed by small integers rather than by monomials and angles.
+    pub(crate) configs: Vec<Config>,
+    pub(crate) config_ids: FxMap<Config, u32>,
+}
+
+impl<'a> Builder<'a> {
+    pub(crate) fn new(d: &'a Dynamics, basis: Option<&'a BasisForm>) -> Builder<'a> {
+        Builder {
+            d,
+            basis,
+            coefficients: Coefficients::default(),
+            splits: FxMap::default(),
+            states: FxMap::default(),
+            configs: Vec::new(),
+            config_ids: FxMap::default(),
+        }
+    }
+
+    pub(crate) fn is_param(&self, s: SymId) -> bool {
+        self.d.model.symbols.get(s).kind == SymbolKind::Parameter
+    }
+
+    /// Splits an entry (parameters and configuration only) into `±k · config` terms.
+    pub(crate) fn split(&mut self, p: &Poly, state: State, out: &mut Vec<Term>) {
+        let key: *const Poly = p;
+        if !self.splits.contains_key(&key) {
+            let split = self.split_poly(p);
+            self.splits.insert(key, split);
+        }
+        for (poly, negative, config) in &self.splits[&key] {
+            let coeff = self.coefficients.lump(poly);
+            out.push(Term {
+                negative: *negative,
+                coeff,
+                config: *config,
+                state,
+            });
+        }
+    }
+
+    /// `p = Σ ±P · config` with `P` a parameter polynomial whose first term is positive.
+    pub(crate) fn split_poly(&mut self, p: &Poly) -> Split {
+        let mut by_config: BTreeMap<Config, Vec<(Key, Rational)>> = BTreeMap::new();
+        for (k, c) in p.terms() {
+            let params = k.mono.0.iter().filter(|(s, _)| self.is_param(*s)).copied();
+            let config = k.mono.0.iter().filter(|(s, _)| !self.is_param(*s)).copied();
+            let key = Key {
+                mono: Monomial(params.collect()),
+                func: crate::algebra::normal::Func::One,
+                angle: Angle::default(),
+            };
+            by_config
+                .entry((Monomial(config.collect()), k.func, k.angle.clone()))
+                .or_default()
+                .push((key, c));
+        }
+        by_config
+            .into_iter()
+            .map(|(config, terms)| {
+                let poly =
+                    Poly::from_terms(terms).expect("regrouping existing terms cannot overflow");
+                let negative = poly.terms().next().is_some_and(|(_, c)| c.is_negative());
+                let poly = if negative {
+                    poly.neg()
+                        .expect("negating a reduced coefficient cannot overflow")
+                } else {
+                    poly
+                };
+                (poly, negative, self.intern(config))
+            })
+            .collect()
+    }
+
+    pub(crate) fn intern(&mut self, config: Config) -> u32 {
+        if let Some(&i) = self.config_ids.get(&config) {
+            return i;
+        }
+        let i = u32::try_from(self.configs.len()).expect("fewer than 2^32 factors");
+        self.configs.push(config.clone());
+        self.config_ids.insert(config, i);
+        i
+    }
+
+    /// Orders interned configurations as the configurations themselves.
+    pub(crate) fn config_order(&self, a: u32, b: u32) -> std::cmp::Ordering {
+        self.configs[a as usize].cmp(&self.configs[b as usize])
+    }
+
+    pub(crate) fn symbol_input(&self, s: SymId) -> (Arg, usize) {
+        let m = &self.d.model;
+        let pos = |list: &[SymId], x: SymId| {
+            list.iter()
+                .position(|&y| y == x)
+                .expect("a declared coordinate")
+        };
+        match m.symbols.get(s).kind {
+            SymbolKind::Coordinate(crate::algebra::symbols::Role::Generalized) => {
+                (Arg::Q, pos(&m.generalized, s))
+            }
+            SymbolKind::Coordinate(crate::algebra::symbols::Role::Prescribed) => {
+                (Arg::R, pos(&m.prescribed, s))
+            }
+            SymbolKind::Velocity(q) if m.generalized.contains(&q) => {
+                (Arg::Qd, pos(&m.generalized, q))
+            }
+            SymbolKind::Velocity(q) => (Arg::Rd, pos(&m.prescribed, q)),
+            _ => unreachable!("only coordinates and velocities reach the hot functions"),
+        }
+    }
+
+    /// Builds a function from its outputs' entries.
+    pub(crate) fn function(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
+        // Sized for a few entries' worth of nodes, so the hash-consing table
+        // does not rehash several times while small.
+        let mut prog = Program::with_capacity(256);
+        self.states.clear();
+        let mut split = Vec::new();
+        for spec in outputs {
+            let mut terms_of_entries = Vec::new();
+            for parts in &spec.entries {
+                let mut terms = Vec::new();
+                for &(p, state) in parts {
+                    self.split(p, state, &mut terms);
+                }
+                terms_of_entries.push(terms);
+            }
+            split.push((spec, terms_of_entries));
+        }
+        // Plan every needed angle before building, smallest first, so that sums
+        // find their parts available and come from addition formulas.
+        let mut angles: Vec<Angle> = split
+            .iter()
+            .flat_map(|(_, es)| es.iter().flatten())
+            .map(|t| self.configs[t.config as usize].2.clone())
+            .filter(|a| !a.is_zero())
+            .collect();
+        angles.sort_by_key(|a| {
+            (
+                a.0.len(),
+                a.0.iter().map(|(_, n)| n.unsigned_abs()).sum::<u64>(),
+                a.clone(),
+            )
+        });
+        angles.dedup();
+        let mut trig = Trig::default();
+        for a in &angles {
+            trig.plan(a);
+        }
+        // How many entries use each (coefficient, configuration) pair.
+        let mut shared: FxMap<(usize, u32), usize> = FxMap::default();
+        let mut pairs: Vec<(usize, u32)> = Vec::new();
+        for (_, entries) in &split {
+            for terms in entries {
+                pairs.clear();
+                pairs.extend(terms.iter().map(|t| (t.coeff, t.config)));
+                pairs.sort_unstable();
+                pairs.dedup();
+                for &p in &pairs {
+                    *shared.entry(p).or_default() += 1;
+                }
+            }
+        }
+        // Basis velocities and accelerations in order, so each builds on the one before.
+        let mut states: Vec<State> = split
+            .iter()
+            .flat_map(|(_, es)| es.iter().flatten())
+            .map(|t| t.state)
+            .collect();
+        states.sort_unstable();
+        states.dedup();
+        for s in states {
+            self.state(&mut prog, s);
+        }
+        let mut built = Vec::new();
+        for (spec, entries) in split {
+            let plain = spec.combine.is_none();
+            let values: Vec<Signed> = entries
+                .into_iter()
+                .map(|mut terms| {
+                    if plain && !terms.is_empty() && terms.iter().all(|t| t.negative) {
+                        for t in &mut terms {
+                            (t.coeff, t.negative) = (self.coefficients.negated(t.coeff), false);
+                        }
+                    }
+                    self.factor(&mut prog, &mut trig, terms, &shared)
+                })
+                .collect();
+            let values: Vec<Id> = match &spec.combine {
+                None => values.into_iter().map(|v| prog.materialize(v)).collect(),
+                Some(rows) => {
+                    // Smallest combinations first, so larger ones build on them (tau₁ = Q₁ + tau₂).
+                    let mut order: Vec<usize> = (0..rows.len()).collect();
+                    order.sort_by_key(|&i| rows[i].len());
+                    let mut out = vec![Id(0); rows.len()];
+                    for i in order {
+                        let terms = rows[i]
+                            .iter()
+                            .map(|&(c, j)| {
+                                (
+                                    if values[j].negative {
+                                        c.checked_neg().expect("small")
+                                    } else {
+                                        c
+                                    },
+                                    values[j].id,
+                                )
+                            })
+                            .collect();
+                        let s = prog.lincomb(terms);
+                        out[i] = prog.materialize(s);
+                    }
+                    out
+                }
+            };
+            built.push(Output {
+                name: spec.name,
+                shape: spec.shape,
+                values,
+            });
+        }
+        prog.outputs = built;
+        prog
+    }
+
+    /// `Σ ±k · config · state`, factored as `Σ_k k · Σ_config config · Σ_state ±state`,
+    /// with two refinements: a `(k, config)` pair that other entries of the
+    /// function use too is computed once as `k·config` and multiplied into its
+    /// states, and `cos θ·x + sin θ·y` is a projection of `(x, y)` computed by
+    /// rotation from the projection onto a smaller angle (see [`Trig::projection`]).
+    pub(crate) fn factor(
+        &mut self,
+        prog: &mut Program,
+        trig: &mut Trig,
+        terms: Vec<Term>,
+        shared: &FxMap<(usize, u32), usize>,
+    ) -> Signed {
+        if terms.is_empty() {
+            return Signed {
+                id: prog.constant(Rational::ZERO),
+                negative: false,
+            };
+        }
+        // By coefficient, then by configuration in the configurations' own order;
+        // the sort is stable, so each group's states keep the entry's order.
+        let mut terms = terms;
+        terms.sort_by(|a, b| {
+            a.coeff
+                .cmp(&b.coeff)
+                .then_with(|| self.config_order(a.config, b.config))
+        });
+        let positive = |id| Signed {
+            id,
+            negative: false,
+        };
+        let mut groups = Vec::new();
+        for same_coeff in terms.chunk_by(|a, b| a.coeff == b.coeff) {
+            let coeff = same_coeff[0].coeff;
+            let mut configs: Vec<ConfigGroup> = Vec::new();
+            for same in same_coeff.chunk_by(|a, b| a.config == b.config) {
+                configs.push(ConfigGroup {
+                    config: same[0].config,
+                    states: same.iter().map(|t| (t.negative, t.state)).collect(),
+                    pending: true,
+                });
+            }
+            let k = prog.input(Arg::Coeff, coeff);
+            let mut inner = Vec::new();
+            let id_of = |b: &Self, f: Func, angle: &Angle| {
+                b.config_ids
+                    .get(&(Monomial::one(), f, angle.clone()))
+                    .copied()
+            };
+            // Projections: cos θ·x and sin θ·y with the same sign.
+            let mut pairs: Vec<(Angle, State, State, bool, usize, usize)> = Vec::new();
+            for (ci, group) in configs.iter().enumerate() {
+                let states = &group.states;
+                let (mono, func, angle) = &self.configs[group.config as usize];
+                if *func != Func::Cos
+                    || !mono.0.is_empty()
+                    || states.len() != 1
+                    || states[0].1 == State::One
+                {
+                    continue;
+                }
+                // A pair that other entries share is better computed once as k·cos, k·sin.
+                let single = |f| {
+                    id_of(self, f, angle)
+                        .and_then(|id| shared.get(&(coeff, id)))
+                        .is_none_or(|&n| n < 2)
+                };
+                if !single(Func::Cos) || !single(Func::Sin) {
+                    continue;
+                }
+                let Some(sin_id) = id_of(self, Func::Sin, angle) else {
+                    continue;
+                };
+                let Some(si) = configs.iter().position(|g| g.config == sin_id) else {
+                    continue;
+                };
+                let sin = &configs[si].states;
+                if sin.len() == 1
+                    && sin[0].0 == states[0].0
+                    && sin[0].1 != State::One
+                    && sin[0].1 != states[0].1
+                {
+                    pairs.push((angle.clone(), states[0].1, sin[0].1, states[0].0, ci, si));
+                }
+            }
+            for (angle, x, y, negative, ci, si) in pairs {
+                configs[ci].pending = false;
+                configs[si].pending = false;
+                let (x, y) = (
+                    self.state(prog, x).expect("a state"),
+                    self.state(prog, y).expect("a state"),
+                );
+                inner.push(Signed {
+                    id: trig.projection(self, prog, &angle, x, y),
+                    negative,
+                });
+            }
+            for ConfigGroup { config, states, .. } in configs.into_iter().filter(|g| g.pending) {
+                let cfg = self.config(prog, trig, config);
+                let is_shared = shared.get(&(coeff, config)).is_some_and(|&n| n > 1);
+                if states[0].1 == State::One {
+                    // A state-free term: there is exactly one per config.
+                    let negative = states[0].0;
+                    match (cfg, is_shared) {
+                        (Some(c), true) => {
+                            groups.push(prog.mul(positive(k), Signed { id: c, negative }))
+                        }
+                        (None, _) => groups.push(Signed { id: k, negative }),
+                        (Some(c), false) => inner.push(Signed { id: c, negative }),
+                    }
+                    continue;
+                }
+                let lin: Vec<Signed> = states
+                    .iter()
+                    .map(|&(negative, s)| Signed {
+                        id: self.state(prog, s).expect("a state"),
+                        negative,
+                    })
+                    .collect();
+                let lin = prog.sum(lin);
+                if is_shared {
+                    // (k·config) is computed once for every entry that uses it.
+                    let kc = match cfg {
+                        Some(c) => prog.add_node(Node::Mul(k, c)),
+                        None => k,
+                    };
+                    groups.push(prog.mul(positive(kc), lin));
+                } else {
+                    inner.push(match cfg {
+                        Some(c) => prog.mul(positive(c), lin),
+                        None => lin,
+                    });
+                }
+            }
+            if inner.is_empty() {
+                continue;
+            }
+            let inner = prog.sum(inner);
+            let is_one = prog.nodes[inner.id.0 as usize] == Node::Const(1, 1);
+            groups.push(if is_one {
+                Signed {
+                    id: k,
+                    negative: inner.negative,
+                }
+            } else {
+                prog.mul(positive(k), inner)
+            });
+        }
+        prog.sum(groups)
+    }
+
+    /// The node of a configuration factor, or `None` for the factor 1.
+    pub(crate) fn config(&self, prog: &mut Program, trig: &mut Trig, config: u32) -> Option<Id> {
+        let (mono, func, angle) = &self.configs[config as usize];
+        let mut factors = Vec::new();
+        for &(s, e) in &mono.0 {
+            let (arg, i) = self.symbol_input(s);
+            let x = prog.input(arg, i);
+            factors.extend(std::iter::repeat_n(x, e as usize));
+        }
+        if *func != Func::One {
+            factors.push(trig.get(self, prog, *func, angle));
+        }
+        factors
+            .into_iter()
+            .reduce(|a, b| prog.add_node(Node::Mul(a, b)))
+    }
+
+    /// The node of a state variable (`None` for `One`), built once per function.
+    pub(crate) fn state(&mut self, prog: &mut Program, s: State) -> Option<Id> {
+        if let Some(&id) = self.states.get(&s) {
+            return id;
+        }
+        let id = self.build_state(prog, s);
+        self.states.insert(s, id);
+        id
+    }
+
+    pub(crate) fn build_state(&mut self, prog: &mut Program, s: State) -> Option<Id> {
+        match s {
+            State::One => None,
+            State::Qdd(j) => Some(prog.input(Arg::Qdd, j)),
+            State::A(j) => Some(prog.input(Arg::A, j)),
+            State::W2(j) => {
+                // w_j = Σ c·velocity; every velocity basis entry is linear in velocities.
+                let basis = self.d.model.velocity_basis[j].clone();
+                let parts = basis
+                    .terms()
+                    .map(|(k, c)| {
+                        let (arg, i) = self.symbol_input(k.mono.0[0].0);
+                        (c, prog.input(arg, i))
+                    })
+                    .collect();
+                let w = prog.lincomb(parts);
+                // The sign of w does not matter once squared.
+                Some(prog.add_node(Node::Mul(w.id, w.id)))
+            }
+            State::Alpha(j) => {
+                // ẇ_j = Σ B_q[j][l] q̈_l + Σ B_r[j][l] r̈_l, with r̈_l an input.
+                let b = self.basis.expect("basis states only in the basis form");
+                let mut parts: Vec<(Rational, Id)> = b.bq[j]
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| !c.is_zero())
+                    .map(|(l, &c)| (c, prog.input(Arg::Qdd, l)))
+                    .collect();
+                for (l, &c) in b.br[j].iter().enumerate().filter(|(_, c)| !c.is_zero()) {
+                    let input =
+                        b.prescribed_input[l].expect("checked when the basis form was built");
+                    parts.push((c, prog.input(Arg::A, input)));
+                }
+                let alpha = prog.lincomb(parts);
+                Some(prog.materialize(alpha))
+            }
+        }
+    }
+}

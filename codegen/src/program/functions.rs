@@ -1,0 +1,188 @@
+//! The emitted functions' builders: how each hot function's program is made from
+//! the dynamics.
+
+use super::arena::{Arg, Id, Node, Output, Program, Signed};
+use super::builder::{Builder, Entries, OutSpec, State};
+use crate::algebra::normal::Poly;
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::SymId;
+use std::collections::HashMap;
+
+impl<'a> Builder<'a> {
+    pub(crate) fn matrix(m: &[Vec<Poly>]) -> Entries<'_> {
+        m.iter().flatten().map(|p| vec![(p, State::One)]).collect()
+    }
+
+    pub(crate) fn plain<'p>(
+        name: &'static str,
+        shape: (usize, usize),
+        entries: Entries<'p>,
+    ) -> OutSpec<'p> {
+        OutSpec {
+            name,
+            shape,
+            entries,
+            combine: None,
+        }
+    }
+
+    /// `C = H · w²`: through the basis form (`C = B_qᵀ H̃ w²`) when there is one.
+    pub(crate) fn coriolis_spec(&self) -> OutSpec<'a> {
+        let n = self.d.nq();
+        let rows = |h: &'a [Vec<Poly>]| -> Entries<'a> {
+            h.iter()
+                .map(|row| {
+                    row.iter()
+                        .enumerate()
+                        .map(|(j, p)| (p, State::W2(j)))
+                        .collect()
+                })
+                .collect()
+        };
+        match self.basis {
+            Some(b) => OutSpec {
+                name: "C",
+                shape: (n, 1),
+                entries: rows(&b.centrifugal),
+                combine: Some(b.transpose_combination()),
+            },
+            None => Self::plain("C", (n, 1), rows(&self.d.centrifugal)),
+        }
+    }
+
+    /// Builds a function both with `M` from the basis form (`M = B_qᵀ M̃ B_q`) and
+    /// with `M`'s own entries, and keeps the one with fewer operations: for a few
+    /// joints the entries can share more with the rest of the function, for many
+    /// the basis form wins by far (so the entries are only tried up to four joints,
+    /// where building them is cheap).
+    pub(crate) fn cheaper(&mut self, build: impl Fn(&mut Self, OutSpec<'a>) -> Program) -> Program {
+        let n = self.d.nq();
+        let d = self.d;
+        let plain = || Self::plain("M", (n, n), Self::matrix(&d.mass_matrix));
+        let Some(b) = self.basis else {
+            return build(self, plain());
+        };
+        let basis = OutSpec {
+            name: "M",
+            shape: (n, n),
+            entries: Self::matrix(&b.mass),
+            combine: Some(b.mass_combination()),
+        };
+        let before = self.coefficients.clone();
+        let via_basis = build(self, basis);
+        if n > 4 {
+            return via_basis;
+        }
+        // The rejected variant must not leave its coefficients in the table.
+        let after_basis = std::mem::replace(&mut self.coefficients, before);
+        let direct = build(self, plain());
+        if direct.count().arithmetic() <= via_basis.count().arithmetic() {
+            direct
+        } else {
+            self.coefficients = after_basis;
+            via_basis
+        }
+    }
+
+    /// `G` alone.
+    pub(crate) fn gravity(&mut self) -> Program {
+        let d = self.d;
+        let (n, na) = (d.nq(), d.model.inputs.len());
+        self.function(vec![Self::plain(
+            "G",
+            (n, na),
+            Self::matrix(&d.input_matrix),
+        )])
+    }
+
+    /// `M`, `C` and `G` together, sharing the trigonometry.
+    pub(crate) fn dynamics(&mut self) -> Program {
+        let d = self.d;
+        let (n, na) = (d.nq(), d.model.inputs.len());
+        self.cheaper(|b, m| {
+            let c = b.coriolis_spec();
+            b.function(vec![
+                m,
+                c,
+                Self::plain("G", (n, na), Self::matrix(&d.input_matrix)),
+            ])
+        })
+    }
+
+    /// `tau = M q̈ + C + G a`, through the basis form when there is one.
+    pub(crate) fn inverse_dynamics(&mut self) -> Program {
+        let d = self.d;
+        let n = d.nq();
+        let rows = |m: &'a [Vec<Poly>],
+                    g: &'a [Vec<Poly>],
+                    h: &'a [Vec<Poly>],
+                    acc: fn(usize) -> State|
+         -> Entries<'a> {
+            (0..n)
+                .map(|i| {
+                    let m = m[i].iter().enumerate().map(|(j, p)| (p, acc(j)));
+                    let g = g[i].iter().enumerate().map(|(j, p)| (p, State::A(j)));
+                    let c = h[i].iter().enumerate().map(|(j, p)| (p, State::W2(j)));
+                    m.chain(g).chain(c).filter(|(p, _)| !p.is_zero()).collect()
+                })
+                .collect()
+        };
+        let spec = match self.basis {
+            Some(b) => OutSpec {
+                name: "tau",
+                shape: (n, 1),
+                entries: rows(&b.mass, &b.input, &b.centrifugal, State::Alpha),
+                combine: Some(b.transpose_combination()),
+            },
+            None => Self::plain(
+                "tau",
+                (n, 1),
+                rows(&d.mass_matrix, &d.input_matrix, &d.centrifugal, State::Qdd),
+            ),
+        };
+        self.function(vec![spec])
+    }
+
+    /// `k = coeffs(params)`: every lumped coefficient from the physical parameters.
+    /// Call it after building the hot functions, which define the coefficients.
+    pub(crate) fn coeffs(&self) -> Program {
+        let mut prog = Program::default();
+        let params = &self.d.model.parameters;
+        let index: HashMap<SymId, usize> = params
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (p.symbol, i))
+            .collect();
+        let mut values = Vec::new();
+        for poly in &self.coefficients.polys {
+            let mut parts = Vec::new();
+            for (k, c) in poly.terms() {
+                let mut factors: Vec<Id> = Vec::new();
+                for &(s, e) in &k.mono.0 {
+                    let x = prog.input(Arg::Param, index[&s]);
+                    factors.extend(std::iter::repeat_n(x, e as usize));
+                }
+                let mag = c.checked_abs().expect("reduced coefficients");
+                if mag != Rational::ONE || factors.is_empty() {
+                    factors.insert(0, prog.constant(mag));
+                }
+                let id = factors
+                    .into_iter()
+                    .reduce(|a, b| prog.add_node(Node::Mul(a, b)))
+                    .expect("at least one factor");
+                parts.push(Signed {
+                    id,
+                    negative: c.is_negative(),
+                });
+            }
+            let s = prog.sum(parts);
+            values.push(prog.materialize(s));
+        }
+        prog.outputs = vec![Output {
+            name: "k",
+            shape: (values.len(), 1),
+            values,
+        }];
+        prog
+    }
+}
