@@ -51,17 +51,11 @@ fn rust_functions(tokens: TokenStream) -> Vec<(String, TokenStream)> {
 fn rust_has_no_branch_loop_or_division() {
     let functions = rust_functions(generate(&model_text()).rust_tokens());
     let names: Vec<&str> = functions.iter().map(|(n, _)| n.as_str()).collect();
-    assert_eq!(
-        names,
-        [
-            "coeffs",
-            "mass_matrix",
-            "coriolis",
-            "gravity",
-            "dynamics",
-            "inverse_dynamics"
-        ]
-    );
+    // `coeffs`, then every function of the table, in its order.
+    let expected: Vec<&str> = std::iter::once("coeffs")
+        .chain(lagrangen::program::FUNCTIONS.iter().map(|f| f.name))
+        .collect();
+    assert_eq!(names, expected);
     for (name, body) in functions {
         let mut tokens = Vec::new();
         walk(body, &mut tokens);
@@ -105,8 +99,8 @@ fn c_has_no_branch_loop_or_division() {
     let functions = c_functions(&generate(&model_text()).c_header(false));
     assert_eq!(
         functions.len(),
-        14,
-        "params, coeffs and five hot functions, in double and float"
+        2 * (2 + lagrangen::program::FUNCTIONS.len()),
+        "params, coeffs and every hot function, in double and float"
     );
     for (name, body) in &functions {
         let words: Vec<&str> = body
@@ -136,14 +130,22 @@ fn operation_counts_are_within_the_targets() {
         );
         assert!(c.sin <= 3 && c.cos <= 3, "{name}: {c}");
     };
-    within("inverse_dynamics", g.programs.inverse_dynamics.count(), 72);
-    within("dynamics", g.programs.dynamics.count(), 80);
+    within(
+        "inverse_dynamics",
+        g.programs.program("inverse_dynamics").unwrap().count(),
+        72,
+    );
+    within(
+        "dynamics",
+        g.programs.program("dynamics").unwrap().count(),
+        80,
+    );
     // The header states the counts it was generated with.
     let header = g.c_header(false);
     assert!(
         header.contains(&format!(
             "inverse_dynamics   {}",
-            g.programs.inverse_dynamics.count()
+            g.programs.program("inverse_dynamics").unwrap().count()
         )),
         "{header}"
     );

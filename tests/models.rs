@@ -146,8 +146,8 @@ fn planar_chains_up_to_ten_links_match_newton_euler() {
                 g: 9.81,
             };
             let want = inverse_dynamics(&links, &base, &q, &qd, &qdd);
-            let tau = &g.programs.inverse_dynamics.eval(input)[0];
-            let mcg = g.programs.dynamics.eval(input);
+            let tau = &g.programs.program("inverse_dynamics").unwrap().eval(input)[0];
+            let mcg = g.programs.program("dynamics").unwrap().eval(input);
             for i in 0..n {
                 let assembled = (0..n).map(|j| mcg[0][i * n + j] * qdd[j]).sum::<f64>()
                     + mcg[1][i]
@@ -253,7 +253,7 @@ position = ["x", "y"]
         }),
         _ => 0.7 + i as f64,
     };
-    let out = p.dynamics.eval(input);
+    let out = p.program("dynamics").unwrap().eval(input);
     assert_eq!(out[0], [m, 0.0, 0.0, m], "M");
     assert_eq!(out[1], [0.0, 0.0], "C");
     assert_eq!(out[2], [m, 0.0, 0.0, m], "G");

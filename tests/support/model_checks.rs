@@ -151,8 +151,8 @@ impl Subject {
                 Arg::Rd => s.rd[i],
                 Arg::A => s.a[i],
             };
-            let tau = &g.programs.inverse_dynamics.eval(input)[0];
-            let mcg = g.programs.dynamics.eval(input);
+            let tau = &g.programs.program("inverse_dynamics").unwrap().eval(input)[0];
+            let mcg = g.programs.program("dynamics").unwrap().eval(input);
             for i in 0..nq {
                 let checks = [
                     ("tau (normal form)", tau_nf[i].eval(&values), want[i]),

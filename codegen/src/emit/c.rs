@@ -3,12 +3,10 @@
 
 use super::inline_trig as trig;
 use super::provenance::Provenance;
-use crate::emit::{
-    Function, Syntax, arg_len, arg_name, description, functions, push_number, statements,
-};
+use crate::emit::{Syntax, arg_len, arg_name, description, push_number, statements};
 use crate::front::model::TrigMode;
 use crate::mechanics::Dynamics;
-use crate::program::{Arg, Program, Programs};
+use crate::program::{Arg, Function, Program, Programs, Shape};
 use std::fmt::Write;
 
 /// Which float type a set of functions uses.
@@ -154,27 +152,27 @@ fn render_set(out: &mut String, d: &Dynamics, p: &Programs, prec: Precision, tri
     if trig == TrigMode::Inline {
         sincos(out, name, prec);
     }
-    for f in functions(p) {
-        function(out, d, &f, prec, trig);
+    for f in &p.functions {
+        function(out, d, f, prec, trig);
     }
 }
 
 fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig: TrigMode) {
     let name = &d.model.name;
     let (ty, sfx) = (prec.ty(), prec.suffix());
+    let spec = f.spec;
     let mut params = vec![format!("const {name}_coeffs{sfx}_t *k")];
-    for &a in f.inputs {
+    for &a in spec.inputs {
         params.push(array_param(d, a, prec));
     }
     let mut empty = Vec::new();
-    for o in &f.program.outputs {
-        let len = match o.name {
-            "M" => format!("{name}_NQ * {name}_NQ"),
-            "G" => format!("{name}_NQ * {name}_NA"),
-            _ => format!("{name}_NQ"),
+    for (o, values) in spec.outputs.iter().zip(&f.program.outputs) {
+        let len = match o.shape {
+            Shape::Vector(n) => format!("{name}_{}", n.name()),
+            Shape::Matrix(r, c) => format!("{name}_{} * {name}_{}", r.name(), c.name()),
         };
         // A pointer where the array would be empty (C has no zero-length arrays).
-        if o.values.is_empty() {
+        if values.values.is_empty() {
             params.push(format!("{ty} *{}", o.name));
             empty.push(o.name);
         } else {
@@ -184,8 +182,8 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig:
     writeln!(
         out,
         "\n/* {}. */\nstatic inline void {name}_{}{sfx}({}) {{",
-        f.doc,
-        f.name,
+        spec.doc,
+        spec.name,
         params.join(", ")
     )
     .unwrap();
@@ -193,9 +191,9 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig:
         writeln!(out, "    (void){o};").unwrap();
     }
     let args: Vec<Arg> = std::iter::once(Arg::Coeff)
-        .chain(f.inputs.iter().copied())
+        .chain(spec.inputs.iter().copied())
         .collect();
-    body(out, d, f.program, prec, &args, trig);
+    body(out, d, &f.program, prec, &args, trig);
     writeln!(out, "}}").unwrap();
 }
 
@@ -203,15 +201,11 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig:
 /// zero-length arrays).
 fn array_param(d: &Dynamics, a: Arg, prec: Precision) -> String {
     let name = &d.model.name;
-    let len = match a {
-        Arg::Q | Arg::Qd | Arg::Qdd => format!("{name}_NQ"),
-        Arg::R | Arg::Rd => format!("{name}_NR"),
-        _ => format!("{name}_NA"),
-    };
+    let dim = a.dim().expect("array arguments have a dimension");
     if arg_len(d, a) == 0 {
         format!("const {} *{}", prec.ty(), arg_name(a))
     } else {
-        format!("const {} {}[{len}]", prec.ty(), arg_name(a))
+        format!("const {} {}[{name}_{}]", prec.ty(), arg_name(a), dim.name())
     }
 }
 

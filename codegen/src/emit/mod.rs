@@ -12,56 +12,7 @@ pub mod provenance;
 pub mod rust;
 
 use crate::mechanics::Dynamics;
-use crate::program::{Arg, Node, Program, Programs};
-
-/// One emitted hot function.
-pub struct Function<'a> {
-    /// Its name without the model prefix (`mass_matrix`).
-    pub name: &'static str,
-    /// Input arrays after `k`, in the C contract's order.
-    pub inputs: &'static [Arg],
-    /// The program (its outputs come after the inputs).
-    pub program: &'a Program,
-    /// A one-line description.
-    pub doc: &'static str,
-}
-
-/// The hot functions in the order of the contract.
-pub fn functions(p: &Programs) -> [Function<'_>; 5] {
-    use Arg::*;
-    [
-        Function {
-            name: "mass_matrix",
-            inputs: &[Q, R],
-            program: &p.mass_matrix,
-            doc: "M(q, r), row-major",
-        },
-        Function {
-            name: "coriolis",
-            inputs: &[Q, Qd, R, Rd],
-            program: &p.coriolis,
-            doc: "C(q, qd, r, rd) = H(q, r) w^2",
-        },
-        Function {
-            name: "gravity",
-            inputs: &[Q, R],
-            program: &p.gravity,
-            doc: "G(q, r), row-major, joints x inputs",
-        },
-        Function {
-            name: "dynamics",
-            inputs: &[Q, Qd, R, Rd],
-            program: &p.dynamics,
-            doc: "M, C and G at once, sharing the trigonometry",
-        },
-        Function {
-            name: "inverse_dynamics",
-            inputs: &[Q, Qd, Qdd, R, Rd, A],
-            program: &p.inverse_dynamics,
-            doc: "tau = M qdd + C + G a",
-        },
-    ]
-}
+use crate::program::{Arg, Dim, Node, Program, Programs, Shape};
 
 /// The argument name of an input array.
 pub fn arg_name(a: Arg) -> &'static str {
@@ -77,15 +28,29 @@ pub fn arg_name(a: Arg) -> &'static str {
     }
 }
 
-/// The length of an input array.
-pub fn arg_len(d: &Dynamics, a: Arg) -> usize {
+/// The length of a dimension for a model.
+pub fn dim_len(d: &Dynamics, dim: Dim) -> usize {
     let m = &d.model;
+    match dim {
+        Dim::Nq => m.generalized.len(),
+        Dim::Nr => m.prescribed.len(),
+        Dim::Na => m.inputs.len(),
+    }
+}
+
+/// The length of an input array (0 for `k`, which is a struct).
+pub fn arg_len(d: &Dynamics, a: Arg) -> usize {
     match a {
-        Arg::Param => m.parameters.len(),
-        Arg::Coeff => 0,
-        Arg::Q | Arg::Qd | Arg::Qdd => m.generalized.len(),
-        Arg::R | Arg::Rd => m.prescribed.len(),
-        Arg::A => m.inputs.len(),
+        Arg::Param => d.model.parameters.len(),
+        _ => a.dim().map_or(0, |dim| dim_len(d, dim)),
+    }
+}
+
+/// The number of elements of an output.
+pub fn shape_len(d: &Dynamics, shape: Shape) -> usize {
+    match shape {
+        Shape::Vector(n) => dim_len(d, n),
+        Shape::Matrix(r, c) => dim_len(d, r) * dim_len(d, c),
     }
 }
 
@@ -158,7 +123,7 @@ pub fn field_sign(d: &Dynamics) -> Option<String> {
 /// Every emitted function's name and operation count, `coeffs` first.
 pub fn operation_counts(p: &Programs) -> Vec<(&'static str, crate::program::OpCount)> {
     std::iter::once(("coeffs", p.coeffs.count()))
-        .chain(functions(p).map(|f| (f.name, f.program.count())))
+        .chain(p.functions.iter().map(|f| (f.spec.name, f.program.count())))
         .collect()
 }
 

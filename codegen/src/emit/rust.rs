@@ -8,10 +8,10 @@
 //! biped's ~4,000 tokens cost more than deriving it (see BENCHMARKS.md).
 
 use super::inline_trig as trig;
-use crate::emit::{Function, Syntax, arg_name, description, functions, statements};
+use crate::emit::{Name, Syntax, arg_name, description, statements};
 use crate::front::model::TrigMode;
 use crate::mechanics::Dynamics;
-use crate::program::{Arg, Program, Programs};
+use crate::program::{Arg, Function, Program, Programs, Shape};
 use std::fmt::Write;
 
 /// The module's items (without a `mod` wrapper) as Rust source; the API mirrors
@@ -102,13 +102,15 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
          #[doc = \" The lumped coefficients from the physical parameters.\"]\n\
          pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {\n",
     );
-    body(&mut out, d, &p.coeffs, &[Arg::Param], trig);
-    out.push_str("}\n");
+    let names = body(&mut out, d, &p.coeffs, &[Arg::Param], trig);
+    out.push_str("Coeffs { k: [");
+    list(&mut out, &names, &p.coeffs.outputs[0].values);
+    out.push_str("] }\n}\n");
     if trig == TrigMode::Inline {
         inline_trig_items(&mut out);
     }
-    for f in functions(p) {
-        function(&mut out, d, &f, trig);
+    for f in &p.functions {
+        function(&mut out, d, f, trig);
     }
     out
 }
@@ -133,47 +135,88 @@ pub fn tokens(d: &Dynamics, p: &Programs, trig: TrigMode) -> proc_macro2::TokenS
         .expect("the emitter writes valid Rust tokens")
 }
 
+/// A nalgebra type of an output's shape (`::nalgebra::SMatrix<T, NQ, NA>`).
+fn nalgebra_type(shape: Shape) -> String {
+    match shape {
+        Shape::Vector(n) => format!("::nalgebra::SVector<T, {}>", n.name()),
+        Shape::Matrix(r, c) => format!("::nalgebra::SMatrix<T, {}, {}>", r.name(), c.name()),
+    }
+}
+
 fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
-    doc(out, "#[doc = ", &format!(" {}.", f.doc));
+    let spec = f.spec;
+    doc(out, "#[doc = ", &format!(" {}.", spec.doc));
     let bound = match trig {
         TrigMode::Libm => "::nalgebra::RealField + Copy",
         TrigMode::Inline => "::nalgebra::RealField + Copy + InlineTrig",
     };
-    write!(out, "pub fn {}<T: {bound}>(k: &Coeffs<T>", f.name).unwrap();
-    for &a in f.inputs {
-        let len = match a {
-            Arg::Q | Arg::Qd | Arg::Qdd => "NQ",
-            Arg::R | Arg::Rd => "NR",
-            _ => "NA",
-        };
+    write!(out, "pub fn {}<T: {bound}>(k: &Coeffs<T>", spec.name).unwrap();
+    for &a in spec.inputs {
+        let len = a.dim().expect("array arguments have a dimension").name();
         write!(out, ", {}: &::nalgebra::SVector<T, {len}>", arg_name(a)).unwrap();
     }
     out.push_str(") -> ");
-    let outs: Vec<&str> = f
-        .program
+    let outs: Vec<String> = spec
         .outputs
         .iter()
-        .map(|o| match o.name {
-            "M" => "::nalgebra::SMatrix<T, NQ, NQ>",
-            "G" => "::nalgebra::SMatrix<T, NQ, NA>",
-            _ => "::nalgebra::SVector<T, NQ>",
-        })
+        .map(|o| nalgebra_type(o.shape))
         .collect();
     if outs.len() == 1 {
-        out.push_str(outs[0]);
+        out.push_str(&outs[0]);
     } else {
         write!(out, "({})", outs.join(", ")).unwrap();
     }
     out.push_str(" {\n");
     let args: Vec<Arg> = std::iter::once(Arg::Coeff)
-        .chain(f.inputs.iter().copied())
+        .chain(spec.inputs.iter().copied())
         .collect();
-    body(out, d, f.program, &args, trig);
-    out.push_str("}\n");
+    let names = body(out, d, &f.program, &args, trig);
+    let several = spec.outputs.len() > 1;
+    if several {
+        out.push('(');
+    }
+    for (i, (o, values)) in spec.outputs.iter().zip(&f.program.outputs).enumerate() {
+        if i > 0 {
+            out.push_str(", ");
+        }
+        out.push_str(&match o.shape {
+            Shape::Vector(n) => format!(
+                "::nalgebra::SVector::<T, {}>::from_column_slice(&[",
+                n.name()
+            ),
+            Shape::Matrix(r, c) => format!(
+                "::nalgebra::SMatrix::<T, {}, {}>::from_row_slice(&[",
+                r.name(),
+                c.name()
+            ),
+        });
+        list(out, &names, &values.values);
+        out.push_str("])");
+    }
+    if several {
+        out.push(')');
+    }
+    out.push_str("\n}\n");
 }
 
-/// The statements of a program, then its outputs as the function's value.
-fn body(out: &mut String, d: &Dynamics, prog: &Program, inputs: &[Arg], trig: TrigMode) {
+/// `a, b, c`: the names of some nodes.
+fn list(out: &mut String, names: &[Name], values: &[crate::program::Id]) {
+    for (j, v) in values.iter().enumerate() {
+        if j > 0 {
+            out.push_str(", ");
+        }
+        names[v.0 as usize].push_to(out);
+    }
+}
+
+/// The statements of a program; returns every node's name, for its outputs.
+fn body(
+    out: &mut String,
+    d: &Dynamics,
+    prog: &Program,
+    inputs: &[Arg],
+    trig: TrigMode,
+) -> Vec<Name> {
     let syntax = Syntax {
         define: "let t",
         param: "p.",
@@ -188,33 +231,7 @@ fn body(out: &mut String, d: &Dynamics, prog: &Program, inputs: &[Arg], trig: Tr
             writeln!(out, "let ({s}, {c}) = {x}.sin_cos_inline();").unwrap()
         },
     };
-    let names = statements(out, d, prog, &syntax, inputs, trig);
-    let several = prog.outputs.len() > 1;
-    if several {
-        out.push('(');
-    }
-    for (i, o) in prog.outputs.iter().enumerate() {
-        if i > 0 {
-            out.push_str(", ");
-        }
-        out.push_str(match o.name {
-            "k" => "Coeffs { k: [",
-            "M" => "::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[",
-            "G" => "::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[",
-            _ => "::nalgebra::SVector::<T, NQ>::from_column_slice(&[",
-        });
-        for (j, v) in o.values.iter().enumerate() {
-            if j > 0 {
-                out.push_str(", ");
-            }
-            names[v.0 as usize].push_to(out);
-        }
-        out.push_str(if o.name == "k" { "] }" } else { "])" });
-    }
-    if several {
-        out.push(')');
-    }
-    out.push('\n');
+    statements(out, d, prog, &syntax, inputs, trig)
 }
 
 /// The formatted file `generated/src/<model>.rs`: the provenance comment, then the

@@ -1,5 +1,7 @@
-//! The emitted functions' builders: how each hot function's program is made from
-//! the dynamics.
+//! The emitted functions as data: one table ([`FUNCTIONS`]) says each function's
+//! name, arguments in the contract's order, outputs with their shapes, doc line and
+//! how its program is made; the emitters, the operation-count listing and the tests
+//! iterate it. Adding a function is one entry and its builder (below).
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
 use super::builder::{Builder, Entries, OutSpec, State};
@@ -7,6 +9,155 @@ use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymId;
 use std::collections::HashMap;
+
+/// An array dimension, named as in the contract (`P_NQ` in C, `NQ` in Rust).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Dim {
+    /// The generalized coordinates, `NQ`.
+    Nq,
+    /// The prescribed coordinates, `NR`.
+    Nr,
+    /// The inputs `a`, `NA`.
+    Na,
+}
+
+impl Dim {
+    /// `NQ`, `NR`, `NA`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Dim::Nq => "NQ",
+            Dim::Nr => "NR",
+            Dim::Na => "NA",
+        }
+    }
+}
+
+impl Arg {
+    /// The dimension of an argument array (`None` for the parameters and coefficients).
+    pub fn dim(self) -> Option<Dim> {
+        match self {
+            Arg::Q | Arg::Qd | Arg::Qdd => Some(Dim::Nq),
+            Arg::R | Arg::Rd => Some(Dim::Nr),
+            Arg::A => Some(Dim::Na),
+            Arg::Param | Arg::Coeff => None,
+        }
+    }
+}
+
+/// The shape of an output array.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Shape {
+    /// A vector of this length.
+    Vector(Dim),
+    /// A matrix, row-major in C.
+    Matrix(Dim, Dim),
+}
+
+/// One output array of an emitted function.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct OutputSpec {
+    /// Its name (`M`, `tau`).
+    pub name: &'static str,
+    /// Its shape.
+    pub shape: Shape,
+}
+
+/// A builder of one function's program.
+pub(crate) type BuildFn = fn(&mut Builder<'_>) -> Program;
+
+/// How a function's program is made.
+pub(crate) enum Recipe {
+    /// Built by the builder; lower `order` first, because the first functions built
+    /// number the lumped coefficients (so they read in the order of `M`, `G`, `H`).
+    Build(u8, BuildFn),
+    /// Cut out of another function's program ([`Program::restrict`]): built alone
+    /// it would cost the same, and the sharing found there carries over.
+    Cut(&'static str),
+}
+
+impl std::fmt::Debug for Recipe {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Recipe::Build(rank, _) => write!(f, "Build({rank})"),
+            Recipe::Cut(from) => write!(f, "Cut({from:?})"),
+        }
+    }
+}
+
+/// One emitted hot function.
+#[derive(Debug)]
+pub struct FunctionSpec {
+    /// Its name without the model prefix (`mass_matrix`).
+    pub name: &'static str,
+    /// Argument arrays after `k`, in the C contract's order.
+    pub inputs: &'static [Arg],
+    /// Output arrays, after the inputs in C, the return value in Rust.
+    pub outputs: &'static [OutputSpec],
+    /// A one-line description.
+    pub doc: &'static str,
+    pub(crate) recipe: Recipe,
+}
+
+const M: OutputSpec = OutputSpec {
+    name: "M",
+    shape: Shape::Matrix(Dim::Nq, Dim::Nq),
+};
+const C: OutputSpec = OutputSpec {
+    name: "C",
+    shape: Shape::Vector(Dim::Nq),
+};
+const G: OutputSpec = OutputSpec {
+    name: "G",
+    shape: Shape::Matrix(Dim::Nq, Dim::Na),
+};
+const TAU: OutputSpec = OutputSpec {
+    name: "tau",
+    shape: Shape::Vector(Dim::Nq),
+};
+
+/// The hot functions, in the order of the contract (DESIGN.md).
+pub const FUNCTIONS: &[FunctionSpec] = {
+    use Arg::*;
+    &[
+        FunctionSpec {
+            name: "mass_matrix",
+            inputs: &[Q, R],
+            outputs: &[M],
+            doc: "M(q, r), row-major",
+            recipe: Recipe::Cut("dynamics"),
+        },
+        FunctionSpec {
+            name: "coriolis",
+            inputs: &[Q, Qd, R, Rd],
+            outputs: &[C],
+            doc: "C(q, qd, r, rd) = H(q, r) w^2",
+            recipe: Recipe::Cut("dynamics"),
+        },
+        FunctionSpec {
+            name: "gravity",
+            inputs: &[Q, R],
+            outputs: &[G],
+            doc: "G(q, r), row-major, joints x inputs",
+            // Not cut from `dynamics`: alone it projects the field by rotations,
+            // which is cheaper than reusing the sines and cosines that M needs.
+            recipe: Recipe::Build(2, |b| b.gravity()),
+        },
+        FunctionSpec {
+            name: "dynamics",
+            inputs: &[Q, Qd, R, Rd],
+            outputs: &[M, C, G],
+            doc: "M, C and G at once, sharing the trigonometry",
+            recipe: Recipe::Build(0, |b| b.dynamics()),
+        },
+        FunctionSpec {
+            name: "inverse_dynamics",
+            inputs: &[Q, Qd, Qdd, R, Rd, A],
+            outputs: &[TAU],
+            doc: "tau = M qdd + C + G a",
+            recipe: Recipe::Build(1, |b| b.inverse_dynamics()),
+        },
+    ]
+};
 
 impl<'a> Builder<'a> {
     pub(crate) fn matrix(m: &[Vec<Poly>]) -> Entries<'_> {

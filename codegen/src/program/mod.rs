@@ -20,72 +20,102 @@ mod functions;
 mod trig_plan;
 
 pub use arena::{Arg, Id, Node, OpCount, Output, Program};
+pub use functions::{Dim, FUNCTIONS, FunctionSpec, OutputSpec, Shape};
 
 use crate::algebra::normal::Poly;
 use crate::mechanics::Dynamics;
 use basis_form::BasisForm;
 use builder::Builder;
+use functions::{BuildFn, Recipe};
 
-/// The programs of one model: the coefficient function and the five hot functions.
+/// One emitted function's entry in [`FUNCTIONS`] and its program.
+#[derive(Clone, Debug)]
+pub struct Function {
+    /// What the function is.
+    pub spec: &'static FunctionSpec,
+    /// Its straight-line program; the outputs are those of `spec`, in order.
+    pub program: Program,
+}
+
+/// The programs of one model: the coefficient function and every hot function.
 #[derive(Clone, Debug)]
 pub struct Programs {
     /// `coeffs(params) -> k`.
     pub coeffs: Program,
-    /// `mass_matrix`.
-    pub mass_matrix: Program,
-    /// `coriolis`.
-    pub coriolis: Program,
-    /// `gravity`.
-    pub gravity: Program,
-    /// `dynamics` (M, C, G).
-    pub dynamics: Program,
-    /// `inverse_dynamics` (tau).
-    pub inverse_dynamics: Program,
+    /// The hot functions, in the order of [`FUNCTIONS`].
+    pub functions: Vec<Function>,
     /// The lumped coefficients as parameter polynomials.
     pub coefficients: Vec<Poly>,
 }
 
 impl Programs {
-    /// The nodes of all six programs together (emitters size their output by it).
+    /// The program of a hot function by name.
+    pub fn program(&self, name: &str) -> Option<&Program> {
+        self.functions
+            .iter()
+            .find(|f| f.spec.name == name)
+            .map(|f| &f.program)
+    }
+
+    /// The nodes of every program together (emitters size their output by it).
     pub fn node_count(&self) -> usize {
-        [
-            &self.coeffs,
-            &self.mass_matrix,
-            &self.coriolis,
-            &self.gravity,
-            &self.dynamics,
-            &self.inverse_dynamics,
-        ]
-        .iter()
-        .map(|prog| prog.nodes().len())
-        .sum()
+        self.coeffs.nodes().len()
+            + self
+                .functions
+                .iter()
+                .map(|f| f.program.nodes().len())
+                .sum::<usize>()
     }
 }
 
-/// Builds every program of a model.
+/// Builds every program of a model, as [`FUNCTIONS`] says.
 pub fn build(d: &Dynamics) -> Programs {
     let basis = BasisForm::new(d);
     let mut b = Builder::new(d, basis.as_ref());
-    // inverse_dynamics and dynamics first: they define the coefficients in the
-    // order of M, G, H entries, which reads well in the header.
-    let dynamics = b.dynamics();
-    let inverse_dynamics = b.inverse_dynamics();
-    // Built alone, M and C cost what they cost inside `dynamics` (the same counts
-    // for every model in `model/` and the chains up to N = 10 when this changed),
-    // so they are cut out of it rather than built again.
-    // G is not: alone it projects the field by rotations, which is cheaper than
-    // reusing the sines and cosines `dynamics` computes for M.
-    let mass_matrix = dynamics.restrict(&["M"]);
-    let coriolis = dynamics.restrict(&["C"]);
-    let gravity = b.gravity();
+    let mut programs: Vec<Option<Program>> = vec![None; FUNCTIONS.len()];
+    let mut order: Vec<(u8, usize, BuildFn)> = FUNCTIONS
+        .iter()
+        .enumerate()
+        .filter_map(|(i, f)| match f.recipe {
+            Recipe::Build(rank, build) => Some((rank, i, build)),
+            Recipe::Cut(_) => None,
+        })
+        .collect();
+    order.sort_by_key(|&(rank, i, _)| (rank, i));
+    for (_, i, build) in order {
+        programs[i] = Some(build(&mut b));
+    }
+    for (i, f) in FUNCTIONS.iter().enumerate() {
+        if let Recipe::Cut(from) = f.recipe {
+            let source = FUNCTIONS
+                .iter()
+                .position(|g| g.name == from)
+                .and_then(|j| programs[j].as_ref())
+                .expect("a cut names a function that is built");
+            let names: Vec<&str> = f.outputs.iter().map(|o| o.name).collect();
+            programs[i] = Some(source.restrict(&names));
+        }
+    }
+    let functions = FUNCTIONS
+        .iter()
+        .zip(programs)
+        .map(|(spec, program)| {
+            let program = program.expect("every function has a recipe");
+            debug_assert!(
+                spec.outputs
+                    .iter()
+                    .map(|o| o.name)
+                    .eq(program.outputs.iter().map(|o| o.name)),
+                "{}: the builder makes the outputs the table names",
+                spec.name
+            );
+            Function { spec, program }
+        })
+        .collect();
     let coeffs = b.coeffs();
     Programs {
         coeffs,
-        mass_matrix,
-        coriolis,
-        gravity,
-        dynamics,
-        inverse_dynamics,
+        functions,
         coefficients: b.coefficients.polys,
     }
 }
@@ -99,7 +129,7 @@ mod tests {
     fn restrict_keeps_only_the_needed_nodes_and_the_values() {
         let text = crate::front::catalog::planar_chain(3).expect("a chain");
         let g = crate::generate("chain.toml", text.as_bytes()).expect("derives");
-        let full = &g.programs.dynamics;
+        let full = g.programs.program("dynamics").unwrap();
         // Inputs from a fixed pseudo-random sequence, the same for both programs.
         let input = |a: Arg, i: usize| ((a as usize * 7 + i * 13) % 17) as f64 / 5.0 - 1.5;
         let all = full.eval(input);
