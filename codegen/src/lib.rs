@@ -3,7 +3,7 @@
 //! form, and emits them as branch-free code and as LaTeX in a paper's notation.
 //!
 //! The flow is one-directional, one folder per stage, each importing only from
-//! the stages before it (`tests/tidy.rs` checks):
+//! the stages before it (`codegen/tests/tidy.rs` checks):
 //!
 //! ```text
 //! algebra    rationals, symbols, the normal form, exact linear algebra
@@ -32,6 +32,7 @@ pub use algebra::rational::Rational;
 pub use algebra::symbols::{Role, SymId, Symbol, SymbolKind, Symbols};
 pub use emit::provenance::Provenance;
 pub use front::diag::{Diagnostic, Error, ErrorKind, SourceFile};
-pub use front::model::{Model, TrigMode, load};
+pub use front::load::load;
+pub use front::model::{Model, TrigMode};
 pub use mechanics::{Dynamics, derive};
 pub use pipeline::{Generated, generate};

@@ -80,7 +80,7 @@ fn main() -> ExitCode {
 /// Reads and derives a model, printing diagnostics on failure.
 fn load(model: &Path) -> Result<Generated, ExitCode> {
     let shown = model.display().to_string();
-    let bytes = lagrangen::front::model::read_file(model).map_err(|e| {
+    let bytes = lagrangen::front::load::read_file(model).map_err(|e| {
         eprintln!("error: cannot read `{shown}`: {e}");
         ExitCode::from(IO_ERROR)
     })?;

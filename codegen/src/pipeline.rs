@@ -4,7 +4,8 @@
 
 use crate::emit::provenance::{CLI_COMMAND, Provenance, model_hash};
 use crate::front::diag::Error;
-use crate::front::model::{TrigMode, load};
+use crate::front::load::load;
+use crate::front::model::TrigMode;
 use crate::mechanics::{Dynamics, derive};
 use crate::program::Programs;
 use std::time::{Duration, Instant};

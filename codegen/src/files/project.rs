@@ -292,7 +292,7 @@ pub fn render_model(root: &Path, rel: &str) -> Result<ModelOutputs, Error> {
             format!("cannot read `{what}`: {e}"),
         ))
     };
-    let bytes = crate::front::model::read_file(&root.join(rel)).map_err(|e| io(rel, e))?;
+    let bytes = crate::front::load::read_file(&root.join(rel)).map_err(|e| io(rel, e))?;
     let mut generated = generate(rel, &bytes)?;
     generated.provenance.regenerate = REGENERATE;
     let mut timings = generated.timings.clone();

@@ -7,6 +7,7 @@
 pub mod catalog;
 pub mod convert;
 pub mod diag;
+pub mod load;
 pub mod model;
 pub mod names;
 pub mod parse;

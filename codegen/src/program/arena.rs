@@ -5,6 +5,8 @@
 //! subtractions.
 
 use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{SymId, SymbolKind};
+use crate::front::model::Model;
 use std::collections::{BTreeMap, HashMap};
 
 /// A small multiplicative hasher (like rustc's FxHash) for the hash-consing maps:
@@ -60,6 +62,30 @@ pub enum Arg {
     Rd,
     /// `a[i]`.
     A,
+}
+
+impl Arg {
+    /// The argument element a coordinate or velocity of a model is read from.
+    pub(crate) fn of_symbol(m: &Model, s: SymId) -> (Arg, usize) {
+        let pos = |list: &[SymId], x: SymId| {
+            list.iter()
+                .position(|&y| y == x)
+                .expect("a declared coordinate")
+        };
+        match m.symbols.get(s).kind {
+            SymbolKind::Coordinate(crate::algebra::symbols::Role::Generalized) => {
+                (Arg::Q, pos(&m.generalized, s))
+            }
+            SymbolKind::Coordinate(crate::algebra::symbols::Role::Prescribed) => {
+                (Arg::R, pos(&m.prescribed, s))
+            }
+            SymbolKind::Velocity(q) if m.generalized.contains(&q) => {
+                (Arg::Qd, pos(&m.generalized, q))
+            }
+            SymbolKind::Velocity(q) => (Arg::Rd, pos(&m.prescribed, q)),
+            _ => unreachable!("only coordinates and velocities reach the hot functions"),
+        }
+    }
 }
 
 /// One node of a program.

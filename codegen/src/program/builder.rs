@@ -165,25 +165,7 @@ impl<'a> Builder<'a> {
     }
 
     pub(crate) fn symbol_input(&self, s: SymId) -> (Arg, usize) {
-        let m = &self.d.model;
-        let pos = |list: &[SymId], x: SymId| {
-            list.iter()
-                .position(|&y| y == x)
-                .expect("a declared coordinate")
-        };
-        match m.symbols.get(s).kind {
-            SymbolKind::Coordinate(crate::algebra::symbols::Role::Generalized) => {
-                (Arg::Q, pos(&m.generalized, s))
-            }
-            SymbolKind::Coordinate(crate::algebra::symbols::Role::Prescribed) => {
-                (Arg::R, pos(&m.prescribed, s))
-            }
-            SymbolKind::Velocity(q) if m.generalized.contains(&q) => {
-                (Arg::Qd, pos(&m.generalized, q))
-            }
-            SymbolKind::Velocity(q) => (Arg::Rd, pos(&m.prescribed, q)),
-            _ => unreachable!("only coordinates and velocities reach the hot functions"),
-        }
+        Arg::of_symbol(&self.d.model, s)
     }
 
     /// Builds a function from its outputs' entries.
@@ -392,7 +374,7 @@ impl<'a> Builder<'a> {
                     self.state(prog, y).expect("a state"),
                 );
                 inner.push(Signed {
-                    id: trig.projection(self, prog, &angle, x, y),
+                    id: trig.projection(&self.d.model, prog, &angle, x, y),
                     negative,
                 });
             }
@@ -460,7 +442,7 @@ impl<'a> Builder<'a> {
             factors.extend(std::iter::repeat_n(x, e as usize));
         }
         if *func != Func::One {
-            factors.push(trig.get(self, prog, *func, angle));
+            factors.push(trig.get(&self.d.model, prog, *func, angle));
         }
         factors
             .into_iter()

@@ -3,9 +3,10 @@
 //! available, else by a call; and projections of a vector onto an angle by
 //! rotation from a smaller one.
 
+use super::arena::Arg;
 use super::arena::{FxMap, Id, Node, Program, Signed};
-use super::builder::Builder;
 use crate::algebra::normal::{Angle, Func};
+use crate::front::model::Model;
 
 /// Sines and cosines of the angles a program needs: each computed once, from an
 /// addition formula when the angle is a sum, difference or double of angles
@@ -28,7 +29,7 @@ pub(crate) enum Source {
 }
 
 impl Trig {
-    pub(crate) fn get(&mut self, b: &Builder, prog: &mut Program, func: Func, angle: &Angle) -> Id {
+    pub(crate) fn get(&mut self, m: &Model, prog: &mut Program, func: Func, angle: &Angle) -> Id {
         if let Some(&id) = self.memo.get(&(func, angle.clone())) {
             return id;
         }
@@ -43,7 +44,7 @@ impl Trig {
             Source::Call => {
                 let mut parts = Vec::new();
                 for &(s, n) in &angle.0 {
-                    let (arg, i) = b.symbol_input(s);
+                    let (arg, i) = Arg::of_symbol(m, s);
                     let x = prog.input(arg, i);
                     for _ in 0..n.unsigned_abs() {
                         parts.push(Signed {
@@ -62,12 +63,12 @@ impl Trig {
             }
             Source::Sum(x, y, sign) => {
                 let (sx, cx) = (
-                    self.get(b, prog, Func::Sin, &x),
-                    self.get(b, prog, Func::Cos, &x),
+                    self.get(m, prog, Func::Sin, &x),
+                    self.get(m, prog, Func::Cos, &x),
                 );
                 let (sy, cy) = (
-                    self.get(b, prog, Func::Sin, &y),
-                    self.get(b, prog, Func::Cos, &y),
+                    self.get(m, prog, Func::Sin, &y),
+                    self.get(m, prog, Func::Cos, &y),
                 );
                 if func == Func::Sin {
                     // sin(x ± y) = sx·cy ± cx·sy
@@ -105,19 +106,19 @@ impl Trig {
     /// into each link's frame, as in recursive Newton–Euler).
     pub(crate) fn projection(
         &mut self,
-        b: &Builder,
+        m: &Model,
         prog: &mut Program,
         angle: &Angle,
         x: Id,
         y: Id,
     ) -> Id {
-        self.rotated(b, prog, angle, x, y).0
+        self.rotated(m, prog, angle, x, y).0
     }
 
     /// `(P(θ), R(θ))` for [`Trig::projection`], memoized.
     pub(crate) fn rotated(
         &mut self,
-        b: &Builder,
+        m: &Model,
         prog: &mut Program,
         angle: &Angle,
         x: Id,
@@ -148,17 +149,17 @@ impl Trig {
         let base = if have_trig { None } else { base };
         let pr = match base {
             Some((from, by)) => {
-                let (p, r) = self.rotated(b, prog, &from, x, y);
+                let (p, r) = self.rotated(m, prog, &from, x, y);
                 let (c, s) = (
-                    self.get(b, prog, Func::Cos, &by),
-                    self.get(b, prog, Func::Sin, &by),
+                    self.get(m, prog, Func::Cos, &by),
+                    self.get(m, prog, Func::Sin, &by),
                 );
                 rotate(prog, c, s, p, r)
             }
             None => {
                 let (c, s) = (
-                    self.get(b, prog, Func::Cos, angle),
-                    self.get(b, prog, Func::Sin, angle),
+                    self.get(m, prog, Func::Cos, angle),
+                    self.get(m, prog, Func::Sin, angle),
                 );
                 rotate(prog, c, s, x, y)
             }
