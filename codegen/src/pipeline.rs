@@ -59,6 +59,7 @@ impl Generated {
 
     /// The Rust module's items as tokens (what the proc-macro expands to): the
     /// source, lexed.
+    #[cfg(feature = "render")]
     pub fn rust_tokens(&self) -> proc_macro2::TokenStream {
         crate::emit::rust::tokens(&self.dynamics, &self.programs, self.trig)
     }

@@ -1,151 +1,243 @@
 //! `lagrangen_macros::model!("model/robot.toml")` expands to a module, named after
 //! the model, with the same API as `generated/src/<model>.rs` (`Params`, `PARAMS`,
-//! `Coeffs`, `coeffs`, `mass_matrix`, `coriolis`, `gravity`, `dynamics`,
-//! `inverse_dynamics`). The path is relative to the calling crate's
-//! `CARGO_MANIFEST_DIR`; the crate is rebuilt when the model file changes. This
-//! crate is plumbing only: parse the literal, call `lagrangen::generate`, and turn
-//! errors into `compile_error!` pointing at the literal.
+//! `Coeffs`, `coeffs`, and every function of the model). The path is relative to
+//! the calling crate's `CARGO_MANIFEST_DIR`; the crate is rebuilt when the model
+//! file changes. This crate is plumbing only: read the literal arguments, call
+//! `lagrangen::generate`, and turn errors into `compile_error!` pointing at the
+//! literal.
+//!
+//! It depends on nothing but `lagrangen` (built without its formatting and CLI
+//! features): the arguments are two string literals, read here from the token
+//! stream, and the expansion is source text handed to the compiler's lexer in one
+//! call. So a downstream crate's cold build compiles no `syn`, `quote` or
+//! `proc-macro2` for it (BENCHMARKS.md, "The proc-macro in a downstream build").
 
-use proc_macro::TokenStream;
-use quote::{format_ident, quote};
+use proc_macro::{Delimiter, Group, Ident, Literal, Punct, Spacing, Span, TokenStream, TokenTree};
 use std::path::PathBuf;
-use syn::LitStr;
+use std::str::FromStr;
 
 /// Expands to `pub mod <model name> { … }` for the model file at the given path;
 /// `model!("path", trig = "inline")` emits the branch-free inline sine/cosine
 /// instead of `T::sin`/`T::cos` (overriding the model file's `[emit] trig`).
 #[proc_macro]
 pub fn model(input: TokenStream) -> TokenStream {
-    let args = match syn::parse::<Args>(input) {
+    let args = match arguments(input) {
         Ok(a) => a,
-        Err(e) => return e.to_compile_error().into(),
+        Err((message, span)) => return compile_error(&message, span),
     };
-    let e = match expand(&args.path, args.trig) {
-        Ok(e) => e,
-        Err(e) => return e.to_compile_error().into(),
+    let trig = match &args.trig {
+        None => None,
+        Some((value, span)) => match lagrangen::TrigMode::parse(value) {
+            Some(t) => Some(t),
+            None => return compile_error("`trig` is `\"libm\"` or `\"inline\"`", *span),
+        },
     };
-    // The items in one call into the compiler's lexer: `proc_macro2`'s
-    // `from_str` would first lex them all again with its own lexer as a check,
-    // and building them token by token crosses the proc-macro bridge per token.
-    // The emitter's source is valid Rust (`generated/` is the same text through `syn`).
-    let items: proc_macro2::TokenStream = e
-        .items
-        .parse::<TokenStream>()
-        .expect("the emitter writes valid Rust tokens")
-        .into();
-    let (name, tracked, doc) = (format_ident!("{}", e.name), e.tracked, e.doc);
-    quote! {
-        #(#[doc = #doc])*
-        #[allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]
-        pub mod #name {
-            #items
-            // Makes Cargo rebuild the calling crate when the model file changes.
-            const _: &[u8] = include_bytes!(#tracked);
-        }
+    let dir = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from);
+    match expand(dir, &args.path, trig) {
+        // The items in one call into the compiler's lexer: building them token
+        // by token would cross the proc-macro bridge per token. The emitter's
+        // source is valid Rust (`generated/` is the same text through `syn`).
+        Ok(text) => TokenStream::from_str(&text).expect("the emitter writes valid Rust tokens"),
+        Err(message) => compile_error(&message, args.path_span),
     }
-    .into()
 }
 
-/// What `model!` expands to, before it becomes tokens.
-#[derive(Debug)]
-struct Expansion {
-    /// The module's name (the model's name, an identifier).
-    name: String,
-    /// The module's items as Rust source.
-    items: String,
-    /// The module's documentation, one line each.
-    doc: Vec<String>,
-    /// The model file, for `include_bytes!`.
-    tracked: String,
-}
-
-/// `"path"` or `"path", trig = "inline"`.
+/// The macro's arguments: the model file's path and the optional `trig = "…"`.
 struct Args {
-    path: LitStr,
-    trig: Option<lagrangen::TrigMode>,
+    path: String,
+    path_span: Span,
+    trig: Option<(String, Span)>,
 }
 
-impl syn::parse::Parse for Args {
-    fn parse(input: syn::parse::ParseStream) -> syn::Result<Args> {
-        let path: LitStr = input.parse()?;
-        let mut trig = None;
-        if input.peek(syn::Token![,]) {
-            input.parse::<syn::Token![,]>()?;
-            if !input.is_empty() {
-                let key: syn::Ident = input.parse()?;
-                if key != "trig" {
-                    return Err(syn::Error::new(
-                        key.span(),
-                        "unknown option: the only option is `trig = \"libm\" | \"inline\"`",
+type ArgError = (String, Span);
+
+/// Reads `"path"` or `"path", trig = "inline"` (a trailing comma allowed).
+fn arguments(input: TokenStream) -> Result<Args, ArgError> {
+    let mut tokens = input.into_iter().peekable();
+    let usage =
+        "expected `model!(\"path/to/model.toml\")` or `model!(\"path\", trig = \"inline\")`";
+    let (path, path_span) = match tokens.next() {
+        Some(TokenTree::Literal(l)) => {
+            let span = l.span();
+            (
+                string_literal(&l.to_string()).ok_or((usage.to_string(), span))?,
+                span,
+            )
+        }
+        Some(t) => return Err((usage.into(), t.span())),
+        None => return Err((usage.into(), Span::call_site())),
+    };
+    let mut trig = None;
+    if let Some(TokenTree::Punct(p)) = tokens.peek()
+        && p.as_char() == ','
+    {
+        tokens.next();
+        if let Some(t) = tokens.next() {
+            match t {
+                TokenTree::Ident(key) if key.to_string() == "trig" => {}
+                other => {
+                    return Err((
+                        "unknown option: the only option is `trig = \"libm\" | \"inline\"`".into(),
+                        other.span(),
                     ));
                 }
-                input.parse::<syn::Token![=]>()?;
-                let value: LitStr = input.parse()?;
-                trig = Some(lagrangen::TrigMode::parse(&value.value()).ok_or_else(|| {
-                    syn::Error::new(value.span(), "`trig` is `\"libm\"` or `\"inline\"`")
-                })?);
-                let _ = input.parse::<Option<syn::Token![,]>>()?;
+            }
+            match tokens.next() {
+                Some(TokenTree::Punct(eq)) if eq.as_char() == '=' => {}
+                other => return Err(("expected `=` after `trig`".into(), span_of(other))),
+            }
+            match tokens.next() {
+                Some(TokenTree::Literal(l)) => {
+                    let value = string_literal(&l.to_string())
+                        .ok_or(("`trig` is `\"libm\"` or `\"inline\"`".to_string(), l.span()))?;
+                    trig = Some((value, l.span()));
+                }
+                other => {
+                    return Err((
+                        "`trig` is `\"libm\"` or `\"inline\"`".into(),
+                        span_of(other),
+                    ));
+                }
+            }
+            if let Some(TokenTree::Punct(p)) = tokens.peek()
+                && p.as_char() == ','
+            {
+                tokens.next();
             }
         }
-        Ok(Args { path, trig })
     }
+    if let Some(extra) = tokens.next() {
+        return Err((usage.into(), extra.span()));
+    }
+    Ok(Args {
+        path,
+        path_span,
+        trig,
+    })
 }
 
-fn expand(lit: &LitStr, trig: Option<lagrangen::TrigMode>) -> Result<Expansion, syn::Error> {
-    let rel = lit.value();
-    let dir = std::env::var_os("CARGO_MANIFEST_DIR")
-        .map(PathBuf::from)
-        .ok_or_else(|| {
-            syn::Error::new(
-                lit.span(),
-                "CARGO_MANIFEST_DIR is not set; call the macro from a Cargo build",
-            )
-        })?;
-    let path = dir.join(&rel);
-    let bytes = std::fs::read(&path).map_err(|e| {
-        syn::Error::new(
-            lit.span(),
-            format!("cannot read model file `{}`: {e}", path.display()),
-        )
-    })?;
-    let mut generated = lagrangen::generate(&rel, &bytes).map_err(|e| {
+fn span_of(t: Option<TokenTree>) -> Span {
+    t.map_or_else(Span::call_site, |t| t.span())
+}
+
+/// The value of a string literal as the compiler prints it: `"…"` with the escapes
+/// `\\`, `\"`, `\n`, `\t`, `\r`, `\0`, `\'`, `\u{…}`, or a raw string `r#"…"#`.
+/// `None` for anything else (a number, a byte string).
+fn string_literal(text: &str) -> Option<String> {
+    if let Some(raw) = text.strip_prefix('r') {
+        let hashes = raw.len() - raw.trim_start_matches('#').len();
+        let inner = raw.get(hashes..raw.len().checked_sub(hashes)?)?;
+        return inner
+            .strip_prefix('"')?
+            .strip_suffix('"')
+            .map(str::to_string);
+    }
+    let inner = text.strip_prefix('"')?.strip_suffix('"')?;
+    let mut out = String::new();
+    let mut chars = inner.chars();
+    while let Some(c) = chars.next() {
+        if c != '\\' {
+            out.push(c);
+            continue;
+        }
+        match chars.next()? {
+            'n' => out.push('\n'),
+            't' => out.push('\t'),
+            'r' => out.push('\r'),
+            '0' => out.push('\0'),
+            '\\' => out.push('\\'),
+            '"' => out.push('"'),
+            '\'' => out.push('\''),
+            'u' => {
+                let rest: String = chars.by_ref().take_while(|&c| c != '}').collect();
+                let hex = rest.strip_prefix('{')?;
+                out.push(char::from_u32(u32::from_str_radix(hex, 16).ok()?)?);
+            }
+            // A line continuation: the newline and the leading whitespace go.
+            '\n' => {
+                let rest: String = chars.clone().collect();
+                let trimmed = rest.trim_start();
+                chars = inner[inner.len() - trimmed.len()..].chars();
+            }
+            _ => return None,
+        }
+    }
+    Some(out)
+}
+
+/// `compile_error!("message")` at `span`, so the compiler points at the user's literal.
+fn compile_error(message: &str, span: Span) -> TokenStream {
+    let mut lit = Literal::string(message);
+    lit.set_span(span);
+    let mut group = Group::new(Delimiter::Parenthesis, TokenTree::Literal(lit).into());
+    group.set_span(span);
+    let mut bang = Punct::new('!', Spacing::Alone);
+    bang.set_span(span);
+    let mut semi = Punct::new(';', Spacing::Alone);
+    semi.set_span(span);
+    [
+        TokenTree::Ident(Ident::new("compile_error", span)),
+        TokenTree::Punct(bang),
+        TokenTree::Group(group),
+        TokenTree::Punct(semi),
+    ]
+    .into_iter()
+    .collect()
+}
+
+/// The expansion as source text, or the message of the compile error: the module
+/// with its documentation, its items, and an `include_bytes!` of the model file,
+/// which makes Cargo rebuild the calling crate when the file changes.
+fn expand(
+    manifest_dir: Option<PathBuf>,
+    rel: &str,
+    trig: Option<lagrangen::TrigMode>,
+) -> Result<String, String> {
+    let dir =
+        manifest_dir.ok_or("CARGO_MANIFEST_DIR is not set; call the macro from a Cargo build")?;
+    let path = dir.join(rel);
+    let bytes = std::fs::read(&path)
+        .map_err(|e| format!("cannot read model file `{}`: {e}", path.display()))?;
+    let mut generated = lagrangen::generate(rel, &bytes).map_err(|e| {
         // Every diagnostic, each with the model file's line and column.
         let lines: Vec<String> = e
             .diagnostics
             .iter()
             .map(lagrangen::Diagnostic::one_line)
             .collect();
-        syn::Error::new(
-            lit.span(),
-            format!("the model is wrong:\n{}", lines.join("\n")),
-        )
+        format!("the model is wrong:\n{}", lines.join("\n"))
     })?;
     if let Some(t) = trig {
         generated.trig = t;
     }
-    Ok(Expansion {
-        name: generated.dynamics.model.name.clone(),
-        items: generated.rust_source(),
-        doc: generated
-            .rust_module_doc()
-            .into_iter()
-            .map(|l| format!(" {l}").trim_end().to_string())
-            .collect(),
-        tracked: path.to_string_lossy().into_owned(),
-    })
+    let mut out = String::new();
+    for line in generated.rust_module_doc() {
+        let line = format!(" {line}");
+        out.push_str(&format!("#[doc = {:?}]\n", line.trim_end()));
+    }
+    out.push_str(&format!(
+        "#[allow(non_snake_case, clippy::approx_constant, clippy::excessive_precision)]\npub mod {} {{\n{}\nconst _: &[u8] = include_bytes!({:?});\n}}\n",
+        generated.dynamics.model.name,
+        generated.rust_source(),
+        path.to_string_lossy()
+    ));
+    Ok(out)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn expand_file(name: &str, text: &str) -> Result<Expansion, syn::Error> {
+    fn expand_file(name: &str, text: &str) -> Result<String, String> {
         let path =
             std::env::temp_dir().join(format!("lagrangen-macros-{}-{name}", std::process::id()));
         std::fs::write(&path, text).unwrap();
         // An absolute path replaces CARGO_MANIFEST_DIR when joined to it.
-        let lit = LitStr::new(&path.to_string_lossy(), proc_macro2::Span::call_site());
-        let out = expand(&lit, None);
+        let out = expand(
+            Some(PathBuf::from("/nowhere")),
+            &path.to_string_lossy(),
+            None,
+        );
         std::fs::remove_file(&path).unwrap();
         out
     }
@@ -159,18 +251,13 @@ mod tests {
     }
 
     #[test]
-    fn a_bad_model_is_a_compile_error_with_line_and_column() {
+    fn a_bad_model_is_an_error_with_line_and_column() {
         let bad = biped().replacen("com = \"x1c\"", "com = \"x3c\"", 1);
-        let err = expand_file("bad.toml", &bad).unwrap_err().to_string();
+        let err = expand_file("bad.toml", &bad).unwrap_err();
         assert!(
             err.contains("bad.toml:60:8: unknown symbol `x3c` (did you mean `x1c`?)"),
             "{err}"
         );
-        let tokens = expand_file("bad2.toml", &bad)
-            .unwrap_err()
-            .to_compile_error()
-            .to_string();
-        assert!(tokens.contains("compile_error"), "{tokens}");
     }
 
     /// A refused name gives the CLI's diagnostic: the same message at the same line and column.
@@ -179,7 +266,7 @@ mod tests {
         let bad = biped()
             .replacen("x2c = {", "NAN = {", 1)
             .replace("\"x2c\"", "\"NAN\"");
-        let err = expand_file("refused.toml", &bad).unwrap_err().to_string();
+        let err = expand_file("refused.toml", &bad).unwrap_err();
         let path = std::env::temp_dir().join(format!(
             "lagrangen-macros-{}-refused.toml",
             std::process::id()
@@ -195,20 +282,37 @@ mod tests {
 
     #[test]
     fn a_good_model_expands_to_its_module() {
-        let e = expand_file("good.toml", &biped()).unwrap();
-        assert_eq!(e.name, "wheeled_biped");
-        // Valid Rust, which the proc-macro hands to the compiler unchecked.
-        let items = e.items.parse::<proc_macro2::TokenStream>().unwrap();
-        assert!(items.to_string().contains("pub fn inverse_dynamics"));
+        let text = expand_file("good.toml", &biped()).unwrap();
+        assert!(text.contains("pub mod wheeled_biped {"), "{text}");
+        assert!(text.contains("pub fn inverse_dynamics"));
+        assert!(text.contains("include_bytes!("));
     }
 
     #[test]
-    fn a_missing_file_is_a_compile_error_naming_it() {
-        let lit = LitStr::new("model/nope.toml", proc_macro2::Span::call_site());
-        let err = expand(&lit, None).unwrap_err().to_string();
+    fn a_missing_file_is_an_error_naming_it() {
+        let err = expand(Some(PathBuf::from("/nowhere")), "model/nope.toml", None).unwrap_err();
         assert!(
             err.contains("cannot read model file") && err.contains("nope.toml"),
             "{err}"
         );
+        let err = expand(None, "model/nope.toml", None).unwrap_err();
+        assert!(err.contains("CARGO_MANIFEST_DIR"), "{err}");
+    }
+
+    /// String literals as the compiler prints them, escapes and raw strings included.
+    #[test]
+    fn string_literals_are_read_exactly() {
+        let cases = [
+            (r#""model/a.toml""#, Some("model/a.toml")),
+            (r#""a\"b\\c\n""#, Some("a\"b\\c\n")),
+            (r#""caf\u{e9}""#, Some("café")),
+            (r##"r#"x"y"#"##, Some("x\"y")),
+            (r#"r"plain""#, Some("plain")),
+            ("42", None),
+            (r#"b"bytes""#, None),
+        ];
+        for (text, want) in cases {
+            assert_eq!(string_literal(text).as_deref(), want, "{text}");
+        }
     }
 }

@@ -129,6 +129,7 @@ fn doc(out: &mut String, attribute: &str, text: &str) {
 
 /// The module's items as tokens (what the proc-macro expands to): the source,
 /// lexed. Inside a proc-macro this is one call into the compiler's lexer.
+#[cfg(feature = "render")]
 pub fn tokens(d: &Dynamics, p: &Programs, trig: TrigMode) -> proc_macro2::TokenStream {
     source(d, p, trig)
         .parse()

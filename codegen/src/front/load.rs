@@ -51,15 +51,14 @@ pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
         return Err(whole(ErrorKind::Schema, "the model file is empty".into()));
     }
     let source = SourceFile::new(path, text);
-    let raw: RawModel = toml::from_str(text).map_err(|e| {
-        // Say what serde's Rust type names mean in a model file.
-        let mut message = e
-            .message()
+    // serde's and toml's words, said in the terms of a model file.
+    let diagnostic = |message: &str, span: Option<std::ops::Range<usize>>| -> Error {
+        let mut message = message
             .trim_end_matches('.')
             .replace("expected f64", "expected a number")
             .replace("a sequence", "an array");
         if message == "duplicate key"
-            && let Some(key) = e.span().and_then(|s| text.get(s))
+            && let Some(key) = span.clone().and_then(|s| text.get(s))
         {
             message = format!("duplicate key `{}`", key.trim().trim_matches('"'));
         }
@@ -76,10 +75,13 @@ pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
         } else {
             ErrorKind::Toml
         };
-        match e.span() {
+        match span {
             Some(span) => Error::from(Diagnostic::at(kind, message, &source, span)),
             None => Error::from(Diagnostic::new(kind, format!("{path}: {message}"))),
         }
-    })?;
+    };
+    let doc = toml::de::DeTable::parse(text).map_err(|e| diagnostic(e.message(), e.span()))?;
+    let raw: RawModel =
+        super::schema::read(&doc).map_err(|e| diagnostic(&e.message, Some(e.span)))?;
     super::validate::validate(raw, &source)
 }

@@ -1,72 +1,75 @@
-//! The serde types of a model file, as TOML gives it (strings for expressions,
-//! spans kept), before validation.
+//! The schema of a model file: its TOML, parsed by `toml`'s span-keeping parser
+//! ([`DeTable`]), read into plain types (strings for expressions, spans kept)
+//! before validation.
+//!
+//! This is what `#[derive(Deserialize)]` with `deny_unknown_fields` would do, written
+//! out so that lagrangen (and with it the proc-macro) builds without serde's derive
+//! and a second `syn`. The messages are serde's, so a user reads the same words
+//! (`unknown field `colour`, expected one of …`, `missing field `inertia``,
+//! `invalid type: string "heavy", expected a number`), each at the same place:
+//! an unknown key at the key, a wrong value at the value, a missing field at its
+//! table. Like serde, the first problem in document order is reported.
 
-use serde::Deserialize;
+use std::ops::Range;
 use toml::Spanned;
+use toml::de::{DeTable, DeValue};
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A schema problem: serde's message and where it is.
+pub(crate) struct SchemaError {
+    pub(crate) message: String,
+    pub(crate) span: Range<usize>,
+}
+
+type Result<T> = std::result::Result<T, SchemaError>;
+
+fn error<T>(message: String, span: Range<usize>) -> Result<T> {
+    Err(SchemaError { message, span })
+}
+
 pub(crate) struct RawModel {
     pub(crate) name: Spanned<String>,
     pub(crate) title: Option<String>,
     pub(crate) notes: Option<String>,
     pub(crate) coordinates: RawCoordinates,
-    pub(crate) parameters: OrderedMap<Spanned<RawParameter>>,
+    pub(crate) parameters: Vec<(Spanned<String>, Spanned<RawParameter>)>,
     pub(crate) field: Option<RawField>,
     pub(crate) dynamics: Spanned<RawDynamics>,
     pub(crate) chain: Option<Spanned<RawChain>>,
-    #[serde(default)]
     pub(crate) body: Vec<Spanned<RawBody>>,
     pub(crate) emit: Option<RawEmit>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct RawEmit {
     /// `"libm"` (the default) or `"inline"`.
     pub(crate) trig: Option<Spanned<String>>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct RawCoordinates {
     pub(crate) generalized: Spanned<Vec<Spanned<String>>>,
-    #[serde(default)]
     pub(crate) prescribed: Vec<Spanned<String>>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct RawParameter {
     pub(crate) value: Spanned<f64>,
     pub(crate) unit: String,
     pub(crate) description: String,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct RawField {
     pub(crate) components: Spanned<Vec<Spanned<String>>>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct RawDynamics {
     pub(crate) inputs: Spanned<Vec<Spanned<String>>>,
     pub(crate) velocity_basis: Option<Spanned<Vec<Spanned<String>>>>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct RawChain {
     pub(crate) base_angle: Option<Spanned<String>>,
-    // Defaulted so that a chain without links gets the "chain is empty" message.
-    #[serde(default)]
+    /// Empty when absent, so that a chain without links gets the "chain is empty" message.
     pub(crate) link: Vec<Spanned<RawLink>>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct RawLink {
     pub(crate) name: Option<String>,
     pub(crate) joint: Spanned<String>,
@@ -76,8 +79,6 @@ pub(crate) struct RawLink {
     pub(crate) com: Spanned<String>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct RawBody {
     pub(crate) name: String,
     pub(crate) mass: Spanned<String>,
@@ -86,29 +87,425 @@ pub(crate) struct RawBody {
     pub(crate) position: Spanned<Vec<Spanned<String>>>,
 }
 
-/// A TOML table read in document order (serde maps would sort it), so that
-/// parameters keep the order the model file gives them.
-pub(crate) struct OrderedMap<V>(pub(crate) Vec<(Spanned<String>, V)>);
+/// What a struct is expected to be in "invalid type" messages.
+const TABLE: &str = "a table";
 
-impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Visitor<V>(std::marker::PhantomData<V>);
-        impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Visitor<V> {
-            type Value = OrderedMap<V>;
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("a table")
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                mut map: A,
-            ) -> Result<OrderedMap<V>, A::Error> {
-                let mut entries = Vec::new();
-                while let Some(entry) = map.next_entry()? {
-                    entries.push(entry);
-                }
-                Ok(OrderedMap(entries))
+/// A TOML value as serde's `Unexpected` names it in "invalid type" messages (a
+/// datetime by its own name, which serde would not show).
+fn unexpected(v: &DeValue<'_>) -> String {
+    match v {
+        DeValue::String(s) => format!("string {:?}", s.as_ref()),
+        DeValue::Integer(i) => format!("integer `{}`", i.as_str()),
+        DeValue::Float(f) => format!("floating point `{}`", f.as_str()),
+        DeValue::Boolean(b) => format!("boolean `{b}`"),
+        DeValue::Datetime(d) => format!("datetime `{d}`"),
+        DeValue::Table(_) => "map".to_string(),
+        DeValue::Array(_) => "sequence".to_string(),
+    }
+}
+
+fn invalid<T>(v: &Spanned<DeValue<'_>>, expected: &str) -> Result<T> {
+    error(
+        format!(
+            "invalid type: {}, expected {expected}",
+            unexpected(v.get_ref())
+        ),
+        v.span(),
+    )
+}
+
+fn string(v: &Spanned<DeValue<'_>>) -> Result<Spanned<String>> {
+    match v.get_ref() {
+        DeValue::String(s) => Ok(Spanned::new(v.span(), s.to_string())),
+        _ => invalid(v, "a string"),
+    }
+}
+
+fn strings(v: &Spanned<DeValue<'_>>) -> Result<Spanned<Vec<Spanned<String>>>> {
+    match v.get_ref() {
+        DeValue::Array(items) => {
+            let out = items.iter().map(string).collect::<Result<_>>()?;
+            Ok(Spanned::new(v.span(), out))
+        }
+        _ => invalid(v, "a sequence"),
+    }
+}
+
+/// A number: an integer or a float, as serde's `f64` takes either. Out of range is
+/// `toml`'s own message.
+fn number(v: &Spanned<DeValue<'_>>) -> Result<Spanned<f64>> {
+    let overflow = |what: &str| error(format!("{what} number overflowed"), v.span());
+    let x = match v.get_ref() {
+        DeValue::Integer(i) => {
+            let text = i.as_str();
+            let radix = i.radix();
+            match i128::from_str_radix(text, radix) {
+                Ok(n) => n as f64,
+                Err(_) => match u128::from_str_radix(text, radix) {
+                    Ok(n) => n as f64,
+                    Err(_) => return overflow("integer"),
+                },
             }
         }
-        d.deserialize_map(Visitor(std::marker::PhantomData))
+        DeValue::Float(f) => {
+            let x: f64 = f.as_str().parse().unwrap_or(f64::INFINITY);
+            // `1e400` is not infinity: only `inf` is.
+            if x.is_infinite() && !f.as_str().contains("inf") {
+                return overflow("floating-point");
+            }
+            x
+        }
+        _ => return invalid(v, "f64"),
+    };
+    Ok(Spanned::new(v.span(), x))
+}
+
+/// The entries of a table as a struct with these `fields` sees them: each key must
+/// be one of them (serde's `deny_unknown_fields`); `read` takes each known entry in
+/// document order.
+struct Fields<'t, 'i> {
+    table: &'t DeTable<'i>,
+    span: Range<usize>,
+    names: &'static [&'static str],
+}
+
+impl<'t, 'i> Fields<'t, 'i> {
+    /// A table value with these fields, or serde's "invalid type" for another value.
+    fn of(v: &'t Spanned<DeValue<'i>>, names: &'static [&'static str], what: &str) -> Result<Self> {
+        match v.get_ref() {
+            DeValue::Table(table) => Fields::new(table, v.span(), names),
+            _ => invalid(v, what),
+        }
     }
+
+    fn new(
+        table: &'t DeTable<'i>,
+        span: Range<usize>,
+        names: &'static [&'static str],
+    ) -> Result<Self> {
+        Ok(Fields { table, span, names })
+    }
+
+    fn get(&self, name: &str) -> Option<&'t Spanned<DeValue<'i>>> {
+        debug_assert!(self.names.contains(&name), "`{name}` is a field");
+        self.table
+            .iter()
+            .find(|(k, _)| k.get_ref().as_ref() == name)
+            .map(|(_, v)| v)
+    }
+
+    fn optional<T>(
+        &self,
+        name: &str,
+        read: impl Fn(&'t Spanned<DeValue<'i>>) -> Result<T>,
+    ) -> Result<Option<T>> {
+        self.get(name).map(read).transpose()
+    }
+
+    fn required<T>(
+        &self,
+        name: &str,
+        read: impl Fn(&'t Spanned<DeValue<'i>>) -> Result<T>,
+    ) -> Result<T> {
+        match self.get(name) {
+            Some(v) => read(v),
+            None => error(format!("missing field `{name}`"), self.span.clone()),
+        }
+    }
+}
+
+/// serde's list of expected fields: "`a`", "`a` or `b`", "one of `a`, `b`, `c`".
+fn one_of(names: &[&str]) -> String {
+    match names {
+        [] => "there are no fields".into(),
+        [a] => format!("`{a}`"),
+        [a, b] => format!("`{a}` or `{b}`"),
+        _ => format!(
+            "one of {}",
+            names
+                .iter()
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// Reads the fields of a table in document order, so that the first problem in
+/// the file is the one reported (as serde's derive does): a key that is no field
+/// (serde's `deny_unknown_fields`), or a field's value that `each` rejects. The
+/// caller then reports the first missing field, in the order of its fields.
+fn in_order<'t, 'i>(f: &Fields<'t, 'i>, mut each: impl FnMut(&str) -> Result<()>) -> Result<()> {
+    for (key, _) in f.table.iter() {
+        let name: &str = key.get_ref();
+        if !f.names.contains(&name) {
+            return error(
+                format!("unknown field `{name}`, expected {}", one_of(f.names)),
+                key.span(),
+            );
+        }
+        each(name)?;
+    }
+    Ok(())
+}
+
+/// Reads a model file's TOML (already parsed) into its raw parts.
+pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
+    const FIELDS: &[&str] = &[
+        "name",
+        "title",
+        "notes",
+        "coordinates",
+        "parameters",
+        "field",
+        "dynamics",
+        "chain",
+        "body",
+        "emit",
+    ];
+    let f = Fields::new(doc.get_ref(), doc.span(), FIELDS)?;
+    // Each field is read once, where it stands in the document, so that a type
+    // error early in the file is reported before one further down.
+    let mut name = None;
+    let mut title = None;
+    let mut notes = None;
+    let mut coordinates = None;
+    let mut parameters = None;
+    let mut field = None;
+    let mut dynamics = None;
+    let mut chain = None;
+    let mut body = None;
+    let mut emit = None;
+    in_order(&f, |key| {
+        let v = f.get(key).expect("a key of the table");
+        match key {
+            "name" => name = Some(string(v)?),
+            "title" => title = Some(string(v)?.into_inner()),
+            "notes" => notes = Some(string(v)?.into_inner()),
+            "coordinates" => coordinates = Some(read_coordinates(v)?),
+            "parameters" => parameters = Some(read_parameters(v)?),
+            "field" => field = Some(read_field(v)?),
+            "dynamics" => dynamics = Some(read_dynamics(v)?),
+            "chain" => chain = Some(read_chain(v)?),
+            "body" => body = Some(read_bodies(v)?),
+            _ => emit = Some(read_emit(v)?),
+        }
+        Ok(())
+    })?;
+    let missing = |name: &str| -> SchemaError {
+        SchemaError {
+            message: format!("missing field `{name}`"),
+            span: doc.span(),
+        }
+    };
+    Ok(RawModel {
+        name: name.ok_or_else(|| missing("name"))?,
+        title,
+        notes,
+        coordinates: coordinates.ok_or_else(|| missing("coordinates"))?,
+        parameters: parameters.ok_or_else(|| missing("parameters"))?,
+        field,
+        dynamics: dynamics.ok_or_else(|| missing("dynamics"))?,
+        chain,
+        body: body.unwrap_or_default(),
+        emit,
+    })
+}
+
+fn read_coordinates(v: &Spanned<DeValue<'_>>) -> Result<RawCoordinates> {
+    let f = Fields::of(v, &["generalized", "prescribed"], TABLE)?;
+    let mut prescribed = Vec::new();
+    let mut generalized = None;
+    in_order(&f, |key| {
+        match key {
+            "generalized" => generalized = Some(f.required("generalized", strings)?),
+            _ => prescribed = f.required("prescribed", strings)?.into_inner(),
+        }
+        Ok(())
+    })?;
+    Ok(RawCoordinates {
+        generalized: match generalized {
+            Some(g) => g,
+            None => f.required("generalized", strings)?,
+        },
+        prescribed,
+    })
+}
+
+fn read_parameters(
+    v: &Spanned<DeValue<'_>>,
+) -> Result<Vec<(Spanned<String>, Spanned<RawParameter>)>> {
+    let DeValue::Table(table) = v.get_ref() else {
+        return invalid(v, "a table");
+    };
+    let mut out = Vec::new();
+    for (key, value) in table.iter() {
+        let f = Fields::of(
+            value,
+            &["value", "unit", "description"],
+            "a table with `value`, `unit` and `description`",
+        )?;
+        let (mut number_, mut unit, mut description) = (None, None, None);
+        in_order(&f, |k| {
+            let v = f.get(k).expect("a key of the table");
+            match k {
+                "value" => number_ = Some(number(v)?),
+                "unit" => unit = Some(string(v)?.into_inner()),
+                _ => description = Some(string(v)?.into_inner()),
+            }
+            Ok(())
+        })?;
+        let p = RawParameter {
+            value: match number_ {
+                Some(n) => n,
+                None => f.required("value", number)?,
+            },
+            unit: match unit {
+                Some(u) => u,
+                None => f.required("unit", |v| string(v).map(Spanned::into_inner))?,
+            },
+            description: match description {
+                Some(d) => d,
+                None => f.required("description", |v| string(v).map(Spanned::into_inner))?,
+            },
+        };
+        out.push((
+            Spanned::new(key.span(), key.get_ref().to_string()),
+            Spanned::new(value.span(), p),
+        ));
+    }
+    Ok(out)
+}
+
+fn read_field(v: &Spanned<DeValue<'_>>) -> Result<RawField> {
+    let f = Fields::of(v, &["components"], TABLE)?;
+    in_order(&f, |_| f.required("components", strings).map(drop))?;
+    Ok(RawField {
+        components: f.required("components", strings)?,
+    })
+}
+
+fn read_dynamics(v: &Spanned<DeValue<'_>>) -> Result<Spanned<RawDynamics>> {
+    let f = Fields::of(v, &["inputs", "velocity_basis"], TABLE)?;
+    let (mut inputs, mut velocity_basis) = (None, None);
+    in_order(&f, |key| {
+        let v = f.get(key).expect("a key of the table");
+        match key {
+            "inputs" => inputs = Some(strings(v)?),
+            _ => velocity_basis = Some(strings(v)?),
+        }
+        Ok(())
+    })?;
+    let inputs = match inputs {
+        Some(i) => i,
+        None => f.required("inputs", strings)?,
+    };
+    Ok(Spanned::new(
+        v.span(),
+        RawDynamics {
+            inputs,
+            velocity_basis,
+        },
+    ))
+}
+
+fn read_chain(v: &Spanned<DeValue<'_>>) -> Result<Spanned<RawChain>> {
+    let f = Fields::of(v, &["base_angle", "link"], TABLE)?;
+    let (mut base_angle, mut link) = (None, Vec::new());
+    in_order(&f, |key| {
+        let v = f.get(key).expect("a key of the table");
+        match key {
+            "base_angle" => base_angle = Some(string(v)?),
+            _ => link = read_array(v, read_link)?,
+        }
+        Ok(())
+    })?;
+    Ok(Spanned::new(v.span(), RawChain { base_angle, link }))
+}
+
+/// An array of tables (`[[chain.link]]`, `[[body]]`), each read by `read`.
+fn read_array<T>(
+    v: &Spanned<DeValue<'_>>,
+    read: impl Fn(&Spanned<DeValue<'_>>) -> Result<T>,
+) -> Result<Vec<Spanned<T>>> {
+    match v.get_ref() {
+        DeValue::Array(items) => items
+            .iter()
+            .map(|item| Ok(Spanned::new(item.span(), read(item)?)))
+            .collect(),
+        _ => invalid(v, "a sequence"),
+    }
+}
+
+fn read_link(v: &Spanned<DeValue<'_>>) -> Result<RawLink> {
+    const FIELDS: &[&str] = &["name", "joint", "mass", "inertia", "length", "com"];
+    let f = Fields::of(v, FIELDS, TABLE)?;
+    let mut seen: Vec<(&str, Spanned<String>)> = Vec::new();
+    in_order(&f, |key| {
+        seen.push((
+            FIELDS.iter().find(|n| **n == key).expect("a known field"),
+            string(f.get(key).expect("a key of the table"))?,
+        ));
+        Ok(())
+    })?;
+    let take = |name: &str| {
+        seen.iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.clone())
+    };
+    let required = |name: &str| match take(name) {
+        Some(v) => Ok(v),
+        None => error(format!("missing field `{name}`"), f.span.clone()),
+    };
+    Ok(RawLink {
+        name: take("name").map(Spanned::into_inner),
+        joint: required("joint")?,
+        mass: required("mass")?,
+        inertia: required("inertia")?,
+        length: take("length"),
+        com: required("com")?,
+    })
+}
+
+fn read_bodies(v: &Spanned<DeValue<'_>>) -> Result<Vec<Spanned<RawBody>>> {
+    read_array(v, |item| {
+        const FIELDS: &[&str] = &["name", "mass", "inertia", "angle", "position"];
+        let f = Fields::of(item, FIELDS, TABLE)?;
+        let mut seen: Vec<(&str, Spanned<String>)> = Vec::new();
+        let mut position = None;
+        in_order(&f, |key| {
+            let v = f.get(key).expect("a key of the table");
+            if key == "position" {
+                position = Some(strings(v)?);
+            } else {
+                seen.push((
+                    FIELDS.iter().find(|n| **n == key).expect("known"),
+                    string(v)?,
+                ));
+            }
+            Ok(())
+        })?;
+        let required = |name: &str| match seen.iter().find(|(n, _)| *n == name) {
+            Some((_, v)) => Ok(v.clone()),
+            None => error(format!("missing field `{name}`"), f.span.clone()),
+        };
+        Ok(RawBody {
+            name: required("name")?.into_inner(),
+            mass: required("mass")?,
+            inertia: required("inertia")?,
+            angle: required("angle")?,
+            position: match position {
+                Some(p) => p,
+                None => f.required("position", strings)?,
+            },
+        })
+    })
+}
+
+fn read_emit(v: &Spanned<DeValue<'_>>) -> Result<RawEmit> {
+    let f = Fields::of(v, &["trig"], TABLE)?;
+    in_order(&f, |_| f.required("trig", string).map(drop))?;
+    Ok(RawEmit {
+        trig: f.optional("trig", string)?,
+    })
 }

@@ -178,7 +178,7 @@ impl Validator<'_> {
 
         // Parameters first, so their ids lead every monomial.
         let mut parameters = Vec::new();
-        for (name, p) in &raw.parameters.0 {
+        for (name, p) in &raw.parameters {
             let value_span = p.get_ref().value.span();
             let p = p.get_ref();
             if !self.check_name(name, "parameter") && !Self::declare_anyway(name.get_ref()) {
