@@ -1,5 +1,9 @@
 //! A short list stored inline: monomials and angles almost always have a handful of
 //! entries, and allocating each one was a third of the derivation's time.
+//!
+//! Kept by hand rather than `smallvec`: with `SmallVec<[T; 4]>` in its place the
+//! biped's derivation measured 4 % slower (8 % with `smallvec`'s `union`
+//! feature), and derive-and-emit 8 % (BENCHMARKS.md, "Hand-written or a crate").
 
 use std::ops::Deref;
 

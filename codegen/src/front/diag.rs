@@ -1,5 +1,11 @@
 //! Errors as values: a [`Diagnostic`] names the file, line and column of what is
 //! wrong, quotes the offending line and renders with a caret under it, like rustc.
+//!
+//! The rendering is written here, not with `annotate-snippets` (what rustc uses) or
+//! `codespan-reporting`: it is thirty lines of the file, those crates render a
+//! little differently (a gutter line before `= help`, their own trimming of long
+//! lines), which would change every reviewed diagnostic snapshot, and they would
+//! add `anstyle` and more to the proc-macro's build for no new capability.
 
 use std::fmt;
 use std::ops::Range;
