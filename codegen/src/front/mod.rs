@@ -4,6 +4,7 @@
 //! validation, diagnostics with file, line and column ([`diag`]), and generated
 //! model families ([`catalog`]).
 
+mod bodies;
 pub mod catalog;
 pub mod convert;
 pub mod diag;

@@ -4,11 +4,10 @@
 
 use super::convert::{self, ConvertErrorKind};
 use super::diag::{Diagnostic, Error, ErrorKind, SourceFile, nearest};
-use super::model::{Body, Model, ModelSpans, Parameter, TrigMode};
+use super::model::{Model, ModelSpans, Parameter, TrigMode};
 use super::parse::{SyntaxErrorKind, parse_expr};
-use super::schema::{RawBody, RawChain, RawModel};
-use crate::algebra::normal::{self, Angle, Func, Poly};
-use crate::algebra::rational::Rational;
+use super::schema::RawModel;
+use crate::algebra::normal::{self, Func, Poly};
 use crate::algebra::symbols::{
     ACCELERATION_SUFFIX, Role, SymId, SymbolKind, Symbols, VELOCITY_SUFFIX,
 };
@@ -28,27 +27,27 @@ pub(crate) fn validate(raw: RawModel, source: &SourceFile) -> Result<Model, Erro
     .run(raw, source.clone())
 }
 
-struct Validator<'a> {
-    source: &'a SourceFile,
-    errors: Vec<Diagnostic>,
-    symbols: Symbols,
+pub(super) struct Validator<'a> {
+    pub(super) source: &'a SourceFile,
+    pub(super) errors: Vec<Diagnostic>,
+    pub(super) symbols: Symbols,
     /// The parameters' values, for checking masses and inertias.
-    values: Vec<(SymId, f64)>,
+    pub(super) values: Vec<(SymId, f64)>,
     /// The model's name when it is valid (other names may not start with it), else empty.
-    model_name: String,
+    pub(super) model_name: String,
     /// Names refused at their declaration.
-    refused: std::collections::HashSet<String>,
+    pub(super) refused: std::collections::HashSet<String>,
 }
 
 impl Validator<'_> {
-    fn error(&mut self, kind: ErrorKind, message: String, span: Range<usize>) {
+    pub(super) fn error(&mut self, kind: ErrorKind, message: String, span: Range<usize>) {
         self.errors
             .push(Diagnostic::at(kind, message, self.source, span));
     }
 
     /// ` (did you mean `x`?)` for the declared symbol of the right kind nearest to
     /// `name`, or nothing.
-    fn did_you_mean(&self, name: &str, kind: impl Fn(&SymbolKind) -> bool) -> String {
+    pub(super) fn did_you_mean(&self, name: &str, kind: impl Fn(&SymbolKind) -> bool) -> String {
         let candidates = self
             .symbols
             .iter()
@@ -61,7 +60,7 @@ impl Validator<'_> {
 
     /// The byte range of a string value's content, without its quotes, when the
     /// raw text shows the value verbatim (no escapes); else the whole value.
-    fn content_span(&self, s: &Spanned<String>) -> Range<usize> {
+    pub(super) fn content_span(&self, s: &Spanned<String>) -> Range<usize> {
         let span = s.span();
         let raw = self.source.text.get(span.clone()).unwrap_or("");
         if raw.len() == s.get_ref().len() + 2 && &raw[1..raw.len() - 1] == s.get_ref() {
@@ -119,7 +118,7 @@ impl Validator<'_> {
     }
 
     /// Parses an expression string and converts it to normal form, reporting failures.
-    fn expr(&mut self, s: &Spanned<String>) -> Option<Poly> {
+    pub(super) fn expr(&mut self, s: &Spanned<String>) -> Option<Poly> {
         let base = self.content_span(s);
         let offset = |r: Range<usize>| base.start + r.start..base.start + r.end.max(r.start + 1);
         let at = |r: Range<usize>, whole: bool| if whole { base.clone() } else { offset(r) };
@@ -443,261 +442,6 @@ impl Validator<'_> {
             bodies,
             trig,
         })
-    }
-
-    /// Mass and inertia must be made of parameters, with positive (inertia: non-negative) values.
-    fn mass_like(&mut self, s: &Spanned<String>, what: &str, body: &str) -> Option<Poly> {
-        let p = self.expr(s)?;
-        if let Some(bad) = p
-            .symbols()
-            .into_iter()
-            .find(|&x| self.symbols.get(x).kind != SymbolKind::Parameter)
-        {
-            let name = self.symbols.name(bad).to_string();
-            self.error(
-                ErrorKind::Model,
-                format!("the {what} of `{body}` depends on `{name}`; it may only use parameters"),
-                self.content_span(s),
-            );
-            return None;
-        }
-        let mut values = vec![0.0; self.symbols.len()];
-        for (id, value) in &self.values {
-            values[id.index()] = *value;
-        }
-        if p.symbols().iter().any(|x| !values[x.index()].is_finite()) {
-            return None; // a non-finite parameter value, already reported
-        }
-        let v = p.eval(&values) + 0.0; // `+ 0.0` turns the empty sum's -0 into 0 for the message
-        let bad = !v.is_finite() || if what == "mass" { v <= 0.0 } else { v < 0.0 };
-        if bad {
-            let need = if what == "mass" {
-                "positive"
-            } else {
-                "non-negative"
-            };
-            self.error(ErrorKind::InvalidValue, format!("the {what} of `{body}` is {v} with the model's parameter values; it must be finite and {need}"), self.content_span(s));
-            return None;
-        }
-        Some(p)
-    }
-
-    /// A body's angle, position or a link's length: functions of the configuration
-    /// (coordinates and parameters) only, so that the kinetic energy is quadratic in
-    /// the velocities and `tau` is affine in the accelerations and inputs.
-    fn configuration(&mut self, s: &Spanned<String>, what: &str, body: &str) -> Option<Poly> {
-        let p = self.expr(s)?;
-        let bad = p.symbols().into_iter().find(|&x| {
-            !matches!(
-                self.symbols.get(x).kind,
-                SymbolKind::Parameter | SymbolKind::Coordinate(_)
-            )
-        });
-        if let Some(bad) = bad {
-            let name = self.symbols.name(bad).to_string();
-            let span = self.content_span(s);
-            self.errors.push(
-                Diagnostic::at(
-                    ErrorKind::Model,
-                    format!("the {what} of `{body}` depends on `{name}`; it may only use coordinates and parameters"),
-                    self.source,
-                    span,
-                )
-                .with_help("geometry is a function of the configuration; velocities come from its time derivative"),
-            );
-            return None;
-        }
-        Some(p)
-    }
-
-    fn chain(&mut self, chain: &Spanned<RawChain>, bodies: &mut Vec<Body>) {
-        let c = chain.get_ref();
-        if c.link.is_empty() {
-            self.error(
-                ErrorKind::Model,
-                "the chain is empty: add at least one [[chain.link]]".into(),
-                chain.span(),
-            );
-            return;
-        }
-        let mut angle = Angle::default();
-        if let Some(base) = &c.base_angle {
-            match self.expr(base).map(|p| normal::as_angle(&p, &self.symbols)) {
-                Some(Some(a)) => angle = a,
-                Some(None) => {
-                    self.error(
-                        ErrorKind::Unsupported,
-                        format!(
-                            "the chain's base angle must be an integer combination of coordinates, with coefficients up to {}",
-                            normal::MAX_ANGLE_COEFFICIENT
-                        ),
-                        self.content_span(base),
-                    );
-                    return;
-                }
-                None => return,
-            }
-        }
-        let base_angle = angle.clone();
-        let mut joint_position = [Poly::zero(), Poly::zero()];
-        let mut seen_joints: Vec<SymId> = Vec::new();
-        for (i, link) in c.link.iter().enumerate() {
-            let l = link.get_ref();
-            let name = l.name.clone().unwrap_or_else(|| format!("link{}", i + 1));
-            let joint = match self.symbols.lookup(l.joint.get_ref()) {
-                Some(j) if self.symbols.is_coordinate(j) => j,
-                other => {
-                    // A declared symbol of another kind is a model error, not an unknown name.
-                    let kind = if other.is_some() {
-                        ErrorKind::Model
-                    } else {
-                        ErrorKind::UnknownSymbol
-                    };
-                    let hint = self.did_you_mean(l.joint.get_ref(), |k| {
-                        matches!(k, SymbolKind::Coordinate(_))
-                    });
-                    if self.refused.contains(l.joint.get_ref()) {
-                        continue;
-                    }
-                    self.error(
-                        kind,
-                        format!(
-                            "the joint `{}` of `{name}` is not a declared coordinate{hint}",
-                            l.joint.get_ref()
-                        ),
-                        self.content_span(&l.joint),
-                    );
-                    continue;
-                }
-            };
-            if seen_joints.contains(&joint) {
-                self.error(
-                    ErrorKind::Duplicate,
-                    format!(
-                        "the joint `{}` drives two links of the chain",
-                        l.joint.get_ref()
-                    ),
-                    self.content_span(&l.joint),
-                );
-            }
-            seen_joints.push(joint);
-            if let Some(base) = c
-                .base_angle
-                .as_ref()
-                .filter(|_| base_angle.coefficient(joint) != 0)
-            {
-                // φ1 = base + joint would silently count the joint twice.
-                self.error(
-                    ErrorKind::Model,
-                    format!(
-                        "the chain's base angle uses `{}`, the joint of `{name}`; a link's angle is the base angle plus the joints up to it, so `{}` would count twice",
-                        l.joint.get_ref(),
-                        l.joint.get_ref()
-                    ),
-                    self.content_span(base),
-                );
-            }
-            let (mass, inertia, com) = (
-                self.mass_like(&l.mass, "mass", &name),
-                self.mass_like(&l.inertia, "inertia", &name),
-                self.configuration(&l.com, "centre-of-mass distance", &name),
-            );
-            let length = match &l.length {
-                Some(len) => self.configuration(len, "length", &name),
-                None if i + 1 < c.link.len() => {
-                    self.error(
-                        ErrorKind::Schema,
-                        format!(
-                            "missing field `length` on `{name}`: every link but the last needs one"
-                        ),
-                        link.span(),
-                    );
-                    None
-                }
-                None => Some(Poly::zero()),
-            };
-            // A coefficient is at most the number of links: no overflow.
-            angle = angle
-                .combine(&Angle::of(joint), 1)
-                .expect("a coefficient counts links");
-            let (Some(mass), Some(inertia), Some(com), Some(length)) = (mass, inertia, com, length)
-            else {
-                continue;
-            };
-            let (sin, cos) = (
-                Poly::trig(Func::Sin, angle.clone()),
-                Poly::trig(Func::Cos, angle.clone()),
-            );
-            // Link axis e = (−sin φ, cos φ): angles are measured from the upward vertical.
-            let along = |d: &Poly| -> Result<[Poly; 2], normal::OpError> {
-                Ok([d.mul(&sin)?.neg()?, d.mul(&cos)?])
-            };
-            let result = (|| -> Result<(Body, [Poly; 2]), normal::OpError> {
-                let c = along(&com)?;
-                let position = [joint_position[0].add(&c[0])?, joint_position[1].add(&c[1])?];
-                let e = along(&length)?;
-                let next = [joint_position[0].add(&e[0])?, joint_position[1].add(&e[1])?];
-                let angle_poly = angle.0.iter().try_fold(Poly::zero(), |acc, &(s, n)| {
-                    acc.add(&Poly::symbol(s).scale(Rational::int(n.into()))?)
-                })?;
-                Ok((
-                    Body {
-                        name: name.clone(),
-                        mass,
-                        inertia,
-                        angle: angle_poly,
-                        position,
-                    },
-                    next,
-                ))
-            })();
-            match result {
-                Ok((body, next)) => {
-                    bodies.push(body);
-                    joint_position = next;
-                }
-                Err(_) => self.error(
-                    ErrorKind::Overflow,
-                    format!("rational overflow while placing `{name}`"),
-                    link.span(),
-                ),
-            }
-        }
-    }
-
-    fn body(&mut self, b: &Spanned<RawBody>, bodies: &mut Vec<Body>) {
-        let r = b.get_ref();
-        let mass = self.mass_like(&r.mass, "mass", &r.name);
-        let inertia = self.mass_like(&r.inertia, "inertia", &r.name);
-        let angle = self.configuration(&r.angle, "angle", &r.name);
-        let pos = r.position.get_ref();
-        if pos.len() != 2 {
-            self.error(
-                ErrorKind::Model,
-                format!(
-                    "the position of `{}` has {} entries; it needs two, [x, y]",
-                    r.name,
-                    pos.len()
-                ),
-                r.position.span(),
-            );
-            return;
-        }
-        let (x, y) = (
-            self.configuration(&pos[0], "position", &r.name),
-            self.configuration(&pos[1], "position", &r.name),
-        );
-        if let (Some(mass), Some(inertia), Some(angle), Some(x), Some(y)) =
-            (mass, inertia, angle, x, y)
-        {
-            bodies.push(Body {
-                name: r.name.clone(),
-                mass,
-                inertia,
-                angle,
-                position: [x, y],
-            });
-        }
     }
 }
 
