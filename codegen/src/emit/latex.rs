@@ -1,6 +1,6 @@
 //! The appendix's notation: symbols as LaTeX (`m_3`, `x_{2c}`, `\dot{\theta}_1`),
 //! sines and cosines of sums of coordinates abbreviated (`s_{23}`, `c_{0123}`), and
-//! a printer for normal-form polynomials in it. The reader in [`crate::appendix`]
+//! a printer for normal-form polynomials in it. The reader in [`crate::paper::reader`]
 //! uses the same [`Notation`], so printing and reading are inverses.
 //!
 //! A [`Notation`] is made for one symbol table and is unambiguous there: each

@@ -1,5 +1,5 @@
 //! The derived model as Markdown with LaTeX, in the appendix's notation (see
-//! [`crate::latex`]), for review and for the snapshot tests.
+//! [`crate::emit::latex`]), for review and for the snapshot tests.
 
 use crate::emit::latex::Notation;
 use crate::mechanics::Dynamics;

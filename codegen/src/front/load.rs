@@ -1,6 +1,6 @@
 //! Loading a model file: its bytes in (at most [`MAX_FILE_BYTES`]), a validated
-//! [`Model`] out, through the file's schema ([`super::schema`]) and its validation
-//! ([`super::validate`]); every problem a diagnostic with file, line and column.
+//! [`Model`] out, through the file's schema (`schema.rs`) and its validation
+//! (`validate.rs`); every problem a diagnostic with file, line and column.
 
 use super::diag::{Diagnostic, Error, ErrorKind, SourceFile};
 use super::model::Model;

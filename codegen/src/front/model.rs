@@ -31,7 +31,7 @@ pub struct Model {
     pub inputs: Vec<SymId>,
     /// The velocity basis `w` in which `C = H · w²` is printed (linear in velocities):
     /// as declared, or else the bodies' absolute angular velocities, which the
-    /// derivation completes when `C` needs more (see [`crate::velocity_basis`]).
+    /// derivation completes when `C` needs more (see [`crate::mechanics::velocity_basis`]).
     pub velocity_basis: Vec<Poly>,
     /// Whether the model file declares `velocity_basis`.
     pub velocity_basis_declared: bool,

@@ -10,7 +10,7 @@
 //! ```
 //! Numbers are read exactly (`0.25` is `1/4`). Whether a name is a symbol or a
 //! function is decided here (`sin`, `cos` are functions); whether the normal form
-//! can hold the result is decided in [`crate::normal`].
+//! can hold the result is decided in [`crate::algebra::normal`] (through [`super::convert`]).
 
 use crate::algebra::rational::Rational;
 use std::ops::Range;

@@ -1,6 +1,6 @@
 //! Mechanics: a validated [`Model`] in, its [`Dynamics`] out, `tau = M q̈ + C + G a`
 //! with `C = H(q) w²` in a velocity basis, every entry exact in the normal form.
-//! [`lagrange`] does Euler–Lagrange in any coordinates, [`basis`] the same in a
+//! `lagrange` does Euler–Lagrange in any coordinates, `basis` the same in a
 //! chain's absolute angles (much cheaper) mapped back, and [`velocity_basis`]
 //! solves for `H` and chooses `w` when the model declares none.
 

@@ -1,7 +1,7 @@
 //! Compares published equations, read from the appendix's LaTeX by
 //! [`super::reader`], entry by entry with a derivation, and renders the report.
 //!
-//! The reader understands exactly the notation [`crate::latex`] prints: symbols such
+//! The reader understands exactly the notation [`crate::emit::latex`] prints: symbols such
 //! as `m_3`, `x_{2c}`, `\dot{\theta}_0`, abbreviations `s_{23}` / `c_{0123}` for the
 //! sine and cosine of a sum of coordinates, juxtaposition as multiplication, `+ -`,
 //! parentheses, integer powers, and `aligned` / `pmatrix` environments. Symbols the
