@@ -47,8 +47,19 @@ fn rust_functions(tokens: TokenStream) -> Vec<(String, TokenStream)> {
     out
 }
 
+/// How many divisions a function of the biped may perform: the reciprocals of the
+/// three pivots of `M`'s factorization in the two functions that solve with it,
+/// none anywhere else.
+fn divisions_allowed(name: &str) -> usize {
+    if name.contains("forward_dynamics") || name.contains("linearize") {
+        3
+    } else {
+        0
+    }
+}
+
 #[test]
-fn rust_has_no_branch_loop_or_division() {
+fn rust_has_no_branch_loop_or_division_but_the_pivots() {
     let functions = rust_functions(generate(&model_text()).rust_tokens());
     let names: Vec<&str> = functions.iter().map(|(n, _)| n.as_str()).collect();
     // `coeffs`, then every function of the table, in its order.
@@ -59,13 +70,18 @@ fn rust_has_no_branch_loop_or_division() {
     for (name, body) in functions {
         let mut tokens = Vec::new();
         walk(body, &mut tokens);
-        assert!(tokens.len() > 20, "`{name}` has a body");
-        for bad in ["if", "match", "while", "for", "loop", "/"] {
+        assert!(
+            tokens.len() > 20 || name == "actuation",
+            "`{name}` has a body"
+        );
+        for bad in ["if", "match", "while", "for", "loop"] {
             assert!(
                 !tokens.iter().any(|t| t == bad),
                 "`{name}` contains `{bad}`"
             );
         }
+        let divisions = tokens.iter().filter(|t| *t == "/").count();
+        assert_eq!(divisions, divisions_allowed(&name), "`{name}` divisions");
     }
 }
 
@@ -95,7 +111,7 @@ fn c_functions(header: &str) -> Vec<(String, String)> {
 }
 
 #[test]
-fn c_has_no_branch_loop_or_division() {
+fn c_has_no_branch_loop_or_division_but_the_pivots() {
     let functions = c_functions(&generate(&model_text()).c_header(false));
     assert_eq!(
         functions.len(),
@@ -113,7 +129,17 @@ fn c_has_no_branch_loop_or_division() {
             !body.contains('?'),
             "`{name}` contains a conditional expression"
         );
-        assert!(!body.contains('/'), "`{name}` divides");
+        assert_eq!(
+            body.matches('/').count(),
+            divisions_allowed(name),
+            "`{name}` divisions"
+        );
+        // Each division is a reciprocal of a pivot: `1.0 / x` (`1.0f / x` in float).
+        assert_eq!(
+            body.matches("1.0 / ").count() + body.matches("1.0f / ").count(),
+            divisions_allowed(name),
+            "`{name}`: only reciprocals"
+        );
     }
 }
 

@@ -30,6 +30,20 @@ fn every_model_agrees_with_the_oracle() {
 }
 
 #[test]
+fn every_forward_dynamics_inverts_the_inverse_dynamics() {
+    for s in subjects() {
+        s.check_forward_dynamics();
+    }
+}
+
+#[test]
+fn every_linearization_matches_central_differences() {
+    for s in subjects() {
+        s.check_linearization();
+    }
+}
+
+#[test]
 fn every_mass_matrix_is_the_velocity_hessian_of_the_kinetic_energy() {
     for s in subjects() {
         s.check_mass_matrix_is_the_hessian_of_t();
@@ -74,7 +88,7 @@ fn every_header_variant_compiles_without_a_warning() {
 
 /// The README's two loops, as a user runs them, in a copy of the workspace: every
 /// parameter value of every model in `model/` edited, five models of the user's own
-/// added (a renamed cart-pole, an acrobot with `lc1`/`lc2`, a wheeled inverted
+/// added (a renamed cart-pole, a two-link arm with `lc1`/`lc2`, a wheeled inverted
 /// pendulum written as explicit bodies, a leg on a prescribed moving hip and a
 /// telescoping pendulum), then regenerated through the library call `cargo xtask
 /// regenerate` makes; `generated/` is then fresh, and every check above holds for
@@ -101,7 +115,7 @@ fn a_users_edited_values_and_own_models_keep_every_check_green() {
     assert!(
         changes
             .iter()
-            .any(|c| c.path == "generated/include/acrobot.h"
+            .any(|c| c.path == "generated/include/two_link.h"
                 && c.action == lagrangen::files::project::Action::Wrote)
     );
     let again = lagrangen::files::project::render_all(&copy).unwrap();
@@ -214,9 +228,9 @@ position = ["s - lbob*sin(phi)", "lbob*cos(phi)"]
 "#,
     ),
     (
-        "acrobot",
-        r#"name = "acrobot"
-title = "Acrobot"
+        "two_link",
+        r#"name = "two_link"
+title = "Two links with lc1 and lc2"
 
 [coordinates]
 generalized = ["q1", "q2"]

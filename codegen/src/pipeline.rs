@@ -91,7 +91,15 @@ pub fn generate(model_path: &str, bytes: &[u8]) -> Result<Generated, Error> {
     lap("parse", &mut timings);
     let dynamics = derive(model)?;
     lap("derive", &mut timings);
-    let programs = crate::program::build(&dynamics);
+    let programs = crate::program::build(&dynamics).map_err(|_| {
+        let m = &dynamics.model;
+        Error::from(crate::front::diag::Diagnostic::at(
+            crate::front::diag::ErrorKind::Overflow,
+            "rational overflow while differentiating M, C and G for the linearisation".to_string(),
+            &m.source,
+            m.spans.bodies.clone(),
+        ))
+    })?;
     lap("program", &mut timings);
     let provenance = Provenance {
         model_path: model_path.to_string(),

@@ -18,12 +18,15 @@
  * counter-clockwise positive, so its centre of mass is at (x − lc sin th, lc cos th).
  *
  * Floating-point operations per call:
- *   coeffs             2 add, 2 mul, 1 neg, 0 sin, 0 cos
+ *   coeffs             2 add, 4 mul, 1 neg, 0 sin, 0 cos
  *   mass_matrix        0 add, 1 mul, 0 neg, 0 sin, 1 cos
  *   coriolis           0 add, 3 mul, 0 neg, 1 sin, 0 cos
  *   gravity            0 add, 2 mul, 0 neg, 1 sin, 1 cos
  *   dynamics           0 add, 5 mul, 0 neg, 1 sin, 1 cos
  *   inverse_dynamics   5 add, 9 mul, 0 neg, 1 sin, 1 cos
+ *   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
+ *   forward_dynamics   7 add, 13 mul, 0 neg, 2 div, 1 sin, 1 cos
+ *   linearize          14 add, 29 mul, 4 neg, 2 div, 1 sin, 1 cos
  *
  * Usage (link with -lm):
  *   cart_pole_params_t p = cart_pole_default_params();
@@ -44,7 +47,8 @@ extern "C" {
 #define cart_pole_NQ 2
 #define cart_pole_NR 0
 #define cart_pole_NA 2
-#define cart_pole_NK 4
+#define cart_pole_NU 2
+#define cart_pole_NK 5
 
 /* ---- double ---- */
 
@@ -76,10 +80,13 @@ static inline void cart_pole_coeffs(const cart_pole_params_t *p, cart_pole_coeff
     const double t2 = p->lc * t1;
     const double t3 = t2 + p->Ip;
     const double t4 = -t1;
+    const double t5 = p->mp * 2.0;
+    const double t6 = p->lc * t5;
     k->k[0] = t0;
     k->k[1] = t1;
     k->k[2] = t3;
     k->k[3] = t4;
+    k->k[4] = t6;
 }
 
 /* M(q, r), row-major. */
@@ -165,6 +172,132 @@ static inline void cart_pole_inverse_dynamics(const cart_pole_coeffs_t *k, const
     tau[1] = t15;
 }
 
+/* B(q, r) with the generalized force Q = B u, row-major (NQ x NU). */
+static inline void cart_pole_actuation(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double *r, double B[cart_pole_NQ * cart_pole_NU]) {
+    (void)k;
+    (void)q;
+    (void)r;
+    B[0] = 1.0;
+    B[1] = 0.0;
+    B[2] = 0.0;
+    B[3] = 1.0;
+}
+
+/* qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M. */
+static inline void cart_pole_forward_dynamics(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double u[cart_pole_NU], const double *r, const double *rd, const double a[cart_pole_NA], double qdd[cart_pole_NQ]) {
+    (void)r;
+    (void)rd;
+    const double t0 = qd[1] * qd[1];
+    const double t1 = cos(q[1]);
+    const double t2 = k->k[1] * t1;
+    const double t3 = a[0] * k->k[0];
+    const double t4 = sin(q[1]);
+    const double t5 = k->k[1] * t4;
+    const double t6 = t0 * t5;
+    const double t7 = t3 + t6;
+    const double t8 = a[0] * t2;
+    const double t9 = a[1] * t5;
+    const double t10 = t8 + t9;
+    const double t11 = 1.0 / k->k[0];
+    const double t12 = t2 * t11;
+    const double t13 = t2 * t12;
+    const double t14 = k->k[2] - t13;
+    const double t15 = 1.0 / t14;
+    const double t16 = u[0] - t7;
+    const double t17 = t10 + u[1];
+    const double t18 = t12 * t16;
+    const double t19 = t17 + t18;
+    const double t20 = t11 * t16;
+    const double t21 = t15 * t19;
+    const double t22 = t12 * t21;
+    const double t23 = t20 + t22;
+    qdd[0] = t23;
+    qdd[1] = t21;
+}
+
+/* qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. */
+static inline void cart_pole_linearize(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double u[cart_pole_NU], const double *r, const double *rd, const double a[cart_pole_NA], double qdd[cart_pole_NQ], double A[4 * cart_pole_NQ * cart_pole_NQ], double Bx[2 * cart_pole_NQ * cart_pole_NU]) {
+    (void)r;
+    (void)rd;
+    const double t0 = qd[1] * qd[1];
+    const double t1 = cos(q[1]);
+    const double t2 = k->k[1] * t1;
+    const double t3 = a[0] * k->k[0];
+    const double t4 = sin(q[1]);
+    const double t5 = k->k[1] * t4;
+    const double t6 = t0 * t5;
+    const double t7 = t3 + t6;
+    const double t8 = a[0] * t2;
+    const double t9 = a[1] * t5;
+    const double t10 = t8 + t9;
+    const double t11 = qd[1] * t4;
+    const double t12 = k->k[4] * t11;
+    const double t13 = t0 * t2;
+    const double t14 = a[1] * t2;
+    const double t15 = 1.0 / k->k[0];
+    const double t16 = t2 * t15;
+    const double t17 = t2 * t16;
+    const double t18 = k->k[2] - t17;
+    const double t19 = 1.0 / t18;
+    const double t20 = u[0] - t7;
+    const double t21 = t10 + u[1];
+    const double t22 = t16 * t20;
+    const double t23 = t21 + t22;
+    const double t24 = t15 * t20;
+    const double t25 = t19 * t23;
+    const double t26 = t16 * t25;
+    const double t27 = t24 + t26;
+    const double t28 = t5 * t25;
+    const double t29 = t13 + t28;
+    const double t30 = a[0] + t27;
+    const double t31 = t5 * t30;
+    const double t32 = t31 - t14;
+    const double t33 = t16 * t29;
+    const double t34 = t32 + t33;
+    const double t35 = t15 * t29;
+    const double t36 = t19 * t34;
+    const double t37 = t16 * t36;
+    const double t38 = t35 + t37;
+    const double t39 = t12 * t16;
+    const double t40 = t12 * t15;
+    const double t41 = t19 * t39;
+    const double t42 = t16 * t41;
+    const double t43 = t40 + t42;
+    const double t44 = t16 * t19;
+    const double t45 = t16 * t44;
+    const double t46 = t15 + t45;
+    const double t47 = -t38;
+    const double t48 = -t43;
+    const double t49 = -t36;
+    const double t50 = -t41;
+    qdd[0] = t27;
+    qdd[1] = t25;
+    A[0] = 0.0;
+    A[1] = 0.0;
+    A[2] = 1.0;
+    A[3] = 0.0;
+    A[4] = 0.0;
+    A[5] = 0.0;
+    A[6] = 0.0;
+    A[7] = 1.0;
+    A[8] = 0.0;
+    A[9] = t47;
+    A[10] = 0.0;
+    A[11] = t48;
+    A[12] = 0.0;
+    A[13] = t49;
+    A[14] = 0.0;
+    A[15] = t50;
+    Bx[0] = 0.0;
+    Bx[1] = 0.0;
+    Bx[2] = 0.0;
+    Bx[3] = 0.0;
+    Bx[4] = t46;
+    Bx[5] = t44;
+    Bx[6] = t44;
+    Bx[7] = t19;
+}
+
 /* ---- float ---- */
 
 typedef struct {
@@ -195,10 +328,13 @@ static inline void cart_pole_coeffs_f32(const cart_pole_params_f32_t *p, cart_po
     const float t2 = p->lc * t1;
     const float t3 = t2 + p->Ip;
     const float t4 = -t1;
+    const float t5 = p->mp * 2.0f;
+    const float t6 = p->lc * t5;
     k->k[0] = t0;
     k->k[1] = t1;
     k->k[2] = t3;
     k->k[3] = t4;
+    k->k[4] = t6;
 }
 
 /* M(q, r), row-major. */
@@ -282,6 +418,132 @@ static inline void cart_pole_inverse_dynamics_f32(const cart_pole_coeffs_f32_t *
     const float t15 = t13 - t14;
     tau[0] = t10;
     tau[1] = t15;
+}
+
+/* B(q, r) with the generalized force Q = B u, row-major (NQ x NU). */
+static inline void cart_pole_actuation_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float *r, float B[cart_pole_NQ * cart_pole_NU]) {
+    (void)k;
+    (void)q;
+    (void)r;
+    B[0] = 1.0f;
+    B[1] = 0.0f;
+    B[2] = 0.0f;
+    B[3] = 1.0f;
+}
+
+/* qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M. */
+static inline void cart_pole_forward_dynamics_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float u[cart_pole_NU], const float *r, const float *rd, const float a[cart_pole_NA], float qdd[cart_pole_NQ]) {
+    (void)r;
+    (void)rd;
+    const float t0 = qd[1] * qd[1];
+    const float t1 = cosf(q[1]);
+    const float t2 = k->k[1] * t1;
+    const float t3 = a[0] * k->k[0];
+    const float t4 = sinf(q[1]);
+    const float t5 = k->k[1] * t4;
+    const float t6 = t0 * t5;
+    const float t7 = t3 + t6;
+    const float t8 = a[0] * t2;
+    const float t9 = a[1] * t5;
+    const float t10 = t8 + t9;
+    const float t11 = 1.0f / k->k[0];
+    const float t12 = t2 * t11;
+    const float t13 = t2 * t12;
+    const float t14 = k->k[2] - t13;
+    const float t15 = 1.0f / t14;
+    const float t16 = u[0] - t7;
+    const float t17 = t10 + u[1];
+    const float t18 = t12 * t16;
+    const float t19 = t17 + t18;
+    const float t20 = t11 * t16;
+    const float t21 = t15 * t19;
+    const float t22 = t12 * t21;
+    const float t23 = t20 + t22;
+    qdd[0] = t23;
+    qdd[1] = t21;
+}
+
+/* qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. */
+static inline void cart_pole_linearize_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float u[cart_pole_NU], const float *r, const float *rd, const float a[cart_pole_NA], float qdd[cart_pole_NQ], float A[4 * cart_pole_NQ * cart_pole_NQ], float Bx[2 * cart_pole_NQ * cart_pole_NU]) {
+    (void)r;
+    (void)rd;
+    const float t0 = qd[1] * qd[1];
+    const float t1 = cosf(q[1]);
+    const float t2 = k->k[1] * t1;
+    const float t3 = a[0] * k->k[0];
+    const float t4 = sinf(q[1]);
+    const float t5 = k->k[1] * t4;
+    const float t6 = t0 * t5;
+    const float t7 = t3 + t6;
+    const float t8 = a[0] * t2;
+    const float t9 = a[1] * t5;
+    const float t10 = t8 + t9;
+    const float t11 = qd[1] * t4;
+    const float t12 = k->k[4] * t11;
+    const float t13 = t0 * t2;
+    const float t14 = a[1] * t2;
+    const float t15 = 1.0f / k->k[0];
+    const float t16 = t2 * t15;
+    const float t17 = t2 * t16;
+    const float t18 = k->k[2] - t17;
+    const float t19 = 1.0f / t18;
+    const float t20 = u[0] - t7;
+    const float t21 = t10 + u[1];
+    const float t22 = t16 * t20;
+    const float t23 = t21 + t22;
+    const float t24 = t15 * t20;
+    const float t25 = t19 * t23;
+    const float t26 = t16 * t25;
+    const float t27 = t24 + t26;
+    const float t28 = t5 * t25;
+    const float t29 = t13 + t28;
+    const float t30 = a[0] + t27;
+    const float t31 = t5 * t30;
+    const float t32 = t31 - t14;
+    const float t33 = t16 * t29;
+    const float t34 = t32 + t33;
+    const float t35 = t15 * t29;
+    const float t36 = t19 * t34;
+    const float t37 = t16 * t36;
+    const float t38 = t35 + t37;
+    const float t39 = t12 * t16;
+    const float t40 = t12 * t15;
+    const float t41 = t19 * t39;
+    const float t42 = t16 * t41;
+    const float t43 = t40 + t42;
+    const float t44 = t16 * t19;
+    const float t45 = t16 * t44;
+    const float t46 = t15 + t45;
+    const float t47 = -t38;
+    const float t48 = -t43;
+    const float t49 = -t36;
+    const float t50 = -t41;
+    qdd[0] = t27;
+    qdd[1] = t25;
+    A[0] = 0.0f;
+    A[1] = 0.0f;
+    A[2] = 1.0f;
+    A[3] = 0.0f;
+    A[4] = 0.0f;
+    A[5] = 0.0f;
+    A[6] = 0.0f;
+    A[7] = 1.0f;
+    A[8] = 0.0f;
+    A[9] = t47;
+    A[10] = 0.0f;
+    A[11] = t48;
+    A[12] = 0.0f;
+    A[13] = t49;
+    A[14] = 0.0f;
+    A[15] = t50;
+    Bx[0] = 0.0f;
+    Bx[1] = 0.0f;
+    Bx[2] = 0.0f;
+    Bx[3] = 0.0f;
+    Bx[4] = t46;
+    Bx[5] = t44;
+    Bx[6] = t44;
+    Bx[7] = t19;
 }
 
 #ifdef __cplusplus

@@ -18,12 +18,15 @@
 // counter-clockwise positive, so its centre of mass is at (x − lc sin th, lc cos th).
 //
 // Floating-point operations per call:
-//   coeffs             2 add, 2 mul, 1 neg, 0 sin, 0 cos
+//   coeffs             2 add, 4 mul, 1 neg, 0 sin, 0 cos
 //   mass_matrix        0 add, 1 mul, 0 neg, 0 sin, 1 cos
 //   coriolis           0 add, 3 mul, 0 neg, 1 sin, 0 cos
 //   gravity            0 add, 2 mul, 0 neg, 1 sin, 1 cos
 //   dynamics           0 add, 5 mul, 0 neg, 1 sin, 1 cos
 //   inverse_dynamics   5 add, 9 mul, 0 neg, 1 sin, 1 cos
+//   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
+//   forward_dynamics   7 add, 13 mul, 0 neg, 2 div, 1 sin, 1 cos
+//   linearize          14 add, 29 mul, 4 neg, 2 div, 1 sin, 1 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 2;
@@ -31,8 +34,12 @@ pub const NQ: usize = 2;
 pub const NR: usize = 0;
 /// Number of inputs `a`.
 pub const NA: usize = 2;
+/// Number of actuator inputs `u`.
+pub const NU: usize = 2;
+/// Number of states `x = (q, qd)` of the linearisation.
+pub const NX: usize = 4;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 4;
+pub const NK: usize = 5;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
@@ -82,7 +89,9 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t2 = p.lc * t1;
     let t3 = t2 + p.Ip;
     let t4 = -t1;
-    Coeffs { k: [t0, t1, t3, t4] }
+    let t5 = p.mp * ::nalgebra::convert::<f64, T>(2f64);
+    let t6 = p.lc * t5;
+    Coeffs { k: [t0, t1, t3, t4, t6] }
 }
 /// M(q, r), row-major.
 pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
@@ -194,4 +203,175 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     let t14 = t11 + t12;
     let t15 = t13 - t14;
     ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t10, t15])
+}
+/// B(q, r) with the generalized force Q = B u, row-major (NQ x NU).
+pub fn actuation<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NQ, NU> {
+    let _ = k;
+    let _ = q;
+    let _ = r;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NU,
+    >::from_row_slice(
+        &[
+            ::nalgebra::convert::<f64, T>(1f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(1f64),
+        ],
+    )
+}
+/// qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M.
+pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    u: &::nalgebra::SVector<T, NU>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SVector<T, NQ> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[1] * qd[1];
+    let t1 = q[1].cos();
+    let t2 = k.k[1] * t1;
+    let t3 = a[0] * k.k[0];
+    let t4 = q[1].sin();
+    let t5 = k.k[1] * t4;
+    let t6 = t0 * t5;
+    let t7 = t3 + t6;
+    let t8 = a[0] * t2;
+    let t9 = a[1] * t5;
+    let t10 = t8 + t9;
+    let t11 = ::nalgebra::convert::<f64, T>(1f64) / k.k[0];
+    let t12 = t2 * t11;
+    let t13 = t2 * t12;
+    let t14 = k.k[2] - t13;
+    let t15 = ::nalgebra::convert::<f64, T>(1f64) / t14;
+    let t16 = u[0] - t7;
+    let t17 = t10 + u[1];
+    let t18 = t12 * t16;
+    let t19 = t17 + t18;
+    let t20 = t11 * t16;
+    let t21 = t15 * t19;
+    let t22 = t12 * t21;
+    let t23 = t20 + t22;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t23, t21])
+}
+/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
+pub fn linearize<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    u: &::nalgebra::SVector<T, NU>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> (
+    ::nalgebra::SVector<T, NQ>,
+    ::nalgebra::SMatrix<T, NX, NX>,
+    ::nalgebra::SMatrix<T, NX, NU>,
+) {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[1] * qd[1];
+    let t1 = q[1].cos();
+    let t2 = k.k[1] * t1;
+    let t3 = a[0] * k.k[0];
+    let t4 = q[1].sin();
+    let t5 = k.k[1] * t4;
+    let t6 = t0 * t5;
+    let t7 = t3 + t6;
+    let t8 = a[0] * t2;
+    let t9 = a[1] * t5;
+    let t10 = t8 + t9;
+    let t11 = qd[1] * t4;
+    let t12 = k.k[4] * t11;
+    let t13 = t0 * t2;
+    let t14 = a[1] * t2;
+    let t15 = ::nalgebra::convert::<f64, T>(1f64) / k.k[0];
+    let t16 = t2 * t15;
+    let t17 = t2 * t16;
+    let t18 = k.k[2] - t17;
+    let t19 = ::nalgebra::convert::<f64, T>(1f64) / t18;
+    let t20 = u[0] - t7;
+    let t21 = t10 + u[1];
+    let t22 = t16 * t20;
+    let t23 = t21 + t22;
+    let t24 = t15 * t20;
+    let t25 = t19 * t23;
+    let t26 = t16 * t25;
+    let t27 = t24 + t26;
+    let t28 = t5 * t25;
+    let t29 = t13 + t28;
+    let t30 = a[0] + t27;
+    let t31 = t5 * t30;
+    let t32 = t31 - t14;
+    let t33 = t16 * t29;
+    let t34 = t32 + t33;
+    let t35 = t15 * t29;
+    let t36 = t19 * t34;
+    let t37 = t16 * t36;
+    let t38 = t35 + t37;
+    let t39 = t12 * t16;
+    let t40 = t12 * t15;
+    let t41 = t19 * t39;
+    let t42 = t16 * t41;
+    let t43 = t40 + t42;
+    let t44 = t16 * t19;
+    let t45 = t16 * t44;
+    let t46 = t15 + t45;
+    let t47 = -t38;
+    let t48 = -t43;
+    let t49 = -t36;
+    let t50 = -t41;
+    (
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t27, t25]),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NX,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                t47,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t48,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t49,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t50,
+            ],
+        ),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NU,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                t46,
+                t44,
+                t44,
+                t19,
+            ],
+        ),
+    )
 }

@@ -23,6 +23,9 @@
 //   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   dynamics           28 add, 36 mul, 0 neg, 3 sin, 3 cos
 //   inverse_dynamics   27 add, 39 mul, 0 neg, 3 sin, 3 cos
+//   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
+//   forward_dynamics   31 add, 46 mul, 0 neg, 3 div, 3 sin, 3 cos
+//   linearize          131 add, 149 mul, 7 neg, 3 div, 3 sin, 3 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
@@ -30,6 +33,10 @@ pub const NQ: usize = 3;
 pub const NR: usize = 0;
 /// Number of inputs `a`.
 pub const NA: usize = 2;
+/// Number of actuator inputs `u`.
+pub const NU: usize = 3;
+/// Number of states `x = (q, qd)` of the linearisation.
+pub const NX: usize = 6;
 /// Number of lumped coefficients `k`.
 pub const NK: usize = 17;
 /// The physical parameters.
@@ -457,4 +464,517 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     let t70 = t55 + t69;
     let t71 = t39 + t70;
     ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t71, t70, t69])
+}
+/// B(q, r) with the generalized force Q = B u, row-major (NQ x NU).
+pub fn actuation<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NQ, NU> {
+    let _ = k;
+    let _ = q;
+    let _ = r;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NU,
+    >::from_row_slice(
+        &[
+            ::nalgebra::convert::<f64, T>(1f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(1f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(1f64),
+        ],
+    )
+}
+/// qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M.
+pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    u: &::nalgebra::SVector<T, NU>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SVector<T, NQ> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[2];
+    let t4 = t3 * t3;
+    let t5 = q[1].cos();
+    let t6 = k.k[5] * t5;
+    let t7 = q[1].sin();
+    let t8 = q[2].sin();
+    let t9 = q[2].cos();
+    let t10 = t5 * t9;
+    let t11 = t7 * t8;
+    let t12 = t10 - t11;
+    let t13 = k.k[6] * t12;
+    let t14 = t9 * k.k[8];
+    let t15 = k.k[5] * t7;
+    let t16 = t2 * t15;
+    let t17 = t7 * t9;
+    let t18 = t5 * t8;
+    let t19 = t17 + t18;
+    let t20 = k.k[6] * t19;
+    let t21 = t4 * t20;
+    let t22 = q[0].cos();
+    let t23 = q[0].sin();
+    let t24 = a[0] * t22;
+    let t25 = a[1] * t23;
+    let t26 = a[1] * t22;
+    let t27 = a[0] * t23;
+    let t28 = t24 + t25;
+    let t29 = t26 - t27;
+    let t30 = k.k[9] * t28;
+    let t31 = t16 + t21;
+    let t32 = t30 + t31;
+    let t33 = t0 * t15;
+    let t34 = t8 * k.k[8];
+    let t35 = t4 * t34;
+    let t36 = t5 * t28;
+    let t37 = t7 * t29;
+    let t38 = t36 + t37;
+    let t39 = k.k[10] * t38;
+    let t40 = t35 + t39;
+    let t41 = t33 - t40;
+    let t42 = t0 * t20;
+    let t43 = t2 * t34;
+    let t44 = t12 * t28;
+    let t45 = t19 * t29;
+    let t46 = t44 + t45;
+    let t47 = k.k[11] * t46;
+    let t48 = t42 + t43;
+    let t49 = t48 - t47;
+    let t50 = ::nalgebra::convert::<f64, T>(1f64) / k.k[15];
+    let t51 = t6 * t50;
+    let t52 = t13 * t50;
+    let t53 = t6 * t51;
+    let t54 = k.k[16] - t53;
+    let t55 = ::nalgebra::convert::<f64, T>(1f64) / t54;
+    let t56 = t13 * t51;
+    let t57 = t14 - t56;
+    let t58 = t55 * t57;
+    let t59 = t13 * t52;
+    let t60 = k.k[7] - t59;
+    let t61 = t57 * t58;
+    let t62 = t60 - t61;
+    let t63 = ::nalgebra::convert::<f64, T>(1f64) / t62;
+    let t64 = u[0] - u[1];
+    let t65 = u[1] - u[2];
+    let t66 = t32 + t64;
+    let t67 = t65 - t41;
+    let t68 = u[2] - t49;
+    let t69 = t51 * t66;
+    let t70 = t67 - t69;
+    let t71 = t52 * t66;
+    let t72 = t68 - t71;
+    let t73 = t58 * t70;
+    let t74 = t72 - t73;
+    let t75 = t50 * t66;
+    let t76 = t55 * t70;
+    let t77 = t63 * t74;
+    let t78 = t58 * t77;
+    let t79 = t76 - t78;
+    let t80 = t51 * t79;
+    let t81 = t75 - t80;
+    let t82 = t52 * t77;
+    let t83 = t81 - t82;
+    let t84 = t79 - t83;
+    let t85 = t77 - t79;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t83, t84, t85])
+}
+/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
+pub fn linearize<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    u: &::nalgebra::SVector<T, NU>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> (
+    ::nalgebra::SVector<T, NQ>,
+    ::nalgebra::SMatrix<T, NX, NX>,
+    ::nalgebra::SMatrix<T, NX, NU>,
+) {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[2];
+    let t4 = t3 * t3;
+    let t5 = q[1].cos();
+    let t6 = k.k[5] * t5;
+    let t7 = q[1].sin();
+    let t8 = q[2].sin();
+    let t9 = q[2].cos();
+    let t10 = t5 * t9;
+    let t11 = t7 * t8;
+    let t12 = t10 - t11;
+    let t13 = k.k[6] * t12;
+    let t14 = t9 * k.k[8];
+    let t15 = k.k[5] * t7;
+    let t16 = t2 * t15;
+    let t17 = t7 * t9;
+    let t18 = t5 * t8;
+    let t19 = t17 + t18;
+    let t20 = k.k[6] * t19;
+    let t21 = t4 * t20;
+    let t22 = q[0].cos();
+    let t23 = k.k[9] * t22;
+    let t24 = a[0] * t23;
+    let t25 = q[0].sin();
+    let t26 = k.k[9] * t25;
+    let t27 = a[1] * t26;
+    let t28 = t16 + t21;
+    let t29 = t24 + t28;
+    let t30 = t27 + t29;
+    let t31 = t0 * t15;
+    let t32 = t8 * k.k[8];
+    let t33 = t4 * t32;
+    let t34 = t5 * t22;
+    let t35 = t7 * t25;
+    let t36 = t34 - t35;
+    let t37 = k.k[10] * t36;
+    let t38 = a[0] * t37;
+    let t39 = t5 * t25;
+    let t40 = t7 * t22;
+    let t41 = t39 + t40;
+    let t42 = k.k[10] * t41;
+    let t43 = a[1] * t42;
+    let t44 = t33 + t38;
+    let t45 = t43 + t44;
+    let t46 = t31 - t45;
+    let t47 = t0 * t20;
+    let t48 = t2 * t32;
+    let t49 = t12 * t22;
+    let t50 = t19 * t25;
+    let t51 = t49 - t50;
+    let t52 = k.k[11] * t51;
+    let t53 = a[0] * t52;
+    let t54 = t12 * t25;
+    let t55 = t19 * t22;
+    let t56 = t54 + t55;
+    let t57 = k.k[11] * t56;
+    let t58 = a[1] * t57;
+    let t59 = t47 + t48;
+    let t60 = t53 + t58;
+    let t61 = t59 - t60;
+    let t62 = t7 * k.k[1];
+    let t63 = qd[0] * t62;
+    let t64 = t19 * k.k[2];
+    let t65 = qd[0] * t64;
+    let t66 = t1 * t62;
+    let t67 = t8 * k.k[3];
+    let t68 = t1 * t67;
+    let t69 = t3 * t64;
+    let t70 = t3 * t67;
+    let t71 = t2 * t6;
+    let t72 = t4 * t13;
+    let t73 = a[1] * t23;
+    let t74 = a[0] * t26;
+    let t75 = t0 * t6;
+    let t76 = t0 * t13;
+    let t77 = t4 * t14;
+    let t78 = a[1] * t37;
+    let t79 = a[0] * t42;
+    let t80 = t75 + t77;
+    let t81 = t2 * t14;
+    let t82 = a[1] * t52;
+    let t83 = a[0] * t57;
+    let t84 = t76 + t81;
+    let t85 = t83 + t84;
+    let t86 = ::nalgebra::convert::<f64, T>(1f64) / k.k[15];
+    let t87 = t6 * t86;
+    let t88 = t13 * t86;
+    let t89 = t6 * t87;
+    let t90 = k.k[16] - t89;
+    let t91 = ::nalgebra::convert::<f64, T>(1f64) / t90;
+    let t92 = t13 * t87;
+    let t93 = t14 - t92;
+    let t94 = t91 * t93;
+    let t95 = t13 * t88;
+    let t96 = k.k[7] - t95;
+    let t97 = t93 * t94;
+    let t98 = t96 - t97;
+    let t99 = ::nalgebra::convert::<f64, T>(1f64) / t98;
+    let t100 = u[0] - u[1];
+    let t101 = u[1] - u[2];
+    let t102 = t30 + t100;
+    let t103 = t101 - t46;
+    let t104 = u[2] - t61;
+    let t105 = t87 * t102;
+    let t106 = t103 - t105;
+    let t107 = t88 * t102;
+    let t108 = t104 - t107;
+    let t109 = t94 * t106;
+    let t110 = t108 - t109;
+    let t111 = t86 * t102;
+    let t112 = t91 * t106;
+    let t113 = t99 * t110;
+    let t114 = t94 * t113;
+    let t115 = t112 - t114;
+    let t116 = t87 * t115;
+    let t117 = t111 - t116;
+    let t118 = t88 * t113;
+    let t119 = t117 - t118;
+    let t120 = t115 - t119;
+    let t121 = t113 - t115;
+    let t122 = t15 * t115;
+    let t123 = t20 * t113;
+    let t124 = t71 + t122;
+    let t125 = t72 + t124;
+    let t126 = t123 + t125;
+    let t127 = t74 + t126;
+    let t128 = t127 - t73;
+    let t129 = t15 * t119;
+    let t130 = t129 - t75;
+    let t131 = t20 * t119;
+    let t132 = t131 - t76;
+    let t133 = t32 * t113;
+    let t134 = t80 + t133;
+    let t135 = t79 + t134;
+    let t136 = t78 + t129;
+    let t137 = t135 - t136;
+    let t138 = t32 * t115;
+    let t139 = t138 - t81;
+    let t140 = t72 + t123;
+    let t141 = t77 + t133;
+    let t142 = t131 + t138;
+    let t143 = t82 + t142;
+    let t144 = t85 - t143;
+    let t145 = t87 * t128;
+    let t146 = t145 - t130;
+    let t147 = t88 * t128;
+    let t148 = t147 - t132;
+    let t149 = t94 * t146;
+    let t150 = t148 - t149;
+    let t151 = t86 * t128;
+    let t152 = t91 * t146;
+    let t153 = t99 * t150;
+    let t154 = t94 * t153;
+    let t155 = t152 - t154;
+    let t156 = t87 * t155;
+    let t157 = t151 + t156;
+    let t158 = t88 * t153;
+    let t159 = t157 + t158;
+    let t160 = t87 * t124;
+    let t161 = t137 + t160;
+    let t162 = t88 * t124;
+    let t163 = t139 + t162;
+    let t164 = t94 * t161;
+    let t165 = t164 - t163;
+    let t166 = t86 * t124;
+    let t167 = t91 * t161;
+    let t168 = t99 * t165;
+    let t169 = t94 * t168;
+    let t170 = t167 + t169;
+    let t171 = t87 * t170;
+    let t172 = t166 + t171;
+    let t173 = t88 * t168;
+    let t174 = t172 - t173;
+    let t175 = t87 * t140;
+    let t176 = t141 - t175;
+    let t177 = t88 * t140;
+    let t178 = t144 + t177;
+    let t179 = t94 * t176;
+    let t180 = t178 + t179;
+    let t181 = t86 * t140;
+    let t182 = t91 * t176;
+    let t183 = t99 * t180;
+    let t184 = t94 * t183;
+    let t185 = t182 + t184;
+    let t186 = t87 * t185;
+    let t187 = t181 - t186;
+    let t188 = t88 * t183;
+    let t189 = t187 + t188;
+    let t190 = t174 - t159;
+    let t191 = t189 + t190;
+    let t192 = t174 + t189;
+    let t193 = t155 - t170;
+    let t194 = t185 + t193;
+    let t195 = t185 - t170;
+    let t196 = t153 + t168;
+    let t197 = t196 - t183;
+    let t198 = t168 - t183;
+    let t199 = t194 - t191;
+    let t200 = t197 - t194;
+    let t201 = t195 - t192;
+    let t202 = t198 - t195;
+    let t203 = t185 - t189;
+    let t204 = t183 + t185;
+    let t205 = t66 + t69;
+    let t206 = t63 - t70;
+    let t207 = t65 + t68;
+    let t208 = t87 * t205;
+    let t209 = t206 + t208;
+    let t210 = t88 * t205;
+    let t211 = t207 + t210;
+    let t212 = t94 * t209;
+    let t213 = t212 - t211;
+    let t214 = t86 * t205;
+    let t215 = t91 * t209;
+    let t216 = t99 * t213;
+    let t217 = t94 * t216;
+    let t218 = t215 + t217;
+    let t219 = t87 * t218;
+    let t220 = t214 + t219;
+    let t221 = t88 * t216;
+    let t222 = t220 - t221;
+    let t223 = t70 - t208;
+    let t224 = t68 + t210;
+    let t225 = t94 * t223;
+    let t226 = t224 + t225;
+    let t227 = t91 * t223;
+    let t228 = t99 * t226;
+    let t229 = t94 * t228;
+    let t230 = t227 + t229;
+    let t231 = t87 * t230;
+    let t232 = t214 - t231;
+    let t233 = t88 * t228;
+    let t234 = t232 + t233;
+    let t235 = t69 * t87;
+    let t236 = t70 - t235;
+    let t237 = t69 * t88;
+    let t238 = t94 * t236;
+    let t239 = t237 + t238;
+    let t240 = t69 * t86;
+    let t241 = t91 * t236;
+    let t242 = t99 * t239;
+    let t243 = t94 * t242;
+    let t244 = t241 + t243;
+    let t245 = t87 * t244;
+    let t246 = t240 - t245;
+    let t247 = t88 * t242;
+    let t248 = t246 + t247;
+    let t249 = t218 + t222;
+    let t250 = t216 + t218;
+    let t251 = t230 - t234;
+    let t252 = t228 + t230;
+    let t253 = t244 - t248;
+    let t254 = t242 + t244;
+    let t255 = t87 * t94;
+    let t256 = t255 - t88;
+    let t257 = t87 * t91;
+    let t258 = t99 * t256;
+    let t259 = t94 * t258;
+    let t260 = t257 + t259;
+    let t261 = t87 * t260;
+    let t262 = t86 + t261;
+    let t263 = t88 * t258;
+    let t264 = t262 - t263;
+    let t265 = t260 + t264;
+    let t266 = t258 + t260;
+    let t267 = ::nalgebra::convert::<f64, T>(1f64) + t87;
+    let t268 = t94 * t267;
+    let t269 = t88 - t268;
+    let t270 = t91 * t267;
+    let t271 = t99 * t269;
+    let t272 = t94 * t271;
+    let t273 = t270 - t272;
+    let t274 = t87 * t273;
+    let t275 = t86 + t274;
+    let t276 = t88 * t271;
+    let t277 = t275 + t276;
+    let t278 = t273 + t277;
+    let t279 = t271 - t273;
+    let t280 = ::nalgebra::convert::<f64, T>(1f64) + t94;
+    let t281 = t99 * t280;
+    let t282 = t94 * t281;
+    let t283 = t91 + t282;
+    let t284 = t87 * t283;
+    let t285 = t88 * t281;
+    let t286 = t284 - t285;
+    let t287 = t283 + t286;
+    let t288 = t281 + t283;
+    let t289 = -t249;
+    let t290 = -t204;
+    let t291 = -t252;
+    let t292 = -t254;
+    let t293 = -t277;
+    let t294 = -t265;
+    let t295 = -t287;
+    (
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t119, t120, t121]),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NX,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                t191,
+                t192,
+                t189,
+                t222,
+                t234,
+                t248,
+                t199,
+                t201,
+                t203,
+                t289,
+                t251,
+                t253,
+                t200,
+                t202,
+                t290,
+                t250,
+                t291,
+                t292,
+            ],
+        ),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NU,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                t264,
+                t293,
+                t286,
+                t294,
+                t278,
+                t295,
+                t266,
+                t279,
+                t288,
+            ],
+        ),
+    )
 }

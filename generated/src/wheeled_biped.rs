@@ -28,6 +28,9 @@
 //   gravity            20 add, 22 mul, 0 neg, 3 sin, 3 cos
 //   dynamics           30 add, 36 mul, 0 neg, 3 sin, 3 cos
 //   inverse_dynamics   31 add, 41 mul, 0 neg, 3 sin, 3 cos
+//   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
+//   forward_dynamics   37 add, 48 mul, 0 neg, 3 div, 3 sin, 3 cos
+//   linearize          136 add, 149 mul, 7 neg, 3 div, 3 sin, 3 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
@@ -35,6 +38,10 @@ pub const NQ: usize = 3;
 pub const NR: usize = 1;
 /// Number of inputs `a`.
 pub const NA: usize = 3;
+/// Number of actuator inputs `u`.
+pub const NU: usize = 3;
+/// Number of states `x = (q, qd)` of the linearisation.
+pub const NX: usize = 6;
 /// Number of lumped coefficients `k`.
 pub const NK: usize = 17;
 /// The physical parameters.
@@ -500,4 +507,526 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     let t76 = t61 + t75;
     let t77 = t42 + t76;
     ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t77, t76, t75])
+}
+/// B(q, r) with the generalized force Q = B u, row-major (NQ x NU).
+pub fn actuation<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NQ, NU> {
+    let _ = k;
+    let _ = q;
+    let _ = r;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NU,
+    >::from_row_slice(
+        &[
+            ::nalgebra::convert::<f64, T>(1f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(1f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(1f64),
+        ],
+    )
+}
+/// qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M.
+pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    u: &::nalgebra::SVector<T, NU>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SVector<T, NQ> {
+    let t0 = rd[0] + qd[0];
+    let t1 = t0 * t0;
+    let t2 = t0 + qd[1];
+    let t3 = t2 * t2;
+    let t4 = t2 + qd[2];
+    let t5 = t4 * t4;
+    let t6 = q[1].cos();
+    let t7 = k.k[5] * t6;
+    let t8 = q[1].sin();
+    let t9 = q[2].sin();
+    let t10 = q[2].cos();
+    let t11 = t6 * t10;
+    let t12 = t8 * t9;
+    let t13 = t11 - t12;
+    let t14 = k.k[6] * t13;
+    let t15 = t10 * k.k[8];
+    let t16 = k.k[5] * t8;
+    let t17 = t3 * t16;
+    let t18 = t8 * t10;
+    let t19 = t6 * t9;
+    let t20 = t18 + t19;
+    let t21 = k.k[6] * t20;
+    let t22 = t5 * t21;
+    let t23 = r[0] + q[0];
+    let t24 = t23.cos();
+    let t25 = t23.sin();
+    let t26 = a[0] * t24;
+    let t27 = a[1] * t25;
+    let t28 = a[1] * t24;
+    let t29 = a[0] * t25;
+    let t30 = t26 + t27;
+    let t31 = t28 - t29;
+    let t32 = k.k[9] * t30;
+    let t33 = t17 + t22;
+    let t34 = t32 + t33;
+    let t35 = t1 * t16;
+    let t36 = t9 * k.k[8];
+    let t37 = t5 * t36;
+    let t38 = t6 * t30;
+    let t39 = t8 * t31;
+    let t40 = t6 * t31;
+    let t41 = t8 * t30;
+    let t42 = t38 + t39;
+    let t43 = t40 - t41;
+    let t44 = k.k[10] * t42;
+    let t45 = t37 + t44;
+    let t46 = t35 - t45;
+    let t47 = t1 * t21;
+    let t48 = t3 * t36;
+    let t49 = t10 * t42;
+    let t50 = t9 * t43;
+    let t51 = t49 + t50;
+    let t52 = k.k[11] * t51;
+    let t53 = t47 + t48;
+    let t54 = t53 - t52;
+    let t55 = ::nalgebra::convert::<f64, T>(1f64) / k.k[15];
+    let t56 = t7 * t55;
+    let t57 = t14 * t55;
+    let t58 = t7 * t56;
+    let t59 = k.k[16] - t58;
+    let t60 = ::nalgebra::convert::<f64, T>(1f64) / t59;
+    let t61 = t14 * t56;
+    let t62 = t15 - t61;
+    let t63 = t60 * t62;
+    let t64 = t14 * t57;
+    let t65 = k.k[7] - t64;
+    let t66 = t62 * t63;
+    let t67 = t65 - t66;
+    let t68 = ::nalgebra::convert::<f64, T>(1f64) / t67;
+    let t69 = u[0] - u[1];
+    let t70 = u[1] - u[2];
+    let t71 = t34 + t69;
+    let t72 = t70 - t46;
+    let t73 = u[2] - t54;
+    let t74 = t56 * t71;
+    let t75 = t72 - t74;
+    let t76 = t57 * t71;
+    let t77 = t73 - t76;
+    let t78 = t63 * t75;
+    let t79 = t77 - t78;
+    let t80 = t55 * t71;
+    let t81 = t60 * t75;
+    let t82 = t68 * t79;
+    let t83 = t63 * t82;
+    let t84 = t81 - t83;
+    let t85 = t56 * t84;
+    let t86 = t80 - t85;
+    let t87 = t57 * t82;
+    let t88 = t86 - t87;
+    let t89 = t88 - a[2];
+    let t90 = t84 - a[2];
+    let t91 = t82 - a[2];
+    let t92 = t90 - t89;
+    let t93 = t91 - t90;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t89, t92, t93])
+}
+/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
+pub fn linearize<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    u: &::nalgebra::SVector<T, NU>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> (
+    ::nalgebra::SVector<T, NQ>,
+    ::nalgebra::SMatrix<T, NX, NX>,
+    ::nalgebra::SMatrix<T, NX, NU>,
+) {
+    let t0 = rd[0] + qd[0];
+    let t1 = t0 * t0;
+    let t2 = t0 + qd[1];
+    let t3 = t2 * t2;
+    let t4 = t2 + qd[2];
+    let t5 = t4 * t4;
+    let t6 = q[1].cos();
+    let t7 = k.k[5] * t6;
+    let t8 = q[1].sin();
+    let t9 = q[2].sin();
+    let t10 = q[2].cos();
+    let t11 = t6 * t10;
+    let t12 = t8 * t9;
+    let t13 = t11 - t12;
+    let t14 = k.k[6] * t13;
+    let t15 = t10 * k.k[8];
+    let t16 = k.k[5] * t8;
+    let t17 = t3 * t16;
+    let t18 = t8 * t10;
+    let t19 = t6 * t9;
+    let t20 = t18 + t19;
+    let t21 = k.k[6] * t20;
+    let t22 = t5 * t21;
+    let t23 = r[0] + q[0];
+    let t24 = t23.cos();
+    let t25 = k.k[9] * t24;
+    let t26 = a[0] * t25;
+    let t27 = t23.sin();
+    let t28 = k.k[9] * t27;
+    let t29 = a[1] * t28;
+    let t30 = t17 + t22;
+    let t31 = t26 + t30;
+    let t32 = t29 + t31;
+    let t33 = t1 * t16;
+    let t34 = t9 * k.k[8];
+    let t35 = t5 * t34;
+    let t36 = t6 * t24;
+    let t37 = t8 * t27;
+    let t38 = t36 - t37;
+    let t39 = k.k[10] * t38;
+    let t40 = a[0] * t39;
+    let t41 = t8 * t24;
+    let t42 = t6 * t27;
+    let t43 = t41 + t42;
+    let t44 = k.k[10] * t43;
+    let t45 = a[1] * t44;
+    let t46 = t35 + t40;
+    let t47 = t45 + t46;
+    let t48 = t33 - t47;
+    let t49 = t1 * t21;
+    let t50 = t3 * t34;
+    let t51 = t10 * t38;
+    let t52 = t9 * t43;
+    let t53 = t51 - t52;
+    let t54 = k.k[11] * t53;
+    let t55 = a[0] * t54;
+    let t56 = t9 * t38;
+    let t57 = t10 * t43;
+    let t58 = t56 + t57;
+    let t59 = k.k[11] * t58;
+    let t60 = a[1] * t59;
+    let t61 = t49 + t50;
+    let t62 = t55 + t60;
+    let t63 = t61 - t62;
+    let t64 = t8 * k.k[1];
+    let t65 = t0 * t64;
+    let t66 = t20 * k.k[2];
+    let t67 = t0 * t66;
+    let t68 = t2 * t64;
+    let t69 = t9 * k.k[3];
+    let t70 = t2 * t69;
+    let t71 = t4 * t66;
+    let t72 = t4 * t69;
+    let t73 = t3 * t7;
+    let t74 = t5 * t14;
+    let t75 = a[1] * t25;
+    let t76 = a[0] * t28;
+    let t77 = t1 * t7;
+    let t78 = t1 * t14;
+    let t79 = t5 * t15;
+    let t80 = a[1] * t39;
+    let t81 = a[0] * t44;
+    let t82 = t77 + t79;
+    let t83 = t3 * t15;
+    let t84 = a[1] * t54;
+    let t85 = a[0] * t59;
+    let t86 = t78 + t83;
+    let t87 = t85 + t86;
+    let t88 = ::nalgebra::convert::<f64, T>(1f64) / k.k[15];
+    let t89 = t7 * t88;
+    let t90 = t14 * t88;
+    let t91 = t7 * t89;
+    let t92 = k.k[16] - t91;
+    let t93 = ::nalgebra::convert::<f64, T>(1f64) / t92;
+    let t94 = t14 * t89;
+    let t95 = t15 - t94;
+    let t96 = t93 * t95;
+    let t97 = t14 * t90;
+    let t98 = k.k[7] - t97;
+    let t99 = t95 * t96;
+    let t100 = t98 - t99;
+    let t101 = ::nalgebra::convert::<f64, T>(1f64) / t100;
+    let t102 = u[0] - u[1];
+    let t103 = u[1] - u[2];
+    let t104 = t32 + t102;
+    let t105 = t103 - t48;
+    let t106 = u[2] - t63;
+    let t107 = t89 * t104;
+    let t108 = t105 - t107;
+    let t109 = t90 * t104;
+    let t110 = t106 - t109;
+    let t111 = t96 * t108;
+    let t112 = t110 - t111;
+    let t113 = t88 * t104;
+    let t114 = t93 * t108;
+    let t115 = t101 * t112;
+    let t116 = t96 * t115;
+    let t117 = t114 - t116;
+    let t118 = t89 * t117;
+    let t119 = t113 - t118;
+    let t120 = t90 * t115;
+    let t121 = t119 - t120;
+    let t122 = t121 - a[2];
+    let t123 = t117 - a[2];
+    let t124 = t115 - a[2];
+    let t125 = t123 - t122;
+    let t126 = t124 - t123;
+    let t127 = t16 * t117;
+    let t128 = t21 * t115;
+    let t129 = t73 + t127;
+    let t130 = t74 + t129;
+    let t131 = t128 + t130;
+    let t132 = t76 + t131;
+    let t133 = t132 - t75;
+    let t134 = t16 * t121;
+    let t135 = t134 - t77;
+    let t136 = t21 * t121;
+    let t137 = t136 - t78;
+    let t138 = t34 * t115;
+    let t139 = t82 + t138;
+    let t140 = t81 + t139;
+    let t141 = t80 + t134;
+    let t142 = t140 - t141;
+    let t143 = t34 * t117;
+    let t144 = t143 - t83;
+    let t145 = t74 + t128;
+    let t146 = t79 + t138;
+    let t147 = t136 + t143;
+    let t148 = t84 + t147;
+    let t149 = t87 - t148;
+    let t150 = t89 * t133;
+    let t151 = t150 - t135;
+    let t152 = t90 * t133;
+    let t153 = t152 - t137;
+    let t154 = t96 * t151;
+    let t155 = t153 - t154;
+    let t156 = t88 * t133;
+    let t157 = t93 * t151;
+    let t158 = t101 * t155;
+    let t159 = t96 * t158;
+    let t160 = t157 - t159;
+    let t161 = t89 * t160;
+    let t162 = t156 + t161;
+    let t163 = t90 * t158;
+    let t164 = t162 + t163;
+    let t165 = t89 * t129;
+    let t166 = t142 + t165;
+    let t167 = t90 * t129;
+    let t168 = t144 + t167;
+    let t169 = t96 * t166;
+    let t170 = t169 - t168;
+    let t171 = t88 * t129;
+    let t172 = t93 * t166;
+    let t173 = t101 * t170;
+    let t174 = t96 * t173;
+    let t175 = t172 + t174;
+    let t176 = t89 * t175;
+    let t177 = t171 + t176;
+    let t178 = t90 * t173;
+    let t179 = t177 - t178;
+    let t180 = t89 * t145;
+    let t181 = t146 - t180;
+    let t182 = t90 * t145;
+    let t183 = t149 + t182;
+    let t184 = t96 * t181;
+    let t185 = t183 + t184;
+    let t186 = t88 * t145;
+    let t187 = t93 * t181;
+    let t188 = t101 * t185;
+    let t189 = t96 * t188;
+    let t190 = t187 + t189;
+    let t191 = t89 * t190;
+    let t192 = t186 - t191;
+    let t193 = t90 * t188;
+    let t194 = t192 + t193;
+    let t195 = t179 - t164;
+    let t196 = t194 + t195;
+    let t197 = t179 + t194;
+    let t198 = t160 - t175;
+    let t199 = t190 + t198;
+    let t200 = t190 - t175;
+    let t201 = t158 + t173;
+    let t202 = t201 - t188;
+    let t203 = t173 - t188;
+    let t204 = t199 - t196;
+    let t205 = t202 - t199;
+    let t206 = t200 - t197;
+    let t207 = t203 - t200;
+    let t208 = t190 - t194;
+    let t209 = t188 + t190;
+    let t210 = t68 + t71;
+    let t211 = t65 - t72;
+    let t212 = t67 + t70;
+    let t213 = t89 * t210;
+    let t214 = t211 + t213;
+    let t215 = t90 * t210;
+    let t216 = t212 + t215;
+    let t217 = t96 * t214;
+    let t218 = t217 - t216;
+    let t219 = t88 * t210;
+    let t220 = t93 * t214;
+    let t221 = t101 * t218;
+    let t222 = t96 * t221;
+    let t223 = t220 + t222;
+    let t224 = t89 * t223;
+    let t225 = t219 + t224;
+    let t226 = t90 * t221;
+    let t227 = t225 - t226;
+    let t228 = t72 - t213;
+    let t229 = t70 + t215;
+    let t230 = t96 * t228;
+    let t231 = t229 + t230;
+    let t232 = t93 * t228;
+    let t233 = t101 * t231;
+    let t234 = t96 * t233;
+    let t235 = t232 + t234;
+    let t236 = t89 * t235;
+    let t237 = t219 - t236;
+    let t238 = t90 * t233;
+    let t239 = t237 + t238;
+    let t240 = t71 * t89;
+    let t241 = t72 - t240;
+    let t242 = t71 * t90;
+    let t243 = t96 * t241;
+    let t244 = t242 + t243;
+    let t245 = t71 * t88;
+    let t246 = t93 * t241;
+    let t247 = t101 * t244;
+    let t248 = t96 * t247;
+    let t249 = t246 + t248;
+    let t250 = t89 * t249;
+    let t251 = t245 - t250;
+    let t252 = t90 * t247;
+    let t253 = t251 + t252;
+    let t254 = t223 + t227;
+    let t255 = t221 + t223;
+    let t256 = t235 - t239;
+    let t257 = t233 + t235;
+    let t258 = t249 - t253;
+    let t259 = t247 + t249;
+    let t260 = t89 * t96;
+    let t261 = t260 - t90;
+    let t262 = t89 * t93;
+    let t263 = t101 * t261;
+    let t264 = t96 * t263;
+    let t265 = t262 + t264;
+    let t266 = t89 * t265;
+    let t267 = t88 + t266;
+    let t268 = t90 * t263;
+    let t269 = t267 - t268;
+    let t270 = t265 + t269;
+    let t271 = t263 + t265;
+    let t272 = ::nalgebra::convert::<f64, T>(1f64) + t89;
+    let t273 = t96 * t272;
+    let t274 = t90 - t273;
+    let t275 = t93 * t272;
+    let t276 = t101 * t274;
+    let t277 = t96 * t276;
+    let t278 = t275 - t277;
+    let t279 = t89 * t278;
+    let t280 = t88 + t279;
+    let t281 = t90 * t276;
+    let t282 = t280 + t281;
+    let t283 = t278 + t282;
+    let t284 = t276 - t278;
+    let t285 = ::nalgebra::convert::<f64, T>(1f64) + t96;
+    let t286 = t101 * t285;
+    let t287 = t96 * t286;
+    let t288 = t93 + t287;
+    let t289 = t89 * t288;
+    let t290 = t90 * t286;
+    let t291 = t289 - t290;
+    let t292 = t288 + t291;
+    let t293 = t286 + t288;
+    let t294 = -t254;
+    let t295 = -t209;
+    let t296 = -t257;
+    let t297 = -t259;
+    let t298 = -t282;
+    let t299 = -t270;
+    let t300 = -t292;
+    (
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t122, t125, t126]),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NX,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                t196,
+                t197,
+                t194,
+                t227,
+                t239,
+                t253,
+                t204,
+                t206,
+                t208,
+                t294,
+                t256,
+                t258,
+                t205,
+                t207,
+                t295,
+                t255,
+                t296,
+                t297,
+            ],
+        ),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NU,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                t269,
+                t298,
+                t291,
+                t299,
+                t283,
+                t300,
+                t271,
+                t284,
+                t293,
+            ],
+        ),
+    )
 }

@@ -150,6 +150,7 @@ impl Subject {
                 Arg::R => s.r[i],
                 Arg::Rd => s.rd[i],
                 Arg::A => s.a[i],
+                Arg::U | Arg::Solved => unreachable!("not an argument of these functions"),
             };
             let tau = &g.programs.program("inverse_dynamics").unwrap().eval(input)[0];
             let mcg = g.programs.program("dynamics").unwrap().eval(input);
@@ -187,6 +188,169 @@ impl Subject {
                         assert!(
                             close(got, want, TOL),
                             "{rel}, state {n}: {what}[{i}][{j}] = {got:e}, the oracle gives {want:e}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// Random actuator inputs, one per `u`.
+    fn inputs_u(&self, seed: u64) -> Vec<Vec<f64>> {
+        let mut rng = SplitMix64::new(seed);
+        let nu = self.oracle.nu();
+        (0..STATES)
+            .map(|_| (0..nu).map(|_| rng.uniform(-5.0, 5.0)).collect())
+            .collect()
+    }
+
+    /// Runs a hot function's program at a state, `k` from `coeffs`.
+    fn run(&self, name: &str, s: &State, u: &[f64], qdd: &[f64]) -> Vec<Vec<f64>> {
+        let g = &self.generated;
+        let k = &g.programs.coeffs.eval(|_, i| s.params[i])[0];
+        let input = |arg: Arg, i: usize| match arg {
+            Arg::Param => s.params[i],
+            Arg::Coeff => k[i],
+            Arg::Q => s.q[i],
+            Arg::Qd => s.qd[i],
+            Arg::Qdd => qdd[i],
+            Arg::R => s.r[i],
+            Arg::Rd => s.rd[i],
+            Arg::A => s.a[i],
+            Arg::U => u[i],
+            Arg::Solved => unreachable!("never an argument"),
+        };
+        g.programs
+            .program(name)
+            .unwrap_or_else(|| panic!("no function `{name}`"))
+            .eval(input)
+    }
+
+    /// `inverse_dynamics(forward_dynamics(u)) = B u`, and for a model without actuators
+    /// `forward_dynamics(inverse_dynamics(q̈)) = q̈`; `forward_dynamics` against the
+    /// oracle's own solve; `actuation` against the oracle's `B`.
+    pub fn check_forward_dynamics(&self) {
+        let rel = &self.rel;
+        let (nq, nu) = (self.generated.dynamics.nq(), self.generated.dynamics.nu());
+        for (n, (s, u)) in self.states(21).iter().zip(self.inputs_u(22)).enumerate() {
+            let qdd = self.run("forward_dynamics", s, &u, &s.qdd)[0].clone();
+            let tau = &self.run("inverse_dynamics", s, &u, &qdd)[0];
+            let b = &self.run("actuation", s, &u, &s.qdd)[0];
+            let want_b = self.oracle.actuation(s);
+            for (i, (&got, &want)) in b.iter().zip(&want_b).enumerate() {
+                assert!(
+                    close(got, want, TOL),
+                    "{rel}, state {n}: B[{i}] = {got:e}, the oracle gives {want:e}"
+                );
+            }
+            for i in 0..nq {
+                let bu: f64 = (0..nu).map(|j| b[i * nu + j] * u[j]).sum();
+                assert!(
+                    close(tau[i], bu, 1e-12),
+                    "{rel}, state {n}: inverse_dynamics(forward_dynamics(u))[{i}] = {:e}, B u = {bu:e}",
+                    tau[i]
+                );
+            }
+            let want = self.oracle.forward_dynamics(s, &u);
+            for i in 0..nq {
+                assert!(
+                    close(qdd[i], want[i], TOL),
+                    "{rel}, state {n}: forward_dynamics[{i}] = {:e}, the oracle gives {:e}",
+                    qdd[i],
+                    want[i]
+                );
+            }
+            if self.generated.dynamics.model.actuators.is_empty() {
+                let tau = self.run("inverse_dynamics", s, &u, &s.qdd)[0].clone();
+                let back = &self.run("forward_dynamics", s, &tau, &s.qdd)[0];
+                for (i, (&got, &want)) in back.iter().zip(&s.qdd).enumerate() {
+                    assert!(
+                        close(got, want, 1e-12),
+                        "{rel}, state {n}: forward_dynamics(inverse_dynamics(qdd))[{i}] = {got:e}, qdd = {want:e}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// `A` and `Bx` of `linearize` against central differences of `forward_dynamics`
+    /// and of the oracle's forward dynamics, relative 1e-6; its `q̈` is
+    /// `forward_dynamics`'.
+    pub fn check_linearization(&self) {
+        let rel = &self.rel;
+        let (nq, nu) = (self.generated.dynamics.nq(), self.generated.dynamics.nu());
+        let nx = 2 * nq;
+        for (n, (s, u)) in self
+            .states(31)
+            .iter()
+            .zip(self.inputs_u(32))
+            .enumerate()
+            .take(8)
+        {
+            let out = self.run("linearize", s, &u, &s.qdd);
+            let (qdd, a, bx) = (&out[0], &out[1], &out[2]);
+            let fd = &self.run("forward_dynamics", s, &u, &s.qdd)[0];
+            for i in 0..nq {
+                assert!(
+                    close(qdd[i], fd[i], 1e-12),
+                    "{rel}, state {n}: linearize's qdd[{i}]"
+                );
+            }
+            // f(x, u) = (q̇, q̈) by both routes, and its central differences.
+            let program = |x: &[f64], u: &[f64]| -> Vec<f64> {
+                let st = State {
+                    q: x[..nq].to_vec(),
+                    qd: x[nq..].to_vec(),
+                    ..s.clone()
+                };
+                let q = self.run("forward_dynamics", &st, u, &s.qdd)[0].clone();
+                st.qd.iter().copied().chain(q).collect()
+            };
+            let oracle = |x: &[f64], u: &[f64]| -> Vec<f64> {
+                let st = State {
+                    q: x[..nq].to_vec(),
+                    qd: x[nq..].to_vec(),
+                    ..s.clone()
+                };
+                let q = self.oracle.forward_dynamics(&st, u);
+                st.qd.iter().copied().chain(q).collect()
+            };
+            let x0: Vec<f64> = s.q.iter().chain(&s.qd).copied().collect();
+            for (route, f) in [
+                (
+                    "forward_dynamics",
+                    &program as &dyn Fn(&[f64], &[f64]) -> Vec<f64>,
+                ),
+                ("the oracle", &oracle),
+            ] {
+                let step = |v: f64| 1e-6 * v.abs().max(1.0);
+                for j in 0..nx {
+                    let (mut xp, mut xm) = (x0.clone(), x0.clone());
+                    let h = step(x0[j]);
+                    xp[j] += h;
+                    xm[j] -= h;
+                    let (fp, fm) = (f(&xp, &u), f(&xm, &u));
+                    for i in 0..nx {
+                        let want = (fp[i] - fm[i]) / (2.0 * h);
+                        let got = a[i * nx + j];
+                        assert!(
+                            (got - want).abs() <= 1e-6 * got.abs().max(want.abs()).max(1.0),
+                            "{rel}, state {n}: A[{i}][{j}] = {got:e}, central differences of {route} give {want:e}"
+                        );
+                    }
+                }
+                for j in 0..nu {
+                    let (mut up, mut um) = (u.clone(), u.clone());
+                    let h = step(u[j]);
+                    up[j] += h;
+                    um[j] -= h;
+                    let (fp, fm) = (f(&x0, &up), f(&x0, &um));
+                    for i in 0..nx {
+                        let want = (fp[i] - fm[i]) / (2.0 * h);
+                        let got = bx[i * nu + j];
+                        assert!(
+                            (got - want).abs() <= 1e-6 * got.abs().max(want.abs()).max(1.0),
+                            "{rel}, state {n}: Bx[{i}][{j}] = {got:e}, central differences of {route} give {want:e}"
                         );
                     }
                 }

@@ -276,7 +276,10 @@ pub struct Oracle {
     pub field: Option<[String; 2]>,
     pub inputs: Vec<String>,
     base_angle: Option<Expr>,
+    base_position: Option<[Expr; 2]>,
     bodies: Vec<Body>,
+    /// What each actuator drives (`[[actuator]]`); none means `B = I`.
+    drives: Vec<Expr>,
 }
 
 /// A state of a model: every array in the emitted functions' order.
@@ -332,10 +335,15 @@ impl Oracle {
         });
         let mut bodies = Vec::new();
         let mut base_angle = None;
+        let mut base_position = None;
         if let Some(chain) = doc.get("chain") {
             base_angle = chain
                 .get("base_angle")
                 .map(|_| expr_at(chain, "base_angle"));
+            base_position = chain.get("base_position").map(|p| {
+                let p = p.as_array().expect("oracle: [x, y]");
+                [parse(p[0].as_str().unwrap()), parse(p[1].as_str().unwrap())]
+            });
             for link in chain
                 .get("link")
                 .and_then(|l| l.as_array())
@@ -378,7 +386,15 @@ impl Oracle {
             field,
             inputs: strings(doc["dynamics"].get("inputs")),
             base_angle,
+            base_position,
             bodies,
+            drives: doc
+                .get("actuator")
+                .and_then(|a| a.as_array())
+                .into_iter()
+                .flatten()
+                .map(|a| expr_at(a, "drives"))
+                .collect(),
         }
     }
 
@@ -415,7 +431,10 @@ impl Oracle {
             .base_angle
             .as_ref()
             .map_or(Taylor::constant(0.0), |b| eval(b, &env));
-        let mut joint = [Taylor::constant(0.0); 2];
+        let mut joint = match &self.base_position {
+            Some([x, y]) => [eval(x, &env), eval(y, &env)],
+            None => [Taylor::constant(0.0); 2],
+        };
         for b in &self.bodies {
             let (m, i) = (eval(&b.mass, &env).value(), eval(&b.inertia, &env).value());
             match &b.geometry {
@@ -489,6 +508,77 @@ impl Oracle {
                     .sum()
             })
             .collect()
+    }
+
+    /// The number of actuator inputs (the number of coordinates without actuators).
+    pub fn nu(&self) -> usize {
+        if self.drives.is_empty() {
+            self.generalized.len()
+        } else {
+            self.drives.len()
+        }
+    }
+
+    /// `B` (row-major, `nq × nu`): `∂(driven quantity)/∂q`, by a directional derivative
+    /// per coordinate; the identity without actuators.
+    pub fn actuation(&self, s: &State) -> Vec<f64> {
+        let (nq, nu) = (self.generalized.len(), self.nu());
+        let mut b = vec![0.0; nq * nu];
+        if self.drives.is_empty() {
+            for i in 0..nq {
+                b[i * nu + i] = 1.0;
+            }
+            return b;
+        }
+        for i in 0..nq {
+            let mut env: HashMap<&str, Taylor> = HashMap::new();
+            for (k, (n, _)) in self.parameters.iter().enumerate() {
+                env.insert(n, Taylor::constant(s.params[k]));
+            }
+            for (j, n) in self.generalized.iter().enumerate() {
+                env.insert(n, Taylor([s.q[j], if i == j { 1.0 } else { 0.0 }, 0.0]));
+            }
+            for (j, n) in self.prescribed.iter().enumerate() {
+                env.insert(n, Taylor::constant(s.r[j]));
+            }
+            for (j, d) in self.drives.iter().enumerate() {
+                b[i * nu + j] = eval(d, &env).rate();
+            }
+        }
+        b
+    }
+
+    /// `q̈` with `M q̈ = B u − C − G a`, `u` given, by Gaussian elimination with
+    /// partial pivoting on the oracle's own `M`, `C`, `G`, `B`.
+    pub fn forward_dynamics(&self, s: &State, u: &[f64]) -> Vec<f64> {
+        let (nq, nu, na) = (self.generalized.len(), self.nu(), self.inputs.len());
+        let (m, c, g) = self.parts(s);
+        let b = self.actuation(s);
+        let mut rows: Vec<Vec<f64>> = (0..nq)
+            .map(|i| {
+                let mut row: Vec<f64> = m[i * nq..(i + 1) * nq].to_vec();
+                let bu: f64 = (0..nu).map(|j| b[i * nu + j] * u[j]).sum();
+                let ga: f64 = (0..na).map(|j| g[i * na + j] * s.a[j]).sum();
+                row.push(bu - c[i] - ga);
+                row
+            })
+            .collect();
+        for col in 0..nq {
+            let p = (col..nq)
+                .max_by(|&x, &y| rows[x][col].abs().total_cmp(&rows[y][col].abs()))
+                .unwrap();
+            rows.swap(col, p);
+            let pivot = rows[col].clone();
+            for (r, row) in rows.iter_mut().enumerate() {
+                if r != col {
+                    let f = row[col] / pivot[col];
+                    for (x, p) in row[col..].iter_mut().zip(&pivot[col..]) {
+                        *x -= f * p;
+                    }
+                }
+            }
+        }
+        (0..nq).map(|i| rows[i][nq] / rows[i][i]).collect()
     }
 
     /// `(T, V)` of a state, with `V = Σ m (a1 x + a2 y)`.

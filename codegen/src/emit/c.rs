@@ -6,7 +6,7 @@ use super::provenance::Provenance;
 use crate::emit::{Syntax, arg_len, arg_name, description, push_number, statements};
 use crate::front::model::TrigMode;
 use crate::mechanics::Dynamics;
-use crate::program::{Arg, Function, Program, Programs, Shape};
+use crate::program::{Arg, Dim, Function, Program, Programs, Shape};
 use std::fmt::Write;
 
 /// Which float type a set of functions uses.
@@ -84,6 +84,7 @@ pub fn render(
     writeln!(out, "#define {name}_NQ {}", m.generalized.len()).unwrap();
     writeln!(out, "#define {name}_NR {}", m.prescribed.len()).unwrap();
     writeln!(out, "#define {name}_NA {}", m.inputs.len()).unwrap();
+    writeln!(out, "#define {name}_NU {}", d.nu()).unwrap();
     writeln!(out, "#define {name}_NK {}", p.coefficients.len()).unwrap();
     let precisions: &[Precision] = if f32_only {
         &[Precision::F32]
@@ -167,10 +168,7 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig:
     }
     let mut empty = Vec::new();
     for (o, values) in spec.outputs.iter().zip(&f.program.outputs) {
-        let len = match o.shape {
-            Shape::Vector(n) => format!("{name}_{}", n.name()),
-            Shape::Matrix(r, c) => format!("{name}_{} * {name}_{}", r.name(), c.name()),
-        };
+        let len = c_length(name, o.shape);
         // A pointer where the array would be empty (C has no zero-length arrays).
         if values.values.is_empty() {
             params.push(format!("{ty} *{}", o.name));
@@ -298,4 +296,29 @@ fn sincos(out: &mut String, name: &str, prec: Precision) {
         half = lit(0.5),
     )
     .unwrap();
+}
+
+/// An output's length as the contract writes it: `P_NQ`, `P_NQ * P_NA`,
+/// `4 * P_NQ * P_NQ` (the state has `2 NQ` entries).
+fn c_length(name: &str, shape: Shape) -> String {
+    let dims: Vec<Dim> = match shape {
+        Shape::Vector(n) => vec![n],
+        Shape::Matrix(r, c) => vec![r, c],
+    };
+    let mut factor = 1;
+    let mut names = Vec::new();
+    for dim in dims {
+        if dim == Dim::Nx {
+            factor *= 2;
+            names.push(format!("{name}_NQ"));
+        } else {
+            names.push(format!("{name}_{}", dim.name()));
+        }
+    }
+    let product = names.join(" * ");
+    if factor == 1 {
+        product
+    } else {
+        format!("{factor} * {product}")
+    }
 }

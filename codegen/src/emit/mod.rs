@@ -25,6 +25,8 @@ pub fn arg_name(a: Arg) -> &'static str {
         Arg::R => "r",
         Arg::Rd => "rd",
         Arg::A => "a",
+        Arg::U => "u",
+        Arg::Solved => unreachable!("solved values are replaced before emission"),
     }
 }
 
@@ -35,6 +37,8 @@ pub fn dim_len(d: &Dynamics, dim: Dim) -> usize {
         Dim::Nq => m.generalized.len(),
         Dim::Nr => m.prescribed.len(),
         Dim::Na => m.inputs.len(),
+        Dim::Nu => d.nu(),
+        Dim::Nx => 2 * m.generalized.len(),
     }
 }
 
@@ -275,6 +279,7 @@ pub fn statements(
             Node::Add(a, b) => ("", a, " + ", Some(b), ""),
             Node::Sub(a, b) => ("", a, " - ", Some(b), ""),
             Node::Mul(a, b) => ("", a, " * ", Some(b), ""),
+            Node::Div(a, b) => ("", a, " / ", Some(b), ""),
             Node::Neg(a) => ("-", a, "", None, ""),
             Node::Sin(a) => (syntax.sin.0, a, "", None, syntax.sin.1),
             Node::Cos(a) => (syntax.cos.0, a, "", None, syntax.cos.1),

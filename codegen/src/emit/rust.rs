@@ -27,6 +27,12 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
         ("NQ", "generalized coordinates `q`", m.generalized.len()),
         ("NR", "prescribed coordinates `r`", m.prescribed.len()),
         ("NA", "inputs `a`", m.inputs.len()),
+        ("NU", "actuator inputs `u`", d.nu()),
+        (
+            "NX",
+            "states `x = (q, qd)` of the linearisation",
+            2 * m.generalized.len(),
+        ),
         ("NK", "lumped coefficients `k`", p.coefficients.len()),
     ] {
         writeln!(

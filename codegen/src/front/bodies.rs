@@ -118,6 +118,28 @@ impl Validator<'_> {
         }
         let base_angle = angle.clone();
         let mut joint_position = [Poly::zero(), Poly::zero()];
+        if let Some(base) = &c.base_position {
+            let p = base.get_ref();
+            if p.len() != 2 {
+                self.error(
+                    ErrorKind::Model,
+                    format!(
+                        "the chain's base position has {} entries; it needs two, [x, y]",
+                        p.len()
+                    ),
+                    base.span(),
+                );
+                return;
+            }
+            let (x, y) = (
+                self.configuration(&p[0], "base position", "the chain"),
+                self.configuration(&p[1], "base position", "the chain"),
+            );
+            let (Some(x), Some(y)) = (x, y) else {
+                return;
+            };
+            joint_position = [x, y];
+        }
         let mut seen_joints: Vec<SymId> = Vec::new();
         for (i, link) in c.link.iter().enumerate() {
             let l = link.get_ref();

@@ -4,6 +4,7 @@
 //! validation, diagnostics with file, line and column ([`diag`]), and generated
 //! model families ([`catalog`]).
 
+mod actuators;
 mod bodies;
 pub mod catalog;
 pub mod convert;

@@ -37,6 +37,9 @@ pub struct Model {
     pub velocity_basis_declared: bool,
     /// The rigid bodies.
     pub bodies: Vec<Body>,
+    /// The actuators, in file order; none means every generalized coordinate is
+    /// driven directly (`B = I`, `u = tau`).
+    pub actuators: Vec<Actuator>,
     /// Spans of declarations that derivation errors point at.
     pub spans: ModelSpans,
     /// How emitted code computes sines and cosines (`[emit] trig`).
@@ -92,6 +95,18 @@ pub struct Parameter {
     pub unit: String,
     /// A one-line description.
     pub description: String,
+}
+
+/// An actuator: a name and the quantity `d(q, r)` it drives. Its generalized force
+/// is `B u` with `B`'s column `∂d/∂q` (virtual work).
+#[derive(Clone, Debug)]
+pub struct Actuator {
+    /// Its name.
+    pub name: String,
+    /// The driven quantity.
+    pub drives: Poly,
+    /// `∂d/∂q_i`, one entry per generalized coordinate: its column of `B`.
+    pub column: Vec<Poly>,
 }
 
 /// A rigid body in the plane.

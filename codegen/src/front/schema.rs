@@ -36,7 +36,14 @@ pub(crate) struct RawModel {
     pub(crate) dynamics: Spanned<RawDynamics>,
     pub(crate) chain: Option<Spanned<RawChain>>,
     pub(crate) body: Vec<Spanned<RawBody>>,
+    pub(crate) actuator: Vec<Spanned<RawActuator>>,
     pub(crate) emit: Option<RawEmit>,
+}
+
+pub(crate) struct RawActuator {
+    pub(crate) name: Spanned<String>,
+    /// The quantity it drives, an expression of the coordinates.
+    pub(crate) drives: Spanned<String>,
 }
 
 pub(crate) struct RawEmit {
@@ -66,6 +73,8 @@ pub(crate) struct RawDynamics {
 
 pub(crate) struct RawChain {
     pub(crate) base_angle: Option<Spanned<String>>,
+    /// Where the first joint is, `[x, y]` (the origin when absent).
+    pub(crate) base_position: Option<Spanned<Vec<Spanned<String>>>>,
     /// Empty when absent, so that a chain without links gets the "chain is empty" message.
     pub(crate) link: Vec<Spanned<RawLink>>,
 }
@@ -261,6 +270,7 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
         "dynamics",
         "chain",
         "body",
+        "actuator",
         "emit",
     ];
     let f = Fields::new(doc.get_ref(), doc.span(), FIELDS)?;
@@ -275,6 +285,7 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
     let mut dynamics = None;
     let mut chain = None;
     let mut body = None;
+    let mut actuator = None;
     let mut emit = None;
     in_order(&f, |key| {
         let v = f.get(key).expect("a key of the table");
@@ -288,6 +299,7 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
             "dynamics" => dynamics = Some(read_dynamics(v)?),
             "chain" => chain = Some(read_chain(v)?),
             "body" => body = Some(read_bodies(v)?),
+            "actuator" => actuator = Some(read_array(v, read_actuator)?),
             _ => emit = Some(read_emit(v)?),
         }
         Ok(())
@@ -308,6 +320,7 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
         dynamics: dynamics.ok_or_else(|| missing("dynamics"))?,
         chain,
         body: body.unwrap_or_default(),
+        actuator: actuator.unwrap_or_default(),
         emit,
     })
 }
@@ -410,17 +423,25 @@ fn read_dynamics(v: &Spanned<DeValue<'_>>) -> Result<Spanned<RawDynamics>> {
 }
 
 fn read_chain(v: &Spanned<DeValue<'_>>) -> Result<Spanned<RawChain>> {
-    let f = Fields::of(v, &["base_angle", "link"], TABLE)?;
-    let (mut base_angle, mut link) = (None, Vec::new());
+    let f = Fields::of(v, &["base_angle", "base_position", "link"], TABLE)?;
+    let (mut base_angle, mut base_position, mut link) = (None, None, Vec::new());
     in_order(&f, |key| {
         let v = f.get(key).expect("a key of the table");
         match key {
             "base_angle" => base_angle = Some(string(v)?),
+            "base_position" => base_position = Some(strings(v)?),
             _ => link = read_array(v, read_link)?,
         }
         Ok(())
     })?;
-    Ok(Spanned::new(v.span(), RawChain { base_angle, link }))
+    Ok(Spanned::new(
+        v.span(),
+        RawChain {
+            base_angle,
+            base_position,
+            link,
+        },
+    ))
 }
 
 /// An array of tables (`[[chain.link]]`, `[[body]]`), each read by `read`.
@@ -499,6 +520,29 @@ fn read_bodies(v: &Spanned<DeValue<'_>>) -> Result<Vec<Spanned<RawBody>>> {
                 None => f.required("position", strings)?,
             },
         })
+    })
+}
+
+fn read_actuator(v: &Spanned<DeValue<'_>>) -> Result<RawActuator> {
+    let f = Fields::of(v, &["name", "drives"], TABLE)?;
+    let (mut name, mut drives) = (None, None);
+    in_order(&f, |key| {
+        let value = string(f.get(key).expect("a key of the table"))?;
+        match key {
+            "name" => name = Some(value),
+            _ => drives = Some(value),
+        }
+        Ok(())
+    })?;
+    Ok(RawActuator {
+        name: match name {
+            Some(n) => n,
+            None => f.required("name", string)?,
+        },
+        drives: match drives {
+            Some(d) => d,
+            None => f.required("drives", string)?,
+        },
     })
 }
 

@@ -72,7 +72,7 @@ impl Validator<'_> {
 
     /// Reports a name that [`crate::front::names::refusal`] refuses, or that names a
     /// derivative; `true` when the name may be used.
-    fn check_name(&mut self, name: &Spanned<String>, what: &str) -> bool {
+    pub(super) fn check_name(&mut self, name: &Spanned<String>, what: &str) -> bool {
         let n = name.get_ref();
         let why = crate::front::names::refusal(n, &self.model_name).or_else(|| {
             (n.ends_with(VELOCITY_SUFFIX) || n.ends_with(ACCELERATION_SUFFIX)).then(|| {
@@ -407,6 +407,8 @@ impl Validator<'_> {
             }
         }
 
+        let actuators = self.actuators(&raw.actuator, &generalized);
+
         if !self.errors.is_empty() {
             return Err(Error {
                 diagnostics: self.errors,
@@ -440,6 +442,7 @@ impl Validator<'_> {
             velocity_basis,
             velocity_basis_declared: dynamics.velocity_basis.is_some(),
             bodies,
+            actuators,
             trig,
         })
     }

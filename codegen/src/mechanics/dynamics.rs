@@ -17,6 +17,9 @@ pub struct Dynamics {
     pub centrifugal: Vec<Vec<Poly>>,
     /// How that basis came about.
     pub basis_choice: crate::mechanics::velocity_basis::BasisChoice,
+    /// `B` with the generalized force `Q = B u`, `nq × nu`: the actuators'
+    /// columns, or the identity when the model declares no actuator.
+    pub actuation: Vec<Vec<Poly>>,
     /// When derived in the velocity basis: `M̃`, `G̃`, `H̃` there (angles in the
     /// model's coordinates), which the program stage uses directly.
     pub(crate) basis: Option<[Vec<Vec<Poly>>; 3]>,
@@ -26,6 +29,11 @@ impl Dynamics {
     /// Number of generalized coordinates.
     pub fn nq(&self) -> usize {
         self.model.generalized.len()
+    }
+
+    /// Number of actuator inputs `u` (the number of coordinates without actuators).
+    pub fn nu(&self) -> usize {
+        self.actuation.first().map_or(0, Vec::len)
     }
 
     /// Whether the derivation ran in the velocity basis (see [`derive`]) rather

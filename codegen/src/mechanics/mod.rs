@@ -65,6 +65,7 @@ fn derive_on_either_route(model: Model) -> Result<Dynamics, Error> {
             }
         };
         return Ok(Dynamics {
+            actuation: actuation(&model),
             model,
             mass_matrix: b.mass_matrix,
             input_matrix: b.input_matrix,
@@ -84,6 +85,7 @@ pub fn derive_in_model_coordinates(model: Model) -> Result<Dynamics, Error> {
     let mut model = model;
     model.velocity_basis = basis;
     Ok(Dynamics {
+        actuation: actuation(&model),
         model,
         mass_matrix: parts.mass_matrix,
         input_matrix: parts.input_matrix,
@@ -91,4 +93,29 @@ pub fn derive_in_model_coordinates(model: Model) -> Result<Dynamics, Error> {
         basis_choice,
         basis: None,
     })
+}
+
+/// `B` (`nq × nu`): each actuator's column `∂d/∂q`, or the identity without actuators.
+fn actuation(m: &Model) -> Vec<Vec<crate::algebra::normal::Poly>> {
+    use crate::algebra::normal::Poly;
+    use crate::algebra::rational::Rational;
+    let nq = m.generalized.len();
+    if m.actuators.is_empty() {
+        return (0..nq)
+            .map(|i| {
+                (0..nq)
+                    .map(|j| {
+                        if i == j {
+                            Poly::constant(Rational::ONE)
+                        } else {
+                            Poly::zero()
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+    }
+    (0..nq)
+        .map(|i| m.actuators.iter().map(|a| a.column[i].clone()).collect())
+        .collect()
 }

@@ -36,6 +36,12 @@ pub enum Arg {
     Rd,
     /// `a[i]`.
     A,
+    /// `u[i]`, the actuator inputs.
+    U,
+    /// A value solved for inside the function (the accelerations of a forward
+    /// dynamics pass), read by a program built before it is known and replaced when
+    /// the function is assembled; never an argument of an emitted function.
+    Solved,
 }
 
 impl Arg {
@@ -75,6 +81,8 @@ pub enum Node {
     Sub(Id, Id),
     /// `a * b`.
     Mul(Id, Id),
+    /// `a / b` (only by the pivots of a factorization).
+    Div(Id, Id),
     /// `-a`.
     Neg(Id),
     /// `sin(a)`.
@@ -92,6 +100,8 @@ pub struct OpCount {
     pub mul: usize,
     /// Negations.
     pub neg: usize,
+    /// Divisions.
+    pub div: usize,
     /// Sine calls.
     pub sin: usize,
     /// Cosine calls.
@@ -108,11 +118,13 @@ impl OpCount {
 
 impl std::fmt::Display for OpCount {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{} add, {} mul, {} neg, {} sin, {} cos",
-            self.add, self.mul, self.neg, self.sin, self.cos
-        )
+        // Divisions are named only where there are any, so that the counts of
+        // the division-free functions read as they always have.
+        write!(f, "{} add, {} mul, {} neg, ", self.add, self.mul, self.neg)?;
+        if self.div > 0 {
+            write!(f, "{} div, ", self.div)?;
+        }
+        write!(f, "{} sin, {} cos", self.sin, self.cos)
     }
 }
 
@@ -203,7 +215,7 @@ impl Program {
                 continue;
             }
             match self.nodes[i] {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
                     live[a.0 as usize] = true;
                     live[b.0 as usize] = true;
                 }
@@ -235,6 +247,7 @@ impl Program {
                 Node::Add(a, b) => Node::Add(m(a), m(b)),
                 Node::Sub(a, b) => Node::Sub(m(a), m(b)),
                 Node::Mul(a, b) => Node::Mul(m(a), m(b)),
+                Node::Div(a, b) => Node::Div(m(a), m(b)),
                 Node::Neg(a) => Node::Neg(m(a)),
                 Node::Sin(a) => Node::Sin(m(a)),
                 Node::Cos(a) => Node::Cos(m(a)),
@@ -253,6 +266,44 @@ impl Program {
         prog
     }
 
+    /// Copies the nodes that do not depend on any `Input(arg, _)` into a new program,
+    /// in order; returns it and the map from this program's ids (`None` for the
+    /// nodes that depend on `arg`, which [`Program::copy_dependent`] copies later).
+    /// A function that solves for some values and then uses them is built in one
+    /// piece with the values as inputs, and assembled in these two steps around
+    /// the solve.
+    pub(crate) fn copy_independent(&self, arg: Arg) -> (Program, Vec<Option<Id>>) {
+        let mut out = Program::with_capacity(self.nodes.len() * 2);
+        let mut map: Vec<Option<Id>> = vec![None; self.nodes.len()];
+        for (i, node) in self.nodes.iter().enumerate() {
+            map[i] = match *node {
+                Node::Input(a, _) if a == arg => None,
+                n => remap(n, &map).map(|n| out.add_node(n)),
+            };
+        }
+        (out, map)
+    }
+
+    /// Copies the rest of this program's nodes into `out` after
+    /// [`Program::copy_independent`], reading `values[j]` for `Input(arg, j)`.
+    pub(crate) fn copy_dependent(
+        &self,
+        out: &mut Program,
+        map: &mut [Option<Id>],
+        arg: Arg,
+        values: &[Id],
+    ) {
+        for (i, node) in self.nodes.iter().enumerate() {
+            if map[i].is_some() {
+                continue;
+            }
+            map[i] = Some(match *node {
+                Node::Input(a, j) if a == arg => values[j as usize],
+                n => out.add_node(remap(n, map).expect("operands come first")),
+            });
+        }
+    }
+
     /// The operations the outputs need.
     pub fn count(&self) -> OpCount {
         let mut c = OpCount::default();
@@ -263,6 +314,7 @@ impl Program {
             match node {
                 Node::Add(..) | Node::Sub(..) => c.add += 1,
                 Node::Mul(..) => c.mul += 1,
+                Node::Div(..) => c.div += 1,
                 Node::Neg(..) => c.neg += 1,
                 Node::Sin(..) => c.sin += 1,
                 Node::Cos(..) => c.cos += 1,
@@ -285,6 +337,7 @@ impl Program {
                 Node::Add(a, b) => x(a) + x(b),
                 Node::Sub(a, b) => x(a) - x(b),
                 Node::Mul(a, b) => x(a) * x(b),
+                Node::Div(a, b) => x(a) / x(b),
                 Node::Neg(a) => -x(a),
                 Node::Sin(a) => x(a).sin(),
                 Node::Cos(a) => x(a).cos(),
@@ -393,4 +446,19 @@ impl Program {
             negative: a.negative != b.negative,
         }
     }
+}
+
+/// A node with its operands mapped, or `None` when an operand has no image yet.
+fn remap(node: Node, map: &[Option<Id>]) -> Option<Node> {
+    let m = |id: Id| map[id.0 as usize];
+    Some(match node {
+        Node::Add(a, b) => Node::Add(m(a)?, m(b)?),
+        Node::Sub(a, b) => Node::Sub(m(a)?, m(b)?),
+        Node::Mul(a, b) => Node::Mul(m(a)?, m(b)?),
+        Node::Div(a, b) => Node::Div(m(a)?, m(b)?),
+        Node::Neg(a) => Node::Neg(m(a)?),
+        Node::Sin(a) => Node::Sin(m(a)?),
+        Node::Cos(a) => Node::Cos(m(a)?),
+        n @ (Node::Input(..) | Node::Const(..)) => n,
+    })
 }

@@ -5,6 +5,7 @@
 use super::arena::{Arg, FxMap, Id, Node, Output, Program, Signed};
 use super::basis_form::BasisForm;
 use super::coefficients::Coefficients;
+use super::forms::Forms;
 use super::trig_plan::Trig;
 use crate::algebra::normal::{Angle, Func, Key, Monomial, Poly};
 use crate::algebra::rational::Rational;
@@ -24,6 +25,12 @@ pub(crate) enum State {
     A(usize),
     W2(usize),
     Alpha(usize),
+    /// The actuator input `u_j`.
+    U(usize),
+    /// The velocity basis entry `w_j` itself (for derivatives of `H w²`).
+    W(usize),
+    /// The `j`-th value solved for inside the function ([`Arg::Solved`]).
+    Solved(usize),
 }
 
 /// The entries of one output: each entry is a list of `(polynomial, state)` parts to be
@@ -66,6 +73,8 @@ pub(crate) type Split = Vec<(Poly, bool, u32)>;
 pub(crate) struct Builder<'a> {
     pub(crate) d: &'a Dynamics,
     pub(crate) basis: Option<&'a BasisForm>,
+    /// The forward dynamics' forms, with their derivatives.
+    pub(crate) forms: &'a Forms<'a>,
     /// The lumped coefficients every function uses.
     pub(crate) coefficients: Coefficients,
     /// Each entry polynomial's split, by address: every function splits the
@@ -82,10 +91,15 @@ pub(crate) struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
-    pub(crate) fn new(d: &'a Dynamics, basis: Option<&'a BasisForm>) -> Builder<'a> {
+    pub(crate) fn new(
+        d: &'a Dynamics,
+        basis: Option<&'a BasisForm>,
+        forms: &'a Forms<'a>,
+    ) -> Builder<'a> {
         Builder {
             d,
             basis,
+            forms,
             coefficients: Coefficients::default(),
             splits: FxMap::default(),
             states: FxMap::default(),
@@ -170,6 +184,18 @@ impl<'a> Builder<'a> {
 
     /// Builds a function from its outputs' entries.
     pub(crate) fn function(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
+        self.function_with(outputs, true)
+    }
+
+    /// As [`Builder::function`], but an entry whose terms are all negative is
+    /// built as a negation rather than from negated coefficients: for programs
+    /// whose outputs are operands of further arithmetic (the forward dynamics),
+    /// where the sign folds into an addition and the table `k` stays as it is.
+    pub(crate) fn function_of_operands(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
+        self.function_with(outputs, false)
+    }
+
+    fn function_with(&mut self, outputs: Vec<OutSpec<'a>>, negate_coefficients: bool) -> Program {
         // Sized for a few entries' worth of nodes, so the hash-consing table
         // does not rehash several times while small.
         let mut prog = Program::with_capacity(256);
@@ -233,7 +259,7 @@ impl<'a> Builder<'a> {
         }
         let mut built = Vec::new();
         for (spec, entries) in split {
-            let plain = spec.combine.is_none();
+            let plain = negate_coefficients && spec.combine.is_none();
             let values: Vec<Signed> = entries
                 .into_iter()
                 .map(|mut terms| {
@@ -459,25 +485,34 @@ impl<'a> Builder<'a> {
         id
     }
 
+    /// `w_j = Σ c·velocity` (every velocity basis entry is linear in velocities).
+    fn velocity(&self, prog: &mut Program, j: usize) -> Signed {
+        let parts = self.d.model.velocity_basis[j]
+            .terms()
+            .map(|(k, c)| {
+                let (arg, i) = self.symbol_input(k.mono.0[0].0);
+                (c, prog.input(arg, i))
+            })
+            .collect();
+        prog.lincomb(parts)
+    }
+
     pub(crate) fn build_state(&mut self, prog: &mut Program, s: State) -> Option<Id> {
         match s {
             State::One => None,
             State::Qdd(j) => Some(prog.input(Arg::Qdd, j)),
             State::A(j) => Some(prog.input(Arg::A, j)),
             State::W2(j) => {
-                // w_j = Σ c·velocity; every velocity basis entry is linear in velocities.
-                let basis = self.d.model.velocity_basis[j].clone();
-                let parts = basis
-                    .terms()
-                    .map(|(k, c)| {
-                        let (arg, i) = self.symbol_input(k.mono.0[0].0);
-                        (c, prog.input(arg, i))
-                    })
-                    .collect();
-                let w = prog.lincomb(parts);
+                let w = self.velocity(prog, j);
                 // The sign of w does not matter once squared.
                 Some(prog.add_node(Node::Mul(w.id, w.id)))
             }
+            State::W(j) => {
+                let w = self.velocity(prog, j);
+                Some(prog.materialize(w))
+            }
+            State::U(j) => Some(prog.input(Arg::U, j)),
+            State::Solved(j) => Some(prog.input(Arg::Solved, j)),
             State::Alpha(j) => {
                 // ẇ_j = Σ B_q[j][l] q̈_l + Σ B_r[j][l] r̈_l, with r̈_l an input.
                 let b = self.basis.expect("basis states only in the basis form");

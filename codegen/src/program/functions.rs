@@ -19,6 +19,10 @@ pub enum Dim {
     Nr,
     /// The inputs `a`, `NA`.
     Na,
+    /// The actuator inputs `u`, `NU`.
+    Nu,
+    /// The state `x = (q, qd)`, `2 NQ` (`NX` in Rust).
+    Nx,
 }
 
 impl Dim {
@@ -28,6 +32,8 @@ impl Dim {
             Dim::Nq => "NQ",
             Dim::Nr => "NR",
             Dim::Na => "NA",
+            Dim::Nu => "NU",
+            Dim::Nx => "NX",
         }
     }
 }
@@ -39,7 +45,8 @@ impl Arg {
             Arg::Q | Arg::Qd | Arg::Qdd => Some(Dim::Nq),
             Arg::R | Arg::Rd => Some(Dim::Nr),
             Arg::A => Some(Dim::Na),
-            Arg::Param | Arg::Coeff => None,
+            Arg::U => Some(Dim::Nu),
+            Arg::Param | Arg::Coeff | Arg::Solved => None,
         }
     }
 }
@@ -114,6 +121,22 @@ const TAU: OutputSpec = OutputSpec {
     name: "tau",
     shape: Shape::Vector(Dim::Nq),
 };
+const B: OutputSpec = OutputSpec {
+    name: "B",
+    shape: Shape::Matrix(Dim::Nq, Dim::Nu),
+};
+const QDD: OutputSpec = OutputSpec {
+    name: "qdd",
+    shape: Shape::Vector(Dim::Nq),
+};
+const A_STATE: OutputSpec = OutputSpec {
+    name: "A",
+    shape: Shape::Matrix(Dim::Nx, Dim::Nx),
+};
+const B_STATE: OutputSpec = OutputSpec {
+    name: "Bx",
+    shape: Shape::Matrix(Dim::Nx, Dim::Nu),
+};
 
 /// The hot functions, in the order of the contract (DESIGN.md).
 pub const FUNCTIONS: &[FunctionSpec] = {
@@ -155,6 +178,27 @@ pub const FUNCTIONS: &[FunctionSpec] = {
             outputs: &[TAU],
             doc: "tau = M qdd + C + G a",
             recipe: Recipe::Build(1, |b| b.inverse_dynamics()),
+        },
+        FunctionSpec {
+            name: "actuation",
+            inputs: &[Q, R],
+            outputs: &[B],
+            doc: "B(q, r) with the generalized force Q = B u, row-major (NQ x NU)",
+            recipe: Recipe::Build(3, |b| b.actuation()),
+        },
+        FunctionSpec {
+            name: "forward_dynamics",
+            inputs: &[Q, Qd, U, R, Rd, A],
+            outputs: &[QDD],
+            doc: "qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M",
+            recipe: Recipe::Build(4, |b| b.forward_dynamics()),
+        },
+        FunctionSpec {
+            name: "linearize",
+            inputs: &[Q, Qd, U, R, Rd, A],
+            outputs: &[QDD, A_STATE, B_STATE],
+            doc: "qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact",
+            recipe: Recipe::Build(5, |b| b.linearize()),
         },
     ]
 };

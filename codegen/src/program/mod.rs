@@ -16,13 +16,15 @@ mod arena;
 mod basis_form;
 mod builder;
 mod coefficients;
+mod forms;
+mod forward;
 mod functions;
 mod trig_plan;
 
 pub use arena::{Arg, Id, Node, OpCount, Output, Program};
 pub use functions::{Dim, FUNCTIONS, FunctionSpec, OutputSpec, Shape};
 
-use crate::algebra::normal::Poly;
+use crate::algebra::normal::{OpError, Poly};
 use crate::mechanics::Dynamics;
 use basis_form::BasisForm;
 use builder::Builder;
@@ -68,10 +70,12 @@ impl Programs {
     }
 }
 
-/// Builds every program of a model, as [`FUNCTIONS`] says.
-pub fn build(d: &Dynamics) -> Programs {
+/// Builds every program of a model, as [`FUNCTIONS`] says; an error only when an
+/// exact derivative the linearisation needs overflows.
+pub fn build(d: &Dynamics) -> Result<Programs, OpError> {
     let basis = BasisForm::new(d);
-    let mut b = Builder::new(d, basis.as_ref());
+    let forms = forms::Forms::new(d, basis.as_ref())?;
+    let mut b = Builder::new(d, basis.as_ref(), &forms);
     let mut programs: Vec<Option<Program>> = vec![None; FUNCTIONS.len()];
     let mut order: Vec<(u8, usize, BuildFn)> = FUNCTIONS
         .iter()
@@ -113,11 +117,11 @@ pub fn build(d: &Dynamics) -> Programs {
         })
         .collect();
     let coeffs = b.coeffs();
-    Programs {
+    Ok(Programs {
         coeffs,
         functions,
         coefficients: b.coefficients.polys,
-    }
+    })
 }
 
 #[cfg(test)]

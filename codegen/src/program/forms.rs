@@ -1,0 +1,192 @@
+//! The forms the forward dynamics can be built in (the model's coordinates, or a
+//! chain's velocity basis), each with the exact derivatives the linearisation
+//! needs, computed once per model in the normal form.
+
+use super::basis_form::BasisForm;
+use crate::algebra::linear::invert;
+use crate::algebra::normal::{OpError, Poly};
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{SymbolKind, Symbols};
+use crate::mechanics::Dynamics;
+
+/// The equations in one set of coordinates, with the exact derivatives the
+/// linearisation needs.
+pub(crate) struct Form<'a> {
+    /// `T`, with `α = T q̈ + B_r r̈` (`nq × nq`), and its inverse.
+    pub(crate) t: Vec<Vec<Rational>>,
+    pub(crate) tinv: Vec<Vec<Rational>>,
+    /// `B_r` (`nq × nr`) and, for each prescribed coordinate, the input of its acceleration.
+    pub(crate) br: Vec<Vec<Rational>>,
+    pub(crate) prescribed_input: Vec<Option<usize>>,
+    /// `M̄`, `Ḡ`, `H̄`.
+    pub(crate) mass: &'a [Vec<Poly>],
+    pub(crate) input: &'a [Vec<Poly>],
+    pub(crate) centrifugal: &'a [Vec<Poly>],
+    /// `C_w` (`nw × nq`): the coefficient of `q̇_j` in `w_k`.
+    pub(crate) cw: Vec<Vec<Rational>>,
+    /// `2 H̄`, for `∂h̄/∂w_k = 2 H̄_k w_k`.
+    pub(crate) two_h: Vec<Vec<Poly>>,
+    /// `∂M̄_ab/∂φ_i`, `∂Ḡ_ac/∂φ_i`, `∂H̄_ak/∂φ_i`, `∂B_aj/∂φ_i`, indexed `[i][a][·]`.
+    pub(crate) dmass: Vec<Vec<Vec<Poly>>>,
+    pub(crate) dinput: Vec<Vec<Vec<Poly>>>,
+    pub(crate) dcent: Vec<Vec<Vec<Poly>>>,
+    pub(crate) dact: Vec<Vec<Vec<Poly>>>,
+}
+
+/// The forms a model's forward dynamics can be built in.
+pub(crate) struct Forms<'a> {
+    /// In the model's coordinates.
+    pub(crate) plain: Form<'a>,
+    /// In the velocity basis, when the program stage has the basis form.
+    pub(crate) basis: Option<Form<'a>>,
+}
+
+fn identity(n: usize) -> Vec<Vec<Rational>> {
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    if i == j {
+                        Rational::ONE
+                    } else {
+                        Rational::ZERO
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// `∂X/∂φ_i = Σ_j T⁻¹[j][i] ∂X/∂q_j` for every entry of a matrix, `[i][a][b]`.
+fn derivatives(
+    x: &[Vec<Poly>],
+    q: &[crate::algebra::symbols::SymId],
+    tinv: &[Vec<Rational>],
+) -> Result<Vec<Vec<Vec<Poly>>>, OpError> {
+    let n = q.len();
+    // ∂X/∂q_j first, each entry once.
+    let dq: Vec<Vec<Vec<Poly>>> = q
+        .iter()
+        .map(|&qj| {
+            x.iter()
+                .map(|row| row.iter().map(|p| p.diff(qj)).collect())
+                .collect()
+        })
+        .collect::<Result<_, OpError>>()?;
+    (0..n)
+        .map(|i| {
+            x.iter()
+                .enumerate()
+                .map(|(a, row)| {
+                    (0..row.len())
+                        .map(|b| {
+                            Poly::sum(
+                                (0..n)
+                                    .filter(|&j| !tinv[j][i].is_zero())
+                                    .map(|j| dq[j][a][b].scale(tinv[j][i]))
+                                    .collect::<Result<Vec<_>, _>>()?,
+                            )
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+impl<'a> Form<'a> {
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        d: &'a Dynamics,
+        t: Vec<Vec<Rational>>,
+        br: Vec<Vec<Rational>>,
+        prescribed_input: Vec<Option<usize>>,
+        mass: &'a [Vec<Poly>],
+        input: &'a [Vec<Poly>],
+        centrifugal: &'a [Vec<Poly>],
+    ) -> Result<Option<Form<'a>>, OpError> {
+        let m = &d.model;
+        let Some(tinv) = invert(&t) else {
+            return Ok(None);
+        };
+        let q = &m.generalized;
+        let cw = m
+            .velocity_basis
+            .iter()
+            .map(|w| velocity_coefficients(w, &m.symbols, q))
+            .collect();
+        let two = Rational::int(2);
+        let two_h = centrifugal
+            .iter()
+            .map(|row| row.iter().map(|p| p.scale(two)).collect())
+            .collect::<Result<_, _>>()?;
+        let dact = if m.actuators.is_empty() {
+            Vec::new()
+        } else {
+            derivatives(&d.actuation, q, &tinv)?
+        };
+        Ok(Some(Form {
+            dmass: derivatives(mass, q, &tinv)?,
+            dinput: derivatives(input, q, &tinv)?,
+            dcent: derivatives(centrifugal, q, &tinv)?,
+            dact,
+            t,
+            tinv,
+            br,
+            prescribed_input,
+            mass,
+            input,
+            centrifugal,
+            cw,
+            two_h,
+        }))
+    }
+}
+
+/// The coefficient of each generalized velocity in a velocity combination.
+fn velocity_coefficients(
+    w: &Poly,
+    s: &Symbols,
+    q: &[crate::algebra::symbols::SymId],
+) -> Vec<Rational> {
+    let mut out = vec![Rational::ZERO; q.len()];
+    for (k, c) in w.terms() {
+        if let SymbolKind::Velocity(coordinate) = s.get(k.mono.0[0].0).kind
+            && let Some(j) = q.iter().position(|&x| x == coordinate)
+        {
+            out[j] = c;
+        }
+    }
+    out
+}
+
+impl<'a> Forms<'a> {
+    /// Both forms of a model, with their derivatives.
+    pub(crate) fn new(d: &'a Dynamics, basis: Option<&'a BasisForm>) -> Result<Forms<'a>, OpError> {
+        let m = &d.model;
+        let (nq, nr) = (m.generalized.len(), m.prescribed.len());
+        let plain = Form::new(
+            d,
+            identity(nq),
+            vec![vec![Rational::ZERO; nr]; nq],
+            vec![None; nr],
+            &d.mass_matrix,
+            &d.input_matrix,
+            &d.centrifugal,
+        )?
+        .expect("the identity is invertible");
+        let basis = match basis {
+            Some(b) => Form::new(
+                d,
+                b.bq.clone(),
+                b.br.clone(),
+                b.prescribed_input.clone(),
+                &b.mass,
+                &b.input,
+                &b.centrifugal,
+            )?,
+            None => None,
+        };
+        Ok(Forms { plain, basis })
+    }
+}
