@@ -449,3 +449,20 @@ case!(
     Model,
     [At(r#"generalized = «[]»"#)]
 );
+
+// ---- Actuators (placed before `[dynamics]`, whose header occurs once) ----
+case!(actuator_drives_a_velocity, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"knee\"\ndrives = \"th2_dot\"\n\n[dynamics]\n"], Model, [At("drives = \"«th2_dot»\"")]);
+case!(actuator_drives_a_parameter_only, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"knee\"\ndrives = \"2*l1\"\n\n[dynamics]\n"], Model, [At("drives = \"«2*l1»\"")]);
+case!(actuator_drives_the_field, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"knee\"\ndrives = \"th2 + a1\"\n\n[dynamics]\n"], Model, [At("drives = \"«th2 + a1»\"")]);
+case!(actuator_drives_only_the_prescribed_base, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"base\"\ndrives = \"th0\"\n\n[dynamics]\n"], Model, [At("drives = \"«th0»\"")]);
+case!(actuator_unknown_symbol, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"knee\"\ndrives = \"th7\"\n\n[dynamics]\n"], UnknownSymbol, [At("drives = \"«th7»\"")]);
+case!(actuator_declared_twice, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"knee\"\ndrives = \"th2\"\n\n[[actuator]]\nname = \"knee\"\ndrives = \"th3\"\n\n[dynamics]\n"], Duplicate, [At("name = \"«knee»\"\ndrives = \"th3\"")]);
+case!(two_actuators_drive_the_same_quantity, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"knee\"\ndrives = \"th2\"\n\n[[actuator]]\nname = \"knee2\"\ndrives = \"th2\"\n\n[dynamics]\n"], Duplicate, [At("name = \"knee2\"\ndrives = \"«th2»\"")]);
+case!(more_actuators_than_coordinates, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"a\"\ndrives = \"th1\"\n\n[[actuator]]\nname = \"b\"\ndrives = \"th2\"\n\n[[actuator]]\nname = \"c\"\ndrives = \"th3\"\n\n[[actuator]]\nname = \"d\"\ndrives = \"th1 + th2\"\n\n[dynamics]\n"], Model, [At("drives = \"«th1 + th2»\"")]);
+case!(actuator_columns_dependent, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"knee\"\ndrives = \"th2\"\n\n[[actuator]]\nname = \"hip\"\ndrives = \"th3\"\n\n[[actuator]]\nname = \"both\"\ndrives = \"th2 - 2*th3\"\n\n[dynamics]\n"], Model, [At("drives = \"«th2 - 2*th3»\"")]);
+case!(actuator_name_refused, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"knee motor\"\ndrives = \"th2\"\n\n[dynamics]\n"], Model, [At("name = \"«knee motor»\"")]);
+case!(actuator_wrong_type, ["\n[dynamics]\n" => "\n[[actuator]]\nname = \"knee\"\ndrives = 2\n\n[dynamics]\n"], Schema, [At("drives = «2»")]);
+
+// ---- A mass matrix singular at the model's values ----
+// The body's mass at the hip and no inertia: th3 moves nothing.
+case!(mass_matrix_singular_at_the_values, ["value = 0.021," => "value = 0.0,", "value = 0.12," => "value = 0.0,"], Mechanics, [At(r#"generalized = ["th1", "th2", "«th3»"]"#)]);

@@ -2,16 +2,49 @@
 //! explicit-body models, generated here from a fixed seed (two or three generalized
 //! coordinates, angles and lengths among them, sometimes a prescribed coordinate;
 //! body positions that are sums of `L·sin(…)`, `L·cos(…)`, `L·q` and `L·q·cos(…)`
-//! terms; no velocity basis declared). None may be refused, and each must agree
-//! with the independent oracle of `tests/support/oracle.rs` (d'Alembert's principle
-//! with Taylor-series derivatives, none of lagrangen's engine) at random states,
-//! have `M` as the Hessian of `T`, give the same normal form on both routes and
-//! print LaTeX that reads back.
+//! terms; no velocity basis declared). Each must agree with the independent oracle
+//! of `tests/support/oracle.rs` (d'Alembert's principle with Taylor-series
+//! derivatives, none of lagrangen's engine) at random states, have `M` as the
+//! Hessian of `T`, give the same normal form on both routes, print LaTeX that reads
+//! back, and have forward dynamics and a linearisation that agree with the oracle's.
+//! The one refusal allowed is of a model whose `M` is singular (fewer bodies'
+//! degrees of freedom than coordinates), and only when the oracle finds it so.
 
 #[path = "support/model_checks.rs"]
 mod model_checks;
 
 use model_checks::Subject;
+use model_checks::oracle::{Oracle, State};
+
+/// Whether the oracle's `M`, at the model's values and a few configurations, has
+/// a smallest eigenvalue below 1e-9 of its largest at every one of them.
+fn oracle_mass_is_singular(text: &str) -> bool {
+    let oracle = Oracle::new(text);
+    let doc: toml::Table = text.parse().unwrap();
+    let count = |key: &str| {
+        doc["coordinates"]
+            .get(key)
+            .and_then(|v| v.as_array())
+            .map_or(0, Vec::len)
+    };
+    let (nq, nr) = (count("generalized"), count("prescribed"));
+    let na = doc["dynamics"]["inputs"].as_array().map_or(0, Vec::len);
+    (0..4).all(|probe| {
+        let angle = |i: usize| 0.37 * (i + 1) as f64 + 0.91 * probe as f64;
+        let state = State {
+            params: oracle.values(),
+            q: (0..nq).map(angle).collect(),
+            qd: vec![0.0; nq],
+            qdd: vec![0.0; nq],
+            r: (nq..nq + nr).map(angle).collect(),
+            rd: vec![0.0; nr],
+            a: vec![0.0; na],
+        };
+        let m = nalgebra::DMatrix::from_row_slice(nq, nq, &oracle.parts(&state).0);
+        let eig = m.symmetric_eigenvalues();
+        eig.min() <= 1e-9 * eig.amax()
+    })
+}
 
 /// SplitMix64, the test's own: the models must not change when another test's
 /// random sequence does.
@@ -163,20 +196,37 @@ fn random_model(rng: &mut Rng, n: usize) -> String {
 fn random_explicit_body_models_all_derive_and_agree_with_the_oracle() {
     let mut rng = Rng(0x5eed_2026);
     let mut completed = 0;
+    let mut refused = 0;
     for n in 0..MODELS {
         let text = random_model(&mut rng, n);
         let rel = format!("random_{n}.toml");
-        let load = std::panic::catch_unwind(|| Subject::from_text(&rel, text.clone()));
-        let s = load.unwrap_or_else(|_| panic!("random model {n} was refused:\n{text}"));
+        if let Err(e) = lagrangen::generate(&rel, text.as_bytes()) {
+            let message = e.to_string();
+            assert!(
+                message.contains("M is not positive definite") && oracle_mass_is_singular(&text),
+                "random model {n} was refused:\n{message}\n{text}"
+            );
+            refused += 1;
+            continue;
+        }
+        let s = Subject::from_text(&rel, text);
         s.check_against_the_oracle();
         s.check_mass_matrix_is_the_hessian_of_t();
         s.check_both_routes_agree();
         s.check_latex_round_trips();
+        s.check_forward_dynamics();
+        s.check_linearization();
         let d = &s.generated.dynamics;
         if d.model.velocity_basis.len() > d.model.bodies.len() {
             completed += 1;
         }
     }
+    // Both ways of the refusal are exercised: some singular models, refused, and
+    // not so many that the rest test little.
+    assert!(
+        (1..=MODELS / 4).contains(&refused),
+        "{refused} of {MODELS} random models have a singular M"
+    );
     // The test would not exercise the choice of basis if no model needed more than
     // the bodies' angular velocities.
     assert!(

@@ -243,19 +243,33 @@ impl Subject {
                     "{rel}, state {n}: B[{i}] = {got:e}, the oracle gives {want:e}"
                 );
             }
+            // Relative to the size of the terms that sum to B u (the backward error
+            // of the solve), which is what an ill-conditioned M leaves to rounding.
+            let (m, c, g) = self.oracle.parts(s);
+            let na = s.a.len();
             for i in 0..nq {
                 let bu: f64 = (0..nu).map(|j| b[i * nu + j] * u[j]).sum();
+                let terms: f64 = (0..nq).map(|j| (m[i * nq + j] * qdd[j]).abs()).sum::<f64>()
+                    + c[i].abs()
+                    + (0..na).map(|j| (g[i * na + j] * s.a[j]).abs()).sum::<f64>();
                 assert!(
-                    close(tau[i], bu, 1e-12),
-                    "{rel}, state {n}: inverse_dynamics(forward_dynamics(u))[{i}] = {:e}, B u = {bu:e}",
+                    (tau[i] - bu).abs() <= 1e-12 * terms.max(bu.abs()).max(1.0),
+                    "{rel}, state {n}: inverse_dynamics(forward_dynamics(u))[{i}] = {:e}, B u = {bu:e}, terms of size {terms:e}",
                     tau[i]
                 );
             }
             let want = self.oracle.forward_dynamics(s, &u);
+            // Both solves have a forward error of the condition number of M times
+            // their backward error (1e-14 at most): the tolerance grows with it
+            // where M is worse conditioned than 100.
+            let eig = nalgebra::DMatrix::from_row_slice(nq, nq, &m).symmetric_eigenvalues();
+            let kappa = eig.amax() / eig.min();
+            let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let scale = norm(&want).max(1.0);
             for i in 0..nq {
                 assert!(
-                    close(qdd[i], want[i], TOL),
-                    "{rel}, state {n}: forward_dynamics[{i}] = {:e}, the oracle gives {:e}",
+                    (qdd[i] - want[i]).abs() <= TOL.max(1e-14 * kappa) * scale,
+                    "{rel}, state {n}: forward_dynamics[{i}] = {:e}, the oracle gives {:e} (cond M = {kappa:e})",
                     qdd[i],
                     want[i]
                 );
@@ -263,30 +277,45 @@ impl Subject {
             if self.generated.dynamics.model.actuators.is_empty() {
                 let tau = self.run("inverse_dynamics", s, &u, &s.qdd)[0].clone();
                 let back = &self.run("forward_dynamics", s, &tau, &s.qdd)[0];
-                for (i, (&got, &want)) in back.iter().zip(&s.qdd).enumerate() {
-                    assert!(
-                        close(got, want, 1e-12),
-                        "{rel}, state {n}: forward_dynamics(inverse_dynamics(qdd))[{i}] = {got:e}, qdd = {want:e}"
-                    );
-                }
+                let tol = 1e-12_f64.max(1e-14 * kappa);
+                let error: Vec<f64> = back.iter().zip(&s.qdd).map(|(a, b)| a - b).collect();
+                assert!(
+                    norm(&error) <= tol * norm(&s.qdd).max(1.0),
+                    "{rel}, state {n}: forward_dynamics(inverse_dynamics(qdd)) = {back:?}, qdd = {:?} (cond M = {kappa:e})",
+                    s.qdd
+                );
             }
         }
     }
 
     /// `A` and `Bx` of `linearize` against central differences of `forward_dynamics`
     /// and of the oracle's forward dynamics, relative 1e-6; its `q̈` is
-    /// `forward_dynamics`'.
+    /// `forward_dynamics`'. At eight states where `M` is conditioned better than
+    /// 1e6: next to a singular configuration the derivatives grow like the
+    /// condition number and differences lose the digits the check needs.
     pub fn check_linearization(&self) {
         let rel = &self.rel;
         let (nq, nu) = (self.generated.dynamics.nq(), self.generated.dynamics.nu());
         let nx = 2 * nq;
-        for (n, (s, u)) in self
+        let conditioned = |s: &State| {
+            let m = nalgebra::DMatrix::from_row_slice(nq, nq, &self.oracle.parts(s).0);
+            let eig = m.symmetric_eigenvalues();
+            eig.amax() < 1e6 * eig.min()
+        };
+        let states: Vec<(usize, (State, Vec<f64>))> = self
             .states(31)
-            .iter()
+            .into_iter()
             .zip(self.inputs_u(32))
             .enumerate()
+            .filter(|(_, (s, _))| conditioned(s))
             .take(8)
-        {
+            .collect();
+        assert!(
+            states.len() >= 4,
+            "{rel}: M is ill-conditioned at most random states"
+        );
+        for (n, (s, u)) in &states {
+            let (n, s, u) = (*n, s, u.clone());
             let out = self.run("linearize", s, &u, &s.qdd);
             let (qdd, a, bx) = (&out[0], &out[1], &out[2]);
             let fd = &self.run("forward_dynamics", s, &u, &s.qdd)[0];
@@ -323,15 +352,37 @@ impl Subject {
                 ),
                 ("the oracle", &oracle),
             ] {
-                let step = |v: f64| 1e-6 * v.abs().max(1.0);
+                // Central differences at h = 1e-4 and h/2, Richardson-extrapolated:
+                // an error of O(h⁴) from truncation and of eps·|f|/h from rounding,
+                // both far below the tolerance even where q̈ curves sharply.
+                let derivative = |x: &[f64], u: &[f64], j: usize, in_u: bool| -> Vec<f64> {
+                    let at = |h: f64| -> Vec<f64> {
+                        let (mut xp, mut xm, mut up, mut um) =
+                            (x.to_vec(), x.to_vec(), u.to_vec(), u.to_vec());
+                        if in_u {
+                            up[j] += h;
+                            um[j] -= h;
+                        } else {
+                            xp[j] += h;
+                            xm[j] -= h;
+                        }
+                        let (fp, fm) = (f(&xp, &up), f(&xm, &um));
+                        fp.iter()
+                            .zip(&fm)
+                            .map(|(p, m)| (p - m) / (2.0 * h))
+                            .collect()
+                    };
+                    let h = 1e-4 * if in_u { u[j] } else { x[j] }.abs().max(1.0);
+                    let (d1, d2) = (at(h), at(h / 2.0));
+                    d1.iter()
+                        .zip(&d2)
+                        .map(|(a, b)| (4.0 * b - a) / 3.0)
+                        .collect()
+                };
                 for j in 0..nx {
-                    let (mut xp, mut xm) = (x0.clone(), x0.clone());
-                    let h = step(x0[j]);
-                    xp[j] += h;
-                    xm[j] -= h;
-                    let (fp, fm) = (f(&xp, &u), f(&xm, &u));
+                    let column = derivative(&x0, &u, j, false);
                     for i in 0..nx {
-                        let want = (fp[i] - fm[i]) / (2.0 * h);
+                        let want = column[i];
                         let got = a[i * nx + j];
                         assert!(
                             (got - want).abs() <= 1e-6 * got.abs().max(want.abs()).max(1.0),
@@ -340,13 +391,9 @@ impl Subject {
                     }
                 }
                 for j in 0..nu {
-                    let (mut up, mut um) = (u.clone(), u.clone());
-                    let h = step(u[j]);
-                    up[j] += h;
-                    um[j] -= h;
-                    let (fp, fm) = (f(&x0, &up), f(&x0, &um));
+                    let column = derivative(&x0, &u, j, true);
                     for i in 0..nx {
-                        let want = (fp[i] - fm[i]) / (2.0 * h);
+                        let want = column[i];
                         let got = bx[i * nu + j];
                         assert!(
                             (got - want).abs() <= 1e-6 * got.abs().max(want.abs()).max(1.0),

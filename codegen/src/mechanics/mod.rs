@@ -23,7 +23,79 @@ use crate::front::model::Model;
 pub fn derive(model: Model) -> Result<Dynamics, Error> {
     let d = derive_on_either_route(model)?;
     check_every_coordinate_moves_something(&d)?;
+    check_mass_matrix_positive_definite(&d)?;
     Ok(d)
+}
+
+/// Configurations at which `M` is factored at the model's values: a few fixed,
+/// irregular ones, so that a model singular only at special configurations
+/// (a chain stretched straight) passes.
+const PROBES: usize = 4;
+
+/// `M` must be positive definite at the model's parameter values: the forward
+/// dynamics divides by the pivots of its `LDLᵀ`. A zero or negative mass or
+/// inertia, or a coordinate whose motion the others' already account for, is
+/// refused here, naming the first coordinate whose pivot vanishes at every probe.
+fn check_mass_matrix_positive_definite(d: &Dynamics) -> Result<(), Error> {
+    let m = &d.model;
+    let n = m.generalized.len();
+    let mut values = vec![0.0; m.symbols.len()];
+    for p in &m.parameters {
+        values[p.symbol.index()] = p.value;
+    }
+    let mut worst: Option<usize> = None;
+    for probe in 0..PROBES {
+        for (i, &q) in m.generalized.iter().chain(&m.prescribed).enumerate() {
+            values[q.index()] = ((i * 7 + probe * 13 + 3) % 19) as f64 / 6.0 - 1.5;
+        }
+        let mass: Vec<Vec<f64>> = d
+            .mass_matrix
+            .iter()
+            .map(|row| row.iter().map(|p| p.eval(&values)).collect())
+            .collect();
+        match first_bad_pivot(&mass) {
+            None => return Ok(()),
+            Some(i) => worst = Some(worst.map_or(i, |j| j.min(i))),
+        }
+    }
+    let i = worst.unwrap_or(0).min(n.saturating_sub(1));
+    let span = m
+        .spans
+        .generalized
+        .get(i)
+        .cloned()
+        .unwrap_or(m.spans.bodies.clone());
+    Err(Diagnostic::at(
+        ErrorKind::Mechanics,
+        format!(
+            "M is not positive definite at the model's parameter values: the inertia that `{}` moves is zero or negative once the earlier coordinates' is taken out",
+            m.symbols.name(m.generalized[i])
+        ),
+        &m.source,
+        span,
+    )
+    .with_help("check the signs and values of the masses and inertias, and that no coordinate repeats another's motion")
+    .into())
+}
+
+/// The index of the first pivot of `LDLᵀ` that is not positive (relative to the
+/// diagonal), or `None` when the matrix is positive definite.
+fn first_bad_pivot(m: &[Vec<f64>]) -> Option<usize> {
+    let n = m.len();
+    let scale = (0..n).map(|i| m[i][i].abs()).fold(0.0, f64::max);
+    let mut l = vec![vec![0.0; n]; n];
+    for j in 0..n {
+        let d = m[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
+        if d.is_nan() || d <= 1e-12 * scale {
+            return Some(j);
+        }
+        let root = d.sqrt();
+        l[j][j] = root;
+        for i in j + 1..n {
+            l[i][j] = (m[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / root;
+        }
+    }
+    None
 }
 
 /// A generalized coordinate that moves no mass and no inertia has a zero row in
