@@ -595,8 +595,9 @@ impl Subject {
             built.push(exe);
         }
         let states = self.states(11);
+        let inputs_u = self.inputs_u(12);
         let mut input = format!("{}\n", states.len());
-        for s in &states {
+        for (s, u) in states.iter().zip(&inputs_u) {
             for x in s
                 .params
                 .iter()
@@ -606,6 +607,7 @@ impl Subject {
                 .chain(&s.r)
                 .chain(&s.rd)
                 .chain(&s.a)
+                .chain(u)
             {
                 input.push_str(&format!("{x:e}\n"));
             }
@@ -631,9 +633,17 @@ impl Subject {
                 .map(|x| x.parse().unwrap())
                 .collect();
             let (nq, na) = (m.generalized.len(), m.inputs.len());
-            let per_state = 2 * nq + 2 * (nq * nq + nq + nq * na);
+            let (nu, nx) = (self.generated.dynamics.nu(), 2 * nq);
+            let old = 2 * nq + 2 * (nq * nq + nq + nq * na);
+            let per_state = old + 2 * (nq * nu + nq + nq + nx * nx + nx * nu) + nq;
             assert_eq!(numbers.len(), states.len() * per_state, "{}", self.rel);
-            for (n, (s, got)) in states.iter().zip(numbers.chunks(per_state)).enumerate() {
+            for (n, ((s, u), got)) in states
+                .iter()
+                .zip(&inputs_u)
+                .zip(numbers.chunks(per_state))
+                .enumerate()
+            {
+                self.check_forward_outputs(n, s, u, &got[old..], &exe);
                 let tau = self.oracle.tau(s);
                 let (om, oc, og) = self.oracle.parts(s);
                 let want: Vec<(&str, f64, f64)> = tau
@@ -661,6 +671,106 @@ impl Subject {
     }
 }
 
+impl Subject {
+    /// The forward-dynamics part of a C harness's output for one state (see
+    /// [`harness`]): `B` against the oracle's, `q̈` against the oracle's solve,
+    /// the `float` round trip `inverse_dynamics(forward_dynamics(u)) = B u` to 1e-4
+    /// of the size of its terms, `linearize` against the library's own program
+    /// (itself checked against differences in [`Subject::check_linearization`]),
+    /// and the `float` linearisation against the `double` one.
+    fn check_forward_outputs(&self, n: usize, s: &State, u: &[f64], got: &[f64], exe: &Path) {
+        let rel = &self.rel;
+        let d = &self.generated.dynamics;
+        let (nq, nu, na) = (d.nq(), d.nu(), s.a.len());
+        let nx = 2 * nq;
+        let mut rest = got;
+        let mut take = |len: usize| {
+            let (head, tail) = rest.split_at(len);
+            rest = tail;
+            head.to_vec()
+        };
+        let (b, b32, fd, fd32, back32) =
+            (take(nq * nu), take(nq * nu), take(nq), take(nq), take(nq));
+        let (lin, a, bx) = (take(nq), take(nx * nx), take(nx * nu));
+        let (lin32, a32, bx32) = (take(nq), take(nx * nx), take(nx * nu));
+        let at = |what: &str| {
+            format!(
+                "{rel}, state {n}: the C header's {what} ({})",
+                exe.display()
+            )
+        };
+        let want_b = self.oracle.actuation(s);
+        for i in 0..nq * nu {
+            assert!(
+                close(b[i], want_b[i], TOL),
+                "{}: B[{i}] = {:e}, the oracle gives {:e}",
+                at("actuation"),
+                b[i],
+                want_b[i]
+            );
+            assert!(
+                close(b32[i], want_b[i], TOL_F32),
+                "{}: B[{i}] = {:e}, the oracle gives {:e}",
+                at("actuation_f32"),
+                b32[i],
+                want_b[i]
+            );
+        }
+        let (m, c, g) = self.oracle.parts(s);
+        let eig = nalgebra::DMatrix::from_row_slice(nq, nq, &m).symmetric_eigenvalues();
+        let kappa = eig.amax() / eig.min();
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let want = self.oracle.forward_dynamics(s, u);
+        let error =
+            |x: &[f64], y: &[f64]| norm(&x.iter().zip(y).map(|(a, b)| a - b).collect::<Vec<_>>());
+        assert!(
+            error(&fd, &want) <= TOL.max(1e-14 * kappa) * norm(&want).max(1.0),
+            "{}: {fd:?}, the oracle gives {want:?}",
+            at("forward_dynamics")
+        );
+        assert!(
+            error(&fd32, &want) <= TOL_F32.max(1e-6 * kappa) * norm(&want).max(1.0),
+            "{}: {fd32:?}, the oracle gives {want:?}",
+            at("forward_dynamics_f32")
+        );
+        for i in 0..nq {
+            let bu: f64 = (0..nu).map(|j| want_b[i * nu + j] * u[j]).sum();
+            let terms: f64 = (0..nq)
+                .map(|j| (m[i * nq + j] * fd32[j]).abs())
+                .sum::<f64>()
+                + c[i].abs()
+                + (0..na).map(|j| (g[i * na + j] * s.a[j]).abs()).sum::<f64>();
+            assert!(
+                (back32[i] - bu).abs() <= 1e-4 * terms.max(bu.abs()).max(1.0),
+                "{}: inverse_dynamics_f32(forward_dynamics_f32(u))[{i}] = {:e}, B u = {bu:e}",
+                at("float round trip"),
+                back32[i]
+            );
+        }
+        let program = self.run("linearize", s, u, &s.qdd);
+        for (what, got, want) in [
+            ("q̈", &lin, &program[0]),
+            ("A", &a, &program[1]),
+            ("Bx", &bx, &program[2]),
+        ] {
+            let scale = norm(want).max(1.0);
+            assert!(
+                error(got, want) <= TOL * scale,
+                "{}: {what} = {got:?}, the program gives {want:?}",
+                at("linearize")
+            );
+        }
+        for (what, got, want) in [("q̈", &lin32, &lin), ("A", &a32, &a), ("Bx", &bx32, &bx)] {
+            let scale = norm(want).max(1.0);
+            assert!(
+                error(got, want) <= TOL_F32.max(1e-6 * kappa) * scale,
+                "{}: {what} = {got:?}, in double {want:?}",
+                at("linearize_f32")
+            );
+        }
+    }
+}
+
 /// The warning flags of every compile of a header.
 pub const STRICT: &[&str] = &[
     "-Wall",
@@ -675,8 +785,11 @@ pub const STRICT: &[&str] = &[
 /// A C program for a model's header that reads states from stdin (parameters, `q`,
 /// `qd`, `qdd`, `r`, `rd`, `a` per state, after their count) and prints, per
 /// state, `tau`, `tau` in `float`, `M`, `C`, `G` of `dynamics`, then of
-/// `mass_matrix`, `coriolis`, `gravity`; it calls the `float` ones too, so every
-/// body is compiled.
+/// `mass_matrix`, `coriolis`, `gravity`; then, with the actuator inputs `u` read
+/// after `a`, `B` (`double`, `float`), `forward_dynamics` (`double`, `float`),
+/// `inverse_dynamics_f32` of the `float` forward dynamics, and `linearize`'s `q̈`,
+/// `A`, `Bx` in `double` and in `float`. Every `float` function is called, so
+/// every body is compiled.
 fn harness(g: &Generated) -> String {
     let m = &g.dynamics.model;
     let p = &m.name;
@@ -694,6 +807,8 @@ fn harness(g: &Generated) -> String {
 #define HARNESS_NQ {p}_NQ
 #define HARNESS_NR ({p}_NR + 1)
 #define HARNESS_NA ({p}_NA + 1)
+#define HARNESS_NU {p}_NU
+#define HARNESS_NX (2 * {p}_NQ)
 
 static int read_numbers(double *v, int n) {{
     int i;
@@ -716,12 +831,14 @@ int main(void) {{
         double tau[HARNESS_NQ], M[HARNESS_NQ * HARNESS_NQ], C[HARNESS_NQ], G[HARNESS_NQ * HARNESS_NA], M1[HARNESS_NQ * HARNESS_NQ], C1[HARNESS_NQ], G1[HARNESS_NQ * HARNESS_NA];
         float q32[HARNESS_NQ], qd32[HARNESS_NQ], qdd32[HARNESS_NQ], r32[HARNESS_NR], rd32[HARNESS_NR], a32[HARNESS_NA], tau32[HARNESS_NQ];
         float M32[HARNESS_NQ * HARNESS_NQ], C32[HARNESS_NQ], G32[HARNESS_NQ * HARNESS_NA];
+        double u[HARNESS_NU], B[HARNESS_NQ * HARNESS_NU], fd[HARNESS_NQ], lin[HARNESS_NQ], A[HARNESS_NX * HARNESS_NX], Bx[HARNESS_NX * HARNESS_NU];
+        float u32[HARNESS_NU], B32[HARNESS_NQ * HARNESS_NU], fd32[HARNESS_NQ], back32[HARNESS_NQ], lin32[HARNESS_NQ], A32[HARNESS_NX * HARNESS_NX], Bx32[HARNESS_NX * HARNESS_NU];
         {p}_params_t p = {p}_default_params();
         {p}_params_f32_t p32 = {p}_default_params_f32();
         {p}_coeffs_t k;
         {p}_coeffs_f32_t k32;
         if (!read_numbers(x, {nparams}) || !read_numbers(q, HARNESS_NQ) || !read_numbers(qd, HARNESS_NQ) || !read_numbers(qdd, HARNESS_NQ) ||
-            !read_numbers(r, {p}_NR) || !read_numbers(rd, {p}_NR) || !read_numbers(a, {p}_NA)) return 1;
+            !read_numbers(r, {p}_NR) || !read_numbers(rd, {p}_NR) || !read_numbers(a, {p}_NA) || !read_numbers(u, HARNESS_NU)) return 1;
 {set}{set32}        {p}_coeffs(&p, &k);
         {p}_coeffs_f32(&p32, &k32);
         to_float(q, q32, HARNESS_NQ);
@@ -730,6 +847,7 @@ int main(void) {{
         to_float(r, r32, {p}_NR);
         to_float(rd, rd32, {p}_NR);
         to_float(a, a32, {p}_NA);
+        to_float(u, u32, HARNESS_NU);
         {p}_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);
         {p}_inverse_dynamics_f32(&k32, q32, qd32, qdd32, r32, rd32, a32, tau32);
         {p}_dynamics(&k, q, qd, r, rd, M, C, G);
@@ -748,6 +866,24 @@ int main(void) {{
         for (i = 0; i < HARNESS_NQ * HARNESS_NQ; i++) printf("%.17g\n", M1[i]);
         for (i = 0; i < HARNESS_NQ; i++) printf("%.17g\n", C1[i]);
         for (i = 0; i < HARNESS_NQ * {p}_NA; i++) printf("%.17g\n", G1[i]);
+        {p}_actuation(&k, q, r, B);
+        {p}_actuation_f32(&k32, q32, r32, B32);
+        {p}_forward_dynamics(&k, q, qd, u, r, rd, a, fd);
+        {p}_forward_dynamics_f32(&k32, q32, qd32, u32, r32, rd32, a32, fd32);
+        {p}_inverse_dynamics_f32(&k32, q32, qd32, fd32, r32, rd32, a32, back32);
+        {p}_linearize(&k, q, qd, u, r, rd, a, lin, A, Bx);
+        {p}_linearize_f32(&k32, q32, qd32, u32, r32, rd32, a32, lin32, A32, Bx32);
+        for (i = 0; i < HARNESS_NQ * HARNESS_NU; i++) printf("%.17g\n", B[i]);
+        for (i = 0; i < HARNESS_NQ * HARNESS_NU; i++) printf("%.9g\n", (double)B32[i]);
+        for (i = 0; i < HARNESS_NQ; i++) printf("%.17g\n", fd[i]);
+        for (i = 0; i < HARNESS_NQ; i++) printf("%.9g\n", (double)fd32[i]);
+        for (i = 0; i < HARNESS_NQ; i++) printf("%.9g\n", (double)back32[i]);
+        for (i = 0; i < HARNESS_NQ; i++) printf("%.17g\n", lin[i]);
+        for (i = 0; i < HARNESS_NX * HARNESS_NX; i++) printf("%.17g\n", A[i]);
+        for (i = 0; i < HARNESS_NX * HARNESS_NU; i++) printf("%.17g\n", Bx[i]);
+        for (i = 0; i < HARNESS_NQ; i++) printf("%.9g\n", (double)lin32[i]);
+        for (i = 0; i < HARNESS_NX * HARNESS_NX; i++) printf("%.9g\n", (double)A32[i]);
+        for (i = 0; i < HARNESS_NX * HARNESS_NU; i++) printf("%.9g\n", (double)Bx32[i]);
     }}
     return 0;
 }}
