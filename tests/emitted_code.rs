@@ -168,12 +168,43 @@ fn operation_counts_are_within_the_targets() {
     );
     // The header states the counts it was generated with.
     let header = g.c_header(false);
+    for name in ["inverse_dynamics", "forward_dynamics", "linearize"] {
+        assert!(
+            header.contains(&format!(
+                "{name:<18} {}",
+                g.programs.program(name).unwrap().count()
+            )),
+            "{name}: {header}"
+        );
+    }
+}
+
+/// The forward dynamics and the linearisation of the biped (`B = I`): at most
+/// the counts the unrolled `LDLᵀ` reached when it was written (a ratchet: lower
+/// them when the code gets better), one reciprocal per pivot and no more
+/// trigonometry than `inverse_dynamics`; a model without actuators has `B = I`
+/// as literals.
+#[test]
+fn forward_dynamics_and_linearize_counts_are_within_the_targets() {
+    let g = generate(&model_text());
+    let count = |name: &str| g.programs.program(name).unwrap().count();
+    let fd = count("forward_dynamics");
     assert!(
-        header.contains(&format!(
-            "inverse_dynamics   {}",
-            g.programs.program("inverse_dynamics").unwrap().count()
-        )),
-        "{header}"
+        fd.add + fd.mul <= 85 && fd.neg == 0 && fd.div == 3,
+        "forward_dynamics: {fd}"
+    );
+    assert!(fd.sin <= 3 && fd.cos <= 3, "forward_dynamics: {fd}");
+    let lin = count("linearize");
+    assert!(
+        lin.add + lin.mul + lin.neg <= 292 && lin.div == 3,
+        "linearize: {lin}"
+    );
+    assert!(lin.sin <= 3 && lin.cos <= 3, "linearize: {lin}");
+    let b = count("actuation");
+    assert_eq!(
+        b.arithmetic() + b.sin + b.cos,
+        0,
+        "actuation of a model without actuators: {b}"
     );
 }
 
