@@ -47,12 +47,12 @@ fn rust_functions(tokens: TokenStream) -> Vec<(String, TokenStream)> {
     out
 }
 
-/// How many divisions a function of the biped may perform: the reciprocals of the
-/// three pivots of `M`'s factorization in the two functions that solve with it,
-/// none anywhere else.
+/// How many divisions a function of the biped may perform: the reciprocal of the
+/// determinant of `M` (factored as one 3×3 block) in the two functions that solve
+/// with it, none anywhere else.
 fn divisions_allowed(name: &str) -> usize {
     if name.contains("forward_dynamics") || name.contains("linearize") {
-        3
+        1
     } else {
         0
     }
@@ -180,23 +180,22 @@ fn operation_counts_are_within_the_targets() {
 }
 
 /// The forward dynamics and the linearisation of the biped (`B = I`): at most
-/// the counts the unrolled `LDLᵀ` reached when it was written (a ratchet: lower
-/// them when the code gets better), one reciprocal per pivot and no more
-/// trigonometry than `inverse_dynamics`; a model without actuators has `B = I`
-/// as literals.
+/// the counts the factorisation reached when it was written (a ratchet: lower
+/// them when the code gets better), one division and no more trigonometry than
+/// `inverse_dynamics`; a model without actuators has `B = I` as literals.
 #[test]
 fn forward_dynamics_and_linearize_counts_are_within_the_targets() {
     let g = generate(&model_text());
     let count = |name: &str| g.programs.program(name).unwrap().count();
     let fd = count("forward_dynamics");
     assert!(
-        fd.add + fd.mul <= 85 && fd.neg == 0 && fd.div == 3,
+        fd.add + fd.mul <= 103 && fd.neg == 0 && fd.div == 1,
         "forward_dynamics: {fd}"
     );
     assert!(fd.sin <= 3 && fd.cos <= 3, "forward_dynamics: {fd}");
     let lin = count("linearize");
     assert!(
-        lin.add + lin.mul + lin.neg <= 292 && lin.div == 3,
+        lin.add + lin.mul + lin.neg <= 271 && lin.div == 1,
         "linearize: {lin}"
     );
     assert!(lin.sin <= 3 && lin.cos <= 3, "linearize: {lin}");

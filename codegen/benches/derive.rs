@@ -1,4 +1,4 @@
-//! Derivation and emission time: the biped, and the planar N-link chains for
+//! Derivation and emission time: the biped, the wheel-legged robot, and the planar N-link chains for
 //! N = 2 … 10 so that the growth with N shows. `cargo bench -p lagrangen`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -45,6 +45,18 @@ fn biped(c: &mut Criterion) {
     });
 }
 
+/// The whole wheel-legged robot: every function, both languages (target: 5 ms).
+fn wheel_legged(c: &mut Criterion) {
+    let bytes = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../model/wheel_legged.toml"
+    ))
+    .unwrap();
+    c.bench_function("wheel_legged/derive_and_emit", |b| {
+        b.iter(|| derive_and_emit("model/wheel_legged.toml", black_box(&bytes)))
+    });
+}
+
 fn chains(c: &mut Criterion) {
     let mut group = c.benchmark_group("planar_chain/derive_and_emit");
     group.sample_size(10);
@@ -57,5 +69,5 @@ fn chains(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, biped, chains);
+criterion_group!(benches, biped, wheel_legged, chains);
 criterion_main!(benches);

@@ -71,6 +71,106 @@ fn bench_precision<T: RealField + Copy>(c: &mut Criterion, name: &str, k: biped:
             )
         })
     });
+    let u = v(0.7, -1.1, 0.4);
+    g.bench_function("forward_dynamics", |b| {
+        b.iter(|| {
+            biped::forward_dynamics(
+                black_box(&k),
+                black_box(&q),
+                black_box(&qd),
+                black_box(&u),
+                black_box(&r),
+                black_box(&rd),
+                black_box(&a),
+            )
+        })
+    });
+    // The route the issue compares against: `dynamics`, then a generic solve of
+    // M q̈ = u − C − G a (nalgebra's LU with partial pivoting).
+    g.bench_function("dynamics_then_lu_solve", |b| {
+        b.iter(|| {
+            let (m, cc, gg) = biped::dynamics(
+                black_box(&k),
+                black_box(&q),
+                black_box(&qd),
+                black_box(&r),
+                black_box(&rd),
+            );
+            let rhs = black_box(&u) - cc - gg * black_box(&a);
+            m.lu().solve(&rhs)
+        })
+    });
+    g.bench_function("linearize", |b| {
+        b.iter(|| {
+            biped::linearize(
+                black_box(&k),
+                black_box(&q),
+                black_box(&qd),
+                black_box(&u),
+                black_box(&r),
+                black_box(&rd),
+                black_box(&a),
+            )
+        })
+    });
+    g.finish();
+}
+
+/// The whole wheel-legged robot (four coordinates, three motors), in f64.
+fn wheel_legged(c: &mut Criterion) {
+    use lagrangen_generated::wheel_legged as wl;
+    use nalgebra::Vector4;
+    let k = wl::coeffs(&wl::PARAMS);
+    let (q, qd, qdd) = (
+        Vector4::new(0.3, -0.1, 0.9, -0.7),
+        Vector4::new(2.0, 0.2, -0.3, 0.1),
+        Vector4::new(1.0, -2.0, 0.5, 0.2),
+    );
+    let (u, a) = (
+        Vector3::new(0.2, -0.5, 0.3),
+        nalgebra::Vector2::new(0.0, 9.81),
+    );
+    let none = SVector::<f64, 0>::zeros();
+    let mut g = c.benchmark_group("wheel_legged_f64");
+    g.bench_function("inverse_dynamics", |b| {
+        b.iter(|| {
+            wl::inverse_dynamics(
+                black_box(&k),
+                black_box(&q),
+                black_box(&qd),
+                black_box(&qdd),
+                &none,
+                &none,
+                black_box(&a),
+            )
+        })
+    });
+    g.bench_function("forward_dynamics", |b| {
+        b.iter(|| {
+            wl::forward_dynamics(
+                black_box(&k),
+                black_box(&q),
+                black_box(&qd),
+                black_box(&u),
+                &none,
+                &none,
+                black_box(&a),
+            )
+        })
+    });
+    g.bench_function("linearize", |b| {
+        b.iter(|| {
+            wl::linearize(
+                black_box(&k),
+                black_box(&q),
+                black_box(&qd),
+                black_box(&u),
+                &none,
+                &none,
+                black_box(&a),
+            )
+        })
+    });
     g.finish();
 }
 
@@ -85,6 +185,7 @@ fn functions(c: &mut Criterion) {
         b.iter(|| biped::coeffs(black_box(&biped::PARAMS)))
     });
     inline_trig(c);
+    wheel_legged(c);
 }
 
 /// `dynamics` and `inverse_dynamics` with the inline sine/cosine.

@@ -27,8 +27,8 @@
 //   dynamics           8 add, 15 mul, 0 neg, 2 sin, 2 cos
 //   inverse_dynamics   12 add, 18 mul, 0 neg, 2 sin, 2 cos
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
-//   forward_dynamics   12 add, 21 mul, 0 neg, 2 div, 2 sin, 2 cos
-//   linearize          36 add, 54 mul, 4 neg, 2 div, 2 sin, 2 cos
+//   forward_dynamics   12 add, 24 mul, 0 neg, 1 div, 2 sin, 2 cos
+//   linearize          35 add, 54 mul, 4 neg, 1 div, 2 sin, 2 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 2;
@@ -332,21 +332,23 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t22 = k.k[5] * t21;
     let t23 = t18 - t22;
     let t24 = u[0] * k.k[9];
-    let t25 = ::nalgebra::convert::<f64, T>(1f64) / k.k[8];
-    let t26 = t4 * t25;
-    let t27 = t4 * t26;
-    let t28 = k.k[2] - t27;
-    let t29 = ::nalgebra::convert::<f64, T>(1f64) / t28;
-    let t30 = t17 - t24;
-    let t31 = t24 - t23;
-    let t32 = t26 * t30;
-    let t33 = t31 - t32;
-    let t34 = t25 * t30;
-    let t35 = t29 * t33;
-    let t36 = t26 * t35;
-    let t37 = t34 - t36;
-    let t38 = t35 - t37;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t37, t38])
+    let t25 = k.k[8] * k.k[2];
+    let t26 = t4 * t4;
+    let t27 = t25 - t26;
+    let t28 = ::nalgebra::convert::<f64, T>(1f64) / t27;
+    let t29 = k.k[2] * t28;
+    let t30 = t4 * t28;
+    let t31 = k.k[8] * t28;
+    let t32 = t17 - t24;
+    let t33 = t24 - t23;
+    let t34 = t29 * t32;
+    let t35 = t30 * t33;
+    let t36 = t34 - t35;
+    let t37 = t30 * t32;
+    let t38 = t31 * t33;
+    let t39 = t38 - t37;
+    let t40 = t39 - t36;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t36, t40])
 }
 /// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
 pub fn linearize<T: ::nalgebra::RealField + Copy>(
@@ -404,68 +406,66 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t37 = a[1] * t20;
     let t38 = a[0] * t25;
     let t39 = t36 + t38;
-    let t40 = ::nalgebra::convert::<f64, T>(1f64) / k.k[8];
-    let t41 = t4 * t40;
-    let t42 = t4 * t41;
-    let t43 = k.k[2] - t42;
-    let t44 = ::nalgebra::convert::<f64, T>(1f64) / t43;
-    let t45 = t15 - t29;
-    let t46 = t29 - t28;
-    let t47 = t41 * t45;
-    let t48 = t46 - t47;
-    let t49 = t40 * t45;
-    let t50 = t44 * t48;
-    let t51 = t41 * t50;
-    let t52 = t49 - t51;
-    let t53 = t50 - t52;
-    let t54 = t6 * t50;
-    let t55 = t33 + t54;
-    let t56 = t35 + t55;
-    let t57 = t56 - t34;
-    let t58 = t6 * t52;
-    let t59 = t58 - t36;
-    let t60 = t37 + t58;
-    let t61 = t39 - t60;
-    let t62 = t41 * t57;
-    let t63 = t62 - t59;
-    let t64 = t40 * t57;
-    let t65 = t44 * t63;
-    let t66 = t41 * t65;
-    let t67 = t64 + t66;
-    let t68 = t41 * t55;
-    let t69 = t61 + t68;
-    let t70 = t40 * t55;
-    let t71 = t44 * t69;
-    let t72 = t41 * t71;
-    let t73 = t70 + t72;
-    let t74 = t73 - t67;
-    let t75 = t65 - t71;
-    let t76 = t75 - t74;
-    let t77 = t71 + t73;
-    let t78 = t32 * t41;
-    let t79 = t31 + t78;
-    let t80 = t32 * t40;
-    let t81 = t44 * t79;
-    let t82 = t41 * t81;
-    let t83 = t80 + t82;
-    let t84 = t44 * t78;
-    let t85 = t41 * t84;
-    let t86 = t80 + t85;
-    let t87 = t81 + t83;
-    let t88 = t84 + t86;
-    let t89 = k.k[9] * t41;
-    let t90 = k.k[9] + t89;
-    let t91 = k.k[9] * t40;
-    let t92 = t44 * t90;
-    let t93 = t41 * t92;
-    let t94 = t91 + t93;
-    let t95 = t92 + t94;
-    let t96 = -t77;
-    let t97 = -t87;
-    let t98 = -t88;
-    let t99 = -t94;
+    let t40 = k.k[8] * k.k[2];
+    let t41 = t4 * t4;
+    let t42 = t40 - t41;
+    let t43 = ::nalgebra::convert::<f64, T>(1f64) / t42;
+    let t44 = k.k[2] * t43;
+    let t45 = t4 * t43;
+    let t46 = k.k[8] * t43;
+    let t47 = t15 - t29;
+    let t48 = t29 - t28;
+    let t49 = t44 * t47;
+    let t50 = t45 * t48;
+    let t51 = t49 - t50;
+    let t52 = t45 * t47;
+    let t53 = t46 * t48;
+    let t54 = t53 - t52;
+    let t55 = t54 - t51;
+    let t56 = t6 * t54;
+    let t57 = t33 + t56;
+    let t58 = t35 + t57;
+    let t59 = t58 - t34;
+    let t60 = t6 * t51;
+    let t61 = t60 - t36;
+    let t62 = t37 + t60;
+    let t63 = t39 - t62;
+    let t64 = t44 * t59;
+    let t65 = t45 * t61;
+    let t66 = t65 - t64;
+    let t67 = t45 * t59;
+    let t68 = t46 * t61;
+    let t69 = t67 - t68;
+    let t70 = t44 * t57;
+    let t71 = t45 * t63;
+    let t72 = t70 + t71;
+    let t73 = t45 * t57;
+    let t74 = t46 * t63;
+    let t75 = t73 + t74;
+    let t76 = t66 + t72;
+    let t77 = t69 - t75;
+    let t78 = t77 - t76;
+    let t79 = t72 + t75;
+    let t80 = t32 * t44;
+    let t81 = t31 * t45;
+    let t82 = t80 + t81;
+    let t83 = t32 * t45;
+    let t84 = t31 * t46;
+    let t85 = t83 + t84;
+    let t86 = t82 + t85;
+    let t87 = t80 + t83;
+    let t88 = k.k[9] * t44;
+    let t89 = k.k[9] * t45;
+    let t90 = t88 + t89;
+    let t91 = k.k[9] * t46;
+    let t92 = t89 + t91;
+    let t93 = t90 + t92;
+    let t94 = -t79;
+    let t95 = -t86;
+    let t96 = -t87;
+    let t97 = -t90;
     (
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t52, t53]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t51, t55]),
         ::nalgebra::SMatrix::<
             T,
             NX,
@@ -480,14 +480,14 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(1f64),
-                t74,
-                t73,
-                t83,
-                t86,
                 t76,
+                t72,
+                t82,
+                t80,
+                t78,
+                t94,
+                t95,
                 t96,
-                t97,
-                t98,
             ],
         ),
         ::nalgebra::SMatrix::<
@@ -498,8 +498,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
             &[
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
-                t99,
-                t95,
+                t97,
+                t93,
             ],
         ),
     )

@@ -25,8 +25,8 @@
 //   dynamics           0 add, 5 mul, 0 neg, 1 sin, 1 cos
 //   inverse_dynamics   5 add, 9 mul, 0 neg, 1 sin, 1 cos
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
-//   forward_dynamics   7 add, 13 mul, 0 neg, 2 div, 1 sin, 1 cos
-//   linearize          14 add, 29 mul, 4 neg, 2 div, 1 sin, 1 cos
+//   forward_dynamics   7 add, 16 mul, 0 neg, 1 div, 1 sin, 1 cos
+//   linearize          12 add, 28 mul, 4 neg, 1 div, 1 sin, 1 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 2;
@@ -249,20 +249,22 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t8 = a[0] * t2;
     let t9 = a[1] * t5;
     let t10 = t8 + t9;
-    let t11 = ::nalgebra::convert::<f64, T>(1f64) / k.k[0];
-    let t12 = t2 * t11;
-    let t13 = t2 * t12;
-    let t14 = k.k[2] - t13;
-    let t15 = ::nalgebra::convert::<f64, T>(1f64) / t14;
-    let t16 = u[0] - t7;
-    let t17 = t10 + u[1];
-    let t18 = t12 * t16;
-    let t19 = t17 + t18;
-    let t20 = t11 * t16;
-    let t21 = t15 * t19;
-    let t22 = t12 * t21;
-    let t23 = t20 + t22;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t23, t21])
+    let t11 = k.k[0] * k.k[2];
+    let t12 = t2 * t2;
+    let t13 = t11 - t12;
+    let t14 = ::nalgebra::convert::<f64, T>(1f64) / t13;
+    let t15 = k.k[2] * t14;
+    let t16 = t2 * t14;
+    let t17 = k.k[0] * t14;
+    let t18 = u[0] - t7;
+    let t19 = t10 + u[1];
+    let t20 = t15 * t18;
+    let t21 = t16 * t19;
+    let t22 = t20 + t21;
+    let t23 = t16 * t18;
+    let t24 = t17 * t19;
+    let t25 = t23 + t24;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t22, t25])
 }
 /// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
 pub fn linearize<T: ::nalgebra::RealField + Copy>(
@@ -295,44 +297,40 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t12 = k.k[4] * t11;
     let t13 = t0 * t2;
     let t14 = a[1] * t2;
-    let t15 = ::nalgebra::convert::<f64, T>(1f64) / k.k[0];
-    let t16 = t2 * t15;
-    let t17 = t2 * t16;
-    let t18 = k.k[2] - t17;
-    let t19 = ::nalgebra::convert::<f64, T>(1f64) / t18;
-    let t20 = u[0] - t7;
-    let t21 = t10 + u[1];
-    let t22 = t16 * t20;
-    let t23 = t21 + t22;
-    let t24 = t15 * t20;
-    let t25 = t19 * t23;
-    let t26 = t16 * t25;
-    let t27 = t24 + t26;
-    let t28 = t5 * t25;
-    let t29 = t13 + t28;
-    let t30 = a[0] + t27;
-    let t31 = t5 * t30;
-    let t32 = t31 - t14;
-    let t33 = t16 * t29;
-    let t34 = t32 + t33;
-    let t35 = t15 * t29;
-    let t36 = t19 * t34;
-    let t37 = t16 * t36;
-    let t38 = t35 + t37;
-    let t39 = t12 * t16;
-    let t40 = t12 * t15;
-    let t41 = t19 * t39;
-    let t42 = t16 * t41;
-    let t43 = t40 + t42;
-    let t44 = t16 * t19;
-    let t45 = t16 * t44;
-    let t46 = t15 + t45;
-    let t47 = -t38;
-    let t48 = -t43;
-    let t49 = -t36;
-    let t50 = -t41;
+    let t15 = k.k[0] * k.k[2];
+    let t16 = t2 * t2;
+    let t17 = t15 - t16;
+    let t18 = ::nalgebra::convert::<f64, T>(1f64) / t17;
+    let t19 = k.k[2] * t18;
+    let t20 = t2 * t18;
+    let t21 = k.k[0] * t18;
+    let t22 = u[0] - t7;
+    let t23 = t10 + u[1];
+    let t24 = t19 * t22;
+    let t25 = t20 * t23;
+    let t26 = t24 + t25;
+    let t27 = t20 * t22;
+    let t28 = t21 * t23;
+    let t29 = t27 + t28;
+    let t30 = t5 * t29;
+    let t31 = t13 + t30;
+    let t32 = a[0] + t26;
+    let t33 = t5 * t32;
+    let t34 = t33 - t14;
+    let t35 = t19 * t31;
+    let t36 = t20 * t34;
+    let t37 = t35 + t36;
+    let t38 = t20 * t31;
+    let t39 = t21 * t34;
+    let t40 = t38 + t39;
+    let t41 = t12 * t19;
+    let t42 = t12 * t20;
+    let t43 = -t37;
+    let t44 = -t41;
+    let t45 = -t40;
+    let t46 = -t42;
     (
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t27, t25]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t26, t29]),
         ::nalgebra::SMatrix::<
             T,
             NX,
@@ -348,13 +346,13 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(1f64),
                 ::nalgebra::convert::<f64, T>(0f64),
-                t47,
+                t43,
                 ::nalgebra::convert::<f64, T>(0f64),
-                t48,
+                t44,
                 ::nalgebra::convert::<f64, T>(0f64),
-                t49,
+                t45,
                 ::nalgebra::convert::<f64, T>(0f64),
-                t50,
+                t46,
             ],
         ),
         ::nalgebra::SMatrix::<
@@ -367,10 +365,10 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
-                t46,
-                t44,
-                t44,
                 t19,
+                t20,
+                t20,
+                t21,
             ],
         ),
     )

@@ -24,8 +24,8 @@
 //   dynamics           28 add, 36 mul, 0 neg, 3 sin, 3 cos
 //   inverse_dynamics   27 add, 39 mul, 0 neg, 3 sin, 3 cos
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
-//   forward_dynamics   31 add, 46 mul, 0 neg, 3 div, 3 sin, 3 cos
-//   linearize          131 add, 149 mul, 7 neg, 3 div, 3 sin, 3 cos
+//   forward_dynamics   35 add, 60 mul, 0 neg, 1 div, 3 sin, 3 cos
+//   linearize          125 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
@@ -554,43 +554,59 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t47 = k.k[11] * t46;
     let t48 = t42 + t43;
     let t49 = t48 - t47;
-    let t50 = ::nalgebra::convert::<f64, T>(1f64) / k.k[15];
-    let t51 = t6 * t50;
-    let t52 = t13 * t50;
-    let t53 = t6 * t51;
-    let t54 = k.k[16] - t53;
-    let t55 = ::nalgebra::convert::<f64, T>(1f64) / t54;
-    let t56 = t13 * t51;
-    let t57 = t14 - t56;
-    let t58 = t55 * t57;
-    let t59 = t13 * t52;
-    let t60 = k.k[7] - t59;
-    let t61 = t57 * t58;
-    let t62 = t60 - t61;
-    let t63 = ::nalgebra::convert::<f64, T>(1f64) / t62;
-    let t64 = u[0] - u[1];
-    let t65 = u[1] - u[2];
-    let t66 = t32 + t64;
-    let t67 = t65 - t41;
-    let t68 = u[2] - t49;
-    let t69 = t51 * t66;
-    let t70 = t67 - t69;
-    let t71 = t52 * t66;
-    let t72 = t68 - t71;
-    let t73 = t58 * t70;
-    let t74 = t72 - t73;
-    let t75 = t50 * t66;
-    let t76 = t55 * t70;
-    let t77 = t63 * t74;
-    let t78 = t58 * t77;
-    let t79 = t76 - t78;
-    let t80 = t51 * t79;
-    let t81 = t75 - t80;
-    let t82 = t52 * t77;
-    let t83 = t81 - t82;
-    let t84 = t79 - t83;
-    let t85 = t77 - t79;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t83, t84, t85])
+    let t50 = k.k[16] * k.k[7];
+    let t51 = t14 * t14;
+    let t52 = t50 - t51;
+    let t53 = k.k[15] * k.k[7];
+    let t54 = t13 * t13;
+    let t55 = t53 - t54;
+    let t56 = k.k[15] * k.k[16];
+    let t57 = t6 * t6;
+    let t58 = t56 - t57;
+    let t59 = t13 * t14;
+    let t60 = t6 * k.k[7];
+    let t61 = t59 - t60;
+    let t62 = t6 * t14;
+    let t63 = t13 * k.k[16];
+    let t64 = t62 - t63;
+    let t65 = t6 * t13;
+    let t66 = k.k[15] * t14;
+    let t67 = t65 - t66;
+    let t68 = k.k[15] * t52;
+    let t69 = t6 * t61;
+    let t70 = t13 * t64;
+    let t71 = t68 + t69;
+    let t72 = t70 + t71;
+    let t73 = ::nalgebra::convert::<f64, T>(1f64) / t72;
+    let t74 = t52 * t73;
+    let t75 = t61 * t73;
+    let t76 = t55 * t73;
+    let t77 = t64 * t73;
+    let t78 = t67 * t73;
+    let t79 = t58 * t73;
+    let t80 = u[0] - u[1];
+    let t81 = u[1] - u[2];
+    let t82 = t32 + t80;
+    let t83 = t81 - t41;
+    let t84 = u[2] - t49;
+    let t85 = t74 * t82;
+    let t86 = t75 * t83;
+    let t87 = t85 + t86;
+    let t88 = t77 * t84;
+    let t89 = t87 + t88;
+    let t90 = t75 * t82;
+    let t91 = t76 * t83;
+    let t92 = t90 + t91;
+    let t93 = t78 * t84;
+    let t94 = t92 + t93;
+    let t95 = t77 * t82;
+    let t96 = t78 * t83;
+    let t97 = t95 + t96;
+    let t98 = t79 * t84;
+    let t99 = t97 + t98;
+    let t100 = t94 - t89;
+    let t101 = t99 - t94;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t89, t100, t101])
 }
 /// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
 pub fn linearize<T: ::nalgebra::RealField + Copy>(
@@ -694,218 +710,195 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t83 = a[0] * t57;
     let t84 = t76 + t81;
     let t85 = t83 + t84;
-    let t86 = ::nalgebra::convert::<f64, T>(1f64) / k.k[15];
-    let t87 = t6 * t86;
-    let t88 = t13 * t86;
-    let t89 = t6 * t87;
-    let t90 = k.k[16] - t89;
-    let t91 = ::nalgebra::convert::<f64, T>(1f64) / t90;
-    let t92 = t13 * t87;
-    let t93 = t14 - t92;
-    let t94 = t91 * t93;
-    let t95 = t13 * t88;
-    let t96 = k.k[7] - t95;
-    let t97 = t93 * t94;
-    let t98 = t96 - t97;
-    let t99 = ::nalgebra::convert::<f64, T>(1f64) / t98;
-    let t100 = u[0] - u[1];
-    let t101 = u[1] - u[2];
-    let t102 = t30 + t100;
-    let t103 = t101 - t46;
-    let t104 = u[2] - t61;
-    let t105 = t87 * t102;
-    let t106 = t103 - t105;
-    let t107 = t88 * t102;
-    let t108 = t104 - t107;
-    let t109 = t94 * t106;
-    let t110 = t108 - t109;
-    let t111 = t86 * t102;
-    let t112 = t91 * t106;
-    let t113 = t99 * t110;
-    let t114 = t94 * t113;
-    let t115 = t112 - t114;
-    let t116 = t87 * t115;
-    let t117 = t111 - t116;
-    let t118 = t88 * t113;
-    let t119 = t117 - t118;
-    let t120 = t115 - t119;
-    let t121 = t113 - t115;
-    let t122 = t15 * t115;
-    let t123 = t20 * t113;
-    let t124 = t71 + t122;
-    let t125 = t72 + t124;
-    let t126 = t123 + t125;
-    let t127 = t74 + t126;
-    let t128 = t127 - t73;
-    let t129 = t15 * t119;
-    let t130 = t129 - t75;
-    let t131 = t20 * t119;
-    let t132 = t131 - t76;
-    let t133 = t32 * t113;
-    let t134 = t80 + t133;
-    let t135 = t79 + t134;
-    let t136 = t78 + t129;
-    let t137 = t135 - t136;
-    let t138 = t32 * t115;
-    let t139 = t138 - t81;
-    let t140 = t72 + t123;
-    let t141 = t77 + t133;
-    let t142 = t131 + t138;
-    let t143 = t82 + t142;
-    let t144 = t85 - t143;
-    let t145 = t87 * t128;
-    let t146 = t145 - t130;
-    let t147 = t88 * t128;
-    let t148 = t147 - t132;
-    let t149 = t94 * t146;
-    let t150 = t148 - t149;
-    let t151 = t86 * t128;
-    let t152 = t91 * t146;
-    let t153 = t99 * t150;
-    let t154 = t94 * t153;
-    let t155 = t152 - t154;
-    let t156 = t87 * t155;
-    let t157 = t151 + t156;
-    let t158 = t88 * t153;
-    let t159 = t157 + t158;
-    let t160 = t87 * t124;
-    let t161 = t137 + t160;
-    let t162 = t88 * t124;
-    let t163 = t139 + t162;
-    let t164 = t94 * t161;
-    let t165 = t164 - t163;
-    let t166 = t86 * t124;
-    let t167 = t91 * t161;
-    let t168 = t99 * t165;
-    let t169 = t94 * t168;
-    let t170 = t167 + t169;
-    let t171 = t87 * t170;
-    let t172 = t166 + t171;
-    let t173 = t88 * t168;
-    let t174 = t172 - t173;
-    let t175 = t87 * t140;
-    let t176 = t141 - t175;
-    let t177 = t88 * t140;
-    let t178 = t144 + t177;
-    let t179 = t94 * t176;
-    let t180 = t178 + t179;
-    let t181 = t86 * t140;
-    let t182 = t91 * t176;
-    let t183 = t99 * t180;
-    let t184 = t94 * t183;
-    let t185 = t182 + t184;
-    let t186 = t87 * t185;
-    let t187 = t181 - t186;
-    let t188 = t88 * t183;
-    let t189 = t187 + t188;
-    let t190 = t174 - t159;
-    let t191 = t189 + t190;
-    let t192 = t174 + t189;
-    let t193 = t155 - t170;
-    let t194 = t185 + t193;
-    let t195 = t185 - t170;
-    let t196 = t153 + t168;
-    let t197 = t196 - t183;
-    let t198 = t168 - t183;
-    let t199 = t194 - t191;
-    let t200 = t197 - t194;
-    let t201 = t195 - t192;
-    let t202 = t198 - t195;
-    let t203 = t185 - t189;
-    let t204 = t183 + t185;
-    let t205 = t66 + t69;
-    let t206 = t63 - t70;
-    let t207 = t65 + t68;
-    let t208 = t87 * t205;
-    let t209 = t206 + t208;
-    let t210 = t88 * t205;
-    let t211 = t207 + t210;
-    let t212 = t94 * t209;
-    let t213 = t212 - t211;
-    let t214 = t86 * t205;
-    let t215 = t91 * t209;
-    let t216 = t99 * t213;
-    let t217 = t94 * t216;
-    let t218 = t215 + t217;
-    let t219 = t87 * t218;
-    let t220 = t214 + t219;
-    let t221 = t88 * t216;
-    let t222 = t220 - t221;
-    let t223 = t70 - t208;
-    let t224 = t68 + t210;
-    let t225 = t94 * t223;
-    let t226 = t224 + t225;
-    let t227 = t91 * t223;
-    let t228 = t99 * t226;
-    let t229 = t94 * t228;
-    let t230 = t227 + t229;
-    let t231 = t87 * t230;
-    let t232 = t214 - t231;
-    let t233 = t88 * t228;
-    let t234 = t232 + t233;
-    let t235 = t69 * t87;
-    let t236 = t70 - t235;
-    let t237 = t69 * t88;
-    let t238 = t94 * t236;
-    let t239 = t237 + t238;
-    let t240 = t69 * t86;
-    let t241 = t91 * t236;
-    let t242 = t99 * t239;
-    let t243 = t94 * t242;
-    let t244 = t241 + t243;
-    let t245 = t87 * t244;
-    let t246 = t240 - t245;
-    let t247 = t88 * t242;
-    let t248 = t246 + t247;
-    let t249 = t218 + t222;
-    let t250 = t216 + t218;
-    let t251 = t230 - t234;
-    let t252 = t228 + t230;
-    let t253 = t244 - t248;
-    let t254 = t242 + t244;
-    let t255 = t87 * t94;
-    let t256 = t255 - t88;
-    let t257 = t87 * t91;
-    let t258 = t99 * t256;
-    let t259 = t94 * t258;
-    let t260 = t257 + t259;
-    let t261 = t87 * t260;
-    let t262 = t86 + t261;
-    let t263 = t88 * t258;
-    let t264 = t262 - t263;
-    let t265 = t260 + t264;
-    let t266 = t258 + t260;
-    let t267 = ::nalgebra::convert::<f64, T>(1f64) + t87;
-    let t268 = t94 * t267;
-    let t269 = t88 - t268;
-    let t270 = t91 * t267;
-    let t271 = t99 * t269;
-    let t272 = t94 * t271;
-    let t273 = t270 - t272;
-    let t274 = t87 * t273;
-    let t275 = t86 + t274;
-    let t276 = t88 * t271;
-    let t277 = t275 + t276;
-    let t278 = t273 + t277;
-    let t279 = t271 - t273;
-    let t280 = ::nalgebra::convert::<f64, T>(1f64) + t94;
-    let t281 = t99 * t280;
-    let t282 = t94 * t281;
-    let t283 = t91 + t282;
-    let t284 = t87 * t283;
-    let t285 = t88 * t281;
-    let t286 = t284 - t285;
-    let t287 = t283 + t286;
-    let t288 = t281 + t283;
-    let t289 = -t249;
-    let t290 = -t204;
-    let t291 = -t252;
-    let t292 = -t254;
-    let t293 = -t277;
-    let t294 = -t265;
-    let t295 = -t287;
+    let t86 = k.k[16] * k.k[7];
+    let t87 = t14 * t14;
+    let t88 = t86 - t87;
+    let t89 = k.k[15] * k.k[7];
+    let t90 = t13 * t13;
+    let t91 = t89 - t90;
+    let t92 = k.k[15] * k.k[16];
+    let t93 = t6 * t6;
+    let t94 = t92 - t93;
+    let t95 = t13 * t14;
+    let t96 = t6 * k.k[7];
+    let t97 = t95 - t96;
+    let t98 = t6 * t14;
+    let t99 = t13 * k.k[16];
+    let t100 = t98 - t99;
+    let t101 = t6 * t13;
+    let t102 = k.k[15] * t14;
+    let t103 = t101 - t102;
+    let t104 = k.k[15] * t88;
+    let t105 = t6 * t97;
+    let t106 = t13 * t100;
+    let t107 = t104 + t105;
+    let t108 = t106 + t107;
+    let t109 = ::nalgebra::convert::<f64, T>(1f64) / t108;
+    let t110 = t88 * t109;
+    let t111 = t97 * t109;
+    let t112 = t91 * t109;
+    let t113 = t100 * t109;
+    let t114 = t103 * t109;
+    let t115 = t94 * t109;
+    let t116 = u[0] - u[1];
+    let t117 = u[1] - u[2];
+    let t118 = t30 + t116;
+    let t119 = t117 - t46;
+    let t120 = u[2] - t61;
+    let t121 = t110 * t118;
+    let t122 = t111 * t119;
+    let t123 = t121 + t122;
+    let t124 = t113 * t120;
+    let t125 = t123 + t124;
+    let t126 = t111 * t118;
+    let t127 = t112 * t119;
+    let t128 = t126 + t127;
+    let t129 = t114 * t120;
+    let t130 = t128 + t129;
+    let t131 = t113 * t118;
+    let t132 = t114 * t119;
+    let t133 = t131 + t132;
+    let t134 = t115 * t120;
+    let t135 = t133 + t134;
+    let t136 = t130 - t125;
+    let t137 = t135 - t130;
+    let t138 = t15 * t130;
+    let t139 = t20 * t135;
+    let t140 = t71 + t138;
+    let t141 = t72 + t140;
+    let t142 = t139 + t141;
+    let t143 = t74 + t142;
+    let t144 = t143 - t73;
+    let t145 = t15 * t125;
+    let t146 = t145 - t75;
+    let t147 = t20 * t125;
+    let t148 = t147 - t76;
+    let t149 = t32 * t135;
+    let t150 = t80 + t149;
+    let t151 = t79 + t150;
+    let t152 = t78 + t145;
+    let t153 = t151 - t152;
+    let t154 = t32 * t130;
+    let t155 = t154 - t81;
+    let t156 = t72 + t139;
+    let t157 = t77 + t149;
+    let t158 = t147 + t154;
+    let t159 = t82 + t158;
+    let t160 = t85 - t159;
+    let t161 = t110 * t144;
+    let t162 = t111 * t146;
+    let t163 = t161 + t162;
+    let t164 = t113 * t148;
+    let t165 = t163 + t164;
+    let t166 = t111 * t144;
+    let t167 = t112 * t146;
+    let t168 = t166 + t167;
+    let t169 = t114 * t148;
+    let t170 = t168 + t169;
+    let t171 = t113 * t144;
+    let t172 = t114 * t146;
+    let t173 = t171 + t172;
+    let t174 = t115 * t148;
+    let t175 = t173 + t174;
+    let t176 = t110 * t140;
+    let t177 = t111 * t153;
+    let t178 = t176 - t177;
+    let t179 = t113 * t155;
+    let t180 = t178 - t179;
+    let t181 = t111 * t140;
+    let t182 = t112 * t153;
+    let t183 = t181 - t182;
+    let t184 = t114 * t155;
+    let t185 = t183 - t184;
+    let t186 = t113 * t140;
+    let t187 = t114 * t153;
+    let t188 = t186 - t187;
+    let t189 = t115 * t155;
+    let t190 = t188 - t189;
+    let t191 = t110 * t156;
+    let t192 = t111 * t157;
+    let t193 = t191 + t192;
+    let t194 = t113 * t160;
+    let t195 = t193 - t194;
+    let t196 = t111 * t156;
+    let t197 = t112 * t157;
+    let t198 = t196 + t197;
+    let t199 = t114 * t160;
+    let t200 = t198 - t199;
+    let t201 = t113 * t156;
+    let t202 = t114 * t157;
+    let t203 = t201 + t202;
+    let t204 = t115 * t160;
+    let t205 = t203 - t204;
+    let t206 = t180 - t165;
+    let t207 = t195 + t206;
+    let t208 = t180 + t195;
+    let t209 = t185 - t170;
+    let t210 = t200 + t209;
+    let t211 = t185 + t200;
+    let t212 = t190 - t175;
+    let t213 = t205 + t212;
+    let t214 = t190 + t205;
+    let t215 = t210 - t207;
+    let t216 = t213 - t210;
+    let t217 = t211 - t208;
+    let t218 = t214 - t211;
+    let t219 = t200 - t195;
+    let t220 = t205 - t200;
+    let t221 = t66 + t69;
+    let t222 = t63 - t70;
+    let t223 = t65 + t68;
+    let t224 = t110 * t221;
+    let t225 = t111 * t222;
+    let t226 = t224 - t225;
+    let t227 = t113 * t223;
+    let t228 = t226 - t227;
+    let t229 = t111 * t221;
+    let t230 = t112 * t222;
+    let t231 = t229 - t230;
+    let t232 = t114 * t223;
+    let t233 = t231 - t232;
+    let t234 = t113 * t221;
+    let t235 = t114 * t222;
+    let t236 = t234 - t235;
+    let t237 = t115 * t223;
+    let t238 = t236 - t237;
+    let t239 = t70 * t111;
+    let t240 = t224 + t239;
+    let t241 = t68 * t113;
+    let t242 = t240 - t241;
+    let t243 = t70 * t112;
+    let t244 = t229 + t243;
+    let t245 = t68 * t114;
+    let t246 = t244 - t245;
+    let t247 = t70 * t114;
+    let t248 = t234 + t247;
+    let t249 = t68 * t115;
+    let t250 = t248 - t249;
+    let t251 = t69 * t110;
+    let t252 = t239 + t251;
+    let t253 = t69 * t111;
+    let t254 = t243 + t253;
+    let t255 = t69 * t113;
+    let t256 = t247 + t255;
+    let t257 = t233 - t228;
+    let t258 = t238 - t233;
+    let t259 = t246 - t242;
+    let t260 = t250 - t246;
+    let t261 = t254 - t252;
+    let t262 = t256 - t254;
+    let t263 = t111 - t110;
+    let t264 = t113 - t111;
+    let t265 = t112 - t111;
+    let t266 = t114 - t113;
+    let t267 = t265 - t263;
+    let t268 = t266 - t265;
+    let t269 = t114 - t112;
+    let t270 = t115 - t114;
+    let t271 = t269 - t264;
+    let t272 = t270 - t269;
     (
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t119, t120, t121]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t125, t136, t137]),
         ::nalgebra::SMatrix::<
             T,
             NX,
@@ -930,24 +923,24 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(1f64),
-                t191,
-                t192,
-                t189,
-                t222,
-                t234,
-                t248,
-                t199,
-                t201,
-                t203,
-                t289,
-                t251,
-                t253,
-                t200,
-                t202,
-                t290,
-                t250,
-                t291,
-                t292,
+                t207,
+                t208,
+                t195,
+                t228,
+                t242,
+                t252,
+                t215,
+                t217,
+                t219,
+                t257,
+                t259,
+                t261,
+                t216,
+                t218,
+                t220,
+                t258,
+                t260,
+                t262,
             ],
         ),
         ::nalgebra::SMatrix::<
@@ -965,15 +958,15 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
+                t110,
+                t263,
                 t264,
-                t293,
-                t286,
-                t294,
-                t278,
-                t295,
-                t266,
-                t279,
-                t288,
+                t263,
+                t267,
+                t271,
+                t264,
+                t268,
+                t272,
             ],
         ),
     )

@@ -32,8 +32,8 @@
 //   dynamics           32 add, 45 mul, 1 neg, 3 sin, 3 cos
 //   inverse_dynamics   41 add, 64 mul, 0 neg, 3 sin, 3 cos
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
-//   forward_dynamics   51 add, 83 mul, 0 neg, 4 div, 3 sin, 3 cos
-//   linearize          210 add, 258 mul, 7 neg, 4 div, 3 sin, 3 cos
+//   forward_dynamics   53 add, 91 mul, 0 neg, 2 div, 3 sin, 3 cos
+//   linearize          205 add, 248 mul, 1 neg, 2 div, 3 sin, 3 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 4;
@@ -780,73 +780,81 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t75 = u[0] * k.k[18];
     let t76 = u[1] * k.k[18];
     let t77 = u[2] * k.k[18];
-    let t78 = ::nalgebra::convert::<f64, T>(1f64) / k.k[0];
-    let t79 = t6 * t78;
-    let t80 = t13 * t78;
-    let t81 = t15 * t78;
-    let t82 = t6 * t79;
-    let t83 = k.k[4] - t82;
-    let t84 = ::nalgebra::convert::<f64, T>(1f64) / t83;
-    let t85 = t13 * t79;
-    let t86 = t16 - t85;
-    let t87 = t84 * t86;
-    let t88 = t15 * t79;
-    let t89 = t21 - t88;
-    let t90 = t84 * t89;
-    let t91 = t13 * t80;
-    let t92 = k.k[7] - t91;
-    let t93 = t86 * t87;
-    let t94 = t92 - t93;
-    let t95 = ::nalgebra::convert::<f64, T>(1f64) / t94;
-    let t96 = t15 * t80;
-    let t97 = t28 - t96;
-    let t98 = t87 * t89;
-    let t99 = t97 - t98;
-    let t100 = t95 * t99;
-    let t101 = t15 * t81;
-    let t102 = k.k[9] - t101;
-    let t103 = t89 * t90;
+    let t78 = k.k[0] * k.k[4];
+    let t79 = t6 * t6;
+    let t80 = t78 - t79;
+    let t81 = ::nalgebra::convert::<f64, T>(1f64) / t80;
+    let t82 = k.k[4] * t81;
+    let t83 = t6 * t81;
+    let t84 = k.k[0] * t81;
+    let t85 = t13 * t82;
+    let t86 = t16 * t83;
+    let t87 = t85 - t86;
+    let t88 = t13 * t83;
+    let t89 = t16 * t84;
+    let t90 = t89 - t88;
+    let t91 = t15 * t82;
+    let t92 = t21 * t83;
+    let t93 = t91 - t92;
+    let t94 = t15 * t83;
+    let t95 = t21 * t84;
+    let t96 = t95 - t94;
+    let t97 = t13 * t87;
+    let t98 = k.k[7] - t97;
+    let t99 = t16 * t90;
+    let t100 = t98 - t99;
+    let t101 = t15 * t87;
+    let t102 = t28 - t101;
+    let t103 = t21 * t90;
     let t104 = t102 - t103;
-    let t105 = t99 * t100;
-    let t106 = t104 - t105;
-    let t107 = ::nalgebra::convert::<f64, T>(1f64) / t106;
-    let t108 = t75 + t76;
-    let t109 = t76 - t77;
-    let t110 = t41 - t108;
-    let t111 = t109 - t50;
-    let t112 = t77 - t58;
-    let t113 = t74 + t75;
-    let t114 = t79 * t110;
-    let t115 = t111 - t114;
-    let t116 = t80 * t110;
-    let t117 = t112 - t116;
-    let t118 = t87 * t115;
-    let t119 = t117 - t118;
-    let t120 = t81 * t110;
-    let t121 = t113 - t120;
-    let t122 = t90 * t115;
-    let t123 = t121 - t122;
-    let t124 = t100 * t119;
+    let t105 = t15 * t93;
+    let t106 = k.k[9] - t105;
+    let t107 = t21 * t96;
+    let t108 = t106 - t107;
+    let t109 = t100 * t108;
+    let t110 = t104 * t104;
+    let t111 = t109 - t110;
+    let t112 = ::nalgebra::convert::<f64, T>(1f64) / t111;
+    let t113 = t108 * t112;
+    let t114 = t104 * t112;
+    let t115 = t100 * t112;
+    let t116 = t75 + t76;
+    let t117 = t76 - t77;
+    let t118 = t41 - t116;
+    let t119 = t117 - t50;
+    let t120 = t77 - t58;
+    let t121 = t74 + t75;
+    let t122 = t87 * t118;
+    let t123 = t120 - t122;
+    let t124 = t90 * t119;
     let t125 = t123 - t124;
-    let t126 = t78 * t110;
-    let t127 = t84 * t115;
-    let t128 = t95 * t119;
-    let t129 = t107 * t125;
-    let t130 = t100 * t129;
-    let t131 = t128 - t130;
-    let t132 = t87 * t131;
-    let t133 = t127 - t132;
-    let t134 = t90 * t129;
-    let t135 = t133 - t134;
-    let t136 = t79 * t135;
-    let t137 = t126 - t136;
-    let t138 = t80 * t131;
-    let t139 = t137 - t138;
-    let t140 = t81 * t129;
-    let t141 = t139 - t140;
-    let t142 = t135 - t141;
-    let t143 = t131 - t135;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t129, t141, t142, t143])
+    let t126 = t93 * t118;
+    let t127 = t121 - t126;
+    let t128 = t96 * t119;
+    let t129 = t127 - t128;
+    let t130 = t82 * t118;
+    let t131 = t83 * t119;
+    let t132 = t130 - t131;
+    let t133 = t83 * t118;
+    let t134 = t84 * t119;
+    let t135 = t134 - t133;
+    let t136 = t113 * t125;
+    let t137 = t114 * t129;
+    let t138 = t136 - t137;
+    let t139 = t114 * t125;
+    let t140 = t115 * t129;
+    let t141 = t140 - t139;
+    let t142 = t87 * t138;
+    let t143 = t132 - t142;
+    let t144 = t93 * t141;
+    let t145 = t143 - t144;
+    let t146 = t90 * t138;
+    let t147 = t135 - t146;
+    let t148 = t96 * t141;
+    let t149 = t147 - t148;
+    let t150 = t149 - t145;
+    let t151 = t138 - t149;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t141, t145, t150, t151])
 }
 /// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
 pub fn linearize<T: ::nalgebra::RealField + Copy>(
@@ -975,382 +983,359 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t108 = t98 + t104;
     let t109 = t107 + t108;
     let t110 = t4 * t28;
-    let t111 = ::nalgebra::convert::<f64, T>(1f64) / k.k[0];
-    let t112 = t6 * t111;
-    let t113 = t13 * t111;
-    let t114 = t15 * t111;
-    let t115 = t6 * t112;
-    let t116 = k.k[4] - t115;
-    let t117 = ::nalgebra::convert::<f64, T>(1f64) / t116;
-    let t118 = t13 * t112;
-    let t119 = t16 - t118;
-    let t120 = t117 * t119;
-    let t121 = t15 * t112;
-    let t122 = t21 - t121;
-    let t123 = t117 * t122;
-    let t124 = t13 * t113;
-    let t125 = k.k[7] - t124;
-    let t126 = t119 * t120;
-    let t127 = t125 - t126;
-    let t128 = ::nalgebra::convert::<f64, T>(1f64) / t127;
-    let t129 = t15 * t113;
-    let t130 = t28 - t129;
-    let t131 = t120 * t122;
-    let t132 = t130 - t131;
-    let t133 = t128 * t132;
-    let t134 = t15 * t114;
-    let t135 = k.k[9] - t134;
-    let t136 = t122 * t123;
-    let t137 = t135 - t136;
-    let t138 = t132 * t133;
-    let t139 = t137 - t138;
-    let t140 = ::nalgebra::convert::<f64, T>(1f64) / t139;
-    let t141 = t75 + t76;
-    let t142 = t76 - t77;
-    let t143 = t39 - t141;
-    let t144 = t142 - t52;
-    let t145 = t77 - t64;
-    let t146 = t74 + t75;
-    let t147 = t112 * t143;
-    let t148 = t144 - t147;
-    let t149 = t113 * t143;
-    let t150 = t145 - t149;
-    let t151 = t120 * t148;
-    let t152 = t150 - t151;
-    let t153 = t114 * t143;
-    let t154 = t146 - t153;
-    let t155 = t123 * t148;
-    let t156 = t154 - t155;
-    let t157 = t133 * t152;
-    let t158 = t156 - t157;
-    let t159 = t111 * t143;
-    let t160 = t117 * t148;
-    let t161 = t128 * t152;
-    let t162 = t140 * t158;
-    let t163 = t133 * t162;
-    let t164 = t161 - t163;
-    let t165 = t120 * t164;
-    let t166 = t160 - t165;
-    let t167 = t123 * t162;
-    let t168 = t166 - t167;
-    let t169 = t112 * t168;
-    let t170 = t159 - t169;
-    let t171 = t113 * t164;
+    let t111 = k.k[4] * k.k[7];
+    let t112 = t16 * t16;
+    let t113 = t111 - t112;
+    let t114 = k.k[0] * k.k[7];
+    let t115 = t13 * t13;
+    let t116 = t114 - t115;
+    let t117 = k.k[0] * k.k[4];
+    let t118 = t6 * t6;
+    let t119 = t117 - t118;
+    let t120 = t13 * t16;
+    let t121 = t6 * k.k[7];
+    let t122 = t120 - t121;
+    let t123 = t6 * t16;
+    let t124 = t13 * k.k[4];
+    let t125 = t123 - t124;
+    let t126 = t6 * t13;
+    let t127 = k.k[0] * t16;
+    let t128 = t126 - t127;
+    let t129 = k.k[0] * t113;
+    let t130 = t6 * t122;
+    let t131 = t13 * t125;
+    let t132 = t129 + t130;
+    let t133 = t131 + t132;
+    let t134 = ::nalgebra::convert::<f64, T>(1f64) / t133;
+    let t135 = t113 * t134;
+    let t136 = t122 * t134;
+    let t137 = t116 * t134;
+    let t138 = t125 * t134;
+    let t139 = t128 * t134;
+    let t140 = t119 * t134;
+    let t141 = t15 * t135;
+    let t142 = t21 * t136;
+    let t143 = t141 + t142;
+    let t144 = t28 * t138;
+    let t145 = t143 + t144;
+    let t146 = t15 * t136;
+    let t147 = t21 * t137;
+    let t148 = t146 + t147;
+    let t149 = t28 * t139;
+    let t150 = t148 + t149;
+    let t151 = t15 * t138;
+    let t152 = t21 * t139;
+    let t153 = t151 + t152;
+    let t154 = t28 * t140;
+    let t155 = t153 + t154;
+    let t156 = t15 * t145;
+    let t157 = k.k[9] - t156;
+    let t158 = t21 * t150;
+    let t159 = t157 - t158;
+    let t160 = t28 * t155;
+    let t161 = t159 - t160;
+    let t162 = ::nalgebra::convert::<f64, T>(1f64) / t161;
+    let t163 = t75 + t76;
+    let t164 = t76 - t77;
+    let t165 = t39 - t163;
+    let t166 = t164 - t52;
+    let t167 = t77 - t64;
+    let t168 = t74 + t75;
+    let t169 = t145 * t165;
+    let t170 = t168 - t169;
+    let t171 = t150 * t166;
     let t172 = t170 - t171;
-    let t173 = t114 * t162;
+    let t173 = t155 * t167;
     let t174 = t172 - t173;
-    let t175 = t168 - t174;
-    let t176 = t164 - t168;
-    let t177 = t29 * t168;
-    let t178 = t31 * t164;
-    let t179 = t65 * t162;
-    let t180 = t93 + t177;
-    let t181 = t94 + t180;
-    let t182 = t178 + t181;
-    let t183 = t96 + t182;
-    let t184 = t95 + t179;
-    let t185 = t183 - t184;
-    let t186 = t29 * t174;
-    let t187 = t186 - t97;
-    let t188 = t31 * t174;
-    let t189 = t188 - t98;
-    let t190 = t65 * t174;
-    let t191 = t99 + t190;
-    let t192 = t41 * t164;
-    let t193 = t67 * t162;
-    let t194 = t103 + t192;
-    let t195 = t102 + t194;
-    let t196 = t186 + t193;
-    let t197 = t101 + t196;
-    let t198 = t195 - t197;
-    let t199 = t41 * t168;
-    let t200 = t199 - t104;
-    let t201 = t67 * t168;
-    let t202 = t105 + t201;
-    let t203 = t94 + t178;
-    let t204 = t100 + t192;
-    let t205 = t69 * t162;
-    let t206 = t188 + t199;
-    let t207 = t205 + t206;
-    let t208 = t106 + t207;
-    let t209 = t109 - t208;
-    let t210 = t69 * t164;
-    let t211 = t110 + t210;
-    let t212 = t112 * t185;
-    let t213 = t212 - t187;
-    let t214 = t113 * t185;
-    let t215 = t214 - t189;
-    let t216 = t120 * t213;
-    let t217 = t215 - t216;
-    let t218 = t114 * t185;
-    let t219 = t191 + t218;
-    let t220 = t123 * t213;
-    let t221 = t219 - t220;
-    let t222 = t133 * t217;
-    let t223 = t221 - t222;
-    let t224 = t111 * t185;
-    let t225 = t117 * t213;
-    let t226 = t128 * t217;
-    let t227 = t140 * t223;
-    let t228 = t133 * t227;
-    let t229 = t226 - t228;
-    let t230 = t120 * t229;
-    let t231 = t225 - t230;
-    let t232 = t123 * t227;
-    let t233 = t231 - t232;
-    let t234 = t112 * t233;
-    let t235 = t224 + t234;
-    let t236 = t113 * t229;
+    let t175 = t135 * t165;
+    let t176 = t136 * t166;
+    let t177 = t175 + t176;
+    let t178 = t138 * t167;
+    let t179 = t177 + t178;
+    let t180 = t136 * t165;
+    let t181 = t137 * t166;
+    let t182 = t180 + t181;
+    let t183 = t139 * t167;
+    let t184 = t182 + t183;
+    let t185 = t138 * t165;
+    let t186 = t139 * t166;
+    let t187 = t185 + t186;
+    let t188 = t140 * t167;
+    let t189 = t187 + t188;
+    let t190 = t162 * t174;
+    let t191 = t145 * t190;
+    let t192 = t179 - t191;
+    let t193 = t150 * t190;
+    let t194 = t184 - t193;
+    let t195 = t155 * t190;
+    let t196 = t189 - t195;
+    let t197 = t194 - t192;
+    let t198 = t196 - t194;
+    let t199 = t29 * t194;
+    let t200 = t31 * t196;
+    let t201 = t65 * t190;
+    let t202 = t93 + t199;
+    let t203 = t94 + t202;
+    let t204 = t200 + t203;
+    let t205 = t96 + t204;
+    let t206 = t95 + t201;
+    let t207 = t205 - t206;
+    let t208 = t29 * t192;
+    let t209 = t208 - t97;
+    let t210 = t31 * t192;
+    let t211 = t210 - t98;
+    let t212 = t65 * t192;
+    let t213 = t99 + t212;
+    let t214 = t41 * t196;
+    let t215 = t67 * t190;
+    let t216 = t103 + t214;
+    let t217 = t102 + t216;
+    let t218 = t208 + t215;
+    let t219 = t101 + t218;
+    let t220 = t217 - t219;
+    let t221 = t41 * t194;
+    let t222 = t221 - t104;
+    let t223 = t67 * t194;
+    let t224 = t105 + t223;
+    let t225 = t94 + t200;
+    let t226 = t100 + t214;
+    let t227 = t69 * t190;
+    let t228 = t210 + t221;
+    let t229 = t227 + t228;
+    let t230 = t106 + t229;
+    let t231 = t109 - t230;
+    let t232 = t69 * t196;
+    let t233 = t110 + t232;
+    let t234 = t145 * t207;
+    let t235 = t213 + t234;
+    let t236 = t150 * t209;
     let t237 = t235 + t236;
-    let t238 = t114 * t227;
+    let t238 = t155 * t211;
     let t239 = t237 + t238;
-    let t240 = t112 * t180;
-    let t241 = t198 + t240;
-    let t242 = t113 * t180;
-    let t243 = t200 + t242;
-    let t244 = t120 * t241;
-    let t245 = t244 - t243;
-    let t246 = t114 * t180;
-    let t247 = t202 - t246;
-    let t248 = t123 * t241;
+    let t240 = t135 * t207;
+    let t241 = t136 * t209;
+    let t242 = t240 + t241;
+    let t243 = t138 * t211;
+    let t244 = t242 + t243;
+    let t245 = t136 * t207;
+    let t246 = t137 * t209;
+    let t247 = t245 + t246;
+    let t248 = t139 * t211;
     let t249 = t247 + t248;
-    let t250 = t133 * t245;
-    let t251 = t249 - t250;
-    let t252 = t111 * t180;
-    let t253 = t117 * t241;
-    let t254 = t128 * t245;
-    let t255 = t140 * t251;
-    let t256 = t133 * t255;
-    let t257 = t254 - t256;
-    let t258 = t120 * t257;
-    let t259 = t253 + t258;
-    let t260 = t123 * t255;
-    let t261 = t259 + t260;
-    let t262 = t112 * t261;
-    let t263 = t252 + t262;
-    let t264 = t113 * t257;
-    let t265 = t263 - t264;
-    let t266 = t114 * t255;
-    let t267 = t265 - t266;
-    let t268 = t112 * t203;
-    let t269 = t204 - t268;
-    let t270 = t113 * t203;
-    let t271 = t209 + t270;
-    let t272 = t120 * t269;
-    let t273 = t271 + t272;
-    let t274 = t114 * t203;
-    let t275 = t211 - t274;
-    let t276 = t123 * t269;
+    let t250 = t138 * t207;
+    let t251 = t139 * t209;
+    let t252 = t250 + t251;
+    let t253 = t140 * t211;
+    let t254 = t252 + t253;
+    let t255 = t162 * t239;
+    let t256 = t145 * t255;
+    let t257 = t244 + t256;
+    let t258 = t150 * t255;
+    let t259 = t249 + t258;
+    let t260 = t155 * t255;
+    let t261 = t254 + t260;
+    let t262 = t145 * t202;
+    let t263 = t224 - t262;
+    let t264 = t150 * t220;
+    let t265 = t263 + t264;
+    let t266 = t155 * t222;
+    let t267 = t265 + t266;
+    let t268 = t135 * t202;
+    let t269 = t136 * t220;
+    let t270 = t268 - t269;
+    let t271 = t138 * t222;
+    let t272 = t270 - t271;
+    let t273 = t136 * t202;
+    let t274 = t137 * t220;
+    let t275 = t273 - t274;
+    let t276 = t139 * t222;
     let t277 = t275 - t276;
-    let t278 = t133 * t273;
-    let t279 = t277 + t278;
-    let t280 = t111 * t203;
-    let t281 = t117 * t269;
-    let t282 = t128 * t273;
-    let t283 = t140 * t279;
-    let t284 = t133 * t283;
-    let t285 = t282 + t284;
-    let t286 = t120 * t285;
-    let t287 = t281 + t286;
-    let t288 = t123 * t283;
-    let t289 = t287 - t288;
-    let t290 = t112 * t289;
-    let t291 = t280 - t290;
-    let t292 = t113 * t285;
-    let t293 = t291 + t292;
-    let t294 = t114 * t283;
-    let t295 = t293 - t294;
-    let t296 = t267 - t239;
-    let t297 = t295 + t296;
-    let t298 = t267 + t295;
-    let t299 = t233 - t261;
-    let t300 = t289 + t299;
-    let t301 = t289 - t261;
-    let t302 = t229 + t257;
-    let t303 = t302 - t285;
-    let t304 = t257 - t285;
-    let t305 = t227 + t255;
-    let t306 = t283 + t305;
-    let t307 = t255 + t283;
-    let t308 = t300 - t297;
-    let t309 = t303 - t300;
-    let t310 = t301 - t298;
-    let t311 = t304 - t301;
-    let t312 = t289 - t295;
-    let t313 = t285 + t289;
-    let t314 = t84 + t89;
-    let t315 = t79 - t90;
-    let t316 = t81 + t86;
-    let t317 = t83 + t88;
-    let t318 = t92 + t317;
-    let t319 = t112 * t314;
-    let t320 = t315 + t319;
-    let t321 = t113 * t314;
-    let t322 = t316 + t321;
-    let t323 = t120 * t320;
-    let t324 = t323 - t322;
-    let t325 = t114 * t314;
-    let t326 = t318 - t325;
-    let t327 = t123 * t320;
-    let t328 = t326 + t327;
-    let t329 = t133 * t324;
-    let t330 = t328 - t329;
-    let t331 = t111 * t314;
-    let t332 = t117 * t320;
-    let t333 = t128 * t324;
-    let t334 = t140 * t330;
-    let t335 = t133 * t334;
-    let t336 = t333 - t335;
-    let t337 = t120 * t336;
-    let t338 = t332 + t337;
-    let t339 = t123 * t334;
-    let t340 = t338 + t339;
-    let t341 = t112 * t340;
-    let t342 = t331 + t341;
-    let t343 = t113 * t336;
-    let t344 = t342 - t343;
-    let t345 = t114 * t334;
-    let t346 = t344 - t345;
-    let t347 = t88 + t92;
-    let t348 = t90 - t319;
-    let t349 = t86 + t321;
-    let t350 = t120 * t348;
-    let t351 = t349 + t350;
-    let t352 = t347 - t325;
-    let t353 = t123 * t348;
+    let t278 = t138 * t202;
+    let t279 = t139 * t220;
+    let t280 = t278 - t279;
+    let t281 = t140 * t222;
+    let t282 = t280 - t281;
+    let t283 = t162 * t267;
+    let t284 = t145 * t283;
+    let t285 = t272 - t284;
+    let t286 = t150 * t283;
+    let t287 = t277 - t286;
+    let t288 = t155 * t283;
+    let t289 = t282 - t288;
+    let t290 = t145 * t225;
+    let t291 = t233 - t290;
+    let t292 = t150 * t226;
+    let t293 = t291 - t292;
+    let t294 = t155 * t231;
+    let t295 = t293 + t294;
+    let t296 = t135 * t225;
+    let t297 = t136 * t226;
+    let t298 = t296 + t297;
+    let t299 = t138 * t231;
+    let t300 = t298 - t299;
+    let t301 = t136 * t225;
+    let t302 = t137 * t226;
+    let t303 = t301 + t302;
+    let t304 = t139 * t231;
+    let t305 = t303 - t304;
+    let t306 = t138 * t225;
+    let t307 = t139 * t226;
+    let t308 = t306 + t307;
+    let t309 = t140 * t231;
+    let t310 = t308 - t309;
+    let t311 = t162 * t295;
+    let t312 = t145 * t311;
+    let t313 = t300 - t312;
+    let t314 = t150 * t311;
+    let t315 = t305 - t314;
+    let t316 = t155 * t311;
+    let t317 = t310 - t316;
+    let t318 = t285 - t257;
+    let t319 = t313 + t318;
+    let t320 = t285 + t313;
+    let t321 = t287 - t259;
+    let t322 = t315 + t321;
+    let t323 = t287 + t315;
+    let t324 = t289 - t261;
+    let t325 = t317 + t324;
+    let t326 = t289 + t317;
+    let t327 = t255 + t283;
+    let t328 = t311 + t327;
+    let t329 = t283 + t311;
+    let t330 = t322 - t319;
+    let t331 = t325 - t322;
+    let t332 = t323 - t320;
+    let t333 = t326 - t323;
+    let t334 = t315 - t313;
+    let t335 = t317 - t315;
+    let t336 = t84 + t89;
+    let t337 = t79 - t90;
+    let t338 = t81 + t86;
+    let t339 = t83 + t88;
+    let t340 = t92 + t339;
+    let t341 = t145 * t336;
+    let t342 = t340 - t341;
+    let t343 = t150 * t337;
+    let t344 = t342 + t343;
+    let t345 = t155 * t338;
+    let t346 = t344 + t345;
+    let t347 = t135 * t336;
+    let t348 = t136 * t337;
+    let t349 = t347 - t348;
+    let t350 = t138 * t338;
+    let t351 = t349 - t350;
+    let t352 = t136 * t336;
+    let t353 = t137 * t337;
     let t354 = t352 - t353;
-    let t355 = t133 * t351;
-    let t356 = t354 + t355;
-    let t357 = t117 * t348;
-    let t358 = t128 * t351;
-    let t359 = t140 * t356;
-    let t360 = t133 * t359;
-    let t361 = t358 + t360;
-    let t362 = t120 * t361;
-    let t363 = t357 + t362;
-    let t364 = t123 * t359;
-    let t365 = t363 - t364;
-    let t366 = t112 * t365;
-    let t367 = t331 - t366;
-    let t368 = t113 * t361;
-    let t369 = t367 + t368;
-    let t370 = t114 * t359;
-    let t371 = t369 - t370;
-    let t372 = t89 * t112;
-    let t373 = t90 - t372;
-    let t374 = t89 * t113;
-    let t375 = t120 * t373;
-    let t376 = t374 + t375;
-    let t377 = t89 * t114;
-    let t378 = t92 - t377;
-    let t379 = t123 * t373;
-    let t380 = t378 - t379;
-    let t381 = t133 * t376;
-    let t382 = t380 + t381;
-    let t383 = t89 * t111;
-    let t384 = t117 * t373;
-    let t385 = t128 * t376;
-    let t386 = t140 * t382;
-    let t387 = t133 * t386;
-    let t388 = t385 + t387;
-    let t389 = t120 * t388;
-    let t390 = t384 + t389;
-    let t391 = t123 * t386;
-    let t392 = t390 - t391;
-    let t393 = t112 * t392;
-    let t394 = t383 - t393;
-    let t395 = t113 * t388;
-    let t396 = t394 + t395;
-    let t397 = t114 * t386;
-    let t398 = t396 - t397;
-    let t399 = t340 + t346;
-    let t400 = t336 + t340;
-    let t401 = t365 - t371;
-    let t402 = t361 + t365;
-    let t403 = t392 - t398;
-    let t404 = t388 + t392;
-    let t405 = k.k[18] * t112;
-    let t406 = k.k[18] * t113;
-    let t407 = t120 * t405;
-    let t408 = t406 - t407;
-    let t409 = k.k[18] * t114;
-    let t410 = k.k[18] + t409;
-    let t411 = t123 * t405;
-    let t412 = t410 - t411;
-    let t413 = t133 * t408;
-    let t414 = t412 - t413;
-    let t415 = k.k[18] * t111;
-    let t416 = t117 * t405;
-    let t417 = t128 * t408;
-    let t418 = t140 * t414;
-    let t419 = t133 * t418;
-    let t420 = t417 - t419;
-    let t421 = t120 * t420;
-    let t422 = t416 - t421;
-    let t423 = t123 * t418;
-    let t424 = t422 - t423;
-    let t425 = t112 * t424;
-    let t426 = t415 + t425;
-    let t427 = t113 * t420;
-    let t428 = t426 + t427;
-    let t429 = t114 * t418;
-    let t430 = t428 + t429;
-    let t431 = t424 + t430;
-    let t432 = t420 - t424;
-    let t433 = k.k[18] + t405;
-    let t434 = t120 * t433;
-    let t435 = t406 - t434;
-    let t436 = t123 * t433;
-    let t437 = t409 - t436;
-    let t438 = t133 * t435;
-    let t439 = t437 - t438;
-    let t440 = t117 * t433;
-    let t441 = t128 * t435;
-    let t442 = t140 * t439;
-    let t443 = t133 * t442;
-    let t444 = t441 - t443;
-    let t445 = t120 * t444;
-    let t446 = t440 - t445;
-    let t447 = t123 * t442;
-    let t448 = t446 - t447;
-    let t449 = t112 * t448;
-    let t450 = t415 + t449;
-    let t451 = t113 * t444;
-    let t452 = t450 + t451;
-    let t453 = t114 * t442;
-    let t454 = t452 + t453;
-    let t455 = t448 + t454;
-    let t456 = t444 - t448;
-    let t457 = k.k[18] * t120;
-    let t458 = k.k[18] + t457;
-    let t459 = k.k[18] * t123;
-    let t460 = t133 * t458;
-    let t461 = t459 - t460;
-    let t462 = k.k[18] * t117;
-    let t463 = t128 * t458;
-    let t464 = t140 * t461;
-    let t465 = t133 * t464;
-    let t466 = t463 - t465;
-    let t467 = t120 * t466;
-    let t468 = t462 + t467;
-    let t469 = t123 * t464;
-    let t470 = t468 + t469;
-    let t471 = t112 * t470;
-    let t472 = t113 * t466;
-    let t473 = t471 - t472;
-    let t474 = t114 * t464;
-    let t475 = t473 - t474;
-    let t476 = t470 + t475;
-    let t477 = t466 + t470;
-    let t478 = -t399;
-    let t479 = -t313;
-    let t480 = -t402;
-    let t481 = -t404;
-    let t482 = -t430;
-    let t483 = -t454;
-    let t484 = -t476;
+    let t355 = t139 * t338;
+    let t356 = t354 - t355;
+    let t357 = t138 * t336;
+    let t358 = t139 * t337;
+    let t359 = t357 - t358;
+    let t360 = t140 * t338;
+    let t361 = t359 - t360;
+    let t362 = t162 * t346;
+    let t363 = t145 * t362;
+    let t364 = t351 - t363;
+    let t365 = t150 * t362;
+    let t366 = t356 - t365;
+    let t367 = t155 * t362;
+    let t368 = t361 - t367;
+    let t369 = t88 + t92;
+    let t370 = t369 - t341;
+    let t371 = t90 * t150;
+    let t372 = t370 - t371;
+    let t373 = t86 * t155;
+    let t374 = t372 + t373;
+    let t375 = t90 * t136;
+    let t376 = t347 + t375;
+    let t377 = t86 * t138;
+    let t378 = t376 - t377;
+    let t379 = t90 * t137;
+    let t380 = t352 + t379;
+    let t381 = t86 * t139;
+    let t382 = t380 - t381;
+    let t383 = t90 * t139;
+    let t384 = t357 + t383;
+    let t385 = t86 * t140;
+    let t386 = t384 - t385;
+    let t387 = t162 * t374;
+    let t388 = t145 * t387;
+    let t389 = t378 - t388;
+    let t390 = t150 * t387;
+    let t391 = t382 - t390;
+    let t392 = t155 * t387;
+    let t393 = t386 - t392;
+    let t394 = t89 * t145;
+    let t395 = t92 - t394;
+    let t396 = t395 - t371;
+    let t397 = t89 * t135;
+    let t398 = t375 + t397;
+    let t399 = t89 * t136;
+    let t400 = t379 + t399;
+    let t401 = t89 * t138;
+    let t402 = t383 + t401;
+    let t403 = t162 * t396;
+    let t404 = t145 * t403;
+    let t405 = t398 - t404;
+    let t406 = t150 * t403;
+    let t407 = t400 - t406;
+    let t408 = t155 * t403;
+    let t409 = t402 - t408;
+    let t410 = t366 - t364;
+    let t411 = t368 - t366;
+    let t412 = t391 - t389;
+    let t413 = t393 - t391;
+    let t414 = t407 - t405;
+    let t415 = t409 - t407;
+    let t416 = k.k[18] * t145;
+    let t417 = k.k[18] + t416;
+    let t418 = k.k[18] * t135;
+    let t419 = k.k[18] * t136;
+    let t420 = k.k[18] * t138;
+    let t421 = t162 * t417;
+    let t422 = t145 * t421;
+    let t423 = t418 + t422;
+    let t424 = t150 * t421;
+    let t425 = t419 + t424;
+    let t426 = t155 * t421;
+    let t427 = t420 + t426;
+    let t428 = t423 - t425;
+    let t429 = t425 - t427;
+    let t430 = k.k[18] * t150;
+    let t431 = t416 - t430;
+    let t432 = t419 - t418;
+    let t433 = k.k[18] * t137;
+    let t434 = t433 - t419;
+    let t435 = k.k[18] * t139;
+    let t436 = t435 - t420;
+    let t437 = t162 * t431;
+    let t438 = t145 * t437;
+    let t439 = t432 - t438;
+    let t440 = t150 * t437;
+    let t441 = t434 - t440;
+    let t442 = t155 * t437;
+    let t443 = t436 - t442;
+    let t444 = t441 - t439;
+    let t445 = t443 - t441;
+    let t446 = k.k[18] * t155;
+    let t447 = t430 - t446;
+    let t448 = t420 - t419;
+    let t449 = t435 - t433;
+    let t450 = k.k[18] * t140;
+    let t451 = t450 - t435;
+    let t452 = t162 * t447;
+    let t453 = t145 * t452;
+    let t454 = t448 - t453;
+    let t455 = t150 * t452;
+    let t456 = t449 - t455;
+    let t457 = t155 * t452;
+    let t458 = t451 - t457;
+    let t459 = t456 - t454;
+    let t460 = t458 - t456;
+    let t461 = -t423;
     (
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t162, t174, t175, t176]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t190, t192, t197, t198]),
         ::nalgebra::SMatrix::<
             T,
             NX,
@@ -1390,37 +1375,37 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(1f64),
                 ::nalgebra::convert::<f64, T>(0f64),
-                t306,
-                t307,
-                t283,
+                t328,
+                t329,
+                t311,
                 ::nalgebra::convert::<f64, T>(0f64),
-                t334,
-                t359,
-                t386,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t297,
-                t298,
-                t295,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t346,
-                t371,
-                t398,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t308,
-                t310,
-                t312,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t478,
-                t401,
+                t362,
+                t387,
                 t403,
                 ::nalgebra::convert::<f64, T>(0f64),
-                t309,
-                t311,
-                t479,
+                t319,
+                t320,
+                t313,
                 ::nalgebra::convert::<f64, T>(0f64),
-                t400,
-                t480,
-                t481,
+                t364,
+                t389,
+                t405,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t330,
+                t332,
+                t334,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t410,
+                t412,
+                t414,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t331,
+                t333,
+                t335,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t411,
+                t413,
+                t415,
             ],
         ),
         ::nalgebra::SMatrix::<
@@ -1441,18 +1426,18 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
-                t418,
-                t442,
-                t464,
-                t482,
-                t483,
-                t475,
-                t431,
-                t455,
-                t484,
-                t432,
-                t456,
-                t477,
+                t421,
+                t437,
+                t452,
+                t461,
+                t439,
+                t454,
+                t428,
+                t444,
+                t459,
+                t429,
+                t445,
+                t460,
             ],
         ),
     )

@@ -29,8 +29,8 @@
 //   dynamics           30 add, 36 mul, 0 neg, 3 sin, 3 cos
 //   inverse_dynamics   31 add, 41 mul, 0 neg, 3 sin, 3 cos
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
-//   forward_dynamics   37 add, 48 mul, 0 neg, 3 div, 3 sin, 3 cos
-//   linearize          136 add, 149 mul, 7 neg, 3 div, 3 sin, 3 cos
+//   forward_dynamics   41 add, 62 mul, 0 neg, 1 div, 3 sin, 3 cos
+//   linearize          130 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
@@ -600,46 +600,62 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t52 = k.k[11] * t51;
     let t53 = t47 + t48;
     let t54 = t53 - t52;
-    let t55 = ::nalgebra::convert::<f64, T>(1f64) / k.k[15];
-    let t56 = t7 * t55;
-    let t57 = t14 * t55;
-    let t58 = t7 * t56;
-    let t59 = k.k[16] - t58;
-    let t60 = ::nalgebra::convert::<f64, T>(1f64) / t59;
-    let t61 = t14 * t56;
-    let t62 = t15 - t61;
-    let t63 = t60 * t62;
-    let t64 = t14 * t57;
-    let t65 = k.k[7] - t64;
-    let t66 = t62 * t63;
-    let t67 = t65 - t66;
-    let t68 = ::nalgebra::convert::<f64, T>(1f64) / t67;
-    let t69 = u[0] - u[1];
-    let t70 = u[1] - u[2];
-    let t71 = t34 + t69;
-    let t72 = t70 - t46;
-    let t73 = u[2] - t54;
-    let t74 = t56 * t71;
-    let t75 = t72 - t74;
-    let t76 = t57 * t71;
-    let t77 = t73 - t76;
-    let t78 = t63 * t75;
-    let t79 = t77 - t78;
-    let t80 = t55 * t71;
-    let t81 = t60 * t75;
-    let t82 = t68 * t79;
-    let t83 = t63 * t82;
-    let t84 = t81 - t83;
-    let t85 = t56 * t84;
-    let t86 = t80 - t85;
-    let t87 = t57 * t82;
-    let t88 = t86 - t87;
-    let t89 = t88 - a[2];
-    let t90 = t84 - a[2];
-    let t91 = t82 - a[2];
-    let t92 = t90 - t89;
-    let t93 = t91 - t90;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t89, t92, t93])
+    let t55 = k.k[16] * k.k[7];
+    let t56 = t15 * t15;
+    let t57 = t55 - t56;
+    let t58 = k.k[15] * k.k[7];
+    let t59 = t14 * t14;
+    let t60 = t58 - t59;
+    let t61 = k.k[15] * k.k[16];
+    let t62 = t7 * t7;
+    let t63 = t61 - t62;
+    let t64 = t14 * t15;
+    let t65 = t7 * k.k[7];
+    let t66 = t64 - t65;
+    let t67 = t7 * t15;
+    let t68 = t14 * k.k[16];
+    let t69 = t67 - t68;
+    let t70 = t7 * t14;
+    let t71 = k.k[15] * t15;
+    let t72 = t70 - t71;
+    let t73 = k.k[15] * t57;
+    let t74 = t7 * t66;
+    let t75 = t14 * t69;
+    let t76 = t73 + t74;
+    let t77 = t75 + t76;
+    let t78 = ::nalgebra::convert::<f64, T>(1f64) / t77;
+    let t79 = t57 * t78;
+    let t80 = t66 * t78;
+    let t81 = t60 * t78;
+    let t82 = t69 * t78;
+    let t83 = t72 * t78;
+    let t84 = t63 * t78;
+    let t85 = u[0] - u[1];
+    let t86 = u[1] - u[2];
+    let t87 = t34 + t85;
+    let t88 = t86 - t46;
+    let t89 = u[2] - t54;
+    let t90 = t79 * t87;
+    let t91 = t80 * t88;
+    let t92 = t90 + t91;
+    let t93 = t82 * t89;
+    let t94 = t92 + t93;
+    let t95 = t80 * t87;
+    let t96 = t81 * t88;
+    let t97 = t95 + t96;
+    let t98 = t83 * t89;
+    let t99 = t97 + t98;
+    let t100 = t82 * t87;
+    let t101 = t83 * t88;
+    let t102 = t100 + t101;
+    let t103 = t84 * t89;
+    let t104 = t102 + t103;
+    let t105 = t94 - a[2];
+    let t106 = t99 - a[2];
+    let t107 = t104 - a[2];
+    let t108 = t106 - t105;
+    let t109 = t107 - t106;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t105, t108, t109])
 }
 /// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
 pub fn linearize<T: ::nalgebra::RealField + Copy>(
@@ -743,221 +759,198 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t85 = a[0] * t59;
     let t86 = t78 + t83;
     let t87 = t85 + t86;
-    let t88 = ::nalgebra::convert::<f64, T>(1f64) / k.k[15];
-    let t89 = t7 * t88;
-    let t90 = t14 * t88;
-    let t91 = t7 * t89;
-    let t92 = k.k[16] - t91;
-    let t93 = ::nalgebra::convert::<f64, T>(1f64) / t92;
-    let t94 = t14 * t89;
-    let t95 = t15 - t94;
-    let t96 = t93 * t95;
-    let t97 = t14 * t90;
-    let t98 = k.k[7] - t97;
-    let t99 = t95 * t96;
-    let t100 = t98 - t99;
-    let t101 = ::nalgebra::convert::<f64, T>(1f64) / t100;
-    let t102 = u[0] - u[1];
-    let t103 = u[1] - u[2];
-    let t104 = t32 + t102;
-    let t105 = t103 - t48;
-    let t106 = u[2] - t63;
-    let t107 = t89 * t104;
-    let t108 = t105 - t107;
-    let t109 = t90 * t104;
-    let t110 = t106 - t109;
-    let t111 = t96 * t108;
-    let t112 = t110 - t111;
-    let t113 = t88 * t104;
-    let t114 = t93 * t108;
-    let t115 = t101 * t112;
-    let t116 = t96 * t115;
-    let t117 = t114 - t116;
-    let t118 = t89 * t117;
-    let t119 = t113 - t118;
-    let t120 = t90 * t115;
-    let t121 = t119 - t120;
-    let t122 = t121 - a[2];
-    let t123 = t117 - a[2];
-    let t124 = t115 - a[2];
-    let t125 = t123 - t122;
-    let t126 = t124 - t123;
-    let t127 = t16 * t117;
-    let t128 = t21 * t115;
-    let t129 = t73 + t127;
-    let t130 = t74 + t129;
-    let t131 = t128 + t130;
-    let t132 = t76 + t131;
-    let t133 = t132 - t75;
-    let t134 = t16 * t121;
-    let t135 = t134 - t77;
-    let t136 = t21 * t121;
-    let t137 = t136 - t78;
-    let t138 = t34 * t115;
-    let t139 = t82 + t138;
-    let t140 = t81 + t139;
-    let t141 = t80 + t134;
-    let t142 = t140 - t141;
-    let t143 = t34 * t117;
-    let t144 = t143 - t83;
-    let t145 = t74 + t128;
-    let t146 = t79 + t138;
-    let t147 = t136 + t143;
-    let t148 = t84 + t147;
-    let t149 = t87 - t148;
-    let t150 = t89 * t133;
-    let t151 = t150 - t135;
-    let t152 = t90 * t133;
-    let t153 = t152 - t137;
-    let t154 = t96 * t151;
-    let t155 = t153 - t154;
-    let t156 = t88 * t133;
-    let t157 = t93 * t151;
-    let t158 = t101 * t155;
-    let t159 = t96 * t158;
-    let t160 = t157 - t159;
-    let t161 = t89 * t160;
-    let t162 = t156 + t161;
-    let t163 = t90 * t158;
-    let t164 = t162 + t163;
-    let t165 = t89 * t129;
-    let t166 = t142 + t165;
-    let t167 = t90 * t129;
-    let t168 = t144 + t167;
-    let t169 = t96 * t166;
-    let t170 = t169 - t168;
-    let t171 = t88 * t129;
-    let t172 = t93 * t166;
-    let t173 = t101 * t170;
-    let t174 = t96 * t173;
-    let t175 = t172 + t174;
-    let t176 = t89 * t175;
-    let t177 = t171 + t176;
-    let t178 = t90 * t173;
-    let t179 = t177 - t178;
-    let t180 = t89 * t145;
-    let t181 = t146 - t180;
-    let t182 = t90 * t145;
-    let t183 = t149 + t182;
-    let t184 = t96 * t181;
-    let t185 = t183 + t184;
-    let t186 = t88 * t145;
-    let t187 = t93 * t181;
-    let t188 = t101 * t185;
-    let t189 = t96 * t188;
-    let t190 = t187 + t189;
-    let t191 = t89 * t190;
-    let t192 = t186 - t191;
-    let t193 = t90 * t188;
-    let t194 = t192 + t193;
-    let t195 = t179 - t164;
-    let t196 = t194 + t195;
-    let t197 = t179 + t194;
-    let t198 = t160 - t175;
-    let t199 = t190 + t198;
-    let t200 = t190 - t175;
-    let t201 = t158 + t173;
-    let t202 = t201 - t188;
-    let t203 = t173 - t188;
-    let t204 = t199 - t196;
-    let t205 = t202 - t199;
-    let t206 = t200 - t197;
-    let t207 = t203 - t200;
-    let t208 = t190 - t194;
-    let t209 = t188 + t190;
-    let t210 = t68 + t71;
-    let t211 = t65 - t72;
-    let t212 = t67 + t70;
-    let t213 = t89 * t210;
-    let t214 = t211 + t213;
-    let t215 = t90 * t210;
-    let t216 = t212 + t215;
-    let t217 = t96 * t214;
-    let t218 = t217 - t216;
-    let t219 = t88 * t210;
-    let t220 = t93 * t214;
-    let t221 = t101 * t218;
-    let t222 = t96 * t221;
-    let t223 = t220 + t222;
-    let t224 = t89 * t223;
-    let t225 = t219 + t224;
-    let t226 = t90 * t221;
-    let t227 = t225 - t226;
-    let t228 = t72 - t213;
-    let t229 = t70 + t215;
-    let t230 = t96 * t228;
-    let t231 = t229 + t230;
-    let t232 = t93 * t228;
-    let t233 = t101 * t231;
-    let t234 = t96 * t233;
-    let t235 = t232 + t234;
-    let t236 = t89 * t235;
-    let t237 = t219 - t236;
-    let t238 = t90 * t233;
-    let t239 = t237 + t238;
-    let t240 = t71 * t89;
-    let t241 = t72 - t240;
-    let t242 = t71 * t90;
-    let t243 = t96 * t241;
-    let t244 = t242 + t243;
-    let t245 = t71 * t88;
-    let t246 = t93 * t241;
-    let t247 = t101 * t244;
-    let t248 = t96 * t247;
-    let t249 = t246 + t248;
-    let t250 = t89 * t249;
-    let t251 = t245 - t250;
-    let t252 = t90 * t247;
-    let t253 = t251 + t252;
-    let t254 = t223 + t227;
-    let t255 = t221 + t223;
-    let t256 = t235 - t239;
-    let t257 = t233 + t235;
-    let t258 = t249 - t253;
-    let t259 = t247 + t249;
-    let t260 = t89 * t96;
-    let t261 = t260 - t90;
-    let t262 = t89 * t93;
-    let t263 = t101 * t261;
-    let t264 = t96 * t263;
-    let t265 = t262 + t264;
-    let t266 = t89 * t265;
-    let t267 = t88 + t266;
-    let t268 = t90 * t263;
-    let t269 = t267 - t268;
-    let t270 = t265 + t269;
-    let t271 = t263 + t265;
-    let t272 = ::nalgebra::convert::<f64, T>(1f64) + t89;
-    let t273 = t96 * t272;
-    let t274 = t90 - t273;
-    let t275 = t93 * t272;
-    let t276 = t101 * t274;
-    let t277 = t96 * t276;
-    let t278 = t275 - t277;
-    let t279 = t89 * t278;
-    let t280 = t88 + t279;
-    let t281 = t90 * t276;
-    let t282 = t280 + t281;
-    let t283 = t278 + t282;
-    let t284 = t276 - t278;
-    let t285 = ::nalgebra::convert::<f64, T>(1f64) + t96;
-    let t286 = t101 * t285;
-    let t287 = t96 * t286;
-    let t288 = t93 + t287;
-    let t289 = t89 * t288;
-    let t290 = t90 * t286;
-    let t291 = t289 - t290;
-    let t292 = t288 + t291;
-    let t293 = t286 + t288;
-    let t294 = -t254;
-    let t295 = -t209;
-    let t296 = -t257;
-    let t297 = -t259;
-    let t298 = -t282;
-    let t299 = -t270;
-    let t300 = -t292;
+    let t88 = k.k[16] * k.k[7];
+    let t89 = t15 * t15;
+    let t90 = t88 - t89;
+    let t91 = k.k[15] * k.k[7];
+    let t92 = t14 * t14;
+    let t93 = t91 - t92;
+    let t94 = k.k[15] * k.k[16];
+    let t95 = t7 * t7;
+    let t96 = t94 - t95;
+    let t97 = t14 * t15;
+    let t98 = t7 * k.k[7];
+    let t99 = t97 - t98;
+    let t100 = t7 * t15;
+    let t101 = t14 * k.k[16];
+    let t102 = t100 - t101;
+    let t103 = t7 * t14;
+    let t104 = k.k[15] * t15;
+    let t105 = t103 - t104;
+    let t106 = k.k[15] * t90;
+    let t107 = t7 * t99;
+    let t108 = t14 * t102;
+    let t109 = t106 + t107;
+    let t110 = t108 + t109;
+    let t111 = ::nalgebra::convert::<f64, T>(1f64) / t110;
+    let t112 = t90 * t111;
+    let t113 = t99 * t111;
+    let t114 = t93 * t111;
+    let t115 = t102 * t111;
+    let t116 = t105 * t111;
+    let t117 = t96 * t111;
+    let t118 = u[0] - u[1];
+    let t119 = u[1] - u[2];
+    let t120 = t32 + t118;
+    let t121 = t119 - t48;
+    let t122 = u[2] - t63;
+    let t123 = t112 * t120;
+    let t124 = t113 * t121;
+    let t125 = t123 + t124;
+    let t126 = t115 * t122;
+    let t127 = t125 + t126;
+    let t128 = t113 * t120;
+    let t129 = t114 * t121;
+    let t130 = t128 + t129;
+    let t131 = t116 * t122;
+    let t132 = t130 + t131;
+    let t133 = t115 * t120;
+    let t134 = t116 * t121;
+    let t135 = t133 + t134;
+    let t136 = t117 * t122;
+    let t137 = t135 + t136;
+    let t138 = t127 - a[2];
+    let t139 = t132 - a[2];
+    let t140 = t137 - a[2];
+    let t141 = t139 - t138;
+    let t142 = t140 - t139;
+    let t143 = t16 * t132;
+    let t144 = t21 * t137;
+    let t145 = t73 + t143;
+    let t146 = t74 + t145;
+    let t147 = t144 + t146;
+    let t148 = t76 + t147;
+    let t149 = t148 - t75;
+    let t150 = t16 * t127;
+    let t151 = t150 - t77;
+    let t152 = t21 * t127;
+    let t153 = t152 - t78;
+    let t154 = t34 * t137;
+    let t155 = t82 + t154;
+    let t156 = t81 + t155;
+    let t157 = t80 + t150;
+    let t158 = t156 - t157;
+    let t159 = t34 * t132;
+    let t160 = t159 - t83;
+    let t161 = t74 + t144;
+    let t162 = t79 + t154;
+    let t163 = t152 + t159;
+    let t164 = t84 + t163;
+    let t165 = t87 - t164;
+    let t166 = t112 * t149;
+    let t167 = t113 * t151;
+    let t168 = t166 + t167;
+    let t169 = t115 * t153;
+    let t170 = t168 + t169;
+    let t171 = t113 * t149;
+    let t172 = t114 * t151;
+    let t173 = t171 + t172;
+    let t174 = t116 * t153;
+    let t175 = t173 + t174;
+    let t176 = t115 * t149;
+    let t177 = t116 * t151;
+    let t178 = t176 + t177;
+    let t179 = t117 * t153;
+    let t180 = t178 + t179;
+    let t181 = t112 * t145;
+    let t182 = t113 * t158;
+    let t183 = t181 - t182;
+    let t184 = t115 * t160;
+    let t185 = t183 - t184;
+    let t186 = t113 * t145;
+    let t187 = t114 * t158;
+    let t188 = t186 - t187;
+    let t189 = t116 * t160;
+    let t190 = t188 - t189;
+    let t191 = t115 * t145;
+    let t192 = t116 * t158;
+    let t193 = t191 - t192;
+    let t194 = t117 * t160;
+    let t195 = t193 - t194;
+    let t196 = t112 * t161;
+    let t197 = t113 * t162;
+    let t198 = t196 + t197;
+    let t199 = t115 * t165;
+    let t200 = t198 - t199;
+    let t201 = t113 * t161;
+    let t202 = t114 * t162;
+    let t203 = t201 + t202;
+    let t204 = t116 * t165;
+    let t205 = t203 - t204;
+    let t206 = t115 * t161;
+    let t207 = t116 * t162;
+    let t208 = t206 + t207;
+    let t209 = t117 * t165;
+    let t210 = t208 - t209;
+    let t211 = t185 - t170;
+    let t212 = t200 + t211;
+    let t213 = t185 + t200;
+    let t214 = t190 - t175;
+    let t215 = t205 + t214;
+    let t216 = t190 + t205;
+    let t217 = t195 - t180;
+    let t218 = t210 + t217;
+    let t219 = t195 + t210;
+    let t220 = t215 - t212;
+    let t221 = t218 - t215;
+    let t222 = t216 - t213;
+    let t223 = t219 - t216;
+    let t224 = t205 - t200;
+    let t225 = t210 - t205;
+    let t226 = t68 + t71;
+    let t227 = t65 - t72;
+    let t228 = t67 + t70;
+    let t229 = t112 * t226;
+    let t230 = t113 * t227;
+    let t231 = t229 - t230;
+    let t232 = t115 * t228;
+    let t233 = t231 - t232;
+    let t234 = t113 * t226;
+    let t235 = t114 * t227;
+    let t236 = t234 - t235;
+    let t237 = t116 * t228;
+    let t238 = t236 - t237;
+    let t239 = t115 * t226;
+    let t240 = t116 * t227;
+    let t241 = t239 - t240;
+    let t242 = t117 * t228;
+    let t243 = t241 - t242;
+    let t244 = t72 * t113;
+    let t245 = t229 + t244;
+    let t246 = t70 * t115;
+    let t247 = t245 - t246;
+    let t248 = t72 * t114;
+    let t249 = t234 + t248;
+    let t250 = t70 * t116;
+    let t251 = t249 - t250;
+    let t252 = t72 * t116;
+    let t253 = t239 + t252;
+    let t254 = t70 * t117;
+    let t255 = t253 - t254;
+    let t256 = t71 * t112;
+    let t257 = t244 + t256;
+    let t258 = t71 * t113;
+    let t259 = t248 + t258;
+    let t260 = t71 * t115;
+    let t261 = t252 + t260;
+    let t262 = t238 - t233;
+    let t263 = t243 - t238;
+    let t264 = t251 - t247;
+    let t265 = t255 - t251;
+    let t266 = t259 - t257;
+    let t267 = t261 - t259;
+    let t268 = t113 - t112;
+    let t269 = t115 - t113;
+    let t270 = t114 - t113;
+    let t271 = t116 - t115;
+    let t272 = t270 - t268;
+    let t273 = t271 - t270;
+    let t274 = t116 - t114;
+    let t275 = t117 - t116;
+    let t276 = t274 - t269;
+    let t277 = t275 - t274;
     (
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t122, t125, t126]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t138, t141, t142]),
         ::nalgebra::SMatrix::<
             T,
             NX,
@@ -982,24 +975,24 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(1f64),
-                t196,
-                t197,
-                t194,
-                t227,
-                t239,
-                t253,
-                t204,
-                t206,
-                t208,
-                t294,
-                t256,
-                t258,
-                t205,
-                t207,
-                t295,
-                t255,
-                t296,
-                t297,
+                t212,
+                t213,
+                t200,
+                t233,
+                t247,
+                t257,
+                t220,
+                t222,
+                t224,
+                t262,
+                t264,
+                t266,
+                t221,
+                t223,
+                t225,
+                t263,
+                t265,
+                t267,
             ],
         ),
         ::nalgebra::SMatrix::<
@@ -1017,15 +1010,15 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
+                t112,
+                t268,
                 t269,
-                t298,
-                t291,
-                t299,
-                t283,
-                t300,
-                t271,
-                t284,
-                t293,
+                t268,
+                t272,
+                t276,
+                t269,
+                t273,
+                t277,
             ],
         ),
     )

@@ -4,9 +4,14 @@
 //! forms, whichever needs fewer operations: the model's coordinates (`T = I`,
 //! `M̄ = M`, `h̄ = G a + H w²`), or the velocity basis of a chain (`α` the absolute
 //! angular accelerations, `M̄ = M̃` with one cosine per pair of links). `M̄` is
-//! factored once by an unrolled `LDLᵀ` without pivoting (it is positive definite
-//! for a physical parameter set), specialised to its zero and constant entries;
-//! the only divisions are the `NQ` reciprocals of its pivots.
+//! factored once by an unrolled block `LDLᵀ` without pivoting (it is positive
+//! definite for a physical parameter set), specialised to its zero and constant
+//! entries, its diagonal blocks of at most 3×3 inverted as adjugate over
+//! determinant; the only divisions are one reciprocal per block, of its
+//! determinant. The block sizes (every composition of `NQ` into parts of at most
+//! three, for small `NQ`) and the form are chosen by [`cost`], which weighs the
+//! divisions by what they take, not by their number: one 3×3 block, one
+//! division, beats the scalar `LDLᵀ`'s three chained ones on the biped.
 //!
 //! The linearisation differentiates exactly, in the normal form: with `φ = T q`,
 //! `∂α/∂φ_i = −M̄⁻¹ (∂M̄/∂φ_i α + ∂h̄/∂φ_i − T⁻ᵀ ∂B/∂φ_i u)`, `∂h̄/∂w_k = 2 H̄_k w_k`,
@@ -22,6 +27,7 @@ use super::builder::{Builder, Entries, OutSpec, State};
 use super::forms::Form;
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
+use crate::mechanics::Dynamics;
 
 /// A value while the solve is unrolled: an exact constant, folded at build time,
 /// or a node with a pending sign.
@@ -167,6 +173,16 @@ impl Ops<'_> {
         }
     }
 
+    /// `Σ a_i b_i`.
+    fn dot(&mut self, terms: impl IntoIterator<Item = (V, V)>) -> V {
+        let mut acc = ZERO;
+        for (a, b) in terms {
+            let p = self.mul(a, b);
+            acc = self.add(acc, p);
+        }
+        acc
+    }
+
     /// `Σ c_i v_i` with rational `c_i`.
     fn combine(&mut self, terms: impl IntoIterator<Item = (Rational, V)>) -> V {
         let mut acc = ZERO;
@@ -192,57 +208,150 @@ impl Ops<'_> {
     }
 }
 
-/// `M̄ = L D Lᵀ`, unrolled: `l[i][j]` for `i > j` and the reciprocals of the pivots.
+/// `M̄ = L D Lᵀ` by blocks, unrolled: `D` block-diagonal with blocks of at most
+/// 3×3, each inverted as its adjugate over its determinant, `L` unit lower
+/// block-triangular. Blocks of one give the scalar `LDLᵀ`, whose `n` divisions
+/// come one after another; one block of `n ≤ 3` gives `M̄⁻¹` itself, one division
+/// and every entry independent. No pivoting: `M̄` is positive definite.
 struct Factor {
+    blocks: Vec<std::ops::Range<usize>>,
+    /// `l[i][j]` for `i` in a later block than `j`.
     l: Vec<Vec<V>>,
-    inv_d: Vec<V>,
+    /// The inverse of each diagonal block, indexed from the block's start.
+    dinv: Vec<Vec<Vec<V>>>,
 }
 
 impl Factor {
-    /// Factors a symmetric matrix given by its entries (only `m[i][j]`, `i ≥ j`, are read).
-    fn new(ops: &mut Ops, m: &[Vec<V>]) -> Factor {
+    /// Factors a symmetric matrix given by its entries (only `m[i][j]`, `i ≥ j`,
+    /// are read) with diagonal blocks of the given sizes.
+    fn new(ops: &mut Ops, m: &[Vec<V>], sizes: &[usize]) -> Factor {
         let n = m.len();
-        let mut l = vec![vec![ZERO; n]; n];
-        // w[i][k] = l[i][k]·d[k]: the entry before its division by the pivot.
+        let mut blocks = Vec::new();
+        let mut at = 0;
+        for &size in sizes {
+            blocks.push(at..at + size);
+            at += size;
+        }
+        debug_assert_eq!(at, n);
+        // w[i][j] = (L D)[i][j]: an entry of L before the block's inverse.
         let mut w = vec![vec![ZERO; n]; n];
-        let mut inv_d = vec![ZERO; n];
-        for j in 0..n {
-            for i in j..n {
-                let mut s = m[i][j];
-                for k in 0..j {
-                    let p = ops.mul(w[i][k], l[j][k]);
-                    s = ops.sub(s, p);
-                }
-                if i == j {
-                    inv_d[j] = ops.recip(s);
-                } else {
-                    w[i][j] = s;
-                    l[i][j] = ops.mul(s, inv_d[j]);
+        let mut l = vec![vec![ZERO; n]; n];
+        let mut dinv = Vec::new();
+        for block in &blocks {
+            let first = block.start;
+            let mut d = vec![vec![ZERO; block.len()]; block.len()];
+            for j in block.clone() {
+                for i in j..n {
+                    let mut s = m[i][j];
+                    for k in 0..first {
+                        let p = ops.mul(w[i][k], l[j][k]);
+                        s = ops.sub(s, p);
+                    }
+                    if block.contains(&i) {
+                        d[i - first][j - first] = s;
+                    } else {
+                        w[i][j] = s;
+                    }
                 }
             }
+            let inv = adjugate_inverse(ops, &d);
+            for i in block.end..n {
+                for j in block.clone() {
+                    let terms = block.clone().map(|c| (w[i][c], inv[c - first][j - first]));
+                    l[i][j] = ops.dot(terms);
+                }
+            }
+            dinv.push(inv);
         }
-        Factor { l, inv_d }
+        Factor { blocks, l, dinv }
     }
 
     /// `x` with `M̄ x = b`.
     fn solve(&self, ops: &mut Ops, b: &[V]) -> Vec<V> {
-        let n = b.len();
         let mut y = b.to_vec();
-        for i in 0..n {
-            for k in 0..i {
-                let p = ops.mul(self.l[i][k], y[k]);
-                y[i] = ops.sub(y[i], p);
+        for block in &self.blocks {
+            for i in block.clone() {
+                for k in 0..block.start {
+                    let p = ops.mul(self.l[i][k], y[k]);
+                    y[i] = ops.sub(y[i], p);
+                }
             }
         }
-        let mut x: Vec<V> = (0..n).map(|i| ops.mul(y[i], self.inv_d[i])).collect();
-        for i in (0..n).rev() {
-            for k in i + 1..n {
-                let p = ops.mul(self.l[k][i], x[k]);
-                x[i] = ops.sub(x[i], p);
+        let mut x = y.clone();
+        for (block, inv) in self.blocks.iter().zip(&self.dinv) {
+            for i in block.clone() {
+                let terms = block
+                    .clone()
+                    .map(|c| (inv[i - block.start][c - block.start], y[c]));
+                x[i] = ops.dot(terms);
+            }
+        }
+        let n = b.len();
+        for block in self.blocks.iter().rev() {
+            for i in block.clone() {
+                for k in block.end..n {
+                    let p = ops.mul(self.l[k][i], x[k]);
+                    x[i] = ops.sub(x[i], p);
+                }
             }
         }
         x
     }
+}
+
+/// The inverse of a symmetric block of at most 3×3 as `adj / det`: one
+/// division, and every entry independent of the others.
+fn adjugate_inverse(ops: &mut Ops, m: &[Vec<V>]) -> Vec<Vec<V>> {
+    let n = m.len();
+    let e = |i: usize, j: usize| if i >= j { m[i][j] } else { m[j][i] };
+    // Symmetric: adj[i][j] for i ≥ j, as 2×2 minors (or 1 for n = 1).
+    let mut adj = vec![vec![ZERO; n]; n];
+    let det = match n {
+        1 => {
+            adj[0][0] = V::Const(Rational::ONE);
+            e(0, 0)
+        }
+        2 => {
+            adj[0][0] = e(1, 1);
+            adj[1][1] = e(0, 0);
+            adj[1][0] = ops.neg(e(1, 0));
+            let a = ops.mul(e(0, 0), e(1, 1));
+            let b = ops.mul(e(1, 0), e(1, 0));
+            ops.sub(a, b)
+        }
+        _ => {
+            let minor = |ops: &mut Ops,
+                         a: (usize, usize),
+                         b: (usize, usize),
+                         c: (usize, usize),
+                         d: (usize, usize)| {
+                let x = ops.mul(e(a.0, a.1), e(b.0, b.1));
+                let y = ops.mul(e(c.0, c.1), e(d.0, d.1));
+                ops.sub(x, y)
+            };
+            adj[0][0] = minor(ops, (1, 1), (2, 2), (2, 1), (2, 1));
+            adj[1][1] = minor(ops, (0, 0), (2, 2), (2, 0), (2, 0));
+            adj[2][2] = minor(ops, (0, 0), (1, 1), (1, 0), (1, 0));
+            adj[1][0] = minor(ops, (2, 1), (2, 0), (1, 0), (2, 2));
+            adj[2][0] = minor(ops, (1, 0), (2, 1), (1, 1), (2, 0));
+            adj[2][1] = minor(ops, (1, 0), (2, 0), (0, 0), (2, 1));
+            let a = ops.mul(e(0, 0), adj[0][0]);
+            let b = ops.mul(e(1, 0), adj[1][0]);
+            let c = ops.mul(e(2, 0), adj[2][0]);
+            let ab = ops.add(a, b);
+            ops.add(ab, c)
+        }
+    };
+    let inv = ops.recip(det);
+    let mut out = vec![vec![ZERO; n]; n];
+    for i in 0..n {
+        for j in 0..=i {
+            let x = ops.mul(adj[i][j], inv);
+            out[i][j] = x;
+            out[j][i] = x;
+        }
+    }
+    out
 }
 
 /// The transpose of a rational matrix applied to a vector: `Σ_b m[b][a] v_b`.
@@ -302,10 +411,6 @@ impl<'a> Builder<'a> {
         };
         let after_plain = std::mem::replace(&mut self.coefficients, before);
         let in_basis = self.solve_program(basis, linearize);
-        let cost = |p: &Program| {
-            let c = p.count();
-            c.arithmetic() + c.div + c.sin + c.cos
-        };
         if cost(&in_basis) < cost(&plain) {
             in_basis
         } else {
@@ -316,7 +421,7 @@ impl<'a> Builder<'a> {
 
     fn solve_program(&mut self, form: &'a Form<'a>, linearize: bool) -> Program {
         let d = self.d;
-        let (n, nu, nw) = (d.nq(), d.nu(), d.model.velocity_basis.len());
+        let (n, nw) = (d.nq(), d.model.velocity_basis.len());
         let actuated = !d.model.actuators.is_empty();
         let entry = |name: &'static str, entries: Entries<'a>| OutSpec {
             name,
@@ -389,186 +494,246 @@ impl<'a> Builder<'a> {
             }
         }
         let built = self.function_of_operands(specs);
-        let (mut prog, mut map) = built.copy_independent(Arg::Solved);
-        // The values of a built output in the new program (`None`: it depends on α).
-        let values = |map: &[Option<Id>], o: &Output| -> Vec<Option<Id>> {
-            o.values.iter().map(|v| map[v.0 as usize]).collect()
-        };
-        let mut outputs = built.outputs.iter();
-        let mut next = || outputs.next().expect("one output per spec");
-        let (m_out, h_out) = (next(), next());
-        let bu_out = actuated.then(&mut next);
-        let mut ops = Ops { prog: &mut prog };
-        let read = |ops: &Ops, ids: Vec<Option<Id>>| -> Vec<V> {
-            ids.into_iter()
-                .map(|id| ops.of(id.expect("independent of the solve")))
-                .collect()
-        };
-        let m_flat = read(&ops, values(&map, m_out));
-        let m: Vec<Vec<V>> = m_flat.chunks(n).map(<[V]>::to_vec).collect();
-        let h = read(&ops, values(&map, h_out));
-        let factor = Factor::new(&mut ops, &m);
-        let forces: Vec<V> = match bu_out {
-            Some(o) => read(&ops, values(&map, o)),
-            None => (0..n).map(|j| node(ops.prog.input(Arg::U, j))).collect(),
-        };
-        let qu = transposed(&mut ops, &form.tinv, &forces);
-        let rhs: Vec<V> = (0..n).map(|a| ops.sub(qu[a], h[a])).collect();
-        let alpha = factor.solve(&mut ops, &rhs);
-        // q̈ = T⁻¹ (α − B_r r̈), with r̈ an input.
-        let prescribed: Vec<V> = form
-            .prescribed_input
+        partitions(n)
             .iter()
-            .map(|input| match input {
-                Some(i) => node(ops.prog.input(Arg::A, *i)),
-                None => ZERO,
-            })
-            .collect();
-        let alpha_q: Vec<V> = (0..n)
-            .map(|a| {
-                let r = ops.combine(form.br[a].iter().copied().zip(prescribed.iter().copied()));
-                ops.sub(alpha[a], r)
-            })
-            .collect();
-        let qdd = applied(&mut ops, &form.tinv, &alpha_q);
-        let qdd_ids: Vec<Id> = qdd.iter().map(|&v| ops.id(v)).collect();
-        if !linearize {
-            prog.outputs = vec![Output {
-                name: "qdd",
-                shape: (n, 1),
-                values: qdd_ids,
-            }];
-            return prog;
+            .map(|sizes| assemble(d, form, &built, linearize, sizes))
+            .min_by_key(cost)
+            .expect("every n has a partition")
+    }
+}
+
+/// What a program is taken to cost, to choose between ways of building it: an
+/// operation each, a division or a sine or cosine as twenty. A division's
+/// latency is three to four multiplications' and it does not pipeline, so the
+/// pivots of a scalar `LDLᵀ`, each waiting for the one before, cost far more than
+/// their count: on the biped one 3×3 block (103 operations, one division) runs
+/// in 0.94 × the time of 1 + 2 blocks (88, two) and 0.87 × the scalar `LDLᵀ`
+/// (85, three), which a weight of twenty orders rightly (BENCHMARKS.md).
+fn cost(p: &Program) -> usize {
+    let c = p.count();
+    c.arithmetic() + 20 * (c.div + c.sin + c.cos)
+}
+
+/// The block sizes tried for the factorisation of an `n × n` `M̄`: every
+/// composition of `n` into parts of at most 3 while there are few (`n ≤ 5`),
+/// else the scalar `LDLᵀ`, blocks of two and blocks of three.
+fn partitions(n: usize) -> Vec<Vec<usize>> {
+    fn compositions(n: usize, prefix: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if n == 0 {
+            out.push(prefix.clone());
+            return;
         }
-        let g_outs: Vec<&Output> = (0..nw).map(|_| next()).collect();
-        let b_out = actuated.then(&mut next);
-        let mut v_outs = Vec::new();
-        for _ in 0..n {
-            let v = next();
-            let dbu = actuated.then(&mut next);
-            v_outs.push((v, dbu));
+        for part in 1..=n.min(3) {
+            prefix.push(part);
+            compositions(n - part, prefix, out);
+            prefix.pop();
         }
-        let alpha_ids: Vec<Id> = alpha.iter().map(|&v| ops.id(v)).collect();
-        built.copy_dependent(ops.prog, &mut map, Arg::Solved, &alpha_ids);
-        let all = |ops: &Ops, map: &[Option<Id>], o: &Output| -> Vec<V> {
-            o.values
-                .iter()
-                .map(|v| ops.of(map[v.0 as usize].expect("copied")))
+    }
+    let mut out = Vec::new();
+    if n <= 5 {
+        compositions(n, &mut Vec::new(), &mut out);
+    } else {
+        for size in 1..=3 {
+            let mut sizes = vec![size; n / size];
+            if !n.is_multiple_of(size) {
+                sizes.push(n % size);
+            }
+            out.push(sizes);
+        }
+    }
+    out
+}
+
+/// The solve and what follows it, around the right-hand sides in `built`, with
+/// `M̄` factored in blocks of `sizes`.
+fn assemble(
+    d: &Dynamics,
+    form: &Form<'_>,
+    built: &Program,
+    linearize: bool,
+    sizes: &[usize],
+) -> Program {
+    let (n, nu, nw) = (d.nq(), d.nu(), d.model.velocity_basis.len());
+    let actuated = !d.model.actuators.is_empty();
+    let (mut prog, mut map) = built.copy_independent(Arg::Solved);
+    // The values of a built output in the new program (`None`: it depends on α).
+    let values = |map: &[Option<Id>], o: &Output| -> Vec<Option<Id>> {
+        o.values.iter().map(|v| map[v.0 as usize]).collect()
+    };
+    let mut outputs = built.outputs.iter();
+    let mut next = || outputs.next().expect("one output per spec");
+    let (m_out, h_out) = (next(), next());
+    let bu_out = actuated.then(&mut next);
+    let mut ops = Ops { prog: &mut prog };
+    let read = |ops: &Ops, ids: Vec<Option<Id>>| -> Vec<V> {
+        ids.into_iter()
+            .map(|id| ops.of(id.expect("independent of the solve")))
+            .collect()
+    };
+    let m_flat = read(&ops, values(&map, m_out));
+    let m: Vec<Vec<V>> = m_flat.chunks(n).map(<[V]>::to_vec).collect();
+    let h = read(&ops, values(&map, h_out));
+    let factor = Factor::new(&mut ops, &m, sizes);
+    let forces: Vec<V> = match bu_out {
+        Some(o) => read(&ops, values(&map, o)),
+        None => (0..n).map(|j| node(ops.prog.input(Arg::U, j))).collect(),
+    };
+    let qu = transposed(&mut ops, &form.tinv, &forces);
+    let rhs: Vec<V> = (0..n).map(|a| ops.sub(qu[a], h[a])).collect();
+    let alpha = factor.solve(&mut ops, &rhs);
+    // q̈ = T⁻¹ (α − B_r r̈), with r̈ an input.
+    let prescribed: Vec<V> = form
+        .prescribed_input
+        .iter()
+        .map(|input| match input {
+            Some(i) => node(ops.prog.input(Arg::A, *i)),
+            None => ZERO,
+        })
+        .collect();
+    let alpha_q: Vec<V> = (0..n)
+        .map(|a| {
+            let r = ops.combine(form.br[a].iter().copied().zip(prescribed.iter().copied()));
+            ops.sub(alpha[a], r)
+        })
+        .collect();
+    let qdd = applied(&mut ops, &form.tinv, &alpha_q);
+    let qdd_ids: Vec<Id> = qdd.iter().map(|&v| ops.id(v)).collect();
+    if !linearize {
+        prog.outputs = vec![Output {
+            name: "qdd",
+            shape: (n, 1),
+            values: qdd_ids,
+        }];
+        return prog;
+    }
+    let g_outs: Vec<&Output> = (0..nw).map(|_| next()).collect();
+    let b_out = actuated.then(&mut next);
+    let mut v_outs = Vec::new();
+    for _ in 0..n {
+        let v = next();
+        let dbu = actuated.then(&mut next);
+        v_outs.push((v, dbu));
+    }
+    let alpha_ids: Vec<Id> = alpha.iter().map(|&v| ops.id(v)).collect();
+    built.copy_dependent(ops.prog, &mut map, Arg::Solved, &alpha_ids);
+    let all = |ops: &Ops, map: &[Option<Id>], o: &Output| -> Vec<V> {
+        o.values
+            .iter()
+            .map(|v| ops.of(map[v.0 as usize].expect("copied")))
+            .collect()
+    };
+    // ∂α/∂φ_i = −M̄⁻¹ (∂M̄/∂φ_i α + ∂h̄/∂φ_i − T⁻ᵀ ∂B/∂φ_i u).
+    let mut z = vec![vec![ZERO; n]; n];
+    for (i, (v, dbu)) in v_outs.iter().enumerate() {
+        let mut rhs: Vec<V> = all(&ops, &map, v).into_iter().map(|x| ops.neg(x)).collect();
+        if let Some(o) = dbu {
+            let dbu = all(&ops, &map, o);
+            let dq = transposed(&mut ops, &form.tinv, &dbu);
+            for (r, x) in rhs.iter_mut().zip(dq) {
+                *r = ops.add(*r, x);
+            }
+        }
+        for (a, x) in factor.solve(&mut ops, &rhs).into_iter().enumerate() {
+            z[a][i] = x;
+        }
+    }
+    // ∂q̈/∂q = T⁻¹ (∂α/∂φ) T.
+    let dalpha_dq: Vec<Vec<V>> = (0..n)
+        .map(|a| {
+            (0..n)
+                .map(|j| ops.combine((0..n).map(|i| (form.t[i][j], z[a][i]))))
                 .collect()
-        };
-        // ∂α/∂φ_i = −M̄⁻¹ (∂M̄/∂φ_i α + ∂h̄/∂φ_i − T⁻ᵀ ∂B/∂φ_i u).
-        let mut z = vec![vec![ZERO; n]; n];
-        for (i, (v, dbu)) in v_outs.iter().enumerate() {
-            let mut rhs: Vec<V> = all(&ops, &map, v).into_iter().map(|x| ops.neg(x)).collect();
-            if let Some(o) = dbu {
-                let dbu = all(&ops, &map, o);
-                let dq = transposed(&mut ops, &form.tinv, &dbu);
-                for (r, x) in rhs.iter_mut().zip(dq) {
-                    *r = ops.add(*r, x);
-                }
-            }
-            for (a, x) in factor.solve(&mut ops, &rhs).into_iter().enumerate() {
-                z[a][i] = x;
-            }
-        }
-        // ∂q̈/∂q = T⁻¹ (∂α/∂φ) T.
-        let dalpha_dq: Vec<Vec<V>> = (0..n)
+        })
+        .collect();
+    let dq = columns_through(&mut ops, &form.tinv, &dalpha_dq);
+    // ∂α/∂q̇_j = −M̄⁻¹ Σ_k (2 H̄_k w_k) C_w[k][j].
+    let g: Vec<Vec<V>> = g_outs.iter().map(|o| all(&ops, &map, o)).collect();
+    let mut y = vec![vec![ZERO; n]; n];
+    #[allow(clippy::needless_range_loop)] // y is filled by columns
+    for j in 0..n {
+        let rhs: Vec<V> = (0..n)
             .map(|a| {
-                (0..n)
-                    .map(|j| ops.combine((0..n).map(|i| (form.t[i][j], z[a][i]))))
+                let s = ops.combine((0..nw).map(|k| (form.cw[k][j], g[k][a])));
+                ops.neg(s)
+            })
+            .collect();
+        for (a, x) in factor.solve(&mut ops, &rhs).into_iter().enumerate() {
+            y[a][j] = x;
+        }
+    }
+    let dqd = columns_through(&mut ops, &form.tinv, &y);
+    // ∂q̈/∂u = T⁻¹ M̄⁻¹ T⁻ᵀ B.
+    let b: Vec<Vec<V>> = match b_out {
+        Some(o) => all(&ops, &map, o).chunks(nu).map(<[V]>::to_vec).collect(),
+        None => (0..n)
+            .map(|i| {
+                (0..nu)
+                    .map(|j| {
+                        V::Const(if i == j {
+                            Rational::ONE
+                        } else {
+                            Rational::ZERO
+                        })
+                    })
                     .collect()
             })
-            .collect();
-        let dq = columns_through(&mut ops, &form.tinv, &dalpha_dq);
-        // ∂α/∂q̇_j = −M̄⁻¹ Σ_k (2 H̄_k w_k) C_w[k][j].
-        let g: Vec<Vec<V>> = g_outs.iter().map(|o| all(&ops, &map, o)).collect();
-        let mut y = vec![vec![ZERO; n]; n];
-        #[allow(clippy::needless_range_loop)] // y is filled by columns
-        for j in 0..n {
-            let rhs: Vec<V> = (0..n)
-                .map(|a| {
-                    let s = ops.combine((0..nw).map(|k| (form.cw[k][j], g[k][a])));
-                    ops.neg(s)
-                })
-                .collect();
-            for (a, x) in factor.solve(&mut ops, &rhs).into_iter().enumerate() {
-                y[a][j] = x;
-            }
+            .collect(),
+    };
+    let mut du = vec![vec![ZERO; nu]; n];
+    for j in 0..nu {
+        let column: Vec<V> = (0..n).map(|i| b[i][j]).collect();
+        let q = transposed(&mut ops, &form.tinv, &column);
+        let x = factor.solve(&mut ops, &q);
+        for (a, v) in applied(&mut ops, &form.tinv, &x).into_iter().enumerate() {
+            du[a][j] = v;
         }
-        let dqd = columns_through(&mut ops, &form.tinv, &y);
-        // ∂q̈/∂u = T⁻¹ M̄⁻¹ T⁻ᵀ B.
-        let b: Vec<Vec<V>> = match b_out {
-            Some(o) => all(&ops, &map, o).chunks(nu).map(<[V]>::to_vec).collect(),
-            None => (0..n)
-                .map(|i| {
-                    (0..nu)
-                        .map(|j| {
-                            V::Const(if i == j {
-                                Rational::ONE
-                            } else {
-                                Rational::ZERO
-                            })
-                        })
-                        .collect()
-                })
-                .collect(),
-        };
-        let mut du = vec![vec![ZERO; nu]; n];
-        for j in 0..nu {
-            let column: Vec<V> = (0..n).map(|i| b[i][j]).collect();
-            let q = transposed(&mut ops, &form.tinv, &column);
-            let x = factor.solve(&mut ops, &q);
-            for (a, v) in applied(&mut ops, &form.tinv, &x).into_iter().enumerate() {
-                du[a][j] = v;
-            }
-        }
-        // A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]], Bx = [[0], [∂q̈/∂u]], row-major.
-        let mut a_values = Vec::with_capacity(4 * n * n);
-        for r in 0..n {
-            for c in 0..2 * n {
-                let v = if c == n + r {
-                    V::Const(Rational::ONE)
-                } else {
-                    ZERO
-                };
-                a_values.push(ops.id(v));
-            }
-        }
-        for (dq_row, dqd_row) in dq.iter().zip(&dqd) {
-            for &v in dq_row.iter().chain(dqd_row) {
-                let id = ops.id(v);
-                a_values.push(id);
-            }
-        }
-        let mut bx_values = Vec::with_capacity(2 * n * nu);
-        for _ in 0..n * nu {
-            bx_values.push(ops.id(ZERO));
-        }
-        for row in &du {
-            for &v in row {
-                let id = ops.id(v);
-                bx_values.push(id);
-            }
-        }
-        prog.outputs = vec![
-            Output {
-                name: "qdd",
-                shape: (n, 1),
-                values: qdd_ids,
-            },
-            Output {
-                name: "A",
-                shape: (2 * n, 2 * n),
-                values: a_values,
-            },
-            Output {
-                name: "Bx",
-                shape: (2 * n, nu),
-                values: bx_values,
-            },
-        ];
-        prog
     }
+    // A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]], Bx = [[0], [∂q̈/∂u]], row-major.
+    let mut a_values = Vec::with_capacity(4 * n * n);
+    for r in 0..n {
+        for c in 0..2 * n {
+            let v = if c == n + r {
+                V::Const(Rational::ONE)
+            } else {
+                ZERO
+            };
+            a_values.push(ops.id(v));
+        }
+    }
+    for (dq_row, dqd_row) in dq.iter().zip(&dqd) {
+        for &v in dq_row.iter().chain(dqd_row) {
+            let id = ops.id(v);
+            a_values.push(id);
+        }
+    }
+    let mut bx_values = Vec::with_capacity(2 * n * nu);
+    for _ in 0..n * nu {
+        bx_values.push(ops.id(ZERO));
+    }
+    for row in &du {
+        for &v in row {
+            let id = ops.id(v);
+            bx_values.push(id);
+        }
+    }
+    prog.outputs = vec![
+        Output {
+            name: "qdd",
+            shape: (n, 1),
+            values: qdd_ids,
+        },
+        Output {
+            name: "A",
+            shape: (2 * n, 2 * n),
+            values: a_values,
+        },
+        Output {
+            name: "Bx",
+            shape: (2 * n, nu),
+            values: bx_values,
+        },
+    ];
+    prog
 }
 
 /// `T⁻¹ X` for a matrix `X` of values, column by column.
