@@ -14,6 +14,9 @@ use std::time::Instant;
 const ROUNDS: usize = 201;
 const CALLS: usize = 20_000;
 
+/// A function under test, returning one number of its result.
+type Timed<'a> = Box<dyn FnMut() -> f64 + 'a>;
+
 /// Nanoseconds per call of `f`, over `CALLS` calls.
 fn per_call<R>(mut f: impl FnMut() -> R) -> f64 {
     let start = Instant::now();
@@ -30,7 +33,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Times the functions in alternation and prints each one's median time and its
 /// median ratio to the first.
-fn report(model: &str, mut functions: Vec<(&str, Box<dyn FnMut() -> f64 + '_>)>) {
+fn report(model: &str, mut functions: Vec<(&str, Timed<'_>)>) {
     let mut times = vec![Vec::new(); functions.len()];
     for _ in 0..ROUNDS {
         for (t, (_, f)) in times.iter_mut().zip(&mut functions) {
