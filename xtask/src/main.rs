@@ -14,6 +14,8 @@ const USAGE: &str = "usage: cargo xtask <task>
   regenerate          render every model in model/ into generated/
   regenerate --check  write nothing; fail if generated/ is not what the models give
   chain N             print the model file of a planar N-link chain (N = 1 … 30)
+  lqr                 design the wheel-legged robot's balance controller into generated/control/
+  lqr --check         write nothing; fail if generated/control/ is not what the design gives
   bench-peers         time the wheeled biped against sympy and CasADi (needs PyPI; see xtask/src/bench_peers.rs)
   bench-macro         time one model! expansion of the biped inside rustc (needs nightly; see xtask/src/bench_macro.rs)";
 
@@ -27,6 +29,8 @@ fn main() -> ExitCode {
     {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
+        ["lqr"] => lqr(false),
+        ["lqr", "--check"] => lqr(true),
         ["bench-peers"] => bench_peers::run(),
         ["bench-macro"] => bench_macro::run(),
         ["chain", n] => match n
@@ -52,6 +56,37 @@ fn main() -> ExitCode {
         }
         _ => {
             eprintln!("{USAGE}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// The design runs in `lagrangen-control`'s example, in release: the xtask itself
+/// stays free of nalgebra and the generated modules.
+fn lqr(check: bool) -> ExitCode {
+    let root = root();
+    let mut cmd =
+        std::process::Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    cmd.current_dir(&root)
+        .args([
+            "run",
+            "--quiet",
+            "--release",
+            "-p",
+            "lagrangen-control",
+            "--example",
+            "wheel_legged_lqr",
+            "--",
+        ])
+        .arg(&root);
+    if check {
+        cmd.arg("--check");
+    }
+    match cmd.status() {
+        Ok(s) if s.success() => ExitCode::SUCCESS,
+        Ok(s) => ExitCode::from(s.code().map_or(1, |c| c.clamp(1, 255) as u8)),
+        Err(e) => {
+            eprintln!("error: cannot run cargo: {e}");
             ExitCode::from(2)
         }
     }
