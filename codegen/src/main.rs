@@ -116,8 +116,9 @@ fn check(model: &Path) -> ExitCode {
     writeln!(r, "{}: model `{}`, {}", model.display(), m.name, m.title).unwrap();
     writeln!(
         r,
-        "  {nq} generalized and {} prescribed coordinates, {na} inputs, {} parameters, {} bodies, {} lumped coefficients",
+        "  {nq} generalized and {} prescribed coordinates, {na} field components (a), {} actuators (u), {} parameters, {} bodies, {} lumped coefficients",
         m.prescribed.len(),
+        if m.actuators.is_empty() { format!("{nq}, B = I") } else { m.actuators.len().to_string() },
         m.parameters.len(),
         m.bodies.len(),
         g.programs.coefficients.len()
@@ -125,7 +126,8 @@ fn check(model: &Path) -> ExitCode {
     .unwrap();
     writeln!(
         r,
-        "  M {nq}×{nq}, C {nq} (= H·w², H {nq}×{nw}), G {nq}×{na} (joints × inputs)"
+        "  M {nq}×{nq}, C {nq} (= H·w², H {nq}×{nw}), G {nq}×{na} (joints × field components), B {nq}×{}",
+        d.nu()
     )
     .unwrap();
     if let Some(why) = d.basis_choice.explanation(m, &|x| x.to_string()) {

@@ -311,7 +311,10 @@ fn check_reports_sizes_counts_and_timings() {
     assert!(out.status.success(), "{stdout}");
     for phrase in [
         "M 3×3",
-        "G 3×3 (joints × inputs)",
+        "G 3×3 (joints × field components), B 3×3",
+        "3, B = I",
+        "forward_dynamics",
+        "linearize",
         "inverse_dynamics",
         "stages: parse",
     ] {

@@ -7,9 +7,11 @@
  *
  * q = (q1, q2): generalized coordinates; tau has one entry per q
  * r = (): the model has no prescribed coordinates (r and rd are unused)
- * a = (a1, a2): inputs of the G a term
+ * a = (a1, a2): the field and base-acceleration vector of the G a term
+ * u = (elbow): the actuator inputs (elbow drives q2); the generalized force is B u with B = d(driven)/dq (NQ x NU)
  * params = (m1, m2, l1, lc1, lc2, I1, I2)
- * M is row-major NQ x NQ; G is row-major NQ x NA (joints x inputs, so tau = M qdd + C + G a).
+ * M is row-major NQ x NQ; G is row-major NQ x NA (joints x field components, so tau = M qdd + C + G a).
+ * forward_dynamics gives qdd = M^-1 (B u - C - G a); linearize gives it with A = df/dx (NX x NX) and Bx = df/du (NX x NU), row-major, for xdot = f(x, u), x = (q, qd).
  * C = H(q, r) w^2 with w = (q1_dot, q1_dot + q2_dot), squared entry by entry.
  * The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
  * k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.

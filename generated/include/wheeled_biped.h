@@ -7,9 +7,11 @@
  *
  * q = (th1, th2, th3): generalized coordinates; tau has one entry per q
  * r = (th0): prescribed coordinates; their values r and velocities rd are arguments, their accelerations (th0_ddot) enter through a
- * a = (a1, a2, th0_ddot): inputs of the G a term
+ * a = (a1, a2, th0_ddot): the field and base-acceleration vector of the G a term
+ * u: the actuator inputs; the model declares no actuators, so B = I and u = tau
  * params = (m1, m2, m3, I1, I2, I3, l1, l2, l3, x1c, x2c)
- * M is row-major NQ x NQ; G is row-major NQ x NA (joints x inputs, so tau = M qdd + C + G a).
+ * M is row-major NQ x NQ; G is row-major NQ x NA (joints x field components, so tau = M qdd + C + G a).
+ * forward_dynamics gives qdd = M^-1 (B u - C - G a); linearize gives it with A = df/dx (NX x NX) and Bx = df/du (NX x NU), row-major, for xdot = f(x, u), x = (q, qd).
  * C = H(q, r) w^2 with w = (th0_dot + th1_dot, th0_dot + th1_dot + th2_dot, th0_dot + th1_dot + th2_dot + th3_dot), squared entry by entry.
  * The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
  * k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.

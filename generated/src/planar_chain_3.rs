@@ -7,9 +7,11 @@
 //
 // q = (q1, q2, q3): generalized coordinates; tau has one entry per q
 // r = (): the model has no prescribed coordinates (r and rd are unused)
-// a = (a1, a2): inputs of the G a term
+// a = (a1, a2): the field and base-acceleration vector of the G a term
+// u: the actuator inputs; the model declares no actuators, so B = I and u = tau
 // params = (m1, I1, l1, d1, m2, I2, l2, d2, m3, I3, d3)
-// M is row-major NQ x NQ; G is row-major NQ x NA (joints x inputs, so tau = M qdd + C + G a).
+// M is row-major NQ x NQ; G is row-major NQ x NA (joints x field components, so tau = M qdd + C + G a).
+// forward_dynamics gives qdd = M^-1 (B u - C - G a); linearize gives it with A = df/dx (NX x NX) and Bx = df/du (NX x NU), row-major, for xdot = f(x, u), x = (q, qd).
 // C = H(q, r) w^2 with w = (q1_dot, q1_dot + q2_dot, q1_dot + q2_dot + q3_dot), squared entry by entry.
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
@@ -31,7 +33,7 @@
 pub const NQ: usize = 3;
 /// Number of prescribed coordinates `r`.
 pub const NR: usize = 0;
-/// Number of inputs `a`.
+/// Number of field and base-acceleration components `a`.
 pub const NA: usize = 2;
 /// Number of actuator inputs `u`.
 pub const NU: usize = 3;

@@ -44,7 +44,27 @@ pub fn render(d: &Dynamics, header: &str) -> String {
         let (x, y) = (n.render(a1), n.render(a2));
         writeln!(out, "- the uniform acceleration field $({x}, {y})$ enters through $V = \\sum_k m_k ({x} x_k + {y} y_k)$: it is the base frame's acceleration minus the gravity vector, so gravity $g$ pointing down gives ${y} = +g$ (not $-g$)").unwrap();
     }
-    writeln!(out, "- inputs $a = ({})$; $G$ is joints × inputs, so $G_{{i,j}} = \\partial \\tau_i / \\partial a_j$", list(&m.inputs)).unwrap();
+    writeln!(out, "- the field and base-acceleration vector $a = ({})$; $G$ is joints × field components, so $G_{{i,j}} = \\partial \\tau_i / \\partial a_j$", list(&m.inputs)).unwrap();
+    if m.actuators.is_empty() {
+        writeln!(
+            out,
+            "- no actuators are declared: the actuator inputs are $u = \\tau$ ($B = I$)"
+        )
+        .unwrap();
+    } else {
+        let driven: Vec<String> = m
+            .actuators
+            .iter()
+            .map(|a| {
+                format!(
+                    "{} drives ${}$",
+                    a.name.replace('_', "\\_"),
+                    n.poly(&a.drives)
+                )
+            })
+            .collect();
+        writeln!(out, "- the actuator inputs $u$: {}; the generalized force is $B u$ with $B = \\partial(\\text{{driven}}) / \\partial q$", driven.join(", ")).unwrap();
+    }
     let basis: Vec<String> = m.velocity_basis.iter().map(|w| n.poly(w)).collect();
     writeln!(
         out,
@@ -98,7 +118,11 @@ pub fn render(d: &Dynamics, header: &str) -> String {
             "H",
             &d.centrifugal,
         ),
-        ("Input matrix $G$ (joints × inputs)", "G", &d.input_matrix),
+        (
+            "Field matrix $G$ (joints × field components)",
+            "G",
+            &d.input_matrix,
+        ),
     ] {
         writeln!(out, "\n## {title}\n").unwrap();
         for (i, row) in matrix.iter().enumerate() {

@@ -88,9 +88,19 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         } else {
             format!("r = ({0}): prescribed coordinates; their values r and velocities rd are arguments, their accelerations ({1}) enter through a", names(&m.prescribed), m.prescribed.iter().map(|&r| s.name(s.acceleration(r))).collect::<Vec<_>>().join(", "))
         },
-        format!("a = ({}): inputs of the G a term", names(&m.inputs)),
+        format!("a = ({}): the field and base-acceleration vector of the G a term", names(&m.inputs)),
+        if m.actuators.is_empty() {
+            "u: the actuator inputs; the model declares no actuators, so B = I and u = tau".to_string()
+        } else {
+            format!(
+                "u = ({}): the actuator inputs ({}); the generalized force is B u with B = d(driven)/dq (NQ x NU)",
+                m.actuators.iter().map(|a| a.name.as_str()).collect::<Vec<_>>().join(", "),
+                m.actuators.iter().map(|a| format!("{} drives {}", a.name, a.drives_text)).collect::<Vec<_>>().join(", ")
+            )
+        },
         format!("params = ({})", m.parameters.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(", ")),
-        "M is row-major NQ x NQ; G is row-major NQ x NA (joints x inputs, so tau = M qdd + C + G a).".to_string(),
+        "M is row-major NQ x NQ; G is row-major NQ x NA (joints x field components, so tau = M qdd + C + G a).".to_string(),
+        "forward_dynamics gives qdd = M^-1 (B u - C - G a); linearize gives it with A = df/dx (NX x NX) and Bx = df/du (NX x NU), row-major, for xdot = f(x, u), x = (q, qd).".to_string(),
         format!("C = H(q, r) w^2 with w = ({}), squared entry by entry.", m.velocity_basis.iter().map(|w| w.linear_text(s)).collect::<Vec<_>>().join(", ")),
         "k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.".to_string(),
     ];

@@ -26,7 +26,11 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
     for (name, what, n) in [
         ("NQ", "generalized coordinates `q`", m.generalized.len()),
         ("NR", "prescribed coordinates `r`", m.prescribed.len()),
-        ("NA", "inputs `a`", m.inputs.len()),
+        (
+            "NA",
+            "field and base-acceleration components `a`",
+            m.inputs.len(),
+        ),
         ("NU", "actuator inputs `u`", d.nu()),
         (
             "NX",

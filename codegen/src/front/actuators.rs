@@ -112,6 +112,7 @@ impl Validator<'_> {
                 Actuator {
                     name,
                     drives,
+                    drives_text: a.drives.get_ref().trim().to_string(),
                     column,
                 },
                 span,

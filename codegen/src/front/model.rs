@@ -105,6 +105,8 @@ pub struct Actuator {
     pub name: String,
     /// The driven quantity.
     pub drives: Poly,
+    /// The driven quantity as the model file writes it, for comments.
+    pub drives_text: String,
     /// `∂d/∂q_i`, one entry per generalized coordinate: its column of `B`.
     pub column: Vec<Poly>,
 }
