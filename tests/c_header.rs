@@ -7,7 +7,9 @@
 //! - a C harness built from it agrees bit for bit with the generated Rust module
 //!   (expanded by the proc-macro from the same fixture), in `f64` and `f32`, at 100 seeded random states, and with the
 //!   Newton–Euler oracle (`tests/support/newton_euler.rs`);
-//! - the README's C example compiles, runs and prints.
+//! - the README's C examples compile, run and print what the Rust modules compute:
+//!   the biped's, and the firmware walkthrough on the committed wheel-legged header
+//!   and gain table.
 //!
 //! The C sources are in `tests/c/`; every build artifact goes to a directory under
 //! `CARGO_TARGET_TMPDIR`.
@@ -690,6 +692,11 @@ fn heading_level(line: &str) -> Option<usize> {
 /// up to the next heading of the same or a higher level. Fenced blocks are skipped when
 /// looking for headings, so `#include` or a `# comment` inside one is not a heading.
 fn readme_c_example(readme: &str) -> Option<String> {
+    readme_c_example_under(readme, "c header")
+}
+
+/// The first ```c block under a heading containing `needle` (lower case).
+fn readme_c_example_under(readme: &str, needle: &str) -> Option<String> {
     let mut section: Option<usize> = None;
     let mut lines = readme.lines();
     while let Some(line) = lines.next() {
@@ -708,7 +715,7 @@ fn readme_c_example(readme: &str) -> Option<String> {
                 return Some(body);
             }
         } else if let Some(level) = heading_level(line) {
-            if line.to_lowercase().contains("c header") {
+            if line.to_lowercase().contains(needle) {
                 section = Some(level);
             } else if section.is_some_and(|s| level <= s) {
                 section = None;
@@ -784,6 +791,74 @@ fn readme_c_example_compiles_and_runs() {
             (got - want).abs() <= 1e-5 * want.abs().max(1e-3),
             "the README's C example printed {got}, the Rust module gives {want} (the inputs \
              here are the README's)\n--- example ---\n{example}---"
+        );
+    }
+}
+
+/// The firmware walkthrough: the committed `wheel_legged.h` and `wheel_legged_lqr.h`,
+/// one control step in `float`; its `q̈` against the committed Rust module at the
+/// `u` it printed.
+#[test]
+fn readme_firmware_walkthrough_compiles_and_runs() {
+    use lagrangen_generated::wheel_legged as wl;
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let example = readme_c_example_under(&readme, "from a model file to forward dynamics")
+        .expect("README.md has a ```c example under 'From a model file to forward dynamics'");
+    let dir = scratch("readme_walkthrough");
+    let source = dir.join("step.c");
+    std::fs::write(&source, &example).unwrap();
+    let program = exe(&dir, "step");
+    run(
+        &format!("compiling the README's walkthrough\n--- example ---\n{example}---"),
+        Command::new("cc")
+            .args([
+                "-std=c99",
+                "-Wall",
+                "-Wextra",
+                "-Wconversion",
+                "-Wdouble-promotion",
+                "-Werror",
+            ])
+            .arg("-I")
+            .arg(root().join("generated/include"))
+            .arg("-I")
+            .arg(root().join("generated/control"))
+            .arg(&source)
+            .arg("-o")
+            .arg(&program)
+            .arg("-lm"),
+    );
+    let output = run(
+        "running the README's walkthrough",
+        &mut Command::new(&program),
+    );
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let numbers = |prefix: &str| -> Vec<f64> {
+        stdout
+            .lines()
+            .find_map(|l| l.strip_prefix(prefix))
+            .unwrap_or_else(|| panic!("no `{prefix}` line in:\n{stdout}"))
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect()
+    };
+    let (u, qdd) = (numbers("u = "), numbers("qdd = "));
+    assert_eq!((u.len(), qdd.len()), (3, 4), "{stdout}");
+    // The example's state, from its text.
+    let want = wl::forward_dynamics(
+        &wl::coeffs(&wl::PARAMS),
+        &SVector::from([0.01, -0.6265, 1.3455, -0.6690]),
+        &SVector::from([0.2, 0.0, 0.1, -0.3]),
+        &SVector::from([u[0], u[1], u[2]]),
+        &SVector::zeros(),
+        &SVector::zeros(),
+        &SVector::from([0.0, 9.81]),
+    );
+    let scale = want.amax().max(1.0);
+    for (got, want) in qdd.iter().zip(want.iter()) {
+        assert!(
+            (got - want).abs() <= 1e-3 * scale,
+            "the walkthrough printed q̈ = {qdd:?}, the Rust module gives {want} at its u = {u:?}"
         );
     }
 }

@@ -36,7 +36,9 @@
  *   acrobot_params_t p = acrobot_default_params();
  *   acrobot_coeffs_t k;
  *   acrobot_coeffs(&p, &k);                 once per parameter set
- *   acrobot_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);
+ *   acrobot_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);   tau from qdd
+ *   acrobot_forward_dynamics(&k, q, qd, u, r, rd, a, qdd);     qdd from the actuator inputs u
+ *   acrobot_linearize(&k, q, qd, u, r, rd, a, qdd, A, Bx);     and A, Bx of xdot = f(x, u)
  * The _f32 set (acrobot_params_f32_t, acrobot_coeffs_f32, …) does the same in float.
  */
 #ifndef ACROBOT_H

@@ -34,7 +34,9 @@
  *   cart_pole_params_t p = cart_pole_default_params();
  *   cart_pole_coeffs_t k;
  *   cart_pole_coeffs(&p, &k);                 once per parameter set
- *   cart_pole_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);
+ *   cart_pole_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);   tau from qdd
+ *   cart_pole_forward_dynamics(&k, q, qd, u, r, rd, a, qdd);     qdd from the actuator inputs u
+ *   cart_pole_linearize(&k, q, qd, u, r, rd, a, qdd, A, Bx);     and A, Bx of xdot = f(x, u)
  * The _f32 set (cart_pole_params_f32_t, cart_pole_coeffs_f32, …) does the same in float.
  */
 #ifndef CART_POLE_H

@@ -33,7 +33,9 @@
  *   planar_chain_3_params_t p = planar_chain_3_default_params();
  *   planar_chain_3_coeffs_t k;
  *   planar_chain_3_coeffs(&p, &k);                 once per parameter set
- *   planar_chain_3_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);
+ *   planar_chain_3_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);   tau from qdd
+ *   planar_chain_3_forward_dynamics(&k, q, qd, u, r, rd, a, qdd);     qdd from the actuator inputs u
+ *   planar_chain_3_linearize(&k, q, qd, u, r, rd, a, qdd, A, Bx);     and A, Bx of xdot = f(x, u)
  * The _f32 set (planar_chain_3_params_f32_t, planar_chain_3_coeffs_f32, …) does the same in float.
  */
 #ifndef PLANAR_CHAIN_3_H

@@ -41,7 +41,9 @@
  *   wheel_legged_params_t p = wheel_legged_default_params();
  *   wheel_legged_coeffs_t k;
  *   wheel_legged_coeffs(&p, &k);                 once per parameter set
- *   wheel_legged_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);
+ *   wheel_legged_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);   tau from qdd
+ *   wheel_legged_forward_dynamics(&k, q, qd, u, r, rd, a, qdd);     qdd from the actuator inputs u
+ *   wheel_legged_linearize(&k, q, qd, u, r, rd, a, qdd, A, Bx);     and A, Bx of xdot = f(x, u)
  * The _f32 set (wheel_legged_params_f32_t, wheel_legged_coeffs_f32, …) does the same in float.
  */
 #ifndef WHEEL_LEGGED_H

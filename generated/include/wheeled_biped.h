@@ -38,7 +38,9 @@
  *   wheeled_biped_params_t p = wheeled_biped_default_params();
  *   wheeled_biped_coeffs_t k;
  *   wheeled_biped_coeffs(&p, &k);                 once per parameter set
- *   wheeled_biped_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);
+ *   wheeled_biped_inverse_dynamics(&k, q, qd, qdd, r, rd, a, tau);   tau from qdd
+ *   wheeled_biped_forward_dynamics(&k, q, qd, u, r, rd, a, qdd);     qdd from the actuator inputs u
+ *   wheeled_biped_linearize(&k, q, qd, u, r, rd, a, qdd, A, Bx);     and A, Bx of xdot = f(x, u)
  * The _f32 set (wheeled_biped_params_f32_t, wheeled_biped_coeffs_f32, …) does the same in float.
  */
 #ifndef WHEELED_BIPED_H

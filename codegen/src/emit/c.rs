@@ -67,7 +67,7 @@ pub fn render(
     }
     writeln!(
         out,
-        " *\n * Usage (link with -lm):\n *   {name}_params{s}_t p = {name}_default_params{s}();\n *   {name}_coeffs{s}_t k;\n *   {name}_coeffs{s}(&p, &k);                 once per parameter set\n *   {name}_inverse_dynamics{s}(&k, q, qd, qdd, r, rd, a, tau);\n{}\n */",
+        " *\n * Usage (link with -lm):\n *   {name}_params{s}_t p = {name}_default_params{s}();\n *   {name}_coeffs{s}_t k;\n *   {name}_coeffs{s}(&p, &k);                 once per parameter set\n *   {name}_inverse_dynamics{s}(&k, q, qd, qdd, r, rd, a, tau);   tau from qdd\n *   {name}_forward_dynamics{s}(&k, q, qd, u, r, rd, a, qdd);     qdd from the actuator inputs u\n *   {name}_linearize{s}(&k, q, qd, u, r, rd, a, qdd, A, Bx);     and A, Bx of xdot = f(x, u)\n{}\n */",
         if f32_only {
             " * This header holds only the single-precision (_f32) set.".to_string()
         } else {
