@@ -59,12 +59,7 @@ fn check_mass_matrix_positive_definite(d: &Dynamics) -> Result<(), Error> {
         }
     }
     let i = worst.unwrap_or(0).min(n.saturating_sub(1));
-    let span = m
-        .spans
-        .generalized
-        .get(i)
-        .cloned()
-        .unwrap_or(m.spans.bodies.clone());
+    let span = coordinate_span(m, i);
     Err(Diagnostic::at(
         ErrorKind::Mechanics,
         format!(
@@ -98,18 +93,23 @@ fn first_bad_pivot(m: &[Vec<f64>]) -> Option<usize> {
     None
 }
 
+/// Where the `i`-th generalized coordinate is declared (or the bodies, for a
+/// model built in code).
+fn coordinate_span(m: &Model, i: usize) -> std::ops::Range<usize> {
+    m.spans
+        .generalized
+        .get(i)
+        .cloned()
+        .unwrap_or(m.spans.bodies.clone())
+}
+
 /// A generalized coordinate that moves no mass and no inertia has a zero row in
 /// `M`, which is then singular for every parameter set: refused, with its name.
 fn check_every_coordinate_moves_something(d: &Dynamics) -> Result<(), Error> {
     let m = &d.model;
     for (i, &q) in m.generalized.iter().enumerate() {
         if d.mass_matrix[i][i].is_zero() {
-            let span = m
-                .spans
-                .generalized
-                .get(i)
-                .cloned()
-                .unwrap_or(m.spans.bodies.clone());
+            let span = coordinate_span(m, i);
             return Err(Diagnostic::at(
                 ErrorKind::Mechanics,
                 format!(
