@@ -188,6 +188,9 @@ const M4_WRAPPERS: &[&str] = &[
     "biped_gravity",
     "biped_dynamics",
     "biped_inverse_dynamics",
+    "biped_actuation",
+    "biped_forward_dynamics",
+    "biped_linearize",
 ];
 
 /// Whether an undefined symbol of the ARM object is double-precision code: the `double` libm

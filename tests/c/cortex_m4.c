@@ -27,6 +27,19 @@ void biped_inverse_dynamics(const wheeled_biped_coeffs_f32_t *k,
                             const float qdd[wheeled_biped_NQ], const float r[wheeled_biped_NR],
                             const float rd[wheeled_biped_NR], const float a[wheeled_biped_NA],
                             float tau[wheeled_biped_NQ]);
+void biped_actuation(const wheeled_biped_coeffs_f32_t *k, const float q[wheeled_biped_NQ],
+                     const float r[wheeled_biped_NR], float B[wheeled_biped_NQ * wheeled_biped_NU]);
+void biped_forward_dynamics(const wheeled_biped_coeffs_f32_t *k,
+                            const float q[wheeled_biped_NQ], const float qd[wheeled_biped_NQ],
+                            const float u[wheeled_biped_NU], const float r[wheeled_biped_NR],
+                            const float rd[wheeled_biped_NR], const float a[wheeled_biped_NA],
+                            float qdd[wheeled_biped_NQ]);
+void biped_linearize(const wheeled_biped_coeffs_f32_t *k, const float q[wheeled_biped_NQ],
+                     const float qd[wheeled_biped_NQ], const float u[wheeled_biped_NU],
+                     const float r[wheeled_biped_NR], const float rd[wheeled_biped_NR],
+                     const float a[wheeled_biped_NA], float qdd[wheeled_biped_NQ],
+                     float A[4 * wheeled_biped_NQ * wheeled_biped_NQ],
+                     float Bx[2 * wheeled_biped_NQ * wheeled_biped_NU]);
 
 wheeled_biped_params_f32_t biped_default_params(void) {
     return wheeled_biped_default_params_f32();
@@ -68,4 +81,26 @@ void biped_inverse_dynamics(const wheeled_biped_coeffs_f32_t *k,
                             const float rd[wheeled_biped_NR], const float a[wheeled_biped_NA],
                             float tau[wheeled_biped_NQ]) {
     wheeled_biped_inverse_dynamics_f32(k, q, qd, qdd, r, rd, a, tau);
+}
+
+void biped_actuation(const wheeled_biped_coeffs_f32_t *k, const float q[wheeled_biped_NQ],
+                     const float r[wheeled_biped_NR], float B[wheeled_biped_NQ * wheeled_biped_NU]) {
+    wheeled_biped_actuation_f32(k, q, r, B);
+}
+
+void biped_forward_dynamics(const wheeled_biped_coeffs_f32_t *k,
+                            const float q[wheeled_biped_NQ], const float qd[wheeled_biped_NQ],
+                            const float u[wheeled_biped_NU], const float r[wheeled_biped_NR],
+                            const float rd[wheeled_biped_NR], const float a[wheeled_biped_NA],
+                            float qdd[wheeled_biped_NQ]) {
+    wheeled_biped_forward_dynamics_f32(k, q, qd, u, r, rd, a, qdd);
+}
+
+void biped_linearize(const wheeled_biped_coeffs_f32_t *k, const float q[wheeled_biped_NQ],
+                     const float qd[wheeled_biped_NQ], const float u[wheeled_biped_NU],
+                     const float r[wheeled_biped_NR], const float rd[wheeled_biped_NR],
+                     const float a[wheeled_biped_NA], float qdd[wheeled_biped_NQ],
+                     float A[4 * wheeled_biped_NQ * wheeled_biped_NQ],
+                     float Bx[2 * wheeled_biped_NQ * wheeled_biped_NU]) {
+    wheeled_biped_linearize_f32(k, q, qd, u, r, rd, a, qdd, A, Bx);
 }
