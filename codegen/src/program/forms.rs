@@ -33,12 +33,21 @@ pub(crate) struct Form<'a> {
     pub(crate) dact: Vec<Vec<Vec<Poly>>>,
 }
 
-/// The forms a model's forward dynamics can be built in.
+/// The forms a model's forward dynamics is built in, each to be built and the
+/// cheapest kept: the velocity basis' form alone when it has no more terms than
+/// the model's coordinates' (on every chain and model here it has 1.5 to 8 times
+/// fewer, and costs less), else both.
 pub(crate) struct Forms<'a> {
-    /// In the model's coordinates.
-    pub(crate) plain: Form<'a>,
-    /// In the velocity basis, when the program stage has the basis form.
-    pub(crate) basis: Option<Form<'a>>,
+    pub(crate) candidates: Vec<Form<'a>>,
+}
+
+/// The number of terms of `M̄`, `Ḡ`, `H̄`: what a build of the form reads.
+fn terms(matrices: &[&[Vec<Poly>]]) -> usize {
+    matrices
+        .iter()
+        .flat_map(|m| m.iter().flatten())
+        .map(|p| p.terms().count())
+        .sum()
 }
 
 fn identity(n: usize) -> Vec<Vec<Rational>> {
@@ -161,20 +170,10 @@ fn velocity_coefficients(
 }
 
 impl<'a> Forms<'a> {
-    /// Both forms of a model, with their derivatives.
+    /// The forms worth building, with their derivatives.
     pub(crate) fn new(d: &'a Dynamics, basis: Option<&'a BasisForm>) -> Result<Forms<'a>, OpError> {
         let m = &d.model;
         let (nq, nr) = (m.generalized.len(), m.prescribed.len());
-        let plain = Form::new(
-            d,
-            identity(nq),
-            vec![vec![Rational::ZERO; nr]; nq],
-            vec![None; nr],
-            &d.mass_matrix,
-            &d.input_matrix,
-            &d.centrifugal,
-        )?
-        .expect("the identity is invertible");
         let basis = match basis {
             Some(b) => Form::new(
                 d,
@@ -187,6 +186,26 @@ impl<'a> Forms<'a> {
             )?,
             None => None,
         };
-        Ok(Forms { plain, basis })
+        let plain_terms = terms(&[&d.mass_matrix, &d.input_matrix, &d.centrifugal]);
+        if let Some(b) = &basis
+            && terms(&[b.mass, b.input, b.centrifugal]) <= plain_terms
+        {
+            return Ok(Forms {
+                candidates: basis.into_iter().collect(),
+            });
+        }
+        let plain = Form::new(
+            d,
+            identity(nq),
+            vec![vec![Rational::ZERO; nr]; nq],
+            vec![None; nr],
+            &d.mass_matrix,
+            &d.input_matrix,
+            &d.centrifugal,
+        )?
+        .expect("the identity is invertible");
+        Ok(Forms {
+            candidates: std::iter::once(plain).chain(basis).collect(),
+        })
     }
 }

@@ -400,23 +400,21 @@ impl<'a> Builder<'a> {
         self.cheaper_form(true)
     }
 
-    /// Builds in every form and keeps the one with fewer operations; the rejected
-    /// builds leave no coefficient behind.
+    /// Builds in every candidate form and keeps the one that costs less; a
+    /// rejected build leaves no coefficient behind.
     fn cheaper_form(&mut self, linearize: bool) -> Program {
-        let forms = self.forms;
         let before = self.coefficients.clone();
-        let plain = self.solve_program(&forms.plain, linearize);
-        let Some(basis) = &forms.basis else {
-            return plain;
-        };
-        let after_plain = std::mem::replace(&mut self.coefficients, before);
-        let in_basis = self.solve_program(basis, linearize);
-        if cost(&in_basis) < cost(&plain) {
-            in_basis
-        } else {
-            self.coefficients = after_plain;
-            plain
+        let mut best: Option<(Program, super::coefficients::Coefficients)> = None;
+        for form in &self.forms.candidates {
+            self.coefficients = before.clone();
+            let program = self.solve_program(form, linearize);
+            if best.as_ref().is_none_or(|(b, _)| cost(&program) < cost(b)) {
+                best = Some((program, self.coefficients.clone()));
+            }
         }
+        let (program, coefficients) = best.expect("a model has at least one form");
+        self.coefficients = coefficients;
+        program
     }
 
     fn solve_program(&mut self, form: &'a Form<'a>, linearize: bool) -> Program {
