@@ -1,19 +1,31 @@
 //! `cargo xtask bench-peers`: lagrangen's wheeled biped next to the same inverse
-//! dynamics derived with sympy and with CasADi.
+//! dynamics derived with sympy and with CasADi; then its forward dynamics and exact
+//! linearisation next to CasADi's, sympy's and Pinocchio's, and lagrangen-control's LQR
+//! gains next to python-control's (those steps are in `bench_peers_forward.rs`).
 //!
 //! 1. `venv`: a Python virtual environment in `target/bench-peers/venv` with the pins of
-//!    `xtask/peers/requirements.txt` (reused when it already has them).
+//!    `xtask/peers/requirements.txt` (reused when it already has them). Pins marked
+//!    `# optional` (Pinocchio's) may fail to install: the rest is then installed without
+//!    them and the step that needs them says so.
 //! 2. `sympy`, `casadi`: `xtask/peers/{sympy,casadi}_biped.py` derive the biped and write
 //!    C into `target/bench-peers/`, reporting their own timings.
-//! 3. `lagrangen`: the release `lagrangen` binary's `check` and `generate` on
+//! 3. `sympy-forward`, `casadi-forward`: `xtask/peers/{sympy,casadi}_forward.py`, the
+//!    same for forward dynamics and the linearisation.
+//! 4. `lagrangen`: the release `lagrangen` binary's `check` and `generate` on
 //!    `model/wheeled_biped.toml`, median of several runs.
-//! 4. `compile`, `harness`: `xtask/peers/harness.c` with `gcc -O2` against
+//! 5. `compile`, `harness`: `xtask/peers/harness.c` with `gcc -O2` against
 //!    `generated/include/wheeled_biped.h` and the peers' C; it checks that all three agree
 //!    and times them.
-//! 5. `report`: a Markdown table on stdout and in `target/bench-peers/results.md`.
+//! 6. `compile-forward`, `forward-harness`: `xtask/peers/forward_harness.c` the same way
+//!    for forward dynamics and the linearisation; it also writes states for Pinocchio.
+//! 7. `pinocchio`: `xtask/peers/pinocchio_biped.py` compares Pinocchio's ABA and its
+//!    derivatives with lagrangen's at those states and times them.
+//! 8. `lqr`: the `wheel_legged_lqr` example's `--dump`, then `xtask/peers/lqr_check.py`.
+//! 9. `report`: Markdown tables on stdout and in `target/bench-peers/results.md`.
 //!
 //! Not part of `.ci/run`: it needs PyPI. Progress goes to stderr, the table to stdout.
 
+use crate::bench_peers_forward as forward;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -21,24 +33,24 @@ use std::process::{Command, ExitCode, Stdio};
 use std::time::Instant;
 
 /// Runs of each peer script (fresh processes); the median run is reported.
-const PEER_RUNS: usize = 3;
+pub(crate) const PEER_RUNS: usize = 3;
 /// Runs of the `lagrangen` binary whose median is reported.
 const LAGRANGEN_RUNS: usize = 7;
 /// Timing rounds of the harness (the median over rounds is reported).
-const ROUNDS: usize = 31;
+pub(crate) const ROUNDS: usize = 31;
 const MODEL: &str = "model/wheeled_biped.toml";
-const HEADER_DIR: &str = "generated/include";
-const CFLAGS: &[&str] = &["-O2", "-std=c11"];
+pub(crate) const HEADER_DIR: &str = "generated/include";
+pub(crate) const CFLAGS: &[&str] = &["-O2", "-std=c11"];
 
 /// A failed step: its name and what went wrong.
-struct Failure {
+pub(crate) struct Failure {
     step: &'static str,
     message: String,
 }
 
-type Result<T> = std::result::Result<T, Failure>;
+pub(crate) type Result<T> = std::result::Result<T, Failure>;
 
-fn fail<T>(step: &'static str, message: impl Into<String>) -> Result<T> {
+pub(crate) fn fail<T>(step: &'static str, message: impl Into<String>) -> Result<T> {
     Err(Failure {
         step,
         message: message.into(),
@@ -55,11 +67,11 @@ pub fn run() -> ExitCode {
     }
 }
 
-struct Paths {
-    root: PathBuf,
-    out: PathBuf,
-    peers: PathBuf,
-    python: PathBuf,
+pub(crate) struct Paths {
+    pub(crate) root: PathBuf,
+    pub(crate) out: PathBuf,
+    pub(crate) peers: PathBuf,
+    pub(crate) python: PathBuf,
 }
 
 fn bench() -> Result<()> {
@@ -80,21 +92,33 @@ fn bench() -> Result<()> {
     }
 
     progress("venv", "Python virtual environment");
-    let versions = venv(&paths)?;
+    let Venv {
+        versions,
+        missing_optional,
+    } = venv(&paths)?;
 
     progress("sympy", "derivation and C with sympy");
-    let sympy = peer_script(&paths, "sympy", "sympy_biped.py")?;
+    let sympy = peer_script(&paths, "sympy", "sympy_biped.py", &[])?;
     progress("casadi", "derivation and C with CasADi");
-    let casadi = peer_script(&paths, "casadi", "casadi_biped.py")?;
+    let casadi = peer_script(&paths, "casadi", "casadi_biped.py", &[])?;
+    let (sympy_forward, casadi_forward) = forward::peers(&paths)?;
 
     progress("lagrangen", "release build, then check and generate");
     let lagrangen = lagrangen(&paths)?;
 
     progress("compile", "gcc the timing harness");
-    let (harness, compile_commands) = compile(&paths)?;
+    let (harness, mut compile_commands) = compile(&paths)?;
 
     progress("harness", "agreement check and timing");
     let timing = run_harness(&harness)?;
+
+    let fwd = forward::run(
+        &paths,
+        sympy_forward,
+        casadi_forward,
+        missing_optional.as_deref(),
+    )?;
+    compile_commands.extend(fwd.compile_commands.iter().cloned());
 
     progress("report", "results table");
     let machine = machine_info();
@@ -106,6 +130,7 @@ fn bench() -> Result<()> {
         timing: &timing,
         machine: &machine,
         compile_commands: &compile_commands,
+        forward: &fwd,
     })?;
     print!("{table}");
     let results = paths.out.join("results.md");
@@ -120,7 +145,7 @@ fn bench() -> Result<()> {
     Ok(())
 }
 
-fn progress(step: &str, what: &str) {
+pub(crate) fn progress(step: &str, what: &str) {
     eprintln!("bench-peers: [{step}] {what}");
 }
 
@@ -130,7 +155,7 @@ fn rel(root: &Path, p: &Path) -> String {
 
 /// Runs a command to completion, capturing stdout and stderr; a spawn failure or a
 /// non-zero exit fails `step`, showing the command and its stderr.
-fn output(step: &'static str, cmd: &mut Command) -> Result<(String, String)> {
+pub(crate) fn output(step: &'static str, cmd: &mut Command) -> Result<(String, String)> {
     let shown = show(cmd);
     let out = match cmd.stdin(Stdio::null()).output() {
         Ok(o) => o,
@@ -153,7 +178,7 @@ fn output(step: &'static str, cmd: &mut Command) -> Result<(String, String)> {
 }
 
 /// Runs a command with its output going to our stderr (for pip and cargo's progress).
-fn status(step: &'static str, cmd: &mut Command) -> Result<()> {
+pub(crate) fn status(step: &'static str, cmd: &mut Command) -> Result<()> {
     let shown = show(cmd);
     match cmd.stdin(Stdio::null()).stdout(std::io::stderr()).status() {
         Ok(s) if s.success() => Ok(()),
@@ -177,8 +202,9 @@ fn tail(s: &str, lines: usize) -> String {
 
 // ---- venv ----
 
-/// The `name==version` pins of the requirements file.
-fn pins(requirements: &Path) -> Result<Vec<(String, String)>> {
+/// The `name==version` pins of the requirements file, each with whether it is marked
+/// `# optional`.
+fn pins(requirements: &Path) -> Result<Vec<(String, String, bool)>> {
     let text = match std::fs::read_to_string(requirements) {
         Ok(t) => t,
         Err(e) => {
@@ -190,14 +216,18 @@ fn pins(requirements: &Path) -> Result<Vec<(String, String)>> {
     };
     let mut pins = Vec::new();
     for line in text.lines() {
-        let line = line.split('#').next().unwrap_or("").trim();
+        let (line, comment) = line.split_once('#').unwrap_or((line, ""));
+        let line = line.trim();
         if line.is_empty() {
             continue;
         }
+        let optional = comment.trim() == "optional";
         match line.split_once("==") {
-            Some((name, version)) => {
-                pins.push((name.trim().to_string(), version.trim().to_string()))
-            }
+            Some((name, version)) => pins.push((
+                name.trim().to_string(),
+                version.trim().to_string(),
+                optional,
+            )),
             None => {
                 return fail(
                     "venv",
@@ -238,13 +268,13 @@ fn installed(python: &Path, names: &[&str]) -> Option<HashMap<String, String>> {
     )
 }
 
-fn missing_pins(python: &Path, pins: &[(String, String)]) -> Option<Vec<String>> {
-    let names: Vec<&str> = pins.iter().map(|(n, _)| n.as_str()).collect();
+fn missing_pins(python: &Path, pins: &[(String, String, bool)]) -> Option<Vec<String>> {
+    let names: Vec<&str> = pins.iter().map(|(n, _, _)| n.as_str()).collect();
     let have = installed(python, &names)?;
     Some(
         pins.iter()
-            .filter(|(n, v)| have.get(n) != Some(v))
-            .map(|(n, v)| {
+            .filter(|(n, v, _)| have.get(n) != Some(v))
+            .map(|(n, v, _)| {
                 format!(
                     "{n}=={v} (have {})",
                     have.get(n).map_or("-", String::as_str)
@@ -254,12 +284,38 @@ fn missing_pins(python: &Path, pins: &[(String, String)]) -> Option<Vec<String>>
     )
 }
 
-/// Makes sure the venv has the pinned versions; returns (name, version) of each pin and
-/// the Python version.
-fn venv(paths: &Paths) -> Result<Vec<(String, String)>> {
+/// The venv's pins (name, version) and the Python version; and, when pins marked
+/// `# optional` could not be installed, which.
+struct Venv {
+    versions: Vec<(String, String)>,
+    missing_optional: Option<String>,
+}
+
+fn pip_install(paths: &Paths, requirements: &Path) -> Result<()> {
+    status(
+        "venv",
+        Command::new(&paths.python)
+            .args([
+                "-m",
+                "pip",
+                "install",
+                "--disable-pip-version-check",
+                "--no-input",
+                "--only-binary=:all:",
+                "-r",
+            ])
+            .arg(requirements),
+    )
+}
+
+/// Makes sure the venv has the pinned versions (all of them, or at least those not
+/// marked optional).
+fn venv(paths: &Paths) -> Result<Venv> {
     let requirements = paths.peers.join("requirements.txt");
     let pins = pins(&requirements)?;
+    let required: Vec<(String, String, bool)> = pins.iter().filter(|p| !p.2).cloned().collect();
     let venv_dir = paths.out.join("venv");
+    let mut missing_optional = None;
     match missing_pins(&paths.python, &pins) {
         Some(missing) if missing.is_empty() => {
             eprintln!("bench-peers: reusing {}", rel(&paths.root, &venv_dir));
@@ -280,21 +336,26 @@ fn venv(paths: &Paths) -> Result<Vec<(String, String)>> {
             } else if let Some(missing) = state {
                 eprintln!("bench-peers: installing {}", missing.join(", "));
             }
-            status(
-                "venv",
-                Command::new(&paths.python)
-                    .args([
-                        "-m",
-                        "pip",
-                        "install",
-                        "--disable-pip-version-check",
-                        "--no-input",
-                        "--only-binary=:all:",
-                        "-r",
-                    ])
-                    .arg(&requirements),
-            )?;
-            match missing_pins(&paths.python, &pins) {
+            if let Err(all) = pip_install(paths, &requirements) {
+                if required.len() == pins.len() {
+                    return Err(all);
+                }
+                // Without the optional pins: write the others to a file of their own.
+                let subset = paths.out.join("requirements-required.txt");
+                let text: String = required
+                    .iter()
+                    .map(|(n, v, _)| format!("{n}=={v}\n"))
+                    .collect();
+                if let Err(e) = std::fs::write(&subset, text) {
+                    return fail("venv", format!("cannot write {}: {e}", subset.display()));
+                }
+                eprintln!(
+                    "bench-peers: {}; installing without the pins marked optional",
+                    all.message
+                );
+                pip_install(paths, &subset)?;
+            }
+            match missing_pins(&paths.python, &required) {
                 Some(m) if m.is_empty() => {}
                 Some(m) => {
                     return fail(
@@ -304,34 +365,45 @@ fn venv(paths: &Paths) -> Result<Vec<(String, String)>> {
                 }
                 None => return fail("venv", "the venv's python does not run after pip install"),
             }
+            if let Some(m) = missing_pins(&paths.python, &pins).filter(|m| !m.is_empty()) {
+                eprintln!("bench-peers: optional pins not installed: {}", m.join(", "));
+                missing_optional = Some(format!(
+                    "pip could not install the optional pins of xtask/peers/requirements.txt \
+                     (see pip's output on stderr): {}",
+                    m.join(", ")
+                ));
+            }
         }
     }
     let (py_out, py_err) = output("venv", Command::new(&paths.python).arg("--version"))?;
-    let mut versions = pins;
+    let mut versions: Vec<(String, String)> = pins.into_iter().map(|(n, v, _)| (n, v)).collect();
     versions.push((
         "python".into(),
         format!("{}{}", py_out.trim(), py_err.trim()),
     ));
-    Ok(versions)
+    Ok(Venv {
+        versions,
+        missing_optional,
+    })
 }
 
 // ---- peers ----
 
 /// What a peer script printed as `result KEY VALUE`, plus its process wall time.
-struct Peer {
-    results: HashMap<String, String>,
-    wall_ms: f64,
+pub(crate) struct Peer {
+    pub(crate) results: HashMap<String, String>,
+    pub(crate) wall_ms: f64,
 }
 
 impl Peer {
-    fn get(&self, step: &'static str, key: &str) -> Result<&str> {
+    pub(crate) fn get(&self, step: &'static str, key: &str) -> Result<&str> {
         match self.results.get(key) {
             Some(v) => Ok(v),
             None => fail(step, format!("the script printed no `result {key} …` line")),
         }
     }
 
-    fn ms(&self, step: &'static str, key: &str) -> Result<f64> {
+    pub(crate) fn ms(&self, step: &'static str, key: &str) -> Result<f64> {
         let v = self.get(step, key)?;
         match v.parse() {
             Ok(x) => Ok(x),
@@ -340,31 +412,50 @@ impl Peer {
     }
 }
 
-/// Runs a peer script `PEER_RUNS` times (each a fresh interpreter, so no warm caches) and
-/// keeps the run with the median in-process time. PYTHONHASHSEED is fixed so that every
-/// run writes the same C.
-fn peer_script(paths: &Paths, step: &'static str, script: &str) -> Result<Peer> {
+/// Runs `xtask/peers/SCRIPT ARGS…` once in the venv (PYTHONHASHSEED fixed) and reads its
+/// `result KEY VALUE` lines.
+pub(crate) fn script_once(
+    paths: &Paths,
+    step: &'static str,
+    script: &str,
+    args: &[&std::ffi::OsStr],
+) -> Result<Peer> {
+    let start = Instant::now();
+    let (stdout, stderr) = output(
+        step,
+        Command::new(&paths.python)
+            .arg(paths.peers.join(script))
+            .args(args)
+            .env("PYTHONHASHSEED", "0"),
+    )?;
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    if !stderr.trim().is_empty() {
+        eprintln!("{}", stderr.trim_end());
+    }
+    let results: HashMap<String, String> = stdout
+        .lines()
+        .filter_map(|l| l.strip_prefix("result "))
+        .filter_map(|l| l.split_once(' '))
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    Ok(Peer { results, wall_ms })
+}
+
+/// Runs a peer script (`SCRIPT OUT_DIR EXTRA…`) `PEER_RUNS` times (each a fresh
+/// interpreter, so no warm caches) and keeps the run with the median in-process time.
+/// PYTHONHASHSEED is fixed so that every run writes the same C.
+pub(crate) fn peer_script(
+    paths: &Paths,
+    step: &'static str,
+    script: &str,
+    extra: &[&str],
+) -> Result<Peer> {
+    let mut args = vec![paths.out.as_os_str()];
+    args.extend(extra.iter().map(std::ffi::OsStr::new));
     let mut runs = Vec::new();
     for _ in 0..PEER_RUNS {
-        let start = Instant::now();
-        let (stdout, stderr) = output(
-            step,
-            Command::new(&paths.python)
-                .arg(paths.peers.join(script))
-                .arg(&paths.out)
-                .env("PYTHONHASHSEED", "0"),
-        )?;
-        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-        if !stderr.trim().is_empty() {
-            eprintln!("{}", stderr.trim_end());
-        }
-        let results: HashMap<String, String> = stdout
-            .lines()
-            .filter_map(|l| l.strip_prefix("result "))
-            .filter_map(|l| l.split_once(' '))
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect();
-        let peer = Peer { results, wall_ms };
+        let peer = script_once(paths, step, script, &args)?;
+        let wall_ms = peer.wall_ms;
         let total = peer.ms(step, "total_ms")?;
         eprintln!(
             "bench-peers: {step}: {total:.1} ms in-process ({wall_ms:.1} ms with interpreter start and import)"
@@ -378,12 +469,12 @@ fn peer_script(paths: &Paths, step: &'static str, script: &str) -> Result<Peer> 
 
 // ---- lagrangen ----
 
-struct Lagrangen {
-    version: String,
+pub(crate) struct Lagrangen {
+    pub(crate) version: String,
     /// Median of `generate --c`'s own "done in X ms" (parse, derive, program, render, write).
-    generate_ms: f64,
+    pub(crate) generate_ms: f64,
     /// Median process wall time of `generate --c`.
-    generate_wall_ms: f64,
+    pub(crate) generate_wall_ms: f64,
     /// Median of each stage of `check`, in the order printed.
     stages: Vec<(String, f64)>,
     /// Operation counts of inverse_dynamics and coeffs in the header the harness times
@@ -395,7 +486,7 @@ struct Lagrangen {
 }
 
 /// The "Floating-point operations per call" entry `name` of the generated header.
-fn header_ops(header: &str, name: &str) -> Option<String> {
+pub(crate) fn header_ops(header: &str, name: &str) -> Option<String> {
     header.lines().find_map(|l| {
         let rest = l.trim_start().strip_prefix('*')?.trim_start();
         let rest = rest.strip_prefix(name)?;
@@ -574,18 +665,28 @@ fn lagrangen(paths: &Paths) -> Result<Lagrangen> {
 // ---- compile and run the harness ----
 
 fn compile(paths: &Paths) -> Result<(PathBuf, Vec<String>)> {
-    const STEP: &str = "compile";
-    let gcc = std::env::var("CC").unwrap_or_else(|_| "gcc".into());
-    let include = paths.root.join(HEADER_DIR);
-    let mut commands = Vec::new();
-    let mut objects = Vec::new();
     let sources = [
         (paths.peers.join("harness.c"), true),
         (paths.out.join("sympy_biped.c"), false),
         (paths.out.join("casadi_biped.c"), false),
         (paths.out.join("casadi_biped_f32.c"), false),
     ];
-    for (src, ours) in &sources {
+    compile_sources(paths, "compile", &sources, "harness")
+}
+
+/// Compiles each (source, ours) to an object in the output directory (ours with
+/// warnings on) and links them into `exe`; returns it and the commands, as run.
+pub(crate) fn compile_sources(
+    paths: &Paths,
+    step: &'static str,
+    sources: &[(PathBuf, bool)],
+    exe: &str,
+) -> Result<(PathBuf, Vec<String>)> {
+    let gcc = std::env::var("CC").unwrap_or_else(|_| "gcc".into());
+    let include = paths.root.join(HEADER_DIR);
+    let mut commands = Vec::new();
+    let mut objects = Vec::new();
+    for (src, ours) in sources {
         let obj = paths
             .out
             .join(src.file_name().unwrap_or_default())
@@ -605,13 +706,13 @@ fn compile(paths: &Paths) -> Result<(PathBuf, Vec<String>)> {
             .arg(&obj)
             .current_dir(&paths.root);
         commands.push(show_rel(&paths.root, &cmd));
-        let (_, stderr) = output(STEP, &mut cmd)?;
+        let (_, stderr) = output(step, &mut cmd)?;
         if *ours && !stderr.trim().is_empty() {
             eprintln!("{}", stderr.trim_end());
         }
         objects.push(obj);
     }
-    let exe = paths.out.join("harness");
+    let exe = paths.out.join(exe);
     let mut cmd = Command::new(&gcc);
     cmd.args(&objects)
         .arg("-lm")
@@ -619,7 +720,7 @@ fn compile(paths: &Paths) -> Result<(PathBuf, Vec<String>)> {
         .arg(&exe)
         .current_dir(&paths.root);
     commands.push(show_rel(&paths.root, &cmd));
-    output(STEP, &mut cmd)?;
+    output(step, &mut cmd)?;
     Ok((exe, commands))
 }
 
@@ -719,10 +820,11 @@ struct Report<'a> {
     timing: &'a Timing,
     machine: &'a [(String, String)],
     compile_commands: &'a [String],
+    forward: &'a forward::Forward,
 }
 
 /// Adds operation counts written as "21 add, 25 mul, 3 neg, 0 sin, 0 cos".
-fn add_ops(a: &str, b: &str) -> String {
+pub(crate) fn add_ops(a: &str, b: &str) -> String {
     let mut order: Vec<String> = Vec::new();
     let mut sum: HashMap<String, u64> = HashMap::new();
     for part in a.split(',').chain(b.split(',')) {
@@ -758,7 +860,10 @@ fn report(r: &Report) -> Result<String> {
     };
     let l = r.lagrangen;
     let mut s = String::new();
-    let _ = writeln!(s, "# Peer benchmark: wheeled biped inverse dynamics\n");
+    let _ = writeln!(
+        s,
+        "# Peer benchmark: wheeled biped inverse dynamics, forward dynamics and linearisation\n"
+    );
     let _ = writeln!(
         s,
         "tau = M(q, r) qdd + C(q, qd, r, rd) + G(q, r) a for `{MODEL}` (3 joints, prescribed base \
@@ -880,6 +985,7 @@ fn report(r: &Report) -> Result<String> {
          error {}.",
         errs.join(", ")
     );
+    s.push_str(&forward::report(r.forward, l)?);
     let _ = writeln!(s, "\n## Machine and versions\n");
     for (k, v) in r.machine {
         let _ = writeln!(s, "- {k}: {v}");
@@ -897,7 +1003,7 @@ fn report(r: &Report) -> Result<String> {
         pins.join(", ")
     );
     let _ = writeln!(s, "\n## Command\n\n```\ncargo xtask bench-peers\n```\n");
-    let _ = writeln!(s, "which compiles the harness with\n\n```");
+    let _ = writeln!(s, "which compiles the harnesses with\n\n```");
     for c in r.compile_commands {
         let _ = writeln!(s, "{c}");
     }

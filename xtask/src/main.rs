@@ -3,6 +3,7 @@
 
 mod bench_macro;
 mod bench_peers;
+mod bench_peers_forward;
 
 use lagrangen::files::project;
 use std::path::{Path, PathBuf};
