@@ -4,12 +4,15 @@
  * A = df/dx, Bx = df/du (x = (q, qd), f = (qd, qdd)) generated with CasADi and sympy.
  *
  * Build (bench_peers.rs does this): gcc -O2 -std=c11 -I generated/include \
- *   -I target/bench-peers forward_harness.c sympy_forward.c casadi_forward.c \
- *   casadi_linearize.c -lm
+ *   -I target/bench-peers forward_harness.c lagrangen_inline.c sympy_forward.c \
+ *   casadi_forward.c casadi_linearize.c -lm
  * with each .c its own translation unit, so every implementation is one out-of-line
  * call per evaluation: lagrangen's static inline functions are wrapped in noipa
  * functions, sympy's and CasADi's are external functions. sympy_forward.h defines
  * SYMPY_LINEARIZE when sympy's linearisation finished in its time limit.
+ * lagrangen_inline.c wraps the header generated with `--trig inline`
+ * (target/bench-peers/inline/wheeled_biped.h: the same functions, with the header's own
+ * branch-free sin/cos instead of libm's) in external functions, lg_inline_*.
  *
  * Usage: forward_harness [ROUNDS [PINOCCHIO_FILE]]
  * 1. N random states as in harness.c (fixed seed), with random inputs u in [-5, 5]
@@ -17,16 +20,23 @@
  * 2. Checks, with the default parameters and again with parameters scaled randomly per
  *    state, that lagrangen's forward_dynamics gives back u through inverse_dynamics, and
  *    that the others agree with it: qdd within FD_TOL * max(1, |ref|), A and Bx within
- *    LIN_TOL * max(1, |ref|), entry by entry. Exits 1 on the first disagreement.
+ *    LIN_TOL * max(1, |ref|), entry by entry; that the inline-trigonometry header gives
+ *    the same k bit for bit, tau and qdd within INLINE_FD_TOL and A, Bx within
+ *    INLINE_LIN_TOL of the libm header's, and that the sin/cos-only entries agree within
+ *    TRIG_TOL. Exits 1 on the first disagreement.
  * 3. Times each implementation over all N states per round, in ROUNDS interleaved
  *    rounds with the order rotated between rounds; prints the median (and minimum) ns per
- *    evaluation over the rounds.
+ *    evaluation over the rounds. Besides the implementations, "trig" entries do only the
+ *    three sin/cos pairs per state: of lagrangen's angles with libm ("libm") and with the
+ *    inline header's sincos ("inline"), and of the absolute angles phi1..phi3 that
+ *    CasADi's and sympy's code takes them of, with libm ("libm-absolute").
  * 4. With PINOCCHIO_FILE, writes NPIN states that Pinocchio can represent (r = rd = 0,
  *    th0_ddot = 0) with lagrangen's qdd, A and Bx there, for pinocchio_biped.py.
  *
  * Output lines read by bench_peers.rs:
  *   check FUNCTION IMPL max_rel_err
  *   tol FD_TOL LIN_TOL
+ *   tol-inline INLINE_FD_TOL INLINE_LIN_TOL TRIG_TOL
  *   cond max_cond1(M) median_cond1(M)
  *   time FUNCTION IMPL median_ns min_ns
  */
@@ -45,20 +55,24 @@
 #include "sympy_forward.h"
 #include "wheeled_biped.h"
 
+#include "forward_harness.h" /* state_t and lagrangen_inline.c's lg_inline_* */
+
 #define N 1000
 #define NPIN 200
 #define NP 11
 #define WORK 4096
 #define FD_TOL 1e-9
 #define LIN_TOL 1e-7
-
-typedef struct {
-    double q[3], qd[3], qdd[3], u[3], r[1], rd[1], a[3];
-} state_t;
+/* The inline-trigonometry header against the libm one: sin and cos differ by about 1e-16
+ * (absolute), the rest of the code is the same. */
+#define INLINE_FD_TOL 1e-12
+#define INLINE_LIN_TOL 1e-10
+#define TRIG_TOL 1e-15
 
 static state_t S[N];
 static double P[NP]; /* default parameters, m1 m2 m3 I1 I2 I3 l1 l2 l3 x1c x2c */
 static wheeled_biped_coeffs_t K;
+static wheeled_biped_coeffs_t KI; /* the same, from lagrangen_inline.c's coeffs */
 static long long IW[WORK];
 static double W[WORK];
 static volatile double sink;
@@ -107,6 +121,25 @@ __attribute__((noipa)) static void lg_lin(const wheeled_biped_coeffs_t *k, const
     wheeled_biped_linearize(k, s->q, s->qd, s->u, s->r, s->rd, s->a, qdd, A, Bx);
 }
 
+/* Only the trigonometry of lagrangen's functions: sin and cos of r[0] + q[0], q[1] and q[2]
+ * (the angles wheeled_biped_forward_dynamics, inverse_dynamics and linearize take them of);
+ * gcc -O2 fuses each pair into one sincos call, as in those functions. */
+__attribute__((noipa)) static void libm_trig(const state_t *s, double out[3]) {
+    const double t = s->r[0] + s->q[0];
+    out[0] = sin(t) + cos(t);
+    out[1] = sin(s->q[1]) + cos(s->q[1]);
+    out[2] = sin(s->q[2]) + cos(s->q[2]);
+}
+
+/* The same for the absolute angles phi1 = r + q0, phi2 = phi1 + q1, phi3 = phi2 + q2 that
+ * CasADi's and sympy's code takes sin and cos of (up to 4 pi in magnitude here). */
+__attribute__((noipa)) static void libm_trig_absolute(const state_t *s, double out[3]) {
+    const double p1 = s->r[0] + s->q[0], p2 = p1 + s->q[1], p3 = p2 + s->q[2];
+    out[0] = sin(p1) + cos(p1);
+    out[1] = sin(p2) + cos(p2);
+    out[2] = sin(p3) + cos(p3);
+}
+
 static inline void casadi_fd(const double *p, const state_t *s, double qdd[3]) {
     const double *arg[7] = {p, s->q, s->qd, s->u, s->r, s->rd, s->a};
     double *res[1] = {qdd};
@@ -153,6 +186,17 @@ static void coeffs_of(const double *p, wheeled_biped_coeffs_t *k) {
     wheeled_biped_coeffs(&ps, k);
 }
 
+/* k from lagrangen_inline.c's header, which must be k of the libm header bit for bit. */
+static void inline_coeffs_of(const double *p, const wheeled_biped_coeffs_t *libm, wheeled_biped_coeffs_t *k) {
+    wheeled_biped_params_t ps;
+    params_to_struct(p, &ps);
+    lg_inline_coeffs(&ps, k);
+    if (memcmp(k, libm, sizeof *k) != 0) {
+        fprintf(stderr, "forward_harness: DISAGREEMENT: the inline header's coeffs differ from the libm header's\n");
+        exit(1);
+    }
+}
+
 static const double PI = 3.14159265358979323846;
 
 /* q, qd, u and a; r and rd when `base` (else zero, with th0_ddot zero too). */
@@ -175,6 +219,7 @@ static void make_inputs(void) {
     const double p[NP] = {d.m1, d.m2, d.m3, d.I1, d.I2, d.I3, d.l1, d.l2, d.l3, d.x1c, d.x2c};
     memcpy(P, p, sizeof P);
     coeffs_of(P, &K);
+    inline_coeffs_of(P, &K, &KI);
     for (int n = 0; n < N; n++) random_state(&S[n], 1);
 }
 
@@ -219,12 +264,28 @@ static int cmp_double(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-enum { ROUNDTRIP, GAUSS, CASADI_FD, SYMPY_FD, LG_LIN_QDD, CASADI_LIN, SYMPY_LIN, NCHECK };
+enum {
+    ROUNDTRIP,
+    GAUSS,
+    CASADI_FD,
+    SYMPY_FD,
+    LG_LIN_QDD,
+    CASADI_LIN,
+    SYMPY_LIN,
+    INLINE_ID,
+    INLINE_FD,
+    INLINE_LIN_QDD,
+    INLINE_LIN,
+    INLINE_TRIG,
+    NCHECK
+};
 static const char *const CHECK_NAME[NCHECK] = {
     "forward_dynamics inverse_dynamics(forward_dynamics)", "forward_dynamics lagrangen-dynamics+gauss",
     "forward_dynamics casadi",                              "forward_dynamics sympy",
     "linearize lagrangen-qdd",                              "linearize casadi",
-    "linearize sympy"};
+    "linearize sympy",                                      "inverse_dynamics lagrangen-inline",
+    "forward_dynamics lagrangen-inline",                    "linearize lagrangen-inline-qdd",
+    "linearize lagrangen-inline",                           "trig inline"};
 
 static void check_all(void) {
     double worst[NCHECK] = {0};
@@ -234,8 +295,9 @@ static void check_all(void) {
         for (int n = 0; n < N; n++) {
             double p[NP];
             for (int i = 0; i < NP; i++) p[i] = pass == 0 ? P[i] : P[i] * uniform(0.5, 1.5);
-            wheeled_biped_coeffs_t k;
+            wheeled_biped_coeffs_t k, ki;
             coeffs_of(p, &k);
+            inline_coeffs_of(p, &k, &ki);
             const state_t *s = &S[n];
 
             double M[9];
@@ -268,6 +330,24 @@ static void check_all(void) {
             expect("A", CHECK_NAME[SYMPY_LIN], which, n, 36, ga, A, LIN_TOL, &worst[SYMPY_LIN]);
             expect("Bx", CHECK_NAME[SYMPY_LIN], which, n, 18, gb, Bx, LIN_TOL, &worst[SYMPY_LIN]);
 #endif
+
+            /* The inline-trigonometry header against the libm one. */
+            double id_ref[3];
+            lg_id(&k, s, id_ref);
+            lg_inline_inverse_dynamics(&ki, s, got);
+            expect("tau", CHECK_NAME[INLINE_ID], which, n, 3, got, id_ref, INLINE_FD_TOL, &worst[INLINE_ID]);
+            lg_inline_forward_dynamics(&ki, s, got);
+            expect("qdd", CHECK_NAME[INLINE_FD], which, n, 3, got, ref, INLINE_FD_TOL, &worst[INLINE_FD]);
+            lg_inline_linearize(&ki, s, got, ga, gb);
+            expect("qdd", CHECK_NAME[INLINE_LIN_QDD], which, n, 3, got, qdd, INLINE_FD_TOL, &worst[INLINE_LIN_QDD]);
+            expect("A", CHECK_NAME[INLINE_LIN], which, n, 36, ga, A, INLINE_LIN_TOL, &worst[INLINE_LIN]);
+            expect("Bx", CHECK_NAME[INLINE_LIN], which, n, 18, gb, Bx, INLINE_LIN_TOL, &worst[INLINE_LIN]);
+            if (pass == 0) {
+                double tr[3], ti[3];
+                libm_trig(s, tr);
+                lg_inline_trig(s, ti);
+                expect("sin+cos", CHECK_NAME[INLINE_TRIG], which, n, 3, ti, tr, TRIG_TOL, &worst[INLINE_TRIG]);
+            }
         }
     }
     for (int i = 0; i < NCHECK; i++) {
@@ -277,6 +357,7 @@ static void check_all(void) {
         printf("check %s %.3g\n", CHECK_NAME[i], worst[i]);
     }
     printf("tol %.0e %.0e\n", FD_TOL, LIN_TOL);
+    printf("tol-inline %.0e %.0e %.0e\n", INLINE_FD_TOL, INLINE_LIN_TOL, TRIG_TOL);
     qsort(conds, 2 * N, sizeof(double), cmp_double);
     printf("cond %.4g %.4g\n", conds[2 * N - 1], conds[N]);
 }
@@ -353,6 +434,12 @@ BENCH(bench_casadi_lin, OUT_LIN, casadi_lin(P, &S[n], out, A, Bx), USE_LIN)
 #ifdef SYMPY_LINEARIZE
 BENCH(bench_sympy_lin, OUT_LIN, sympy_lin(P, &S[n], out, A, Bx), USE_LIN)
 #endif
+BENCH(bench_libm_trig, OUT3, libm_trig(&S[n], out), USE3)
+BENCH(bench_libm_trig_absolute, OUT3, libm_trig_absolute(&S[n], out), USE3)
+BENCH(bench_inline_trig, OUT3, lg_inline_trig(&S[n], out), USE3)
+BENCH(bench_lgi_id, OUT3, lg_inline_inverse_dynamics(&KI, &S[n], out), USE3)
+BENCH(bench_lgi_fd, OUT3, lg_inline_forward_dynamics(&KI, &S[n], out), USE3)
+BENCH(bench_lgi_lin, OUT_LIN, lg_inline_linearize(&KI, &S[n], out, A, Bx), USE_LIN)
 
 typedef struct {
     const char *function, *impl;
@@ -370,6 +457,12 @@ static const bench_t BENCHES[] = {
 #ifdef SYMPY_LINEARIZE
     {"linearize", "sympy", bench_sympy_lin},
 #endif
+    {"trig", "libm", bench_libm_trig},
+    {"trig", "libm-absolute", bench_libm_trig_absolute},
+    {"trig", "inline", bench_inline_trig},
+    {"inverse_dynamics", "lagrangen-inline", bench_lgi_id},
+    {"forward_dynamics", "lagrangen-inline", bench_lgi_fd},
+    {"linearize", "lagrangen-inline", bench_lgi_lin},
 };
 #define NBENCH ((int)(sizeof BENCHES / sizeof BENCHES[0]))
 #define MAX_ROUNDS 1001

@@ -16,12 +16,16 @@
 //! 5. `compile`, `harness`: `xtask/peers/harness.c` with `gcc -O2` against
 //!    `generated/include/wheeled_biped.h` and the peers' C; it checks that all three agree
 //!    and times them.
-//! 6. `compile-forward`, `forward-harness`: `xtask/peers/forward_harness.c` the same way
-//!    for forward dynamics and the linearisation; it also writes states for Pinocchio.
-//! 7. `pinocchio`: `xtask/peers/pinocchio_biped.py` compares Pinocchio's ABA and its
+//! 6. `lagrangen-inline`: `lagrangen generate --trig inline` writes the biped's header with
+//!    its own branch-free sin/cos into `target/bench-peers/inline/`.
+//! 7. `compile-forward`, `forward-harness`: `xtask/peers/forward_harness.c` the same way
+//!    for forward dynamics and the linearisation, with that header in
+//!    `xtask/peers/lagrangen_inline.c` and sin/cos-only entries; it also writes states for
+//!    Pinocchio.
+//! 8. `pinocchio`: `xtask/peers/pinocchio_biped.py` compares Pinocchio's ABA and its
 //!    derivatives with lagrangen's at those states and times them.
-//! 8. `lqr`: the `wheel_legged_lqr` example's `--dump`, then `xtask/peers/lqr_check.py`.
-//! 9. `report`: Markdown tables on stdout and in `target/bench-peers/results.md`.
+//! 9. `lqr`: the `wheel_legged_lqr` example's `--dump`, then `xtask/peers/lqr_check.py`.
+//! 10. `report`: Markdown tables on stdout and in `target/bench-peers/results.md`.
 //!
 //! Not part of `.ci/run`: it needs PyPI. Progress goes to stderr, the table to stdout.
 
@@ -38,7 +42,7 @@ pub(crate) const PEER_RUNS: usize = 3;
 const LAGRANGEN_RUNS: usize = 7;
 /// Timing rounds of the harness (the median over rounds is reported).
 pub(crate) const ROUNDS: usize = 31;
-const MODEL: &str = "model/wheeled_biped.toml";
+pub(crate) const MODEL: &str = "model/wheeled_biped.toml";
 pub(crate) const HEADER_DIR: &str = "generated/include";
 pub(crate) const CFLAGS: &[&str] = &["-O2", "-std=c11"];
 
@@ -114,6 +118,7 @@ fn bench() -> Result<()> {
 
     let fwd = forward::run(
         &paths,
+        &lagrangen,
         sympy_forward,
         casadi_forward,
         missing_optional.as_deref(),
@@ -470,6 +475,8 @@ pub(crate) fn peer_script(
 // ---- lagrangen ----
 
 pub(crate) struct Lagrangen {
+    /// The release binary that was timed.
+    pub(crate) exe: PathBuf,
     pub(crate) version: String,
     /// Median of `generate --c`'s own "done in X ms" (parse, derive, program, render, write).
     pub(crate) generate_ms: f64,
@@ -648,6 +655,7 @@ fn lagrangen(paths: &Paths) -> Result<Lagrangen> {
         _ => (ops, coeffs_ops, None),
     };
     Ok(Lagrangen {
+        exe,
         version: version
             .trim()
             .trim_start_matches("lagrangen")
@@ -724,7 +732,7 @@ pub(crate) fn compile_sources(
     Ok((exe, commands))
 }
 
-fn show_rel(root: &Path, cmd: &Command) -> String {
+pub(crate) fn show_rel(root: &Path, cmd: &Command) -> String {
     let root = format!("{}/", root.display());
     show(cmd).replace(&root, "")
 }
@@ -1003,7 +1011,10 @@ fn report(r: &Report) -> Result<String> {
         pins.join(", ")
     );
     let _ = writeln!(s, "\n## Command\n\n```\ncargo xtask bench-peers\n```\n");
-    let _ = writeln!(s, "which compiles the harnesses with\n\n```");
+    let _ = writeln!(
+        s,
+        "which writes the header with inline sin/cos and compiles the harnesses with\n\n```"
+    );
     for c in r.compile_commands {
         let _ = writeln!(s, "{c}");
     }

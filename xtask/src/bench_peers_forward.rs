@@ -7,15 +7,20 @@
 //! - `sympy-forward`, `casadi-forward`: `xtask/peers/{sympy,casadi}_forward.py` write
 //!   C into `target/bench-peers/`; sympy's linearisation has `SYMPY_LIMIT_S` seconds
 //!   (`BENCH_PEERS_SYMPY_LIMIT_S` in the environment overrides it, to try the time-out).
+//! - `lagrangen-inline`: the release `lagrangen generate --trig inline` writes the biped's
+//!   header with its own branch-free sin/cos to `target/bench-peers/inline/wheeled_biped.h`
+//!   (the same names as the libm header, so `xtask/peers/lagrangen_inline.c` wraps it in a
+//!   translation unit of its own).
 //! - `compile-forward`, `forward-harness`: `xtask/peers/forward_harness.c` checks that
-//!   the three agree, times them and writes states for Pinocchio.
+//!   the three agree, and the inline header with the libm one, times them (and the three
+//!   sin/cos pairs alone) and writes states for Pinocchio.
 //! - `pinocchio`: `xtask/peers/pinocchio_biped.py` at those states (skipped, and said
 //!   so, when Pinocchio is not installed).
 //! - `lqr`: `wheel_legged_lqr <root> --dump FILE`, then `xtask/peers/lqr_check.py`.
 
 use crate::bench_peers::{
-    CFLAGS, HEADER_DIR, Lagrangen, Paths, Peer, ROUNDS, Result, add_ops, compile_sources, fail,
-    header_ops, output, peer_script, progress, script_once, status,
+    CFLAGS, HEADER_DIR, Lagrangen, MODEL, Paths, Peer, ROUNDS, Result, add_ops, compile_sources,
+    fail, header_ops, output, peer_script, progress, script_once, show_rel, status,
 };
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -33,6 +38,16 @@ const LQR_DUMP: &str = "lqr_design.json";
 /// side u − C − G a (12 add, 9 mul) and the 3×3 elimination without pivoting, one
 /// reciprocal per pivot (11 add, 17 mul, 3 div).
 const ELIMINATION_OPS: &str = "23 add, 26 mul, 0 neg, 3 div, 0 sin, 0 cos";
+/// Where `lagrangen generate --trig inline` writes, under the output directory; the
+/// file name is the libm header's, as `xtask/peers/lagrangen_inline.c` includes it.
+const INLINE_HEADER: &str = "inline/wheeled_biped.h";
+/// The functions whose operation counts the tables show.
+const COUNTED: [&str; 4] = [
+    "inverse_dynamics",
+    "dynamics",
+    "forward_dynamics",
+    "linearize",
+];
 
 pub(crate) fn peers(paths: &Paths) -> Result<(Peer, Peer)> {
     progress(
@@ -68,6 +83,11 @@ pub(crate) struct Forward {
     checks: Vec<(String, String, String)>,
     /// The harness's tolerances: forward dynamics, linearisation.
     tol: (String, String),
+    /// Its tolerances of the inline header against the libm one: tau and qdd, A and Bx,
+    /// the sin/cos-only entries.
+    inline_tol: (String, String, String),
+    /// Set when the inline header's operation counts differ from the timed libm header's.
+    inline_ops_note: Option<String>,
     /// cond₁(M) over the checked states: largest, median.
     cond: (String, String),
     pub(crate) compile_commands: Vec<String>,
@@ -87,6 +107,7 @@ impl Forward {
 
 pub(crate) fn run(
     paths: &Paths,
+    lagrangen: &Lagrangen,
     sympy: Peer,
     casadi: Peer,
     missing_optional: Option<&str>,
@@ -100,26 +121,42 @@ pub(crate) fn run(
         other => return fail("sympy-forward", format!("`result lin_status {other}`?")),
     }
 
+    progress(
+        "lagrangen-inline",
+        "the header with inline sin/cos, `generate --trig inline`",
+    );
+    let (generate_command, inline_header) = inline_header(paths, lagrangen)?;
+
     progress("compile-forward", "gcc the forward-dynamics harness");
     let sources = [
         (paths.peers.join("forward_harness.c"), true),
+        (paths.peers.join("lagrangen_inline.c"), true),
         (paths.out.join("sympy_forward.c"), false),
         (paths.out.join("casadi_forward.c"), false),
         (paths.out.join("casadi_linearize.c"), false),
     ];
-    let (exe, compile_commands) =
+    let (exe, mut compile_commands) =
         compile_sources(paths, "compile-forward", &sources, "forward_harness")?;
+    compile_commands.insert(0, generate_command);
 
     progress(
         "forward-harness",
         "agreement check and timing, states for Pinocchio",
     );
     let states = paths.out.join(PINOCCHIO_STATES);
-    let (ns, checks, tol, cond) = run_harness(&exe, &states)?;
+    let HarnessOutput {
+        ns,
+        checks,
+        tol,
+        inline_tol,
+        cond,
+    } = run_harness(&exe, &states)?;
+    // 8 implementations (7 without sympy's linearisation), 3 with inline sin/cos, 3 of
+    // sin/cos alone.
     let expected = if sympy.results["lin_status"] == "done" {
-        8
+        14
     } else {
-        7
+        13
     };
     if ns.len() != expected {
         return fail(
@@ -140,12 +177,15 @@ pub(crate) fn run(
     let header = std::fs::read_to_string(paths.root.join(HEADER_DIR).join("wheeled_biped.h"))
         .unwrap_or_default();
     let mut ops = HashMap::new();
-    for name in [
-        "inverse_dynamics",
-        "dynamics",
-        "forward_dynamics",
-        "linearize",
-    ] {
+    let mut differ = Vec::new();
+    for name in COUNTED {
+        let inline = header_ops(&inline_header, name);
+        if inline != header_ops(&header, name) {
+            differ.push(format!(
+                "{name} {} in the inline header",
+                inline.as_deref().unwrap_or("(none)")
+            ));
+        }
         match header_ops(&header, name) {
             Some(o) => ops.insert(name, o),
             None => {
@@ -156,12 +196,24 @@ pub(crate) fn run(
             }
         };
     }
+    let inline_ops_note = (!differ.is_empty()).then(|| {
+        format!(
+            "the inline header, generated by the working tree's lagrangen, counts other operations \
+             than the timed {HEADER_DIR}/wheeled_biped.h: {} (regenerate to compare like with like)",
+            differ.join(", ")
+        )
+    });
+    if let Some(note) = &inline_ops_note {
+        eprintln!("bench-peers: lagrangen-inline: {note}");
+    }
     Ok(Forward {
         sympy,
         casadi,
         ns,
         checks,
         tol,
+        inline_tol,
+        inline_ops_note,
         cond,
         compile_commands,
         pinocchio,
@@ -170,12 +222,46 @@ pub(crate) fn run(
     })
 }
 
-type HarnessOutput = (
-    HashMap<(String, String), (f64, f64)>,
-    Vec<(String, String, String)>,
-    (String, String),
-    (String, String),
-);
+/// `lagrangen generate MODEL --trig inline --c target/bench-peers/inline/wheeled_biped.h`
+/// with the release binary of the `lagrangen` step; the command as shown and the header.
+fn inline_header(paths: &Paths, l: &Lagrangen) -> Result<(String, String)> {
+    const STEP: &str = "lagrangen-inline";
+    let header = paths.out.join(INLINE_HEADER);
+    if let Some(dir) = header.parent()
+        && let Err(e) = std::fs::create_dir_all(dir)
+    {
+        return fail(STEP, format!("cannot create {}: {e}", dir.display()));
+    }
+    let _ = std::fs::remove_file(&header);
+    let mut cmd = Command::new(&l.exe);
+    cmd.args(["generate", MODEL, "--trig", "inline", "--c"])
+        .arg(&header)
+        .current_dir(&paths.root);
+    let shown = show_rel(&paths.root, &cmd);
+    output(STEP, &mut cmd)?;
+    match std::fs::read_to_string(&header) {
+        Ok(text) if text.contains("_sincos(") => Ok((shown, text)),
+        Ok(_) => fail(
+            STEP,
+            format!(
+                "{} has no inline sincos: did `--trig inline` take effect?",
+                header.display()
+            ),
+        ),
+        Err(e) => fail(
+            STEP,
+            format!("`{shown}` wrote no readable {}: {e}", header.display()),
+        ),
+    }
+}
+
+struct HarnessOutput {
+    ns: HashMap<(String, String), (f64, f64)>,
+    checks: Vec<(String, String, String)>,
+    tol: (String, String),
+    inline_tol: (String, String, String),
+    cond: (String, String),
+}
 
 fn run_harness(exe: &Path, states: &Path) -> Result<HarnessOutput> {
     const STEP: &str = "forward-harness";
@@ -186,6 +272,7 @@ fn run_harness(exe: &Path, states: &Path) -> Result<HarnessOutput> {
     let mut ns = HashMap::new();
     let mut checks = Vec::new();
     let mut tol = None;
+    let mut inline_tol = None;
     let mut cond = None;
     for line in stdout.lines() {
         let w: Vec<&str> = line.split_whitespace().collect();
@@ -200,20 +287,29 @@ fn run_harness(exe: &Path, states: &Path) -> Result<HarnessOutput> {
                 checks.push((function.to_string(), what.to_string(), err.to_string()));
             }
             ["tol", fd, lin] => tol = Some((fd.to_string(), lin.to_string())),
+            ["tol-inline", fd, lin, trig] => {
+                inline_tol = Some((fd.to_string(), lin.to_string(), trig.to_string()));
+            }
             ["cond", max, med] => cond = Some((max.to_string(), med.to_string())),
             _ => {}
         }
     }
-    let (Some(tol), Some(cond)) = (tol, cond) else {
+    let (Some(tol), Some(inline_tol), Some(cond)) = (tol, inline_tol, cond) else {
         return fail(
             STEP,
-            format!("the harness printed no `tol` or `cond` line:\n{stdout}"),
+            format!("the harness printed no `tol`, `tol-inline` or `cond` line:\n{stdout}"),
         );
     };
     if !states.is_file() {
         return fail(STEP, format!("the harness wrote no {}", states.display()));
     }
-    Ok((ns, checks, tol, cond))
+    Ok(HarnessOutput {
+        ns,
+        checks,
+        tol,
+        inline_tol,
+        cond,
+    })
 }
 
 /// Pinocchio at the harness's states; Err(why) when it is not installed.
@@ -323,7 +419,9 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
         "| function | implementation | ns/eval f64 (median) | fastest round | ÷ lagrangen inverse_dynamics | lagrangen ÷ this | operations per evaluation |"
     );
     let _ = writeln!(s, "| --- | --- | ---: | ---: | ---: | ---: | --- |");
-    let rows: [(&str, &str, &str, &str, String); 8] = [
+    let inline_ops =
+        |name: &str| format!("{} (sin, cos: the header's own polynomials)", f.ops[name]);
+    let rows: [(&str, &str, &str, &str, String); 11] = [
         (
             "inverse_dynamics",
             "lagrangen",
@@ -332,11 +430,25 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
             f.ops["inverse_dynamics"].clone(),
         ),
         (
+            "inverse_dynamics",
+            "lagrangen-inline",
+            "lagrangen `inverse_dynamics`, inline sin/cos",
+            "inverse_dynamics",
+            inline_ops("inverse_dynamics"),
+        ),
+        (
             "forward_dynamics",
             "lagrangen",
             "lagrangen `forward_dynamics`",
             "forward_dynamics",
             f.ops["forward_dynamics"].clone(),
+        ),
+        (
+            "forward_dynamics",
+            "lagrangen-inline",
+            "lagrangen `forward_dynamics`, inline sin/cos",
+            "forward_dynamics",
+            inline_ops("forward_dynamics"),
         ),
         (
             "forward_dynamics",
@@ -368,6 +480,13 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
         ),
         (
             "linearize",
+            "lagrangen-inline",
+            "lagrangen `linearize`, inline sin/cos",
+            "linearize",
+            inline_ops("linearize"),
+        ),
+        (
+            "linearize",
             "casadi",
             "CasADi (`jacobian`, cse)",
             "linearize",
@@ -390,7 +509,7 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
         match ns(function, imp) {
             Some((med, min)) => {
                 let vs_ours = match (*function, *imp) {
-                    ("inverse_dynamics", _) => "—".to_string(),
+                    ("inverse_dynamics", "lagrangen") => "—".to_string(),
                     _ => ours.map_or("?".into(), |o| format!("{:.2}", o / med)),
                 };
                 let _ = writeln!(
@@ -429,6 +548,49 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
         ),
         ratio(("linearize", "lagrangen"), ("linearize", "casadi")),
     );
+    let _ = writeln!(
+        s,
+        "\nThe same with lagrangen's inline sin/cos (libm in brackets): forward_dynamics / \
+         inverse_dynamics, both inline, {} ({}); forward_dynamics / CasADi's forward dynamics {} \
+         ({}); linearize / inverse_dynamics, both inline, {} ({}); linearize / CasADi's \
+         linearisation {} ({}).",
+        ratio(
+            ("forward_dynamics", "lagrangen-inline"),
+            ("inverse_dynamics", "lagrangen-inline")
+        ),
+        ratio(
+            ("forward_dynamics", "lagrangen"),
+            ("inverse_dynamics", "lagrangen")
+        ),
+        ratio(
+            ("forward_dynamics", "lagrangen-inline"),
+            ("forward_dynamics", "casadi")
+        ),
+        ratio(
+            ("forward_dynamics", "lagrangen"),
+            ("forward_dynamics", "casadi")
+        ),
+        ratio(
+            ("linearize", "lagrangen-inline"),
+            ("inverse_dynamics", "lagrangen-inline")
+        ),
+        ratio(
+            ("linearize", "lagrangen"),
+            ("inverse_dynamics", "lagrangen")
+        ),
+        ratio(("linearize", "lagrangen-inline"), ("linearize", "casadi")),
+        ratio(("linearize", "lagrangen"), ("linearize", "casadi")),
+    );
+    let _ = writeln!(
+        s,
+        "\nCasADi's and sympy's generated C calls the C library's `sin` and `cos` (gcc fuses a \
+         pair into one `sincos` call where it can), as lagrangen's default header does: the \
+         lagrangen rows without \"inline\" are the like-for-like comparison with them. The inline \
+         rows time the header that `lagrangen generate --trig inline` writes (README, \"Inline \
+         sine and cosine\"), the same code with the header's own branch-free sin/cos in place of \
+         the calls: an option of lagrangen's output, not something the peers' code was given."
+    );
+    report_trig(&mut s, f)?;
 
     let _ = writeln!(s, "\n### How the numbers were taken\n");
     let _ = writeln!(
@@ -445,6 +607,16 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
     );
     let _ = writeln!(
         s,
+        "- inline sin/cos: `lagrangen generate {MODEL} --trig inline --c \
+         target/bench-peers/{INLINE_HEADER}` with the release binary timed above; that header has \
+         the libm header's names, so `xtask/peers/lagrangen_inline.c` includes it in a translation \
+         unit of its own (the same flags) and wraps its functions in external ones, one \
+         out-of-line call per evaluation like the harness's noipa wrappers of the libm header. \
+         Its operation counts are the header's comment, which counts each inline pair as one sin \
+         and one cos."
+    );
+    let _ = writeln!(
+        s,
         "- operations: lagrangen's from the timed header's comment; CasADi's from each \
          Function's SX instructions; sympy's counted on the CSE'd expressions as printed (x^n as \
          n−1 products, x^−n as one division and n−1 products)."
@@ -454,6 +626,7 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
     let _ = writeln!(s, "| check | largest relative difference | tolerance |");
     let _ = writeln!(s, "| --- | ---: | ---: |");
     let (fd_tol, lin_tol) = &f.tol;
+    let (inline_fd_tol, inline_lin_tol, trig_tol) = &f.inline_tol;
     for (function, what, err) in &f.checks {
         let (label, tol) = match (function.as_str(), what.as_str()) {
             ("forward_dynamics", "inverse_dynamics(forward_dynamics)") => (
@@ -463,6 +636,27 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
             ("forward_dynamics", "lagrangen-dynamics+gauss") => (
                 "lagrangen `dynamics` + Gaussian elimination against `forward_dynamics`".into(),
                 fd_tol.clone(),
+            ),
+            ("inverse_dynamics", "lagrangen-inline") => (
+                "lagrangen `inverse_dynamics`, inline sin/cos, against libm's".into(),
+                inline_fd_tol.clone(),
+            ),
+            ("forward_dynamics", "lagrangen-inline") => (
+                "lagrangen `forward_dynamics`, inline sin/cos, against libm's".into(),
+                inline_fd_tol.clone(),
+            ),
+            ("linearize", "lagrangen-inline-qdd") => (
+                "lagrangen `linearize`, inline sin/cos: qdd against libm's".into(),
+                inline_fd_tol.clone(),
+            ),
+            ("linearize", "lagrangen-inline") => (
+                "lagrangen `linearize`, inline sin/cos: A and Bx against libm's".into(),
+                inline_lin_tol.clone(),
+            ),
+            ("trig", "inline") => (
+                "the three sin/cos pairs alone, inline against libm (sin + cos of each angle)"
+                    .into(),
+                trig_tol.clone(),
             ),
             ("linearize", "lagrangen-qdd") => (
                 "lagrangen `linearize`'s qdd against `forward_dynamics`".into(),
@@ -498,6 +692,18 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
          hold with a wide margin, so none is scaled.",
         f.cond.1, f.cond.0
     );
+    let _ = writeln!(
+        s,
+        "\nThe inline header's `coeffs` gives k bit for bit equal to the libm header's at every \
+         parameter set (the harness stops otherwise), and its functions are the libm header's \
+         with each sin/cos pair computed in the header (about 1e-16 absolute from libm's, \
+         README); tau and qdd are checked against the libm header's within {inline_fd_tol}, A \
+         and Bx within {inline_lin_tol}, relative to max(1, |libm's|); the sin/cos-only entry \
+         over the default-parameter pass only (it has no parameters)."
+    );
+    if let Some(note) = &f.inline_ops_note {
+        let _ = writeln!(s, "\nNote: {note}.");
+    }
 
     let _ = writeln!(s, "\n### Derivation and C\n");
     let _ = writeln!(
@@ -591,6 +797,78 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
     )?;
     report_lqr(&mut s, &f.lqr)?;
     Ok(s)
+}
+
+/// The three sin/cos pairs alone, against lagrangen's forward_dynamics.
+fn report_trig(s: &mut String, f: &Forward) -> Result<()> {
+    const STEP: &str = "report";
+    let ns = |function: &str, imp: &str| -> Result<f64> {
+        match f.ns.get(&(function.to_string(), imp.to_string())) {
+            Some((med, _)) => Ok(*med),
+            None => fail(STEP, format!("no timing of `{function} {imp}`")),
+        }
+    };
+    let fd = ns("forward_dynamics", "lagrangen")?;
+    let fd_inline = ns("forward_dynamics", "lagrangen-inline")?;
+    let fd_casadi = ns("forward_dynamics", "casadi")?;
+    let fd_sympy = ns("forward_dynamics", "sympy")?;
+    let _ = writeln!(s, "\n### The trigonometry alone\n");
+    let _ = writeln!(
+        s,
+        "| entry | ns/eval f64 (median) | fastest round | share of the forward dynamics | of | what is timed |"
+    );
+    let _ = writeln!(s, "| --- | ---: | ---: | ---: | --- | --- |");
+    let (libm, absolute, inline) = (
+        ns("trig", "libm")?,
+        ns("trig", "libm-absolute")?,
+        ns("trig", "inline")?,
+    );
+    for (imp, label, share, of, what) in [
+        (
+            "libm",
+            "the three sin/cos pairs alone (libm sincos)",
+            format!("{:.2}", libm / fd),
+            format!("lagrangen `forward_dynamics` ({fd:.1} ns)"),
+            "sin and cos of r[0] + q[0], q[1] and q[2], the angles of lagrangen's functions; gcc \
+             fuses each pair into one `sincos` call, as it does in them: 3 calls",
+        ),
+        (
+            "libm-absolute",
+            "the three sin/cos pairs of CasADi's and sympy's angles alone (libm sincos)",
+            format!("{:.2}, {:.2}", absolute / fd_casadi, absolute / fd_sympy),
+            format!("CasADi's ({fd_casadi:.1} ns), sympy's ({fd_sympy:.1} ns)"),
+            "sin and cos of the absolute angles φ1 = r[0] + q[0], φ2 = φ1 + q[1], φ3 = φ2 + q[2] \
+             (up to 4π in magnitude here), which CasADi's and sympy's code takes them of; this \
+             entry makes 3 `sincos` calls (gcc need not fuse every pair in the peers' code)",
+        ),
+        (
+            "inline",
+            "the three sin/cos pairs alone (inline sin/cos)",
+            format!("{:.2}", inline / fd_inline),
+            format!("lagrangen `forward_dynamics`, inline sin/cos ({fd_inline:.1} ns)"),
+            "the first row's angles with the inline header's `wheeled_biped_sincos`, no call",
+        ),
+    ] {
+        let med = ns("trig", imp)?;
+        let min = f.ns[&("trig".to_string(), imp.to_string())].1;
+        let _ = writeln!(
+            s,
+            "| {label} | {med:.1} | {min:.1} | {share} | {of} | {what} |"
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nEach entry is a noipa function of its own, called once per state in the same loop and \
+         interleaved rounds as the functions above, adding sin and cos of each angle into its \
+         three results, which the loop accumulates; so it has the same call and loop overhead as \
+         the rows above. The shares do not split the forward dynamics exactly: inside it, the \
+         processor overlaps the trigonometry with the arithmetic that does not wait for it. \
+         lagrangen's `forward_dynamics` minus the sin/cos entry is {:.1} ns with libm and {:.1} ns \
+         inline, for the same remaining arithmetic.",
+        fd - libm,
+        fd_inline - inline
+    );
+    Ok(())
 }
 
 fn peer_name(imp: &str) -> &str {
