@@ -14,14 +14,15 @@ use std::time::Instant;
 const ROUNDS: usize = 201;
 const CALLS: usize = 20_000;
 
-/// A function under test, returning one number of its result.
-type Timed<'a> = Box<dyn FnMut() -> f64 + 'a>;
+/// A function under test; it passes its whole result through `black_box`, so
+/// the optimiser cannot drop the outputs nobody reads.
+type Timed<'a> = Box<dyn FnMut() + 'a>;
 
 /// Nanoseconds per call of `f`, over `CALLS` calls.
-fn per_call<R>(mut f: impl FnMut() -> R) -> f64 {
+fn per_call(mut f: impl FnMut()) -> f64 {
     let start = Instant::now();
     for _ in 0..CALLS {
-        black_box(f());
+        f();
     }
     start.elapsed().as_nanos() as f64 / CALLS as f64
 }
@@ -71,26 +72,50 @@ fn main() {
             (
                 "inverse_dynamics",
                 Box::new(|| {
-                    biped::inverse_dynamics(b(&k), b(&q), b(&qd), b(&qdd), b(&r), b(&rd), b(&a))[0]
+                    black_box(biped::inverse_dynamics(
+                        b(&k),
+                        b(&q),
+                        b(&qd),
+                        b(&qdd),
+                        b(&r),
+                        b(&rd),
+                        b(&a),
+                    ));
                 }),
             ),
             (
                 "forward_dynamics",
                 Box::new(|| {
-                    biped::forward_dynamics(b(&k), b(&q), b(&qd), b(&u), b(&r), b(&rd), b(&a))[0]
+                    black_box(biped::forward_dynamics(
+                        b(&k),
+                        b(&q),
+                        b(&qd),
+                        b(&u),
+                        b(&r),
+                        b(&rd),
+                        b(&a),
+                    ));
                 }),
             ),
             (
                 "dynamics + LU",
                 Box::new(|| {
                     let (m, c, g) = biped::dynamics(b(&k), b(&q), b(&qd), b(&r), b(&rd));
-                    m.lu().solve(&(b(&u) - c - g * b(&a))).map_or(0.0, |x| x[0])
+                    black_box(m.lu().solve(&(b(&u) - c - g * b(&a))));
                 }),
             ),
             (
                 "linearize",
                 Box::new(|| {
-                    biped::linearize(b(&k), b(&q), b(&qd), b(&u), b(&r), b(&rd), b(&a)).1[(3, 0)]
+                    black_box(biped::linearize(
+                        b(&k),
+                        b(&q),
+                        b(&qd),
+                        b(&u),
+                        b(&r),
+                        b(&rd),
+                        b(&a),
+                    ));
                 }),
             ),
         ],
@@ -109,19 +134,43 @@ fn main() {
             (
                 "inverse_dynamics",
                 Box::new(|| {
-                    wl::inverse_dynamics(b(&k), b(&q), b(&qd), b(&qdd), &none, &none, b(&a))[0]
+                    black_box(wl::inverse_dynamics(
+                        b(&k),
+                        b(&q),
+                        b(&qd),
+                        b(&qdd),
+                        &none,
+                        &none,
+                        b(&a),
+                    ));
                 }),
             ),
             (
                 "forward_dynamics",
                 Box::new(|| {
-                    wl::forward_dynamics(b(&k), b(&q), b(&qd), b(&u), &none, &none, b(&a))[0]
+                    black_box(wl::forward_dynamics(
+                        b(&k),
+                        b(&q),
+                        b(&qd),
+                        b(&u),
+                        &none,
+                        &none,
+                        b(&a),
+                    ));
                 }),
             ),
             (
                 "linearize",
                 Box::new(|| {
-                    wl::linearize(b(&k), b(&q), b(&qd), b(&u), &none, &none, b(&a)).1[(5, 0)]
+                    black_box(wl::linearize(
+                        b(&k),
+                        b(&q),
+                        b(&qd),
+                        b(&u),
+                        &none,
+                        &none,
+                        b(&a),
+                    ));
                 }),
             ),
         ],
