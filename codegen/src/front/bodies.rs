@@ -247,6 +247,7 @@ impl Validator<'_> {
                         inertia,
                         angle: angle_poly,
                         position,
+                        origin: joint_position.clone(),
                     },
                     next,
                 ))
@@ -295,6 +296,7 @@ impl Validator<'_> {
                 mass,
                 inertia,
                 angle,
+                origin: [x.clone(), y.clone()],
                 position: [x, y],
             });
         }

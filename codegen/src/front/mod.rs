@@ -13,5 +13,6 @@ pub mod load;
 pub mod model;
 pub mod names;
 pub mod parse;
+pub mod points;
 mod schema;
 mod validate;

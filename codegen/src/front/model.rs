@@ -37,6 +37,10 @@ pub struct Model {
     pub velocity_basis_declared: bool,
     /// The rigid bodies.
     pub bodies: Vec<Body>,
+    /// The declared points, in file order (the centre of mass `com` is not among them).
+    pub points: Vec<Point>,
+    /// The configuration of the model's picture: coordinate values (others zero).
+    pub picture_pose: Vec<(SymId, f64)>,
     /// The actuators, in file order; none means every generalized coordinate is
     /// driven directly (`B = I`, `u = tau`).
     pub actuators: Vec<Actuator>,
@@ -124,6 +128,21 @@ pub struct Body {
     pub angle: Poly,
     /// Centre of mass `(x, y)` in the base frame.
     pub position: [Poly; 2],
+    /// The origin of its frame, whose axes are the base frame's turned by `angle`:
+    /// a chain link's joint (the link runs along the frame's `y`), an explicit
+    /// body's centre of mass.
+    pub origin: [Poly; 2],
+}
+
+/// A named point of the model, for kinematics (`P_points`, its Jacobians).
+#[derive(Clone, Debug)]
+pub struct Point {
+    /// Its name (`com` is the whole robot's centre of mass, never declared).
+    pub name: String,
+    /// Its position in the base frame, a function of the configuration.
+    pub position: [Poly; 2],
+    /// The body it is attached to, as an index into the model's bodies.
+    pub body: Option<usize>,
 }
 
 // ---- Loading and validation ----

@@ -37,7 +37,24 @@ pub(crate) struct RawModel {
     pub(crate) chain: Option<Spanned<RawChain>>,
     pub(crate) body: Vec<Spanned<RawBody>>,
     pub(crate) actuator: Vec<Spanned<RawActuator>>,
+    pub(crate) point: Vec<Spanned<RawPoint>>,
+    pub(crate) picture: Option<RawPicture>,
     pub(crate) emit: Option<RawEmit>,
+}
+
+/// A named point: `position = [x, y]` in the base frame, or `body` and `offset`
+/// in that body's frame.
+pub(crate) struct RawPoint {
+    pub(crate) name: Spanned<String>,
+    pub(crate) position: Option<Spanned<Vec<Spanned<String>>>>,
+    pub(crate) body: Option<Spanned<String>>,
+    pub(crate) offset: Option<Spanned<Vec<Spanned<String>>>>,
+}
+
+/// `[picture]`: the configuration the model's picture shows.
+pub(crate) struct RawPicture {
+    /// `pose = { th1 = 0.3, … }`: coordinate values, the others zero.
+    pub(crate) pose: Vec<(Spanned<String>, Spanned<f64>)>,
 }
 
 pub(crate) struct RawActuator {
@@ -271,6 +288,8 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
         "chain",
         "body",
         "actuator",
+        "point",
+        "picture",
         "emit",
     ];
     let f = Fields::new(doc.get_ref(), doc.span(), FIELDS)?;
@@ -286,6 +305,8 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
     let mut chain = None;
     let mut body = None;
     let mut actuator = None;
+    let mut point = None;
+    let mut picture = None;
     let mut emit = None;
     in_order(&f, |key| {
         let v = f.get(key).expect("a key of the table");
@@ -300,6 +321,8 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
             "chain" => chain = Some(read_chain(v)?),
             "body" => body = Some(read_bodies(v)?),
             "actuator" => actuator = Some(read_array(v, read_actuator)?),
+            "point" => point = Some(read_array(v, read_point)?),
+            "picture" => picture = Some(read_picture(v)?),
             _ => emit = Some(read_emit(v)?),
         }
         Ok(())
@@ -321,6 +344,8 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
         chain,
         body: body.unwrap_or_default(),
         actuator: actuator.unwrap_or_default(),
+        point: point.unwrap_or_default(),
+        picture,
         emit,
     })
 }
@@ -544,6 +569,48 @@ fn read_actuator(v: &Spanned<DeValue<'_>>) -> Result<RawActuator> {
             None => f.required("drives", string)?,
         },
     })
+}
+
+fn read_point(v: &Spanned<DeValue<'_>>) -> Result<RawPoint> {
+    let f = Fields::of(v, &["name", "position", "body", "offset"], TABLE)?;
+    let (mut name, mut position, mut body, mut offset) = (None, None, None, None);
+    in_order(&f, |key| {
+        let value = f.get(key).expect("a key of the table");
+        match key {
+            "name" => name = Some(string(value)?),
+            "position" => position = Some(strings(value)?),
+            "body" => body = Some(string(value)?),
+            _ => offset = Some(strings(value)?),
+        }
+        Ok(())
+    })?;
+    Ok(RawPoint {
+        name: match name {
+            Some(n) => n,
+            None => f.required("name", string)?,
+        },
+        position,
+        body,
+        offset,
+    })
+}
+
+fn read_picture(v: &Spanned<DeValue<'_>>) -> Result<RawPicture> {
+    let f = Fields::of(v, &["pose"], TABLE)?;
+    in_order(&f, |_| Ok(()))?;
+    let mut pose = Vec::new();
+    if let Some(p) = f.get("pose") {
+        let DeValue::Table(table) = p.get_ref() else {
+            return invalid(p, "a table of coordinate values");
+        };
+        for (key, value) in table.iter() {
+            pose.push((
+                Spanned::new(key.span(), key.get_ref().to_string()),
+                number(value)?,
+            ));
+        }
+    }
+    Ok(RawPicture { pose })
 }
 
 fn read_emit(v: &Spanned<DeValue<'_>>) -> Result<RawEmit> {

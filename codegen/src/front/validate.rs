@@ -408,6 +408,8 @@ impl Validator<'_> {
         }
 
         let actuators = self.actuators(&raw.actuator, &generalized);
+        let points = self.points(&raw.point, &bodies);
+        let picture_pose = self.picture_pose(raw.picture.as_ref());
 
         if !self.errors.is_empty() {
             return Err(Error {
@@ -442,6 +444,8 @@ impl Validator<'_> {
             velocity_basis,
             velocity_basis_declared: dynamics.velocity_basis.is_some(),
             bodies,
+            points,
+            picture_pose,
             actuators,
             trig,
         })

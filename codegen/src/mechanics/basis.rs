@@ -143,6 +143,8 @@ pub(crate) fn derive(m: &Model) -> Option<Derived> {
                 .map_angles(&to_phi)
                 .ok()??,
             position: [x.map_angles(&to_phi).ok()??, y.map_angles(&to_phi).ok()??],
+            // The basis route reads positions only; the frame is the model's.
+            origin: b.origin.clone(),
         });
     }
     let transformed = Model {
