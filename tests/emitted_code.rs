@@ -51,7 +51,8 @@ fn rust_functions(tokens: TokenStream) -> Vec<(String, TokenStream)> {
 /// determinant of `M` (factored as one 3×3 block) in the two functions that solve
 /// with it, none anywhere else.
 fn divisions_allowed(name: &str) -> usize {
-    if name.contains("forward_dynamics") || name.contains("linearize") {
+    // The pivots of the solve, and `coeffs`' one reciprocal of the total mass (for `com`).
+    if name.contains("forward_dynamics") || name.contains("linearize") || name.contains("coeffs") {
         1
     } else {
         0

@@ -22,7 +22,7 @@
  * ours minus pi, its I1 is I1 + m1 lc1^2 here, its I2 is I2 + m2 lc2^2.
  *
  * Floating-point operations per call:
- *   coeffs             7 add, 10 mul, 2 neg, 0 sin, 0 cos
+ *   coeffs             14 add, 25 mul, 5 neg, 1 div, 0 sin, 0 cos
  *   mass_matrix        2 add, 2 mul, 0 neg, 0 sin, 1 cos
  *   coriolis           2 add, 5 mul, 0 neg, 1 sin, 0 cos
  *   gravity            3 add, 4 mul, 0 neg, 2 sin, 2 cos
@@ -31,6 +31,13 @@
  *   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
  *   forward_dynamics   12 add, 24 mul, 0 neg, 1 div, 2 sin, 2 cos
  *   linearize          35 add, 54 mul, 4 neg, 1 div, 2 sin, 2 cos
+ *   points             3 add, 4 mul, 0 neg, 2 sin, 2 cos
+ *   point_jacobians    3 add, 4 mul, 0 neg, 2 sin, 2 cos
+ *   point_bias         7 add, 17 mul, 0 neg, 2 sin, 2 cos
+ *   energy             9 add, 19 mul, 0 neg, 2 sin, 2 cos
+ *   regressor          9 add, 14 mul, 2 neg, 2 sin, 2 cos
+ *   base_regressor     9 add, 14 mul, 2 neg, 2 sin, 2 cos
+ *   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
  *
  * Usage (link with -lm):
  *   acrobot_params_t p = acrobot_default_params();
@@ -54,7 +61,10 @@ extern "C" {
 #define acrobot_NR 0
 #define acrobot_NA 2
 #define acrobot_NU 1
-#define acrobot_NK 10
+#define acrobot_NK 18
+#define acrobot_NB 6
+#define acrobot_NP 1
+#define acrobot_POINT_COM 0
 
 /* ---- double ---- */
 
@@ -106,6 +116,32 @@ static inline void acrobot_coeffs(const acrobot_params_t *p, acrobot_coeffs_t *k
     const double t16 = -t15;
     const double t17 = -t4;
     const double t18 = p->I1 + t6;
+    const double t19 = p->m1 + p->m2;
+    const double t20 = 1.0 / t19;
+    const double t21 = t0 * t20;
+    const double t22 = t2 * t20;
+    const double t23 = t21 + t22;
+    const double t24 = t4 * t20;
+    const double t25 = -t23;
+    const double t26 = -t24;
+    const double t27 = p->lc2 * t10;
+    const double t28 = t20 * t27;
+    const double t29 = -t28;
+    const double t30 = p->m1 * 0.5;
+    const double t31 = p->lc1 * t30;
+    const double t32 = p->lc1 * t31;
+    const double t33 = p->m2 * 0.5;
+    const double t34 = p->l1 * t33;
+    const double t35 = p->l1 * t34;
+    const double t36 = p->lc2 * t33;
+    const double t37 = p->lc2 * t36;
+    const double t38 = p->I1 * 0.5;
+    const double t39 = p->I2 * 0.5;
+    const double t40 = t32 + t35;
+    const double t41 = t37 + t40;
+    const double t42 = t38 + t41;
+    const double t43 = t39 + t42;
+    const double t44 = t37 + t39;
     k->k[0] = t9;
     k->k[1] = t12;
     k->k[2] = t13;
@@ -116,6 +152,14 @@ static inline void acrobot_coeffs(const acrobot_params_t *p, acrobot_coeffs_t *k
     k->k[7] = t17;
     k->k[8] = t18;
     k->k[9] = 1.0;
+    k->k[10] = t23;
+    k->k[11] = t24;
+    k->k[12] = t25;
+    k->k[13] = t26;
+    k->k[14] = t28;
+    k->k[15] = t29;
+    k->k[16] = t43;
+    k->k[17] = t44;
 }
 
 /* M(q, r), row-major. */
@@ -261,7 +305,7 @@ static inline void acrobot_actuation(const acrobot_coeffs_t *k, const double q[a
     B[1] = k->k[9];
 }
 
-/* qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M. */
+/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. */
 static inline void acrobot_forward_dynamics(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double qd[acrobot_NQ], const double u[acrobot_NU], const double *r, const double *rd, const double a[acrobot_NA], double qdd[acrobot_NQ]) {
     (void)r;
     (void)rd;
@@ -436,6 +480,248 @@ static inline void acrobot_linearize(const acrobot_coeffs_t *k, const double q[a
     Bx[3] = t93;
 }
 
+/* every point's position in the base frame, NP x 2, row-major: com first, then the model's points. */
+static inline void acrobot_points(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double *r, double pos[2 * acrobot_NP]) {
+    (void)r;
+    const double t0 = sin(q[0]);
+    const double t1 = k->k[12] * t0;
+    const double t2 = q[0] + q[1];
+    const double t3 = sin(t2);
+    const double t4 = k->k[13] * t3;
+    const double t5 = t1 + t4;
+    const double t6 = cos(q[0]);
+    const double t7 = k->k[10] * t6;
+    const double t8 = cos(t2);
+    const double t9 = k->k[11] * t8;
+    const double t10 = t7 + t9;
+    pos[0] = t5;
+    pos[1] = t10;
+}
+
+/* J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd). */
+static inline void acrobot_point_jacobians(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double *r, double J[2 * acrobot_NP * (acrobot_NQ + acrobot_NR)]) {
+    (void)r;
+    const double t0 = cos(q[0]);
+    const double t1 = k->k[12] * t0;
+    const double t2 = q[0] + q[1];
+    const double t3 = cos(t2);
+    const double t4 = k->k[13] * t3;
+    const double t5 = t1 + t4;
+    const double t6 = sin(q[0]);
+    const double t7 = k->k[12] * t6;
+    const double t8 = sin(t2);
+    const double t9 = k->k[13] * t8;
+    const double t10 = t7 + t9;
+    J[0] = t5;
+    J[1] = t4;
+    J[2] = t10;
+    J[3] = t9;
+}
+
+/* Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0. */
+static inline void acrobot_point_bias(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double qd[acrobot_NQ], const double *r, const double *rd, double b[2 * acrobot_NP]) {
+    (void)r;
+    (void)rd;
+    const double t0 = sin(q[0]);
+    const double t1 = qd[0] * qd[0];
+    const double t2 = t0 * t1;
+    const double t3 = k->k[10] * t2;
+    const double t4 = q[0] + q[1];
+    const double t5 = sin(t4);
+    const double t6 = t1 * t5;
+    const double t7 = qd[1] * qd[1];
+    const double t8 = t5 * t7;
+    const double t9 = t6 + t8;
+    const double t10 = k->k[11] * t9;
+    const double t11 = qd[0] * qd[1];
+    const double t12 = t5 * t11;
+    const double t13 = k->k[14] * t12;
+    const double t14 = t3 + t10;
+    const double t15 = t13 + t14;
+    const double t16 = cos(q[0]);
+    const double t17 = t1 * t16;
+    const double t18 = k->k[12] * t17;
+    const double t19 = cos(t4);
+    const double t20 = t1 * t19;
+    const double t21 = t7 * t19;
+    const double t22 = t20 + t21;
+    const double t23 = k->k[13] * t22;
+    const double t24 = t11 * t19;
+    const double t25 = k->k[15] * t24;
+    const double t26 = t18 + t23;
+    const double t27 = t25 + t26;
+    b[0] = t15;
+    b[1] = t27;
+}
+
+/* the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. */
+static inline void acrobot_energy(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double qd[acrobot_NQ], const double *r, const double *rd, const double a[acrobot_NA], double *T, double *V) {
+    (void)r;
+    (void)rd;
+    const double t0 = qd[0] * qd[1];
+    const double t1 = k->k[2] * t0;
+    const double t2 = cos(q[1]);
+    const double t3 = t0 * t2;
+    const double t4 = qd[0] * qd[0];
+    const double t5 = t2 * t4;
+    const double t6 = t3 + t5;
+    const double t7 = k->k[3] * t6;
+    const double t8 = t4 * k->k[16];
+    const double t9 = qd[1] * qd[1];
+    const double t10 = k->k[17] * t9;
+    const double t11 = t1 + t7;
+    const double t12 = t8 + t11;
+    const double t13 = t10 + t12;
+    const double t14 = cos(q[0]);
+    const double t15 = a[1] * t14;
+    const double t16 = sin(q[0]);
+    const double t17 = a[0] * t16;
+    const double t18 = t15 - t17;
+    const double t19 = k->k[4] * t18;
+    const double t20 = sin(q[1]);
+    const double t21 = t2 * t14;
+    const double t22 = t16 * t20;
+    const double t23 = t21 - t22;
+    const double t24 = a[1] * t23;
+    const double t25 = t2 * t16;
+    const double t26 = t14 * t20;
+    const double t27 = t25 + t26;
+    const double t28 = a[0] * t27;
+    const double t29 = t24 - t28;
+    const double t30 = k->k[5] * t29;
+    const double t31 = t19 + t30;
+    T[0] = t13;
+    V[0] = t31;
+}
+
+/* Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. */
+static inline void acrobot_regressor(const double q[acrobot_NQ], const double qd[acrobot_NQ], const double qdd[acrobot_NQ], const double *r, const double *rd, const double a[acrobot_NA], double Y[acrobot_NQ * acrobot_NK]) {
+    (void)r;
+    (void)rd;
+    const double t0 = qd[0] * qd[0];
+    const double t1 = qd[0] + qd[1];
+    const double t2 = t1 * t1;
+    const double t3 = cos(q[1]);
+    const double t4 = qdd[0] * t3;
+    const double t5 = qdd[1] * t3;
+    const double t6 = sin(q[1]);
+    const double t7 = t0 * t6;
+    const double t8 = t2 * t6;
+    const double t9 = t5 + t7;
+    const double t10 = t9 - t8;
+    const double t11 = cos(q[0]);
+    const double t12 = a[0] * t11;
+    const double t13 = sin(q[0]);
+    const double t14 = a[1] * t13;
+    const double t15 = t12 + t14;
+    const double t16 = -t15;
+    const double t17 = t3 * t11;
+    const double t18 = t6 * t13;
+    const double t19 = t17 - t18;
+    const double t20 = a[0] * t19;
+    const double t21 = t3 * t13;
+    const double t22 = t6 * t11;
+    const double t23 = t21 + t22;
+    const double t24 = a[1] * t23;
+    const double t25 = t20 + t24;
+    const double t26 = -t25;
+    const double t27 = qdd[0] + qdd[1];
+    const double t28 = t4 + t7;
+    Y[0] = qdd[0];
+    Y[1] = t4;
+    Y[2] = qdd[1];
+    Y[3] = t10;
+    Y[4] = t16;
+    Y[5] = t26;
+    Y[6] = 0.0;
+    Y[7] = 0.0;
+    Y[8] = 0.0;
+    Y[9] = 0.0;
+    Y[10] = 0.0;
+    Y[11] = 0.0;
+    Y[12] = 0.0;
+    Y[13] = 0.0;
+    Y[14] = 0.0;
+    Y[15] = 0.0;
+    Y[16] = 0.0;
+    Y[17] = 0.0;
+    Y[18] = 0.0;
+    Y[19] = 0.0;
+    Y[20] = t27;
+    Y[21] = t28;
+    Y[22] = 0.0;
+    Y[23] = t26;
+    Y[24] = 0.0;
+    Y[25] = 0.0;
+    Y[26] = 0.0;
+    Y[27] = 0.0;
+    Y[28] = 0.0;
+    Y[29] = 0.0;
+    Y[30] = 0.0;
+    Y[31] = 0.0;
+    Y[32] = 0.0;
+    Y[33] = 0.0;
+    Y[34] = 0.0;
+    Y[35] = 0.0;
+}
+
+/* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */
+static inline void acrobot_base_regressor(const double q[acrobot_NQ], const double qd[acrobot_NQ], const double qdd[acrobot_NQ], const double *r, const double *rd, const double a[acrobot_NA], double Yb[acrobot_NQ * acrobot_NB]) {
+    (void)r;
+    (void)rd;
+    const double t0 = qd[0] * qd[0];
+    const double t1 = qd[0] + qd[1];
+    const double t2 = t1 * t1;
+    const double t3 = cos(q[1]);
+    const double t4 = qdd[0] * t3;
+    const double t5 = qdd[1] * t3;
+    const double t6 = sin(q[1]);
+    const double t7 = t0 * t6;
+    const double t8 = t2 * t6;
+    const double t9 = t5 + t7;
+    const double t10 = t9 - t8;
+    const double t11 = cos(q[0]);
+    const double t12 = a[0] * t11;
+    const double t13 = sin(q[0]);
+    const double t14 = a[1] * t13;
+    const double t15 = t12 + t14;
+    const double t16 = -t15;
+    const double t17 = t3 * t11;
+    const double t18 = t6 * t13;
+    const double t19 = t17 - t18;
+    const double t20 = a[0] * t19;
+    const double t21 = t3 * t13;
+    const double t22 = t6 * t11;
+    const double t23 = t21 + t22;
+    const double t24 = a[1] * t23;
+    const double t25 = t20 + t24;
+    const double t26 = -t25;
+    const double t27 = qdd[0] + qdd[1];
+    const double t28 = t4 + t7;
+    Yb[0] = qdd[0];
+    Yb[1] = t4;
+    Yb[2] = qdd[1];
+    Yb[3] = t10;
+    Yb[4] = t16;
+    Yb[5] = t26;
+    Yb[6] = 0.0;
+    Yb[7] = 0.0;
+    Yb[8] = t27;
+    Yb[9] = t28;
+    Yb[10] = 0.0;
+    Yb[11] = t26;
+}
+
+/* beta, NB: the base parameters, the combinations of k that base_regressor multiplies. */
+static inline void acrobot_base_parameters(const acrobot_coeffs_t *k, double beta[acrobot_NB]) {
+    beta[0] = k->k[0];
+    beta[1] = k->k[1];
+    beta[2] = k->k[2];
+    beta[3] = k->k[3];
+    beta[4] = k->k[4];
+    beta[5] = k->k[5];
+}
+
 /* ---- float ---- */
 
 typedef struct {
@@ -486,6 +772,32 @@ static inline void acrobot_coeffs_f32(const acrobot_params_f32_t *p, acrobot_coe
     const float t16 = -t15;
     const float t17 = -t4;
     const float t18 = p->I1 + t6;
+    const float t19 = p->m1 + p->m2;
+    const float t20 = 1.0f / t19;
+    const float t21 = t0 * t20;
+    const float t22 = t2 * t20;
+    const float t23 = t21 + t22;
+    const float t24 = t4 * t20;
+    const float t25 = -t23;
+    const float t26 = -t24;
+    const float t27 = p->lc2 * t10;
+    const float t28 = t20 * t27;
+    const float t29 = -t28;
+    const float t30 = p->m1 * 0.5f;
+    const float t31 = p->lc1 * t30;
+    const float t32 = p->lc1 * t31;
+    const float t33 = p->m2 * 0.5f;
+    const float t34 = p->l1 * t33;
+    const float t35 = p->l1 * t34;
+    const float t36 = p->lc2 * t33;
+    const float t37 = p->lc2 * t36;
+    const float t38 = p->I1 * 0.5f;
+    const float t39 = p->I2 * 0.5f;
+    const float t40 = t32 + t35;
+    const float t41 = t37 + t40;
+    const float t42 = t38 + t41;
+    const float t43 = t39 + t42;
+    const float t44 = t37 + t39;
     k->k[0] = t9;
     k->k[1] = t12;
     k->k[2] = t13;
@@ -496,6 +808,14 @@ static inline void acrobot_coeffs_f32(const acrobot_params_f32_t *p, acrobot_coe
     k->k[7] = t17;
     k->k[8] = t18;
     k->k[9] = 1.0f;
+    k->k[10] = t23;
+    k->k[11] = t24;
+    k->k[12] = t25;
+    k->k[13] = t26;
+    k->k[14] = t28;
+    k->k[15] = t29;
+    k->k[16] = t43;
+    k->k[17] = t44;
 }
 
 /* M(q, r), row-major. */
@@ -641,7 +961,7 @@ static inline void acrobot_actuation_f32(const acrobot_coeffs_f32_t *k, const fl
     B[1] = k->k[9];
 }
 
-/* qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M. */
+/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. */
 static inline void acrobot_forward_dynamics_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float qd[acrobot_NQ], const float u[acrobot_NU], const float *r, const float *rd, const float a[acrobot_NA], float qdd[acrobot_NQ]) {
     (void)r;
     (void)rd;
@@ -814,6 +1134,248 @@ static inline void acrobot_linearize_f32(const acrobot_coeffs_f32_t *k, const fl
     Bx[1] = 0.0f;
     Bx[2] = t97;
     Bx[3] = t93;
+}
+
+/* every point's position in the base frame, NP x 2, row-major: com first, then the model's points. */
+static inline void acrobot_points_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float *r, float pos[2 * acrobot_NP]) {
+    (void)r;
+    const float t0 = sinf(q[0]);
+    const float t1 = k->k[12] * t0;
+    const float t2 = q[0] + q[1];
+    const float t3 = sinf(t2);
+    const float t4 = k->k[13] * t3;
+    const float t5 = t1 + t4;
+    const float t6 = cosf(q[0]);
+    const float t7 = k->k[10] * t6;
+    const float t8 = cosf(t2);
+    const float t9 = k->k[11] * t8;
+    const float t10 = t7 + t9;
+    pos[0] = t5;
+    pos[1] = t10;
+}
+
+/* J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd). */
+static inline void acrobot_point_jacobians_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float *r, float J[2 * acrobot_NP * (acrobot_NQ + acrobot_NR)]) {
+    (void)r;
+    const float t0 = cosf(q[0]);
+    const float t1 = k->k[12] * t0;
+    const float t2 = q[0] + q[1];
+    const float t3 = cosf(t2);
+    const float t4 = k->k[13] * t3;
+    const float t5 = t1 + t4;
+    const float t6 = sinf(q[0]);
+    const float t7 = k->k[12] * t6;
+    const float t8 = sinf(t2);
+    const float t9 = k->k[13] * t8;
+    const float t10 = t7 + t9;
+    J[0] = t5;
+    J[1] = t4;
+    J[2] = t10;
+    J[3] = t9;
+}
+
+/* Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0. */
+static inline void acrobot_point_bias_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float qd[acrobot_NQ], const float *r, const float *rd, float b[2 * acrobot_NP]) {
+    (void)r;
+    (void)rd;
+    const float t0 = sinf(q[0]);
+    const float t1 = qd[0] * qd[0];
+    const float t2 = t0 * t1;
+    const float t3 = k->k[10] * t2;
+    const float t4 = q[0] + q[1];
+    const float t5 = sinf(t4);
+    const float t6 = t1 * t5;
+    const float t7 = qd[1] * qd[1];
+    const float t8 = t5 * t7;
+    const float t9 = t6 + t8;
+    const float t10 = k->k[11] * t9;
+    const float t11 = qd[0] * qd[1];
+    const float t12 = t5 * t11;
+    const float t13 = k->k[14] * t12;
+    const float t14 = t3 + t10;
+    const float t15 = t13 + t14;
+    const float t16 = cosf(q[0]);
+    const float t17 = t1 * t16;
+    const float t18 = k->k[12] * t17;
+    const float t19 = cosf(t4);
+    const float t20 = t1 * t19;
+    const float t21 = t7 * t19;
+    const float t22 = t20 + t21;
+    const float t23 = k->k[13] * t22;
+    const float t24 = t11 * t19;
+    const float t25 = k->k[15] * t24;
+    const float t26 = t18 + t23;
+    const float t27 = t25 + t26;
+    b[0] = t15;
+    b[1] = t27;
+}
+
+/* the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. */
+static inline void acrobot_energy_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float qd[acrobot_NQ], const float *r, const float *rd, const float a[acrobot_NA], float *T, float *V) {
+    (void)r;
+    (void)rd;
+    const float t0 = qd[0] * qd[1];
+    const float t1 = k->k[2] * t0;
+    const float t2 = cosf(q[1]);
+    const float t3 = t0 * t2;
+    const float t4 = qd[0] * qd[0];
+    const float t5 = t2 * t4;
+    const float t6 = t3 + t5;
+    const float t7 = k->k[3] * t6;
+    const float t8 = t4 * k->k[16];
+    const float t9 = qd[1] * qd[1];
+    const float t10 = k->k[17] * t9;
+    const float t11 = t1 + t7;
+    const float t12 = t8 + t11;
+    const float t13 = t10 + t12;
+    const float t14 = cosf(q[0]);
+    const float t15 = a[1] * t14;
+    const float t16 = sinf(q[0]);
+    const float t17 = a[0] * t16;
+    const float t18 = t15 - t17;
+    const float t19 = k->k[4] * t18;
+    const float t20 = sinf(q[1]);
+    const float t21 = t2 * t14;
+    const float t22 = t16 * t20;
+    const float t23 = t21 - t22;
+    const float t24 = a[1] * t23;
+    const float t25 = t2 * t16;
+    const float t26 = t14 * t20;
+    const float t27 = t25 + t26;
+    const float t28 = a[0] * t27;
+    const float t29 = t24 - t28;
+    const float t30 = k->k[5] * t29;
+    const float t31 = t19 + t30;
+    T[0] = t13;
+    V[0] = t31;
+}
+
+/* Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. */
+static inline void acrobot_regressor_f32(const float q[acrobot_NQ], const float qd[acrobot_NQ], const float qdd[acrobot_NQ], const float *r, const float *rd, const float a[acrobot_NA], float Y[acrobot_NQ * acrobot_NK]) {
+    (void)r;
+    (void)rd;
+    const float t0 = qd[0] * qd[0];
+    const float t1 = qd[0] + qd[1];
+    const float t2 = t1 * t1;
+    const float t3 = cosf(q[1]);
+    const float t4 = qdd[0] * t3;
+    const float t5 = qdd[1] * t3;
+    const float t6 = sinf(q[1]);
+    const float t7 = t0 * t6;
+    const float t8 = t2 * t6;
+    const float t9 = t5 + t7;
+    const float t10 = t9 - t8;
+    const float t11 = cosf(q[0]);
+    const float t12 = a[0] * t11;
+    const float t13 = sinf(q[0]);
+    const float t14 = a[1] * t13;
+    const float t15 = t12 + t14;
+    const float t16 = -t15;
+    const float t17 = t3 * t11;
+    const float t18 = t6 * t13;
+    const float t19 = t17 - t18;
+    const float t20 = a[0] * t19;
+    const float t21 = t3 * t13;
+    const float t22 = t6 * t11;
+    const float t23 = t21 + t22;
+    const float t24 = a[1] * t23;
+    const float t25 = t20 + t24;
+    const float t26 = -t25;
+    const float t27 = qdd[0] + qdd[1];
+    const float t28 = t4 + t7;
+    Y[0] = qdd[0];
+    Y[1] = t4;
+    Y[2] = qdd[1];
+    Y[3] = t10;
+    Y[4] = t16;
+    Y[5] = t26;
+    Y[6] = 0.0f;
+    Y[7] = 0.0f;
+    Y[8] = 0.0f;
+    Y[9] = 0.0f;
+    Y[10] = 0.0f;
+    Y[11] = 0.0f;
+    Y[12] = 0.0f;
+    Y[13] = 0.0f;
+    Y[14] = 0.0f;
+    Y[15] = 0.0f;
+    Y[16] = 0.0f;
+    Y[17] = 0.0f;
+    Y[18] = 0.0f;
+    Y[19] = 0.0f;
+    Y[20] = t27;
+    Y[21] = t28;
+    Y[22] = 0.0f;
+    Y[23] = t26;
+    Y[24] = 0.0f;
+    Y[25] = 0.0f;
+    Y[26] = 0.0f;
+    Y[27] = 0.0f;
+    Y[28] = 0.0f;
+    Y[29] = 0.0f;
+    Y[30] = 0.0f;
+    Y[31] = 0.0f;
+    Y[32] = 0.0f;
+    Y[33] = 0.0f;
+    Y[34] = 0.0f;
+    Y[35] = 0.0f;
+}
+
+/* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */
+static inline void acrobot_base_regressor_f32(const float q[acrobot_NQ], const float qd[acrobot_NQ], const float qdd[acrobot_NQ], const float *r, const float *rd, const float a[acrobot_NA], float Yb[acrobot_NQ * acrobot_NB]) {
+    (void)r;
+    (void)rd;
+    const float t0 = qd[0] * qd[0];
+    const float t1 = qd[0] + qd[1];
+    const float t2 = t1 * t1;
+    const float t3 = cosf(q[1]);
+    const float t4 = qdd[0] * t3;
+    const float t5 = qdd[1] * t3;
+    const float t6 = sinf(q[1]);
+    const float t7 = t0 * t6;
+    const float t8 = t2 * t6;
+    const float t9 = t5 + t7;
+    const float t10 = t9 - t8;
+    const float t11 = cosf(q[0]);
+    const float t12 = a[0] * t11;
+    const float t13 = sinf(q[0]);
+    const float t14 = a[1] * t13;
+    const float t15 = t12 + t14;
+    const float t16 = -t15;
+    const float t17 = t3 * t11;
+    const float t18 = t6 * t13;
+    const float t19 = t17 - t18;
+    const float t20 = a[0] * t19;
+    const float t21 = t3 * t13;
+    const float t22 = t6 * t11;
+    const float t23 = t21 + t22;
+    const float t24 = a[1] * t23;
+    const float t25 = t20 + t24;
+    const float t26 = -t25;
+    const float t27 = qdd[0] + qdd[1];
+    const float t28 = t4 + t7;
+    Yb[0] = qdd[0];
+    Yb[1] = t4;
+    Yb[2] = qdd[1];
+    Yb[3] = t10;
+    Yb[4] = t16;
+    Yb[5] = t26;
+    Yb[6] = 0.0f;
+    Yb[7] = 0.0f;
+    Yb[8] = t27;
+    Yb[9] = t28;
+    Yb[10] = 0.0f;
+    Yb[11] = t26;
+}
+
+/* beta, NB: the base parameters, the combinations of k that base_regressor multiplies. */
+static inline void acrobot_base_parameters_f32(const acrobot_coeffs_f32_t *k, float beta[acrobot_NB]) {
+    beta[0] = k->k[0];
+    beta[1] = k->k[1];
+    beta[2] = k->k[2];
+    beta[3] = k->k[3];
+    beta[4] = k->k[4];
+    beta[5] = k->k[5];
 }
 
 #ifdef __cplusplus

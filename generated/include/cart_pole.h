@@ -20,7 +20,7 @@
  * counter-clockwise positive, so its centre of mass is at (x − lc sin th, lc cos th).
  *
  * Floating-point operations per call:
- *   coeffs             2 add, 4 mul, 1 neg, 0 sin, 0 cos
+ *   coeffs             5 add, 12 mul, 2 neg, 1 div, 0 sin, 0 cos
  *   mass_matrix        0 add, 1 mul, 0 neg, 0 sin, 1 cos
  *   coriolis           0 add, 3 mul, 0 neg, 1 sin, 0 cos
  *   gravity            0 add, 2 mul, 0 neg, 1 sin, 1 cos
@@ -29,6 +29,13 @@
  *   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
  *   forward_dynamics   7 add, 16 mul, 0 neg, 1 div, 1 sin, 1 cos
  *   linearize          12 add, 28 mul, 4 neg, 1 div, 1 sin, 1 cos
+ *   points             1 add, 3 mul, 0 neg, 1 sin, 1 cos
+ *   point_jacobians    0 add, 2 mul, 0 neg, 1 sin, 1 cos
+ *   point_bias         0 add, 5 mul, 0 neg, 1 sin, 1 cos
+ *   energy             4 add, 12 mul, 0 neg, 1 sin, 1 cos
+ *   regressor          4 add, 6 mul, 1 neg, 1 sin, 1 cos
+ *   base_regressor     4 add, 6 mul, 1 neg, 1 sin, 1 cos
+ *   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
  *
  * Usage (link with -lm):
  *   cart_pole_params_t p = cart_pole_default_params();
@@ -52,7 +59,10 @@ extern "C" {
 #define cart_pole_NR 0
 #define cart_pole_NA 2
 #define cart_pole_NU 2
-#define cart_pole_NK 5
+#define cart_pole_NK 10
+#define cart_pole_NB 3
+#define cart_pole_NP 1
+#define cart_pole_POINT_COM 0
 
 /* ---- double ---- */
 
@@ -86,11 +96,29 @@ static inline void cart_pole_coeffs(const cart_pole_params_t *p, cart_pole_coeff
     const double t4 = -t1;
     const double t5 = p->mp * 2.0;
     const double t6 = p->lc * t5;
+    const double t7 = 1.0 / t0;
+    const double t8 = t1 * t7;
+    const double t9 = p->mc * t7;
+    const double t10 = p->mp * t7;
+    const double t11 = t9 + t10;
+    const double t12 = -t8;
+    const double t13 = p->mc * 0.5;
+    const double t14 = p->mp * 0.5;
+    const double t15 = t13 + t14;
+    const double t16 = p->lc * t14;
+    const double t17 = p->lc * t16;
+    const double t18 = p->Ip * 0.5;
+    const double t19 = t17 + t18;
     k->k[0] = t0;
     k->k[1] = t1;
     k->k[2] = t3;
     k->k[3] = t4;
     k->k[4] = t6;
+    k->k[5] = t8;
+    k->k[6] = t11;
+    k->k[7] = t12;
+    k->k[8] = t15;
+    k->k[9] = t19;
 }
 
 /* M(q, r), row-major. */
@@ -187,7 +215,7 @@ static inline void cart_pole_actuation(const cart_pole_coeffs_t *k, const double
     B[3] = 1.0;
 }
 
-/* qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M. */
+/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. */
 static inline void cart_pole_forward_dynamics(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double u[cart_pole_NU], const double *r, const double *rd, const double a[cart_pole_NA], double qdd[cart_pole_NQ]) {
     (void)r;
     (void)rd;
@@ -300,6 +328,144 @@ static inline void cart_pole_linearize(const cart_pole_coeffs_t *k, const double
     Bx[7] = t21;
 }
 
+/* every point's position in the base frame, NP x 2, row-major: com first, then the model's points. */
+static inline void cart_pole_points(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double *r, double pos[2 * cart_pole_NP]) {
+    (void)r;
+    const double t0 = sin(q[1]);
+    const double t1 = k->k[5] * t0;
+    const double t2 = k->k[6] * q[0];
+    const double t3 = t2 - t1;
+    const double t4 = cos(q[1]);
+    const double t5 = k->k[5] * t4;
+    pos[0] = t3;
+    pos[1] = t5;
+}
+
+/* J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd). */
+static inline void cart_pole_point_jacobians(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double *r, double J[2 * cart_pole_NP * (cart_pole_NQ + cart_pole_NR)]) {
+    (void)r;
+    const double t0 = cos(q[1]);
+    const double t1 = k->k[7] * t0;
+    const double t2 = sin(q[1]);
+    const double t3 = k->k[7] * t2;
+    J[0] = k->k[6];
+    J[1] = t1;
+    J[2] = 0.0;
+    J[3] = t3;
+}
+
+/* Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0. */
+static inline void cart_pole_point_bias(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double *r, const double *rd, double b[2 * cart_pole_NP]) {
+    (void)r;
+    (void)rd;
+    const double t0 = sin(q[1]);
+    const double t1 = qd[1] * qd[1];
+    const double t2 = t0 * t1;
+    const double t3 = k->k[5] * t2;
+    const double t4 = cos(q[1]);
+    const double t5 = t1 * t4;
+    const double t6 = k->k[7] * t5;
+    b[0] = t3;
+    b[1] = t6;
+}
+
+/* the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. */
+static inline void cart_pole_energy(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double *r, const double *rd, const double a[cart_pole_NA], double *T, double *V) {
+    (void)r;
+    (void)rd;
+    const double t0 = cos(q[1]);
+    const double t1 = qd[0] * qd[1];
+    const double t2 = t0 * t1;
+    const double t3 = k->k[1] * t2;
+    const double t4 = qd[0] * qd[0];
+    const double t5 = k->k[8] * t4;
+    const double t6 = qd[1] * qd[1];
+    const double t7 = k->k[9] * t6;
+    const double t8 = t5 + t7;
+    const double t9 = t8 - t3;
+    const double t10 = a[0] * q[0];
+    const double t11 = k->k[0] * t10;
+    const double t12 = a[1] * t0;
+    const double t13 = sin(q[1]);
+    const double t14 = a[0] * t13;
+    const double t15 = t12 - t14;
+    const double t16 = k->k[1] * t15;
+    const double t17 = t11 + t16;
+    T[0] = t9;
+    V[0] = t17;
+}
+
+/* Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. */
+static inline void cart_pole_regressor(const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double qdd[cart_pole_NQ], const double *r, const double *rd, const double a[cart_pole_NA], double Y[cart_pole_NQ * cart_pole_NK]) {
+    (void)r;
+    (void)rd;
+    const double t0 = qd[1] * qd[1];
+    const double t1 = qdd[0] + a[0];
+    const double t2 = cos(q[1]);
+    const double t3 = qdd[1] * t2;
+    const double t4 = sin(q[1]);
+    const double t5 = t0 * t4;
+    const double t6 = t5 - t3;
+    const double t7 = qdd[0] * t2;
+    const double t8 = a[0] * t2;
+    const double t9 = a[1] * t4;
+    const double t10 = t7 + t8;
+    const double t11 = t9 + t10;
+    const double t12 = -t11;
+    Y[0] = t1;
+    Y[1] = t6;
+    Y[2] = 0.0;
+    Y[3] = 0.0;
+    Y[4] = 0.0;
+    Y[5] = 0.0;
+    Y[6] = 0.0;
+    Y[7] = 0.0;
+    Y[8] = 0.0;
+    Y[9] = 0.0;
+    Y[10] = 0.0;
+    Y[11] = t12;
+    Y[12] = qdd[1];
+    Y[13] = 0.0;
+    Y[14] = 0.0;
+    Y[15] = 0.0;
+    Y[16] = 0.0;
+    Y[17] = 0.0;
+    Y[18] = 0.0;
+    Y[19] = 0.0;
+}
+
+/* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */
+static inline void cart_pole_base_regressor(const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double qdd[cart_pole_NQ], const double *r, const double *rd, const double a[cart_pole_NA], double Yb[cart_pole_NQ * cart_pole_NB]) {
+    (void)r;
+    (void)rd;
+    const double t0 = qd[1] * qd[1];
+    const double t1 = qdd[0] + a[0];
+    const double t2 = cos(q[1]);
+    const double t3 = qdd[1] * t2;
+    const double t4 = sin(q[1]);
+    const double t5 = t0 * t4;
+    const double t6 = t5 - t3;
+    const double t7 = qdd[0] * t2;
+    const double t8 = a[0] * t2;
+    const double t9 = a[1] * t4;
+    const double t10 = t7 + t8;
+    const double t11 = t9 + t10;
+    const double t12 = -t11;
+    Yb[0] = t1;
+    Yb[1] = t6;
+    Yb[2] = 0.0;
+    Yb[3] = 0.0;
+    Yb[4] = t12;
+    Yb[5] = qdd[1];
+}
+
+/* beta, NB: the base parameters, the combinations of k that base_regressor multiplies. */
+static inline void cart_pole_base_parameters(const cart_pole_coeffs_t *k, double beta[cart_pole_NB]) {
+    beta[0] = k->k[0];
+    beta[1] = k->k[1];
+    beta[2] = k->k[2];
+}
+
 /* ---- float ---- */
 
 typedef struct {
@@ -332,11 +498,29 @@ static inline void cart_pole_coeffs_f32(const cart_pole_params_f32_t *p, cart_po
     const float t4 = -t1;
     const float t5 = p->mp * 2.0f;
     const float t6 = p->lc * t5;
+    const float t7 = 1.0f / t0;
+    const float t8 = t1 * t7;
+    const float t9 = p->mc * t7;
+    const float t10 = p->mp * t7;
+    const float t11 = t9 + t10;
+    const float t12 = -t8;
+    const float t13 = p->mc * 0.5f;
+    const float t14 = p->mp * 0.5f;
+    const float t15 = t13 + t14;
+    const float t16 = p->lc * t14;
+    const float t17 = p->lc * t16;
+    const float t18 = p->Ip * 0.5f;
+    const float t19 = t17 + t18;
     k->k[0] = t0;
     k->k[1] = t1;
     k->k[2] = t3;
     k->k[3] = t4;
     k->k[4] = t6;
+    k->k[5] = t8;
+    k->k[6] = t11;
+    k->k[7] = t12;
+    k->k[8] = t15;
+    k->k[9] = t19;
 }
 
 /* M(q, r), row-major. */
@@ -433,7 +617,7 @@ static inline void cart_pole_actuation_f32(const cart_pole_coeffs_f32_t *k, cons
     B[3] = 1.0f;
 }
 
-/* qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M. */
+/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. */
 static inline void cart_pole_forward_dynamics_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float u[cart_pole_NU], const float *r, const float *rd, const float a[cart_pole_NA], float qdd[cart_pole_NQ]) {
     (void)r;
     (void)rd;
@@ -544,6 +728,144 @@ static inline void cart_pole_linearize_f32(const cart_pole_coeffs_f32_t *k, cons
     Bx[5] = t20;
     Bx[6] = t20;
     Bx[7] = t21;
+}
+
+/* every point's position in the base frame, NP x 2, row-major: com first, then the model's points. */
+static inline void cart_pole_points_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float *r, float pos[2 * cart_pole_NP]) {
+    (void)r;
+    const float t0 = sinf(q[1]);
+    const float t1 = k->k[5] * t0;
+    const float t2 = k->k[6] * q[0];
+    const float t3 = t2 - t1;
+    const float t4 = cosf(q[1]);
+    const float t5 = k->k[5] * t4;
+    pos[0] = t3;
+    pos[1] = t5;
+}
+
+/* J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd). */
+static inline void cart_pole_point_jacobians_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float *r, float J[2 * cart_pole_NP * (cart_pole_NQ + cart_pole_NR)]) {
+    (void)r;
+    const float t0 = cosf(q[1]);
+    const float t1 = k->k[7] * t0;
+    const float t2 = sinf(q[1]);
+    const float t3 = k->k[7] * t2;
+    J[0] = k->k[6];
+    J[1] = t1;
+    J[2] = 0.0f;
+    J[3] = t3;
+}
+
+/* Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0. */
+static inline void cart_pole_point_bias_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float *r, const float *rd, float b[2 * cart_pole_NP]) {
+    (void)r;
+    (void)rd;
+    const float t0 = sinf(q[1]);
+    const float t1 = qd[1] * qd[1];
+    const float t2 = t0 * t1;
+    const float t3 = k->k[5] * t2;
+    const float t4 = cosf(q[1]);
+    const float t5 = t1 * t4;
+    const float t6 = k->k[7] * t5;
+    b[0] = t3;
+    b[1] = t6;
+}
+
+/* the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. */
+static inline void cart_pole_energy_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float *r, const float *rd, const float a[cart_pole_NA], float *T, float *V) {
+    (void)r;
+    (void)rd;
+    const float t0 = cosf(q[1]);
+    const float t1 = qd[0] * qd[1];
+    const float t2 = t0 * t1;
+    const float t3 = k->k[1] * t2;
+    const float t4 = qd[0] * qd[0];
+    const float t5 = k->k[8] * t4;
+    const float t6 = qd[1] * qd[1];
+    const float t7 = k->k[9] * t6;
+    const float t8 = t5 + t7;
+    const float t9 = t8 - t3;
+    const float t10 = a[0] * q[0];
+    const float t11 = k->k[0] * t10;
+    const float t12 = a[1] * t0;
+    const float t13 = sinf(q[1]);
+    const float t14 = a[0] * t13;
+    const float t15 = t12 - t14;
+    const float t16 = k->k[1] * t15;
+    const float t17 = t11 + t16;
+    T[0] = t9;
+    V[0] = t17;
+}
+
+/* Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. */
+static inline void cart_pole_regressor_f32(const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float qdd[cart_pole_NQ], const float *r, const float *rd, const float a[cart_pole_NA], float Y[cart_pole_NQ * cart_pole_NK]) {
+    (void)r;
+    (void)rd;
+    const float t0 = qd[1] * qd[1];
+    const float t1 = qdd[0] + a[0];
+    const float t2 = cosf(q[1]);
+    const float t3 = qdd[1] * t2;
+    const float t4 = sinf(q[1]);
+    const float t5 = t0 * t4;
+    const float t6 = t5 - t3;
+    const float t7 = qdd[0] * t2;
+    const float t8 = a[0] * t2;
+    const float t9 = a[1] * t4;
+    const float t10 = t7 + t8;
+    const float t11 = t9 + t10;
+    const float t12 = -t11;
+    Y[0] = t1;
+    Y[1] = t6;
+    Y[2] = 0.0f;
+    Y[3] = 0.0f;
+    Y[4] = 0.0f;
+    Y[5] = 0.0f;
+    Y[6] = 0.0f;
+    Y[7] = 0.0f;
+    Y[8] = 0.0f;
+    Y[9] = 0.0f;
+    Y[10] = 0.0f;
+    Y[11] = t12;
+    Y[12] = qdd[1];
+    Y[13] = 0.0f;
+    Y[14] = 0.0f;
+    Y[15] = 0.0f;
+    Y[16] = 0.0f;
+    Y[17] = 0.0f;
+    Y[18] = 0.0f;
+    Y[19] = 0.0f;
+}
+
+/* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */
+static inline void cart_pole_base_regressor_f32(const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float qdd[cart_pole_NQ], const float *r, const float *rd, const float a[cart_pole_NA], float Yb[cart_pole_NQ * cart_pole_NB]) {
+    (void)r;
+    (void)rd;
+    const float t0 = qd[1] * qd[1];
+    const float t1 = qdd[0] + a[0];
+    const float t2 = cosf(q[1]);
+    const float t3 = qdd[1] * t2;
+    const float t4 = sinf(q[1]);
+    const float t5 = t0 * t4;
+    const float t6 = t5 - t3;
+    const float t7 = qdd[0] * t2;
+    const float t8 = a[0] * t2;
+    const float t9 = a[1] * t4;
+    const float t10 = t7 + t8;
+    const float t11 = t9 + t10;
+    const float t12 = -t11;
+    Yb[0] = t1;
+    Yb[1] = t6;
+    Yb[2] = 0.0f;
+    Yb[3] = 0.0f;
+    Yb[4] = t12;
+    Yb[5] = qdd[1];
+}
+
+/* beta, NB: the base parameters, the combinations of k that base_regressor multiplies. */
+static inline void cart_pole_base_parameters_f32(const cart_pole_coeffs_f32_t *k, float beta[cart_pole_NB]) {
+    beta[0] = k->k[0];
+    beta[1] = k->k[1];
+    beta[2] = k->k[2];
 }
 
 #ifdef __cplusplus

@@ -22,7 +22,7 @@
 // ours minus pi, its I1 is I1 + m1 lc1^2 here, its I2 is I2 + m2 lc2^2.
 //
 // Floating-point operations per call:
-//   coeffs             7 add, 10 mul, 2 neg, 0 sin, 0 cos
+//   coeffs             14 add, 25 mul, 5 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        2 add, 2 mul, 0 neg, 0 sin, 1 cos
 //   coriolis           2 add, 5 mul, 0 neg, 1 sin, 0 cos
 //   gravity            3 add, 4 mul, 0 neg, 2 sin, 2 cos
@@ -31,6 +31,13 @@
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   forward_dynamics   12 add, 24 mul, 0 neg, 1 div, 2 sin, 2 cos
 //   linearize          35 add, 54 mul, 4 neg, 1 div, 2 sin, 2 cos
+//   points             3 add, 4 mul, 0 neg, 2 sin, 2 cos
+//   point_jacobians    3 add, 4 mul, 0 neg, 2 sin, 2 cos
+//   point_bias         7 add, 17 mul, 0 neg, 2 sin, 2 cos
+//   energy             9 add, 19 mul, 0 neg, 2 sin, 2 cos
+//   regressor          9 add, 14 mul, 2 neg, 2 sin, 2 cos
+//   base_regressor     9 add, 14 mul, 2 neg, 2 sin, 2 cos
+//   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 2;
@@ -43,7 +50,17 @@ pub const NU: usize = 1;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 4;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 10;
+pub const NK: usize = 18;
+/// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
+pub const NB: usize = 6;
+/// Number of points, `com` first.
+pub const NP: usize = 1;
+/// Number of point coordinates, `2 NP`.
+pub const NP2: usize = 2;
+/// Number of velocities `(qd, rd)`, `NQ + NR`.
+pub const NV: usize = 2;
+/// The row of point `com` in `points`.
+pub const POINT_COM: usize = 0;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
@@ -119,6 +136,32 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t16 = -t15;
     let t17 = -t4;
     let t18 = p.I1 + t6;
+    let t19 = p.m1 + p.m2;
+    let t20 = ::nalgebra::convert::<f64, T>(1f64) / t19;
+    let t21 = t0 * t20;
+    let t22 = t2 * t20;
+    let t23 = t21 + t22;
+    let t24 = t4 * t20;
+    let t25 = -t23;
+    let t26 = -t24;
+    let t27 = p.lc2 * t10;
+    let t28 = t20 * t27;
+    let t29 = -t28;
+    let t30 = p.m1 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t31 = p.lc1 * t30;
+    let t32 = p.lc1 * t31;
+    let t33 = p.m2 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t34 = p.l1 * t33;
+    let t35 = p.l1 * t34;
+    let t36 = p.lc2 * t33;
+    let t37 = p.lc2 * t36;
+    let t38 = p.I1 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t39 = p.I2 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t40 = t32 + t35;
+    let t41 = t37 + t40;
+    let t42 = t38 + t41;
+    let t43 = t39 + t42;
+    let t44 = t37 + t39;
     Coeffs {
         k: [
             t9,
@@ -131,6 +174,14 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t17,
             t18,
             ::nalgebra::convert::<f64, T>(1f64),
+            t23,
+            t24,
+            t25,
+            t26,
+            t28,
+            t29,
+            t43,
+            t44,
         ],
     }
 }
@@ -297,7 +348,7 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
         NU,
     >::from_row_slice(&[::nalgebra::convert::<f64, T>(0f64), k.k[9]])
 }
-/// qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M.
+/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -505,4 +556,284 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
             ],
         ),
     )
+}
+/// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
+pub fn points<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let _ = r;
+    let t0 = q[0].sin();
+    let t1 = k.k[12] * t0;
+    let t2 = q[0] + q[1];
+    let t3 = t2.sin();
+    let t4 = k.k[13] * t3;
+    let t5 = t1 + t4;
+    let t6 = q[0].cos();
+    let t7 = k.k[10] * t6;
+    let t8 = t2.cos();
+    let t9 = k.k[11] * t8;
+    let t10 = t7 + t9;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t5, t10])
+}
+/// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd).
+pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP2, NV> {
+    let _ = r;
+    let t0 = q[0].cos();
+    let t1 = k.k[12] * t0;
+    let t2 = q[0] + q[1];
+    let t3 = t2.cos();
+    let t4 = k.k[13] * t3;
+    let t5 = t1 + t4;
+    let t6 = q[0].sin();
+    let t7 = k.k[12] * t6;
+    let t8 = t2.sin();
+    let t9 = k.k[13] * t8;
+    let t10 = t7 + t9;
+    ::nalgebra::SMatrix::<T, NP2, NV>::from_row_slice(&[t5, t4, t10, t9])
+}
+/// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0.
+pub fn point_bias<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let _ = r;
+    let _ = rd;
+    let t0 = q[0].sin();
+    let t1 = qd[0] * qd[0];
+    let t2 = t0 * t1;
+    let t3 = k.k[10] * t2;
+    let t4 = q[0] + q[1];
+    let t5 = t4.sin();
+    let t6 = t1 * t5;
+    let t7 = qd[1] * qd[1];
+    let t8 = t5 * t7;
+    let t9 = t6 + t8;
+    let t10 = k.k[11] * t9;
+    let t11 = qd[0] * qd[1];
+    let t12 = t5 * t11;
+    let t13 = k.k[14] * t12;
+    let t14 = t3 + t10;
+    let t15 = t13 + t14;
+    let t16 = q[0].cos();
+    let t17 = t1 * t16;
+    let t18 = k.k[12] * t17;
+    let t19 = t4.cos();
+    let t20 = t1 * t19;
+    let t21 = t7 * t19;
+    let t22 = t20 + t21;
+    let t23 = k.k[13] * t22;
+    let t24 = t11 * t19;
+    let t25 = k.k[15] * t24;
+    let t26 = t18 + t23;
+    let t27 = t25 + t26;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t15, t27])
+}
+/// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
+pub fn energy<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> (T, T) {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[0] * qd[1];
+    let t1 = k.k[2] * t0;
+    let t2 = q[1].cos();
+    let t3 = t0 * t2;
+    let t4 = qd[0] * qd[0];
+    let t5 = t2 * t4;
+    let t6 = t3 + t5;
+    let t7 = k.k[3] * t6;
+    let t8 = t4 * k.k[16];
+    let t9 = qd[1] * qd[1];
+    let t10 = k.k[17] * t9;
+    let t11 = t1 + t7;
+    let t12 = t8 + t11;
+    let t13 = t10 + t12;
+    let t14 = q[0].cos();
+    let t15 = a[1] * t14;
+    let t16 = q[0].sin();
+    let t17 = a[0] * t16;
+    let t18 = t15 - t17;
+    let t19 = k.k[4] * t18;
+    let t20 = q[1].sin();
+    let t21 = t2 * t14;
+    let t22 = t16 * t20;
+    let t23 = t21 - t22;
+    let t24 = a[1] * t23;
+    let t25 = t2 * t16;
+    let t26 = t14 * t20;
+    let t27 = t25 + t26;
+    let t28 = a[0] * t27;
+    let t29 = t24 - t28;
+    let t30 = k.k[5] * t29;
+    let t31 = t19 + t30;
+    (t13, t31)
+}
+/// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
+pub fn regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NK> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = q[1].cos();
+    let t4 = qdd[0] * t3;
+    let t5 = qdd[1] * t3;
+    let t6 = q[1].sin();
+    let t7 = t0 * t6;
+    let t8 = t2 * t6;
+    let t9 = t5 + t7;
+    let t10 = t9 - t8;
+    let t11 = q[0].cos();
+    let t12 = a[0] * t11;
+    let t13 = q[0].sin();
+    let t14 = a[1] * t13;
+    let t15 = t12 + t14;
+    let t16 = -t15;
+    let t17 = t3 * t11;
+    let t18 = t6 * t13;
+    let t19 = t17 - t18;
+    let t20 = a[0] * t19;
+    let t21 = t3 * t13;
+    let t22 = t6 * t11;
+    let t23 = t21 + t22;
+    let t24 = a[1] * t23;
+    let t25 = t20 + t24;
+    let t26 = -t25;
+    let t27 = qdd[0] + qdd[1];
+    let t28 = t4 + t7;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NK,
+    >::from_row_slice(
+        &[
+            qdd[0],
+            t4,
+            qdd[1],
+            t10,
+            t16,
+            t26,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t27,
+            t28,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t26,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
+}
+/// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
+pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NB> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = q[1].cos();
+    let t4 = qdd[0] * t3;
+    let t5 = qdd[1] * t3;
+    let t6 = q[1].sin();
+    let t7 = t0 * t6;
+    let t8 = t2 * t6;
+    let t9 = t5 + t7;
+    let t10 = t9 - t8;
+    let t11 = q[0].cos();
+    let t12 = a[0] * t11;
+    let t13 = q[0].sin();
+    let t14 = a[1] * t13;
+    let t15 = t12 + t14;
+    let t16 = -t15;
+    let t17 = t3 * t11;
+    let t18 = t6 * t13;
+    let t19 = t17 - t18;
+    let t20 = a[0] * t19;
+    let t21 = t3 * t13;
+    let t22 = t6 * t11;
+    let t23 = t21 + t22;
+    let t24 = a[1] * t23;
+    let t25 = t20 + t24;
+    let t26 = -t25;
+    let t27 = qdd[0] + qdd[1];
+    let t28 = t4 + t7;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NB,
+    >::from_row_slice(
+        &[
+            qdd[0],
+            t4,
+            qdd[1],
+            t10,
+            t16,
+            t26,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t27,
+            t28,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t26,
+        ],
+    )
+}
+/// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
+pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+) -> ::nalgebra::SVector<T, NB> {
+    ::nalgebra::SVector::<
+        T,
+        NB,
+    >::from_column_slice(&[k.k[0], k.k[1], k.k[2], k.k[3], k.k[4], k.k[5]])
 }

@@ -20,7 +20,7 @@
 // counter-clockwise positive, so its centre of mass is at (x − lc sin th, lc cos th).
 //
 // Floating-point operations per call:
-//   coeffs             2 add, 4 mul, 1 neg, 0 sin, 0 cos
+//   coeffs             5 add, 12 mul, 2 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        0 add, 1 mul, 0 neg, 0 sin, 1 cos
 //   coriolis           0 add, 3 mul, 0 neg, 1 sin, 0 cos
 //   gravity            0 add, 2 mul, 0 neg, 1 sin, 1 cos
@@ -29,6 +29,13 @@
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   forward_dynamics   7 add, 16 mul, 0 neg, 1 div, 1 sin, 1 cos
 //   linearize          12 add, 28 mul, 4 neg, 1 div, 1 sin, 1 cos
+//   points             1 add, 3 mul, 0 neg, 1 sin, 1 cos
+//   point_jacobians    0 add, 2 mul, 0 neg, 1 sin, 1 cos
+//   point_bias         0 add, 5 mul, 0 neg, 1 sin, 1 cos
+//   energy             4 add, 12 mul, 0 neg, 1 sin, 1 cos
+//   regressor          4 add, 6 mul, 1 neg, 1 sin, 1 cos
+//   base_regressor     4 add, 6 mul, 1 neg, 1 sin, 1 cos
+//   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 2;
@@ -41,7 +48,17 @@ pub const NU: usize = 2;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 4;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 5;
+pub const NK: usize = 10;
+/// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
+pub const NB: usize = 3;
+/// Number of points, `com` first.
+pub const NP: usize = 1;
+/// Number of point coordinates, `2 NP`.
+pub const NP2: usize = 2;
+/// Number of velocities `(qd, rd)`, `NQ + NR`.
+pub const NV: usize = 2;
+/// The row of point `com` in `points`.
+pub const POINT_COM: usize = 0;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
@@ -93,7 +110,22 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t4 = -t1;
     let t5 = p.mp * ::nalgebra::convert::<f64, T>(2f64);
     let t6 = p.lc * t5;
-    Coeffs { k: [t0, t1, t3, t4, t6] }
+    let t7 = ::nalgebra::convert::<f64, T>(1f64) / t0;
+    let t8 = t1 * t7;
+    let t9 = p.mc * t7;
+    let t10 = p.mp * t7;
+    let t11 = t9 + t10;
+    let t12 = -t8;
+    let t13 = p.mc * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t14 = p.mp * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t15 = t13 + t14;
+    let t16 = p.lc * t14;
+    let t17 = p.lc * t16;
+    let t18 = p.Ip * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t19 = t17 + t18;
+    Coeffs {
+        k: [t0, t1, t3, t4, t6, t8, t11, t12, t15, t19],
+    }
 }
 /// M(q, r), row-major.
 pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
@@ -228,7 +260,7 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
         ],
     )
 }
-/// qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M.
+/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -374,4 +406,184 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
             ],
         ),
     )
+}
+/// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
+pub fn points<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let _ = r;
+    let t0 = q[1].sin();
+    let t1 = k.k[5] * t0;
+    let t2 = k.k[6] * q[0];
+    let t3 = t2 - t1;
+    let t4 = q[1].cos();
+    let t5 = k.k[5] * t4;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t3, t5])
+}
+/// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd).
+pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP2, NV> {
+    let _ = r;
+    let t0 = q[1].cos();
+    let t1 = k.k[7] * t0;
+    let t2 = q[1].sin();
+    let t3 = k.k[7] * t2;
+    ::nalgebra::SMatrix::<
+        T,
+        NP2,
+        NV,
+    >::from_row_slice(&[k.k[6], t1, ::nalgebra::convert::<f64, T>(0f64), t3])
+}
+/// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0.
+pub fn point_bias<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let _ = r;
+    let _ = rd;
+    let t0 = q[1].sin();
+    let t1 = qd[1] * qd[1];
+    let t2 = t0 * t1;
+    let t3 = k.k[5] * t2;
+    let t4 = q[1].cos();
+    let t5 = t1 * t4;
+    let t6 = k.k[7] * t5;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t3, t6])
+}
+/// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
+pub fn energy<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> (T, T) {
+    let _ = r;
+    let _ = rd;
+    let t0 = q[1].cos();
+    let t1 = qd[0] * qd[1];
+    let t2 = t0 * t1;
+    let t3 = k.k[1] * t2;
+    let t4 = qd[0] * qd[0];
+    let t5 = k.k[8] * t4;
+    let t6 = qd[1] * qd[1];
+    let t7 = k.k[9] * t6;
+    let t8 = t5 + t7;
+    let t9 = t8 - t3;
+    let t10 = a[0] * q[0];
+    let t11 = k.k[0] * t10;
+    let t12 = a[1] * t0;
+    let t13 = q[1].sin();
+    let t14 = a[0] * t13;
+    let t15 = t12 - t14;
+    let t16 = k.k[1] * t15;
+    let t17 = t11 + t16;
+    (t9, t17)
+}
+/// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
+pub fn regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NK> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[1] * qd[1];
+    let t1 = qdd[0] + a[0];
+    let t2 = q[1].cos();
+    let t3 = qdd[1] * t2;
+    let t4 = q[1].sin();
+    let t5 = t0 * t4;
+    let t6 = t5 - t3;
+    let t7 = qdd[0] * t2;
+    let t8 = a[0] * t2;
+    let t9 = a[1] * t4;
+    let t10 = t7 + t8;
+    let t11 = t9 + t10;
+    let t12 = -t11;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NK,
+    >::from_row_slice(
+        &[
+            t1,
+            t6,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t12,
+            qdd[1],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
+}
+/// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
+pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NB> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[1] * qd[1];
+    let t1 = qdd[0] + a[0];
+    let t2 = q[1].cos();
+    let t3 = qdd[1] * t2;
+    let t4 = q[1].sin();
+    let t5 = t0 * t4;
+    let t6 = t5 - t3;
+    let t7 = qdd[0] * t2;
+    let t8 = a[0] * t2;
+    let t9 = a[1] * t4;
+    let t10 = t7 + t8;
+    let t11 = t9 + t10;
+    let t12 = -t11;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NB,
+    >::from_row_slice(
+        &[
+            t1,
+            t6,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t12,
+            qdd[1],
+        ],
+    )
+}
+/// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
+pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+) -> ::nalgebra::SVector<T, NB> {
+    ::nalgebra::SVector::<T, NB>::from_column_slice(&[k.k[0], k.k[1], k.k[2]])
 }

@@ -19,7 +19,7 @@
 // Angles from the upward vertical, counter-clockwise positive; link k's absolute angle is q1 + … + qk.
 //
 // Floating-point operations per call:
-//   coeffs             18 add, 29 mul, 3 neg, 0 sin, 0 cos
+//   coeffs             37 add, 61 mul, 8 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
 //   coriolis           8 add, 14 mul, 0 neg, 2 sin, 2 cos
 //   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
@@ -28,6 +28,13 @@
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   forward_dynamics   35 add, 60 mul, 0 neg, 1 div, 3 sin, 3 cos
 //   linearize          125 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
+//   points             6 add, 6 mul, 0 neg, 3 sin, 3 cos
+//   point_jacobians    8 add, 6 mul, 0 neg, 3 sin, 3 cos
+//   point_bias         20 add, 36 mul, 0 neg, 3 sin, 3 cos
+//   energy             26 add, 46 mul, 0 neg, 3 sin, 3 cos
+//   regressor          24 add, 35 mul, 3 neg, 3 sin, 3 cos
+//   base_regressor     24 add, 35 mul, 3 neg, 3 sin, 3 cos
+//   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
@@ -40,7 +47,17 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 6;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 17;
+pub const NK: usize = 30;
+/// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
+pub const NB: usize = 12;
+/// Number of points, `com` first.
+pub const NP: usize = 1;
+/// Number of point coordinates, `2 NP`.
+pub const NP2: usize = 2;
+/// Number of velocities `(qd, rd)`, `NQ + NR`.
+pub const NV: usize = 3;
+/// The row of point `com` in `points`.
+pub const POINT_COM: usize = 0;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
@@ -163,6 +180,63 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t47 = -t45;
     let t48 = -t46;
     let t49 = -t9;
+    let t50 = p.m1 + p.m2;
+    let t51 = p.m3 + t50;
+    let t52 = ::nalgebra::convert::<f64, T>(1f64) / t51;
+    let t53 = t0 * t52;
+    let t54 = t34 * t52;
+    let t55 = t39 * t52;
+    let t56 = t53 + t54;
+    let t57 = t55 + t56;
+    let t58 = t5 * t52;
+    let t59 = t42 * t52;
+    let t60 = t58 + t59;
+    let t61 = t9 * t52;
+    let t62 = -t57;
+    let t63 = -t60;
+    let t64 = -t61;
+    let t65 = p.m2 * ::nalgebra::convert::<f64, T>(2f64);
+    let t66 = p.d2 * t65;
+    let t67 = t52 * t66;
+    let t68 = t28 * t52;
+    let t69 = t67 + t68;
+    let t70 = p.m3 * ::nalgebra::convert::<f64, T>(2f64);
+    let t71 = p.d3 * t70;
+    let t72 = t52 * t71;
+    let t73 = -t69;
+    let t74 = -t72;
+    let t75 = p.m1 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t76 = p.d1 * t75;
+    let t77 = p.d1 * t76;
+    let t78 = p.I1 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t79 = p.l1 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t80 = p.l1 * t79;
+    let t81 = p.m2 * t80;
+    let t82 = p.m3 * t80;
+    let t83 = p.m2 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t84 = p.d2 * t83;
+    let t85 = p.d2 * t84;
+    let t86 = p.I2 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t87 = p.l2 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t88 = p.l2 * t87;
+    let t89 = p.m3 * t88;
+    let t90 = p.m3 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t91 = p.d3 * t90;
+    let t92 = p.d3 * t91;
+    let t93 = p.I3 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t94 = t77 + t78;
+    let t95 = t81 + t94;
+    let t96 = t82 + t95;
+    let t97 = t85 + t96;
+    let t98 = t86 + t97;
+    let t99 = t89 + t98;
+    let t100 = t92 + t99;
+    let t101 = t93 + t100;
+    let t102 = t85 + t86;
+    let t103 = t89 + t102;
+    let t104 = t92 + t103;
+    let t105 = t93 + t104;
+    let t106 = t92 + t93;
     Coeffs {
         k: [
             t18,
@@ -182,6 +256,19 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t49,
             t13,
             t31,
+            t57,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t69,
+            t72,
+            t73,
+            t74,
+            t101,
+            t105,
+            t106,
         ],
     }
 }
@@ -494,7 +581,7 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
         ],
     )
 }
-/// qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M.
+/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -971,5 +1058,552 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 t272,
             ],
         ),
+    )
+}
+/// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
+pub fn points<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let _ = r;
+    let t0 = q[0].sin();
+    let t1 = k.k[20] * t0;
+    let t2 = q[0] + q[1];
+    let t3 = t2.sin();
+    let t4 = k.k[21] * t3;
+    let t5 = t2 + q[2];
+    let t6 = t5.sin();
+    let t7 = k.k[22] * t6;
+    let t8 = t1 + t4;
+    let t9 = t7 + t8;
+    let t10 = q[0].cos();
+    let t11 = k.k[17] * t10;
+    let t12 = t2.cos();
+    let t13 = k.k[18] * t12;
+    let t14 = t5.cos();
+    let t15 = k.k[19] * t14;
+    let t16 = t11 + t13;
+    let t17 = t15 + t16;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t9, t17])
+}
+/// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd).
+pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP2, NV> {
+    let _ = r;
+    let t0 = q[0].cos();
+    let t1 = k.k[20] * t0;
+    let t2 = q[0] + q[1];
+    let t3 = t2.cos();
+    let t4 = k.k[21] * t3;
+    let t5 = t2 + q[2];
+    let t6 = t5.cos();
+    let t7 = k.k[22] * t6;
+    let t8 = t1 + t4;
+    let t9 = t7 + t8;
+    let t10 = t4 + t7;
+    let t11 = q[0].sin();
+    let t12 = k.k[20] * t11;
+    let t13 = t2.sin();
+    let t14 = k.k[21] * t13;
+    let t15 = t5.sin();
+    let t16 = k.k[22] * t15;
+    let t17 = t12 + t14;
+    let t18 = t16 + t17;
+    let t19 = t14 + t16;
+    ::nalgebra::SMatrix::<T, NP2, NV>::from_row_slice(&[t9, t10, t7, t18, t19, t16])
+}
+/// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0.
+pub fn point_bias<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let _ = r;
+    let _ = rd;
+    let t0 = q[0].sin();
+    let t1 = qd[0] * qd[0];
+    let t2 = t0 * t1;
+    let t3 = k.k[17] * t2;
+    let t4 = q[0] + q[1];
+    let t5 = t4.sin();
+    let t6 = t1 * t5;
+    let t7 = qd[1] * qd[1];
+    let t8 = t5 * t7;
+    let t9 = t6 + t8;
+    let t10 = k.k[18] * t9;
+    let t11 = t4 + q[2];
+    let t12 = t11.sin();
+    let t13 = t1 * t12;
+    let t14 = t7 * t12;
+    let t15 = qd[2] * qd[2];
+    let t16 = t12 * t15;
+    let t17 = t13 + t14;
+    let t18 = t16 + t17;
+    let t19 = k.k[19] * t18;
+    let t20 = qd[0] * qd[1];
+    let t21 = t5 * t20;
+    let t22 = k.k[23] * t21;
+    let t23 = t12 * t20;
+    let t24 = qd[0] * qd[2];
+    let t25 = t12 * t24;
+    let t26 = qd[1] * qd[2];
+    let t27 = t12 * t26;
+    let t28 = t23 + t25;
+    let t29 = t27 + t28;
+    let t30 = k.k[24] * t29;
+    let t31 = t3 + t10;
+    let t32 = t19 + t31;
+    let t33 = t22 + t32;
+    let t34 = t30 + t33;
+    let t35 = q[0].cos();
+    let t36 = t1 * t35;
+    let t37 = k.k[20] * t36;
+    let t38 = t4.cos();
+    let t39 = t1 * t38;
+    let t40 = t7 * t38;
+    let t41 = t39 + t40;
+    let t42 = k.k[21] * t41;
+    let t43 = t11.cos();
+    let t44 = t1 * t43;
+    let t45 = t7 * t43;
+    let t46 = t15 * t43;
+    let t47 = t44 + t45;
+    let t48 = t46 + t47;
+    let t49 = k.k[22] * t48;
+    let t50 = t20 * t38;
+    let t51 = k.k[25] * t50;
+    let t52 = t20 * t43;
+    let t53 = t24 * t43;
+    let t54 = t26 * t43;
+    let t55 = t52 + t53;
+    let t56 = t54 + t55;
+    let t57 = k.k[26] * t56;
+    let t58 = t37 + t42;
+    let t59 = t49 + t58;
+    let t60 = t51 + t59;
+    let t61 = t57 + t60;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t34, t61])
+}
+/// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
+pub fn energy<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> (T, T) {
+    let _ = r;
+    let _ = rd;
+    let t0 = q[2].cos();
+    let t1 = qd[0] * qd[1];
+    let t2 = t0 * t1;
+    let t3 = k.k[3] * t2;
+    let t4 = t1 * k.k[4];
+    let t5 = q[1].cos();
+    let t6 = t1 * t5;
+    let t7 = qd[0] * qd[0];
+    let t8 = t5 * t7;
+    let t9 = t6 + t8;
+    let t10 = k.k[5] * t9;
+    let t11 = q[1].sin();
+    let t12 = q[2].sin();
+    let t13 = t0 * t5;
+    let t14 = t11 * t12;
+    let t15 = t13 - t14;
+    let t16 = t1 * t15;
+    let t17 = qd[0] * qd[2];
+    let t18 = t15 * t17;
+    let t19 = t7 * t15;
+    let t20 = t16 + t18;
+    let t21 = t19 + t20;
+    let t22 = k.k[6] * t21;
+    let t23 = qd[1] * qd[2];
+    let t24 = t17 + t23;
+    let t25 = k.k[7] * t24;
+    let t26 = t0 * t17;
+    let t27 = t0 * t7;
+    let t28 = t0 * t23;
+    let t29 = qd[1] * qd[1];
+    let t30 = t0 * t29;
+    let t31 = t26 + t27;
+    let t32 = t28 + t31;
+    let t33 = t30 + t32;
+    let t34 = k.k[8] * t33;
+    let t35 = t7 * k.k[27];
+    let t36 = t29 * k.k[28];
+    let t37 = qd[2] * qd[2];
+    let t38 = k.k[29] * t37;
+    let t39 = t3 + t4;
+    let t40 = t10 + t39;
+    let t41 = t22 + t40;
+    let t42 = t25 + t41;
+    let t43 = t34 + t42;
+    let t44 = t35 + t43;
+    let t45 = t36 + t44;
+    let t46 = t38 + t45;
+    let t47 = q[0].cos();
+    let t48 = a[1] * t47;
+    let t49 = q[0].sin();
+    let t50 = a[0] * t49;
+    let t51 = t48 - t50;
+    let t52 = k.k[9] * t51;
+    let t53 = t5 * t47;
+    let t54 = t11 * t49;
+    let t55 = t53 - t54;
+    let t56 = a[1] * t55;
+    let t57 = t5 * t49;
+    let t58 = t11 * t47;
+    let t59 = t57 + t58;
+    let t60 = a[0] * t59;
+    let t61 = t56 - t60;
+    let t62 = k.k[10] * t61;
+    let t63 = t0 * t11;
+    let t64 = t5 * t12;
+    let t65 = t63 + t64;
+    let t66 = t15 * t47;
+    let t67 = t49 * t65;
+    let t68 = t66 - t67;
+    let t69 = a[1] * t68;
+    let t70 = t15 * t49;
+    let t71 = t47 * t65;
+    let t72 = t70 + t71;
+    let t73 = a[0] * t72;
+    let t74 = t69 - t73;
+    let t75 = k.k[11] * t74;
+    let t76 = t52 + t62;
+    let t77 = t75 + t76;
+    (t46, t77)
+}
+/// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
+pub fn regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NK> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[2];
+    let t4 = t3 * t3;
+    let t5 = q[1].cos();
+    let t6 = qdd[0] * t5;
+    let t7 = q[1].sin();
+    let t8 = q[2].sin();
+    let t9 = q[2].cos();
+    let t10 = t5 * t9;
+    let t11 = t7 * t8;
+    let t12 = t10 - t11;
+    let t13 = qdd[0] * t12;
+    let t14 = qdd[0] * t9;
+    let t15 = qdd[1] * t9;
+    let t16 = t14 + t15;
+    let t17 = qdd[1] * t5;
+    let t18 = t0 * t7;
+    let t19 = t2 * t7;
+    let t20 = t17 + t18;
+    let t21 = t20 - t19;
+    let t22 = qdd[1] * t12;
+    let t23 = qdd[2] * t12;
+    let t24 = t7 * t9;
+    let t25 = t5 * t8;
+    let t26 = t24 + t25;
+    let t27 = t0 * t26;
+    let t28 = t4 * t26;
+    let t29 = t22 + t23;
+    let t30 = t27 + t29;
+    let t31 = t30 - t28;
+    let t32 = qdd[2] * t9;
+    let t33 = t2 * t8;
+    let t34 = t4 * t8;
+    let t35 = t32 + t33;
+    let t36 = t35 - t34;
+    let t37 = q[0].cos();
+    let t38 = a[0] * t37;
+    let t39 = q[0].sin();
+    let t40 = a[1] * t39;
+    let t41 = t38 + t40;
+    let t42 = -t41;
+    let t43 = t5 * t37;
+    let t44 = t7 * t39;
+    let t45 = t43 - t44;
+    let t46 = a[0] * t45;
+    let t47 = t5 * t39;
+    let t48 = t7 * t37;
+    let t49 = t47 + t48;
+    let t50 = a[1] * t49;
+    let t51 = t46 + t50;
+    let t52 = -t51;
+    let t53 = t12 * t37;
+    let t54 = t26 * t39;
+    let t55 = t53 - t54;
+    let t56 = a[0] * t55;
+    let t57 = t12 * t39;
+    let t58 = t26 * t37;
+    let t59 = t57 + t58;
+    let t60 = a[1] * t59;
+    let t61 = t56 + t60;
+    let t62 = -t61;
+    let t63 = qdd[0] + qdd[1];
+    let t64 = t6 + t18;
+    let t65 = t13 + t27;
+    let t66 = qdd[2] + t63;
+    let t67 = t16 + t33;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NK,
+    >::from_row_slice(
+        &[
+            qdd[0],
+            t6,
+            t13,
+            t16,
+            qdd[1],
+            t21,
+            t31,
+            qdd[2],
+            t36,
+            t42,
+            t52,
+            t62,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t16,
+            t63,
+            t64,
+            t65,
+            qdd[2],
+            t36,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t52,
+            t62,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t65,
+            t66,
+            t67,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t62,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
+}
+/// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
+pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NB> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[2];
+    let t4 = t3 * t3;
+    let t5 = q[1].cos();
+    let t6 = qdd[0] * t5;
+    let t7 = q[1].sin();
+    let t8 = q[2].sin();
+    let t9 = q[2].cos();
+    let t10 = t5 * t9;
+    let t11 = t7 * t8;
+    let t12 = t10 - t11;
+    let t13 = qdd[0] * t12;
+    let t14 = qdd[0] * t9;
+    let t15 = qdd[1] * t9;
+    let t16 = t14 + t15;
+    let t17 = qdd[1] * t5;
+    let t18 = t0 * t7;
+    let t19 = t2 * t7;
+    let t20 = t17 + t18;
+    let t21 = t20 - t19;
+    let t22 = qdd[1] * t12;
+    let t23 = qdd[2] * t12;
+    let t24 = t7 * t9;
+    let t25 = t5 * t8;
+    let t26 = t24 + t25;
+    let t27 = t0 * t26;
+    let t28 = t4 * t26;
+    let t29 = t22 + t23;
+    let t30 = t27 + t29;
+    let t31 = t30 - t28;
+    let t32 = qdd[2] * t9;
+    let t33 = t2 * t8;
+    let t34 = t4 * t8;
+    let t35 = t32 + t33;
+    let t36 = t35 - t34;
+    let t37 = q[0].cos();
+    let t38 = a[0] * t37;
+    let t39 = q[0].sin();
+    let t40 = a[1] * t39;
+    let t41 = t38 + t40;
+    let t42 = -t41;
+    let t43 = t5 * t37;
+    let t44 = t7 * t39;
+    let t45 = t43 - t44;
+    let t46 = a[0] * t45;
+    let t47 = t5 * t39;
+    let t48 = t7 * t37;
+    let t49 = t47 + t48;
+    let t50 = a[1] * t49;
+    let t51 = t46 + t50;
+    let t52 = -t51;
+    let t53 = t12 * t37;
+    let t54 = t26 * t39;
+    let t55 = t53 - t54;
+    let t56 = a[0] * t55;
+    let t57 = t12 * t39;
+    let t58 = t26 * t37;
+    let t59 = t57 + t58;
+    let t60 = a[1] * t59;
+    let t61 = t56 + t60;
+    let t62 = -t61;
+    let t63 = qdd[0] + qdd[1];
+    let t64 = t6 + t18;
+    let t65 = t13 + t27;
+    let t66 = qdd[2] + t63;
+    let t67 = t16 + t33;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NB,
+    >::from_row_slice(
+        &[
+            qdd[0],
+            t6,
+            t13,
+            t16,
+            qdd[1],
+            t21,
+            t31,
+            qdd[2],
+            t36,
+            t42,
+            t52,
+            t62,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t16,
+            t63,
+            t64,
+            t65,
+            qdd[2],
+            t36,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t52,
+            t62,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t65,
+            t66,
+            t67,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t62,
+        ],
+    )
+}
+/// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
+pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+) -> ::nalgebra::SVector<T, NB> {
+    ::nalgebra::SVector::<
+        T,
+        NB,
+    >::from_column_slice(
+        &[
+            k.k[0],
+            k.k[1],
+            k.k[2],
+            k.k[3],
+            k.k[4],
+            k.k[5],
+            k.k[6],
+            k.k[7],
+            k.k[8],
+            k.k[9],
+            k.k[10],
+            k.k[11],
+        ],
     )
 }

@@ -27,7 +27,7 @@
 // knee (th2) and the hip (th3).
 //
 // Floating-point operations per call:
-//   coeffs             24 add, 49 mul, 5 neg, 0 sin, 0 cos
+//   coeffs             58 add, 91 mul, 15 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        15 add, 17 mul, 0 neg, 3 sin, 3 cos
 //   coriolis           13 add, 26 mul, 1 neg, 3 sin, 3 cos
 //   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
@@ -36,6 +36,13 @@
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   forward_dynamics   53 add, 91 mul, 0 neg, 2 div, 3 sin, 3 cos
 //   linearize          205 add, 248 mul, 1 neg, 2 div, 3 sin, 3 cos
+//   points             12 add, 12 mul, 0 neg, 3 sin, 3 cos
+//   point_jacobians    10 add, 10 mul, 0 neg, 3 sin, 3 cos
+//   point_bias         24 add, 42 mul, 0 neg, 3 sin, 3 cos
+//   energy             35 add, 62 mul, 0 neg, 3 sin, 3 cos
+//   regressor          31 add, 47 mul, 4 neg, 3 sin, 3 cos
+//   base_regressor     31 add, 47 mul, 4 neg, 3 sin, 3 cos
+//   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 4;
@@ -48,7 +55,21 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 8;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 26;
+pub const NK: usize = 52;
+/// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
+pub const NB: usize = 17;
+/// Number of points, `com` first.
+pub const NP: usize = 3;
+/// Number of point coordinates, `2 NP`.
+pub const NP2: usize = 6;
+/// Number of velocities `(qd, rd)`, `NQ + NR`.
+pub const NV: usize = 4;
+/// The row of point `com` in `points`.
+pub const POINT_COM: usize = 0;
+/// The row of point `hip` in `points`.
+pub const POINT_HIP: usize = 1;
+/// The row of point `contact` in `points`.
+pub const POINT_CONTACT: usize = 2;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
@@ -211,6 +232,93 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t75 = t73 + t74;
     let t76 = p.l3 * t58;
     let t77 = p.R * t76;
+    let t78 = p.m1 + p.m2;
+    let t79 = p.m3 + t78;
+    let t80 = p.mw + t79;
+    let t81 = ::nalgebra::convert::<f64, T>(1f64) / t80;
+    let t82 = t0 * t81;
+    let t83 = t2 * t81;
+    let t84 = t4 * t81;
+    let t85 = t82 + t83;
+    let t86 = t84 + t85;
+    let t87 = t18 * t81;
+    let t88 = t20 * t81;
+    let t89 = t87 + t88;
+    let t90 = t28 * t81;
+    let t91 = t32 * t81;
+    let t92 = t34 * t81;
+    let t93 = t36 * t81;
+    let t94 = t38 * t81;
+    let t95 = t91 + t92;
+    let t96 = t93 + t95;
+    let t97 = t94 + t96;
+    let t98 = -t86;
+    let t99 = -t89;
+    let t100 = -t90;
+    let t101 = -t97;
+    let t102 = -p.l1;
+    let t103 = -p.l2;
+    let t104 = -p.R;
+    let t105 = t72 * t81;
+    let t106 = t70 * t81;
+    let t107 = t105 + t106;
+    let t108 = t76 * t81;
+    let t109 = p.l2 * ::nalgebra::convert::<f64, T>(2f64);
+    let t110 = -t107;
+    let t111 = -t108;
+    let t112 = -t109;
+    let t113 = p.m1 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t114 = p.R * t113;
+    let t115 = p.R * t114;
+    let t116 = p.m2 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t117 = p.R * t116;
+    let t118 = p.R * t117;
+    let t119 = p.m3 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t120 = p.R * t119;
+    let t121 = p.R * t120;
+    let t122 = p.mw * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t123 = p.R * t122;
+    let t124 = p.R * t123;
+    let t125 = p.Iw * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t126 = t115 + t118;
+    let t127 = t121 + t126;
+    let t128 = t124 + t127;
+    let t129 = t125 + t128;
+    let t130 = t23 + t29;
+    let t131 = p.I3 + t130;
+    let t132 = p.x1c * t113;
+    let t133 = p.x1c * t132;
+    let t134 = p.l1 * t116;
+    let t135 = p.l1 * t134;
+    let t136 = p.x2c * t116;
+    let t137 = p.x2c * t136;
+    let t138 = p.l1 * t119;
+    let t139 = p.l1 * t138;
+    let t140 = p.l2 * t119;
+    let t141 = p.l2 * t140;
+    let t142 = p.l3 * t119;
+    let t143 = p.l3 * t142;
+    let t144 = p.I1 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t145 = p.I2 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t146 = p.I3 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t147 = t133 + t135;
+    let t148 = t137 + t147;
+    let t149 = t139 + t148;
+    let t150 = t141 + t149;
+    let t151 = t143 + t150;
+    let t152 = t144 + t151;
+    let t153 = t145 + t152;
+    let t154 = t146 + t153;
+    let t155 = t137 + t141;
+    let t156 = t143 + t155;
+    let t157 = t145 + t156;
+    let t158 = t146 + t157;
+    let t159 = t143 + t146;
+    let t160 = t8 + t19;
+    let t161 = t21 + t160;
+    let t162 = p.I2 + t161;
+    let t163 = t29 + t162;
+    let t164 = p.I3 + t163;
     Coeffs {
         k: [
             t8,
@@ -239,6 +347,32 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t71,
             t75,
             t77,
+            t86,
+            t89,
+            t90,
+            t97,
+            p.l1,
+            p.l2,
+            p.R,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t129,
+            t131,
+            t154,
+            t158,
+            t159,
+            t164,
         ],
     }
 }
@@ -692,7 +826,7 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
         ],
     )
 }
-/// qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M.
+/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -1442,5 +1576,848 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 t460,
             ],
         ),
+    )
+}
+/// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
+pub fn points<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let _ = r;
+    let t0 = q[1].sin();
+    let t1 = k.k[33] * t0;
+    let t2 = q[1] + q[2];
+    let t3 = t2.sin();
+    let t4 = k.k[34] * t3;
+    let t5 = t2 + q[3];
+    let t6 = t5.sin();
+    let t7 = k.k[35] * t6;
+    let t8 = k.k[36] * q[0];
+    let t9 = t1 + t4;
+    let t10 = t7 + t9;
+    let t11 = t8 + t10;
+    let t12 = q[1].cos();
+    let t13 = k.k[26] * t12;
+    let t14 = t2.cos();
+    let t15 = k.k[27] * t14;
+    let t16 = t5.cos();
+    let t17 = k.k[28] * t16;
+    let t18 = t13 + t15;
+    let t19 = t17 + t18;
+    let t20 = k.k[29] + t19;
+    let t21 = t0 * k.k[37];
+    let t22 = t3 * k.k[38];
+    let t23 = q[0] * k.k[39];
+    let t24 = t21 + t22;
+    let t25 = t23 + t24;
+    let t26 = t12 * k.k[30];
+    let t27 = t14 * k.k[31];
+    let t28 = t26 + t27;
+    let t29 = k.k[32] + t28;
+    ::nalgebra::SMatrix::<
+        T,
+        NP,
+        2,
+    >::from_row_slice(&[t11, t20, t25, t29, t23, ::nalgebra::convert::<f64, T>(0f64)])
+}
+/// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd).
+pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP2, NV> {
+    let _ = r;
+    let t0 = q[1].cos();
+    let t1 = k.k[33] * t0;
+    let t2 = q[1] + q[2];
+    let t3 = t2.cos();
+    let t4 = k.k[34] * t3;
+    let t5 = t2 + q[3];
+    let t6 = t5.cos();
+    let t7 = k.k[35] * t6;
+    let t8 = t1 + t4;
+    let t9 = t7 + t8;
+    let t10 = t4 + t7;
+    let t11 = q[1].sin();
+    let t12 = k.k[33] * t11;
+    let t13 = t2.sin();
+    let t14 = k.k[34] * t13;
+    let t15 = t5.sin();
+    let t16 = k.k[35] * t15;
+    let t17 = t12 + t14;
+    let t18 = t16 + t17;
+    let t19 = t14 + t16;
+    let t20 = t0 * k.k[37];
+    let t21 = t3 * k.k[38];
+    let t22 = t20 + t21;
+    let t23 = t11 * k.k[37];
+    let t24 = t13 * k.k[38];
+    let t25 = t23 + t24;
+    ::nalgebra::SMatrix::<
+        T,
+        NP2,
+        NV,
+    >::from_row_slice(
+        &[
+            k.k[36],
+            t9,
+            t10,
+            t7,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t18,
+            t19,
+            t16,
+            k.k[39],
+            t22,
+            t21,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t25,
+            t24,
+            ::nalgebra::convert::<f64, T>(0f64),
+            k.k[39],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
+}
+/// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0.
+pub fn point_bias<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let _ = r;
+    let _ = rd;
+    let t0 = q[1].sin();
+    let t1 = qd[1] * qd[1];
+    let t2 = t0 * t1;
+    let t3 = k.k[26] * t2;
+    let t4 = q[1] + q[2];
+    let t5 = t4.sin();
+    let t6 = t1 * t5;
+    let t7 = qd[2] * qd[2];
+    let t8 = t5 * t7;
+    let t9 = t6 + t8;
+    let t10 = k.k[27] * t9;
+    let t11 = t4 + q[3];
+    let t12 = t11.sin();
+    let t13 = t1 * t12;
+    let t14 = t7 * t12;
+    let t15 = qd[3] * qd[3];
+    let t16 = t12 * t15;
+    let t17 = t13 + t14;
+    let t18 = t16 + t17;
+    let t19 = k.k[28] * t18;
+    let t20 = qd[1] * qd[2];
+    let t21 = t5 * t20;
+    let t22 = k.k[40] * t21;
+    let t23 = t12 * t20;
+    let t24 = qd[1] * qd[3];
+    let t25 = t12 * t24;
+    let t26 = qd[2] * qd[3];
+    let t27 = t12 * t26;
+    let t28 = t23 + t25;
+    let t29 = t27 + t28;
+    let t30 = k.k[41] * t29;
+    let t31 = t3 + t10;
+    let t32 = t19 + t31;
+    let t33 = t22 + t32;
+    let t34 = t30 + t33;
+    let t35 = q[1].cos();
+    let t36 = t1 * t35;
+    let t37 = k.k[33] * t36;
+    let t38 = t4.cos();
+    let t39 = t1 * t38;
+    let t40 = t7 * t38;
+    let t41 = t39 + t40;
+    let t42 = k.k[34] * t41;
+    let t43 = t11.cos();
+    let t44 = t1 * t43;
+    let t45 = t7 * t43;
+    let t46 = t15 * t43;
+    let t47 = t44 + t45;
+    let t48 = t46 + t47;
+    let t49 = k.k[35] * t48;
+    let t50 = t20 * t38;
+    let t51 = k.k[43] * t50;
+    let t52 = t20 * t43;
+    let t53 = t24 * t43;
+    let t54 = t26 * t43;
+    let t55 = t52 + t53;
+    let t56 = t54 + t55;
+    let t57 = k.k[44] * t56;
+    let t58 = t37 + t42;
+    let t59 = t49 + t58;
+    let t60 = t51 + t59;
+    let t61 = t57 + t60;
+    let t62 = t2 * k.k[30];
+    let t63 = t9 * k.k[31];
+    let t64 = t21 * k.k[42];
+    let t65 = t62 + t63;
+    let t66 = t64 + t65;
+    let t67 = t36 * k.k[37];
+    let t68 = t41 * k.k[38];
+    let t69 = t50 * k.k[45];
+    let t70 = t67 + t68;
+    let t71 = t69 + t70;
+    ::nalgebra::SMatrix::<
+        T,
+        NP,
+        2,
+    >::from_row_slice(
+        &[
+            t34,
+            t61,
+            t66,
+            t71,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
+}
+/// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
+pub fn energy<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> (T, T) {
+    let _ = r;
+    let _ = rd;
+    let t0 = q[2].cos();
+    let t1 = qd[1] * qd[2];
+    let t2 = t0 * t1;
+    let t3 = qd[1] * qd[1];
+    let t4 = t0 * t3;
+    let t5 = t2 + t4;
+    let t6 = k.k[1] * t5;
+    let t7 = q[2].sin();
+    let t8 = q[3].sin();
+    let t9 = q[3].cos();
+    let t10 = t0 * t9;
+    let t11 = t7 * t8;
+    let t12 = t10 - t11;
+    let t13 = t1 * t12;
+    let t14 = qd[1] * qd[3];
+    let t15 = t12 * t14;
+    let t16 = t3 * t12;
+    let t17 = t13 + t15;
+    let t18 = t16 + t17;
+    let t19 = k.k[2] * t18;
+    let t20 = q[1].cos();
+    let t21 = qd[1] * qd[0];
+    let t22 = t20 * t21;
+    let t23 = k.k[3] * t22;
+    let t24 = t9 * t14;
+    let t25 = t3 * t9;
+    let t26 = qd[2] * qd[3];
+    let t27 = t9 * t26;
+    let t28 = qd[2] * qd[2];
+    let t29 = t9 * t28;
+    let t30 = t24 + t25;
+    let t31 = t27 + t30;
+    let t32 = t29 + t31;
+    let t33 = k.k[5] * t32;
+    let t34 = q[1].sin();
+    let t35 = t0 * t20;
+    let t36 = t7 * t34;
+    let t37 = t35 - t36;
+    let t38 = t21 * t37;
+    let t39 = qd[2] * qd[0];
+    let t40 = t37 * t39;
+    let t41 = t38 + t40;
+    let t42 = k.k[6] * t41;
+    let t43 = t14 + t26;
+    let t44 = k.k[7] * t43;
+    let t45 = t7 * t9;
+    let t46 = t0 * t8;
+    let t47 = t45 + t46;
+    let t48 = t12 * t20;
+    let t49 = t34 * t47;
+    let t50 = t48 - t49;
+    let t51 = t21 * t50;
+    let t52 = t39 * t50;
+    let t53 = qd[3] * qd[0];
+    let t54 = t50 * t53;
+    let t55 = t51 + t52;
+    let t56 = t54 + t55;
+    let t57 = k.k[8] * t56;
+    let t58 = t1 * t9;
+    let t59 = k.k[23] * t58;
+    let t60 = qd[0] * qd[0];
+    let t61 = k.k[46] * t60;
+    let t62 = t1 * k.k[47];
+    let t63 = t3 * k.k[48];
+    let t64 = t28 * k.k[49];
+    let t65 = qd[3] * qd[3];
+    let t66 = k.k[50] * t65;
+    let t67 = t6 + t19;
+    let t68 = t23 + t67;
+    let t69 = t33 + t68;
+    let t70 = t42 + t69;
+    let t71 = t44 + t70;
+    let t72 = t57 + t71;
+    let t73 = t59 + t72;
+    let t74 = t61 + t73;
+    let t75 = t62 + t74;
+    let t76 = t63 + t75;
+    let t77 = t64 + t76;
+    let t78 = t66 + t77;
+    let t79 = a[0] * q[0];
+    let t80 = a[1] - t79;
+    let t81 = k.k[10] * t80;
+    let t82 = a[1] * t20;
+    let t83 = a[0] * t34;
+    let t84 = t82 - t83;
+    let t85 = k.k[11] * t84;
+    let t86 = a[1] * t37;
+    let t87 = t0 * t34;
+    let t88 = t7 * t20;
+    let t89 = t87 + t88;
+    let t90 = a[0] * t89;
+    let t91 = t86 - t90;
+    let t92 = k.k[12] * t91;
+    let t93 = a[1] * t50;
+    let t94 = t12 * t34;
+    let t95 = t20 * t47;
+    let t96 = t94 + t95;
+    let t97 = a[0] * t96;
+    let t98 = t93 - t97;
+    let t99 = k.k[13] * t98;
+    let t100 = t81 + t85;
+    let t101 = t92 + t100;
+    let t102 = t99 + t101;
+    (t78, t102)
+}
+/// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
+pub fn regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NK> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[1] * qd[1];
+    let t1 = qd[1] + qd[2];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[3];
+    let t4 = t3 * t3;
+    let t5 = q[1].cos();
+    let t6 = qdd[1] * t5;
+    let t7 = q[1].sin();
+    let t8 = t0 * t7;
+    let t9 = t6 - t8;
+    let t10 = q[2].sin();
+    let t11 = q[2].cos();
+    let t12 = t5 * t11;
+    let t13 = t7 * t10;
+    let t14 = t12 - t13;
+    let t15 = qdd[1] * t14;
+    let t16 = qdd[2] * t14;
+    let t17 = t7 * t11;
+    let t18 = t5 * t10;
+    let t19 = t17 + t18;
+    let t20 = t2 * t19;
+    let t21 = t15 + t16;
+    let t22 = t21 - t20;
+    let t23 = q[3].sin();
+    let t24 = q[3].cos();
+    let t25 = t10 * t24;
+    let t26 = t11 * t23;
+    let t27 = t25 + t26;
+    let t28 = t11 * t24;
+    let t29 = t10 * t23;
+    let t30 = t28 - t29;
+    let t31 = t5 * t30;
+    let t32 = t7 * t27;
+    let t33 = t31 - t32;
+    let t34 = qdd[1] * t33;
+    let t35 = qdd[2] * t33;
+    let t36 = qdd[3] * t33;
+    let t37 = t7 * t30;
+    let t38 = t5 * t27;
+    let t39 = t37 + t38;
+    let t40 = t4 * t39;
+    let t41 = t34 + t35;
+    let t42 = t36 + t41;
+    let t43 = t42 - t40;
+    let t44 = -a[0];
+    let t45 = qdd[2] * t11;
+    let t46 = t0 * t10;
+    let t47 = t2 * t10;
+    let t48 = t45 + t46;
+    let t49 = t48 - t47;
+    let t50 = qdd[2] * t30;
+    let t51 = qdd[3] * t30;
+    let t52 = t0 * t27;
+    let t53 = t4 * t27;
+    let t54 = t50 + t51;
+    let t55 = t52 + t54;
+    let t56 = t55 - t53;
+    let t57 = qdd[0] * t5;
+    let t58 = qdd[3] * t24;
+    let t59 = t2 * t23;
+    let t60 = t4 * t23;
+    let t61 = t58 + t59;
+    let t62 = t61 - t60;
+    let t63 = qdd[0] * t14;
+    let t64 = qdd[0] * t33;
+    let t65 = a[0] * t5;
+    let t66 = a[1] * t7;
+    let t67 = t65 + t66;
+    let t68 = -t67;
+    let t69 = a[0] * t14;
+    let t70 = a[1] * t19;
+    let t71 = t69 + t70;
+    let t72 = -t71;
+    let t73 = a[0] * t33;
+    let t74 = a[1] * t39;
+    let t75 = t73 + t74;
+    let t76 = -t75;
+    let t77 = qdd[1] * t11;
+    let t78 = qdd[1] * t30;
+    let t79 = qdd[1] * t24;
+    let t80 = qdd[2] * t24;
+    let t81 = t79 + t80;
+    let t82 = t46 + t77;
+    let t83 = t52 + t78;
+    let t84 = qdd[1] + qdd[2];
+    let t85 = t59 + t79;
+    let t86 = t80 + t85;
+    let t87 = qdd[3] + t84;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NK,
+    >::from_row_slice(
+        &[
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t9,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t22,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t43,
+            qdd[0],
+            t44,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t49,
+            t56,
+            t57,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t62,
+            t63,
+            qdd[3],
+            t64,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t68,
+            t72,
+            t76,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t77,
+            t78,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t81,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            qdd[2],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            qdd[1],
+            ::nalgebra::convert::<f64, T>(0f64),
+            t82,
+            t83,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t62,
+            t63,
+            qdd[3],
+            t64,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t72,
+            t76,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t81,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t84,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t83,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t86,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t87,
+            t64,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t76,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
+}
+/// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
+pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NB> {
+    let _ = r;
+    let _ = rd;
+    let t0 = qd[1] * qd[1];
+    let t1 = qd[1] + qd[2];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[3];
+    let t4 = t3 * t3;
+    let t5 = q[1].cos();
+    let t6 = qdd[1] * t5;
+    let t7 = q[1].sin();
+    let t8 = t0 * t7;
+    let t9 = t6 - t8;
+    let t10 = q[2].sin();
+    let t11 = q[2].cos();
+    let t12 = t5 * t11;
+    let t13 = t7 * t10;
+    let t14 = t12 - t13;
+    let t15 = qdd[1] * t14;
+    let t16 = qdd[2] * t14;
+    let t17 = t7 * t11;
+    let t18 = t5 * t10;
+    let t19 = t17 + t18;
+    let t20 = t2 * t19;
+    let t21 = t15 + t16;
+    let t22 = t21 - t20;
+    let t23 = q[3].sin();
+    let t24 = q[3].cos();
+    let t25 = t10 * t24;
+    let t26 = t11 * t23;
+    let t27 = t25 + t26;
+    let t28 = t11 * t24;
+    let t29 = t10 * t23;
+    let t30 = t28 - t29;
+    let t31 = t5 * t30;
+    let t32 = t7 * t27;
+    let t33 = t31 - t32;
+    let t34 = qdd[1] * t33;
+    let t35 = qdd[2] * t33;
+    let t36 = qdd[3] * t33;
+    let t37 = t7 * t30;
+    let t38 = t5 * t27;
+    let t39 = t37 + t38;
+    let t40 = t4 * t39;
+    let t41 = t34 + t35;
+    let t42 = t36 + t41;
+    let t43 = t42 - t40;
+    let t44 = -a[0];
+    let t45 = qdd[2] * t11;
+    let t46 = t0 * t10;
+    let t47 = t2 * t10;
+    let t48 = t45 + t46;
+    let t49 = t48 - t47;
+    let t50 = qdd[2] * t30;
+    let t51 = qdd[3] * t30;
+    let t52 = t0 * t27;
+    let t53 = t4 * t27;
+    let t54 = t50 + t51;
+    let t55 = t52 + t54;
+    let t56 = t55 - t53;
+    let t57 = qdd[0] * t5;
+    let t58 = qdd[3] * t24;
+    let t59 = t2 * t23;
+    let t60 = t4 * t23;
+    let t61 = t58 + t59;
+    let t62 = t61 - t60;
+    let t63 = qdd[0] * t14;
+    let t64 = qdd[0] * t33;
+    let t65 = a[0] * t5;
+    let t66 = a[1] * t7;
+    let t67 = t65 + t66;
+    let t68 = -t67;
+    let t69 = a[0] * t14;
+    let t70 = a[1] * t19;
+    let t71 = t69 + t70;
+    let t72 = -t71;
+    let t73 = a[0] * t33;
+    let t74 = a[1] * t39;
+    let t75 = t73 + t74;
+    let t76 = -t75;
+    let t77 = qdd[1] * t11;
+    let t78 = qdd[1] * t30;
+    let t79 = qdd[1] * t24;
+    let t80 = qdd[2] * t24;
+    let t81 = t79 + t80;
+    let t82 = t46 + t77;
+    let t83 = t52 + t78;
+    let t84 = qdd[1] + qdd[2];
+    let t85 = t59 + t79;
+    let t86 = t80 + t85;
+    let t87 = qdd[3] + t84;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NB,
+    >::from_row_slice(
+        &[
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t9,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t22,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t43,
+            qdd[0],
+            t44,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t49,
+            t56,
+            t57,
+            t62,
+            t63,
+            qdd[3],
+            t64,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t68,
+            t72,
+            t76,
+            t77,
+            t78,
+            t81,
+            qdd[2],
+            qdd[1],
+            t82,
+            t83,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t62,
+            t63,
+            qdd[3],
+            t64,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t72,
+            t76,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t81,
+            t84,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t83,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t86,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t87,
+            t64,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t76,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
+}
+/// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
+pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+) -> ::nalgebra::SVector<T, NB> {
+    ::nalgebra::SVector::<
+        T,
+        NB,
+    >::from_column_slice(
+        &[
+            k.k[1],
+            k.k[2],
+            k.k[3],
+            k.k[5],
+            k.k[6],
+            k.k[7],
+            k.k[8],
+            k.k[9],
+            k.k[10],
+            k.k[11],
+            k.k[12],
+            k.k[13],
+            k.k[20],
+            k.k[21],
+            k.k[23],
+            k.k[47],
+            k.k[51],
+        ],
     )
 }

@@ -24,7 +24,7 @@
 // the base angle's acceleration.
 //
 // Floating-point operations per call:
-//   coeffs             21 add, 25 mul, 3 neg, 0 sin, 0 cos
+//   coeffs             42 add, 59 mul, 9 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
 //   coriolis           9 add, 14 mul, 0 neg, 2 sin, 2 cos
 //   gravity            20 add, 22 mul, 0 neg, 3 sin, 3 cos
@@ -33,6 +33,13 @@
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   forward_dynamics   41 add, 62 mul, 0 neg, 1 div, 3 sin, 3 cos
 //   linearize          130 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
+//   points             7 add, 6 mul, 0 neg, 3 sin, 3 cos
+//   point_jacobians    9 add, 6 mul, 0 neg, 3 sin, 3 cos
+//   point_bias         39 add, 60 mul, 0 neg, 3 sin, 3 cos
+//   energy             41 add, 62 mul, 0 neg, 3 sin, 3 cos
+//   regressor          32 add, 38 mul, 3 neg, 3 sin, 3 cos
+//   base_regressor     32 add, 38 mul, 3 neg, 3 sin, 3 cos
+//   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 3;
@@ -45,7 +52,17 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 6;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 17;
+pub const NK: usize = 32;
+/// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
+pub const NB: usize = 12;
+/// Number of points, `com` first.
+pub const NP: usize = 1;
+/// Number of point coordinates, `2 NP`.
+pub const NP2: usize = 2;
+/// Number of velocities `(qd, rd)`, `NQ + NR`.
+pub const NV: usize = 4;
+/// The row of point `com` in `points`.
+pub const POINT_COM: usize = 0;
 /// The physical parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(non_snake_case)]
@@ -167,6 +184,68 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t46 = t7 + t12;
     let t47 = p.I1 + t46;
     let t48 = p.I2 + t30;
+    let t49 = p.m1 + p.m2;
+    let t50 = p.m3 + t49;
+    let t51 = ::nalgebra::convert::<f64, T>(1f64) / t50;
+    let t52 = t0 * t51;
+    let t53 = t2 * t51;
+    let t54 = t6 * t51;
+    let t55 = t52 + t53;
+    let t56 = t54 + t55;
+    let t57 = t4 * t51;
+    let t58 = t8 * t51;
+    let t59 = t57 + t58;
+    let t60 = t10 * t51;
+    let t61 = -t56;
+    let t62 = -t59;
+    let t63 = -t60;
+    let t64 = p.m1 * ::nalgebra::convert::<f64, T>(2f64);
+    let t65 = p.x1c * t64;
+    let t66 = t51 * t65;
+    let t67 = t21 * t51;
+    let t68 = t24 * t51;
+    let t69 = t66 + t67;
+    let t70 = t68 + t69;
+    let t71 = p.x2c * t20;
+    let t72 = t51 * t71;
+    let t73 = t28 * t51;
+    let t74 = t72 + t73;
+    let t75 = p.l3 * t23;
+    let t76 = t51 * t75;
+    let t77 = -t70;
+    let t78 = -t74;
+    let t79 = -t76;
+    let t80 = p.m1 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t81 = p.x1c * t80;
+    let t82 = p.x1c * t81;
+    let t83 = p.m2 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t84 = p.l1 * t83;
+    let t85 = p.l1 * t84;
+    let t86 = p.x2c * t83;
+    let t87 = p.x2c * t86;
+    let t88 = p.m3 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t89 = p.l1 * t88;
+    let t90 = p.l1 * t89;
+    let t91 = p.l2 * t88;
+    let t92 = p.l2 * t91;
+    let t93 = p.l3 * t88;
+    let t94 = p.l3 * t93;
+    let t95 = p.I1 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t96 = p.I2 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t97 = p.I3 * ::nalgebra::convert::<f64, T>(0.5f64);
+    let t98 = t82 + t85;
+    let t99 = t87 + t98;
+    let t100 = t90 + t99;
+    let t101 = t92 + t100;
+    let t102 = t94 + t101;
+    let t103 = t95 + t102;
+    let t104 = t96 + t103;
+    let t105 = t97 + t104;
+    let t106 = t87 + t92;
+    let t107 = t94 + t106;
+    let t108 = t96 + t107;
+    let t109 = t97 + t108;
+    let t110 = t94 + t97;
     Coeffs {
         k: [
             t19,
@@ -186,6 +265,21 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t45,
             t47,
             t48,
+            t56,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t70,
+            t74,
+            t76,
+            t77,
+            t78,
+            t79,
+            t105,
+            t109,
+            t110,
         ],
     }
 }
@@ -537,7 +631,7 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
         ],
     )
 }
-/// qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M.
+/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -1023,5 +1117,650 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 t277,
             ],
         ),
+    )
+}
+/// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
+pub fn points<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let t0 = r[0] + q[0];
+    let t1 = t0.sin();
+    let t2 = k.k[20] * t1;
+    let t3 = t0 + q[1];
+    let t4 = t3.sin();
+    let t5 = k.k[21] * t4;
+    let t6 = t3 + q[2];
+    let t7 = t6.sin();
+    let t8 = k.k[22] * t7;
+    let t9 = t2 + t5;
+    let t10 = t8 + t9;
+    let t11 = t0.cos();
+    let t12 = k.k[17] * t11;
+    let t13 = t3.cos();
+    let t14 = k.k[18] * t13;
+    let t15 = t6.cos();
+    let t16 = k.k[19] * t15;
+    let t17 = t12 + t14;
+    let t18 = t16 + t17;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t10, t18])
+}
+/// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd).
+pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP2, NV> {
+    let t0 = r[0] + q[0];
+    let t1 = t0.cos();
+    let t2 = k.k[20] * t1;
+    let t3 = t0 + q[1];
+    let t4 = t3.cos();
+    let t5 = k.k[21] * t4;
+    let t6 = t3 + q[2];
+    let t7 = t6.cos();
+    let t8 = k.k[22] * t7;
+    let t9 = t2 + t5;
+    let t10 = t8 + t9;
+    let t11 = t5 + t8;
+    let t12 = t0.sin();
+    let t13 = k.k[20] * t12;
+    let t14 = t3.sin();
+    let t15 = k.k[21] * t14;
+    let t16 = t6.sin();
+    let t17 = k.k[22] * t16;
+    let t18 = t13 + t15;
+    let t19 = t17 + t18;
+    let t20 = t15 + t17;
+    ::nalgebra::SMatrix::<
+        T,
+        NP2,
+        NV,
+    >::from_row_slice(&[t10, t11, t8, t10, t19, t20, t17, t19])
+}
+/// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0.
+pub fn point_bias<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+) -> ::nalgebra::SMatrix<T, NP, 2> {
+    let t0 = r[0] + q[0];
+    let t1 = t0.sin();
+    let t2 = rd[0] * rd[0];
+    let t3 = t1 * t2;
+    let t4 = qd[0] * qd[0];
+    let t5 = t1 * t4;
+    let t6 = t3 + t5;
+    let t7 = k.k[17] * t6;
+    let t8 = t0 + q[1];
+    let t9 = t8.sin();
+    let t10 = t2 * t9;
+    let t11 = t4 * t9;
+    let t12 = qd[1] * qd[1];
+    let t13 = t9 * t12;
+    let t14 = t10 + t11;
+    let t15 = t13 + t14;
+    let t16 = k.k[18] * t15;
+    let t17 = t8 + q[2];
+    let t18 = t17.sin();
+    let t19 = t2 * t18;
+    let t20 = t4 * t18;
+    let t21 = t12 * t18;
+    let t22 = qd[2] * qd[2];
+    let t23 = t18 * t22;
+    let t24 = t19 + t20;
+    let t25 = t21 + t24;
+    let t26 = t23 + t25;
+    let t27 = k.k[19] * t26;
+    let t28 = rd[0] * qd[0];
+    let t29 = t1 * t28;
+    let t30 = k.k[23] * t29;
+    let t31 = t9 * t28;
+    let t32 = rd[0] * qd[1];
+    let t33 = t9 * t32;
+    let t34 = qd[0] * qd[1];
+    let t35 = t9 * t34;
+    let t36 = t31 + t33;
+    let t37 = t35 + t36;
+    let t38 = k.k[24] * t37;
+    let t39 = t18 * t28;
+    let t40 = t18 * t32;
+    let t41 = rd[0] * qd[2];
+    let t42 = t18 * t41;
+    let t43 = t18 * t34;
+    let t44 = qd[0] * qd[2];
+    let t45 = t18 * t44;
+    let t46 = qd[1] * qd[2];
+    let t47 = t18 * t46;
+    let t48 = t39 + t40;
+    let t49 = t42 + t48;
+    let t50 = t43 + t49;
+    let t51 = t45 + t50;
+    let t52 = t47 + t51;
+    let t53 = k.k[25] * t52;
+    let t54 = t7 + t16;
+    let t55 = t27 + t54;
+    let t56 = t30 + t55;
+    let t57 = t38 + t56;
+    let t58 = t53 + t57;
+    let t59 = t0.cos();
+    let t60 = t2 * t59;
+    let t61 = t4 * t59;
+    let t62 = t60 + t61;
+    let t63 = k.k[20] * t62;
+    let t64 = t8.cos();
+    let t65 = t2 * t64;
+    let t66 = t4 * t64;
+    let t67 = t12 * t64;
+    let t68 = t65 + t66;
+    let t69 = t67 + t68;
+    let t70 = k.k[21] * t69;
+    let t71 = t17.cos();
+    let t72 = t2 * t71;
+    let t73 = t4 * t71;
+    let t74 = t12 * t71;
+    let t75 = t22 * t71;
+    let t76 = t72 + t73;
+    let t77 = t74 + t76;
+    let t78 = t75 + t77;
+    let t79 = k.k[22] * t78;
+    let t80 = t28 * t59;
+    let t81 = k.k[26] * t80;
+    let t82 = t28 * t64;
+    let t83 = t32 * t64;
+    let t84 = t34 * t64;
+    let t85 = t82 + t83;
+    let t86 = t84 + t85;
+    let t87 = k.k[27] * t86;
+    let t88 = t28 * t71;
+    let t89 = t32 * t71;
+    let t90 = t41 * t71;
+    let t91 = t34 * t71;
+    let t92 = t44 * t71;
+    let t93 = t46 * t71;
+    let t94 = t88 + t89;
+    let t95 = t90 + t94;
+    let t96 = t91 + t95;
+    let t97 = t92 + t96;
+    let t98 = t93 + t97;
+    let t99 = k.k[28] * t98;
+    let t100 = t63 + t70;
+    let t101 = t79 + t100;
+    let t102 = t81 + t101;
+    let t103 = t87 + t102;
+    let t104 = t99 + t103;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t58, t104])
+}
+/// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
+pub fn energy<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> (T, T) {
+    let t0 = rd[0] * qd[0];
+    let t1 = k.k[0] * t0;
+    let t2 = q[1].cos();
+    let t3 = t0 * t2;
+    let t4 = k.k[1] * t3;
+    let t5 = q[1].sin();
+    let t6 = q[2].sin();
+    let t7 = q[2].cos();
+    let t8 = t2 * t7;
+    let t9 = t5 * t6;
+    let t10 = t8 - t9;
+    let t11 = t0 * t10;
+    let t12 = k.k[2] * t11;
+    let t13 = t0 * t7;
+    let t14 = rd[0] * qd[1];
+    let t15 = t7 * t14;
+    let t16 = qd[0] * qd[1];
+    let t17 = t7 * t16;
+    let t18 = t13 + t15;
+    let t19 = t17 + t18;
+    let t20 = k.k[3] * t19;
+    let t21 = t14 + t16;
+    let t22 = k.k[4] * t21;
+    let t23 = t2 * t14;
+    let t24 = rd[0] * rd[0];
+    let t25 = t2 * t24;
+    let t26 = t2 * t16;
+    let t27 = qd[0] * qd[0];
+    let t28 = t2 * t27;
+    let t29 = t23 + t25;
+    let t30 = t26 + t29;
+    let t31 = t28 + t30;
+    let t32 = k.k[5] * t31;
+    let t33 = t10 * t14;
+    let t34 = rd[0] * qd[2];
+    let t35 = t10 * t34;
+    let t36 = t10 * t24;
+    let t37 = t10 * t16;
+    let t38 = qd[0] * qd[2];
+    let t39 = t10 * t38;
+    let t40 = t10 * t27;
+    let t41 = t33 + t35;
+    let t42 = t36 + t41;
+    let t43 = t37 + t42;
+    let t44 = t39 + t43;
+    let t45 = t40 + t44;
+    let t46 = k.k[6] * t45;
+    let t47 = qd[1] * qd[2];
+    let t48 = t34 + t38;
+    let t49 = t47 + t48;
+    let t50 = k.k[7] * t49;
+    let t51 = t7 * t34;
+    let t52 = t7 * t24;
+    let t53 = t7 * t38;
+    let t54 = t7 * t27;
+    let t55 = t7 * t47;
+    let t56 = qd[1] * qd[1];
+    let t57 = t7 * t56;
+    let t58 = t51 + t52;
+    let t59 = t53 + t58;
+    let t60 = t54 + t59;
+    let t61 = t55 + t60;
+    let t62 = t57 + t61;
+    let t63 = k.k[8] * t62;
+    let t64 = t24 + t27;
+    let t65 = k.k[29] * t64;
+    let t66 = t56 * k.k[30];
+    let t67 = qd[2] * qd[2];
+    let t68 = k.k[31] * t67;
+    let t69 = t1 + t4;
+    let t70 = t12 + t69;
+    let t71 = t20 + t70;
+    let t72 = t22 + t71;
+    let t73 = t32 + t72;
+    let t74 = t46 + t73;
+    let t75 = t50 + t74;
+    let t76 = t63 + t75;
+    let t77 = t65 + t76;
+    let t78 = t66 + t77;
+    let t79 = t68 + t78;
+    let t80 = r[0] + q[0];
+    let t81 = t80.cos();
+    let t82 = a[1] * t81;
+    let t83 = t80.sin();
+    let t84 = a[0] * t83;
+    let t85 = t82 - t84;
+    let t86 = k.k[9] * t85;
+    let t87 = t2 * t81;
+    let t88 = t5 * t83;
+    let t89 = t87 - t88;
+    let t90 = a[1] * t89;
+    let t91 = t5 * t81;
+    let t92 = t2 * t83;
+    let t93 = t91 + t92;
+    let t94 = a[0] * t93;
+    let t95 = t90 - t94;
+    let t96 = k.k[10] * t95;
+    let t97 = t7 * t89;
+    let t98 = t6 * t93;
+    let t99 = t97 - t98;
+    let t100 = a[1] * t99;
+    let t101 = t6 * t89;
+    let t102 = t7 * t93;
+    let t103 = t101 + t102;
+    let t104 = a[0] * t103;
+    let t105 = t100 - t104;
+    let t106 = k.k[11] * t105;
+    let t107 = t86 + t96;
+    let t108 = t106 + t107;
+    (t79, t108)
+}
+/// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
+pub fn regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NK> {
+    let t0 = rd[0] + qd[0];
+    let t1 = t0 * t0;
+    let t2 = t0 + qd[1];
+    let t3 = t2 * t2;
+    let t4 = t2 + qd[2];
+    let t5 = t4 * t4;
+    let t6 = qdd[0] + a[2];
+    let t7 = q[1].cos();
+    let t8 = qdd[0] * t7;
+    let t9 = a[2] * t7;
+    let t10 = t8 + t9;
+    let t11 = q[1].sin();
+    let t12 = q[2].sin();
+    let t13 = q[2].cos();
+    let t14 = t7 * t13;
+    let t15 = t11 * t12;
+    let t16 = t14 - t15;
+    let t17 = qdd[0] * t16;
+    let t18 = a[2] * t16;
+    let t19 = t17 + t18;
+    let t20 = qdd[0] * t13;
+    let t21 = qdd[1] * t13;
+    let t22 = a[2] * t13;
+    let t23 = t20 + t21;
+    let t24 = t22 + t23;
+    let t25 = qdd[1] * t7;
+    let t26 = t1 * t11;
+    let t27 = t3 * t11;
+    let t28 = t25 + t26;
+    let t29 = t28 - t27;
+    let t30 = qdd[1] * t16;
+    let t31 = qdd[2] * t16;
+    let t32 = t11 * t13;
+    let t33 = t7 * t12;
+    let t34 = t32 + t33;
+    let t35 = t1 * t34;
+    let t36 = t5 * t34;
+    let t37 = t30 + t31;
+    let t38 = t35 + t37;
+    let t39 = t38 - t36;
+    let t40 = qdd[2] * t13;
+    let t41 = t3 * t12;
+    let t42 = t5 * t12;
+    let t43 = t40 + t41;
+    let t44 = t43 - t42;
+    let t45 = r[0] + q[0];
+    let t46 = t45.cos();
+    let t47 = a[0] * t46;
+    let t48 = t45.sin();
+    let t49 = a[1] * t48;
+    let t50 = t47 + t49;
+    let t51 = -t50;
+    let t52 = t7 * t46;
+    let t53 = t11 * t48;
+    let t54 = t52 - t53;
+    let t55 = a[0] * t54;
+    let t56 = t11 * t46;
+    let t57 = t7 * t48;
+    let t58 = t56 + t57;
+    let t59 = a[1] * t58;
+    let t60 = t55 + t59;
+    let t61 = -t60;
+    let t62 = t13 * t54;
+    let t63 = t12 * t58;
+    let t64 = t62 - t63;
+    let t65 = a[0] * t64;
+    let t66 = t12 * t54;
+    let t67 = t13 * t58;
+    let t68 = t66 + t67;
+    let t69 = a[1] * t68;
+    let t70 = t65 + t69;
+    let t71 = -t70;
+    let t72 = qdd[0] + qdd[1];
+    let t73 = a[2] + t72;
+    let t74 = t10 + t26;
+    let t75 = t19 + t35;
+    let t76 = qdd[2] + t72;
+    let t77 = a[2] + t76;
+    let t78 = t24 + t41;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NK,
+    >::from_row_slice(
+        &[
+            t6,
+            t10,
+            t19,
+            t24,
+            qdd[1],
+            t29,
+            t39,
+            qdd[2],
+            t44,
+            t51,
+            t61,
+            t71,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t24,
+            t73,
+            t74,
+            t75,
+            qdd[2],
+            t44,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t61,
+            t71,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t75,
+            t77,
+            t78,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t71,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
+}
+/// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
+pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
+    q: &::nalgebra::SVector<T, NQ>,
+    qd: &::nalgebra::SVector<T, NQ>,
+    qdd: &::nalgebra::SVector<T, NQ>,
+    r: &::nalgebra::SVector<T, NR>,
+    rd: &::nalgebra::SVector<T, NR>,
+    a: &::nalgebra::SVector<T, NA>,
+) -> ::nalgebra::SMatrix<T, NQ, NB> {
+    let t0 = rd[0] + qd[0];
+    let t1 = t0 * t0;
+    let t2 = t0 + qd[1];
+    let t3 = t2 * t2;
+    let t4 = t2 + qd[2];
+    let t5 = t4 * t4;
+    let t6 = qdd[0] + a[2];
+    let t7 = q[1].cos();
+    let t8 = qdd[0] * t7;
+    let t9 = a[2] * t7;
+    let t10 = t8 + t9;
+    let t11 = q[1].sin();
+    let t12 = q[2].sin();
+    let t13 = q[2].cos();
+    let t14 = t7 * t13;
+    let t15 = t11 * t12;
+    let t16 = t14 - t15;
+    let t17 = qdd[0] * t16;
+    let t18 = a[2] * t16;
+    let t19 = t17 + t18;
+    let t20 = qdd[0] * t13;
+    let t21 = qdd[1] * t13;
+    let t22 = a[2] * t13;
+    let t23 = t20 + t21;
+    let t24 = t22 + t23;
+    let t25 = qdd[1] * t7;
+    let t26 = t1 * t11;
+    let t27 = t3 * t11;
+    let t28 = t25 + t26;
+    let t29 = t28 - t27;
+    let t30 = qdd[1] * t16;
+    let t31 = qdd[2] * t16;
+    let t32 = t11 * t13;
+    let t33 = t7 * t12;
+    let t34 = t32 + t33;
+    let t35 = t1 * t34;
+    let t36 = t5 * t34;
+    let t37 = t30 + t31;
+    let t38 = t35 + t37;
+    let t39 = t38 - t36;
+    let t40 = qdd[2] * t13;
+    let t41 = t3 * t12;
+    let t42 = t5 * t12;
+    let t43 = t40 + t41;
+    let t44 = t43 - t42;
+    let t45 = r[0] + q[0];
+    let t46 = t45.cos();
+    let t47 = a[0] * t46;
+    let t48 = t45.sin();
+    let t49 = a[1] * t48;
+    let t50 = t47 + t49;
+    let t51 = -t50;
+    let t52 = t7 * t46;
+    let t53 = t11 * t48;
+    let t54 = t52 - t53;
+    let t55 = a[0] * t54;
+    let t56 = t11 * t46;
+    let t57 = t7 * t48;
+    let t58 = t56 + t57;
+    let t59 = a[1] * t58;
+    let t60 = t55 + t59;
+    let t61 = -t60;
+    let t62 = t13 * t54;
+    let t63 = t12 * t58;
+    let t64 = t62 - t63;
+    let t65 = a[0] * t64;
+    let t66 = t12 * t54;
+    let t67 = t13 * t58;
+    let t68 = t66 + t67;
+    let t69 = a[1] * t68;
+    let t70 = t65 + t69;
+    let t71 = -t70;
+    let t72 = qdd[0] + qdd[1];
+    let t73 = a[2] + t72;
+    let t74 = t10 + t26;
+    let t75 = t19 + t35;
+    let t76 = qdd[2] + t72;
+    let t77 = a[2] + t76;
+    let t78 = t24 + t41;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NB,
+    >::from_row_slice(
+        &[
+            t6,
+            t10,
+            t19,
+            t24,
+            qdd[1],
+            t29,
+            t39,
+            qdd[2],
+            t44,
+            t51,
+            t61,
+            t71,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t24,
+            t73,
+            t74,
+            t75,
+            qdd[2],
+            t44,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t61,
+            t71,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t75,
+            t77,
+            t78,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t71,
+        ],
+    )
+}
+/// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
+pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
+    k: &Coeffs<T>,
+) -> ::nalgebra::SVector<T, NB> {
+    ::nalgebra::SVector::<
+        T,
+        NB,
+    >::from_column_slice(
+        &[
+            k.k[0],
+            k.k[1],
+            k.k[2],
+            k.k[3],
+            k.k[4],
+            k.k[5],
+            k.k[6],
+            k.k[7],
+            k.k[8],
+            k.k[9],
+            k.k[10],
+            k.k[11],
+        ],
     )
 }

@@ -107,7 +107,8 @@ impl Subject {
         let sym = &m.symbols;
         let pos = |list: &[lagrangen::SymId], x| list.iter().position(|&y| y == x);
         let input = |x| pos(&m.inputs, x).map_or(0.0, |i| s.a[i]);
-        sym.iter()
+        let mut values: Vec<f64> = sym
+            .iter()
             .map(|(id, symbol)| match symbol.kind {
                 SymbolKind::Parameter => {
                     s.params[m.parameters.iter().position(|p| p.symbol == id).unwrap()]
@@ -123,9 +124,13 @@ impl Subject {
                     None => input(id),
                 },
                 SymbolKind::Field => input(id),
-                SymbolKind::Free => 0.0,
+                SymbolKind::Free | SymbolKind::InverseMass => 0.0,
             })
-            .collect()
+            .collect();
+        // 1 / Σ m, from the masses at these parameters.
+        let total: f64 = m.bodies.iter().map(|b| b.mass.eval(&values)).sum();
+        values[m.inverse_mass.index()] = 1.0 / total;
+        values
     }
 
     /// The normal form's `tau`, and the `inverse_dynamics` and `dynamics` programs

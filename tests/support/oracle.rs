@@ -261,6 +261,8 @@ enum Geometry {
 }
 
 struct Body {
+    /// The `name` key of the link or body, if any (points attach by it).
+    name: Option<String>,
     mass: Expr,
     inertia: Expr,
     geometry: Geometry,
@@ -280,6 +282,15 @@ pub struct Oracle {
     bodies: Vec<Body>,
     /// What each actuator drives (`[[actuator]]`); none means `B = I`.
     drives: Vec<Expr>,
+    /// The declared points (`[[point]]`), in file order.
+    points: Vec<PointDef>,
+}
+
+/// A declared point: in the base frame, or at an offset in a body's frame
+/// (origin at a link's joint or a body's centre of mass, axes turned by its angle).
+enum PointDef {
+    Base([Expr; 2]),
+    Attached { body: usize, offset: [Expr; 2] },
 }
 
 /// A state of a model: every array in the emitted functions' order.
@@ -350,6 +361,7 @@ impl Oracle {
                 .expect("oracle: links")
             {
                 bodies.push(Body {
+                    name: link.get("name").and_then(|n| n.as_str()).map(String::from),
                     mass: expr_at(link, "mass"),
                     inertia: expr_at(link, "inertia"),
                     geometry: Geometry::Link {
@@ -368,6 +380,7 @@ impl Oracle {
         {
             let pos = b["position"].as_array().unwrap();
             bodies.push(Body {
+                name: b.get("name").and_then(|n| n.as_str()).map(String::from),
                 mass: expr_at(b, "mass"),
                 inertia: expr_at(b, "inertia"),
                 geometry: Geometry::Body {
@@ -395,7 +408,39 @@ impl Oracle {
                 .flatten()
                 .map(|a| expr_at(a, "drives"))
                 .collect(),
+            points: Vec::new(),
         }
+        .with_points(&doc)
+    }
+
+    fn with_points(mut self, doc: &toml::Table) -> Oracle {
+        let pair = |v: &toml::Value| -> [Expr; 2] {
+            let a = v.as_array().expect("oracle: [x, y]");
+            [parse(a[0].as_str().unwrap()), parse(a[1].as_str().unwrap())]
+        };
+        for p in doc
+            .get("point")
+            .and_then(|p| p.as_array())
+            .into_iter()
+            .flatten()
+        {
+            let def = match p.get("position") {
+                Some(position) => PointDef::Base(pair(position)),
+                None => {
+                    let body = p["body"].as_str().unwrap();
+                    PointDef::Attached {
+                        body: self
+                            .bodies
+                            .iter()
+                            .position(|b| b.name.as_deref() == Some(body))
+                            .unwrap_or_else(|| panic!("oracle: no body `{body}`")),
+                        offset: pair(&p["offset"]),
+                    }
+                }
+            };
+            self.points.push(def);
+        }
+        self
     }
 
     /// The model file's parameter values.
@@ -416,6 +461,24 @@ impl Oracle {
         s: &State,
         coordinate: &dyn Fn(bool, usize) -> Taylor,
     ) -> Vec<(f64, f64, Taylor, [Taylor; 2])> {
+        self.frames(s, coordinate)
+            .0
+            .into_iter()
+            .map(|(m, i, th, p, _)| (m, i, th, p))
+            .collect()
+    }
+
+    /// [`Oracle::bodies`] with each body's frame origin (a link's joint, a body's
+    /// centre of mass) after its centre of mass, and the environment of names.
+    #[allow(clippy::type_complexity)]
+    fn frames<'a>(
+        &'a self,
+        s: &State,
+        coordinate: &dyn Fn(bool, usize) -> Taylor,
+    ) -> (
+        Vec<(f64, f64, Taylor, [Taylor; 2], [Taylor; 2])>,
+        HashMap<&'a str, Taylor>,
+    ) {
         let mut env: HashMap<&str, Taylor> = HashMap::new();
         for (i, (n, _)) in self.parameters.iter().enumerate() {
             env.insert(n, Taylor::constant(s.params[i]));
@@ -438,12 +501,10 @@ impl Oracle {
         for b in &self.bodies {
             let (m, i) = (eval(&b.mass, &env).value(), eval(&b.inertia, &env).value());
             match &b.geometry {
-                Geometry::Body { angle, position } => out.push((
-                    m,
-                    i,
-                    eval(angle, &env),
-                    [eval(&position[0], &env), eval(&position[1], &env)],
-                )),
+                Geometry::Body { angle, position } => {
+                    let p = [eval(&position[0], &env), eval(&position[1], &env)];
+                    out.push((m, i, eval(angle, &env), p, p))
+                }
                 Geometry::Link {
                     joint: q,
                     length,
@@ -458,6 +519,7 @@ impl Oracle {
                         i,
                         angle,
                         [joint[0].add(d.mul(axis[0])), joint[1].add(d.mul(axis[1]))],
+                        joint,
                     ));
                     if let Some(l) = length {
                         let l = eval(l, &env);
@@ -466,7 +528,7 @@ impl Oracle {
                 }
             }
         }
-        out
+        (out, env)
     }
 
     /// The bodies along `q(t) = q + q̇ t + ½ q̈ t²` (and `r` likewise, with `r̈` from the inputs).
@@ -487,16 +549,28 @@ impl Oracle {
 
     /// `tau` of a state, one entry per generalized coordinate.
     pub fn tau(&self, s: &State) -> Vec<f64> {
+        self.forces(s, true, self.generalized.len())
+    }
+
+    /// The generalized force along each prescribed coordinate: what drives the
+    /// prescribed motion (it enters the power balance as `ṙᵀ tau_r`).
+    pub fn prescribed_forces(&self, s: &State) -> Vec<f64> {
+        self.forces(s, false, self.prescribed.len())
+    }
+
+    /// Kane's generalized forces along the first `n` coordinates of one role.
+    fn forces(&self, s: &State, along_generalized: bool, n: usize) -> Vec<f64> {
         let field = match &self.field {
             Some([x, y]) => [self.input(s, x), self.input(s, y)],
             None => [0.0, 0.0],
         };
         let path = self.along_path(s);
-        (0..self.generalized.len())
+        (0..n)
             .map(|i| {
                 let moved = self.bodies(s, &|generalized, j| {
                     let x = if generalized { s.q[j] } else { s.r[j] };
-                    Taylor([x, if generalized && j == i { 1.0 } else { 0.0 }, 0.0])
+                    let along = generalized == along_generalized && j == i;
+                    Taylor([x, if along { 1.0 } else { 0.0 }, 0.0])
                 });
                 path.iter()
                     .zip(&moved)
@@ -508,6 +582,86 @@ impl Oracle {
                     .sum()
             })
             .collect()
+    }
+
+    /// Every point (`com` first, then the declared ones in file order) with the
+    /// coordinates set by `coordinate`: the centre of mass weighted by the bodies'
+    /// masses, an attached point at `origin + R(θ) offset`.
+    fn points(&self, s: &State, coordinate: &dyn Fn(bool, usize) -> Taylor) -> Vec<[Taylor; 2]> {
+        let (frames, env) = self.frames(s, coordinate);
+        let total: f64 = frames.iter().map(|f| f.0).sum();
+        let mut com = [Taylor::constant(0.0); 2];
+        for (m, _, _, p, _) in &frames {
+            for c in 0..2 {
+                com[c] = com[c].add(Taylor::constant(m / total).mul(p[c]));
+            }
+        }
+        let mut out = vec![com];
+        for def in &self.points {
+            out.push(match def {
+                PointDef::Base([x, y]) => [eval(x, &env), eval(y, &env)],
+                PointDef::Attached { body, offset } => {
+                    let (_, _, th, _, origin) = &frames[*body];
+                    let (dx, dy) = (eval(&offset[0], &env), eval(&offset[1], &env));
+                    let (sn, cs) = (th.sin(), th.cos());
+                    [
+                        origin[0].add(dx.mul(cs)).sub(dy.mul(sn)),
+                        origin[1].add(dx.mul(sn)).add(dy.mul(cs)),
+                    ]
+                }
+            });
+        }
+        out
+    }
+
+    /// The number of points, `com` included.
+    pub fn np(&self) -> usize {
+        1 + self.points.len()
+    }
+
+    /// Every point's position (`NP × 2`, row-major).
+    pub fn point_positions(&self, s: &State) -> Vec<f64> {
+        self.points(s, &|generalized, j| {
+            Taylor::constant(if generalized { s.q[j] } else { s.r[j] })
+        })
+        .iter()
+        .flat_map(|p| [p[0].value(), p[1].value()])
+        .collect()
+    }
+
+    /// `∂p/∂(q, r)` (`NP × 2 × (NQ + NR)`, row-major), by directional derivatives.
+    pub fn point_jacobians(&self, s: &State) -> Vec<f64> {
+        let (nq, nr) = (self.generalized.len(), self.prescribed.len());
+        let n = nq + nr;
+        let mut j = vec![0.0; self.np() * 2 * n];
+        for col in 0..n {
+            let moved = self.points(s, &|generalized, i| {
+                let x = if generalized { s.q[i] } else { s.r[i] };
+                let here = if generalized { i } else { nq + i };
+                Taylor([x, if here == col { 1.0 } else { 0.0 }, 0.0])
+            });
+            for (p, pos) in moved.iter().enumerate() {
+                for c in 0..2 {
+                    j[(2 * p + c) * n + col] = pos[c].rate();
+                }
+            }
+        }
+        j
+    }
+
+    /// Each point's acceleration when `q̈ = 0` and `r̈ = 0` (`NP × 2`), along
+    /// `q(t) = q + q̇ t`.
+    pub fn point_bias(&self, s: &State) -> Vec<f64> {
+        self.points(s, &|generalized, i| {
+            if generalized {
+                Taylor([s.q[i], s.qd[i], 0.0])
+            } else {
+                Taylor([s.r[i], s.rd[i], 0.0])
+            }
+        })
+        .iter()
+        .flat_map(|p| [p[0].second(), p[1].second()])
+        .collect()
     }
 
     /// The number of actuator inputs (the number of coordinates without actuators).

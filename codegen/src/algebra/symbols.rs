@@ -41,6 +41,9 @@ pub enum SymbolKind {
     /// A name that is not part of the model, e.g. a symbol read from a published
     /// equation that the model does not declare; treated as a constant.
     Free,
+    /// `1 / Σ m`, the reciprocal of the whole robot's mass: a parameter derived
+    /// from the others, so that the centre of mass is a polynomial.
+    InverseMass,
 }
 
 /// One entry of the table.
@@ -171,7 +174,7 @@ impl Symbols {
     /// How a symbol changes in time.
     pub fn rate(&self, id: SymId) -> Rate {
         match self.get(id).kind {
-            SymbolKind::Parameter | SymbolKind::Free => Rate::Zero,
+            SymbolKind::Parameter | SymbolKind::Free | SymbolKind::InverseMass => Rate::Zero,
             SymbolKind::Coordinate(_) => Rate::Symbol(self.velocity(id)),
             SymbolKind::Velocity(q) => Rate::Symbol(self.acceleration(q)),
             SymbolKind::Acceleration(_) | SymbolKind::Field => Rate::Unknown,

@@ -86,6 +86,11 @@ pub fn render(
     writeln!(out, "#define {name}_NA {}", m.inputs.len()).unwrap();
     writeln!(out, "#define {name}_NU {}", d.nu()).unwrap();
     writeln!(out, "#define {name}_NK {}", p.coefficients.len()).unwrap();
+    writeln!(out, "#define {name}_NB {}", p.base.len()).unwrap();
+    writeln!(out, "#define {name}_NP {}", p.points.len()).unwrap();
+    for (i, point) in p.points.iter().enumerate() {
+        writeln!(out, "#define {name}_POINT_{} {i}", point.to_uppercase()).unwrap();
+    }
     let precisions: &[Precision] = if f32_only {
         &[Precision::F32]
     } else {
@@ -154,23 +159,35 @@ fn render_set(out: &mut String, d: &Dynamics, p: &Programs, prec: Precision, tri
         sincos(out, name, prec);
     }
     for f in &p.functions {
-        function(out, d, f, prec, trig);
+        function(out, d, p, f, prec, trig);
     }
 }
 
-fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig: TrigMode) {
+fn function(
+    out: &mut String,
+    d: &Dynamics,
+    p: &Programs,
+    f: &Function,
+    prec: Precision,
+    trig: TrigMode,
+) {
     let name = &d.model.name;
     let (ty, sfx) = (prec.ty(), prec.suffix());
     let spec = f.spec;
-    let mut params = vec![format!("const {name}_coeffs{sfx}_t *k")];
+    let mut params = Vec::new();
+    if spec.takes_coeffs {
+        params.push(format!("const {name}_coeffs{sfx}_t *k"));
+    }
     for &a in spec.inputs {
-        params.push(array_param(d, a, prec));
+        params.push(array_param(d, p, a, prec));
     }
     let mut empty = Vec::new();
     for (o, values) in spec.outputs.iter().zip(&f.program.outputs) {
         let len = c_length(name, o.shape);
-        // A pointer where the array would be empty (C has no zero-length arrays).
-        if values.values.is_empty() {
+        if o.shape == Shape::Scalar {
+            params.push(format!("{ty} *{}", o.name));
+        } else if values.values.is_empty() {
+            // A pointer where the array would be empty (C has no zero-length arrays).
             params.push(format!("{ty} *{}", o.name));
             empty.push(o.name);
         } else {
@@ -188,7 +205,10 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig:
     for o in empty {
         writeln!(out, "    (void){o};").unwrap();
     }
-    let args: Vec<Arg> = std::iter::once(Arg::Coeff)
+    let args: Vec<Arg> = spec
+        .takes_coeffs
+        .then_some(Arg::Coeff)
+        .into_iter()
         .chain(spec.inputs.iter().copied())
         .collect();
     body(out, d, &f.program, prec, &args, trig);
@@ -197,10 +217,10 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, prec: Precision, trig:
 
 /// `const double q[P_NQ]`, or a pointer when the array would be empty (C has no
 /// zero-length arrays).
-fn array_param(d: &Dynamics, a: Arg, prec: Precision) -> String {
+fn array_param(d: &Dynamics, p: &Programs, a: Arg, prec: Precision) -> String {
     let name = &d.model.name;
     let dim = a.dim().expect("array arguments have a dimension");
-    if arg_len(d, a) == 0 {
+    if arg_len(d, p, a) == 0 {
         format!("const {} *{}", prec.ty(), arg_name(a))
     } else {
         format!("const {} {}[{name}_{}]", prec.ty(), arg_name(a), dim.name())
@@ -304,16 +324,27 @@ fn c_length(name: &str, shape: Shape) -> String {
     let dims: Vec<Dim> = match shape {
         Shape::Vector(n) => vec![n],
         Shape::Matrix(r, c) => vec![r, c],
+        Shape::Scalar => vec![],
     };
     let mut factor = 1;
     let mut names = Vec::new();
     for dim in dims {
-        if dim == Dim::Nx {
-            factor *= 2;
-            names.push(format!("{name}_NQ"));
-        } else {
-            names.push(format!("{name}_{}", dim.name()));
+        match dim {
+            Dim::Nx => {
+                factor *= 2;
+                names.push(format!("{name}_NQ"));
+            }
+            Dim::Np2 => {
+                factor *= 2;
+                names.push(format!("{name}_NP"));
+            }
+            Dim::Two => factor *= 2,
+            Dim::Nv => names.push(format!("({name}_NQ + {name}_NR)")),
+            _ => names.push(format!("{name}_{}", dim.name())),
         }
+    }
+    if names.is_empty() {
+        return factor.to_string();
     }
     let product = names.join(" * ");
     if factor == 1 {

@@ -31,7 +31,7 @@ pub fn arg_name(a: Arg) -> &'static str {
 }
 
 /// The length of a dimension for a model.
-pub fn dim_len(d: &Dynamics, dim: Dim) -> usize {
+pub fn dim_len(d: &Dynamics, p: &Programs, dim: Dim) -> usize {
     let m = &d.model;
     match dim {
         Dim::Nq => m.generalized.len(),
@@ -39,22 +39,29 @@ pub fn dim_len(d: &Dynamics, dim: Dim) -> usize {
         Dim::Na => m.inputs.len(),
         Dim::Nu => d.nu(),
         Dim::Nx => 2 * m.generalized.len(),
+        Dim::Np => p.points.len(),
+        Dim::Np2 => 2 * p.points.len(),
+        Dim::Nv => m.generalized.len() + m.prescribed.len(),
+        Dim::Nk => p.coefficients.len(),
+        Dim::Nb => p.base.len(),
+        Dim::Two => 2,
     }
 }
 
 /// The length of an input array (0 for `k`, which is a struct).
-pub fn arg_len(d: &Dynamics, a: Arg) -> usize {
+pub fn arg_len(d: &Dynamics, p: &Programs, a: Arg) -> usize {
     match a {
         Arg::Param => d.model.parameters.len(),
-        _ => a.dim().map_or(0, |dim| dim_len(d, dim)),
+        _ => a.dim().map_or(0, |dim| dim_len(d, p, dim)),
     }
 }
 
 /// The number of elements of an output.
-pub fn shape_len(d: &Dynamics, shape: Shape) -> usize {
+pub fn shape_len(d: &Dynamics, p: &Programs, shape: Shape) -> usize {
     match shape {
-        Shape::Vector(n) => dim_len(d, n),
-        Shape::Matrix(r, c) => dim_len(d, r) * dim_len(d, c),
+        Shape::Vector(n) => dim_len(d, p, n),
+        Shape::Matrix(r, c) => dim_len(d, p, r) * dim_len(d, p, c),
+        Shape::Scalar => 1,
     }
 }
 

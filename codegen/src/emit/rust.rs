@@ -38,10 +38,30 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
             2 * m.generalized.len(),
         ),
         ("NK", "lumped coefficients `k`", p.coefficients.len()),
+        (
+            "NB",
+            "base parameters `beta`, the combinations of `k` the regressor tells apart",
+            p.base.len(),
+        ),
+        ("NP", "points, `com` first", p.points.len()),
+        ("NP2", "point coordinates, `2 NP`", 2 * p.points.len()),
+        (
+            "NV",
+            "velocities `(qd, rd)`, `NQ + NR`",
+            m.generalized.len() + m.prescribed.len(),
+        ),
     ] {
         writeln!(
             out,
             "#[doc = \" Number of {what}.\"]\npub const {name}: usize = {n};"
+        )
+        .unwrap();
+    }
+    for (i, point) in p.points.iter().enumerate() {
+        writeln!(
+            out,
+            "#[doc = \" The row of point `{point}` in `points`.\"]\npub const POINT_{}: usize = {i};",
+            point.to_uppercase()
         )
         .unwrap();
     }
@@ -151,6 +171,7 @@ fn nalgebra_type(shape: Shape) -> String {
     match shape {
         Shape::Vector(n) => format!("::nalgebra::SVector<T, {}>", n.name()),
         Shape::Matrix(r, c) => format!("::nalgebra::SMatrix<T, {}, {}>", r.name(), c.name()),
+        Shape::Scalar => "T".to_string(),
     }
 }
 
@@ -161,11 +182,21 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
         TrigMode::Libm => "::nalgebra::RealField + Copy",
         TrigMode::Inline => "::nalgebra::RealField + Copy + InlineTrig",
     };
-    write!(out, "pub fn {}<T: {bound}>(k: &Coeffs<T>", spec.name).unwrap();
+    let mut params = Vec::new();
+    if spec.takes_coeffs {
+        params.push("k: &Coeffs<T>".to_string());
+    }
     for &a in spec.inputs {
         let len = a.dim().expect("array arguments have a dimension").name();
-        write!(out, ", {}: &::nalgebra::SVector<T, {len}>", arg_name(a)).unwrap();
+        params.push(format!("{}: &::nalgebra::SVector<T, {len}>", arg_name(a)));
     }
+    write!(
+        out,
+        "pub fn {}<T: {bound}>({}",
+        spec.name,
+        params.join(", ")
+    )
+    .unwrap();
     out.push_str(") -> ");
     let outs: Vec<String> = spec
         .outputs
@@ -178,7 +209,10 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
         write!(out, "({})", outs.join(", ")).unwrap();
     }
     out.push_str(" {\n");
-    let args: Vec<Arg> = std::iter::once(Arg::Coeff)
+    let args: Vec<Arg> = spec
+        .takes_coeffs
+        .then_some(Arg::Coeff)
+        .into_iter()
         .chain(spec.inputs.iter().copied())
         .collect();
     let names = body(out, d, &f.program, &args, trig);
@@ -190,7 +224,12 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
         if i > 0 {
             out.push_str(", ");
         }
+        if o.shape == Shape::Scalar {
+            list(out, &names, &values.values);
+            continue;
+        }
         out.push_str(&match o.shape {
+            Shape::Scalar => unreachable!("written above"),
             Shape::Vector(n) => format!(
                 "::nalgebra::SVector::<T, {}>::from_column_slice(&[",
                 n.name()

@@ -39,6 +39,11 @@ pub struct Model {
     pub bodies: Vec<Body>,
     /// The declared points, in file order (the centre of mass `com` is not among them).
     pub points: Vec<Point>,
+    /// The whole robot's centre of mass, `Σ m p / Σ m`, with `1 / Σ m` the symbol
+    /// [`Model::inverse_mass`].
+    pub com: [Poly; 2],
+    /// The symbol of `1 / Σ m` (kind [`SymbolKind::InverseMass`](crate::algebra::symbols::SymbolKind)).
+    pub inverse_mass: SymId,
     /// The configuration of the model's picture: coordinate values (others zero).
     pub picture_pose: Vec<(SymId, f64)>,
     /// The actuators, in file order; none means every generalized coordinate is

@@ -17,6 +17,10 @@ use toml::Spanned;
 /// The name of the centre of mass, which every model has.
 pub const COM: &str = "com";
 
+/// The internal name of `1 / Σ m`: a `/` keeps it apart from every name a model
+/// file can declare.
+pub const INVERSE_MASS: &str = "1/m_total";
+
 impl Validator<'_> {
     /// Validates the `[[point]]` tables against the model's bodies.
     pub(super) fn points(&mut self, raw: &[Spanned<RawPoint>], bodies: &[Body]) -> Vec<Point> {
@@ -26,7 +30,7 @@ impl Validator<'_> {
             let r = p.get_ref();
             let name = r.name.get_ref().clone();
             let name_span = self.content_span(&r.name);
-            if name == COM {
+            if name.eq_ignore_ascii_case(COM) {
                 self.error(
                     ErrorKind::Duplicate,
                     "`com` is the whole robot's centre of mass, which every model has; name this point otherwise".to_string(),
@@ -35,10 +39,14 @@ impl Validator<'_> {
                 continue;
             }
             self.check_name(&r.name, "point");
-            if names.contains(&name) {
+            if names.iter().any(|n| n.eq_ignore_ascii_case(&name)) {
+                // The C macros are `P_POINT_<NAME>`: `hip` and `Hip` would clash.
                 self.error(
                     ErrorKind::Duplicate,
-                    format!("point `{name}` is declared twice"),
+                    format!(
+                        "point `{name}` is declared twice (point names are compared without case: each becomes `P_POINT_{}`)",
+                        name.to_uppercase()
+                    ),
                     name_span,
                 );
                 continue;
@@ -134,6 +142,32 @@ impl Validator<'_> {
                     ErrorKind::Overflow,
                     format!("rational overflow while placing point `{name}`"),
                     offset.span(),
+                );
+                None
+            }
+        }
+    }
+
+    /// The whole robot's centre of mass `Σ m p · (1 / Σ m)`, and the symbol of `1 / Σ m`.
+    pub(super) fn centre_of_mass(&mut self, bodies: &[Body]) -> Option<([Poly; 2], SymId)> {
+        let inverse = self
+            .symbols
+            .add(INVERSE_MASS, SymbolKind::InverseMass)
+            .expect("no model name contains `/`");
+        let moment = |axis: usize| -> Result<Poly, normal::OpError> {
+            let mut sum = Poly::zero();
+            for b in bodies {
+                sum = sum.add(&b.mass.mul(&b.position[axis])?)?;
+            }
+            sum.mul(&Poly::symbol(inverse))
+        };
+        match (moment(0), moment(1)) {
+            (Ok(x), Ok(y)) => Some(([x, y], inverse)),
+            _ => {
+                self.error(
+                    ErrorKind::Overflow,
+                    "rational overflow while forming the centre of mass".to_string(),
+                    0..0,
                 );
                 None
             }

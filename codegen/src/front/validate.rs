@@ -409,13 +409,14 @@ impl Validator<'_> {
 
         let actuators = self.actuators(&raw.actuator, &generalized);
         let points = self.points(&raw.point, &bodies);
+        let com = self.centre_of_mass(&bodies);
         let picture_pose = self.picture_pose(raw.picture.as_ref());
 
-        if !self.errors.is_empty() {
+        let (Some((com, inverse_mass)), true) = (com, self.errors.is_empty()) else {
             return Err(Error {
                 diagnostics: self.errors,
             });
-        }
+        };
         let coordinate_spans = raw
             .coordinates
             .generalized
@@ -445,6 +446,8 @@ impl Validator<'_> {
             velocity_basis_declared: dynamics.velocity_basis.is_some(),
             bodies,
             points,
+            com,
+            inverse_mass,
             picture_pose,
             actuators,
             trig,

@@ -6,6 +6,8 @@ use super::arena::{Arg, FxMap, Id, Node, Output, Program, Signed};
 use super::basis_form::BasisForm;
 use super::coefficients::Coefficients;
 use super::forms::Forms;
+use super::kinematics::Kinematics;
+use super::regressor::Base;
 use super::trig_plan::Trig;
 use crate::algebra::normal::{Angle, Func, Key, Monomial, Poly};
 use crate::algebra::rational::Rational;
@@ -75,6 +77,10 @@ pub(crate) struct Builder<'a> {
     pub(crate) basis: Option<&'a BasisForm>,
     /// The forward dynamics' forms, with their derivatives.
     pub(crate) forms: &'a Forms<'a>,
+    /// The points, their derivatives and the energy.
+    pub(crate) kinematics: &'a Kinematics,
+    /// The base parameters, found by [`Builder::regressor`].
+    pub(crate) base: Base,
     /// The lumped coefficients every function uses.
     pub(crate) coefficients: Coefficients,
     /// Each entry polynomial's split, by address: every function splits the
@@ -95,11 +101,14 @@ impl<'a> Builder<'a> {
         d: &'a Dynamics,
         basis: Option<&'a BasisForm>,
         forms: &'a Forms<'a>,
+        kinematics: &'a Kinematics,
     ) -> Builder<'a> {
         Builder {
             d,
             basis,
             forms,
+            kinematics,
+            base: Base::default(),
             coefficients: Coefficients::default(),
             splits: FxMap::default(),
             states: FxMap::default(),
@@ -109,7 +118,10 @@ impl<'a> Builder<'a> {
     }
 
     pub(crate) fn is_param(&self, s: SymId) -> bool {
-        self.d.model.symbols.get(s).kind == SymbolKind::Parameter
+        matches!(
+            self.d.model.symbols.get(s).kind,
+            SymbolKind::Parameter | SymbolKind::InverseMass
+        )
     }
 
     /// Splits an entry (parameters and configuration only) into `±k · config` terms.
@@ -531,5 +543,115 @@ impl<'a> Builder<'a> {
                 Some(prog.materialize(alpha))
             }
         }
+    }
+}
+
+/// One term of a regressor entry: `±config · state`, to multiply `k[coeff]`.
+pub(crate) struct RegressorTerm {
+    pub(crate) negative: bool,
+    pub(crate) coeff: usize,
+    pub(crate) config: u32,
+    pub(crate) state: State,
+}
+
+impl<'a> Builder<'a> {
+    /// The terms of each entry as `Σ_j k_j Σ ±config · state`, every lumped
+    /// coefficient numbered (new ones added to the table).
+    pub(crate) fn regressor_terms(&mut self, entries: &Entries<'a>) -> Vec<Vec<RegressorTerm>> {
+        entries
+            .iter()
+            .map(|parts| {
+                let mut terms = Vec::new();
+                for &(p, state) in parts {
+                    self.split(p, state, &mut terms);
+                }
+                terms
+                    .into_iter()
+                    .map(|t| RegressorTerm {
+                        negative: t.negative,
+                        coeff: t.coeff,
+                        config: t.config,
+                        state: t.state,
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The configuration of a term as a polynomial of the coordinates and velocities.
+    pub(crate) fn config_poly(&self, config: u32) -> Poly {
+        let (mono, func, angle) = &self.configs[config as usize];
+        Poly::from_terms([(
+            Key {
+                mono: mono.clone(),
+                func: *func,
+                angle: angle.clone(),
+            },
+            Rational::ONE,
+        )])
+        .expect("a single term is reduced")
+    }
+
+    /// A program with one output `name` of `rows × columns.len()`: entry `(i, c)` is
+    /// `Σ ±config · state` over the terms of row `i` whose coefficient is `columns[c]`
+    /// (the regressor: what multiplies each `k`).
+    pub(crate) fn regressor_program(
+        &mut self,
+        name: &'static str,
+        rows: &[Vec<RegressorTerm>],
+        columns: &[usize],
+    ) -> Program {
+        let mut prog = Program::with_capacity(256);
+        self.states.clear();
+        let mut angles: Vec<Angle> = rows
+            .iter()
+            .flatten()
+            .map(|t| self.configs[t.config as usize].2.clone())
+            .filter(|a| !a.is_zero())
+            .collect();
+        angles.sort_by_key(|a| (a.0.len(), a.clone()));
+        angles.dedup();
+        let mut trig = Trig::default();
+        for a in &angles {
+            trig.plan(a);
+        }
+        let mut states: Vec<State> = rows.iter().flatten().map(|t| t.state).collect();
+        states.sort_unstable();
+        states.dedup();
+        for s in states {
+            self.state(&mut prog, s);
+        }
+        let mut values = Vec::with_capacity(rows.len() * columns.len());
+        for row in rows {
+            for &column in columns {
+                let mut parts = Vec::new();
+                for t in row.iter().filter(|t| t.coeff == column) {
+                    let config = self.config(&mut prog, &mut trig, t.config);
+                    let state = self.state(&mut prog, t.state);
+                    let id = match (config, state) {
+                        (Some(c), Some(s)) => prog.add_node(Node::Mul(c, s)),
+                        (Some(x), None) | (None, Some(x)) => x,
+                        (None, None) => prog.constant(Rational::ONE),
+                    };
+                    parts.push(Signed {
+                        id,
+                        negative: t.negative,
+                    });
+                }
+                let value = if parts.is_empty() {
+                    prog.constant(Rational::ZERO)
+                } else {
+                    let s = prog.sum(parts);
+                    prog.materialize(s)
+                };
+                values.push(value);
+            }
+        }
+        prog.outputs = vec![Output {
+            name,
+            shape: (rows.len(), columns.len()),
+            values,
+        }];
+        prog
     }
 }

@@ -23,6 +23,18 @@ pub enum Dim {
     Nu,
     /// The state `x = (q, qd)`, `2 NQ` (`NX` in Rust).
     Nx,
+    /// The points, `NP`: `com` first, then the model's in file order.
+    Np,
+    /// The points' coordinates, `2 NP` (`NP2` in Rust).
+    Np2,
+    /// The velocities `(q̇, ṙ)`, `NQ + NR` (`NV` in Rust).
+    Nv,
+    /// The lumped coefficients, `NK`.
+    Nk,
+    /// The base parameters, `NB`: the identifiable combinations of `k`.
+    Nb,
+    /// A point's two coordinates, `x` and `y`.
+    Two,
 }
 
 impl Dim {
@@ -34,6 +46,12 @@ impl Dim {
             Dim::Na => "NA",
             Dim::Nu => "NU",
             Dim::Nx => "NX",
+            Dim::Np => "NP",
+            Dim::Np2 => "NP2",
+            Dim::Nv => "NV",
+            Dim::Nk => "NK",
+            Dim::Nb => "NB",
+            Dim::Two => "2",
         }
     }
 }
@@ -58,6 +76,8 @@ pub enum Shape {
     Vector(Dim),
     /// A matrix, row-major in C.
     Matrix(Dim, Dim),
+    /// One number (a `T *` in C, a `T` in Rust).
+    Scalar,
 }
 
 /// One output array of an emitted function.
@@ -96,6 +116,9 @@ impl std::fmt::Debug for Recipe {
 pub struct FunctionSpec {
     /// Its name without the model prefix (`mass_matrix`).
     pub name: &'static str,
+    /// Whether its first argument is the lumped coefficients `k` (not so for the
+    /// regressor, which is what multiplies them).
+    pub takes_coeffs: bool,
     /// Argument arrays after `k`, in the C contract's order.
     pub inputs: &'static [Arg],
     /// Output arrays, after the inputs in C, the return value in Rust.
@@ -137,12 +160,45 @@ const B_STATE: OutputSpec = OutputSpec {
     name: "Bx",
     shape: Shape::Matrix(Dim::Nx, Dim::Nu),
 };
+const POS: OutputSpec = OutputSpec {
+    name: "pos",
+    shape: Shape::Matrix(Dim::Np, Dim::Two),
+};
+const JACOBIANS: OutputSpec = OutputSpec {
+    name: "J",
+    shape: Shape::Matrix(Dim::Np2, Dim::Nv),
+};
+const BIAS: OutputSpec = OutputSpec {
+    name: "b",
+    shape: Shape::Matrix(Dim::Np, Dim::Two),
+};
+const KINETIC: OutputSpec = OutputSpec {
+    name: "T",
+    shape: Shape::Scalar,
+};
+const POTENTIAL: OutputSpec = OutputSpec {
+    name: "V",
+    shape: Shape::Scalar,
+};
+const REGRESSOR: OutputSpec = OutputSpec {
+    name: "Y",
+    shape: Shape::Matrix(Dim::Nq, Dim::Nk),
+};
+const BASE_REGRESSOR: OutputSpec = OutputSpec {
+    name: "Yb",
+    shape: Shape::Matrix(Dim::Nq, Dim::Nb),
+};
+const BETA: OutputSpec = OutputSpec {
+    name: "beta",
+    shape: Shape::Vector(Dim::Nb),
+};
 
 /// The hot functions, in the order of the contract (DESIGN.md).
 pub const FUNCTIONS: &[FunctionSpec] = {
     use Arg::*;
     &[
         FunctionSpec {
+            takes_coeffs: true,
             name: "mass_matrix",
             inputs: &[Q, R],
             outputs: &[M],
@@ -150,6 +206,7 @@ pub const FUNCTIONS: &[FunctionSpec] = {
             recipe: Recipe::Cut("dynamics"),
         },
         FunctionSpec {
+            takes_coeffs: true,
             name: "coriolis",
             inputs: &[Q, Qd, R, Rd],
             outputs: &[C],
@@ -157,6 +214,7 @@ pub const FUNCTIONS: &[FunctionSpec] = {
             recipe: Recipe::Cut("dynamics"),
         },
         FunctionSpec {
+            takes_coeffs: true,
             name: "gravity",
             inputs: &[Q, R],
             outputs: &[G],
@@ -166,6 +224,7 @@ pub const FUNCTIONS: &[FunctionSpec] = {
             recipe: Recipe::Build(2, |b| b.gravity()),
         },
         FunctionSpec {
+            takes_coeffs: true,
             name: "dynamics",
             inputs: &[Q, Qd, R, Rd],
             outputs: &[M, C, G],
@@ -173,6 +232,7 @@ pub const FUNCTIONS: &[FunctionSpec] = {
             recipe: Recipe::Build(0, |b| b.dynamics()),
         },
         FunctionSpec {
+            takes_coeffs: true,
             name: "inverse_dynamics",
             inputs: &[Q, Qd, Qdd, R, Rd, A],
             outputs: &[TAU],
@@ -180,6 +240,7 @@ pub const FUNCTIONS: &[FunctionSpec] = {
             recipe: Recipe::Build(1, |b| b.inverse_dynamics()),
         },
         FunctionSpec {
+            takes_coeffs: true,
             name: "actuation",
             inputs: &[Q, R],
             outputs: &[B],
@@ -187,18 +248,76 @@ pub const FUNCTIONS: &[FunctionSpec] = {
             recipe: Recipe::Build(3, |b| b.actuation()),
         },
         FunctionSpec {
+            takes_coeffs: true,
             name: "forward_dynamics",
             inputs: &[Q, Qd, U, R, Rd, A],
             outputs: &[QDD],
-            doc: "qdd = M^-1 (B u - C - G a), through an unrolled LDL^T factorization of M",
+            doc: "qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M",
             recipe: Recipe::Build(4, |b| b.forward_dynamics()),
         },
         FunctionSpec {
+            takes_coeffs: true,
             name: "linearize",
             inputs: &[Q, Qd, U, R, Rd, A],
             outputs: &[QDD, A_STATE, B_STATE],
             doc: "qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact",
             recipe: Recipe::Build(5, |b| b.linearize()),
+        },
+        FunctionSpec {
+            takes_coeffs: true,
+            name: "points",
+            inputs: &[Q, R],
+            outputs: &[POS],
+            doc: "every point's position in the base frame, NP x 2, row-major: com first, then the model's points",
+            recipe: Recipe::Build(6, |b| b.points()),
+        },
+        FunctionSpec {
+            takes_coeffs: true,
+            name: "point_jacobians",
+            inputs: &[Q, R],
+            outputs: &[JACOBIANS],
+            doc: "J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd)",
+            recipe: Recipe::Build(7, |b| b.point_jacobians()),
+        },
+        FunctionSpec {
+            takes_coeffs: true,
+            name: "point_bias",
+            inputs: &[Q, Qd, R, Rd],
+            outputs: &[BIAS],
+            doc: "Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0",
+            recipe: Recipe::Build(8, |b| b.point_bias()),
+        },
+        FunctionSpec {
+            takes_coeffs: true,
+            name: "energy",
+            inputs: &[Q, Qd, R, Rd, A],
+            outputs: &[KINETIC, POTENTIAL],
+            doc: "the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field",
+            recipe: Recipe::Build(9, |b| b.energy()),
+        },
+        FunctionSpec {
+            takes_coeffs: false,
+            name: "regressor",
+            inputs: &[Q, Qd, Qdd, R, Rd, A],
+            outputs: &[REGRESSOR],
+            doc: "Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters",
+            recipe: Recipe::Build(10, |b| b.regressor()),
+        },
+        FunctionSpec {
+            takes_coeffs: false,
+            name: "base_regressor",
+            inputs: &[Q, Qd, Qdd, R, Rd, A],
+            outputs: &[BASE_REGRESSOR],
+            doc: "Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart",
+            recipe: Recipe::Build(11, |b| b.base_regressor()),
+        },
+        FunctionSpec {
+            takes_coeffs: true,
+            name: "base_parameters",
+            inputs: &[],
+            outputs: &[BETA],
+            doc: "beta, NB: the base parameters, the combinations of k that base_regressor multiplies",
+            recipe: Recipe::Build(12, |b| b.base_parameters()),
         },
     ]
 };
@@ -348,13 +467,21 @@ impl<'a> Builder<'a> {
             .enumerate()
             .map(|(i, p)| (p.symbol, i))
             .collect();
+        // 1 / Σ m, for the centre of mass: the one division, once per parameter set.
+        let m = &self.d.model;
+        let mut inverse_mass = None;
         let mut values = Vec::new();
         for poly in &self.coefficients.polys {
             let mut parts = Vec::new();
             for (k, c) in poly.terms() {
                 let mut factors: Vec<Id> = Vec::new();
                 for &(s, e) in &k.mono.0 {
-                    let x = prog.input(Arg::Param, index[&s]);
+                    let x = if s == m.inverse_mass {
+                        *inverse_mass
+                            .get_or_insert_with(|| total_mass_reciprocal(&mut prog, m, &index))
+                    } else {
+                        prog.input(Arg::Param, index[&s])
+                    };
                     factors.extend(std::iter::repeat_n(x, e as usize));
                 }
                 let mag = c.checked_abs().expect("reduced coefficients");
@@ -380,4 +507,38 @@ impl<'a> Builder<'a> {
         }];
         prog
     }
+}
+
+/// `1 / Σ m` over the bodies, each mass a parameter polynomial.
+fn total_mass_reciprocal(
+    prog: &mut Program,
+    m: &crate::front::model::Model,
+    index: &HashMap<SymId, usize>,
+) -> Id {
+    let mut parts = Vec::new();
+    for body in &m.bodies {
+        for (k, c) in body.mass.terms() {
+            let mut factors: Vec<Id> = Vec::new();
+            for &(s, e) in &k.mono.0 {
+                let x = prog.input(Arg::Param, index[&s]);
+                factors.extend(std::iter::repeat_n(x, e as usize));
+            }
+            let mag = c.checked_abs().expect("reduced coefficients");
+            if mag != Rational::ONE || factors.is_empty() {
+                factors.insert(0, prog.constant(mag));
+            }
+            let id = factors
+                .into_iter()
+                .reduce(|a, b| prog.add_node(Node::Mul(a, b)))
+                .expect("at least one factor");
+            parts.push(Signed {
+                id,
+                negative: c.is_negative(),
+            });
+        }
+    }
+    let s = prog.sum(parts);
+    let total = prog.materialize(s);
+    let one = prog.constant(Rational::ONE);
+    prog.add_node(Node::Div(one, total))
 }

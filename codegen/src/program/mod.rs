@@ -19,6 +19,10 @@ mod coefficients;
 mod forms;
 mod forward;
 mod functions;
+mod kinematic_functions;
+mod kinematics;
+mod regressor;
+mod regressor_functions;
 mod trig_plan;
 
 pub use arena::{Arg, Id, Node, OpCount, Output, Program};
@@ -48,6 +52,10 @@ pub struct Programs {
     pub functions: Vec<Function>,
     /// The lumped coefficients as parameter polynomials.
     pub coefficients: Vec<Poly>,
+    /// The points' names, `com` first (the rows of `points`).
+    pub points: Vec<String>,
+    /// The base parameters: which lumped coefficients the regressor can tell apart.
+    pub base: Vec<usize>,
 }
 
 impl Programs {
@@ -75,7 +83,8 @@ impl Programs {
 pub fn build(d: &Dynamics) -> Result<Programs, OpError> {
     let basis = BasisForm::new(d);
     let forms = forms::Forms::new(d, basis.as_ref())?;
-    let mut b = Builder::new(d, basis.as_ref(), &forms);
+    let kinematics = kinematics::Kinematics::new(d)?;
+    let mut b = Builder::new(d, basis.as_ref(), &forms, &kinematics);
     let mut programs: Vec<Option<Program>> = vec![None; FUNCTIONS.len()];
     let mut order: Vec<(u8, usize, BuildFn)> = FUNCTIONS
         .iter()
@@ -117,10 +126,15 @@ pub fn build(d: &Dynamics) -> Result<Programs, OpError> {
         })
         .collect();
     let coeffs = b.coeffs();
+    let points = std::iter::once(crate::front::points::COM.to_string())
+        .chain(d.model.points.iter().map(|p| p.name.clone()))
+        .collect();
     Ok(Programs {
         coeffs,
         functions,
         coefficients: b.coefficients.polys,
+        points,
+        base: b.base.columns,
     })
 }
 

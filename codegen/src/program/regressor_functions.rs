@@ -1,0 +1,125 @@
+//! The programs of `regressor`, `base_regressor` and `base_parameters`, with the
+//! base parameters found by [`super::regressor::reduce`].
+
+use super::arena::{Arg, Program};
+use super::builder::{Builder, Entries, RegressorTerm, State};
+use super::regressor::{Base, Column, reduce};
+use crate::algebra::normal::Poly;
+use crate::algebra::rational::Rational;
+
+impl<'a> Builder<'a> {
+    /// `tau`'s entries in the model's coordinates: `M q̈ + G a + H w²`.
+    fn tau_entries(&self) -> Entries<'a> {
+        let d = self.d;
+        (0..d.nq())
+            .map(|i| {
+                let m = d.mass_matrix[i]
+                    .iter()
+                    .enumerate()
+                    .map(|(j, p)| (p, State::Qdd(j)));
+                let g = d.input_matrix[i]
+                    .iter()
+                    .enumerate()
+                    .map(|(j, p)| (p, State::A(j)));
+                let h = d.centrifugal[i]
+                    .iter()
+                    .enumerate()
+                    .map(|(j, p)| (p, State::W2(j)));
+                m.chain(g).chain(h).filter(|(p, _)| !p.is_zero()).collect()
+            })
+            .collect()
+    }
+
+    /// A state variable as a polynomial.
+    fn state_poly(&self, s: State) -> Poly {
+        let m = &self.d.model;
+        match s {
+            State::One => Poly::constant(Rational::ONE),
+            State::Qdd(i) => Poly::symbol(m.symbols.acceleration(m.generalized[i])),
+            State::A(c) => Poly::symbol(m.inputs[c]),
+            State::W2(k) => m.velocity_basis[k]
+                .mul(&m.velocity_basis[k])
+                .expect("a velocity combination squares"),
+            other => unreachable!("tau has no {other:?} terms"),
+        }
+    }
+
+    /// The columns of `Y` as sparse vectors, from the regressor terms.
+    fn columns(&self, rows: &[Vec<RegressorTerm>], nk: usize) -> Option<Vec<Column>> {
+        let mut columns = vec![Column::new(); nk];
+        for (i, row) in rows.iter().enumerate() {
+            for t in row {
+                let term = self
+                    .config_poly(t.config)
+                    .mul(&self.state_poly(t.state))
+                    .ok()?;
+                let sign = if t.negative {
+                    Rational::ONE.checked_neg().ok()?
+                } else {
+                    Rational::ONE
+                };
+                for (key, c) in term.terms() {
+                    let e = columns[t.coeff]
+                        .entry((i, key.clone()))
+                        .or_insert(Rational::ZERO);
+                    *e = e.checked_add(sign.checked_mul(c).ok()?).ok()?;
+                    if e.is_zero() {
+                        columns[t.coeff].remove(&(i, key.clone()));
+                    }
+                }
+            }
+        }
+        Some(columns)
+    }
+
+    /// `Y`, `NQ × NK`, and the base parameters (kept for the two functions after it).
+    /// Built last but for those, so that `NK` is final.
+    pub(crate) fn regressor(&mut self) -> Program {
+        let entries = self.tau_entries();
+        let rows = self.regressor_terms(&entries);
+        let nk = self.coefficients.polys.len();
+        let all: Vec<usize> = (0..nk).collect();
+        self.base = self
+            .columns(&rows, nk)
+            .and_then(|c| reduce(&c))
+            // On overflow (none seen), every column is kept: a regressor that can
+            // still be solved by least squares with a rank check.
+            .unwrap_or_else(|| Base {
+                columns: all.clone(),
+                combination: all.iter().map(|&j| vec![(j, Rational::ONE)]).collect(),
+            });
+        self.regressor_program("Y", &rows, &all)
+    }
+
+    /// `Y_b`, `NQ × NB`: the base columns.
+    pub(crate) fn base_regressor(&mut self) -> Program {
+        let entries = self.tau_entries();
+        let rows = self.regressor_terms(&entries);
+        let columns = self.base.columns.clone();
+        self.regressor_program("Yb", &rows, &columns)
+    }
+
+    /// `β = base_parameters(k)`, `NB`.
+    pub(crate) fn base_parameters(&mut self) -> Program {
+        let mut prog = Program::default();
+        let values = self
+            .base
+            .combination
+            .iter()
+            .map(|terms| {
+                let terms = terms
+                    .iter()
+                    .map(|&(j, c)| (c, prog.input(Arg::Coeff, j)))
+                    .collect();
+                let s = prog.lincomb(terms);
+                prog.materialize(s)
+            })
+            .collect::<Vec<_>>();
+        prog.outputs = vec![super::arena::Output {
+            name: "beta",
+            shape: (values.len(), 1),
+            values,
+        }];
+        prog
+    }
+}
