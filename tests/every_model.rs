@@ -44,6 +44,27 @@ fn every_linearization_matches_central_differences() {
 }
 
 #[test]
+fn every_models_points_jacobians_and_bias_match_the_oracle_and_differences() {
+    for s in subjects() {
+        s.check_points();
+    }
+}
+
+#[test]
+fn every_models_energy_matches_the_oracle_its_hessian_and_the_power_balance() {
+    for s in subjects() {
+        s.check_energy();
+    }
+}
+
+#[test]
+fn every_regressor_times_k_is_the_inverse_dynamics_and_has_rank_nb() {
+    for s in subjects() {
+        s.check_regressor();
+    }
+}
+
+#[test]
 fn every_mass_matrix_is_the_velocity_hessian_of_the_kinetic_energy() {
     for s in subjects() {
         s.check_mass_matrix_is_the_hessian_of_t();
@@ -133,6 +154,9 @@ fn a_users_edited_values_and_own_models_keep_every_check_green() {
         s.check_mass_matrix_is_the_hessian_of_t();
         s.check_both_routes_agree();
         s.check_latex_round_trips();
+        s.check_points();
+        s.check_energy();
+        s.check_regressor();
         s.check_header(&copy, &scratch);
     }
     let stray: Vec<String> = walk(&copy.join("generated"))

@@ -216,6 +216,9 @@ fn random_explicit_body_models_all_derive_and_agree_with_the_oracle() {
         s.check_latex_round_trips();
         s.check_forward_dynamics();
         s.check_linearization();
+        s.check_points();
+        s.check_energy();
+        s.check_regressor();
         let d = &s.generated.dynamics;
         if d.model.velocity_basis.len() > d.model.bodies.len() {
             completed += 1;

@@ -9,6 +9,8 @@
 // Each test binary that includes this module uses a different part of it.
 #![allow(dead_code)]
 
+#[path = "kinematic_checks.rs"]
+mod kinematic_checks;
 #[path = "newton_euler.rs"]
 mod newton_euler;
 #[path = "oracle.rs"]
@@ -640,7 +642,9 @@ impl Subject {
             let (nq, na) = (m.generalized.len(), m.inputs.len());
             let (nu, nx) = (self.generated.dynamics.nu(), 2 * nq);
             let old = 2 * nq + 2 * (nq * nq + nq + nq * na);
-            let per_state = old + 2 * (nq * nu + nq + nq + nx * nx + nx * nu) + nq;
+            let forward = 2 * (nq * nu + nq + nq + nx * nx + nx * nu) + nq;
+            let kinematic = self.kinematic_output_len();
+            let per_state = old + forward + 2 * kinematic;
             assert_eq!(numbers.len(), states.len() * per_state, "{}", self.rel);
             for (n, ((s, u), got)) in states
                 .iter()
@@ -648,7 +652,8 @@ impl Subject {
                 .zip(numbers.chunks(per_state))
                 .enumerate()
             {
-                self.check_forward_outputs(n, s, u, &got[old..], &exe);
+                self.check_forward_outputs(n, s, u, &got[old..old + forward], &exe);
+                self.check_kinematic_outputs(n, s, &got[old + forward..], &exe);
                 let tau = self.oracle.tau(s);
                 let (om, oc, og) = self.oracle.parts(s);
                 let want: Vec<(&str, f64, f64)> = tau
@@ -793,7 +798,9 @@ pub const STRICT: &[&str] = &[
 /// `mass_matrix`, `coriolis`, `gravity`; then, with the actuator inputs `u` read
 /// after `a`, `B` (`double`, `float`), `forward_dynamics` (`double`, `float`),
 /// `inverse_dynamics_f32` of the `float` forward dynamics, and `linearize`'s `q̈`,
-/// `A`, `Bx` in `double` and in `float`. Every `float` function is called, so
+/// `A`, `Bx` in `double` and in `float`; then `points`, `point_jacobians`,
+/// `point_bias`, `energy` (`T`, `V`), `regressor`, `base_regressor` and
+/// `base_parameters`, in `double` and then in `float`. Every `float` function is called, so
 /// every body is compiled.
 fn harness(g: &Generated) -> String {
     let m = &g.dynamics.model;
@@ -814,6 +821,7 @@ fn harness(g: &Generated) -> String {
 #define HARNESS_NA ({p}_NA + 1)
 #define HARNESS_NU {p}_NU
 #define HARNESS_NX (2 * {p}_NQ)
+#define HARNESS_NJ (2 * {p}_NP * ({p}_NQ + {p}_NR))
 
 static int read_numbers(double *v, int n) {{
     int i;
@@ -838,6 +846,8 @@ int main(void) {{
         float M32[HARNESS_NQ * HARNESS_NQ], C32[HARNESS_NQ], G32[HARNESS_NQ * HARNESS_NA];
         double u[HARNESS_NU], B[HARNESS_NQ * HARNESS_NU], fd[HARNESS_NQ], lin[HARNESS_NQ], A[HARNESS_NX * HARNESS_NX], Bx[HARNESS_NX * HARNESS_NU];
         float u32[HARNESS_NU], B32[HARNESS_NQ * HARNESS_NU], fd32[HARNESS_NQ], back32[HARNESS_NQ], lin32[HARNESS_NQ], A32[HARNESS_NX * HARNESS_NX], Bx32[HARNESS_NX * HARNESS_NU];
+        double pos[2 * {p}_NP], J[HARNESS_NJ], bias[2 * {p}_NP], T, V, Y[HARNESS_NQ * {p}_NK], Yb[HARNESS_NQ * {p}_NB], beta[{p}_NB];
+        float pos32[2 * {p}_NP], J32[HARNESS_NJ], bias32[2 * {p}_NP], T32, V32, Y32[HARNESS_NQ * {p}_NK], Yb32[HARNESS_NQ * {p}_NB], beta32[{p}_NB];
         {p}_params_t p = {p}_default_params();
         {p}_params_f32_t p32 = {p}_default_params_f32();
         {p}_coeffs_t k;
@@ -889,6 +899,34 @@ int main(void) {{
         for (i = 0; i < HARNESS_NQ; i++) printf("%.9g\n", (double)lin32[i]);
         for (i = 0; i < HARNESS_NX * HARNESS_NX; i++) printf("%.9g\n", (double)A32[i]);
         for (i = 0; i < HARNESS_NX * HARNESS_NU; i++) printf("%.9g\n", (double)Bx32[i]);
+        {p}_points(&k, q, r, pos);
+        {p}_point_jacobians(&k, q, r, J);
+        {p}_point_bias(&k, q, qd, r, rd, bias);
+        {p}_energy(&k, q, qd, r, rd, a, &T, &V);
+        {p}_regressor(q, qd, qdd, r, rd, a, Y);
+        {p}_base_regressor(q, qd, qdd, r, rd, a, Yb);
+        {p}_base_parameters(&k, beta);
+        {p}_points_f32(&k32, q32, r32, pos32);
+        {p}_point_jacobians_f32(&k32, q32, r32, J32);
+        {p}_point_bias_f32(&k32, q32, qd32, r32, rd32, bias32);
+        {p}_energy_f32(&k32, q32, qd32, r32, rd32, a32, &T32, &V32);
+        {p}_regressor_f32(q32, qd32, qdd32, r32, rd32, a32, Y32);
+        {p}_base_regressor_f32(q32, qd32, qdd32, r32, rd32, a32, Yb32);
+        {p}_base_parameters_f32(&k32, beta32);
+        for (i = 0; i < 2 * {p}_NP; i++) printf("%.17g\n", pos[i]);
+        for (i = 0; i < HARNESS_NJ; i++) printf("%.17g\n", J[i]);
+        for (i = 0; i < 2 * {p}_NP; i++) printf("%.17g\n", bias[i]);
+        printf("%.17g\n%.17g\n", T, V);
+        for (i = 0; i < HARNESS_NQ * {p}_NK; i++) printf("%.17g\n", Y[i]);
+        for (i = 0; i < HARNESS_NQ * {p}_NB; i++) printf("%.17g\n", Yb[i]);
+        for (i = 0; i < {p}_NB; i++) printf("%.17g\n", beta[i]);
+        for (i = 0; i < 2 * {p}_NP; i++) printf("%.9g\n", (double)pos32[i]);
+        for (i = 0; i < HARNESS_NJ; i++) printf("%.9g\n", (double)J32[i]);
+        for (i = 0; i < 2 * {p}_NP; i++) printf("%.9g\n", (double)bias32[i]);
+        printf("%.9g\n%.9g\n", (double)T32, (double)V32);
+        for (i = 0; i < HARNESS_NQ * {p}_NK; i++) printf("%.9g\n", (double)Y32[i]);
+        for (i = 0; i < HARNESS_NQ * {p}_NB; i++) printf("%.9g\n", (double)Yb32[i]);
+        for (i = 0; i < {p}_NB; i++) printf("%.9g\n", (double)beta32[i]);
     }}
     return 0;
 }}
