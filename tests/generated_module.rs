@@ -14,7 +14,9 @@
 //!    column = M's first column;
 //! 4. by the energy balance d/dt(½ q̇ᵀ M q̇) = q̇ᵀ tau on a fixed base with no
 //!    field, which checks C without Newton–Euler;
-//! 5. `PARAMS` against the fixture's `[parameters]`, and its f32 conversion.
+//! 5. `PARAMS` against the fixture's `[parameters]`, and its f32 conversion;
+//! 6. the centre of mass, its Jacobian and the energy against kinematics written
+//!    here by hand, and the regressor against `inverse_dynamics` and Newton–Euler.
 //!
 //! All random states are seeded (SplitMix64), 100 per test, with random
 //! positive parameters. Comparisons use `|a − b| ≤ tol · max(1, |a|, |b|)`:
@@ -688,5 +690,89 @@ fn params_equal_the_model_file() {
             "Params::<f32>::from_f64(&PARAMS).{name} = {single:e}, expected {:e}",
             want as f32
         );
+    }
+}
+
+/// The biped's link centres of mass and absolute angles, written here from the
+/// appendix's conventions (angles from the upward vertical, link axis
+/// `(−sin φ, cos φ)`, axle at the origin), with their rates: `(m, I, p, ṗ, φ̇)`.
+fn bodies_by_hand(s: &State) -> Vec<(f64, f64, [f64; 2], [f64; 2], f64)> {
+    let p = &s.p;
+    let (mut phi, mut phi_dot) = (s.th0, s.th0_dot);
+    let (mut joint, mut joint_dot) = ([0.0, 0.0], [0.0, 0.0]);
+    let mut out = Vec::new();
+    for (i, l) in links(p).iter().enumerate() {
+        phi += s.q[i];
+        phi_dot += s.qd[i];
+        let (axis, axis_dot) = (
+            [-phi.sin(), phi.cos()],
+            [-phi.cos() * phi_dot, -phi.sin() * phi_dot],
+        );
+        let at = |d: f64| {
+            (
+                [joint[0] + d * axis[0], joint[1] + d * axis[1]],
+                [
+                    joint_dot[0] + d * axis_dot[0],
+                    joint_dot[1] + d * axis_dot[1],
+                ],
+            )
+        };
+        let (c, c_dot) = at(l.com);
+        out.push((l.mass, l.inertia, c, c_dot, phi_dot));
+        (joint, joint_dot) = at(l.length);
+    }
+    out
+}
+
+/// `points` (the centre of mass), `point_jacobians` and `energy` of the module as
+/// a user calls them, against the hand-written kinematics above: the centre of
+/// mass `Σ m p / Σ m`, its velocity `J (q̇, ṙ)`, `T = Σ ½ m |ṗ|² + ½ I φ̇²` and
+/// `V = Σ m (a1 x + a2 y)`; and `regressor · k` = `inverse_dynamics` = the
+/// Newton–Euler torques, `base_regressor · base_parameters(k)` likewise.
+#[test]
+fn centre_of_mass_energy_and_regressor_match_the_hand_kinematics_and_newton_euler() {
+    use wheeled_biped::{
+        NK, POINT_COM, base_parameters, base_regressor, energy, point_jacobians, points, regressor,
+    };
+    let mut rng = SplitMix64::new(314);
+    for n in 0..100 {
+        let s = random_state(&mut rng);
+        let x = args::<f64>(&s);
+        let bodies = bodies_by_hand(&s);
+        let total: f64 = bodies.iter().map(|b| b.0).sum();
+        let com = |axis: usize| bodies.iter().map(|b| b.0 * b.2[axis]).sum::<f64>() / total;
+        let com_dot = |axis: usize| bodies.iter().map(|b| b.0 * b.3[axis]).sum::<f64>() / total;
+        let pos = points(&x.k, &x.q, &x.r);
+        let jac = point_jacobians(&x.k, &x.q, &x.r);
+        let v: Vec<f64> = x.qd.iter().chain(x.rd.iter()).copied().collect();
+        for axis in 0..2 {
+            assert_close("com", n, pos[(POINT_COM, axis)], com(axis), 1e-12);
+            let rate: f64 = (0..NQ + NR)
+                .map(|j| jac[(2 * POINT_COM + axis, j)] * v[j])
+                .sum();
+            assert_close("J v of com", n, rate, com_dot(axis), 1e-12);
+        }
+        let (t, potential) = energy(&x.k, &x.q, &x.qd, &x.r, &x.rd, &x.a);
+        let want_t: f64 = bodies
+            .iter()
+            .map(|b| 0.5 * b.0 * (b.3[0] * b.3[0] + b.3[1] * b.3[1]) + 0.5 * b.1 * b.4 * b.4)
+            .sum();
+        let want_v: f64 = bodies
+            .iter()
+            .map(|b| b.0 * (s.a[0] * b.2[0] + s.a[1] * b.2[1]))
+            .sum();
+        assert_close("T", n, t, want_t, 1e-12);
+        assert_close("V", n, potential, want_v, 1e-12);
+
+        let tau = inverse_dynamics(&x.k, &x.q, &x.qd, &x.qdd, &x.r, &x.rd, &x.a);
+        let ne = oracle(&s, s.qd, s.th0_dot, s.qdd, s.a);
+        let k = SVector::<f64, NK>::from_column_slice(&x.k.k);
+        let yk = regressor(&x.q, &x.qd, &x.qdd, &x.r, &x.rd, &x.a) * k;
+        let yb = base_regressor(&x.q, &x.qd, &x.qdd, &x.r, &x.rd, &x.a) * base_parameters(&x.k);
+        for i in 0..NQ {
+            assert_close("Y k", n, yk[i], tau[i], 1e-12);
+            assert_close("Yb beta", n, yb[i], tau[i], 1e-12);
+            assert_close("Y k against Newton–Euler", n, yk[i], ne[i], 1e-9);
+        }
     }
 }

@@ -18,18 +18,20 @@ macro_rules! same_as_committed {
     ($test:ident, $committed:path, $expanded:ident) => {
         #[test]
         fn $test() {
-            use committed::{NA, NK, NQ, NR, NU, NX};
+            use committed::{NA, NB, NK, NP, NQ, NR, NU, NX};
             use $committed as committed;
             use $expanded as expanded;
             assert_eq!(
-                (NQ, NR, NA, NK, NU, NX),
+                (NQ, NR, NA, NK, NU, NX, NB, NP),
                 (
                     expanded::NQ,
                     expanded::NR,
                     expanded::NA,
                     expanded::NK,
                     expanded::NU,
-                    expanded::NX
+                    expanded::NX,
+                    expanded::NB,
+                    expanded::NP
                 )
             );
             assert_eq!(
@@ -83,6 +85,31 @@ macro_rules! same_as_committed {
                 assert_eq!(x.0.map(bits), y.0.map(bits));
                 assert_eq!(x.1.map(bits), y.1.map(bits));
                 assert_eq!(x.2.map(bits), y.2.map(bits));
+                assert_eq!(committed::points(&k, &q, &r), expanded::points(&k2, &q, &r));
+                assert_eq!(
+                    committed::point_jacobians(&k, &q, &r),
+                    expanded::point_jacobians(&k2, &q, &r)
+                );
+                assert_eq!(
+                    committed::point_bias(&k, &q, &qd, &r, &rd),
+                    expanded::point_bias(&k2, &q, &qd, &r, &rd)
+                );
+                assert_eq!(
+                    committed::energy(&k, &q, &qd, &r, &rd, &a),
+                    expanded::energy(&k2, &q, &qd, &r, &rd, &a)
+                );
+                assert_eq!(
+                    committed::regressor(&q, &qd, &qdd, &r, &rd, &a),
+                    expanded::regressor(&q, &qd, &qdd, &r, &rd, &a)
+                );
+                assert_eq!(
+                    committed::base_regressor(&q, &qd, &qdd, &r, &rd, &a),
+                    expanded::base_regressor(&q, &qd, &qdd, &r, &rd, &a)
+                );
+                assert_eq!(
+                    committed::base_parameters(&k),
+                    expanded::base_parameters(&k2)
+                );
             }
         }
     };
