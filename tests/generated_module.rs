@@ -693,10 +693,14 @@ fn params_equal_the_model_file() {
     }
 }
 
+/// A link's `(m, I, p, ṗ, φ̇)`: mass, inertia, centre of mass and its velocity,
+/// angular velocity.
+type BodyMotion = (f64, f64, [f64; 2], [f64; 2], f64);
+
 /// The biped's link centres of mass and absolute angles, written here from the
 /// appendix's conventions (angles from the upward vertical, link axis
-/// `(−sin φ, cos φ)`, axle at the origin), with their rates: `(m, I, p, ṗ, φ̇)`.
-fn bodies_by_hand(s: &State) -> Vec<(f64, f64, [f64; 2], [f64; 2], f64)> {
+/// `(−sin φ, cos φ)`, axle at the origin), with their rates.
+fn bodies_by_hand(s: &State) -> Vec<BodyMotion> {
     let p = &s.p;
     let (mut phi, mut phi_dot) = (s.th0, s.th0_dot);
     let (mut joint, mut joint_dot) = ([0.0, 0.0], [0.0, 0.0]);
