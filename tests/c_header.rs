@@ -865,3 +865,65 @@ fn readme_firmware_walkthrough_compiles_and_runs() {
         );
     }
 }
+
+/// The README's points example compiles warning-free, and the hip and `Jᵀ F` it
+/// prints are what the Rust module's `points` and `point_jacobians` give at its state.
+#[test]
+fn readme_points_example_compiles_and_runs() {
+    use lagrangen_generated::wheel_legged as wl;
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let example = readme_c_example_under(&readme, "points, jacobians")
+        .expect("README.md has a ```c example under 'Points, Jacobians, …'");
+    let dir = scratch("readme_points");
+    let source = dir.join("leg.c");
+    std::fs::write(&source, &example).unwrap();
+    let program = exe(&dir, "leg");
+    run(
+        &format!("compiling the README's points example\n--- example ---\n{example}---"),
+        Command::new("cc")
+            .args(["-std=c99", "-Wall", "-Wextra", "-Wconversion", "-Werror"])
+            .arg("-I")
+            .arg(root().join("generated/include"))
+            .arg(&source)
+            .arg("-o")
+            .arg(&program)
+            .arg("-lm"),
+    );
+    let output = run(
+        "running the README's points example",
+        &mut Command::new(&program),
+    );
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let numbers = |prefix: &str| -> Vec<f64> {
+        stdout
+            .lines()
+            .find_map(|l| l.strip_prefix(prefix))
+            .unwrap_or_else(|| panic!("no `{prefix}` line in:\n{stdout}"))
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect()
+    };
+    let (hip, tau) = (numbers("hip = "), numbers("tau = J^T F ="));
+    // The example's state and force, from its text.
+    let k = wl::coeffs(&wl::PARAMS);
+    let q = SVector::from([0.0, -0.6265, 1.3455, -0.719]);
+    let pos = wl::points(&k, &q, &SVector::zeros());
+    let j = wl::point_jacobians(&k, &q, &SVector::zeros());
+    let want_tau: Vec<f64> = (0..wl::NQ)
+        .map(|i| -40.0 * j[(2 * wl::POINT_HIP + 1, i)])
+        .collect();
+    for (c, got) in hip.iter().enumerate() {
+        let want = pos[(wl::POINT_HIP, c)];
+        assert!(
+            (got - want).abs() <= 1e-6,
+            "the example printed hip = {hip:?}, the Rust module gives {want} for coordinate {c}"
+        );
+    }
+    assert_eq!(tau.len(), wl::NQ, "{stdout}");
+    for (got, want) in tau.iter().zip(&want_tau) {
+        assert!(
+            (got - want).abs() <= 1e-6,
+            "the example printed tau = {tau:?}, the Rust module's J^T F is {want_tau:?}"
+        );
+    }
+}

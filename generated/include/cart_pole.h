@@ -13,6 +13,9 @@
  * M is row-major NQ x NQ; G is row-major NQ x NA (joints x field components, so tau = M qdd + C + G a).
  * forward_dynamics gives qdd = M^-1 (B u - C - G a); linearize gives it with A = df/dx (NX x NX) and Bx = df/du (NX x NU), row-major, for xdot = f(x, u), x = (q, qd).
  * C = H(q, r) w^2 with w = (x_dot, th_dot), squared entry by entry.
+ * points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
+ * energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
+ * regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 3 dimensions (the rank of Y over random states, checked by the tests): 7 of the NK = 10 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
  * The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
  * k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
  *

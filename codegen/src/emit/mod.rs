@@ -1,13 +1,15 @@
 //! The emitters: straight-line programs in, text out: the C header ([`c`]), the
 //! Rust module ([`rust`]), the Markdown ([`markdown`]) in the appendix's LaTeX
-//! notation ([`latex`]), with the inline sine/cosine ([`inline_trig`]) and the
-//! provenance lines ([`provenance`]). This module holds what the code emitters
-//! share: the statement writer and the header comments.
+//! notation ([`latex`]), the picture of the model as SVG ([`picture`]), with the
+//! inline sine/cosine ([`inline_trig`]) and the provenance lines ([`provenance`]).
+//! This module holds what the code emitters share: the statement writer and the
+//! header comments.
 
 pub mod c;
 pub mod inline_trig;
 pub mod latex;
 pub mod markdown;
+pub mod picture;
 pub mod provenance;
 pub mod rust;
 
@@ -109,6 +111,13 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         "M is row-major NQ x NQ; G is row-major NQ x NA (joints x field components, so tau = M qdd + C + G a).".to_string(),
         "forward_dynamics gives qdd = M^-1 (B u - C - G a); linearize gives it with A = df/dx (NX x NX) and Bx = df/du (NX x NU), row-major, for xdot = f(x, u), x = (q, qd).".to_string(),
         format!("C = H(q, r) w^2 with w = ({}), squared entry by entry.", m.velocity_basis.iter().map(|w| w.linear_text(s)).collect::<Vec<_>>().join(", ")),
+        format!(
+            "points gives pos (NP x 2) of the NP = {} points ({}: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.",
+            p.points.len(),
+            p.points.join(", ")
+        ),
+        "energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.".to_string(),
+        identifiability(p),
         "k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.".to_string(),
     ];
     if let Some(why) = d.basis_choice.explanation(m, &|x| x.to_string()) {
@@ -127,6 +136,25 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         out.push(format!("  {name:<18} {count}"));
     }
     out
+}
+
+/// What the regressor's columns can tell apart: `NB` of the `NK` lumped
+/// coefficients, the rest entering `tau` only in combinations or not at all.
+fn identifiability(p: &Programs) -> String {
+    let (nk, nb) = (p.coefficients.len(), p.base.len());
+    let used: std::collections::BTreeSet<usize> =
+        p.base_parameters.iter().flatten().map(|&(j, _)| j).collect();
+    let absent = nk - used.len();
+    let folded = used.len() - nb;
+    format!(
+        "regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = {nb} dimensions (the rank of Y over random states, checked by the tests): {}{}. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.",
+        if absent == 0 { String::new() } else { format!("{absent} of the NK = {nk} coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), ") },
+        if folded == 0 {
+            "every coefficient that enters tau is identifiable on its own".to_string()
+        } else {
+            format!("{folded} more enter only in combinations with the others, so only the NB base parameters are identifiable")
+        }
+    )
 }
 
 /// What the field's components mean, for every output's comment: `V = Σ m (a1 x + a2 y)`

@@ -56,6 +56,8 @@ pub struct Programs {
     pub points: Vec<String>,
     /// The base parameters: which lumped coefficients the regressor can tell apart.
     pub base: Vec<usize>,
+    /// Each base parameter as a combination of `k`: `β_b = Σ c k_j` over `(j, c)`.
+    pub base_parameters: Vec<Vec<(usize, crate::algebra::rational::Rational)>>,
 }
 
 impl Programs {
@@ -135,6 +137,7 @@ pub fn build(d: &Dynamics) -> Result<Programs, OpError> {
         coefficients: b.coefficients.polys,
         points,
         base: b.base.columns,
+        base_parameters: b.base.combination,
     })
 }
 
