@@ -1,6 +1,7 @@
 //! `lagrangen`: derive a planar robot's equations of motion from a model file and
-//! write them as a C header, a Rust module and Markdown. A thin layer over
-//! [`lagrangen::generate`], the same call `cargo xtask regenerate` makes.
+//! write them as a C header, a Rust module and Markdown, and draw the model as
+//! SVG. A thin layer over [`lagrangen::generate`], the same call `cargo xtask
+//! regenerate` makes.
 
 use clap::{Parser, Subcommand};
 use lagrangen::Generated;
@@ -31,7 +32,7 @@ struct Cli {
 enum Command {
     /// Derive a model and write the chosen outputs (all or none: on any error no file changes).
     #[command(
-        after_help = "Example:\n  lagrangen generate model/wheeled_biped.toml --c out/wheeled_biped.h --rust out/wheeled_biped.rs --markdown out/wheeled_biped.md"
+        after_help = "Example:\n  lagrangen generate model/wheeled_biped.toml --c out/wheeled_biped.h --rust out/wheeled_biped.rs --markdown out/wheeled_biped.md --svg out/wheeled_biped.svg"
     )]
     Generate {
         /// The model file (TOML).
@@ -45,6 +46,10 @@ enum Command {
         /// Write the derived equations as Markdown with LaTeX here.
         #[arg(long, value_name = "OUT.md")]
         markdown: Option<PathBuf>,
+        /// Write a picture of the model at its `[picture] pose` here, as SVG (the
+        /// Markdown, when written too, links it).
+        #[arg(long, value_name = "OUT.svg")]
+        svg: Option<PathBuf>,
         /// Emit only the single-precision (`_f32`) set in the C header.
         #[arg(long)]
         f32_only: bool,
@@ -71,9 +76,20 @@ fn main() -> ExitCode {
             rust,
             c,
             markdown,
+            svg,
             f32_only,
             trig,
-        } => generate(&model, rust, c, markdown, f32_only, trig),
+        } => generate(
+            &model,
+            Outputs {
+                rust,
+                c,
+                markdown,
+                svg,
+            },
+            f32_only,
+            trig,
+        ),
     }
 }
 
@@ -147,17 +163,29 @@ fn check(model: &Path) -> ExitCode {
     print(&r)
 }
 
-fn generate(
-    model: &Path,
+/// The files `lagrangen generate` is asked to write.
+struct Outputs {
     rust: Option<PathBuf>,
     c: Option<PathBuf>,
     markdown: Option<PathBuf>,
+    svg: Option<PathBuf>,
+}
+
+fn generate(
+    model: &Path,
+    outputs: Outputs,
     f32_only: bool,
     trig: Option<lagrangen::TrigMode>,
 ) -> ExitCode {
-    if rust.is_none() && c.is_none() && markdown.is_none() {
+    let Outputs {
+        rust,
+        c,
+        markdown,
+        svg,
+    } = outputs;
+    if rust.is_none() && c.is_none() && markdown.is_none() && svg.is_none() {
         eprintln!(
-            "error: nothing to write: pass --rust OUT.rs, --c OUT.h and/or --markdown OUT.md"
+            "error: nothing to write: pass --rust OUT.rs, --c OUT.h, --markdown OUT.md and/or --svg OUT.svg"
         );
         return ExitCode::from(IO_ERROR);
     }
@@ -178,7 +206,11 @@ fn generate(
         files.push((p, g.c_header(f32_only)));
     }
     if let Some(p) = markdown {
-        files.push((p, g.markdown()));
+        let link = svg.as_deref().map(|s| relative_link(&p, s));
+        files.push((p, g.markdown_with_picture(link.as_deref())));
+    }
+    if let Some(p) = svg {
+        files.push((p, g.svg()));
     }
     match lagrangen::files::output::write_all(&files) {
         Ok(written) => {
@@ -203,6 +235,33 @@ fn generate(
             ExitCode::from(IO_ERROR)
         }
     }
+}
+
+/// The path of `target` relative to the folder of `from`, with `/` separators, for
+/// a Markdown link: both are made absolute against the current folder and `.` and
+/// `..` are resolved without touching the file system.
+fn relative_link(from: &Path, target: &Path) -> String {
+    use std::path::Component;
+    let absolute = |p: &Path| -> Vec<String> {
+        let full = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        let mut parts: Vec<String> = Vec::new();
+        for c in full.components() {
+            match c {
+                Component::ParentDir => {
+                    parts.pop();
+                }
+                Component::CurDir => {}
+                other => parts.push(other.as_os_str().to_string_lossy().into_owned()),
+            }
+        }
+        parts
+    };
+    let (mut dir, to) = (absolute(from), absolute(target));
+    dir.pop(); // the Markdown file's own name
+    let common = dir.iter().zip(&to).take_while(|(a, b)| a == b).count();
+    let mut link: Vec<String> = vec!["..".to_string(); dir.len() - common];
+    link.extend(to[common..].iter().cloned());
+    link.join("/")
 }
 
 fn parse_trig(s: &str) -> Result<lagrangen::TrigMode, String> {

@@ -36,9 +36,21 @@ pub struct Generated {
 }
 
 impl Generated {
-    /// `generated/<model>.md`: the derived equations in the appendix's notation.
+    /// The derived equations and the geometry in the appendix's notation, as
+    /// Markdown with no link to a picture.
     pub fn markdown(&self) -> String {
-        crate::emit::markdown::render(&self.dynamics, &self.provenance.markdown())
+        self.markdown_with_picture(None)
+    }
+
+    /// The Markdown showing the model's picture ([`Generated::svg`]) from `link`,
+    /// relative to the Markdown file: `generated/<model>.md` links `<model>.svg`.
+    pub fn markdown_with_picture(&self, link: Option<&str>) -> String {
+        crate::emit::markdown::render(&self.dynamics, &self.provenance.markdown(), link)
+    }
+
+    /// `generated/<model>.svg`: the model drawn at its `[picture] pose`.
+    pub fn svg(&self) -> String {
+        crate::emit::picture::render(&self.dynamics.model, &self.provenance)
     }
 
     /// The C header; `f32_only` leaves out the `double` set.

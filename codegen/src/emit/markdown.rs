@@ -1,12 +1,19 @@
 //! The derived model as Markdown with LaTeX, in the appendix's notation (see
-//! [`crate::emit::latex`]), for review and for the snapshot tests.
+//! [`crate::emit::latex`]), for review and for the snapshot tests: the conventions,
+//! the parameters, the geometry (each body's angle, frame origin and centre of
+//! mass, each point, as the model gives them or its chain implies them, with a
+//! link to the model's picture) and `M`, `H`, `G`.
 
+use crate::algebra::normal::Poly;
 use crate::emit::latex::Notation;
+use crate::front::model::Model;
+use crate::front::points::COM;
 use crate::mechanics::Dynamics;
 use std::fmt::Write;
 
-/// Renders `generated/<model>.md`; `header` is the provenance comment.
-pub fn render(d: &Dynamics, header: &str) -> String {
+/// Renders `generated/<model>.md`; `header` is the provenance comment, `picture`
+/// the link to the model's SVG picture (relative to the Markdown file), if any.
+pub fn render(d: &Dynamics, header: &str, picture: Option<&str>) -> String {
     let m = &d.model;
     let n = Notation::new(&m.symbols);
     let list = |ids: &[crate::algebra::symbols::SymId]| {
@@ -77,12 +84,14 @@ pub fn render(d: &Dynamics, header: &str) -> String {
     }
     out.push('\n');
 
+    let geometry = Geometry::of(m);
     let entries = d
         .mass_matrix
         .iter()
         .chain(&d.centrifugal)
         .chain(&d.input_matrix)
-        .flatten();
+        .flatten()
+        .chain(geometry.polys(m));
     let shorthands = n.shorthands(entries);
     if !shorthands.is_empty() {
         let defs: Vec<String> = shorthands
@@ -110,6 +119,8 @@ pub fn render(d: &Dynamics, header: &str) -> String {
         )
         .unwrap();
     }
+
+    geometry.write(&mut out, m, &n, picture);
 
     for (title, letter, matrix) in [
         ("Mass matrix $M$", "M", &d.mass_matrix),
@@ -141,4 +152,107 @@ pub fn render(d: &Dynamics, header: &str) -> String {
     out.truncate(out.trim_end().len());
     out.push('\n');
     out
+}
+
+/// The model's geometry as the Markdown prints it: the bodies, then `com` (its
+/// `1 / Σ m` factored out) and the declared points.
+struct Geometry {
+    /// `Σ m`, the whole robot's mass.
+    total_mass: Poly,
+    /// `Σ m p`: the centre of mass times the whole robot's mass.
+    moment: [Poly; 2],
+}
+
+impl Geometry {
+    fn of(m: &Model) -> Geometry {
+        let total_mass = Poly::sum(m.bodies.iter().map(|b| b.mass.clone()))
+            .expect("the masses were summed when the centre of mass was formed");
+        // The centre of mass is `Σ m p · (1 / Σ m)`, linear in the symbol `1 / Σ m`.
+        let moment = m.com.clone().map(|c| {
+            c.diff(m.inverse_mass)
+                .expect("the derivative of a product the model already holds")
+        });
+        Geometry { total_mass, moment }
+    }
+
+    /// Every polynomial the section prints (for the shorthand definitions).
+    fn polys<'a>(&'a self, m: &'a Model) -> impl Iterator<Item = &'a Poly> + 'a {
+        let bodies = m.bodies.iter().flat_map(|b| {
+            [&b.mass, &b.inertia, &b.angle]
+                .into_iter()
+                .chain(&b.origin)
+                .chain(&b.position)
+        });
+        let points = m.points.iter().flat_map(|p| &p.position);
+        std::iter::once(&self.total_mass)
+            .chain(&self.moment)
+            .chain(bodies)
+            .chain(points)
+    }
+
+    fn write(&self, out: &mut String, m: &Model, n: &Notation, picture: Option<&str>) {
+        let pair = |p: &[Poly; 2]| format!("$({},\\ {})$", n.poly(&p[0]), n.poly(&p[1]));
+        out.push_str("\n## Geometry\n\n");
+        if let Some(link) = picture {
+            let mut pose: Vec<String> = m
+                .picture_pose
+                .iter()
+                .filter(|(_, v)| *v != 0.0)
+                .map(|&(s, v)| format!("${} = {v:?}$", n.render(s)))
+                .collect();
+            if pose.is_empty() {
+                pose.push("every coordinate 0".to_string());
+            } else if pose.len() < m.generalized.len() + m.prescribed.len() {
+                pose.push("the other coordinates 0".to_string());
+            }
+            writeln!(
+                out,
+                "![{}, drawn at its picture pose]({link})\n\nThe picture ([{link}]({link})) shows the model at its `[picture]` pose ({}), at the parameter values below: the bodies, their centres of mass, each coordinate with an arrowhead at its positive sense, the points, the base frame and gravity.\n",
+                m.title,
+                pose.join(", ")
+            )
+            .unwrap();
+        }
+        out.push_str("Each body's absolute angle (from the upward vertical, counter-clockwise positive), the origin of its frame and its centre of mass, in the base frame, as the model gives them; a chain's are expanded from its links (a link's frame has its origin at the link's joint and its axis along $(-\\sin\\phi, \\cos\\phi)$ for the link's angle $\\phi$; an explicit body's frame has its origin at its centre of mass).\n\n");
+        out.push_str("| body | mass | inertia | angle | frame origin $(x, y)$ | centre of mass $(x, y)$ |\n| --- | --- | --- | --- | --- | --- |\n");
+        for b in &m.bodies {
+            let origin = if b.origin == b.position {
+                "its centre of mass".to_string()
+            } else {
+                pair(&b.origin)
+            };
+            writeln!(
+                out,
+                "| {} | ${}$ | ${}$ | ${}$ | {origin} | {} |",
+                b.name,
+                n.poly(&b.mass),
+                n.poly(&b.inertia),
+                n.poly(&b.angle),
+                pair(&b.position)
+            )
+            .unwrap();
+        }
+        let total = "m_{\\mathrm{total}}";
+        writeln!(
+            out,
+            "\nThe points, `{COM}` (the whole robot's centre of mass, with ${total} = {}$ its mass) first, then the model's in its order:\n",
+            n.poly(&self.total_mass)
+        )
+        .unwrap();
+        out.push_str("| point | attached to | position $(x, y)$ |\n| --- | --- | --- |\n");
+        let scaled = |p: &Poly| format!("\\frac{{1}}{{{total}}} \\left({}\\right)", n.poly(p));
+        writeln!(
+            out,
+            "| `{COM}` | the whole robot | $({},\\ {})$ |",
+            scaled(&self.moment[0]),
+            scaled(&self.moment[1])
+        )
+        .unwrap();
+        for p in &m.points {
+            let body = p
+                .body
+                .map_or("the base frame".to_string(), |i| m.bodies[i].name.clone());
+            writeln!(out, "| `{}` | {body} | {} |", p.name, pair(&p.position)).unwrap();
+        }
+    }
 }

@@ -1,9 +1,9 @@
 //! The emitters: straight-line programs in, text out: the C header ([`c`]), the
 //! Rust module ([`rust`]), the Markdown ([`markdown`]) in the appendix's LaTeX
-//! notation ([`latex`]), the picture of the model as SVG ([`picture`]), with the
-//! inline sine/cosine ([`inline_trig`]) and the provenance lines ([`provenance`]).
-//! This module holds what the code emitters share: the statement writer and the
-//! header comments.
+//! notation ([`latex`]), the picture of the model as SVG ([`picture`], drawn with
+//! `svg`), with the inline sine/cosine ([`inline_trig`]) and the provenance lines
+//! ([`provenance`]). This module holds what the code emitters share: the statement
+//! writer and the header comments.
 
 pub mod c;
 pub mod inline_trig;
@@ -12,6 +12,7 @@ pub mod markdown;
 pub mod picture;
 pub mod provenance;
 pub mod rust;
+pub(crate) mod svg;
 
 use crate::mechanics::Dynamics;
 use crate::program::{Arg, Dim, Node, Program, Programs, Shape};
@@ -142,17 +143,29 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
 /// coefficients, the rest entering `tau` only in combinations or not at all.
 fn identifiability(p: &Programs) -> String {
     let (nk, nb) = (p.coefficients.len(), p.base.len());
-    let used: std::collections::BTreeSet<usize> =
-        p.base_parameters.iter().flatten().map(|&(j, _)| j).collect();
+    let used: std::collections::BTreeSet<usize> = p
+        .base_parameters
+        .iter()
+        .flatten()
+        .map(|&(j, _)| j)
+        .collect();
     let absent = nk - used.len();
     let folded = used.len() - nb;
     format!(
         "regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = {nb} dimensions (the rank of Y over random states, checked by the tests): {}{}. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.",
-        if absent == 0 { String::new() } else { format!("{absent} of the NK = {nk} coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), ") },
+        if absent == 0 {
+            String::new()
+        } else {
+            format!(
+                "{absent} of the NK = {nk} coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), "
+            )
+        },
         if folded == 0 {
             "every coefficient that enters tau is identifiable on its own".to_string()
         } else {
-            format!("{folded} more enter only in combinations with the others, so only the NB base parameters are identifiable")
+            format!(
+                "{folded} more enter only in combinations with the others, so only the NB base parameters are identifiable"
+            )
         }
     )
 }

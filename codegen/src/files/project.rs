@@ -309,7 +309,11 @@ pub fn render_model(root: &Path, rel: &str) -> Result<ModelOutputs, Error> {
         },
         Output {
             path: format!("generated/{name}.md"),
-            contents: generated.markdown(),
+            contents: generated.markdown_with_picture(Some(&format!("{name}.svg"))),
+        },
+        Output {
+            path: format!("generated/{name}.svg"),
+            contents: generated.svg(),
         },
     ];
     timings.push(("emit", start.elapsed()));
