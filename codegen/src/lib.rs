@@ -14,6 +14,8 @@
 //! paper      Dynamics + LaTeX   -> report       (the published appendix, entry by entry)
 //! pipeline   bytes              -> Generated    (the one call every front end makes)
 //! files      model/             -> generated/   (freshness, regenerate, atomic writes)
+//! identify   Generated + CSV    -> estimates    (least squares on the base parameters;
+//!                                                the `identify` feature, with nalgebra)
 //! ```
 
 #![warn(missing_docs)]
@@ -22,6 +24,8 @@ pub mod algebra;
 pub mod emit;
 pub mod files;
 pub mod front;
+#[cfg(feature = "identify")]
+pub mod identify;
 pub mod mechanics;
 pub mod paper;
 pub mod pipeline;

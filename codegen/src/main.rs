@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// Exit code for a model with mistakes (the diagnostics are printed).
+/// Exit code for a model or data file with mistakes (the diagnostics are printed).
 const MODEL_ERROR: u8 = 1;
 /// Exit code for usage and I/O errors.
 const IO_ERROR: u8 = 2;
@@ -21,7 +21,7 @@ const IO_ERROR: u8 = 2;
     name = "lagrangen",
     version,
     about = "Equations of motion of planar robots, from the Lagrangian to branch-free C and Rust",
-    after_help = "Exit codes: 0 success, 1 the model is wrong (diagnostics printed), 2 usage or I/O error."
+    after_help = "Exit codes: 0 success, 1 the model or the data is wrong (diagnostics printed), 2 usage or I/O error."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -65,12 +65,24 @@ enum Command {
         /// The model file (TOML).
         model: PathBuf,
     },
+    /// Fit the model's base parameters to logged data by least squares: estimates, standard
+    /// errors, the model file's values, the condition number and the residual.
+    #[command(
+        after_help = "The CSV's header names its columns after the model's symbols: q, q_dot, q_ddot per generalized\ncoordinate, r, r_dot per prescribed one, each entry of a, and tau_<q> per generalized coordinate\n(or one column per actuator, named after it). Other columns are ignored; # starts a comment.\n\nExample:\n  lagrangen identify model/wheeled_biped.toml log.csv"
+    )]
+    Identify {
+        /// The model file (TOML).
+        model: PathBuf,
+        /// The logged data (CSV).
+        data: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Check { model } => check(&model),
+        Command::Identify { model, data } => identify(&model, &data),
         Command::Generate {
             model,
             rust,
@@ -262,6 +274,36 @@ fn relative_link(from: &Path, target: &Path) -> String {
     let mut link: Vec<String> = vec!["..".to_string(); dir.len() - common];
     link.extend(to[common..].iter().cloned());
     link.join("/")
+}
+
+fn identify(model: &Path, data: &Path) -> ExitCode {
+    let g = match load(model) {
+        Ok(g) => g,
+        Err(code) => return code,
+    };
+    let shown = data.display().to_string();
+    let bytes = match std::fs::read(data) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: cannot read `{shown}`: {e}");
+            return ExitCode::from(IO_ERROR);
+        }
+    };
+    match lagrangen::identify::from_csv(&g, &shown, &bytes) {
+        Ok(fit) => {
+            if let Some(note) = fit.ignored_note() {
+                eprintln!("note: {note}");
+            }
+            for w in &fit.warnings {
+                eprintln!("warning: {w}");
+            }
+            print(&fit.to_string())
+        }
+        Err(e) => {
+            eprint!("{e}");
+            ExitCode::from(MODEL_ERROR)
+        }
+    }
 }
 
 fn parse_trig(s: &str) -> Result<lagrangen::TrigMode, String> {

@@ -3,7 +3,7 @@
 //! its own stage and the stages before it, in this order:
 //!
 //! ```text
-//! algebra < front < mechanics < program < emit < paper < pipeline < files
+//! algebra < front < mechanics < program < emit < paper < pipeline < files < identify
 //! ```
 //!
 //! Within a stage the modules form no cycle (a module's `mod.rs` may use its
@@ -22,6 +22,7 @@ const STAGES: &[&str] = &[
     "paper",
     "pipeline",
     "files",
+    "identify",
 ];
 
 fn rank(stage: &str) -> Option<usize> {

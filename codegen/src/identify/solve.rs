@@ -1,0 +1,476 @@
+//! The least-squares fit of the base parameters: `tau = Y_b(q, q̇, q̈, r, ṙ, a) β`
+//! stacked over every row of the data, solved through an SVD.
+//!
+//! The stacked `Y_b` is reduced to a square `R` by Householder QR a block of rows at
+//! a time (so a long log never needs its whole `Y_b` in memory), with `tau` as one
+//! more column, so that `Qᵀ tau` comes with it. Its columns differ in size by orders
+//! of magnitude (an inertia against a mass times a length, times `q̈` or `a`), so
+//! the SVD is taken of `R` with its columns scaled to unit norm, and the condition
+//! number reported is that of the scaled matrix (the unscaled one is reported
+//! beside it). Singular values below `s_max · max(N, NB) · ε` count as zero: the
+//! base parameters with a part in their singular vectors are not excited by the
+//! data (a joint that never moved), which is a warning, not a panic, and those
+//! parameters get no estimate.
+//!
+//! The noise is taken to be the same on every equation of one coordinate, but not
+//! the same for every coordinate: a log that carries the actuator inputs has noise
+//! on `B u` only, so a coordinate without an actuator has none, and sensors differ.
+//! The estimate is the plain least-squares one; its covariance is
+//! `(Y_bᵀ Y_b)⁻¹ (Σ_q σ_q² Y_qᵀ Y_q) (Y_bᵀ Y_b)⁻¹` over the coordinates `q` (`Y_q`
+//! their rows of the stack), with `σ_q² = RSS_q / (rows − h_q)` and `h_q` the
+//! leverage of the coordinate's equations. When every `σ_q` is the same `σ` this is
+//! `σ² (Y_bᵀ Y_b)⁻¹` with `σ² = RSS / (N − rank)`, the textbook formula. With the
+//! acrobot's noise on its one actuator, the textbook formula understated the errors
+//! by a factor of 1.44 over repeated simulated logs; this one is within 5 % for it
+//! and for the biped (`tests/identify.rs` checks 20 %). Everything goes through the
+//! SVD and the rows of its `U`, never the normal equations.
+
+use super::data::{Data, DataError, DataErrorKind, Forces};
+use super::formula::{BaseFormula, base_formulas};
+use crate::pipeline::Generated;
+use crate::program::Arg;
+use nalgebra::{DMatrix, QR, SVD};
+
+/// The SVD's iteration limit (it converges in a few dozen sweeps; the limit turns a
+/// pathological input into an error instead of a hang).
+const SVD_ITERATIONS: usize = 100_000;
+
+/// Equations per QR block.
+const BLOCK_EQUATIONS: usize = 512;
+
+/// A base parameter's row of the result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BaseParameter {
+    /// Its index in `β` (the output of `base_parameters`).
+    pub index: usize,
+    /// What it is, in `k` and in the model's parameters.
+    pub formula: BaseFormula,
+    /// The least-squares estimate; `None` when the data do not excite it.
+    pub estimate: Option<f64>,
+    /// Its standard error, from the covariance of the estimate with each
+    /// coordinate's own noise (`σ √((Y_bᵀ Y_b)⁻¹)_bb` when they are all the same);
+    /// `None` when not excited.
+    pub standard_error: Option<f64>,
+    /// Its value at the model file's parameters, for comparison.
+    pub model_value: f64,
+}
+
+/// The result of identifying a model's base parameters from data.
+#[derive(Clone, Debug)]
+pub struct Identification {
+    /// The model's name.
+    pub model: String,
+    /// The data file, as named.
+    pub data: String,
+    /// Where the forces came from, and their columns.
+    pub forces: Forces,
+    /// The force columns read.
+    pub force_columns: Vec<String>,
+    /// The header's columns that were not used.
+    pub ignored: Vec<String>,
+    /// Data rows.
+    pub rows: usize,
+    /// Equations: rows × generalized coordinates.
+    pub equations: usize,
+    /// The number of lumped coefficients `k` (of which the base parameters are combinations).
+    pub lumped: usize,
+    /// One per base parameter, in order.
+    pub parameters: Vec<BaseParameter>,
+    /// The numerical rank of the stacked `Y_b` (the number of base parameters when
+    /// the data excite them all).
+    pub rank: usize,
+    /// The condition number of the stacked `Y_b` with its columns scaled to unit
+    /// norm (infinite when a column is zero).
+    pub condition: f64,
+    /// The condition number of the stacked `Y_b` as it is.
+    pub condition_unscaled: f64,
+    /// The noise's estimated standard deviation over all equations, `√(RSS / (N − rank))`.
+    pub sigma: f64,
+    /// Each generalized coordinate's noise, `(tau_<q>, σ_q)` with `σ_q² = RSS_q /
+    /// (rows − h_q)`, `h_q` the leverage of its equations (the `h_q` sum to the rank).
+    pub noise: Vec<(String, f64)>,
+    /// The residual's RMS for each generalized coordinate: `(tau_<q>, rms)`.
+    pub residual_rms: Vec<(String, f64)>,
+    /// What the user should know: base parameters the data do not excite.
+    pub warnings: Vec<String>,
+}
+
+/// `(Y_b, tau)` of one row: `Y_b` row-major `NQ × NB`.
+type RowEquations = (Vec<f64>, Vec<f64>);
+
+/// Fits the base parameters to the data.
+pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
+    let m = &g.dynamics.model;
+    let l = &data.layout;
+    let (nq, nr) = (l.nq, l.nr);
+    let nb = g.programs.base.len();
+    let formulas = base_formulas(g);
+    let program = |name: &str| {
+        g.programs
+            .program(name)
+            .unwrap_or_else(|| panic!("every model has a `{name}` program"))
+    };
+    let (yb_program, actuation, beta_program) = (
+        program("base_regressor"),
+        program("actuation"),
+        program("base_parameters"),
+    );
+    let params: Vec<f64> = m.parameters.iter().map(|p| p.value).collect();
+    let k_model = g.programs.coeffs.eval(|_, i| params[i]).swap_remove(0);
+    let beta_model = beta_program.eval(|_, i| k_model[i]).swap_remove(0);
+    let nu = g.dynamics.nu();
+    let equations_of = |i: usize| -> RowEquations {
+        let row = data.row(i);
+        let forces = &row[l.state.len()..];
+        let input = |arg: Arg, j: usize| match arg {
+            Arg::Q => row[j],
+            Arg::Qd => row[nq + j],
+            Arg::Qdd => row[2 * nq + j],
+            Arg::R => row[3 * nq + j],
+            Arg::Rd => row[3 * nq + nr + j],
+            Arg::A => row[3 * nq + 2 * nr + j],
+            Arg::Coeff => k_model[j],
+            Arg::Param => params[j],
+            Arg::U => forces[j],
+            Arg::Solved => unreachable!("never an argument"),
+        };
+        let yb = yb_program.eval(input).swap_remove(0);
+        let tau = match data.forces {
+            Forces::Tau => forces.to_vec(),
+            Forces::Actuators => {
+                let b = actuation.eval(input).swap_remove(0);
+                (0..nq)
+                    .map(|q| (0..nu).map(|u| b[q * nu + u] * forces[u]).sum())
+                    .collect()
+            }
+        };
+        (yb, tau)
+    };
+    let rows = data.rows();
+    let n_eq = rows * nq;
+
+    // Pass 1: every value finite, and each column's largest magnitude (the
+    // pre-scaling that keeps the QR's sums of squares from overflowing).
+    let mut col_max = vec![0.0f64; nb];
+    let mut tau_max = 0.0f64;
+    for i in 0..rows {
+        let (yb, tau) = equations_of(i);
+        if yb.iter().chain(&tau).any(|x| !x.is_finite()) {
+            return Err(DataError::at(
+                DataErrorKind::Overflow,
+                "the values of this row overflow the regressor or the forces (a product is not finite)".to_string(),
+                &data.source,
+                data.span(i).start..data.span(i).start,
+            ));
+        }
+        for (j, c) in col_max.iter_mut().enumerate() {
+            for q in 0..nq {
+                *c = c.max(yb[q * nb + j].abs());
+            }
+        }
+        tau_max = tau.iter().fold(tau_max, |a, x| a.max(x.abs()));
+    }
+    let pre: Vec<f64> = col_max
+        .iter()
+        .map(|&c| if c > 0.0 { c } else { 1.0 })
+        .collect();
+    let tau_pre = if tau_max > 0.0 { tau_max } else { 1.0 };
+
+    // Pass 2: QR of [Y_b / pre | tau / tau_pre], a block at a time.
+    let block = (BLOCK_EQUATIONS / nq).max(1);
+    let mut r = DMatrix::<f64>::zeros(0, nb + 1);
+    for start in (0..rows).step_by(block) {
+        let end = (start + block).min(rows);
+        let top = r.nrows();
+        let mut a = DMatrix::<f64>::zeros(top + (end - start) * nq, nb + 1);
+        a.view_mut((0, 0), (top, nb + 1)).copy_from(&r);
+        for i in start..end {
+            let (yb, tau) = equations_of(i);
+            for q in 0..nq {
+                let e = top + (i - start) * nq + q;
+                for j in 0..nb {
+                    a[(e, j)] = yb[q * nb + j] / pre[j];
+                }
+                a[(e, nb)] = tau[q] / tau_pre;
+            }
+        }
+        r = QR::new(a).r();
+    }
+    let solve_error = || {
+        DataError::at(
+            DataErrorKind::Solve,
+            "the least-squares solve did not converge".to_string(),
+            &data.source,
+            data.span(rows - 1).start..data.span(rows - 1).start,
+        )
+    };
+    if r.nrows() < nb + 1 {
+        // Not reached: there are more equations than base parameters.
+        return Err(solve_error());
+    }
+    let rb = r.view((0, 0), (nb, nb)).into_owned();
+    let z = r.view((0, nb), (nb, 1)).into_owned();
+    // Scale the columns to unit norm.
+    let norms: Vec<f64> = (0..nb)
+        .map(|j| {
+            let n = rb.column(j).norm();
+            if n > 0.0 { n } else { 1.0 }
+        })
+        .collect();
+    let mut scaled = rb.clone();
+    for (j, &n) in norms.iter().enumerate() {
+        scaled.column_mut(j).unscale_mut(n);
+    }
+    let svd =
+        SVD::try_new(scaled, true, true, f64::EPSILON, SVD_ITERATIONS).ok_or_else(solve_error)?;
+    let (u, v_t) = match (&svd.u, &svd.v_t) {
+        (Some(u), Some(v_t)) => (u, v_t),
+        _ => return Err(solve_error()),
+    };
+    let s = &svd.singular_values;
+    let s_max = s.iter().copied().fold(0.0, f64::max);
+    let s_min = s.iter().copied().fold(f64::INFINITY, f64::min);
+    let tol = s_max * (n_eq.max(nb) as f64) * f64::EPSILON;
+    let kept: Vec<usize> = (0..nb).filter(|&i| s[i] > tol && s[i] > 0.0).collect();
+    let rank = kept.len();
+    let condition = if s_min > 0.0 {
+        s_max / s_min
+    } else {
+        f64::INFINITY
+    };
+    let mut unscaled = rb.clone();
+    for (j, &p) in pre.iter().enumerate() {
+        unscaled.column_mut(j).scale_mut(p);
+    }
+    let condition_unscaled = SVD::try_new(unscaled, false, false, f64::EPSILON, SVD_ITERATIONS)
+        .map(|svd| {
+            let sv = &svd.singular_values;
+            let (hi, lo) = (
+                sv.iter().copied().fold(0.0, f64::max),
+                sv.iter().copied().fold(f64::INFINITY, f64::min),
+            );
+            if lo > 0.0 { hi / lo } else { f64::INFINITY }
+        })
+        .unwrap_or(f64::NAN);
+
+    // The minimum-norm solution in the scaled coordinates, then back.
+    let mut beta_scaled = vec![0.0; nb];
+    for &i in &kept {
+        let c = u.column(i).dot(&z) / s[i];
+        for (j, b) in beta_scaled.iter_mut().enumerate() {
+            *b += v_t[(i, j)] * c;
+        }
+    }
+    let beta: Vec<f64> = (0..nb)
+        .map(|j| beta_scaled[j] / norms[j] * tau_pre / pre[j])
+        .collect();
+    // A parameter is excited when it has no part in the null space.
+    let excited: Vec<bool> = (0..nb)
+        .map(|j| {
+            let null: f64 = (0..nb)
+                .filter(|i| !kept.contains(i))
+                .map(|i| v_t[(i, j)].powi(2))
+                .sum();
+            null <= 1e-6
+        })
+        .collect();
+
+    // Pass 3: residuals, and for each coordinate the Gram matrix of its rows of
+    // U = Y_b V Σ⁻¹ (the left singular vectors, over the kept directions), whose
+    // trace is the leverage of its equations.
+    let nk = kept.len();
+    // u_e = P y_e with P = Σ⁻¹ Vᵀ diag(1 / (pre · norms)), row-major nk × nb.
+    let p: Vec<f64> = kept
+        .iter()
+        .flat_map(|&k| (0..nb).map(move |j| (k, j)))
+        .map(|(k, j)| v_t[(k, j)] / (s[k] * pre[j] * norms[j]))
+        .collect();
+    let mut rss = vec![0.0f64; nq];
+    let mut gram = vec![vec![0.0f64; nk * nk]; nq];
+    let mut ue = vec![0.0f64; nk];
+    for i in 0..rows {
+        let (yb, tau) = equations_of(i);
+        for q in 0..nq {
+            let y = &yb[q * nb..(q + 1) * nb];
+            let fit: f64 = y.iter().zip(&beta).map(|(a, b)| a * b).sum();
+            rss[q] += (tau[q] - fit).powi(2);
+            for (slot, row) in ue.iter_mut().zip(p.chunks_exact(nb.max(1))) {
+                *slot = row.iter().zip(y).map(|(a, b)| a * b).sum();
+            }
+            for (g_row, &ua) in gram[q].chunks_exact_mut(nk.max(1)).zip(&ue) {
+                for (g, &ub) in g_row.iter_mut().zip(&ue) {
+                    *g += ua * ub;
+                }
+            }
+        }
+    }
+    let gram: Vec<DMatrix<f64>> = gram
+        .into_iter()
+        .map(|g| DMatrix::from_row_slice(nk, nk, &g))
+        .collect();
+    let dof = n_eq - rank;
+    let sigma = (rss.iter().sum::<f64>() / dof as f64).sqrt();
+    let residual_rms = l
+        .tau
+        .iter()
+        .zip(&rss)
+        .map(|(name, &r)| (name.clone(), (r / rows as f64).sqrt()))
+        .collect();
+    // Each coordinate's noise, with its share of the degrees of freedom.
+    let noise_var: Vec<f64> = rss
+        .iter()
+        .zip(&gram)
+        .map(|(&r, g)| {
+            let d = rows as f64 - g.trace();
+            if d > 0.0 { r / d } else { 0.0 }
+        })
+        .collect();
+    let noise = l
+        .tau
+        .iter()
+        .zip(&noise_var)
+        .map(|(name, &v)| (name.clone(), v.sqrt()))
+        .collect();
+    // The covariance of the estimate in the scaled coordinates:
+    // V Σ⁻¹ (Σ_q σ_q² U_qᵀ U_q) Σ⁻¹ Vᵀ, which is σ² V Σ⁻² Vᵀ when every σ_q is σ.
+    let mut middle = DMatrix::<f64>::zeros(nk, nk);
+    for (g, &v) in gram.iter().zip(&noise_var) {
+        middle += g * v;
+    }
+
+    let parameters: Vec<BaseParameter> = formulas
+        .into_iter()
+        .enumerate()
+        .map(|(j, formula)| {
+            let (estimate, standard_error) = if excited[j] {
+                let w: Vec<f64> = kept.iter().map(|&k| v_t[(k, j)] / s[k]).collect();
+                let mut var = 0.0;
+                for a in 0..nk {
+                    for b in 0..nk {
+                        var += w[a] * middle[(a, b)] * w[b];
+                    }
+                }
+                (
+                    Some(beta[j]),
+                    Some(var.max(0.0).sqrt() / (norms[j] * pre[j])),
+                )
+            } else {
+                (None, None)
+            };
+            BaseParameter {
+                index: j,
+                formula,
+                estimate,
+                standard_error,
+                model_value: beta_model.get(j).copied().unwrap_or(f64::NAN),
+            }
+        })
+        .collect();
+    let mut warnings = Vec::new();
+    let not_excited: Vec<&BaseParameter> =
+        parameters.iter().filter(|p| p.estimate.is_none()).collect();
+    if !not_excited.is_empty() {
+        let which: Vec<String> = not_excited
+            .iter()
+            .map(|p| format!("{} (`{}`)", p.index, p.formula.in_parameters))
+            .collect();
+        let which = match which.split_last() {
+            Some((last, [])) => last.clone(),
+            Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+            None => String::new(),
+        };
+        warnings.push(format!(
+            "the data do not excite {} of the {nb} base parameters (the stacked Yb has numerical rank {rank} of {nb}, condition number {condition:.1e} with its columns scaled): {which}; the data determine them only in combinations, so they have no estimate; log motions that move every coordinate and vary every entry of a",
+            not_excited.len(),
+        ));
+    }
+    Ok(Identification {
+        model: m.name.clone(),
+        data: data.source.path.clone(),
+        forces: data.forces,
+        force_columns: l.forces(data.forces).to_vec(),
+        ignored: data.ignored.clone(),
+        rows,
+        equations: n_eq,
+        lumped: g.programs.coefficients.len(),
+        parameters,
+        rank,
+        condition,
+        condition_unscaled,
+        sigma,
+        noise,
+        residual_rms,
+        warnings,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pendulum() -> Generated {
+        let text = crate::front::catalog::planar_chain(1).expect("a chain");
+        crate::generate("pendulum.toml", text.as_bytes()).expect("derives")
+    }
+
+    /// A log as text from rows of the state and `tau`.
+    fn csv(g: &Generated, rows: &[Vec<f64>]) -> Vec<u8> {
+        let mut out = super::super::data::Layout::new(g)
+            .header(Forces::Tau)
+            .join(",");
+        for r in rows {
+            out.push('\n');
+            let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+            out.push_str(&cells.join(","));
+        }
+        out.into_bytes()
+    }
+
+    fn fit(g: &Generated, rows: &[Vec<f64>]) -> Identification {
+        let d = super::super::data::read(g, "p.csv", &csv(g, rows)).expect("reads");
+        solve(g, &d).expect("solves")
+    }
+
+    /// A pendulum held still: its inertia's column is zero, so that parameter is
+    /// not excited and has no estimate, and the gravity term is still fitted.
+    #[test]
+    fn a_zero_column_is_not_excited_and_the_others_are_fitted() {
+        let g = pendulum();
+        let width = super::super::data::Layout::new(&g)
+            .header(Forces::Tau)
+            .len();
+        assert_eq!(g.programs.base.len(), 2, "I + m d² and m d");
+        let rows: Vec<Vec<f64>> = (0..5)
+            .map(|i| {
+                let mut r = vec![0.0; width];
+                r[0] = 0.1 * i as f64 + 0.2; // q: sin q varies
+                r[width - 2] = 9.81; // a2
+                r
+            })
+            .collect();
+        let got = fit(&g, &rows);
+        assert_eq!(got.rank, 1);
+        assert!(got.condition.is_infinite());
+        let excited: Vec<bool> = got
+            .parameters
+            .iter()
+            .map(|p| p.estimate.is_some())
+            .collect();
+        assert_eq!(excited.iter().filter(|&&e| e).count(), 1, "{excited:?}");
+        assert_eq!(got.warnings.len(), 1);
+        assert!(got.to_string().contains("not excited"));
+    }
+
+    /// All zeros, forces too: rank 0, nothing estimated, no panic.
+    #[test]
+    fn all_zero_data_is_rank_zero() {
+        let g = pendulum();
+        let width = super::super::data::Layout::new(&g)
+            .header(Forces::Tau)
+            .len();
+        let got = fit(&g, &vec![vec![0.0; width]; 4]);
+        assert_eq!(got.rank, 0);
+        assert!(got.parameters.iter().all(|p| p.estimate.is_none()));
+        assert_eq!(got.sigma, 0.0);
+    }
+}

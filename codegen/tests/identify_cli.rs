@@ -1,0 +1,164 @@
+//! `lagrangen identify` as a user runs it: a log simulated from the biped fixture,
+//! written to a scratch folder, fitted by the built binary; a bad log exits with 1
+//! and its line and column, a missing one with 2.
+
+use lagrangen::identify::{Forces, Layout};
+use lagrangen::program::Arg;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_lagrangen");
+
+/// The frozen biped fixture (not `model/`, which users edit).
+fn biped() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/wheeled_biped.toml")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("identify_cli")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A noise-free log of the biped at its model file's parameters: `rows` rows of a
+/// deterministic sequence, with a time column the command must ignore.
+fn log(rows: usize) -> String {
+    let bytes = std::fs::read(biped()).unwrap();
+    let g = lagrangen::generate("wheeled_biped.toml", &bytes).unwrap();
+    let params: Vec<f64> = g
+        .dynamics
+        .model
+        .parameters
+        .iter()
+        .map(|p| p.value)
+        .collect();
+    let k = g.programs.coeffs.eval(|_, i| params[i]).swap_remove(0);
+    let tau = g.programs.program("inverse_dynamics").unwrap();
+    let mut out = format!(
+        "# a biped log\ntime,{}\n",
+        Layout::new(&g).header(Forces::Tau).join(",")
+    );
+    let mut x = 0.5f64;
+    let mut next = || {
+        x = (x * 3.7 + 0.123).fract();
+        2.0 * x - 1.0
+    };
+    for n in 0..rows {
+        let s: Vec<f64> = (0..14).map(|_| next()).collect();
+        let f = tau.eval(|arg, i| match arg {
+            Arg::Coeff => k[i],
+            Arg::Q => 3.0 * s[i],
+            Arg::Qd => 2.0 * s[3 + i],
+            Arg::Qdd => 5.0 * s[6 + i],
+            Arg::R => s[9],
+            Arg::Rd => s[10],
+            Arg::A => s[11 + i] + if i == 1 { 9.81 } else { 0.0 },
+            _ => unreachable!(),
+        });
+        let mut cells = vec![format!("{:?}", n as f64 * 0.01)];
+        for (i, v) in s.iter().enumerate() {
+            let scale = match i {
+                0..3 => 3.0,
+                3..6 => 2.0,
+                6..9 => 5.0,
+                _ => 1.0,
+            };
+            let shift = if i == 12 { 9.81 } else { 0.0 };
+            cells.push(format!("{:?}", scale * v + shift));
+        }
+        cells.extend(f[0].iter().map(|v| format!("{v:?}")));
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// The 1-based column of a name in the log's header.
+fn text_header_column(name: &str) -> usize {
+    let header = log(0)
+        .lines()
+        .nth(1)
+        .unwrap()
+        .replacen(",th2_dot,", ",th2_dt,", 1);
+    header.find(&format!(",{name},")).unwrap() + 2
+}
+
+fn run(dir: &Path, data: &str) -> (i32, String, String) {
+    let out = Command::new(BIN)
+        .arg("identify")
+        .arg(biped())
+        .arg(data)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    (
+        out.status.code().expect("exits, not killed"),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn identify_prints_the_table_and_notes_the_ignored_column() {
+    let dir = scratch("good");
+    std::fs::write(dir.join("log.csv"), log(100)).unwrap();
+    let (code, out, err) = run(&dir, "log.csv");
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.starts_with("log.csv: model `wheeled_biped`, 100 rows, 300 equations (3 per row)"),
+        "{out}"
+    );
+    assert!(out.contains("condition number of the stacked Yb"), "{out}");
+    assert!(
+        out.contains("with its columns scaled to unit norm"),
+        "{out}"
+    );
+    assert!(out.contains("numerical rank 12 of 12"), "{out}");
+    assert!(out.contains("formula in the parameters"), "{out}");
+    assert!(out.contains("m3*l3^2 + I3"), "{out}");
+    // Noise-free: each estimate is the model value, to the digits printed.
+    let rows: Vec<&str> = out
+        .lines()
+        .skip_while(|l| !l.contains("estimate"))
+        .skip(1)
+        .collect();
+    assert_eq!(rows.len(), 12, "{out}");
+    for r in rows {
+        let cells: Vec<f64> = r
+            .split_whitespace()
+            .take(4)
+            .map(|c| c.parse().unwrap())
+            .collect();
+        assert!((cells[1] - cells[3]).abs() <= 1e-6 * cells[3].abs(), "{r}");
+        assert!(cells[2] < 1e-9 * cells[3].abs(), "{r}");
+    }
+    assert!(
+        err.contains("note: ignoring the column `time` of `log.csv`, which model `wheeled_biped` does not use"),
+        "{err}"
+    );
+}
+
+#[test]
+fn identify_errors_exit_with_the_data_files_line_and_column() {
+    let dir = scratch("bad");
+    let text = log(10).replacen(",th2_dot,", ",th2_dt,", 1);
+    std::fs::write(dir.join("log.csv"), text).unwrap();
+    let (code, out, err) = run(&dir, "log.csv");
+    assert_eq!(code, 1, "{err}");
+    assert!(out.is_empty());
+    assert!(err.contains("error: missing column `th2_dot`"), "{err}");
+    // Under the near name.
+    let at = text_header_column("th2_dt");
+    assert!(err.contains(&format!("--> log.csv:2:{at}")), "{err}");
+    let text = log(10).replacen("\n0.02,", "\n0.02,x,", 1);
+    std::fs::write(dir.join("short.csv"), text).unwrap();
+    let (code, _, err) = run(&dir, "short.csv");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("--> short.csv:5:"), "{err}");
+    let (code, _, err) = run(&dir, "absent.csv");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("error: cannot read `absent.csv`"), "{err}");
+}
