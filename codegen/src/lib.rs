@@ -16,6 +16,8 @@
 //! files      model/             -> generated/   (freshness, regenerate, atomic writes)
 //! identify   Generated + CSV    -> estimates    (least squares on the base parameters;
 //!                                                the `identify` feature, with nalgebra)
+//! import     URDF               -> model file   (a planar projection, checked by deriving it;
+//!                                                the `import` feature, with roxmltree)
 //! ```
 
 #![warn(missing_docs)]
@@ -26,6 +28,8 @@ pub mod files;
 pub mod front;
 #[cfg(feature = "identify")]
 pub mod identify;
+#[cfg(feature = "import")]
+pub mod import;
 pub mod mechanics;
 pub mod paper;
 pub mod pipeline;

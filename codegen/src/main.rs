@@ -76,6 +76,35 @@ enum Command {
         /// The logged data (CSV).
         data: PathBuf,
     },
+    /// Write a planar model file from a URDF: the joints' coordinates, every mass, centre of mass,
+    /// inertia about the plane's normal and joint offset as named parameters with the URDF's
+    /// values. The model is derived before it is written; nothing is written on any error.
+    #[command(after_help = "Example:
+  lagrangen import model/wheeled_biped.urdf --plane xz --prescribed th0 --field base --out biped.toml")]
+    Import {
+        /// The URDF file.
+        urdf: PathBuf,
+        /// The URDF plane the robot moves in: xz, yz or xy (x or y to the right, z or y up).
+        #[arg(long, value_name = "xz|yz|xy", value_parser = lagrangen::import::Plane::parse)]
+        plane: lagrangen::import::Plane,
+        /// The link that is the model's base frame (default: the URDF's root link).
+        #[arg(long, value_name = "LINK")]
+        base: Option<String>,
+        /// A joint whose motion is given: its coordinate becomes prescribed (repeatable).
+        #[arg(long, value_name = "JOINT")]
+        prescribed: Vec<String>,
+        /// The field (a1, a2): `gravity` (a = (0, g)), `base` (the base's acceleration minus
+        /// gravity, as in the biped) or `none`; default gravity, none for the xy plane.
+        #[arg(long, value_name = "gravity|base|none", value_parser = lagrangen::import::Field::parse)]
+        field: Option<lagrangen::import::Field>,
+        /// Largest product of inertia between the plane and its normal that is dropped,
+        /// relative to the largest diagonal entry of the link's inertia.
+        #[arg(long, value_name = "RATIO", default_value_t = 1e-6)]
+        tolerance: f64,
+        /// Write the model file here (default: standard output).
+        #[arg(long, value_name = "MODEL.toml")]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -83,6 +112,22 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check { model } => check(&model),
         Command::Identify { model, data } => identify(&model, &data),
+        Command::Import {
+            urdf,
+            plane,
+            base,
+            prescribed,
+            field,
+            tolerance,
+            out,
+        } => {
+            let mut options = lagrangen::import::Options::new(plane);
+            options.base = base;
+            options.prescribed = prescribed;
+            options.field = field.unwrap_or(options.field);
+            options.tolerance = tolerance;
+            import(&urdf, &options, out)
+        }
         Command::Generate {
             model,
             rust,
@@ -309,4 +354,53 @@ fn identify(model: &Path, data: &Path) -> ExitCode {
 fn parse_trig(s: &str) -> Result<lagrangen::TrigMode, String> {
     lagrangen::TrigMode::parse(s)
         .ok_or_else(|| format!("`{s}` is not a trig mode: use `libm` or `inline`"))
+}
+
+/// `lagrangen import`: the model file's text from the library call, then written
+/// atomically (or printed).
+fn import(urdf: &Path, options: &lagrangen::import::Options, out: Option<PathBuf>) -> ExitCode {
+    let shown = urdf.display().to_string();
+    let bytes = match lagrangen::front::load::read_file(urdf) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: cannot read `{shown}`: {e}");
+            return ExitCode::from(IO_ERROR);
+        }
+    };
+    let Ok(text) = String::from_utf8(bytes) else {
+        eprintln!("error: `{shown}` is not UTF-8 text");
+        return ExitCode::from(IO_ERROR);
+    };
+    // The command as the header comment quotes it, so the file says how to redo it.
+    let mut command = format!("lagrangen import {shown} --plane {}", options.plane.name());
+    if let Some(b) = &options.base {
+        command.push_str(&format!(" --base {b}"));
+    }
+    for p in &options.prescribed {
+        command.push_str(&format!(" --prescribed {p}"));
+    }
+    command.push_str(&format!(" --field {}", options.field.name()));
+    if options.tolerance != lagrangen::import::Options::new(options.plane).tolerance {
+        command.push_str(&format!(" --tolerance {}", options.tolerance));
+    }
+    let model = match lagrangen::import::urdf_to_model(&shown, &text, options, &command) {
+        Ok(m) => m,
+        Err(e) => {
+            eprint!("{e}");
+            return ExitCode::from(MODEL_ERROR);
+        }
+    };
+    match out {
+        None => print(&model),
+        Some(p) => match lagrangen::files::output::write_all(&[(p.clone(), model)]) {
+            Ok(_) => {
+                eprintln!("wrote {}", p.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(IO_ERROR)
+            }
+        },
+    }
 }

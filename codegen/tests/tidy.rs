@@ -3,7 +3,7 @@
 //! its own stage and the stages before it, in this order:
 //!
 //! ```text
-//! algebra < front < mechanics < program < emit < paper < pipeline < files < identify
+//! algebra < front < mechanics < program < emit < paper < pipeline < files < identify < import
 //! ```
 //!
 //! Within a stage the modules form no cycle (a module's `mod.rs` may use its
@@ -23,6 +23,7 @@ const STAGES: &[&str] = &[
     "pipeline",
     "files",
     "identify",
+    "import",
 ];
 
 fn rank(stage: &str) -> Option<usize> {
