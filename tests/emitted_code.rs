@@ -262,6 +262,9 @@ fn every_rust_temporary_is_read() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("model");
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue; // the biped's URDF lives beside the model files
+        }
         let text = std::fs::read_to_string(&path).unwrap();
         let mut g = generate(&text);
         for trig in [lagrangen::TrigMode::Libm, lagrangen::TrigMode::Inline] {

@@ -15,7 +15,7 @@
  * C = H(q, r) w^2 with w = (q1_dot, q1_dot + q2_dot), squared entry by entry.
  * points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
  * energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
- * regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 6 dimensions (the rank of Y over random states, checked by the tests): 12 of the NK = 18 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+ * regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 6 dimensions (the rank of Y over random states, checked by the tests): 17 of the NK = 23 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
  * The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
  * k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
  *
@@ -25,7 +25,7 @@
  * ours minus pi, its I1 is I1 + m1 lc1^2 here, its I2 is I2 + m2 lc2^2.
  *
  * Floating-point operations per call:
- *   coeffs             14 add, 25 mul, 5 neg, 1 div, 0 sin, 0 cos
+ *   coeffs             9 add, 15 mul, 5 neg, 1 div, 0 sin, 0 cos
  *   mass_matrix        2 add, 2 mul, 0 neg, 0 sin, 1 cos
  *   coriolis           2 add, 5 mul, 0 neg, 1 sin, 0 cos
  *   gravity            3 add, 4 mul, 0 neg, 2 sin, 2 cos
@@ -37,7 +37,7 @@
  *   points             3 add, 4 mul, 0 neg, 2 sin, 2 cos
  *   point_jacobians    3 add, 4 mul, 0 neg, 2 sin, 2 cos
  *   point_bias         7 add, 17 mul, 0 neg, 2 sin, 2 cos
- *   energy             9 add, 19 mul, 0 neg, 2 sin, 2 cos
+ *   energy             14 add, 31 mul, 0 neg, 2 sin, 2 cos
  *   regressor          9 add, 14 mul, 2 neg, 2 sin, 2 cos
  *   base_regressor     9 add, 14 mul, 2 neg, 2 sin, 2 cos
  *   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
@@ -64,7 +64,7 @@ extern "C" {
 #define acrobot_NR 0
 #define acrobot_NA 2
 #define acrobot_NU 1
-#define acrobot_NK 18
+#define acrobot_NK 23
 #define acrobot_NB 6
 #define acrobot_NP 1
 #define acrobot_POINT_COM 0
@@ -130,21 +130,6 @@ static inline void acrobot_coeffs(const acrobot_params_t *p, acrobot_coeffs_t *k
     const double t27 = p->lc2 * t10;
     const double t28 = t20 * t27;
     const double t29 = -t28;
-    const double t30 = p->m1 * 0.5;
-    const double t31 = p->lc1 * t30;
-    const double t32 = p->lc1 * t31;
-    const double t33 = p->m2 * 0.5;
-    const double t34 = p->l1 * t33;
-    const double t35 = p->l1 * t34;
-    const double t36 = p->lc2 * t33;
-    const double t37 = p->lc2 * t36;
-    const double t38 = p->I1 * 0.5;
-    const double t39 = p->I2 * 0.5;
-    const double t40 = t32 + t35;
-    const double t41 = t37 + t40;
-    const double t42 = t38 + t41;
-    const double t43 = t39 + t42;
-    const double t44 = t37 + t39;
     k->k[0] = t9;
     k->k[1] = t12;
     k->k[2] = t13;
@@ -161,8 +146,13 @@ static inline void acrobot_coeffs(const acrobot_params_t *p, acrobot_coeffs_t *k
     k->k[13] = t26;
     k->k[14] = t28;
     k->k[15] = t29;
-    k->k[16] = t43;
-    k->k[17] = t44;
+    k->k[16] = p->lc1;
+    k->k[17] = p->l1;
+    k->k[18] = p->lc2;
+    k->k[19] = p->m1;
+    k->k[20] = p->I1;
+    k->k[21] = p->m2;
+    k->k[22] = p->I2;
 }
 
 /* M(q, r), row-major. */
@@ -561,40 +551,57 @@ static inline void acrobot_point_bias(const acrobot_coeffs_t *k, const double q[
 static inline void acrobot_energy(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double qd[acrobot_NQ], const double *r, const double *rd, const double a[acrobot_NA], double *T, double *V) {
     (void)r;
     (void)rd;
-    const double t0 = qd[0] * qd[1];
-    const double t1 = k->k[2] * t0;
-    const double t2 = cos(q[1]);
-    const double t3 = t0 * t2;
-    const double t4 = qd[0] * qd[0];
-    const double t5 = t2 * t4;
-    const double t6 = t3 + t5;
-    const double t7 = k->k[3] * t6;
-    const double t8 = t4 * k->k[16];
-    const double t9 = qd[1] * qd[1];
-    const double t10 = k->k[17] * t9;
-    const double t11 = t1 + t7;
-    const double t12 = t8 + t11;
-    const double t13 = t10 + t12;
-    const double t14 = cos(q[0]);
-    const double t15 = a[1] * t14;
-    const double t16 = sin(q[0]);
-    const double t17 = a[0] * t16;
-    const double t18 = t15 - t17;
-    const double t19 = k->k[4] * t18;
-    const double t20 = sin(q[1]);
-    const double t21 = t2 * t14;
-    const double t22 = t16 * t20;
-    const double t23 = t21 - t22;
-    const double t24 = a[1] * t23;
-    const double t25 = t2 * t16;
-    const double t26 = t14 * t20;
-    const double t27 = t25 + t26;
-    const double t28 = a[0] * t27;
-    const double t29 = t24 - t28;
-    const double t30 = k->k[5] * t29;
-    const double t31 = t19 + t30;
-    T[0] = t13;
-    V[0] = t31;
+    const double t0 = cos(q[0]);
+    const double t1 = qd[0] * t0;
+    const double t2 = k->k[16] * t1;
+    const double t3 = sin(q[0]);
+    const double t4 = qd[0] * t3;
+    const double t5 = k->k[16] * t4;
+    const double t6 = qd[0] * k->k[9];
+    const double t7 = t1 * k->k[17];
+    const double t8 = q[0] + q[1];
+    const double t9 = cos(t8);
+    const double t10 = qd[0] * t9;
+    const double t11 = t9 * qd[1];
+    const double t12 = t10 + t11;
+    const double t13 = k->k[18] * t12;
+    const double t14 = t7 + t13;
+    const double t15 = t4 * k->k[17];
+    const double t16 = sin(t8);
+    const double t17 = qd[0] * t16;
+    const double t18 = qd[1] * t16;
+    const double t19 = t17 + t18;
+    const double t20 = k->k[18] * t19;
+    const double t21 = t15 + t20;
+    const double t22 = k->k[9] * qd[1];
+    const double t23 = t6 + t22;
+    const double t24 = a[1] * t0;
+    const double t25 = a[0] * t3;
+    const double t26 = t24 - t25;
+    const double t27 = k->k[4] * t26;
+    const double t28 = a[1] * t9;
+    const double t29 = a[0] * t16;
+    const double t30 = t28 - t29;
+    const double t31 = k->k[5] * t30;
+    const double t32 = t27 + t31;
+    const double t33 = t2 * t2;
+    const double t34 = t5 * t5;
+    const double t35 = t33 + t34;
+    const double t36 = t35 * k->k[19];
+    const double t37 = t6 * t6;
+    const double t38 = t37 * k->k[20];
+    const double t39 = t14 * t14;
+    const double t40 = t21 * t21;
+    const double t41 = t39 + t40;
+    const double t42 = t41 * k->k[21];
+    const double t43 = t23 * t23;
+    const double t44 = t43 * k->k[22];
+    const double t45 = t36 + t38;
+    const double t46 = t42 + t45;
+    const double t47 = t44 + t46;
+    const double t48 = t47 * 0.5;
+    T[0] = t48;
+    V[0] = t32;
 }
 
 /* Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. */
@@ -650,15 +657,15 @@ static inline void acrobot_regressor(const double q[acrobot_NQ], const double qd
     Y[17] = 0.0;
     Y[18] = 0.0;
     Y[19] = 0.0;
-    Y[20] = t27;
-    Y[21] = t28;
+    Y[20] = 0.0;
+    Y[21] = 0.0;
     Y[22] = 0.0;
-    Y[23] = t26;
+    Y[23] = 0.0;
     Y[24] = 0.0;
-    Y[25] = 0.0;
-    Y[26] = 0.0;
+    Y[25] = t27;
+    Y[26] = t28;
     Y[27] = 0.0;
-    Y[28] = 0.0;
+    Y[28] = t26;
     Y[29] = 0.0;
     Y[30] = 0.0;
     Y[31] = 0.0;
@@ -666,6 +673,16 @@ static inline void acrobot_regressor(const double q[acrobot_NQ], const double qd
     Y[33] = 0.0;
     Y[34] = 0.0;
     Y[35] = 0.0;
+    Y[36] = 0.0;
+    Y[37] = 0.0;
+    Y[38] = 0.0;
+    Y[39] = 0.0;
+    Y[40] = 0.0;
+    Y[41] = 0.0;
+    Y[42] = 0.0;
+    Y[43] = 0.0;
+    Y[44] = 0.0;
+    Y[45] = 0.0;
 }
 
 /* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */
@@ -786,21 +803,6 @@ static inline void acrobot_coeffs_f32(const acrobot_params_f32_t *p, acrobot_coe
     const float t27 = p->lc2 * t10;
     const float t28 = t20 * t27;
     const float t29 = -t28;
-    const float t30 = p->m1 * 0.5f;
-    const float t31 = p->lc1 * t30;
-    const float t32 = p->lc1 * t31;
-    const float t33 = p->m2 * 0.5f;
-    const float t34 = p->l1 * t33;
-    const float t35 = p->l1 * t34;
-    const float t36 = p->lc2 * t33;
-    const float t37 = p->lc2 * t36;
-    const float t38 = p->I1 * 0.5f;
-    const float t39 = p->I2 * 0.5f;
-    const float t40 = t32 + t35;
-    const float t41 = t37 + t40;
-    const float t42 = t38 + t41;
-    const float t43 = t39 + t42;
-    const float t44 = t37 + t39;
     k->k[0] = t9;
     k->k[1] = t12;
     k->k[2] = t13;
@@ -817,8 +819,13 @@ static inline void acrobot_coeffs_f32(const acrobot_params_f32_t *p, acrobot_coe
     k->k[13] = t26;
     k->k[14] = t28;
     k->k[15] = t29;
-    k->k[16] = t43;
-    k->k[17] = t44;
+    k->k[16] = p->lc1;
+    k->k[17] = p->l1;
+    k->k[18] = p->lc2;
+    k->k[19] = p->m1;
+    k->k[20] = p->I1;
+    k->k[21] = p->m2;
+    k->k[22] = p->I2;
 }
 
 /* M(q, r), row-major. */
@@ -1217,40 +1224,57 @@ static inline void acrobot_point_bias_f32(const acrobot_coeffs_f32_t *k, const f
 static inline void acrobot_energy_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float qd[acrobot_NQ], const float *r, const float *rd, const float a[acrobot_NA], float *T, float *V) {
     (void)r;
     (void)rd;
-    const float t0 = qd[0] * qd[1];
-    const float t1 = k->k[2] * t0;
-    const float t2 = cosf(q[1]);
-    const float t3 = t0 * t2;
-    const float t4 = qd[0] * qd[0];
-    const float t5 = t2 * t4;
-    const float t6 = t3 + t5;
-    const float t7 = k->k[3] * t6;
-    const float t8 = t4 * k->k[16];
-    const float t9 = qd[1] * qd[1];
-    const float t10 = k->k[17] * t9;
-    const float t11 = t1 + t7;
-    const float t12 = t8 + t11;
-    const float t13 = t10 + t12;
-    const float t14 = cosf(q[0]);
-    const float t15 = a[1] * t14;
-    const float t16 = sinf(q[0]);
-    const float t17 = a[0] * t16;
-    const float t18 = t15 - t17;
-    const float t19 = k->k[4] * t18;
-    const float t20 = sinf(q[1]);
-    const float t21 = t2 * t14;
-    const float t22 = t16 * t20;
-    const float t23 = t21 - t22;
-    const float t24 = a[1] * t23;
-    const float t25 = t2 * t16;
-    const float t26 = t14 * t20;
-    const float t27 = t25 + t26;
-    const float t28 = a[0] * t27;
-    const float t29 = t24 - t28;
-    const float t30 = k->k[5] * t29;
-    const float t31 = t19 + t30;
-    T[0] = t13;
-    V[0] = t31;
+    const float t0 = cosf(q[0]);
+    const float t1 = qd[0] * t0;
+    const float t2 = k->k[16] * t1;
+    const float t3 = sinf(q[0]);
+    const float t4 = qd[0] * t3;
+    const float t5 = k->k[16] * t4;
+    const float t6 = qd[0] * k->k[9];
+    const float t7 = t1 * k->k[17];
+    const float t8 = q[0] + q[1];
+    const float t9 = cosf(t8);
+    const float t10 = qd[0] * t9;
+    const float t11 = t9 * qd[1];
+    const float t12 = t10 + t11;
+    const float t13 = k->k[18] * t12;
+    const float t14 = t7 + t13;
+    const float t15 = t4 * k->k[17];
+    const float t16 = sinf(t8);
+    const float t17 = qd[0] * t16;
+    const float t18 = qd[1] * t16;
+    const float t19 = t17 + t18;
+    const float t20 = k->k[18] * t19;
+    const float t21 = t15 + t20;
+    const float t22 = k->k[9] * qd[1];
+    const float t23 = t6 + t22;
+    const float t24 = a[1] * t0;
+    const float t25 = a[0] * t3;
+    const float t26 = t24 - t25;
+    const float t27 = k->k[4] * t26;
+    const float t28 = a[1] * t9;
+    const float t29 = a[0] * t16;
+    const float t30 = t28 - t29;
+    const float t31 = k->k[5] * t30;
+    const float t32 = t27 + t31;
+    const float t33 = t2 * t2;
+    const float t34 = t5 * t5;
+    const float t35 = t33 + t34;
+    const float t36 = t35 * k->k[19];
+    const float t37 = t6 * t6;
+    const float t38 = t37 * k->k[20];
+    const float t39 = t14 * t14;
+    const float t40 = t21 * t21;
+    const float t41 = t39 + t40;
+    const float t42 = t41 * k->k[21];
+    const float t43 = t23 * t23;
+    const float t44 = t43 * k->k[22];
+    const float t45 = t36 + t38;
+    const float t46 = t42 + t45;
+    const float t47 = t44 + t46;
+    const float t48 = t47 * 0.5f;
+    T[0] = t48;
+    V[0] = t32;
 }
 
 /* Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. */
@@ -1306,15 +1330,15 @@ static inline void acrobot_regressor_f32(const float q[acrobot_NQ], const float 
     Y[17] = 0.0f;
     Y[18] = 0.0f;
     Y[19] = 0.0f;
-    Y[20] = t27;
-    Y[21] = t28;
+    Y[20] = 0.0f;
+    Y[21] = 0.0f;
     Y[22] = 0.0f;
-    Y[23] = t26;
+    Y[23] = 0.0f;
     Y[24] = 0.0f;
-    Y[25] = 0.0f;
-    Y[26] = 0.0f;
+    Y[25] = t27;
+    Y[26] = t28;
     Y[27] = 0.0f;
-    Y[28] = 0.0f;
+    Y[28] = t26;
     Y[29] = 0.0f;
     Y[30] = 0.0f;
     Y[31] = 0.0f;
@@ -1322,6 +1346,16 @@ static inline void acrobot_regressor_f32(const float q[acrobot_NQ], const float 
     Y[33] = 0.0f;
     Y[34] = 0.0f;
     Y[35] = 0.0f;
+    Y[36] = 0.0f;
+    Y[37] = 0.0f;
+    Y[38] = 0.0f;
+    Y[39] = 0.0f;
+    Y[40] = 0.0f;
+    Y[41] = 0.0f;
+    Y[42] = 0.0f;
+    Y[43] = 0.0f;
+    Y[44] = 0.0f;
+    Y[45] = 0.0f;
 }
 
 /* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */

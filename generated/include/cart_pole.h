@@ -15,7 +15,7 @@
  * C = H(q, r) w^2 with w = (x_dot, th_dot), squared entry by entry.
  * points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
  * energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
- * regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 3 dimensions (the rank of Y over random states, checked by the tests): 7 of the NK = 10 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+ * regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 3 dimensions (the rank of Y over random states, checked by the tests): 10 of the NK = 13 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
  * The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
  * k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
  *
@@ -23,7 +23,7 @@
  * counter-clockwise positive, so its centre of mass is at (x − lc sin th, lc cos th).
  *
  * Floating-point operations per call:
- *   coeffs             5 add, 12 mul, 2 neg, 1 div, 0 sin, 0 cos
+ *   coeffs             3 add, 7 mul, 2 neg, 1 div, 0 sin, 0 cos
  *   mass_matrix        0 add, 1 mul, 0 neg, 0 sin, 1 cos
  *   coriolis           0 add, 3 mul, 0 neg, 1 sin, 0 cos
  *   gravity            0 add, 2 mul, 0 neg, 1 sin, 1 cos
@@ -35,7 +35,7 @@
  *   points             1 add, 3 mul, 0 neg, 1 sin, 1 cos
  *   point_jacobians    0 add, 2 mul, 0 neg, 1 sin, 1 cos
  *   point_bias         0 add, 5 mul, 0 neg, 1 sin, 1 cos
- *   energy             4 add, 12 mul, 0 neg, 1 sin, 1 cos
+ *   energy             6 add, 19 mul, 0 neg, 1 sin, 1 cos
  *   regressor          4 add, 6 mul, 1 neg, 1 sin, 1 cos
  *   base_regressor     4 add, 6 mul, 1 neg, 1 sin, 1 cos
  *   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
@@ -62,7 +62,7 @@ extern "C" {
 #define cart_pole_NR 0
 #define cart_pole_NA 2
 #define cart_pole_NU 2
-#define cart_pole_NK 10
+#define cart_pole_NK 13
 #define cart_pole_NB 3
 #define cart_pole_NP 1
 #define cart_pole_POINT_COM 0
@@ -105,13 +105,6 @@ static inline void cart_pole_coeffs(const cart_pole_params_t *p, cart_pole_coeff
     const double t10 = p->mp * t7;
     const double t11 = t9 + t10;
     const double t12 = -t8;
-    const double t13 = p->mc * 0.5;
-    const double t14 = p->mp * 0.5;
-    const double t15 = t13 + t14;
-    const double t16 = p->lc * t14;
-    const double t17 = p->lc * t16;
-    const double t18 = p->Ip * 0.5;
-    const double t19 = t17 + t18;
     k->k[0] = t0;
     k->k[1] = t1;
     k->k[2] = t3;
@@ -120,8 +113,11 @@ static inline void cart_pole_coeffs(const cart_pole_params_t *p, cart_pole_coeff
     k->k[5] = t8;
     k->k[6] = t11;
     k->k[7] = t12;
-    k->k[8] = t15;
-    k->k[9] = t19;
+    k->k[8] = 1.0;
+    k->k[9] = p->lc;
+    k->k[10] = p->mc;
+    k->k[11] = p->mp;
+    k->k[12] = p->Ip;
 }
 
 /* M(q, r), row-major. */
@@ -376,26 +372,35 @@ static inline void cart_pole_point_bias(const cart_pole_coeffs_t *k, const doubl
 static inline void cart_pole_energy(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double *r, const double *rd, const double a[cart_pole_NA], double *T, double *V) {
     (void)r;
     (void)rd;
-    const double t0 = cos(q[1]);
-    const double t1 = qd[0] * qd[1];
-    const double t2 = t0 * t1;
-    const double t3 = k->k[1] * t2;
-    const double t4 = qd[0] * qd[0];
-    const double t5 = k->k[8] * t4;
-    const double t6 = qd[1] * qd[1];
+    const double t0 = k->k[8] * qd[0];
+    const double t1 = cos(q[1]);
+    const double t2 = qd[1] * t1;
+    const double t3 = k->k[9] * t2;
+    const double t4 = t0 - t3;
+    const double t5 = sin(q[1]);
+    const double t6 = qd[1] * t5;
     const double t7 = k->k[9] * t6;
-    const double t8 = t5 + t7;
-    const double t9 = t8 - t3;
-    const double t10 = a[0] * q[0];
-    const double t11 = k->k[0] * t10;
-    const double t12 = a[1] * t0;
-    const double t13 = sin(q[1]);
-    const double t14 = a[0] * t13;
-    const double t15 = t12 - t14;
-    const double t16 = k->k[1] * t15;
-    const double t17 = t11 + t16;
-    T[0] = t9;
-    V[0] = t17;
+    const double t8 = k->k[8] * qd[1];
+    const double t9 = a[0] * q[0];
+    const double t10 = k->k[0] * t9;
+    const double t11 = a[1] * t1;
+    const double t12 = a[0] * t5;
+    const double t13 = t11 - t12;
+    const double t14 = k->k[1] * t13;
+    const double t15 = t10 + t14;
+    const double t16 = t0 * t0;
+    const double t17 = t16 * k->k[10];
+    const double t18 = t4 * t4;
+    const double t19 = t7 * t7;
+    const double t20 = t18 + t19;
+    const double t21 = t20 * k->k[11];
+    const double t22 = t8 * t8;
+    const double t23 = t22 * k->k[12];
+    const double t24 = t17 + t21;
+    const double t25 = t23 + t24;
+    const double t26 = t25 * 0.5;
+    T[0] = t26;
+    V[0] = t15;
 }
 
 /* Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. */
@@ -426,15 +431,21 @@ static inline void cart_pole_regressor(const double q[cart_pole_NQ], const doubl
     Y[8] = 0.0;
     Y[9] = 0.0;
     Y[10] = 0.0;
-    Y[11] = t12;
-    Y[12] = qdd[1];
+    Y[11] = 0.0;
+    Y[12] = 0.0;
     Y[13] = 0.0;
-    Y[14] = 0.0;
-    Y[15] = 0.0;
+    Y[14] = t12;
+    Y[15] = qdd[1];
     Y[16] = 0.0;
     Y[17] = 0.0;
     Y[18] = 0.0;
     Y[19] = 0.0;
+    Y[20] = 0.0;
+    Y[21] = 0.0;
+    Y[22] = 0.0;
+    Y[23] = 0.0;
+    Y[24] = 0.0;
+    Y[25] = 0.0;
 }
 
 /* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */
@@ -507,13 +518,6 @@ static inline void cart_pole_coeffs_f32(const cart_pole_params_f32_t *p, cart_po
     const float t10 = p->mp * t7;
     const float t11 = t9 + t10;
     const float t12 = -t8;
-    const float t13 = p->mc * 0.5f;
-    const float t14 = p->mp * 0.5f;
-    const float t15 = t13 + t14;
-    const float t16 = p->lc * t14;
-    const float t17 = p->lc * t16;
-    const float t18 = p->Ip * 0.5f;
-    const float t19 = t17 + t18;
     k->k[0] = t0;
     k->k[1] = t1;
     k->k[2] = t3;
@@ -522,8 +526,11 @@ static inline void cart_pole_coeffs_f32(const cart_pole_params_f32_t *p, cart_po
     k->k[5] = t8;
     k->k[6] = t11;
     k->k[7] = t12;
-    k->k[8] = t15;
-    k->k[9] = t19;
+    k->k[8] = 1.0f;
+    k->k[9] = p->lc;
+    k->k[10] = p->mc;
+    k->k[11] = p->mp;
+    k->k[12] = p->Ip;
 }
 
 /* M(q, r), row-major. */
@@ -778,26 +785,35 @@ static inline void cart_pole_point_bias_f32(const cart_pole_coeffs_f32_t *k, con
 static inline void cart_pole_energy_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float *r, const float *rd, const float a[cart_pole_NA], float *T, float *V) {
     (void)r;
     (void)rd;
-    const float t0 = cosf(q[1]);
-    const float t1 = qd[0] * qd[1];
-    const float t2 = t0 * t1;
-    const float t3 = k->k[1] * t2;
-    const float t4 = qd[0] * qd[0];
-    const float t5 = k->k[8] * t4;
-    const float t6 = qd[1] * qd[1];
+    const float t0 = k->k[8] * qd[0];
+    const float t1 = cosf(q[1]);
+    const float t2 = qd[1] * t1;
+    const float t3 = k->k[9] * t2;
+    const float t4 = t0 - t3;
+    const float t5 = sinf(q[1]);
+    const float t6 = qd[1] * t5;
     const float t7 = k->k[9] * t6;
-    const float t8 = t5 + t7;
-    const float t9 = t8 - t3;
-    const float t10 = a[0] * q[0];
-    const float t11 = k->k[0] * t10;
-    const float t12 = a[1] * t0;
-    const float t13 = sinf(q[1]);
-    const float t14 = a[0] * t13;
-    const float t15 = t12 - t14;
-    const float t16 = k->k[1] * t15;
-    const float t17 = t11 + t16;
-    T[0] = t9;
-    V[0] = t17;
+    const float t8 = k->k[8] * qd[1];
+    const float t9 = a[0] * q[0];
+    const float t10 = k->k[0] * t9;
+    const float t11 = a[1] * t1;
+    const float t12 = a[0] * t5;
+    const float t13 = t11 - t12;
+    const float t14 = k->k[1] * t13;
+    const float t15 = t10 + t14;
+    const float t16 = t0 * t0;
+    const float t17 = t16 * k->k[10];
+    const float t18 = t4 * t4;
+    const float t19 = t7 * t7;
+    const float t20 = t18 + t19;
+    const float t21 = t20 * k->k[11];
+    const float t22 = t8 * t8;
+    const float t23 = t22 * k->k[12];
+    const float t24 = t17 + t21;
+    const float t25 = t23 + t24;
+    const float t26 = t25 * 0.5f;
+    T[0] = t26;
+    V[0] = t15;
 }
 
 /* Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. */
@@ -828,15 +844,21 @@ static inline void cart_pole_regressor_f32(const float q[cart_pole_NQ], const fl
     Y[8] = 0.0f;
     Y[9] = 0.0f;
     Y[10] = 0.0f;
-    Y[11] = t12;
-    Y[12] = qdd[1];
+    Y[11] = 0.0f;
+    Y[12] = 0.0f;
     Y[13] = 0.0f;
-    Y[14] = 0.0f;
-    Y[15] = 0.0f;
+    Y[14] = t12;
+    Y[15] = qdd[1];
     Y[16] = 0.0f;
     Y[17] = 0.0f;
     Y[18] = 0.0f;
     Y[19] = 0.0f;
+    Y[20] = 0.0f;
+    Y[21] = 0.0f;
+    Y[22] = 0.0f;
+    Y[23] = 0.0f;
+    Y[24] = 0.0f;
+    Y[25] = 0.0f;
 }
 
 /* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */

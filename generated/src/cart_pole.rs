@@ -15,7 +15,7 @@
 // C = H(q, r) w^2 with w = (x_dot, th_dot), squared entry by entry.
 // points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
 // energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
-// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 3 dimensions (the rank of Y over random states, checked by the tests): 7 of the NK = 10 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 3 dimensions (the rank of Y over random states, checked by the tests): 10 of the NK = 13 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
 //
@@ -23,7 +23,7 @@
 // counter-clockwise positive, so its centre of mass is at (x − lc sin th, lc cos th).
 //
 // Floating-point operations per call:
-//   coeffs             5 add, 12 mul, 2 neg, 1 div, 0 sin, 0 cos
+//   coeffs             3 add, 7 mul, 2 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        0 add, 1 mul, 0 neg, 0 sin, 1 cos
 //   coriolis           0 add, 3 mul, 0 neg, 1 sin, 0 cos
 //   gravity            0 add, 2 mul, 0 neg, 1 sin, 1 cos
@@ -35,7 +35,7 @@
 //   points             1 add, 3 mul, 0 neg, 1 sin, 1 cos
 //   point_jacobians    0 add, 2 mul, 0 neg, 1 sin, 1 cos
 //   point_bias         0 add, 5 mul, 0 neg, 1 sin, 1 cos
-//   energy             4 add, 12 mul, 0 neg, 1 sin, 1 cos
+//   energy             6 add, 19 mul, 0 neg, 1 sin, 1 cos
 //   regressor          4 add, 6 mul, 1 neg, 1 sin, 1 cos
 //   base_regressor     4 add, 6 mul, 1 neg, 1 sin, 1 cos
 //   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
@@ -51,7 +51,7 @@ pub const NU: usize = 2;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 4;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 10;
+pub const NK: usize = 13;
 /// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
 pub const NB: usize = 3;
 /// Number of points, `com` first.
@@ -119,15 +119,22 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t10 = p.mp * t7;
     let t11 = t9 + t10;
     let t12 = -t8;
-    let t13 = p.mc * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t14 = p.mp * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t15 = t13 + t14;
-    let t16 = p.lc * t14;
-    let t17 = p.lc * t16;
-    let t18 = p.Ip * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t19 = t17 + t18;
     Coeffs {
-        k: [t0, t1, t3, t4, t6, t8, t11, t12, t15, t19],
+        k: [
+            t0,
+            t1,
+            t3,
+            t4,
+            t6,
+            t8,
+            t11,
+            t12,
+            ::nalgebra::convert::<f64, T>(1f64),
+            p.lc,
+            p.mc,
+            p.mp,
+            p.Ip,
+        ],
     }
 }
 /// M(q, r), row-major.
@@ -472,25 +479,34 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
 ) -> (T, T) {
     let _ = r;
     let _ = rd;
-    let t0 = q[1].cos();
-    let t1 = qd[0] * qd[1];
-    let t2 = t0 * t1;
-    let t3 = k.k[1] * t2;
-    let t4 = qd[0] * qd[0];
-    let t5 = k.k[8] * t4;
-    let t6 = qd[1] * qd[1];
+    let t0 = k.k[8] * qd[0];
+    let t1 = q[1].cos();
+    let t2 = qd[1] * t1;
+    let t3 = k.k[9] * t2;
+    let t4 = t0 - t3;
+    let t5 = q[1].sin();
+    let t6 = qd[1] * t5;
     let t7 = k.k[9] * t6;
-    let t8 = t5 + t7;
-    let t9 = t8 - t3;
-    let t10 = a[0] * q[0];
-    let t11 = k.k[0] * t10;
-    let t12 = a[1] * t0;
-    let t13 = q[1].sin();
-    let t14 = a[0] * t13;
-    let t15 = t12 - t14;
-    let t16 = k.k[1] * t15;
-    let t17 = t11 + t16;
-    (t9, t17)
+    let t8 = k.k[8] * qd[1];
+    let t9 = a[0] * q[0];
+    let t10 = k.k[0] * t9;
+    let t11 = a[1] * t1;
+    let t12 = a[0] * t5;
+    let t13 = t11 - t12;
+    let t14 = k.k[1] * t13;
+    let t15 = t10 + t14;
+    let t16 = t0 * t0;
+    let t17 = t16 * k.k[10];
+    let t18 = t4 * t4;
+    let t19 = t7 * t7;
+    let t20 = t18 + t19;
+    let t21 = t20 * k.k[11];
+    let t22 = t8 * t8;
+    let t23 = t22 * k.k[12];
+    let t24 = t17 + t21;
+    let t25 = t23 + t24;
+    let t26 = t25 * ::nalgebra::convert::<f64, T>(0.5f64);
+    (t26, t15)
 }
 /// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
 pub fn regressor<T: ::nalgebra::RealField + Copy>(
@@ -533,8 +549,14 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             t12,
             qdd[1],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),

@@ -15,14 +15,14 @@
 // C = H(q, r) w^2 with w = (q1_dot, q1_dot + q2_dot, q1_dot + q2_dot + q3_dot), squared entry by entry.
 // points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
 // energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
-// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 18 of the NK = 30 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 27 of the NK = 39 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
 //
 // Angles from the upward vertical, counter-clockwise positive; link k's absolute angle is q1 + … + qk.
 //
 // Floating-point operations per call:
-//   coeffs             37 add, 61 mul, 8 neg, 1 div, 0 sin, 0 cos
+//   coeffs             24 add, 42 mul, 8 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
 //   coriolis           8 add, 14 mul, 0 neg, 2 sin, 2 cos
 //   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
@@ -34,7 +34,7 @@
 //   points             6 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_jacobians    8 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_bias         20 add, 36 mul, 0 neg, 3 sin, 3 cos
-//   energy             26 add, 46 mul, 0 neg, 3 sin, 3 cos
+//   energy             29 add, 50 mul, 0 neg, 3 sin, 3 cos
 //   regressor          24 add, 35 mul, 3 neg, 3 sin, 3 cos
 //   base_regressor     24 add, 35 mul, 3 neg, 3 sin, 3 cos
 //   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
@@ -50,7 +50,7 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 6;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 30;
+pub const NK: usize = 39;
 /// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
 pub const NB: usize = 12;
 /// Number of points, `com` first.
@@ -208,38 +208,6 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t72 = t52 * t71;
     let t73 = -t69;
     let t74 = -t72;
-    let t75 = p.m1 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t76 = p.d1 * t75;
-    let t77 = p.d1 * t76;
-    let t78 = p.I1 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t79 = p.l1 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t80 = p.l1 * t79;
-    let t81 = p.m2 * t80;
-    let t82 = p.m3 * t80;
-    let t83 = p.m2 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t84 = p.d2 * t83;
-    let t85 = p.d2 * t84;
-    let t86 = p.I2 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t87 = p.l2 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t88 = p.l2 * t87;
-    let t89 = p.m3 * t88;
-    let t90 = p.m3 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t91 = p.d3 * t90;
-    let t92 = p.d3 * t91;
-    let t93 = p.I3 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t94 = t77 + t78;
-    let t95 = t81 + t94;
-    let t96 = t82 + t95;
-    let t97 = t85 + t96;
-    let t98 = t86 + t97;
-    let t99 = t89 + t98;
-    let t100 = t92 + t99;
-    let t101 = t93 + t100;
-    let t102 = t85 + t86;
-    let t103 = t89 + t102;
-    let t104 = t92 + t103;
-    let t105 = t93 + t104;
-    let t106 = t92 + t93;
     Coeffs {
         k: [
             t18,
@@ -269,9 +237,18 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t72,
             t73,
             t74,
-            t101,
-            t105,
-            t106,
+            p.d1,
+            ::nalgebra::convert::<f64, T>(1f64),
+            p.l1,
+            p.d2,
+            p.l2,
+            p.d3,
+            p.m1,
+            p.I1,
+            p.m2,
+            p.I2,
+            p.m3,
+            p.I3,
         ],
     }
 }
@@ -1204,85 +1181,92 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
 ) -> (T, T) {
     let _ = r;
     let _ = rd;
-    let t0 = q[2].cos();
-    let t1 = qd[0] * qd[1];
-    let t2 = t0 * t1;
-    let t3 = k.k[3] * t2;
-    let t4 = t1 * k.k[4];
-    let t5 = q[1].cos();
-    let t6 = t1 * t5;
-    let t7 = qd[0] * qd[0];
-    let t8 = t5 * t7;
-    let t9 = t6 + t8;
-    let t10 = k.k[5] * t9;
-    let t11 = q[1].sin();
-    let t12 = q[2].sin();
-    let t13 = t0 * t5;
-    let t14 = t11 * t12;
-    let t15 = t13 - t14;
-    let t16 = t1 * t15;
-    let t17 = qd[0] * qd[2];
-    let t18 = t15 * t17;
-    let t19 = t7 * t15;
-    let t20 = t16 + t18;
-    let t21 = t19 + t20;
-    let t22 = k.k[6] * t21;
-    let t23 = qd[1] * qd[2];
-    let t24 = t17 + t23;
-    let t25 = k.k[7] * t24;
-    let t26 = t0 * t17;
-    let t27 = t0 * t7;
-    let t28 = t0 * t23;
-    let t29 = qd[1] * qd[1];
-    let t30 = t0 * t29;
-    let t31 = t26 + t27;
-    let t32 = t28 + t31;
-    let t33 = t30 + t32;
-    let t34 = k.k[8] * t33;
-    let t35 = t7 * k.k[27];
-    let t36 = t29 * k.k[28];
-    let t37 = qd[2] * qd[2];
-    let t38 = k.k[29] * t37;
-    let t39 = t3 + t4;
-    let t40 = t10 + t39;
-    let t41 = t22 + t40;
-    let t42 = t25 + t41;
-    let t43 = t34 + t42;
-    let t44 = t35 + t43;
-    let t45 = t36 + t44;
-    let t46 = t38 + t45;
-    let t47 = q[0].cos();
-    let t48 = a[1] * t47;
-    let t49 = q[0].sin();
-    let t50 = a[0] * t49;
-    let t51 = t48 - t50;
-    let t52 = k.k[9] * t51;
-    let t53 = t5 * t47;
-    let t54 = t11 * t49;
-    let t55 = t53 - t54;
-    let t56 = a[1] * t55;
-    let t57 = t5 * t49;
-    let t58 = t11 * t47;
-    let t59 = t57 + t58;
-    let t60 = a[0] * t59;
-    let t61 = t56 - t60;
-    let t62 = k.k[10] * t61;
-    let t63 = t0 * t11;
-    let t64 = t5 * t12;
-    let t65 = t63 + t64;
-    let t66 = t15 * t47;
-    let t67 = t49 * t65;
-    let t68 = t66 - t67;
-    let t69 = a[1] * t68;
-    let t70 = t15 * t49;
-    let t71 = t47 * t65;
-    let t72 = t70 + t71;
-    let t73 = a[0] * t72;
-    let t74 = t69 - t73;
-    let t75 = k.k[11] * t74;
-    let t76 = t52 + t62;
-    let t77 = t75 + t76;
-    (t46, t77)
+    let t0 = q[0].cos();
+    let t1 = qd[0] * t0;
+    let t2 = k.k[27] * t1;
+    let t3 = q[0].sin();
+    let t4 = qd[0] * t3;
+    let t5 = k.k[27] * t4;
+    let t6 = qd[0] * k.k[28];
+    let t7 = t1 * k.k[29];
+    let t8 = q[0] + q[1];
+    let t9 = t8.cos();
+    let t10 = qd[0] * t9;
+    let t11 = t9 * qd[1];
+    let t12 = t10 + t11;
+    let t13 = k.k[30] * t12;
+    let t14 = t7 + t13;
+    let t15 = t4 * k.k[29];
+    let t16 = t8.sin();
+    let t17 = qd[0] * t16;
+    let t18 = qd[1] * t16;
+    let t19 = t17 + t18;
+    let t20 = k.k[30] * t19;
+    let t21 = t15 + t20;
+    let t22 = k.k[28] * qd[1];
+    let t23 = t6 + t22;
+    let t24 = t12 * k.k[31];
+    let t25 = t8 + q[2];
+    let t26 = t25.cos();
+    let t27 = qd[0] * t26;
+    let t28 = qd[1] * t26;
+    let t29 = t26 * qd[2];
+    let t30 = t27 + t28;
+    let t31 = t29 + t30;
+    let t32 = k.k[32] * t31;
+    let t33 = t7 + t24;
+    let t34 = t32 + t33;
+    let t35 = t19 * k.k[31];
+    let t36 = t25.sin();
+    let t37 = qd[0] * t36;
+    let t38 = qd[1] * t36;
+    let t39 = qd[2] * t36;
+    let t40 = t37 + t38;
+    let t41 = t39 + t40;
+    let t42 = k.k[32] * t41;
+    let t43 = t15 + t35;
+    let t44 = t42 + t43;
+    let t45 = k.k[28] * qd[2];
+    let t46 = t23 + t45;
+    let t47 = a[1] * t0;
+    let t48 = a[0] * t3;
+    let t49 = t47 - t48;
+    let t50 = k.k[9] * t49;
+    let t51 = a[1] * t9;
+    let t52 = a[0] * t16;
+    let t53 = t51 - t52;
+    let t54 = k.k[10] * t53;
+    let t55 = a[1] * t26;
+    let t56 = a[0] * t36;
+    let t57 = t55 - t56;
+    let t58 = k.k[11] * t57;
+    let t59 = t50 + t54;
+    let t60 = t58 + t59;
+    let t61 = t2 * t2;
+    let t62 = t5 * t5;
+    let t63 = t61 + t62;
+    let t64 = t63 * k.k[33];
+    let t65 = t6 * t6;
+    let t66 = t65 * k.k[34];
+    let t67 = t14 * t14;
+    let t68 = t21 * t21;
+    let t69 = t67 + t68;
+    let t70 = t69 * k.k[35];
+    let t71 = t23 * t23;
+    let t72 = t71 * k.k[36];
+    let t73 = t34 * t34;
+    let t74 = t44 * t44;
+    let t75 = t73 + t74;
+    let t76 = t75 * k.k[37];
+    let t77 = t46 * t46;
+    let t78 = t77 * k.k[38];
+    let t79 = t64 + t66;
+    let t80 = t70 + t79;
+    let t81 = t72 + t80;
+    let t82 = t76 + t81;
+    let t83 = t78 + t82;
+    let t84 = t83 * ::nalgebra::convert::<f64, T>(0.5f64);
+    (t84, t60)
 }
 /// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
 pub fn regressor<T: ::nalgebra::RealField + Copy>(
@@ -1402,6 +1386,15 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             t16,
             t63,
             t64,
@@ -1435,12 +1428,30 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             t65,
             t66,
             t67,
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t62,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),

@@ -15,7 +15,7 @@
 // C = H(q, r) w^2 with w = (th1_dot, th1_dot + th2_dot, th1_dot + th2_dot + th3_dot, phi_w_dot), squared entry by entry.
 // points gives pos (NP x 2) of the NP = 3 points (com, hip, contact: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
 // energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
-// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 17 dimensions (the rank of Y over random states, checked by the tests): 35 of the NK = 52 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 17 dimensions (the rank of Y over random states, checked by the tests): 42 of the NK = 59 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
 //
@@ -30,7 +30,7 @@
 // knee (th2) and the hip (th3).
 //
 // Floating-point operations per call:
-//   coeffs             58 add, 91 mul, 15 neg, 1 div, 0 sin, 0 cos
+//   coeffs             41 add, 63 mul, 15 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        15 add, 17 mul, 0 neg, 3 sin, 3 cos
 //   coriolis           13 add, 26 mul, 1 neg, 3 sin, 3 cos
 //   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
@@ -42,7 +42,7 @@
 //   points             12 add, 12 mul, 0 neg, 3 sin, 3 cos
 //   point_jacobians    10 add, 10 mul, 0 neg, 3 sin, 3 cos
 //   point_bias         24 add, 42 mul, 0 neg, 3 sin, 3 cos
-//   energy             35 add, 62 mul, 0 neg, 3 sin, 3 cos
+//   energy             35 add, 58 mul, 0 neg, 3 sin, 3 cos
 //   regressor          31 add, 47 mul, 4 neg, 3 sin, 3 cos
 //   base_regressor     31 add, 47 mul, 4 neg, 3 sin, 3 cos
 //   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
@@ -58,7 +58,7 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 8;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 52;
+pub const NK: usize = 59;
 /// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
 pub const NB: usize = 17;
 /// Number of points, `com` first.
@@ -270,58 +270,13 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t110 = -t107;
     let t111 = -t108;
     let t112 = -t109;
-    let t113 = p.m1 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t114 = p.R * t113;
-    let t115 = p.R * t114;
-    let t116 = p.m2 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t117 = p.R * t116;
-    let t118 = p.R * t117;
-    let t119 = p.m3 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t120 = p.R * t119;
-    let t121 = p.R * t120;
-    let t122 = p.mw * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t123 = p.R * t122;
-    let t124 = p.R * t123;
-    let t125 = p.Iw * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t126 = t115 + t118;
-    let t127 = t121 + t126;
-    let t128 = t124 + t127;
-    let t129 = t125 + t128;
-    let t130 = t23 + t29;
-    let t131 = p.I3 + t130;
-    let t132 = p.x1c * t113;
-    let t133 = p.x1c * t132;
-    let t134 = p.l1 * t116;
-    let t135 = p.l1 * t134;
-    let t136 = p.x2c * t116;
-    let t137 = p.x2c * t136;
-    let t138 = p.l1 * t119;
-    let t139 = p.l1 * t138;
-    let t140 = p.l2 * t119;
-    let t141 = p.l2 * t140;
-    let t142 = p.l3 * t119;
-    let t143 = p.l3 * t142;
-    let t144 = p.I1 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t145 = p.I2 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t146 = p.I3 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t147 = t133 + t135;
-    let t148 = t137 + t147;
-    let t149 = t139 + t148;
-    let t150 = t141 + t149;
-    let t151 = t143 + t150;
-    let t152 = t144 + t151;
-    let t153 = t145 + t152;
-    let t154 = t146 + t153;
-    let t155 = t137 + t141;
-    let t156 = t143 + t155;
-    let t157 = t145 + t156;
-    let t158 = t146 + t157;
-    let t159 = t143 + t146;
-    let t160 = t8 + t19;
-    let t161 = t21 + t160;
-    let t162 = p.I2 + t161;
-    let t163 = t29 + t162;
-    let t164 = p.I3 + t163;
+    let t113 = t8 + t19;
+    let t114 = t21 + t113;
+    let t115 = p.I2 + t114;
+    let t116 = t29 + t115;
+    let t117 = p.I3 + t116;
+    let t118 = t23 + t29;
+    let t119 = p.I3 + t118;
     Coeffs {
         k: [
             t8,
@@ -370,12 +325,19 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t110,
             t111,
             t112,
-            t129,
-            t131,
-            t154,
-            t158,
-            t159,
-            t164,
+            p.x1c,
+            p.x2c,
+            p.l3,
+            p.m1,
+            p.I1,
+            p.m2,
+            p.I2,
+            p.m3,
+            p.I3,
+            p.mw,
+            p.Iw,
+            t117,
+            t119,
         ],
     }
 }
@@ -1798,110 +1760,106 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
 ) -> (T, T) {
     let _ = r;
     let _ = rd;
-    let t0 = q[2].cos();
-    let t1 = qd[1] * qd[2];
-    let t2 = t0 * t1;
-    let t3 = qd[1] * qd[1];
-    let t4 = t0 * t3;
-    let t5 = t2 + t4;
-    let t6 = k.k[1] * t5;
-    let t7 = q[2].sin();
-    let t8 = q[3].sin();
-    let t9 = q[3].cos();
-    let t10 = t0 * t9;
-    let t11 = t7 * t8;
-    let t12 = t10 - t11;
-    let t13 = t1 * t12;
-    let t14 = qd[1] * qd[3];
-    let t15 = t12 * t14;
-    let t16 = t3 * t12;
-    let t17 = t13 + t15;
-    let t18 = t16 + t17;
-    let t19 = k.k[2] * t18;
-    let t20 = q[1].cos();
-    let t21 = qd[1] * qd[0];
-    let t22 = t20 * t21;
-    let t23 = k.k[3] * t22;
-    let t24 = t9 * t14;
-    let t25 = t3 * t9;
-    let t26 = qd[2] * qd[3];
-    let t27 = t9 * t26;
-    let t28 = qd[2] * qd[2];
-    let t29 = t9 * t28;
-    let t30 = t24 + t25;
-    let t31 = t27 + t30;
-    let t32 = t29 + t31;
-    let t33 = k.k[5] * t32;
-    let t34 = q[1].sin();
-    let t35 = t0 * t20;
-    let t36 = t7 * t34;
-    let t37 = t35 - t36;
-    let t38 = t21 * t37;
-    let t39 = qd[2] * qd[0];
-    let t40 = t37 * t39;
-    let t41 = t38 + t40;
-    let t42 = k.k[6] * t41;
-    let t43 = t14 + t26;
-    let t44 = k.k[7] * t43;
-    let t45 = t7 * t9;
-    let t46 = t0 * t8;
+    let t0 = k.k[32] * qd[0];
+    let t1 = q[1].cos();
+    let t2 = qd[1] * t1;
+    let t3 = k.k[46] * t2;
+    let t4 = t0 + t3;
+    let t5 = q[1].sin();
+    let t6 = qd[1] * t5;
+    let t7 = k.k[46] * t6;
+    let t8 = qd[1] * k.k[18];
+    let t9 = t2 * k.k[30];
+    let t10 = q[1] + q[2];
+    let t11 = t10.cos();
+    let t12 = qd[1] * t11;
+    let t13 = t11 * qd[2];
+    let t14 = t12 + t13;
+    let t15 = k.k[47] * t14;
+    let t16 = t0 + t9;
+    let t17 = t15 + t16;
+    let t18 = t6 * k.k[30];
+    let t19 = t10.sin();
+    let t20 = qd[1] * t19;
+    let t21 = qd[2] * t19;
+    let t22 = t20 + t21;
+    let t23 = k.k[47] * t22;
+    let t24 = t18 + t23;
+    let t25 = k.k[18] * qd[2];
+    let t26 = t8 + t25;
+    let t27 = t14 * k.k[31];
+    let t28 = t10 + q[3];
+    let t29 = t28.cos();
+    let t30 = qd[1] * t29;
+    let t31 = qd[2] * t29;
+    let t32 = t29 * qd[3];
+    let t33 = t30 + t31;
+    let t34 = t32 + t33;
+    let t35 = k.k[48] * t34;
+    let t36 = t16 + t27;
+    let t37 = t35 + t36;
+    let t38 = t22 * k.k[31];
+    let t39 = t28.sin();
+    let t40 = qd[1] * t39;
+    let t41 = qd[2] * t39;
+    let t42 = qd[3] * t39;
+    let t43 = t40 + t41;
+    let t44 = t42 + t43;
+    let t45 = k.k[48] * t44;
+    let t46 = t18 + t38;
     let t47 = t45 + t46;
-    let t48 = t12 * t20;
-    let t49 = t34 * t47;
-    let t50 = t48 - t49;
-    let t51 = t21 * t50;
-    let t52 = t39 * t50;
-    let t53 = qd[3] * qd[0];
-    let t54 = t50 * t53;
-    let t55 = t51 + t52;
-    let t56 = t54 + t55;
-    let t57 = k.k[8] * t56;
-    let t58 = t1 * t9;
-    let t59 = k.k[23] * t58;
-    let t60 = qd[0] * qd[0];
-    let t61 = k.k[46] * t60;
-    let t62 = t1 * k.k[47];
-    let t63 = t3 * k.k[48];
-    let t64 = t28 * k.k[49];
-    let t65 = qd[3] * qd[3];
-    let t66 = k.k[50] * t65;
-    let t67 = t6 + t19;
-    let t68 = t23 + t67;
-    let t69 = t33 + t68;
-    let t70 = t42 + t69;
-    let t71 = t44 + t70;
-    let t72 = t57 + t71;
-    let t73 = t59 + t72;
-    let t74 = t61 + t73;
-    let t75 = t62 + t74;
-    let t76 = t63 + t75;
-    let t77 = t64 + t76;
-    let t78 = t66 + t77;
-    let t79 = a[0] * q[0];
-    let t80 = a[1] - t79;
-    let t81 = k.k[10] * t80;
-    let t82 = a[1] * t20;
-    let t83 = a[0] * t34;
-    let t84 = t82 - t83;
-    let t85 = k.k[11] * t84;
-    let t86 = a[1] * t37;
-    let t87 = t0 * t34;
-    let t88 = t7 * t20;
-    let t89 = t87 + t88;
-    let t90 = a[0] * t89;
-    let t91 = t86 - t90;
-    let t92 = k.k[12] * t91;
-    let t93 = a[1] * t50;
-    let t94 = t12 * t34;
-    let t95 = t20 * t47;
-    let t96 = t94 + t95;
-    let t97 = a[0] * t96;
-    let t98 = t93 - t97;
-    let t99 = k.k[13] * t98;
-    let t100 = t81 + t85;
-    let t101 = t92 + t100;
-    let t102 = t99 + t101;
-    (t78, t102)
+    let t48 = k.k[18] * qd[3];
+    let t49 = t26 + t48;
+    let t50 = qd[0] * k.k[18];
+    let t51 = a[0] * q[0];
+    let t52 = a[1] - t51;
+    let t53 = k.k[10] * t52;
+    let t54 = a[1] * t1;
+    let t55 = a[0] * t5;
+    let t56 = t54 - t55;
+    let t57 = k.k[11] * t56;
+    let t58 = a[1] * t11;
+    let t59 = a[0] * t19;
+    let t60 = t58 - t59;
+    let t61 = k.k[12] * t60;
+    let t62 = a[1] * t29;
+    let t63 = a[0] * t39;
+    let t64 = t62 - t63;
+    let t65 = k.k[13] * t64;
+    let t66 = t53 + t57;
+    let t67 = t61 + t66;
+    let t68 = t65 + t67;
+    let t69 = t4 * t4;
+    let t70 = t7 * t7;
+    let t71 = t69 + t70;
+    let t72 = t71 * k.k[49];
+    let t73 = t8 * t8;
+    let t74 = t73 * k.k[50];
+    let t75 = t17 * t17;
+    let t76 = t24 * t24;
+    let t77 = t75 + t76;
+    let t78 = t77 * k.k[51];
+    let t79 = t26 * t26;
+    let t80 = t79 * k.k[52];
+    let t81 = t37 * t37;
+    let t82 = t47 * t47;
+    let t83 = t81 + t82;
+    let t84 = t83 * k.k[53];
+    let t85 = t49 * t49;
+    let t86 = t85 * k.k[54];
+    let t87 = t0 * t0;
+    let t88 = t87 * k.k[55];
+    let t89 = t50 * t50;
+    let t90 = t89 * k.k[56];
+    let t91 = t72 + t74;
+    let t92 = t78 + t91;
+    let t93 = t80 + t92;
+    let t94 = t84 + t93;
+    let t95 = t86 + t94;
+    let t96 = t88 + t95;
+    let t97 = t90 + t96;
+    let t98 = t97 * ::nalgebra::convert::<f64, T>(0.5f64);
+    (t98, t68)
 }
 /// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
 pub fn regressor<T: ::nalgebra::RealField + Copy>(
@@ -2061,6 +2019,13 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             t49,
             t56,
             t57,
@@ -2107,11 +2072,18 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            qdd[2],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             qdd[1],
+            qdd[2],
             ::nalgebra::convert::<f64, T>(0f64),
             t82,
             t83,
@@ -2159,11 +2131,18 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             t84,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t83,
@@ -2178,6 +2157,13 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t76,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
@@ -2356,8 +2342,8 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
             t77,
             t78,
             t81,
-            qdd[2],
             qdd[1],
+            qdd[2],
             t82,
             t83,
             ::nalgebra::convert::<f64, T>(0f64),
@@ -2373,8 +2359,8 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t81,
-            t84,
             ::nalgebra::convert::<f64, T>(0f64),
+            t84,
             ::nalgebra::convert::<f64, T>(0f64),
             t83,
             ::nalgebra::convert::<f64, T>(0f64),
@@ -2419,8 +2405,8 @@ pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
             k.k[20],
             k.k[21],
             k.k[23],
-            k.k[47],
-            k.k[51],
+            k.k[57],
+            k.k[58],
         ],
     )
 }

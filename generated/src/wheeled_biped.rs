@@ -15,7 +15,7 @@
 // C = H(q, r) w^2 with w = (th0_dot + th1_dot, th0_dot + th1_dot + th2_dot, th0_dot + th1_dot + th2_dot + th3_dot), squared entry by entry.
 // points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
 // energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
-// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 20 of the NK = 32 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 29 of the NK = 41 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
 //
@@ -27,7 +27,7 @@
 // the base angle's acceleration.
 //
 // Floating-point operations per call:
-//   coeffs             42 add, 59 mul, 9 neg, 1 div, 0 sin, 0 cos
+//   coeffs             29 add, 41 mul, 9 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
 //   coriolis           9 add, 14 mul, 0 neg, 2 sin, 2 cos
 //   gravity            20 add, 22 mul, 0 neg, 3 sin, 3 cos
@@ -39,7 +39,7 @@
 //   points             7 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_jacobians    9 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_bias         39 add, 60 mul, 0 neg, 3 sin, 3 cos
-//   energy             41 add, 62 mul, 0 neg, 3 sin, 3 cos
+//   energy             39 add, 59 mul, 0 neg, 3 sin, 3 cos
 //   regressor          32 add, 38 mul, 3 neg, 3 sin, 3 cos
 //   base_regressor     32 add, 38 mul, 3 neg, 3 sin, 3 cos
 //   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
@@ -55,7 +55,7 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 6;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 32;
+pub const NK: usize = 41;
 /// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
 pub const NB: usize = 12;
 /// Number of points, `com` first.
@@ -218,37 +218,6 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t77 = -t70;
     let t78 = -t74;
     let t79 = -t76;
-    let t80 = p.m1 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t81 = p.x1c * t80;
-    let t82 = p.x1c * t81;
-    let t83 = p.m2 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t84 = p.l1 * t83;
-    let t85 = p.l1 * t84;
-    let t86 = p.x2c * t83;
-    let t87 = p.x2c * t86;
-    let t88 = p.m3 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t89 = p.l1 * t88;
-    let t90 = p.l1 * t89;
-    let t91 = p.l2 * t88;
-    let t92 = p.l2 * t91;
-    let t93 = p.l3 * t88;
-    let t94 = p.l3 * t93;
-    let t95 = p.I1 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t96 = p.I2 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t97 = p.I3 * ::nalgebra::convert::<f64, T>(0.5f64);
-    let t98 = t82 + t85;
-    let t99 = t87 + t98;
-    let t100 = t90 + t99;
-    let t101 = t92 + t100;
-    let t102 = t94 + t101;
-    let t103 = t95 + t102;
-    let t104 = t96 + t103;
-    let t105 = t97 + t104;
-    let t106 = t87 + t92;
-    let t107 = t94 + t106;
-    let t108 = t96 + t107;
-    let t109 = t97 + t108;
-    let t110 = t94 + t97;
     Coeffs {
         k: [
             t19,
@@ -280,9 +249,18 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t77,
             t78,
             t79,
-            t105,
-            t109,
-            t110,
+            p.x1c,
+            ::nalgebra::convert::<f64, T>(1f64),
+            p.l1,
+            p.x2c,
+            p.l2,
+            p.l3,
+            p.m1,
+            p.I1,
+            p.m2,
+            p.I2,
+            p.m3,
+            p.I3,
         ],
     }
 }
@@ -1306,116 +1284,111 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     rd: &::nalgebra::SVector<T, NR>,
     a: &::nalgebra::SVector<T, NA>,
 ) -> (T, T) {
-    let t0 = rd[0] * qd[0];
-    let t1 = k.k[0] * t0;
-    let t2 = q[1].cos();
-    let t3 = t0 * t2;
-    let t4 = k.k[1] * t3;
-    let t5 = q[1].sin();
-    let t6 = q[2].sin();
-    let t7 = q[2].cos();
-    let t8 = t2 * t7;
-    let t9 = t5 * t6;
-    let t10 = t8 - t9;
-    let t11 = t0 * t10;
-    let t12 = k.k[2] * t11;
-    let t13 = t0 * t7;
-    let t14 = rd[0] * qd[1];
-    let t15 = t7 * t14;
-    let t16 = qd[0] * qd[1];
-    let t17 = t7 * t16;
-    let t18 = t13 + t15;
-    let t19 = t17 + t18;
-    let t20 = k.k[3] * t19;
-    let t21 = t14 + t16;
-    let t22 = k.k[4] * t21;
-    let t23 = t2 * t14;
-    let t24 = rd[0] * rd[0];
-    let t25 = t2 * t24;
-    let t26 = t2 * t16;
-    let t27 = qd[0] * qd[0];
-    let t28 = t2 * t27;
-    let t29 = t23 + t25;
-    let t30 = t26 + t29;
-    let t31 = t28 + t30;
-    let t32 = k.k[5] * t31;
-    let t33 = t10 * t14;
-    let t34 = rd[0] * qd[2];
-    let t35 = t10 * t34;
-    let t36 = t10 * t24;
-    let t37 = t10 * t16;
-    let t38 = qd[0] * qd[2];
-    let t39 = t10 * t38;
-    let t40 = t10 * t27;
-    let t41 = t33 + t35;
-    let t42 = t36 + t41;
-    let t43 = t37 + t42;
-    let t44 = t39 + t43;
-    let t45 = t40 + t44;
-    let t46 = k.k[6] * t45;
-    let t47 = qd[1] * qd[2];
-    let t48 = t34 + t38;
-    let t49 = t47 + t48;
-    let t50 = k.k[7] * t49;
-    let t51 = t7 * t34;
-    let t52 = t7 * t24;
-    let t53 = t7 * t38;
-    let t54 = t7 * t27;
-    let t55 = t7 * t47;
-    let t56 = qd[1] * qd[1];
-    let t57 = t7 * t56;
-    let t58 = t51 + t52;
-    let t59 = t53 + t58;
-    let t60 = t54 + t59;
-    let t61 = t55 + t60;
-    let t62 = t57 + t61;
-    let t63 = k.k[8] * t62;
-    let t64 = t24 + t27;
-    let t65 = k.k[29] * t64;
-    let t66 = t56 * k.k[30];
-    let t67 = qd[2] * qd[2];
-    let t68 = k.k[31] * t67;
-    let t69 = t1 + t4;
-    let t70 = t12 + t69;
-    let t71 = t20 + t70;
-    let t72 = t22 + t71;
-    let t73 = t32 + t72;
-    let t74 = t46 + t73;
-    let t75 = t50 + t74;
-    let t76 = t63 + t75;
-    let t77 = t65 + t76;
-    let t78 = t66 + t77;
-    let t79 = t68 + t78;
-    let t80 = r[0] + q[0];
-    let t81 = t80.cos();
-    let t82 = a[1] * t81;
-    let t83 = t80.sin();
-    let t84 = a[0] * t83;
-    let t85 = t82 - t84;
-    let t86 = k.k[9] * t85;
-    let t87 = t2 * t81;
-    let t88 = t5 * t83;
-    let t89 = t87 - t88;
-    let t90 = a[1] * t89;
-    let t91 = t5 * t81;
-    let t92 = t2 * t83;
-    let t93 = t91 + t92;
-    let t94 = a[0] * t93;
-    let t95 = t90 - t94;
-    let t96 = k.k[10] * t95;
-    let t97 = t7 * t89;
-    let t98 = t6 * t93;
-    let t99 = t97 - t98;
-    let t100 = a[1] * t99;
-    let t101 = t6 * t89;
-    let t102 = t7 * t93;
-    let t103 = t101 + t102;
-    let t104 = a[0] * t103;
-    let t105 = t100 - t104;
-    let t106 = k.k[11] * t105;
-    let t107 = t86 + t96;
-    let t108 = t106 + t107;
-    (t79, t108)
+    let t0 = r[0] + q[0];
+    let t1 = t0.cos();
+    let t2 = rd[0] * t1;
+    let t3 = t1 * qd[0];
+    let t4 = t2 + t3;
+    let t5 = k.k[29] * t4;
+    let t6 = t0.sin();
+    let t7 = rd[0] * t6;
+    let t8 = qd[0] * t6;
+    let t9 = t7 + t8;
+    let t10 = k.k[29] * t9;
+    let t11 = rd[0] * k.k[30];
+    let t12 = qd[0] * k.k[30];
+    let t13 = t11 + t12;
+    let t14 = t2 * k.k[31];
+    let t15 = t3 * k.k[31];
+    let t16 = t0 + q[1];
+    let t17 = t16.cos();
+    let t18 = rd[0] * t17;
+    let t19 = qd[0] * t17;
+    let t20 = t17 * qd[1];
+    let t21 = t18 + t19;
+    let t22 = t20 + t21;
+    let t23 = k.k[32] * t22;
+    let t24 = t14 + t15;
+    let t25 = t23 + t24;
+    let t26 = t7 * k.k[31];
+    let t27 = t8 * k.k[31];
+    let t28 = t16.sin();
+    let t29 = rd[0] * t28;
+    let t30 = qd[0] * t28;
+    let t31 = qd[1] * t28;
+    let t32 = t29 + t30;
+    let t33 = t31 + t32;
+    let t34 = k.k[32] * t33;
+    let t35 = t26 + t27;
+    let t36 = t34 + t35;
+    let t37 = k.k[30] * qd[1];
+    let t38 = t13 + t37;
+    let t39 = t22 * k.k[33];
+    let t40 = t16 + q[2];
+    let t41 = t40.cos();
+    let t42 = rd[0] * t41;
+    let t43 = qd[0] * t41;
+    let t44 = qd[1] * t41;
+    let t45 = t41 * qd[2];
+    let t46 = t42 + t43;
+    let t47 = t44 + t46;
+    let t48 = t45 + t47;
+    let t49 = k.k[34] * t48;
+    let t50 = t24 + t39;
+    let t51 = t49 + t50;
+    let t52 = t33 * k.k[33];
+    let t53 = t40.sin();
+    let t54 = rd[0] * t53;
+    let t55 = qd[0] * t53;
+    let t56 = qd[1] * t53;
+    let t57 = qd[2] * t53;
+    let t58 = t54 + t55;
+    let t59 = t56 + t58;
+    let t60 = t57 + t59;
+    let t61 = k.k[34] * t60;
+    let t62 = t35 + t52;
+    let t63 = t61 + t62;
+    let t64 = k.k[30] * qd[2];
+    let t65 = t38 + t64;
+    let t66 = a[1] * t1;
+    let t67 = a[0] * t6;
+    let t68 = t66 - t67;
+    let t69 = k.k[9] * t68;
+    let t70 = a[1] * t17;
+    let t71 = a[0] * t28;
+    let t72 = t70 - t71;
+    let t73 = k.k[10] * t72;
+    let t74 = a[1] * t41;
+    let t75 = a[0] * t53;
+    let t76 = t74 - t75;
+    let t77 = k.k[11] * t76;
+    let t78 = t69 + t73;
+    let t79 = t77 + t78;
+    let t80 = t5 * t5;
+    let t81 = t10 * t10;
+    let t82 = t80 + t81;
+    let t83 = t82 * k.k[35];
+    let t84 = t13 * t13;
+    let t85 = t84 * k.k[36];
+    let t86 = t25 * t25;
+    let t87 = t36 * t36;
+    let t88 = t86 + t87;
+    let t89 = t88 * k.k[37];
+    let t90 = t38 * t38;
+    let t91 = t90 * k.k[38];
+    let t92 = t51 * t51;
+    let t93 = t63 * t63;
+    let t94 = t92 + t93;
+    let t95 = t94 * k.k[39];
+    let t96 = t65 * t65;
+    let t97 = t96 * k.k[40];
+    let t98 = t83 + t85;
+    let t99 = t89 + t98;
+    let t100 = t91 + t99;
+    let t101 = t95 + t100;
+    let t102 = t97 + t101;
+    let t103 = t102 * ::nalgebra::convert::<f64, T>(0.5f64);
+    (t103, t79)
 }
 /// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
 pub fn regressor<T: ::nalgebra::RealField + Copy>(
@@ -1546,6 +1519,15 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             t24,
             t73,
             t74,
@@ -1581,12 +1563,30 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             t75,
             t77,
             t78,
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t71,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),

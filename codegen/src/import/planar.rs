@@ -3,8 +3,8 @@
 //! rotation, and an origin as an expression in the coordinates and the named
 //! offsets), checked to stay in the plane, then written as a model file.
 
+use super::options::{Field, Options, Plane};
 use super::urdf::{Joint, JointType, Link, Robot};
-use super::{Field, Options, Plane};
 use crate::front::diag::{Diagnostic, Error, ErrorKind, SourceFile, nearest};
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;

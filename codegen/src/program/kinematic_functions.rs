@@ -1,8 +1,9 @@
 //! The programs of `points`, `point_jacobians`, `point_bias` and `energy`, from
 //! the normal forms in [`super::kinematics`].
 
-use super::arena::Program;
+use super::arena::{Arg, Id, Node, Output, Program, Signed};
 use super::builder::{Builder, Entries, State};
+use crate::algebra::rational::Rational;
 
 impl<'a> Builder<'a> {
     /// Every point's position, `NP × 2`.
@@ -32,14 +33,95 @@ impl<'a> Builder<'a> {
         self.function(vec![Self::plain("b", (k.positions.len(), 2), entries)])
     }
 
-    /// `T` and `V`.
+    /// `T` and `V`: the bodies' velocities as entries of one program, then
+    /// `T = ½ Σ (m (ṗx² + ṗy²) + I θ̇²)` on them, with `m` and `I` as lumped coefficients.
     pub(crate) fn energy(&mut self) -> Program {
         let k = self.kinematics;
-        let t: Entries<'a> = vec![vec![(&k.kinetic, State::One)]];
+        let rates: Entries<'a> = k
+            .rates
+            .iter()
+            .flat_map(|r| [&r.velocity[0], &r.velocity[1], &r.angular])
+            .map(|p| vec![(p, State::One)])
+            .collect();
         let v: Entries<'a> = vec![k.potential.iter().map(|(c, p)| (p, State::A(*c))).collect()];
-        self.function(vec![
-            Self::plain("T", (1, 1), t),
+        let n = rates.len();
+        let mut prog = self.function_of_operands(vec![
+            Self::plain("rates", (n, 1), rates),
             Self::plain("V", (1, 1), v),
-        ])
+        ]);
+        let values = prog.outputs[0].values.clone();
+        let mut parts = Vec::new();
+        for (r, v) in k.rates.iter().zip(values.chunks(3)) {
+            for (factor, speeds) in [(&r.mass, &v[..2]), (&r.inertia, &v[2..])] {
+                if factor.is_zero() || speeds.iter().all(|&x| is_zero(&prog, x)) {
+                    continue;
+                }
+                // A square needs no sign: square the operand of a negation.
+                let nonzero: Vec<Id> = speeds
+                    .iter()
+                    .copied()
+                    .filter(|&x| !is_zero(&prog, x))
+                    .map(|x| match prog.nodes()[x.0 as usize] {
+                        Node::Neg(y) => y,
+                        _ => x,
+                    })
+                    .collect();
+                let squares: Vec<Signed> = nonzero
+                    .into_iter()
+                    .map(|x| Signed {
+                        id: prog.add_node(Node::Mul(x, x)),
+                        negative: false,
+                    })
+                    .collect();
+                let sum = prog.sum(squares);
+                let coefficient = match factor.as_constant() {
+                    Some(c) => prog.constant(c),
+                    None => {
+                        let index = self.coefficients.lump(factor);
+                        prog.input(Arg::Coeff, index)
+                    }
+                };
+                parts.push(prog.mul(
+                    Signed {
+                        id: coefficient,
+                        negative: false,
+                    },
+                    sum,
+                ));
+            }
+        }
+        let t = if parts.is_empty() {
+            prog.constant(Rational::ZERO)
+        } else {
+            let sum = prog.sum(parts);
+            let half = prog.constant(Rational::new(1, 2).expect("one half"));
+            let t = prog.mul(
+                Signed {
+                    id: half,
+                    negative: false,
+                },
+                sum,
+            );
+            prog.materialize(t)
+        };
+        let v = prog.outputs[1].clone();
+        prog.outputs = vec![
+            Output {
+                name: "T",
+                shape: (1, 1),
+                values: vec![t],
+            },
+            Output {
+                name: "V",
+                shape: (1, 1),
+                values: v.values,
+            },
+        ];
+        prog
     }
+}
+
+/// Whether a node is the constant 0.
+fn is_zero(prog: &Program, x: Id) -> bool {
+    matches!(prog.nodes()[x.0 as usize], Node::Const(0, _))
 }

@@ -3,9 +3,9 @@
 //!
 //! With `x = (q, r)` and `v = (q̇, ṙ)`, a point `p(x)` has `ṗ = J v` with
 //! `J = ∂p/∂x` and `p̈ = J v̇ + J̇ v`; the bias `J̇ v = Σ_ij ∂²p/∂x_i∂x_j v_i v_j` is
-//! the acceleration the point has when `q̈ = 0` and `r̈ = 0`. The energy is the
-//! derivation's own `T` and `V = Σ m (a1 x + a2 y)`, the latter split by field
-//! component so that `a` enters as an argument.
+//! the acceleration the point has when `q̈ = 0` and `r̈ = 0`. The energy is
+//! `T = Σ ½ (m |ṗ|² + I θ̇²)` over the bodies and `V = Σ m (a1 x + a2 y)`, the
+//! latter split by field component so that `a` enters as an argument.
 
 use crate::algebra::normal::{OpError, Poly};
 use crate::mechanics::Dynamics;
@@ -18,10 +18,20 @@ pub(crate) struct Kinematics {
     pub(crate) jacobians: Vec<Vec<Poly>>,
     /// `J̇ v`, rows `2 i + c`.
     pub(crate) bias: Vec<Poly>,
-    /// `T`, quadratic in the velocities.
-    pub(crate) kinetic: Poly,
-    /// `∂V/∂a_c` for each input `a_c` that is a field component.
+    /// Each body's mass, inertia, centre-of-mass velocity `ṗ` and angular velocity
+    /// `θ̇`: `T = Σ ½ (m |ṗ|² + I θ̇²)` is formed from them in the program rather
+    /// than expanded (the expansion has O(N³) terms for an N-link chain).
+    pub(crate) rates: Vec<BodyRates>,
+    /// `∂V/∂a_c = Σ m p_c` for each input `a_c` that is a field component.
     pub(crate) potential: Vec<(usize, Poly)>,
+}
+
+/// One body's part of the kinetic energy.
+pub(crate) struct BodyRates {
+    pub(crate) mass: Poly,
+    pub(crate) inertia: Poly,
+    pub(crate) velocity: [Poly; 2],
+    pub(crate) angular: Poly,
 }
 
 impl Kinematics {
@@ -53,12 +63,27 @@ impl Kinematics {
                 bias.push(b);
             }
         }
-        let (kinetic, potential_all) = d.energies()?;
+        let mut rates = Vec::new();
+        for b in &m.bodies {
+            rates.push(BodyRates {
+                mass: b.mass.clone(),
+                inertia: b.inertia.clone(),
+                velocity: [
+                    b.position[0].time_derivative(s)?,
+                    b.position[1].time_derivative(s)?,
+                ],
+                angular: b.angle.time_derivative(s)?,
+            });
+        }
         let mut potential = Vec::new();
         if let Some(field) = m.field {
-            for component in field {
+            for (axis, component) in field.into_iter().enumerate() {
                 if let Some(c) = m.inputs.iter().position(|&a| a == component) {
-                    potential.push((c, potential_all.diff(component)?));
+                    let mut moment = Poly::zero();
+                    for b in &m.bodies {
+                        moment = moment.add(&b.mass.mul(&b.position[axis])?)?;
+                    }
+                    potential.push((c, moment));
                 }
             }
         }
@@ -66,7 +91,7 @@ impl Kinematics {
             positions,
             jacobians,
             bias,
-            kinetic,
+            rates,
             potential,
         })
     }

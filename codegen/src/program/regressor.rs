@@ -23,11 +23,12 @@ pub(crate) struct Base {
     pub(crate) combination: Vec<Vec<(usize, Rational)>>,
 }
 
-/// A column of `Y` as a sparse vector over `(row, term)`.
-pub(crate) type Column = BTreeMap<(usize, Key), Rational>;
+/// A column of `Y` as a sparse vector over independent functions: `(row, term)`
+/// of the expanded normal form, or any other key naming independent functions.
+pub(crate) type Column<K = (usize, Key)> = BTreeMap<K, Rational>;
 
 /// `a + c b`, `None` on overflow.
-fn axpy(a: &Column, c: Rational, b: &Column) -> Option<Column> {
+fn axpy<K: Ord + Clone>(a: &Column<K>, c: Rational, b: &Column<K>) -> Option<Column<K>> {
     let mut out = a.clone();
     for (k, &v) in b {
         let e = out.entry(k.clone()).or_insert(Rational::ZERO);
@@ -41,9 +42,9 @@ fn axpy(a: &Column, c: Rational, b: &Column) -> Option<Column> {
 
 /// The base columns of `columns` and how every column is a combination of them;
 /// `None` when the exact reduction overflows.
-pub(crate) fn reduce(columns: &[Column]) -> Option<Base> {
+pub(crate) fn reduce<K: Ord + Clone>(columns: &[Column<K>]) -> Option<Base> {
     // Echelon vectors, each with its pivot and its expression in base columns.
-    let mut echelon: Vec<(Column, (usize, Key), Vec<Rational>)> = Vec::new();
+    let mut echelon: Vec<(Column<K>, K, Vec<Rational>)> = Vec::new();
     let mut base = Base::default();
     let mut expressions: Vec<Vec<Rational>> = Vec::new();
     for (j, column) in columns.iter().enumerate() {

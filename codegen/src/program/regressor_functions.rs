@@ -6,6 +6,7 @@ use super::builder::{Builder, Entries, RegressorTerm, State};
 use super::regressor::{Base, Column, reduce};
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
+use crate::algebra::symbols::SymbolKind;
 
 impl<'a> Builder<'a> {
     /// `tau`'s entries in the model's coordinates: `M q̈ + G a + H w²`.
@@ -44,6 +45,64 @@ impl<'a> Builder<'a> {
         }
     }
 
+    /// The base parameters of the regressor terms. When every configuration
+    /// factor is free of velocities and accelerations and the squares `w_j²` are
+    /// independent quadratic forms, the functions `config · state` of distinct
+    /// `(config, state)` pairs are independent (products of independent functions
+    /// of the coordinates and of the rates), so a column is a sparse vector over
+    /// `(row, config, state)` and nothing is expanded; otherwise every product is
+    /// expanded in the normal form. `None` when the exact reduction overflows.
+    fn base_of(&self, rows: &[Vec<RegressorTerm>], nk: usize) -> Option<Base> {
+        if self.factored_keys_are_independent(rows) {
+            let mut columns: Vec<Column<(usize, u32, State)>> = vec![Column::new(); nk];
+            for (i, row) in rows.iter().enumerate() {
+                for t in row {
+                    let sign = if t.negative {
+                        Rational::ONE.checked_neg().ok()?
+                    } else {
+                        Rational::ONE
+                    };
+                    let key = (i, t.config, t.state);
+                    let e = columns[t.coeff].entry(key).or_insert(Rational::ZERO);
+                    *e = e.checked_add(sign).ok()?;
+                    if e.is_zero() {
+                        columns[t.coeff].remove(&key);
+                    }
+                }
+            }
+            reduce(&columns)
+        } else {
+            reduce(&self.columns(rows, nk)?)
+        }
+    }
+
+    /// See [`Builder::base_of`]: configurations without rates, and `w²` independent.
+    fn factored_keys_are_independent(&self, rows: &[Vec<RegressorTerm>]) -> bool {
+        let s = &self.d.model.symbols;
+        let rate_free = rows.iter().flatten().all(|t| {
+            self.configs[t.config as usize].0.0.iter().all(|&(x, _)| {
+                !matches!(
+                    s.get(x).kind,
+                    SymbolKind::Velocity(_) | SymbolKind::Acceleration(_)
+                )
+            })
+        });
+        let squares: Option<Vec<Column>> = self
+            .d
+            .model
+            .velocity_basis
+            .iter()
+            .map(|w| {
+                let w2 = w.mul(w).ok()?;
+                Some(w2.terms().map(|(k, c)| ((0, k.clone()), c)).collect())
+            })
+            .collect();
+        rate_free
+            && squares
+                .and_then(|sq| reduce(&sq).map(|b| b.columns.len() == sq.len()))
+                .unwrap_or(false)
+    }
+
     /// The columns of `Y` as sparse vectors, from the regressor terms.
     fn columns(&self, rows: &[Vec<RegressorTerm>], nk: usize) -> Option<Vec<Column>> {
         let mut columns = vec![Column::new(); nk];
@@ -80,8 +139,7 @@ impl<'a> Builder<'a> {
         let nk = self.coefficients.polys.len();
         let all: Vec<usize> = (0..nk).collect();
         self.base = self
-            .columns(&rows, nk)
-            .and_then(|c| reduce(&c))
+            .base_of(&rows, nk)
             // On overflow (none seen), every column is kept: a regressor that can
             // still be solved by least squares with a rank check.
             .unwrap_or_else(|| Base {
