@@ -25,11 +25,16 @@
 //! 8. `pinocchio`: `xtask/peers/pinocchio_biped.py` compares Pinocchio's ABA and its
 //!    derivatives with lagrangen's at those states and times them.
 //! 9. `lqr`: the `wheel_legged_lqr` example's `--dump`, then `xtask/peers/lqr_check.py`.
-//! 10. `report`: Markdown tables on stdout and in `target/bench-peers/results.md`.
+//! 10. `urdf-import`, `urdf-harness`, `pinocchio-urdf`, `pinocchio-timing`: the biped
+//!     imported from `model/wheeled_biped.urdf` against Pinocchio on the same URDF, and
+//!     both timed in C++ (`bench_peers_urdf.rs`; `cargo xtask bench-peers urdf` runs
+//!     these alone).
+//! 11. `report`: Markdown tables on stdout and in `target/bench-peers/results.md`.
 //!
 //! Not part of `.ci/run`: it needs PyPI. Progress goes to stderr, the table to stdout.
 
 use crate::bench_peers_forward as forward;
+use crate::bench_peers_urdf as urdf;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -48,8 +53,8 @@ pub(crate) const CFLAGS: &[&str] = &["-O2", "-std=c11"];
 
 /// A failed step: its name and what went wrong.
 pub(crate) struct Failure {
-    step: &'static str,
-    message: String,
+    pub(crate) step: &'static str,
+    pub(crate) message: String,
 }
 
 pub(crate) type Result<T> = std::result::Result<T, Failure>;
@@ -125,6 +130,8 @@ fn bench() -> Result<()> {
     )?;
     compile_commands.extend(fwd.compile_commands.iter().cloned());
 
+    let urdf = urdf::run(&paths, missing_optional.as_deref())?;
+
     progress("report", "results table");
     let machine = machine_info();
     let table = report(&Report {
@@ -137,6 +144,7 @@ fn bench() -> Result<()> {
         compile_commands: &compile_commands,
         forward: &fwd,
     })?;
+    let table = table + &urdf::report(&urdf)?;
     print!("{table}");
     let results = paths.out.join("results.md");
     if let Err(e) = std::fs::write(&results, &table) {
@@ -291,9 +299,9 @@ fn missing_pins(python: &Path, pins: &[(String, String, bool)]) -> Option<Vec<St
 
 /// The venv's pins (name, version) and the Python version; and, when pins marked
 /// `# optional` could not be installed, which.
-struct Venv {
-    versions: Vec<(String, String)>,
-    missing_optional: Option<String>,
+pub(crate) struct Venv {
+    pub(crate) versions: Vec<(String, String)>,
+    pub(crate) missing_optional: Option<String>,
 }
 
 fn pip_install(paths: &Paths, requirements: &Path) -> Result<()> {
@@ -315,7 +323,7 @@ fn pip_install(paths: &Paths, requirements: &Path) -> Result<()> {
 
 /// Makes sure the venv has the pinned versions (all of them, or at least those not
 /// marked optional).
-fn venv(paths: &Paths) -> Result<Venv> {
+pub(crate) fn venv(paths: &Paths) -> Result<Venv> {
     let requirements = paths.peers.join("requirements.txt");
     let pins = pins(&requirements)?;
     let required: Vec<(String, String, bool)> = pins.iter().filter(|p| !p.2).cloned().collect();
@@ -778,7 +786,7 @@ fn run_harness(exe: &Path) -> Result<Timing> {
 
 // ---- report ----
 
-fn machine_info() -> Vec<(String, String)> {
+pub(crate) fn machine_info() -> Vec<(String, String)> {
     let run = |prog: &str, args: &[&str]| -> Option<String> {
         let o = Command::new(prog)
             .args(args)

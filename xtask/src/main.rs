@@ -4,6 +4,7 @@
 mod bench_macro;
 mod bench_peers;
 mod bench_peers_forward;
+mod bench_peers_urdf;
 
 use lagrangen::files::project;
 use std::path::{Path, PathBuf};
@@ -18,6 +19,7 @@ const USAGE: &str = "usage: cargo xtask <task>
   lqr                 design the wheel-legged robot's balance controller into generated/control/
   lqr --check         write nothing; fail if generated/control/ is not what the design gives
   bench-peers         time the wheeled biped against sympy and CasADi (needs PyPI; see xtask/src/bench_peers.rs)
+  bench-peers urdf    only the URDF import against Pinocchio (see xtask/src/bench_peers_urdf.rs)
   bench-macro         time one model! expansion of the biped inside rustc (needs nightly; see xtask/src/bench_macro.rs)";
 
 fn main() -> ExitCode {
@@ -33,6 +35,7 @@ fn main() -> ExitCode {
         ["lqr"] => lqr(false),
         ["lqr", "--check"] => lqr(true),
         ["bench-peers"] => bench_peers::run(),
+        ["bench-peers", "urdf"] => bench_peers_urdf::run_alone(),
         ["bench-macro"] => bench_macro::run(),
         ["chain", n] => match n
             .parse()
