@@ -248,7 +248,7 @@ static inline void acrobot_dynamics(const acrobot_coeffs_t *k, const double q[ac
     G[3] = t25;
 }
 
-/* tau = M qdd + C + G a. */
+/* tau = M qdd + C + G a. Computed as the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take 20 add, 31 mul, 2 sine/cosine pairs). */
 static inline void acrobot_inverse_dynamics(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double qd[acrobot_NQ], const double qdd[acrobot_NQ], const double *r, const double *rd, const double a[acrobot_NA], double tau[acrobot_NQ]) {
     (void)r;
     (void)rd;
@@ -298,7 +298,7 @@ static inline void acrobot_actuation(const acrobot_coeffs_t *k, const double q[a
     B[1] = k->k[9];
 }
 
-/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. */
+/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. Computed as a factorisation of M (an articulated-body pass over the chain would take 28 add, 41 mul, 2 div, 2 sine/cosine pairs). */
 static inline void acrobot_forward_dynamics(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double qd[acrobot_NQ], const double u[acrobot_NU], const double *r, const double *rd, const double a[acrobot_NA], double qdd[acrobot_NQ]) {
     (void)r;
     (void)rd;
@@ -921,7 +921,7 @@ static inline void acrobot_dynamics_f32(const acrobot_coeffs_f32_t *k, const flo
     G[3] = t25;
 }
 
-/* tau = M qdd + C + G a. */
+/* tau = M qdd + C + G a. Computed as the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take 20 add, 31 mul, 2 sine/cosine pairs). */
 static inline void acrobot_inverse_dynamics_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float qd[acrobot_NQ], const float qdd[acrobot_NQ], const float *r, const float *rd, const float a[acrobot_NA], float tau[acrobot_NQ]) {
     (void)r;
     (void)rd;
@@ -971,7 +971,7 @@ static inline void acrobot_actuation_f32(const acrobot_coeffs_f32_t *k, const fl
     B[1] = k->k[9];
 }
 
-/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. */
+/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. Computed as a factorisation of M (an articulated-body pass over the chain would take 28 add, 41 mul, 2 div, 2 sine/cosine pairs). */
 static inline void acrobot_forward_dynamics_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float qd[acrobot_NQ], const float u[acrobot_NU], const float *r, const float *rd, const float a[acrobot_NA], float qdd[acrobot_NQ]) {
     (void)r;
     (void)rd;

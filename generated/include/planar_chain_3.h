@@ -417,7 +417,7 @@ static inline void planar_chain_3_dynamics(const planar_chain_3_coeffs_t *k, con
     G[5] = t65;
 }
 
-/* tau = M qdd + C + G a. */
+/* tau = M qdd + C + G a. Computed as the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take 36 add, 49 mul, 3 sine/cosine pairs). */
 static inline void planar_chain_3_inverse_dynamics(const planar_chain_3_coeffs_t *k, const double q[planar_chain_3_NQ], const double qd[planar_chain_3_NQ], const double qdd[planar_chain_3_NQ], const double *r, const double *rd, const double a[planar_chain_3_NA], double tau[planar_chain_3_NQ]) {
     (void)r;
     (void)rd;
@@ -514,7 +514,7 @@ static inline void planar_chain_3_actuation(const planar_chain_3_coeffs_t *k, co
     B[8] = 1.0;
 }
 
-/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. */
+/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. Computed as a factorisation of M (an articulated-body pass over the chain would take 60 add, 77 mul, 3 div, 3 sine/cosine pairs). */
 static inline void planar_chain_3_forward_dynamics(const planar_chain_3_coeffs_t *k, const double q[planar_chain_3_NQ], const double qd[planar_chain_3_NQ], const double u[planar_chain_3_NU], const double *r, const double *rd, const double a[planar_chain_3_NA], double qdd[planar_chain_3_NQ]) {
     (void)r;
     (void)rd;
@@ -1848,7 +1848,7 @@ static inline void planar_chain_3_dynamics_f32(const planar_chain_3_coeffs_f32_t
     G[5] = t65;
 }
 
-/* tau = M qdd + C + G a. */
+/* tau = M qdd + C + G a. Computed as the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take 36 add, 49 mul, 3 sine/cosine pairs). */
 static inline void planar_chain_3_inverse_dynamics_f32(const planar_chain_3_coeffs_f32_t *k, const float q[planar_chain_3_NQ], const float qd[planar_chain_3_NQ], const float qdd[planar_chain_3_NQ], const float *r, const float *rd, const float a[planar_chain_3_NA], float tau[planar_chain_3_NQ]) {
     (void)r;
     (void)rd;
@@ -1945,7 +1945,7 @@ static inline void planar_chain_3_actuation_f32(const planar_chain_3_coeffs_f32_
     B[8] = 1.0f;
 }
 
-/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. */
+/* qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. Computed as a factorisation of M (an articulated-body pass over the chain would take 60 add, 77 mul, 3 div, 3 sine/cosine pairs). */
 static inline void planar_chain_3_forward_dynamics_f32(const planar_chain_3_coeffs_f32_t *k, const float q[planar_chain_3_NQ], const float qd[planar_chain_3_NQ], const float u[planar_chain_3_NU], const float *r, const float *rd, const float a[planar_chain_3_NA], float qdd[planar_chain_3_NQ]) {
     (void)r;
     (void)rd;

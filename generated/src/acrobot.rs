@@ -279,7 +279,7 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
         ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t20, t26, t19, t25]),
     )
 }
-/// tau = M qdd + C + G a.
+/// tau = M qdd + C + G a. Computed as the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take 20 add, 31 mul, 2 sine/cosine pairs).
 pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -341,7 +341,7 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
         NU,
     >::from_row_slice(&[::nalgebra::convert::<f64, T>(0f64), k.k[9]])
 }
-/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
+/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. Computed as a factorisation of M (an articulated-body pass over the chain would take 28 add, 41 mul, 2 div, 2 sine/cosine pairs).
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,

@@ -448,7 +448,7 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
         ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t56, t67, t68, t69, t54, t65]),
     )
 }
-/// tau = M qdd + C + G a.
+/// tau = M qdd + C + G a. Computed as the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take 36 add, 49 mul, 3 sine/cosine pairs).
 pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -561,7 +561,7 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
         ],
     )
 }
-/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
+/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. Computed as a factorisation of M (an articulated-body pass over the chain would take 60 add, 77 mul, 3 div, 3 sine/cosine pairs).
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,

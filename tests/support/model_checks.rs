@@ -32,6 +32,12 @@ const TOL: f64 = 1e-9;
 /// Agreement of the `_f32` C functions with the oracle.
 const TOL_F32: f64 = 1e-3;
 
+/// Seeded uniform numbers in `[−s, s]`, for inputs a test draws itself.
+pub fn oracle_rng(seed: u64) -> impl FnMut(f64) -> f64 {
+    let mut rng = SplitMix64::new(seed);
+    move |s| rng.uniform(-s, s)
+}
+
 fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * a.abs().max(b.abs()).max(1.0)
 }

@@ -194,9 +194,13 @@ fn function(
             params.push(format!("{ty} {}[{len}]", o.name));
         }
     }
+    let note = f
+        .note
+        .as_ref()
+        .map_or(String::new(), |n| format!(" Computed as {n}."));
     writeln!(
         out,
-        "\n/* {}. */\nstatic inline void {name}_{}{sfx}({}) {{",
+        "\n/* {}.{note} */\nstatic inline void {name}_{}{sfx}({}) {{",
         spec.doc,
         spec.name,
         params.join(", ")

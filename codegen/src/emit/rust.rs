@@ -177,7 +177,11 @@ fn nalgebra_type(shape: Shape) -> String {
 
 fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
     let spec = f.spec;
-    doc(out, "#[doc = ", &format!(" {}.", spec.doc));
+    let note = f
+        .note
+        .as_ref()
+        .map_or(String::new(), |n| format!(" Computed as {n}."));
+    doc(out, "#[doc = ", &format!(" {}.{note}", spec.doc));
     let bound = match trig {
         TrigMode::Libm => "::nalgebra::RealField + Copy",
         TrigMode::Inline => "::nalgebra::RealField + Copy + InlineTrig",

@@ -4,7 +4,7 @@
 //! of parameters and geometry of the configuration only.
 
 use super::diag::{Diagnostic, ErrorKind};
-use super::model::Body;
+use super::model::{Body, Chain, ChainLink};
 use super::schema::{RawBody, RawChain};
 use super::validate::Validator;
 use crate::algebra::normal::{self, Angle, Func, Poly};
@@ -88,7 +88,12 @@ impl Validator<'_> {
         Some(p)
     }
 
-    pub(super) fn chain(&mut self, chain: &Spanned<RawChain>, bodies: &mut Vec<Body>) {
+    /// The chain's bodies, appended to `bodies`, and its structure (`None` after an error).
+    pub(super) fn chain(
+        &mut self,
+        chain: &Spanned<RawChain>,
+        bodies: &mut Vec<Body>,
+    ) -> Option<Chain> {
         let c = chain.get_ref();
         if c.link.is_empty() {
             self.error(
@@ -96,7 +101,7 @@ impl Validator<'_> {
                 "the chain is empty: add at least one [[chain.link]]".into(),
                 chain.span(),
             );
-            return;
+            return None;
         }
         let mut angle = Angle::default();
         if let Some(base) = &c.base_angle {
@@ -111,9 +116,9 @@ impl Validator<'_> {
                         ),
                         self.content_span(base),
                     );
-                    return;
+                    return None;
                 }
-                None => return,
+                None => return None,
             }
         }
         let base_angle = angle.clone();
@@ -129,17 +134,23 @@ impl Validator<'_> {
                     ),
                     base.span(),
                 );
-                return;
+                return None;
             }
             let (x, y) = (
                 self.configuration(&p[0], "base position", "the chain"),
                 self.configuration(&p[1], "base position", "the chain"),
             );
             let (Some(x), Some(y)) = (x, y) else {
-                return;
+                return None;
             };
             joint_position = [x, y];
         }
+        let mut structure = Chain {
+            base_angle: base_angle.clone(),
+            base_position: joint_position.clone(),
+            links: Vec::new(),
+        };
+        let mut complete = true;
         let mut seen_joints: Vec<SymId> = Vec::new();
         for (i, link) in c.link.iter().enumerate() {
             let l = link.get_ref();
@@ -156,6 +167,7 @@ impl Validator<'_> {
                     let hint = self.did_you_mean(l.joint.get_ref(), |k| {
                         matches!(k, SymbolKind::Coordinate(_))
                     });
+                    complete = false;
                     if self.refused.contains(l.joint.get_ref()) {
                         continue;
                     }
@@ -222,8 +234,16 @@ impl Validator<'_> {
                 .expect("a coefficient counts links");
             let (Some(mass), Some(inertia), Some(com), Some(length)) = (mass, inertia, com, length)
             else {
+                complete = false;
                 continue;
             };
+            structure.links.push(ChainLink {
+                joint,
+                mass: mass.clone(),
+                inertia: inertia.clone(),
+                length: length.clone(),
+                com: com.clone(),
+            });
             let (sin, cos) = (
                 Poly::trig(Func::Sin, angle.clone()),
                 Poly::trig(Func::Cos, angle.clone()),
@@ -257,13 +277,17 @@ impl Validator<'_> {
                     bodies.push(body);
                     joint_position = next;
                 }
-                Err(_) => self.error(
-                    ErrorKind::Overflow,
-                    format!("rational overflow while placing `{name}`"),
-                    link.span(),
-                ),
+                Err(_) => {
+                    complete = false;
+                    self.error(
+                        ErrorKind::Overflow,
+                        format!("rational overflow while placing `{name}`"),
+                        link.span(),
+                    )
+                }
             }
         }
+        complete.then_some(structure)
     }
 
     pub(super) fn body(&mut self, b: &Spanned<RawBody>, bodies: &mut Vec<Body>) {

@@ -37,6 +37,9 @@ pub struct Model {
     pub velocity_basis_declared: bool,
     /// The rigid bodies.
     pub bodies: Vec<Body>,
+    /// The chain's structure when the model is one chain and nothing else (no
+    /// explicit bodies): what a recursive Newton–Euler program walks.
+    pub chain: Option<Chain>,
     /// The declared points, in file order (the centre of mass `com` is not among them).
     pub points: Vec<Point>,
     /// The whole robot's centre of mass, `Σ m p / Σ m`, with `1 / Σ m` the symbol
@@ -137,6 +140,33 @@ pub struct Body {
     /// a chain link's joint (the link runs along the frame's `y`), an explicit
     /// body's centre of mass.
     pub origin: [Poly; 2],
+}
+
+/// A planar serial chain as the model file gives it: link `k`'s absolute angle is
+/// `base_angle + joint_1 + … + joint_k`, its joint at the end of link `k − 1`.
+#[derive(Clone, Debug)]
+pub struct Chain {
+    /// The base angle, an integer combination of coordinates (zero without one).
+    pub base_angle: crate::algebra::normal::Angle,
+    /// The first joint's position.
+    pub base_position: [Poly; 2],
+    /// The links, base first.
+    pub links: Vec<ChainLink>,
+}
+
+/// One link of a [`Chain`]; each length and distance may depend on coordinates.
+#[derive(Clone, Debug)]
+pub struct ChainLink {
+    /// The coordinate of its joint.
+    pub joint: SymId,
+    /// Mass.
+    pub mass: Poly,
+    /// Inertia about the centre of mass.
+    pub inertia: Poly,
+    /// Joint to the next joint (zero for the last link without one).
+    pub length: Poly,
+    /// Joint to the centre of mass, along the link.
+    pub com: Poly,
 }
 
 /// A named point of the model, for kinematics (`P_points`, its Jacobians).

@@ -344,9 +344,13 @@ impl Validator<'_> {
         // Bodies: the chain shorthand expands to explicit bodies.
         let mut bodies = Vec::new();
         let mut bodies_span = 0..0;
-        if let Some(chain) = &raw.chain {
-            bodies_span = chain.span();
-            self.chain(chain, &mut bodies);
+        let mut chain = None;
+        if let Some(c) = &raw.chain {
+            bodies_span = c.span();
+            chain = self.chain(c, &mut bodies);
+        }
+        if !raw.body.is_empty() {
+            chain = None; // a chain with other bodies is not one chain
         }
         for b in &raw.body {
             if bodies_span == (0..0) {
@@ -445,6 +449,7 @@ impl Validator<'_> {
             velocity_basis,
             velocity_basis_declared: dynamics.velocity_basis.is_some(),
             bodies,
+            chain,
             points,
             com,
             inverse_mass,

@@ -156,6 +156,7 @@ pub(crate) fn derive(m: &Model) -> Option<Derived> {
             .map(|&p| Poly::symbol(symbols.velocity(p)))
             .collect(),
         bodies,
+        chain: None,
         ..m.clone()
     };
     let parts = lagrangian_parts(&transformed).ok()?;

@@ -67,6 +67,18 @@ pub(crate) struct Term {
     state: State,
 }
 
+/// Which form `inverse_dynamics` and `forward_dynamics` take for a chain.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum ChainForm {
+    /// Whichever costs fewer operations (what every front end uses).
+    Cheaper,
+    /// Always the closed forms: `M q̈ + C + G a` and the factorisation of `M`.
+    ClosedForm,
+    /// The recursive passes (Newton–Euler, articulated body) wherever the model
+    /// is a chain they apply to.
+    Recursive,
+}
+
 /// An entry polynomial split by configuration factor: for each factor, the
 /// parameter polynomial with its sign made canonical (see [`Coefficients::lump`]).
 pub(crate) type Split = Vec<(Poly, bool, u32)>;
@@ -94,6 +106,10 @@ pub(crate) struct Builder<'a> {
     /// grouping maps are keyed by small integers rather than by monomials and angles.
     pub(crate) configs: Vec<Config>,
     pub(crate) config_ids: FxMap<Config, u32>,
+    /// Which forms `inverse_dynamics` and `forward_dynamics` take.
+    pub(crate) chain_form: ChainForm,
+    /// A note per function on the form chosen for it, for the emitted comments.
+    pub(crate) notes: Vec<(&'static str, String)>,
 }
 
 impl<'a> Builder<'a> {
@@ -114,6 +130,8 @@ impl<'a> Builder<'a> {
             states: FxMap::default(),
             configs: Vec::new(),
             config_ids: FxMap::default(),
+            chain_form: ChainForm::Cheaper,
+            notes: Vec::new(),
         }
     }
 

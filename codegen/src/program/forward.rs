@@ -23,7 +23,7 @@
 //! is shared between the two halves.
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
-use super::builder::{Builder, Entries, OutSpec, State};
+use super::builder::{Builder, ChainForm, Entries, OutSpec, State};
 use super::forms::Form;
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
@@ -392,7 +392,45 @@ impl<'a> Builder<'a> {
 
     /// `q̈ = M⁻¹ (B u − C − G a)`, in the cheaper form.
     pub(crate) fn forward_dynamics(&mut self) -> Program {
-        self.cheaper_form(false)
+        let closed = self.cheaper_form(false);
+        if self.chain_form == ChainForm::ClosedForm || !self.articulated_applies() {
+            return closed;
+        }
+        let saved = self.coefficients.clone();
+        let Some(recursive) = self.articulated_forward_dynamics() else {
+            self.coefficients = saved;
+            return closed;
+        };
+        let text = |p: &Program| {
+            let c = p.count();
+            format!(
+                "{} add, {} mul, {} div, {} sine/cosine pairs",
+                c.add + c.neg,
+                c.mul,
+                c.div,
+                c.sin
+            )
+        };
+        if self.chain_form == ChainForm::Recursive || cost(&recursive) < cost(&closed) {
+            self.notes.push((
+                "forward_dynamics",
+                format!(
+                    "an unrolled articulated-body pass over the chain (the factorisation of M would take {})",
+                    text(&closed)
+                ),
+            ));
+            recursive
+        } else {
+            self.coefficients = saved;
+            self.notes.push((
+                "forward_dynamics",
+                format!(
+                    "a factorisation of M (an articulated-body pass over the chain would take {})",
+                    text(&recursive)
+                ),
+            ));
+            closed
+        }
     }
 
     /// `q̈`, `A = ∂f/∂x` and `Bx = ∂f/∂u` of `ẋ = f(x, u)`, `x = (q, q̇)`.

@@ -3,8 +3,8 @@
 //! how its program is made; the emitters, the operation-count listing and the tests
 //! iterate it. Adding a function is one entry and its builder (below).
 
-use super::arena::{Arg, Id, Node, Output, Program, Signed};
-use super::builder::{Builder, Entries, OutSpec, State};
+use super::arena::{Arg, Id, Node, OpCount, Output, Program, Signed};
+use super::builder::{Builder, ChainForm, Entries, OutSpec, State};
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymId;
@@ -423,8 +423,46 @@ impl<'a> Builder<'a> {
         })
     }
 
-    /// `tau = M q̈ + C + G a`, through the basis form when there is one.
+    /// `tau`: the closed form, or for a chain the recursive Newton–Euler pass
+    /// when that costs less (or when the build asks for one form), with a note
+    /// saying which was chosen and what the other costs.
     pub(crate) fn inverse_dynamics(&mut self) -> Program {
+        let closed = self.closed_form_inverse_dynamics();
+        if self.chain_form == ChainForm::ClosedForm {
+            return closed;
+        }
+        let saved = self.coefficients.clone();
+        let Some(recursive) = self.newton_euler_inverse_dynamics() else {
+            return closed;
+        };
+        let (c, r) = (closed.count(), recursive.count());
+        let cost = |c: &OpCount| c.add + c.mul + c.neg + 20 * (c.sin + c.cos + c.div);
+        let text = |c: &OpCount| {
+            format!(
+                "{} add, {} mul, {} sine/cosine pairs",
+                c.add + c.neg,
+                c.mul,
+                c.sin
+            )
+        };
+        if self.chain_form == ChainForm::Recursive || cost(&r) < cost(&c) {
+            self.notes.push((
+                "inverse_dynamics",
+                format!("an unrolled recursive Newton–Euler pass over the chain (the closed form M qdd + C + G a would take {})", text(&c)),
+            ));
+            recursive
+        } else {
+            self.coefficients = saved;
+            self.notes.push((
+                "inverse_dynamics",
+                format!("the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take {})", text(&r)),
+            ));
+            closed
+        }
+    }
+
+    /// `tau = M q̈ + C + G a`, through the basis form when there is one.
+    pub(crate) fn closed_form_inverse_dynamics(&mut self) -> Program {
         let d = self.d;
         let n = d.nq();
         let rows = |m: &'a [Vec<Poly>],

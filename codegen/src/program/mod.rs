@@ -13,6 +13,7 @@
 //! - only what the outputs use is emitted, and every operation is counted.
 
 mod arena;
+mod articulated;
 mod basis_form;
 mod builder;
 mod coefficients;
@@ -21,6 +22,9 @@ mod forward;
 mod functions;
 mod kinematic_functions;
 mod kinematics;
+mod newton_euler;
+
+pub use builder::ChainForm;
 mod regressor;
 mod regressor_functions;
 mod trig_plan;
@@ -41,6 +45,8 @@ pub struct Function {
     pub spec: &'static FunctionSpec,
     /// Its straight-line program; the outputs are those of `spec`, in order.
     pub program: Program,
+    /// How this model's program computes it, when there was a choice of forms.
+    pub note: Option<String>,
 }
 
 /// The programs of one model: the coefficient function and every hot function.
@@ -83,10 +89,16 @@ impl Programs {
 /// Builds every program of a model, as [`FUNCTIONS`] says; an error only when an
 /// exact derivative the linearisation needs overflows.
 pub fn build(d: &Dynamics) -> Result<Programs, OpError> {
+    build_with(d, ChainForm::Cheaper)
+}
+
+/// [`build`] with the form of `inverse_dynamics` chosen (the tests compare both).
+pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpError> {
     let basis = BasisForm::new(d);
     let forms = forms::Forms::new(d, basis.as_ref())?;
     let kinematics = kinematics::Kinematics::new(d)?;
     let mut b = Builder::new(d, basis.as_ref(), &forms, &kinematics);
+    b.chain_form = chain_form;
     let mut programs: Vec<Option<Program>> = vec![None; FUNCTIONS.len()];
     let mut order: Vec<(u8, usize, BuildFn)> = FUNCTIONS
         .iter()
@@ -124,7 +136,16 @@ pub fn build(d: &Dynamics) -> Result<Programs, OpError> {
                 "{}: the builder makes the outputs the table names",
                 spec.name
             );
-            Function { spec, program }
+            let note = b
+                .notes
+                .iter()
+                .find(|(name, _)| *name == spec.name)
+                .map(|(_, n)| n.clone());
+            Function {
+                spec,
+                program,
+                note,
+            }
         })
         .collect();
     let coeffs = b.coeffs();

@@ -1,0 +1,415 @@
+//! `forward_dynamics` of a planar chain as an unrolled articulated-body pass
+//! (Featherstone's algorithm in the plane): O(N) operations and one division per
+//! link, where the factorisation of `M` costs O(N³).
+//!
+//! Vectors are planar spatial vectors in the base frame's orientation, taken at
+//! each link's joint: a motion `(α, A)` (angular and the joint point's classical
+//! linear acceleration), a force `(n, f)` (moment about the joint and force). Moving
+//! the point by `r` maps a motion as `A' = A + α × r` and a force as `n' = n − r × f`;
+//! a symmetric inertia moves as `I' = Xᵀ I X`. A link with mass `m`, inertia `I`
+//! about its centre of mass at `c = d e` from its joint has the inertia
+//! `[[I + m d², −m c_y, m c_x], [−m c_y, m, 0], [m c_x, 0, m]]` and the bias force
+//! `(0, −m ω² c)`; moving along a link adds `−ω² r` to the acceleration. The joint
+//! is `S = (1, 0, 0)` at its point, so `U = I^A S` is the first column, `D` its
+//! first entry, and the articulated inertia passed inward has a zero first row.
+//! The field is the base's acceleration, and the base turns with its angle.
+
+use super::arena::{Arg, Id, Node, Output, Program, Signed};
+use super::builder::{Builder, Entries, OutSpec, State};
+use crate::algebra::normal::Poly;
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{Role, SymbolKind};
+
+/// A value of the program: exactly zero, or a signed node.
+#[derive(Clone, Copy, Debug)]
+enum Val {
+    Zero,
+    Of(Signed),
+}
+
+fn val(id: Id) -> Val {
+    Val::Of(Signed {
+        id,
+        negative: false,
+    })
+}
+
+fn add(p: &mut Program, a: Val, b: Val) -> Val {
+    match (a, b) {
+        (Val::Zero, x) | (x, Val::Zero) => x,
+        (Val::Of(x), Val::Of(y)) => Val::Of(p.sum(vec![x, y])),
+    }
+}
+
+fn neg(a: Val) -> Val {
+    match a {
+        Val::Zero => Val::Zero,
+        Val::Of(s) => Val::Of(Signed {
+            negative: !s.negative,
+            ..s
+        }),
+    }
+}
+
+fn sub(p: &mut Program, a: Val, b: Val) -> Val {
+    add(p, a, neg(b))
+}
+
+fn mul(p: &mut Program, a: Val, b: Val) -> Val {
+    match (a, b) {
+        (Val::Zero, _) | (_, Val::Zero) => Val::Zero,
+        (Val::Of(x), Val::Of(y)) => {
+            for (k, v) in [(x, y), (y, x)] {
+                if let Node::Const(n, 1) = p.nodes()[k.id.0 as usize]
+                    && n.abs() == 1
+                {
+                    return Val::Of(Signed {
+                        id: v.id,
+                        negative: v.negative != (k.negative != (n < 0)),
+                    });
+                }
+            }
+            Val::Of(p.mul(x, y))
+        }
+    }
+}
+
+/// `x × y = x_x y_y − x_y y_x`.
+fn cross(p: &mut Program, x: [Val; 2], y: [Val; 2]) -> Val {
+    let (a, b) = (mul(p, x[0], y[1]), mul(p, x[1], y[0]));
+    sub(p, a, b)
+}
+
+/// `ω × r = ω (−r_y, r_x)`.
+fn spin(p: &mut Program, w: Val, r: [Val; 2]) -> [Val; 2] {
+    [neg(mul(p, w, r[1])), mul(p, w, r[0])]
+}
+
+/// A symmetric 3×3 inertia `[[a, b, c], [b, d, e], [c, e, g]]`.
+#[derive(Clone, Copy)]
+struct Inertia {
+    a: Val,
+    b: Val,
+    c: Val,
+    d: Val,
+    e: Val,
+    g: Val,
+}
+
+impl Builder<'_> {
+    /// Whether the model is a chain whose articulated-body pass this module
+    /// builds: the Newton–Euler conditions, every generalized coordinate a chain
+    /// joint, and a base angle of prescribed coordinates only.
+    pub(crate) fn articulated_applies(&self) -> bool {
+        let m = &self.d.model;
+        let Some(chain) = &m.chain else {
+            return false;
+        };
+        self.newton_euler_applies()
+            && m.generalized.len() == chain.links.len()
+            && chain.links.iter().all(|l| m.generalized.contains(&l.joint))
+            && chain.base_angle.0.iter().all(|&(x, _)| {
+                matches!(
+                    m.symbols.get(x).kind,
+                    SymbolKind::Coordinate(Role::Prescribed)
+                )
+            })
+    }
+
+    fn constant_or_coefficient(&mut self, prog: &mut Program, p: &Poly) -> Val {
+        if let Some(c) = p.as_constant() {
+            return if c.is_zero() {
+                Val::Zero
+            } else {
+                Val::Of(Signed {
+                    id: prog.constant(c.checked_abs().expect("a small constant")),
+                    negative: c.is_negative(),
+                })
+            };
+        }
+        let negative = p.terms().next().is_some_and(|(_, c)| c.is_negative());
+        let canonical = if negative {
+            p.neg().expect("negating a parameter polynomial")
+        } else {
+            p.clone()
+        };
+        let index = self.coefficients.lump(&canonical);
+        Val::Of(Signed {
+            id: prog.input(Arg::Coeff, index),
+            negative,
+        })
+    }
+
+    /// The unrolled articulated-body `forward_dynamics`; `None` unless
+    /// [`Builder::articulated_applies`].
+    pub(crate) fn articulated_forward_dynamics(&mut self) -> Option<Program> {
+        if !self.articulated_applies() {
+            return None;
+        }
+        let d = self.d;
+        let m = &d.model;
+        let chain = m.chain.as_ref().expect("checked");
+        let n = chain.links.len();
+        // The applied generalized forces B u, as the first outputs of the program.
+        let entries: Entries<'_> = (0..d.nq())
+            .map(|i| {
+                d.actuation[i]
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| !p.is_zero())
+                    .map(|(j, p)| (p, State::U(j)))
+                    .collect()
+            })
+            .collect();
+        let mut prog = self.function_of_operands(vec![OutSpec {
+            name: "Bu",
+            shape: (d.nq(), 1),
+            entries,
+            combine: None,
+        }]);
+        let applied: Vec<Val> = prog.outputs[0]
+            .values
+            .iter()
+            .map(|&id| match prog.nodes()[id.0 as usize] {
+                Node::Const(0, _) => Val::Zero,
+                _ => val(id),
+            })
+            .collect();
+        let index = |x| m.generalized.iter().position(|&g| g == x).expect("a joint");
+
+        // The base: its angle's rates (prescribed), the field as its acceleration.
+        let mut angle_terms: Vec<(Rational, Id)> = Vec::new();
+        let (mut omega, mut alpha) = (Val::Zero, Val::Zero);
+        for &(x, c) in chain.base_angle.0.iter() {
+            let i = m
+                .prescribed
+                .iter()
+                .position(|&r| r == x)
+                .expect("prescribed");
+            let k = Rational::int(c.into());
+            angle_terms.push((k, prog.input(Arg::R, i)));
+            let kv = Val::Of(Signed {
+                id: prog.constant(k.checked_abs().expect("small")),
+                negative: k.is_negative(),
+            });
+            let w = val(prog.input(Arg::Rd, i));
+            let acc = m.symbols.acceleration(x);
+            let a = m
+                .inputs
+                .iter()
+                .position(|&s| s == acc)
+                .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)));
+            let (kw, ka) = (mul(&mut prog, kv, w), mul(&mut prog, kv, a));
+            omega = add(&mut prog, omega, kw);
+            alpha = add(&mut prog, alpha, ka);
+        }
+        let field = |prog: &mut Program, axis: usize| -> Val {
+            m.field
+                .and_then(|f| m.inputs.iter().position(|&s| s == f[axis]))
+                .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)))
+        };
+        let base_acc = [field(&mut prog, 0), field(&mut prog, 1)];
+
+        // Outward: angles, rates, the link vectors r = l e, the bias terms.
+        struct Link {
+            r: [Val; 2],
+            kappa: [Val; 2],
+            rigid: Inertia,
+            bias: [Val; 2],
+            applied: Val,
+            joint: usize,
+        }
+        let mut links: Vec<Link> = Vec::with_capacity(n);
+        for link in &chain.links {
+            let j = index(link.joint);
+            angle_terms.push((Rational::ONE, prog.input(Arg::Q, j)));
+            let phi = prog.lincomb(angle_terms.clone());
+            let phi = prog.materialize(phi);
+            let (s, c) = (
+                val(prog.add_node(Node::Sin(phi))),
+                val(prog.add_node(Node::Cos(phi))),
+            );
+            let w = val(prog.input(Arg::Qd, j));
+            omega = add(&mut prog, omega, w);
+            let w2 = mul(&mut prog, omega, omega);
+            let length = self.constant_or_coefficient(&mut prog, &link.length);
+            // e = (−sin φ, cos φ).
+            let r = [neg(mul(&mut prog, length, s)), mul(&mut prog, length, c)];
+            let kappa = [neg(mul(&mut prog, w2, r[0])), neg(mul(&mut prog, w2, r[1]))];
+            let md = link.mass.mul(&link.com).expect("a parameter product");
+            let rot = link
+                .inertia
+                .add(
+                    &link
+                        .mass
+                        .mul(&link.com.mul(&link.com).expect("square"))
+                        .expect("product"),
+                )
+                .expect("a parameter sum");
+            let (md, rot, mass) = (
+                self.constant_or_coefficient(&mut prog, &md),
+                self.constant_or_coefficient(&mut prog, &rot),
+                self.constant_or_coefficient(&mut prog, &link.mass),
+            );
+            // c = d e: −m c_y = −(m d) cos φ, m c_x = −(m d) sin φ.
+            let (mdc, mds) = (mul(&mut prog, md, c), mul(&mut prog, md, s));
+            let rigid = Inertia {
+                a: rot,
+                b: neg(mdc),
+                c: neg(mds),
+                d: mass,
+                e: Val::Zero,
+                g: mass,
+            };
+            // −m ω² c = (m d ω²) (sin φ, −cos φ).
+            let mdw2 = mul(&mut prog, md, w2);
+            let bias = [mul(&mut prog, mdw2, s), neg(mul(&mut prog, mdw2, c))];
+            links.push(Link {
+                r,
+                kappa,
+                rigid,
+                bias,
+                applied: applied[j],
+                joint: j,
+            });
+        }
+
+        // Inward: articulated inertias and bias forces, U, D, u.
+        struct Solve {
+            u1: Val,
+            u2: Val,
+            inv: Val,
+            torque: Val,
+        }
+        let mut solves: Vec<Option<Solve>> = (0..n).map(|_| None).collect();
+        // What the child passes to its parent, at the child's joint: the lower
+        // 2×2 block of I^a (its first row is zero) and the bias force p^a.
+        let mut passed: Option<([Val; 3], [Val; 3])> = None;
+        for k in (0..n).rev() {
+            let l = &links[k];
+            let mut inertia = l.rigid;
+            let mut force = [Val::Zero, l.bias[0], l.bias[1]];
+            if let Some(([d, e, g], p)) = passed {
+                // Move from joint k+1 to joint k: r = −r_k.
+                let r = [neg(l.r[0]), neg(l.r[1])];
+                // β0 = d r_y − e r_x, γ0 = e r_y − g r_x, a' = r_y β0 − r_x γ0.
+                let (dry, erx) = (mul(&mut prog, d, r[1]), mul(&mut prog, e, r[0]));
+                let beta = sub(&mut prog, dry, erx);
+                let (ery, grx) = (mul(&mut prog, e, r[1]), mul(&mut prog, g, r[0]));
+                let gamma = sub(&mut prog, ery, grx);
+                let (x, y) = (mul(&mut prog, r[1], beta), mul(&mut prog, r[0], gamma));
+                let a2 = sub(&mut prog, x, y);
+                inertia = Inertia {
+                    a: add(&mut prog, inertia.a, a2),
+                    b: add(&mut prog, inertia.b, beta),
+                    c: add(&mut prog, inertia.c, gamma),
+                    d: add(&mut prog, inertia.d, d),
+                    e: add(&mut prog, inertia.e, e),
+                    g: add(&mut prog, inertia.g, g),
+                };
+                // n' = n − r × f with r = −r_k: n + r_k × f.
+                let moment = cross(&mut prog, l.r, [p[1], p[2]]);
+                let n0 = add(&mut prog, p[0], moment);
+                force = [
+                    add(&mut prog, force[0], n0),
+                    add(&mut prog, force[1], p[1]),
+                    add(&mut prog, force[2], p[2]),
+                ];
+            }
+            // U = (a, b, c), D = a, u = τ − p_0.
+            let one = prog.constant(Rational::ONE);
+            let Val::Of(dk) = inertia.a else {
+                return None; // a link with no inertia about its joint: no pivot
+            };
+            let dk = prog.materialize(dk);
+            let inv = val(prog.add_node(Node::Div(one, dk)));
+            let torque = sub(&mut prog, l.applied, force[0]);
+            let (w1, w2) = (
+                mul(&mut prog, inertia.b, inv),
+                mul(&mut prog, inertia.c, inv),
+            );
+            if k > 0 {
+                // I^a = I^A − U Uᵀ / D: the lower block.
+                let (b1, c1, c2) = (
+                    mul(&mut prog, inertia.b, w1),
+                    mul(&mut prog, inertia.b, w2),
+                    mul(&mut prog, inertia.c, w2),
+                );
+                let block = [
+                    sub(&mut prog, inertia.d, b1),
+                    sub(&mut prog, inertia.e, c1),
+                    sub(&mut prog, inertia.g, c2),
+                ];
+                // p^a = p^A + I^a κ + U u / D, whose first entry is τ; κ is the
+                // term of link k's acceleration from moving along link k − 1.
+                let kappa = links[k - 1].kappa;
+                let (x1, y1) = (
+                    mul(&mut prog, block[0], kappa[0]),
+                    mul(&mut prog, block[1], kappa[1]),
+                );
+                let (x2, y2) = (
+                    mul(&mut prog, block[1], kappa[0]),
+                    mul(&mut prog, block[2], kappa[1]),
+                );
+                let (uw1, uw2) = (mul(&mut prog, torque, w1), mul(&mut prog, torque, w2));
+                let f1 = add(&mut prog, force[1], x1);
+                let f1 = add(&mut prog, f1, y1);
+                let f1 = add(&mut prog, f1, uw1);
+                let f2 = add(&mut prog, force[2], x2);
+                let f2 = add(&mut prog, f2, y2);
+                let f2 = add(&mut prog, f2, uw2);
+                passed = Some((block, [l.applied, f1, f2]));
+            }
+            solves[k] = Some(Solve {
+                u1: inertia.b,
+                u2: inertia.c,
+                inv,
+                torque,
+            });
+            let _ = (w1, w2);
+        }
+
+        // Outward: accelerations and q̈.
+        let mut qdd = vec![Val::Zero; d.nq()];
+        let mut acc = (alpha, base_acc);
+        for k in 0..n {
+            let l = &links[k];
+            if k > 0 {
+                // Along link k−1: A' = A + α × r + κ.
+                let prev = &links[k - 1];
+                let t = spin(&mut prog, acc.0, prev.r);
+                let x = add(&mut prog, acc.1[0], t[0]);
+                let y = add(&mut prog, acc.1[1], t[1]);
+                acc.1 = [
+                    add(&mut prog, x, prev.kappa[0]),
+                    add(&mut prog, y, prev.kappa[1]),
+                ];
+            }
+            let s = solves[k].as_ref().expect("solved");
+            // q̈ = (u − U1 A_x − U2 A_y) / D − α'.
+            let (ux, uy) = (
+                mul(&mut prog, s.u1, acc.1[0]),
+                mul(&mut prog, s.u2, acc.1[1]),
+            );
+            let rest = sub(&mut prog, s.torque, ux);
+            let rest = sub(&mut prog, rest, uy);
+            let scaled = mul(&mut prog, rest, s.inv);
+            let q = sub(&mut prog, scaled, acc.0);
+            qdd[l.joint] = q;
+            acc.0 = add(&mut prog, acc.0, q);
+        }
+        let values: Vec<Id> = qdd
+            .into_iter()
+            .map(|v| match v {
+                Val::Zero => prog.constant(Rational::ZERO),
+                Val::Of(s) => prog.materialize(s),
+            })
+            .collect();
+        prog.outputs = vec![Output {
+            name: "qdd",
+            shape: (values.len(), 1),
+            values,
+        }];
+        Some(prog)
+    }
+}

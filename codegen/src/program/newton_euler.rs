@@ -1,0 +1,304 @@
+//! `inverse_dynamics` of a planar chain as an unrolled recursive Newton–Euler
+//! pass, in the same arena as the closed form: O(N) operations where the closed
+//! form has O(N²), so it wins for long chains.
+//!
+//! With `φ_k` link k's absolute angle, `e_k = (−sin φ_k, cos φ_k)` its axis and
+//! `n_k = ∂e_k/∂φ_k`, the outward pass carries the joints' accelerations plus the
+//! field, `Â_{k+1} = Â_k + l_k t_k` with `t_k = φ̈_k n_k − φ̇_k² e_k` and
+//! `Â_1 = (a1, a2)` (the field is a uniform acceleration of the base frame); link
+//! k's centre of mass has `Ĉ_k = Â_k + d_k t_k`. The inward pass sums the forces
+//! `F_k = m_k Ĉ_k + F_{k+1}` and the moments about each joint,
+//! `τ_k = I_k φ̈_k + d_k e_k × m_k Ĉ_k + l_k e_k × F_{k+1} + τ_{k+1}`, which is the
+//! generalized force of joint k's coordinate; a coordinate in the base angle takes
+//! its coefficient times `τ_1`. Zero and constant parameters fold away.
+
+use super::arena::{Arg, Id, Node, Output, Program, Signed};
+use super::builder::Builder;
+use crate::algebra::normal::Poly;
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{Role, SymId, SymbolKind};
+use crate::front::model::Chain;
+
+/// A value of the program: exactly zero, or a signed node.
+#[derive(Clone, Copy, Debug)]
+enum Val {
+    Zero,
+    Of(Signed),
+}
+
+impl Val {
+    fn of(id: Id) -> Val {
+        Val::Of(Signed {
+            id,
+            negative: false,
+        })
+    }
+}
+
+fn add(p: &mut Program, a: Val, b: Val) -> Val {
+    match (a, b) {
+        (Val::Zero, x) | (x, Val::Zero) => x,
+        (Val::Of(x), Val::Of(y)) => Val::Of(p.sum(vec![x, y])),
+    }
+}
+
+fn neg(a: Val) -> Val {
+    match a {
+        Val::Zero => Val::Zero,
+        Val::Of(s) => Val::Of(Signed {
+            negative: !s.negative,
+            ..s
+        }),
+    }
+}
+
+fn sub(p: &mut Program, a: Val, b: Val) -> Val {
+    add(p, a, neg(b))
+}
+
+fn mul(p: &mut Program, a: Val, b: Val) -> Val {
+    match (a, b) {
+        (Val::Zero, _) | (_, Val::Zero) => Val::Zero,
+        (Val::Of(x), Val::Of(y)) => {
+            // A constant ±1 factor is no multiplication.
+            for (k, v) in [(x, y), (y, x)] {
+                if let Node::Const(n, 1) = p.nodes()[k.id.0 as usize]
+                    && n.abs() == 1
+                {
+                    return Val::Of(Signed {
+                        id: v.id,
+                        negative: v.negative != (k.negative != (n < 0)),
+                    });
+                }
+            }
+            Val::Of(p.mul(x, y))
+        }
+    }
+}
+
+/// `e × v = −sin φ · v_y − cos φ · v_x` (the planar cross product with the axis).
+fn cross_axis(p: &mut Program, s: Val, c: Val, v: [Val; 2]) -> Val {
+    let a = mul(p, s, v[1]);
+    let b = mul(p, c, v[0]);
+    neg(add(p, a, b))
+}
+
+impl Builder<'_> {
+    /// Whether the model is one chain whose Newton–Euler pass this module can
+    /// build: constant base position, lengths and distances free of coordinates.
+    pub(crate) fn newton_euler_applies(&self) -> bool {
+        let m = &self.d.model;
+        let Some(chain) = &m.chain else {
+            return false;
+        };
+        let constant = |p: &Poly| p.symbols().iter().all(|&s| self.is_param(s));
+        chain.base_position.iter().all(constant)
+            && chain.links.iter().all(|l| {
+                constant(&l.length) && constant(&l.com) && constant(&l.mass) && constant(&l.inertia)
+            })
+    }
+
+    /// A parameter polynomial as a value: a constant, or a lumped coefficient.
+    fn coefficient(&mut self, prog: &mut Program, p: &Poly) -> Val {
+        if let Some(c) = p.as_constant() {
+            return if c.is_zero() {
+                Val::Zero
+            } else {
+                Val::Of(Signed {
+                    id: prog.constant(c.checked_abs().expect("a small constant")),
+                    negative: c.is_negative(),
+                })
+            };
+        }
+        let negative = p.terms().next().is_some_and(|(_, c)| c.is_negative());
+        let canonical = if negative {
+            p.neg().expect("negating a parameter polynomial")
+        } else {
+            p.clone()
+        };
+        let index = self.coefficients.lump(&canonical);
+        Val::Of(Signed {
+            id: prog.input(Arg::Coeff, index),
+            negative,
+        })
+    }
+
+    /// A coordinate's velocity and acceleration as program values.
+    fn rates_of(&self, prog: &mut Program, x: SymId) -> (Val, Val) {
+        let m = &self.d.model;
+        match m.symbols.get(x).kind {
+            SymbolKind::Coordinate(Role::Generalized) => {
+                let i = m
+                    .generalized
+                    .iter()
+                    .position(|&g| g == x)
+                    .expect("declared");
+                (
+                    Val::of(prog.input(Arg::Qd, i)),
+                    Val::of(prog.input(Arg::Qdd, i)),
+                )
+            }
+            _ => {
+                let i = m.prescribed.iter().position(|&r| r == x).expect("declared");
+                let acc = m.symbols.acceleration(x);
+                let a = m
+                    .inputs
+                    .iter()
+                    .position(|&s| s == acc)
+                    .map_or(Val::Zero, |j| Val::of(prog.input(Arg::A, j)));
+                (Val::of(prog.input(Arg::Rd, i)), a)
+            }
+        }
+    }
+
+    /// The coordinate's value as a program input.
+    fn coordinate_of(&self, prog: &mut Program, x: SymId) -> Id {
+        let m = &self.d.model;
+        match m.symbols.get(x).kind {
+            SymbolKind::Coordinate(Role::Generalized) => prog.input(
+                Arg::Q,
+                m.generalized
+                    .iter()
+                    .position(|&g| g == x)
+                    .expect("declared"),
+            ),
+            _ => prog.input(
+                Arg::R,
+                m.prescribed.iter().position(|&r| r == x).expect("declared"),
+            ),
+        }
+    }
+
+    /// The unrolled recursive Newton–Euler `inverse_dynamics`; `None` unless
+    /// [`Builder::newton_euler_applies`].
+    pub(crate) fn newton_euler_inverse_dynamics(&mut self) -> Option<Program> {
+        if !self.newton_euler_applies() {
+            return None;
+        }
+        let m = &self.d.model;
+        let chain: &Chain = m.chain.as_ref().expect("checked");
+        let mut prog = Program::with_capacity(64 * chain.links.len() + 64);
+        // The base angle and its rates.
+        let mut angle_terms: Vec<(Rational, Id)> = Vec::new();
+        let (mut omega, mut alpha) = (Val::Zero, Val::Zero);
+        for &(x, c) in chain.base_angle.0.iter() {
+            let k = Rational::int(c.into());
+            angle_terms.push((k, self.coordinate_of(&mut prog, x)));
+            let (w, a) = self.rates_of(&mut prog, x);
+            let kv = Val::Of(Signed {
+                id: prog.constant(k.checked_abs().expect("small")),
+                negative: k.is_negative(),
+            });
+            let (kw, ka) = (mul(&mut prog, kv, w), mul(&mut prog, kv, a));
+            omega = add(&mut prog, omega, kw);
+            alpha = add(&mut prog, alpha, ka);
+        }
+        // Â_1: the field.
+        let field = |prog: &mut Program, axis: usize| -> Val {
+            m.field
+                .and_then(|f| m.inputs.iter().position(|&s| s == f[axis]))
+                .map_or(Val::Zero, |j| Val::of(prog.input(Arg::A, j)))
+        };
+        let mut joint_acc = [field(&mut prog, 0), field(&mut prog, 1)];
+        struct Link {
+            sin: Val,
+            cos: Val,
+            alpha: Val,
+            com_force: [Val; 2],
+            length: Val,
+            com: Val,
+            inertia: Val,
+        }
+        let mut links: Vec<Link> = Vec::new();
+        for link in &chain.links {
+            // φ_k = φ_{k−1} + joint_k, its rates likewise.
+            angle_terms.push((Rational::ONE, self.coordinate_of(&mut prog, link.joint)));
+            let phi = prog.lincomb(angle_terms.clone());
+            let phi = prog.materialize(phi);
+            let (sin, cos) = (
+                Val::of(prog.add_node(Node::Sin(phi))),
+                Val::of(prog.add_node(Node::Cos(phi))),
+            );
+            let (w, a) = self.rates_of(&mut prog, link.joint);
+            omega = add(&mut prog, omega, w);
+            alpha = add(&mut prog, alpha, a);
+            let (length, com, mass, inertia) = (
+                self.coefficient(&mut prog, &link.length),
+                self.coefficient(&mut prog, &link.com),
+                self.coefficient(&mut prog, &link.mass),
+                self.coefficient(&mut prog, &link.inertia),
+            );
+            // t = φ̈ n − φ̇² e = (ω² sin φ − α cos φ, −(α sin φ + ω² cos φ)).
+            let w2 = mul(&mut prog, omega, omega);
+            let (w2s, ac) = (mul(&mut prog, w2, sin), mul(&mut prog, alpha, cos));
+            let (as_, w2c) = (mul(&mut prog, alpha, sin), mul(&mut prog, w2, cos));
+            let t = [sub(&mut prog, w2s, ac), neg(add(&mut prog, as_, w2c))];
+            let at = |prog: &mut Program, d: Val, base: [Val; 2]| -> [Val; 2] {
+                let (x, y) = (mul(prog, d, t[0]), mul(prog, d, t[1]));
+                [add(prog, base[0], x), add(prog, base[1], y)]
+            };
+            let c = at(&mut prog, com, joint_acc);
+            let com_force = [mul(&mut prog, mass, c[0]), mul(&mut prog, mass, c[1])];
+            joint_acc = at(&mut prog, length, joint_acc);
+            links.push(Link {
+                sin,
+                cos,
+                alpha,
+                com_force,
+                length,
+                com,
+                inertia,
+            });
+        }
+        // Inward: forces and moments.
+        let mut force = [Val::Zero, Val::Zero];
+        let mut moment = Val::Zero;
+        let mut moments = vec![Val::Zero; links.len()];
+        for (k, l) in links.iter().enumerate().rev() {
+            let own = cross_axis(&mut prog, l.sin, l.cos, l.com_force);
+            let own = mul(&mut prog, l.com, own);
+            let distal = cross_axis(&mut prog, l.sin, l.cos, force);
+            let distal = mul(&mut prog, l.length, distal);
+            let spin = mul(&mut prog, l.inertia, l.alpha);
+            let sum = add(&mut prog, own, distal);
+            let sum = add(&mut prog, sum, spin);
+            moment = add(&mut prog, sum, moment);
+            moments[k] = moment;
+            force = [
+                add(&mut prog, l.com_force[0], force[0]),
+                add(&mut prog, l.com_force[1], force[1]),
+            ];
+        }
+        let values: Vec<Id> = m
+            .generalized
+            .iter()
+            .map(|&q| {
+                let mut v = Val::Zero;
+                for (k, link) in chain.links.iter().enumerate() {
+                    if link.joint == q {
+                        v = add(&mut prog, v, moments[k]);
+                    }
+                }
+                let c = chain.base_angle.coefficient(q);
+                if c != 0 {
+                    let k = Val::Of(Signed {
+                        id: prog.constant(Rational::int(c.unsigned_abs().into())),
+                        negative: c < 0,
+                    });
+                    let part = mul(&mut prog, k, moments[0]);
+                    v = add(&mut prog, v, part);
+                }
+                match v {
+                    Val::Zero => prog.constant(Rational::ZERO),
+                    Val::Of(s) => prog.materialize(s),
+                }
+            })
+            .collect();
+        prog.outputs = vec![Output {
+            name: "tau",
+            shape: (values.len(), 1),
+            values,
+        }];
+        Some(prog)
+    }
+}

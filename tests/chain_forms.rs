@@ -1,0 +1,212 @@
+//! The two forms of `inverse_dynamics` and of `forward_dynamics`: the closed forms
+//! (`M q̈ + C + G a`, the factorisation of `M`) and, for a chain, the unrolled
+//! recursive passes (Newton–Euler, articulated body). For every model in `model/`
+//! and the planar chains of 2 to 12 links, both forms (each with its own `coeffs`)
+//! agree with each other and with the independent oracle (`support/oracle.rs`,
+//! Kane's equations by Taylor arithmetic, its forward dynamics by Gaussian
+//! elimination); the recursive passes apply to every chain model on a fixed base;
+//! the emitted form is the cheaper; and from 6 links the Newton–Euler pass stays
+//! within 40 N additions and multiplications, the articulated-body pass within
+//! 100 N and N divisions.
+
+#[path = "support/model_checks.rs"]
+mod model_checks;
+
+use lagrangen::program::{Arg, ChainForm, Programs, build_with};
+use model_checks::oracle::State;
+use model_checks::{Subject, model_files};
+use std::path::Path;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tau(p: &Programs, s: &State) -> Vec<f64> {
+    let k = &p.coeffs.eval(|_, i| s.params[i])[0];
+    p.program("inverse_dynamics")
+        .unwrap()
+        .eval(|arg, i| match arg {
+            Arg::Coeff => k[i],
+            Arg::Q => s.q[i],
+            Arg::Qd => s.qd[i],
+            Arg::Qdd => s.qdd[i],
+            Arg::R => s.r[i],
+            Arg::Rd => s.rd[i],
+            Arg::A => s.a[i],
+            other => unreachable!("inverse_dynamics reads no {other:?}"),
+        })[0]
+        .clone()
+}
+
+fn qdd(p: &Programs, s: &State, u: &[f64]) -> Vec<f64> {
+    let k = &p.coeffs.eval(|_, i| s.params[i])[0];
+    p.program("forward_dynamics")
+        .unwrap()
+        .eval(|arg, i| match arg {
+            Arg::Coeff => k[i],
+            Arg::Q => s.q[i],
+            Arg::Qd => s.qd[i],
+            Arg::U => u[i],
+            Arg::R => s.r[i],
+            Arg::Rd => s.rd[i],
+            Arg::A => s.a[i],
+            other => unreachable!("forward_dynamics reads no {other:?}"),
+        })[0]
+        .clone()
+}
+
+fn note(p: &Programs) -> Option<String> {
+    note_of(p, "inverse_dynamics")
+}
+
+fn note_of(p: &Programs, name: &str) -> Option<String> {
+    p.functions
+        .iter()
+        .find(|f| f.spec.name == name)
+        .and_then(|f| f.note.clone())
+}
+
+/// Both forms of one model against each other and the oracle; whether the
+/// Newton–Euler pass applied.
+fn check(subject: &Subject) -> bool {
+    let rel = &subject.rel;
+    let d = &subject.generated.dynamics;
+    let closed = build_with(d, ChainForm::ClosedForm).unwrap();
+    let recursive = build_with(d, ChainForm::Recursive).unwrap();
+    let applied = note(&recursive).is_some_and(|n| n.contains("Newton–Euler pass over"));
+    for (n, s) in subject.states(17).iter().enumerate() {
+        let want = subject.oracle.tau(s);
+        let (a, b) = (tau(&closed, s), tau(&recursive, s));
+        for i in 0..want.len() {
+            let scale = want[i].abs().max(1.0);
+            assert!(
+                (a[i] - want[i]).abs() <= 1e-9 * scale && (b[i] - want[i]).abs() <= 1e-9 * scale,
+                "{rel}, state {n}: tau[{i}]: closed form {:e}, Newton–Euler {:e}, the oracle {:e}",
+                a[i],
+                b[i],
+                want[i]
+            );
+        }
+    }
+    // Forward dynamics: both forms against the oracle's own solve, relative to
+    // the condition number of M (both are backward stable to ~1e-14).
+    let nq = d.nq();
+    let mut rng = model_checks::oracle_rng(23);
+    for (n, s) in subject.states(19).iter().enumerate() {
+        let u: Vec<f64> = (0..d.nu()).map(|_| rng(5.0)).collect();
+        let want = subject.oracle.forward_dynamics(s, &u);
+        let (m, _, _) = subject.oracle.parts(s);
+        let eig = nalgebra::DMatrix::from_row_slice(nq, nq, &m).symmetric_eigenvalues();
+        let kappa = eig.amax() / eig.min();
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let scale = norm(&want).max(1.0) * 1e-9_f64.max(1e-14 * kappa);
+        for (form, got) in [
+            ("closed", qdd(&closed, s, &u)),
+            ("recursive", qdd(&recursive, s, &u)),
+        ] {
+            let error: Vec<f64> = got.iter().zip(&want).map(|(a, b)| a - b).collect();
+            assert!(
+                norm(&error) <= scale,
+                "{rel}, state {n}: {form} forward_dynamics {got:?}, the oracle {want:?} (cond M {kappa:e})"
+            );
+        }
+    }
+    // What the front ends use is the cheaper of the two, for both functions.
+    for name in ["inverse_dynamics", "forward_dynamics"] {
+        let cost = |p: &Programs| {
+            let c = p.program(name).unwrap().count();
+            c.add + c.mul + c.neg + 20 * (c.sin + c.cos + c.div)
+        };
+        assert_eq!(
+            cost(&subject.generated.programs),
+            cost(&closed).min(cost(&recursive)),
+            "{rel}: the emitted {name} is the cheaper form"
+        );
+    }
+    applied
+}
+
+#[test]
+fn both_forms_agree_with_the_oracle_for_every_model() {
+    for rel in model_files(root()) {
+        let s = Subject::load(root(), &rel);
+        let applied = check(&s);
+        let is_chain = s.text.contains("[chain]") && !s.text.contains("[[body]]");
+        let fixed_base = !s.text.contains("base_position");
+        assert_eq!(
+            applied,
+            is_chain && fixed_base,
+            "{rel}: the Newton–Euler pass applies exactly to chains on a fixed base"
+        );
+    }
+}
+
+#[test]
+fn both_forms_agree_with_the_oracle_for_chains_of_2_to_12_links() {
+    for n in 2..=12 {
+        let text = lagrangen::front::catalog::planar_chain(n).unwrap();
+        let s = Subject::from_text(&format!("planar_chain_{n}.toml"), text);
+        assert!(check(&s), "chain {n}: the Newton–Euler pass applies");
+        let recursive = build_with(&s.generated.dynamics, ChainForm::Recursive).unwrap();
+        let c = recursive.program("inverse_dynamics").unwrap().count();
+        assert_eq!(
+            (c.sin, c.cos, c.div),
+            (n, n, 0),
+            "chain {n}: one sine/cosine pair per link"
+        );
+        assert!(
+            note_of(&recursive, "forward_dynamics")
+                .is_some_and(|t| t.contains("articulated-body pass over")),
+            "chain {n}: the articulated-body pass applies"
+        );
+        let f = recursive.program("forward_dynamics").unwrap().count();
+        assert_eq!(
+            (f.sin, f.cos, f.div),
+            (n, n, n),
+            "chain {n}: one division per link"
+        );
+        if n >= 6 {
+            assert!(
+                f.add + f.mul + f.neg <= 100 * n,
+                "chain {n}: the articulated-body pass takes {f}, more than 100 N"
+            );
+            let emitted = s
+                .generated
+                .programs
+                .program("forward_dynamics")
+                .unwrap()
+                .count();
+            assert!(
+                emitted.add + emitted.mul + emitted.neg <= 100 * n && emitted.div <= n,
+                "chain {n}: the emitted forward_dynamics takes {emitted}"
+            );
+            assert!(
+                c.add + c.mul + c.neg <= 40 * n,
+                "chain {n}: Newton–Euler takes {c}, more than 40 N"
+            );
+            assert!(
+                note(&s.generated.programs).is_some_and(|t| t.contains("Newton–Euler pass over")),
+                "chain {n}: the emitted form is Newton–Euler"
+            );
+        }
+    }
+}
+
+/// An 8-link chain's header, whose `inverse_dynamics` is the Newton–Euler pass,
+/// compiles warning-free in every variant and computes what the oracle does.
+#[test]
+fn a_newton_euler_header_compiles_cleanly_and_agrees_with_the_oracle() {
+    let text = lagrangen::front::catalog::planar_chain(8).unwrap();
+    let s = Subject::from_text("planar_chain_8.toml", text);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("newton_euler_header");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let header = s.generated.c_header(false);
+    assert!(header.contains("Computed as an unrolled recursive Newton–Euler pass"));
+    std::fs::write(dir.join("planar_chain_8.h"), header).unwrap();
+    let scratch = dir.join("build");
+    if !s.check_header_in(&dir, &scratch) {
+        return; // no C compiler here, and CI is not set: said so above
+    }
+    assert!(s.check_header_variants(&scratch));
+}
