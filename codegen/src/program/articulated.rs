@@ -16,63 +16,9 @@
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
 use super::builder::{Builder, Entries, OutSpec, State};
-use crate::algebra::normal::Poly;
+use super::pass_values::{Val, add, mul, neg, node, sub, val};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{Role, SymbolKind};
-
-/// A value of the program: exactly zero, or a signed node.
-#[derive(Clone, Copy, Debug)]
-enum Val {
-    Zero,
-    Of(Signed),
-}
-
-fn val(id: Id) -> Val {
-    Val::Of(Signed {
-        id,
-        negative: false,
-    })
-}
-
-fn add(p: &mut Program, a: Val, b: Val) -> Val {
-    match (a, b) {
-        (Val::Zero, x) | (x, Val::Zero) => x,
-        (Val::Of(x), Val::Of(y)) => Val::Of(p.sum(vec![x, y])),
-    }
-}
-
-fn neg(a: Val) -> Val {
-    match a {
-        Val::Zero => Val::Zero,
-        Val::Of(s) => Val::Of(Signed {
-            negative: !s.negative,
-            ..s
-        }),
-    }
-}
-
-fn sub(p: &mut Program, a: Val, b: Val) -> Val {
-    add(p, a, neg(b))
-}
-
-fn mul(p: &mut Program, a: Val, b: Val) -> Val {
-    match (a, b) {
-        (Val::Zero, _) | (_, Val::Zero) => Val::Zero,
-        (Val::Of(x), Val::Of(y)) => {
-            for (k, v) in [(x, y), (y, x)] {
-                if let Node::Const(n, 1) = p.nodes()[k.id.0 as usize]
-                    && n.abs() == 1
-                {
-                    return Val::Of(Signed {
-                        id: v.id,
-                        negative: v.negative != (k.negative != (n < 0)),
-                    });
-                }
-            }
-            Val::Of(p.mul(x, y))
-        }
-    }
-}
 
 /// `x × y = x_x y_y − x_y y_x`.
 fn cross(p: &mut Program, x: [Val; 2], y: [Val; 2]) -> Val {
@@ -114,30 +60,6 @@ impl Builder<'_> {
                     SymbolKind::Coordinate(Role::Prescribed)
                 )
             })
-    }
-
-    fn constant_or_coefficient(&mut self, prog: &mut Program, p: &Poly) -> Val {
-        if let Some(c) = p.as_constant() {
-            return if c.is_zero() {
-                Val::Zero
-            } else {
-                Val::Of(Signed {
-                    id: prog.constant(c.checked_abs().expect("a small constant")),
-                    negative: c.is_negative(),
-                })
-            };
-        }
-        let negative = p.terms().next().is_some_and(|(_, c)| c.is_negative());
-        let canonical = if negative {
-            p.neg().expect("negating a parameter polynomial")
-        } else {
-            p.clone()
-        };
-        let index = self.coefficients.lump(&canonical);
-        Val::Of(Signed {
-            id: prog.input(Arg::Coeff, index),
-            negative,
-        })
     }
 
     /// The unrolled articulated-body `forward_dynamics`; `None` unless
@@ -232,7 +154,7 @@ impl Builder<'_> {
             let w = val(prog.input(Arg::Qd, j));
             omega = add(&mut prog, omega, w);
             let w2 = mul(&mut prog, omega, omega);
-            let length = self.constant_or_coefficient(&mut prog, &link.length);
+            let length = self.parameter_value(&mut prog, &link.length);
             // e = (−sin φ, cos φ).
             let r = [neg(mul(&mut prog, length, s)), mul(&mut prog, length, c)];
             let kappa = [neg(mul(&mut prog, w2, r[0])), neg(mul(&mut prog, w2, r[1]))];
@@ -247,9 +169,9 @@ impl Builder<'_> {
                 )
                 .expect("a parameter sum");
             let (md, rot, mass) = (
-                self.constant_or_coefficient(&mut prog, &md),
-                self.constant_or_coefficient(&mut prog, &rot),
-                self.constant_or_coefficient(&mut prog, &link.mass),
+                self.parameter_value(&mut prog, &md),
+                self.parameter_value(&mut prog, &rot),
+                self.parameter_value(&mut prog, &link.mass),
             );
             // c = d e: −m c_y = −(m d) cos φ, m c_x = −(m d) sin φ.
             let (mdc, mds) = (mul(&mut prog, md, c), mul(&mut prog, md, s));
@@ -398,13 +320,7 @@ impl Builder<'_> {
             qdd[l.joint] = q;
             acc.0 = add(&mut prog, acc.0, q);
         }
-        let values: Vec<Id> = qdd
-            .into_iter()
-            .map(|v| match v {
-                Val::Zero => prog.constant(Rational::ZERO),
-                Val::Of(s) => prog.materialize(s),
-            })
-            .collect();
+        let values: Vec<Id> = qdd.into_iter().map(|v| node(&mut prog, v)).collect();
         prog.outputs = vec![Output {
             name: "qdd",
             shape: (values.len(), 1),

@@ -23,6 +23,7 @@ mod functions;
 mod kinematic_functions;
 mod kinematics;
 mod newton_euler;
+mod pass_values;
 
 pub use builder::ChainForm;
 mod regressor;

@@ -14,67 +14,11 @@
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
 use super::builder::Builder;
+use super::pass_values::{Val, add, mul, neg, node, sub, val};
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{Role, SymId, SymbolKind};
 use crate::front::model::Chain;
-
-/// A value of the program: exactly zero, or a signed node.
-#[derive(Clone, Copy, Debug)]
-enum Val {
-    Zero,
-    Of(Signed),
-}
-
-impl Val {
-    fn of(id: Id) -> Val {
-        Val::Of(Signed {
-            id,
-            negative: false,
-        })
-    }
-}
-
-fn add(p: &mut Program, a: Val, b: Val) -> Val {
-    match (a, b) {
-        (Val::Zero, x) | (x, Val::Zero) => x,
-        (Val::Of(x), Val::Of(y)) => Val::Of(p.sum(vec![x, y])),
-    }
-}
-
-fn neg(a: Val) -> Val {
-    match a {
-        Val::Zero => Val::Zero,
-        Val::Of(s) => Val::Of(Signed {
-            negative: !s.negative,
-            ..s
-        }),
-    }
-}
-
-fn sub(p: &mut Program, a: Val, b: Val) -> Val {
-    add(p, a, neg(b))
-}
-
-fn mul(p: &mut Program, a: Val, b: Val) -> Val {
-    match (a, b) {
-        (Val::Zero, _) | (_, Val::Zero) => Val::Zero,
-        (Val::Of(x), Val::Of(y)) => {
-            // A constant ±1 factor is no multiplication.
-            for (k, v) in [(x, y), (y, x)] {
-                if let Node::Const(n, 1) = p.nodes()[k.id.0 as usize]
-                    && n.abs() == 1
-                {
-                    return Val::Of(Signed {
-                        id: v.id,
-                        negative: v.negative != (k.negative != (n < 0)),
-                    });
-                }
-            }
-            Val::Of(p.mul(x, y))
-        }
-    }
-}
 
 /// `e × v = −sin φ · v_y − cos φ · v_x` (the planar cross product with the axis).
 fn cross_axis(p: &mut Program, s: Val, c: Val, v: [Val; 2]) -> Val {
@@ -98,31 +42,6 @@ impl Builder<'_> {
             })
     }
 
-    /// A parameter polynomial as a value: a constant, or a lumped coefficient.
-    fn coefficient(&mut self, prog: &mut Program, p: &Poly) -> Val {
-        if let Some(c) = p.as_constant() {
-            return if c.is_zero() {
-                Val::Zero
-            } else {
-                Val::Of(Signed {
-                    id: prog.constant(c.checked_abs().expect("a small constant")),
-                    negative: c.is_negative(),
-                })
-            };
-        }
-        let negative = p.terms().next().is_some_and(|(_, c)| c.is_negative());
-        let canonical = if negative {
-            p.neg().expect("negating a parameter polynomial")
-        } else {
-            p.clone()
-        };
-        let index = self.coefficients.lump(&canonical);
-        Val::Of(Signed {
-            id: prog.input(Arg::Coeff, index),
-            negative,
-        })
-    }
-
     /// A coordinate's velocity and acceleration as program values.
     fn rates_of(&self, prog: &mut Program, x: SymId) -> (Val, Val) {
         let m = &self.d.model;
@@ -133,10 +52,7 @@ impl Builder<'_> {
                     .iter()
                     .position(|&g| g == x)
                     .expect("declared");
-                (
-                    Val::of(prog.input(Arg::Qd, i)),
-                    Val::of(prog.input(Arg::Qdd, i)),
-                )
+                (val(prog.input(Arg::Qd, i)), val(prog.input(Arg::Qdd, i)))
             }
             _ => {
                 let i = m.prescribed.iter().position(|&r| r == x).expect("declared");
@@ -145,8 +61,8 @@ impl Builder<'_> {
                     .inputs
                     .iter()
                     .position(|&s| s == acc)
-                    .map_or(Val::Zero, |j| Val::of(prog.input(Arg::A, j)));
-                (Val::of(prog.input(Arg::Rd, i)), a)
+                    .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)));
+                (val(prog.input(Arg::Rd, i)), a)
             }
         }
     }
@@ -197,7 +113,7 @@ impl Builder<'_> {
         let field = |prog: &mut Program, axis: usize| -> Val {
             m.field
                 .and_then(|f| m.inputs.iter().position(|&s| s == f[axis]))
-                .map_or(Val::Zero, |j| Val::of(prog.input(Arg::A, j)))
+                .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)))
         };
         let mut joint_acc = [field(&mut prog, 0), field(&mut prog, 1)];
         struct Link {
@@ -216,17 +132,17 @@ impl Builder<'_> {
             let phi = prog.lincomb(angle_terms.clone());
             let phi = prog.materialize(phi);
             let (sin, cos) = (
-                Val::of(prog.add_node(Node::Sin(phi))),
-                Val::of(prog.add_node(Node::Cos(phi))),
+                val(prog.add_node(Node::Sin(phi))),
+                val(prog.add_node(Node::Cos(phi))),
             );
             let (w, a) = self.rates_of(&mut prog, link.joint);
             omega = add(&mut prog, omega, w);
             alpha = add(&mut prog, alpha, a);
             let (length, com, mass, inertia) = (
-                self.coefficient(&mut prog, &link.length),
-                self.coefficient(&mut prog, &link.com),
-                self.coefficient(&mut prog, &link.mass),
-                self.coefficient(&mut prog, &link.inertia),
+                self.parameter_value(&mut prog, &link.length),
+                self.parameter_value(&mut prog, &link.com),
+                self.parameter_value(&mut prog, &link.mass),
+                self.parameter_value(&mut prog, &link.inertia),
             );
             // t = φ̈ n − φ̇² e = (ω² sin φ − α cos φ, −(α sin φ + ω² cos φ)).
             let w2 = mul(&mut prog, omega, omega);
@@ -288,10 +204,7 @@ impl Builder<'_> {
                     let part = mul(&mut prog, k, moments[0]);
                     v = add(&mut prog, v, part);
                 }
-                match v {
-                    Val::Zero => prog.constant(Rational::ZERO),
-                    Val::Of(s) => prog.materialize(s),
-                }
+                node(&mut prog, v)
             })
             .collect();
         prog.outputs = vec![Output {
