@@ -1043,7 +1043,12 @@ fn write(
     )
     .unwrap();
     writeln!(out).unwrap();
-    let line = |span: &std::ops::Range<usize>| source.locate(span.clone()).line;
+    // Where each body's numbers came from.
+    let origin = |out: &mut String, body: &BodyOut| {
+        let link = &robot.links[body.link];
+        let line = source.locate(link.span.clone()).line;
+        writeln!(out, "# URDF link {}, line {line}", link.name).unwrap();
+    };
     match &p.chain {
         Ok(chain) => {
             writeln!(out, "[chain]").unwrap();
@@ -1052,13 +1057,7 @@ fn write(
             }
             for (link, body) in chain.links.iter().zip(&p.bodies) {
                 writeln!(out).unwrap();
-                writeln!(
-                    out,
-                    "# URDF link {}, line {}",
-                    robot.links[body.link].name,
-                    line(&robot.links[body.link].span)
-                )
-                .unwrap();
+                origin(&mut out, body);
                 writeln!(out, "[[chain.link]]").unwrap();
                 writeln!(out, "name = \"{}\"", link.name).unwrap();
                 writeln!(out, "joint = \"{}\"", link.joint).unwrap();
@@ -1072,13 +1071,7 @@ fn write(
         }
         Err(_) => {
             for body in &p.bodies {
-                writeln!(
-                    out,
-                    "# URDF link {}, line {}",
-                    robot.links[body.link].name,
-                    line(&robot.links[body.link].span)
-                )
-                .unwrap();
+                origin(&mut out, body);
                 writeln!(out, "[[body]]").unwrap();
                 writeln!(out, "name = \"{}\"", body.name).unwrap();
                 writeln!(out, "mass = \"{}\"", body.mass).unwrap();

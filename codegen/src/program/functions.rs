@@ -522,18 +522,7 @@ impl<'a> Builder<'a> {
                     };
                     factors.extend(std::iter::repeat_n(x, e as usize));
                 }
-                let mag = c.checked_abs().expect("reduced coefficients");
-                if mag != Rational::ONE || factors.is_empty() {
-                    factors.insert(0, prog.constant(mag));
-                }
-                let id = factors
-                    .into_iter()
-                    .reduce(|a, b| prog.add_node(Node::Mul(a, b)))
-                    .expect("at least one factor");
-                parts.push(Signed {
-                    id,
-                    negative: c.is_negative(),
-                });
+                parts.push(product(&mut prog, factors, c));
             }
             let s = prog.sum(parts);
             values.push(prog.materialize(s));
@@ -544,6 +533,22 @@ impl<'a> Builder<'a> {
             values,
         }];
         prog
+    }
+}
+
+/// `±c · Π factors` of one term of a parameter polynomial.
+fn product(prog: &mut Program, mut factors: Vec<Id>, c: Rational) -> Signed {
+    let mag = c.checked_abs().expect("reduced coefficients");
+    if mag != Rational::ONE || factors.is_empty() {
+        factors.insert(0, prog.constant(mag));
+    }
+    let id = factors
+        .into_iter()
+        .reduce(|a, b| prog.add_node(Node::Mul(a, b)))
+        .expect("at least one factor");
+    Signed {
+        id,
+        negative: c.is_negative(),
     }
 }
 
@@ -561,18 +566,7 @@ fn total_mass_reciprocal(
                 let x = prog.input(Arg::Param, index[&s]);
                 factors.extend(std::iter::repeat_n(x, e as usize));
             }
-            let mag = c.checked_abs().expect("reduced coefficients");
-            if mag != Rational::ONE || factors.is_empty() {
-                factors.insert(0, prog.constant(mag));
-            }
-            let id = factors
-                .into_iter()
-                .reduce(|a, b| prog.add_node(Node::Mul(a, b)))
-                .expect("at least one factor");
-            parts.push(Signed {
-                id,
-                negative: c.is_negative(),
-            });
+            parts.push(product(prog, factors, c));
         }
     }
     let s = prog.sum(parts);
