@@ -147,6 +147,17 @@ fn both_forms_agree_with_the_oracle_for_chains_of_2_to_12_links() {
         let text = lagrangen::front::catalog::planar_chain(n).unwrap();
         let s = Subject::from_text(&format!("planar_chain_{n}.toml"), text);
         assert!(check(&s), "chain {n}: the Newton–Euler pass applies");
+        // The fast route ran (a wrong M, C or G on it would fall back to the model's
+        // coordinates, silently but slowly).
+        assert!(
+            s.generated.dynamics.derived_in_basis(),
+            "chain {n}: derived in the absolute angles"
+        );
+        if n <= 8 {
+            // The Jacobian route in the absolute angles gives exactly the normal form of
+            // Euler–Lagrange in the joint angles (beyond 8 links the reference route is slow).
+            s.check_both_routes_agree();
+        }
         let recursive = build_with(&s.generated.dynamics, ChainForm::Recursive).unwrap();
         let c = recursive.program("inverse_dynamics").unwrap().count();
         assert_eq!(

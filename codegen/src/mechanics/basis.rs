@@ -159,7 +159,12 @@ pub(crate) fn derive(m: &Model) -> Option<Derived> {
         chain: None,
         ..m.clone()
     };
-    let parts = lagrangian_parts(&transformed).ok()?;
+    // A chain in its absolute angles: M, C, G from the Jacobians, with no
+    // expansion of the Lagrangian (the same normal form, tested).
+    let parts = match super::jacobian::parts(&transformed) {
+        Some(p) => p,
+        None => lagrangian_parts(&transformed).ok()?,
+    };
     // The shape is checked in φ, where it is equivalent; any failure falls back
     // to the model's coordinates, which name the problem.
     check_shape(&transformed, &parts).ok()?;
@@ -265,15 +270,14 @@ impl Change {
             map_matrix(&h)?,
         );
         // Σ_a B_q[a][i] X[a][·]: the transpose of the basis map applied to rows.
+        // Each sum of many entries is one `Poly::sum` (one sort), not a chain of
+        // merges into a growing polynomial: O(terms · log) instead of O(N · terms).
         let bt_rows = |x: &[Vec<Poly>], i: usize, col: usize| -> Result<Poly, OpError> {
-            (0..nq).try_fold(Poly::zero(), |acc, a| {
-                let c = self.bq[a][i];
-                if c.is_zero() {
-                    Ok(acc)
-                } else {
-                    acc.add(&x[a][col].scale(c)?)
-                }
-            })
+            let parts = (0..nq)
+                .filter(|&a| !self.bq[a][i].is_zero())
+                .map(|a| x[a][col].scale(self.bq[a][i]))
+                .collect::<Result<Vec<_>, _>>()?;
+            Poly::sum(parts)
         };
         let mut mass_matrix = vec![vec![Poly::zero(); nq]; nq];
         // M = B_qᵀ (M̃ B_q).
@@ -281,14 +285,11 @@ impl Change {
             .map(|a| {
                 (0..nq)
                     .map(|j| {
-                        (0..nq).try_fold(Poly::zero(), |acc, b| {
-                            let c = self.bq[b][j];
-                            if c.is_zero() {
-                                Ok(acc)
-                            } else {
-                                acc.add(&mt[a][b].scale(c)?)
-                            }
-                        })
+                        let parts = (0..nq)
+                            .filter(|&b| !self.bq[b][j].is_zero())
+                            .map(|b| mt[a][b].scale(self.bq[b][j]))
+                            .collect::<Result<Vec<_>, _>>()?;
+                        Poly::sum(parts)
                     })
                     .collect()
             })

@@ -6,6 +6,7 @@
 
 pub(crate) mod basis;
 mod dynamics;
+mod jacobian;
 pub(crate) mod lagrange;
 pub mod velocity_basis;
 
