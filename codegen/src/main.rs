@@ -210,6 +210,11 @@ fn check(model: &Path) -> ExitCode {
     for (name, count) in lagrangen::emit::operation_counts(&g.programs) {
         writeln!(r, "    {name:<18} {count}").unwrap();
     }
+    for f in &g.programs.functions {
+        if let Some(note) = &f.note {
+            writeln!(r, "  {}: {note}", f.spec.name).unwrap();
+        }
+    }
     writeln!(
         r,
         "  stages: {}; total {:.2} ms",
