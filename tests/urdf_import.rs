@@ -516,3 +516,100 @@ fn trees_and_prismatic_joints_import_and_agree_with_the_oracle() {
     s.check_against_the_oracle();
     s.check_forward_dynamics();
 }
+
+/// No input panics the importer: the biped's URDF cut short, with bytes and
+/// numbers changed, attributes dropped and elements repeated, 400 times (seeded),
+/// gives a model or an error, never a panic.
+#[test]
+fn mutated_urdfs_give_a_model_or_an_error_never_a_panic() {
+    let original =
+        std::fs::read_to_string(root().join("tests/fixtures/wheeled_biped.urdf")).unwrap();
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = move |n: usize| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state % n.max(1) as u64) as usize
+    };
+    let replacements = [
+        "0",
+        "-1",
+        "nan",
+        "1e309",
+        "",
+        "0 0",
+        "0 1 0",
+        "0 0 1",
+        "\"",
+        "<",
+        ">",
+        "&amp;",
+        "revolute",
+        "floating",
+        "fixed",
+        "prismatic",
+        "base",
+        "th1",
+        "shank",
+    ];
+    let (mut imported, mut refused) = (0, 0);
+    for _ in 0..400 {
+        let mut text: Vec<u8> = original.clone().into_bytes();
+        for _ in 0..1 + next(4) {
+            let at = next(text.len());
+            match next(5) {
+                0 => text.truncate(at),
+                1 => {
+                    if at < text.len() {
+                        text[at] = b"<>\"/= 0-.e"[next(10)];
+                    }
+                }
+                2 => {
+                    let r = replacements[next(replacements.len())];
+                    // Replace a quoted attribute value after `at`.
+                    let s = String::from_utf8_lossy(&text).into_owned();
+                    if let Some(open) = s[at.min(s.len())..].find('"').map(|i| i + at) {
+                        if let Some(close) = s[open + 1..].find('"').map(|i| i + open + 1) {
+                            text = format!("{}{r}{}", &s[..open + 1], &s[close..]).into_bytes();
+                        }
+                    }
+                }
+                3 => {
+                    let s = String::from_utf8_lossy(&text).into_owned();
+                    let a = at.min(s.len());
+                    let b = (a + next(200)).min(s.len());
+                    if s.is_char_boundary(a) && s.is_char_boundary(b) {
+                        text = format!("{}{}", &s[..b], &s[a..]).into_bytes();
+                    }
+                }
+                _ => {
+                    let s = String::from_utf8_lossy(&text).into_owned();
+                    let a = at.min(s.len());
+                    let b = (a + next(80)).min(s.len());
+                    if s.is_char_boundary(a) && s.is_char_boundary(b) {
+                        text = format!("{}{}", &s[..a], &s[b..]).into_bytes();
+                    }
+                }
+            }
+        }
+        let text = String::from_utf8_lossy(&text).into_owned();
+        for options in [biped_options(), Options::new(Plane::Yz)] {
+            match std::panic::catch_unwind(|| {
+                urdf_to_model("mutated.urdf", &text, &options, "lagrangen import (test)")
+            }) {
+                Ok(Ok(_)) => imported += 1,
+                Ok(Err(e)) => {
+                    assert!(!e.to_string().is_empty());
+                    refused += 1;
+                }
+                Err(_) => panic!("the importer panicked on:\n{text}"),
+            }
+        }
+    }
+    eprintln!("{imported} imported, {refused} refused");
+    // Both outcomes are exercised.
+    assert!(
+        imported > 0 && refused > 100,
+        "{imported} imported, {refused} refused"
+    );
+}
