@@ -568,10 +568,12 @@ fn mutated_urdfs_give_a_model_or_an_error_never_a_panic() {
                     let r = replacements[next(replacements.len())];
                     // Replace a quoted attribute value after `at`.
                     let s = String::from_utf8_lossy(&text).into_owned();
-                    if let Some(open) = s[at.min(s.len())..].find('"').map(|i| i + at) {
-                        if let Some(close) = s[open + 1..].find('"').map(|i| i + open + 1) {
-                            text = format!("{}{r}{}", &s[..open + 1], &s[close..]).into_bytes();
-                        }
+                    let a = at.min(s.len());
+                    let open = s.is_char_boundary(a).then(|| s[a..].find('"')).flatten();
+                    if let Some(open) = open.map(|i| i + a)
+                        && let Some(close) = s[open + 1..].find('"').map(|i| i + open + 1)
+                    {
+                        text = format!("{}{r}{}", &s[..open + 1], &s[close..]).into_bytes();
                     }
                 }
                 3 => {
