@@ -7,7 +7,8 @@
 //! elimination); the recursive passes apply to every chain model on a fixed base;
 //! the emitted form is the cheaper; and from 6 links the Newton–Euler pass stays
 //! within 40 N additions and multiplications, the articulated-body pass within
-//! 100 N and N divisions.
+//! 100 N and N divisions. The recursive passes of chains of 16 to 30 links, built
+//! alone, against the oracle too.
 
 #[path = "support/model_checks.rs"]
 mod model_checks;
@@ -220,4 +221,71 @@ fn a_newton_euler_header_compiles_cleanly_and_agrees_with_the_oracle() {
         return; // no C compiler here, and CI is not set: said so above
     }
     assert!(s.check_header_variants(&scratch));
+}
+
+/// The recursive passes of long chains, built alone (the closed forms of 16 to 30
+/// links take seconds to build), against the oracle's inverse and forward dynamics.
+#[test]
+fn recursive_passes_of_long_chains_agree_with_the_oracle() {
+    for n in [16, 20, 25, 30] {
+        let text = lagrangen::front::catalog::planar_chain(n).unwrap();
+        let model = lagrangen::load("chain.toml", text.as_bytes()).unwrap();
+        let d = lagrangen::derive(model).unwrap();
+        let passes = lagrangen::program::recursive_passes(&d).expect("a chain on a fixed base");
+        let (c, f) = (
+            passes.inverse_dynamics.count(),
+            passes.forward_dynamics.count(),
+        );
+        assert!(
+            c.add + c.mul + c.neg <= 40 * n,
+            "chain {n}: Newton–Euler takes {c}"
+        );
+        assert!(
+            f.add + f.mul + f.neg <= 100 * n && f.div == n,
+            "chain {n}: the articulated-body pass takes {f}"
+        );
+        let oracle = model_checks::oracle::Oracle::new(&text);
+        let mut rng = model_checks::oracle_rng(n as u64);
+        for k in 0..3 {
+            let mut v = |len: usize, scale: f64| (0..len).map(|_| rng(scale)).collect::<Vec<_>>();
+            let s = State {
+                params: oracle.values(),
+                q: v(n, 3.0),
+                qd: v(n, 1.0),
+                qdd: v(n, 2.0),
+                r: Vec::new(),
+                rd: Vec::new(),
+                a: vec![0.3, 9.81],
+            };
+            let u = v(n, 5.0);
+            let kv = &passes.coeffs.eval(|_, i| s.params[i])[0];
+            let input = |arg: Arg, i: usize| match arg {
+                Arg::Coeff => kv[i],
+                Arg::Q => s.q[i],
+                Arg::Qd => s.qd[i],
+                Arg::Qdd => s.qdd[i],
+                Arg::U => u[i],
+                Arg::A => s.a[i],
+                other => unreachable!("no {other:?} here"),
+            };
+            let tau = &passes.inverse_dynamics.eval(input)[0];
+            let want = oracle.tau(&s);
+            let norm = |x: &[f64]| x.iter().map(|y| y * y).sum::<f64>().sqrt();
+            let error: Vec<f64> = tau.iter().zip(&want).map(|(a, b)| a - b).collect();
+            assert!(
+                norm(&error) <= 1e-9 * norm(&want).max(1.0),
+                "chain {n}, state {k}: Newton–Euler tau {tau:?}, the oracle {want:?}"
+            );
+            let qdd = &passes.forward_dynamics.eval(input)[0];
+            let want = oracle.forward_dynamics(&s, &u);
+            let (m, _, _) = oracle.parts(&s);
+            let eig = nalgebra::DMatrix::from_row_slice(n, n, &m).symmetric_eigenvalues();
+            let kappa = eig.amax() / eig.min();
+            let error: Vec<f64> = qdd.iter().zip(&want).map(|(a, b)| a - b).collect();
+            assert!(
+                norm(&error) <= 1e-9_f64.max(1e-14 * kappa) * norm(&want).max(1.0),
+                "chain {n}, state {k}: articulated-body qdd {qdd:?}, the oracle {want:?} (cond M {kappa:e})"
+            );
+        }
+    }
 }

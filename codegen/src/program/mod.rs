@@ -93,6 +93,41 @@ pub fn build(d: &Dynamics) -> Result<Programs, OpError> {
     build_with(d, ChainForm::Cheaper)
 }
 
+/// A chain's recursive passes alone, with the coefficient program they read.
+#[derive(Clone, Debug)]
+pub struct RecursivePasses {
+    /// `coeffs(params) -> k` for these two programs' coefficients.
+    pub coeffs: Program,
+    /// The Newton–Euler `inverse_dynamics`.
+    pub inverse_dynamics: Program,
+    /// The articulated-body `forward_dynamics`.
+    pub forward_dynamics: Program,
+}
+
+/// The unrolled Newton–Euler and articulated-body passes of a chain without the
+/// closed forms of any function (`None` when the model is not a chain they apply
+/// to): what checks them on chains too long to build everything quickly.
+pub fn recursive_passes(d: &Dynamics) -> Option<RecursivePasses> {
+    let forms = forms::Forms {
+        candidates: Vec::new(),
+    };
+    let kinematics = kinematics::Kinematics {
+        positions: Vec::new(),
+        jacobians: Vec::new(),
+        bias: Vec::new(),
+        rates: Vec::new(),
+        potential: Vec::new(),
+    };
+    let mut b = Builder::new(d, None, &forms, &kinematics);
+    let inverse_dynamics = b.newton_euler_inverse_dynamics()?;
+    let forward_dynamics = b.articulated_forward_dynamics()?;
+    Some(RecursivePasses {
+        coeffs: b.coeffs(),
+        inverse_dynamics,
+        forward_dynamics,
+    })
+}
+
 /// [`build`] with the form of `inverse_dynamics` chosen (the tests compare both).
 pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpError> {
     let basis = BasisForm::new(d);
