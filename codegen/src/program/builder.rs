@@ -641,9 +641,14 @@ impl<'a> Builder<'a> {
         }
         let mut values = Vec::with_capacity(rows.len() * columns.len());
         for row in rows {
+            // The row's terms by coefficient, so each entry reads only its own.
+            let mut by_coeff: BTreeMap<usize, Vec<&RegressorTerm>> = BTreeMap::new();
+            for t in row {
+                by_coeff.entry(t.coeff).or_default().push(t);
+            }
             for &column in columns {
                 let mut parts = Vec::new();
-                for t in row.iter().filter(|t| t.coeff == column) {
+                for t in by_coeff.get(&column).into_iter().flatten() {
                     let config = self.config(&mut prog, &mut trig, t.config);
                     let state = self.state(&mut prog, t.state);
                     let id = match (config, state) {

@@ -12,7 +12,7 @@
 
 use crate::algebra::normal::Key;
 use crate::algebra::rational::Rational;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// The identifiable combinations of `k`.
 #[derive(Clone, Debug, Default)]
@@ -27,7 +27,8 @@ pub(crate) struct Base {
 /// of the expanded normal form, or any other key naming independent functions.
 pub(crate) type Column<K = (usize, Key)> = BTreeMap<K, Rational>;
 
-/// `a + c b`, `None` on overflow.
+/// `a + c b`, `None` on overflow (for the tests' columns).
+#[cfg(test)]
 fn axpy<K: Ord + Clone>(a: &Column<K>, c: Rational, b: &Column<K>) -> Option<Column<K>> {
     let mut out = a.clone();
     for (k, &v) in b {
@@ -41,64 +42,77 @@ fn axpy<K: Ord + Clone>(a: &Column<K>, c: Rational, b: &Column<K>) -> Option<Col
 }
 
 /// The base columns of `columns` and how every column is a combination of them;
-/// `None` when the exact reduction overflows.
+/// `None` when the exact reduction overflows. Sparse throughout: each echelon
+/// vector and each expression is a map, and a column is reduced only by the
+/// echelon vectors whose pivots it holds (in order of creation: an echelon vector
+/// holds no earlier one's pivot, so one pass in that order is exact).
 pub(crate) fn reduce<K: Ord + Clone>(columns: &[Column<K>]) -> Option<Base> {
-    // Echelon vectors, each with its pivot and its expression in base columns.
-    let mut echelon: Vec<(Column<K>, K, Vec<Rational>)> = Vec::new();
+    type Sparse = BTreeMap<usize, Rational>;
+    // Echelon vectors e_t, their pivots, and e_t in the base columns (λ_t).
+    let mut echelon: Vec<(Column<K>, K, Sparse)> = Vec::new();
+    let mut pivot_of: BTreeMap<K, usize> = BTreeMap::new();
     let mut base = Base::default();
-    let mut expressions: Vec<Vec<Rational>> = Vec::new();
+    let mut expressions: Vec<Sparse> = Vec::new();
     for (j, column) in columns.iter().enumerate() {
         let mut v = column.clone();
         // v = column − Σ μ_t e_t; track −Σ μ_t λ_t as `minus`.
-        let mut minus = vec![Rational::ZERO; base.columns.len()];
-        for (e, pivot, lambda) in &echelon {
-            if let Some(&x) = v.get(pivot) {
-                let mu = x.checked_mul(e[pivot].recip().ok()?).ok()?;
-                v = axpy(&v, mu.checked_neg().ok()?, e)?;
-                for (m, l) in minus.iter_mut().zip(lambda) {
-                    *m = m.checked_sub(mu.checked_mul(*l).ok()?).ok()?;
+        let mut minus = Sparse::new();
+        let mut pending: BTreeSet<usize> =
+            v.keys().filter_map(|k| pivot_of.get(k).copied()).collect();
+        while let Some(t) = pending.pop_first() {
+            let (e, pivot, lambda) = &echelon[t];
+            let Some(&x) = v.get(pivot) else {
+                continue;
+            };
+            let mu = x.checked_mul(e[pivot].recip().ok()?).ok()?;
+            for (k, &c) in e {
+                let entry = v.entry(k.clone()).or_insert(Rational::ZERO);
+                *entry = entry.checked_sub(mu.checked_mul(c).ok()?).ok()?;
+                if entry.is_zero() {
+                    v.remove(k);
+                } else if let Some(&s) = pivot_of.get(k)
+                    && s > t
+                {
+                    pending.insert(s);
+                }
+            }
+            for (&b, &l) in lambda {
+                let m = minus.entry(b).or_insert(Rational::ZERO);
+                *m = m.checked_sub(mu.checked_mul(l).ok()?).ok()?;
+                if m.is_zero() {
+                    minus.remove(&b);
                 }
             }
         }
         match v.keys().next().cloned() {
             Some(pivot) => {
                 // Independent: a new base column; e = column − Σ μ e_t = Y_j − Σ (…) Y_b.
-                let mut lambda = minus.clone();
-                lambda.push(Rational::ONE);
-                for e in &mut echelon {
-                    e.2.push(Rational::ZERO);
-                }
-                for x in &mut expressions {
-                    x.push(Rational::ZERO);
-                }
+                let b = base.columns.len();
+                let mut lambda = minus;
+                lambda.insert(b, Rational::ONE);
                 base.columns.push(j);
+                pivot_of.insert(pivot.clone(), echelon.len());
                 echelon.push((v, pivot, lambda));
-                let mut own = vec![Rational::ZERO; base.columns.len()];
-                *own.last_mut().expect("just pushed") = Rational::ONE;
-                expressions.push(own);
+                expressions.push(Sparse::from([(b, Rational::ONE)]));
             }
             None => {
                 // Y_j = −minus · Y_b.
-                expressions.push(
-                    minus
-                        .iter()
-                        .map(|m| m.checked_neg())
-                        .collect::<Result<_, _>>()
-                        .ok()?,
-                );
+                let mut own = Sparse::new();
+                for (b, m) in minus {
+                    own.insert(b, m.checked_neg().ok()?);
+                }
+                expressions.push(own);
             }
         }
     }
     // β_b = Σ_j (coefficient of Y_b in Y_j) k_j.
-    base.combination = (0..base.columns.len())
-        .map(|b| {
-            expressions
-                .iter()
-                .enumerate()
-                .filter_map(|(j, x)| x.get(b).filter(|c| !c.is_zero()).map(|&c| (j, c)))
-                .collect()
-        })
-        .collect();
+    let mut combination = vec![Vec::new(); base.columns.len()];
+    for (j, x) in expressions.iter().enumerate() {
+        for (&b, &c) in x {
+            combination[b].push((j, c));
+        }
+    }
+    base.combination = combination;
     Some(base)
 }
 
