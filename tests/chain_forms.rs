@@ -127,18 +127,28 @@ fn check(subject: &Subject) -> bool {
     applied
 }
 
+/// Whatever a user put in `model/`: both forms agree with the oracle.
 #[test]
 fn both_forms_agree_with_the_oracle_for_every_model() {
     for rel in model_files(root()) {
-        let s = Subject::load(root(), &rel);
-        let applied = check(&s);
-        let is_chain = s.text.contains("[chain]") && !s.text.contains("[[body]]");
-        let fixed_base = !s.text.contains("base_position");
-        assert_eq!(
-            applied,
-            is_chain && fixed_base,
-            "{rel}: the Newton–Euler pass applies exactly to chains on a fixed base"
-        );
+        check(&Subject::load(root(), &rel));
+    }
+}
+
+/// Where the recursive passes apply, on the frozen fixtures: chains on a fixed or
+/// only turning base, not explicit bodies or a rolling base.
+#[test]
+fn the_recursive_passes_apply_to_chains_on_a_fixed_base() {
+    for (fixture, applies) in [
+        ("wheeled_biped", true),
+        ("planar_chain_3", true),
+        ("acrobot", true),
+        ("wheeled_biped_bodies", false),
+        ("cart_pole", false),
+        ("wheel_legged", false),
+    ] {
+        let rel = format!("tests/fixtures/{fixture}.toml");
+        assert_eq!(check(&Subject::load(root(), &rel)), applies, "{rel}");
     }
 }
 

@@ -17,6 +17,7 @@ const USAGE: &str = "usage: cargo xtask <task>
   regenerate --check  write nothing; fail if generated/ is not what the models give
   chain N             print the model file of a planar N-link chain (N = 1 … 30)
   lqr                 design the wheel-legged robot's balance controller into generated/control/
+                      (regenerate does this too when model/wheel_legged.toml exists)
   lqr --check         write nothing; fail if generated/control/ is not what the design gives
   bench-peers         time the wheeled biped against sympy and CasADi (needs PyPI; see xtask/src/bench_peers.rs)
   bench-peers urdf    only the URDF import against Pinocchio (see xtask/src/bench_peers_urdf.rs)
@@ -149,5 +150,11 @@ fn regenerate(check: bool) -> ExitCode {
         start.elapsed().as_secs_f64() * 1e3,
         if check { ", generated/ is fresh" } else { "" }
     );
+    // The balance design in generated/control/ is an output of
+    // model/wheel_legged.toml too: a new value there must refresh it (and a check
+    // must find it stale), or the suite goes red after a plain regenerate.
+    if root.join("model/wheel_legged.toml").is_file() {
+        return lqr(check);
+    }
     ExitCode::SUCCESS
 }

@@ -14,7 +14,7 @@
 //! first entry, and the articulated inertia passed inward has a zero first row.
 //! The field is the base's acceleration, and the base turns with its angle.
 
-use super::arena::{Arg, Id, Node, Output, Program, Signed};
+use super::arena::{Id, Node, Output, Program};
 use super::builder::{Builder, Entries, OutSpec, State};
 use super::pass_values::{Val, add, mul, neg, node, sub, val};
 use crate::algebra::rational::Rational;
@@ -100,37 +100,9 @@ impl Builder<'_> {
         let index = |x| m.generalized.iter().position(|&g| g == x).expect("a joint");
 
         // The base: its angle's rates (prescribed), the field as its acceleration.
-        let mut angle_terms: Vec<(Rational, Id)> = Vec::new();
-        let (mut omega, mut alpha) = (Val::Zero, Val::Zero);
-        for &(x, c) in chain.base_angle.0.iter() {
-            let i = m
-                .prescribed
-                .iter()
-                .position(|&r| r == x)
-                .expect("prescribed");
-            let k = Rational::int(c.into());
-            angle_terms.push((k, prog.input(Arg::R, i)));
-            let kv = Val::Of(Signed {
-                id: prog.constant(k.checked_abs().expect("small")),
-                negative: k.is_negative(),
-            });
-            let w = val(prog.input(Arg::Rd, i));
-            let acc = m.symbols.acceleration(x);
-            let a = m
-                .inputs
-                .iter()
-                .position(|&s| s == acc)
-                .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)));
-            let (kw, ka) = (mul(&mut prog, kv, w), mul(&mut prog, kv, a));
-            omega = add(&mut prog, omega, kw);
-            alpha = add(&mut prog, alpha, ka);
-        }
-        let field = |prog: &mut Program, axis: usize| -> Val {
-            m.field
-                .and_then(|f| m.inputs.iter().position(|&s| s == f[axis]))
-                .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)))
-        };
-        let base_acc = [field(&mut prog, 0), field(&mut prog, 1)];
+        let base = self.chain_base(&mut prog, chain);
+        let (mut angle_terms, mut omega, alpha) = (base.angle_terms, base.omega, base.alpha);
+        let base_acc = base.field;
 
         // Outward: angles, rates, the link vectors r = l e, the bias terms.
         struct Link {
@@ -144,14 +116,8 @@ impl Builder<'_> {
         let mut links: Vec<Link> = Vec::with_capacity(n);
         for link in &chain.links {
             let j = index(link.joint);
-            angle_terms.push((Rational::ONE, prog.input(Arg::Q, j)));
-            let phi = prog.lincomb(angle_terms.clone());
-            let phi = prog.materialize(phi);
-            let (s, c) = (
-                val(prog.add_node(Node::Sin(phi))),
-                val(prog.add_node(Node::Cos(phi))),
-            );
-            let w = val(prog.input(Arg::Qd, j));
+            let (s, c) = self.next_link_angle(&mut prog, &mut angle_terms, link.joint);
+            let w = self.velocity_of(&mut prog, link.joint);
             omega = add(&mut prog, omega, w);
             let w2 = mul(&mut prog, omega, omega);
             let length = self.parameter_value(&mut prog, &link.length);

@@ -12,12 +12,11 @@
 //! generalized force of joint k's coordinate; a coordinate in the base angle takes
 //! its coefficient times `τ_1`. Zero and constant parameters fold away.
 
-use super::arena::{Arg, Id, Node, Output, Program, Signed};
+use super::arena::{Id, Output, Program, Signed};
 use super::builder::Builder;
-use super::pass_values::{Val, add, mul, neg, node, sub, val};
+use super::pass_values::{Val, add, mul, neg, node, sub};
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
-use crate::algebra::symbols::{Role, SymId, SymbolKind};
 use crate::front::model::Chain;
 
 /// `e × v = −sin φ · v_y − cos φ · v_x` (the planar cross product with the axis).
@@ -42,49 +41,6 @@ impl Builder<'_> {
             })
     }
 
-    /// A coordinate's velocity and acceleration as program values.
-    fn rates_of(&self, prog: &mut Program, x: SymId) -> (Val, Val) {
-        let m = &self.d.model;
-        match m.symbols.get(x).kind {
-            SymbolKind::Coordinate(Role::Generalized) => {
-                let i = m
-                    .generalized
-                    .iter()
-                    .position(|&g| g == x)
-                    .expect("declared");
-                (val(prog.input(Arg::Qd, i)), val(prog.input(Arg::Qdd, i)))
-            }
-            _ => {
-                let i = m.prescribed.iter().position(|&r| r == x).expect("declared");
-                let acc = m.symbols.acceleration(x);
-                let a = m
-                    .inputs
-                    .iter()
-                    .position(|&s| s == acc)
-                    .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)));
-                (val(prog.input(Arg::Rd, i)), a)
-            }
-        }
-    }
-
-    /// The coordinate's value as a program input.
-    fn coordinate_of(&self, prog: &mut Program, x: SymId) -> Id {
-        let m = &self.d.model;
-        match m.symbols.get(x).kind {
-            SymbolKind::Coordinate(Role::Generalized) => prog.input(
-                Arg::Q,
-                m.generalized
-                    .iter()
-                    .position(|&g| g == x)
-                    .expect("declared"),
-            ),
-            _ => prog.input(
-                Arg::R,
-                m.prescribed.iter().position(|&r| r == x).expect("declared"),
-            ),
-        }
-    }
-
     /// The unrolled recursive Newton–Euler `inverse_dynamics`; `None` unless
     /// [`Builder::newton_euler_applies`].
     pub(crate) fn newton_euler_inverse_dynamics(&mut self) -> Option<Program> {
@@ -94,28 +50,10 @@ impl Builder<'_> {
         let m = &self.d.model;
         let chain: &Chain = m.chain.as_ref().expect("checked");
         let mut prog = Program::with_capacity(64 * chain.links.len() + 64);
-        // The base angle and its rates.
-        let mut angle_terms: Vec<(Rational, Id)> = Vec::new();
-        let (mut omega, mut alpha) = (Val::Zero, Val::Zero);
-        for &(x, c) in chain.base_angle.0.iter() {
-            let k = Rational::int(c.into());
-            angle_terms.push((k, self.coordinate_of(&mut prog, x)));
-            let (w, a) = self.rates_of(&mut prog, x);
-            let kv = Val::Of(Signed {
-                id: prog.constant(k.checked_abs().expect("small")),
-                negative: k.is_negative(),
-            });
-            let (kw, ka) = (mul(&mut prog, kv, w), mul(&mut prog, kv, a));
-            omega = add(&mut prog, omega, kw);
-            alpha = add(&mut prog, alpha, ka);
-        }
+        let base = self.chain_base(&mut prog, chain);
+        let (mut angle_terms, mut omega, mut alpha) = (base.angle_terms, base.omega, base.alpha);
         // Â_1: the field.
-        let field = |prog: &mut Program, axis: usize| -> Val {
-            m.field
-                .and_then(|f| m.inputs.iter().position(|&s| s == f[axis]))
-                .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)))
-        };
-        let mut joint_acc = [field(&mut prog, 0), field(&mut prog, 1)];
+        let mut joint_acc = base.field;
         struct Link {
             sin: Val,
             cos: Val,
@@ -128,14 +66,11 @@ impl Builder<'_> {
         let mut links: Vec<Link> = Vec::new();
         for link in &chain.links {
             // φ_k = φ_{k−1} + joint_k, its rates likewise.
-            angle_terms.push((Rational::ONE, self.coordinate_of(&mut prog, link.joint)));
-            let phi = prog.lincomb(angle_terms.clone());
-            let phi = prog.materialize(phi);
-            let (sin, cos) = (
-                val(prog.add_node(Node::Sin(phi))),
-                val(prog.add_node(Node::Cos(phi))),
+            let (sin, cos) = self.next_link_angle(&mut prog, &mut angle_terms, link.joint);
+            let (w, a) = (
+                self.velocity_of(&mut prog, link.joint),
+                self.acceleration_of(&mut prog, link.joint),
             );
-            let (w, a) = self.rates_of(&mut prog, link.joint);
             omega = add(&mut prog, omega, w);
             alpha = add(&mut prog, alpha, a);
             let (length, com, mass, inertia) = (

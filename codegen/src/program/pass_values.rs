@@ -5,6 +5,18 @@
 use super::arena::{Arg, Id, Node, Program, Signed};
 use super::builder::Builder;
 use crate::algebra::normal::Poly;
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{Role, SymId, SymbolKind};
+use crate::front::model::Chain;
+
+/// A chain's base as both passes start from it: the base angle's terms (to which
+/// each link adds its joint), its rates, and the field as the base's acceleration.
+pub(crate) struct ChainBase {
+    pub(crate) angle_terms: Vec<(Rational, Id)>,
+    pub(crate) omega: Val,
+    pub(crate) alpha: Val,
+    pub(crate) field: [Val; 2],
+}
 
 /// A value of the program: exactly zero, or a signed node.
 #[derive(Clone, Copy, Debug)]
@@ -95,5 +107,110 @@ impl Builder<'_> {
             id: prog.input(Arg::Coeff, index),
             negative,
         })
+    }
+
+    /// A coordinate's value as a program input.
+    pub(crate) fn coordinate_of(&self, prog: &mut Program, x: SymId) -> Id {
+        let m = &self.d.model;
+        match m.symbols.get(x).kind {
+            SymbolKind::Coordinate(Role::Generalized) => prog.input(
+                Arg::Q,
+                m.generalized
+                    .iter()
+                    .position(|&g| g == x)
+                    .expect("declared"),
+            ),
+            _ => prog.input(
+                Arg::R,
+                m.prescribed.iter().position(|&r| r == x).expect("declared"),
+            ),
+        }
+    }
+
+    /// A coordinate's velocity.
+    pub(crate) fn velocity_of(&self, prog: &mut Program, x: SymId) -> Val {
+        let m = &self.d.model;
+        match m.symbols.get(x).kind {
+            SymbolKind::Coordinate(Role::Generalized) => val(prog.input(
+                Arg::Qd,
+                m.generalized
+                    .iter()
+                    .position(|&g| g == x)
+                    .expect("declared"),
+            )),
+            _ => val(prog.input(
+                Arg::Rd,
+                m.prescribed.iter().position(|&r| r == x).expect("declared"),
+            )),
+        }
+    }
+
+    /// A coordinate's acceleration: `qdd` for a generalized one, its input in `a`
+    /// for a prescribed one (zero when the model declares none).
+    pub(crate) fn acceleration_of(&self, prog: &mut Program, x: SymId) -> Val {
+        let m = &self.d.model;
+        match m.symbols.get(x).kind {
+            SymbolKind::Coordinate(Role::Generalized) => val(prog.input(
+                Arg::Qdd,
+                m.generalized
+                    .iter()
+                    .position(|&g| g == x)
+                    .expect("declared"),
+            )),
+            _ => {
+                let acc = m.symbols.acceleration(x);
+                m.inputs
+                    .iter()
+                    .position(|&s| s == acc)
+                    .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)))
+            }
+        }
+    }
+
+    /// The base angle's terms and rates, and the field.
+    pub(crate) fn chain_base(&self, prog: &mut Program, chain: &Chain) -> ChainBase {
+        let m = &self.d.model;
+        let mut angle_terms = Vec::new();
+        let (mut omega, mut alpha) = (Val::Zero, Val::Zero);
+        for &(x, c) in chain.base_angle.0.iter() {
+            let k = Rational::int(c.into());
+            angle_terms.push((k, self.coordinate_of(prog, x)));
+            let kv = Val::Of(Signed {
+                id: prog.constant(k.checked_abs().expect("small")),
+                negative: k.is_negative(),
+            });
+            let (w, a) = (self.velocity_of(prog, x), self.acceleration_of(prog, x));
+            let (kw, ka) = (mul(prog, kv, w), mul(prog, kv, a));
+            omega = add(prog, omega, kw);
+            alpha = add(prog, alpha, ka);
+        }
+        let field = |prog: &mut Program, axis: usize| -> Val {
+            m.field
+                .and_then(|f| m.inputs.iter().position(|&s| s == f[axis]))
+                .map_or(Val::Zero, |j| val(prog.input(Arg::A, j)))
+        };
+        ChainBase {
+            angle_terms,
+            omega,
+            alpha,
+            field: [field(prog, 0), field(prog, 1)],
+        }
+    }
+
+    /// The next link's absolute angle `φ_k = φ_{k−1} + joint_k` (added to
+    /// `angle_terms`) and its sine and cosine.
+    pub(crate) fn next_link_angle(
+        &self,
+        prog: &mut Program,
+        angle_terms: &mut Vec<(Rational, Id)>,
+        joint: SymId,
+    ) -> (Val, Val) {
+        angle_terms.push((Rational::ONE, self.coordinate_of(prog, joint)));
+        let phi = prog.lincomb(angle_terms.clone());
+        let phi = prog.materialize(phi);
+        (
+            val(prog.add_node(Node::Sin(phi))),
+            val(prog.add_node(Node::Cos(phi))),
+        )
     }
 }
