@@ -17,6 +17,20 @@ use std::fmt::Write;
 /// The module's items (without a `mod` wrapper) as Rust source; the API mirrors
 /// the C header. Unformatted: one item or statement per line.
 pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
+    source_with(d, p, trig, &mut Bodies::Inline)
+}
+
+/// Where the functions' statements go: into the source, or (for [`render`]) into
+/// strings of their own with a placeholder statement in the source.
+enum Bodies {
+    Inline,
+    Apart(Vec<String>),
+}
+
+/// The placeholder statement of a body written apart: `__lagrangen_body!(i);`.
+const BODY_MARK: &str = "__lagrangen_body!(";
+
+fn source_with(d: &Dynamics, p: &Programs, trig: TrigMode, bodies: &mut Bodies) -> String {
     let m = &d.model;
     // A statement is under 40 bytes; the items around them a few kB.
     let mut out = String::with_capacity(8 * 1024 + 40 * p.node_count());
@@ -132,7 +146,7 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
          #[doc = \" The lumped coefficients from the physical parameters.\"]\n\
          pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {\n",
     );
-    let names = body(&mut out, d, &p.coeffs, &[Arg::Param], trig);
+    let names = body(&mut out, bodies, d, &p.coeffs, &[Arg::Param], trig);
     out.push_str("Coeffs { k: [");
     list(&mut out, &names, &p.coeffs.outputs[0].values);
     out.push_str("] }\n}\n");
@@ -140,7 +154,7 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
         inline_trig_items(&mut out);
     }
     for f in &p.functions {
-        function(&mut out, d, f, trig);
+        function(&mut out, bodies, d, f, trig);
     }
     out
 }
@@ -175,7 +189,7 @@ fn nalgebra_type(shape: Shape) -> String {
     }
 }
 
-fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
+fn function(out: &mut String, bodies: &mut Bodies, d: &Dynamics, f: &Function, trig: TrigMode) {
     let spec = f.spec;
     let note = f
         .note
@@ -219,7 +233,7 @@ fn function(out: &mut String, d: &Dynamics, f: &Function, trig: TrigMode) {
         .into_iter()
         .chain(spec.inputs.iter().copied())
         .collect();
-    let names = body(out, d, &f.program, &args, trig);
+    let names = body(out, bodies, d, &f.program, &args, trig);
     let several = spec.outputs.len() > 1;
     if several {
         out.push('(');
@@ -266,6 +280,7 @@ fn list(out: &mut String, names: &[Name], values: &[crate::program::Id]) {
 /// The statements of a program; returns every node's name, for its outputs.
 fn body(
     out: &mut String,
+    bodies: &mut Bodies,
     d: &Dynamics,
     prog: &Program,
     inputs: &[Arg],
@@ -285,7 +300,16 @@ fn body(
             writeln!(out, "let ({s}, {c}) = {x}.sin_cos_inline();").unwrap()
         },
     };
-    statements(out, d, prog, &syntax, inputs, trig)
+    match bodies {
+        Bodies::Inline => statements(out, d, prog, &syntax, inputs, trig),
+        Bodies::Apart(apart) => {
+            let mut text = String::with_capacity(40 * prog.nodes().len());
+            let names = statements(&mut text, d, prog, &syntax, inputs, trig);
+            writeln!(out, "{BODY_MARK}{});", apart.len()).unwrap();
+            apart.push(text);
+            names
+        }
+    }
 }
 
 /// The formatted file `generated/src/<model>.rs`: the provenance comment, then the
@@ -298,7 +322,6 @@ pub fn render(
     provenance: &super::provenance::Provenance,
     trig: TrigMode,
 ) -> String {
-    let file = syn::parse_file(&source(d, p, trig)).expect("the emitter writes valid Rust");
     let [l1, l2] = provenance.lines();
     let mut out = format!("// {l1}\n// {l2}\n//\n");
     for line in module_doc(d, p) {
@@ -306,8 +329,67 @@ pub fn render(
         out.push('\n');
     }
     out.push('\n');
-    out.push_str(&prettyplease::unparse(&file));
+    match formatted_apart(d, p, trig) {
+        Some(text) => out.push_str(&text),
+        None => out.push_str(&formatted_whole(&source(d, p, trig))),
+    }
     out
+}
+
+/// The items through `syn` and `prettyplease`, every statement too.
+#[cfg(feature = "render")]
+fn formatted_whole(source: &str) -> String {
+    let file = syn::parse_file(source).expect("the emitter writes valid Rust");
+    prettyplease::unparse(&file)
+}
+
+/// [`formatted_whole`]'s text made faster: the items around the statements go
+/// through `syn` and `prettyplease`, the statements (most of a large model's text,
+/// and already one short `let` a line, as prettyplease prints them) are put in
+/// at the placeholders' indentation. `None` when a statement is long enough that
+/// prettyplease might break it: then only the whole route gives its layout.
+/// A test renders every model both ways and compares the bytes.
+#[cfg(feature = "render")]
+fn formatted_apart(d: &Dynamics, p: &Programs, trig: TrigMode) -> Option<String> {
+    // prettyplease's margin is 89 columns; statements stay well inside it here.
+    const WIDTH: usize = 80;
+    let mut bodies = Bodies::Apart(Vec::new());
+    let skeleton = formatted_whole(&source_with(d, p, trig, &mut bodies));
+    let Bodies::Apart(bodies) = bodies else {
+        unreachable!("made apart above")
+    };
+    let mut out = String::with_capacity(
+        skeleton.len() + bodies.iter().map(String::len).sum::<usize>() * 5 / 4,
+    );
+    let mut used = 0;
+    for line in skeleton.lines() {
+        let trimmed = line.trim_start();
+        let Some(index) = trimmed
+            .strip_prefix(BODY_MARK)
+            .and_then(|rest| rest.strip_suffix(");"))
+        else {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        };
+        let index: usize = index.parse().expect("the placeholder's number");
+        let indent = &line[..line.len() - trimmed.len()];
+        for statement in bodies[index].lines() {
+            if indent.len() + statement.len() > WIDTH {
+                return None;
+            }
+            out.push_str(indent);
+            out.push_str(statement);
+            out.push('\n');
+        }
+        used += 1;
+    }
+    assert_eq!(
+        used,
+        bodies.len(),
+        "every body's placeholder is in the formatted items"
+    );
+    Some(out)
 }
 
 /// The inline sine/cosine of [`crate::trig`] as a trait implemented for `f64` and
@@ -365,5 +447,63 @@ fn inline_trig_items(out: &mut String) {
             half = lit(0.5),
         )
         .unwrap();
+    }
+}
+
+#[cfg(all(test, feature = "render"))]
+mod tests {
+    use super::*;
+
+    fn models() -> Vec<(String, String)> {
+        let mut models: Vec<(String, String)> = [
+            (
+                "wheeled_biped",
+                include_str!("../../../tests/fixtures/wheeled_biped.toml"),
+            ),
+            (
+                "wheeled_biped_bodies",
+                include_str!("../../../tests/fixtures/wheeled_biped_bodies.toml"),
+            ),
+            (
+                "wheel_legged",
+                include_str!("../../../tests/fixtures/wheel_legged.toml"),
+            ),
+            (
+                "cart_pole",
+                include_str!("../../../tests/fixtures/cart_pole.toml"),
+            ),
+        ]
+        .into_iter()
+        .map(|(n, t)| (n.to_string(), t.to_string()))
+        .collect();
+        let chain = crate::front::catalog::planar_chain(7).expect("a chain");
+        models.push(("chain".into(), chain));
+        models
+    }
+
+    /// The statements put in at the placeholders give prettyplease's own layout,
+    /// byte for byte, with either trigonometry.
+    #[test]
+    fn the_fast_layout_is_prettypleases() {
+        for (name, text) in models() {
+            let g = crate::generate(&format!("{name}.toml"), text.as_bytes()).expect("derives");
+            for trig in [TrigMode::Libm, TrigMode::Inline] {
+                let fast = formatted_apart(&g.dynamics, &g.programs, trig)
+                    .unwrap_or_else(|| panic!("{name}: the statements are short"));
+                let whole = formatted_whole(&source(&g.dynamics, &g.programs, trig));
+                assert!(fast == whole, "{name} ({trig:?}): the layouts differ");
+            }
+        }
+    }
+
+    /// A statement too long for the margin leaves the layout to prettyplease.
+    #[test]
+    fn a_long_statement_takes_the_whole_route() {
+        let long = "distance_from_the_pivot_to_the_centre_of_mass_of_the_pole_in_metres";
+        let text = include_str!("../../../tests/fixtures/cart_pole.toml").replace("lc", long);
+        let g = crate::generate("cart_pole.toml", text.as_bytes()).expect("derives");
+        assert!(formatted_apart(&g.dynamics, &g.programs, TrigMode::Libm).is_none());
+        let whole = formatted_whole(&source(&g.dynamics, &g.programs, TrigMode::Libm));
+        assert!(whole.contains(long));
     }
 }
