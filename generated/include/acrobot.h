@@ -15,7 +15,7 @@
  * C = H(q, r) w^2 with w = (q1_dot, q1_dot + q2_dot), squared entry by entry.
  * points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
  * energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
- * regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 6 dimensions (the rank of Y over random states, checked by the tests): 17 of the NK = 23 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+ * regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 6 dimensions (the rank of Y over random states, checked by the tests): 15 of the NK = 21 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
  * The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
  * k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
  *
@@ -25,7 +25,7 @@
  * ours minus pi, its I1 is I1 + m1 lc1^2 here, its I2 is I2 + m2 lc2^2.
  *
  * Floating-point operations per call:
- *   coeffs             9 add, 15 mul, 5 neg, 1 div, 0 sin, 0 cos
+ *   coeffs             9 add, 13 mul, 4 neg, 1 div, 0 sin, 0 cos
  *   mass_matrix        2 add, 2 mul, 0 neg, 0 sin, 1 cos
  *   coriolis           2 add, 5 mul, 0 neg, 1 sin, 0 cos
  *   gravity            3 add, 4 mul, 0 neg, 2 sin, 2 cos
@@ -36,7 +36,7 @@
  *   linearize          35 add, 54 mul, 4 neg, 1 div, 2 sin, 2 cos
  *   points             3 add, 4 mul, 0 neg, 2 sin, 2 cos
  *   point_jacobians    3 add, 4 mul, 0 neg, 2 sin, 2 cos
- *   point_bias         7 add, 17 mul, 0 neg, 2 sin, 2 cos
+ *   point_bias         4 add, 10 mul, 0 neg, 2 sin, 2 cos
  *   energy             14 add, 31 mul, 0 neg, 2 sin, 2 cos
  *   regressor          9 add, 14 mul, 2 neg, 2 sin, 2 cos
  *   base_regressor     9 add, 14 mul, 2 neg, 2 sin, 2 cos
@@ -64,7 +64,7 @@ extern "C" {
 #define acrobot_NR 0
 #define acrobot_NA 2
 #define acrobot_NU 1
-#define acrobot_NK 23
+#define acrobot_NK 21
 #define acrobot_NB 6
 #define acrobot_NP 1
 #define acrobot_POINT_COM 0
@@ -127,9 +127,6 @@ static inline void acrobot_coeffs(const acrobot_params_t *p, acrobot_coeffs_t *k
     const double t24 = t4 * t20;
     const double t25 = -t23;
     const double t26 = -t24;
-    const double t27 = p->lc2 * t10;
-    const double t28 = t20 * t27;
-    const double t29 = -t28;
     k->k[0] = t9;
     k->k[1] = t12;
     k->k[2] = t13;
@@ -144,15 +141,13 @@ static inline void acrobot_coeffs(const acrobot_params_t *p, acrobot_coeffs_t *k
     k->k[11] = t24;
     k->k[12] = t25;
     k->k[13] = t26;
-    k->k[14] = t28;
-    k->k[15] = t29;
-    k->k[16] = p->lc1;
-    k->k[17] = p->l1;
-    k->k[18] = p->lc2;
-    k->k[19] = p->m1;
-    k->k[20] = p->I1;
-    k->k[21] = p->m2;
-    k->k[22] = p->I2;
+    k->k[14] = p->lc1;
+    k->k[15] = p->l1;
+    k->k[16] = p->lc2;
+    k->k[17] = p->m1;
+    k->k[18] = p->I1;
+    k->k[19] = p->m2;
+    k->k[20] = p->I2;
 }
 
 /* M(q, r), row-major. */
@@ -515,36 +510,26 @@ static inline void acrobot_point_jacobians(const acrobot_coeffs_t *k, const doub
 static inline void acrobot_point_bias(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double qd[acrobot_NQ], const double *r, const double *rd, double b[2 * acrobot_NP]) {
     (void)r;
     (void)rd;
-    const double t0 = sin(q[0]);
-    const double t1 = qd[0] * qd[0];
-    const double t2 = t0 * t1;
-    const double t3 = k->k[10] * t2;
-    const double t4 = q[0] + q[1];
-    const double t5 = sin(t4);
-    const double t6 = t1 * t5;
-    const double t7 = qd[1] * qd[1];
-    const double t8 = t5 * t7;
-    const double t9 = t6 + t8;
-    const double t10 = k->k[11] * t9;
-    const double t11 = qd[0] * qd[1];
-    const double t12 = t5 * t11;
-    const double t13 = k->k[14] * t12;
-    const double t14 = t3 + t10;
-    const double t15 = t13 + t14;
-    const double t16 = cos(q[0]);
-    const double t17 = t1 * t16;
-    const double t18 = k->k[12] * t17;
-    const double t19 = cos(t4);
-    const double t20 = t1 * t19;
-    const double t21 = t7 * t19;
-    const double t22 = t20 + t21;
-    const double t23 = k->k[13] * t22;
-    const double t24 = t11 * t19;
-    const double t25 = k->k[15] * t24;
-    const double t26 = t18 + t23;
-    const double t27 = t25 + t26;
-    b[0] = t15;
-    b[1] = t27;
+    const double t0 = qd[0] * qd[0];
+    const double t1 = qd[0] + qd[1];
+    const double t2 = t1 * t1;
+    const double t3 = sin(q[0]);
+    const double t4 = t0 * t3;
+    const double t5 = k->k[10] * t4;
+    const double t6 = q[0] + q[1];
+    const double t7 = sin(t6);
+    const double t8 = t2 * t7;
+    const double t9 = k->k[11] * t8;
+    const double t10 = t5 + t9;
+    const double t11 = cos(q[0]);
+    const double t12 = t0 * t11;
+    const double t13 = k->k[12] * t12;
+    const double t14 = cos(t6);
+    const double t15 = t2 * t14;
+    const double t16 = k->k[13] * t15;
+    const double t17 = t13 + t16;
+    b[0] = t10;
+    b[1] = t17;
 }
 
 /* the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. */
@@ -553,25 +538,25 @@ static inline void acrobot_energy(const acrobot_coeffs_t *k, const double q[acro
     (void)rd;
     const double t0 = cos(q[0]);
     const double t1 = qd[0] * t0;
-    const double t2 = k->k[16] * t1;
+    const double t2 = k->k[14] * t1;
     const double t3 = sin(q[0]);
     const double t4 = qd[0] * t3;
-    const double t5 = k->k[16] * t4;
+    const double t5 = k->k[14] * t4;
     const double t6 = qd[0] * k->k[9];
-    const double t7 = t1 * k->k[17];
+    const double t7 = t1 * k->k[15];
     const double t8 = q[0] + q[1];
     const double t9 = cos(t8);
     const double t10 = qd[0] * t9;
     const double t11 = t9 * qd[1];
     const double t12 = t10 + t11;
-    const double t13 = k->k[18] * t12;
+    const double t13 = k->k[16] * t12;
     const double t14 = t7 + t13;
-    const double t15 = t4 * k->k[17];
+    const double t15 = t4 * k->k[15];
     const double t16 = sin(t8);
     const double t17 = qd[0] * t16;
     const double t18 = qd[1] * t16;
     const double t19 = t17 + t18;
-    const double t20 = k->k[18] * t19;
+    const double t20 = k->k[16] * t19;
     const double t21 = t15 + t20;
     const double t22 = k->k[9] * qd[1];
     const double t23 = t6 + t22;
@@ -587,15 +572,15 @@ static inline void acrobot_energy(const acrobot_coeffs_t *k, const double q[acro
     const double t33 = t2 * t2;
     const double t34 = t5 * t5;
     const double t35 = t33 + t34;
-    const double t36 = t35 * k->k[19];
+    const double t36 = t35 * k->k[17];
     const double t37 = t6 * t6;
-    const double t38 = t37 * k->k[20];
+    const double t38 = t37 * k->k[18];
     const double t39 = t14 * t14;
     const double t40 = t21 * t21;
     const double t41 = t39 + t40;
-    const double t42 = t41 * k->k[21];
+    const double t42 = t41 * k->k[19];
     const double t43 = t23 * t23;
-    const double t44 = t43 * k->k[22];
+    const double t44 = t43 * k->k[20];
     const double t45 = t36 + t38;
     const double t46 = t42 + t45;
     const double t47 = t44 + t46;
@@ -660,12 +645,12 @@ static inline void acrobot_regressor(const double q[acrobot_NQ], const double qd
     Y[20] = 0.0;
     Y[21] = 0.0;
     Y[22] = 0.0;
-    Y[23] = 0.0;
-    Y[24] = 0.0;
-    Y[25] = t27;
-    Y[26] = t28;
+    Y[23] = t27;
+    Y[24] = t28;
+    Y[25] = 0.0;
+    Y[26] = t26;
     Y[27] = 0.0;
-    Y[28] = t26;
+    Y[28] = 0.0;
     Y[29] = 0.0;
     Y[30] = 0.0;
     Y[31] = 0.0;
@@ -679,10 +664,6 @@ static inline void acrobot_regressor(const double q[acrobot_NQ], const double qd
     Y[39] = 0.0;
     Y[40] = 0.0;
     Y[41] = 0.0;
-    Y[42] = 0.0;
-    Y[43] = 0.0;
-    Y[44] = 0.0;
-    Y[45] = 0.0;
 }
 
 /* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */
@@ -800,9 +781,6 @@ static inline void acrobot_coeffs_f32(const acrobot_params_f32_t *p, acrobot_coe
     const float t24 = t4 * t20;
     const float t25 = -t23;
     const float t26 = -t24;
-    const float t27 = p->lc2 * t10;
-    const float t28 = t20 * t27;
-    const float t29 = -t28;
     k->k[0] = t9;
     k->k[1] = t12;
     k->k[2] = t13;
@@ -817,15 +795,13 @@ static inline void acrobot_coeffs_f32(const acrobot_params_f32_t *p, acrobot_coe
     k->k[11] = t24;
     k->k[12] = t25;
     k->k[13] = t26;
-    k->k[14] = t28;
-    k->k[15] = t29;
-    k->k[16] = p->lc1;
-    k->k[17] = p->l1;
-    k->k[18] = p->lc2;
-    k->k[19] = p->m1;
-    k->k[20] = p->I1;
-    k->k[21] = p->m2;
-    k->k[22] = p->I2;
+    k->k[14] = p->lc1;
+    k->k[15] = p->l1;
+    k->k[16] = p->lc2;
+    k->k[17] = p->m1;
+    k->k[18] = p->I1;
+    k->k[19] = p->m2;
+    k->k[20] = p->I2;
 }
 
 /* M(q, r), row-major. */
@@ -1188,36 +1164,26 @@ static inline void acrobot_point_jacobians_f32(const acrobot_coeffs_f32_t *k, co
 static inline void acrobot_point_bias_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float qd[acrobot_NQ], const float *r, const float *rd, float b[2 * acrobot_NP]) {
     (void)r;
     (void)rd;
-    const float t0 = sinf(q[0]);
-    const float t1 = qd[0] * qd[0];
-    const float t2 = t0 * t1;
-    const float t3 = k->k[10] * t2;
-    const float t4 = q[0] + q[1];
-    const float t5 = sinf(t4);
-    const float t6 = t1 * t5;
-    const float t7 = qd[1] * qd[1];
-    const float t8 = t5 * t7;
-    const float t9 = t6 + t8;
-    const float t10 = k->k[11] * t9;
-    const float t11 = qd[0] * qd[1];
-    const float t12 = t5 * t11;
-    const float t13 = k->k[14] * t12;
-    const float t14 = t3 + t10;
-    const float t15 = t13 + t14;
-    const float t16 = cosf(q[0]);
-    const float t17 = t1 * t16;
-    const float t18 = k->k[12] * t17;
-    const float t19 = cosf(t4);
-    const float t20 = t1 * t19;
-    const float t21 = t7 * t19;
-    const float t22 = t20 + t21;
-    const float t23 = k->k[13] * t22;
-    const float t24 = t11 * t19;
-    const float t25 = k->k[15] * t24;
-    const float t26 = t18 + t23;
-    const float t27 = t25 + t26;
-    b[0] = t15;
-    b[1] = t27;
+    const float t0 = qd[0] * qd[0];
+    const float t1 = qd[0] + qd[1];
+    const float t2 = t1 * t1;
+    const float t3 = sinf(q[0]);
+    const float t4 = t0 * t3;
+    const float t5 = k->k[10] * t4;
+    const float t6 = q[0] + q[1];
+    const float t7 = sinf(t6);
+    const float t8 = t2 * t7;
+    const float t9 = k->k[11] * t8;
+    const float t10 = t5 + t9;
+    const float t11 = cosf(q[0]);
+    const float t12 = t0 * t11;
+    const float t13 = k->k[12] * t12;
+    const float t14 = cosf(t6);
+    const float t15 = t2 * t14;
+    const float t16 = k->k[13] * t15;
+    const float t17 = t13 + t16;
+    b[0] = t10;
+    b[1] = t17;
 }
 
 /* the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. */
@@ -1226,25 +1192,25 @@ static inline void acrobot_energy_f32(const acrobot_coeffs_f32_t *k, const float
     (void)rd;
     const float t0 = cosf(q[0]);
     const float t1 = qd[0] * t0;
-    const float t2 = k->k[16] * t1;
+    const float t2 = k->k[14] * t1;
     const float t3 = sinf(q[0]);
     const float t4 = qd[0] * t3;
-    const float t5 = k->k[16] * t4;
+    const float t5 = k->k[14] * t4;
     const float t6 = qd[0] * k->k[9];
-    const float t7 = t1 * k->k[17];
+    const float t7 = t1 * k->k[15];
     const float t8 = q[0] + q[1];
     const float t9 = cosf(t8);
     const float t10 = qd[0] * t9;
     const float t11 = t9 * qd[1];
     const float t12 = t10 + t11;
-    const float t13 = k->k[18] * t12;
+    const float t13 = k->k[16] * t12;
     const float t14 = t7 + t13;
-    const float t15 = t4 * k->k[17];
+    const float t15 = t4 * k->k[15];
     const float t16 = sinf(t8);
     const float t17 = qd[0] * t16;
     const float t18 = qd[1] * t16;
     const float t19 = t17 + t18;
-    const float t20 = k->k[18] * t19;
+    const float t20 = k->k[16] * t19;
     const float t21 = t15 + t20;
     const float t22 = k->k[9] * qd[1];
     const float t23 = t6 + t22;
@@ -1260,15 +1226,15 @@ static inline void acrobot_energy_f32(const acrobot_coeffs_f32_t *k, const float
     const float t33 = t2 * t2;
     const float t34 = t5 * t5;
     const float t35 = t33 + t34;
-    const float t36 = t35 * k->k[19];
+    const float t36 = t35 * k->k[17];
     const float t37 = t6 * t6;
-    const float t38 = t37 * k->k[20];
+    const float t38 = t37 * k->k[18];
     const float t39 = t14 * t14;
     const float t40 = t21 * t21;
     const float t41 = t39 + t40;
-    const float t42 = t41 * k->k[21];
+    const float t42 = t41 * k->k[19];
     const float t43 = t23 * t23;
-    const float t44 = t43 * k->k[22];
+    const float t44 = t43 * k->k[20];
     const float t45 = t36 + t38;
     const float t46 = t42 + t45;
     const float t47 = t44 + t46;
@@ -1333,12 +1299,12 @@ static inline void acrobot_regressor_f32(const float q[acrobot_NQ], const float 
     Y[20] = 0.0f;
     Y[21] = 0.0f;
     Y[22] = 0.0f;
-    Y[23] = 0.0f;
-    Y[24] = 0.0f;
-    Y[25] = t27;
-    Y[26] = t28;
+    Y[23] = t27;
+    Y[24] = t28;
+    Y[25] = 0.0f;
+    Y[26] = t26;
     Y[27] = 0.0f;
-    Y[28] = t26;
+    Y[28] = 0.0f;
     Y[29] = 0.0f;
     Y[30] = 0.0f;
     Y[31] = 0.0f;
@@ -1352,10 +1318,6 @@ static inline void acrobot_regressor_f32(const float q[acrobot_NQ], const float 
     Y[39] = 0.0f;
     Y[40] = 0.0f;
     Y[41] = 0.0f;
-    Y[42] = 0.0f;
-    Y[43] = 0.0f;
-    Y[44] = 0.0f;
-    Y[45] = 0.0f;
 }
 
 /* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */

@@ -357,12 +357,12 @@ static inline void cart_pole_point_jacobians(const cart_pole_coeffs_t *k, const 
 static inline void cart_pole_point_bias(const cart_pole_coeffs_t *k, const double q[cart_pole_NQ], const double qd[cart_pole_NQ], const double *r, const double *rd, double b[2 * cart_pole_NP]) {
     (void)r;
     (void)rd;
-    const double t0 = sin(q[1]);
-    const double t1 = qd[1] * qd[1];
+    const double t0 = qd[1] * qd[1];
+    const double t1 = sin(q[1]);
     const double t2 = t0 * t1;
     const double t3 = k->k[5] * t2;
     const double t4 = cos(q[1]);
-    const double t5 = t1 * t4;
+    const double t5 = t0 * t4;
     const double t6 = k->k[7] * t5;
     b[0] = t3;
     b[1] = t6;
@@ -770,12 +770,12 @@ static inline void cart_pole_point_jacobians_f32(const cart_pole_coeffs_f32_t *k
 static inline void cart_pole_point_bias_f32(const cart_pole_coeffs_f32_t *k, const float q[cart_pole_NQ], const float qd[cart_pole_NQ], const float *r, const float *rd, float b[2 * cart_pole_NP]) {
     (void)r;
     (void)rd;
-    const float t0 = sinf(q[1]);
-    const float t1 = qd[1] * qd[1];
+    const float t0 = qd[1] * qd[1];
+    const float t1 = sinf(q[1]);
     const float t2 = t0 * t1;
     const float t3 = k->k[5] * t2;
     const float t4 = cosf(q[1]);
-    const float t5 = t1 * t4;
+    const float t5 = t0 * t4;
     const float t6 = k->k[7] * t5;
     b[0] = t3;
     b[1] = t6;

@@ -15,14 +15,14 @@
  * C = H(q, r) w^2 with w = (q1_dot, q1_dot + q2_dot, q1_dot + q2_dot + q3_dot), squared entry by entry.
  * points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
  * energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
- * regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 27 of the NK = 39 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+ * regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 23 of the NK = 35 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
  * The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
  * k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
  *
  * Angles from the upward vertical, counter-clockwise positive; link k's absolute angle is q1 + … + qk.
  *
  * Floating-point operations per call:
- *   coeffs             24 add, 42 mul, 8 neg, 1 div, 0 sin, 0 cos
+ *   coeffs             23 add, 35 mul, 6 neg, 1 div, 0 sin, 0 cos
  *   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
  *   coriolis           8 add, 14 mul, 0 neg, 2 sin, 2 cos
  *   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
@@ -33,7 +33,7 @@
  *   linearize          125 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
  *   points             6 add, 6 mul, 0 neg, 3 sin, 3 cos
  *   point_jacobians    8 add, 6 mul, 0 neg, 3 sin, 3 cos
- *   point_bias         20 add, 36 mul, 0 neg, 3 sin, 3 cos
+ *   point_bias         8 add, 15 mul, 0 neg, 3 sin, 3 cos
  *   energy             29 add, 50 mul, 0 neg, 3 sin, 3 cos
  *   regressor          24 add, 35 mul, 3 neg, 3 sin, 3 cos
  *   base_regressor     24 add, 35 mul, 3 neg, 3 sin, 3 cos
@@ -61,7 +61,7 @@ extern "C" {
 #define planar_chain_3_NR 0
 #define planar_chain_3_NA 2
 #define planar_chain_3_NU 3
-#define planar_chain_3_NK 39
+#define planar_chain_3_NK 35
 #define planar_chain_3_NB 12
 #define planar_chain_3_NP 1
 #define planar_chain_3_POINT_COM 0
@@ -170,16 +170,6 @@ static inline void planar_chain_3_coeffs(const planar_chain_3_params_t *p, plana
     const double t62 = -t57;
     const double t63 = -t60;
     const double t64 = -t61;
-    const double t65 = p->m2 * 2.0;
-    const double t66 = p->d2 * t65;
-    const double t67 = t52 * t66;
-    const double t68 = t28 * t52;
-    const double t69 = t67 + t68;
-    const double t70 = p->m3 * 2.0;
-    const double t71 = p->d3 * t70;
-    const double t72 = t52 * t71;
-    const double t73 = -t69;
-    const double t74 = -t72;
     k->k[0] = t18;
     k->k[1] = t24;
     k->k[2] = t26;
@@ -203,22 +193,18 @@ static inline void planar_chain_3_coeffs(const planar_chain_3_params_t *p, plana
     k->k[20] = t62;
     k->k[21] = t63;
     k->k[22] = t64;
-    k->k[23] = t69;
-    k->k[24] = t72;
-    k->k[25] = t73;
-    k->k[26] = t74;
-    k->k[27] = p->d1;
-    k->k[28] = 1.0;
-    k->k[29] = p->l1;
-    k->k[30] = p->d2;
-    k->k[31] = p->l2;
-    k->k[32] = p->d3;
-    k->k[33] = p->m1;
-    k->k[34] = p->I1;
-    k->k[35] = p->m2;
-    k->k[36] = p->I2;
-    k->k[37] = p->m3;
-    k->k[38] = p->I3;
+    k->k[23] = p->d1;
+    k->k[24] = 1.0;
+    k->k[25] = p->l1;
+    k->k[26] = p->d2;
+    k->k[27] = p->l2;
+    k->k[28] = p->d3;
+    k->k[29] = p->m1;
+    k->k[30] = p->I1;
+    k->k[31] = p->m2;
+    k->k[32] = p->I2;
+    k->k[33] = p->m3;
+    k->k[34] = p->I3;
 }
 
 /* M(q, r), row-major. */
@@ -1021,70 +1007,37 @@ static inline void planar_chain_3_point_jacobians(const planar_chain_3_coeffs_t 
 static inline void planar_chain_3_point_bias(const planar_chain_3_coeffs_t *k, const double q[planar_chain_3_NQ], const double qd[planar_chain_3_NQ], const double *r, const double *rd, double b[2 * planar_chain_3_NP]) {
     (void)r;
     (void)rd;
-    const double t0 = sin(q[0]);
-    const double t1 = qd[0] * qd[0];
-    const double t2 = t0 * t1;
-    const double t3 = k->k[17] * t2;
-    const double t4 = q[0] + q[1];
-    const double t5 = sin(t4);
-    const double t6 = t1 * t5;
-    const double t7 = qd[1] * qd[1];
-    const double t8 = t5 * t7;
-    const double t9 = t6 + t8;
-    const double t10 = k->k[18] * t9;
-    const double t11 = t4 + q[2];
-    const double t12 = sin(t11);
-    const double t13 = t1 * t12;
-    const double t14 = t7 * t12;
-    const double t15 = qd[2] * qd[2];
-    const double t16 = t12 * t15;
-    const double t17 = t13 + t14;
-    const double t18 = t16 + t17;
-    const double t19 = k->k[19] * t18;
-    const double t20 = qd[0] * qd[1];
-    const double t21 = t5 * t20;
-    const double t22 = k->k[23] * t21;
-    const double t23 = t12 * t20;
-    const double t24 = qd[0] * qd[2];
-    const double t25 = t12 * t24;
-    const double t26 = qd[1] * qd[2];
-    const double t27 = t12 * t26;
-    const double t28 = t23 + t25;
-    const double t29 = t27 + t28;
-    const double t30 = k->k[24] * t29;
-    const double t31 = t3 + t10;
-    const double t32 = t19 + t31;
-    const double t33 = t22 + t32;
-    const double t34 = t30 + t33;
-    const double t35 = cos(q[0]);
-    const double t36 = t1 * t35;
-    const double t37 = k->k[20] * t36;
-    const double t38 = cos(t4);
-    const double t39 = t1 * t38;
-    const double t40 = t7 * t38;
-    const double t41 = t39 + t40;
-    const double t42 = k->k[21] * t41;
-    const double t43 = cos(t11);
-    const double t44 = t1 * t43;
-    const double t45 = t7 * t43;
-    const double t46 = t15 * t43;
-    const double t47 = t44 + t45;
-    const double t48 = t46 + t47;
-    const double t49 = k->k[22] * t48;
-    const double t50 = t20 * t38;
-    const double t51 = k->k[25] * t50;
-    const double t52 = t20 * t43;
-    const double t53 = t24 * t43;
-    const double t54 = t26 * t43;
-    const double t55 = t52 + t53;
-    const double t56 = t54 + t55;
-    const double t57 = k->k[26] * t56;
-    const double t58 = t37 + t42;
-    const double t59 = t49 + t58;
-    const double t60 = t51 + t59;
-    const double t61 = t57 + t60;
-    b[0] = t34;
-    b[1] = t61;
+    const double t0 = qd[0] * qd[0];
+    const double t1 = qd[0] + qd[1];
+    const double t2 = t1 * t1;
+    const double t3 = t1 + qd[2];
+    const double t4 = t3 * t3;
+    const double t5 = sin(q[0]);
+    const double t6 = t0 * t5;
+    const double t7 = k->k[17] * t6;
+    const double t8 = q[0] + q[1];
+    const double t9 = sin(t8);
+    const double t10 = t2 * t9;
+    const double t11 = k->k[18] * t10;
+    const double t12 = t8 + q[2];
+    const double t13 = sin(t12);
+    const double t14 = t4 * t13;
+    const double t15 = k->k[19] * t14;
+    const double t16 = t7 + t11;
+    const double t17 = t15 + t16;
+    const double t18 = cos(q[0]);
+    const double t19 = t0 * t18;
+    const double t20 = k->k[20] * t19;
+    const double t21 = cos(t8);
+    const double t22 = t2 * t21;
+    const double t23 = k->k[21] * t22;
+    const double t24 = cos(t12);
+    const double t25 = t4 * t24;
+    const double t26 = k->k[22] * t25;
+    const double t27 = t20 + t23;
+    const double t28 = t26 + t27;
+    b[0] = t17;
+    b[1] = t28;
 }
 
 /* the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. */
@@ -1093,29 +1046,29 @@ static inline void planar_chain_3_energy(const planar_chain_3_coeffs_t *k, const
     (void)rd;
     const double t0 = cos(q[0]);
     const double t1 = qd[0] * t0;
-    const double t2 = k->k[27] * t1;
+    const double t2 = k->k[23] * t1;
     const double t3 = sin(q[0]);
     const double t4 = qd[0] * t3;
-    const double t5 = k->k[27] * t4;
-    const double t6 = qd[0] * k->k[28];
-    const double t7 = t1 * k->k[29];
+    const double t5 = k->k[23] * t4;
+    const double t6 = qd[0] * k->k[24];
+    const double t7 = t1 * k->k[25];
     const double t8 = q[0] + q[1];
     const double t9 = cos(t8);
     const double t10 = qd[0] * t9;
     const double t11 = t9 * qd[1];
     const double t12 = t10 + t11;
-    const double t13 = k->k[30] * t12;
+    const double t13 = k->k[26] * t12;
     const double t14 = t7 + t13;
-    const double t15 = t4 * k->k[29];
+    const double t15 = t4 * k->k[25];
     const double t16 = sin(t8);
     const double t17 = qd[0] * t16;
     const double t18 = qd[1] * t16;
     const double t19 = t17 + t18;
-    const double t20 = k->k[30] * t19;
+    const double t20 = k->k[26] * t19;
     const double t21 = t15 + t20;
-    const double t22 = k->k[28] * qd[1];
+    const double t22 = k->k[24] * qd[1];
     const double t23 = t6 + t22;
-    const double t24 = t12 * k->k[31];
+    const double t24 = t12 * k->k[27];
     const double t25 = t8 + q[2];
     const double t26 = cos(t25);
     const double t27 = qd[0] * t26;
@@ -1123,20 +1076,20 @@ static inline void planar_chain_3_energy(const planar_chain_3_coeffs_t *k, const
     const double t29 = t26 * qd[2];
     const double t30 = t27 + t28;
     const double t31 = t29 + t30;
-    const double t32 = k->k[32] * t31;
+    const double t32 = k->k[28] * t31;
     const double t33 = t7 + t24;
     const double t34 = t32 + t33;
-    const double t35 = t19 * k->k[31];
+    const double t35 = t19 * k->k[27];
     const double t36 = sin(t25);
     const double t37 = qd[0] * t36;
     const double t38 = qd[1] * t36;
     const double t39 = qd[2] * t36;
     const double t40 = t37 + t38;
     const double t41 = t39 + t40;
-    const double t42 = k->k[32] * t41;
+    const double t42 = k->k[28] * t41;
     const double t43 = t15 + t35;
     const double t44 = t42 + t43;
-    const double t45 = k->k[28] * qd[2];
+    const double t45 = k->k[24] * qd[2];
     const double t46 = t23 + t45;
     const double t47 = a[1] * t0;
     const double t48 = a[0] * t3;
@@ -1155,21 +1108,21 @@ static inline void planar_chain_3_energy(const planar_chain_3_coeffs_t *k, const
     const double t61 = t2 * t2;
     const double t62 = t5 * t5;
     const double t63 = t61 + t62;
-    const double t64 = t63 * k->k[33];
+    const double t64 = t63 * k->k[29];
     const double t65 = t6 * t6;
-    const double t66 = t65 * k->k[34];
+    const double t66 = t65 * k->k[30];
     const double t67 = t14 * t14;
     const double t68 = t21 * t21;
     const double t69 = t67 + t68;
-    const double t70 = t69 * k->k[35];
+    const double t70 = t69 * k->k[31];
     const double t71 = t23 * t23;
-    const double t72 = t71 * k->k[36];
+    const double t72 = t71 * k->k[32];
     const double t73 = t34 * t34;
     const double t74 = t44 * t44;
     const double t75 = t73 + t74;
-    const double t76 = t75 * k->k[37];
+    const double t76 = t75 * k->k[33];
     const double t77 = t46 * t46;
-    const double t78 = t77 * k->k[38];
+    const double t78 = t77 * k->k[34];
     const double t79 = t64 + t66;
     const double t80 = t70 + t79;
     const double t81 = t72 + t80;
@@ -1290,19 +1243,19 @@ static inline void planar_chain_3_regressor(const double q[planar_chain_3_NQ], c
     Y[35] = 0.0;
     Y[36] = 0.0;
     Y[37] = 0.0;
-    Y[38] = 0.0;
-    Y[39] = 0.0;
-    Y[40] = 0.0;
-    Y[41] = 0.0;
-    Y[42] = t16;
-    Y[43] = t63;
-    Y[44] = t64;
-    Y[45] = t65;
-    Y[46] = qdd[2];
-    Y[47] = t36;
+    Y[38] = t16;
+    Y[39] = t63;
+    Y[40] = t64;
+    Y[41] = t65;
+    Y[42] = qdd[2];
+    Y[43] = t36;
+    Y[44] = 0.0;
+    Y[45] = t52;
+    Y[46] = t62;
+    Y[47] = 0.0;
     Y[48] = 0.0;
-    Y[49] = t52;
-    Y[50] = t62;
+    Y[49] = 0.0;
+    Y[50] = 0.0;
     Y[51] = 0.0;
     Y[52] = 0.0;
     Y[53] = 0.0;
@@ -1328,20 +1281,20 @@ static inline void planar_chain_3_regressor(const double q[planar_chain_3_NQ], c
     Y[73] = 0.0;
     Y[74] = 0.0;
     Y[75] = 0.0;
-    Y[76] = 0.0;
-    Y[77] = 0.0;
-    Y[78] = 0.0;
+    Y[76] = t65;
+    Y[77] = t66;
+    Y[78] = t67;
     Y[79] = 0.0;
     Y[80] = 0.0;
-    Y[81] = 0.0;
+    Y[81] = t62;
     Y[82] = 0.0;
     Y[83] = 0.0;
-    Y[84] = t65;
-    Y[85] = t66;
-    Y[86] = t67;
+    Y[84] = 0.0;
+    Y[85] = 0.0;
+    Y[86] = 0.0;
     Y[87] = 0.0;
     Y[88] = 0.0;
-    Y[89] = t62;
+    Y[89] = 0.0;
     Y[90] = 0.0;
     Y[91] = 0.0;
     Y[92] = 0.0;
@@ -1357,18 +1310,6 @@ static inline void planar_chain_3_regressor(const double q[planar_chain_3_NQ], c
     Y[102] = 0.0;
     Y[103] = 0.0;
     Y[104] = 0.0;
-    Y[105] = 0.0;
-    Y[106] = 0.0;
-    Y[107] = 0.0;
-    Y[108] = 0.0;
-    Y[109] = 0.0;
-    Y[110] = 0.0;
-    Y[111] = 0.0;
-    Y[112] = 0.0;
-    Y[113] = 0.0;
-    Y[114] = 0.0;
-    Y[115] = 0.0;
-    Y[116] = 0.0;
 }
 
 /* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */
@@ -1601,16 +1542,6 @@ static inline void planar_chain_3_coeffs_f32(const planar_chain_3_params_f32_t *
     const float t62 = -t57;
     const float t63 = -t60;
     const float t64 = -t61;
-    const float t65 = p->m2 * 2.0f;
-    const float t66 = p->d2 * t65;
-    const float t67 = t52 * t66;
-    const float t68 = t28 * t52;
-    const float t69 = t67 + t68;
-    const float t70 = p->m3 * 2.0f;
-    const float t71 = p->d3 * t70;
-    const float t72 = t52 * t71;
-    const float t73 = -t69;
-    const float t74 = -t72;
     k->k[0] = t18;
     k->k[1] = t24;
     k->k[2] = t26;
@@ -1634,22 +1565,18 @@ static inline void planar_chain_3_coeffs_f32(const planar_chain_3_params_f32_t *
     k->k[20] = t62;
     k->k[21] = t63;
     k->k[22] = t64;
-    k->k[23] = t69;
-    k->k[24] = t72;
-    k->k[25] = t73;
-    k->k[26] = t74;
-    k->k[27] = p->d1;
-    k->k[28] = 1.0f;
-    k->k[29] = p->l1;
-    k->k[30] = p->d2;
-    k->k[31] = p->l2;
-    k->k[32] = p->d3;
-    k->k[33] = p->m1;
-    k->k[34] = p->I1;
-    k->k[35] = p->m2;
-    k->k[36] = p->I2;
-    k->k[37] = p->m3;
-    k->k[38] = p->I3;
+    k->k[23] = p->d1;
+    k->k[24] = 1.0f;
+    k->k[25] = p->l1;
+    k->k[26] = p->d2;
+    k->k[27] = p->l2;
+    k->k[28] = p->d3;
+    k->k[29] = p->m1;
+    k->k[30] = p->I1;
+    k->k[31] = p->m2;
+    k->k[32] = p->I2;
+    k->k[33] = p->m3;
+    k->k[34] = p->I3;
 }
 
 /* M(q, r), row-major. */
@@ -2452,70 +2379,37 @@ static inline void planar_chain_3_point_jacobians_f32(const planar_chain_3_coeff
 static inline void planar_chain_3_point_bias_f32(const planar_chain_3_coeffs_f32_t *k, const float q[planar_chain_3_NQ], const float qd[planar_chain_3_NQ], const float *r, const float *rd, float b[2 * planar_chain_3_NP]) {
     (void)r;
     (void)rd;
-    const float t0 = sinf(q[0]);
-    const float t1 = qd[0] * qd[0];
-    const float t2 = t0 * t1;
-    const float t3 = k->k[17] * t2;
-    const float t4 = q[0] + q[1];
-    const float t5 = sinf(t4);
-    const float t6 = t1 * t5;
-    const float t7 = qd[1] * qd[1];
-    const float t8 = t5 * t7;
-    const float t9 = t6 + t8;
-    const float t10 = k->k[18] * t9;
-    const float t11 = t4 + q[2];
-    const float t12 = sinf(t11);
-    const float t13 = t1 * t12;
-    const float t14 = t7 * t12;
-    const float t15 = qd[2] * qd[2];
-    const float t16 = t12 * t15;
-    const float t17 = t13 + t14;
-    const float t18 = t16 + t17;
-    const float t19 = k->k[19] * t18;
-    const float t20 = qd[0] * qd[1];
-    const float t21 = t5 * t20;
-    const float t22 = k->k[23] * t21;
-    const float t23 = t12 * t20;
-    const float t24 = qd[0] * qd[2];
-    const float t25 = t12 * t24;
-    const float t26 = qd[1] * qd[2];
-    const float t27 = t12 * t26;
-    const float t28 = t23 + t25;
-    const float t29 = t27 + t28;
-    const float t30 = k->k[24] * t29;
-    const float t31 = t3 + t10;
-    const float t32 = t19 + t31;
-    const float t33 = t22 + t32;
-    const float t34 = t30 + t33;
-    const float t35 = cosf(q[0]);
-    const float t36 = t1 * t35;
-    const float t37 = k->k[20] * t36;
-    const float t38 = cosf(t4);
-    const float t39 = t1 * t38;
-    const float t40 = t7 * t38;
-    const float t41 = t39 + t40;
-    const float t42 = k->k[21] * t41;
-    const float t43 = cosf(t11);
-    const float t44 = t1 * t43;
-    const float t45 = t7 * t43;
-    const float t46 = t15 * t43;
-    const float t47 = t44 + t45;
-    const float t48 = t46 + t47;
-    const float t49 = k->k[22] * t48;
-    const float t50 = t20 * t38;
-    const float t51 = k->k[25] * t50;
-    const float t52 = t20 * t43;
-    const float t53 = t24 * t43;
-    const float t54 = t26 * t43;
-    const float t55 = t52 + t53;
-    const float t56 = t54 + t55;
-    const float t57 = k->k[26] * t56;
-    const float t58 = t37 + t42;
-    const float t59 = t49 + t58;
-    const float t60 = t51 + t59;
-    const float t61 = t57 + t60;
-    b[0] = t34;
-    b[1] = t61;
+    const float t0 = qd[0] * qd[0];
+    const float t1 = qd[0] + qd[1];
+    const float t2 = t1 * t1;
+    const float t3 = t1 + qd[2];
+    const float t4 = t3 * t3;
+    const float t5 = sinf(q[0]);
+    const float t6 = t0 * t5;
+    const float t7 = k->k[17] * t6;
+    const float t8 = q[0] + q[1];
+    const float t9 = sinf(t8);
+    const float t10 = t2 * t9;
+    const float t11 = k->k[18] * t10;
+    const float t12 = t8 + q[2];
+    const float t13 = sinf(t12);
+    const float t14 = t4 * t13;
+    const float t15 = k->k[19] * t14;
+    const float t16 = t7 + t11;
+    const float t17 = t15 + t16;
+    const float t18 = cosf(q[0]);
+    const float t19 = t0 * t18;
+    const float t20 = k->k[20] * t19;
+    const float t21 = cosf(t8);
+    const float t22 = t2 * t21;
+    const float t23 = k->k[21] * t22;
+    const float t24 = cosf(t12);
+    const float t25 = t4 * t24;
+    const float t26 = k->k[22] * t25;
+    const float t27 = t20 + t23;
+    const float t28 = t26 + t27;
+    b[0] = t17;
+    b[1] = t28;
 }
 
 /* the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. */
@@ -2524,29 +2418,29 @@ static inline void planar_chain_3_energy_f32(const planar_chain_3_coeffs_f32_t *
     (void)rd;
     const float t0 = cosf(q[0]);
     const float t1 = qd[0] * t0;
-    const float t2 = k->k[27] * t1;
+    const float t2 = k->k[23] * t1;
     const float t3 = sinf(q[0]);
     const float t4 = qd[0] * t3;
-    const float t5 = k->k[27] * t4;
-    const float t6 = qd[0] * k->k[28];
-    const float t7 = t1 * k->k[29];
+    const float t5 = k->k[23] * t4;
+    const float t6 = qd[0] * k->k[24];
+    const float t7 = t1 * k->k[25];
     const float t8 = q[0] + q[1];
     const float t9 = cosf(t8);
     const float t10 = qd[0] * t9;
     const float t11 = t9 * qd[1];
     const float t12 = t10 + t11;
-    const float t13 = k->k[30] * t12;
+    const float t13 = k->k[26] * t12;
     const float t14 = t7 + t13;
-    const float t15 = t4 * k->k[29];
+    const float t15 = t4 * k->k[25];
     const float t16 = sinf(t8);
     const float t17 = qd[0] * t16;
     const float t18 = qd[1] * t16;
     const float t19 = t17 + t18;
-    const float t20 = k->k[30] * t19;
+    const float t20 = k->k[26] * t19;
     const float t21 = t15 + t20;
-    const float t22 = k->k[28] * qd[1];
+    const float t22 = k->k[24] * qd[1];
     const float t23 = t6 + t22;
-    const float t24 = t12 * k->k[31];
+    const float t24 = t12 * k->k[27];
     const float t25 = t8 + q[2];
     const float t26 = cosf(t25);
     const float t27 = qd[0] * t26;
@@ -2554,20 +2448,20 @@ static inline void planar_chain_3_energy_f32(const planar_chain_3_coeffs_f32_t *
     const float t29 = t26 * qd[2];
     const float t30 = t27 + t28;
     const float t31 = t29 + t30;
-    const float t32 = k->k[32] * t31;
+    const float t32 = k->k[28] * t31;
     const float t33 = t7 + t24;
     const float t34 = t32 + t33;
-    const float t35 = t19 * k->k[31];
+    const float t35 = t19 * k->k[27];
     const float t36 = sinf(t25);
     const float t37 = qd[0] * t36;
     const float t38 = qd[1] * t36;
     const float t39 = qd[2] * t36;
     const float t40 = t37 + t38;
     const float t41 = t39 + t40;
-    const float t42 = k->k[32] * t41;
+    const float t42 = k->k[28] * t41;
     const float t43 = t15 + t35;
     const float t44 = t42 + t43;
-    const float t45 = k->k[28] * qd[2];
+    const float t45 = k->k[24] * qd[2];
     const float t46 = t23 + t45;
     const float t47 = a[1] * t0;
     const float t48 = a[0] * t3;
@@ -2586,21 +2480,21 @@ static inline void planar_chain_3_energy_f32(const planar_chain_3_coeffs_f32_t *
     const float t61 = t2 * t2;
     const float t62 = t5 * t5;
     const float t63 = t61 + t62;
-    const float t64 = t63 * k->k[33];
+    const float t64 = t63 * k->k[29];
     const float t65 = t6 * t6;
-    const float t66 = t65 * k->k[34];
+    const float t66 = t65 * k->k[30];
     const float t67 = t14 * t14;
     const float t68 = t21 * t21;
     const float t69 = t67 + t68;
-    const float t70 = t69 * k->k[35];
+    const float t70 = t69 * k->k[31];
     const float t71 = t23 * t23;
-    const float t72 = t71 * k->k[36];
+    const float t72 = t71 * k->k[32];
     const float t73 = t34 * t34;
     const float t74 = t44 * t44;
     const float t75 = t73 + t74;
-    const float t76 = t75 * k->k[37];
+    const float t76 = t75 * k->k[33];
     const float t77 = t46 * t46;
-    const float t78 = t77 * k->k[38];
+    const float t78 = t77 * k->k[34];
     const float t79 = t64 + t66;
     const float t80 = t70 + t79;
     const float t81 = t72 + t80;
@@ -2721,19 +2615,19 @@ static inline void planar_chain_3_regressor_f32(const float q[planar_chain_3_NQ]
     Y[35] = 0.0f;
     Y[36] = 0.0f;
     Y[37] = 0.0f;
-    Y[38] = 0.0f;
-    Y[39] = 0.0f;
-    Y[40] = 0.0f;
-    Y[41] = 0.0f;
-    Y[42] = t16;
-    Y[43] = t63;
-    Y[44] = t64;
-    Y[45] = t65;
-    Y[46] = qdd[2];
-    Y[47] = t36;
+    Y[38] = t16;
+    Y[39] = t63;
+    Y[40] = t64;
+    Y[41] = t65;
+    Y[42] = qdd[2];
+    Y[43] = t36;
+    Y[44] = 0.0f;
+    Y[45] = t52;
+    Y[46] = t62;
+    Y[47] = 0.0f;
     Y[48] = 0.0f;
-    Y[49] = t52;
-    Y[50] = t62;
+    Y[49] = 0.0f;
+    Y[50] = 0.0f;
     Y[51] = 0.0f;
     Y[52] = 0.0f;
     Y[53] = 0.0f;
@@ -2759,20 +2653,20 @@ static inline void planar_chain_3_regressor_f32(const float q[planar_chain_3_NQ]
     Y[73] = 0.0f;
     Y[74] = 0.0f;
     Y[75] = 0.0f;
-    Y[76] = 0.0f;
-    Y[77] = 0.0f;
-    Y[78] = 0.0f;
+    Y[76] = t65;
+    Y[77] = t66;
+    Y[78] = t67;
     Y[79] = 0.0f;
     Y[80] = 0.0f;
-    Y[81] = 0.0f;
+    Y[81] = t62;
     Y[82] = 0.0f;
     Y[83] = 0.0f;
-    Y[84] = t65;
-    Y[85] = t66;
-    Y[86] = t67;
+    Y[84] = 0.0f;
+    Y[85] = 0.0f;
+    Y[86] = 0.0f;
     Y[87] = 0.0f;
     Y[88] = 0.0f;
-    Y[89] = t62;
+    Y[89] = 0.0f;
     Y[90] = 0.0f;
     Y[91] = 0.0f;
     Y[92] = 0.0f;
@@ -2788,18 +2682,6 @@ static inline void planar_chain_3_regressor_f32(const float q[planar_chain_3_NQ]
     Y[102] = 0.0f;
     Y[103] = 0.0f;
     Y[104] = 0.0f;
-    Y[105] = 0.0f;
-    Y[106] = 0.0f;
-    Y[107] = 0.0f;
-    Y[108] = 0.0f;
-    Y[109] = 0.0f;
-    Y[110] = 0.0f;
-    Y[111] = 0.0f;
-    Y[112] = 0.0f;
-    Y[113] = 0.0f;
-    Y[114] = 0.0f;
-    Y[115] = 0.0f;
-    Y[116] = 0.0f;
 }
 
 /* Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. */

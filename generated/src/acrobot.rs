@@ -15,7 +15,7 @@
 // C = H(q, r) w^2 with w = (q1_dot, q1_dot + q2_dot), squared entry by entry.
 // points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
 // energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
-// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 6 dimensions (the rank of Y over random states, checked by the tests): 17 of the NK = 23 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 6 dimensions (the rank of Y over random states, checked by the tests): 15 of the NK = 21 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
 //
@@ -25,7 +25,7 @@
 // ours minus pi, its I1 is I1 + m1 lc1^2 here, its I2 is I2 + m2 lc2^2.
 //
 // Floating-point operations per call:
-//   coeffs             9 add, 15 mul, 5 neg, 1 div, 0 sin, 0 cos
+//   coeffs             9 add, 13 mul, 4 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        2 add, 2 mul, 0 neg, 0 sin, 1 cos
 //   coriolis           2 add, 5 mul, 0 neg, 1 sin, 0 cos
 //   gravity            3 add, 4 mul, 0 neg, 2 sin, 2 cos
@@ -36,7 +36,7 @@
 //   linearize          35 add, 54 mul, 4 neg, 1 div, 2 sin, 2 cos
 //   points             3 add, 4 mul, 0 neg, 2 sin, 2 cos
 //   point_jacobians    3 add, 4 mul, 0 neg, 2 sin, 2 cos
-//   point_bias         7 add, 17 mul, 0 neg, 2 sin, 2 cos
+//   point_bias         4 add, 10 mul, 0 neg, 2 sin, 2 cos
 //   energy             14 add, 31 mul, 0 neg, 2 sin, 2 cos
 //   regressor          9 add, 14 mul, 2 neg, 2 sin, 2 cos
 //   base_regressor     9 add, 14 mul, 2 neg, 2 sin, 2 cos
@@ -53,7 +53,7 @@ pub const NU: usize = 1;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 4;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 23;
+pub const NK: usize = 21;
 /// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
 pub const NB: usize = 6;
 /// Number of points, `com` first.
@@ -147,9 +147,6 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t24 = t4 * t20;
     let t25 = -t23;
     let t26 = -t24;
-    let t27 = p.lc2 * t10;
-    let t28 = t20 * t27;
-    let t29 = -t28;
     Coeffs {
         k: [
             t9,
@@ -166,8 +163,6 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t24,
             t25,
             t26,
-            t28,
-            t29,
             p.lc1,
             p.l1,
             p.lc2,
@@ -600,35 +595,25 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NP, 2> {
     let _ = r;
     let _ = rd;
-    let t0 = q[0].sin();
-    let t1 = qd[0] * qd[0];
-    let t2 = t0 * t1;
-    let t3 = k.k[10] * t2;
-    let t4 = q[0] + q[1];
-    let t5 = t4.sin();
-    let t6 = t1 * t5;
-    let t7 = qd[1] * qd[1];
-    let t8 = t5 * t7;
-    let t9 = t6 + t8;
-    let t10 = k.k[11] * t9;
-    let t11 = qd[0] * qd[1];
-    let t12 = t5 * t11;
-    let t13 = k.k[14] * t12;
-    let t14 = t3 + t10;
-    let t15 = t13 + t14;
-    let t16 = q[0].cos();
-    let t17 = t1 * t16;
-    let t18 = k.k[12] * t17;
-    let t19 = t4.cos();
-    let t20 = t1 * t19;
-    let t21 = t7 * t19;
-    let t22 = t20 + t21;
-    let t23 = k.k[13] * t22;
-    let t24 = t11 * t19;
-    let t25 = k.k[15] * t24;
-    let t26 = t18 + t23;
-    let t27 = t25 + t26;
-    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t15, t27])
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = q[0].sin();
+    let t4 = t0 * t3;
+    let t5 = k.k[10] * t4;
+    let t6 = q[0] + q[1];
+    let t7 = t6.sin();
+    let t8 = t2 * t7;
+    let t9 = k.k[11] * t8;
+    let t10 = t5 + t9;
+    let t11 = q[0].cos();
+    let t12 = t0 * t11;
+    let t13 = k.k[12] * t12;
+    let t14 = t6.cos();
+    let t15 = t2 * t14;
+    let t16 = k.k[13] * t15;
+    let t17 = t13 + t16;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t10, t17])
 }
 /// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
 pub fn energy<T: ::nalgebra::RealField + Copy>(
@@ -643,25 +628,25 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let _ = rd;
     let t0 = q[0].cos();
     let t1 = qd[0] * t0;
-    let t2 = k.k[16] * t1;
+    let t2 = k.k[14] * t1;
     let t3 = q[0].sin();
     let t4 = qd[0] * t3;
-    let t5 = k.k[16] * t4;
+    let t5 = k.k[14] * t4;
     let t6 = qd[0] * k.k[9];
-    let t7 = t1 * k.k[17];
+    let t7 = t1 * k.k[15];
     let t8 = q[0] + q[1];
     let t9 = t8.cos();
     let t10 = qd[0] * t9;
     let t11 = t9 * qd[1];
     let t12 = t10 + t11;
-    let t13 = k.k[18] * t12;
+    let t13 = k.k[16] * t12;
     let t14 = t7 + t13;
-    let t15 = t4 * k.k[17];
+    let t15 = t4 * k.k[15];
     let t16 = t8.sin();
     let t17 = qd[0] * t16;
     let t18 = qd[1] * t16;
     let t19 = t17 + t18;
-    let t20 = k.k[18] * t19;
+    let t20 = k.k[16] * t19;
     let t21 = t15 + t20;
     let t22 = k.k[9] * qd[1];
     let t23 = t6 + t22;
@@ -677,15 +662,15 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t33 = t2 * t2;
     let t34 = t5 * t5;
     let t35 = t33 + t34;
-    let t36 = t35 * k.k[19];
+    let t36 = t35 * k.k[17];
     let t37 = t6 * t6;
-    let t38 = t37 * k.k[20];
+    let t38 = t37 * k.k[18];
     let t39 = t14 * t14;
     let t40 = t21 * t21;
     let t41 = t39 + t40;
-    let t42 = t41 * k.k[21];
+    let t42 = t41 * k.k[19];
     let t43 = t23 * t23;
-    let t44 = t43 * k.k[22];
+    let t44 = t43 * k.k[20];
     let t45 = t36 + t38;
     let t46 = t42 + t45;
     let t47 = t44 + t46;
@@ -761,14 +746,10 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             t27,
             t28,
             ::nalgebra::convert::<f64, T>(0f64),
             t26,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),

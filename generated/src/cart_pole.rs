@@ -459,12 +459,12 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NP, 2> {
     let _ = r;
     let _ = rd;
-    let t0 = q[1].sin();
-    let t1 = qd[1] * qd[1];
+    let t0 = qd[1] * qd[1];
+    let t1 = q[1].sin();
     let t2 = t0 * t1;
     let t3 = k.k[5] * t2;
     let t4 = q[1].cos();
-    let t5 = t1 * t4;
+    let t5 = t0 * t4;
     let t6 = k.k[7] * t5;
     ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t3, t6])
 }

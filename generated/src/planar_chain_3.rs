@@ -15,14 +15,14 @@
 // C = H(q, r) w^2 with w = (q1_dot, q1_dot + q2_dot, q1_dot + q2_dot + q3_dot), squared entry by entry.
 // points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
 // energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
-// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 27 of the NK = 39 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 23 of the NK = 35 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
 //
 // Angles from the upward vertical, counter-clockwise positive; link k's absolute angle is q1 + … + qk.
 //
 // Floating-point operations per call:
-//   coeffs             24 add, 42 mul, 8 neg, 1 div, 0 sin, 0 cos
+//   coeffs             23 add, 35 mul, 6 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
 //   coriolis           8 add, 14 mul, 0 neg, 2 sin, 2 cos
 //   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
@@ -33,7 +33,7 @@
 //   linearize          125 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
 //   points             6 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_jacobians    8 add, 6 mul, 0 neg, 3 sin, 3 cos
-//   point_bias         20 add, 36 mul, 0 neg, 3 sin, 3 cos
+//   point_bias         8 add, 15 mul, 0 neg, 3 sin, 3 cos
 //   energy             29 add, 50 mul, 0 neg, 3 sin, 3 cos
 //   regressor          24 add, 35 mul, 3 neg, 3 sin, 3 cos
 //   base_regressor     24 add, 35 mul, 3 neg, 3 sin, 3 cos
@@ -50,7 +50,7 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 6;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 39;
+pub const NK: usize = 35;
 /// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
 pub const NB: usize = 12;
 /// Number of points, `com` first.
@@ -198,16 +198,6 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t62 = -t57;
     let t63 = -t60;
     let t64 = -t61;
-    let t65 = p.m2 * ::nalgebra::convert::<f64, T>(2f64);
-    let t66 = p.d2 * t65;
-    let t67 = t52 * t66;
-    let t68 = t28 * t52;
-    let t69 = t67 + t68;
-    let t70 = p.m3 * ::nalgebra::convert::<f64, T>(2f64);
-    let t71 = p.d3 * t70;
-    let t72 = t52 * t71;
-    let t73 = -t69;
-    let t74 = -t72;
     Coeffs {
         k: [
             t18,
@@ -233,10 +223,6 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t62,
             t63,
             t64,
-            t69,
-            t72,
-            t73,
-            t74,
             p.d1,
             ::nalgebra::convert::<f64, T>(1f64),
             p.l1,
@@ -1106,69 +1092,36 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NP, 2> {
     let _ = r;
     let _ = rd;
-    let t0 = q[0].sin();
-    let t1 = qd[0] * qd[0];
-    let t2 = t0 * t1;
-    let t3 = k.k[17] * t2;
-    let t4 = q[0] + q[1];
-    let t5 = t4.sin();
-    let t6 = t1 * t5;
-    let t7 = qd[1] * qd[1];
-    let t8 = t5 * t7;
-    let t9 = t6 + t8;
-    let t10 = k.k[18] * t9;
-    let t11 = t4 + q[2];
-    let t12 = t11.sin();
-    let t13 = t1 * t12;
-    let t14 = t7 * t12;
-    let t15 = qd[2] * qd[2];
-    let t16 = t12 * t15;
-    let t17 = t13 + t14;
-    let t18 = t16 + t17;
-    let t19 = k.k[19] * t18;
-    let t20 = qd[0] * qd[1];
-    let t21 = t5 * t20;
-    let t22 = k.k[23] * t21;
-    let t23 = t12 * t20;
-    let t24 = qd[0] * qd[2];
-    let t25 = t12 * t24;
-    let t26 = qd[1] * qd[2];
-    let t27 = t12 * t26;
-    let t28 = t23 + t25;
-    let t29 = t27 + t28;
-    let t30 = k.k[24] * t29;
-    let t31 = t3 + t10;
-    let t32 = t19 + t31;
-    let t33 = t22 + t32;
-    let t34 = t30 + t33;
-    let t35 = q[0].cos();
-    let t36 = t1 * t35;
-    let t37 = k.k[20] * t36;
-    let t38 = t4.cos();
-    let t39 = t1 * t38;
-    let t40 = t7 * t38;
-    let t41 = t39 + t40;
-    let t42 = k.k[21] * t41;
-    let t43 = t11.cos();
-    let t44 = t1 * t43;
-    let t45 = t7 * t43;
-    let t46 = t15 * t43;
-    let t47 = t44 + t45;
-    let t48 = t46 + t47;
-    let t49 = k.k[22] * t48;
-    let t50 = t20 * t38;
-    let t51 = k.k[25] * t50;
-    let t52 = t20 * t43;
-    let t53 = t24 * t43;
-    let t54 = t26 * t43;
-    let t55 = t52 + t53;
-    let t56 = t54 + t55;
-    let t57 = k.k[26] * t56;
-    let t58 = t37 + t42;
-    let t59 = t49 + t58;
-    let t60 = t51 + t59;
-    let t61 = t57 + t60;
-    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t34, t61])
+    let t0 = qd[0] * qd[0];
+    let t1 = qd[0] + qd[1];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[2];
+    let t4 = t3 * t3;
+    let t5 = q[0].sin();
+    let t6 = t0 * t5;
+    let t7 = k.k[17] * t6;
+    let t8 = q[0] + q[1];
+    let t9 = t8.sin();
+    let t10 = t2 * t9;
+    let t11 = k.k[18] * t10;
+    let t12 = t8 + q[2];
+    let t13 = t12.sin();
+    let t14 = t4 * t13;
+    let t15 = k.k[19] * t14;
+    let t16 = t7 + t11;
+    let t17 = t15 + t16;
+    let t18 = q[0].cos();
+    let t19 = t0 * t18;
+    let t20 = k.k[20] * t19;
+    let t21 = t8.cos();
+    let t22 = t2 * t21;
+    let t23 = k.k[21] * t22;
+    let t24 = t12.cos();
+    let t25 = t4 * t24;
+    let t26 = k.k[22] * t25;
+    let t27 = t20 + t23;
+    let t28 = t26 + t27;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t17, t28])
 }
 /// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
 pub fn energy<T: ::nalgebra::RealField + Copy>(
@@ -1183,29 +1136,29 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let _ = rd;
     let t0 = q[0].cos();
     let t1 = qd[0] * t0;
-    let t2 = k.k[27] * t1;
+    let t2 = k.k[23] * t1;
     let t3 = q[0].sin();
     let t4 = qd[0] * t3;
-    let t5 = k.k[27] * t4;
-    let t6 = qd[0] * k.k[28];
-    let t7 = t1 * k.k[29];
+    let t5 = k.k[23] * t4;
+    let t6 = qd[0] * k.k[24];
+    let t7 = t1 * k.k[25];
     let t8 = q[0] + q[1];
     let t9 = t8.cos();
     let t10 = qd[0] * t9;
     let t11 = t9 * qd[1];
     let t12 = t10 + t11;
-    let t13 = k.k[30] * t12;
+    let t13 = k.k[26] * t12;
     let t14 = t7 + t13;
-    let t15 = t4 * k.k[29];
+    let t15 = t4 * k.k[25];
     let t16 = t8.sin();
     let t17 = qd[0] * t16;
     let t18 = qd[1] * t16;
     let t19 = t17 + t18;
-    let t20 = k.k[30] * t19;
+    let t20 = k.k[26] * t19;
     let t21 = t15 + t20;
-    let t22 = k.k[28] * qd[1];
+    let t22 = k.k[24] * qd[1];
     let t23 = t6 + t22;
-    let t24 = t12 * k.k[31];
+    let t24 = t12 * k.k[27];
     let t25 = t8 + q[2];
     let t26 = t25.cos();
     let t27 = qd[0] * t26;
@@ -1213,20 +1166,20 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t29 = t26 * qd[2];
     let t30 = t27 + t28;
     let t31 = t29 + t30;
-    let t32 = k.k[32] * t31;
+    let t32 = k.k[28] * t31;
     let t33 = t7 + t24;
     let t34 = t32 + t33;
-    let t35 = t19 * k.k[31];
+    let t35 = t19 * k.k[27];
     let t36 = t25.sin();
     let t37 = qd[0] * t36;
     let t38 = qd[1] * t36;
     let t39 = qd[2] * t36;
     let t40 = t37 + t38;
     let t41 = t39 + t40;
-    let t42 = k.k[32] * t41;
+    let t42 = k.k[28] * t41;
     let t43 = t15 + t35;
     let t44 = t42 + t43;
-    let t45 = k.k[28] * qd[2];
+    let t45 = k.k[24] * qd[2];
     let t46 = t23 + t45;
     let t47 = a[1] * t0;
     let t48 = a[0] * t3;
@@ -1245,21 +1198,21 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t61 = t2 * t2;
     let t62 = t5 * t5;
     let t63 = t61 + t62;
-    let t64 = t63 * k.k[33];
+    let t64 = t63 * k.k[29];
     let t65 = t6 * t6;
-    let t66 = t65 * k.k[34];
+    let t66 = t65 * k.k[30];
     let t67 = t14 * t14;
     let t68 = t21 * t21;
     let t69 = t67 + t68;
-    let t70 = t69 * k.k[35];
+    let t70 = t69 * k.k[31];
     let t71 = t23 * t23;
-    let t72 = t71 * k.k[36];
+    let t72 = t71 * k.k[32];
     let t73 = t34 * t34;
     let t74 = t44 * t44;
     let t75 = t73 + t74;
-    let t76 = t75 * k.k[37];
+    let t76 = t75 * k.k[33];
     let t77 = t46 * t46;
-    let t78 = t77 * k.k[38];
+    let t78 = t77 * k.k[34];
     let t79 = t64 + t66;
     let t80 = t70 + t79;
     let t81 = t72 + t80;
@@ -1391,10 +1344,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             t16,
             t63,
             t64,
@@ -1433,20 +1382,12 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             t65,
             t66,
             t67,
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t62,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),

@@ -15,7 +15,7 @@
 // C = H(q, r) w^2 with w = (th1_dot, th1_dot + th2_dot, th1_dot + th2_dot + th3_dot, phi_w_dot), squared entry by entry.
 // points gives pos (NP x 2) of the NP = 3 points (com, hip, contact: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
 // energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
-// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 17 dimensions (the rank of Y over random states, checked by the tests): 42 of the NK = 59 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 17 dimensions (the rank of Y over random states, checked by the tests): 36 of the NK = 53 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
 //
@@ -30,7 +30,7 @@
 // knee (th2) and the hip (th3).
 //
 // Floating-point operations per call:
-//   coeffs             41 add, 63 mul, 15 neg, 1 div, 0 sin, 0 cos
+//   coeffs             40 add, 59 mul, 12 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        15 add, 17 mul, 0 neg, 3 sin, 3 cos
 //   coriolis           13 add, 26 mul, 1 neg, 3 sin, 3 cos
 //   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
@@ -41,7 +41,7 @@
 //   linearize          205 add, 248 mul, 1 neg, 2 div, 3 sin, 3 cos
 //   points             12 add, 12 mul, 0 neg, 3 sin, 3 cos
 //   point_jacobians    10 add, 10 mul, 0 neg, 3 sin, 3 cos
-//   point_bias         24 add, 42 mul, 0 neg, 3 sin, 3 cos
+//   point_bias         10 add, 19 mul, 0 neg, 3 sin, 3 cos
 //   energy             35 add, 58 mul, 0 neg, 3 sin, 3 cos
 //   regressor          31 add, 47 mul, 4 neg, 3 sin, 3 cos
 //   base_regressor     31 add, 47 mul, 4 neg, 3 sin, 3 cos
@@ -58,7 +58,7 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 8;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 59;
+pub const NK: usize = 53;
 /// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
 pub const NB: usize = 17;
 /// Number of points, `com` first.
@@ -262,21 +262,13 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t102 = -p.l1;
     let t103 = -p.l2;
     let t104 = -p.R;
-    let t105 = t72 * t81;
-    let t106 = t70 * t81;
-    let t107 = t105 + t106;
-    let t108 = t76 * t81;
-    let t109 = p.l2 * ::nalgebra::convert::<f64, T>(2f64);
-    let t110 = -t107;
-    let t111 = -t108;
-    let t112 = -t109;
-    let t113 = t8 + t19;
-    let t114 = t21 + t113;
-    let t115 = p.I2 + t114;
-    let t116 = t29 + t115;
-    let t117 = p.I3 + t116;
-    let t118 = t23 + t29;
-    let t119 = p.I3 + t118;
+    let t105 = t8 + t19;
+    let t106 = t21 + t105;
+    let t107 = p.I2 + t106;
+    let t108 = t29 + t107;
+    let t109 = p.I3 + t108;
+    let t110 = t23 + t29;
+    let t111 = p.I3 + t110;
     Coeffs {
         k: [
             t8,
@@ -319,12 +311,6 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t102,
             t103,
             t104,
-            t107,
-            t108,
-            t109,
-            t110,
-            t111,
-            t112,
             p.x1c,
             p.x2c,
             p.l3,
@@ -336,8 +322,8 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             p.I3,
             p.mw,
             p.Iw,
-            t117,
-            t119,
+            t109,
+            t111,
         ],
     }
 }
@@ -1662,88 +1648,51 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NP, 2> {
     let _ = r;
     let _ = rd;
-    let t0 = q[1].sin();
-    let t1 = qd[1] * qd[1];
-    let t2 = t0 * t1;
-    let t3 = k.k[26] * t2;
-    let t4 = q[1] + q[2];
-    let t5 = t4.sin();
-    let t6 = t1 * t5;
-    let t7 = qd[2] * qd[2];
-    let t8 = t5 * t7;
-    let t9 = t6 + t8;
-    let t10 = k.k[27] * t9;
-    let t11 = t4 + q[3];
-    let t12 = t11.sin();
-    let t13 = t1 * t12;
-    let t14 = t7 * t12;
-    let t15 = qd[3] * qd[3];
-    let t16 = t12 * t15;
-    let t17 = t13 + t14;
-    let t18 = t16 + t17;
-    let t19 = k.k[28] * t18;
-    let t20 = qd[1] * qd[2];
-    let t21 = t5 * t20;
-    let t22 = k.k[40] * t21;
-    let t23 = t12 * t20;
-    let t24 = qd[1] * qd[3];
-    let t25 = t12 * t24;
-    let t26 = qd[2] * qd[3];
-    let t27 = t12 * t26;
-    let t28 = t23 + t25;
-    let t29 = t27 + t28;
-    let t30 = k.k[41] * t29;
-    let t31 = t3 + t10;
-    let t32 = t19 + t31;
-    let t33 = t22 + t32;
-    let t34 = t30 + t33;
-    let t35 = q[1].cos();
-    let t36 = t1 * t35;
-    let t37 = k.k[33] * t36;
-    let t38 = t4.cos();
-    let t39 = t1 * t38;
-    let t40 = t7 * t38;
-    let t41 = t39 + t40;
-    let t42 = k.k[34] * t41;
-    let t43 = t11.cos();
-    let t44 = t1 * t43;
-    let t45 = t7 * t43;
-    let t46 = t15 * t43;
-    let t47 = t44 + t45;
-    let t48 = t46 + t47;
-    let t49 = k.k[35] * t48;
-    let t50 = t20 * t38;
-    let t51 = k.k[43] * t50;
-    let t52 = t20 * t43;
-    let t53 = t24 * t43;
-    let t54 = t26 * t43;
-    let t55 = t52 + t53;
-    let t56 = t54 + t55;
-    let t57 = k.k[44] * t56;
-    let t58 = t37 + t42;
-    let t59 = t49 + t58;
-    let t60 = t51 + t59;
-    let t61 = t57 + t60;
-    let t62 = t2 * k.k[30];
-    let t63 = t9 * k.k[31];
-    let t64 = t21 * k.k[42];
-    let t65 = t62 + t63;
-    let t66 = t64 + t65;
-    let t67 = t36 * k.k[37];
-    let t68 = t41 * k.k[38];
-    let t69 = t50 * k.k[45];
-    let t70 = t67 + t68;
-    let t71 = t69 + t70;
+    let t0 = qd[1] * qd[1];
+    let t1 = qd[1] + qd[2];
+    let t2 = t1 * t1;
+    let t3 = t1 + qd[3];
+    let t4 = t3 * t3;
+    let t5 = q[1].sin();
+    let t6 = t0 * t5;
+    let t7 = k.k[26] * t6;
+    let t8 = q[1] + q[2];
+    let t9 = t8.sin();
+    let t10 = t2 * t9;
+    let t11 = k.k[27] * t10;
+    let t12 = t8 + q[3];
+    let t13 = t12.sin();
+    let t14 = t4 * t13;
+    let t15 = k.k[28] * t14;
+    let t16 = t7 + t11;
+    let t17 = t15 + t16;
+    let t18 = q[1].cos();
+    let t19 = t0 * t18;
+    let t20 = k.k[33] * t19;
+    let t21 = t8.cos();
+    let t22 = t2 * t21;
+    let t23 = k.k[34] * t22;
+    let t24 = t12.cos();
+    let t25 = t4 * t24;
+    let t26 = k.k[35] * t25;
+    let t27 = t20 + t23;
+    let t28 = t26 + t27;
+    let t29 = t6 * k.k[30];
+    let t30 = t10 * k.k[31];
+    let t31 = t29 + t30;
+    let t32 = t19 * k.k[37];
+    let t33 = t22 * k.k[38];
+    let t34 = t32 + t33;
     ::nalgebra::SMatrix::<
         T,
         NP,
         2,
     >::from_row_slice(
         &[
+            t17,
+            t28,
+            t31,
             t34,
-            t61,
-            t66,
-            t71,
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
         ],
@@ -1763,11 +1712,11 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t0 = k.k[32] * qd[0];
     let t1 = q[1].cos();
     let t2 = qd[1] * t1;
-    let t3 = k.k[46] * t2;
+    let t3 = k.k[40] * t2;
     let t4 = t0 + t3;
     let t5 = q[1].sin();
     let t6 = qd[1] * t5;
-    let t7 = k.k[46] * t6;
+    let t7 = k.k[40] * t6;
     let t8 = qd[1] * k.k[18];
     let t9 = t2 * k.k[30];
     let t10 = q[1] + q[2];
@@ -1775,7 +1724,7 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t12 = qd[1] * t11;
     let t13 = t11 * qd[2];
     let t14 = t12 + t13;
-    let t15 = k.k[47] * t14;
+    let t15 = k.k[41] * t14;
     let t16 = t0 + t9;
     let t17 = t15 + t16;
     let t18 = t6 * k.k[30];
@@ -1783,7 +1732,7 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t20 = qd[1] * t19;
     let t21 = qd[2] * t19;
     let t22 = t20 + t21;
-    let t23 = k.k[47] * t22;
+    let t23 = k.k[41] * t22;
     let t24 = t18 + t23;
     let t25 = k.k[18] * qd[2];
     let t26 = t8 + t25;
@@ -1795,7 +1744,7 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t32 = t29 * qd[3];
     let t33 = t30 + t31;
     let t34 = t32 + t33;
-    let t35 = k.k[48] * t34;
+    let t35 = k.k[42] * t34;
     let t36 = t16 + t27;
     let t37 = t35 + t36;
     let t38 = t22 * k.k[31];
@@ -1805,7 +1754,7 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t42 = qd[3] * t39;
     let t43 = t40 + t41;
     let t44 = t42 + t43;
-    let t45 = k.k[48] * t44;
+    let t45 = k.k[42] * t44;
     let t46 = t18 + t38;
     let t47 = t45 + t46;
     let t48 = k.k[18] * qd[3];
@@ -1832,25 +1781,25 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t69 = t4 * t4;
     let t70 = t7 * t7;
     let t71 = t69 + t70;
-    let t72 = t71 * k.k[49];
+    let t72 = t71 * k.k[43];
     let t73 = t8 * t8;
-    let t74 = t73 * k.k[50];
+    let t74 = t73 * k.k[44];
     let t75 = t17 * t17;
     let t76 = t24 * t24;
     let t77 = t75 + t76;
-    let t78 = t77 * k.k[51];
+    let t78 = t77 * k.k[45];
     let t79 = t26 * t26;
-    let t80 = t79 * k.k[52];
+    let t80 = t79 * k.k[46];
     let t81 = t37 * t37;
     let t82 = t47 * t47;
     let t83 = t81 + t82;
-    let t84 = t83 * k.k[53];
+    let t84 = t83 * k.k[47];
     let t85 = t49 * t49;
-    let t86 = t85 * k.k[54];
+    let t86 = t85 * k.k[48];
     let t87 = t0 * t0;
-    let t88 = t87 * k.k[55];
+    let t88 = t87 * k.k[49];
     let t89 = t50 * t50;
-    let t90 = t89 * k.k[56];
+    let t90 = t89 * k.k[50];
     let t91 = t72 + t74;
     let t92 = t78 + t91;
     let t93 = t80 + t92;
@@ -2020,12 +1969,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             t49,
             t56,
             t57,
@@ -2049,12 +1992,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             t78,
             ::nalgebra::convert::<f64, T>(0f64),
             t81,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
@@ -2136,12 +2073,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             t84,
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
@@ -2157,12 +2088,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t76,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
@@ -2405,8 +2330,8 @@ pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
             k.k[20],
             k.k[21],
             k.k[23],
-            k.k[57],
-            k.k[58],
+            k.k[51],
+            k.k[52],
         ],
     )
 }

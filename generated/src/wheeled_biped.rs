@@ -15,7 +15,7 @@
 // C = H(q, r) w^2 with w = (th0_dot + th1_dot, th0_dot + th1_dot + th2_dot, th0_dot + th1_dot + th2_dot + th3_dot), squared entry by entry.
 // points gives pos (NP x 2) of the NP = 1 points (com: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
 // energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
-// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 29 of the NK = 41 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 12 dimensions (the rank of Y over random states, checked by the tests): 23 of the NK = 35 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), every coefficient that enters tau is identifiable on its own. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
 //
@@ -27,7 +27,7 @@
 // the base angle's acceleration.
 //
 // Floating-point operations per call:
-//   coeffs             29 add, 41 mul, 9 neg, 1 div, 0 sin, 0 cos
+//   coeffs             26 add, 31 mul, 6 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
 //   coriolis           9 add, 14 mul, 0 neg, 2 sin, 2 cos
 //   gravity            20 add, 22 mul, 0 neg, 3 sin, 3 cos
@@ -38,7 +38,7 @@
 //   linearize          130 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
 //   points             7 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_jacobians    9 add, 6 mul, 0 neg, 3 sin, 3 cos
-//   point_bias         39 add, 60 mul, 0 neg, 3 sin, 3 cos
+//   point_bias         10 add, 15 mul, 0 neg, 3 sin, 3 cos
 //   energy             39 add, 59 mul, 0 neg, 3 sin, 3 cos
 //   regressor          32 add, 38 mul, 3 neg, 3 sin, 3 cos
 //   base_regressor     32 add, 38 mul, 3 neg, 3 sin, 3 cos
@@ -55,7 +55,7 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 6;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 41;
+pub const NK: usize = 35;
 /// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
 pub const NB: usize = 12;
 /// Number of points, `com` first.
@@ -202,22 +202,6 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t61 = -t56;
     let t62 = -t59;
     let t63 = -t60;
-    let t64 = p.m1 * ::nalgebra::convert::<f64, T>(2f64);
-    let t65 = p.x1c * t64;
-    let t66 = t51 * t65;
-    let t67 = t21 * t51;
-    let t68 = t24 * t51;
-    let t69 = t66 + t67;
-    let t70 = t68 + t69;
-    let t71 = p.x2c * t20;
-    let t72 = t51 * t71;
-    let t73 = t28 * t51;
-    let t74 = t72 + t73;
-    let t75 = p.l3 * t23;
-    let t76 = t51 * t75;
-    let t77 = -t70;
-    let t78 = -t74;
-    let t79 = -t76;
     Coeffs {
         k: [
             t19,
@@ -243,12 +227,6 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             t61,
             t62,
             t63,
-            t70,
-            t74,
-            t76,
-            t77,
-            t78,
-            t79,
             p.x1c,
             ::nalgebra::convert::<f64, T>(1f64),
             p.l1,
@@ -1168,112 +1146,38 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     r: &::nalgebra::SVector<T, NR>,
     rd: &::nalgebra::SVector<T, NR>,
 ) -> ::nalgebra::SMatrix<T, NP, 2> {
-    let t0 = r[0] + q[0];
-    let t1 = t0.sin();
-    let t2 = rd[0] * rd[0];
-    let t3 = t1 * t2;
-    let t4 = qd[0] * qd[0];
-    let t5 = t1 * t4;
-    let t6 = t3 + t5;
-    let t7 = k.k[17] * t6;
-    let t8 = t0 + q[1];
-    let t9 = t8.sin();
-    let t10 = t2 * t9;
-    let t11 = t4 * t9;
-    let t12 = qd[1] * qd[1];
-    let t13 = t9 * t12;
-    let t14 = t10 + t11;
-    let t15 = t13 + t14;
-    let t16 = k.k[18] * t15;
-    let t17 = t8 + q[2];
-    let t18 = t17.sin();
-    let t19 = t2 * t18;
-    let t20 = t4 * t18;
-    let t21 = t12 * t18;
-    let t22 = qd[2] * qd[2];
-    let t23 = t18 * t22;
-    let t24 = t19 + t20;
-    let t25 = t21 + t24;
-    let t26 = t23 + t25;
-    let t27 = k.k[19] * t26;
-    let t28 = rd[0] * qd[0];
-    let t29 = t1 * t28;
-    let t30 = k.k[23] * t29;
-    let t31 = t9 * t28;
-    let t32 = rd[0] * qd[1];
-    let t33 = t9 * t32;
-    let t34 = qd[0] * qd[1];
-    let t35 = t9 * t34;
-    let t36 = t31 + t33;
-    let t37 = t35 + t36;
-    let t38 = k.k[24] * t37;
-    let t39 = t18 * t28;
-    let t40 = t18 * t32;
-    let t41 = rd[0] * qd[2];
-    let t42 = t18 * t41;
-    let t43 = t18 * t34;
-    let t44 = qd[0] * qd[2];
-    let t45 = t18 * t44;
-    let t46 = qd[1] * qd[2];
-    let t47 = t18 * t46;
-    let t48 = t39 + t40;
-    let t49 = t42 + t48;
-    let t50 = t43 + t49;
-    let t51 = t45 + t50;
-    let t52 = t47 + t51;
-    let t53 = k.k[25] * t52;
-    let t54 = t7 + t16;
-    let t55 = t27 + t54;
-    let t56 = t30 + t55;
-    let t57 = t38 + t56;
-    let t58 = t53 + t57;
-    let t59 = t0.cos();
-    let t60 = t2 * t59;
-    let t61 = t4 * t59;
-    let t62 = t60 + t61;
-    let t63 = k.k[20] * t62;
-    let t64 = t8.cos();
-    let t65 = t2 * t64;
-    let t66 = t4 * t64;
-    let t67 = t12 * t64;
-    let t68 = t65 + t66;
-    let t69 = t67 + t68;
-    let t70 = k.k[21] * t69;
-    let t71 = t17.cos();
-    let t72 = t2 * t71;
-    let t73 = t4 * t71;
-    let t74 = t12 * t71;
-    let t75 = t22 * t71;
-    let t76 = t72 + t73;
-    let t77 = t74 + t76;
-    let t78 = t75 + t77;
-    let t79 = k.k[22] * t78;
-    let t80 = t28 * t59;
-    let t81 = k.k[26] * t80;
-    let t82 = t28 * t64;
-    let t83 = t32 * t64;
-    let t84 = t34 * t64;
-    let t85 = t82 + t83;
-    let t86 = t84 + t85;
-    let t87 = k.k[27] * t86;
-    let t88 = t28 * t71;
-    let t89 = t32 * t71;
-    let t90 = t41 * t71;
-    let t91 = t34 * t71;
-    let t92 = t44 * t71;
-    let t93 = t46 * t71;
-    let t94 = t88 + t89;
-    let t95 = t90 + t94;
-    let t96 = t91 + t95;
-    let t97 = t92 + t96;
-    let t98 = t93 + t97;
-    let t99 = k.k[28] * t98;
-    let t100 = t63 + t70;
-    let t101 = t79 + t100;
-    let t102 = t81 + t101;
-    let t103 = t87 + t102;
-    let t104 = t99 + t103;
-    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t58, t104])
+    let t0 = rd[0] + qd[0];
+    let t1 = t0 * t0;
+    let t2 = t0 + qd[1];
+    let t3 = t2 * t2;
+    let t4 = t2 + qd[2];
+    let t5 = t4 * t4;
+    let t6 = r[0] + q[0];
+    let t7 = t6.sin();
+    let t8 = t1 * t7;
+    let t9 = k.k[17] * t8;
+    let t10 = t6 + q[1];
+    let t11 = t10.sin();
+    let t12 = t3 * t11;
+    let t13 = k.k[18] * t12;
+    let t14 = t10 + q[2];
+    let t15 = t14.sin();
+    let t16 = t5 * t15;
+    let t17 = k.k[19] * t16;
+    let t18 = t9 + t13;
+    let t19 = t17 + t18;
+    let t20 = t6.cos();
+    let t21 = t1 * t20;
+    let t22 = k.k[20] * t21;
+    let t23 = t10.cos();
+    let t24 = t3 * t23;
+    let t25 = k.k[21] * t24;
+    let t26 = t14.cos();
+    let t27 = t5 * t26;
+    let t28 = k.k[22] * t27;
+    let t29 = t22 + t25;
+    let t30 = t28 + t29;
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t19, t30])
 }
 /// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
 pub fn energy<T: ::nalgebra::RealField + Copy>(
@@ -1289,17 +1193,17 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t2 = rd[0] * t1;
     let t3 = t1 * qd[0];
     let t4 = t2 + t3;
-    let t5 = k.k[29] * t4;
+    let t5 = k.k[23] * t4;
     let t6 = t0.sin();
     let t7 = rd[0] * t6;
     let t8 = qd[0] * t6;
     let t9 = t7 + t8;
-    let t10 = k.k[29] * t9;
-    let t11 = rd[0] * k.k[30];
-    let t12 = qd[0] * k.k[30];
+    let t10 = k.k[23] * t9;
+    let t11 = rd[0] * k.k[24];
+    let t12 = qd[0] * k.k[24];
     let t13 = t11 + t12;
-    let t14 = t2 * k.k[31];
-    let t15 = t3 * k.k[31];
+    let t14 = t2 * k.k[25];
+    let t15 = t3 * k.k[25];
     let t16 = t0 + q[1];
     let t17 = t16.cos();
     let t18 = rd[0] * t17;
@@ -1307,23 +1211,23 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t20 = t17 * qd[1];
     let t21 = t18 + t19;
     let t22 = t20 + t21;
-    let t23 = k.k[32] * t22;
+    let t23 = k.k[26] * t22;
     let t24 = t14 + t15;
     let t25 = t23 + t24;
-    let t26 = t7 * k.k[31];
-    let t27 = t8 * k.k[31];
+    let t26 = t7 * k.k[25];
+    let t27 = t8 * k.k[25];
     let t28 = t16.sin();
     let t29 = rd[0] * t28;
     let t30 = qd[0] * t28;
     let t31 = qd[1] * t28;
     let t32 = t29 + t30;
     let t33 = t31 + t32;
-    let t34 = k.k[32] * t33;
+    let t34 = k.k[26] * t33;
     let t35 = t26 + t27;
     let t36 = t34 + t35;
-    let t37 = k.k[30] * qd[1];
+    let t37 = k.k[24] * qd[1];
     let t38 = t13 + t37;
-    let t39 = t22 * k.k[33];
+    let t39 = t22 * k.k[27];
     let t40 = t16 + q[2];
     let t41 = t40.cos();
     let t42 = rd[0] * t41;
@@ -1333,10 +1237,10 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t46 = t42 + t43;
     let t47 = t44 + t46;
     let t48 = t45 + t47;
-    let t49 = k.k[34] * t48;
+    let t49 = k.k[28] * t48;
     let t50 = t24 + t39;
     let t51 = t49 + t50;
-    let t52 = t33 * k.k[33];
+    let t52 = t33 * k.k[27];
     let t53 = t40.sin();
     let t54 = rd[0] * t53;
     let t55 = qd[0] * t53;
@@ -1345,10 +1249,10 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t58 = t54 + t55;
     let t59 = t56 + t58;
     let t60 = t57 + t59;
-    let t61 = k.k[34] * t60;
+    let t61 = k.k[28] * t60;
     let t62 = t35 + t52;
     let t63 = t61 + t62;
-    let t64 = k.k[30] * qd[2];
+    let t64 = k.k[24] * qd[2];
     let t65 = t38 + t64;
     let t66 = a[1] * t1;
     let t67 = a[0] * t6;
@@ -1367,21 +1271,21 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t80 = t5 * t5;
     let t81 = t10 * t10;
     let t82 = t80 + t81;
-    let t83 = t82 * k.k[35];
+    let t83 = t82 * k.k[29];
     let t84 = t13 * t13;
-    let t85 = t84 * k.k[36];
+    let t85 = t84 * k.k[30];
     let t86 = t25 * t25;
     let t87 = t36 * t36;
     let t88 = t86 + t87;
-    let t89 = t88 * k.k[37];
+    let t89 = t88 * k.k[31];
     let t90 = t38 * t38;
-    let t91 = t90 * k.k[38];
+    let t91 = t90 * k.k[32];
     let t92 = t51 * t51;
     let t93 = t63 * t63;
     let t94 = t92 + t93;
-    let t95 = t94 * k.k[39];
+    let t95 = t94 * k.k[33];
     let t96 = t65 * t65;
-    let t97 = t96 * k.k[40];
+    let t97 = t96 * k.k[34];
     let t98 = t83 + t85;
     let t99 = t89 + t98;
     let t100 = t91 + t99;
@@ -1522,12 +1426,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             t24,
             t73,
             t74,
@@ -1566,24 +1464,12 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             t75,
             t77,
             t78,
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t71,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),

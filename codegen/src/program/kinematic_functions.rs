@@ -29,7 +29,11 @@ impl<'a> Builder<'a> {
     /// `J̇ (q̇, ṙ)`, `NP × 2`.
     pub(crate) fn point_bias(&mut self) -> Program {
         let k = self.kinematics;
-        let entries: Entries<'a> = k.bias.iter().map(|p| vec![(p, State::One)]).collect();
+        let entries: Entries<'a> = k
+            .bias
+            .iter()
+            .map(|parts| parts.iter().map(|(p, s)| (p, *s)).collect())
+            .collect();
         self.function(vec![Self::plain("b", (k.positions.len(), 2), entries)])
     }
 

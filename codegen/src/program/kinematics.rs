@@ -7,8 +7,12 @@
 //! `T = Σ ½ (m |ṗ|² + I θ̇²)` over the bodies and `V = Σ m (a1 x + a2 y)`, the
 //! latter split by field component so that `a` enters as an argument.
 
-use crate::algebra::normal::{OpError, Poly};
+use super::builder::State;
+use crate::algebra::normal::{Func, Key, OpError, Poly};
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::{SymId, Symbols};
 use crate::mechanics::Dynamics;
+use std::collections::HashMap;
 
 /// Everything the kinematic functions read, in the normal form.
 pub(crate) struct Kinematics {
@@ -16,8 +20,10 @@ pub(crate) struct Kinematics {
     pub(crate) positions: Vec<[Poly; 2]>,
     /// `∂p_c/∂x_j`, rows `2 i + c`, columns `q` then `r`.
     pub(crate) jacobians: Vec<Vec<Poly>>,
-    /// `J̇ v`, rows `2 i + c`.
-    pub(crate) bias: Vec<Poly>,
+    /// `J̇ v`, rows `2 i + c`, each a sum of `(polynomial, state)` parts: by the
+    /// squares `w_j²` of the velocity basis where the row allows it (see
+    /// [`by_basis_squares`]), else one part, the expansion in the velocities.
+    pub(crate) bias: Vec<Vec<(Poly, State)>>,
     /// Each body's mass, inertia, centre-of-mass velocity `ṗ` and angular velocity
     /// `θ̇`: `T = Σ ½ (m |ṗ|² + I θ̇²)` is formed from them in the program rather
     /// than expanded (the expansion has O(N³) terms for an N-link chain).
@@ -42,6 +48,12 @@ impl Kinematics {
         let positions: Vec<[Poly; 2]> = std::iter::once(m.com.clone())
             .chain(m.points.iter().map(|p| p.position.clone()))
             .collect();
+        // Which velocity-basis entry each rate is (either sign), for the bias.
+        let mut rates_of_basis: HashMap<Poly, usize> = HashMap::new();
+        for (j, w) in m.velocity_basis.iter().enumerate() {
+            rates_of_basis.entry(w.neg()?).or_insert(j);
+            rates_of_basis.entry(w.clone()).or_insert(j);
+        }
         let mut jacobians = Vec::new();
         let mut bias = Vec::new();
         for p in &positions {
@@ -50,15 +62,10 @@ impl Kinematics {
                     .iter()
                     .map(|&x| axis.diff(x))
                     .collect::<Result<_, _>>()?;
-                // ṗ = Σ_j J_j v_j; J̇ v = Σ_i ∂ṗ/∂x_i v_i (ṗ's velocities are constants in x).
-                let mut rate = Poly::zero();
-                for (j, &x) in coordinates.iter().enumerate() {
-                    rate = rate.add(&row[j].mul(&Poly::symbol(s.velocity(x)))?)?;
-                }
-                let mut b = Poly::zero();
-                for &x in &coordinates {
-                    b = b.add(&rate.diff(x)?.mul(&Poly::symbol(s.velocity(x)))?)?;
-                }
+                let b = match by_basis_squares(axis, s, &rates_of_basis)? {
+                    Some(parts) => parts,
+                    None => vec![(expanded_bias(&row, &coordinates, s)?, State::One)],
+                };
                 jacobians.push(row);
                 bias.push(b);
             }
@@ -94,5 +101,103 @@ impl Kinematics {
             rates,
             potential,
         })
+    }
+}
+
+/// `J̇ v = Σ_i ∂(J v)/∂x_i v_i`, expanded in the velocities (`J v`'s velocities are
+/// constants in `x`): for a point of an N-link chain, O(N²) products of rates.
+fn expanded_bias(row: &[Poly], coordinates: &[SymId], s: &Symbols) -> Result<Poly, OpError> {
+    let mut rate = Poly::zero();
+    for (j, &x) in coordinates.iter().enumerate() {
+        rate = rate.add(&row[j].mul(&Poly::symbol(s.velocity(x)))?)?;
+    }
+    let mut b = Poly::zero();
+    for &x in coordinates {
+        b = b.add(&rate.diff(x)?.mul(&Poly::symbol(s.velocity(x)))?)?;
+    }
+    Ok(b)
+}
+
+/// `J̇ v` of one coordinate as `Σ_j P_j(x) w_j²`, when every term of the position is
+/// `c · f(θ)` with `c` free of coordinates and `θ̇ = ±w_j` an entry of the velocity
+/// basis (or, with no trigonometric factor, at most linear in the coordinates):
+/// then `d²/dt² c f(θ) = −c f(θ) θ̇²` once `ẍ = 0`. For a chain's points every
+/// angle is a body's, whose rate is a basis entry, and this has one part per body
+/// instead of the expansion's O(N²) products. `None` when a term does not allow it.
+fn by_basis_squares(
+    position: &Poly,
+    s: &Symbols,
+    rates_of_basis: &HashMap<Poly, usize>,
+) -> Result<Option<Vec<(Poly, State)>>, OpError> {
+    let mut parts: Vec<Vec<(Key, Rational)>> = Vec::new();
+    for (key, c) in position.terms() {
+        let degree: u32 = key
+            .mono
+            .0
+            .iter()
+            .filter(|(x, _)| s.is_coordinate(*x))
+            .map(|&(_, e)| e)
+            .sum();
+        match (key.func, degree) {
+            // Constant or linear in the coordinates: no second derivative.
+            (Func::One, 0 | 1) => continue,
+            (Func::One, _) | (_, 1..) => return Ok(None),
+            _ => {}
+        }
+        let mut rate = Poly::zero();
+        for &(x, n) in key.angle.0.iter() {
+            rate = rate.add(&Poly::symbol(s.velocity(x)).scale(Rational::int(n.into()))?)?;
+        }
+        let Some(&j) = rates_of_basis.get(&rate) else {
+            return Ok(None);
+        };
+        if parts.len() <= j {
+            parts.resize_with(j + 1, Vec::new);
+        }
+        // The sign of the rate does not matter once squared.
+        parts[j].push((key.clone(), c.checked_neg()?));
+    }
+    parts
+        .into_iter()
+        .enumerate()
+        .filter(|(_, terms)| !terms.is_empty())
+        .map(|(j, terms)| Ok((Poly::from_terms(terms)?, State::W2(j))))
+        .collect::<Result<Vec<_>, OpError>>()
+        .map(Some)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chain's points (and the biped's, in its absolute angles) take the
+    /// route by the basis squares, with at most one part per body; a point whose
+    /// angle's rate is no basis entry is expanded instead.
+    #[test]
+    fn chain_points_take_the_basis_squares() {
+        for (text, bodies) in [
+            (crate::front::catalog::planar_chain(8).expect("a chain"), 8),
+            (
+                include_str!("../../../tests/fixtures/wheeled_biped.toml").to_string(),
+                4,
+            ),
+        ] {
+            let g = crate::generate("m.toml", text.as_bytes()).expect("derives");
+            let k = Kinematics::new(&g.dynamics).expect("kinematics");
+            for row in &k.bias {
+                assert!(row.len() <= bodies);
+                assert!(row.iter().all(|(_, s)| matches!(s, State::W2(_))), "{row:?}");
+            }
+        }
+        // The cart-pole's basis is (x_dot, th_dot): the pole's angle th qualifies,
+        // and so does the cart's x (linear). A point at angle 2 th does not.
+        let text = include_str!("../../../tests/fixtures/cart_pole.toml").replace(
+            "[[body]]\nname = \"cart\"",
+            "[[point]]\nname = \"tip\"\nposition = [\"x + lc*sin(2*th)\", \"0\"]\n\n[[body]]\nname = \"cart\"",
+        );
+        let g = crate::generate("cart_pole.toml", text.as_bytes()).expect("derives");
+        let k = Kinematics::new(&g.dynamics).expect("kinematics");
+        assert!(k.bias[0].iter().all(|(_, s)| matches!(s, State::W2(_))));
+        assert!(matches!(k.bias[2][..], [(_, State::One)]), "{:?}", k.bias[2]);
     }
 }
