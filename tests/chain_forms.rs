@@ -169,6 +169,12 @@ fn both_forms_agree_with_the_oracle_for_chains_of_2_to_12_links() {
             // Euler–Lagrange in the joint angles (beyond 8 links the reference route is slow).
             s.check_both_routes_agree();
         }
+        // Beyond four links the regressor is built from the basis form's rows
+        // (`tau = B_qᵀ Q`) and its base parameters from theirs: Y k = tau,
+        // Yb beta = tau, and the rank of the stacked Y is NB.
+        s.check_regressor();
+        s.check_points();
+        s.check_energy();
         let recursive = build_with(&s.generated.dynamics, ChainForm::Recursive).unwrap();
         let c = recursive.program("inverse_dynamics").unwrap().count();
         assert_eq!(

@@ -110,7 +110,13 @@ pub(crate) struct Builder<'a> {
     pub(crate) chain_form: ChainForm,
     /// A note per function on the form chosen for it, for the emitted comments.
     pub(crate) notes: Vec<(&'static str, String)>,
+    /// The regressor's split rows, once made (see `Builder::regressor`).
+    pub(crate) regressor_rows: Option<(Vec<Vec<RegressorTerm>>, Option<Combination>)>,
 }
+
+/// `value_i = Σ c · entry_j` over `(c, j)`: the map from the velocity basis's rows to
+/// the model's coordinates (`B_qᵀ`).
+pub(crate) type Combination = Vec<Vec<(Rational, usize)>>;
 
 impl<'a> Builder<'a> {
     pub(crate) fn new(
@@ -132,6 +138,7 @@ impl<'a> Builder<'a> {
             config_ids: FxMap::default(),
             chain_form: ChainForm::Cheaper,
             notes: Vec::new(),
+            regressor_rows: None,
         }
     }
 
@@ -565,6 +572,7 @@ impl<'a> Builder<'a> {
 }
 
 /// One term of a regressor entry: `±config · state`, to multiply `k[coeff]`.
+#[derive(Clone)]
 pub(crate) struct RegressorTerm {
     pub(crate) negative: bool,
     pub(crate) coeff: usize,
@@ -612,11 +620,13 @@ impl<'a> Builder<'a> {
 
     /// A program with one output `name` of `rows × columns.len()`: entry `(i, c)` is
     /// `Σ ±config · state` over the terms of row `i` whose coefficient is `columns[c]`
-    /// (the regressor: what multiplies each `k`).
+    /// (the regressor: what multiplies each `k`); with `combine`, those are the
+    /// rows of `Q` and entry `(i, c)` is `Σ_(w, l) w · Ỹ[l][c]` instead.
     pub(crate) fn regressor_program(
         &mut self,
         name: &'static str,
         rows: &[Vec<RegressorTerm>],
+        combine: Option<&[Vec<(Rational, usize)>]>,
         columns: &[usize],
     ) -> Program {
         let mut prog = Program::with_capacity(256);
@@ -639,7 +649,7 @@ impl<'a> Builder<'a> {
         for s in states {
             self.state(&mut prog, s);
         }
-        let mut values = Vec::with_capacity(rows.len() * columns.len());
+        let mut values: Vec<Option<Signed>> = Vec::with_capacity(rows.len() * columns.len());
         for row in rows {
             // The row's terms by coefficient, so each entry reads only its own.
             let mut by_coeff: BTreeMap<usize, Vec<&RegressorTerm>> = BTreeMap::new();
@@ -661,20 +671,89 @@ impl<'a> Builder<'a> {
                         negative: t.negative,
                     });
                 }
-                let value = if parts.is_empty() {
-                    prog.constant(Rational::ZERO)
-                } else {
-                    let s = prog.sum(parts);
-                    prog.materialize(s)
-                };
-                values.push(value);
+                let value = (!parts.is_empty()).then(|| prog.sum(parts));
+                // Without a map the entries are the outputs, finished in order.
+                values.push(match (combine, value) {
+                    (None, Some(s)) => Some(Signed {
+                        id: prog.materialize(s),
+                        negative: false,
+                    }),
+                    (None, None) => Some(Signed {
+                        id: prog.constant(Rational::ZERO),
+                        negative: false,
+                    }),
+                    (Some(_), v) => v,
+                });
             }
         }
+        if let Some(combine) = combine {
+            values = combined(&mut prog, &values, combine, columns.len());
+        }
+        let out_rows = combine.map_or(rows.len(), <[_]>::len);
+        let values = values
+            .into_iter()
+            .map(|v| match v {
+                Some(s) => prog.materialize(s),
+                None => prog.constant(Rational::ZERO),
+            })
+            .collect::<Vec<_>>();
         prog.outputs = vec![Output {
             name,
-            shape: (rows.len(), columns.len()),
+            shape: (out_rows, columns.len()),
             values,
         }];
         prog
     }
+}
+
+/// `value_(i, c) = Σ_(w, l) w · entry_(l, c)` over `combine[i]`, each sum folded
+/// from the highest `l` down: for a chain (`tau_i = Σ_(l ≥ i) Q_l`) row `i`'s sum is
+/// then row `i + 1`'s plus one term, which the arena shares, so `Y` costs one
+/// addition per nonzero entry of `Ỹ` rather than one per term of the sum.
+fn combined(
+    prog: &mut Program,
+    entries: &[Option<Signed>],
+    combine: &[Vec<(Rational, usize)>],
+    columns: usize,
+) -> Vec<Option<Signed>> {
+    let mut out = Vec::with_capacity(combine.len() * columns);
+    for terms in combine {
+        let mut terms = terms.clone();
+        terms.sort_by(|a, b| b.1.cmp(&a.1));
+        for c in 0..columns {
+            let mut acc: Option<Signed> = None;
+            for &(w, l) in &terms {
+                let Some(x) = entries[l * columns + c] else {
+                    continue;
+                };
+                let mag = w.checked_abs().expect("small basis coefficients");
+                let x = Signed {
+                    id: if mag == Rational::ONE {
+                        x.id
+                    } else {
+                        let k = prog.constant(mag);
+                        prog.add_node(Node::Mul(k, x.id))
+                    },
+                    negative: x.negative != w.is_negative(),
+                };
+                acc = Some(match acc {
+                    None => x,
+                    Some(a) if a.negative == x.negative => Signed {
+                        id: prog.add_node(Node::Add(a.id, x.id)),
+                        negative: a.negative,
+                    },
+                    Some(a) if x.negative => Signed {
+                        id: prog.add_node(Node::Sub(a.id, x.id)),
+                        negative: false,
+                    },
+                    Some(a) => Signed {
+                        id: prog.add_node(Node::Sub(x.id, a.id)),
+                        negative: false,
+                    },
+                });
+            }
+            out.push(acc);
+        }
+    }
+    out
 }

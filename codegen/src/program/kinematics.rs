@@ -186,7 +186,10 @@ mod tests {
             let k = Kinematics::new(&g.dynamics).expect("kinematics");
             for row in &k.bias {
                 assert!(row.len() <= bodies);
-                assert!(row.iter().all(|(_, s)| matches!(s, State::W2(_))), "{row:?}");
+                assert!(
+                    row.iter().all(|(_, s)| matches!(s, State::W2(_))),
+                    "{row:?}"
+                );
             }
         }
         // The cart-pole's basis is (x_dot, th_dot): the pole's angle th qualifies,
@@ -198,6 +201,10 @@ mod tests {
         let g = crate::generate("cart_pole.toml", text.as_bytes()).expect("derives");
         let k = Kinematics::new(&g.dynamics).expect("kinematics");
         assert!(k.bias[0].iter().all(|(_, s)| matches!(s, State::W2(_))));
-        assert!(matches!(k.bias[2][..], [(_, State::One)]), "{:?}", k.bias[2]);
+        assert!(
+            matches!(k.bias[2][..], [(_, State::One)]),
+            "{:?}",
+            k.bias[2]
+        );
     }
 }

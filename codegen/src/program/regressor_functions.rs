@@ -2,7 +2,7 @@
 //! base parameters found by [`super::regressor::reduce`].
 
 use super::arena::{Arg, Program};
-use super::builder::{Builder, Entries, RegressorTerm, State};
+use super::builder::{Builder, Combination, Entries, RegressorTerm, State};
 use super::regressor::{Base, Column, reduce};
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
@@ -31,6 +31,52 @@ impl<'a> Builder<'a> {
             .collect()
     }
 
+    /// `Q`'s entries in the velocity basis, `M̃ α + G̃ a + H̃ w²`, with the map
+    /// `tau = B_qᵀ Q`, when the regressor is better built from them: for more than
+    /// four joints (where every function reads the basis form, as
+    /// [`Builder::cheaper`] decides, so its coefficients are tau's already) and no
+    /// prescribed rates in the basis (so `α` is `B_q q̈` and independent of `a`).
+    /// A chain's `Q` has O(N²) terms where `tau`'s entries have O(N⁴), and since
+    /// `B_qᵀ` is invertible, `Y k = 0` exactly when `Ỹ k = 0`: the base
+    /// parameters of `Ỹ` are those of `Y`.
+    fn basis_entries(&self) -> Option<(Entries<'a>, Combination)> {
+        let b = self.basis?;
+        if self.d.nq() <= 4 || b.br.iter().flatten().any(|c| !c.is_zero()) {
+            return None;
+        }
+        let entries = (0..self.d.nq())
+            .map(|l| {
+                let m = b.mass[l]
+                    .iter()
+                    .enumerate()
+                    .map(|(j, p)| (p, State::Alpha(j)));
+                let g = b.input[l].iter().enumerate().map(|(j, p)| (p, State::A(j)));
+                let h = b.centrifugal[l]
+                    .iter()
+                    .enumerate()
+                    .map(|(j, p)| (p, State::W2(j)));
+                m.chain(g).chain(h).filter(|(p, _)| !p.is_zero()).collect()
+            })
+            .collect();
+        Some((entries, b.transpose_combination()))
+    }
+
+    /// The regressor's rows (`tau`'s, or `Q`'s with the map to `tau`), split once
+    /// for the two functions that read them.
+    fn regressor_rows(&mut self) -> (Vec<Vec<RegressorTerm>>, Option<Combination>) {
+        if let Some(rows) = self.regressor_rows.take() {
+            self.regressor_rows = Some(rows.clone());
+            return rows;
+        }
+        let (entries, combine) = match self.basis_entries() {
+            Some((entries, combine)) => (entries, Some(combine)),
+            None => (self.tau_entries(), None),
+        };
+        let rows = (self.regressor_terms(&entries), combine);
+        self.regressor_rows = Some(rows.clone());
+        rows
+    }
+
     /// A state variable as a polynomial.
     fn state_poly(&self, s: State) -> Poly {
         let m = &self.d.model;
@@ -41,6 +87,16 @@ impl<'a> Builder<'a> {
             State::W2(k) => m.velocity_basis[k]
                 .mul(&m.velocity_basis[k])
                 .expect("a velocity combination squares"),
+            State::Alpha(l) => {
+                // `α_l = Σ B_q[l][j] q̈_j` (no prescribed rates: see `basis_entries`).
+                let b = self.basis.expect("basis states only in the basis form");
+                Poly::sum(b.bq[l].iter().enumerate().map(|(j, &c)| {
+                    Poly::symbol(m.symbols.acceleration(m.generalized[j]))
+                        .scale(c)
+                        .expect("small basis coefficients")
+                }))
+                .expect("a sum of accelerations")
+            }
             other => unreachable!("tau has no {other:?} terms"),
         }
     }
@@ -134,8 +190,7 @@ impl<'a> Builder<'a> {
     /// `Y`, `NQ × NK`, and the base parameters (kept for the two functions after it).
     /// Built last but for those, so that `NK` is final.
     pub(crate) fn regressor(&mut self) -> Program {
-        let entries = self.tau_entries();
-        let rows = self.regressor_terms(&entries);
+        let (rows, combine) = self.regressor_rows();
         let nk = self.coefficients.polys.len();
         let all: Vec<usize> = (0..nk).collect();
         self.base = self
@@ -146,15 +201,14 @@ impl<'a> Builder<'a> {
                 columns: all.clone(),
                 combination: all.iter().map(|&j| vec![(j, Rational::ONE)]).collect(),
             });
-        self.regressor_program("Y", &rows, &all)
+        self.regressor_program("Y", &rows, combine.as_deref(), &all)
     }
 
     /// `Y_b`, `NQ × NB`: the base columns.
     pub(crate) fn base_regressor(&mut self) -> Program {
-        let entries = self.tau_entries();
-        let rows = self.regressor_terms(&entries);
+        let (rows, combine) = self.regressor_rows();
         let columns = self.base.columns.clone();
-        self.regressor_program("Yb", &rows, &columns)
+        self.regressor_program("Yb", &rows, combine.as_deref(), &columns)
     }
 
     /// `β = base_parameters(k)`, `NB`.
