@@ -719,7 +719,7 @@ fn combined(
     let mut out = Vec::with_capacity(combine.len() * columns);
     for terms in combine {
         let mut terms = terms.clone();
-        terms.sort_by(|a, b| b.1.cmp(&a.1));
+        terms.sort_by_key(|&(_, l)| std::cmp::Reverse(l));
         for c in 0..columns {
             let mut acc: Option<Signed> = None;
             for &(w, l) in &terms {
