@@ -121,9 +121,17 @@ fn the_model_file_keeps_the_structure_of_the_appendix_fixture() {
         diverged.push("its symbols (parameters, coordinates, field, in order)".to_string());
     }
     for (what, a, b) in [
-        ("M", &model.mass_matrix, &fixture.mass_matrix),
-        ("H", &model.centrifugal, &fixture.centrifugal),
-        ("G", &model.input_matrix, &fixture.input_matrix),
+        (
+            "M",
+            model.mass_matrix().unwrap(),
+            fixture.mass_matrix().unwrap(),
+        ),
+        (
+            "H",
+            model.centrifugal().unwrap(),
+            fixture.centrifugal().unwrap(),
+        ),
+        ("G", &model.input_matrix[..], &fixture.input_matrix[..]),
     ] {
         if a != b {
             diverged.push(format!("its {what}"));

@@ -27,7 +27,11 @@ fn mass_matrix_in_appendix_notation() {
     let d = biped::dynamics();
     insta::assert_snapshot!(
         "mass_matrix",
-        entries("m", &d.mass_matrix, &Notation::new(&d.model.symbols))
+        entries(
+            "m",
+            d.mass_matrix().unwrap(),
+            &Notation::new(&d.model.symbols)
+        )
     );
 }
 
@@ -36,7 +40,11 @@ fn centrifugal_matrix_in_appendix_notation() {
     let d = biped::dynamics();
     insta::assert_snapshot!(
         "centrifugal_matrix",
-        entries("h", &d.centrifugal, &Notation::new(&d.model.symbols))
+        entries(
+            "h",
+            d.centrifugal().unwrap(),
+            &Notation::new(&d.model.symbols)
+        )
     );
 }
 

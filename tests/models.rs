@@ -31,9 +31,9 @@ fn explicit_bodies_give_exactly_the_chain_normal_form() {
         model("tests/fixtures/wheeled_biped_bodies.toml").dynamics,
     );
     assert_eq!(chain.energies().unwrap(), bodies.energies().unwrap());
-    assert_eq!(chain.mass_matrix, bodies.mass_matrix);
+    assert_eq!(chain.mass_matrix().unwrap(), bodies.mass_matrix().unwrap());
     assert_eq!(chain.input_matrix, bodies.input_matrix);
-    assert_eq!(chain.centrifugal, bodies.centrifugal);
+    assert_eq!(chain.centrifugal().unwrap(), bodies.centrifugal().unwrap());
 }
 
 /// The cart-pole by hand: with the pole's centre of mass at (x − lc sin θ, lc cos θ),
@@ -206,9 +206,17 @@ fn both_derivation_routes_agree_exactly() {
         .unwrap();
         assert_eq!(fast.derived_in_basis(), in_basis, "{name}: route");
         assert!(!reference.derived_in_basis());
-        assert_eq!(fast.mass_matrix, reference.mass_matrix, "{name}: M");
+        assert_eq!(
+            fast.mass_matrix().unwrap(),
+            reference.mass_matrix().unwrap(),
+            "{name}: M"
+        );
         assert_eq!(fast.input_matrix, reference.input_matrix, "{name}: G");
-        assert_eq!(fast.centrifugal, reference.centrifugal, "{name}: H");
+        assert_eq!(
+            fast.centrifugal().unwrap(),
+            reference.centrifugal().unwrap(),
+            "{name}: H"
+        );
     }
 }
 
@@ -392,7 +400,7 @@ fn a_cross_term_gets_the_smallest_basis_that_expresses_it() {
         set("e", e);
         set("th_dot", thd);
         set("e_dot", ed);
-        let c = d.coriolis();
+        let c = d.coriolis().unwrap();
         assert!(close(c[0].eval(&v), 2.0 * m * e * ed * thd, 1e-12));
         assert!(close(c[1].eval(&v), -m * e * thd * thd, 1e-12));
     }

@@ -108,7 +108,7 @@ fn assert_close(what: &str, state: usize, derived: f64, oracle: f64) {
 #[test]
 fn mass_matrix_coriolis_and_input_matrix_match_newton_euler() {
     let d = biped::dynamics();
-    let coriolis = d.coriolis();
+    let coriolis = d.coriolis().unwrap();
     let mut rng = SplitMix64::new(0x5eed_b1ed);
     for n in 0..100 {
         let s = random_state(&mut rng);
@@ -125,7 +125,7 @@ fn mass_matrix_coriolis_and_input_matrix_match_newton_euler() {
                 assert_close(
                     &format!("M[{i}][{j}]"),
                     n,
-                    v.eval(&d.mass_matrix[i][j]),
+                    v.eval(&d.mass_matrix().unwrap()[i][j]),
                     col[i],
                 );
                 assert_close(
@@ -144,7 +144,7 @@ fn mass_matrix_coriolis_and_input_matrix_match_newton_euler() {
         for i in 0..3 {
             assert_close(&format!("C[{i}]"), n, v.eval(&coriolis[i]), c[i]);
             let hw2: f64 = (0..3)
-                .map(|k| v.eval(&d.centrifugal[i][k]) * w[k] * w[k])
+                .map(|k| v.eval(&d.centrifugal().unwrap()[i][k]) * w[k] * w[k])
                 .sum();
             assert_close(&format!("(H w²)[{i}]"), n, hw2, c[i]);
         }
@@ -154,7 +154,7 @@ fn mass_matrix_coriolis_and_input_matrix_match_newton_euler() {
 #[test]
 fn full_inverse_dynamics_matches_newton_euler() {
     let d = biped::dynamics();
-    let (coriolis, tau_poly) = (d.coriolis(), d.tau());
+    let (coriolis, tau_poly) = (d.coriolis().unwrap(), d.tau().unwrap());
     let mut rng = SplitMix64::new(42);
     for n in 0..100 {
         let s = random_state(&mut rng);
@@ -170,7 +170,7 @@ fn full_inverse_dynamics_matches_newton_euler() {
             // The Euler–Lagrange tau itself, and M q̈ + C + G a assembled from the parts.
             assert_close(&format!("tau[{i}]"), n, v.eval(&tau_poly[i]), tau[i]);
             let assembled = (0..3)
-                .map(|j| v.eval(&d.mass_matrix[i][j]) * s.qdd[j])
+                .map(|j| v.eval(&d.mass_matrix().unwrap()[i][j]) * s.qdd[j])
                 .sum::<f64>()
                 + v.eval(&coriolis[i])
                 + (0..3)
@@ -189,7 +189,7 @@ fn mass_matrix_is_symmetric_positive_definite() {
         let s = random_state(&mut rng);
         let v = values(&d, &s);
         // Symmetry is checked by the derivation itself (it rejects an asymmetric M).
-        let m = nalgebra::Matrix3::from_fn(|i, j| v.eval(&d.mass_matrix[i][j]));
+        let m = nalgebra::Matrix3::from_fn(|i, j| v.eval(&d.mass_matrix().unwrap()[i][j]));
         assert!(m.cholesky().is_some(), "M is not positive definite: {m}");
     }
 }

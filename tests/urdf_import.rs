@@ -115,13 +115,21 @@ fn assert_same_normal_form(urdf_path: &str, toml_path: &str, same_values: bool) 
         nb.iter().collect::<Vec<_>>(),
         "{urdf_path}: symbols in the TOML's order"
     );
-    assert_eq!(a.mass_matrix, b.mass_matrix, "{urdf_path}: M");
+    assert_eq!(
+        a.mass_matrix().unwrap(),
+        b.mass_matrix().unwrap(),
+        "{urdf_path}: M"
+    );
     assert_eq!(a.input_matrix, b.input_matrix, "{urdf_path}: G");
     assert_eq!(
         a.model.velocity_basis, b.model.velocity_basis,
         "{urdf_path}: w"
     );
-    assert_eq!(a.centrifugal, b.centrifugal, "{urdf_path}: H");
+    assert_eq!(
+        a.centrifugal().unwrap(),
+        b.centrifugal().unwrap(),
+        "{urdf_path}: H"
+    );
     // And the imported values are the TOML's.
     let values = |d: &lagrangen::mechanics::Dynamics| -> Vec<(String, f64)> {
         let mut v: Vec<(String, f64)> = d

@@ -147,8 +147,12 @@ impl Subject {
         let (rel, g) = (&self.rel, &self.generated);
         let d = &g.dynamics;
         let (nq, na) = (d.nq(), d.model.inputs.len());
-        let tau_nf = d.tau();
-        let (mm, cc, gg) = (&d.mass_matrix, d.coriolis(), &d.input_matrix);
+        let tau_nf = d.tau().unwrap();
+        let (mm, cc, gg) = (
+            &d.mass_matrix().unwrap(),
+            d.coriolis().unwrap(),
+            &d.input_matrix,
+        );
         for (n, s) in self.states(7).iter().enumerate() {
             let want = self.oracle.tau(s);
             let (om, oc, og) = self.oracle.parts(s);
@@ -427,7 +431,12 @@ impl Subject {
             let row = kinetic.diff(s.velocity(qi)).unwrap();
             for (j, &qj) in d.model.generalized.iter().enumerate() {
                 let want = row.diff(s.velocity(qj)).unwrap();
-                assert_eq!(d.mass_matrix[i][j], want, "{}: M[{i}][{j}]", self.rel);
+                assert_eq!(
+                    d.mass_matrix().unwrap()[i][j],
+                    want,
+                    "{}: M[{i}][{j}]",
+                    self.rel
+                );
             }
         }
     }
@@ -440,22 +449,31 @@ impl Subject {
         let reference = lagrangen::mechanics::derive_in_model_coordinates(load())
             .unwrap_or_else(|e| panic!("{}: the reference route fails:\n{e}", self.rel));
         let rel = &self.rel;
-        assert_eq!(fast.mass_matrix, reference.mass_matrix, "{rel}: M");
+        assert_eq!(
+            fast.mass_matrix().unwrap(),
+            reference.mass_matrix().unwrap(),
+            "{rel}: M"
+        );
         assert_eq!(fast.input_matrix, reference.input_matrix, "{rel}: G");
-        assert_eq!(fast.centrifugal, reference.centrifugal, "{rel}: H");
+        assert_eq!(
+            fast.centrifugal().unwrap(),
+            reference.centrifugal().unwrap(),
+            "{rel}: H"
+        );
     }
 
     /// Every printed entry reads back to the same normal form, so what the
     /// Markdown shows is exactly what was derived.
     pub fn check_latex_round_trips(&self) {
         let d = &self.generated.dynamics;
-        let (tau, coriolis) = (d.tau(), d.coriolis());
+        let (tau, coriolis) = (d.tau().unwrap(), d.coriolis().unwrap());
         let notation = lagrangen::emit::latex::Notation::new(&d.model.symbols);
         let mut reader = lagrangen::paper::reader::Reader::new(&d.model.symbols);
         let all = d
-            .mass_matrix
+            .mass_matrix()
+            .unwrap()
             .iter()
-            .chain(&d.centrifugal)
+            .chain(d.centrifugal().unwrap())
             .chain(&d.input_matrix)
             .flatten()
             .chain(&tau)

@@ -84,11 +84,14 @@ pub fn render(d: &Dynamics, header: &str, picture: Option<&str>) -> String {
     }
     out.push('\n');
 
+    // M and H in the model's coordinates, unless they are too large to map back
+    // from the velocity basis (then the file says so where they would be).
+    let joint = d.mass_matrix().and_then(|m| Ok((m, d.centrifugal()?)));
+    let (mass, centrifugal) = joint.as_ref().map_or((&[][..], &[][..]), |&(m, h)| (m, h));
     let geometry = Geometry::of(m);
-    let entries = d
-        .mass_matrix
+    let entries = mass
         .iter()
-        .chain(&d.centrifugal)
+        .chain(centrifugal)
         .chain(&d.input_matrix)
         .flatten()
         .chain(geometry.polys(m));
@@ -123,19 +126,26 @@ pub fn render(d: &Dynamics, header: &str, picture: Option<&str>) -> String {
     geometry.write(&mut out, m, &n, picture);
 
     for (title, letter, matrix) in [
-        ("Mass matrix $M$", "M", &d.mass_matrix),
+        ("Mass matrix $M$", "M", mass),
         (
             "Coriolis and centrifugal term $C = H w^2$",
             "H",
-            &d.centrifugal,
+            centrifugal,
         ),
         (
             "Field matrix $G$ (joints × field components)",
             "G",
-            &d.input_matrix,
+            &d.input_matrix[..],
         ),
     ] {
         writeln!(out, "\n## {title}\n").unwrap();
+        if let (Err(e), "M" | "H") = (&joint, letter) {
+            writeln!(
+                out,
+                "Not written: mapping ${letter}$ back from the velocity basis failed ({e:?}); the emitted code reads it in the basis."
+            )
+            .unwrap();
+        }
         for (i, row) in matrix.iter().enumerate() {
             for (j, e) in row.iter().enumerate() {
                 writeln!(

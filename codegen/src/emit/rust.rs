@@ -22,6 +22,7 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
 
 /// Where the functions' statements go: into the source, or (for [`render`]) into
 /// strings of their own with a placeholder statement in the source.
+#[cfg_attr(not(feature = "render"), allow(dead_code))]
 enum Bodies {
     Inline,
     Apart(Vec<String>),
@@ -450,7 +451,8 @@ fn inline_trig_items(out: &mut String) {
     }
 }
 
-#[cfg(all(test, feature = "render"))]
+#[cfg(feature = "render")]
+#[cfg(test)]
 mod tests {
     use super::*;
 

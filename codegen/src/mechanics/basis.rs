@@ -54,13 +54,65 @@ pub(crate) fn basis_matrices(m: &Model) -> Option<(Matrix, Matrix)> {
     Some((bq, br))
 }
 
-/// What the basis route derives: `M`, `G`, `H` in the model's coordinates, and
-/// `M̃`, `G̃`, `H̃` in the basis.
+/// What the basis route derives: `G` in the model's coordinates, and `M̃`, `G̃`,
+/// `H̃` in the basis (angles in the model's coordinates); `M` and `H` are mapped
+/// back on demand by [`to_model_coordinates`].
 pub(crate) struct Derived {
-    pub mass_matrix: Vec<Vec<Poly>>,
     pub input_matrix: Vec<Vec<Poly>>,
-    pub centrifugal: Vec<Vec<Poly>>,
     pub in_basis: [Vec<Vec<Poly>>; 3],
+}
+
+/// `M` and `H` in the model's coordinates.
+#[derive(Clone, Debug)]
+pub(crate) struct Joint {
+    pub(crate) mass_matrix: Vec<Vec<Poly>>,
+    pub(crate) centrifugal: Vec<Vec<Poly>>,
+}
+
+/// `M = B_qᵀ M̃ B_q` and `H = B_qᵀ H̃` in the model's coordinates, from `M̃`, `H̃`
+/// whose angles are in the model's coordinates already. Each sum of many entries
+/// is one `Poly::sum` (one sort), not a chain of merges into a growing
+/// polynomial: O(terms · log) instead of O(N · terms).
+pub(crate) fn to_model_coordinates(
+    m: &Model,
+    mt: &[Vec<Poly>],
+    ht: &[Vec<Poly>],
+) -> Result<Joint, OpError> {
+    let nq = m.generalized.len();
+    let (bq, _) = basis_matrices(m).expect("derived in the basis, so it has one");
+    // Σ_a B_q[a][i] X[a][·]: the transpose of the basis map applied to rows.
+    let bt_rows = |x: &[Vec<Poly>], i: usize, col: usize| -> Result<Poly, OpError> {
+        let parts = (0..nq)
+            .filter(|&a| !bq[a][i].is_zero())
+            .map(|a| x[a][col].scale(bq[a][i]))
+            .collect::<Result<Vec<_>, _>>()?;
+        Poly::sum(parts)
+    };
+    // M = B_qᵀ (M̃ B_q).
+    let mtb: Vec<Vec<Poly>> = (0..nq)
+        .map(|a| {
+            (0..nq)
+                .map(|j| {
+                    let parts = (0..nq)
+                        .filter(|&b| !bq[b][j].is_zero())
+                        .map(|b| mt[a][b].scale(bq[b][j]))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    Poly::sum(parts)
+                })
+                .collect()
+        })
+        .collect::<Result<_, _>>()?;
+    let mass_matrix = (0..nq)
+        .map(|i| (0..nq).map(|j| bt_rows(&mtb, i, j)).collect())
+        .collect::<Result<_, _>>()?;
+    let nw = ht.first().map_or(0, Vec::len);
+    let centrifugal = (0..nq)
+        .map(|i| (0..nw).map(|k| bt_rows(ht, i, k)).collect())
+        .collect::<Result<_, _>>()?;
+    Ok(Joint {
+        mass_matrix,
+        centrifugal,
+    })
 }
 
 /// The dynamics derived in the basis and mapped back, or `None` when the basis is not
@@ -245,7 +297,7 @@ impl Change {
         Some(Angle(out.into()))
     }
 
-    /// Maps the parts derived in φ back to the model's coordinates.
+    /// Maps the parts derived in φ to the model's coordinates' angles, and `G` back.
     fn back(&self, m: &Model, p: Parts, h: Vec<Vec<Poly>>) -> Result<Derived, OpError> {
         let nq = self.phi.len();
         // The same few angles recur in thousands of terms.
@@ -269,9 +321,6 @@ impl Change {
             map_matrix(&p.input_matrix)?,
             map_matrix(&h)?,
         );
-        // Σ_a B_q[a][i] X[a][·]: the transpose of the basis map applied to rows.
-        // Each sum of many entries is one `Poly::sum` (one sort), not a chain of
-        // merges into a growing polynomial: O(terms · log) instead of O(N · terms).
         let bt_rows = |x: &[Vec<Poly>], i: usize, col: usize| -> Result<Poly, OpError> {
             let parts = (0..nq)
                 .filter(|&a| !self.bq[a][i].is_zero())
@@ -279,26 +328,6 @@ impl Change {
                 .collect::<Result<Vec<_>, _>>()?;
             Poly::sum(parts)
         };
-        let mut mass_matrix = vec![vec![Poly::zero(); nq]; nq];
-        // M = B_qᵀ (M̃ B_q).
-        let mtb: Vec<Vec<Poly>> = (0..nq)
-            .map(|a| {
-                (0..nq)
-                    .map(|j| {
-                        let parts = (0..nq)
-                            .filter(|&b| !self.bq[b][j].is_zero())
-                            .map(|b| mt[a][b].scale(self.bq[b][j]))
-                            .collect::<Result<Vec<_>, _>>()?;
-                        Poly::sum(parts)
-                    })
-                    .collect()
-            })
-            .collect::<Result<_, _>>()?;
-        for (i, row) in mass_matrix.iter_mut().enumerate() {
-            for (j, e) in row.iter_mut().enumerate() {
-                *e = bt_rows(&mtb, i, j)?;
-            }
-        }
         let na = m.inputs.len();
         let mut input_matrix = vec![vec![Poly::zero(); na]; nq];
         for (c, &input) in m.inputs.iter().enumerate() {
@@ -321,14 +350,8 @@ impl Change {
                 row[c] = bt_rows(&column, i, 0)?;
             }
         }
-        let nw = h.first().map_or(0, Vec::len);
-        let centrifugal: Vec<Vec<Poly>> = (0..nq)
-            .map(|i| (0..nw).map(|k| bt_rows(&ht, i, k)).collect())
-            .collect::<Result<_, _>>()?;
         Ok(Derived {
-            mass_matrix,
             input_matrix,
-            centrifugal,
             in_basis: [mt, gt, ht],
         })
     }

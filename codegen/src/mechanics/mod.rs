@@ -23,9 +23,49 @@ use crate::front::model::Model;
 /// the model's coordinates, which gives the diagnostics their names.
 pub fn derive(model: Model) -> Result<Dynamics, Error> {
     let d = derive_on_either_route(model)?;
+    // In the basis, M = B_qᵀ M̃ B_q with B_q invertible: M is positive definite
+    // where M̃ is, so M̃ (a chain's has far fewer terms) answers for both checks,
+    // and only a model that fails is mapped back, to name its coordinate.
+    if let Some([mass, ..]) = &d.basis
+        && positive_definite_somewhere(&d.model, mass)
+    {
+        return Ok(d);
+    }
     check_every_coordinate_moves_something(&d)?;
     check_mass_matrix_positive_definite(&d)?;
     Ok(d)
+}
+
+/// Whether `M` (or `M̃`) is positive definite at the model's values at one of the probes.
+fn positive_definite_somewhere(m: &Model, mass: &[Vec<crate::algebra::normal::Poly>]) -> bool {
+    first_bad_pivot_at_every_probe(m, mass).is_none()
+}
+
+/// The smallest index of a bad pivot over the probes, or `None` when `M` is
+/// positive definite at one of them.
+fn first_bad_pivot_at_every_probe(
+    m: &Model,
+    mass: &[Vec<crate::algebra::normal::Poly>],
+) -> Option<usize> {
+    let mut values = vec![0.0; m.symbols.len()];
+    for p in &m.parameters {
+        values[p.symbol.index()] = p.value;
+    }
+    let mut worst: Option<usize> = None;
+    for probe in 0..PROBES {
+        for (i, &q) in m.generalized.iter().chain(&m.prescribed).enumerate() {
+            values[q.index()] = ((i * 7 + probe * 13 + 3) % 19) as f64 / 6.0 - 1.5;
+        }
+        let at: Vec<Vec<f64>> = mass
+            .iter()
+            .map(|row| row.iter().map(|p| p.eval(&values)).collect())
+            .collect();
+        match first_bad_pivot(&at) {
+            None => return None,
+            Some(i) => worst = Some(worst.map_or(i, |j| j.min(i))),
+        }
+    }
+    Some(worst.unwrap_or(0))
 }
 
 /// Configurations at which `M` is factored at the model's values: a few fixed,
@@ -40,26 +80,12 @@ const PROBES: usize = 4;
 fn check_mass_matrix_positive_definite(d: &Dynamics) -> Result<(), Error> {
     let m = &d.model;
     let n = m.generalized.len();
-    let mut values = vec![0.0; m.symbols.len()];
-    for p in &m.parameters {
-        values[p.symbol.index()] = p.value;
-    }
-    let mut worst: Option<usize> = None;
-    for probe in 0..PROBES {
-        for (i, &q) in m.generalized.iter().chain(&m.prescribed).enumerate() {
-            values[q.index()] = ((i * 7 + probe * 13 + 3) % 19) as f64 / 6.0 - 1.5;
-        }
-        let mass: Vec<Vec<f64>> = d
-            .mass_matrix
-            .iter()
-            .map(|row| row.iter().map(|p| p.eval(&values)).collect())
-            .collect();
-        match first_bad_pivot(&mass) {
-            None => return Ok(()),
-            Some(i) => worst = Some(worst.map_or(i, |j| j.min(i))),
-        }
-    }
-    let i = worst.unwrap_or(0).min(n.saturating_sub(1));
+    let Some(worst) =
+        first_bad_pivot_at_every_probe(m, d.mass_matrix().map_err(|e| too_large(m, e))?)
+    else {
+        return Ok(());
+    };
+    let i = worst.min(n.saturating_sub(1));
     let span = coordinate_span(m, i);
     Err(Diagnostic::at(
         ErrorKind::Mechanics,
@@ -108,8 +134,9 @@ fn coordinate_span(m: &Model, i: usize) -> std::ops::Range<usize> {
 /// `M`, which is then singular for every parameter set: refused, with its name.
 fn check_every_coordinate_moves_something(d: &Dynamics) -> Result<(), Error> {
     let m = &d.model;
+    let mass = d.mass_matrix().map_err(|e| too_large(m, e))?;
     for (i, &q) in m.generalized.iter().enumerate() {
-        if d.mass_matrix[i][i].is_zero() {
+        if mass[i][i].is_zero() {
             let span = coordinate_span(m, i);
             return Err(Diagnostic::at(
                 ErrorKind::Mechanics,
@@ -140,11 +167,10 @@ fn derive_on_either_route(model: Model) -> Result<Dynamics, Error> {
         return Ok(Dynamics {
             actuation: actuation(&model),
             model,
-            mass_matrix: b.mass_matrix,
             input_matrix: b.input_matrix,
-            centrifugal: b.centrifugal,
             basis_choice,
             basis: Some(b.in_basis),
+            joint: std::sync::OnceLock::new(),
         });
     }
     derive_in_model_coordinates(model)
@@ -160,11 +186,13 @@ pub fn derive_in_model_coordinates(model: Model) -> Result<Dynamics, Error> {
     Ok(Dynamics {
         actuation: actuation(&model),
         model,
-        mass_matrix: parts.mass_matrix,
         input_matrix: parts.input_matrix,
-        centrifugal,
         basis_choice,
         basis: None,
+        joint: std::sync::OnceLock::from(Ok(basis::Joint {
+            mass_matrix: parts.mass_matrix,
+            centrifugal,
+        })),
     })
 }
 
@@ -191,4 +219,75 @@ fn actuation(m: &Model) -> Vec<Vec<crate::algebra::normal::Poly>> {
     (0..nq)
         .map(|i| m.actuators.iter().map(|a| a.column[i].clone()).collect())
         .collect()
+}
+
+/// An error of mapping `M` back from the velocity basis, at the bodies.
+fn too_large(m: &Model, e: crate::algebra::normal::OpError) -> Error {
+    use crate::algebra::normal::OpError;
+    let message = match e {
+        OpError::TooLarge => format!(
+            "M in the model's coordinates has more than {} terms in an entry",
+            crate::algebra::normal::MAX_TERMS
+        ),
+        OpError::Overflow | OpError::NoRate(_) => {
+            "rational overflow while mapping M back to the model's coordinates".to_string()
+        }
+    };
+    let kind = match e {
+        OpError::TooLarge => ErrorKind::Limit,
+        _ => ErrorKind::Overflow,
+    };
+    Diagnostic::at(kind, message, &m.source, m.spans.bodies.clone()).into()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The checks' verdict on the basis route (`M̃`, mapping `M` back only to
+    /// name a coordinate) and on the model's coordinates (`M` itself).
+    fn verdicts(text: &str) -> (Result<(), String>, Result<(), String>) {
+        let model = crate::front::load::load("chain.toml", text.as_bytes()).expect("parses");
+        let fast = derive(model.clone()).map(|_| ()).map_err(|e| e.to_string());
+        let reference = derive_in_model_coordinates(model)
+            .and_then(|d| {
+                check_every_coordinate_moves_something(&d)?;
+                check_mass_matrix_positive_definite(&d)
+            })
+            .map_err(|e| e.to_string());
+        (fast, reference)
+    }
+
+    /// A 6-link chain is accepted on both routes without mapping `M` back, and
+    /// refused with the same message, naming the same coordinate, when `M` is
+    /// singular at the model's values.
+    #[test]
+    fn checking_m_tilde_gives_the_verdict_of_m() {
+        let chain = crate::front::catalog::planar_chain(6).expect("a chain");
+        let (fast, reference) = verdicts(&chain);
+        assert_eq!(fast, Ok(()));
+        assert_eq!(reference, Ok(()));
+        // The last link's mass at its joint with no inertia: `q6` moves nothing
+        // for these values (M is singular), which only the numbers show.
+        let text = chain
+            .replace("d6 = { value = 0.22,", "d6 = { value = 0.0,")
+            .replace("I6 = { value = 0.02743,", "I6 = { value = 0.0,");
+        assert_ne!(text, chain);
+        let (fast, reference) = verdicts(&text);
+        let message = fast.expect_err("refused");
+        assert!(
+            message.contains("not positive definite") && message.contains("`q6`"),
+            "{message}"
+        );
+        assert_eq!(Err(message), reference);
+        let model = crate::front::load::load("chain.toml", chain.as_bytes()).expect("parses");
+        let d = derive(model).expect("derives");
+        assert!(d.derived_in_basis());
+        assert!(d.joint.get().is_none(), "accepted without mapping M back");
+        // Nor does building every emitted function need M in joint angles.
+        let g = crate::generate("chain.toml", chain.as_bytes()).expect("generates");
+        assert!(g.dynamics.joint.get().is_none(), "programs built without M");
+        let m = g.dynamics.mass_matrix().expect("maps back on demand");
+        assert_eq!(m.len(), 6);
+    }
 }

@@ -244,9 +244,15 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
         })
     };
 
+    let derivation = |e| ReadError {
+        line: 0,
+        message: op(e),
+    };
+    let mass = dynamics.mass_matrix().map_err(derivation)?;
+    let centrifugal = dynamics.centrifugal().map_err(derivation)?;
     let mut rows = Vec::new();
     for (_, i, j, printed, value) in entries.iter().filter(|e| e.0 == 'm') {
-        let derived = dynamics.mass_matrix.get(i - 1).and_then(|r| r.get(j - 1));
+        let derived = mass.get(i - 1).and_then(|r| r.get(j - 1));
         rows.push(row(
             format!("m_{{{i}{j}}}"),
             printed.clone(),
@@ -256,7 +262,7 @@ pub fn compare(dynamics: &Dynamics, appendix: &str) -> Result<Comparison, ReadEr
     }
     for (r, cells) in h_printed.iter().enumerate() {
         for (c, (printed, value)) in cells.iter().enumerate() {
-            let derived = dynamics.centrifugal.get(r).and_then(|row| row.get(c));
+            let derived = centrifugal.get(r).and_then(|row| row.get(c));
             rows.push(row(
                 format!("C_{{{}{}}}", r + 1, c + 1),
                 printed.clone(),

@@ -84,6 +84,8 @@ impl BasisForm {
                 })
                 .collect()
         };
+        // Derived in the model's coordinates here, so M and H are there.
+        let (mass, centrifugal) = (d.mass_matrix().ok()?, d.centrifugal().ok()?);
         // X = M B_q⁻¹.
         let x: Vec<Vec<Poly>> = (0..nq)
             .map(|i| {
@@ -93,7 +95,7 @@ impl BasisForm {
                             if binv[l][j].is_zero() {
                                 Ok(acc)
                             } else {
-                                acc.add(&d.mass_matrix[i][l].scale(binv[l][j])?)
+                                acc.add(&mass[i][l].scale(binv[l][j])?)
                             }
                         })
                     })
@@ -115,7 +117,7 @@ impl BasisForm {
         Some(BasisForm {
             mass: transpose_inv(&x)?,
             input: transpose_inv(&geff)?,
-            centrifugal: transpose_inv(&d.centrifugal)?,
+            centrifugal: transpose_inv(centrifugal)?,
             bq,
             br,
             prescribed_input,

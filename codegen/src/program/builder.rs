@@ -110,15 +110,35 @@ pub(crate) struct Builder<'a> {
     pub(crate) chain_form: ChainForm,
     /// A note per function on the form chosen for it, for the emitted comments.
     pub(crate) notes: Vec<(&'static str, String)>,
+    /// The first error of a build (mapping `M` back from the velocity basis
+    /// overflowed or grew too large): the functions return an empty program and
+    /// [`super::build_with`] returns this.
+    pub(crate) error: Option<crate::algebra::normal::OpError>,
     /// The regressor's split rows, once made (see `Builder::regressor`).
     pub(crate) regressor_rows: Option<(Vec<Vec<RegressorTerm>>, Option<Combination>)>,
 }
+
+/// `M` and `H` in the model's coordinates.
+pub(crate) type JointMatrices<'a> = (&'a [Vec<Poly>], &'a [Vec<Poly>]);
 
 /// `value_i = Σ c · entry_j` over `(c, j)`: the map from the velocity basis's rows to
 /// the model's coordinates (`B_qᵀ`).
 pub(crate) type Combination = Vec<Vec<(Rational, usize)>>;
 
 impl<'a> Builder<'a> {
+    /// `M` and `H` in the model's coordinates (mapped back from the velocity
+    /// basis on first use), or `None` with the error kept for the build.
+    pub(crate) fn joint(&mut self) -> Option<JointMatrices<'a>> {
+        let d: &'a Dynamics = self.d;
+        match d.mass_matrix().and_then(|m| Ok((m, d.centrifugal()?))) {
+            Ok(joint) => Some(joint),
+            Err(e) => {
+                self.error.get_or_insert(e);
+                None
+            }
+        }
+    }
+
     pub(crate) fn new(
         d: &'a Dynamics,
         basis: Option<&'a BasisForm>,
@@ -138,6 +158,7 @@ impl<'a> Builder<'a> {
             config_ids: FxMap::default(),
             chain_form: ChainForm::Cheaper,
             notes: Vec::new(),
+            error: None,
             regressor_rows: None,
         }
     }

@@ -186,22 +186,30 @@ impl<'a> Forms<'a> {
             )?,
             None => None,
         };
-        let plain_terms = terms(&[&d.mass_matrix, &d.input_matrix, &d.centrifugal]);
-        if let Some(b) = &basis
-            && terms(&[b.mass, b.input, b.centrifugal]) <= plain_terms
-        {
-            return Ok(Forms {
-                candidates: basis.into_iter().collect(),
-            });
+        if let Some(b) = &basis {
+            // Derived in the basis with more than four joints (a chain), M in the
+            // model's coordinates is not even mapped back: its form has far more
+            // terms (a million against ten thousand at 30 links).
+            if d.derived_in_basis() && nq > 4 {
+                return Ok(Forms {
+                    candidates: basis.into_iter().collect(),
+                });
+            }
+            let plain_terms = terms(&[d.mass_matrix()?, &d.input_matrix, d.centrifugal()?]);
+            if terms(&[b.mass, b.input, b.centrifugal]) <= plain_terms {
+                return Ok(Forms {
+                    candidates: basis.into_iter().collect(),
+                });
+            }
         }
         let plain = Form::new(
             d,
             identity(nq),
             vec![vec![Rational::ZERO; nr]; nq],
             vec![None; nr],
-            &d.mass_matrix,
+            d.mass_matrix()?,
             &d.input_matrix,
-            &d.centrifugal,
+            d.centrifugal()?,
         )?
         .expect("the identity is invertible");
         Ok(Forms {

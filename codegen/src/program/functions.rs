@@ -8,6 +8,7 @@ use super::builder::{Builder, ChainForm, Entries, OutSpec, State};
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymId;
+use crate::mechanics::Dynamics;
 use std::collections::HashMap;
 
 /// An array dimension, named as in the contract (`P_NQ` in C, `NQ` in Rust).
@@ -341,7 +342,7 @@ impl<'a> Builder<'a> {
     }
 
     /// `C = H · w²`: through the basis form (`C = B_qᵀ H̃ w²`) when there is one.
-    pub(crate) fn coriolis_spec(&self) -> OutSpec<'a> {
+    pub(crate) fn coriolis_spec(&mut self) -> OutSpec<'a> {
         let n = self.d.nq();
         let rows = |h: &'a [Vec<Poly>]| -> Entries<'a> {
             h.iter()
@@ -360,7 +361,10 @@ impl<'a> Builder<'a> {
                 entries: rows(&b.centrifugal),
                 combine: Some(b.transpose_combination()),
             },
-            None => Self::plain("C", (n, 1), rows(&self.d.centrifugal)),
+            None => {
+                let h = self.joint().map_or(&[][..], |(_, h)| h);
+                Self::plain("C", (n, 1), rows(h))
+            }
         }
     }
 
@@ -371,10 +375,12 @@ impl<'a> Builder<'a> {
     /// where building them is cheap).
     pub(crate) fn cheaper(&mut self, build: impl Fn(&mut Self, OutSpec<'a>) -> Program) -> Program {
         let n = self.d.nq();
-        let d = self.d;
-        let plain = || Self::plain("M", (n, n), Self::matrix(&d.mass_matrix));
+        let plain = |m: &'a [Vec<Poly>]| Self::plain("M", (n, n), Self::matrix(m));
         let Some(b) = self.basis else {
-            return build(self, plain());
+            let Some((mass, _)) = self.joint() else {
+                return Program::default();
+            };
+            return build(self, plain(mass));
         };
         let basis = OutSpec {
             name: "M",
@@ -387,9 +393,14 @@ impl<'a> Builder<'a> {
         if n > 4 {
             return via_basis;
         }
+        // M's own entries, when they could be mapped back (else the basis form).
+        let d: &'a Dynamics = self.d;
+        let Ok(mass) = d.mass_matrix() else {
+            return via_basis;
+        };
         // The rejected variant must not leave its coefficients in the table.
         let after_basis = std::mem::replace(&mut self.coefficients, before);
-        let direct = build(self, plain());
+        let direct = build(self, plain(mass));
         if direct.count().arithmetic() <= via_basis.count().arithmetic() {
             direct
         } else {
@@ -486,11 +497,16 @@ impl<'a> Builder<'a> {
                 entries: rows(&b.mass, &b.input, &b.centrifugal, State::Alpha),
                 combine: Some(b.transpose_combination()),
             },
-            None => Self::plain(
-                "tau",
-                (n, 1),
-                rows(&d.mass_matrix, &d.input_matrix, &d.centrifugal, State::Qdd),
-            ),
+            None => {
+                let Some((mass, centrifugal)) = self.joint() else {
+                    return Program::default();
+                };
+                Self::plain(
+                    "tau",
+                    (n, 1),
+                    rows(mass, &d.input_matrix, centrifugal, State::Qdd),
+                )
+            }
         };
         self.function(vec![spec])
     }

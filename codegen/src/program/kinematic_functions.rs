@@ -32,7 +32,12 @@ impl<'a> Builder<'a> {
         let entries: Entries<'a> = k
             .bias
             .iter()
-            .map(|parts| parts.iter().map(|(p, s)| (p, *s)).collect())
+            .map(|parts| {
+                parts
+                    .iter()
+                    .map(|(p, square)| (p, square.map_or(State::One, State::W2)))
+                    .collect()
+            })
             .collect();
         self.function(vec![Self::plain("b", (k.positions.len(), 2), entries)])
     }

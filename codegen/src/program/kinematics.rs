@@ -7,7 +7,6 @@
 //! `T = Σ ½ (m |ṗ|² + I θ̇²)` over the bodies and `V = Σ m (a1 x + a2 y)`, the
 //! latter split by field component so that `a` enters as an argument.
 
-use super::builder::State;
 use crate::algebra::normal::{Func, Key, OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{SymId, Symbols};
@@ -20,10 +19,10 @@ pub(crate) struct Kinematics {
     pub(crate) positions: Vec<[Poly; 2]>,
     /// `∂p_c/∂x_j`, rows `2 i + c`, columns `q` then `r`.
     pub(crate) jacobians: Vec<Vec<Poly>>,
-    /// `J̇ v`, rows `2 i + c`, each a sum of `(polynomial, state)` parts: by the
-    /// squares `w_j²` of the velocity basis where the row allows it (see
-    /// [`by_basis_squares`]), else one part, the expansion in the velocities.
-    pub(crate) bias: Vec<Vec<(Poly, State)>>,
+    /// `J̇ v`, rows `2 i + c`, each a sum of parts `P · w_j²` (`Some(j)`) over the
+    /// squares of the velocity basis where the row allows it (see
+    /// [`by_basis_squares`]), else one part `(P, None)`, the expansion in the velocities.
+    pub(crate) bias: Vec<BiasParts>,
     /// Each body's mass, inertia, centre-of-mass velocity `ṗ` and angular velocity
     /// `θ̇`: `T = Σ ½ (m |ṗ|² + I θ̇²)` is formed from them in the program rather
     /// than expanded (the expansion has O(N³) terms for an N-link chain).
@@ -31,6 +30,9 @@ pub(crate) struct Kinematics {
     /// `∂V/∂a_c = Σ m p_c` for each input `a_c` that is a field component.
     pub(crate) potential: Vec<(usize, Poly)>,
 }
+
+/// One coordinate's `J̇ v` as parts `(P, Some(j))` = `P · w_j²`, or `(P, None)` = `P`.
+pub(crate) type BiasParts = Vec<(Poly, Option<usize>)>;
 
 /// One body's part of the kinetic energy.
 pub(crate) struct BodyRates {
@@ -64,7 +66,7 @@ impl Kinematics {
                     .collect::<Result<_, _>>()?;
                 let b = match by_basis_squares(axis, s, &rates_of_basis)? {
                     Some(parts) => parts,
-                    None => vec![(expanded_bias(&row, &coordinates, s)?, State::One)],
+                    None => vec![(expanded_bias(&row, &coordinates, s)?, None)],
                 };
                 jacobians.push(row);
                 bias.push(b);
@@ -128,7 +130,7 @@ fn by_basis_squares(
     position: &Poly,
     s: &Symbols,
     rates_of_basis: &HashMap<Poly, usize>,
-) -> Result<Option<Vec<(Poly, State)>>, OpError> {
+) -> Result<Option<BiasParts>, OpError> {
     let mut parts: Vec<Vec<(Key, Rational)>> = Vec::new();
     for (key, c) in position.terms() {
         let degree: u32 = key
@@ -161,7 +163,7 @@ fn by_basis_squares(
         .into_iter()
         .enumerate()
         .filter(|(_, terms)| !terms.is_empty())
-        .map(|(j, terms)| Ok((Poly::from_terms(terms)?, State::W2(j))))
+        .map(|(j, terms)| Ok((Poly::from_terms(terms)?, Some(j))))
         .collect::<Result<Vec<_>, OpError>>()
         .map(Some)
 }
@@ -186,10 +188,7 @@ mod tests {
             let k = Kinematics::new(&g.dynamics).expect("kinematics");
             for row in &k.bias {
                 assert!(row.len() <= bodies);
-                assert!(
-                    row.iter().all(|(_, s)| matches!(s, State::W2(_))),
-                    "{row:?}"
-                );
+                assert!(row.iter().all(|(_, s)| s.is_some()), "{row:?}");
             }
         }
         // The cart-pole's basis is (x_dot, th_dot): the pole's angle th qualifies,
@@ -200,11 +199,7 @@ mod tests {
         );
         let g = crate::generate("cart_pole.toml", text.as_bytes()).expect("derives");
         let k = Kinematics::new(&g.dynamics).expect("kinematics");
-        assert!(k.bias[0].iter().all(|(_, s)| matches!(s, State::W2(_))));
-        assert!(
-            matches!(k.bias[2][..], [(_, State::One)]),
-            "{:?}",
-            k.bias[2]
-        );
+        assert!(k.bias[0].iter().all(|(_, s)| s.is_some()));
+        assert!(matches!(k.bias[2][..], [(_, None)]), "{:?}", k.bias[2]);
     }
 }

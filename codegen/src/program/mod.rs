@@ -147,6 +147,9 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
     order.sort_by_key(|&(rank, i, _)| (rank, i));
     for (_, i, build) in order {
         programs[i] = Some(build(&mut b));
+        if let Some(e) = b.error {
+            return Err(e);
+        }
     }
     for (i, f) in FUNCTIONS.iter().enumerate() {
         if let Recipe::Cut(from) = f.recipe {

@@ -10,19 +10,19 @@ use crate::algebra::symbols::SymbolKind;
 
 impl<'a> Builder<'a> {
     /// `tau`'s entries in the model's coordinates: `M q̈ + G a + H w²`.
-    fn tau_entries(&self) -> Entries<'a> {
+    fn tau_entries(&mut self) -> Entries<'a> {
         let d = self.d;
+        let Some((mass, centrifugal)) = self.joint() else {
+            return Vec::new();
+        };
         (0..d.nq())
             .map(|i| {
-                let m = d.mass_matrix[i]
-                    .iter()
-                    .enumerate()
-                    .map(|(j, p)| (p, State::Qdd(j)));
+                let m = mass[i].iter().enumerate().map(|(j, p)| (p, State::Qdd(j)));
                 let g = d.input_matrix[i]
                     .iter()
                     .enumerate()
                     .map(|(j, p)| (p, State::A(j)));
-                let h = d.centrifugal[i]
+                let h = centrifugal[i]
                     .iter()
                     .enumerate()
                     .map(|(j, p)| (p, State::W2(j)));
