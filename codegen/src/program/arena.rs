@@ -146,6 +146,9 @@ pub struct Program {
     memo: FxMap<Node, Id>,
     /// Linear combinations built so far, for [`Program::lincomb`].
     combos: Vec<(BTreeMap<Id, Rational>, Id)>,
+    /// The last index in `combos` of each combination, to find the ones a term
+    /// smaller than a new one without scanning them all.
+    combo_index: FxMap<Vec<(Id, Rational)>, usize>,
     /// The outputs, in argument order (set once, when the program is built).
     pub outputs: Vec<Output>,
     /// Which nodes the outputs need, computed once.
@@ -401,14 +404,33 @@ impl Program {
                 negative: false,
             };
         }
-        let best = self
-            .combos
-            .iter()
-            .filter(|(have, _)| {
-                have.len() < want.len() && have.iter().all(|(x, c)| want.get(x) == Some(c))
+        // The largest (and of those the latest) combination built before whose
+        // terms are a subset. One term smaller is the largest possible, and the
+        // usual case (`tau_i = tau_(i+1) + Q_i`): looked up, not scanned for.
+        let terms: Vec<(Id, Rational)> = want.iter().map(|(&x, &c)| (x, c)).collect();
+        let one_smaller = (0..terms.len())
+            .take_while(|_| terms.len() <= 64)
+            .filter_map(|skip| {
+                let key: Vec<(Id, Rational)> = terms
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, _)| i != skip)
+                    .map(|(_, &t)| t)
+                    .collect();
+                self.combo_index.get(&key).copied()
             })
-            .max_by_key(|(have, _)| have.len())
-            .cloned();
+            .max();
+        let best = match one_smaller {
+            Some(i) => Some(self.combos[i].clone()),
+            None => self
+                .combos
+                .iter()
+                .filter(|(have, _)| {
+                    have.len() < want.len() && have.iter().all(|(x, c)| want.get(x) == Some(c))
+                })
+                .max_by_key(|(have, _)| have.len())
+                .cloned(),
+        };
         let mut parts = Vec::new();
         let mut rest = want.clone();
         if let Some((have, id)) = best {
@@ -435,6 +457,7 @@ impl Program {
         }
         let out = self.sum(parts);
         if !out.negative && want.len() > 1 {
+            self.combo_index.insert(terms, self.combos.len());
             self.combos.push((want, out.id));
         }
         out
