@@ -56,6 +56,20 @@ fn qdd(p: &Programs, s: &State, u: &[f64]) -> Vec<f64> {
         .clone()
 }
 
+fn linearization(p: &Programs, s: &State, u: &[f64]) -> Vec<Vec<f64>> {
+    let k = &p.coeffs.eval(|_, i| s.params[i])[0];
+    p.program("linearize").unwrap().eval(|arg, i| match arg {
+        Arg::Coeff => k[i],
+        Arg::Q => s.q[i],
+        Arg::Qd => s.qd[i],
+        Arg::U => u[i],
+        Arg::R => s.r[i],
+        Arg::Rd => s.rd[i],
+        Arg::A => s.a[i],
+        other => unreachable!("linearize reads no {other:?}"),
+    })
+}
+
 fn note(p: &Programs) -> Option<String> {
     note_of(p, "inverse_dynamics")
 }
@@ -112,8 +126,32 @@ fn check(subject: &Subject) -> bool {
             );
         }
     }
-    // What the front ends use is the cheaper of the two, for both functions.
-    for name in ["inverse_dynamics", "forward_dynamics"] {
+    // The linearisation through the articulated-body pass and through the
+    // factorisation of M: the same qdd, A and Bx (each is checked against
+    // finite differences of forward_dynamics by `check_linearization`).
+    let mut rng = model_checks::oracle_rng(29);
+    for (n, s) in subject.states(31).iter().enumerate() {
+        let u: Vec<f64> = (0..d.nu()).map(|_| rng(5.0)).collect();
+        let (m, _, _) = subject.oracle.parts(s);
+        let eig = nalgebra::DMatrix::from_row_slice(nq, nq, &m).symmetric_eigenvalues();
+        let kappa = eig.amax() / eig.min();
+        let (a, b) = (
+            linearization(&closed, s, &u),
+            linearization(&recursive, s, &u),
+        );
+        for (o, (x, y)) in a.iter().zip(&b).enumerate() {
+            for (j, (p, q)) in x.iter().zip(y).enumerate() {
+                // Both are backward stable: rounding grows with the condition of M.
+                assert!(
+                    (p - q).abs() <= p.abs().max(q.abs()).max(1.0) * 1e-13 * kappa.max(100.0),
+                    "{rel}, state {n}: linearize output {o}[{j}]: factorisation {p:e}, articulated {q:e} (cond M {kappa:e})"
+                );
+            }
+        }
+    }
+    // What the front ends use is the cheaper of the two, for every function
+    // with two forms.
+    for name in ["inverse_dynamics", "forward_dynamics", "linearize"] {
         let cost = |p: &Programs| {
             let c = p.program(name).unwrap().count();
             c.add + c.mul + c.neg + 20 * (c.sin + c.cos + c.div)
@@ -175,6 +213,12 @@ fn both_forms_agree_with_the_oracle_for_chains_of_2_to_12_links() {
         s.check_regressor();
         s.check_points();
         s.check_energy();
+        if n <= 9 {
+            // Against central differences (and the oracle's): up to nine links,
+            // where the factorisation is emitted; the articulated-body pass
+            // emitted beyond is checked against it at every length above.
+            s.check_linearization();
+        }
         let recursive = build_with(&s.generated.dynamics, ChainForm::Recursive).unwrap();
         let c = recursive.program("inverse_dynamics").unwrap().count();
         assert_eq!(

@@ -30,7 +30,7 @@
 //   inverse_dynamics   27 add, 39 mul, 0 neg, 3 sin, 3 cos
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   forward_dynamics   35 add, 60 mul, 0 neg, 1 div, 3 sin, 3 cos
-//   linearize          125 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
+//   linearize          122 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
 //   points             6 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_jacobians    8 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_bias         8 add, 15 mul, 0 neg, 3 sin, 3 cos
@@ -663,7 +663,7 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t101 = t99 - t94;
     ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t89, t100, t101])
 }
-/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
+/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. Computed as one factorisation of M solved for every column (the articulated-body pass would take 259 add, 269 mul, 3 div, 3 sine/cosine pairs).
 pub fn linearize<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -885,73 +885,70 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t203 = t201 + t202;
     let t204 = t115 * t160;
     let t205 = t203 - t204;
-    let t206 = t180 - t165;
-    let t207 = t195 + t206;
-    let t208 = t180 + t195;
-    let t209 = t185 - t170;
-    let t210 = t200 + t209;
-    let t211 = t185 + t200;
-    let t212 = t190 - t175;
-    let t213 = t205 + t212;
-    let t214 = t190 + t205;
-    let t215 = t210 - t207;
-    let t216 = t213 - t210;
-    let t217 = t211 - t208;
-    let t218 = t214 - t211;
-    let t219 = t200 - t195;
-    let t220 = t205 - t200;
-    let t221 = t66 + t69;
-    let t222 = t63 - t70;
-    let t223 = t65 + t68;
-    let t224 = t110 * t221;
-    let t225 = t111 * t222;
-    let t226 = t224 - t225;
-    let t227 = t113 * t223;
+    let t206 = t180 + t195;
+    let t207 = t206 - t165;
+    let t208 = t185 + t200;
+    let t209 = t208 - t170;
+    let t210 = t190 + t205;
+    let t211 = t210 - t175;
+    let t212 = t209 - t207;
+    let t213 = t211 - t209;
+    let t214 = t208 - t206;
+    let t215 = t210 - t208;
+    let t216 = t200 - t195;
+    let t217 = t205 - t200;
+    let t218 = t66 + t69;
+    let t219 = t63 - t70;
+    let t220 = t65 + t68;
+    let t221 = t110 * t218;
+    let t222 = t111 * t219;
+    let t223 = t221 - t222;
+    let t224 = t113 * t220;
+    let t225 = t223 - t224;
+    let t226 = t111 * t218;
+    let t227 = t112 * t219;
     let t228 = t226 - t227;
-    let t229 = t111 * t221;
-    let t230 = t112 * t222;
-    let t231 = t229 - t230;
-    let t232 = t114 * t223;
+    let t229 = t114 * t220;
+    let t230 = t228 - t229;
+    let t231 = t113 * t218;
+    let t232 = t114 * t219;
     let t233 = t231 - t232;
-    let t234 = t113 * t221;
-    let t235 = t114 * t222;
-    let t236 = t234 - t235;
-    let t237 = t115 * t223;
-    let t238 = t236 - t237;
-    let t239 = t70 * t111;
-    let t240 = t224 + t239;
-    let t241 = t68 * t113;
-    let t242 = t240 - t241;
-    let t243 = t70 * t112;
-    let t244 = t229 + t243;
-    let t245 = t68 * t114;
-    let t246 = t244 - t245;
-    let t247 = t70 * t114;
-    let t248 = t234 + t247;
-    let t249 = t68 * t115;
-    let t250 = t248 - t249;
-    let t251 = t69 * t110;
-    let t252 = t239 + t251;
-    let t253 = t69 * t111;
-    let t254 = t243 + t253;
-    let t255 = t69 * t113;
-    let t256 = t247 + t255;
-    let t257 = t233 - t228;
-    let t258 = t238 - t233;
-    let t259 = t246 - t242;
-    let t260 = t250 - t246;
-    let t261 = t254 - t252;
-    let t262 = t256 - t254;
-    let t263 = t111 - t110;
-    let t264 = t113 - t111;
-    let t265 = t112 - t111;
-    let t266 = t114 - t113;
-    let t267 = t265 - t263;
-    let t268 = t266 - t265;
-    let t269 = t114 - t112;
-    let t270 = t115 - t114;
-    let t271 = t269 - t264;
-    let t272 = t270 - t269;
+    let t234 = t115 * t220;
+    let t235 = t233 - t234;
+    let t236 = t70 * t111;
+    let t237 = t221 + t236;
+    let t238 = t68 * t113;
+    let t239 = t237 - t238;
+    let t240 = t70 * t112;
+    let t241 = t226 + t240;
+    let t242 = t68 * t114;
+    let t243 = t241 - t242;
+    let t244 = t70 * t114;
+    let t245 = t231 + t244;
+    let t246 = t68 * t115;
+    let t247 = t245 - t246;
+    let t248 = t69 * t110;
+    let t249 = t236 + t248;
+    let t250 = t69 * t111;
+    let t251 = t240 + t250;
+    let t252 = t69 * t113;
+    let t253 = t244 + t252;
+    let t254 = t230 - t225;
+    let t255 = t235 - t230;
+    let t256 = t243 - t239;
+    let t257 = t247 - t243;
+    let t258 = t251 - t249;
+    let t259 = t253 - t251;
+    let t260 = t111 - t110;
+    let t261 = t113 - t111;
+    let t262 = t112 - t111;
+    let t263 = t114 - t113;
+    let t264 = t262 - t260;
+    let t265 = t263 - t262;
+    let t266 = t114 - t112;
+    let t267 = t115 - t114;
+    let t268 = t266 - t261;
+    let t269 = t267 - t266;
     (
         ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t125, t136, t137]),
         ::nalgebra::SMatrix::<
@@ -979,23 +976,23 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(1f64),
                 t207,
-                t208,
+                t206,
                 t195,
-                t228,
-                t242,
-                t252,
+                t225,
+                t239,
+                t249,
+                t212,
+                t214,
+                t216,
+                t254,
+                t256,
+                t258,
+                t213,
                 t215,
                 t217,
-                t219,
+                t255,
                 t257,
                 t259,
-                t261,
-                t216,
-                t218,
-                t220,
-                t258,
-                t260,
-                t262,
             ],
         ),
         ::nalgebra::SMatrix::<
@@ -1014,14 +1011,14 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
                 t110,
-                t263,
-                t264,
-                t263,
-                t267,
-                t271,
+                t260,
+                t261,
+                t260,
                 t264,
                 t268,
-                t272,
+                t261,
+                t265,
+                t269,
             ],
         ),
     )

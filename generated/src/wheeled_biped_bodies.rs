@@ -35,7 +35,7 @@
 //   inverse_dynamics   31 add, 41 mul, 0 neg, 3 sin, 3 cos
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   forward_dynamics   41 add, 62 mul, 0 neg, 1 div, 3 sin, 3 cos
-//   linearize          130 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
+//   linearize          127 add, 141 mul, 0 neg, 1 div, 3 sin, 3 cos
 //   points             7 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_jacobians    9 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_bias         10 add, 15 mul, 0 neg, 3 sin, 3 cos
@@ -937,73 +937,70 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t208 = t206 + t207;
     let t209 = t117 * t165;
     let t210 = t208 - t209;
-    let t211 = t185 - t170;
-    let t212 = t200 + t211;
-    let t213 = t185 + t200;
-    let t214 = t190 - t175;
-    let t215 = t205 + t214;
-    let t216 = t190 + t205;
-    let t217 = t195 - t180;
-    let t218 = t210 + t217;
-    let t219 = t195 + t210;
-    let t220 = t215 - t212;
-    let t221 = t218 - t215;
-    let t222 = t216 - t213;
-    let t223 = t219 - t216;
-    let t224 = t205 - t200;
-    let t225 = t210 - t205;
-    let t226 = t68 + t71;
-    let t227 = t65 - t72;
-    let t228 = t67 + t70;
-    let t229 = t112 * t226;
-    let t230 = t113 * t227;
-    let t231 = t229 - t230;
-    let t232 = t115 * t228;
+    let t211 = t185 + t200;
+    let t212 = t211 - t170;
+    let t213 = t190 + t205;
+    let t214 = t213 - t175;
+    let t215 = t195 + t210;
+    let t216 = t215 - t180;
+    let t217 = t214 - t212;
+    let t218 = t216 - t214;
+    let t219 = t213 - t211;
+    let t220 = t215 - t213;
+    let t221 = t205 - t200;
+    let t222 = t210 - t205;
+    let t223 = t68 + t71;
+    let t224 = t65 - t72;
+    let t225 = t67 + t70;
+    let t226 = t112 * t223;
+    let t227 = t113 * t224;
+    let t228 = t226 - t227;
+    let t229 = t115 * t225;
+    let t230 = t228 - t229;
+    let t231 = t113 * t223;
+    let t232 = t114 * t224;
     let t233 = t231 - t232;
-    let t234 = t113 * t226;
-    let t235 = t114 * t227;
-    let t236 = t234 - t235;
-    let t237 = t116 * t228;
+    let t234 = t116 * t225;
+    let t235 = t233 - t234;
+    let t236 = t115 * t223;
+    let t237 = t116 * t224;
     let t238 = t236 - t237;
-    let t239 = t115 * t226;
-    let t240 = t116 * t227;
-    let t241 = t239 - t240;
-    let t242 = t117 * t228;
-    let t243 = t241 - t242;
-    let t244 = t72 * t113;
-    let t245 = t229 + t244;
-    let t246 = t70 * t115;
-    let t247 = t245 - t246;
-    let t248 = t72 * t114;
-    let t249 = t234 + t248;
-    let t250 = t70 * t116;
-    let t251 = t249 - t250;
-    let t252 = t72 * t116;
-    let t253 = t239 + t252;
-    let t254 = t70 * t117;
-    let t255 = t253 - t254;
-    let t256 = t71 * t112;
-    let t257 = t244 + t256;
-    let t258 = t71 * t113;
-    let t259 = t248 + t258;
-    let t260 = t71 * t115;
-    let t261 = t252 + t260;
-    let t262 = t238 - t233;
-    let t263 = t243 - t238;
-    let t264 = t251 - t247;
-    let t265 = t255 - t251;
-    let t266 = t259 - t257;
-    let t267 = t261 - t259;
-    let t268 = t113 - t112;
-    let t269 = t115 - t113;
-    let t270 = t114 - t113;
-    let t271 = t116 - t115;
-    let t272 = t270 - t268;
-    let t273 = t271 - t270;
-    let t274 = t116 - t114;
-    let t275 = t117 - t116;
-    let t276 = t274 - t269;
-    let t277 = t275 - t274;
+    let t239 = t117 * t225;
+    let t240 = t238 - t239;
+    let t241 = t72 * t113;
+    let t242 = t226 + t241;
+    let t243 = t70 * t115;
+    let t244 = t242 - t243;
+    let t245 = t72 * t114;
+    let t246 = t231 + t245;
+    let t247 = t70 * t116;
+    let t248 = t246 - t247;
+    let t249 = t72 * t116;
+    let t250 = t236 + t249;
+    let t251 = t70 * t117;
+    let t252 = t250 - t251;
+    let t253 = t71 * t112;
+    let t254 = t241 + t253;
+    let t255 = t71 * t113;
+    let t256 = t245 + t255;
+    let t257 = t71 * t115;
+    let t258 = t249 + t257;
+    let t259 = t235 - t230;
+    let t260 = t240 - t235;
+    let t261 = t248 - t244;
+    let t262 = t252 - t248;
+    let t263 = t256 - t254;
+    let t264 = t258 - t256;
+    let t265 = t113 - t112;
+    let t266 = t115 - t113;
+    let t267 = t114 - t113;
+    let t268 = t116 - t115;
+    let t269 = t267 - t265;
+    let t270 = t268 - t267;
+    let t271 = t116 - t114;
+    let t272 = t117 - t116;
+    let t273 = t271 - t266;
+    let t274 = t272 - t271;
     (
         ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t138, t141, t142]),
         ::nalgebra::SMatrix::<
@@ -1031,23 +1028,23 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(1f64),
                 t212,
-                t213,
+                t211,
                 t200,
-                t233,
-                t247,
-                t257,
+                t230,
+                t244,
+                t254,
+                t217,
+                t219,
+                t221,
+                t259,
+                t261,
+                t263,
+                t218,
                 t220,
                 t222,
-                t224,
+                t260,
                 t262,
                 t264,
-                t266,
-                t221,
-                t223,
-                t225,
-                t263,
-                t265,
-                t267,
             ],
         ),
         ::nalgebra::SMatrix::<
@@ -1066,14 +1063,14 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
                 ::nalgebra::convert::<f64, T>(0f64),
                 ::nalgebra::convert::<f64, T>(0f64),
                 t112,
-                t268,
-                t269,
-                t268,
-                t272,
-                t276,
+                t265,
+                t266,
+                t265,
                 t269,
                 t273,
-                t277,
+                t266,
+                t270,
+                t274,
             ],
         ),
     )

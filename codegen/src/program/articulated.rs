@@ -295,3 +295,187 @@ impl Builder<'_> {
         Some(prog)
     }
 }
+
+/// The half of the articulated-body pass that depends on the configuration
+/// alone: each link's vector `r`, `U = (u1, u2)` below its first entry, `U / D`
+/// and `1 / D`. With it, `M x = τ` is solved for any `τ` in O(N) (the bias-force
+/// pass inward with no velocity and no field, the accelerations outward), which
+/// is what the linearisation needs for each of its right-hand sides.
+pub(crate) struct ArticulatedSolve {
+    links: Vec<SolveLink>,
+    nq: usize,
+}
+
+struct SolveLink {
+    r: [Val; 2],
+    u: [Val; 2],
+    w: [Val; 2],
+    inv: Val,
+    joint: usize,
+}
+
+impl Builder<'_> {
+    /// The articulated inertias of the chain in `prog` (sharing its sines,
+    /// cosines and coefficients); `None` unless [`Builder::articulated_applies`]
+    /// and every link has an inertia about its joint.
+    pub(crate) fn articulated_solve(&mut self, prog: &mut Program) -> Option<ArticulatedSolve> {
+        if !self.articulated_applies() {
+            return None;
+        }
+        let m = &self.d.model;
+        let chain = m.chain.as_ref().expect("checked");
+        let index = |x| m.generalized.iter().position(|&g| g == x).expect("a joint");
+        // The links' sines and cosines by rotating the previous link's by the
+        // joint's: the program this goes into has the joints' own already (the
+        // closed forms' addition formulas start from them), so this costs six
+        // operations a link instead of a sine and a cosine.
+        let base_terms = self.chain_base(prog, chain).angle_terms;
+        let mut previous: Option<(Val, Val)> = (!base_terms.is_empty()).then(|| {
+            let phi = prog.lincomb(base_terms);
+            let phi = prog.materialize(phi);
+            (
+                val(prog.add_node(Node::Sin(phi))),
+                val(prog.add_node(Node::Cos(phi))),
+            )
+        });
+        let mut outward = Vec::with_capacity(chain.links.len());
+        for link in &chain.links {
+            let q = self.coordinate_of(prog, link.joint);
+            let (sq, cq) = (
+                val(prog.add_node(Node::Sin(q))),
+                val(prog.add_node(Node::Cos(q))),
+            );
+            let (s, c) = match previous {
+                None => (sq, cq),
+                Some((sp, cp)) => {
+                    let (a, b) = (mul(prog, sp, cq), mul(prog, cp, sq));
+                    let (x, y) = (mul(prog, cp, cq), mul(prog, sp, sq));
+                    (add(prog, a, b), sub(prog, x, y))
+                }
+            };
+            previous = Some((s, c));
+            let length = self.parameter_value(prog, &link.length);
+            let r = [neg(mul(prog, length, s)), mul(prog, length, c)];
+            let md = link.mass.mul(&link.com).expect("a parameter product");
+            let rot = link
+                .inertia
+                .add(
+                    &link
+                        .mass
+                        .mul(&link.com.mul(&link.com).expect("square"))
+                        .expect("product"),
+                )
+                .expect("a parameter sum");
+            let (md, rot, mass) = (
+                self.parameter_value(prog, &md),
+                self.parameter_value(prog, &rot),
+                self.parameter_value(prog, &link.mass),
+            );
+            let (mdc, mds) = (mul(prog, md, c), mul(prog, md, s));
+            let rigid = Inertia {
+                a: rot,
+                b: neg(mdc),
+                c: neg(mds),
+                d: mass,
+                e: Val::Zero,
+                g: mass,
+            };
+            outward.push((r, rigid, index(link.joint)));
+        }
+        let n = outward.len();
+        let mut links: Vec<Option<SolveLink>> = (0..n).map(|_| None).collect();
+        let mut passed: Option<[Val; 3]> = None;
+        for k in (0..n).rev() {
+            let (r_k, rigid, joint) = outward[k];
+            let mut inertia = rigid;
+            if let Some([d, e, g]) = passed {
+                let r = [neg(r_k[0]), neg(r_k[1])];
+                let (dry, erx) = (mul(prog, d, r[1]), mul(prog, e, r[0]));
+                let beta = sub(prog, dry, erx);
+                let (ery, grx) = (mul(prog, e, r[1]), mul(prog, g, r[0]));
+                let gamma = sub(prog, ery, grx);
+                let (x, y) = (mul(prog, r[1], beta), mul(prog, r[0], gamma));
+                let a2 = sub(prog, x, y);
+                inertia = Inertia {
+                    a: add(prog, inertia.a, a2),
+                    b: add(prog, inertia.b, beta),
+                    c: add(prog, inertia.c, gamma),
+                    d: add(prog, inertia.d, d),
+                    e: add(prog, inertia.e, e),
+                    g: add(prog, inertia.g, g),
+                };
+            }
+            let Val::Of(dk) = inertia.a else {
+                return None;
+            };
+            let one = prog.constant(Rational::ONE);
+            let dk = prog.materialize(dk);
+            let inv = val(prog.add_node(Node::Div(one, dk)));
+            let w = [mul(prog, inertia.b, inv), mul(prog, inertia.c, inv)];
+            if k > 0 {
+                let (b1, c1, c2) = (
+                    mul(prog, inertia.b, w[0]),
+                    mul(prog, inertia.b, w[1]),
+                    mul(prog, inertia.c, w[1]),
+                );
+                passed = Some([
+                    sub(prog, inertia.d, b1),
+                    sub(prog, inertia.e, c1),
+                    sub(prog, inertia.g, c2),
+                ]);
+            }
+            links[k] = Some(SolveLink {
+                r: r_k,
+                u: [inertia.b, inertia.c],
+                w,
+                inv,
+                joint,
+            });
+        }
+        Some(ArticulatedSolve {
+            links: links.into_iter().map(|l| l.expect("every link")).collect(),
+            nq: self.d.nq(),
+        })
+    }
+}
+
+impl ArticulatedSolve {
+    /// `x = M⁻¹ τ`, both in the model's generalized coordinates.
+    pub(crate) fn solve(&self, prog: &mut Program, tau: &[Val]) -> Vec<Val> {
+        let n = self.links.len();
+        let mut torques = vec![Val::Zero; n];
+        // The bias force the child passes to its parent: (τ_child, f).
+        let mut passed: Option<[Val; 3]> = None;
+        for k in (0..n).rev() {
+            let l = &self.links[k];
+            let applied = tau[l.joint];
+            let mut force = [Val::Zero; 3];
+            if let Some(p) = passed {
+                let moment = cross(prog, l.r, [p[1], p[2]]);
+                force = [add(prog, p[0], moment), p[1], p[2]];
+            }
+            let torque = sub(prog, applied, force[0]);
+            if k > 0 {
+                let (uw1, uw2) = (mul(prog, torque, l.w[0]), mul(prog, torque, l.w[1]));
+                passed = Some([applied, add(prog, force[1], uw1), add(prog, force[2], uw2)]);
+            }
+            torques[k] = torque;
+        }
+        let mut x = vec![Val::Zero; self.nq];
+        let mut acc = (Val::Zero, [Val::Zero; 2]);
+        for (k, (l, &torque)) in self.links.iter().zip(&torques).enumerate() {
+            if k > 0 {
+                let t = spin(prog, acc.0, self.links[k - 1].r);
+                acc.1 = [add(prog, acc.1[0], t[0]), add(prog, acc.1[1], t[1])];
+            }
+            let (ux, uy) = (mul(prog, l.u[0], acc.1[0]), mul(prog, l.u[1], acc.1[1]));
+            let rest = sub(prog, torque, ux);
+            let rest = sub(prog, rest, uy);
+            let scaled = mul(prog, rest, l.inv);
+            let q = sub(prog, scaled, acc.0);
+            x[l.joint] = q;
+            acc.0 = add(prog, acc.0, q);
+        }
+        x
+    }
+}

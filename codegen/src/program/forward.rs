@@ -355,17 +355,50 @@ fn adjugate_inverse(ops: &mut Ops, m: &[Vec<V>]) -> Vec<Vec<V>> {
 }
 
 /// The transpose of a rational matrix applied to a vector: `Σ_b m[b][a] v_b`.
+/// For a chain's `T` (ones on and below the diagonal) these are the sums from
+/// each entry to the last, each the next one's plus one term.
 fn transposed(ops: &mut Ops, m: &[Vec<Rational>], v: &[V]) -> Vec<V> {
+    if cumulative(m) {
+        let mut out = v.to_vec();
+        for a in (0..v.len().saturating_sub(1)).rev() {
+            out[a] = ops.add(out[a + 1], v[a]);
+        }
+        return out;
+    }
     (0..v.len())
         .map(|a| ops.combine((0..v.len()).map(|b| (m[b][a], v[b]))))
         .collect()
 }
 
-/// A rational matrix applied to a vector: `Σ_b m[a][b] v_b`.
+/// A rational matrix applied to a vector: `Σ_b m[a][b] v_b` (for a chain's `T`,
+/// running sums).
 fn applied(ops: &mut Ops, m: &[Vec<Rational>], v: &[V]) -> Vec<V> {
+    if cumulative(m) {
+        let mut out = v.to_vec();
+        for a in 1..v.len() {
+            out[a] = ops.add(out[a - 1], v[a]);
+        }
+        return out;
+    }
     m.iter()
         .map(|row| ops.combine(row.iter().copied().zip(v.iter().copied())))
         .collect()
+}
+
+/// Whether a square matrix has ones on and below the diagonal and zeros above
+/// (a chain's map from joint to absolute angles), with more than one row.
+fn cumulative(m: &[Vec<Rational>]) -> bool {
+    m.len() > 1
+        && m.iter().enumerate().all(|(i, row)| {
+            row.len() == m.len()
+                && row.iter().enumerate().all(|(j, &c)| {
+                    c == if j <= i {
+                        Rational::ONE
+                    } else {
+                        Rational::ZERO
+                    }
+                })
+        })
 }
 
 impl<'a> Builder<'a> {
@@ -442,16 +475,28 @@ impl<'a> Builder<'a> {
     /// rejected build leaves no coefficient behind.
     fn cheaper_form(&mut self, linearize: bool) -> Program {
         let before = self.coefficients.clone();
-        let mut best: Option<(Program, super::coefficients::Coefficients)> = None;
+        type Best = (
+            Program,
+            super::coefficients::Coefficients,
+            Vec<(&'static str, String)>,
+        );
+        let mut best: Option<Best> = None;
         for form in &self.forms.candidates {
             self.coefficients = before.clone();
+            let mark = self.notes.len();
             let program = self.solve_program(form, linearize);
-            if best.as_ref().is_none_or(|(b, _)| cost(&program) < cost(b)) {
-                best = Some((program, self.coefficients.clone()));
+            // A rejected build leaves no note behind either.
+            let notes = self.notes.split_off(mark);
+            if best
+                .as_ref()
+                .is_none_or(|(b, _, _)| cost(&program) < cost(b))
+            {
+                best = Some((program, self.coefficients.clone(), notes));
             }
         }
-        let (program, coefficients) = best.expect("a model has at least one form");
+        let (program, coefficients, notes) = best.expect("a model has at least one form");
         self.coefficients = coefficients;
+        self.notes.extend(notes);
         program
     }
 
@@ -530,11 +575,79 @@ impl<'a> Builder<'a> {
             }
         }
         let built = self.function_of_operands(specs);
-        partitions(n)
-            .iter()
-            .map(|sizes| assemble(d, form, &built, linearize, sizes))
-            .min_by_key(cost)
-            .expect("every n has a partition")
+        // A chain's linearisation also solves through the articulated-body pass:
+        // O(N) per right-hand side where the factorisation's solves take O(N²).
+        // It costs less from about ten links on (tests/chain_forms.rs checks the
+        // choice up to twelve); beyond twelve only it is built, since the
+        // factorisations of a long chain take long to build and cost more.
+        // Its lumped coefficients stay in the table only if it is chosen.
+        let before = self.coefficients.clone();
+        let articulated = (linearize && self.chain_form != ChainForm::ClosedForm)
+            .then(|| {
+                let (mut prog, map) = built.copy_independent(Arg::Solved);
+                let solver = self.articulated_solve(&mut prog)?;
+                Some(assemble(
+                    d,
+                    form,
+                    &built,
+                    linearize,
+                    (prog, map),
+                    Solve::Articulated(&solver),
+                ))
+            })
+            .flatten();
+        let with_articulated = std::mem::replace(&mut self.coefficients, before);
+        let factor_too = match self.chain_form {
+            ChainForm::ClosedForm => true,
+            ChainForm::Recursive => articulated.is_none(),
+            ChainForm::Cheaper => articulated.is_none() || n <= 12,
+        };
+        let factored = factor_too.then(|| {
+            partitions(n)
+                .into_iter()
+                .map(|sizes| {
+                    let copy = built.copy_independent(Arg::Solved);
+                    assemble(d, form, &built, linearize, copy, Solve::Blocks(&sizes))
+                })
+                .min_by_key(cost)
+                .expect("every n has a partition")
+        });
+        let text = |p: &Program| {
+            let c = p.count();
+            format!(
+                "{} add, {} mul, {} div, {} sine/cosine pairs",
+                c.add + c.neg,
+                c.mul,
+                c.div,
+                c.sin
+            )
+        };
+        match (factored, articulated) {
+            (Some(f), Some(a)) if cost(&a) >= cost(&f) => {
+                self.notes.push((
+                    "linearize",
+                    format!(
+                        "one factorisation of M solved for every column (the articulated-body pass would take {})",
+                        text(&a)
+                    ),
+                ));
+                f
+            }
+            (Some(f), None) => f,
+            (factored, Some(a)) => {
+                self.coefficients = with_articulated;
+                let other = factored.as_ref().map_or(
+                    "the factorisation of M was not built beyond twelve links".to_string(),
+                    |f| format!("the factorisation of M would take {}", text(f)),
+                );
+                self.notes.push((
+                    "linearize",
+                    format!("the articulated-body pass solved for every column ({other})"),
+                ));
+                a
+            }
+            (None, None) => unreachable!("the factorisation is built when the pass is not"),
+        }
     }
 }
 
@@ -580,18 +693,62 @@ fn partitions(n: usize) -> Vec<Vec<usize>> {
     out
 }
 
-/// The solve and what follows it, around the right-hand sides in `built`, with
-/// `M̄` factored in blocks of `sizes`.
+/// How `M̄ α = b` is solved: by an unrolled block `LDLᵀ` of `M̄` with blocks of
+/// these sizes, or (a chain) by the articulated-body pass, `α = T M⁻¹ Tᵀ b` since
+/// `M = Tᵀ M̄ T`.
+enum Solve<'s> {
+    Blocks(&'s [usize]),
+    Articulated(&'s super::articulated::ArticulatedSolve),
+}
+
+/// [`Solve`] with the factorisation made.
+enum Solver<'s> {
+    Factor(Factor),
+    Articulated(&'s super::articulated::ArticulatedSolve),
+}
+
+impl Solver<'_> {
+    fn solve(&self, ops: &mut Ops, t: &[Vec<Rational>], b: &[V]) -> Vec<V> {
+        match self {
+            Solver::Factor(f) => f.solve(ops, b),
+            Solver::Articulated(s) => {
+                use super::pass_values::Val;
+                let tb = transposed(ops, t, b);
+                let tau: Vec<Val> = tb
+                    .into_iter()
+                    .map(|v| match v {
+                        V::Const(c) if c.is_zero() => Val::Zero,
+                        V::Const(c) => Val::Of(ops.signed_constant(c)),
+                        V::Node(s) => Val::Of(s),
+                    })
+                    .collect();
+                let x: Vec<V> = s
+                    .solve(ops.prog, &tau)
+                    .into_iter()
+                    .map(|v| match v {
+                        Val::Zero => ZERO,
+                        Val::Of(s) => V::Node(s),
+                    })
+                    .collect();
+                applied(ops, t, &x)
+            }
+        }
+    }
+}
+
+/// The solve and what follows it, around the right-hand sides in `built`, in
+/// `copy` (the part of `built` independent of the solve, with its node map).
 fn assemble(
     d: &Dynamics,
     form: &Form<'_>,
     built: &Program,
     linearize: bool,
-    sizes: &[usize],
+    copy: (Program, Vec<Option<Id>>),
+    solve: Solve<'_>,
 ) -> Program {
     let (n, nu, nw) = (d.nq(), d.nu(), d.model.velocity_basis.len());
     let actuated = !d.model.actuators.is_empty();
-    let (mut prog, mut map) = built.copy_independent(Arg::Solved);
+    let (mut prog, mut map) = copy;
     // The values of a built output in the new program (`None`: it depends on α).
     let values = |map: &[Option<Id>], o: &Output| -> Vec<Option<Id>> {
         o.values.iter().map(|v| map[v.0 as usize]).collect()
@@ -609,14 +766,17 @@ fn assemble(
     let m_flat = read(&ops, values(&map, m_out));
     let m: Vec<Vec<V>> = m_flat.chunks(n).map(<[V]>::to_vec).collect();
     let h = read(&ops, values(&map, h_out));
-    let factor = Factor::new(&mut ops, &m, sizes);
+    let factor = match solve {
+        Solve::Blocks(sizes) => Solver::Factor(Factor::new(&mut ops, &m, sizes)),
+        Solve::Articulated(s) => Solver::Articulated(s),
+    };
     let forces: Vec<V> = match bu_out {
         Some(o) => read(&ops, values(&map, o)),
         None => (0..n).map(|j| node(ops.prog.input(Arg::U, j))).collect(),
     };
     let qu = transposed(&mut ops, &form.tinv, &forces);
     let rhs: Vec<V> = (0..n).map(|a| ops.sub(qu[a], h[a])).collect();
-    let alpha = factor.solve(&mut ops, &rhs);
+    let alpha = factor.solve(&mut ops, &form.t, &rhs);
     // q̈ = T⁻¹ (α − B_r r̈), with r̈ an input.
     let prescribed: Vec<V> = form
         .prescribed_input
@@ -669,17 +829,18 @@ fn assemble(
                 *r = ops.add(*r, x);
             }
         }
-        for (a, x) in factor.solve(&mut ops, &rhs).into_iter().enumerate() {
+        for (a, x) in factor
+            .solve(&mut ops, &form.t, &rhs)
+            .into_iter()
+            .enumerate()
+        {
             z[a][i] = x;
         }
     }
     // ∂q̈/∂q = T⁻¹ (∂α/∂φ) T.
-    let dalpha_dq: Vec<Vec<V>> = (0..n)
-        .map(|a| {
-            (0..n)
-                .map(|j| ops.combine((0..n).map(|i| (form.t[i][j], z[a][i]))))
-                .collect()
-        })
+    let dalpha_dq: Vec<Vec<V>> = z
+        .iter()
+        .map(|row| transposed(&mut ops, &form.t, row))
         .collect();
     let dq = columns_through(&mut ops, &form.tinv, &dalpha_dq);
     // ∂α/∂q̇_j = −M̄⁻¹ Σ_k (2 H̄_k w_k) C_w[k][j].
@@ -693,7 +854,11 @@ fn assemble(
                 ops.neg(s)
             })
             .collect();
-        for (a, x) in factor.solve(&mut ops, &rhs).into_iter().enumerate() {
+        for (a, x) in factor
+            .solve(&mut ops, &form.t, &rhs)
+            .into_iter()
+            .enumerate()
+        {
             y[a][j] = x;
         }
     }
@@ -719,7 +884,7 @@ fn assemble(
     for j in 0..nu {
         let column: Vec<V> = (0..n).map(|i| b[i][j]).collect();
         let q = transposed(&mut ops, &form.tinv, &column);
-        let x = factor.solve(&mut ops, &q);
+        let x = factor.solve(&mut ops, &form.t, &q);
         for (a, v) in applied(&mut ops, &form.tinv, &x).into_iter().enumerate() {
             du[a][j] = v;
         }
