@@ -149,6 +149,19 @@ fn check(subject: &Subject) -> bool {
             }
         }
     }
+    // From ten links on only the articulated-body linearisation is built for
+    // the front ends: it must be the cheaper there, by a growing margin.
+    let linearize_cost = |p: &Programs| {
+        let c = p.program("linearize").unwrap().count();
+        c.add + c.mul + c.neg + 20 * (c.sin + c.cos + c.div)
+    };
+    if nq >= 10 && note_of(&recursive, "linearize").is_some() {
+        let (c, r) = (linearize_cost(&closed), linearize_cost(&recursive));
+        assert!(
+            r < c && (c - r) * 100 >= (nq - 10) * c,
+            "{rel}: the articulated-body linearisation takes {r}, the factorisation {c}"
+        );
+    }
     // What the front ends use is the cheaper of the two, for every function
     // with two forms.
     for name in ["inverse_dynamics", "forward_dynamics", "linearize"] {

@@ -23,10 +23,10 @@
 //
 // Floating-point operations per call:
 //   coeffs             23 add, 35 mul, 6 neg, 1 div, 0 sin, 0 cos
-//   mass_matrix        10 add, 8 mul, 0 neg, 2 sin, 2 cos
+//   mass_matrix        10 add, 5 mul, 0 neg, 2 sin, 2 cos
 //   coriolis           8 add, 14 mul, 0 neg, 2 sin, 2 cos
 //   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
-//   dynamics           28 add, 36 mul, 0 neg, 3 sin, 3 cos
+//   dynamics           28 add, 33 mul, 0 neg, 3 sin, 3 cos
 //   inverse_dynamics   27 add, 39 mul, 0 neg, 3 sin, 3 cos
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   forward_dynamics   35 add, 60 mul, 0 neg, 1 div, 3 sin, 3 cos
@@ -35,8 +35,8 @@
 //   point_jacobians    8 add, 6 mul, 0 neg, 3 sin, 3 cos
 //   point_bias         8 add, 15 mul, 0 neg, 3 sin, 3 cos
 //   energy             29 add, 50 mul, 0 neg, 3 sin, 3 cos
-//   regressor          24 add, 35 mul, 3 neg, 3 sin, 3 cos
-//   base_regressor     24 add, 35 mul, 3 neg, 3 sin, 3 cos
+//   regressor          25 add, 35 mul, 3 neg, 3 sin, 3 cos
+//   base_regressor     25 add, 35 mul, 3 neg, 3 sin, 3 cos
 //   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
 
 /// Number of generalized coordinates `q`.
@@ -138,91 +138,89 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t2 = p.l1 * p.l1;
     let t3 = p.m2 * t2;
     let t4 = t2 * p.m3;
-    let t5 = p.m2 * p.d2;
-    let t6 = p.d2 * t5;
-    let t7 = p.l2 * p.l2;
-    let t8 = p.m3 * t7;
-    let t9 = p.m3 * p.d3;
-    let t10 = p.d3 * t9;
-    let t11 = t1 + p.I1;
-    let t12 = t3 + t11;
-    let t13 = t4 + t12;
-    let t14 = t6 + t13;
-    let t15 = p.I2 + t14;
-    let t16 = t8 + t15;
-    let t17 = t10 + t16;
-    let t18 = p.I3 + t17;
-    let t19 = p.l1 * ::nalgebra::convert::<f64, T>(2f64);
-    let t20 = p.m2 * t19;
-    let t21 = p.d2 * t20;
-    let t22 = p.l2 * t19;
-    let t23 = p.m3 * t22;
-    let t24 = t21 + t23;
-    let t25 = p.m3 * t19;
-    let t26 = p.d3 * t25;
-    let t27 = p.l2 * ::nalgebra::convert::<f64, T>(2f64);
-    let t28 = p.m3 * t27;
-    let t29 = p.d3 * t28;
-    let t30 = t6 + p.I2;
-    let t31 = t8 + t30;
-    let t32 = t10 + t31;
-    let t33 = p.I3 + t32;
-    let t34 = p.l1 * p.m2;
-    let t35 = p.d2 * t34;
-    let t36 = p.l1 * p.l2;
-    let t37 = p.m3 * t36;
-    let t38 = t35 + t37;
-    let t39 = p.l1 * p.m3;
-    let t40 = p.d3 * t39;
-    let t41 = t10 + p.I3;
-    let t42 = p.m3 * p.l2;
-    let t43 = p.d3 * t42;
-    let t44 = t0 + t34;
-    let t45 = t39 + t44;
-    let t46 = t5 + t42;
-    let t47 = -t45;
-    let t48 = -t46;
-    let t49 = -t9;
-    let t50 = p.m1 + p.m2;
-    let t51 = p.m3 + t50;
-    let t52 = ::nalgebra::convert::<f64, T>(1f64) / t51;
-    let t53 = t0 * t52;
-    let t54 = t34 * t52;
-    let t55 = t39 * t52;
-    let t56 = t53 + t54;
-    let t57 = t55 + t56;
-    let t58 = t5 * t52;
-    let t59 = t42 * t52;
-    let t60 = t58 + t59;
-    let t61 = t9 * t52;
-    let t62 = -t57;
-    let t63 = -t60;
-    let t64 = -t61;
+    let t5 = t1 + p.I1;
+    let t6 = t3 + t5;
+    let t7 = t4 + t6;
+    let t8 = p.l1 * p.m2;
+    let t9 = p.d2 * t8;
+    let t10 = p.l1 * p.l2;
+    let t11 = p.m3 * t10;
+    let t12 = t9 + t11;
+    let t13 = p.l1 * p.m3;
+    let t14 = p.d3 * t13;
+    let t15 = p.m2 * p.d2;
+    let t16 = p.d2 * t15;
+    let t17 = p.l2 * p.l2;
+    let t18 = p.m3 * t17;
+    let t19 = t16 + p.I2;
+    let t20 = t18 + t19;
+    let t21 = p.m3 * p.l2;
+    let t22 = p.d3 * t21;
+    let t23 = p.m3 * p.d3;
+    let t24 = p.d3 * t23;
+    let t25 = t24 + p.I3;
+    let t26 = t0 + t8;
+    let t27 = t13 + t26;
+    let t28 = t15 + t21;
+    let t29 = -t27;
+    let t30 = -t28;
+    let t31 = -t23;
+    let t32 = p.l1 * ::nalgebra::convert::<f64, T>(2f64);
+    let t33 = p.m2 * t32;
+    let t34 = p.d2 * t33;
+    let t35 = p.l2 * t32;
+    let t36 = p.m3 * t35;
+    let t37 = t34 + t36;
+    let t38 = p.m3 * t32;
+    let t39 = p.d3 * t38;
+    let t40 = p.l2 * ::nalgebra::convert::<f64, T>(2f64);
+    let t41 = p.m3 * t40;
+    let t42 = p.d3 * t41;
+    let t43 = p.m1 + p.m2;
+    let t44 = p.m3 + t43;
+    let t45 = ::nalgebra::convert::<f64, T>(1f64) / t44;
+    let t46 = t0 * t45;
+    let t47 = t8 * t45;
+    let t48 = t13 * t45;
+    let t49 = t46 + t47;
+    let t50 = t48 + t49;
+    let t51 = t15 * t45;
+    let t52 = t21 * t45;
+    let t53 = t51 + t52;
+    let t54 = t23 * t45;
+    let t55 = -t50;
+    let t56 = -t53;
+    let t57 = -t54;
+    let t58 = t7 + t16;
+    let t59 = p.I2 + t58;
+    let t60 = t18 + t59;
+    let t61 = t24 + t60;
+    let t62 = p.I3 + t61;
+    let t63 = t20 + t24;
+    let t64 = p.I3 + t63;
     Coeffs {
         k: [
-            t18,
-            t24,
-            t26,
+            t7,
+            t12,
+            t14,
+            t20,
+            t22,
+            t25,
+            t27,
+            t28,
+            t23,
             t29,
-            t33,
-            t38,
-            t40,
-            t41,
-            t43,
-            t45,
-            t46,
-            t9,
-            t47,
-            t48,
-            t49,
-            t13,
+            t30,
             t31,
+            t37,
+            t39,
+            t42,
+            t50,
+            t53,
+            t54,
+            t55,
+            t56,
             t57,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
             p.d1,
             ::nalgebra::convert::<f64, T>(1f64),
             p.l1,
@@ -235,6 +233,8 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
             p.I2,
             p.m3,
             p.I3,
+            t62,
+            t64,
         ],
     }
 }
@@ -254,24 +254,21 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     let t6 = t2 * t3;
     let t7 = t5 - t6;
     let t8 = k.k[2] * t7;
-    let t9 = t4 * k.k[3];
-    let t10 = k.k[0] + t1;
-    let t11 = t8 + t10;
-    let t12 = t9 + t11;
-    let t13 = t0 * k.k[5];
-    let t14 = t7 * k.k[6];
-    let t15 = t9 + k.k[4];
-    let t16 = t13 + t15;
-    let t17 = t14 + t16;
-    let t18 = t4 * k.k[8];
-    let t19 = t14 + k.k[7];
-    let t20 = t18 + t19;
-    let t21 = k.k[7] + t18;
+    let t9 = t4 * k.k[4];
+    let t10 = t1 + t8;
+    let t11 = k.k[3] + t9;
+    let t12 = t9 + k.k[5];
+    let t13 = k.k[0] + t10;
+    let t14 = t1 + t11;
+    let t15 = t8 + t12;
+    let t16 = t14 + t15;
+    let t17 = t11 + t12;
+    let t18 = t13 + t16;
     ::nalgebra::SMatrix::<
         T,
         NQ,
         NQ,
-    >::from_row_slice(&[t12, t17, t20, t17, t15, t21, t20, t21, k.k[7]])
+    >::from_row_slice(&[t18, t16, t15, t16, t17, t12, t15, t12, k.k[5]])
 }
 /// C(q, qd, r, rd) = H(q, r) w^2.
 pub fn coriolis<T: ::nalgebra::RealField + Copy>(
@@ -292,16 +289,16 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     let t6 = q[1].sin();
     let t7 = q[2].sin();
     let t8 = q[2].cos();
-    let t9 = t6 * k.k[5];
+    let t9 = k.k[1] * t6;
     let t10 = t2 * t9;
     let t11 = t6 * t8;
     let t12 = t5 * t7;
     let t13 = t11 + t12;
-    let t14 = k.k[6] * t13;
+    let t14 = k.k[2] * t13;
     let t15 = t4 * t14;
     let t16 = t10 + t15;
     let t17 = t0 * t9;
-    let t18 = t7 * k.k[8];
+    let t18 = t7 * k.k[4];
     let t19 = t4 * t18;
     let t20 = t17 - t19;
     let t21 = t0 * t14;
@@ -319,21 +316,21 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NA> {
     let _ = r;
     let t0 = q[0].cos();
-    let t1 = k.k[12] * t0;
+    let t1 = k.k[9] * t0;
     let t2 = q[0] + q[1];
     let t3 = t2.cos();
-    let t4 = k.k[13] * t3;
+    let t4 = k.k[10] * t3;
     let t5 = t2 + q[2];
     let t6 = t5.cos();
-    let t7 = k.k[14] * t6;
+    let t7 = k.k[11] * t6;
     let t8 = t1 + t4;
     let t9 = t7 + t8;
     let t10 = q[0].sin();
-    let t11 = k.k[12] * t10;
+    let t11 = k.k[9] * t10;
     let t12 = t2.sin();
-    let t13 = k.k[13] * t12;
+    let t13 = k.k[10] * t12;
     let t14 = t5.sin();
-    let t15 = k.k[14] * t14;
+    let t15 = k.k[11] * t14;
     let t16 = t11 + t13;
     let t17 = t15 + t16;
     let t18 = t4 + t7;
@@ -368,70 +365,67 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     let t11 = t7 * t8;
     let t12 = t10 - t11;
     let t13 = k.k[2] * t12;
-    let t14 = t9 * k.k[3];
-    let t15 = k.k[0] + t6;
-    let t16 = t13 + t15;
-    let t17 = t14 + t16;
-    let t18 = t5 * k.k[5];
-    let t19 = t12 * k.k[6];
-    let t20 = t14 + k.k[4];
-    let t21 = t18 + t20;
-    let t22 = t19 + t21;
-    let t23 = t9 * k.k[8];
-    let t24 = t19 + k.k[7];
-    let t25 = t23 + t24;
-    let t26 = k.k[7] + t23;
-    let t27 = t7 * k.k[5];
-    let t28 = t2 * t27;
-    let t29 = t7 * t9;
-    let t30 = t5 * t8;
-    let t31 = t29 + t30;
-    let t32 = k.k[6] * t31;
-    let t33 = t4 * t32;
-    let t34 = t28 + t33;
-    let t35 = t0 * t27;
-    let t36 = t8 * k.k[8];
-    let t37 = t4 * t36;
-    let t38 = t35 - t37;
-    let t39 = t0 * t32;
-    let t40 = t2 * t36;
-    let t41 = t39 + t40;
-    let t42 = t38 + t41;
-    let t43 = t42 - t34;
-    let t44 = q[0].cos();
-    let t45 = k.k[12] * t44;
-    let t46 = q[0].sin();
-    let t47 = t5 * t44;
-    let t48 = t7 * t46;
-    let t49 = t47 - t48;
-    let t50 = k.k[13] * t49;
-    let t51 = t12 * t44;
-    let t52 = t31 * t46;
-    let t53 = t51 - t52;
-    let t54 = k.k[14] * t53;
-    let t55 = t45 + t50;
-    let t56 = t54 + t55;
-    let t57 = k.k[12] * t46;
-    let t58 = t5 * t46;
-    let t59 = t7 * t44;
-    let t60 = t58 + t59;
-    let t61 = k.k[13] * t60;
-    let t62 = t12 * t46;
-    let t63 = t31 * t44;
+    let t14 = t9 * k.k[4];
+    let t15 = t6 + t13;
+    let t16 = k.k[3] + t14;
+    let t17 = t14 + k.k[5];
+    let t18 = k.k[0] + t15;
+    let t19 = t6 + t16;
+    let t20 = t13 + t17;
+    let t21 = t19 + t20;
+    let t22 = t16 + t17;
+    let t23 = t18 + t21;
+    let t24 = k.k[1] * t7;
+    let t25 = t2 * t24;
+    let t26 = t7 * t9;
+    let t27 = t5 * t8;
+    let t28 = t26 + t27;
+    let t29 = k.k[2] * t28;
+    let t30 = t4 * t29;
+    let t31 = t25 + t30;
+    let t32 = t0 * t24;
+    let t33 = t8 * k.k[4];
+    let t34 = t4 * t33;
+    let t35 = t32 - t34;
+    let t36 = t0 * t29;
+    let t37 = t2 * t33;
+    let t38 = t36 + t37;
+    let t39 = t35 + t38;
+    let t40 = t39 - t31;
+    let t41 = q[0].cos();
+    let t42 = k.k[9] * t41;
+    let t43 = q[0].sin();
+    let t44 = t5 * t41;
+    let t45 = t7 * t43;
+    let t46 = t44 - t45;
+    let t47 = k.k[10] * t46;
+    let t48 = t12 * t41;
+    let t49 = t28 * t43;
+    let t50 = t48 - t49;
+    let t51 = k.k[11] * t50;
+    let t52 = t42 + t47;
+    let t53 = t51 + t52;
+    let t54 = k.k[9] * t43;
+    let t55 = t5 * t43;
+    let t56 = t7 * t41;
+    let t57 = t55 + t56;
+    let t58 = k.k[10] * t57;
+    let t59 = t12 * t43;
+    let t60 = t28 * t41;
+    let t61 = t59 + t60;
+    let t62 = k.k[11] * t61;
+    let t63 = t54 + t58;
     let t64 = t62 + t63;
-    let t65 = k.k[14] * t64;
-    let t66 = t57 + t61;
-    let t67 = t65 + t66;
-    let t68 = t50 + t54;
-    let t69 = t61 + t65;
+    let t65 = t47 + t51;
+    let t66 = t58 + t62;
     (
         ::nalgebra::SMatrix::<
             T,
             NQ,
             NQ,
-        >::from_row_slice(&[t17, t22, t25, t22, t20, t26, t25, t26, k.k[7]]),
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t43, t42, t41]),
-        ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t56, t67, t68, t69, t54, t65]),
+        >::from_row_slice(&[t23, t21, t20, t21, t22, t17, t20, t17, k.k[5]]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t40, t39, t38]),
+        ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t53, t64, t65, t66, t51, t62]),
     )
 }
 /// tau = M qdd + C + G a. Computed as the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take 36 add, 49 mul, 3 sine/cosine pairs).
@@ -453,64 +447,64 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     let t4 = t3 * t3;
     let t5 = qdd[0] + qdd[1];
     let t6 = t5 + qdd[2];
-    let t7 = q[1].cos();
-    let t8 = k.k[5] * t7;
-    let t9 = t5 * t8;
-    let t10 = q[1].sin();
-    let t11 = k.k[5] * t10;
-    let t12 = t2 * t11;
-    let t13 = q[2].sin();
-    let t14 = q[2].cos();
-    let t15 = t7 * t14;
-    let t16 = t10 * t13;
-    let t17 = t15 - t16;
-    let t18 = k.k[6] * t17;
-    let t19 = t6 * t18;
-    let t20 = t10 * t14;
-    let t21 = t7 * t13;
-    let t22 = t20 + t21;
-    let t23 = k.k[6] * t22;
-    let t24 = t4 * t23;
-    let t25 = q[0].cos();
-    let t26 = q[0].sin();
-    let t27 = a[0] * t25;
-    let t28 = a[1] * t26;
-    let t29 = a[1] * t25;
-    let t30 = a[0] * t26;
-    let t31 = t27 + t28;
-    let t32 = t29 - t30;
-    let t33 = k.k[9] * t31;
-    let t34 = qdd[0] * k.k[15];
-    let t35 = t9 + t19;
-    let t36 = t34 + t35;
-    let t37 = t12 + t24;
-    let t38 = t33 + t37;
+    let t7 = qdd[0] * k.k[0];
+    let t8 = q[1].cos();
+    let t9 = k.k[1] * t8;
+    let t10 = t5 * t9;
+    let t11 = q[1].sin();
+    let t12 = k.k[1] * t11;
+    let t13 = t2 * t12;
+    let t14 = q[2].sin();
+    let t15 = q[2].cos();
+    let t16 = t8 * t15;
+    let t17 = t11 * t14;
+    let t18 = t16 - t17;
+    let t19 = k.k[2] * t18;
+    let t20 = t6 * t19;
+    let t21 = t11 * t15;
+    let t22 = t8 * t14;
+    let t23 = t21 + t22;
+    let t24 = k.k[2] * t23;
+    let t25 = t4 * t24;
+    let t26 = q[0].cos();
+    let t27 = q[0].sin();
+    let t28 = a[0] * t26;
+    let t29 = a[1] * t27;
+    let t30 = a[1] * t26;
+    let t31 = a[0] * t27;
+    let t32 = t28 + t29;
+    let t33 = t30 - t31;
+    let t34 = k.k[6] * t32;
+    let t35 = t7 + t10;
+    let t36 = t20 + t35;
+    let t37 = t13 + t25;
+    let t38 = t34 + t37;
     let t39 = t36 - t38;
-    let t40 = qdd[0] * t8;
-    let t41 = t0 * t11;
-    let t42 = t14 * k.k[8];
-    let t43 = t6 * t42;
-    let t44 = t13 * k.k[8];
-    let t45 = t4 * t44;
-    let t46 = t7 * t31;
-    let t47 = t10 * t32;
-    let t48 = t46 + t47;
-    let t49 = k.k[10] * t48;
-    let t50 = t5 * k.k[16];
+    let t40 = qdd[0] * t9;
+    let t41 = t0 * t12;
+    let t42 = t5 * k.k[3];
+    let t43 = t15 * k.k[4];
+    let t44 = t6 * t43;
+    let t45 = t14 * k.k[4];
+    let t46 = t4 * t45;
+    let t47 = t8 * t32;
+    let t48 = t11 * t33;
+    let t49 = t47 + t48;
+    let t50 = k.k[7] * t49;
     let t51 = t40 + t41;
-    let t52 = t43 + t51;
-    let t53 = t50 + t52;
-    let t54 = t45 + t49;
+    let t52 = t42 + t51;
+    let t53 = t44 + t52;
+    let t54 = t46 + t50;
     let t55 = t53 - t54;
-    let t56 = qdd[0] * t18;
-    let t57 = t0 * t23;
-    let t58 = t6 * k.k[7];
-    let t59 = t5 * t42;
-    let t60 = t2 * t44;
-    let t61 = t17 * t31;
-    let t62 = t22 * t32;
+    let t56 = qdd[0] * t19;
+    let t57 = t0 * t24;
+    let t58 = t5 * t43;
+    let t59 = t2 * t45;
+    let t60 = t6 * k.k[5];
+    let t61 = t18 * t32;
+    let t62 = t23 * t33;
     let t63 = t61 + t62;
-    let t64 = k.k[11] * t63;
+    let t64 = k.k[8] * t63;
     let t65 = t56 + t57;
     let t66 = t58 + t65;
     let t67 = t59 + t66;
@@ -565,21 +559,21 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t3 = t1 + qd[2];
     let t4 = t3 * t3;
     let t5 = q[1].cos();
-    let t6 = k.k[5] * t5;
+    let t6 = k.k[1] * t5;
     let t7 = q[1].sin();
     let t8 = q[2].sin();
     let t9 = q[2].cos();
     let t10 = t5 * t9;
     let t11 = t7 * t8;
     let t12 = t10 - t11;
-    let t13 = k.k[6] * t12;
-    let t14 = t9 * k.k[8];
-    let t15 = k.k[5] * t7;
+    let t13 = k.k[2] * t12;
+    let t14 = t9 * k.k[4];
+    let t15 = k.k[1] * t7;
     let t16 = t2 * t15;
     let t17 = t7 * t9;
     let t18 = t5 * t8;
     let t19 = t17 + t18;
-    let t20 = k.k[6] * t19;
+    let t20 = k.k[2] * t19;
     let t21 = t4 * t20;
     let t22 = q[0].cos();
     let t23 = q[0].sin();
@@ -589,16 +583,16 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t27 = a[0] * t23;
     let t28 = t24 + t25;
     let t29 = t26 - t27;
-    let t30 = k.k[9] * t28;
+    let t30 = k.k[6] * t28;
     let t31 = t16 + t21;
     let t32 = t30 + t31;
     let t33 = t0 * t15;
-    let t34 = t8 * k.k[8];
+    let t34 = t8 * k.k[4];
     let t35 = t4 * t34;
     let t36 = t5 * t28;
     let t37 = t7 * t29;
     let t38 = t36 + t37;
-    let t39 = k.k[10] * t38;
+    let t39 = k.k[7] * t38;
     let t40 = t35 + t39;
     let t41 = t33 - t40;
     let t42 = t0 * t20;
@@ -606,28 +600,28 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t44 = t12 * t28;
     let t45 = t19 * t29;
     let t46 = t44 + t45;
-    let t47 = k.k[11] * t46;
+    let t47 = k.k[8] * t46;
     let t48 = t42 + t43;
     let t49 = t48 - t47;
-    let t50 = k.k[16] * k.k[7];
+    let t50 = k.k[3] * k.k[5];
     let t51 = t14 * t14;
     let t52 = t50 - t51;
-    let t53 = k.k[15] * k.k[7];
+    let t53 = k.k[0] * k.k[5];
     let t54 = t13 * t13;
     let t55 = t53 - t54;
-    let t56 = k.k[15] * k.k[16];
+    let t56 = k.k[0] * k.k[3];
     let t57 = t6 * t6;
     let t58 = t56 - t57;
     let t59 = t13 * t14;
-    let t60 = t6 * k.k[7];
+    let t60 = t6 * k.k[5];
     let t61 = t59 - t60;
     let t62 = t6 * t14;
-    let t63 = t13 * k.k[16];
+    let t63 = t13 * k.k[3];
     let t64 = t62 - t63;
     let t65 = t6 * t13;
-    let t66 = k.k[15] * t14;
+    let t66 = k.k[0] * t14;
     let t67 = t65 - t66;
-    let t68 = k.k[15] * t52;
+    let t68 = k.k[0] * t52;
     let t69 = t6 * t61;
     let t70 = t13 * t64;
     let t71 = t68 + t69;
@@ -685,43 +679,43 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t3 = t1 + qd[2];
     let t4 = t3 * t3;
     let t5 = q[1].cos();
-    let t6 = k.k[5] * t5;
+    let t6 = k.k[1] * t5;
     let t7 = q[1].sin();
     let t8 = q[2].sin();
     let t9 = q[2].cos();
     let t10 = t5 * t9;
     let t11 = t7 * t8;
     let t12 = t10 - t11;
-    let t13 = k.k[6] * t12;
-    let t14 = t9 * k.k[8];
-    let t15 = k.k[5] * t7;
+    let t13 = k.k[2] * t12;
+    let t14 = t9 * k.k[4];
+    let t15 = k.k[1] * t7;
     let t16 = t2 * t15;
     let t17 = t7 * t9;
     let t18 = t5 * t8;
     let t19 = t17 + t18;
-    let t20 = k.k[6] * t19;
+    let t20 = k.k[2] * t19;
     let t21 = t4 * t20;
     let t22 = q[0].cos();
-    let t23 = k.k[9] * t22;
+    let t23 = k.k[6] * t22;
     let t24 = a[0] * t23;
     let t25 = q[0].sin();
-    let t26 = k.k[9] * t25;
+    let t26 = k.k[6] * t25;
     let t27 = a[1] * t26;
     let t28 = t16 + t21;
     let t29 = t24 + t28;
     let t30 = t27 + t29;
     let t31 = t0 * t15;
-    let t32 = t8 * k.k[8];
+    let t32 = t8 * k.k[4];
     let t33 = t4 * t32;
     let t34 = t5 * t22;
     let t35 = t7 * t25;
     let t36 = t34 - t35;
-    let t37 = k.k[10] * t36;
+    let t37 = k.k[7] * t36;
     let t38 = a[0] * t37;
     let t39 = t5 * t25;
     let t40 = t7 * t22;
     let t41 = t39 + t40;
-    let t42 = k.k[10] * t41;
+    let t42 = k.k[7] * t41;
     let t43 = a[1] * t42;
     let t44 = t33 + t38;
     let t45 = t43 + t44;
@@ -731,22 +725,22 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t49 = t12 * t22;
     let t50 = t19 * t25;
     let t51 = t49 - t50;
-    let t52 = k.k[11] * t51;
+    let t52 = k.k[8] * t51;
     let t53 = a[0] * t52;
     let t54 = t12 * t25;
     let t55 = t19 * t22;
     let t56 = t54 + t55;
-    let t57 = k.k[11] * t56;
+    let t57 = k.k[8] * t56;
     let t58 = a[1] * t57;
     let t59 = t47 + t48;
     let t60 = t53 + t58;
     let t61 = t59 - t60;
-    let t62 = t7 * k.k[1];
+    let t62 = t7 * k.k[12];
     let t63 = qd[0] * t62;
-    let t64 = t19 * k.k[2];
+    let t64 = t19 * k.k[13];
     let t65 = qd[0] * t64;
     let t66 = t1 * t62;
-    let t67 = t8 * k.k[3];
+    let t67 = t8 * k.k[14];
     let t68 = t1 * t67;
     let t69 = t3 * t64;
     let t70 = t3 * t67;
@@ -765,25 +759,25 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t83 = a[0] * t57;
     let t84 = t76 + t81;
     let t85 = t83 + t84;
-    let t86 = k.k[16] * k.k[7];
+    let t86 = k.k[3] * k.k[5];
     let t87 = t14 * t14;
     let t88 = t86 - t87;
-    let t89 = k.k[15] * k.k[7];
+    let t89 = k.k[0] * k.k[5];
     let t90 = t13 * t13;
     let t91 = t89 - t90;
-    let t92 = k.k[15] * k.k[16];
+    let t92 = k.k[0] * k.k[3];
     let t93 = t6 * t6;
     let t94 = t92 - t93;
     let t95 = t13 * t14;
-    let t96 = t6 * k.k[7];
+    let t96 = t6 * k.k[5];
     let t97 = t95 - t96;
     let t98 = t6 * t14;
-    let t99 = t13 * k.k[16];
+    let t99 = t13 * k.k[3];
     let t100 = t98 - t99;
     let t101 = t6 * t13;
-    let t102 = k.k[15] * t14;
+    let t102 = k.k[0] * t14;
     let t103 = t101 - t102;
-    let t104 = k.k[15] * t88;
+    let t104 = k.k[0] * t88;
     let t105 = t6 * t97;
     let t106 = t13 * t100;
     let t107 = t104 + t105;
@@ -1031,21 +1025,21 @@ pub fn points<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NP, 2> {
     let _ = r;
     let t0 = q[0].sin();
-    let t1 = k.k[20] * t0;
+    let t1 = k.k[18] * t0;
     let t2 = q[0] + q[1];
     let t3 = t2.sin();
-    let t4 = k.k[21] * t3;
+    let t4 = k.k[19] * t3;
     let t5 = t2 + q[2];
     let t6 = t5.sin();
-    let t7 = k.k[22] * t6;
+    let t7 = k.k[20] * t6;
     let t8 = t1 + t4;
     let t9 = t7 + t8;
     let t10 = q[0].cos();
-    let t11 = k.k[17] * t10;
+    let t11 = k.k[15] * t10;
     let t12 = t2.cos();
-    let t13 = k.k[18] * t12;
+    let t13 = k.k[16] * t12;
     let t14 = t5.cos();
-    let t15 = k.k[19] * t14;
+    let t15 = k.k[17] * t14;
     let t16 = t11 + t13;
     let t17 = t15 + t16;
     ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t9, t17])
@@ -1058,22 +1052,22 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NP2, NV> {
     let _ = r;
     let t0 = q[0].cos();
-    let t1 = k.k[20] * t0;
+    let t1 = k.k[18] * t0;
     let t2 = q[0] + q[1];
     let t3 = t2.cos();
-    let t4 = k.k[21] * t3;
+    let t4 = k.k[19] * t3;
     let t5 = t2 + q[2];
     let t6 = t5.cos();
-    let t7 = k.k[22] * t6;
+    let t7 = k.k[20] * t6;
     let t8 = t1 + t4;
     let t9 = t7 + t8;
     let t10 = t4 + t7;
     let t11 = q[0].sin();
-    let t12 = k.k[20] * t11;
+    let t12 = k.k[18] * t11;
     let t13 = t2.sin();
-    let t14 = k.k[21] * t13;
+    let t14 = k.k[19] * t13;
     let t15 = t5.sin();
-    let t16 = k.k[22] * t15;
+    let t16 = k.k[20] * t15;
     let t17 = t12 + t14;
     let t18 = t16 + t17;
     let t19 = t14 + t16;
@@ -1096,26 +1090,26 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     let t4 = t3 * t3;
     let t5 = q[0].sin();
     let t6 = t0 * t5;
-    let t7 = k.k[17] * t6;
+    let t7 = k.k[15] * t6;
     let t8 = q[0] + q[1];
     let t9 = t8.sin();
     let t10 = t2 * t9;
-    let t11 = k.k[18] * t10;
+    let t11 = k.k[16] * t10;
     let t12 = t8 + q[2];
     let t13 = t12.sin();
     let t14 = t4 * t13;
-    let t15 = k.k[19] * t14;
+    let t15 = k.k[17] * t14;
     let t16 = t7 + t11;
     let t17 = t15 + t16;
     let t18 = q[0].cos();
     let t19 = t0 * t18;
-    let t20 = k.k[20] * t19;
+    let t20 = k.k[18] * t19;
     let t21 = t8.cos();
     let t22 = t2 * t21;
-    let t23 = k.k[21] * t22;
+    let t23 = k.k[19] * t22;
     let t24 = t12.cos();
     let t25 = t4 * t24;
-    let t26 = k.k[22] * t25;
+    let t26 = k.k[20] * t25;
     let t27 = t20 + t23;
     let t28 = t26 + t27;
     ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[t17, t28])
@@ -1133,29 +1127,29 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let _ = rd;
     let t0 = q[0].cos();
     let t1 = qd[0] * t0;
-    let t2 = k.k[23] * t1;
+    let t2 = k.k[21] * t1;
     let t3 = q[0].sin();
     let t4 = qd[0] * t3;
-    let t5 = k.k[23] * t4;
-    let t6 = qd[0] * k.k[24];
-    let t7 = t1 * k.k[25];
+    let t5 = k.k[21] * t4;
+    let t6 = qd[0] * k.k[22];
+    let t7 = t1 * k.k[23];
     let t8 = q[0] + q[1];
     let t9 = t8.cos();
     let t10 = qd[0] * t9;
     let t11 = t9 * qd[1];
     let t12 = t10 + t11;
-    let t13 = k.k[26] * t12;
+    let t13 = k.k[24] * t12;
     let t14 = t7 + t13;
-    let t15 = t4 * k.k[25];
+    let t15 = t4 * k.k[23];
     let t16 = t8.sin();
     let t17 = qd[0] * t16;
     let t18 = qd[1] * t16;
     let t19 = t17 + t18;
-    let t20 = k.k[26] * t19;
+    let t20 = k.k[24] * t19;
     let t21 = t15 + t20;
-    let t22 = k.k[24] * qd[1];
+    let t22 = k.k[22] * qd[1];
     let t23 = t6 + t22;
-    let t24 = t12 * k.k[27];
+    let t24 = t12 * k.k[25];
     let t25 = t8 + q[2];
     let t26 = t25.cos();
     let t27 = qd[0] * t26;
@@ -1163,53 +1157,53 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t29 = t26 * qd[2];
     let t30 = t27 + t28;
     let t31 = t29 + t30;
-    let t32 = k.k[28] * t31;
+    let t32 = k.k[26] * t31;
     let t33 = t7 + t24;
     let t34 = t32 + t33;
-    let t35 = t19 * k.k[27];
+    let t35 = t19 * k.k[25];
     let t36 = t25.sin();
     let t37 = qd[0] * t36;
     let t38 = qd[1] * t36;
     let t39 = qd[2] * t36;
     let t40 = t37 + t38;
     let t41 = t39 + t40;
-    let t42 = k.k[28] * t41;
+    let t42 = k.k[26] * t41;
     let t43 = t15 + t35;
     let t44 = t42 + t43;
-    let t45 = k.k[24] * qd[2];
+    let t45 = k.k[22] * qd[2];
     let t46 = t23 + t45;
     let t47 = a[1] * t0;
     let t48 = a[0] * t3;
     let t49 = t47 - t48;
-    let t50 = k.k[9] * t49;
+    let t50 = k.k[6] * t49;
     let t51 = a[1] * t9;
     let t52 = a[0] * t16;
     let t53 = t51 - t52;
-    let t54 = k.k[10] * t53;
+    let t54 = k.k[7] * t53;
     let t55 = a[1] * t26;
     let t56 = a[0] * t36;
     let t57 = t55 - t56;
-    let t58 = k.k[11] * t57;
+    let t58 = k.k[8] * t57;
     let t59 = t50 + t54;
     let t60 = t58 + t59;
     let t61 = t2 * t2;
     let t62 = t5 * t5;
     let t63 = t61 + t62;
-    let t64 = t63 * k.k[29];
+    let t64 = t63 * k.k[27];
     let t65 = t6 * t6;
-    let t66 = t65 * k.k[30];
+    let t66 = t65 * k.k[28];
     let t67 = t14 * t14;
     let t68 = t21 * t21;
     let t69 = t67 + t68;
-    let t70 = t69 * k.k[31];
+    let t70 = t69 * k.k[29];
     let t71 = t23 * t23;
-    let t72 = t71 * k.k[32];
+    let t72 = t71 * k.k[30];
     let t73 = t34 * t34;
     let t74 = t44 * t44;
     let t75 = t73 + t74;
-    let t76 = t75 * k.k[33];
+    let t76 = t75 * k.k[31];
     let t77 = t46 * t46;
-    let t78 = t77 * k.k[34];
+    let t78 = t77 * k.k[32];
     let t79 = t64 + t66;
     let t80 = t70 + t79;
     let t81 = t72 + t80;
@@ -1235,85 +1229,89 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t3 = t1 + qd[2];
     let t4 = t3 * t3;
     let t5 = q[1].cos();
-    let t6 = qdd[0] * t5;
+    let t6 = qdd[1] * t5;
     let t7 = q[1].sin();
-    let t8 = q[2].sin();
-    let t9 = q[2].cos();
-    let t10 = t5 * t9;
-    let t11 = t7 * t8;
-    let t12 = t10 - t11;
-    let t13 = qdd[0] * t12;
-    let t14 = qdd[0] * t9;
-    let t15 = qdd[1] * t9;
-    let t16 = t14 + t15;
-    let t17 = qdd[1] * t5;
-    let t18 = t0 * t7;
-    let t19 = t2 * t7;
-    let t20 = t17 + t18;
-    let t21 = t20 - t19;
-    let t22 = qdd[1] * t12;
-    let t23 = qdd[2] * t12;
-    let t24 = t7 * t9;
-    let t25 = t5 * t8;
-    let t26 = t24 + t25;
-    let t27 = t0 * t26;
-    let t28 = t4 * t26;
-    let t29 = t22 + t23;
-    let t30 = t27 + t29;
-    let t31 = t30 - t28;
-    let t32 = qdd[2] * t9;
-    let t33 = t2 * t8;
-    let t34 = t4 * t8;
-    let t35 = t32 + t33;
-    let t36 = t35 - t34;
-    let t37 = q[0].cos();
-    let t38 = a[0] * t37;
-    let t39 = q[0].sin();
-    let t40 = a[1] * t39;
-    let t41 = t38 + t40;
-    let t42 = -t41;
-    let t43 = t5 * t37;
-    let t44 = t7 * t39;
-    let t45 = t43 - t44;
-    let t46 = a[0] * t45;
-    let t47 = t5 * t39;
-    let t48 = t7 * t37;
-    let t49 = t47 + t48;
-    let t50 = a[1] * t49;
-    let t51 = t46 + t50;
-    let t52 = -t51;
-    let t53 = t12 * t37;
-    let t54 = t26 * t39;
-    let t55 = t53 - t54;
-    let t56 = a[0] * t55;
-    let t57 = t12 * t39;
-    let t58 = t26 * t37;
-    let t59 = t57 + t58;
-    let t60 = a[1] * t59;
-    let t61 = t56 + t60;
-    let t62 = -t61;
-    let t63 = qdd[0] + qdd[1];
-    let t64 = t6 + t18;
-    let t65 = t13 + t27;
-    let t66 = qdd[2] + t63;
-    let t67 = t16 + t33;
+    let t8 = t0 * t7;
+    let t9 = t2 * t7;
+    let t10 = t6 + t8;
+    let t11 = t10 - t9;
+    let t12 = q[2].sin();
+    let t13 = q[2].cos();
+    let t14 = t5 * t13;
+    let t15 = t7 * t12;
+    let t16 = t14 - t15;
+    let t17 = qdd[1] * t16;
+    let t18 = qdd[2] * t16;
+    let t19 = t7 * t13;
+    let t20 = t5 * t12;
+    let t21 = t19 + t20;
+    let t22 = t0 * t21;
+    let t23 = t4 * t21;
+    let t24 = t17 + t18;
+    let t25 = t22 + t24;
+    let t26 = t25 - t23;
+    let t27 = qdd[2] * t13;
+    let t28 = t2 * t12;
+    let t29 = t4 * t12;
+    let t30 = t27 + t28;
+    let t31 = t30 - t29;
+    let t32 = q[0].cos();
+    let t33 = a[0] * t32;
+    let t34 = q[0].sin();
+    let t35 = a[1] * t34;
+    let t36 = t33 + t35;
+    let t37 = -t36;
+    let t38 = t5 * t32;
+    let t39 = t7 * t34;
+    let t40 = t38 - t39;
+    let t41 = a[0] * t40;
+    let t42 = t5 * t34;
+    let t43 = t7 * t32;
+    let t44 = t42 + t43;
+    let t45 = a[1] * t44;
+    let t46 = t41 + t45;
+    let t47 = -t46;
+    let t48 = t16 * t32;
+    let t49 = t21 * t34;
+    let t50 = t48 - t49;
+    let t51 = a[0] * t50;
+    let t52 = t16 * t34;
+    let t53 = t21 * t32;
+    let t54 = t52 + t53;
+    let t55 = a[1] * t54;
+    let t56 = t51 + t55;
+    let t57 = -t56;
+    let t58 = qdd[0] * t5;
+    let t59 = qdd[0] * t16;
+    let t60 = qdd[0] * t13;
+    let t61 = qdd[1] * t13;
+    let t62 = t60 + t61;
+    let t63 = t8 + t58;
+    let t64 = t22 + t59;
+    let t65 = qdd[0] + qdd[1];
+    let t66 = t28 + t60;
+    let t67 = t61 + t66;
+    let t68 = qdd[2] + t65;
     ::nalgebra::SMatrix::<
         T,
         NQ,
         NK,
     >::from_row_slice(
         &[
-            qdd[0],
-            t6,
-            t13,
-            t16,
-            qdd[1],
-            t21,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t11,
+            t26,
+            ::nalgebra::convert::<f64, T>(0f64),
             t31,
             qdd[2],
-            t36,
-            t42,
-            t52,
+            t37,
+            t47,
+            t57,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t58,
+            t59,
             t62,
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
@@ -1333,33 +1331,23 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
+            qdd[0],
+            qdd[1],
             ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t16,
             t63,
             t64,
-            t65,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t31,
             qdd[2],
-            t36,
             ::nalgebra::convert::<f64, T>(0f64),
-            t52,
+            t47,
+            t57,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             t62,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
@@ -1380,11 +1368,18 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t65,
-            t66,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t64,
+            ::nalgebra::convert::<f64, T>(0f64),
             t67,
+            t68,
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            t62,
+            t57,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
@@ -1428,110 +1423,111 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t3 = t1 + qd[2];
     let t4 = t3 * t3;
     let t5 = q[1].cos();
-    let t6 = qdd[0] * t5;
+    let t6 = qdd[1] * t5;
     let t7 = q[1].sin();
-    let t8 = q[2].sin();
-    let t9 = q[2].cos();
-    let t10 = t5 * t9;
-    let t11 = t7 * t8;
-    let t12 = t10 - t11;
-    let t13 = qdd[0] * t12;
-    let t14 = qdd[0] * t9;
-    let t15 = qdd[1] * t9;
-    let t16 = t14 + t15;
-    let t17 = qdd[1] * t5;
-    let t18 = t0 * t7;
-    let t19 = t2 * t7;
-    let t20 = t17 + t18;
-    let t21 = t20 - t19;
-    let t22 = qdd[1] * t12;
-    let t23 = qdd[2] * t12;
-    let t24 = t7 * t9;
-    let t25 = t5 * t8;
-    let t26 = t24 + t25;
-    let t27 = t0 * t26;
-    let t28 = t4 * t26;
-    let t29 = t22 + t23;
-    let t30 = t27 + t29;
-    let t31 = t30 - t28;
-    let t32 = qdd[2] * t9;
-    let t33 = t2 * t8;
-    let t34 = t4 * t8;
-    let t35 = t32 + t33;
-    let t36 = t35 - t34;
-    let t37 = q[0].cos();
-    let t38 = a[0] * t37;
-    let t39 = q[0].sin();
-    let t40 = a[1] * t39;
-    let t41 = t38 + t40;
-    let t42 = -t41;
-    let t43 = t5 * t37;
-    let t44 = t7 * t39;
-    let t45 = t43 - t44;
-    let t46 = a[0] * t45;
-    let t47 = t5 * t39;
-    let t48 = t7 * t37;
-    let t49 = t47 + t48;
-    let t50 = a[1] * t49;
-    let t51 = t46 + t50;
-    let t52 = -t51;
-    let t53 = t12 * t37;
-    let t54 = t26 * t39;
-    let t55 = t53 - t54;
-    let t56 = a[0] * t55;
-    let t57 = t12 * t39;
-    let t58 = t26 * t37;
-    let t59 = t57 + t58;
-    let t60 = a[1] * t59;
-    let t61 = t56 + t60;
-    let t62 = -t61;
-    let t63 = qdd[0] + qdd[1];
-    let t64 = t6 + t18;
-    let t65 = t13 + t27;
-    let t66 = qdd[2] + t63;
-    let t67 = t16 + t33;
+    let t8 = t0 * t7;
+    let t9 = t2 * t7;
+    let t10 = t6 + t8;
+    let t11 = t10 - t9;
+    let t12 = q[2].sin();
+    let t13 = q[2].cos();
+    let t14 = t5 * t13;
+    let t15 = t7 * t12;
+    let t16 = t14 - t15;
+    let t17 = qdd[1] * t16;
+    let t18 = qdd[2] * t16;
+    let t19 = t7 * t13;
+    let t20 = t5 * t12;
+    let t21 = t19 + t20;
+    let t22 = t0 * t21;
+    let t23 = t4 * t21;
+    let t24 = t17 + t18;
+    let t25 = t22 + t24;
+    let t26 = t25 - t23;
+    let t27 = qdd[2] * t13;
+    let t28 = t2 * t12;
+    let t29 = t4 * t12;
+    let t30 = t27 + t28;
+    let t31 = t30 - t29;
+    let t32 = q[0].cos();
+    let t33 = a[0] * t32;
+    let t34 = q[0].sin();
+    let t35 = a[1] * t34;
+    let t36 = t33 + t35;
+    let t37 = -t36;
+    let t38 = t5 * t32;
+    let t39 = t7 * t34;
+    let t40 = t38 - t39;
+    let t41 = a[0] * t40;
+    let t42 = t5 * t34;
+    let t43 = t7 * t32;
+    let t44 = t42 + t43;
+    let t45 = a[1] * t44;
+    let t46 = t41 + t45;
+    let t47 = -t46;
+    let t48 = t16 * t32;
+    let t49 = t21 * t34;
+    let t50 = t48 - t49;
+    let t51 = a[0] * t50;
+    let t52 = t16 * t34;
+    let t53 = t21 * t32;
+    let t54 = t52 + t53;
+    let t55 = a[1] * t54;
+    let t56 = t51 + t55;
+    let t57 = -t56;
+    let t58 = qdd[0] * t5;
+    let t59 = qdd[0] * t16;
+    let t60 = qdd[0] * t13;
+    let t61 = qdd[1] * t13;
+    let t62 = t60 + t61;
+    let t63 = t8 + t58;
+    let t64 = t22 + t59;
+    let t65 = qdd[0] + qdd[1];
+    let t66 = t28 + t60;
+    let t67 = t61 + t66;
+    let t68 = qdd[2] + t65;
     ::nalgebra::SMatrix::<
         T,
         NQ,
         NB,
     >::from_row_slice(
         &[
-            qdd[0],
-            t6,
-            t13,
-            t16,
-            qdd[1],
-            t21,
+            t11,
+            t26,
             t31,
             qdd[2],
-            t36,
-            t42,
-            t52,
+            t37,
+            t47,
+            t57,
+            t58,
+            t59,
             t62,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t16,
+            qdd[0],
+            qdd[1],
             t63,
             t64,
-            t65,
+            t31,
             qdd[2],
-            t36,
             ::nalgebra::convert::<f64, T>(0f64),
-            t52,
+            t47,
+            t57,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
             t62,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
             t65,
-            t66,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t64,
             t67,
+            t68,
             ::nalgebra::convert::<f64, T>(0f64),
             ::nalgebra::convert::<f64, T>(0f64),
-            t62,
+            t57,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
         ],
     )
 }
@@ -1544,18 +1540,18 @@ pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
         NB,
     >::from_column_slice(
         &[
-            k.k[0],
             k.k[1],
             k.k[2],
-            k.k[3],
             k.k[4],
             k.k[5],
             k.k[6],
             k.k[7],
             k.k[8],
-            k.k[9],
-            k.k[10],
-            k.k[11],
+            k.k[12],
+            k.k[13],
+            k.k[14],
+            k.k[33],
+            k.k[34],
         ],
     )
 }

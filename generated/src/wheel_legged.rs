@@ -31,10 +31,10 @@
 //
 // Floating-point operations per call:
 //   coeffs             40 add, 59 mul, 12 neg, 1 div, 0 sin, 0 cos
-//   mass_matrix        15 add, 17 mul, 0 neg, 3 sin, 3 cos
+//   mass_matrix        15 add, 14 mul, 0 neg, 3 sin, 3 cos
 //   coriolis           13 add, 26 mul, 1 neg, 3 sin, 3 cos
 //   gravity            8 add, 6 mul, 0 neg, 3 sin, 3 cos
-//   dynamics           32 add, 45 mul, 1 neg, 3 sin, 3 cos
+//   dynamics           32 add, 42 mul, 1 neg, 3 sin, 3 cos
 //   inverse_dynamics   41 add, 64 mul, 0 neg, 3 sin, 3 cos
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   forward_dynamics   53 add, 91 mul, 0 neg, 2 div, 3 sin, 3 cos
@@ -358,20 +358,17 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     let t21 = t12 * t19;
     let t22 = t20 - t21;
     let t23 = k.k[8] * t22;
-    let t24 = t16 + t23;
-    let t25 = t11 + k.k[7];
-    let t26 = t10 + t24;
-    let t27 = t8 + t25;
-    let t28 = t11 * ::nalgebra::convert::<f64, T>(2f64);
-    let t29 = k.k[4] + k.k[7];
-    let t30 = t28 + t29;
-    let t31 = t1 + t8;
-    let t32 = t30 + t31;
-    let t33 = t1 * ::nalgebra::convert::<f64, T>(2f64);
-    let t34 = t8 * ::nalgebra::convert::<f64, T>(2f64);
-    let t35 = k.k[0] + t30;
-    let t36 = t33 + t35;
-    let t37 = t34 + t36;
+    let t24 = t1 + t8;
+    let t25 = k.k[4] + t11;
+    let t26 = t11 + k.k[7];
+    let t27 = t16 + t23;
+    let t28 = k.k[0] + t24;
+    let t29 = t1 + t25;
+    let t30 = t8 + t26;
+    let t31 = t10 + t27;
+    let t32 = t29 + t30;
+    let t33 = t25 + t26;
+    let t34 = t28 + t32;
     ::nalgebra::SMatrix::<
         T,
         NQ,
@@ -379,20 +376,20 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     >::from_row_slice(
         &[
             k.k[9],
-            t26,
-            t24,
-            t23,
-            t26,
-            t37,
-            t32,
+            t31,
             t27,
-            t24,
+            t23,
+            t31,
+            t34,
             t32,
             t30,
-            t25,
-            t23,
             t27,
-            t25,
+            t32,
+            t33,
+            t26,
+            t23,
+            t30,
+            t26,
             k.k[7],
         ],
     )
@@ -533,61 +530,58 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     let t26 = t17 * t24;
     let t27 = t25 - t26;
     let t28 = k.k[8] * t27;
-    let t29 = t21 + t28;
-    let t30 = t16 + k.k[7];
-    let t31 = t15 + t29;
-    let t32 = t13 + t30;
-    let t33 = t16 * ::nalgebra::convert::<f64, T>(2f64);
-    let t34 = k.k[4] + k.k[7];
-    let t35 = t33 + t34;
-    let t36 = t6 + t13;
-    let t37 = t35 + t36;
-    let t38 = t6 * ::nalgebra::convert::<f64, T>(2f64);
-    let t39 = t13 * ::nalgebra::convert::<f64, T>(2f64);
-    let t40 = k.k[0] + t35;
-    let t41 = t38 + t40;
-    let t42 = t39 + t41;
-    let t43 = k.k[1] * t7;
-    let t44 = t2 * t43;
-    let t45 = k.k[2] * t24;
-    let t46 = t4 * t45;
-    let t47 = t44 + t46;
-    let t48 = t0 * t43;
-    let t49 = t8 * k.k[5];
-    let t50 = t4 * t49;
-    let t51 = t48 - t50;
-    let t52 = t0 * t45;
-    let t53 = t2 * t49;
-    let t54 = t52 + t53;
-    let t55 = t0 * t17;
-    let t56 = k.k[3] * t55;
-    let t57 = t5 * t17;
-    let t58 = t7 * t14;
-    let t59 = t57 + t58;
-    let t60 = t2 * t59;
-    let t61 = k.k[6] * t60;
-    let t62 = t12 * t17;
-    let t63 = t14 * t24;
-    let t64 = t62 + t63;
-    let t65 = t4 * t64;
-    let t66 = k.k[8] * t65;
-    let t67 = t56 + t61;
-    let t68 = t66 + t67;
-    let t69 = -t68;
-    let t70 = t51 + t54;
-    let t71 = t70 - t47;
-    let t72 = t14 * k.k[15];
-    let t73 = t20 * k.k[16];
-    let t74 = t27 * k.k[17];
-    let t75 = t72 + t73;
-    let t76 = t74 + t75;
-    let t77 = t17 * k.k[15];
-    let t78 = t59 * k.k[16];
-    let t79 = t64 * k.k[17];
-    let t80 = t77 + t78;
-    let t81 = t79 + t80;
-    let t82 = t73 + t74;
-    let t83 = t78 + t79;
+    let t29 = t6 + t13;
+    let t30 = k.k[4] + t16;
+    let t31 = t16 + k.k[7];
+    let t32 = t21 + t28;
+    let t33 = k.k[0] + t29;
+    let t34 = t6 + t30;
+    let t35 = t13 + t31;
+    let t36 = t15 + t32;
+    let t37 = t34 + t35;
+    let t38 = t30 + t31;
+    let t39 = t33 + t37;
+    let t40 = k.k[1] * t7;
+    let t41 = t2 * t40;
+    let t42 = k.k[2] * t24;
+    let t43 = t4 * t42;
+    let t44 = t41 + t43;
+    let t45 = t0 * t40;
+    let t46 = t8 * k.k[5];
+    let t47 = t4 * t46;
+    let t48 = t45 - t47;
+    let t49 = t0 * t42;
+    let t50 = t2 * t46;
+    let t51 = t49 + t50;
+    let t52 = t0 * t17;
+    let t53 = k.k[3] * t52;
+    let t54 = t5 * t17;
+    let t55 = t7 * t14;
+    let t56 = t54 + t55;
+    let t57 = t2 * t56;
+    let t58 = k.k[6] * t57;
+    let t59 = t12 * t17;
+    let t60 = t14 * t24;
+    let t61 = t59 + t60;
+    let t62 = t4 * t61;
+    let t63 = k.k[8] * t62;
+    let t64 = t53 + t58;
+    let t65 = t63 + t64;
+    let t66 = -t65;
+    let t67 = t48 + t51;
+    let t68 = t67 - t44;
+    let t69 = t14 * k.k[15];
+    let t70 = t20 * k.k[16];
+    let t71 = t27 * k.k[17];
+    let t72 = t69 + t70;
+    let t73 = t71 + t72;
+    let t74 = t17 * k.k[15];
+    let t75 = t56 * k.k[16];
+    let t76 = t61 * k.k[17];
+    let t77 = t74 + t75;
+    let t78 = t76 + t77;
+    let t79 = t70 + t71;
+    let t80 = t75 + t76;
     (
         ::nalgebra::SMatrix::<
             T,
@@ -596,30 +590,30 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
         >::from_row_slice(
             &[
                 k.k[9],
-                t31,
-                t29,
-                t28,
-                t31,
-                t42,
-                t37,
+                t36,
                 t32,
-                t29,
+                t28,
+                t36,
+                t39,
                 t37,
                 t35,
-                t30,
-                t28,
                 t32,
-                t30,
+                t37,
+                t38,
+                t31,
+                t28,
+                t35,
+                t31,
                 k.k[7],
             ],
         ),
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t69, t71, t70, t54]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t66, t68, t67, t51]),
         ::nalgebra::SMatrix::<
             T,
             NQ,
             NA,
         >::from_row_slice(
-            &[k.k[14], ::nalgebra::convert::<f64, T>(0f64), t76, t81, t82, t83, t74, t79],
+            &[k.k[14], ::nalgebra::convert::<f64, T>(0f64), t73, t78, t79, t80, t71, t76],
         ),
     )
 }

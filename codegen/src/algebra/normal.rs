@@ -483,6 +483,39 @@ impl Poly {
         Ok(())
     }
 
+    /// `∂self/∂φ_i = Σ_j w[j][i] ∂self/∂x_j` for every `i` (a linear change of
+    /// the coordinates `x`), term by term: each term is differentiated once per
+    /// coordinate it reads, and its parts go to the `i` that weigh that coordinate.
+    pub fn directional_diffs(
+        &self,
+        x: &[SymId],
+        w: &[Vec<Rational>],
+    ) -> Result<Vec<Poly>, OpError> {
+        let n = w.first().map_or(0, Vec::len);
+        let mut out: Vec<Vec<(Key, Rational)>> = vec![Vec::new(); n];
+        let mut parts = Vec::new();
+        for (j, &s) in x.iter().enumerate() {
+            if w[j].iter().all(|c| c.is_zero()) {
+                continue;
+            }
+            let reads = |k: &Key| k.angle.coefficient(s) != 0 || k.mono.degree(s) > 0;
+            if !self.terms.iter().any(|(k, _)| reads(k)) {
+                continue;
+            }
+            parts.clear();
+            self.diff_terms(s, None, &mut parts)?;
+            for (i, &c) in w[j].iter().enumerate() {
+                if c.is_zero() {
+                    continue;
+                }
+                for (key, d) in &parts {
+                    out[i].push((key.clone(), d.checked_mul(c)?));
+                }
+            }
+        }
+        out.into_iter().map(Poly::normalize).collect()
+    }
+
     /// `∂self/∂s`, through monomials and through the angles of `sin`/`cos`.
     pub fn diff(&self, s: SymId) -> Result<Poly, OpError> {
         let mut out = Vec::with_capacity(self.terms.len());

@@ -124,29 +124,6 @@ impl BasisForm {
         })
     }
 
-    /// `M_ij = Σ_ab B_q[a][i] B_q[b][j] · M̃_ab` over the row-major entries of `M̃`.
-    pub(crate) fn mass_combination(&self) -> Vec<Vec<(Rational, usize)>> {
-        let n = self.bq.len();
-        let mut rows = Vec::new();
-        for i in 0..n {
-            for j in 0..n {
-                let mut row = Vec::new();
-                for a in (0..n).filter(|&a| !self.bq[a][i].is_zero()) {
-                    for b in (0..n).filter(|&b| !self.bq[b][j].is_zero()) {
-                        row.push((
-                            self.bq[a][i]
-                                .checked_mul(self.bq[b][j])
-                                .expect("small basis coefficients"),
-                            a * n + b,
-                        ));
-                    }
-                }
-                rows.push(row);
-            }
-        }
-        rows
-    }
-
     /// `value_i = Σ_k B_q[k][i] · entry_k`: `tau = B_qᵀ Q`.
     pub(crate) fn transpose_combination(&self) -> Vec<Vec<(Rational, usize)>> {
         let n = self.bq.len();

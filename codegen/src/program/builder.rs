@@ -46,7 +46,18 @@ pub(crate) struct OutSpec<'p> {
     pub(crate) name: &'static str,
     pub(crate) shape: (usize, usize),
     pub(crate) entries: Entries<'p>,
-    pub(crate) combine: Option<Vec<Vec<(Rational, usize)>>>,
+    pub(crate) combine: Option<Combine>,
+}
+
+/// How an output's values come from its entries.
+pub(crate) enum Combine {
+    /// `value_i = Σ c · entry_j` over `(c, j)` of row `i`.
+    Rows(Vec<Vec<(Rational, usize)>>),
+    /// `value = Bᵀ X B` for the `n × n` entries `X` (row-major): `M = B_qᵀ M̃ B_q`,
+    /// as `R = X B` and then `Bᵀ R`, each entry a combination one term larger
+    /// than one before it for a chain (O(N²) additions, where the sums over
+    /// both indices at once take O(N³)).
+    Congruence(Vec<Vec<Rational>>),
 }
 
 /// The terms of one coefficient and configuration in a factored sum.
@@ -331,29 +342,53 @@ impl<'a> Builder<'a> {
                 .collect();
             let values: Vec<Id> = match &spec.combine {
                 None => values.into_iter().map(|v| prog.materialize(v)).collect(),
-                Some(rows) => {
-                    // Smallest combinations first, so larger ones build on them (tau₁ = Q₁ + tau₂).
-                    let mut order: Vec<usize> = (0..rows.len()).collect();
-                    order.sort_by_key(|&i| rows[i].len());
-                    let mut out = vec![Id(0); rows.len()];
-                    for i in order {
-                        let terms = rows[i]
-                            .iter()
-                            .map(|&(c, j)| {
-                                (
-                                    if values[j].negative {
-                                        c.checked_neg().expect("small")
-                                    } else {
-                                        c
-                                    },
-                                    values[j].id,
-                                )
+                Some(Combine::Rows(rows)) => combine_rows(&mut prog, &values, rows),
+                Some(Combine::Congruence(b)) => {
+                    let n = b.len();
+                    // R = X B, by columns of B: R[a][j] = Σ_k B[k][j] X[a][k].
+                    let by_columns: Vec<Vec<(Rational, usize)>> = (0..n)
+                        .flat_map(|a| {
+                            (0..n).map(move |j| {
+                                (0..n)
+                                    .filter(|&k| !b[k][j].is_zero())
+                                    .map(|k| (b[k][j], a * n + k))
+                                    .collect()
                             })
-                            .collect();
-                        let s = prog.lincomb(terms);
-                        out[i] = prog.materialize(s);
+                        })
+                        .collect();
+                    let r: Vec<Signed> = combine_rows(&mut prog, &values, &by_columns)
+                        .into_iter()
+                        .map(|id| Signed {
+                            id,
+                            negative: false,
+                        })
+                        .collect();
+                    // Bᵀ R: M[i][j] = Σ_a B[a][i] R[a][j]; a symmetric X gives a
+                    // symmetric M, whose upper triangle mirrors the lower.
+                    let symmetric =
+                        (0..n).all(|a| (0..a).all(|c| values[a * n + c] == values[c * n + a]));
+                    let rows: Vec<Vec<(Rational, usize)>> = (0..n)
+                        .flat_map(|i| {
+                            (0..n).map(move |j| {
+                                if symmetric && j > i {
+                                    return Vec::new();
+                                }
+                                (0..n)
+                                    .filter(|&a| !b[a][i].is_zero())
+                                    .map(|a| (b[a][i], a * n + j))
+                                    .collect()
+                            })
+                        })
+                        .collect();
+                    let mut m = combine_rows(&mut prog, &r, &rows);
+                    if symmetric {
+                        for i in 0..n {
+                            for j in i + 1..n {
+                                m[i * n + j] = m[j * n + i];
+                            }
+                        }
                     }
-                    out
+                    m
                 }
             };
             built.push(Output {
@@ -775,6 +810,32 @@ fn combined(
             }
             out.push(acc);
         }
+    }
+    out
+}
+
+/// `value_i = lincomb(rows[i])` over signed entries, the smallest combinations
+/// first so that larger ones build on them (`tau₁ = Q₁ + tau₂`).
+fn combine_rows(prog: &mut Program, values: &[Signed], rows: &[Vec<(Rational, usize)>]) -> Vec<Id> {
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    order.sort_by_key(|&i| rows[i].len());
+    let mut out = vec![Id(0); rows.len()];
+    for i in order {
+        let terms = rows[i]
+            .iter()
+            .map(|&(c, j)| {
+                (
+                    if values[j].negative {
+                        c.checked_neg().expect("small")
+                    } else {
+                        c
+                    },
+                    values[j].id,
+                )
+            })
+            .collect();
+        let s = prog.lincomb(terms);
+        out[i] = prog.materialize(s);
     }
     out
 }

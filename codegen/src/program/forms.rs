@@ -73,34 +73,17 @@ fn derivatives(
     tinv: &[Vec<Rational>],
 ) -> Result<Vec<Vec<Vec<Poly>>>, OpError> {
     let n = q.len();
-    // ∂X/∂q_j first, each entry once.
-    let dq: Vec<Vec<Vec<Poly>>> = q
-        .iter()
-        .map(|&qj| {
-            x.iter()
-                .map(|row| row.iter().map(|p| p.diff(qj)).collect())
-                .collect()
-        })
-        .collect::<Result<_, OpError>>()?;
-    (0..n)
-        .map(|i| {
-            x.iter()
-                .enumerate()
-                .map(|(a, row)| {
-                    (0..row.len())
-                        .map(|b| {
-                            Poly::sum(
-                                (0..n)
-                                    .filter(|&j| !tinv[j][i].is_zero())
-                                    .map(|j| dq[j][a][b].scale(tinv[j][i]))
-                                    .collect::<Result<Vec<_>, _>>()?,
-                            )
-                        })
-                        .collect()
-                })
-                .collect()
-        })
-        .collect()
+    let mut out: Vec<Vec<Vec<Poly>>> = (0..n)
+        .map(|_| x.iter().map(|row| vec![Poly::zero(); row.len()]).collect())
+        .collect();
+    for (a, row) in x.iter().enumerate() {
+        for (b, p) in row.iter().enumerate() {
+            for (i, d) in p.directional_diffs(q, tinv)?.into_iter().enumerate() {
+                out[i][a][b] = d;
+            }
+        }
+    }
+    Ok(out)
 }
 
 impl<'a> Form<'a> {

@@ -577,9 +577,10 @@ impl<'a> Builder<'a> {
         let built = self.function_of_operands(specs);
         // A chain's linearisation also solves through the articulated-body pass:
         // O(N) per right-hand side where the factorisation's solves take O(N²).
-        // It costs less from about ten links on (tests/chain_forms.rs checks the
-        // choice up to twelve); beyond twelve only it is built, since the
-        // factorisations of a long chain take long to build and cost more.
+        // Up to nine links both are built and the cheaper kept (the
+        // factorisation, there); from ten on the pass costs less, by a margin
+        // that grows with N (tests/chain_forms.rs checks it up to twelve), so the
+        // three factorisations, each as costly to build as the pass, are skipped.
         // Its lumped coefficients stay in the table only if it is chosen.
         let before = self.coefficients.clone();
         let articulated = (linearize && self.chain_form != ChainForm::ClosedForm)
@@ -600,7 +601,7 @@ impl<'a> Builder<'a> {
         let factor_too = match self.chain_form {
             ChainForm::ClosedForm => true,
             ChainForm::Recursive => articulated.is_none(),
-            ChainForm::Cheaper => articulated.is_none() || n <= 12,
+            ChainForm::Cheaper => articulated.is_none() || n < FACTORED_UP_TO + 1,
         };
         let factored = factor_too.then(|| {
             partitions(n)
@@ -637,7 +638,7 @@ impl<'a> Builder<'a> {
             (factored, Some(a)) => {
                 self.coefficients = with_articulated;
                 let other = factored.as_ref().map_or(
-                    "the factorisation of M was not built beyond twelve links".to_string(),
+                    format!("the factorisation of M, not built beyond {FACTORED_UP_TO} links, would take more"),
                     |f| format!("the factorisation of M would take {}", text(f)),
                 );
                 self.notes.push((
@@ -692,6 +693,9 @@ fn partitions(n: usize) -> Vec<Vec<usize>> {
     }
     out
 }
+
+/// The longest chain whose linearisation is also built with the factorisation.
+pub(crate) const FACTORED_UP_TO: usize = 9;
 
 /// How `M̄ α = b` is solved: by an unrolled block `LDLᵀ` of `M̄` with blocks of
 /// these sizes, or (a chain) by the articulated-body pass, `α = T M⁻¹ Tᵀ b` since

@@ -4,7 +4,7 @@
 //! iterate it. Adding a function is one entry and its builder (below).
 
 use super::arena::{Arg, Id, Node, OpCount, Output, Program, Signed};
-use super::builder::{Builder, ChainForm, Entries, OutSpec, State};
+use super::builder::{Builder, ChainForm, Combine, Entries, OutSpec, State};
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymId;
@@ -359,7 +359,7 @@ impl<'a> Builder<'a> {
                 name: "C",
                 shape: (n, 1),
                 entries: rows(&b.centrifugal),
-                combine: Some(b.transpose_combination()),
+                combine: Some(Combine::Rows(b.transpose_combination())),
             },
             None => {
                 let h = self.joint().map_or(&[][..], |(_, h)| h);
@@ -386,7 +386,7 @@ impl<'a> Builder<'a> {
             name: "M",
             shape: (n, n),
             entries: Self::matrix(&b.mass),
-            combine: Some(b.mass_combination()),
+            combine: Some(Combine::Congruence(b.bq.clone())),
         };
         let before = self.coefficients.clone();
         let via_basis = build(self, basis);
@@ -495,7 +495,7 @@ impl<'a> Builder<'a> {
                 name: "tau",
                 shape: (n, 1),
                 entries: rows(&b.mass, &b.input, &b.centrifugal, State::Alpha),
-                combine: Some(b.transpose_combination()),
+                combine: Some(Combine::Rows(b.transpose_combination())),
             },
             None => {
                 let Some((mass, centrifugal)) = self.joint() else {
