@@ -119,23 +119,22 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t10 = p.mp * t7;
     let t11 = t9 + t10;
     let t12 = -t8;
-    Coeffs {
-        k: [
-            t0,
-            t1,
-            t3,
-            t4,
-            t6,
-            t8,
-            t11,
-            t12,
-            ::nalgebra::convert::<f64, T>(1f64),
-            p.lc,
-            p.mc,
-            p.mp,
-            p.Ip,
-        ],
-    }
+    Coeffs { k: [
+        t0,
+        t1,
+        t3,
+        t4,
+        t6,
+        t8,
+        t11,
+        t12,
+        ::nalgebra::convert::<f64,
+        T>(1f64),
+        p.lc,
+        p.mc,
+        p.mp,
+        p.Ip,
+    ] }
 }
 /// M(q, r), row-major.
 pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
@@ -257,18 +256,16 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
     let _ = k;
     let _ = q;
     let _ = r;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NU,
-    >::from_row_slice(
-        &[
-            ::nalgebra::convert::<f64, T>(1f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(1f64),
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NQ, NU>::from_row_slice(&[
+        ::nalgebra::convert::<f64,
+        T>(1f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(1f64),
+    ])
 }
 /// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
@@ -375,46 +372,50 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t46 = -t42;
     (
         ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t26, t29]),
-        ::nalgebra::SMatrix::<
-            T,
-            NX,
-            NX,
-        >::from_row_slice(
-            &[
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(1f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(1f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                t43,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t44,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t45,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t46,
-            ],
-        ),
-        ::nalgebra::SMatrix::<
-            T,
-            NX,
-            NU,
-        >::from_row_slice(
-            &[
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                t19,
-                t20,
-                t20,
-                t21,
-            ],
-        ),
+        ::nalgebra::SMatrix::<T, NX, NX>::from_row_slice(&[
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(1f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(1f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t43,
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t44,
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t45,
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t46,
+        ]),
+        ::nalgebra::SMatrix::<T, NX, NU>::from_row_slice(&[
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t19,
+            t20,
+            t20,
+            t21,
+        ]),
     )
 }
 /// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
@@ -532,40 +533,56 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t10 = t7 + t8;
     let t11 = t9 + t10;
     let t12 = -t11;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NK,
-    >::from_row_slice(
-        &[
-            t1,
-            t6,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t12,
-            qdd[1],
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NQ, NK>::from_row_slice(&[
+        t1,
+        t6,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t12,
+        qdd[1],
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+    ])
 }
 /// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
 pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
@@ -591,20 +608,16 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t10 = t7 + t8;
     let t11 = t9 + t10;
     let t12 = -t11;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NB,
-    >::from_row_slice(
-        &[
-            t1,
-            t6,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t12,
-            qdd[1],
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NQ, NB>::from_row_slice(&[
+        t1,
+        t6,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t12,
+        qdd[1],
+    ])
 }
 /// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
 pub fn base_parameters<T: ::nalgebra::RealField + Copy>(

@@ -307,6 +307,11 @@ impl Poly {
         if terms.len() > MAX_TERMS {
             return Err(OpError::TooLarge);
         }
+        // Merging often leaves a fraction of the buffer (a derivative's parts
+        // cancel); a polynomial kept for the whole build should not hold it.
+        if terms.capacity() > 2 * terms.len() + 4 {
+            terms.shrink_to_fit();
+        }
         Ok(Poly { terms })
     }
 

@@ -25,11 +25,19 @@ pub fn source(d: &Dynamics, p: &Programs, trig: TrigMode) -> String {
 #[cfg_attr(not(feature = "render"), allow(dead_code))]
 enum Bodies {
     Inline,
-    Apart(Vec<String>),
+    /// The bodies' statements, and the long output arrays' elements.
+    Apart(Vec<String>, Vec<String>),
 }
 
 /// The placeholder statement of a body written apart: `__lagrangen_body!(i);`.
 const BODY_MARK: &str = "__lagrangen_body!(";
+
+/// The placeholder expression of an output array written apart: `__lagrangen_list_i`.
+const LIST_MARK: &str = "__lagrangen_list_";
+
+/// Arrays with more text than this go apart: shorter ones stay in the items and
+/// keep prettyplease's layout.
+const SHORT_LIST: usize = 60;
 
 fn source_with(d: &Dynamics, p: &Programs, trig: TrigMode, bodies: &mut Bodies) -> String {
     let m = &d.model;
@@ -148,9 +156,9 @@ fn source_with(d: &Dynamics, p: &Programs, trig: TrigMode, bodies: &mut Bodies) 
          pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {\n",
     );
     let names = body(&mut out, bodies, d, &p.coeffs, &[Arg::Param], trig);
-    out.push_str("Coeffs { k: [");
-    list(&mut out, &names, &p.coeffs.outputs[0].values);
-    out.push_str("] }\n}\n");
+    out.push_str("Coeffs { k: ");
+    array(&mut out, bodies, &names, &p.coeffs.outputs[0].values);
+    out.push_str(" }\n}\n");
     if trig == TrigMode::Inline {
         inline_trig_items(&mut out);
     }
@@ -250,22 +258,39 @@ fn function(out: &mut String, bodies: &mut Bodies, d: &Dynamics, f: &Function, t
         out.push_str(&match o.shape {
             Shape::Scalar => unreachable!("written above"),
             Shape::Vector(n) => format!(
-                "::nalgebra::SVector::<T, {}>::from_column_slice(&[",
+                "::nalgebra::SVector::<T, {}>::from_column_slice(&",
                 n.name()
             ),
             Shape::Matrix(r, c) => format!(
-                "::nalgebra::SMatrix::<T, {}, {}>::from_row_slice(&[",
+                "::nalgebra::SMatrix::<T, {}, {}>::from_row_slice(&",
                 r.name(),
                 c.name()
             ),
         });
-        list(out, &names, &values.values);
-        out.push_str("])");
+        array(out, bodies, &names, &values.values);
+        out.push(')');
     }
     if several {
         out.push(')');
     }
     out.push_str("\n}\n");
+}
+
+/// `[a, b, c]`, or (apart) a placeholder for it when it is long.
+fn array(out: &mut String, bodies: &mut Bodies, names: &[Name], values: &[crate::program::Id]) {
+    let mut text = String::new();
+    list(&mut text, names, values);
+    match bodies {
+        Bodies::Apart(_, lists) if text.len() > SHORT_LIST => {
+            write!(out, "{LIST_MARK}{}", lists.len()).unwrap();
+            lists.push(text);
+        }
+        _ => {
+            out.push('[');
+            out.push_str(&text);
+            out.push(']');
+        }
+    }
 }
 
 /// `a, b, c`: the names of some nodes.
@@ -303,7 +328,7 @@ fn body(
     };
     match bodies {
         Bodies::Inline => statements(out, d, prog, &syntax, inputs, trig),
-        Bodies::Apart(apart) => {
+        Bodies::Apart(apart, _) => {
             let mut text = String::with_capacity(40 * prog.nodes().len());
             let names = statements(&mut text, d, prog, &syntax, inputs, trig);
             writeln!(out, "{BODY_MARK}{});", apart.len()).unwrap();
@@ -347,34 +372,33 @@ fn formatted_whole(source: &str) -> String {
 /// [`formatted_whole`]'s text made faster: the items around the statements go
 /// through `syn` and `prettyplease`, the statements (most of a large model's text,
 /// and already one short `let` a line, as prettyplease prints them) are put in
-/// at the placeholders' indentation. `None` when a statement is long enough that
-/// prettyplease might break it: then only the whole route gives its layout.
-/// A test renders every model both ways and compares the bytes.
+/// at the placeholders' indentation, and long output arrays are laid out here:
+/// on the line when they fit, else one element a line. `None` when a statement
+/// is long enough that prettyplease might break it: then only the whole route
+/// gives its layout. A test compares both routes' syntax.
 #[cfg(feature = "render")]
 fn formatted_apart(d: &Dynamics, p: &Programs, trig: TrigMode) -> Option<String> {
     // prettyplease's margin is 89 columns; statements stay well inside it here.
     const WIDTH: usize = 80;
-    let mut bodies = Bodies::Apart(Vec::new());
+    let mut bodies = Bodies::Apart(Vec::new(), Vec::new());
     let skeleton = formatted_whole(&source_with(d, p, trig, &mut bodies));
-    let Bodies::Apart(bodies) = bodies else {
+    let Bodies::Apart(bodies, lists) = bodies else {
         unreachable!("made apart above")
     };
-    let mut out = String::with_capacity(
-        skeleton.len() + bodies.iter().map(String::len).sum::<usize>() * 5 / 4,
-    );
+    let size = bodies.iter().chain(&lists).map(String::len).sum::<usize>();
+    let mut out = String::with_capacity(skeleton.len() + size * 5 / 4);
     let mut used = 0;
     for line in skeleton.lines() {
         let trimmed = line.trim_start();
+        let indent = &line[..line.len() - trimmed.len()];
         let Some(index) = trimmed
             .strip_prefix(BODY_MARK)
             .and_then(|rest| rest.strip_suffix(");"))
         else {
-            out.push_str(line);
-            out.push('\n');
+            put_arrays(&mut out, line, indent, &lists);
             continue;
         };
         let index: usize = index.parse().expect("the placeholder's number");
-        let indent = &line[..line.len() - trimmed.len()];
         for statement in bodies[index].lines() {
             if indent.len() + statement.len() > WIDTH {
                 return None;
@@ -391,6 +415,46 @@ fn formatted_apart(d: &Dynamics, p: &Programs, trig: TrigMode) -> Option<String>
         "every body's placeholder is in the formatted items"
     );
     Some(out)
+}
+
+/// One line of the formatted items with its array placeholders replaced: the
+/// elements on the line when it stays within 100 columns, else `[` ending the
+/// line, one element a line four columns in, and `]` starting the rest.
+#[cfg(feature = "render")]
+fn put_arrays(out: &mut String, line: &str, indent: &str, lists: &[String]) {
+    let Some(at) = line.find(LIST_MARK) else {
+        out.push_str(line);
+        out.push('\n');
+        return;
+    };
+    let digits = line[at + LIST_MARK.len()..]
+        .find(|c: char| !c.is_ascii_digit())
+        .unwrap_or(line.len() - at - LIST_MARK.len());
+    let end = at + LIST_MARK.len() + digits;
+    let index: usize = line[at + LIST_MARK.len()..end]
+        .parse()
+        .expect("the placeholder's number");
+    let (before, after) = (&line[..at], &line[end..]);
+    let elements = &lists[index];
+    if before.len() + elements.len() + 2 + after.len() <= 100 && !after.contains(LIST_MARK) {
+        out.push_str(before);
+        out.push('[');
+        out.push_str(elements);
+        out.push(']');
+        out.push_str(after);
+        out.push('\n');
+        return;
+    }
+    out.push_str(before);
+    out.push_str("[\n");
+    for element in elements.split(", ") {
+        out.push_str(indent);
+        out.push_str("    ");
+        out.push_str(element);
+        out.push_str(",\n");
+    }
+    let rest = format!("{indent}]{after}");
+    put_arrays(out, &rest, indent, lists);
 }
 
 /// The inline sine/cosine of [`crate::trig`] as a trait implemented for `f64` and
@@ -483,19 +547,43 @@ mod tests {
         models
     }
 
-    /// The statements put in at the placeholders give prettyplease's own layout,
-    /// byte for byte, with either trigonometry.
+    /// The fast route writes the same syntax as prettyplease's whole route, with
+    /// either trigonometry, and no longer lines; long arrays are laid out one
+    /// element a line.
     #[test]
-    fn the_fast_layout_is_prettypleases() {
+    fn the_fast_layout_has_prettypleases_tokens() {
+        // The same syntax tree: prettyplease prints it the same.
+        let tokens = |text: &str| formatted_whole(text);
         for (name, text) in models() {
             let g = crate::generate(&format!("{name}.toml"), text.as_bytes()).expect("derives");
             for trig in [TrigMode::Libm, TrigMode::Inline] {
                 let fast = formatted_apart(&g.dynamics, &g.programs, trig)
                     .unwrap_or_else(|| panic!("{name}: the statements are short"));
                 let whole = formatted_whole(&source(&g.dynamics, &g.programs, trig));
-                assert!(fast == whole, "{name} ({trig:?}): the layouts differ");
+                assert!(
+                    tokens(&fast) == tokens(&whole),
+                    "{name} ({trig:?}): the tokens differ"
+                );
+                // No code line longer than the whole route's (or 100 columns).
+                let code = |l: &&str| !l.trim_start().starts_with("//");
+                let longest = |t: &str| t.lines().filter(code).map(str::len).max();
+                assert!(
+                    longest(&fast) <= longest(&whole).max(Some(100)),
+                    "{name}: a long line"
+                );
             }
         }
+        // A long array: `[` ends its line, one element a line, `]` opens the next.
+        let mut out = String::new();
+        let lists = vec!["t1, t2".to_string(), "x".repeat(120)];
+        put_arrays(&mut out, "    f(&__lagrangen_list_1)", "    ", &lists);
+        assert_eq!(
+            out,
+            format!("    f(&[\n        {},\n    ])\n", "x".repeat(120))
+        );
+        out.clear();
+        put_arrays(&mut out, "    (__lagrangen_list_0, g)", "    ", &lists);
+        assert_eq!(out, "    ([t1, t2], g)\n");
     }
 
     /// A statement too long for the margin leaves the layout to prettyplease.
