@@ -1,5 +1,5 @@
 //! Derivation and emission time: the biped, the wheel-legged robot, and the planar N-link chains for
-//! N = 2 … 10 so that the growth with N shows. `cargo bench -p lagrangen`.
+//! N = 2 … 10, 15, 20, 25 and 30 so that the growth with N shows. `cargo bench -p lagrangen`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -60,7 +60,7 @@ fn wheel_legged(c: &mut Criterion) {
 fn chains(c: &mut Criterion) {
     let mut group = c.benchmark_group("planar_chain/derive_and_emit");
     group.sample_size(10);
-    for n in 2..=10 {
+    for n in (2..=10).chain([15, 20, 25, 30]) {
         let text = lagrangen::front::catalog::planar_chain(n).unwrap();
         group.bench_with_input(BenchmarkId::from_parameter(n), &text, |b, text| {
             b.iter(|| derive_and_emit("planar_chain.toml", black_box(text.as_bytes())))

@@ -30,7 +30,10 @@ pub fn write_all(files: &[(PathBuf, String)]) -> io::Result<Vec<PathBuf>> {
         }
     };
     for (path, contents) in files {
-        if std::fs::read(path).is_ok_and(|old| old == contents.as_bytes()) {
+        // A file of another length differs: not read (a long chain's header is
+        // tens of megabytes).
+        let same_length = std::fs::metadata(path).is_ok_and(|m| m.len() == contents.len() as u64);
+        if same_length && std::fs::read(path).is_ok_and(|old| old == contents.as_bytes()) {
             continue;
         }
         match stage(path, contents) {
