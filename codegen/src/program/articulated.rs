@@ -124,31 +124,7 @@ impl Builder<'_> {
             // e = (−sin φ, cos φ).
             let r = [neg(mul(&mut prog, length, s)), mul(&mut prog, length, c)];
             let kappa = [neg(mul(&mut prog, w2, r[0])), neg(mul(&mut prog, w2, r[1]))];
-            let md = link.mass.mul(&link.com).expect("a parameter product");
-            let rot = link
-                .inertia
-                .add(
-                    &link
-                        .mass
-                        .mul(&link.com.mul(&link.com).expect("square"))
-                        .expect("product"),
-                )
-                .expect("a parameter sum");
-            let (md, rot, mass) = (
-                self.parameter_value(&mut prog, &md),
-                self.parameter_value(&mut prog, &rot),
-                self.parameter_value(&mut prog, &link.mass),
-            );
-            // c = d e: −m c_y = −(m d) cos φ, m c_x = −(m d) sin φ.
-            let (mdc, mds) = (mul(&mut prog, md, c), mul(&mut prog, md, s));
-            let rigid = Inertia {
-                a: rot,
-                b: neg(mdc),
-                c: neg(mds),
-                d: mass,
-                e: Val::Zero,
-                g: mass,
-            };
+            let (rigid, md) = self.rigid_inertia(&mut prog, link, s, c);
             // −m ω² c = (m d ω²) (sin φ, −cos φ).
             let mdw2 = mul(&mut prog, md, w2);
             let bias = [mul(&mut prog, mdw2, s), neg(mul(&mut prog, mdw2, c))];
@@ -177,24 +153,8 @@ impl Builder<'_> {
             let l = &links[k];
             let mut inertia = l.rigid;
             let mut force = [Val::Zero, l.bias[0], l.bias[1]];
-            if let Some(([d, e, g], p)) = passed {
-                // Move from joint k+1 to joint k: r = −r_k.
-                let r = [neg(l.r[0]), neg(l.r[1])];
-                // β0 = d r_y − e r_x, γ0 = e r_y − g r_x, a' = r_y β0 − r_x γ0.
-                let (dry, erx) = (mul(&mut prog, d, r[1]), mul(&mut prog, e, r[0]));
-                let beta = sub(&mut prog, dry, erx);
-                let (ery, grx) = (mul(&mut prog, e, r[1]), mul(&mut prog, g, r[0]));
-                let gamma = sub(&mut prog, ery, grx);
-                let (x, y) = (mul(&mut prog, r[1], beta), mul(&mut prog, r[0], gamma));
-                let a2 = sub(&mut prog, x, y);
-                inertia = Inertia {
-                    a: add(&mut prog, inertia.a, a2),
-                    b: add(&mut prog, inertia.b, beta),
-                    c: add(&mut prog, inertia.c, gamma),
-                    d: add(&mut prog, inertia.d, d),
-                    e: add(&mut prog, inertia.e, e),
-                    g: add(&mut prog, inertia.g, g),
-                };
+            if let Some((block, p)) = passed {
+                inertia = with_child(&mut prog, inertia, block, l.r);
                 // n' = n − r × f with r = −r_k: n + r_k × f.
                 let moment = cross(&mut prog, l.r, [p[1], p[2]]);
                 let n0 = add(&mut prog, p[0], moment);
@@ -296,6 +256,66 @@ impl Builder<'_> {
     }
 }
 
+impl Builder<'_> {
+    /// A link's rigid inertia at its joint (see the module's documentation), and
+    /// `m d` for its bias force.
+    fn rigid_inertia(
+        &mut self,
+        prog: &mut Program,
+        link: &crate::front::model::ChainLink,
+        s: Val,
+        c: Val,
+    ) -> (Inertia, Val) {
+        let md = link.mass.mul(&link.com).expect("a parameter product");
+        let rot = link
+            .inertia
+            .add(
+                &link
+                    .mass
+                    .mul(&link.com.mul(&link.com).expect("square"))
+                    .expect("product"),
+            )
+            .expect("a parameter sum");
+        let (md, rot, mass) = (
+            self.parameter_value(prog, &md),
+            self.parameter_value(prog, &rot),
+            self.parameter_value(prog, &link.mass),
+        );
+        // c = d e: −m c_y = −(m d) cos φ, m c_x = −(m d) sin φ.
+        let (mdc, mds) = (mul(prog, md, c), mul(prog, md, s));
+        let rigid = Inertia {
+            a: rot,
+            b: neg(mdc),
+            c: neg(mds),
+            d: mass,
+            e: Val::Zero,
+            g: mass,
+        };
+        (rigid, md)
+    }
+}
+
+/// A link's inertia plus its child's articulated one, whose lower block
+/// `[d, e, g]` (the first row is zero) is moved from the child's joint to this
+/// link's, `r = −r_k`: `β0 = d r_y − e r_x`, `γ0 = e r_y − g r_x`, `a' = r_y β0 − r_x γ0`.
+fn with_child(prog: &mut Program, inertia: Inertia, [d, e, g]: [Val; 3], r_k: [Val; 2]) -> Inertia {
+    let r = [neg(r_k[0]), neg(r_k[1])];
+    let (dry, erx) = (mul(prog, d, r[1]), mul(prog, e, r[0]));
+    let beta = sub(prog, dry, erx);
+    let (ery, grx) = (mul(prog, e, r[1]), mul(prog, g, r[0]));
+    let gamma = sub(prog, ery, grx);
+    let (x, y) = (mul(prog, r[1], beta), mul(prog, r[0], gamma));
+    let a2 = sub(prog, x, y);
+    Inertia {
+        a: add(prog, inertia.a, a2),
+        b: add(prog, inertia.b, beta),
+        c: add(prog, inertia.c, gamma),
+        d: add(prog, inertia.d, d),
+        e: add(prog, inertia.e, e),
+        g: add(prog, inertia.g, g),
+    }
+}
+
 /// The half of the articulated-body pass that depends on the configuration
 /// alone: each link's vector `r`, `U = (u1, u2)` below its first entry, `U / D`
 /// and `1 / D`. With it, `M x = τ` is solved for any `τ` in O(N) (the bias-force
@@ -356,30 +376,7 @@ impl Builder<'_> {
             previous = Some((s, c));
             let length = self.parameter_value(prog, &link.length);
             let r = [neg(mul(prog, length, s)), mul(prog, length, c)];
-            let md = link.mass.mul(&link.com).expect("a parameter product");
-            let rot = link
-                .inertia
-                .add(
-                    &link
-                        .mass
-                        .mul(&link.com.mul(&link.com).expect("square"))
-                        .expect("product"),
-                )
-                .expect("a parameter sum");
-            let (md, rot, mass) = (
-                self.parameter_value(prog, &md),
-                self.parameter_value(prog, &rot),
-                self.parameter_value(prog, &link.mass),
-            );
-            let (mdc, mds) = (mul(prog, md, c), mul(prog, md, s));
-            let rigid = Inertia {
-                a: rot,
-                b: neg(mdc),
-                c: neg(mds),
-                d: mass,
-                e: Val::Zero,
-                g: mass,
-            };
+            let (rigid, _) = self.rigid_inertia(prog, link, s, c);
             outward.push((r, rigid, index(link.joint)));
         }
         let n = outward.len();
@@ -388,22 +385,8 @@ impl Builder<'_> {
         for k in (0..n).rev() {
             let (r_k, rigid, joint) = outward[k];
             let mut inertia = rigid;
-            if let Some([d, e, g]) = passed {
-                let r = [neg(r_k[0]), neg(r_k[1])];
-                let (dry, erx) = (mul(prog, d, r[1]), mul(prog, e, r[0]));
-                let beta = sub(prog, dry, erx);
-                let (ery, grx) = (mul(prog, e, r[1]), mul(prog, g, r[0]));
-                let gamma = sub(prog, ery, grx);
-                let (x, y) = (mul(prog, r[1], beta), mul(prog, r[0], gamma));
-                let a2 = sub(prog, x, y);
-                inertia = Inertia {
-                    a: add(prog, inertia.a, a2),
-                    b: add(prog, inertia.b, beta),
-                    c: add(prog, inertia.c, gamma),
-                    d: add(prog, inertia.d, d),
-                    e: add(prog, inertia.e, e),
-                    g: add(prog, inertia.g, g),
-                };
+            if let Some(block) = passed {
+                inertia = with_child(prog, inertia, block, r_k);
             }
             let Val::Of(dk) = inertia.a else {
                 return None;

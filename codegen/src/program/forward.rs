@@ -447,22 +447,12 @@ impl<'a> Builder<'a> {
             self.coefficients = saved;
             return closed;
         };
-        let text = |p: &Program| {
-            let c = p.count();
-            format!(
-                "{} add, {} mul, {} div, {} sine/cosine pairs",
-                c.add + c.neg,
-                c.mul,
-                c.div,
-                c.sin
-            )
-        };
         if self.chain_form == ChainForm::Recursive || cost(&recursive) < cost(&closed) {
             self.notes.push((
                 "forward_dynamics",
                 format!(
                     "an unrolled articulated-body pass over the chain (the factorisation of M would take {})",
-                    text(&closed)
+                    cost_text(&closed)
                 ),
             ));
             recursive
@@ -472,7 +462,7 @@ impl<'a> Builder<'a> {
                 "forward_dynamics",
                 format!(
                     "a factorisation of M (an articulated-body pass over the chain would take {})",
-                    text(&recursive)
+                    cost_text(&recursive)
                 ),
             ));
             closed
@@ -626,23 +616,13 @@ impl<'a> Builder<'a> {
                 .min_by_key(cost)
                 .expect("every n has a partition")
         });
-        let text = |p: &Program| {
-            let c = p.count();
-            format!(
-                "{} add, {} mul, {} div, {} sine/cosine pairs",
-                c.add + c.neg,
-                c.mul,
-                c.div,
-                c.sin
-            )
-        };
         match (factored, articulated) {
             (Some(f), Some(a)) if cost(&a) >= cost(&f) => {
                 self.notes.push((
                     "linearize",
                     format!(
                         "one factorisation of M solved for every column (the articulated-body pass would take {})",
-                        text(&a)
+                        cost_text(&a)
                     ),
                 ));
                 f
@@ -652,7 +632,7 @@ impl<'a> Builder<'a> {
                 self.coefficients = with_articulated;
                 let other = factored.as_ref().map_or(
                     format!("the factorisation of M, not built beyond {FACTORED_UP_TO} links, would take more"),
-                    |f| format!("the factorisation of M would take {}", text(f)),
+                    |f| format!("the factorisation of M would take {}", cost_text(f)),
                 );
                 self.notes.push((
                     "linearize",
@@ -663,6 +643,18 @@ impl<'a> Builder<'a> {
             (None, None) => unreachable!("the factorisation is built when the pass is not"),
         }
     }
+}
+
+/// A program's operations as the notes on a chosen form state them.
+fn cost_text(p: &Program) -> String {
+    let c = p.count();
+    format!(
+        "{} add, {} mul, {} div, {} sine/cosine pairs",
+        c.add + c.neg,
+        c.mul,
+        c.div,
+        c.sin
+    )
 }
 
 /// What a program is taken to cost, to choose between ways of building it: an
