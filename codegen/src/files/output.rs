@@ -30,10 +30,7 @@ pub fn write_all(files: &[(PathBuf, String)]) -> io::Result<Vec<PathBuf>> {
         }
     };
     for (path, contents) in files {
-        // A file of another length differs: not read (a long chain's header is
-        // tens of megabytes).
-        let same_length = std::fs::metadata(path).is_ok_and(|m| m.len() == contents.len() as u64);
-        if same_length && std::fs::read(path).is_ok_and(|old| old == contents.as_bytes()) {
+        if holds(path, contents.as_bytes()) {
             continue;
         }
         match stage(path, contents) {
@@ -91,6 +88,30 @@ fn stage(path: &Path, contents: &str) -> io::Result<PathBuf> {
     Ok(tmp)
 }
 
+/// Whether the file at `path` holds exactly `bytes`: a file of another length
+/// is not read, and one of the same length is compared a block at a time (a
+/// long chain's header is tens of megabytes, and is not read into memory again).
+fn holds(path: &Path, bytes: &[u8]) -> bool {
+    use std::io::Read;
+    if !std::fs::metadata(path).is_ok_and(|m| m.len() == bytes.len() as u64) {
+        return false;
+    }
+    let Ok(mut file) = std::fs::File::open(path) else {
+        return false;
+    };
+    let mut block = vec![0u8; 1 << 16];
+    let mut rest = bytes;
+    loop {
+        match file.read(&mut block) {
+            Ok(0) => return rest.is_empty(),
+            Ok(n) if n <= rest.len() && block[..n] == rest[..n] => rest = &rest[n..],
+            Ok(_) => return false,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+            Err(_) => return false,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -124,6 +145,23 @@ mod tests {
         let err = write_all(&[(a.clone(), "x".into()), (twice, "y".into())]).unwrap_err();
         assert!(err.to_string().contains("two outputs"), "{err}");
         assert_eq!(std::fs::read_to_string(&a).unwrap(), "new a");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Compared a block at a time: equal, another length, and a difference in the
+    /// last byte of a file longer than a block.
+    #[test]
+    fn holds_compares_the_whole_file() {
+        let dir = std::env::temp_dir().join(format!("lagrangen-holds-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("big.txt");
+        let mut text: Vec<u8> = (0..200_000u32).map(|i| b'a' + (i % 26) as u8).collect();
+        std::fs::write(&path, &text).unwrap();
+        assert!(holds(&path, &text));
+        assert!(!holds(&path, &text[..text.len() - 1]));
+        *text.last_mut().unwrap() = b'!';
+        assert!(!holds(&path, &text));
+        assert!(!holds(&dir.join("missing.txt"), b""));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
