@@ -425,16 +425,17 @@ impl<'a> Builder<'a> {
 
     /// `q̈ = M⁻¹ (B u − C − G a)`, in the cheaper form.
     pub(crate) fn forward_dynamics(&mut self) -> Program {
-        // Beyond twelve links only the articulated-body pass is built, as for the
-        // linearisation: it costs less from eight links on (tests/chain_forms.rs).
+        // From eight links on only the articulated-body pass is built, as for the
+        // linearisation: it costs less there (tests/chain_forms.rs compares both
+        // up to twelve links).
         if self.chain_form == ChainForm::Cheaper
-            && self.d.nq() > 12
+            && self.d.nq() >= 8
             && self.articulated_applies()
             && let Some(recursive) = self.articulated_forward_dynamics()
         {
             self.notes.push((
                 "forward_dynamics",
-                "an unrolled articulated-body pass over the chain (the factorisation of M, not built beyond 12 links, would take more)".to_string(),
+                "an unrolled articulated-body pass over the chain (the factorisation of M, not built from 8 links on, would take more)".to_string(),
             ));
             return recursive;
         }
