@@ -171,6 +171,17 @@ impl Program {
         }
     }
 
+    /// Drops what only building needs (the hash-consing table and the linear
+    /// combinations seen), once the program is complete: a long chain's
+    /// programs are kept together until every function is emitted. Nodes added
+    /// afterwards are still correct, only no longer shared.
+    pub(crate) fn finish(&mut self) {
+        self.memo = FxMap::default();
+        self.combos = Vec::new();
+        self.combo_index = FxMap::default();
+        self.nodes.shrink_to_fit();
+    }
+
     /// The nodes, in topological order.
     pub fn nodes(&self) -> &[Node] {
         &self.nodes

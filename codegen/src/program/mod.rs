@@ -146,7 +146,9 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         .collect();
     order.sort_by_key(|&(rank, i, _)| (rank, i));
     for (_, i, build) in order {
-        programs[i] = Some(build(&mut b));
+        let mut program = build(&mut b);
+        program.finish();
+        programs[i] = Some(program);
         if let Some(e) = b.error {
             return Err(e);
         }
@@ -159,7 +161,9 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
                 .and_then(|j| programs[j].as_ref())
                 .expect("a cut names a function that is built");
             let names: Vec<&str> = f.outputs.iter().map(|o| o.name).collect();
-            programs[i] = Some(source.restrict(&names));
+            let mut cut = source.restrict(&names);
+            cut.finish();
+            programs[i] = Some(cut);
         }
     }
     let functions = FUNCTIONS
