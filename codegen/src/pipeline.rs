@@ -103,14 +103,24 @@ pub fn generate(model_path: &str, bytes: &[u8]) -> Result<Generated, Error> {
     lap("parse", &mut timings);
     let dynamics = derive(model)?;
     lap("derive", &mut timings);
-    let programs = crate::program::build(&dynamics).map_err(|_| {
+    let programs = crate::program::build(&dynamics).map_err(|e| {
+        use crate::algebra::normal::{MAX_TERMS, OpError};
+        use crate::front::diag::{Diagnostic, ErrorKind};
         let m = &dynamics.model;
-        Error::from(crate::front::diag::Diagnostic::at(
-            crate::front::diag::ErrorKind::Overflow,
-            "rational overflow while differentiating M, C and G for the linearisation".to_string(),
-            &m.source,
-            m.spans.bodies.clone(),
-        ))
+        let (kind, message) = match e {
+            OpError::TooLarge => (
+                ErrorKind::Limit,
+                format!(
+                    "a polynomial the emitted functions need (M in the model's coordinates, or a derivative for the linearisation) has more than {MAX_TERMS} terms"
+                ),
+            ),
+            OpError::Overflow | OpError::NoRate(_) => (
+                ErrorKind::Overflow,
+                "rational overflow while differentiating M, C and G for the linearisation"
+                    .to_string(),
+            ),
+        };
+        Error::from(Diagnostic::at(kind, message, &m.source, m.spans.bodies.clone()))
     })?;
     lap("program", &mut timings);
     let provenance = Provenance {
