@@ -226,12 +226,11 @@ fn both_forms_agree_with_the_oracle_for_chains_of_2_to_12_links() {
         s.check_regressor();
         s.check_points();
         s.check_energy();
-        if n <= 9 {
-            // Against central differences (and the oracle's): up to nine links,
-            // where the factorisation is emitted; the articulated-body pass
-            // emitted beyond is checked against it at every length above.
-            s.check_linearization();
-        }
+        // Against central differences of forward_dynamics and of the oracle's
+        // forward dynamics; from ten links on, where the articulated-body pass is
+        // emitted, the oracle's differences lose the digits the check needs, so
+        // against forward_dynamics' alone (checked against the oracle's values).
+        s.check_linearization_against(n <= 9);
         let recursive = build_with(&s.generated.dynamics, ChainForm::Recursive).unwrap();
         let c = recursive.program("inverse_dynamics").unwrap().count();
         assert_eq!(
@@ -298,6 +297,22 @@ fn a_newton_euler_header_compiles_cleanly_and_agrees_with_the_oracle() {
 
 /// The recursive passes of long chains, built alone (the closed forms of 16 to 30
 /// links take seconds to build), against the oracle's inverse and forward dynamics.
+/// Beyond twelve links only the articulated-body linearisation is built: a
+/// 16-link chain's, emitted, against central differences of its forward
+/// dynamics (the articulated-body pass, checked against the oracle).
+#[test]
+fn a_long_chains_linearisation_matches_differences_of_its_forward_dynamics() {
+    let text = lagrangen::front::catalog::planar_chain(16).unwrap();
+    let s = Subject::from_text("planar_chain_16.toml", text);
+    assert!(
+        note_of(&s.generated.programs, "linearize")
+            .is_some_and(|t| t.contains("articulated-body pass solved")),
+        "the articulated-body linearisation is emitted"
+    );
+    s.check_forward_dynamics();
+    s.check_linearization_against(false);
+}
+
 #[test]
 fn recursive_passes_of_long_chains_agree_with_the_oracle() {
     for n in [16, 20, 25, 30] {

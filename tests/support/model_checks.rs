@@ -311,6 +311,14 @@ impl Subject {
     /// 1e6: next to a singular configuration the derivatives grow like the
     /// condition number and differences lose the digits the check needs.
     pub fn check_linearization(&self) {
+        self.check_linearization_against(true);
+    }
+
+    /// [`Subject::check_linearization`], with or without the oracle's route: a
+    /// long chain's oracle (partial-pivoting elimination of its numeric M) loses
+    /// the digits its differences need, where `forward_dynamics` (itself checked
+    /// against the oracle's values) does not.
+    pub fn check_linearization_against(&self, oracle_too: bool) {
         let rel = &self.rel;
         let (nq, nu) = (self.generated.dynamics.nq(), self.generated.dynamics.nu());
         let nx = 2 * nq;
@@ -368,7 +376,10 @@ impl Subject {
                     &program as &dyn Fn(&[f64], &[f64]) -> Vec<f64>,
                 ),
                 ("the oracle", &oracle),
-            ] {
+            ]
+            .into_iter()
+            .take(if oracle_too { 2 } else { 1 })
+            {
                 // Central differences at h = 1e-4 and h/2, Richardson-extrapolated:
                 // an error of O(h⁴) from truncation and of eps·|f|/h from rounding,
                 // both far below the tolerance even where q̈ curves sharply.
