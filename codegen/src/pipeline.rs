@@ -104,23 +104,11 @@ pub fn generate(model_path: &str, bytes: &[u8]) -> Result<Generated, Error> {
     let dynamics = derive(model)?;
     lap("derive", &mut timings);
     let programs = crate::program::build(&dynamics).map_err(|e| {
-        use crate::algebra::normal::{MAX_TERMS, OpError};
-        use crate::front::diag::{Diagnostic, ErrorKind};
-        let m = &dynamics.model;
-        let (kind, message) = match e {
-            OpError::TooLarge => (
-                ErrorKind::Limit,
-                format!(
-                    "a polynomial the emitted functions need (M in the model's coordinates, or a derivative for the linearisation) has more than {MAX_TERMS} terms"
-                ),
-            ),
-            OpError::Overflow | OpError::NoRate(_) => (
-                ErrorKind::Overflow,
-                "rational overflow while differentiating M, C and G for the linearisation"
-                    .to_string(),
-            ),
-        };
-        Error::from(Diagnostic::at(kind, message, &m.source, m.spans.bodies.clone()))
+        crate::mechanics::op_error(
+            &dynamics.model,
+            "building the emitted functions (M in the model's coordinates, the linearisation's derivatives)",
+            e,
+        )
     })?;
     lap("program", &mut timings);
     let provenance = Provenance {

@@ -140,9 +140,16 @@ pub fn render(d: &Dynamics, header: &str, picture: Option<&str>) -> String {
     ] {
         writeln!(out, "\n## {title}\n").unwrap();
         if let (Err(e), "M" | "H") = (&joint, letter) {
+            let why = match e {
+                crate::algebra::normal::OpError::TooLarge => format!(
+                    "an entry has more than {} terms",
+                    crate::algebra::normal::MAX_TERMS
+                ),
+                _ => "a coefficient overflows".to_string(),
+            };
             writeln!(
                 out,
-                "Not written: mapping ${letter}$ back from the velocity basis failed ({e:?}); the emitted code reads it in the basis."
+                "Not written: mapping ${letter}$ back from the velocity basis fails ({why}); the emitted code reads it in the basis."
             )
             .unwrap();
         }

@@ -80,9 +80,10 @@ const PROBES: usize = 4;
 fn check_mass_matrix_positive_definite(d: &Dynamics) -> Result<(), Error> {
     let m = &d.model;
     let n = m.generalized.len();
-    let Some(worst) =
-        first_bad_pivot_at_every_probe(m, d.mass_matrix().map_err(|e| too_large(m, e))?)
-    else {
+    let Some(worst) = first_bad_pivot_at_every_probe(
+        m,
+        d.mass_matrix().map_err(|e| op_error(m, MAPPING_BACK, e))?,
+    ) else {
         return Ok(());
     };
     let i = worst.min(n.saturating_sub(1));
@@ -134,7 +135,7 @@ fn coordinate_span(m: &Model, i: usize) -> std::ops::Range<usize> {
 /// `M`, which is then singular for every parameter set: refused, with its name.
 fn check_every_coordinate_moves_something(d: &Dynamics) -> Result<(), Error> {
     let m = &d.model;
-    let mass = d.mass_matrix().map_err(|e| too_large(m, e))?;
+    let mass = d.mass_matrix().map_err(|e| op_error(m, MAPPING_BACK, e))?;
     for (i, &q) in m.generalized.iter().enumerate() {
         if mass[i][i].is_zero() {
             let span = coordinate_span(m, i);
@@ -221,21 +222,29 @@ fn actuation(m: &Model) -> Vec<Vec<crate::algebra::normal::Poly>> {
         .collect()
 }
 
-/// An error of mapping `M` back from the velocity basis, at the bodies.
-fn too_large(m: &Model, e: crate::algebra::normal::OpError) -> Error {
-    use crate::algebra::normal::OpError;
-    let message = match e {
-        OpError::TooLarge => format!(
-            "M in the model's coordinates has more than {} terms in an entry",
-            crate::algebra::normal::MAX_TERMS
+const MAPPING_BACK: &str = "mapping M back to the model's coordinates";
+
+/// An error of the normal form while `doing` something with the model's
+/// equations, at its bodies: mapping `M` back from the velocity basis here, the
+/// programs' polynomials in the pipeline.
+pub(crate) fn op_error(m: &Model, doing: &str, e: crate::algebra::normal::OpError) -> Error {
+    use crate::algebra::normal::{MAX_TERMS, OpError};
+    let (kind, message) = match e {
+        OpError::TooLarge => (
+            ErrorKind::Limit,
+            format!("a polynomial has more than {MAX_TERMS} terms while {doing}"),
         ),
-        OpError::Overflow | OpError::NoRate(_) => {
-            "rational overflow while mapping M back to the model's coordinates".to_string()
-        }
-    };
-    let kind = match e {
-        OpError::TooLarge => ErrorKind::Limit,
-        _ => ErrorKind::Overflow,
+        OpError::Overflow => (
+            ErrorKind::Overflow,
+            format!("rational overflow while {doing}"),
+        ),
+        OpError::NoRate(x) => (
+            ErrorKind::Mechanics,
+            format!(
+                "{doing} needs the time derivative of `{}`",
+                m.symbols.name(x)
+            ),
+        ),
     };
     Diagnostic::at(kind, message, &m.source, m.spans.bodies.clone()).into()
 }

@@ -628,7 +628,6 @@ impl<'a> Builder<'a> {
 }
 
 /// One term of a regressor entry: `±config · state`, to multiply `k[coeff]`.
-#[derive(Clone)]
 pub(crate) struct RegressorTerm {
     pub(crate) negative: bool,
     pub(crate) coeff: usize,

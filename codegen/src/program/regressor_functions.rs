@@ -62,19 +62,16 @@ impl<'a> Builder<'a> {
     }
 
     /// The regressor's rows (`tau`'s, or `Q`'s with the map to `tau`), split once
-    /// for the two functions that read them.
+    /// for the two functions that read them (each puts them back when done).
     fn regressor_rows(&mut self) -> (Vec<Vec<RegressorTerm>>, Option<Combination>) {
         if let Some(rows) = self.regressor_rows.take() {
-            self.regressor_rows = Some(rows.clone());
             return rows;
         }
         let (entries, combine) = match self.basis_entries() {
             Some((entries, combine)) => (entries, Some(combine)),
             None => (self.tau_entries(), None),
         };
-        let rows = (self.regressor_terms(&entries), combine);
-        self.regressor_rows = Some(rows.clone());
-        rows
+        (self.regressor_terms(&entries), combine)
     }
 
     /// A state variable as a polynomial.
@@ -201,14 +198,19 @@ impl<'a> Builder<'a> {
                 columns: all.clone(),
                 combination: all.iter().map(|&j| vec![(j, Rational::ONE)]).collect(),
             });
-        self.regressor_program("Y", &rows, combine.as_deref(), &all)
+        let program = self.regressor_program("Y", &rows, combine.as_deref(), &all);
+        // Kept for base_regressor, which reads the same rows.
+        self.regressor_rows = Some((rows, combine));
+        program
     }
 
     /// `Y_b`, `NQ × NB`: the base columns.
     pub(crate) fn base_regressor(&mut self) -> Program {
         let (rows, combine) = self.regressor_rows();
         let columns = self.base.columns.clone();
-        self.regressor_program("Yb", &rows, combine.as_deref(), &columns)
+        let program = self.regressor_program("Yb", &rows, combine.as_deref(), &columns);
+        self.regressor_rows = Some((rows, combine));
+        program
     }
 
     /// `β = base_parameters(k)`, `NB`.
