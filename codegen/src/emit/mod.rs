@@ -330,8 +330,8 @@ pub fn statements(
                 names[i] = Name::Text(n);
                 continue;
             }
-            Node::Const(num, den) => {
-                names[i] = Name::Text((syntax.constant)(num as f64 / den as f64));
+            Node::Const(c) => {
+                names[i] = Name::Text((syntax.constant)(prog.constant_value(c).to_f64()));
                 continue;
             }
             Node::Add(a, b) => ("", a, " + ", Some(b), ""),

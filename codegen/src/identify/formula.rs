@@ -67,9 +67,9 @@ fn linear_outputs(p: &Program) -> Option<Vec<Vec<(usize, Rational)>>> {
                 k: [(j as usize, one)].into(),
                 constant: Rational::ZERO,
             },
-            Node::Const(n, d) => Linear {
+            Node::Const(c) => Linear {
                 k: BTreeMap::new(),
-                constant: Rational::new(n, d).ok()?,
+                constant: p.constant_value(c),
             },
             Node::Add(a, b) => x(a)?.plus(&x(b)?, one)?,
             Node::Sub(a, b) => x(a)?.plus(&x(b)?, minus)?,

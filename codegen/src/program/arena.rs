@@ -73,8 +73,11 @@ impl Arg {
 pub enum Node {
     /// An argument element.
     Input(Arg, u32),
-    /// A numeric constant (an exact rational, emitted as the nearest float).
-    Const(i128, i128),
+    /// A numeric constant: the index of an exact rational in the program's
+    /// table ([`Program::constant_value`]), emitted as the nearest float. An
+    /// index keeps every node three words long (two `i128` made it twelve),
+    /// which is most of a long chain's memory and hashing.
+    Const(u32),
     /// `a + b`.
     Add(Id, Id),
     /// `a - b`.
@@ -149,6 +152,9 @@ pub struct Program {
     /// The last index in `combos` of each combination, to find the ones a term
     /// smaller than a new one without scanning them all.
     combo_index: FxMap<Vec<(Id, Rational)>, usize>,
+    /// The exact values of the `Const` nodes, and the node of each.
+    constants: Vec<Rational>,
+    constant_ids: FxMap<Rational, Id>,
     /// The outputs, in argument order (set once, when the program is built).
     pub outputs: Vec<Output>,
     /// Which nodes the outputs need, computed once.
@@ -208,7 +214,36 @@ impl Program {
     }
 
     pub(crate) fn constant(&mut self, c: Rational) -> Id {
-        self.add_node(Node::Const(c.numer(), c.denom()))
+        if let Some(&id) = self.constant_ids.get(&c) {
+            return id;
+        }
+        let index = u32::try_from(self.constants.len()).expect("fewer than 2^32 constants");
+        self.constants.push(c);
+        let id = self.add_node(Node::Const(index));
+        self.constant_ids.insert(c, id);
+        id
+    }
+
+    /// The exact value of the constant `Const(index)`.
+    pub fn constant_value(&self, index: u32) -> Rational {
+        self.constants[index as usize]
+    }
+
+    /// The value of a node when it is a constant.
+    pub(crate) fn constant_at(&self, id: Id) -> Option<Rational> {
+        match self.nodes[id.0 as usize] {
+            Node::Const(c) => Some(self.constant_value(c)),
+            _ => None,
+        }
+    }
+
+    /// `node` of this program added to `out` with its operands mapped (`None`
+    /// when an operand has no image there yet).
+    fn copy_node(&self, node: Node, map: &[Option<Id>], out: &mut Program) -> Option<Id> {
+        Some(match node {
+            Node::Const(c) => out.constant(self.constant_value(c)),
+            n => out.add_node(remap(n, map)?),
+        })
     }
 
     /// Which nodes the outputs need.
@@ -257,17 +292,17 @@ impl Program {
                 continue;
             }
             let m = |id: Id| new_id[id.0 as usize];
-            let node = match *node {
-                Node::Add(a, b) => Node::Add(m(a), m(b)),
-                Node::Sub(a, b) => Node::Sub(m(a), m(b)),
-                Node::Mul(a, b) => Node::Mul(m(a), m(b)),
-                Node::Div(a, b) => Node::Div(m(a), m(b)),
-                Node::Neg(a) => Node::Neg(m(a)),
-                Node::Sin(a) => Node::Sin(m(a)),
-                Node::Cos(a) => Node::Cos(m(a)),
-                n @ (Node::Input(..) | Node::Const(..)) => n,
+            new_id[i] = match *node {
+                Node::Add(a, b) => prog.add_node(Node::Add(m(a), m(b))),
+                Node::Sub(a, b) => prog.add_node(Node::Sub(m(a), m(b))),
+                Node::Mul(a, b) => prog.add_node(Node::Mul(m(a), m(b))),
+                Node::Div(a, b) => prog.add_node(Node::Div(m(a), m(b))),
+                Node::Neg(a) => prog.add_node(Node::Neg(m(a))),
+                Node::Sin(a) => prog.add_node(Node::Sin(m(a))),
+                Node::Cos(a) => prog.add_node(Node::Cos(m(a))),
+                Node::Const(c) => prog.constant(self.constant_value(c)),
+                n @ Node::Input(..) => prog.add_node(n),
             };
-            new_id[i] = prog.add_node(node);
         }
         prog.outputs = outputs
             .into_iter()
@@ -292,7 +327,7 @@ impl Program {
         for (i, node) in self.nodes.iter().enumerate() {
             map[i] = match *node {
                 Node::Input(a, _) if a == arg => None,
-                n => remap(n, &map).map(|n| out.add_node(n)),
+                n => self.copy_node(n, &map, &mut out),
             };
         }
         (out, map)
@@ -313,7 +348,7 @@ impl Program {
             }
             map[i] = Some(match *node {
                 Node::Input(a, j) if a == arg => values[j as usize],
-                n => out.add_node(remap(n, map).expect("operands come first")),
+                n => self.copy_node(n, map, out).expect("operands come first"),
             });
         }
     }
@@ -347,7 +382,7 @@ impl Program {
             let x = |id: Id| v[id.0 as usize];
             v[i] = match *node {
                 Node::Input(a, j) => input(a, j as usize),
-                Node::Const(n, d) => n as f64 / d as f64,
+                Node::Const(c) => self.constant_value(c).to_f64(),
                 Node::Add(a, b) => x(a) + x(b),
                 Node::Sub(a, b) => x(a) - x(b),
                 Node::Mul(a, b) => x(a) * x(b),
@@ -482,7 +517,8 @@ impl Program {
     }
 }
 
-/// A node with its operands mapped, or `None` when an operand has no image yet.
+/// A node with its operands mapped, or `None` when an operand has no image yet
+/// (a constant is an index into its own program's table: see [`Program::copy_node`]).
 fn remap(node: Node, map: &[Option<Id>]) -> Option<Node> {
     let m = |id: Id| map[id.0 as usize];
     Some(match node {

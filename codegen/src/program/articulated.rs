@@ -92,8 +92,8 @@ impl Builder<'_> {
         let applied: Vec<Val> = prog.outputs[0]
             .values
             .iter()
-            .map(|&id| match prog.nodes()[id.0 as usize] {
-                Node::Const(0, _) => Val::Zero,
+            .map(|&id| match prog.constant_at(id) {
+                Some(c) if c.is_zero() => Val::Zero,
                 _ => val(id),
             })
             .collect();

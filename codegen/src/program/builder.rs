@@ -538,7 +538,7 @@ impl<'a> Builder<'a> {
                 continue;
             }
             let inner = prog.sum(inner);
-            let is_one = prog.nodes[inner.id.0 as usize] == Node::Const(1, 1);
+            let is_one = prog.constant_at(inner.id) == Some(Rational::ONE);
             groups.push(if is_one {
                 Signed {
                     id: k,

@@ -39,4 +39,102 @@ impl Coefficients {
         self.index.insert(p.clone(), self.polys.len() - 1);
         self.polys.len() - 1
     }
+
+    /// Where the table stands: what [`Coefficients::take_since`] goes back to
+    /// when a function is built in several forms and only one is kept.
+    pub(crate) fn mark(&self) -> usize {
+        self.polys.len()
+    }
+
+    /// Removes and returns the coefficients added since `mark`, leaving the
+    /// table as it was then (cheaper than a copy of the whole table per form).
+    pub(crate) fn take_since(&mut self, mark: usize) -> Added {
+        let polys: Vec<(Poly, bool)> = self
+            .polys
+            .split_off(mark)
+            .into_iter()
+            .enumerate()
+            .map(|(offset, p)| {
+                let indexed = self.index.get(&p) == Some(&(mark + offset));
+                if indexed {
+                    self.index.remove(&p);
+                }
+                (p, indexed)
+            })
+            .collect();
+        let mut negations: Vec<(usize, usize)> = Vec::new();
+        self.negations.retain(|&i, &mut j| {
+            let kept = j < mark;
+            if !kept {
+                negations.push((i, j));
+            }
+            kept
+        });
+        Added {
+            from: mark,
+            polys,
+            negations,
+        }
+    }
+
+    /// Puts back coefficients taken by [`Coefficients::take_since`] from the
+    /// table's present length.
+    pub(crate) fn put_back(&mut self, added: Added) {
+        assert_eq!(
+            self.polys.len(),
+            added.from,
+            "coefficients are put back where they were taken"
+        );
+        for (p, indexed) in added.polys {
+            if indexed {
+                self.index.insert(p.clone(), self.polys.len());
+            }
+            self.polys.push(p);
+        }
+        self.negations.extend(added.negations);
+    }
+
+    /// Drops the coefficients added since `mark`.
+    pub(crate) fn roll_back(&mut self, mark: usize) {
+        drop(self.take_since(mark));
+    }
+}
+
+/// Coefficients taken out of the table, to be put back if their form is kept.
+#[derive(Debug)]
+pub(crate) struct Added {
+    from: usize,
+    polys: Vec<(Poly, bool)>,
+    negations: Vec<(usize, usize)>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algebra::rational::Rational;
+
+    /// Taking the coefficients of a rejected form leaves the table as a fresh
+    /// one that never saw them; putting them back restores their indices.
+    #[test]
+    fn taken_coefficients_leave_no_trace_and_come_back_in_place() {
+        let p = |n: i128| Poly::constant(Rational::int(n));
+        let mut table = Coefficients::default();
+        assert_eq!(table.lump(&p(2)), 0);
+        let mark = table.mark();
+        assert_eq!(table.lump(&p(3)), 1);
+        assert_eq!(table.negated(0), 2);
+        let taken = table.take_since(mark);
+        assert_eq!(table.polys, vec![p(2)]);
+        // A second form numbers its coefficients from the mark, as from scratch.
+        assert_eq!(table.lump(&p(5)), 1);
+        assert_eq!(table.lump(&p(3)), 2);
+        assert_eq!(table.negated(0), 3);
+        table.roll_back(mark);
+        assert_eq!(table.polys, vec![p(2)]);
+        table.put_back(taken);
+        assert_eq!(table.polys, vec![p(2), p(3), p(-2)]);
+        assert_eq!(table.lump(&p(3)), 1);
+        assert_eq!(table.negated(0), 2);
+        assert_eq!(table.lump(&p(5)), 3);
+    }
 }

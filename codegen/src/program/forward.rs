@@ -54,7 +54,7 @@ struct Ops<'p> {
 impl Ops<'_> {
     fn of(&self, id: Id) -> V {
         match self.prog.nodes[id.0 as usize] {
-            Node::Const(n, d) => Rational::new(n, d).map_or(node(id), V::Const),
+            Node::Const(c) => V::Const(self.prog.constant_value(c)),
             // The sign folds into whatever uses the value.
             Node::Neg(x) => V::Node(Signed {
                 id: x,
@@ -443,9 +443,9 @@ impl<'a> Builder<'a> {
         if self.chain_form == ChainForm::ClosedForm || !self.articulated_applies() {
             return closed;
         }
-        let saved = self.coefficients.clone();
+        let mark = self.coefficients.mark();
         let Some(recursive) = self.articulated_forward_dynamics() else {
-            self.coefficients = saved;
+            self.coefficients.roll_back(mark);
             return closed;
         };
         if self.chain_form == ChainForm::Recursive || cost(&recursive) < cost(&closed) {
@@ -458,7 +458,7 @@ impl<'a> Builder<'a> {
             ));
             recursive
         } else {
-            self.coefficients = saved;
+            self.coefficients.roll_back(mark);
             self.notes.push((
                 "forward_dynamics",
                 format!(
@@ -478,28 +478,28 @@ impl<'a> Builder<'a> {
     /// Builds in every candidate form and keeps the one that costs less; a
     /// rejected build leaves no coefficient behind.
     fn cheaper_form(&mut self, linearize: bool) -> Program {
-        let before = self.coefficients.clone();
+        let before = self.coefficients.mark();
         type Best = (
             Program,
-            super::coefficients::Coefficients,
+            super::coefficients::Added,
             Vec<(&'static str, String)>,
         );
         let mut best: Option<Best> = None;
         for form in &self.forms.candidates {
-            self.coefficients = before.clone();
             let mark = self.notes.len();
             let program = self.solve_program(form, linearize);
-            // A rejected build leaves no note behind either.
+            // A rejected build leaves no coefficient or note behind.
+            let added = self.coefficients.take_since(before);
             let notes = self.notes.split_off(mark);
             if best
                 .as_ref()
                 .is_none_or(|(b, _, _)| cost(&program) < cost(b))
             {
-                best = Some((program, self.coefficients.clone(), notes));
+                best = Some((program, added, notes));
             }
         }
-        let (program, coefficients, notes) = best.expect("a model has at least one form");
-        self.coefficients = coefficients;
+        let (program, added, notes) = best.expect("a model has at least one form");
+        self.coefficients.put_back(added);
         self.notes.extend(notes);
         program
     }
@@ -578,7 +578,9 @@ impl<'a> Builder<'a> {
                 }
             }
         }
-        let built = self.function_of_operands(specs);
+        let mut built = self.function_of_operands(specs);
+        // Only copied from now on: its hash-consing tables can go.
+        built.finish();
         // A chain's linearisation also solves through the articulated-body pass:
         // O(N) per right-hand side where the factorisation's solves take O(N²).
         // Up to nine links both are built and the cheaper kept (the
@@ -586,7 +588,7 @@ impl<'a> Builder<'a> {
         // that grows with N (tests/chain_forms.rs checks it up to twelve), so the
         // three factorisations, each as costly to build as the pass, are skipped.
         // Its lumped coefficients stay in the table only if it is chosen.
-        let before = self.coefficients.clone();
+        let before = self.coefficients.mark();
         let articulated = (linearize && self.chain_form != ChainForm::ClosedForm)
             .then(|| {
                 let (mut prog, map) = built.copy_independent(Arg::Solved);
@@ -601,7 +603,7 @@ impl<'a> Builder<'a> {
                 ))
             })
             .flatten();
-        let with_articulated = std::mem::replace(&mut self.coefficients, before);
+        let with_articulated = self.coefficients.take_since(before);
         let factor_too = match self.chain_form {
             ChainForm::ClosedForm => true,
             ChainForm::Recursive => articulated.is_none(),
@@ -630,7 +632,8 @@ impl<'a> Builder<'a> {
             }
             (Some(f), None) => f,
             (factored, Some(a)) => {
-                self.coefficients = with_articulated;
+                self.coefficients.roll_back(before);
+                self.coefficients.put_back(with_articulated);
                 let other = factored.as_ref().map_or(
                     format!("the factorisation of M, not built beyond {FACTORED_UP_TO} links, would take more"),
                     |f| format!("the factorisation of M would take {}", cost_text(f)),

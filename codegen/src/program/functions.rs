@@ -388,7 +388,7 @@ impl<'a> Builder<'a> {
             entries: Self::matrix(&b.mass),
             combine: Some(Combine::Congruence(b.bq.clone())),
         };
-        let before = self.coefficients.clone();
+        let before = self.coefficients.mark();
         let via_basis = build(self, basis);
         if n > 4 {
             return via_basis;
@@ -399,12 +399,13 @@ impl<'a> Builder<'a> {
             return via_basis;
         };
         // The rejected variant must not leave its coefficients in the table.
-        let after_basis = std::mem::replace(&mut self.coefficients, before);
+        let after_basis = self.coefficients.take_since(before);
         let direct = build(self, plain(mass));
         if direct.count().arithmetic() <= via_basis.count().arithmetic() {
             direct
         } else {
-            self.coefficients = after_basis;
+            self.coefficients.roll_back(before);
+            self.coefficients.put_back(after_basis);
             via_basis
         }
     }
@@ -442,7 +443,7 @@ impl<'a> Builder<'a> {
         if self.chain_form == ChainForm::ClosedForm {
             return closed;
         }
-        let saved = self.coefficients.clone();
+        let mark = self.coefficients.mark();
         let Some(recursive) = self.newton_euler_inverse_dynamics() else {
             return closed;
         };
@@ -463,7 +464,7 @@ impl<'a> Builder<'a> {
             ));
             recursive
         } else {
-            self.coefficients = saved;
+            self.coefficients.roll_back(mark);
             self.notes.push((
                 "inverse_dynamics",
                 format!("the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take {})", text(&r)),

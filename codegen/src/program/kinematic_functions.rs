@@ -132,5 +132,5 @@ impl<'a> Builder<'a> {
 
 /// Whether a node is the constant 0.
 fn is_zero(prog: &Program, x: Id) -> bool {
-    matches!(prog.nodes()[x.0 as usize], Node::Const(0, _))
+    prog.constant_at(x).is_some_and(|c| c.is_zero())
 }

@@ -60,12 +60,12 @@ pub(crate) fn mul(p: &mut Program, a: Val, b: Val) -> Val {
         (Val::Of(x), Val::Of(y)) => {
             // A constant ±1 factor is no multiplication.
             for (k, v) in [(x, y), (y, x)] {
-                if let Node::Const(n, 1) = p.nodes()[k.id.0 as usize]
-                    && n.abs() == 1
+                if let Some(c) = p.constant_at(k.id)
+                    && c.checked_abs() == Ok(Rational::ONE)
                 {
                     return Val::Of(Signed {
                         id: v.id,
-                        negative: v.negative != (k.negative != (n < 0)),
+                        negative: v.negative != (k.negative != c.is_negative()),
                     });
                 }
             }
