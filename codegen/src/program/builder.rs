@@ -91,8 +91,9 @@ pub enum ChainForm {
 }
 
 /// An entry polynomial split by configuration factor: for each factor, the
-/// parameter polynomial with its sign made canonical (see [`Coefficients::lump`]).
-pub(crate) type Split = Vec<(Poly, bool, u32)>;
+/// parameter polynomial (an index into [`Builder::parameter_polys`]) with its
+/// sign made canonical (see [`Coefficients::lump`]), and the factor.
+pub(crate) type Split = Vec<(u32, bool, u32)>;
 
 /// Builds the programs of one model, sharing one coefficient table.
 pub(crate) struct Builder<'a> {
@@ -111,6 +112,10 @@ pub(crate) struct Builder<'a> {
     /// because [`Builder::function`] only takes entries borrowed for `'a`, so no
     /// address is freed and reused while the builder lives.
     pub(crate) splits: FxMap<*const Poly, Split>,
+    /// The parameter polynomials of the splits, interned: a long chain's
+    /// entries have a few hundred distinct ones among a million parts.
+    pub(crate) parameter_polys: Vec<Poly>,
+    pub(crate) parameter_ids: FxMap<Poly, u32>,
     /// The current function's state variables, each built once.
     pub(crate) states: FxMap<State, Option<Id>>,
     /// Every configuration factor seen, interned: terms carry an index, so the
@@ -164,6 +169,8 @@ impl<'a> Builder<'a> {
             base: Base::default(),
             coefficients: Coefficients::default(),
             splits: FxMap::default(),
+            parameter_polys: Vec::new(),
+            parameter_ids: FxMap::default(),
             states: FxMap::default(),
             configs: Vec::new(),
             config_ids: FxMap::default(),
@@ -188,12 +195,12 @@ impl<'a> Builder<'a> {
             let split = self.split_poly(p);
             self.splits.insert(key, split);
         }
-        for (poly, negative, config) in &self.splits[&key] {
-            let coeff = self.coefficients.lump(poly);
+        for &(poly, negative, config) in &self.splits[&key] {
+            let coeff = self.coefficients.lump(&self.parameter_polys[poly as usize]);
             out.push(Term {
-                negative: *negative,
+                negative,
                 coeff,
-                config: *config,
+                config,
                 state,
             });
         }
@@ -227,9 +234,19 @@ impl<'a> Builder<'a> {
                 } else {
                     poly
                 };
-                (poly, negative, self.intern(config))
+                (self.parameter_poly(poly), negative, self.intern(config))
             })
             .collect()
+    }
+
+    fn parameter_poly(&mut self, p: Poly) -> u32 {
+        if let Some(&i) = self.parameter_ids.get(&p) {
+            return i;
+        }
+        let i = u32::try_from(self.parameter_polys.len()).expect("fewer than 2^32 polynomials");
+        self.parameter_polys.push(p.clone());
+        self.parameter_ids.insert(p, i);
+        i
     }
 
     pub(crate) fn intern(&mut self, config: Config) -> u32 {
