@@ -188,14 +188,24 @@ impl<'a> Builder<'a> {
         )
     }
 
-    /// Splits an entry (parameters and configuration only) into `±k · config` terms.
-    pub(crate) fn split(&mut self, p: &Poly, state: State, out: &mut Vec<Term>) {
+    /// Splits an entry (parameters and configuration only) into `±k · config`
+    /// terms; the split is kept for the next function when `cache` (the entry
+    /// then lives as long as the builder: see [`Builder::splits`]).
+    pub(crate) fn split(&mut self, p: &Poly, state: State, out: &mut Vec<Term>, cache: bool) {
         let key: *const Poly = p;
-        if !self.splits.contains_key(&key) {
-            let split = self.split_poly(p);
-            self.splits.insert(key, split);
-        }
-        for &(poly, negative, config) in &self.splits[&key] {
+        let transient;
+        let split = match self.splits.get(&key) {
+            Some(split) => split,
+            None if cache => {
+                let split = self.split_poly(p);
+                self.splits.entry(key).or_insert(split)
+            }
+            None => {
+                transient = self.split_poly(p);
+                &transient
+            }
+        };
+        for &(poly, negative, config) in split {
             let coeff = self.coefficients.lump(&self.parameter_polys[poly as usize]);
             out.push(Term {
                 negative,
@@ -270,7 +280,7 @@ impl<'a> Builder<'a> {
 
     /// Builds a function from its outputs' entries.
     pub(crate) fn function(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
-        self.function_with(outputs, true)
+        self.function_with(outputs, true, true)
     }
 
     /// As [`Builder::function`], but an entry whose terms are all negative is
@@ -278,10 +288,22 @@ impl<'a> Builder<'a> {
     /// whose outputs are operands of further arithmetic (the forward dynamics),
     /// where the sign folds into an addition and the table `k` stays as it is.
     pub(crate) fn function_of_operands(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
-        self.function_with(outputs, false)
+        self.function_with(outputs, false, true)
     }
 
-    fn function_with(&mut self, outputs: Vec<OutSpec<'a>>, negate_coefficients: bool) -> Program {
+    /// As [`Builder::function_of_operands`], for entries that may not outlive
+    /// the call (the linearisation's derivatives, made for it and dropped
+    /// after): their splits are not kept.
+    pub(crate) fn function_of_transient_operands(&mut self, outputs: Vec<OutSpec<'_>>) -> Program {
+        self.function_with(outputs, false, false)
+    }
+
+    fn function_with(
+        &mut self,
+        outputs: Vec<OutSpec<'_>>,
+        negate_coefficients: bool,
+        cache: bool,
+    ) -> Program {
         // Sized for a few entries' worth of nodes, so the hash-consing table
         // does not rehash several times while small.
         let mut prog = Program::with_capacity(256);
@@ -292,7 +314,7 @@ impl<'a> Builder<'a> {
             for parts in &spec.entries {
                 let mut terms = Vec::new();
                 for &(p, state) in parts {
-                    self.split(p, state, &mut terms);
+                    self.split(p, state, &mut terms, cache);
                 }
                 terms_of_entries.push(terms);
             }
@@ -661,7 +683,7 @@ impl<'a> Builder<'a> {
             .map(|parts| {
                 let mut terms = Vec::new();
                 for &(p, state) in parts {
-                    self.split(p, state, &mut terms);
+                    self.split(p, state, &mut terms, true);
                 }
                 terms
                     .into_iter()

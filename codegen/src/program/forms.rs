@@ -1,6 +1,6 @@
 //! The forms the forward dynamics can be built in (the model's coordinates, or a
-//! chain's velocity basis), each with the exact derivatives the linearisation
-//! needs, computed once per model in the normal form.
+//! chain's velocity basis), and the exact derivatives of each that the
+//! linearisation needs, in the normal form.
 
 use super::basis_form::BasisForm;
 use crate::algebra::linear::invert;
@@ -9,8 +9,7 @@ use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{SymbolKind, Symbols};
 use crate::mechanics::Dynamics;
 
-/// The equations in one set of coordinates, with the exact derivatives the
-/// linearisation needs.
+/// The equations in one set of coordinates.
 pub(crate) struct Form<'a> {
     /// `T`, with `α = T q̈ + B_r r̈` (`nq × nq`), and its inverse.
     pub(crate) t: Vec<Vec<Rational>>,
@@ -24,6 +23,12 @@ pub(crate) struct Form<'a> {
     pub(crate) centrifugal: &'a [Vec<Poly>],
     /// `C_w` (`nw × nq`): the coefficient of `q̇_j` in `w_k`.
     pub(crate) cw: Vec<Vec<Rational>>,
+}
+
+/// The exact derivatives of a [`Form`] that the linearisation reads: made when
+/// it is built and dropped after, since a long chain's are the largest tables
+/// of the whole build (19 MB of a 30-link chain's) and nothing else reads them.
+pub(crate) struct Derivatives {
     /// `2 H̄`, for `∂h̄/∂w_k = 2 H̄_k w_k`.
     pub(crate) two_h: Vec<Vec<Poly>>,
     /// `∂M̄_ab/∂φ_i`, `∂Ḡ_ac/∂φ_i`, `∂H̄_ak/∂φ_i`, `∂B_aj/∂φ_i`, indexed `[i][a][·]`.
@@ -96,32 +101,16 @@ impl<'a> Form<'a> {
         mass: &'a [Vec<Poly>],
         input: &'a [Vec<Poly>],
         centrifugal: &'a [Vec<Poly>],
-    ) -> Result<Option<Form<'a>>, OpError> {
+    ) -> Option<Form<'a>> {
         let m = &d.model;
-        let Some(tinv) = invert(&t) else {
-            return Ok(None);
-        };
+        let tinv = invert(&t)?;
         let q = &m.generalized;
         let cw = m
             .velocity_basis
             .iter()
             .map(|w| velocity_coefficients(w, &m.symbols, q))
             .collect();
-        let two = Rational::int(2);
-        let two_h = centrifugal
-            .iter()
-            .map(|row| row.iter().map(|p| p.scale(two)).collect())
-            .collect::<Result<_, _>>()?;
-        let dact = if m.actuators.is_empty() {
-            Vec::new()
-        } else {
-            derivatives(&d.actuation, q, &tinv)?
-        };
-        Ok(Some(Form {
-            dmass: derivatives(mass, q, &tinv)?,
-            dinput: derivatives(input, q, &tinv)?,
-            dcent: derivatives(centrifugal, q, &tinv)?,
-            dact,
+        Some(Form {
             t,
             tinv,
             br,
@@ -130,8 +119,31 @@ impl<'a> Form<'a> {
             input,
             centrifugal,
             cw,
+        })
+    }
+
+    /// The derivatives of `M̄`, `Ḡ`, `H̄` and `B` along `φ = T q`, and `2 H̄`.
+    pub(crate) fn derivatives(&self, d: &Dynamics) -> Result<Derivatives, OpError> {
+        let m = &d.model;
+        let (q, tinv) = (&m.generalized, &self.tinv);
+        let two = Rational::int(2);
+        let two_h = self
+            .centrifugal
+            .iter()
+            .map(|row| row.iter().map(|p| p.scale(two)).collect())
+            .collect::<Result<_, _>>()?;
+        let dact = if m.actuators.is_empty() {
+            Vec::new()
+        } else {
+            derivatives(&d.actuation, q, tinv)?
+        };
+        Ok(Derivatives {
             two_h,
-        }))
+            dmass: derivatives(self.mass, q, tinv)?,
+            dinput: derivatives(self.input, q, tinv)?,
+            dcent: derivatives(self.centrifugal, q, tinv)?,
+            dact,
+        })
     }
 }
 
@@ -153,7 +165,7 @@ fn velocity_coefficients(
 }
 
 impl<'a> Forms<'a> {
-    /// The forms worth building, with their derivatives.
+    /// The forms worth building.
     pub(crate) fn new(d: &'a Dynamics, basis: Option<&'a BasisForm>) -> Result<Forms<'a>, OpError> {
         let m = &d.model;
         let (nq, nr) = (m.generalized.len(), m.prescribed.len());
@@ -166,7 +178,7 @@ impl<'a> Forms<'a> {
                 &b.mass,
                 &b.input,
                 &b.centrifugal,
-            )?,
+            ),
             None => None,
         };
         if let Some(b) = &basis {
@@ -193,7 +205,7 @@ impl<'a> Forms<'a> {
             d.mass_matrix()?,
             &d.input_matrix,
             d.centrifugal()?,
-        )?
+        )
         .expect("the identity is invertible");
         Ok(Forms {
             candidates: std::iter::once(plain).chain(basis).collect(),

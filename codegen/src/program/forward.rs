@@ -508,12 +508,23 @@ impl<'a> Builder<'a> {
         let d = self.d;
         let (n, nw) = (d.nq(), d.model.velocity_basis.len());
         let actuated = !d.model.actuators.is_empty();
-        let entry = |name: &'static str, entries: Entries<'a>| OutSpec {
-            name,
-            shape: (entries.len(), 1),
-            entries,
-            combine: None,
+        // The derivatives live only while the operands are built: their splits
+        // are not cached (see `Builder::function_of_transient_operands`).
+        let derivatives = match linearize.then(|| form.derivatives(d)).transpose() {
+            Ok(x) => x,
+            Err(e) => {
+                self.error.get_or_insert(e);
+                return Program::default();
+            }
         };
+        fn entry<'p>(name: &'static str, entries: Entries<'p>) -> OutSpec<'p> {
+            OutSpec {
+                name,
+                shape: (entries.len(), 1),
+                entries,
+                combine: None,
+            }
+        }
         let h_entries: Entries<'a> = (0..n)
             .map(|a| {
                 let g = form.input[a]
@@ -527,7 +538,7 @@ impl<'a> Builder<'a> {
                 g.chain(w).filter(|(p, _)| !p.is_zero()).collect()
             })
             .collect();
-        let by_u = |b: &'a [Vec<Poly>]| -> Entries<'a> {
+        fn by_u(b: &[Vec<Poly>]) -> Entries<'_> {
             b.iter()
                 .map(|row| {
                     row.iter()
@@ -537,17 +548,17 @@ impl<'a> Builder<'a> {
                         .collect()
                 })
                 .collect()
-        };
+        }
         let mut specs = vec![entry("M", Self::matrix(form.mass)), entry("h", h_entries)];
         if actuated {
             specs.push(entry("Bu", by_u(&d.actuation)));
         }
-        if linearize {
+        if let Some(dx) = &derivatives {
             for k in 0..nw {
                 specs.push(entry(
                     "g",
                     (0..n)
-                        .map(|a| vec![(&form.two_h[a][k], State::W(k))])
+                        .map(|a| vec![(&dx.two_h[a][k], State::W(k))])
                         .collect(),
                 ));
             }
@@ -555,17 +566,17 @@ impl<'a> Builder<'a> {
                 specs.push(entry("B", Self::matrix(&d.actuation)));
             }
             for i in 0..n {
-                let rows: Entries<'a> = (0..n)
+                let rows: Entries<'_> = (0..n)
                     .map(|a| {
-                        let m = form.dmass[i][a]
+                        let m = dx.dmass[i][a]
                             .iter()
                             .enumerate()
                             .map(|(b, p)| (p, State::Solved(b)));
-                        let g = form.dinput[i][a]
+                        let g = dx.dinput[i][a]
                             .iter()
                             .enumerate()
                             .map(|(c, p)| (p, State::A(c)));
-                        let w = form.dcent[i][a]
+                        let w = dx.dcent[i][a]
                             .iter()
                             .enumerate()
                             .map(|(k, p)| (p, State::W2(k)));
@@ -574,13 +585,14 @@ impl<'a> Builder<'a> {
                     .collect();
                 specs.push(entry("v", rows));
                 if actuated {
-                    specs.push(entry("dBu", by_u(&form.dact[i])));
+                    specs.push(entry("dBu", by_u(&dx.dact[i])));
                 }
             }
         }
-        let mut built = self.function_of_operands(specs);
+        let mut built = self.function_of_transient_operands(specs);
         // Only copied from now on: its hash-consing tables can go.
         built.finish();
+        drop(derivatives);
         // A chain's linearisation also solves through the articulated-body pass:
         // O(N) per right-hand side where the factorisation's solves take O(N²).
         // Up to nine links both are built and the cheaper kept (the
