@@ -360,9 +360,31 @@ pub fn statements(
 }
 
 /// Appends a decimal number (cheaper than `write!` in the emitters' inner loop).
-pub fn push_number(out: &mut String, n: usize) {
-    if n >= 10 {
-        push_number(out, n / 10);
+pub fn push_number(out: &mut String, mut n: usize) {
+    // Digits from the last, into a buffer pushed once: a `char` push per digit
+    // was a tenth of a long chain's emission.
+    let mut digits = [0u8; 20];
+    let mut start = digits.len();
+    loop {
+        start -= 1;
+        digits[start] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
     }
-    out.push(char::from(b'0' + (n % 10) as u8));
+    out.push_str(std::str::from_utf8(&digits[start..]).expect("ASCII digits"));
+}
+
+#[cfg(test)]
+mod tests {
+    /// The emitters' decimal numbers read as `std`'s formatting writes them.
+    #[test]
+    fn pushed_numbers_are_decimal() {
+        for n in [0, 7, 10, 99, 100, 12_345, 1 << 40, usize::MAX] {
+            let mut out = String::from("t");
+            super::push_number(&mut out, n);
+            assert_eq!(out, format!("t{n}"));
+        }
+    }
 }

@@ -328,13 +328,13 @@ impl<'a> Builder<'a> {
             .map(|t| self.configs[t.config as usize].2.clone())
             .filter(|a| !a.is_zero())
             .collect();
-        angles.sort_by_key(|a| {
+        let size = |a: &Angle| {
             (
                 a.0.len(),
                 a.0.iter().map(|(_, n)| n.unsigned_abs()).sum::<u64>(),
-                a.clone(),
             )
-        });
+        };
+        angles.sort_by(|a, b| size(a).cmp(&size(b)).then_with(|| a.cmp(b)));
         angles.dedup();
         let mut trig = Trig::default();
         for a in &angles {
