@@ -88,6 +88,7 @@ impl Builder<'_> {
             shape: (d.nq(), 1),
             entries,
             combine: None,
+            along: None,
         }]);
         let applied: Vec<Val> = prog.outputs[0]
             .values

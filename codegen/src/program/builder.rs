@@ -47,6 +47,17 @@ pub(crate) struct OutSpec<'p> {
     pub(crate) shape: (usize, usize),
     pub(crate) entries: Entries<'p>,
     pub(crate) combine: Option<Combine>,
+    /// Every entry differentiated along one direction first (the
+    /// linearisation's right-hand sides), by [`Builder::split_along`].
+    pub(crate) along: Option<Along<'p>>,
+}
+
+/// The direction `∂/∂φ_i = Σ_j w[j][i] ∂/∂q_j` of a form's coordinates `φ`.
+#[derive(Clone, Copy)]
+pub(crate) struct Along<'p> {
+    pub(crate) direction: usize,
+    /// `w = T⁻¹`, `nq × nq`.
+    pub(crate) weights: &'p [Vec<Rational>],
 }
 
 /// How an output's values come from its entries.
@@ -116,6 +127,9 @@ pub(crate) struct Builder<'a> {
     /// entries have a few hundred distinct ones among a million parts.
     pub(crate) parameter_polys: Vec<Poly>,
     pub(crate) parameter_ids: FxMap<Poly, u32>,
+    /// `∂config/∂φ_i` as `Σ c · config'`, by configuration and `i`, for the
+    /// weights of the form being built (cleared before each form).
+    pub(crate) config_diffs: FxMap<(u32, usize), Vec<(Rational, u32)>>,
     /// The current function's state variables, each built once.
     pub(crate) states: FxMap<State, Option<Id>>,
     /// Every configuration factor seen, interned: terms carry an index, so the
@@ -171,6 +185,7 @@ impl<'a> Builder<'a> {
             splits: FxMap::default(),
             parameter_polys: Vec::new(),
             parameter_ids: FxMap::default(),
+            config_diffs: FxMap::default(),
             states: FxMap::default(),
             configs: Vec::new(),
             config_ids: FxMap::default(),
@@ -188,24 +203,20 @@ impl<'a> Builder<'a> {
         )
     }
 
-    /// Splits an entry (parameters and configuration only) into `±k · config`
-    /// terms; the split is kept for the next function when `cache` (the entry
-    /// then lives as long as the builder: see [`Builder::splits`]).
-    pub(crate) fn split(&mut self, p: &Poly, state: State, out: &mut Vec<Term>, cache: bool) {
+    /// The split of an entry, made on first use and kept (see [`Builder::splits`]).
+    fn cached_split(&mut self, p: &'a Poly) -> &Split {
         let key: *const Poly = p;
-        let transient;
-        let split = match self.splits.get(&key) {
-            Some(split) => split,
-            None if cache => {
-                let split = self.split_poly(p);
-                self.splits.entry(key).or_insert(split)
-            }
-            None => {
-                transient = self.split_poly(p);
-                &transient
-            }
-        };
-        for &(poly, negative, config) in split {
+        if !self.splits.contains_key(&key) {
+            let split = self.split_poly(p);
+            self.splits.insert(key, split);
+        }
+        &self.splits[&key]
+    }
+
+    /// Splits an entry (parameters and configuration only) into `±k · config` terms.
+    pub(crate) fn split(&mut self, p: &'a Poly, state: State, out: &mut Vec<Term>) {
+        self.cached_split(p);
+        for &(poly, negative, config) in &self.splits[&(p as *const Poly)] {
             let coeff = self.coefficients.lump(&self.parameter_polys[poly as usize]);
             out.push(Term {
                 negative,
@@ -259,6 +270,91 @@ impl<'a> Builder<'a> {
         i
     }
 
+    /// Splits `∂p/∂φ_i` into `±k · config` terms from the split of `p`, without
+    /// the derivative in the normal form: the parameters are constants, so each
+    /// part's configuration is differentiated and parts whose derivatives share
+    /// a configuration are summed, giving the terms that [`Builder::split`]
+    /// makes of the derivative (tested against it for every model).
+    pub(crate) fn split_along(
+        &mut self,
+        p: &'a Poly,
+        along: Along<'_>,
+        state: State,
+        out: &mut Vec<Term>,
+    ) {
+        if let Err(e) = self.try_split_along(p, along, state, out) {
+            self.error.get_or_insert(e);
+        }
+    }
+
+    fn try_split_along(
+        &mut self,
+        p: &'a Poly,
+        along: Along<'_>,
+        state: State,
+        out: &mut Vec<Term>,
+    ) -> Result<(), crate::algebra::normal::OpError> {
+        let split = self.cached_split(p).clone();
+        // (derived configuration, signed factor, parameter polynomial)
+        let mut parts: Vec<(u32, Rational, u32)> = Vec::new();
+        for (poly, negative, config) in split {
+            for (c, derived) in self.config_derivative(config, along)? {
+                let c = if negative { c.checked_neg()? } else { c };
+                parts.push((derived, c, poly));
+            }
+        }
+        // In the order of the configurations, as `split_poly` makes them.
+        parts.sort_by(|a, b| self.config_order(a.0, b.0));
+        for group in parts.chunk_by(|a, b| a.0 == b.0) {
+            let (poly, negative) = match *group {
+                [(_, c, poly)] if c.checked_abs()? == Rational::ONE => (poly, c.is_negative()),
+                _ => {
+                    let sum = Poly::sum(
+                        group
+                            .iter()
+                            .map(|&(_, c, poly)| self.parameter_polys[poly as usize].scale(c))
+                            .collect::<Result<Vec<_>, _>>()?,
+                    )?;
+                    let Some((_, first)) = sum.terms().next() else {
+                        continue;
+                    };
+                    let negative = first.is_negative();
+                    let sum = if negative { sum.neg()? } else { sum };
+                    (self.parameter_poly(sum), negative)
+                }
+            };
+            out.push(Term {
+                negative,
+                coeff: self.coefficients.lump(&self.parameter_polys[poly as usize]),
+                config: group[0].0,
+                state,
+            });
+        }
+        Ok(())
+    }
+
+    /// `∂config/∂φ_i = Σ c · config'`, for every `i` at once on first use.
+    fn config_derivative(
+        &mut self,
+        config: u32,
+        along: Along<'_>,
+    ) -> Result<Vec<(Rational, u32)>, crate::algebra::normal::OpError> {
+        if let Some(d) = self.config_diffs.get(&(config, along.direction)) {
+            return Ok(d.clone());
+        }
+        let (mono, func, angle) = self.configs[config as usize].clone();
+        let poly = Poly::from_terms([(Key { mono, func, angle }, Rational::ONE)])?;
+        let diffs = poly.directional_diffs(&self.d.model.generalized, along.weights)?;
+        for (i, d) in diffs.iter().enumerate() {
+            let terms = d
+                .terms()
+                .map(|(k, c)| (c, self.intern((k.mono.clone(), k.func, k.angle.clone()))))
+                .collect();
+            self.config_diffs.insert((config, i), terms);
+        }
+        Ok(self.config_diffs[&(config, along.direction)].clone())
+    }
+
     pub(crate) fn intern(&mut self, config: Config) -> u32 {
         if let Some(&i) = self.config_ids.get(&config) {
             return i;
@@ -280,7 +376,7 @@ impl<'a> Builder<'a> {
 
     /// Builds a function from its outputs' entries.
     pub(crate) fn function(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
-        self.function_with(outputs, true, true)
+        self.function_with(outputs, true)
     }
 
     /// As [`Builder::function`], but an entry whose terms are all negative is
@@ -288,22 +384,10 @@ impl<'a> Builder<'a> {
     /// whose outputs are operands of further arithmetic (the forward dynamics),
     /// where the sign folds into an addition and the table `k` stays as it is.
     pub(crate) fn function_of_operands(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
-        self.function_with(outputs, false, true)
+        self.function_with(outputs, false)
     }
 
-    /// As [`Builder::function_of_operands`], for entries that may not outlive
-    /// the call (the linearisation's derivatives, made for it and dropped
-    /// after): their splits are not kept.
-    pub(crate) fn function_of_transient_operands(&mut self, outputs: Vec<OutSpec<'_>>) -> Program {
-        self.function_with(outputs, false, false)
-    }
-
-    fn function_with(
-        &mut self,
-        outputs: Vec<OutSpec<'_>>,
-        negate_coefficients: bool,
-        cache: bool,
-    ) -> Program {
+    fn function_with(&mut self, outputs: Vec<OutSpec<'a>>, negate_coefficients: bool) -> Program {
         // Sized for a few entries' worth of nodes, so the hash-consing table
         // does not rehash several times while small.
         let mut prog = Program::with_capacity(256);
@@ -314,7 +398,10 @@ impl<'a> Builder<'a> {
             for parts in &spec.entries {
                 let mut terms = Vec::new();
                 for &(p, state) in parts {
-                    self.split(p, state, &mut terms, cache);
+                    match spec.along {
+                        None => self.split(p, state, &mut terms),
+                        Some(along) => self.split_along(p, along, state, &mut terms),
+                    }
                 }
                 terms_of_entries.push(terms);
             }
@@ -683,7 +770,7 @@ impl<'a> Builder<'a> {
             .map(|parts| {
                 let mut terms = Vec::new();
                 for &(p, state) in parts {
-                    self.split(p, state, &mut terms, true);
+                    self.split(p, state, &mut terms);
                 }
                 terms
                     .into_iter()
@@ -876,4 +963,167 @@ fn combine_rows(prog: &mut Program, values: &[Signed], rows: &[Vec<(Rational, us
         out[i] = prog.materialize(s);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A derivative split from the entry's split has the terms of the
+    /// derivative taken in the normal form and split, for every entry of every
+    /// form the linearisation builds, along every direction.
+    #[test]
+    fn derivatives_split_from_the_split_match_the_normal_form() {
+        let fixture = |name: &str| {
+            let path = format!("{}/../tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
+            std::fs::read_to_string(path).expect("a fixture")
+        };
+        let models = [
+            fixture("acrobot.toml"),
+            fixture("cart_pole.toml"),
+            fixture("wheel_legged.toml"),
+            fixture("wheeled_biped.toml"),
+            fixture("wheeled_biped_bodies.toml"),
+            fixture("planar_chain_3.toml"),
+            crate::front::catalog::planar_chain(6).expect("a chain"),
+        ];
+        let mut summed = 0;
+        for text in models {
+            let g = crate::generate("model.toml", text.as_bytes()).expect("derives");
+            let d = &g.dynamics;
+            let basis = BasisForm::new(d);
+            let forms = Forms::new(d, basis.as_ref()).expect("forms");
+            let kinematics = Kinematics::new(d).expect("kinematics");
+            let q = &d.model.generalized;
+            let n = q.len();
+            // Every form the build has, and the model's own coordinates (whose
+            // entries have several configurations each: the basis form's have one).
+            let identity: Vec<Vec<Rational>> = (0..n)
+                .map(|i| (0..n).map(|j| Rational::int((i == j).into())).collect())
+                .collect();
+            let (mass, centrifugal) = (d.mass_matrix().unwrap(), d.centrifugal().unwrap());
+            // Each set's M̄, Ḡ, H̄, B and its weights T⁻¹.
+            type Set<'s> = ([&'s [Vec<Poly>]; 4], &'s [Vec<Rational>]);
+            let mut sets: Vec<Set<'_>> = forms
+                .candidates
+                .iter()
+                .map(|f| ([f.mass, f.input, f.centrifugal, &d.actuation], &f.tinv[..]))
+                .collect();
+            sets.push((
+                [mass, &d.input_matrix, centrifugal, &d.actuation],
+                &identity,
+            ));
+            // (set, entry, its derivative along every direction)
+            let mut entries: Vec<(usize, &Poly, Vec<Poly>)> = Vec::new();
+            for (f, (matrices, weights)) in sets.iter().enumerate() {
+                for p in matrices.iter().copied().flatten().flatten() {
+                    let diffs = p.directional_diffs(q, weights).expect("differentiates");
+                    entries.push((f, p, diffs));
+                }
+            }
+            let mut b = Builder::new(d, basis.as_ref(), &forms, &kinematics);
+            let mut nonzero = 0;
+            let mut form = usize::MAX;
+            for (f, p, diffs) in &entries {
+                if *f != form {
+                    // The derivatives of configurations hold for one form's weights.
+                    b.config_diffs.clear();
+                    form = *f;
+                }
+                for (i, derivative) in diffs.iter().enumerate() {
+                    let (mut direct, mut from_split) = (Vec::new(), Vec::new());
+                    b.split(derivative, State::One, &mut direct);
+                    let along = Along {
+                        direction: i,
+                        weights: sets[*f].1,
+                    };
+                    b.split_along(p, along, State::One, &mut from_split);
+                    let key = |t: &Term| (t.negative, t.coeff, t.config);
+                    assert_eq!(
+                        direct.iter().map(key).collect::<Vec<_>>(),
+                        from_split.iter().map(key).collect::<Vec<_>>(),
+                        "{}: ∂/∂φ_{i} of an entry",
+                        d.model.name
+                    );
+                    nonzero += direct.len();
+                    summed += usize::from(direct.len() > 1);
+                }
+            }
+            assert!(b.error.is_none());
+            assert!(nonzero > 0, "{}: every derivative vanished", d.model.name);
+        }
+        assert!(summed > 0, "no derivative of several parts");
+    }
+
+    /// Parts whose derivatives meet in one configuration are summed, with the
+    /// sum's sign made canonical, and factors other than ±1 are kept:
+    /// `∂/∂q₁ (a q₁ sin q₁ + 3 b cos q₁ + b cos 2q₁)` is
+    /// `(a − 3 b) sin q₁ + a q₁ cos q₁ − 2 b sin 2q₁`.
+    #[test]
+    fn derivatives_meeting_in_one_configuration_are_summed() {
+        let text = std::fs::read_to_string(format!(
+            "{}/../tests/fixtures/acrobot.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .expect("a fixture");
+        let g = crate::generate("acrobot.toml", text.as_bytes()).expect("derives");
+        let d = &g.dynamics;
+        let (q1, n) = (d.model.generalized[0], d.model.generalized.len());
+        let (a, b) = (d.model.parameters[0].symbol, d.model.parameters[1].symbol);
+        let sym = Poly::symbol;
+        let twice = Angle(vec![(q1, 2)].into());
+        let terms = [
+            sym(a)
+                .mul(&sym(q1))
+                .unwrap()
+                .mul(&Poly::trig(Func::Sin, Angle::of(q1))),
+            sym(b)
+                .scale(Rational::int(3))
+                .unwrap()
+                .mul(&Poly::trig(Func::Cos, Angle::of(q1))),
+            sym(b).mul(&Poly::trig(Func::Cos, twice.clone())),
+        ];
+        let p = Poly::sum(terms.into_iter().map(Result::unwrap)).unwrap();
+        let identity: Vec<Vec<Rational>> = (0..n)
+            .map(|i| (0..n).map(|j| Rational::int((i == j).into())).collect())
+            .collect();
+        let derivative = p.diff(q1).unwrap();
+        // The derivative by hand.
+        let by_hand = [
+            sym(a)
+                .sub(&sym(b).scale(Rational::int(3)).unwrap())
+                .unwrap()
+                .mul(&Poly::trig(Func::Sin, Angle::of(q1))),
+            sym(a)
+                .mul(&sym(q1))
+                .unwrap()
+                .mul(&Poly::trig(Func::Cos, Angle::of(q1))),
+            sym(b)
+                .scale(Rational::int(-2))
+                .unwrap()
+                .mul(&Poly::trig(Func::Sin, twice)),
+        ];
+        assert_eq!(
+            derivative,
+            Poly::sum(by_hand.into_iter().map(Result::unwrap)).unwrap()
+        );
+        let forms = Forms {
+            candidates: Vec::new(),
+        };
+        let kinematics = Kinematics::new(d).expect("kinematics");
+        let mut b = Builder::new(d, None, &forms, &kinematics);
+        let (mut direct, mut from_split) = (Vec::new(), Vec::new());
+        b.split(&derivative, State::One, &mut direct);
+        let along = Along {
+            direction: 0,
+            weights: &identity,
+        };
+        b.split_along(&p, along, State::One, &mut from_split);
+        let key = |t: &Term| (t.negative, t.coeff, t.config);
+        assert_eq!(direct.len(), 3);
+        assert_eq!(
+            direct.iter().map(key).collect::<Vec<_>>(),
+            from_split.iter().map(key).collect::<Vec<_>>()
+        );
+    }
 }

@@ -1,6 +1,6 @@
-//! The forms the forward dynamics can be built in (the model's coordinates, or a
-//! chain's velocity basis), and the exact derivatives of each that the
-//! linearisation needs, in the normal form.
+//! The forms the forward dynamics can be built in: the model's coordinates, or
+//! a chain's velocity basis. The linearisation differentiates their entries'
+//! splits (`Builder::split_along`), not the entries.
 
 use super::basis_form::BasisForm;
 use crate::algebra::linear::invert;
@@ -23,19 +23,8 @@ pub(crate) struct Form<'a> {
     pub(crate) centrifugal: &'a [Vec<Poly>],
     /// `C_w` (`nw × nq`): the coefficient of `q̇_j` in `w_k`.
     pub(crate) cw: Vec<Vec<Rational>>,
-}
-
-/// The exact derivatives of a [`Form`] that the linearisation reads: made when
-/// it is built and dropped after, since a long chain's are the largest tables
-/// of the whole build (19 MB of a 30-link chain's) and nothing else reads them.
-pub(crate) struct Derivatives {
     /// `2 H̄`, for `∂h̄/∂w_k = 2 H̄_k w_k`.
     pub(crate) two_h: Vec<Vec<Poly>>,
-    /// `∂M̄_ab/∂φ_i`, `∂Ḡ_ac/∂φ_i`, `∂H̄_ak/∂φ_i`, `∂B_aj/∂φ_i`, indexed `[i][a][·]`.
-    pub(crate) dmass: Vec<Vec<Vec<Poly>>>,
-    pub(crate) dinput: Vec<Vec<Vec<Poly>>>,
-    pub(crate) dcent: Vec<Vec<Vec<Poly>>>,
-    pub(crate) dact: Vec<Vec<Vec<Poly>>>,
 }
 
 /// The forms a model's forward dynamics is built in, each to be built and the
@@ -71,26 +60,6 @@ fn identity(n: usize) -> Vec<Vec<Rational>> {
         .collect()
 }
 
-/// `∂X/∂φ_i = Σ_j T⁻¹[j][i] ∂X/∂q_j` for every entry of a matrix, `[i][a][b]`.
-fn derivatives(
-    x: &[Vec<Poly>],
-    q: &[crate::algebra::symbols::SymId],
-    tinv: &[Vec<Rational>],
-) -> Result<Vec<Vec<Vec<Poly>>>, OpError> {
-    let n = q.len();
-    let mut out: Vec<Vec<Vec<Poly>>> = (0..n)
-        .map(|_| x.iter().map(|row| vec![Poly::zero(); row.len()]).collect())
-        .collect();
-    for (a, row) in x.iter().enumerate() {
-        for (b, p) in row.iter().enumerate() {
-            for (i, d) in p.directional_diffs(q, tinv)?.into_iter().enumerate() {
-                out[i][a][b] = d;
-            }
-        }
-    }
-    Ok(out)
-}
-
 impl<'a> Form<'a> {
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -101,16 +70,23 @@ impl<'a> Form<'a> {
         mass: &'a [Vec<Poly>],
         input: &'a [Vec<Poly>],
         centrifugal: &'a [Vec<Poly>],
-    ) -> Option<Form<'a>> {
+    ) -> Result<Option<Form<'a>>, OpError> {
         let m = &d.model;
-        let tinv = invert(&t)?;
+        let Some(tinv) = invert(&t) else {
+            return Ok(None);
+        };
         let q = &m.generalized;
         let cw = m
             .velocity_basis
             .iter()
             .map(|w| velocity_coefficients(w, &m.symbols, q))
             .collect();
-        Some(Form {
+        let two = Rational::int(2);
+        let two_h = centrifugal
+            .iter()
+            .map(|row| row.iter().map(|p| p.scale(two)).collect())
+            .collect::<Result<_, _>>()?;
+        Ok(Some(Form {
             t,
             tinv,
             br,
@@ -119,31 +95,8 @@ impl<'a> Form<'a> {
             input,
             centrifugal,
             cw,
-        })
-    }
-
-    /// The derivatives of `M̄`, `Ḡ`, `H̄` and `B` along `φ = T q`, and `2 H̄`.
-    pub(crate) fn derivatives(&self, d: &Dynamics) -> Result<Derivatives, OpError> {
-        let m = &d.model;
-        let (q, tinv) = (&m.generalized, &self.tinv);
-        let two = Rational::int(2);
-        let two_h = self
-            .centrifugal
-            .iter()
-            .map(|row| row.iter().map(|p| p.scale(two)).collect())
-            .collect::<Result<_, _>>()?;
-        let dact = if m.actuators.is_empty() {
-            Vec::new()
-        } else {
-            derivatives(&d.actuation, q, tinv)?
-        };
-        Ok(Derivatives {
             two_h,
-            dmass: derivatives(self.mass, q, tinv)?,
-            dinput: derivatives(self.input, q, tinv)?,
-            dcent: derivatives(self.centrifugal, q, tinv)?,
-            dact,
-        })
+        }))
     }
 }
 
@@ -178,7 +131,7 @@ impl<'a> Forms<'a> {
                 &b.mass,
                 &b.input,
                 &b.centrifugal,
-            ),
+            )?,
             None => None,
         };
         if let Some(b) = &basis {
@@ -205,7 +158,7 @@ impl<'a> Forms<'a> {
             d.mass_matrix()?,
             &d.input_matrix,
             d.centrifugal()?,
-        )
+        )?
         .expect("the identity is invertible");
         Ok(Forms {
             candidates: std::iter::once(plain).chain(basis).collect(),

@@ -23,7 +23,7 @@
 //! is shared between the two halves.
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
-use super::builder::{Builder, ChainForm, Entries, OutSpec, State};
+use super::builder::{Along, Builder, ChainForm, Entries, OutSpec, State};
 use super::forms::Form;
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
@@ -508,21 +508,13 @@ impl<'a> Builder<'a> {
         let d = self.d;
         let (n, nw) = (d.nq(), d.model.velocity_basis.len());
         let actuated = !d.model.actuators.is_empty();
-        // The derivatives live only while the operands are built: their splits
-        // are not cached (see `Builder::function_of_transient_operands`).
-        let derivatives = match linearize.then(|| form.derivatives(d)).transpose() {
-            Ok(x) => x,
-            Err(e) => {
-                self.error.get_or_insert(e);
-                return Program::default();
-            }
-        };
         fn entry<'p>(name: &'static str, entries: Entries<'p>) -> OutSpec<'p> {
             OutSpec {
                 name,
                 shape: (entries.len(), 1),
                 entries,
                 combine: None,
+                along: None,
             }
         }
         let h_entries: Entries<'a> = (0..n)
@@ -553,46 +545,58 @@ impl<'a> Builder<'a> {
         if actuated {
             specs.push(entry("Bu", by_u(&d.actuation)));
         }
-        if let Some(dx) = &derivatives {
+        if linearize {
             for k in 0..nw {
                 specs.push(entry(
                     "g",
                     (0..n)
-                        .map(|a| vec![(&dx.two_h[a][k], State::W(k))])
+                        .map(|a| vec![(&form.two_h[a][k], State::W(k))])
                         .collect(),
                 ));
             }
             if actuated {
                 specs.push(entry("B", Self::matrix(&d.actuation)));
             }
+            // ∂M̄/∂φ_i α + ∂h̄/∂φ_i and ∂(B u)/∂φ_i: the entries of M̄ α + h̄
+            // and B u, each differentiated along φ_i.
+            let m_alpha_h: Entries<'a> = (0..n)
+                .map(|a| {
+                    let m = form.mass[a]
+                        .iter()
+                        .enumerate()
+                        .map(|(b, p)| (p, State::Solved(b)));
+                    let g = form.input[a]
+                        .iter()
+                        .enumerate()
+                        .map(|(c, p)| (p, State::A(c)));
+                    let w = form.centrifugal[a]
+                        .iter()
+                        .enumerate()
+                        .map(|(k, p)| (p, State::W2(k)));
+                    m.chain(g).chain(w).filter(|(p, _)| !p.is_zero()).collect()
+                })
+                .collect();
+            self.config_diffs.clear();
             for i in 0..n {
-                let rows: Entries<'_> = (0..n)
-                    .map(|a| {
-                        let m = dx.dmass[i][a]
-                            .iter()
-                            .enumerate()
-                            .map(|(b, p)| (p, State::Solved(b)));
-                        let g = dx.dinput[i][a]
-                            .iter()
-                            .enumerate()
-                            .map(|(c, p)| (p, State::A(c)));
-                        let w = dx.dcent[i][a]
-                            .iter()
-                            .enumerate()
-                            .map(|(k, p)| (p, State::W2(k)));
-                        m.chain(g).chain(w).filter(|(p, _)| !p.is_zero()).collect()
-                    })
-                    .collect();
-                specs.push(entry("v", rows));
+                let along = Some(Along {
+                    direction: i,
+                    weights: &form.tinv,
+                });
+                specs.push(OutSpec {
+                    along,
+                    ..entry("v", m_alpha_h.clone())
+                });
                 if actuated {
-                    specs.push(entry("dBu", by_u(&dx.dact[i])));
+                    specs.push(OutSpec {
+                        along,
+                        ..entry("dBu", by_u(&d.actuation))
+                    });
                 }
             }
         }
-        let mut built = self.function_of_transient_operands(specs);
+        let mut built = self.function_of_operands(specs);
         // Only copied from now on: its hash-consing tables can go.
         built.finish();
-        drop(derivatives);
         // A chain's linearisation also solves through the articulated-body pass:
         // O(N) per right-hand side where the factorisation's solves take O(N²).
         // Up to nine links both are built and the cheaper kept (the

@@ -338,6 +338,7 @@ impl<'a> Builder<'a> {
             shape,
             entries,
             combine: None,
+            along: None,
         }
     }
 
@@ -360,6 +361,7 @@ impl<'a> Builder<'a> {
                 shape: (n, 1),
                 entries: rows(&b.centrifugal),
                 combine: Some(Combine::Rows(b.transpose_combination())),
+                along: None,
             },
             None => {
                 let h = self.joint().map_or(&[][..], |(_, h)| h);
@@ -387,6 +389,7 @@ impl<'a> Builder<'a> {
             shape: (n, n),
             entries: Self::matrix(&b.mass),
             combine: Some(Combine::Congruence(b.bq.clone())),
+            along: None,
         };
         let before = self.coefficients.mark();
         let via_basis = build(self, basis);
@@ -497,6 +500,7 @@ impl<'a> Builder<'a> {
                 shape: (n, 1),
                 entries: rows(&b.mass, &b.input, &b.centrifugal, State::Alpha),
                 combine: Some(Combine::Rows(b.transpose_combination())),
+                along: None,
             },
             None => {
                 let Some((mass, centrifugal)) = self.joint() else {
