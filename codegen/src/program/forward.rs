@@ -530,6 +530,18 @@ impl<'a> Builder<'a> {
                 g.chain(w).filter(|(p, _)| !p.is_zero()).collect()
             })
             .collect();
+        // ∂M̄/∂φ_i α + ∂h̄/∂φ_i, for the linearisation: the entries of M̄ α + h̄,
+        // each differentiated along φ_i.
+        let m_alpha_h: Entries<'a> = (0..n)
+            .map(|a| {
+                let m = form.mass[a]
+                    .iter()
+                    .enumerate()
+                    .map(|(b, p)| (p, State::Solved(b)))
+                    .filter(|(p, _)| !p.is_zero());
+                m.chain(h_entries[a].iter().copied()).collect()
+            })
+            .collect();
         fn by_u(b: &[Vec<Poly>]) -> Entries<'_> {
             b.iter()
                 .map(|row| {
@@ -557,25 +569,6 @@ impl<'a> Builder<'a> {
             if actuated {
                 specs.push(entry("B", Self::matrix(&d.actuation)));
             }
-            // ∂M̄/∂φ_i α + ∂h̄/∂φ_i and ∂(B u)/∂φ_i: the entries of M̄ α + h̄
-            // and B u, each differentiated along φ_i.
-            let m_alpha_h: Entries<'a> = (0..n)
-                .map(|a| {
-                    let m = form.mass[a]
-                        .iter()
-                        .enumerate()
-                        .map(|(b, p)| (p, State::Solved(b)));
-                    let g = form.input[a]
-                        .iter()
-                        .enumerate()
-                        .map(|(c, p)| (p, State::A(c)));
-                    let w = form.centrifugal[a]
-                        .iter()
-                        .enumerate()
-                        .map(|(k, p)| (p, State::W2(k)));
-                    m.chain(g).chain(w).filter(|(p, _)| !p.is_zero()).collect()
-                })
-                .collect();
             self.config_diffs.clear();
             for i in 0..n {
                 let along = Some(Along {
