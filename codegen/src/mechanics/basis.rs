@@ -69,10 +69,19 @@ pub(crate) struct Joint {
     pub(crate) centrifugal: Vec<Vec<Poly>>,
 }
 
+/// `Σ_a B_q[a][i] X[a][col]`: the transpose of the basis map applied to rows.
+/// Each sum of many entries is one `Poly::sum` (one sort), not a chain of merges
+/// into a growing polynomial: O(terms · log) instead of O(N · terms).
+fn transposed_rows(bq: &Matrix, x: &[Vec<Poly>], i: usize, col: usize) -> Result<Poly, OpError> {
+    let parts = (0..bq.len())
+        .filter(|&a| !bq[a][i].is_zero())
+        .map(|a| x[a][col].scale(bq[a][i]))
+        .collect::<Result<Vec<_>, _>>()?;
+    Poly::sum(parts)
+}
+
 /// `M = B_qᵀ M̃ B_q` and `H = B_qᵀ H̃` in the model's coordinates, from `M̃`, `H̃`
-/// whose angles are in the model's coordinates already. Each sum of many entries
-/// is one `Poly::sum` (one sort), not a chain of merges into a growing
-/// polynomial: O(terms · log) instead of O(N · terms).
+/// whose angles are in the model's coordinates already.
 pub(crate) fn to_model_coordinates(
     m: &Model,
     mt: &[Vec<Poly>],
@@ -80,14 +89,7 @@ pub(crate) fn to_model_coordinates(
 ) -> Result<Joint, OpError> {
     let nq = m.generalized.len();
     let (bq, _) = basis_matrices(m).expect("derived in the basis, so it has one");
-    // Σ_a B_q[a][i] X[a][·]: the transpose of the basis map applied to rows.
-    let bt_rows = |x: &[Vec<Poly>], i: usize, col: usize| -> Result<Poly, OpError> {
-        let parts = (0..nq)
-            .filter(|&a| !bq[a][i].is_zero())
-            .map(|a| x[a][col].scale(bq[a][i]))
-            .collect::<Result<Vec<_>, _>>()?;
-        Poly::sum(parts)
-    };
+    let bt_rows = |x: &[Vec<Poly>], i, col| transposed_rows(&bq, x, i, col);
     // M = B_qᵀ (M̃ B_q).
     let mtb: Vec<Vec<Poly>> = (0..nq)
         .map(|a| {
@@ -321,13 +323,7 @@ impl Change {
             map_matrix(&p.input_matrix)?,
             map_matrix(&h)?,
         );
-        let bt_rows = |x: &[Vec<Poly>], i: usize, col: usize| -> Result<Poly, OpError> {
-            let parts = (0..nq)
-                .filter(|&a| !self.bq[a][i].is_zero())
-                .map(|a| x[a][col].scale(self.bq[a][i]))
-                .collect::<Result<Vec<_>, _>>()?;
-            Poly::sum(parts)
-        };
+        let bt_rows = |x: &[Vec<Poly>], i, col| transposed_rows(&self.bq, x, i, col);
         let na = m.inputs.len();
         let mut input_matrix = vec![vec![Poly::zero(); na]; nq];
         for (c, &input) in m.inputs.iter().enumerate() {

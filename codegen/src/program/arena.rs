@@ -285,31 +285,23 @@ impl Program {
             .filter(|o| names.contains(&o.name))
             .collect();
         let live = self.needed_by(outputs.iter().copied());
-        let mut new_id = vec![Id(u32::MAX); self.nodes.len()];
+        let mut new_id: Vec<Option<Id>> = vec![None; self.nodes.len()];
         let mut prog = Program::default();
-        for (i, node) in self.nodes.iter().enumerate() {
-            if !live[i] {
-                continue;
+        for (i, &node) in self.nodes.iter().enumerate() {
+            if live[i] {
+                new_id[i] = self.copy_node(node, &new_id, &mut prog);
             }
-            let m = |id: Id| new_id[id.0 as usize];
-            new_id[i] = match *node {
-                Node::Add(a, b) => prog.add_node(Node::Add(m(a), m(b))),
-                Node::Sub(a, b) => prog.add_node(Node::Sub(m(a), m(b))),
-                Node::Mul(a, b) => prog.add_node(Node::Mul(m(a), m(b))),
-                Node::Div(a, b) => prog.add_node(Node::Div(m(a), m(b))),
-                Node::Neg(a) => prog.add_node(Node::Neg(m(a))),
-                Node::Sin(a) => prog.add_node(Node::Sin(m(a))),
-                Node::Cos(a) => prog.add_node(Node::Cos(m(a))),
-                Node::Const(c) => prog.constant(self.constant_value(c)),
-                n @ Node::Input(..) => prog.add_node(n),
-            };
         }
         prog.outputs = outputs
             .into_iter()
             .map(|o| Output {
                 name: o.name,
                 shape: o.shape,
-                values: o.values.iter().map(|v| new_id[v.0 as usize]).collect(),
+                values: o
+                    .values
+                    .iter()
+                    .map(|v| new_id[v.0 as usize].expect("outputs are live"))
+                    .collect(),
             })
             .collect();
         prog

@@ -166,29 +166,10 @@ impl Builder<'_> {
                 ];
             }
             // U = (a, b, c), D = a, u = τ − p_0.
-            let one = prog.constant(Rational::ONE);
-            let Val::Of(dk) = inertia.a else {
-                return None; // a link with no inertia about its joint: no pivot
-            };
-            let dk = prog.materialize(dk);
-            let inv = val(prog.add_node(Node::Div(one, dk)));
+            let (inv, [w1, w2]) = pivot(&mut prog, &inertia)?;
             let torque = sub(&mut prog, l.applied, force[0]);
-            let (w1, w2) = (
-                mul(&mut prog, inertia.b, inv),
-                mul(&mut prog, inertia.c, inv),
-            );
             if k > 0 {
-                // I^a = I^A − U Uᵀ / D: the lower block.
-                let (b1, c1, c2) = (
-                    mul(&mut prog, inertia.b, w1),
-                    mul(&mut prog, inertia.b, w2),
-                    mul(&mut prog, inertia.c, w2),
-                );
-                let block = [
-                    sub(&mut prog, inertia.d, b1),
-                    sub(&mut prog, inertia.e, c1),
-                    sub(&mut prog, inertia.g, c2),
-                ];
+                let block = passed_block(&mut prog, &inertia, [w1, w2]);
                 // p^a = p^A + I^a κ + U u / D, whose first entry is τ; κ is the
                 // term of link k's acceleration from moving along link k − 1.
                 let kappa = links[k - 1].kappa;
@@ -215,7 +196,6 @@ impl Builder<'_> {
                 inv,
                 torque,
             });
-            let _ = (w1, w2);
         }
 
         // Outward: accelerations and q̈.
@@ -317,6 +297,33 @@ fn with_child(prog: &mut Program, inertia: Inertia, [d, e, g]: [Val; 3], r_k: [V
     }
 }
 
+/// `1 / D` and `U / D` of a link's articulated inertia (`D = a`, `U = (b, c)`);
+/// `None` for a link with no inertia about its joint (no pivot).
+fn pivot(prog: &mut Program, inertia: &Inertia) -> Option<(Val, [Val; 2])> {
+    let one = prog.constant(Rational::ONE);
+    let Val::Of(dk) = inertia.a else {
+        return None;
+    };
+    let dk = prog.materialize(dk);
+    let inv = val(prog.add_node(Node::Div(one, dk)));
+    Some((inv, [mul(prog, inertia.b, inv), mul(prog, inertia.c, inv)]))
+}
+
+/// The lower block of `I^a = I^A − U Uᵀ / D`, which a link passes to its parent
+/// (its first row is zero), from `w = U / D`.
+fn passed_block(prog: &mut Program, inertia: &Inertia, w: [Val; 2]) -> [Val; 3] {
+    let (b1, c1, c2) = (
+        mul(prog, inertia.b, w[0]),
+        mul(prog, inertia.b, w[1]),
+        mul(prog, inertia.c, w[1]),
+    );
+    [
+        sub(prog, inertia.d, b1),
+        sub(prog, inertia.e, c1),
+        sub(prog, inertia.g, c2),
+    ]
+}
+
 /// The half of the articulated-body pass that depends on the configuration
 /// alone: each link's vector `r`, `U = (u1, u2)` below its first entry, `U / D`
 /// and `1 / D`. With it, `M x = τ` is solved for any `τ` in O(N) (the bias-force
@@ -389,24 +396,9 @@ impl Builder<'_> {
             if let Some(block) = passed {
                 inertia = with_child(prog, inertia, block, r_k);
             }
-            let Val::Of(dk) = inertia.a else {
-                return None;
-            };
-            let one = prog.constant(Rational::ONE);
-            let dk = prog.materialize(dk);
-            let inv = val(prog.add_node(Node::Div(one, dk)));
-            let w = [mul(prog, inertia.b, inv), mul(prog, inertia.c, inv)];
+            let (inv, w) = pivot(prog, &inertia)?;
             if k > 0 {
-                let (b1, c1, c2) = (
-                    mul(prog, inertia.b, w[0]),
-                    mul(prog, inertia.b, w[1]),
-                    mul(prog, inertia.c, w[1]),
-                );
-                passed = Some([
-                    sub(prog, inertia.d, b1),
-                    sub(prog, inertia.e, c1),
-                    sub(prog, inertia.g, c2),
-                ]);
+                passed = Some(passed_block(prog, &inertia, w));
             }
             links[k] = Some(SolveLink {
                 r: r_k,

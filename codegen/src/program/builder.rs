@@ -128,7 +128,7 @@ pub(crate) struct Builder<'a> {
     pub(crate) parameter_polys: Vec<Poly>,
     pub(crate) parameter_ids: FxMap<Poly, u32>,
     /// `∂config/∂φ_i` as `Σ c · config'`, by configuration and `i`, for the
-    /// weights of the form being built (cleared before each form).
+    /// weights of the function being built (cleared before each function).
     pub(crate) config_diffs: FxMap<(u32, usize), Vec<(Rational, u32)>>,
     /// The current function's state variables, each built once.
     pub(crate) states: FxMap<State, Option<Id>>,
@@ -392,6 +392,9 @@ impl<'a> Builder<'a> {
         // does not rehash several times while small.
         let mut prog = Program::with_capacity(256);
         self.states.clear();
+        // The derivatives of configurations hold for one form's weights, and a
+        // function reads one form.
+        self.config_diffs.clear();
         let mut split = Vec::new();
         for spec in outputs {
             let mut terms_of_entries = Vec::new();

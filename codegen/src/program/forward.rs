@@ -425,17 +425,17 @@ impl<'a> Builder<'a> {
 
     /// `q̈ = M⁻¹ (B u − C − G a)`, in the cheaper form.
     pub(crate) fn forward_dynamics(&mut self) -> Program {
-        // From eight links on only the articulated-body pass is built, as for the
+        // Beyond seven links only the articulated-body pass is built, as for the
         // linearisation: it costs less there (tests/chain_forms.rs compares both
         // up to twelve links).
         if self.chain_form == ChainForm::Cheaper
-            && self.d.nq() >= 8
+            && self.d.nq() > FORWARD_FACTORED_UP_TO
             && self.articulated_applies()
             && let Some(recursive) = self.articulated_forward_dynamics()
         {
             self.notes.push((
                 "forward_dynamics",
-                "an unrolled articulated-body pass over the chain (the factorisation of M, not built from 8 links on, would take more)".to_string(),
+                format!("an unrolled articulated-body pass over the chain (the factorisation of M, not built beyond {FORWARD_FACTORED_UP_TO} links, would take more)"),
             ));
             return recursive;
         }
@@ -530,18 +530,6 @@ impl<'a> Builder<'a> {
                 g.chain(w).filter(|(p, _)| !p.is_zero()).collect()
             })
             .collect();
-        // ∂M̄/∂φ_i α + ∂h̄/∂φ_i, for the linearisation: the entries of M̄ α + h̄,
-        // each differentiated along φ_i.
-        let m_alpha_h: Entries<'a> = (0..n)
-            .map(|a| {
-                let m = form.mass[a]
-                    .iter()
-                    .enumerate()
-                    .map(|(b, p)| (p, State::Solved(b)))
-                    .filter(|(p, _)| !p.is_zero());
-                m.chain(h_entries[a].iter().copied()).collect()
-            })
-            .collect();
         fn by_u(b: &[Vec<Poly>]) -> Entries<'_> {
             b.iter()
                 .map(|row| {
@@ -569,7 +557,10 @@ impl<'a> Builder<'a> {
             if actuated {
                 specs.push(entry("B", Self::matrix(&d.actuation)));
             }
-            self.config_diffs.clear();
+            // ∂M̄/∂φ_i α + ∂h̄/∂φ_i: the entries of M̄ α + h̄, each
+            // differentiated along φ_i.
+            let m_alpha_h =
+                Self::equation_entries(form.mass, form.input, form.centrifugal, State::Solved);
             for i in 0..n {
                 let along = Some(Along {
                     direction: i,
@@ -715,6 +706,9 @@ fn partitions(n: usize) -> Vec<Vec<usize>> {
 /// The longest chain whose linearisation is also built with the factorisation.
 pub(crate) const FACTORED_UP_TO: usize = 9;
 
+/// The longest chain whose forward dynamics is also built with the factorisation.
+pub(crate) const FORWARD_FACTORED_UP_TO: usize = 7;
+
 /// How `M̄ α = b` is solved: by an unrolled block `LDLᵀ` of `M̄` with blocks of
 /// these sizes, or (a chain) by the articulated-body pass, `α = T M⁻¹ Tᵀ b` since
 /// `M = Tᵀ M̄ T`.
@@ -723,17 +717,20 @@ enum Solve<'s> {
     Articulated(&'s super::articulated::ArticulatedSolve),
 }
 
-/// [`Solve`] with the factorisation made.
+/// [`Solve`] with the factorisation made (or the pass with the form's `T`).
 enum Solver<'s> {
     Factor(Factor),
-    Articulated(&'s super::articulated::ArticulatedSolve),
+    Articulated(
+        &'s super::articulated::ArticulatedSolve,
+        &'s [Vec<Rational>],
+    ),
 }
 
 impl Solver<'_> {
-    fn solve(&self, ops: &mut Ops, t: &[Vec<Rational>], b: &[V]) -> Vec<V> {
-        match self {
-            Solver::Factor(f) => f.solve(ops, b),
-            Solver::Articulated(s) => {
+    fn solve(&self, ops: &mut Ops, b: &[V]) -> Vec<V> {
+        match *self {
+            Solver::Factor(ref f) => f.solve(ops, b),
+            Solver::Articulated(s, t) => {
                 use super::pass_values::Val;
                 let tb = transposed(ops, t, b);
                 let tau: Vec<Val> = tb
@@ -790,7 +787,7 @@ fn assemble(
     let h = read(&ops, values(&map, h_out));
     let factor = match solve {
         Solve::Blocks(sizes) => Solver::Factor(Factor::new(&mut ops, &m, sizes)),
-        Solve::Articulated(s) => Solver::Articulated(s),
+        Solve::Articulated(s) => Solver::Articulated(s, &form.t),
     };
     let forces: Vec<V> = match bu_out {
         Some(o) => read(&ops, values(&map, o)),
@@ -798,7 +795,7 @@ fn assemble(
     };
     let qu = transposed(&mut ops, &form.tinv, &forces);
     let rhs: Vec<V> = (0..n).map(|a| ops.sub(qu[a], h[a])).collect();
-    let alpha = factor.solve(&mut ops, &form.t, &rhs);
+    let alpha = factor.solve(&mut ops, &rhs);
     // q̈ = T⁻¹ (α − B_r r̈), with r̈ an input.
     let prescribed: Vec<V> = form
         .prescribed_input
@@ -851,11 +848,7 @@ fn assemble(
                 *r = ops.add(*r, x);
             }
         }
-        for (a, x) in factor
-            .solve(&mut ops, &form.t, &rhs)
-            .into_iter()
-            .enumerate()
-        {
+        for (a, x) in factor.solve(&mut ops, &rhs).into_iter().enumerate() {
             z[a][i] = x;
         }
     }
@@ -876,11 +869,7 @@ fn assemble(
                 ops.neg(s)
             })
             .collect();
-        for (a, x) in factor
-            .solve(&mut ops, &form.t, &rhs)
-            .into_iter()
-            .enumerate()
-        {
+        for (a, x) in factor.solve(&mut ops, &rhs).into_iter().enumerate() {
             y[a][j] = x;
         }
     }
@@ -906,7 +895,7 @@ fn assemble(
     for j in 0..nu {
         let column: Vec<V> = (0..n).map(|i| b[i][j]).collect();
         let q = transposed(&mut ops, &form.tinv, &column);
-        let x = factor.solve(&mut ops, &form.t, &q);
+        let x = factor.solve(&mut ops, &q);
         for (a, v) in applied(&mut ops, &form.tinv, &x).into_iter().enumerate() {
             du[a][j] = v;
         }

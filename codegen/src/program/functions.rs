@@ -328,6 +328,27 @@ impl<'a> Builder<'a> {
         m.iter().flatten().map(|p| vec![(p, State::One)]).collect()
     }
 
+    /// The rows of `X ẍ + G a + H w²`: `mass[i][j]` times `acc(j)` (`q̈`, `α` or
+    /// the solved accelerations), `input[i][c]` times `a_c`, `centrifugal[i][k]`
+    /// times `w_k²`, zero entries left out (`tau`, `Q` in the basis, the
+    /// linearisation's `M̄ α + h̄`).
+    pub(crate) fn equation_entries<'p>(
+        mass: &'p [Vec<Poly>],
+        input: &'p [Vec<Poly>],
+        centrifugal: &'p [Vec<Poly>],
+        acc: fn(usize) -> State,
+    ) -> Entries<'p> {
+        (0..mass.len())
+            .map(|i| {
+                let m = mass[i].iter().enumerate().map(|(j, p)| (p, acc(j)));
+                let g = input[i].iter().enumerate().map(|(c, p)| (p, State::A(c)));
+                let h = centrifugal[i].iter().enumerate();
+                let h = h.map(|(k, p)| (p, State::W2(k)));
+                m.chain(g).chain(h).filter(|(p, _)| !p.is_zero()).collect()
+            })
+            .collect()
+    }
+
     pub(crate) fn plain<'p>(
         name: &'static str,
         shape: (usize, usize),
@@ -480,20 +501,7 @@ impl<'a> Builder<'a> {
     pub(crate) fn closed_form_inverse_dynamics(&mut self) -> Program {
         let d = self.d;
         let n = d.nq();
-        let rows = |m: &'a [Vec<Poly>],
-                    g: &'a [Vec<Poly>],
-                    h: &'a [Vec<Poly>],
-                    acc: fn(usize) -> State|
-         -> Entries<'a> {
-            (0..n)
-                .map(|i| {
-                    let m = m[i].iter().enumerate().map(|(j, p)| (p, acc(j)));
-                    let g = g[i].iter().enumerate().map(|(j, p)| (p, State::A(j)));
-                    let c = h[i].iter().enumerate().map(|(j, p)| (p, State::W2(j)));
-                    m.chain(g).chain(c).filter(|(p, _)| !p.is_zero()).collect()
-                })
-                .collect()
-        };
+        let rows = Self::equation_entries;
         let spec = match self.basis {
             Some(b) => OutSpec {
                 name: "tau",

@@ -15,20 +15,7 @@ impl<'a> Builder<'a> {
         let Some((mass, centrifugal)) = self.joint() else {
             return Vec::new();
         };
-        (0..d.nq())
-            .map(|i| {
-                let m = mass[i].iter().enumerate().map(|(j, p)| (p, State::Qdd(j)));
-                let g = d.input_matrix[i]
-                    .iter()
-                    .enumerate()
-                    .map(|(j, p)| (p, State::A(j)));
-                let h = centrifugal[i]
-                    .iter()
-                    .enumerate()
-                    .map(|(j, p)| (p, State::W2(j)));
-                m.chain(g).chain(h).filter(|(p, _)| !p.is_zero()).collect()
-            })
-            .collect()
+        Self::equation_entries(mass, &d.input_matrix, centrifugal, State::Qdd)
     }
 
     /// `Q`'s entries in the velocity basis, `M̃ α + G̃ a + H̃ w²`, with the map
@@ -44,20 +31,7 @@ impl<'a> Builder<'a> {
         if self.d.nq() <= 4 || b.br.iter().flatten().any(|c| !c.is_zero()) {
             return None;
         }
-        let entries = (0..self.d.nq())
-            .map(|l| {
-                let m = b.mass[l]
-                    .iter()
-                    .enumerate()
-                    .map(|(j, p)| (p, State::Alpha(j)));
-                let g = b.input[l].iter().enumerate().map(|(j, p)| (p, State::A(j)));
-                let h = b.centrifugal[l]
-                    .iter()
-                    .enumerate()
-                    .map(|(j, p)| (p, State::W2(j)));
-                m.chain(g).chain(h).filter(|(p, _)| !p.is_zero()).collect()
-            })
-            .collect();
+        let entries = Self::equation_entries(&b.mass, &b.input, &b.centrifugal, State::Alpha);
         Some((entries, b.transpose_combination()))
     }
 
