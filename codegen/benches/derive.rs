@@ -67,6 +67,15 @@ fn chains(c: &mut Criterion) {
         });
     }
     group.finish();
+    // The emitters alone, on the ten-link chain's programs.
+    let text = lagrangen::front::catalog::planar_chain(10).unwrap();
+    let g = lagrangen::generate("planar_chain.toml", text.as_bytes()).unwrap();
+    c.bench_function("planar_chain_10/c_header", |b| {
+        b.iter(|| black_box(&g).c_header(false))
+    });
+    c.bench_function("planar_chain_10/rust_source", |b| {
+        b.iter(|| black_box(&g).rust_source())
+    });
 }
 
 criterion_group!(benches, biped, wheel_legged, chains);

@@ -15,7 +15,7 @@ pub mod rust;
 pub(crate) mod svg;
 
 use crate::mechanics::Dynamics;
-use crate::program::{Arg, Dim, Node, Program, Programs, Shape};
+use crate::program::{Arg, Dim, Id, Node, Program, Programs, Shape};
 
 /// The argument name of an input array.
 pub fn arg_name(a: Arg) -> &'static str {
@@ -308,7 +308,7 @@ pub fn statements(
             }
             continue;
         }
-        let (pre, a, op, b, post) = match *node {
+        match *node {
             Node::Input(Arg::Param, j) => {
                 let mut n = String::from(syntax.param);
                 n.push_str(&d.model.parameters[j as usize].name);
@@ -334,24 +334,38 @@ pub fn statements(
                 names[i] = Name::Text((syntax.constant)(prog.constant_value(c).to_f64()));
                 continue;
             }
-            Node::Add(a, b) => ("", a, " + ", Some(b), ""),
-            Node::Sub(a, b) => ("", a, " - ", Some(b), ""),
-            Node::Mul(a, b) => ("", a, " * ", Some(b), ""),
-            Node::Div(a, b) => ("", a, " / ", Some(b), ""),
-            Node::Neg(a) => ("-", a, "", None, ""),
-            Node::Sin(a) => (syntax.sin.0, a, "", None, syntax.sin.1),
-            Node::Cos(a) => (syntax.cos.0, a, "", None, syntax.cos.1),
-        };
+            _ => {}
+        }
+        // Literal operators keep each push a few inline stores, not a copy call.
         out.push_str(syntax.define);
         push_number(out, next);
         out.push_str(" = ");
-        out.push_str(pre);
-        names[a.0 as usize].push_to(out);
-        out.push_str(op);
-        if let Some(b) = b {
+        let binary = |out: &mut String, a: Id, op: &str, b: Id| {
+            names[a.0 as usize].push_to(out);
+            out.push_str(op);
             names[b.0 as usize].push_to(out);
+        };
+        match *node {
+            Node::Add(a, b) => binary(out, a, " + ", b),
+            Node::Sub(a, b) => binary(out, a, " - ", b),
+            Node::Mul(a, b) => binary(out, a, " * ", b),
+            Node::Div(a, b) => binary(out, a, " / ", b),
+            Node::Neg(a) => {
+                out.push('-');
+                names[a.0 as usize].push_to(out);
+            }
+            Node::Sin(a) | Node::Cos(a) => {
+                let (open, close) = if matches!(node, Node::Sin(_)) {
+                    syntax.sin
+                } else {
+                    syntax.cos
+                };
+                out.push_str(open);
+                names[a.0 as usize].push_to(out);
+                out.push_str(close);
+            }
+            Node::Input(..) | Node::Const(_) => unreachable!("named above"),
         }
-        out.push_str(post);
         out.push_str(";\n");
         names[i] = Name::Temp(next);
         next += 1;
@@ -361,19 +375,22 @@ pub fn statements(
 
 /// Appends a decimal number (cheaper than `write!` in the emitters' inner loop).
 pub fn push_number(out: &mut String, mut n: usize) {
-    // Digits from the last, into a buffer pushed once: a `char` push per digit
-    // was a tenth of a long chain's emission.
+    // Digits from the last, then pushed one by one: a byte push is an inline
+    // store, where `push_str` of a few bytes is a copy call and a UTF-8 check.
+    if n < 10 {
+        out.push(char::from(b'0' + n as u8));
+        return;
+    }
     let mut digits = [0u8; 20];
     let mut start = digits.len();
-    loop {
+    while n > 0 {
         start -= 1;
         digits[start] = b'0' + (n % 10) as u8;
         n /= 10;
-        if n == 0 {
-            break;
-        }
     }
-    out.push_str(std::str::from_utf8(&digits[start..]).expect("ASCII digits"));
+    for &d in &digits[start..] {
+        out.push(char::from(d));
+    }
 }
 
 #[cfg(test)]

@@ -412,11 +412,19 @@ impl<'a> Builder<'a> {
         }
         // Plan every needed angle before building, smallest first, so that sums
         // find their parts available and come from addition formulas.
-        let mut angles: Vec<Angle> = split
+        // Distinct configurations first: terms repeat them many times over.
+        let mut config_ids: Vec<u32> = split
             .iter()
             .flat_map(|(_, es)| es.iter().flatten())
-            .map(|t| self.configs[t.config as usize].2.clone())
+            .map(|t| t.config)
+            .collect();
+        config_ids.sort_unstable();
+        config_ids.dedup();
+        let mut angles: Vec<Angle> = config_ids
+            .into_iter()
+            .map(|c| &self.configs[c as usize].2)
             .filter(|a| !a.is_zero())
+            .cloned()
             .collect();
         let size = |a: &Angle| {
             (
