@@ -229,25 +229,37 @@ impl<'a> Builder<'a> {
 
     /// `p = Σ ±P · config` with `P` a parameter polynomial whose first term is positive.
     pub(crate) fn split_poly(&mut self, p: &Poly) -> Split {
-        let mut by_config: BTreeMap<Config, Vec<(Key, Rational)>> = BTreeMap::new();
-        for (k, c) in p.terms() {
-            let params = k.mono.0.iter().filter(|(s, _)| self.is_param(*s)).copied();
-            let config = k.mono.0.iter().filter(|(s, _)| !self.is_param(*s)).copied();
-            let key = Key {
-                mono: Monomial(params.collect()),
-                func: crate::algebra::normal::Func::One,
-                angle: Angle::default(),
-            };
-            by_config
-                .entry((Monomial(config.collect()), k.func, k.angle.clone()))
-                .or_default()
-                .push((key, c));
-        }
-        by_config
+        // Each term's configuration interned first, so that grouping sorts small
+        // integers and only the groups are ordered by their configurations.
+        let mut parts: Vec<(u32, Key, Rational)> = p
+            .terms()
+            .map(|(k, c)| {
+                let params = k.mono.0.iter().filter(|(s, _)| self.is_param(*s)).copied();
+                let config = k.mono.0.iter().filter(|(s, _)| !self.is_param(*s)).copied();
+                let key = Key {
+                    mono: Monomial(params.collect()),
+                    func: crate::algebra::normal::Func::One,
+                    angle: Angle::default(),
+                };
+                let config = self.intern((Monomial(config.collect()), k.func, k.angle.clone()));
+                (config, key, c)
+            })
+            .collect();
+        // Stable: a group's terms keep the polynomial's order.
+        parts.sort_by_key(|part| part.0);
+        let mut groups: Vec<&[(u32, Key, Rational)]> = parts.chunk_by(|a, b| a.0 == b.0).collect();
+        groups.sort_by(|a, b| self.config_order(a[0].0, b[0].0));
+        let polys: Vec<(Poly, u32)> = groups
             .into_iter()
-            .map(|(config, terms)| {
-                let poly =
-                    Poly::from_terms(terms).expect("regrouping existing terms cannot overflow");
+            .map(|group| {
+                let poly = Poly::from_terms(group.iter().map(|(_, k, c)| (k.clone(), *c)))
+                    .expect("regrouping existing terms cannot overflow");
+                (poly, group[0].0)
+            })
+            .collect();
+        polys
+            .into_iter()
+            .map(|(poly, config)| {
                 let negative = poly.terms().next().is_some_and(|(_, c)| c.is_negative());
                 let poly = if negative {
                     poly.neg()
@@ -255,7 +267,7 @@ impl<'a> Builder<'a> {
                 } else {
                     poly
                 };
-                (self.parameter_poly(poly), negative, self.intern(config))
+                (self.parameter_poly(poly), negative, config)
             })
             .collect()
     }
@@ -365,6 +377,24 @@ impl<'a> Builder<'a> {
         i
     }
 
+    /// The nonzero angles of some configurations, each once, in the angles'
+    /// order: the distinct configurations are found first, as terms repeat
+    /// them many times over.
+    fn distinct_angles(&self, configs: impl Iterator<Item = u32>) -> Vec<Angle> {
+        let mut ids: Vec<u32> = configs.collect();
+        ids.sort_unstable();
+        ids.dedup();
+        let mut angles: Vec<Angle> = ids
+            .into_iter()
+            .map(|c| &self.configs[c as usize].2)
+            .filter(|a| !a.is_zero())
+            .cloned()
+            .collect();
+        angles.sort_unstable();
+        angles.dedup();
+        angles
+    }
+
     /// Orders interned configurations as the configurations themselves.
     pub(crate) fn config_order(&self, a: u32, b: u32) -> std::cmp::Ordering {
         self.configs[a as usize].cmp(&self.configs[b as usize])
@@ -412,20 +442,12 @@ impl<'a> Builder<'a> {
         }
         // Plan every needed angle before building, smallest first, so that sums
         // find their parts available and come from addition formulas.
-        // Distinct configurations first: terms repeat them many times over.
-        let mut config_ids: Vec<u32> = split
-            .iter()
-            .flat_map(|(_, es)| es.iter().flatten())
-            .map(|t| t.config)
-            .collect();
-        config_ids.sort_unstable();
-        config_ids.dedup();
-        let mut angles: Vec<Angle> = config_ids
-            .into_iter()
-            .map(|c| &self.configs[c as usize].2)
-            .filter(|a| !a.is_zero())
-            .cloned()
-            .collect();
+        let mut angles = self.distinct_angles(
+            split
+                .iter()
+                .flat_map(|(_, es)| es.iter().flatten())
+                .map(|t| t.config),
+        );
         let size = |a: &Angle| {
             (
                 a.0.len(),
@@ -433,7 +455,6 @@ impl<'a> Builder<'a> {
             )
         };
         angles.sort_by(|a, b| size(a).cmp(&size(b)).then_with(|| a.cmp(b)));
-        angles.dedup();
         let mut trig = Trig::default();
         for a in &angles {
             trig.plan(a);
@@ -823,14 +844,8 @@ impl<'a> Builder<'a> {
     ) -> Program {
         let mut prog = Program::with_capacity(256);
         self.states.clear();
-        let mut angles: Vec<Angle> = rows
-            .iter()
-            .flatten()
-            .map(|t| self.configs[t.config as usize].2.clone())
-            .filter(|a| !a.is_zero())
-            .collect();
-        angles.sort_by_key(|a| (a.0.len(), a.clone()));
-        angles.dedup();
+        let mut angles = self.distinct_angles(rows.iter().flatten().map(|t| t.config));
+        angles.sort_by(|a, b| a.0.len().cmp(&b.0.len()).then_with(|| a.cmp(b)));
         let mut trig = Trig::default();
         for a in &angles {
             trig.plan(a);
