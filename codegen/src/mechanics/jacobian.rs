@@ -55,20 +55,38 @@ fn compute(m: &Model) -> Result<Parts, OpError> {
         }
         jacobians.push((jx, jy, ja));
     }
+    // m·J and I·j once per body and coordinate, so each entry of M is one
+    // product per part, summed once.
+    let weighted: Vec<(Vec<Poly>, Vec<Poly>, Vec<Poly>)> = m
+        .bodies
+        .iter()
+        .zip(&jacobians)
+        .map(|(b, (jx, jy, ja))| {
+            let times = |factor: &Poly, column: &[Poly]| {
+                column
+                    .iter()
+                    .map(|j| factor.mul(j))
+                    .collect::<Result<Vec<_>, _>>()
+            };
+            Ok((
+                times(&b.mass, jx)?,
+                times(&b.mass, jy)?,
+                times(&b.inertia, ja)?,
+            ))
+        })
+        .collect::<Result<_, OpError>>()?;
     let mut mass = vec![vec![Poly::zero(); n]; n];
     for a in 0..n {
         for c in a..n {
-            let mut sum = Poly::zero();
-            for (b, (jx, jy, ja)) in m.bodies.iter().zip(&jacobians) {
-                let linear = jx[a].mul(&jx[c])?.add(&jy[a].mul(&jy[c])?)?;
-                if !linear.is_zero() {
-                    sum = sum.add(&b.mass.mul(&linear)?)?;
-                }
-                let angular = ja[a].mul(&ja[c])?;
-                if !angular.is_zero() {
-                    sum = sum.add(&b.inertia.mul(&angular)?)?;
+            let mut parts = Vec::new();
+            for ((jx, jy, ja), (mjx, mjy, ija)) in jacobians.iter().zip(&weighted) {
+                for (weighted, plain) in [(mjx, jx), (mjy, jy), (ija, ja)] {
+                    if !weighted[a].is_zero() && !plain[c].is_zero() {
+                        parts.push(weighted[a].mul(&plain[c])?);
+                    }
                 }
             }
+            let sum = Poly::sum(parts)?;
             mass[c][a] = sum.clone();
             mass[a][c] = sum;
         }
@@ -92,19 +110,28 @@ fn compute(m: &Model) -> Result<Parts, OpError> {
         .iter()
         .map(|&q| Poly::symbol(s.velocity(q)))
         .collect();
+    // C_a = Σ_bc Γ_abc q̇_b q̇_c with Γ_abc = ∂M_ab/∂q_c − ½ ∂M_bc/∂q_a; the
+    // pairs (b, c) and (c, b) share q̇_b q̇_c, and M is symmetric, so each
+    // unordered pair is one product: (Γ_abc + Γ_acb) = ∂M_ab/∂q_c + ∂M_ac/∂q_b − ∂M_bc/∂q_a.
     let mut coriolis = Vec::with_capacity(n);
     for a in 0..n {
-        let mut sum = Poly::zero();
+        let mut parts = Vec::new();
         for b in 0..n {
-            for c in 0..n {
-                let gamma = derivative[a][b][c].sub(&derivative[b][c][a].scale(half)?)?;
+            for c in b..n {
+                let gamma = if b == c {
+                    derivative[a][b][b].sub(&derivative[b][b][a].scale(half)?)?
+                } else {
+                    derivative[a][b][c]
+                        .add(&derivative[a][c][b])?
+                        .sub(&derivative[b][c][a])?
+                };
                 if gamma.is_zero() {
                     continue;
                 }
-                sum = sum.add(&gamma.mul(&velocity[b].mul(&velocity[c])?)?)?;
+                parts.push(gamma.mul(&velocity[b].mul(&velocity[c])?)?);
             }
         }
-        coriolis.push(sum);
+        coriolis.push(Poly::sum(parts)?);
     }
     // G: ∂V/∂q_a per field component that is an input; other inputs (prescribed
     // accelerations) do not reach bodies of the generalized coordinates alone.
