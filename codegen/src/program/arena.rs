@@ -200,13 +200,16 @@ impl Program {
             Node::Mul(a, b) if b < a => Node::Mul(b, a),
             n => n,
         };
-        if let Some(&id) = self.memo.get(&node) {
-            return id;
+        // One lookup: a node is hashed once whether it is new or not.
+        match self.memo.entry(node) {
+            std::collections::hash_map::Entry::Occupied(seen) => *seen.get(),
+            std::collections::hash_map::Entry::Vacant(slot) => {
+                let id = Id(u32::try_from(self.nodes.len()).expect("fewer than 2^32 nodes"));
+                self.nodes.push(node);
+                slot.insert(id);
+                id
+            }
         }
-        let id = Id(u32::try_from(self.nodes.len()).expect("fewer than 2^32 nodes"));
-        self.nodes.push(node);
-        self.memo.insert(node, id);
-        id
     }
 
     pub(crate) fn input(&mut self, arg: Arg, index: usize) -> Id {

@@ -230,30 +230,37 @@ impl<'a> Builder<'a> {
     /// `p = Σ ±P · config` with `P` a parameter polynomial whose first term is positive.
     pub(crate) fn split_poly(&mut self, p: &Poly) -> Split {
         // Each term's configuration interned first, so that grouping sorts small
-        // integers and only the groups are ordered by their configurations.
-        let mut parts: Vec<(u32, Key, Rational)> = p
-            .terms()
-            .map(|(k, c)| {
-                let params = k.mono.0.iter().filter(|(s, _)| self.is_param(*s)).copied();
-                let config = k.mono.0.iter().filter(|(s, _)| !self.is_param(*s)).copied();
-                let key = Key {
-                    mono: Monomial(params.collect()),
-                    func: crate::algebra::normal::Func::One,
-                    angle: Angle::default(),
-                };
-                let config = self.intern((Monomial(config.collect()), k.func, k.angle.clone()));
-                (config, key, c)
-            })
-            .collect();
-        // Stable: a group's terms keep the polynomial's order.
-        parts.sort_by_key(|part| part.0);
-        let mut groups: Vec<&[(u32, Key, Rational)]> = parts.chunk_by(|a, b| a.0 == b.0).collect();
+        // integers (the terms themselves are large) and only the groups are
+        // ordered by their configurations.
+        let mut parameter_terms: Vec<Option<(Key, Rational)>> = Vec::with_capacity(p.term_count());
+        let mut order: Vec<(u32, u32)> = Vec::with_capacity(p.term_count());
+        for (index, (k, c)) in p.terms().enumerate() {
+            let params = k.mono.0.iter().filter(|(s, _)| self.is_param(*s)).copied();
+            let config = k.mono.0.iter().filter(|(s, _)| !self.is_param(*s)).copied();
+            let key = Key {
+                mono: Monomial(params.collect()),
+                func: crate::algebra::normal::Func::One,
+                angle: Angle::default(),
+            };
+            let config = self.intern((Monomial(config.collect()), k.func, k.angle.clone()));
+            parameter_terms.push(Some((key, c)));
+            order.push((config, index as u32));
+        }
+        // (configuration, term index) pairs are distinct: a group keeps the
+        // polynomial's order of its terms.
+        order.sort_unstable();
+        let mut groups: Vec<&[(u32, u32)]> = order.chunk_by(|a, b| a.0 == b.0).collect();
         groups.sort_by(|a, b| self.config_order(a[0].0, b[0].0));
         let polys: Vec<(Poly, u32)> = groups
             .into_iter()
             .map(|group| {
-                let poly = Poly::from_terms(group.iter().map(|(_, k, c)| (k.clone(), *c)))
-                    .expect("regrouping existing terms cannot overflow");
+                let terms = group.iter().map(|&(_, i)| {
+                    parameter_terms[i as usize]
+                        .take()
+                        .expect("each term is in one group")
+                });
+                let poly =
+                    Poly::from_terms(terms).expect("regrouping existing terms cannot overflow");
                 (poly, group[0].0)
             })
             .collect();
