@@ -374,22 +374,13 @@ pub fn statements(
 }
 
 /// Appends a decimal number (cheaper than `write!` in the emitters' inner loop).
-pub fn push_number(out: &mut String, mut n: usize) {
-    // Digits from the last, then pushed one by one: a byte push is an inline
-    // store, where `push_str` of a few bytes is a copy call and a UTF-8 check.
+pub fn push_number(out: &mut String, n: usize) {
     if n < 10 {
+        // One digit, one byte: an inline store.
         out.push(char::from(b'0' + n as u8));
-        return;
-    }
-    let mut digits = [0u8; 20];
-    let mut start = digits.len();
-    while n > 0 {
-        start -= 1;
-        digits[start] = b'0' + (n % 10) as u8;
-        n /= 10;
-    }
-    for &d in &digits[start..] {
-        out.push(char::from(d));
+    } else {
+        // itoa writes two digits per step from a table, without `fmt`'s machinery.
+        out.push_str(itoa::Buffer::new().format(n));
     }
 }
 
