@@ -406,13 +406,16 @@ impl Program {
     /// `Σ ±xᵢ`: positives added in a canonical order, negatives subtracted.
     pub(crate) fn sum(&mut self, mut parts: Vec<Signed>) -> Signed {
         parts.sort_by_key(|s| s.id);
-        let (pos, neg): (Vec<Signed>, Vec<Signed>) = parts.into_iter().partition(|s| !s.negative);
-        let fold = |p: &mut Program, xs: &[Signed]| {
-            xs.iter()
+        // The positive parts' sum, then the negative parts': filtered in place,
+        // as sums are many and mostly short.
+        let fold = |p: &mut Program, negative: bool| {
+            parts
+                .iter()
+                .filter(|s| s.negative == negative)
                 .map(|s| s.id)
                 .reduce(|a, b| p.add_node(Node::Add(a, b)))
         };
-        match (fold(self, &pos), fold(self, &neg)) {
+        match (fold(self, false), fold(self, true)) {
             (Some(p), Some(n)) => Signed {
                 id: self.add_node(Node::Sub(p, n)),
                 negative: false,
@@ -449,41 +452,38 @@ impl Program {
         // terms are a subset. One term smaller is the largest possible, and the
         // usual case (`tau_i = tau_(i+1) + Q_i`): looked up, not scanned for.
         let terms: Vec<(Id, Rational)> = want.iter().map(|(&x, &c)| (x, c)).collect();
+        let mut key: Vec<(Id, Rational)> = Vec::with_capacity(terms.len());
         let one_smaller = (0..terms.len())
             .take_while(|_| terms.len() <= 64)
             .filter_map(|skip| {
-                let key: Vec<(Id, Rational)> = terms
-                    .iter()
-                    .enumerate()
-                    .filter(|&(i, _)| i != skip)
-                    .map(|(_, &t)| t)
-                    .collect();
+                key.clear();
+                key.extend_from_slice(&terms[..skip]);
+                key.extend_from_slice(&terms[skip + 1..]);
                 self.combo_index.get(&key).copied()
             })
             .max();
-        let best = match one_smaller {
-            Some(i) => Some(self.combos[i].clone()),
-            None => self
-                .combos
+        let best = one_smaller.or_else(|| {
+            self.combos
                 .iter()
-                .filter(|(have, _)| {
+                .enumerate()
+                .filter(|(_, (have, _))| {
                     have.len() < want.len() && have.iter().all(|(x, c)| want.get(x) == Some(c))
                 })
-                .max_by_key(|(have, _)| have.len())
-                .cloned(),
-        };
+                .max_by_key(|(i, (have, _))| (have.len(), *i))
+                .map(|(i, _)| i)
+        });
         let mut parts = Vec::new();
-        let mut rest = want.clone();
-        if let Some((have, id)) = best {
-            for x in have.keys() {
-                rest.remove(x);
-            }
+        let have = best.map(|i| {
             parts.push(Signed {
-                id,
+                id: self.combos[i].1,
                 negative: false,
             });
-        }
-        for (x, c) in rest {
+            i
+        });
+        for (&x, &c) in &want {
+            if have.is_some_and(|i| self.combos[i].0.contains_key(&x)) {
+                continue;
+            }
             let mag = c.checked_abs().expect("small combination coefficients");
             let id = if mag == Rational::ONE {
                 x
