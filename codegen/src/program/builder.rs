@@ -718,6 +718,15 @@ impl<'a> Builder<'a> {
 
     /// The node of a configuration factor, or `None` for the factor 1.
     pub(crate) fn config(&self, prog: &mut Program, trig: &mut Trig, config: u32) -> Option<Id> {
+        if let Some(&id) = trig.config_nodes.get(&config) {
+            return id;
+        }
+        let id = self.build_config(prog, trig, config);
+        trig.config_nodes.insert(config, id);
+        id
+    }
+
+    fn build_config(&self, prog: &mut Program, trig: &mut Trig, config: u32) -> Option<Id> {
         let (mono, func, angle) = &self.configs[config as usize];
         let mut factors = Vec::new();
         for &(s, e) in &mono.0 {

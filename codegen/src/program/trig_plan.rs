@@ -18,6 +18,10 @@ pub(crate) struct Trig {
     memo: FxMap<(Func, Angle), Id>,
     /// Projections and rejections of `(x, y)` onto angles, for [`Trig::projection`].
     projections: FxMap<(Angle, Id, Id), (Id, Id)>,
+    /// The node of each interned configuration factor built in this program
+    /// (`None` for the factor 1), so a factor that many terms share is looked
+    /// up by its number rather than rebuilt from its monomial and angle.
+    pub(crate) config_nodes: FxMap<u32, Option<Id>>,
 }
 
 #[derive(Clone)]
