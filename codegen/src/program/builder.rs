@@ -217,7 +217,9 @@ impl<'a> Builder<'a> {
     pub(crate) fn split(&mut self, p: &'a Poly, state: State, out: &mut Vec<Term>) {
         self.cached_split(p);
         for &(poly, negative, config) in &self.splits[&(p as *const Poly)] {
-            let coeff = self.coefficients.lump(&self.parameter_polys[poly as usize]);
+            let coeff = self
+                .coefficients
+                .lump_numbered(poly, &self.parameter_polys[poly as usize]);
             out.push(Term {
                 negative,
                 coeff,
@@ -344,7 +346,9 @@ impl<'a> Builder<'a> {
             };
             out.push(Term {
                 negative,
-                coeff: self.coefficients.lump(&self.parameter_polys[poly as usize]),
+                coeff: self
+                    .coefficients
+                    .lump_numbered(poly, &self.parameter_polys[poly as usize]),
                 config: group[0].0,
                 state,
             });

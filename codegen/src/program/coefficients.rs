@@ -13,6 +13,8 @@ pub struct Coefficients {
     pub polys: Vec<Poly>,
     index: FxMap<Poly, usize>,
     negations: HashMap<usize, usize>,
+    /// [`Coefficients::lump_numbered`]'s answers by the caller's number.
+    by_number: Vec<Option<usize>>,
 }
 
 impl Coefficients {
@@ -40,6 +42,22 @@ impl Coefficients {
         self.polys.len() - 1
     }
 
+    /// [`Coefficients::lump`] of `p`, which the caller numbers (the builder's
+    /// interned parameter polynomials): remembered by that number, so that a
+    /// polynomial many entries share is hashed once rather than per use.
+    pub(crate) fn lump_numbered(&mut self, number: u32, p: &Poly) -> usize {
+        let number = number as usize;
+        if let Some(&Some(i)) = self.by_number.get(number) {
+            return i;
+        }
+        let i = self.lump(p);
+        if self.by_number.len() <= number {
+            self.by_number.resize(number + 1, None);
+        }
+        self.by_number[number] = Some(i);
+        i
+    }
+
     /// Where the table stands: what [`Coefficients::take_since`] goes back to
     /// when a function is built in several forms and only one is kept.
     pub(crate) fn mark(&self) -> usize {
@@ -62,6 +80,12 @@ impl Coefficients {
                 (p, indexed)
             })
             .collect();
+        // Remembered indices from the mark on no longer name these polynomials.
+        for slot in &mut self.by_number {
+            if slot.is_some_and(|i| i >= mark) {
+                *slot = None;
+            }
+        }
         let mut negations: Vec<(usize, usize)> = Vec::new();
         self.negations.retain(|&i, &mut j| {
             let kept = j < mark;
@@ -136,5 +160,26 @@ mod tests {
         assert_eq!(table.lump(&p(3)), 1);
         assert_eq!(table.negated(0), 2);
         assert_eq!(table.lump(&p(5)), 3);
+    }
+
+    /// A numbered lump answers as `lump` does, also after the coefficients it
+    /// remembered were taken away and others took their places.
+    #[test]
+    fn numbered_lumps_forget_what_was_taken() {
+        let p = |n: i128| Poly::constant(Rational::int(n));
+        let mut table = Coefficients::default();
+        assert_eq!(table.lump_numbered(4, &p(2)), 0);
+        let mark = table.mark();
+        assert_eq!(table.lump_numbered(0, &p(3)), 1);
+        assert_eq!(table.lump_numbered(0, &p(3)), 1);
+        let taken = table.take_since(mark);
+        // Index 1 is now another polynomial's; number 0 must not still say 1.
+        assert_eq!(table.lump(&p(7)), 1);
+        assert_eq!(table.lump_numbered(0, &p(3)), 2);
+        assert_eq!(table.lump_numbered(4, &p(2)), 0);
+        table.roll_back(mark);
+        table.put_back(taken);
+        assert_eq!(table.lump_numbered(0, &p(3)), 1);
+        assert_eq!(table.polys, vec![p(2), p(3)]);
     }
 }
