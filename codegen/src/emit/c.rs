@@ -249,7 +249,7 @@ fn body(
             "    const float t"
         },
         param: "p->",
-        coeff: "k->k[",
+        coeff: "k->k",
         constant: &|x| literal(x, prec),
         sin: (if f64 { "sin(" } else { "sinf(" }, ")"),
         cos: (if f64 { "cos(" } else { "cosf(" }, ")"),

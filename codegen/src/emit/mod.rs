@@ -224,7 +224,7 @@ pub struct Syntax<'a> {
     pub define: &'a str,
     /// Before a parameter's name (`p->`, `p.`).
     pub param: &'a str,
-    /// Before a coefficient's index (`k->k[`, `k.k[`).
+    /// The coefficients' array (`k->k`, `k.k`).
     pub coeff: &'a str,
     /// A constant's spelling.
     pub constant: &'a dyn Fn(f64) -> String,
@@ -240,18 +240,23 @@ pub struct Syntax<'a> {
     pub sincos: &'a SinCosWriter<'a>,
 }
 
-/// How a statement refers to a node's value.
+/// How a statement refers to a node's value: arguments by reference to their
+/// spelling, so that no name needs its own allocation.
 #[derive(Clone)]
-pub enum Name {
+pub enum Name<'a> {
     /// Not defined yet.
     Unset,
     /// `t<n>`.
     Temp(usize),
-    /// An argument element or a literal.
+    /// `array[index]`: an argument's element.
+    Element(&'a str, u32),
+    /// A parameter: the prefix (`p->`, `p.`), then its name.
+    Param(&'a str, &'a str),
+    /// A literal.
     Text(String),
 }
 
-impl Name {
+impl Name<'_> {
     /// Appends the name.
     pub fn push_to(&self, out: &mut String) {
         match self {
@@ -259,6 +264,16 @@ impl Name {
             Name::Temp(n) => {
                 out.push('t');
                 push_number(out, *n);
+            }
+            Name::Element(array, index) => {
+                out.push_str(array);
+                out.push('[');
+                push_number(out, *index as usize);
+                out.push(']');
+            }
+            Name::Param(prefix, name) => {
+                out.push_str(prefix);
+                out.push_str(name);
             }
             Name::Text(s) => out.push_str(s),
         }
@@ -269,14 +284,14 @@ impl Name {
 /// numbered in order) and returns every node's name, for the outputs. Each of
 /// the function's argument arrays `inputs` (`k` or `p` among them) that the
 /// program does not read is marked unused first. Written with `push_str`, not `format!`: this is the emitters' inner loop.
-pub fn statements(
+pub fn statements<'a>(
     out: &mut String,
-    d: &Dynamics,
+    d: &'a Dynamics,
     prog: &Program,
-    syntax: &Syntax,
+    syntax: &Syntax<'a>,
     inputs: &[Arg],
     trig: crate::front::model::TrigMode,
-) -> Vec<Name> {
+) -> Vec<Name<'a>> {
     for &a in inputs.iter().filter(|&&a| !uses(prog, a)) {
         (syntax.unused)(out, arg_name(a));
     }
@@ -310,24 +325,15 @@ pub fn statements(
         }
         match *node {
             Node::Input(Arg::Param, j) => {
-                let mut n = String::from(syntax.param);
-                n.push_str(&d.model.parameters[j as usize].name);
-                names[i] = Name::Text(n);
+                names[i] = Name::Param(syntax.param, &d.model.parameters[j as usize].name);
                 continue;
             }
             Node::Input(Arg::Coeff, j) => {
-                let mut n = String::from(syntax.coeff);
-                push_number(&mut n, j as usize);
-                n.push(']');
-                names[i] = Name::Text(n);
+                names[i] = Name::Element(syntax.coeff, j);
                 continue;
             }
             Node::Input(a, j) => {
-                let mut n = String::from(arg_name(a));
-                n.push('[');
-                push_number(&mut n, j as usize);
-                n.push(']');
-                names[i] = Name::Text(n);
+                names[i] = Name::Element(arg_name(a), j);
                 continue;
             }
             Node::Const(c) => {

@@ -304,18 +304,18 @@ fn list(out: &mut String, names: &[Name], values: &[crate::program::Id]) {
 }
 
 /// The statements of a program; returns every node's name, for its outputs.
-fn body(
+fn body<'a>(
     out: &mut String,
     bodies: &mut Bodies,
-    d: &Dynamics,
+    d: &'a Dynamics,
     prog: &Program,
     inputs: &[Arg],
     trig: TrigMode,
-) -> Vec<Name> {
+) -> Vec<Name<'a>> {
     let syntax = Syntax {
         define: "let t",
         param: "p.",
-        coeff: "k.k[",
+        coeff: "k.k",
         constant: &|x| format!("::nalgebra::convert::<f64, T>({x}f64)"),
         sin: ("", ".sin()"),
         cos: ("", ".cos()"),
