@@ -297,7 +297,10 @@ impl Poly {
             if kept > 0 && terms[kept - 1].1.is_zero() {
                 kept -= 1;
             }
-            terms.swap(kept, i);
+            // Terms are large; most are already in place.
+            if kept != i {
+                terms.swap(kept, i);
+            }
             kept += 1;
         }
         if kept > 0 && terms[kept - 1].1.is_zero() {
