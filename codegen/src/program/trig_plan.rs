@@ -13,8 +13,12 @@ use crate::front::model::Model;
 /// already available, else by a call.
 #[derive(Default)]
 pub(crate) struct Trig {
-    /// Angles whose sine and cosine are available, and how.
+    /// Angles whose sine and cosine are available, and how, in the order they
+    /// were planned (the order in which sums look for their parts).
     available: Vec<(Angle, Source)>,
+    /// Each available angle's place in `available`: planning asks, for every
+    /// candidate part, whether the other part is available.
+    available_index: FxMap<Angle, usize>,
     memo: FxMap<(Func, Angle), Id>,
     /// Projections and rejections of `(x, y)` onto angles, for [`Trig::projection`].
     projections: FxMap<(Angle, Id, Id), (Id, Id)>,
@@ -38,12 +42,7 @@ impl Trig {
             return id;
         }
         self.plan(angle);
-        let source = self
-            .available
-            .iter()
-            .find(|(a, _)| a == angle)
-            .map(|(_, s)| s.clone())
-            .expect("planned");
+        let source = self.source(angle);
         let id = match source {
             Source::Call => {
                 let mut parts = Vec::new();
@@ -131,12 +130,7 @@ impl Trig {
         if let Some(&pr) = self.projections.get(&(angle.clone(), x, y)) {
             return pr;
         }
-        let source = self
-            .available
-            .iter()
-            .find(|(a, _)| a == angle)
-            .map(|(_, s)| s.clone())
-            .expect("planned");
+        let source = self.source(angle);
         // Rotate from a part whose projection exists already; else project directly.
         let base = match &source {
             Source::Sum(u, v, 1) if self.projections.contains_key(&(v.clone(), x, y)) => {
@@ -174,29 +168,47 @@ impl Trig {
 
     /// Makes an angle available: from two available angles if possible, else by a call.
     pub(crate) fn plan(&mut self, angle: &Angle) {
-        if self.available.iter().any(|(a, _)| a == angle) {
+        if self.available_index.contains_key(angle) {
             return;
         }
         for i in 0..self.available.len() {
             let x = &self.available[i].0;
-            for sign in [1i64, -1] {
-                // angle = x + sign·y  ⇒  y = sign·(angle − x)
-                // On overflow no formula is used.
-                let y = angle
-                    .combine(x, -1)
-                    .and_then(|d| Angle::default().combine(&d, sign));
-                let Ok(y) = y else {
+            // angle = x + sign·y  ⇒  sign·y = angle − x, and of y and −y only
+            // the one with a positive first coefficient can be available.
+            // On overflow no formula is used.
+            let Ok(difference) = angle.combine(x, -1) else {
+                continue;
+            };
+            let Some(&(_, first)) = difference.0.first() else {
+                continue;
+            };
+            let (sign, y) = if first > 0 {
+                (1, difference)
+            } else {
+                let Ok(negated) = Angle::default().combine(&difference, -1) else {
                     continue;
                 };
-                if !y.0.is_empty() && y.0[0].1 > 0 && self.available.iter().any(|(a, _)| *a == y) {
-                    let x = x.clone();
-                    self.available
-                        .push((angle.clone(), Source::Sum(x, y, sign)));
-                    return;
-                }
+                (-1, negated)
+            };
+            if self.available_index.contains_key(&y) {
+                let x = x.clone();
+                self.make_available(angle, Source::Sum(x, y, sign));
+                return;
             }
         }
-        self.available.push((angle.clone(), Source::Call));
+        self.make_available(angle, Source::Call);
+    }
+
+    fn make_available(&mut self, angle: &Angle, source: Source) {
+        self.available_index
+            .insert(angle.clone(), self.available.len());
+        self.available.push((angle.clone(), source));
+    }
+
+    /// How a planned angle's sine and cosine are computed.
+    fn source(&self, angle: &Angle) -> Source {
+        let i = self.available_index[angle];
+        self.available[i].1.clone()
     }
 }
 
