@@ -303,7 +303,8 @@ impl Change {
     fn back(&self, m: &Model, p: Parts, h: Vec<Vec<Poly>>) -> Result<Derived, OpError> {
         let nq = self.phi.len();
         // The same few angles recur in thousands of terms.
-        let memo: std::cell::RefCell<HashMap<Angle, Option<Angle>>> = Default::default();
+        let memo: std::cell::RefCell<rustc_hash::FxHashMap<Angle, Option<Angle>>> =
+            Default::default();
         let from_phi = |a: &Angle| {
             if let Some(x) = memo.borrow().get(a) {
                 return x.clone();

@@ -3,7 +3,6 @@
 
 use super::arena::FxMap;
 use crate::algebra::normal::Poly;
-use std::collections::HashMap;
 
 /// The lumped coefficients: parameter polynomials, each with a canonical sign
 /// (first term positive), numbered in order of first use.
@@ -12,7 +11,7 @@ pub struct Coefficients {
     /// `k[i]` as a polynomial in the parameters.
     pub polys: Vec<Poly>,
     index: FxMap<Poly, usize>,
-    negations: HashMap<usize, usize>,
+    negations: FxMap<usize, usize>,
     /// [`Coefficients::lump_numbered`]'s answers by the caller's number.
     by_number: Vec<Option<usize>>,
 }

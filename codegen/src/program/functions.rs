@@ -3,13 +3,12 @@
 //! how its program is made; the emitters, the operation-count listing and the tests
 //! iterate it. Adding a function is one entry and its builder (below).
 
-use super::arena::{Arg, Id, Node, OpCount, Output, Program, Signed};
+use super::arena::{Arg, FxMap, Id, Node, OpCount, Output, Program, Signed};
 use super::builder::{Builder, ChainForm, Combine, Entries, OutSpec, State};
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymId;
 use crate::mechanics::Dynamics;
-use std::collections::HashMap;
 
 /// An array dimension, named as in the contract (`P_NQ` in C, `NQ` in Rust).
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -529,7 +528,7 @@ impl<'a> Builder<'a> {
     pub(crate) fn coeffs(&self) -> Program {
         let mut prog = Program::default();
         let params = &self.d.model.parameters;
-        let index: HashMap<SymId, usize> = params
+        let index: FxMap<SymId, usize> = params
             .iter()
             .enumerate()
             .map(|(i, p)| (p.symbol, i))
@@ -585,7 +584,7 @@ fn product(prog: &mut Program, mut factors: Vec<Id>, c: Rational) -> Signed {
 fn total_mass_reciprocal(
     prog: &mut Program,
     m: &crate::front::model::Model,
-    index: &HashMap<SymId, usize>,
+    index: &FxMap<SymId, usize>,
 ) -> Id {
     let mut parts = Vec::new();
     for body in &m.bodies {

@@ -7,11 +7,11 @@
 //! `T = Σ ½ (m |ṗ|² + I θ̇²)` over the bodies and `V = Σ m (a1 x + a2 y)`, the
 //! latter split by field component so that `a` enters as an argument.
 
+use super::arena::FxMap;
 use crate::algebra::normal::{Func, Key, OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{SymId, Symbols};
 use crate::mechanics::Dynamics;
-use std::collections::HashMap;
 
 /// Everything the kinematic functions read, in the normal form.
 pub(crate) struct Kinematics {
@@ -51,7 +51,7 @@ impl Kinematics {
             .chain(m.points.iter().map(|p| p.position.clone()))
             .collect();
         // Which velocity-basis entry each rate is (either sign), for the bias.
-        let mut rates_of_basis: HashMap<Poly, usize> = HashMap::new();
+        let mut rates_of_basis: FxMap<Poly, usize> = FxMap::default();
         for (j, w) in m.velocity_basis.iter().enumerate() {
             rates_of_basis.entry(w.neg()?).or_insert(j);
             rates_of_basis.entry(w.clone()).or_insert(j);
@@ -129,7 +129,7 @@ fn expanded_bias(row: &[Poly], coordinates: &[SymId], s: &Symbols) -> Result<Pol
 fn by_basis_squares(
     position: &Poly,
     s: &Symbols,
-    rates_of_basis: &HashMap<Poly, usize>,
+    rates_of_basis: &FxMap<Poly, usize>,
 ) -> Result<Option<BiasParts>, OpError> {
     let mut parts: Vec<Vec<(Key, Rational)>> = Vec::new();
     for (key, c) in position.terms() {
