@@ -473,15 +473,14 @@ impl Program {
                 .map(|(i, _)| i)
         });
         let mut parts = Vec::new();
-        let have = best.map(|i| {
+        if let Some(i) = best {
             parts.push(Signed {
                 id: self.combos[i].1,
                 negative: false,
             });
-            i
-        });
+        }
         for (&x, &c) in &want {
-            if have.is_some_and(|i| self.combos[i].0.contains_key(&x)) {
+            if best.is_some_and(|i| self.combos[i].0.contains_key(&x)) {
                 continue;
             }
             let mag = c.checked_abs().expect("small combination coefficients");
