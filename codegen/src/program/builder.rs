@@ -253,32 +253,24 @@ impl<'a> Builder<'a> {
         order.sort_unstable();
         let mut groups: Vec<&[(u32, u32)]> = order.chunk_by(|a, b| a.0 == b.0).collect();
         groups.sort_by(|a, b| self.config_order(a[0].0, b[0].0));
-        let polys: Vec<(Poly, u32)> = groups
-            .into_iter()
-            .map(|group| {
-                let terms = group.iter().map(|&(_, i)| {
-                    parameter_terms[i as usize]
-                        .take()
-                        .expect("each term is in one group")
-                });
-                let poly =
-                    Poly::from_terms(terms).expect("regrouping existing terms cannot overflow");
-                (poly, group[0].0)
-            })
-            .collect();
-        polys
-            .into_iter()
-            .map(|(poly, config)| {
-                let negative = poly.terms().next().is_some_and(|(_, c)| c.is_negative());
-                let poly = if negative {
-                    poly.neg()
-                        .expect("negating a reduced coefficient cannot overflow")
-                } else {
-                    poly
-                };
-                (self.parameter_poly(poly), negative, config)
-            })
-            .collect()
+        let mut split = Vec::with_capacity(groups.len());
+        for group in groups {
+            let terms = group.iter().map(|&(_, i)| {
+                parameter_terms[i as usize]
+                    .take()
+                    .expect("each term is in one group")
+            });
+            let poly = Poly::from_terms(terms).expect("regrouping existing terms cannot overflow");
+            let negative = poly.terms().next().is_some_and(|(_, c)| c.is_negative());
+            let poly = if negative {
+                poly.neg()
+                    .expect("negating a reduced coefficient cannot overflow")
+            } else {
+                poly
+            };
+            split.push((self.parameter_poly(poly), negative, group[0].0));
+        }
+        split
     }
 
     fn parameter_poly(&mut self, p: Poly) -> u32 {
