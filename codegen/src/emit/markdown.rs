@@ -140,16 +140,11 @@ pub fn render(d: &Dynamics, header: &str, picture: Option<&str>) -> String {
     ] {
         writeln!(out, "\n## {title}\n").unwrap();
         if let (Err(e), "M" | "H") = (&joint, letter) {
-            let why = match e {
-                crate::algebra::normal::OpError::TooLarge => format!(
-                    "an entry has more than {} terms",
-                    crate::algebra::normal::MAX_TERMS
-                ),
-                _ => "a coefficient overflows".to_string(),
-            };
+            let doing = format!("mapping {letter} back to the model's coordinates");
+            let (_, why) = crate::mechanics::op_message(m, &doing, *e);
             writeln!(
                 out,
-                "Not written: mapping ${letter}$ back from the velocity basis fails ({why}); the emitted code reads it in the basis."
+                "Not written: {why}; the emitted code reads ${letter}$ in the velocity basis."
             )
             .unwrap();
         }

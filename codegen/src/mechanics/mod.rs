@@ -228,8 +228,19 @@ const MAPPING_BACK: &str = "mapping M back to the model's coordinates";
 /// equations, at its bodies: mapping `M` back from the velocity basis here, the
 /// programs' polynomials in the pipeline.
 pub(crate) fn op_error(m: &Model, doing: &str, e: crate::algebra::normal::OpError) -> Error {
+    let (kind, message) = op_message(m, doing, e);
+    Diagnostic::at(kind, message, &m.source, m.spans.bodies.clone()).into()
+}
+
+/// What went wrong, in words, for [`op_error`] and for the Markdown, which says
+/// why it leaves out what it cannot map back.
+pub(crate) fn op_message(
+    m: &Model,
+    doing: &str,
+    e: crate::algebra::normal::OpError,
+) -> (ErrorKind, String) {
     use crate::algebra::normal::{MAX_TERMS, OpError};
-    let (kind, message) = match e {
+    match e {
         OpError::TooLarge => (
             ErrorKind::Limit,
             format!("a polynomial has more than {MAX_TERMS} terms while {doing}"),
@@ -245,8 +256,7 @@ pub(crate) fn op_error(m: &Model, doing: &str, e: crate::algebra::normal::OpErro
                 m.symbols.name(x)
             ),
         ),
-    };
-    Diagnostic::at(kind, message, &m.source, m.spans.bodies.clone()).into()
+    }
 }
 
 #[cfg(test)]
