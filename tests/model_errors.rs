@@ -195,6 +195,13 @@ case!(two_unknown_symbols_in_two_links, [r#"com = "x1c""# => r#"com = "y1c""#, r
 case!(missing_field, ["inertia = \"I2\"\n" => ""], Schema, [At("«[[chain.link]]»\nname = \"thigh\"")]);
 case!(unknown_field, ["name = \"thigh\"\n" => "name = \"thigh\"\ncolour = \"red\"\n"], Schema, [At("«colour» = \"red\"")]);
 case!(wrong_type, ["value = 0.35," => "value = \"heavy\","], Schema, [At(r#"value = «"heavy"»"#)]);
+// Every unknown key and wrong value is reported at once, in document order, and a
+// table with a problem is not also said to miss the field a typo stands for.
+case!(two_misspelt_keys_in_two_links, [r#"mass = "m1""# => r#"mas = "m1""#, r#"inertia = "I2""# => r#"inertai = "I2""#], Schema, [At(r#"«mas» = "m1""#), At(r#"«inertai» = "I2""#)]);
+case!(a_wrong_value_and_an_unknown_key, ["value = 0.35," => "value = \"heavy\",", "name = \"thigh\"\n" => "name = \"thigh\"\ncolour = \"red\"\n"], Schema, [At(r#"value = «"heavy"»"#), At("«colour» = \"red\"")]);
+// A point on a link whose own table has an error is not reported again.
+case!(point_on_a_link_with_an_error, [r#"mass = "m2""# => r#"mass = "m_thigh""#, "\n[chain]\n" => "\n[[point]]\nname = \"knee\"\nbody = \"thigh\"\noffset = [\"0\", \"-x2c\"]\n\n[chain]\n"], UnknownSymbol, [At(r#"mass = "«m_thigh»""#)]);
+case!(point_on_a_misspelt_body, ["\n[chain]\n" => "\n[[point]]\nname = \"knee\"\nbody = \"thigt\"\noffset = [\"0\", \"-x2c\"]\n\n[chain]\n"], UnknownSymbol, [At("body = \"«thigt»\"")]);
 case!(unknown_trig_mode, ["\n[dynamics]\n" => "\n[emit]\ntrig = \"fast\"\n\n[dynamics]\n"], Schema, [At("trig = \"«fast»\"")]);
 case!(wrong_type_of_an_expression, [r#"mass = "m1""# => "mass = 1"], Schema, [At("mass = «1»")]);
 

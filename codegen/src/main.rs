@@ -189,9 +189,13 @@ fn check(model: &Path) -> ExitCode {
     writeln!(r, "{}: model `{}`, {}", model.display(), m.name, m.title).unwrap();
     writeln!(
         r,
-        "  {nq} generalized and {} prescribed coordinates, {na} field components (a), {} actuators (u), {} parameters, {} bodies, {} lumped coefficients",
+        "  {nq} generalized and {} prescribed coordinates, {na} field components (a), {}, {} parameters, {} bodies, {} lumped coefficients",
         m.prescribed.len(),
-        if m.actuators.is_empty() { format!("{nq}, B = I") } else { m.actuators.len().to_string() },
+        match m.actuators.len() {
+            0 => "no actuators (B = I, u = tau)".to_string(),
+            1 => "1 actuator (u)".to_string(),
+            n => format!("{n} actuators (u)"),
+        },
         m.parameters.len(),
         m.bodies.len(),
         g.programs.coefficients.len()

@@ -312,7 +312,7 @@ fn check_reports_sizes_counts_and_timings() {
     for phrase in [
         "M 3×3",
         "G 3×3 (joints × field components), B 3×3",
-        "3, B = I",
+        "3 field components (a), no actuators (B = I, u = tau), ",
         "forward_dynamics",
         "linearize",
         "inverse_dynamics",

@@ -81,7 +81,11 @@ pub fn load(path: &str, bytes: &[u8]) -> Result<Model, Error> {
         }
     };
     let doc = toml::de::DeTable::parse(text).map_err(|e| diagnostic(e.message(), e.span()))?;
-    let raw: RawModel =
-        super::schema::read(&doc).map_err(|e| diagnostic(&e.message, Some(e.span)))?;
+    let raw: RawModel = super::schema::read(&doc).map_err(|problems| Error {
+        diagnostics: problems
+            .into_iter()
+            .flat_map(|e| diagnostic(&e.message, Some(e.span)).diagnostics)
+            .collect(),
+    })?;
     super::validate::validate(raw, &source)
 }

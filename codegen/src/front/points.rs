@@ -22,8 +22,14 @@ pub const COM: &str = "com";
 pub const INVERSE_MASS: &str = "1/m_total";
 
 impl Validator<'_> {
-    /// Validates the `[[point]]` tables against the model's bodies.
-    pub(super) fn points(&mut self, raw: &[Spanned<RawPoint>], bodies: &[Body]) -> Vec<Point> {
+    /// Validates the `[[point]]` tables against the model's valid `bodies`;
+    /// `declared` names every body the file declares, valid or not.
+    pub(super) fn points(
+        &mut self,
+        raw: &[Spanned<RawPoint>],
+        bodies: &[Body],
+        declared: &[String],
+    ) -> Vec<Point> {
         let mut out: Vec<Point> = Vec::new();
         let mut names: Vec<String> = vec![COM.to_string()];
         for p in raw {
@@ -58,7 +64,9 @@ impl Validator<'_> {
                     position,
                     body: None,
                 }),
-                (None, Some(body), Some(offset)) => self.attached(&name, body, offset, bodies),
+                (None, Some(body), Some(offset)) => {
+                    self.attached(&name, body, offset, bodies, declared)
+                }
                 _ => {
                     self.error(
                         ErrorKind::Schema,
@@ -99,13 +107,20 @@ impl Validator<'_> {
         body: &Spanned<String>,
         offset: &Spanned<Vec<Spanned<String>>>,
         bodies: &[Body],
+        declared: &[String],
     ) -> Option<Point> {
         let span = self.content_span(body);
         let Some(index) = bodies.iter().position(|b| b.name == *body.get_ref()) else {
-            let known: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+            if declared.contains(body.get_ref()) {
+                // The body is declared but had an error of its own, already reported.
+                return None;
+            }
             self.error(
                 ErrorKind::UnknownSymbol,
-                format!("point `{name}` is attached to `{}`, which is not a body of the model (its bodies: {})", body.get_ref(), known.join(", ")),
+                match crate::front::diag::nearest(body.get_ref(), declared.iter().map(String::as_str)) {
+                    Some(near) => format!("point `{name}` is attached to `{}`, which is not a body of the model (did you mean `{near}`?)", body.get_ref()),
+                    None => format!("point `{name}` is attached to `{}`, which is not a body of the model (its bodies: {})", body.get_ref(), declared.join(", ")),
+                },
                 span,
             );
             return None;

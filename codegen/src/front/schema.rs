@@ -8,7 +8,10 @@
 //! (`unknown field `colour`, expected one of …`, `missing field `inertia``,
 //! `invalid type: string "heavy", expected a number`), each at the same place:
 //! an unknown key at the key, a wrong value at the value, a missing field at its
-//! table. Like serde, the first problem in document order is reported.
+//! table. Unlike serde, every table is read even after a problem in another, so
+//! that every unknown key and every wrong value in the file is reported at once, in
+//! document order; a table that has a problem of its own is not also said to miss
+//! a field (a misspelt `mas` would otherwise report `mass` missing too).
 
 use std::ops::Range;
 use toml::Spanned;
@@ -20,10 +23,30 @@ pub(crate) struct SchemaError {
     pub(crate) span: Range<usize>,
 }
 
-type Result<T> = std::result::Result<T, SchemaError>;
+/// Every problem found, in document order (at least one).
+type Result<T> = std::result::Result<T, Vec<SchemaError>>;
 
 fn error<T>(message: String, span: Range<usize>) -> Result<T> {
-    Err(SchemaError { message, span })
+    Err(vec![SchemaError { message, span }])
+}
+
+/// The items' values, or the problems of every item that has one (not only the
+/// first item's), so that a mistake in the third `[[body]]` is not hidden by one in
+/// the first.
+fn all_or_problems<T>(items: impl Iterator<Item = Result<T>>) -> Result<Vec<T>> {
+    let mut values = Vec::new();
+    let mut problems = Vec::new();
+    for item in items {
+        match item {
+            Ok(v) => values.push(v),
+            Err(e) => problems.extend(e),
+        }
+    }
+    if problems.is_empty() {
+        Ok(values)
+    } else {
+        Err(problems)
+    }
 }
 
 pub(crate) struct RawModel {
@@ -150,7 +173,7 @@ fn string(v: &Spanned<DeValue<'_>>) -> Result<Spanned<String>> {
 fn strings(v: &Spanned<DeValue<'_>>) -> Result<Spanned<Vec<Spanned<String>>>> {
     match v.get_ref() {
         DeValue::Array(items) => {
-            let out = items.iter().map(string).collect::<Result<_>>()?;
+            let out = all_or_problems(items.iter().map(string))?;
             Ok(Spanned::new(v.span(), out))
         }
         _ => invalid(v, "a sequence"),
@@ -257,22 +280,28 @@ fn one_of(names: &[&str]) -> String {
     }
 }
 
-/// Reads the fields of a table in document order, so that the first problem in
-/// the file is the one reported (as serde's derive does): a key that is no field
-/// (serde's `deny_unknown_fields`), or a field's value that `each` rejects. The
-/// caller then reports the first missing field, in the order of its fields.
+/// Reads the fields of a table in document order and reports every problem in it,
+/// in that order: each key that is no field (serde's `deny_unknown_fields`) and
+/// each field's value that `each` rejects. Only when there is none does the caller
+/// go on to report the first missing field, in the order of its fields.
 fn in_order<'t, 'i>(f: &Fields<'t, 'i>, mut each: impl FnMut(&str) -> Result<()>) -> Result<()> {
+    let mut problems = Vec::new();
     for (key, _) in f.table.iter() {
         let name: &str = key.get_ref();
         if !f.names.contains(&name) {
-            return error(
-                format!("unknown field `{name}`, expected {}", one_of(f.names)),
-                key.span(),
-            );
+            problems.push(SchemaError {
+                message: format!("unknown field `{name}`, expected {}", one_of(f.names)),
+                span: key.span(),
+            });
+        } else if let Err(e) = each(name) {
+            problems.extend(e);
         }
-        each(name)?;
     }
-    Ok(())
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(problems)
+    }
 }
 
 /// Reads a model file's TOML (already parsed) into its raw parts.
@@ -327,11 +356,11 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
         }
         Ok(())
     })?;
-    let missing = |name: &str| -> SchemaError {
-        SchemaError {
+    let missing = |name: &str| -> Vec<SchemaError> {
+        vec![SchemaError {
             message: format!("missing field `{name}`"),
             span: doc.span(),
-        }
+        }]
     };
     Ok(RawModel {
         name: name.ok_or_else(|| missing("name"))?,
@@ -376,8 +405,7 @@ fn read_parameters(
     let DeValue::Table(table) = v.get_ref() else {
         return invalid(v, "a table");
     };
-    let mut out = Vec::new();
-    for (key, value) in table.iter() {
+    all_or_problems(table.iter().map(|(key, value)| {
         let f = Fields::of(
             value,
             &["value", "unit", "description"],
@@ -407,12 +435,11 @@ fn read_parameters(
                 None => f.required("description", |v| string(v).map(Spanned::into_inner))?,
             },
         };
-        out.push((
+        Ok((
             Spanned::new(key.span(), key.get_ref().to_string()),
             Spanned::new(value.span(), p),
-        ));
-    }
-    Ok(out)
+        ))
+    }))
 }
 
 fn read_field(v: &Spanned<DeValue<'_>>) -> Result<RawField> {
@@ -475,10 +502,11 @@ fn read_array<T>(
     read: impl Fn(&Spanned<DeValue<'_>>) -> Result<T>,
 ) -> Result<Vec<Spanned<T>>> {
     match v.get_ref() {
-        DeValue::Array(items) => items
-            .iter()
-            .map(|item| Ok(Spanned::new(item.span(), read(item)?)))
-            .collect(),
+        DeValue::Array(items) => all_or_problems(
+            items
+                .iter()
+                .map(|item| Ok(Spanned::new(item.span(), read(item)?))),
+        ),
         _ => invalid(v, "a sequence"),
     }
 }

@@ -412,7 +412,22 @@ impl Validator<'_> {
         }
 
         let actuators = self.actuators(&raw.actuator, &generalized);
-        let points = self.points(&raw.point, &bodies);
+        // Every body the file declares, valid or not: a point on a body whose own
+        // table had an error is not reported again (that body is not in `bodies`).
+        let declared: Vec<String> = raw
+            .chain
+            .iter()
+            .flat_map(|c| {
+                c.get_ref().link.iter().enumerate().map(|(i, l)| {
+                    l.get_ref()
+                        .name
+                        .clone()
+                        .unwrap_or_else(|| format!("link{}", i + 1))
+                })
+            })
+            .chain(raw.body.iter().map(|b| b.get_ref().name.clone()))
+            .collect();
+        let points = self.points(&raw.point, &bodies, &declared);
         let com = self.centre_of_mass(&bodies);
         let picture_pose = self.picture_pose(raw.picture.as_ref());
 
