@@ -131,7 +131,8 @@ fn a_users_edited_values_and_own_models_keep_every_check_green() {
     for (name, text) in USER_MODELS {
         std::fs::write(copy.join(format!("model/{name}.toml")), text).unwrap();
     }
-    let rendered = lagrangen::files::project::render_all(&copy).unwrap_or_else(|e| panic!("{e}"));
+    let rendered =
+        lagrangen_control::render_workspace(&copy, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
     let changes = rendered.write(&copy).unwrap_or_else(|e| panic!("{e}"));
     assert!(
         changes
@@ -139,7 +140,7 @@ fn a_users_edited_values_and_own_models_keep_every_check_green() {
             .any(|c| c.path == "generated/include/two_link.h"
                 && c.action == lagrangen::files::project::Action::Wrote)
     );
-    let again = lagrangen::files::project::render_all(&copy).unwrap();
+    let again = lagrangen_control::render_workspace(&copy, &|_| {}).unwrap();
     assert_eq!(
         again.stale(&copy),
         [],

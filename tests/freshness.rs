@@ -1,15 +1,16 @@
-//! `generated/` must be exactly what the models in `model/` give; this test
-//! re-renders through the same library call as `cargo xtask regenerate` and
-//! compares, writing nothing.
+//! `generated/` must be exactly what the models in `model/` give (their balance
+//! design included); this test re-renders through the same library call as
+//! `cargo xtask regenerate` and compares, writing nothing.
 
 use lagrangen::files::project;
+use lagrangen_control::render_workspace;
 use std::path::Path;
 
 #[test]
 fn generated_files_are_fresh() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let rendered =
-        project::render_all(root).unwrap_or_else(|e| panic!("the models must render:\n{e}"));
+        render_workspace(root, &|_| {}).unwrap_or_else(|e| panic!("the models must render:\n{e}"));
     let stale: Vec<String> = rendered.stale(root).iter().map(|s| s.to_string()).collect();
     assert!(
         stale.is_empty(),
@@ -28,7 +29,7 @@ fn stale_outputs_and_orphans_are_reported() {
     for dir in ["model", "generated", "tests/reference"] {
         copy_dir(&root.join(dir), &copy.join(dir));
     }
-    let rendered = project::render_all(&copy).unwrap();
+    let rendered = render_workspace(&copy, &|_| {}).unwrap();
     assert_eq!(rendered.stale(&copy), [], "a fresh copy");
     let header = copy.join("generated/include/cart_pole.h");
     let text = std::fs::read_to_string(&header).unwrap();
@@ -37,6 +38,15 @@ fn stale_outputs_and_orphans_are_reported() {
     std::fs::copy(
         copy.join("generated/cart_pole.md"),
         copy.join("generated/removed_model.md"),
+    )
+    .unwrap();
+    // The balance design's files are checked like the model's own.
+    let gains = copy.join("generated/control/wheel_legged_lqr.h");
+    let text = std::fs::read_to_string(&gains).unwrap();
+    std::fs::write(&gains, text.replacen("{-", "{ -", 1)).unwrap();
+    std::fs::copy(
+        copy.join("generated/control/wheel_legged_push.svg"),
+        copy.join("generated/control/old_design.svg"),
     )
     .unwrap();
     // Not generated (no marker): never reported.
@@ -48,11 +58,26 @@ fn stale_outputs_and_orphans_are_reported() {
                 path: "generated/include/cart_pole.h".into(),
                 line: 2,
             },
+            project::Stale::Differs {
+                path: "generated/control/wheel_legged_lqr.h".into(),
+                line: line_of(&text, "{-"),
+            },
+            project::Stale::Orphan {
+                path: "generated/control/old_design.svg".into(),
+            },
             project::Stale::Orphan {
                 path: "generated/removed_model.md".into(),
             },
         ]
     );
+}
+
+/// The 1-based line of the first occurrence of `needle`.
+fn line_of(text: &str, needle: &str) -> usize {
+    text[..text.find(needle).expect("the text holds it")]
+        .matches('\n')
+        .count()
+        + 1
 }
 
 fn copy_dir(from: &Path, to: &Path) {

@@ -6,19 +6,17 @@ mod bench_peers;
 mod bench_peers_forward;
 mod bench_peers_urdf;
 
-use lagrangen::files::project;
+use lagrangen::files::project::Progress;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 const USAGE: &str = "usage: cargo xtask <task>
 
-  regenerate          render every model in model/ into generated/
+  regenerate          render every model in model/ into generated/ (with the
+                      wheel-legged robot's balance design in generated/control/)
   regenerate --check  write nothing; fail if generated/ is not what the models give
   chain N             print the model file of a planar N-link chain (N = 1 … 30)
-  lqr                 design the wheel-legged robot's balance controller into generated/control/
-                      (regenerate does this too when model/wheel_legged.toml exists)
-  lqr --check         write nothing; fail if generated/control/ is not what the design gives
   bench-peers         time the wheeled biped against sympy and CasADi (needs PyPI; see xtask/src/bench_peers.rs)
   bench-peers urdf    only the URDF import against Pinocchio (see xtask/src/bench_peers_urdf.rs)
   bench-macro         time one model! expansion of the biped inside rustc (needs nightly; see xtask/src/bench_macro.rs)";
@@ -33,8 +31,6 @@ fn main() -> ExitCode {
     {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
-        ["lqr"] => lqr(false),
-        ["lqr", "--check"] => lqr(true),
         ["bench-peers"] => bench_peers::run(),
         ["bench-peers", "urdf"] => bench_peers_urdf::run_alone(),
         ["bench-macro"] => bench_macro::run(),
@@ -66,37 +62,6 @@ fn main() -> ExitCode {
     }
 }
 
-/// The design runs in `lagrangen-control`'s example, in release: the xtask itself
-/// stays free of nalgebra and the generated modules.
-fn lqr(check: bool) -> ExitCode {
-    let root = root();
-    let mut cmd =
-        std::process::Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-    cmd.current_dir(&root)
-        .args([
-            "run",
-            "--quiet",
-            "--release",
-            "-p",
-            "lagrangen-control",
-            "--example",
-            "wheel_legged_lqr",
-            "--",
-        ])
-        .arg(&root);
-    if check {
-        cmd.arg("--check");
-    }
-    match cmd.status() {
-        Ok(s) if s.success() => ExitCode::SUCCESS,
-        Ok(s) => ExitCode::from(s.code().map_or(1, |c| c.clamp(1, 255) as u8)),
-        Err(e) => {
-            eprintln!("error: cannot run cargo: {e}");
-            ExitCode::from(2)
-        }
-    }
-}
-
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
@@ -107,20 +72,23 @@ fn root() -> PathBuf {
 fn regenerate(check: bool) -> ExitCode {
     let root = root();
     let start = Instant::now();
-    let rendered = match project::render_all(&root) {
+    // Each model's line as it is done, and a line before each stage that takes
+    // seconds (the balance design), so that a long run is never silent.
+    let progress = |p: Progress<'_>| match p {
+        Progress::Starting { model_path, stage } => println!("{model_path}: {stage} …"),
+        Progress::Done(m) => println!(
+            "{}: {}",
+            m.model_path,
+            lagrangen::pipeline::format_timings(&m.timings)
+        ),
+    };
+    let rendered = match lagrangen_control::render_workspace(&root, &progress) {
         Ok(r) => r,
         Err(e) => {
             eprint!("{e}");
             return ExitCode::from(1);
         }
     };
-    for m in &rendered.models {
-        println!(
-            "{}: {}",
-            m.model_path,
-            lagrangen::pipeline::format_timings(&m.timings)
-        );
-    }
     if check {
         let stale = rendered.stale(&root);
         if !stale.is_empty() {
@@ -145,16 +113,10 @@ fn regenerate(check: bool) -> ExitCode {
         }
     }
     println!(
-        "{} model(s) in {:.1} ms{}",
+        "{} model(s) in {:.1} s{}",
         rendered.models.len(),
-        start.elapsed().as_secs_f64() * 1e3,
+        start.elapsed().as_secs_f64(),
         if check { ", generated/ is fresh" } else { "" }
     );
-    // The balance design in generated/control/ is an output of
-    // model/wheel_legged.toml too: a new value there must refresh it (and a check
-    // must find it stale), or the suite goes red after a plain regenerate.
-    if root.join("model/wheel_legged.toml").is_file() {
-        return lqr(check);
-    }
     ExitCode::SUCCESS
 }

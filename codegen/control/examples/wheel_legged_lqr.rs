@@ -1,73 +1,47 @@
-//! `cargo xtask lqr [--check]` runs this: the wheel-legged robot's balance
-//! design, written to `generated/control/` (or, with `--check`, compared with the
-//! committed files). Usage: `wheel_legged_lqr <workspace root> [--check | --dump FILE]`.
-//!
-//! `--dump FILE` writes nothing to `generated/`: it writes, as JSON, each schedule
-//! point's `A`, `B` (the robot's linearisation at the equilibrium, at rest), `Q`, `R`
-//! and gain `K`, for `cargo xtask bench-peers` to check against python-control.
+//! `cargo xtask bench-peers` runs this to check the wheel-legged robot's gains
+//! against python-control: it writes, as JSON, each schedule point's `A`, `B` (the
+//! robot's linearisation at the equilibrium, at rest), `Q`, `R` and gain `K`.
+//! Usage: `wheel_legged_lqr <workspace root> --dump FILE`. The design's files are
+//! written by `cargo xtask regenerate`, not here.
 
 use lagrangen_control::Robot;
 use lagrangen_control::nalgebra::{DMatrix, DVector};
 use lagrangen_control::wheel_legged::{Design, Settings, design, robot};
 use std::process::ExitCode;
 
-enum Mode {
-    Write,
-    Check,
-    Dump(String),
-}
-
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let (root, mode) = match args.as_slice() {
-        [root] => (root.clone(), Mode::Write),
-        [root, flag] if flag == "--check" => (root.clone(), Mode::Check),
-        [root, flag, file] if flag == "--dump" => (root.clone(), Mode::Dump(file.clone())),
-        _ => {
-            eprintln!("usage: wheel_legged_lqr <workspace root> [--check | --dump FILE]");
-            return ExitCode::from(2);
-        }
+    let [root, flag, file] = args.as_slice() else {
+        eprintln!("usage: wheel_legged_lqr <workspace root> --dump FILE");
+        return ExitCode::from(2);
     };
-    let start = std::time::Instant::now();
-    let d = match design(Settings::default()) {
-        Ok(d) => d,
+    if flag != "--dump" {
+        eprintln!("usage: wheel_legged_lqr <workspace root> --dump FILE");
+        return ExitCode::from(2);
+    }
+    let path = "model/wheel_legged.toml";
+    let generated = lagrangen::front::load::read_file(&std::path::Path::new(root).join(path))
+        .map_err(|e| format!("{path}: {e}"))
+        .and_then(|bytes| lagrangen::generate(path, &bytes).map_err(|e| e.to_string()));
+    let result = generated.and_then(|g| {
+        let d = design(&g, Settings::default()).map_err(|e| format!("{path}: {e}"))?;
+        let r = robot(&g).map_err(|e| format!("{path}: {e}"))?;
+        Ok((d, r))
+    });
+    let (d, r) = match result {
+        Ok(x) => x,
         Err(e) => {
-            eprintln!("error: model/wheel_legged.toml: {e}");
+            eprintln!("error: {e}");
             return ExitCode::from(1);
         }
     };
-    let check = match mode {
-        Mode::Write => false,
-        Mode::Check => true,
-        Mode::Dump(file) => {
-            return match std::fs::write(&file, dump(&d)) {
-                Ok(()) => {
-                    println!("{} schedule points written to {file}", d.points.len());
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: cannot write {file}: {e}");
-                    ExitCode::from(1)
-                }
-            };
-        }
-    };
-    let dir = std::path::Path::new(&root).join("generated/control");
-    match lagrangen_control::files::write_or_check(&dir, &d.files(), check) {
-        Ok(report) => {
-            for line in report {
-                println!("{line}");
-            }
-            println!(
-                "{} leg configurations, fit within {:.2} %, in {:.0} ms",
-                d.points.len(),
-                100.0 * d.fit_error,
-                start.elapsed().as_secs_f64() * 1e3
-            );
+    match std::fs::write(file, dump(&d, &r)) {
+        Ok(()) => {
+            println!("{} schedule points written to {file}", d.points.len());
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: cannot write {file}: {e}");
             ExitCode::from(1)
         }
     }
@@ -86,8 +60,7 @@ fn rows(m: &DMatrix<f64>) -> String {
 }
 
 /// The design's schedule points with the matrices the gains were computed from.
-fn dump(d: &Design) -> String {
-    let robot = robot();
+fn dump(d: &Design, robot: &dyn Robot) -> String {
     let points: Vec<String> = d
         .points
         .iter()

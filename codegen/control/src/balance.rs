@@ -30,6 +30,8 @@ pub enum BalanceError {
     Riccati(RiccatiError),
     /// The schedule cannot be fitted.
     Schedule(&'static str),
+    /// The model cannot be evaluated as the design needs it.
+    Model(crate::evaluated::EvaluationError),
 }
 
 impl std::fmt::Display for BalanceError {
@@ -45,6 +47,7 @@ impl std::fmt::Display for BalanceError {
             ),
             BalanceError::Riccati(e) => write!(f, "LQR at the equilibrium: {e}"),
             BalanceError::Schedule(e) => write!(f, "{e}"),
+            BalanceError::Model(e) => write!(f, "{e}"),
         }
     }
 }

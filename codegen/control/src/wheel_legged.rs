@@ -3,22 +3,22 @@
 //! equilibrium (body upright, the whole robot's centre of mass over the wheel's
 //! contact point), the exact linearisation there, the LQR gain, a polynomial fit
 //! of every gain over the leg length (what firmware interpolates), and the
-//! nonlinear robot's recovery from a push. `cargo xtask lqr` writes the result
-//! to `generated/control/`.
+//! nonlinear robot's recovery from a push. [`outputs`] is what `cargo xtask
+//! regenerate` writes to `generated/control/`, from the model it has just derived.
 
 use crate::balance::{BalanceError, Equilibrium, balance_on, gain_at};
+use crate::evaluated::ModelRobot;
 use crate::fit::{Polynomial, polyfit};
 use crate::robot::Robot;
 use crate::simulate::{Trajectory, rk4};
 use crate::svg::{Chart, Series, render};
-use lagrangen_generated::wheel_legged as model;
+use lagrangen::files::project::{Extra, Output};
+use lagrangen::{Diagnostic, Error, ErrorKind, Generated, Provenance};
 use nalgebra::{DMatrix, DVector};
 use std::fmt::Write;
 
-crate::robot!(
-    /// The committed module of `model/wheel_legged.toml` as a [`Robot`].
-    pub struct WheelLegged for model
-);
+/// The model this design is for: `model/<MODEL>.toml`.
+pub const MODEL: &str = "wheel_legged";
 
 /// The state's names, `x = (q, q̇)`, in the model's order.
 pub const STATE: [&str; 8] = [
@@ -35,21 +35,18 @@ pub const STATE: [&str; 8] = [
 pub const INPUTS: [&str; 3] = ["wheel_motor", "knee", "hip"];
 
 /// The robot at the model file's values, in gravity (`a = (0, 9.81)`).
-pub fn robot() -> WheelLegged {
-    robot_with(&model::PARAMS)
-}
-
-/// The robot at given parameter values, in gravity.
-pub fn robot_with(p: &model::Params<f64>) -> WheelLegged {
-    WheelLegged {
-        k: model::coeffs(p),
-        a: nalgebra::Vector2::new(0.0, 9.81),
-    }
+pub fn robot(g: &Generated) -> Result<ModelRobot, BalanceError> {
+    ModelRobot::new(g, &[0.0, 9.81]).map_err(BalanceError::Model)
 }
 
 /// The distance from the axle to the hip at a knee angle.
-pub fn leg_length(p: &model::Params<f64>, knee: f64) -> f64 {
-    (p.l1 * p.l1 + p.l2 * p.l2 + 2.0 * p.l1 * p.l2 * knee.cos()).sqrt()
+pub fn leg_length(robot: &ModelRobot, knee: f64) -> Result<f64, BalanceError> {
+    let (l1, l2) = (parameter(robot, "l1")?, parameter(robot, "l2")?);
+    Ok((l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * knee.cos()).sqrt())
+}
+
+fn parameter(robot: &ModelRobot, name: &str) -> Result<f64, BalanceError> {
+    robot.param(name).map_err(BalanceError::Model)
 }
 
 /// What the design is asked for.
@@ -110,6 +107,10 @@ pub struct Scheduled {
 /// The whole design.
 pub struct Design {
     pub settings: Settings,
+    /// The model the design was made from, named in every file it writes.
+    pub provenance: Provenance,
+    /// The wheel's radius `R` [m], for the wheel's travel.
+    pub wheel_radius: f64,
     pub points: Vec<Scheduled>,
     /// For each gain `K[i][j]`, row-major, its polynomial in the leg length.
     pub fits: Vec<Polynomial>,
@@ -164,21 +165,55 @@ pub fn pitch(q: &DVector<f64>) -> f64 {
     q[1] + q[2] + q[3]
 }
 
-/// Runs the design on the model file's values.
-pub fn design(settings: Settings) -> Result<Design, BalanceError> {
-    design_with(&model::PARAMS, settings)
+/// Whether `g` is the model this design is for.
+pub fn applies(g: &Generated) -> bool {
+    g.dynamics.model.name == MODEL
 }
 
-/// Runs the design at given parameter values.
-pub fn design_with(p: &model::Params<f64>, settings: Settings) -> Result<Design, BalanceError> {
-    let robot = robot_with(p);
+/// The files the design of `g` gives for `generated/control/`, as a diagnostic
+/// naming the model file when the design fails.
+pub fn outputs(g: &Generated) -> Result<Vec<Output>, Error> {
+    let d = design(g, Settings::default()).map_err(|e| {
+        Error::from(Diagnostic::new(
+            ErrorKind::Model,
+            format!("{}: the balance design: {e}", g.provenance.model_path),
+        ))
+    })?;
+    Ok(d.files()
+        .into_iter()
+        .map(|(name, contents)| Output {
+            path: format!("generated/control/{name}"),
+            contents,
+        })
+        .collect())
+}
+
+/// The design as a stage of `cargo xtask regenerate`.
+pub const STAGE: Extra<'static> = Extra {
+    stage: "control design",
+    applies: &applies,
+    render: &outputs,
+};
+
+/// Runs the design on the model file's values.
+pub fn design(g: &Generated, settings: Settings) -> Result<Design, BalanceError> {
+    design_with(&robot(g)?, g.provenance.clone(), settings)
+}
+
+/// Runs the design on a robot (the model at any parameter values).
+pub fn design_with(
+    robot: &ModelRobot,
+    provenance: Provenance,
+    settings: Settings,
+) -> Result<Design, BalanceError> {
+    let robot = robot.clone();
     let mut points = Vec::new();
     for &knee in &settings.knees {
         let equilibrium = equilibrium_at(&robot, knee)?;
         let gain = gain_at(&robot, &equilibrium, &settings.q_weight, &settings.r_weight)?;
         points.push(Scheduled {
             knee,
-            leg_length: leg_length(p, knee),
+            leg_length: leg_length(&robot, knee)?,
             equilibrium,
             gain,
         });
@@ -218,6 +253,8 @@ pub fn design_with(p: &model::Params<f64>, settings: Settings) -> Result<Design,
         .collect();
     Ok(Design {
         settings,
+        provenance,
+        wheel_radius: parameter(&robot, "R")?,
         points,
         fits,
         fit_error,
@@ -250,7 +287,7 @@ impl Design {
         DMatrix::from_fn(3, 8, |i, j| self.fits[i * 8 + j].eval(leg_length))
     }
 
-    /// The files `cargo xtask lqr` writes, relative to `generated/control/`.
+    /// The files of the design, relative to `generated/control/`.
     pub fn files(&self) -> Vec<(&'static str, String)> {
         vec![
             ("wheel_legged_lqr.md", self.markdown()),
@@ -265,13 +302,13 @@ impl Design {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "<!-- Written by `cargo xtask lqr` from model/wheel_legged.toml; do not edit. -->\n\n\
-             # Wheel-legged robot: LQR balance gains over the leg length\n\n\
+            "{}# Wheel-legged robot: LQR balance gains over the leg length\n\n\
              For each knee angle, the balanced equilibrium (body upright, `th1 + th2 + th3 = 0`, the whole\n\
              robot's centre of mass over the wheel's contact point, `phi_w = 0`), the exact linearisation\n\
              `linearize` there, and the gain `K` of the continuous-time LQR problem with\n\
              `Q = diag({})` and `R = diag({})`. The controller is `u = u_eq − K (x − x_eq)` with\n\
              `x = (q, q̇)`, `q = (phi_w, th1, th2, th3)`, `u = (wheel_motor, knee, hip)` in N·m.\n",
+            self.provenance.markdown(),
             (0..8)
                 .map(|i| sig(s.q_weight[(i, i)]))
                 .collect::<Vec<_>>()
@@ -356,7 +393,7 @@ impl Design {
                     .fold(0.0_f64, |m, (_, p)| m.max(p.abs()));
             let travel =
                 tr.q.iter()
-                    .fold(0.0_f64, |m, q| m.max((q[0] * model::PARAMS.R).abs()));
+                    .fold(0.0_f64, |m, q| m.max((q[0] * self.wheel_radius).abs()));
             let _ = writeln!(
                 out,
                 "| {} | {} | {} | {} |",
@@ -375,7 +412,7 @@ impl Design {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "/* Written by `cargo xtask lqr` from model/wheel_legged.toml; do not edit.\n \
+            "/* {}\n * {}\n \
              * The LQR balance gains of the wheel-legged robot as cubic polynomials in the leg\n \
              * length L [m] (the distance from the axle to the hip), fitted over {:.4} m to {:.4} m;\n \
              * see wheel_legged_lqr.md. K is row-major 3 x 8: u = u_eq - K (x - x_eq), with\n \
@@ -386,6 +423,8 @@ impl Design {
              #define WHEEL_LEGGED_LQR_DEGREE {d}\n\
              #define WHEEL_LEGGED_LQR_L_CENTER {}\n\
              #define WHEEL_LEGGED_LQR_L_SCALE {}\n",
+            self.provenance.lines()[0],
+            self.provenance.lines()[1],
             self.points
                 .iter()
                 .map(|p| p.leg_length)
@@ -449,7 +488,7 @@ impl Design {
                     .collect(),
             })
             .collect();
-        render(&charts, 3)
+        render(&charts, 3, &self.provenance)
     }
 
     fn push_svg(&self) -> String {
@@ -469,7 +508,7 @@ impl Design {
                 })
                 .collect()
         };
-        let r = model::PARAMS.R;
+        let r = self.wheel_radius;
         render(
             &[
                 Chart {
@@ -486,6 +525,7 @@ impl Design {
                 },
             ],
             2,
+            &self.provenance,
         )
     }
 }

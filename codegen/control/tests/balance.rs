@@ -3,19 +3,95 @@
 //! computed here from the parameters), the scheduled gains bring the nonlinear
 //! robot back from a 10° pitch at every leg configuration, the fitted gains
 //! stabilise the linearisation between the schedule's points, the C header of
-//! the fit compiles warning-free and computes the fit, and `generated/control/`
-//! is what the design gives (`cargo xtask lqr` rewrites it).
+//! the fit compiles warning-free and computes the fit, and the model's programs
+//! evaluated at run time (what the design uses) are the committed module's code.
+//! That `generated/control/` is what the design gives is the freshness test's.
 
-use lagrangen_control::Robot;
+use lagrangen::Generated;
 use lagrangen_control::wheel_legged::{
-    self, Settings, design, equilibrium_at, leg_length, pitch, push_response, robot,
+    self, Settings, design, equilibrium_at, leg_length, pitch, push_response,
 };
+use lagrangen_control::{ModelRobot, Robot};
 use lagrangen_generated::wheel_legged::PARAMS;
 use nalgebra::DVector;
 use std::path::Path;
 
 fn root() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+/// `model/wheel_legged.toml`, derived.
+fn model() -> Generated {
+    let path = "model/wheel_legged.toml";
+    let bytes = std::fs::read(root().join(path)).unwrap();
+    lagrangen::generate(path, &bytes).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn robot() -> ModelRobot {
+    wheel_legged::robot(&model()).unwrap()
+}
+
+lagrangen_control::robot!(
+    /// The committed module, compiled.
+    struct Compiled for committed
+);
+use lagrangen_generated::wheel_legged as committed;
+
+/// The programs the design evaluates give what the compiled module computes, to
+/// rounding, at states spread over the robot's range: the design's numbers are
+/// those firmware gets from the header.
+#[test]
+fn the_evaluated_programs_are_the_compiled_module() {
+    let evaluated = robot();
+    let compiled = Compiled {
+        k: committed::coeffs(&PARAMS),
+        a: nalgebra::Vector2::new(0.0, 9.81),
+    };
+    assert_eq!(
+        (evaluated.nq(), evaluated.nu()),
+        (compiled.nq(), compiled.nu())
+    );
+    // A fixed pseudo-random sequence in [-1.5, 1.5).
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 3.0 - 1.5
+    };
+    let close = |a: &[f64], b: &[f64], what: &str| {
+        assert_eq!(a.len(), b.len(), "{what}");
+        for (x, y) in a.iter().zip(b) {
+            assert!(
+                (x - y).abs() <= 1e-12 * (1.0 + y.abs()),
+                "{what}: {a:?} against {b:?}"
+            );
+        }
+    };
+    for _ in 0..20 {
+        let q = DVector::from_fn(4, |_, _| next());
+        let qd = DVector::from_fn(4, |_, _| 3.0 * next());
+        let u = DVector::from_fn(3, |_, _| next());
+        close(
+            evaluated.forward_dynamics(&q, &qd, &u).as_slice(),
+            compiled.forward_dynamics(&q, &qd, &u).as_slice(),
+            "forward_dynamics",
+        );
+        let (a, b) = evaluated.linearize(&q, &qd, &u);
+        let (a2, b2) = compiled.linearize(&q, &qd, &u);
+        close(a.as_slice(), a2.as_slice(), "A");
+        close(b.as_slice(), b2.as_slice(), "Bx");
+        close(
+            evaluated.actuation(&q).as_slice(),
+            compiled.actuation(&q).as_slice(),
+            "B",
+        );
+        close(
+            evaluated.field_force(&q).as_slice(),
+            compiled.field_force(&q).as_slice(),
+            "G a",
+        );
+    }
 }
 
 /// The horizontal position of the whole robot's centre of mass, by hand: the
@@ -58,8 +134,9 @@ fn every_equilibrium_balances_with_its_centre_of_mass_over_the_contact_point() {
 
 #[test]
 fn the_scheduled_gains_bring_the_nonlinear_robot_back_from_a_10_degree_pitch() {
-    let d = design(Settings::default()).unwrap();
-    let r = robot();
+    let g = model();
+    let d = design(&g, Settings::default()).unwrap();
+    let r = wheel_legged::robot(&g).unwrap();
     for p in &d.points {
         let tr = push_response(&r, &p.equilibrium, &p.gain, 10.0, 5.0, 1e-3);
         let last = tr.q.len() - 1;
@@ -87,13 +164,14 @@ fn the_scheduled_gains_bring_the_nonlinear_robot_back_from_a_10_degree_pitch() {
 fn the_fitted_gains_stabilise_the_robot_between_the_schedule_points() {
     let settings = Settings::default();
     let knees = settings.knees.clone();
-    let d = design(settings).unwrap();
-    let r = robot();
+    let g = model();
+    let d = design(&g, settings).unwrap();
+    let r = wheel_legged::robot(&g).unwrap();
     for pair in knees.windows(2) {
         let knee = 0.5 * (pair[0] + pair[1]);
         let eq = equilibrium_at(&r, knee).unwrap();
         let (a, b) = r.linearize(&eq.q, &DVector::zeros(4), &eq.u);
-        let k = d.fitted_gain(leg_length(&PARAMS, knee));
+        let k = d.fitted_gain(leg_length(&r, knee).unwrap());
         let worst = (a - b * k)
             .complex_eigenvalues()
             .iter()
@@ -108,7 +186,7 @@ fn the_fitted_gains_stabilise_the_robot_between_the_schedule_points() {
 
 #[test]
 fn the_c_header_of_the_fit_compiles_cleanly_and_computes_the_fit() {
-    let d = design(Settings::default()).unwrap();
+    let d = design(&model(), Settings::default()).unwrap();
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("lqr_header");
     std::fs::create_dir_all(&dir).unwrap();
     let header = d
@@ -187,11 +265,19 @@ fn the_c_header_of_the_fit_compiles_cleanly_and_computes_the_fit() {
 }
 
 #[test]
-fn the_committed_design_is_fresh() {
-    let d = design(Settings::default()).unwrap();
-    let dir = root().join("generated/control");
-    if let Err(e) = lagrangen_control::files::write_or_check(&dir, &d.files(), true) {
-        panic!("{e}");
+fn a_model_without_the_designs_parameters_is_an_error_not_a_panic() {
+    // The cart-pole has no `l1`, `l2` or `R`: the design says which is missing.
+    let path = "model/cart_pole.toml";
+    let bytes = std::fs::read(root().join(path)).unwrap();
+    let g = lagrangen::generate(path, &bytes).unwrap();
+    let r = ModelRobot::new(&g, &[0.0, 9.81]);
+    match r {
+        Ok(r) => assert!(leg_length(&r, 0.5).is_err()),
+        Err(e) => panic!("the cart-pole evaluates: {e}"),
     }
+    assert!(
+        ModelRobot::new(&g, &[0.0]).is_err(),
+        "a field vector of the wrong length"
+    );
     assert_eq!(wheel_legged::STATE.len(), 2 * robot().nq());
 }

@@ -436,7 +436,8 @@ pub(crate) fn num(v: f64) -> String {
 }
 
 /// Text escaped for XML character data and attribute values.
-fn escape(s: &str) -> String {
+/// Text made safe for XML content and double-quoted attribute values.
+pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

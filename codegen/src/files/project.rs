@@ -58,9 +58,46 @@ pub fn model_files(root: &Path) -> Result<Vec<PathBuf>, Error> {
     Ok(files)
 }
 
+/// What another crate derives from a model for `generated/` (the balance design
+/// of `lagrangen-control`): files as `(path from the workspace root, contents)`,
+/// written, checked and removed as orphans like the model's own. The stage's
+/// name is reported with its time.
+pub struct Extra<'a> {
+    /// The stage's name in the timings (`"control design"`).
+    pub stage: &'static str,
+    /// Whether the stage has anything to make of a derived model.
+    pub applies: &'a dyn Fn(&Generated) -> bool,
+    /// The files for one derived model it applies to.
+    pub render: &'a dyn Fn(&Generated) -> Result<Vec<Output>, Error>,
+}
+
+/// What [`render_all_with`] tells its caller while it works, so that a run that
+/// takes seconds is not silent.
+pub enum Progress<'a> {
+    /// An extra stage of a model is about to start.
+    Starting {
+        /// `model/<name>.toml`.
+        model_path: &'a str,
+        /// The stage's name.
+        stage: &'static str,
+    },
+    /// A model is rendered, with its timings.
+    Done(&'a ModelOutputs),
+}
+
 /// Renders every output of every model in `root/model/`; all errors of all models
 /// are collected before failing.
 pub fn render_all(root: &Path) -> Result<Rendered, Error> {
+    render_all_with(root, &[], &|_| {})
+}
+
+/// [`render_all`] with the outputs of other stages added to each model's, telling
+/// `progress` as it goes.
+pub fn render_all_with(
+    root: &Path,
+    extra: &[Extra<'_>],
+    progress: &dyn Fn(Progress<'_>),
+) -> Result<Rendered, Error> {
     let mut all = Vec::new();
     let mut errors = Vec::new();
     for file in model_files(root)? {
@@ -69,8 +106,11 @@ pub fn render_all(root: &Path) -> Result<Rendered, Error> {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         let rel = format!("model/{name}");
-        match render_model(root, &rel) {
-            Ok(o) => all.push(o),
+        match render_model_with(root, &rel, extra, progress) {
+            Ok(o) => {
+                progress(Progress::Done(&o));
+                all.push(o);
+            }
             Err(e) => errors.extend(e.diagnostics),
         }
     }
@@ -286,6 +326,16 @@ fn crate_root(models: &[ModelOutputs]) -> Output {
 
 /// Renders the outputs of one model file, given relative to `root`.
 pub fn render_model(root: &Path, rel: &str) -> Result<ModelOutputs, Error> {
+    render_model_with(root, rel, &[], &|_| {})
+}
+
+/// [`render_model`] with the outputs of other stages.
+pub fn render_model_with(
+    root: &Path,
+    rel: &str,
+    extra: &[Extra<'_>],
+    progress: &dyn Fn(Progress<'_>),
+) -> Result<ModelOutputs, Error> {
     let io = |what: &str, e: std::io::Error| {
         Error::from(Diagnostic::new(
             ErrorKind::Io,
@@ -317,6 +367,15 @@ pub fn render_model(root: &Path, rel: &str) -> Result<ModelOutputs, Error> {
         },
     ];
     timings.push(("emit", start.elapsed()));
+    for stage in extra.iter().filter(|s| (s.applies)(&generated)) {
+        progress(Progress::Starting {
+            model_path: rel,
+            stage: stage.stage,
+        });
+        let start = Instant::now();
+        outputs.extend((stage.render)(&generated)?);
+        timings.push((stage.stage, start.elapsed()));
+    }
     let module_doc = generated.rust_module_doc();
     let Generated {
         dynamics,
