@@ -7,15 +7,20 @@
 //! - a C harness built from it agrees bit for bit with the generated Rust module
 //!   (expanded by the proc-macro from the same fixture), in `f64` and `f32`, at 100 seeded random states, and with the
 //!   Newton–Euler oracle (`tests/support/newton_euler.rs`);
-//! - the README's C examples compile, run and print what the Rust modules compute:
-//!   the biped's, and the firmware walkthrough on the committed wheel-legged header
-//!   and gain table.
+//! - the documents' C examples compile, run and print what they should: the README's
+//!   model file and C call against the independent oracle, docs/firmware.md's first call
+//!   and points example and docs/control.md's control step (on the committed wheel-legged
+//!   header and gain table) against the Rust modules.
 //!
 //! The C sources are in `tests/c/`; every build artifact goes to a directory under
 //! `CARGO_TARGET_TMPDIR`.
 
 #[path = "support/cortex_m4.rs"]
 mod cortex_m4;
+#[path = "support/markdown.rs"]
+mod markdown;
+#[path = "support/oracle.rs"]
+mod model_oracle;
 #[path = "support/newton_euler.rs"]
 mod newton_euler;
 
@@ -679,81 +684,83 @@ fn c_functions_match_the_rust_module_and_newton_euler() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// 4. The README's C example
+// 4. The documents' C examples: the README's model file and its call, docs/firmware.md's and
+//    docs/control.md's examples
 
-const NO_README_EXAMPLE: &str = "README.md has no ```c example under a 'C header' heading";
-
-/// The ATX heading level of a Markdown line (`## Title` is 2), if it is a heading.
-fn heading_level(line: &str) -> Option<usize> {
-    let level = line.bytes().take_while(|&b| b == b'#').count();
-    let rest = &line[level..];
-    ((1..=6).contains(&level) && (rest.is_empty() || rest.starts_with([' ', '\t'])))
-        .then_some(level)
-}
-
-/// The first ```c fenced block in a section whose heading contains "C header" (in any case),
-/// up to the next heading of the same or a higher level. Fenced blocks are skipped when
-/// looking for headings, so `#include` or a `# comment` inside one is not a heading.
-fn readme_c_example(readme: &str) -> Option<String> {
-    readme_c_example_under(readme, "c header")
-}
-
-/// The first ```c block under a heading containing `needle` (lower case).
-fn readme_c_example_under(readme: &str, needle: &str) -> Option<String> {
-    let mut section: Option<usize> = None;
-    let mut lines = readme.lines();
-    while let Some(line) = lines.next() {
-        let trimmed = line.trim_start();
-        if let Some(info) = trimmed.strip_prefix("```") {
-            let is_c = info.split_whitespace().next() == Some("c");
-            let mut body = String::new();
-            for inner in lines.by_ref() {
-                if inner.trim_start().starts_with("```") {
-                    break;
-                }
-                body.push_str(inner);
-                body.push('\n');
-            }
-            if is_c && section.is_some() {
-                return Some(body);
-            }
-        } else if let Some(level) = heading_level(line) {
-            if line.to_lowercase().contains(needle) {
-                section = Some(level);
-            } else if section.is_some_and(|s| level <= s) {
-                section = None;
-            }
-        }
+/// The README's model file, derived by `lagrangen::generate`, its header written to a scratch
+/// folder, and the README's C call compiled against it warning-free and run: the `q̈` it prints
+/// is the independent oracle's forward dynamics of the same model file at the call's inputs.
+#[test]
+fn readme_model_file_and_c_call_compile_run_and_agree_with_the_oracle() {
+    let heading = "a model file and the c it gives";
+    let model = markdown::example("README.md", heading, "toml");
+    let example = markdown::example("README.md", heading, "c");
+    let generated = lagrangen::generate("README.md", model.as_bytes())
+        .unwrap_or_else(|e| panic!("the README's model file does not derive:\n{e}\n{model}"));
+    let name = model
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|t| t.get("name")?.as_str().map(str::to_string))
+        .expect("the README's model file has a name");
+    let dir = scratch("readme_model");
+    std::fs::write(dir.join(format!("{name}.h")), generated.c_header(false)).unwrap();
+    let source = dir.join("step.c");
+    std::fs::write(&source, &example).unwrap();
+    let program = exe(&dir, "step");
+    run(
+        &format!("compiling the README's C call\n--- example ---\n{example}---"),
+        Command::new("cc")
+            .args(["-std=c99"])
+            .args(STRICT)
+            .arg("-I")
+            .arg(&dir)
+            .arg(&source)
+            .arg("-o")
+            .arg(&program)
+            .arg("-lm"),
+    );
+    let output = run("running the README's C call", &mut Command::new(&program));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let qdd: Vec<f64> = stdout
+        .trim()
+        .strip_prefix("qdd = ")
+        .unwrap_or_else(|| panic!("the README's C call printed `{stdout}`"))
+        .split_whitespace()
+        .map(|x| x.parse().unwrap_or_else(|_| panic!("not a number: `{x}`")))
+        .collect();
+    // The call's inputs, from its text.
+    let oracle = model_oracle::Oracle::new(&model);
+    let state = model_oracle::State {
+        params: oracle.values(),
+        q: vec![0.3, -0.2],
+        qd: vec![0.0, 0.5],
+        qdd: vec![0.0, 0.0],
+        r: vec![],
+        rd: vec![],
+        a: vec![0.0, 9.81],
+    };
+    let want = oracle.forward_dynamics(&state, &[1.5]);
+    assert_eq!(qdd.len(), want.len(), "{stdout}");
+    for (got, w) in qdd.iter().zip(&want) {
+        assert!(
+            (got - w).abs() <= 1e-5 * w.abs().max(1e-3),
+            "the README's C call printed q̈ = {qdd:?}, the oracle gives {want:?} (the inputs \
+             here are the README's)\n--- example ---\n{example}---"
+        );
     }
-    None
 }
 
+/// docs/firmware.md's first call, on the biped fixture's header: it compiles warning-free and
+/// prints the Rust module's `tau` at its inputs.
 #[test]
-fn readme_example_extraction() {
-    let readme = "# T\n```c\nint wrong;\n```\n## The C header\nText.\n```sh\n# not a heading\n```\n\
-                  ### Sub\n```cpp\nint no;\n```\n```c\n#include <x.h>\nint yes;\n```\n## Next\n";
-    assert_eq!(
-        readme_c_example(readme).as_deref(),
-        Some("#include <x.h>\nint yes;\n")
-    );
-    assert_eq!(
-        readme_c_example("## The C header\n## Rust\n```c\nint no;\n```\n"),
-        None
-    );
-    assert_eq!(readme_c_example("# lagrangen\n```c\nint no;\n```\n"), None);
-}
-
-#[test]
-fn readme_c_example_compiles_and_runs() {
-    let readme = std::fs::read_to_string(root().join("README.md"))
-        .unwrap_or_else(|e| panic!("cannot read README.md: {e}"));
-    let example = readme_c_example(&readme).unwrap_or_else(|| panic!("{NO_README_EXAMPLE}"));
-    let dir = scratch("readme");
+fn firmware_guide_first_call_compiles_and_runs() {
+    let example = markdown::example("docs/firmware.md", "a first call", "c");
+    let dir = scratch("firmware_first_call");
     let source = dir.join("example.c");
     std::fs::write(&source, &example)
         .unwrap_or_else(|e| panic!("cannot write {}: {e}", source.display()));
     let program = exe(&dir, "example");
-    let what = format!("compiling the README's C example\n--- example ---\n{example}---");
+    let what = format!("compiling docs/firmware.md's first call\n--- example ---\n{example}---");
     run(
         &what,
         Command::new("cc")
@@ -766,15 +773,15 @@ fn readme_c_example_compiles_and_runs() {
             .arg("-lm"),
     );
     let output = run(
-        &format!("running the README's C example\n--- example ---\n{example}---"),
+        &format!("running docs/firmware.md's first call\n--- example ---\n{example}---"),
         &mut Command::new(&program),
     );
-    // What it prints is the Rust module's tau at the README's inputs (`%g`: six digits).
+    // What it prints is the Rust module's tau at the example's inputs (`%g`: six digits).
     let stdout = String::from_utf8_lossy(&output.stdout);
     let printed: Vec<f64> = stdout
         .trim()
         .strip_prefix("tau = ")
-        .unwrap_or_else(|| panic!("the README's C example printed `{stdout}`"))
+        .unwrap_or_else(|| panic!("docs/firmware.md's first call printed `{stdout}`"))
         .split_whitespace()
         .map(|x| x.parse().unwrap_or_else(|_| panic!("not a number: `{x}`")))
         .collect();
@@ -792,27 +799,25 @@ fn readme_c_example_compiles_and_runs() {
     for (got, want) in printed.iter().zip(want.iter()) {
         assert!(
             (got - want).abs() <= 1e-5 * want.abs().max(1e-3),
-            "the README's C example printed {got}, the Rust module gives {want} (the inputs \
-             here are the README's)\n--- example ---\n{example}---"
+            "docs/firmware.md's first call printed {got}, the Rust module gives {want} (the \
+             inputs here are the example's)\n--- example ---\n{example}---"
         );
     }
 }
 
-/// The firmware walkthrough: the committed `wheel_legged.h` and `wheel_legged_lqr.h`,
-/// one control step in `float`; its `q̈` against the committed Rust module at the
-/// `u` it printed.
+/// docs/control.md's control step: the committed `wheel_legged.h` and `wheel_legged_lqr.h`,
+/// one control step in `float`; its `q̈` against the committed Rust module at the `u` it
+/// printed.
 #[test]
-fn readme_firmware_walkthrough_compiles_and_runs() {
+fn control_guide_step_compiles_and_runs() {
     use lagrangen_generated::wheel_legged as wl;
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let example = readme_c_example_under(&readme, "from a model file to forward dynamics")
-        .expect("README.md has a ```c example under 'From a model file to forward dynamics'");
-    let dir = scratch("readme_walkthrough");
+    let example = markdown::example("docs/control.md", "one control step", "c");
+    let dir = scratch("control_step");
     let source = dir.join("step.c");
     std::fs::write(&source, &example).unwrap();
     let program = exe(&dir, "step");
     run(
-        &format!("compiling the README's walkthrough\n--- example ---\n{example}---"),
+        &format!("compiling docs/control.md's control step\n--- example ---\n{example}---"),
         Command::new("cc")
             .args([
                 "-std=c99",
@@ -832,7 +837,7 @@ fn readme_firmware_walkthrough_compiles_and_runs() {
             .arg("-lm"),
     );
     let output = run(
-        "running the README's walkthrough",
+        "running docs/control.md's control step",
         &mut Command::new(&program),
     );
     let stdout = String::from_utf8_lossy(&output.stdout);
@@ -861,25 +866,23 @@ fn readme_firmware_walkthrough_compiles_and_runs() {
     for (got, want) in qdd.iter().zip(want.iter()) {
         assert!(
             (got - want).abs() <= 1e-3 * scale,
-            "the walkthrough printed q̈ = {qdd:?}, the Rust module gives {want} at its u = {u:?}"
+            "the control step printed q̈ = {qdd:?}, the Rust module gives {want} at its u = {u:?}"
         );
     }
 }
 
-/// The README's points example compiles warning-free, and the hip and `Jᵀ F` it
+/// docs/firmware.md's points example compiles warning-free, and the hip and `Jᵀ F` it
 /// prints are what the Rust module's `points` and `point_jacobians` give at its state.
 #[test]
-fn readme_points_example_compiles_and_runs() {
+fn firmware_guide_points_example_compiles_and_runs() {
     use lagrangen_generated::wheel_legged as wl;
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let example = readme_c_example_under(&readme, "points, jacobians")
-        .expect("README.md has a ```c example under 'Points, Jacobians, …'");
-    let dir = scratch("readme_points");
+    let example = markdown::example("docs/firmware.md", "points, jacobians", "c");
+    let dir = scratch("firmware_points");
     let source = dir.join("leg.c");
     std::fs::write(&source, &example).unwrap();
     let program = exe(&dir, "leg");
     run(
-        &format!("compiling the README's points example\n--- example ---\n{example}---"),
+        &format!("compiling docs/firmware.md's points example\n--- example ---\n{example}---"),
         Command::new("cc")
             .args(["-std=c99", "-Wall", "-Wextra", "-Wconversion", "-Werror"])
             .arg("-I")
@@ -890,7 +893,7 @@ fn readme_points_example_compiles_and_runs() {
             .arg("-lm"),
     );
     let output = run(
-        "running the README's points example",
+        "running docs/firmware.md's points example",
         &mut Command::new(&program),
     );
     let stdout = String::from_utf8_lossy(&output.stdout);

@@ -107,7 +107,7 @@ fn every_header_variant_compiles_without_a_warning() {
     }
 }
 
-/// The README's two loops, as a user runs them, in a copy of the workspace: every
+/// The README's change-the-model loop, as a user runs it, in a copy of the workspace: every
 /// parameter value of every model in `model/` edited, five models of the user's own
 /// added (a renamed cart-pole, a two-link arm with `lc1`/`lc2`, a wheeled inverted
 /// pendulum written as explicit bodies, a leg on a prescribed moving hip and a
@@ -213,7 +213,7 @@ fn walk(dir: &Path) -> Vec<String> {
     out
 }
 
-/// Models a user might add, each written the way the README describes.
+/// Models a user might add, each written the way docs/model-format.md describes.
 const USER_MODELS: &[(&str, &str)] = &[
     (
         "sled_pole",

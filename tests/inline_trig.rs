@@ -17,7 +17,7 @@ mod newton_euler;
 use newton_euler::SplitMix64;
 use wheeled_biped::InlineTrig;
 
-/// Largest absolute errors measured against the C library (README, "Inline sine
+/// Largest absolute errors measured against the C library (docs/firmware.md, "Inline sine
 /// and cosine"), with a margin of about 2: `f64` 1.1e-16 over ±4π and 2.2e-16 at
 /// random points up to ±1e4 (the three-part π/2 keeps the reduction exact);
 /// `f32` 9.0e-8 and 9.2e-8 against the exact sine of the `f32` argument.

@@ -1,5 +1,5 @@
 //! The classes of names a model file could use, with examples of each and whether
-//! lagrangen refuses them (README, "Names"), and the small models the tests build
+//! lagrangen refuses them (docs/model-format.md, "Names"), and the small models the tests build
 //! from them: one pendulum per name and role (a parameter, or a coordinate), and
 //! per accepted class one model using every name of the class, which
 //! `tests/fixtures/names/` keeps as files (`tests/modules_compile.rs` compiles their Rust).

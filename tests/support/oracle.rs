@@ -7,7 +7,7 @@
 //!
 //! with `f = (a1, a2)` the field, evaluated in `f64` with no part of lagrangen's
 //! engine: the model file is read with `toml`, its expression strings with the
-//! small parser here (the grammar of the README), and the derivatives come from
+//! small parser here (the grammar of docs/model-format.md), and the derivatives come from
 //! truncated Taylor series (forward-mode automatic differentiation): `p̈` along
 //! the path `q(t) = q + q̇ t + ½ q̈ t²`, `∂p/∂q_i` along `q + ε e_i`. Chains are
 //! expanded here as well (`φk = base + Σ joints`, link axis `(−sin φ, cos φ)`).
