@@ -9,7 +9,7 @@
 #[path = "support/biped.rs"]
 mod biped;
 
-use lagrangen::paper::appendix::{self, Verdict};
+use lagrangen::internal::paper::appendix::{self, Verdict};
 
 const REFERENCE: &str = "tests/reference/wheeled_biped.appendix.md";
 

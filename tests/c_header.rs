@@ -703,7 +703,7 @@ fn readme_model_file_and_c_call_compile_run_and_agree_with_the_oracle() {
         .and_then(|t| t.get("name")?.as_str().map(str::to_string))
         .expect("the README's model file has a name");
     let dir = scratch("readme_model");
-    std::fs::write(dir.join(format!("{name}.h")), generated.c_header(false)).unwrap();
+    std::fs::write(dir.join(format!("{name}.h")), generated.c_header()).unwrap();
     let source = dir.join("step.c");
     std::fs::write(&source, &example).unwrap();
     let program = exe(&dir, "step");

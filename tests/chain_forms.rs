@@ -13,7 +13,7 @@
 #[path = "support/model_checks.rs"]
 mod model_checks;
 
-use lagrangen::program::{Arg, ChainForm, Programs, build_with};
+use lagrangen::internal::program::{Arg, ChainForm, Programs, build_with};
 use model_checks::oracle::State;
 use model_checks::{Subject, model_files};
 use std::path::Path;
@@ -206,7 +206,7 @@ fn the_recursive_passes_apply_to_chains_on_a_fixed_base() {
 #[test]
 fn both_forms_agree_with_the_oracle_for_chains_of_2_to_12_links() {
     for n in 2..=12 {
-        let text = lagrangen::front::catalog::planar_chain(n).unwrap();
+        let text = lagrangen::planar_chain(n).unwrap();
         let s = Subject::from_text(&format!("planar_chain_{n}.toml"), text);
         assert!(check(&s), "chain {n}: the Newton–Euler pass applies");
         // The fast route ran (a wrong M, C or G on it would fall back to the model's
@@ -280,12 +280,12 @@ fn both_forms_agree_with_the_oracle_for_chains_of_2_to_12_links() {
 /// compiles warning-free in every variant and computes what the oracle does.
 #[test]
 fn a_newton_euler_header_compiles_cleanly_and_agrees_with_the_oracle() {
-    let text = lagrangen::front::catalog::planar_chain(8).unwrap();
+    let text = lagrangen::planar_chain(8).unwrap();
     let s = Subject::from_text("planar_chain_8.toml", text);
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("newton_euler_header");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let header = s.generated.c_header(false);
+    let header = s.generated.c_header();
     assert!(header.contains("Computed as an unrolled recursive Newton–Euler pass"));
     std::fs::write(dir.join("planar_chain_8.h"), header).unwrap();
     let scratch = dir.join("build");
@@ -302,7 +302,7 @@ fn a_newton_euler_header_compiles_cleanly_and_agrees_with_the_oracle() {
 /// dynamics (the articulated-body pass, checked against the oracle).
 #[test]
 fn a_long_chains_linearisation_matches_differences_of_its_forward_dynamics() {
-    let text = lagrangen::front::catalog::planar_chain(16).unwrap();
+    let text = lagrangen::planar_chain(16).unwrap();
     let s = Subject::from_text("planar_chain_16.toml", text);
     assert!(
         note_of(&s.generated.programs, "linearize")
@@ -316,10 +316,11 @@ fn a_long_chains_linearisation_matches_differences_of_its_forward_dynamics() {
 #[test]
 fn recursive_passes_of_long_chains_agree_with_the_oracle() {
     for n in [16, 20, 25, 30] {
-        let text = lagrangen::front::catalog::planar_chain(n).unwrap();
+        let text = lagrangen::planar_chain(n).unwrap();
         let model = lagrangen::load("chain.toml", text.as_bytes()).unwrap();
         let d = lagrangen::derive(model).unwrap();
-        let passes = lagrangen::program::recursive_passes(&d).expect("a chain on a fixed base");
+        let passes =
+            lagrangen::internal::program::recursive_passes(&d).expect("a chain on a fixed base");
         let (c, f) = (
             passes.inverse_dynamics.count(),
             passes.forward_dynamics.count(),

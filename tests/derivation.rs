@@ -5,7 +5,7 @@
 mod biped;
 
 use lagrangen::Poly;
-use lagrangen::emit::latex::Notation;
+use lagrangen::internal::emit::latex::Notation;
 
 fn entries(name: &str, matrix: &[Vec<Poly>], printer: &Notation) -> String {
     let mut out = String::new();

@@ -367,7 +367,7 @@ fn the_firmware_guides_operation_counts_are_the_biped_fixtures() {
     let bytes = std::fs::read(root().join(rel)).unwrap();
     let header = lagrangen::generate(rel, &bytes)
         .unwrap_or_else(|e| panic!("{e}"))
-        .c_header(false);
+        .c_header();
     let want = header_counts(&header);
     assert!(want.len() > 10, "the header lists its counts:\n{header}");
     let got = table_counts(&read("docs/firmware.md"), "what the code costs");

@@ -3,7 +3,7 @@
 //! the default parameters, and snapshots so every change in emitted code is reviewed.
 //! What is pinned is the frozen biped fixture, never the user-editable `model/`.
 
-use lagrangen::program::OpCount;
+use lagrangen::OpCount;
 use proc_macro2::{TokenStream, TokenTree};
 
 const MODEL: &str = "tests/fixtures/wheeled_biped.toml";
@@ -65,7 +65,7 @@ fn rust_has_no_branch_loop_or_division_but_the_pivots() {
     let names: Vec<&str> = functions.iter().map(|(n, _)| n.as_str()).collect();
     // `coeffs`, then every function of the table, in its order.
     let expected: Vec<&str> = std::iter::once("coeffs")
-        .chain(lagrangen::program::FUNCTIONS.iter().map(|f| f.name))
+        .chain(lagrangen::FUNCTIONS.iter().map(|f| f.name))
         .collect();
     assert_eq!(names, expected);
     for (name, body) in functions {
@@ -113,10 +113,10 @@ fn c_functions(header: &str) -> Vec<(String, String)> {
 
 #[test]
 fn c_has_no_branch_loop_or_division_but_the_pivots() {
-    let functions = c_functions(&generate(&model_text()).c_header(false));
+    let functions = c_functions(&generate(&model_text()).c_header());
     assert_eq!(
         functions.len(),
-        2 * (2 + lagrangen::program::FUNCTIONS.len()),
+        2 * (2 + lagrangen::FUNCTIONS.len()),
         "params, coeffs and every hot function, in double and float"
     );
     for (name, body) in &functions {
@@ -168,7 +168,7 @@ fn operation_counts_are_within_the_targets() {
         80,
     );
     // The header states the counts it was generated with.
-    let header = g.c_header(false);
+    let header = g.c_header();
     for name in ["inverse_dynamics", "forward_dynamics", "linearize"] {
         assert!(
             header.contains(&format!(
@@ -224,9 +224,9 @@ fn a_parameter_value_only_changes_the_defaults() {
             .map(|(_, y)| y.trim().to_string())
             .collect()
     };
-    let hash = |g: &lagrangen::Generated| format!("{:016x}", g.provenance.hash);
+    let hash = |g: &lagrangen::Generated| format!("{:016x}", g.provenance().hash);
     let h = hash(&after);
-    let c = changed(&before.c_header(false), &after.c_header(false));
+    let c = changed(&before.c_header(), &after.c_header());
     assert_eq!(c.len(), 3, "{c:#?}");
     assert!(c[0].contains(&h));
     assert_eq!(c[1..], ["p.m3 = 3.45;", "p.m3 = 3.45f;"]);
@@ -238,7 +238,7 @@ fn a_parameter_value_only_changes_the_defaults() {
 
 #[test]
 fn c_header_snapshot() {
-    insta::assert_snapshot!("wheeled_biped_h", generate(&model_text()).c_header(false));
+    insta::assert_snapshot!("wheeled_biped_h", generate(&model_text()).c_header());
 }
 
 #[test]
@@ -250,7 +250,7 @@ fn rust_module_snapshot() {
 #[test]
 fn output_is_deterministic() {
     let (a, b) = (generate(&model_text()), generate(&model_text()));
-    assert_eq!(a.c_header(false), b.c_header(false));
+    assert_eq!(a.c_header(), b.c_header());
     assert_eq!(a.rust_module(), b.rust_module());
     assert_eq!(a.markdown(), b.markdown());
 }
@@ -266,9 +266,12 @@ fn every_rust_temporary_is_read() {
             continue; // the biped's URDF lives beside the model files
         }
         let text = std::fs::read_to_string(&path).unwrap();
-        let mut g = generate(&text);
+        let derived = generate(&text);
         for trig in [lagrangen::TrigMode::Libm, lagrangen::TrigMode::Inline] {
-            g.trig = trig;
+            let g = derived.clone().with_options(lagrangen::EmitOptions {
+                trig: Some(trig),
+                ..lagrangen::EmitOptions::default()
+            });
             for (name, body) in rust_functions(g.rust_tokens()) {
                 let mut words = Vec::new();
                 walk(body, &mut words);

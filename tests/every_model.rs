@@ -138,7 +138,7 @@ fn a_users_edited_values_and_own_models_keep_every_check_green() {
         changes
             .iter()
             .any(|c| c.path == "generated/include/two_link.h"
-                && c.action == lagrangen::files::project::Action::Wrote)
+                && c.action == lagrangen::internal::files::project::Action::Wrote)
     );
     let again = lagrangen_control::render_workspace(&copy, &|_| {}).unwrap();
     assert_eq!(

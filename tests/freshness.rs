@@ -2,7 +2,7 @@
 //! design included); this test re-renders through the same library call as
 //! `cargo xtask regenerate` and compares, writing nothing.
 
-use lagrangen::files::project;
+use lagrangen::internal::files::project;
 use lagrangen_control::render_workspace;
 use std::path::Path;
 

@@ -7,9 +7,9 @@
 //! to rounding. Then every kind of bad CSV, each with its line, column and name,
 //! and garbage that must give an error, never a panic.
 
+use lagrangen::Arg;
 use lagrangen::Generated;
 use lagrangen::identify::{self, DataErrorKind, Forces, Identification, Layout};
-use lagrangen::program::Arg;
 use std::path::Path;
 
 fn root() -> &'static Path {

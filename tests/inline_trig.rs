@@ -133,9 +133,12 @@ fn c_inline_trig_matches_libm_and_has_no_call_or_branch() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("inline_trig");
     std::fs::create_dir_all(&dir).unwrap();
     let bytes = std::fs::read(root.join("tests/fixtures/wheeled_biped.toml")).unwrap();
-    let mut g = lagrangen::generate("tests/fixtures/wheeled_biped.toml", &bytes).unwrap();
-    g.trig = lagrangen::TrigMode::Inline;
-    let header = g.c_header(false);
+    let options = lagrangen::EmitOptions {
+        trig: Some(lagrangen::TrigMode::Inline),
+        ..lagrangen::EmitOptions::default()
+    };
+    let g = lagrangen::generate_with("tests/fixtures/wheeled_biped.toml", &bytes, options).unwrap();
+    let header = g.c_header();
     let mut code = String::new();
     let mut rest = header.as_str();
     while let Some(start) = rest.find("/*") {

@@ -10,7 +10,7 @@ lagrangen_macros::model!("tests/fixtures/planar_chain_3.toml");
 #[path = "support/newton_euler.rs"]
 mod newton_euler;
 
-use lagrangen::program::Arg;
+use lagrangen::Arg;
 use nalgebra::{SVector, Vector2};
 use newton_euler::{BaseMotion, Link, SplitMix64, inverse_dynamics};
 use std::path::Path;
@@ -88,7 +88,7 @@ fn chain_fixture_is_the_generators_output() {
     )
     .unwrap();
     assert!(
-        fixture == lagrangen::front::catalog::planar_chain(3).unwrap(),
+        fixture == lagrangen::planar_chain(3).unwrap(),
         "run `cargo xtask chain 3 > tests/fixtures/planar_chain_3.toml`"
     );
 }
@@ -99,11 +99,11 @@ fn chain_fixture_is_the_generators_output() {
 fn planar_chains_up_to_ten_links_match_newton_euler() {
     let mut rng = SplitMix64::new(2024);
     for n in 2..=10 {
-        let text = lagrangen::front::catalog::planar_chain(n).unwrap();
+        let text = lagrangen::planar_chain(n).unwrap();
         let g = lagrangen::generate("planar_chain.toml", text.as_bytes())
             .unwrap_or_else(|e| panic!("N = {n}: {e}"));
         assert!(
-            g.c_header(false)
+            g.c_header()
                 .contains(&format!("planar_chain_{n}_inverse_dynamics("))
         );
         assert!(g.rust_module().contains("pub fn inverse_dynamics"));
@@ -193,14 +193,10 @@ fn both_derivation_routes_agree_exactly() {
         (rel, text, fast)
     })
     .collect();
-    texts.push((
-        "chain 6".into(),
-        lagrangen::front::catalog::planar_chain(6).unwrap(),
-        true,
-    ));
+    texts.push(("chain 6".into(), lagrangen::planar_chain(6).unwrap(), true));
     for (name, text, in_basis) in texts {
         let fast = lagrangen::derive(lagrangen::load(&name, text.as_bytes()).unwrap()).unwrap();
-        let reference = lagrangen::mechanics::derive_in_model_coordinates(
+        let reference = lagrangen::internal::mechanics::derive_in_model_coordinates(
             lagrangen::load(&name, text.as_bytes()).unwrap(),
         )
         .unwrap();
@@ -412,7 +408,7 @@ fn a_cross_term_gets_the_smallest_basis_that_expresses_it() {
         why.contains("(th_dot), then e_dot, th_dot + e_dot") && why.contains("th_dot·e_dot"),
         "{why}"
     );
-    assert!(g.c_header(false).contains(&why));
+    assert!(g.c_header().contains(&why));
 
     let declared = TELESCOPE.replace("inputs = []", "inputs = []\nvelocity_basis = [\"th_dot\"]");
     let e = lagrangen::generate("telescope.toml", declared.as_bytes()).unwrap_err();

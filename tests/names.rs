@@ -78,7 +78,7 @@ fn accepted_names_derive_as_parameters_and_as_coordinates() {
                 let field = format!("    double {name};");
                 if as_parameter {
                     assert!(
-                        s.generated.c_header(false).contains(&field),
+                        s.generated.c_header().contains(&field),
                         "`{name}` is a field of the parameters"
                     );
                 }
@@ -132,11 +132,7 @@ fn accepted_name_models_compile_cleanly_and_agree_with_the_oracle() {
         let include = scratch.join(format!("include-{file}"));
         std::fs::create_dir_all(&include).unwrap();
         let name = &s.generated.dynamics.model.name;
-        std::fs::write(
-            include.join(format!("{name}.h")),
-            s.generated.c_header(false),
-        )
-        .unwrap();
+        std::fs::write(include.join(format!("{name}.h")), s.generated.c_header()).unwrap();
         if !s.check_header_in(&include, &scratch.join(&file)) {
             return;
         }

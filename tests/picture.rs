@@ -563,7 +563,7 @@ fn gravity_points_down() {
 #[test]
 fn generated_holds_every_models_picture_linked_from_its_markdown() {
     let root = biped::root();
-    let rendered = lagrangen::files::project::render_all(&root).unwrap();
+    let rendered = lagrangen::internal::files::project::render_all(&root).unwrap();
     for m in &rendered.models {
         let find = |path: String| {
             m.outputs

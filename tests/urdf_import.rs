@@ -97,7 +97,7 @@ fn assert_same_normal_form(urdf_path: &str, toml_path: &str, same_values: bool) 
     let b = lagrangen::generate(toml_path, toml.as_bytes())
         .unwrap()
         .dynamics;
-    let names = |d: &lagrangen::mechanics::Dynamics| -> Vec<String> {
+    let names = |d: &lagrangen::internal::mechanics::Dynamics| -> Vec<String> {
         d.model
             .symbols
             .iter()
@@ -131,7 +131,7 @@ fn assert_same_normal_form(urdf_path: &str, toml_path: &str, same_values: bool) 
         "{urdf_path}: H"
     );
     // And the imported values are the TOML's.
-    let values = |d: &lagrangen::mechanics::Dynamics| -> Vec<(String, f64)> {
+    let values = |d: &lagrangen::internal::mechanics::Dynamics| -> Vec<(String, f64)> {
         let mut v: Vec<(String, f64)> = d
             .model
             .parameters
@@ -236,7 +236,7 @@ fn the_same_robot_written_differently_has_the_same_dynamics() {
             .program("inverse_dynamics")
             .unwrap()
             .eval(|arg, i| {
-                use lagrangen::program::Arg;
+                use lagrangen::Arg;
                 match arg {
                     Arg::Coeff => k[i],
                     Arg::Q => s.q[i],

@@ -9,7 +9,7 @@ use std::hint::black_box;
 /// (both precisions) and the Rust module's source.
 fn derive_and_emit(path: &str, bytes: &[u8]) -> (String, String) {
     let g = lagrangen::generate(path, bytes).expect("the model derives");
-    (g.c_header(false), g.rust_source())
+    (g.c_header(), g.rust_source())
 }
 
 fn biped(c: &mut Criterion) {
@@ -26,7 +26,7 @@ fn biped(c: &mut Criterion) {
     c.bench_function("biped/derive_and_emit_c", |b| {
         b.iter(|| {
             let g = lagrangen::generate("model/wheeled_biped.toml", black_box(&bytes)).unwrap();
-            g.c_header(false)
+            g.c_header()
         })
     });
     // What the proc-macro does before handing the source to rustc's lexer.
@@ -61,17 +61,17 @@ fn chains(c: &mut Criterion) {
     let mut group = c.benchmark_group("planar_chain/derive_and_emit");
     group.sample_size(10);
     for n in (2..=10).chain([15, 20, 25, 30]) {
-        let text = lagrangen::front::catalog::planar_chain(n).unwrap();
+        let text = lagrangen::planar_chain(n).unwrap();
         group.bench_with_input(BenchmarkId::from_parameter(n), &text, |b, text| {
             b.iter(|| derive_and_emit("planar_chain.toml", black_box(text.as_bytes())))
         });
     }
     group.finish();
     // The emitters alone, on the ten-link chain's programs.
-    let text = lagrangen::front::catalog::planar_chain(10).unwrap();
+    let text = lagrangen::planar_chain(10).unwrap();
     let g = lagrangen::generate("planar_chain.toml", text.as_bytes()).unwrap();
     c.bench_function("planar_chain_10/c_header", |b| {
-        b.iter(|| black_box(&g).c_header(false))
+        b.iter(|| black_box(&g).c_header())
     });
     c.bench_function("planar_chain_10/rust_source", |b| {
         b.iter(|| black_box(&g).rust_source())

@@ -20,29 +20,91 @@
 //!                                                the `import` feature, with roxmltree)
 //! ```
 
+//! A library user needs the root alone:
+//!
+//! ```
+//! let text = lagrangen::planar_chain(2).expect("a 2-link chain");
+//! let g = lagrangen::generate("model/planar_chain_2.toml", text.as_bytes())?;
+//! let header = g.c_header(); // C99, `double` and `float`, branch-free
+//! assert!(header.contains("planar_chain_2_forward_dynamics"));
+//! // Every emitted function, evaluated in f64 without compiling it.
+//! let mass_matrix = g.programs.program("mass_matrix").expect("every model has M");
+//! let k = g.programs.coeffs.eval(|_, i| g.dynamics.model.parameters[i].value).concat();
+//! let m = mass_matrix.eval(|arg, i| match arg {
+//!     lagrangen::Arg::Coeff => k[i],
+//!     _ => 0.3,
+//! });
+//! assert_eq!(m[0].len(), 4);
+//! # Ok::<(), lagrangen::Error>(())
+//! ```
+//!
+//! The stage modules are private; lagrangen's own tests, xtask and control crate
+//! reach them through [`internal`], which is no stable API.
+
 #![warn(missing_docs)]
 
-pub mod algebra;
-pub mod emit;
-pub mod files;
-pub mod front;
+mod algebra;
+mod emit;
+#[cfg(feature = "render")]
+mod files;
+mod front;
 #[cfg(feature = "identify")]
 pub mod identify;
 #[cfg(feature = "import")]
 pub mod import;
-pub mod mechanics;
-pub mod paper;
-pub mod pipeline;
-pub mod program;
+mod mechanics;
+#[cfg(feature = "markdown")]
+mod paper;
+mod pipeline;
+mod program;
 
 pub use algebra::normal::{Angle, Func, Key, Monomial, Poly};
 pub use algebra::rational::Rational;
 pub use algebra::symbols::{Role, SymId, Symbol, SymbolKind, Symbols};
 pub use emit::provenance::Provenance;
+#[cfg(feature = "markdown")]
 pub use emit::svg::escape as escape_xml;
+#[cfg(feature = "render")]
+pub use files::output::write_all;
+pub use front::catalog::{MAX_CHAIN_LINKS, planar_chain};
 pub use front::diag::{Diagnostic, Error, ErrorKind, SourceFile};
-pub use front::load::load;
+pub use front::load::{MAX_FILE_BYTES, load, read_file as read_model_file};
 pub use front::model::{Model, TrigMode};
 pub use mechanics::{Dynamics, derive};
-pub use pipeline::{Generated, generate};
-pub use program::{Arg, FUNCTIONS, FunctionSpec, Program, Programs};
+pub use pipeline::{EmitOptions, Generated, format_timings, generate, generate_with};
+pub use program::{Arg, FUNCTIONS, FunctionSpec, OpCount, Program, Programs};
+
+/// The stages' own modules, for lagrangen's tests, its xtask and the
+/// `lagrangen-control` crate of this workspace: what they check or build on
+/// below the root's API (the normal form, the programs' forms, the repository's
+/// layout). Not a stable API; a library user needs none of it.
+#[doc(hidden)]
+pub mod internal {
+    #![allow(missing_docs)]
+    pub mod algebra {
+        pub use crate::algebra::*;
+    }
+    pub mod emit {
+        pub use crate::emit::*;
+    }
+    #[cfg(feature = "render")]
+    pub mod files {
+        pub use crate::files::*;
+    }
+    pub mod front {
+        pub use crate::front::*;
+    }
+    pub mod mechanics {
+        pub use crate::mechanics::*;
+    }
+    #[cfg(feature = "markdown")]
+    pub mod paper {
+        pub use crate::paper::*;
+    }
+    pub mod pipeline {
+        pub use crate::pipeline::*;
+    }
+    pub mod program {
+        pub use crate::program::*;
+    }
+}

@@ -151,13 +151,13 @@ fn main() -> ExitCode {
 }
 
 /// Reads and derives a model, printing diagnostics on failure.
-fn load(model: &Path) -> Result<Generated, ExitCode> {
+fn load(model: &Path, options: lagrangen::EmitOptions) -> Result<Generated, ExitCode> {
     let shown = model.display().to_string();
-    let bytes = lagrangen::front::load::read_file(model).map_err(|e| {
+    let bytes = lagrangen::read_model_file(model).map_err(|e| {
         eprintln!("error: cannot read `{shown}`: {e}");
         ExitCode::from(IO_ERROR)
     })?;
-    lagrangen::generate(&shown, &bytes).map_err(|e| {
+    lagrangen::generate_with(&shown, &bytes, options).map_err(|e| {
         eprint!("{e}");
         ExitCode::from(MODEL_ERROR)
     })
@@ -178,7 +178,7 @@ fn print(report: &str) -> ExitCode {
 
 fn check(model: &Path) -> ExitCode {
     let start = Instant::now();
-    let g = match load(model) {
+    let g = match load(model, lagrangen::EmitOptions::default()) {
         Ok(g) => g,
         Err(code) => return code,
     };
@@ -211,7 +211,7 @@ fn check(model: &Path) -> ExitCode {
         writeln!(r, "  {why}").unwrap();
     }
     writeln!(r, "  operations per call:").unwrap();
-    for (name, count) in lagrangen::emit::operation_counts(&g.programs) {
+    for (name, count) in g.operation_counts() {
         writeln!(r, "    {name:<18} {count}").unwrap();
     }
     for f in &g.programs.functions {
@@ -222,7 +222,7 @@ fn check(model: &Path) -> ExitCode {
     writeln!(
         r,
         "  stages: {}; total {:.2} ms",
-        lagrangen::pipeline::format_timings(&g.timings),
+        lagrangen::format_timings(&g.timings),
         start.elapsed().as_secs_f64() * 1e3
     )
     .unwrap();
@@ -256,20 +256,22 @@ fn generate(
         return ExitCode::from(IO_ERROR);
     }
     let start = Instant::now();
-    let mut g = match load(model) {
+    let options = lagrangen::EmitOptions {
+        trig,
+        float_only: f32_only,
+        ..lagrangen::EmitOptions::default()
+    };
+    let g = match load(model, options) {
         Ok(g) => g,
         Err(code) => return code,
     };
-    if let Some(t) = trig {
-        g.trig = t;
-    }
     // Render everything before writing anything.
     let mut files = Vec::new();
     if let Some(p) = rust {
         files.push((p, g.rust_module()));
     }
     if let Some(p) = c {
-        files.push((p, g.c_header(f32_only)));
+        files.push((p, g.c_header()));
     }
     if let Some(p) = markdown {
         let link = svg.as_deref().map(|s| relative_link(&p, s));
@@ -278,7 +280,7 @@ fn generate(
     if let Some(p) = svg {
         files.push((p, g.svg()));
     }
-    match lagrangen::files::output::write_all(&files) {
+    match lagrangen::write_all(&files) {
         Ok(written) => {
             let mut r = String::new();
             for (p, _) in &files {
@@ -331,7 +333,7 @@ fn relative_link(from: &Path, target: &Path) -> String {
 }
 
 fn identify(model: &Path, data: &Path) -> ExitCode {
-    let g = match load(model) {
+    let g = match load(model, lagrangen::EmitOptions::default()) {
         Ok(g) => g,
         Err(code) => return code,
     };
@@ -369,7 +371,7 @@ fn parse_trig(s: &str) -> Result<lagrangen::TrigMode, String> {
 /// atomically (or printed).
 fn import(urdf: &Path, options: &lagrangen::import::Options, out: Option<PathBuf>) -> ExitCode {
     let shown = urdf.display().to_string();
-    let bytes = match lagrangen::front::load::read_file(urdf) {
+    let bytes = match lagrangen::read_model_file(urdf) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("error: cannot read `{shown}`: {e}");
@@ -401,7 +403,7 @@ fn import(urdf: &Path, options: &lagrangen::import::Options, out: Option<PathBuf
     };
     match out {
         None => print(&model),
-        Some(p) => match lagrangen::files::output::write_all(&[(p.clone(), model)]) {
+        Some(p) => match lagrangen::write_all(&[(p.clone(), model)]) {
             Ok(_) => {
                 eprintln!("wrote {}", p.display());
                 ExitCode::SUCCESS

@@ -2,8 +2,8 @@
 //! written to a scratch folder, fitted by the built binary; a bad log exits with 1
 //! and its line and column, a missing one with 2.
 
+use lagrangen::Arg;
 use lagrangen::identify::{Forces, Layout};
-use lagrangen::program::Arg;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

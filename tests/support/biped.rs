@@ -37,7 +37,7 @@ pub fn dynamics() -> Dynamics {
 /// `dir/wheeled_biped.h` and returns `dir`, for `-I`.
 pub fn header_dir(dir: &std::path::Path) -> std::path::PathBuf {
     std::fs::create_dir_all(dir).expect("a scratch folder");
-    std::fs::write(dir.join("wheeled_biped.h"), generated().c_header(false))
+    std::fs::write(dir.join("wheeled_biped.h"), generated().c_header())
         .expect("the header is written");
     dir.to_path_buf()
 }

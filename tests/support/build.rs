@@ -29,7 +29,7 @@ fn main() {
                 continue;
             };
             let rel = path.display().to_string();
-            let Ok(mut g) = lagrangen::generate(&rel, &bytes) else {
+            let Ok(derived) = lagrangen::generate(&rel, &bytes) else {
                 continue;
             };
             let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
@@ -37,7 +37,10 @@ fn main() {
                 (lagrangen::TrigMode::Libm, "libm"),
                 (lagrangen::TrigMode::Inline, "inline"),
             ] {
-                g.trig = trig;
+                let g = derived.clone().with_options(lagrangen::EmitOptions {
+                    trig: Some(trig),
+                    ..lagrangen::EmitOptions::default()
+                });
                 let module = format!("{prefix}_{stem}_{suffix}");
                 std::fs::write(out.join(format!("{module}.rs")), g.rust_source())
                     .expect("OUT_DIR is writable");

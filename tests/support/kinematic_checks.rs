@@ -294,7 +294,7 @@ impl Subject {
             nb,
             "{rel}: Yb over random states has dependent columns"
         );
-        let header = g.c_header(false);
+        let header = g.c_header();
         let name = &g.dynamics.model.name;
         assert!(
             header.contains(&format!("#define {name}_NB {nb}\n")),

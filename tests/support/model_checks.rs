@@ -16,7 +16,7 @@ mod newton_euler;
 #[path = "oracle.rs"]
 pub mod oracle;
 
-use lagrangen::program::Arg;
+use lagrangen::Arg;
 use lagrangen::{Generated, Role, SymbolKind};
 use newton_euler::SplitMix64;
 use oracle::{Oracle, State};
@@ -457,7 +457,7 @@ impl Subject {
     pub fn check_both_routes_agree(&self) {
         let load = || lagrangen::load(&self.rel, self.text.as_bytes()).unwrap();
         let fast = lagrangen::derive(load()).unwrap();
-        let reference = lagrangen::mechanics::derive_in_model_coordinates(load())
+        let reference = lagrangen::internal::mechanics::derive_in_model_coordinates(load())
             .unwrap_or_else(|e| panic!("{}: the reference route fails:\n{e}", self.rel));
         let rel = &self.rel;
         assert_eq!(
@@ -478,8 +478,8 @@ impl Subject {
     pub fn check_latex_round_trips(&self) {
         let d = &self.generated.dynamics;
         let (tau, coriolis) = (d.tau().unwrap(), d.coriolis().unwrap());
-        let notation = lagrangen::emit::latex::Notation::new(&d.model.symbols);
-        let mut reader = lagrangen::paper::reader::Reader::new(&d.model.symbols);
+        let notation = lagrangen::internal::emit::latex::Notation::new(&d.model.symbols);
+        let mut reader = lagrangen::internal::paper::reader::Reader::new(&d.model.symbols);
         let all = d
             .mass_matrix()
             .unwrap()
@@ -520,12 +520,15 @@ impl Subject {
         let mut jobs = Vec::new();
         for trig in [lagrangen::TrigMode::Libm, lagrangen::TrigMode::Inline] {
             for f32_only in [false, true] {
-                let mut g = self.generated.clone();
-                g.trig = trig;
+                let g = self.generated.clone().with_options(lagrangen::EmitOptions {
+                    trig: Some(trig),
+                    float_only: f32_only,
+                    ..lagrangen::EmitOptions::default()
+                });
                 let dir = scratch.join(format!("{name}-{trig:?}-{f32_only}"));
                 let _ = std::fs::remove_dir_all(&dir);
                 std::fs::create_dir_all(&dir).unwrap();
-                std::fs::write(dir.join(format!("{name}.h")), g.c_header(f32_only)).unwrap();
+                std::fs::write(dir.join(format!("{name}.h")), g.c_header()).unwrap();
                 let src = dir.join("include.c");
                 std::fs::write(&src, format!("#include \"{name}.h\"\n")).unwrap();
                 for (compiler, std) in [
@@ -972,7 +975,7 @@ int main(void) {{
 
 /// The model files of a workspace (`model/*.toml`), relative to its root.
 pub fn model_files(root: &Path) -> Vec<String> {
-    lagrangen::files::project::model_files(root)
+    lagrangen::internal::files::project::model_files(root)
         .unwrap()
         .iter()
         .map(|p| format!("model/{}", p.file_name().unwrap().to_string_lossy()))

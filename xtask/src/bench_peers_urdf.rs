@@ -236,7 +236,7 @@ fn import(paths: &Paths, dir: &Path) -> Result<(PathBuf, (String, String))> {
         Ok(g) => g,
         Err(e) => return fail(STEP, format!("generating {toml_shown}:\n{e}")),
     };
-    let header_text = generated.c_header(false);
+    let header_text = generated.c_header();
     let header = dir.join("wheeled_biped.h");
     write_if_changed(STEP, &header, &header_text)?;
     let count = |name: &str| match header_ops(&header_text, name) {

@@ -6,7 +6,7 @@ mod bench_peers;
 mod bench_peers_forward;
 mod bench_peers_urdf;
 
-use lagrangen::files::project::Progress;
+use lagrangen::internal::files::project::Progress;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -34,11 +34,7 @@ fn main() -> ExitCode {
         ["bench-peers"] => bench_peers::run(),
         ["bench-peers", "urdf"] => bench_peers_urdf::run_alone(),
         ["bench-macro"] => bench_macro::run(),
-        ["chain", n] => match n
-            .parse()
-            .ok()
-            .and_then(lagrangen::front::catalog::planar_chain)
-        {
+        ["chain", n] => match n.parse().ok().and_then(lagrangen::planar_chain) {
             Some(text) => {
                 print!("{text}");
                 ExitCode::SUCCESS
@@ -46,7 +42,7 @@ fn main() -> ExitCode {
             None => {
                 eprintln!(
                     "error: `{n}` is not a chain length from 1 to {}",
-                    lagrangen::front::catalog::MAX_CHAIN_LINKS
+                    lagrangen::MAX_CHAIN_LINKS
                 );
                 ExitCode::from(2)
             }
@@ -79,7 +75,7 @@ fn regenerate(check: bool) -> ExitCode {
         Progress::Done(m) => println!(
             "{}: {}",
             m.model_path,
-            lagrangen::pipeline::format_timings(&m.timings)
+            lagrangen::format_timings(&m.timings)
         ),
     };
     let rendered = match lagrangen_control::render_workspace(&root, &progress) {

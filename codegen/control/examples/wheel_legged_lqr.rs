@@ -20,7 +20,7 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     let path = "model/wheel_legged.toml";
-    let generated = lagrangen::front::load::read_file(&std::path::Path::new(root).join(path))
+    let generated = lagrangen::read_model_file(&std::path::Path::new(root).join(path))
         .map_err(|e| format!("{path}: {e}"))
         .and_then(|bytes| lagrangen::generate(path, &bytes).map_err(|e| e.to_string()));
     let result = generated.and_then(|g| {

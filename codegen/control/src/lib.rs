@@ -20,7 +20,7 @@ pub use nalgebra;
 pub use robot::Robot;
 
 use lagrangen::Error;
-use lagrangen::files::project::{Progress, Rendered, render_all_with};
+use lagrangen::internal::files::project::{Progress, Rendered, render_all_with};
 
 /// Everything `generated/` holds for the models in `root/model/`: each model's
 /// outputs and, for the model a design is made for, the design's. The one call

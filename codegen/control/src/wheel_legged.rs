@@ -12,7 +12,7 @@ use crate::fit::{Polynomial, polyfit};
 use crate::robot::Robot;
 use crate::simulate::{Trajectory, rk4};
 use crate::svg::{Chart, Series, render};
-use lagrangen::files::project::{Extra, Output};
+use lagrangen::internal::files::project::{Extra, Output};
 use lagrangen::{Diagnostic, Error, ErrorKind, Generated, Provenance};
 use nalgebra::{DMatrix, DVector};
 use std::fmt::Write;
@@ -176,7 +176,7 @@ pub fn outputs(g: &Generated) -> Result<Vec<Output>, Error> {
     let d = design(g, Settings::default()).map_err(|e| {
         Error::from(Diagnostic::new(
             ErrorKind::Model,
-            format!("{}: the balance design: {e}", g.provenance.model_path),
+            format!("{}: the balance design: {e}", g.provenance().model_path),
         ))
     })?;
     Ok(d.files()
@@ -197,7 +197,7 @@ pub const STAGE: Extra<'static> = Extra {
 
 /// Runs the design on the model file's values.
 pub fn design(g: &Generated, settings: Settings) -> Result<Design, BalanceError> {
-    design_with(&robot(g)?, g.provenance.clone(), settings)
+    design_with(&robot(g)?, g.provenance().clone(), settings)
 }
 
 /// Runs the design on a robot (the model at any parameter values).

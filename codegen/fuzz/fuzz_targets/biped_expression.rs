@@ -12,7 +12,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let model = BIPED.replacen("com = \"x2c\"", &format!("com = \"{text}\""), 1);
     match lagrangen::generate("fuzz.toml", model.as_bytes()) {
         Ok(g) => {
-            let _ = (g.c_header(false), g.rust_module(), g.markdown());
+            let _ = (g.c_header(), g.rust_module(), g.markdown());
         }
         Err(e) => {
             let _ = e.to_string();

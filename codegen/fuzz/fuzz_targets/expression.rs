@@ -13,10 +13,10 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     for q in ["a", "b"] {
         symbols.add_coordinate(q, Role::Generalized).unwrap();
     }
-    if let Ok(expr) = lagrangen::front::parse::parse_expr(text)
-        && let Ok(p) = lagrangen::front::convert::from_expr(&expr, &symbols)
+    if let Ok(expr) = lagrangen::internal::front::parse::parse_expr(text)
+        && let Ok(p) = lagrangen::internal::front::convert::from_expr(&expr, &symbols)
     {
         let _ = p.time_derivative(&symbols).and_then(|d| d.mul(&p));
-        let _ = lagrangen::emit::latex::Notation::new(&symbols).poly(&p);
+        let _ = lagrangen::internal::emit::latex::Notation::new(&symbols).poly(&p);
     }
 });

@@ -4,7 +4,7 @@
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     match lagrangen::generate("fuzz.toml", data) {
         Ok(g) => {
-            let _ = (g.c_header(false), g.rust_module(), g.markdown());
+            let _ = (g.c_header(), g.rust_module(), g.markdown());
         }
         Err(e) => {
             let _ = e.to_string();

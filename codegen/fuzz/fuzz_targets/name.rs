@@ -18,7 +18,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     for text in [as_parameter, as_coordinate] {
         match lagrangen::generate("fuzz.toml", text.as_bytes()) {
             Ok(g) => {
-                let _ = (g.c_header(false), g.rust_module(), g.markdown());
+                let _ = (g.c_header(), g.rust_module(), g.markdown());
             }
             Err(e) => {
                 let _ = e.to_string();

@@ -198,7 +198,11 @@ fn expand(
     let path = dir.join(rel);
     let bytes = std::fs::read(&path)
         .map_err(|e| format!("cannot read model file `{}`: {e}", path.display()))?;
-    let mut generated = lagrangen::generate(rel, &bytes).map_err(|e| {
+    let options = lagrangen::EmitOptions {
+        trig,
+        ..lagrangen::EmitOptions::default()
+    };
+    let generated = lagrangen::generate_with(rel, &bytes, options).map_err(|e| {
         // Every diagnostic, each with the model file's line and column.
         let lines: Vec<String> = e
             .diagnostics
@@ -207,9 +211,6 @@ fn expand(
             .collect();
         format!("the model is wrong:\n{}", lines.join("\n"))
     })?;
-    if let Some(t) = trig {
-        generated.trig = t;
-    }
     let mut out = String::new();
     for line in generated.rust_module_doc() {
         let line = format!(" {line}");

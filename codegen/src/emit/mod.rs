@@ -3,15 +3,22 @@
 //! notation ([`latex`]), the picture of the model as SVG ([`picture`], drawn with
 //! `svg`), with the inline sine/cosine ([`inline_trig`]) and the provenance lines
 //! ([`provenance`]). This module holds what the code emitters share: the statement
-//! writer and the header comments.
+//! writer and the header comments. The Rust emitter is always built (it is what
+//! the proc-macro needs); the C header is the `c` feature's, the Markdown, LaTeX
+//! and SVG the `markdown` feature's.
 
+#[cfg(feature = "c")]
 pub mod c;
 pub mod inline_trig;
+#[cfg(feature = "markdown")]
 pub mod latex;
+#[cfg(feature = "markdown")]
 pub mod markdown;
+#[cfg(feature = "markdown")]
 pub mod picture;
 pub mod provenance;
 pub mod rust;
+#[cfg(feature = "markdown")]
 pub(crate) mod svg;
 
 use crate::mechanics::Dynamics;

@@ -4,7 +4,7 @@
 
 use crate::front::diag::{Diagnostic, Error, ErrorKind};
 use crate::paper::appendix;
-use crate::pipeline::{Generated, generate};
+use crate::pipeline::{EmitOptions, Generated, generate_with};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -343,8 +343,11 @@ pub fn render_model_with(
         ))
     };
     let bytes = crate::front::load::read_file(&root.join(rel)).map_err(|e| io(rel, e))?;
-    let mut generated = generate(rel, &bytes)?;
-    generated.provenance.regenerate = REGENERATE;
+    let options = EmitOptions {
+        regenerate: REGENERATE,
+        ..EmitOptions::default()
+    };
+    let generated = generate_with(rel, &bytes, options)?;
     let mut timings = generated.timings.clone();
     let start = Instant::now();
     let name = generated.dynamics.model.name.clone();
@@ -355,7 +358,7 @@ pub fn render_model_with(
         },
         Output {
             path: format!("generated/include/{name}.h"),
-            contents: generated.c_header(false),
+            contents: generated.c_header(),
         },
         Output {
             path: format!("generated/{name}.md"),
@@ -377,11 +380,8 @@ pub fn render_model_with(
         timings.push((stage.stage, start.elapsed()));
     }
     let module_doc = generated.rust_module_doc();
-    let Generated {
-        dynamics,
-        provenance,
-        ..
-    } = generated;
+    let provenance = generated.provenance().clone();
+    let dynamics = generated.dynamics;
     let reference = appendix_path(&name);
     if root.join(&reference).exists() {
         let start = Instant::now();
