@@ -12,6 +12,13 @@ fn model_text() -> String {
     std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(MODEL)).unwrap()
 }
 
+/// The Rust module's items as the proc-macro hands them to the compiler: lexed.
+fn tokens(g: &lagrangen::Generated) -> proc_macro2::TokenStream {
+    g.rust_source()
+        .parse()
+        .expect("the emitter writes valid Rust tokens")
+}
+
 fn generate(text: &str) -> lagrangen::Generated {
     lagrangen::generate(MODEL, text.as_bytes()).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -61,7 +68,7 @@ fn divisions_allowed(name: &str) -> usize {
 
 #[test]
 fn rust_has_no_branch_loop_or_division_but_the_pivots() {
-    let functions = rust_functions(generate(&model_text()).rust_tokens());
+    let functions = rust_functions(tokens(&generate(&model_text())));
     let names: Vec<&str> = functions.iter().map(|(n, _)| n.as_str()).collect();
     // `coeffs`, then every function of the table, in its order.
     let expected: Vec<&str> = std::iter::once("coeffs")
@@ -272,7 +279,7 @@ fn every_rust_temporary_is_read() {
                 trig: Some(trig),
                 ..lagrangen::EmitOptions::default()
             });
-            for (name, body) in rust_functions(g.rust_tokens()) {
+            for (name, body) in rust_functions(tokens(&g)) {
                 let mut words = Vec::new();
                 walk(body, &mut words);
                 let is_temp = |w: &str| {

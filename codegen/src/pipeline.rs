@@ -121,12 +121,6 @@ impl Generated {
         crate::emit::rust::source(&self.dynamics, &self.programs, self.trig())
     }
 
-    /// The Rust module's items as tokens: the source, lexed.
-    #[cfg(feature = "render")]
-    pub fn rust_tokens(&self) -> proc_macro2::TokenStream {
-        crate::emit::rust::tokens(&self.dynamics, &self.programs, self.trig())
-    }
-
     /// Each emitted function's name and operation count, `coeffs` first, in the
     /// order of [`crate::FUNCTIONS`].
     pub fn operation_counts(&self) -> Vec<(&'static str, crate::program::OpCount)> {

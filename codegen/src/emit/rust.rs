@@ -180,15 +180,6 @@ fn doc(out: &mut String, attribute: &str, text: &str) {
     writeln!(out, "{attribute}{text:?}]").unwrap();
 }
 
-/// The module's items as tokens (what the proc-macro expands to): the source,
-/// lexed. Inside a proc-macro this is one call into the compiler's lexer.
-#[cfg(feature = "render")]
-pub fn tokens(d: &Dynamics, p: &Programs, trig: TrigMode) -> proc_macro2::TokenStream {
-    source(d, p, trig)
-        .parse()
-        .expect("the emitter writes valid Rust tokens")
-}
-
 /// A nalgebra type of an output's shape (`::nalgebra::SMatrix<T, NQ, NA>`).
 fn nalgebra_type(shape: Shape) -> String {
     match shape {
