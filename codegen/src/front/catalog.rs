@@ -2,7 +2,7 @@
 //! the planar N-link chain used by the tests and the scaling benchmarks
 //! (`cargo xtask chain N` prints one).
 
-use std::fmt::Write;
+use super::writer::ModelWriter;
 
 /// The largest chain [`planar_chain`] writes.
 pub const MAX_CHAIN_LINKS: usize = 30;
@@ -16,61 +16,66 @@ pub fn planar_chain(n: usize) -> Option<String> {
     if n == 0 || n > MAX_CHAIN_LINKS {
         return None;
     }
-    let mut s = String::new();
-    let w = &mut s;
-    writeln!(
-        w,
-        "# A planar {n}-link chain on a fixed base, written by `cargo xtask chain {n}`."
-    )
-    .unwrap();
-    writeln!(
-        w,
-        "name = \"planar_chain_{n}\"\ntitle = \"Planar {n}-link chain on a fixed base\""
-    )
-    .unwrap();
-    writeln!(w, "notes = \"Angles from the upward vertical, counter-clockwise positive; link k's absolute angle is q1 + … + qk.\"").unwrap();
-    let qs: Vec<String> = (1..=n).map(|k| format!("\"q{k}\"")).collect();
-    writeln!(
-        w,
-        "\n[coordinates]\ngeneralized = [{}]\n\n[parameters]",
-        qs.join(", ")
-    )
-    .unwrap();
+    let mut w = ModelWriter::new();
+    w.comment(&format!(
+        "A planar {n}-link chain on a fixed base, written by `cargo xtask chain {n}`."
+    ));
+    w.string("name", &format!("planar_chain_{n}"));
+    w.string("title", &format!("Planar {n}-link chain on a fixed base"));
+    w.string(
+        "notes",
+        "Angles from the upward vertical, counter-clockwise positive; link k's absolute angle is q1 + … + qk.",
+    );
+    w.blank();
+    w.table("coordinates");
+    let qs: Vec<String> = (1..=n).map(|k| format!("q{k}")).collect();
+    w.strings("generalized", &qs);
+    w.blank();
+    w.table("parameters");
     for k in 1..=n {
         // Plausible, distinct values: links get shorter and lighter towards the tip,
         // and stay positive up to the longest chain (0.5 kg, 0.2 m at link 30).
         let (m, l) = (2.0 - 0.05 * k as f64, 0.5 - 0.01 * k as f64);
         let (m, l) = ((m * 100.0).round() / 100.0, (l * 100.0).round() / 100.0);
         let i = ((m * l * l / 12.0) * 1e5).round() / 1e5;
-        writeln!(
-            w,
-            "m{k} = {{ value = {m:?}, unit = \"kg\", description = \"mass of link {k}\" }}"
-        )
-        .unwrap();
-        writeln!(w, "I{k} = {{ value = {i:?}, unit = \"kg m^2\", description = \"inertia of link {k} about its centre of mass\" }}").unwrap();
+        w.parameter(&format!("m{k}"), m, "kg", &format!("mass of link {k}"));
+        w.parameter(
+            &format!("I{k}"),
+            i,
+            "kg m^2",
+            &format!("inertia of link {k} about its centre of mass"),
+        );
         if k < n {
-            writeln!(
-                w,
-                "l{k} = {{ value = {l:?}, unit = \"m\", description = \"length of link {k}\" }}"
-            )
-            .unwrap();
+            w.parameter(&format!("l{k}"), l, "m", &format!("length of link {k}"));
         }
-        writeln!(w, "d{k} = {{ value = {:?}, unit = \"m\", description = \"distance from joint {k} to the centre of mass of link {k}\" }}", l / 2.0).unwrap();
+        w.parameter(
+            &format!("d{k}"),
+            l / 2.0,
+            "m",
+            &format!("distance from joint {k} to the centre of mass of link {k}"),
+        );
     }
-    writeln!(w, "\n[field]\n# Gravity (and any base acceleration): a1 = ẍ0, a2 = ÿ0 + g.\ncomponents = [\"a1\", \"a2\"]").unwrap();
-    writeln!(w, "\n[dynamics]\ninputs = [\"a1\", \"a2\"]\n\n[chain]").unwrap();
+    w.blank();
+    w.table("field");
+    w.comment("Gravity (and any base acceleration): a1 = ẍ0, a2 = ÿ0 + g.");
+    w.strings("components", &["a1", "a2"]);
+    w.blank();
+    w.table("dynamics");
+    w.strings("inputs", &["a1", "a2"]);
+    w.blank();
+    w.table("chain");
     for k in 1..=n {
-        writeln!(
-            w,
-            "\n[[chain.link]]\njoint = \"q{k}\"\nmass = \"m{k}\"\ninertia = \"I{k}\""
-        )
-        .unwrap();
+        w.blank();
+        w.array_table("chain.link");
+        w.string("joint", &format!("q{k}"));
+        w.string("mass", &format!("m{k}"));
+        w.string("inertia", &format!("I{k}"));
         if k < n {
-            writeln!(w, "length = \"l{k}\"").unwrap();
+            w.string("length", &format!("l{k}"));
         }
-        writeln!(w, "com = \"d{k}\"").unwrap();
+        w.string("com", &format!("d{k}"));
     }
-    Some(s)
+    Some(w.finish())
 }
 
 #[cfg(test)]

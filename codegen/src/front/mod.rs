@@ -1,8 +1,8 @@
 //! The front end: a model file's bytes in, a validated [`model::Model`] out. The
 //! grammar of expressions ([`parse`]) and their conversion to the normal form
 //! ([`convert`]), the rules for names ([`names`]), the file's schema and its
-//! validation, diagnostics with file, line and column ([`diag`]), and generated
-//! model families ([`catalog`]).
+//! validation, diagnostics with file, line and column ([`diag`]), generated
+//! model families ([`catalog`]) and the writer of model-file text ([`writer`]).
 
 mod actuators;
 mod bodies;
@@ -16,3 +16,4 @@ pub mod parse;
 pub mod points;
 mod schema;
 mod validate;
+pub mod writer;
