@@ -1,19 +1,29 @@
 //! `lagrangen import`: a planar model file from a URDF.
 //!
 //! ```text
-//! URDF text --urdf--> Robot --planar--> model file text --pipeline--> checked
+//! URDF text --urdf--> Robot --tree--> Tree --projection--> Projected --write--> model file text
+//!                                                              \--chain--> [chain], or why not
 //! ```
 //!
 //! The URDF is read with roxmltree (every element keeps its byte range, so each
-//! refusal points at the text), projected onto a plane of the URDF's frame, and
-//! written in today's model format: a `[chain]` when the robot is one, explicit
-//! `[[body]]` tables otherwise, every number a named parameter with the URDF's
-//! value and unit. The text is derived before it is returned, so an import that
-//! would not derive is an error, not a file.
+//! refusal points at the text), checked to be one tree ([`tree`]), projected onto
+//! a plane of the URDF's frame ([`projection`], with the 3-D geometry in
+//! [`spatial`], the expressions it builds in [`expr`] and the parameters' names in
+//! [`names`]), recognised as a serial chain when it is one ([`chain`]), and
+//! written in today's model format ([`write`], through `front::writer`): a
+//! `[chain]` when the robot is one, explicit `[[body]]` tables otherwise, every
+//! number a named parameter with the URDF's value and unit. The text is derived
+//! before it is returned, so an import that would not derive is an error, not a file.
 
+mod chain;
+mod expr;
+mod names;
 mod options;
-mod planar;
+mod projection;
+mod spatial;
+mod tree;
 mod urdf;
+mod write;
 
 pub use options::{Field, Options, Plane};
 
@@ -61,7 +71,10 @@ pub fn urdf_to_model(
             .into());
         }
     }
-    let model = planar::model_file(&source, &robot, options, command)?;
+    let tree = tree::Tree::new(&source, &robot, options)?;
+    let projected = projection::project(&source, &tree, options)?;
+    let chain = chain::chain_form(&tree, &projected);
+    let model = write::model_file(&source, &robot, options, command, &projected, &chain);
     let out_name = format!("{}.toml", path.trim_end_matches(".urdf"));
     crate::pipeline::generate(&out_name, model.as_bytes()).map_err(|e| {
         let mut e = e;
