@@ -1,7 +1,7 @@
 //! The expressions of the model file's grammar that the projection builds: link
 //! angles (integer combinations of coordinates) and positions (sums of products of
 //! parameters, coordinates, `cos(angle)` and `sin(angle)`), with the planar
-//! rotations that make them.
+//! rotations and frames that make them.
 //!
 //! They are kept as typed terms, unsimplified (the model's parser normalises them),
 //! and turned into text in one place, [`signed_sum`], which decides the signs and
@@ -201,6 +201,28 @@ pub(super) fn plus(a: &Vector, b: &Vector) -> Vector {
     ]
 }
 
+/// The vector of named components (`None` is 0).
+pub(super) fn named(components: &[Option<String>; 2]) -> Vector {
+    components
+        .clone()
+        .map(|c| c.map_or_else(Expr::default, |p| Expr::name(&p)))
+}
+
+/// A link's frame in the plane: orientation `R(angle) R(beta)`, origin `origin`.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Frame {
+    pub(super) angle: Angle,
+    pub(super) beta: f64,
+    pub(super) origin: Vector,
+}
+
+impl Frame {
+    /// The point at `v` in this frame, in the base frame: `origin + R(angle) R(beta) v`.
+    pub(super) fn point(&self, v: &Vector) -> Vector {
+        plus(&self.origin, &rotate(&self.angle, &rotate_by(self.beta, v)))
+    }
+}
+
 /// `R(φ) v` with `φ` an angle of coordinates: `cos φ` and `sin φ` become factors.
 pub(super) fn rotate(angle: &Angle, v: &Vector) -> Vector {
     if angle.is_zero() {
@@ -272,6 +294,18 @@ mod tests {
         );
         assert_eq!(rotate(&Angle::default(), &v)[0].to_string(), "x");
         assert_eq!(plus(&v, &v)[1].to_string(), "y + y");
+    }
+
+    #[test]
+    fn a_point_of_a_frame_is_turned_then_moved() {
+        let frame = Frame {
+            angle: Angle::default().plus(1, "q"),
+            beta: 0.0,
+            origin: named(&[None, Some("l".to_string())]),
+        };
+        let p = frame.point(&named(&[Some("d".to_string()), None]));
+        assert_eq!(p[0].to_string(), "d*cos(q)");
+        assert_eq!(p[1].to_string(), "l + d*sin(q)");
     }
 
     /// What the writer writes, the model grammar reads.

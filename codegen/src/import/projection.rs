@@ -8,15 +8,13 @@
 //! Every refusal is a diagnostic at the URDF's text; all of a step's refusals are
 //! reported together, and the next step runs only when there are none.
 
-use super::expr::{Angle, Expr, Vector, plus, rotate, rotate_by};
+use super::bodies::{self, Body, Outcome};
+use super::expr::{Expr, Frame, named, plus, rotate, rotate_by};
 use super::names::{Parameter, Parameters, identifier};
 use super::options::Options;
-use super::spatial::{
-    Axes, EPS, Mat3, apply, axis_index, axis_name, dot, entry_name, inertia_tensor, rpy_matrix,
-    turn_tensor,
-};
+use super::spatial::{Axes, EPS, apply, axis_name, dot, rpy_matrix};
 use super::tree::Tree;
-use super::urdf::{Inertial, Joint, JointType, Link};
+use super::urdf::{Joint, JointType};
 use crate::front::diag::{Diagnostic, Error, ErrorKind, SourceFile};
 use std::collections::{BTreeMap, BTreeSet};
 use std::ops::Range;
@@ -43,27 +41,6 @@ pub(super) struct Placed {
     /// `(sign, β)`: sign ±1 for a revolute joint turning about ±the normal, 0 for a
     /// prismatic one, and β the constant rotation of its origin; `None` when fixed.
     pub(super) turn: Option<(i64, f64)>,
-}
-
-/// A link with mass, in the plane.
-pub(super) struct Body {
-    pub(super) name: String,
-    pub(super) link: usize,
-    pub(super) mass: String,
-    pub(super) inertia: String,
-    pub(super) angle: Angle,
-    /// Its centre of mass in the base frame.
-    pub(super) position: Vector,
-    /// The parameters of its centre of mass in its own frame, `None` where zero.
-    pub(super) com: [Option<String>; 2],
-}
-
-/// A link's frame in the plane: orientation `R(angle) R(beta)`, origin `origin`.
-#[derive(Clone, Debug, Default)]
-struct Frame {
-    angle: Angle,
-    beta: f64,
-    origin: Vector,
 }
 
 /// How a joint moves its child, once its axis is known to suit the plane.
@@ -97,9 +74,7 @@ pub(super) fn project(
     };
     p.walk();
     p.refusals()?;
-    for k in 0..p.order.len() {
-        p.body(p.order[k]);
-    }
+    p.bodies();
     p.refusals()?;
     p.every_coordinate_moves_mass();
     p.refusals()?;
@@ -182,34 +157,18 @@ impl Projector<'_> {
         let beta_origin = self.origin_turn(joint)?;
         let motion = self.motion(joint)?;
         let offset = self.offset_parameters(joint);
-        let shift = rotate(&frame.angle, &rotate_by(frame.beta, &named(&offset)));
-        let origin = plus(&frame.origin, &shift);
+        let origin = frame.point(&named(&offset));
         let beta = frame.beta + beta_origin;
         let coordinate = identifier(&joint.name);
-        let (child, turn) = match motion {
-            Motion::Fixed => {
-                let angle = frame.angle.clone();
-                (
-                    Frame {
-                        angle,
-                        beta,
-                        origin,
-                    },
-                    None,
-                )
-            }
-            Motion::Turn(sign) => {
-                let angle = frame.angle.plus(sign, &coordinate);
-                (
-                    Frame {
-                        angle,
-                        beta,
-                        origin,
-                    },
-                    Some((sign, beta_origin)),
-                )
-            }
+        let (angle, origin, turn) = match motion {
+            Motion::Fixed => (frame.angle.clone(), origin, None),
+            Motion::Turn(sign) => (
+                frame.angle.plus(sign, &coordinate),
+                origin,
+                Some((sign, beta_origin)),
+            ),
             Motion::Slide(axis) => {
+                // The slide is along the axis turned into the child's frame.
                 let [u, v] = self.ax.in_plane();
                 let d = rotate_by(
                     beta,
@@ -219,14 +178,9 @@ impl Projector<'_> {
                     &frame.angle,
                     &[d[0].times_name(&coordinate), d[1].times_name(&coordinate)],
                 );
-                let angle = frame.angle.clone();
-                let origin = plus(&origin, &slide);
                 (
-                    Frame {
-                        angle,
-                        beta,
-                        origin,
-                    },
+                    frame.angle.clone(),
+                    plus(&origin, &slide),
                     Some((0, beta_origin)),
                 )
             }
@@ -235,7 +189,11 @@ impl Projector<'_> {
             self.coordinates.push((coordinate, j));
         }
         self.joints.insert(j, Placed { offset, turn });
-        Ok(child)
+        Ok(Frame {
+            angle,
+            beta,
+            origin,
+        })
     }
 
     /// Refuses a mimic joint and the joint types with more than one coordinate.
@@ -354,136 +312,23 @@ impl Projector<'_> {
         offset
     }
 
-    /// Link `l` as a body when it has mass: its mass, inertia about the normal and
-    /// centre of mass as parameters, and where that centre is.
-    fn body(&mut self, l: usize) {
-        let tree = self.tree;
-        let link: &Link = &tree.robot.links[l];
-        let Some(inertial) = &link.inertial else {
-            if link.has_geometry {
-                let d = self.at(
-                    ErrorKind::Model,
-                    format!("link `{}` has geometry but no <inertial>: its mass and inertia are unknown (a mesh-only link); add an <inertial>, or remove the geometry if it is a massless frame", link.name),
-                    link.span.clone(),
-                );
-                self.diagnostics.push(d);
-            } else {
-                self.skipped.push(format!(
-                    "link {} has no <inertial>: a massless frame",
-                    link.name
-                ));
-            }
-            return;
-        };
-        if inertial.mass == 0.0 {
-            self.skipped
-                .push(format!("link {} has zero mass", link.name));
-            return;
-        }
-        let tensor = turn_tensor(
-            &rpy_matrix(inertial.origin.rpy),
-            &inertia_tensor(inertial.inertia),
-        );
-        self.refuse_coupling(link, inertial, &tensor);
-        let link_id = identifier(&link.name);
-        let rotated = inertial.origin.rpy != [0.0; 3];
-        let mass = self.parameters.add(
-            format!("m_{link_id}"),
-            inertial.mass,
-            "kg",
-            format!("mass of link {} (URDF <mass>)", link.name),
-        );
-        let n = self.ax.n;
-        let inertia = self.parameters.add(
-            format!("I_{link_id}"),
-            dot(n, apply(&tensor, n)),
-            "kg m^2",
-            format!(
-                "inertia of link {} about its centre of mass and the plane's normal (URDF <inertia> i{}{})",
-                link.name,
-                entry_name(n, n),
-                if rotated { ", in the rotated inertial frame" } else { "" }
-            ),
-        );
-        let com = self.com_parameters(link, &link_id, inertial);
-        let frame = &self.frames[&l];
-        let shift = rotate(&frame.angle, &rotate_by(frame.beta, &named(&com)));
-        self.bodies.push(Body {
-            name: link_id,
-            link: l,
-            mass,
-            inertia,
-            angle: frame.angle.clone(),
-            position: plus(&frame.origin, &shift),
-            com,
-        });
-    }
-
-    /// Refuses products of inertia that couple the plane to its normal, above the
-    /// tolerance: planar motion would then need a torque out of the plane.
-    fn refuse_coupling(&mut self, link: &Link, inertial: &Inertial, tensor: &Mat3) {
-        let ax = &self.ax;
-        let largest = (0..3).map(|i| tensor[i][i].abs()).fold(0.0, f64::max);
-        let rotated = inertial.origin.rpy != [0.0; 3];
-        for (c, in_plane) in ax.in_plane().into_iter().enumerate() {
-            let coupling = dot(in_plane, apply(tensor, ax.n));
-            if coupling.abs() <= self.options.tolerance * largest {
-                continue;
-            }
-            // The URDF's own entry (its sign, not that of the normal's direction).
-            let (entry, shown) = if rotated {
-                (
-                    format!(
-                        "the product of inertia of {} and the normal in the link frame (the <inertial> is rotated by rpy {:?})",
-                        ax.letters[c], inertial.origin.rpy
-                    ),
-                    coupling,
-                )
-            } else {
-                (
-                    format!("i{}", entry_name(in_plane, ax.n)),
-                    tensor[axis_index(in_plane)][axis_index(ax.n)],
-                )
-            };
-            let d = self.at(
-                ErrorKind::Model,
-                format!(
-                    "the inertia of link `{}` couples the plane to its normal: {entry} = {shown} is {:.3} % of the largest diagonal entry ({largest}), above --tolerance {:e} of it; planar motion then needs a torque out of the plane. Fix the CAD export or raise --tolerance to drop it",
-                    link.name,
-                    100.0 * coupling.abs() / largest.max(f64::MIN_POSITIVE),
-                    self.options.tolerance
-                ),
-                inertial.inertia_span.clone(),
-            );
-            self.diagnostics.push(d);
-        }
-    }
-
-    /// The centre of mass's in-plane components in the link frame, as named parameters.
-    fn com_parameters(
-        &mut self,
-        link: &Link,
-        link_id: &str,
-        inertial: &Inertial,
-    ) -> [Option<String>; 2] {
-        let (axes, letters) = (self.ax.in_plane(), self.ax.letters);
-        let mut com = [None, None];
-        for (c, slot) in com.iter_mut().enumerate() {
-            let value = dot(inertial.origin.xyz, axes[c]);
-            if value != 0.0 {
-                let name = self.parameters.add(
-                    format!("{link_id}_com_{}", letters[c]),
-                    value,
-                    "m",
-                    format!(
-                        "{} of link {}'s centre of mass in its frame (URDF <inertial><origin xyz>)",
-                        letters[c], link.name
-                    ),
-                );
-                *slot = Some(name);
+    /// Each link of the tree with mass as a body, in tree order.
+    fn bodies(&mut self) {
+        let links = &self.tree.robot.links;
+        for &l in &self.order {
+            match bodies::body(
+                self.source,
+                self.options,
+                l,
+                &links[l],
+                &self.frames[&l],
+                &mut self.parameters,
+            ) {
+                Ok(Outcome::Body(b)) => self.bodies.push(b),
+                Ok(Outcome::Skipped(why)) => self.skipped.push(why),
+                Err(refusals) => self.diagnostics.extend(refusals),
             }
         }
-        com
     }
 
     /// Refuses a coordinate that moves no body: M would be singular. Said at the joint.
@@ -524,11 +369,4 @@ impl Projector<'_> {
             }
         }
     }
-}
-
-/// A planar vector of named components (`None` is 0).
-fn named(components: &[Option<String>; 2]) -> Vector {
-    components
-        .clone()
-        .map(|c| c.map_or_else(Expr::default, |p| Expr::name(&p)))
 }

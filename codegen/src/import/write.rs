@@ -4,10 +4,11 @@
 //! as a `[chain]` or as explicit `[[body]]` tables, each under the URDF line of
 //! its link.
 
+use super::bodies::Body;
 use super::chain::Chain;
 use super::names::identifier;
 use super::options::{Field, Options};
-use super::projection::{Body, Projected};
+use super::projection::Projected;
 use super::spatial::{Axes, axis_name};
 use super::urdf::Robot;
 use crate::front::diag::SourceFile;
