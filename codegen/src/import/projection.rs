@@ -106,8 +106,9 @@ struct Projector<'a> {
 }
 
 impl Projector<'_> {
-    fn at(&self, kind: ErrorKind, message: String, span: Range<usize>) -> Diagnostic {
-        Diagnostic::at(kind, message, self.source, span)
+    /// A refusal at `span` of the URDF's text.
+    fn refuse(&self, kind: ErrorKind, message: String, span: Range<usize>) -> Error {
+        Diagnostic::at(kind, message, self.source, span).into()
     }
 
     /// The refusals so far, as one error.
@@ -143,14 +144,14 @@ impl Projector<'_> {
                         self.frames.insert(child, child_frame);
                         self.order.push(child);
                     }
-                    Err(d) => self.diagnostics.push(d),
+                    Err(refusal) => self.diagnostics.extend(refusal.diagnostics),
                 }
             }
         }
     }
 
     /// The frame of joint `j`'s child, given the frame of its parent.
-    fn place(&mut self, j: usize, frame: &Frame) -> Result<Frame, Diagnostic> {
+    fn place(&mut self, j: usize, frame: &Frame) -> Result<Frame, Error> {
         let tree = self.tree;
         let joint = &tree.robot.joints[j];
         self.supported(joint)?;
@@ -197,16 +198,16 @@ impl Projector<'_> {
     }
 
     /// Refuses a mimic joint and the joint types with more than one coordinate.
-    fn supported(&self, joint: &Joint) -> Result<(), Diagnostic> {
+    fn supported(&self, joint: &Joint) -> Result<(), Error> {
         if let Some(span) = &joint.mimic {
-            return Err(self.at(
+            return Err(self.refuse(
                 ErrorKind::Unsupported,
                 format!("joint `{}` mimics another joint: a mimic joint is a constraint between coordinates, which the model file cannot state; give it its own coordinate or remove the <mimic>", joint.name),
                 span.clone(),
             ));
         }
         match joint.kind {
-            JointType::Floating | JointType::Planar => Err(self.at(
+            JointType::Floating | JointType::Planar => Err(self.refuse(
                 ErrorKind::Unsupported,
                 format!(
                     "joint `{}` is {}: only revolute, continuous (as revolute), prismatic and fixed joints map to a planar model; a free base needs its x, y and angle as coordinates written in the model file, or import from the link after it with --base",
@@ -221,12 +222,12 @@ impl Projector<'_> {
 
     /// The constant rotation of the joint's origin in the plane, once the origin is
     /// known to turn about the normal only and to lie in the plane.
-    fn origin_turn(&self, joint: &Joint) -> Result<f64, Diagnostic> {
+    fn origin_turn(&self, joint: &Joint) -> Result<f64, Error> {
         let ax = &self.ax;
         let r = rpy_matrix(joint.origin.rpy);
         let rn = apply(&r, ax.n);
         if (0..3).any(|i| (rn[i] - ax.n[i]).abs() > EPS) {
-            return Err(self.at(
+            return Err(self.refuse(
                 ErrorKind::Model,
                 format!("the origin of joint `{}` (rpy {:?}) turns its frame out of the {} plane; only a rotation about the plane's normal keeps the robot planar", joint.name, joint.origin.rpy, self.options.plane.name()),
                 joint.origin.span.clone(),
@@ -234,7 +235,7 @@ impl Projector<'_> {
         }
         let normal = dot(joint.origin.xyz, ax.n);
         if normal.abs() > EPS {
-            return Err(self.at(
+            return Err(self.refuse(
                 ErrorKind::Model,
                 format!(
                     "the origin of joint `{}` leaves the {} plane: it is {normal} m along the plane's normal ({}); a planar model keeps every joint in the plane",
@@ -251,7 +252,7 @@ impl Projector<'_> {
 
     /// How the joint moves, once its axis is known to suit the plane: a revolute
     /// joint's is the normal (or its opposite), a prismatic joint's lies in the plane.
-    fn motion(&self, joint: &Joint) -> Result<Motion, Diagnostic> {
+    fn motion(&self, joint: &Joint) -> Result<Motion, Error> {
         let n = self.ax.n;
         let axis_norm = dot(joint.axis, joint.axis).sqrt();
         let axis = joint.axis.map(|x| x / axis_norm.max(f64::MIN_POSITIVE));
@@ -262,7 +263,7 @@ impl Projector<'_> {
             JointType::Revolute | JointType::Continuous => {
                 let along = dot(axis, n);
                 if axis_norm == 0.0 || (along.abs() - 1.0).abs() > EPS {
-                    return Err(self.at(
+                    return Err(self.refuse(
                         ErrorKind::Model,
                         format!(
                             "the axis of joint `{}` is ({x} {y} {z}), not normal to the {plane} plane; a planar model's revolute joints turn about the normal, {} (or its opposite)",
@@ -275,7 +276,7 @@ impl Projector<'_> {
             }
             JointType::Prismatic => {
                 if axis_norm == 0.0 || dot(axis, n).abs() > EPS {
-                    return Err(self.at(
+                    return Err(self.refuse(
                         ErrorKind::Model,
                         format!(
                             "the axis of prismatic joint `{}` is ({x} {y} {z}), which leaves the {plane} plane; a planar model's prismatic joints slide in the plane",
