@@ -1,10 +1,7 @@
 //! `cargo xtask regenerate [--check]`: renders every model in `model/` into
 //! `generated/`, or with `--check` fails when the committed files are stale.
 
-mod bench_macro;
-mod bench_peers;
-mod bench_peers_forward;
-mod bench_peers_urdf;
+mod bench;
 
 use lagrangen::files::project;
 use std::path::{Path, PathBuf};
@@ -35,9 +32,9 @@ fn main() -> ExitCode {
         ["regenerate", "--check"] => regenerate(true),
         ["lqr"] => lqr(false),
         ["lqr", "--check"] => lqr(true),
-        ["bench-peers"] => bench_peers::run(),
-        ["bench-peers", "urdf"] => bench_peers_urdf::run_alone(),
-        ["bench-macro"] => bench_macro::run(),
+        ["bench-peers"] => bench::run_peers(),
+        ["bench-peers", "urdf"] => bench::urdf::run_alone(),
+        ["bench-macro"] => bench::macro_expansion::run(),
         ["chain", n] => match n
             .parse()
             .ok()

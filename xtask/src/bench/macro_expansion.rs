@@ -13,6 +13,7 @@
 //!
 //! Needs a nightly toolchain (`-Z time-passes` is unstable); not part of `.ci/run`.
 
+use super::harness::median;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::process::{Command, ExitCode};
@@ -156,8 +157,7 @@ fn expand_time(dir: &Path, profile: &str, call: &str, calls: usize) -> Result<f6
             times.push(seconds * 1e3);
         }
     }
-    times.sort_by(f64::total_cmp);
-    Ok(times[times.len() / 2])
+    Ok(median(times))
 }
 
 fn write(path: &Path, text: &str) -> Result<(), String> {
