@@ -12,7 +12,7 @@ and writes it with casadi.CodeGenerator to OUT_DIR/casadi_biped.{c,h} (casadi_re
 double) and, as casadi_inverse_dynamics_f32, to OUT_DIR/casadi_biped_f32.{c,h}
 (casadi_real float).
 
-Prints `result KEY VALUE` lines that xtask/src/bench_peers.rs reads.
+Prints `result KEY VALUE` lines that xtask/src/bench/peers.rs reads.
 """
 
 import os

@@ -19,7 +19,7 @@ long long int), each to its own files, so that each has its own derive + emit ti
 A and Bx densified and transposed before output, so that CasADi's column-major storage
 of the outputs is row-major A (6 x 6) and Bx (6 x 3), as lagrangen writes them.
 
-Prints `result KEY VALUE` lines that xtask/src/bench_peers.rs reads.
+Prints `result KEY VALUE` lines that xtask/src/bench/forward/ reads.
 """
 
 import os

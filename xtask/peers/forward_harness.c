@@ -3,7 +3,7 @@
  * generated header against the wheeled biped's qdd = M^-1 (u - C - G a) and its exact
  * A = df/dx, Bx = df/du (x = (q, qd), f = (qd, qdd)) generated with CasADi and sympy.
  *
- * Build (bench_peers.rs does this): gcc -O2 -std=c11 -I generated/include \
+ * Build (bench/forward/steps.rs does this): gcc -O2 -std=c11 -I generated/include \
  *   -I target/bench-peers forward_harness.c lagrangen_inline.c sympy_forward.c \
  *   casadi_forward.c casadi_linearize.c -lm
  * with each .c its own translation unit, so every implementation is one out-of-line
@@ -33,7 +33,7 @@
  * 4. With PINOCCHIO_FILE, writes NPIN states that Pinocchio can represent (r = rd = 0,
  *    th0_ddot = 0) with lagrangen's qdd, A and Bx there, for pinocchio_biped.py.
  *
- * Output lines read by bench_peers.rs:
+ * Output lines read by bench/forward/steps.rs:
  *   check FUNCTION IMPL max_rel_err
  *   tol FD_TOL LIN_TOL
  *   tol-inline INLINE_FD_TOL INLINE_LIN_TOL TRIG_TOL

@@ -2,7 +2,7 @@
  * Timing harness of `cargo xtask bench-peers`: lagrangen's generated header against the
  * wheeled biped's inverse dynamics generated with sympy and with CasADi.
  *
- * Build (bench_peers.rs does this): gcc -O2 -I generated/include -I target/bench-peers \
+ * Build (bench/peers.rs does this): gcc -O2 -I generated/include -I target/bench-peers \
  *   harness.c sympy_biped.c casadi_biped.c casadi_biped_f32.c -lm
  * with each .c its own translation unit, so every implementation is one out-of-line
  * call per evaluation: lagrangen's static inline functions are wrapped in noipa
@@ -18,7 +18,7 @@
  *    with the order rotated between rounds; prints the median (and minimum) ns per
  *    evaluation over the rounds.
  *
- * Output lines read by bench_peers.rs:
+ * Output lines read by bench/peers.rs:
  *   check PRECISION IMPL max_rel_err
  *   time PRECISION IMPL median_ns min_ns
  */

@@ -12,7 +12,7 @@ matrix's largest entry, and python-control's time per solve (method slycot when
 slycot is installed, else scipy, as control.lqr chooses by default) (time.perf_counter, the
 median of ROUNDS passes over all points, including the Python call overhead).
 
-Prints `result KEY VALUE` lines that xtask/src/bench_peers.rs reads.
+Prints `result KEY VALUE` lines that xtask/src/bench/forward/ reads.
 """
 
 import json

@@ -27,7 +27,7 @@ time.perf_counter. These go through Pinocchio's Python bindings, so each call in
 the Python call overhead; pinocchio.neutral(model), a call that does almost no work,
 is timed the same way as a reference for that overhead.
 
-Prints `result KEY VALUE` lines that xtask/src/bench_peers.rs reads; when pinocchio
+Prints `result KEY VALUE` lines that xtask/src/bench/forward/ reads; when pinocchio
 does not import, `result unavailable REASON` and exits 0.
 """
 

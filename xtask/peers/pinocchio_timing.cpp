@@ -1,9 +1,9 @@
 // Pinocchio's rnea and aba on the biped's URDF, timed in C++ in the same process and
 // the same interleaved rounds as lagrangen's inverse_dynamics and forward_dynamics from
 // the header generated from that URDF's import (`cargo xtask bench-peers`, step
-// `pinocchio-timing`; bench_peers_urdf.rs builds and runs it).
+// `pinocchio-timing`; bench/urdf/steps.rs builds and runs it).
 //
-// Build (what bench_peers_urdf.rs runs; PREFIX is the venv's cmeel.prefix):
+// Build (what bench/urdf/steps.rs runs; PREFIX is the venv's cmeel.prefix):
 //   g++ -O2 -std=c++17 -DPINOCCHIO_WITH_URDFDOM -DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION
 //     -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30
 //     -I target/bench-peers/urdf -isystem PREFIX/include -isystem PREFIX/include/eigen3
@@ -36,7 +36,7 @@
 // 4. ROUNDS rounds; in each, the five timed calls in turn (the order rotated every
 //    round), each over all N states. Prints the median and fastest round in ns per call.
 //
-// Output lines read by bench_peers_urdf.rs:
+// Output lines read by bench/urdf/steps.rs:
 //   version PINOCCHIO_VERSION
 //   eigen MAJOR.MINOR.PATCH
 //   nq NQ NQ_LOCKED

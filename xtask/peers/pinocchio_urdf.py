@@ -28,7 +28,7 @@ the script exits 1 at the first that differs, showing both. As a check that the
 comparison can fail, the largest difference with the field's sign flipped
 (g = (a1, 0, a2)) is reported too.
 
-Prints `result KEY VALUE` lines that xtask/src/bench_peers_urdf.rs reads; when
+Prints `result KEY VALUE` lines that xtask/src/bench/urdf/ reads; when
 pinocchio does not import, `result unavailable REASON` and exits 0.
 """
 

@@ -14,7 +14,7 @@ clockwise positive, phi_k = th0 + th1 + ... + thk, link k's centre of mass at
 sum_{i<k} l_i (-sin phi_i, cos phi_i) + d_k (-sin phi_k, cos phi_k), d = (x1c, x2c, l3),
 V = sum m_k (a1 x_k + a2 y_k), a = (a1, a2, th0_ddot).
 
-Prints `result KEY VALUE` lines that xtask/src/bench_peers.rs reads.
+Prints `result KEY VALUE` lines that xtask/src/bench/peers.rs reads.
 """
 
 import sys

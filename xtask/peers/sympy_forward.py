@@ -18,7 +18,7 @@ LINEARIZE_LIMIT_S seconds (default 120) of wall time, jacobian, cse and printing
 together; when it runs out, sympy_linearize is left out of the files, the header says
 so (SYMPY_LINEARIZE is not defined) and `result lin_status timeout` is printed.
 
-Prints `result KEY VALUE` lines that xtask/src/bench_peers.rs reads.
+Prints `result KEY VALUE` lines that xtask/src/bench/forward/ reads.
 """
 
 import signal

@@ -3,7 +3,7 @@
  * generates from the model imported from model/wheeled_biped.urdf, evaluated at states
  * that pinocchio_urdf.py then gives Pinocchio, loaded from the same URDF.
  *
- * Build (bench_peers_urdf.rs does this): gcc -O2 -std=c11 -Wall -Wextra \
+ * Build (bench/urdf/steps.rs does this): gcc -O2 -std=c11 -Wall -Wextra \
  *   -I target/bench-peers/urdf urdf_harness.c -lm
  * where target/bench-peers/urdf/wheeled_biped.h is the imported model's header (the
  * same function names as generated/include/wheeled_biped.h, so only its folder is on
