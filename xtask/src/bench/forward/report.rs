@@ -26,19 +26,61 @@ fn pair(p: &Peer, step: &'static str, key: &str) -> Result<(f64, f64)> {
     }
 }
 
+/// The forward-dynamics tables, their notes, Pinocchio's and the LQR's.
 pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
-    const STEP: &str = "report";
-    let ns = |function: &str, imp: &str| -> Option<(f64, f64)> {
-        f.ns.get(&(function.to_string(), imp.to_string())).copied()
-    };
+    let mut s = String::new();
+    table(&mut s, f)?;
+    ratios(&mut s, f);
+    report_trig(&mut s, f)?;
+    method(&mut s);
+    agreement(&mut s, f);
+    derivation(&mut s, f, l)?;
+    report_pinocchio(
+        &mut s,
+        f,
+        f.timing("forward_dynamics", "lagrangen"),
+        f.timing("linearize", "lagrangen"),
+    )?;
+    report_lqr(&mut s, &f.lqr)?;
+    Ok(s)
+}
+
+const STEP: &str = "report";
+
+impl Forward {
+    /// (median, fastest round) ns per evaluation of `function` by `imp`.
+    fn timing(&self, function: &str, imp: &str) -> Option<(f64, f64)> {
+        self.ns
+            .get(&(function.to_string(), imp.to_string()))
+            .copied()
+    }
+
+    /// What the tables say where sympy's linearisation is missing.
+    fn limit_note(&self) -> String {
+        format!(
+            "did not finish in {} s",
+            self.sympy.get(STEP, "lin_limit_s").unwrap_or("?")
+        )
+    }
+}
+
+/// A row of the forward table: (function, implementation, label, the lagrangen
+/// function it is compared with, operations).
+type Row = (
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static str,
+    String,
+);
+
+/// The forward-dynamics and linearisation table.
+fn table(s: &mut String, f: &Forward) -> Result<()> {
+    let ns = |function: &str, imp: &str| f.timing(function, imp);
     let Some((id, _)) = ns("inverse_dynamics", "lagrangen") else {
         return fail(STEP, "no timing of lagrangen's inverse_dynamics");
     };
-    let limit_note = format!(
-        "did not finish in {} s",
-        f.sympy.get(STEP, "lin_limit_s").unwrap_or("?")
-    );
-    let mut s = String::new();
+    let limit_note = f.limit_note();
     let _ = writeln!(s, "\n## Forward dynamics and linearisation\n");
     let _ = writeln!(
         s,
@@ -55,9 +97,32 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
         "| function | implementation | ns/eval f64 (median) | fastest round | ÷ lagrangen inverse_dynamics | lagrangen ÷ this | operations per evaluation |"
     );
     let _ = writeln!(s, "| --- | --- | ---: | ---: | ---: | ---: | --- |");
+    for (function, imp, label, ours, ops) in &rows(f)? {
+        let ours = ns(ours, "lagrangen").map(|(m, _)| m);
+        match ns(function, imp) {
+            Some((med, min)) => {
+                let vs_ours = match (*function, *imp) {
+                    ("inverse_dynamics", "lagrangen") => "—".to_string(),
+                    _ => ours.map_or("?".into(), |o| format!("{:.2}", o / med)),
+                };
+                let _ = writeln!(
+                    s,
+                    "| {function} | {label} | {med:.1} | {min:.1} | {:.2} | {vs_ours} | {ops} |",
+                    med / id
+                );
+            }
+            None => {
+                let _ = writeln!(s, "| {function} | {label} | {limit_note} | | | | {ops} |");
+            }
+        }
+    }
+    Ok(())
+}
+
+fn rows(f: &Forward) -> Result<[Row; 11]> {
     let inline_ops =
         |name: &str| format!("{} (sin, cos: the header's own polynomials)", f.ops[name]);
-    let rows: [(&str, &str, &str, &str, String); 11] = [
+    Ok([
         (
             "inverse_dynamics",
             "lagrangen",
@@ -139,26 +204,12 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
                 "—".into()
             },
         ),
-    ];
-    for (function, imp, label, ours, ops) in &rows {
-        let ours = ns(ours, "lagrangen").map(|(m, _)| m);
-        match ns(function, imp) {
-            Some((med, min)) => {
-                let vs_ours = match (*function, *imp) {
-                    ("inverse_dynamics", "lagrangen") => "—".to_string(),
-                    _ => ours.map_or("?".into(), |o| format!("{:.2}", o / med)),
-                };
-                let _ = writeln!(
-                    s,
-                    "| {function} | {label} | {med:.1} | {min:.1} | {:.2} | {vs_ours} | {ops} |",
-                    med / id
-                );
-            }
-            None => {
-                let _ = writeln!(s, "| {function} | {label} | {limit_note} | | | | {ops} |");
-            }
-        }
-    }
+    ])
+}
+
+/// The ratios of the medians, with libm and with inline sin/cos.
+fn ratios(s: &mut String, f: &Forward) {
+    let ns = |function: &str, imp: &str| f.timing(function, imp);
     let ratio = |a: (&str, &str), b: (&str, &str)| -> String {
         match (ns(a.0, a.1), ns(b.0, b.1)) {
             (Some((x, _)), Some((y, _))) => format!("{:.2}", x / y),
@@ -226,8 +277,9 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
          sine and cosine\"), the same code with the header's own branch-free sin/cos in place of \
          the calls: an option of lagrangen's output, not something the peers' code was given."
     );
-    report_trig(&mut s, f)?;
+}
 
+fn method(s: &mut String) {
     let _ = writeln!(s, "\n### How the numbers were taken\n");
     let _ = writeln!(
         s,
@@ -257,60 +309,17 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
          Function's SX instructions; sympy's counted on the CSE'd expressions as printed (x^n as \
          n−1 products, x^−n as one division and n−1 products)."
     );
+}
 
+/// The agreement checks, against their tolerances.
+fn agreement(s: &mut String, f: &Forward) {
+    let limit_note = f.limit_note();
     let _ = writeln!(s, "\n### Agreement\n");
     let _ = writeln!(s, "| check | largest relative difference | tolerance |");
     let _ = writeln!(s, "| --- | ---: | ---: |");
-    let (fd_tol, lin_tol) = &f.tol;
-    let (inline_fd_tol, inline_lin_tol, trig_tol) = &f.inline_tol;
+    let (inline_fd_tol, inline_lin_tol, _) = &f.inline_tol;
     for (function, what, err) in &f.checks {
-        let (label, tol) = match (function.as_str(), what.as_str()) {
-            ("forward_dynamics", "inverse_dynamics(forward_dynamics)") => (
-                "lagrangen: inverse_dynamics(forward_dynamics(u)) against u".to_string(),
-                fd_tol.clone(),
-            ),
-            ("forward_dynamics", "lagrangen-dynamics+gauss") => (
-                "lagrangen `dynamics` + Gaussian elimination against `forward_dynamics`".into(),
-                fd_tol.clone(),
-            ),
-            ("inverse_dynamics", "lagrangen-inline") => (
-                "lagrangen `inverse_dynamics`, inline sin/cos, against libm's".into(),
-                inline_fd_tol.clone(),
-            ),
-            ("forward_dynamics", "lagrangen-inline") => (
-                "lagrangen `forward_dynamics`, inline sin/cos, against libm's".into(),
-                inline_fd_tol.clone(),
-            ),
-            ("linearize", "lagrangen-inline-qdd") => (
-                "lagrangen `linearize`, inline sin/cos: qdd against libm's".into(),
-                inline_fd_tol.clone(),
-            ),
-            ("linearize", "lagrangen-inline") => (
-                "lagrangen `linearize`, inline sin/cos: A and Bx against libm's".into(),
-                inline_lin_tol.clone(),
-            ),
-            ("trig", "inline") => (
-                "the three sin/cos pairs alone, inline against libm (sin + cos of each angle)"
-                    .into(),
-                trig_tol.clone(),
-            ),
-            ("linearize", "lagrangen-qdd") => (
-                "lagrangen `linearize`'s qdd against `forward_dynamics`".into(),
-                fd_tol.clone(),
-            ),
-            ("forward_dynamics", peer) => (
-                format!("{} forward dynamics against lagrangen", peer_name(peer)),
-                fd_tol.clone(),
-            ),
-            ("linearize", peer) => (
-                format!(
-                    "{} linearisation (qdd, A and Bx) against lagrangen",
-                    peer_name(peer)
-                ),
-                format!("{fd_tol} (qdd), {lin_tol} (A, Bx)"),
-            ),
-            _ => (format!("{function} {what}"), "?".into()),
-        };
+        let (label, tol) = check_label(function, what, &f.tol, &f.inline_tol);
         let _ = writeln!(s, "| {label} | {err} | {tol} |");
     }
     if !f.sympy_linearized() {
@@ -340,7 +349,69 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
     if let Some(note) = &f.inline_ops_note {
         let _ = writeln!(s, "\nNote: {note}.");
     }
+}
 
+/// A check's label and tolerance, from the harness's `check FUNCTION WHAT` and its
+/// tolerances (forward dynamics, linearisation; and of the inline header: tau and
+/// qdd, A and Bx, the sin/cos-only entries).
+fn check_label(
+    function: &str,
+    what: &str,
+    (fd_tol, lin_tol): &(String, String),
+    (inline_fd_tol, inline_lin_tol, trig_tol): &(String, String, String),
+) -> (String, String) {
+    match (function, what) {
+        ("forward_dynamics", "inverse_dynamics(forward_dynamics)") => (
+            "lagrangen: inverse_dynamics(forward_dynamics(u)) against u".to_string(),
+            fd_tol.clone(),
+        ),
+        ("forward_dynamics", "lagrangen-dynamics+gauss") => (
+            "lagrangen `dynamics` + Gaussian elimination against `forward_dynamics`".into(),
+            fd_tol.clone(),
+        ),
+        ("inverse_dynamics", "lagrangen-inline") => (
+            "lagrangen `inverse_dynamics`, inline sin/cos, against libm's".into(),
+            inline_fd_tol.clone(),
+        ),
+        ("forward_dynamics", "lagrangen-inline") => (
+            "lagrangen `forward_dynamics`, inline sin/cos, against libm's".into(),
+            inline_fd_tol.clone(),
+        ),
+        ("linearize", "lagrangen-inline-qdd") => (
+            "lagrangen `linearize`, inline sin/cos: qdd against libm's".into(),
+            inline_fd_tol.clone(),
+        ),
+        ("linearize", "lagrangen-inline") => (
+            "lagrangen `linearize`, inline sin/cos: A and Bx against libm's".into(),
+            inline_lin_tol.clone(),
+        ),
+        ("trig", "inline") => (
+            "the three sin/cos pairs alone, inline against libm (sin + cos of each angle)".into(),
+            trig_tol.clone(),
+        ),
+        ("linearize", "lagrangen-qdd") => (
+            "lagrangen `linearize`'s qdd against `forward_dynamics`".into(),
+            fd_tol.clone(),
+        ),
+        ("forward_dynamics", peer) => (
+            format!("{} forward dynamics against lagrangen", peer_name(peer)),
+            fd_tol.clone(),
+        ),
+        ("linearize", peer) => (
+            format!(
+                "{} linearisation (qdd, A and Bx) against lagrangen",
+                peer_name(peer)
+            ),
+            format!("{fd_tol} (qdd), {lin_tol} (A, Bx)"),
+        ),
+        _ => (format!("{function} {what}"), "?".into()),
+    }
+}
+
+/// Derivation and C: each tool's time to derive and emit the forward dynamics and
+/// the linearisation.
+fn derivation(s: &mut String, f: &Forward, l: &Lagrangen) -> Result<()> {
+    let limit_note = f.limit_note();
     let _ = writeln!(s, "\n### Derivation and C\n");
     let _ = writeln!(
         s,
@@ -425,14 +496,7 @@ pub(crate) fn report(f: &Forward, l: &Lagrangen) -> Result<String> {
         f.sympy.get(STEP, "fd_temporaries")?,
     );
 
-    report_pinocchio(
-        &mut s,
-        f,
-        ns("forward_dynamics", "lagrangen"),
-        ns("linearize", "lagrangen"),
-    )?;
-    report_lqr(&mut s, &f.lqr)?;
-    Ok(s)
+    Ok(())
 }
 
 /// The three sin/cos pairs alone, against lagrangen's forward_dynamics.
