@@ -5,15 +5,16 @@
 //!                                                              \--chain--> [chain], or why not
 //! ```
 //!
-//! The URDF is read with roxmltree (every element keeps its byte range, so each
-//! refusal points at the text), checked to be one tree ([`tree`]), projected onto
-//! a plane of the URDF's frame ([`projection`], its links with mass made bodies in
-//! [`bodies`], with the 3-D geometry in [`spatial`], the expressions it builds in
-//! [`expr`] and the parameters' names in [`names`]), recognised as a serial chain when it is one ([`chain`]), and
-//! written in today's model format ([`write`], through `front::writer`): a
-//! `[chain]` when the robot is one, explicit `[[body]]` tables otherwise, every
-//! number a named parameter with the URDF's value and unit. The text is derived
-//! before it is returned, so an import that would not derive is an error, not a file.
+//! The URDF is read with roxmltree (`urdf`: every element keeps its byte range,
+//! so each refusal points at the text), checked to be one tree (`tree`),
+//! projected onto a plane of the URDF's frame (`projection`, its links with mass
+//! made bodies in `bodies`, with the 3-D geometry in `spatial`, the expressions
+//! it builds in `expr` and the parameters' names in `names`), recognised as a
+//! serial chain when it is one (`chain`), and written in today's model format
+//! (`write`, through `front::writer`): a `[chain]` when the robot is one,
+//! explicit `[[body]]` tables otherwise, every number a named parameter with the
+//! URDF's value and unit. The text is derived before it is returned, so an
+//! import that would not derive is an error, not a file.
 
 mod bodies;
 mod chain;
