@@ -18,8 +18,10 @@
 //!   so, when Pinocchio is not installed).
 //! - `lqr`: `wheel_legged_lqr <root> --dump FILE`, then `xtask/peers/lqr_check.py`.
 //!
-//! [`steps`] runs them and gathers what the tables show; [`report`] writes the tables.
+//! [`steps`] runs them and gathers what the tables show; [`report`] writes the tables
+//! ([`peer_report`] Pinocchio's and the LQR's).
 
+mod peer_report;
 mod report;
 mod steps;
 
