@@ -1,10 +1,7 @@
 //! `cargo xtask regenerate [--check]`: renders every model in `model/` into
 //! `generated/`, or with `--check` fails when the committed files are stale.
 
-mod bench_macro;
-mod bench_peers;
-mod bench_peers_forward;
-mod bench_peers_urdf;
+mod bench;
 
 use lagrangen::internal::files::project::Progress;
 use std::path::{Path, PathBuf};
@@ -17,9 +14,9 @@ const USAGE: &str = "usage: cargo xtask <task>
                       wheel-legged robot's balance design in generated/control/)
   regenerate --check  write nothing; fail if generated/ is not what the models give
   chain N             print the model file of a planar N-link chain (N = 1 … 30)
-  bench-peers         time the wheeled biped against sympy and CasADi (needs PyPI; see xtask/src/bench_peers.rs)
-  bench-peers urdf    only the URDF import against Pinocchio (see xtask/src/bench_peers_urdf.rs)
-  bench-macro         time one model! expansion of the biped inside rustc (needs nightly; see xtask/src/bench_macro.rs)";
+  bench-peers         time the wheeled biped against sympy and CasADi (needs PyPI; see xtask/src/bench/mod.rs)
+  bench-peers urdf    only the URDF import against Pinocchio (see xtask/src/bench/urdf/mod.rs)
+  bench-macro         time one model! expansion of the biped inside rustc (needs nightly; see xtask/src/bench/macro_expansion.rs)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -31,9 +28,9 @@ fn main() -> ExitCode {
     {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
-        ["bench-peers"] => bench_peers::run(),
-        ["bench-peers", "urdf"] => bench_peers_urdf::run_alone(),
-        ["bench-macro"] => bench_macro::run(),
+        ["bench-peers"] => bench::run_peers(),
+        ["bench-peers", "urdf"] => bench::urdf::run_alone(),
+        ["bench-macro"] => bench::macro_expansion::run(),
         ["chain", n] => match n.parse().ok().and_then(lagrangen::planar_chain) {
             Some(text) => {
                 print!("{text}");
