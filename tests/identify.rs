@@ -397,13 +397,7 @@ fn a_joint_that_never_moves_leaves_its_parameters_not_excited_and_the_rest_recov
 fn small_log() -> (Generated, String) {
     let g = load("tests/fixtures/wheeled_biped.toml");
     let mut rng = Rng(1);
-    let params: Vec<f64> = g
-        .dynamics
-        .model
-        .parameters
-        .iter()
-        .map(|p| p.value)
-        .collect();
+    let params = g.dynamics.model.parameter_values();
     let csv = simulate(&g, &params, 6, 0.01, Forces::Tau, &mut rng, None);
     (g, csv)
 }

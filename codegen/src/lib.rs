@@ -29,7 +29,8 @@
 //! assert!(header.contains("planar_chain_2_forward_dynamics"));
 //! // Every emitted function, evaluated in f64 without compiling it.
 //! let mass_matrix = g.programs.program("mass_matrix").expect("every model has M");
-//! let k = g.programs.coeffs.eval(|_, i| g.dynamics.model.parameters[i].value).concat();
+//! let p = g.dynamics.model.parameter_values();
+//! let k = g.programs.coeffs.eval(|_, i| p[i]).concat();
 //! let m = mass_matrix.eval(|arg, i| match arg {
 //!     lagrangen::Arg::Coeff => k[i],
 //!     _ => 0.3,

@@ -28,13 +28,7 @@ fn scratch(name: &str) -> PathBuf {
 fn log(rows: usize) -> String {
     let bytes = std::fs::read(biped()).unwrap();
     let g = lagrangen::generate("wheeled_biped.toml", &bytes).unwrap();
-    let params: Vec<f64> = g
-        .dynamics
-        .model
-        .parameters
-        .iter()
-        .map(|p| p.value)
-        .collect();
+    let params = g.dynamics.model.parameter_values();
     let k = g.programs.coeffs.eval(|_, i| params[i]).swap_remove(0);
     let tau = g.programs.program("inverse_dynamics").unwrap();
     let mut out = format!(

@@ -59,14 +59,7 @@ impl ModelRobot {
     /// The robot at the model file's parameter values in the field `a` (for a
     /// planar robot in gravity, `a = (0, 9.81)`).
     pub fn new(g: &Generated, a: &[f64]) -> Result<ModelRobot, EvaluationError> {
-        let values: Vec<f64> = g
-            .dynamics
-            .model
-            .parameters
-            .iter()
-            .map(|p| p.value)
-            .collect();
-        ModelRobot::with_params(g, &values, a)
+        ModelRobot::with_params(g, &g.dynamics.model.parameter_values(), a)
     }
 
     /// The robot at given parameter values, in the model's parameter order.

@@ -58,6 +58,14 @@ pub struct Model {
     pub trig: TrigMode,
 }
 
+impl Model {
+    /// The model file's parameter values, in the order of [`Model::parameters`]
+    /// (what `coeffs` reads as `p`).
+    pub fn parameter_values(&self) -> Vec<f64> {
+        self.parameters.iter().map(|p| p.value).collect()
+    }
+}
+
 /// How the emitted code computes sines and cosines.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
 pub enum TrigMode {

@@ -201,7 +201,7 @@ mod tests {
         let text = crate::front::catalog::planar_chain(2).expect("a chain");
         let g = crate::generate("chain.toml", text.as_bytes()).expect("derives");
         let m = &g.dynamics.model;
-        let params: Vec<f64> = m.parameters.iter().map(|p| p.value).collect();
+        let params = m.parameter_values();
         let k = &g.programs.coeffs.eval(|_, i| params[i])[0];
         let beta = &g
             .programs

@@ -115,7 +115,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
         program("actuation"),
         program("base_parameters"),
     );
-    let params: Vec<f64> = m.parameters.iter().map(|p| p.value).collect();
+    let params = m.parameter_values();
     let k_model = g.programs.coeffs.eval(|_, i| params[i]).swap_remove(0);
     let beta_model = beta_program.eval(|_, i| k_model[i]).swap_remove(0);
     let nu = g.dynamics.nu();
