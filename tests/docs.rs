@@ -428,3 +428,54 @@ fn rust_module_example() {
     assert!((m * qdd + c + g * a - tau).amax() <= 1e-12 * tau.amax());
     assert!((m32.cast::<f64>() - m).amax() <= 1e-6 * m.amax());
 }
+
+// ---------------------------------------------------------------------------------------------
+// The dependency lines a downstream crate copies
+
+/// The README's and docs/proc-macro.md's `[dependencies]` lines for a crate of one's own name
+/// crates of this repository by a path that exists beside a clone called `lagrangen`, and the
+/// nalgebra version the generated modules are written against (`generated/Cargo.toml`).
+#[test]
+fn the_dependency_lines_name_real_paths_and_the_generated_modules_nalgebra() {
+    let generated = read("generated/Cargo.toml");
+    let nalgebra = generated
+        .lines()
+        .find_map(|l| l.strip_prefix("nalgebra = { version = \""))
+        .and_then(|rest| rest.split('"').next())
+        .expect("generated/Cargo.toml names its nalgebra version");
+    for (doc, heading) in [
+        ("README.md", "From a Rust crate of your own"),
+        (
+            "docs/proc-macro.md",
+            "The proc-macro, for a crate of your own",
+        ),
+    ] {
+        let block = code_block_under(&read(doc), heading, "toml")
+            .unwrap_or_else(|| panic!("{doc} has a ```toml block under '{heading}'"));
+        let mut paths = 0;
+        for line in block.lines() {
+            if let Some(rest) = line.split("path = \"../lagrangen/").nth(1) {
+                let rel = rest.split('"').next().unwrap();
+                assert!(
+                    root().join(rel).join("Cargo.toml").is_file(),
+                    "{doc}: `{rel}` is no crate of this repository"
+                );
+                paths += 1;
+            }
+            if line.starts_with("nalgebra") {
+                assert!(
+                    line.contains(&format!("version = \"{nalgebra}\"")),
+                    "{doc}: `{line}` is not the generated modules' nalgebra {nalgebra}"
+                );
+            }
+        }
+        assert!(
+            paths > 0,
+            "{doc}: the block names no crate by path:\n{block}"
+        );
+        assert!(
+            block.contains("lagrangen-macros"),
+            "{doc}: no lagrangen-macros line:\n{block}"
+        );
+    }
+}
