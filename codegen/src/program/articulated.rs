@@ -17,6 +17,7 @@
 use super::arena::{Id, Node, Output, Program};
 use super::builder::{Builder, Entries, OutSpec, State};
 use super::pass_values::{Val, add, mul, neg, node, sub, val};
+use crate::algebra::normal::OpError;
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{Role, SymbolKind};
 
@@ -63,10 +64,11 @@ impl Builder<'_> {
     }
 
     /// The unrolled articulated-body `forward_dynamics`; `None` unless
-    /// [`Builder::articulated_applies`].
-    pub(crate) fn articulated_forward_dynamics(&mut self) -> Option<Program> {
+    /// [`Builder::articulated_applies`] and every link has an inertia about its
+    /// joint.
+    pub(crate) fn articulated_forward_dynamics(&mut self) -> Result<Option<Program>, OpError> {
         if !self.articulated_applies() {
-            return None;
+            return Ok(None);
         }
         let d = self.d;
         let m = &d.model;
@@ -89,7 +91,7 @@ impl Builder<'_> {
             entries,
             combine: None,
             along: None,
-        }]);
+        }])?;
         let applied: Vec<Val> = prog.outputs[0]
             .values
             .iter()
@@ -166,7 +168,9 @@ impl Builder<'_> {
                 ];
             }
             // U = (a, b, c), D = a, u = τ − p_0.
-            let (inv, [w1, w2]) = pivot(&mut prog, &inertia)?;
+            let Some((inv, [w1, w2])) = pivot(&mut prog, &inertia) else {
+                return Ok(None);
+            };
             let torque = sub(&mut prog, l.applied, force[0]);
             if k > 0 {
                 let block = passed_block(&mut prog, &inertia, [w1, w2]);
@@ -233,7 +237,7 @@ impl Builder<'_> {
             shape: (values.len(), 1),
             values,
         }];
-        Some(prog)
+        Ok(Some(prog))
     }
 }
 

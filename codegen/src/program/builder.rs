@@ -9,7 +9,7 @@ use super::forms::Forms;
 use super::kinematics::Kinematics;
 use super::regressor::Base;
 use super::trig_plan::Trig;
-use crate::algebra::normal::{Angle, Func, Key, Monomial, Poly};
+use crate::algebra::normal::{Angle, Func, Key, Monomial, OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{SymId, SymbolKind};
 use crate::mechanics::Dynamics;
@@ -138,12 +138,6 @@ pub(crate) struct Builder<'a> {
     pub(crate) config_ids: FxMap<Config, u32>,
     /// Which forms `inverse_dynamics` and `forward_dynamics` take.
     pub(crate) chain_form: ChainForm,
-    /// A note per function on the form chosen for it, for the emitted comments.
-    pub(crate) notes: Vec<(&'static str, String)>,
-    /// The first error of a build (mapping `M` back from the velocity basis
-    /// overflowed or grew too large): the functions return an empty program and
-    /// [`super::build_with`] returns this.
-    pub(crate) error: Option<crate::algebra::normal::OpError>,
     /// The regressor's split rows, once made (see `Builder::regressor`).
     pub(crate) regressor_rows: Option<(Vec<Vec<RegressorTerm>>, Option<Combination>)>,
 }
@@ -151,22 +145,33 @@ pub(crate) struct Builder<'a> {
 /// `M` and `H` in the model's coordinates.
 pub(crate) type JointMatrices<'a> = (&'a [Vec<Poly>], &'a [Vec<Poly>]);
 
+/// What a function's builder returns: its program and, when its form was chosen
+/// among others, a note saying which and what the others would take (for the
+/// emitted comments). A failure is the builder's `Err`, never an empty program.
+pub(crate) struct Built {
+    pub(crate) program: Program,
+    pub(crate) note: Option<String>,
+}
+
+impl From<Program> for Built {
+    fn from(program: Program) -> Built {
+        Built {
+            program,
+            note: None,
+        }
+    }
+}
+
 /// `value_i = Σ c · entry_j` over `(c, j)`: the map from the velocity basis's rows to
 /// the model's coordinates (`B_qᵀ`).
 pub(crate) type Combination = Vec<Vec<(Rational, usize)>>;
 
 impl<'a> Builder<'a> {
-    /// `M` and `H` in the model's coordinates (mapped back from the velocity
-    /// basis on first use), or `None` with the error kept for the build.
-    pub(crate) fn joint(&mut self) -> Option<JointMatrices<'a>> {
+    /// `M` and `H` in the model's coordinates, mapped back from the velocity
+    /// basis on first use (which can overflow or grow too large).
+    pub(crate) fn joint(&self) -> Result<JointMatrices<'a>, OpError> {
         let d: &'a Dynamics = self.d;
-        match d.mass_matrix().and_then(|m| Ok((m, d.centrifugal()?))) {
-            Ok(joint) => Some(joint),
-            Err(e) => {
-                self.error.get_or_insert(e);
-                None
-            }
-        }
+        Ok((d.mass_matrix()?, d.centrifugal()?))
     }
 
     pub(crate) fn new(
@@ -190,8 +195,6 @@ impl<'a> Builder<'a> {
             configs: Vec::new(),
             config_ids: FxMap::default(),
             chain_form: ChainForm::Cheaper,
-            notes: Vec::new(),
-            error: None,
             regressor_rows: None,
         }
     }
@@ -287,26 +290,15 @@ impl<'a> Builder<'a> {
     /// the derivative in the normal form: the parameters are constants, so each
     /// part's configuration is differentiated and parts whose derivatives share
     /// a configuration are summed, giving the terms that [`Builder::split`]
-    /// makes of the derivative (tested against it for every model).
+    /// makes of the derivative (tested against it for every model); an error
+    /// when an exact derivative overflows.
     pub(crate) fn split_along(
         &mut self,
         p: &'a Poly,
         along: Along<'_>,
         state: State,
         out: &mut Vec<Term>,
-    ) {
-        if let Err(e) = self.try_split_along(p, along, state, out) {
-            self.error.get_or_insert(e);
-        }
-    }
-
-    fn try_split_along(
-        &mut self,
-        p: &'a Poly,
-        along: Along<'_>,
-        state: State,
-        out: &mut Vec<Term>,
-    ) -> Result<(), crate::algebra::normal::OpError> {
+    ) -> Result<(), OpError> {
         let split = self.cached_split(p).clone();
         // (derived configuration, signed factor, parameter polynomial)
         let mut parts: Vec<(u32, Rational, u32)> = Vec::new();
@@ -353,7 +345,7 @@ impl<'a> Builder<'a> {
         &mut self,
         config: u32,
         along: Along<'_>,
-    ) -> Result<Vec<(Rational, u32)>, crate::algebra::normal::OpError> {
+    ) -> Result<Vec<(Rational, u32)>, OpError> {
         if let Some(d) = self.config_diffs.get(&(config, along.direction)) {
             return Ok(d.clone());
         }
@@ -407,8 +399,9 @@ impl<'a> Builder<'a> {
         Arg::of_symbol(&self.d.model, s)
     }
 
-    /// Builds a function from its outputs' entries.
-    pub(crate) fn function(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
+    /// Builds a function from its outputs' entries; an error only when an
+    /// output is differentiated ([`OutSpec::along`]) and the derivative overflows.
+    pub(crate) fn function(&mut self, outputs: Vec<OutSpec<'a>>) -> Result<Program, OpError> {
         self.function_with(outputs, true)
     }
 
@@ -416,11 +409,18 @@ impl<'a> Builder<'a> {
     /// built as a negation rather than from negated coefficients: for programs
     /// whose outputs are operands of further arithmetic (the forward dynamics),
     /// where the sign folds into an addition and the table `k` stays as it is.
-    pub(crate) fn function_of_operands(&mut self, outputs: Vec<OutSpec<'a>>) -> Program {
+    pub(crate) fn function_of_operands(
+        &mut self,
+        outputs: Vec<OutSpec<'a>>,
+    ) -> Result<Program, OpError> {
         self.function_with(outputs, false)
     }
 
-    fn function_with(&mut self, outputs: Vec<OutSpec<'a>>, negate_coefficients: bool) -> Program {
+    fn function_with(
+        &mut self,
+        outputs: Vec<OutSpec<'a>>,
+        negate_coefficients: bool,
+    ) -> Result<Program, OpError> {
         // Sized for a few entries' worth of nodes, so the hash-consing table
         // does not rehash several times while small.
         let mut prog = Program::with_capacity(256);
@@ -436,7 +436,7 @@ impl<'a> Builder<'a> {
                 for &(p, state) in parts {
                     match spec.along {
                         None => self.split(p, state, &mut terms),
-                        Some(along) => self.split_along(p, along, state, &mut terms),
+                        Some(along) => self.split_along(p, along, state, &mut terms)?,
                     }
                 }
                 terms_of_entries.push(terms);
@@ -559,7 +559,7 @@ impl<'a> Builder<'a> {
             });
         }
         prog.outputs = built;
-        prog
+        Ok(prog)
     }
 
     /// `Σ ±k · config · state`, factored as `Σ_k k · Σ_config config · Σ_state ±state`,
@@ -1075,7 +1075,8 @@ mod tests {
                         direction: i,
                         weights: sets[*f].1,
                     };
-                    b.split_along(p, along, State::One, &mut from_split);
+                    b.split_along(p, along, State::One, &mut from_split)
+                        .expect("differentiates");
                     let key = |t: &Term| (t.negative, t.coeff, t.config);
                     assert_eq!(
                         direct.iter().map(key).collect::<Vec<_>>(),
@@ -1087,7 +1088,6 @@ mod tests {
                     summed += usize::from(direct.len() > 1);
                 }
             }
-            assert!(b.error.is_none());
             assert!(nonzero > 0, "{}: every derivative vanished", d.model.name);
         }
         assert!(summed > 0, "no derivative of several parts");
@@ -1156,7 +1156,8 @@ mod tests {
             direction: 0,
             weights: &identity,
         };
-        b.split_along(&p, along, State::One, &mut from_split);
+        b.split_along(&p, along, State::One, &mut from_split)
+            .expect("differentiates");
         let key = |t: &Term| (t.negative, t.coeff, t.config);
         assert_eq!(direct.len(), 3);
         assert_eq!(

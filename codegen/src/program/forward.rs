@@ -23,9 +23,9 @@
 //! is shared between the two halves.
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
-use super::builder::{Along, Builder, ChainForm, Entries, OutSpec, State};
+use super::builder::{Along, Builder, Built, ChainForm, Entries, OutSpec, State};
 use super::forms::Form;
-use crate::algebra::normal::Poly;
+use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::mechanics::Dynamics;
 
@@ -403,7 +403,7 @@ fn cumulative(m: &[Vec<Rational>]) -> bool {
 
 impl<'a> Builder<'a> {
     /// `B(q, r)`, `nq × nu` row-major: the actuators' columns, or the identity.
-    pub(crate) fn actuation(&mut self) -> Program {
+    pub(crate) fn actuation(&mut self) -> Result<Built, OpError> {
         let d = self.d;
         let (n, nu) = (d.nq(), d.nu());
         if d.model.actuators.is_empty() {
@@ -418,93 +418,88 @@ impl<'a> Builder<'a> {
                 shape: (n, nu),
                 values,
             }];
-            return prog;
+            return Ok(prog.into());
         }
-        self.function(vec![Self::plain("B", (n, nu), Self::matrix(&d.actuation))])
+        let b = Self::plain("B", (n, nu), Self::matrix(&d.actuation));
+        self.function(vec![b]).map(Built::from)
     }
 
     /// `q̈ = M⁻¹ (B u − C − G a)`, in the cheaper form.
-    pub(crate) fn forward_dynamics(&mut self) -> Program {
+    pub(crate) fn forward_dynamics(&mut self) -> Result<Built, OpError> {
         // Beyond seven links only the articulated-body pass is built, as for the
         // linearisation: it costs less there (tests/chain_forms.rs compares both
         // up to twelve links).
         if self.chain_form == ChainForm::Cheaper
             && self.d.nq() > FORWARD_FACTORED_UP_TO
             && self.articulated_applies()
-            && let Some(recursive) = self.articulated_forward_dynamics()
+            && let Some(recursive) = self.articulated_forward_dynamics()?
         {
-            self.notes.push((
-                "forward_dynamics",
-                format!("an unrolled articulated-body pass over the chain (the factorisation of M, not built beyond {FORWARD_FACTORED_UP_TO} links, would take more)"),
-            ));
-            return recursive;
+            return Ok(Built {
+                program: recursive,
+                note: Some(format!(
+                    "an unrolled articulated-body pass over the chain (the factorisation of M, not built beyond {FORWARD_FACTORED_UP_TO} links, would take more)"
+                )),
+            });
         }
-        let closed = self.cheaper_form(false);
+        let closed = self.cheaper_form(false)?;
         if self.chain_form == ChainForm::ClosedForm || !self.articulated_applies() {
-            return closed;
+            return Ok(closed);
         }
+        let closed = closed.program;
         let mark = self.coefficients.mark();
-        let Some(recursive) = self.articulated_forward_dynamics() else {
+        let Some(recursive) = self.articulated_forward_dynamics()? else {
             self.coefficients.roll_back(mark);
-            return closed;
+            return Ok(closed.into());
         };
-        if self.chain_form == ChainForm::Recursive || cost(&recursive) < cost(&closed) {
-            self.notes.push((
-                "forward_dynamics",
-                format!(
-                    "an unrolled articulated-body pass over the chain (the factorisation of M would take {})",
-                    cost_text(&closed)
-                ),
-            ));
-            recursive
-        } else {
-            self.coefficients.roll_back(mark);
-            self.notes.push((
-                "forward_dynamics",
-                format!(
-                    "a factorisation of M (an articulated-body pass over the chain would take {})",
-                    cost_text(&recursive)
-                ),
-            ));
-            closed
-        }
+        Ok(
+            if self.chain_form == ChainForm::Recursive || cost(&recursive) < cost(&closed) {
+                Built {
+                    note: Some(format!(
+                        "an unrolled articulated-body pass over the chain (the factorisation of M would take {})",
+                        cost_text(&closed)
+                    )),
+                    program: recursive,
+                }
+            } else {
+                self.coefficients.roll_back(mark);
+                Built {
+                    note: Some(format!(
+                        "a factorisation of M (an articulated-body pass over the chain would take {})",
+                        cost_text(&recursive)
+                    )),
+                    program: closed,
+                }
+            },
+        )
     }
 
     /// `q̈`, `A = ∂f/∂x` and `Bx = ∂f/∂u` of `ẋ = f(x, u)`, `x = (q, q̇)`.
-    pub(crate) fn linearize(&mut self) -> Program {
+    pub(crate) fn linearize(&mut self) -> Result<Built, OpError> {
         self.cheaper_form(true)
     }
 
     /// Builds in every candidate form and keeps the one that costs less; a
     /// rejected build leaves no coefficient behind.
-    fn cheaper_form(&mut self, linearize: bool) -> Program {
+    fn cheaper_form(&mut self, linearize: bool) -> Result<Built, OpError> {
         let before = self.coefficients.mark();
-        type Best = (
-            Program,
-            super::coefficients::Added,
-            Vec<(&'static str, String)>,
-        );
-        let mut best: Option<Best> = None;
+        let mut best: Option<(Built, super::coefficients::Added)> = None;
         for form in &self.forms.candidates {
-            let mark = self.notes.len();
-            let program = self.solve_program(form, linearize);
-            // A rejected build leaves no coefficient or note behind.
+            let built = self.solve_program(form, linearize)?;
+            // A rejected build leaves no coefficient behind.
             let added = self.coefficients.take_since(before);
-            let notes = self.notes.split_off(mark);
             if best
                 .as_ref()
-                .is_none_or(|(b, _, _)| cost(&program) < cost(b))
+                .is_none_or(|(b, _)| cost(&built.program) < cost(&b.program))
             {
-                best = Some((program, added, notes));
+                best = Some((built, added));
             }
         }
-        let (program, added, notes) = best.expect("a model has at least one form");
+        let (built, added) = best.expect("a model has at least one form");
         self.coefficients.put_back(added);
-        self.notes.extend(notes);
-        program
+        Ok(built)
     }
 
-    fn solve_program(&mut self, form: &'a Form<'a>, linearize: bool) -> Program {
+    fn solve_program(&mut self, form: &'a Form<'a>, linearize: bool) -> Result<Built, OpError> {
         let d = self.d;
         let (n, nw) = (d.nq(), d.model.velocity_basis.len());
         let actuated = !d.model.actuators.is_empty();
@@ -578,7 +573,7 @@ impl<'a> Builder<'a> {
                 }
             }
         }
-        let mut built = self.function_of_operands(specs);
+        let mut built = self.function_of_operands(specs)?;
         // Only copied from now on: its hash-consing tables can go.
         built.finish();
         // A chain's linearisation also solves through the articulated-body pass:
@@ -619,18 +614,15 @@ impl<'a> Builder<'a> {
                 .min_by_key(cost)
                 .expect("every n has a partition")
         });
-        match (factored, articulated) {
-            (Some(f), Some(a)) if cost(&a) >= cost(&f) => {
-                self.notes.push((
-                    "linearize",
-                    format!(
-                        "one factorisation of M solved for every column (the articulated-body pass would take {})",
-                        cost_text(&a)
-                    ),
-                ));
-                f
-            }
-            (Some(f), None) => f,
+        Ok(match (factored, articulated) {
+            (Some(f), Some(a)) if cost(&a) >= cost(&f) => Built {
+                program: f,
+                note: Some(format!(
+                    "one factorisation of M solved for every column (the articulated-body pass would take {})",
+                    cost_text(&a)
+                )),
+            },
+            (Some(f), None) => f.into(),
             (factored, Some(a)) => {
                 self.coefficients.roll_back(before);
                 self.coefficients.put_back(with_articulated);
@@ -638,14 +630,15 @@ impl<'a> Builder<'a> {
                     format!("the factorisation of M, not built beyond {FACTORED_UP_TO} links, would take more"),
                     |f| format!("the factorisation of M would take {}", cost_text(f)),
                 );
-                self.notes.push((
-                    "linearize",
-                    format!("the articulated-body pass solved for every column ({other})"),
-                ));
-                a
+                Built {
+                    program: a,
+                    note: Some(format!(
+                        "the articulated-body pass solved for every column ({other})"
+                    )),
+                }
             }
             (None, None) => unreachable!("the factorisation is built when the pass is not"),
-        }
+        })
     }
 }
 

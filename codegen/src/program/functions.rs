@@ -4,8 +4,8 @@
 //! iterate it. Adding a function is one entry and its builder (below).
 
 use super::arena::{Arg, FxMap, Id, Node, OpCount, Output, Program, Signed};
-use super::builder::{Builder, ChainForm, Combine, Entries, OutSpec, State};
-use crate::algebra::normal::Poly;
+use super::builder::{Builder, Built, ChainForm, Combine, Entries, OutSpec, State};
+use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymId;
 use crate::mechanics::Dynamics;
@@ -89,8 +89,9 @@ pub struct OutputSpec {
     pub shape: Shape,
 }
 
-/// A builder of one function's program.
-pub(crate) type BuildFn = fn(&mut Builder<'_>) -> Program;
+/// A builder of one function's program: the program with its note, or why it
+/// could not be built.
+pub(crate) type BuildFn = fn(&mut Builder<'_>) -> Result<Built, OpError>;
 
 /// How a function's program is made.
 pub(crate) enum Recipe {
@@ -363,7 +364,7 @@ impl<'a> Builder<'a> {
     }
 
     /// `C = H · w²`: through the basis form (`C = B_qᵀ H̃ w²`) when there is one.
-    pub(crate) fn coriolis_spec(&mut self) -> OutSpec<'a> {
+    pub(crate) fn coriolis_spec(&mut self) -> Result<OutSpec<'a>, OpError> {
         let n = self.d.nq();
         let rows = |h: &'a [Vec<Poly>]| -> Entries<'a> {
             h.iter()
@@ -375,7 +376,7 @@ impl<'a> Builder<'a> {
                 })
                 .collect()
         };
-        match self.basis {
+        Ok(match self.basis {
             Some(b) => OutSpec {
                 name: "C",
                 shape: (n, 1),
@@ -383,11 +384,8 @@ impl<'a> Builder<'a> {
                 combine: Some(Combine::Rows(b.transpose_combination())),
                 along: None,
             },
-            None => {
-                let h = self.joint().map_or(&[][..], |(_, h)| h);
-                Self::plain("C", (n, 1), rows(h))
-            }
-        }
+            None => Self::plain("C", (n, 1), rows(self.joint()?.1)),
+        })
     }
 
     /// Builds a function both with `M` from the basis form (`M = B_qᵀ M̃ B_q`) and
@@ -395,13 +393,14 @@ impl<'a> Builder<'a> {
     /// joints the entries can share more with the rest of the function, for many
     /// the basis form wins by far (so the entries are only tried up to four joints,
     /// where building them is cheap).
-    pub(crate) fn cheaper(&mut self, build: impl Fn(&mut Self, OutSpec<'a>) -> Program) -> Program {
+    pub(crate) fn cheaper(
+        &mut self,
+        build: impl Fn(&mut Self, OutSpec<'a>) -> Result<Program, OpError>,
+    ) -> Result<Program, OpError> {
         let n = self.d.nq();
         let plain = |m: &'a [Vec<Poly>]| Self::plain("M", (n, n), Self::matrix(m));
         let Some(b) = self.basis else {
-            let Some((mass, _)) = self.joint() else {
-                return Program::default();
-            };
+            let (mass, _) = self.joint()?;
             return build(self, plain(mass));
         };
         let basis = OutSpec {
@@ -412,63 +411,61 @@ impl<'a> Builder<'a> {
             along: None,
         };
         let before = self.coefficients.mark();
-        let via_basis = build(self, basis);
+        let via_basis = build(self, basis)?;
         if n > 4 {
-            return via_basis;
+            return Ok(via_basis);
         }
         // M's own entries, when they could be mapped back (else the basis form).
         let d: &'a Dynamics = self.d;
         let Ok(mass) = d.mass_matrix() else {
-            return via_basis;
+            return Ok(via_basis);
         };
         // The rejected variant must not leave its coefficients in the table.
         let after_basis = self.coefficients.take_since(before);
-        let direct = build(self, plain(mass));
+        let direct = build(self, plain(mass))?;
         if direct.count().arithmetic() <= via_basis.count().arithmetic() {
-            direct
+            Ok(direct)
         } else {
             self.coefficients.roll_back(before);
             self.coefficients.put_back(after_basis);
-            via_basis
+            Ok(via_basis)
         }
     }
 
     /// `G` alone.
-    pub(crate) fn gravity(&mut self) -> Program {
+    pub(crate) fn gravity(&mut self) -> Result<Built, OpError> {
         let d = self.d;
         let (n, na) = (d.nq(), d.model.inputs.len());
-        self.function(vec![Self::plain(
-            "G",
-            (n, na),
-            Self::matrix(&d.input_matrix),
-        )])
+        let g = Self::plain("G", (n, na), Self::matrix(&d.input_matrix));
+        self.function(vec![g]).map(Built::from)
     }
 
     /// `M`, `C` and `G` together, sharing the trigonometry.
-    pub(crate) fn dynamics(&mut self) -> Program {
+    pub(crate) fn dynamics(&mut self) -> Result<Built, OpError> {
         let d = self.d;
         let (n, na) = (d.nq(), d.model.inputs.len());
         self.cheaper(|b, m| {
-            let c = b.coriolis_spec();
+            let c = b.coriolis_spec()?;
             b.function(vec![
                 m,
                 c,
                 Self::plain("G", (n, na), Self::matrix(&d.input_matrix)),
             ])
         })
+        .map(Built::from)
     }
 
     /// `tau`: the closed form, or for a chain the recursive Newton–Euler pass
     /// when that costs less (or when the build asks for one form), with a note
     /// saying which was chosen and what the other costs.
-    pub(crate) fn inverse_dynamics(&mut self) -> Program {
-        let closed = self.closed_form_inverse_dynamics();
+    pub(crate) fn inverse_dynamics(&mut self) -> Result<Built, OpError> {
+        let closed = self.closed_form_inverse_dynamics()?;
         if self.chain_form == ChainForm::ClosedForm {
-            return closed;
+            return Ok(closed.into());
         }
         let mark = self.coefficients.mark();
         let Some(recursive) = self.newton_euler_inverse_dynamics() else {
-            return closed;
+            return Ok(closed.into());
         };
         let (c, r) = (closed.count(), recursive.count());
         let cost = |c: &OpCount| c.add + c.mul + c.neg + 20 * (c.sin + c.cos + c.div);
@@ -480,24 +477,30 @@ impl<'a> Builder<'a> {
                 c.sin
             )
         };
-        if self.chain_form == ChainForm::Recursive || cost(&r) < cost(&c) {
-            self.notes.push((
-                "inverse_dynamics",
-                format!("an unrolled recursive Newton–Euler pass over the chain (the closed form M qdd + C + G a would take {})", text(&c)),
-            ));
-            recursive
-        } else {
-            self.coefficients.roll_back(mark);
-            self.notes.push((
-                "inverse_dynamics",
-                format!("the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take {})", text(&r)),
-            ));
-            closed
-        }
+        Ok(
+            if self.chain_form == ChainForm::Recursive || cost(&r) < cost(&c) {
+                Built {
+                    program: recursive,
+                    note: Some(format!(
+                        "an unrolled recursive Newton–Euler pass over the chain (the closed form M qdd + C + G a would take {})",
+                        text(&c)
+                    )),
+                }
+            } else {
+                self.coefficients.roll_back(mark);
+                Built {
+                    program: closed,
+                    note: Some(format!(
+                        "the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take {})",
+                        text(&r)
+                    )),
+                }
+            },
+        )
     }
 
     /// `tau = M q̈ + C + G a`, through the basis form when there is one.
-    pub(crate) fn closed_form_inverse_dynamics(&mut self) -> Program {
+    pub(crate) fn closed_form_inverse_dynamics(&mut self) -> Result<Program, OpError> {
         let d = self.d;
         let n = d.nq();
         let rows = Self::equation_entries;
@@ -510,9 +513,7 @@ impl<'a> Builder<'a> {
                 along: None,
             },
             None => {
-                let Some((mass, centrifugal)) = self.joint() else {
-                    return Program::default();
-                };
+                let (mass, centrifugal) = self.joint()?;
                 Self::plain(
                     "tau",
                     (n, 1),

@@ -2,12 +2,13 @@
 //! the normal forms in [`super::kinematics`].
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
-use super::builder::{Builder, Entries, State};
+use super::builder::{Builder, Built, Entries, State};
+use crate::algebra::normal::OpError;
 use crate::algebra::rational::Rational;
 
 impl<'a> Builder<'a> {
     /// Every point's position, `NP × 2`.
-    pub(crate) fn points(&mut self) -> Program {
+    pub(crate) fn points(&mut self) -> Result<Built, OpError> {
         let k = self.kinematics;
         let entries: Entries<'a> = k
             .positions
@@ -15,19 +16,21 @@ impl<'a> Builder<'a> {
             .flatten()
             .map(|p| vec![(p, State::One)])
             .collect();
-        self.function(vec![Self::plain("pos", (k.positions.len(), 2), entries)])
+        let pos = Self::plain("pos", (k.positions.len(), 2), entries);
+        self.function(vec![pos]).map(Built::from)
     }
 
     /// `J = ∂p/∂(q, r)`, `2 NP × (NQ + NR)`.
-    pub(crate) fn point_jacobians(&mut self) -> Program {
+    pub(crate) fn point_jacobians(&mut self) -> Result<Built, OpError> {
         let k = self.kinematics;
         let cols = k.jacobians.first().map_or(0, Vec::len);
         let entries = Self::matrix(&k.jacobians);
-        self.function(vec![Self::plain("J", (k.jacobians.len(), cols), entries)])
+        let j = Self::plain("J", (k.jacobians.len(), cols), entries);
+        self.function(vec![j]).map(Built::from)
     }
 
     /// `J̇ (q̇, ṙ)`, `NP × 2`.
-    pub(crate) fn point_bias(&mut self) -> Program {
+    pub(crate) fn point_bias(&mut self) -> Result<Built, OpError> {
         let k = self.kinematics;
         let entries: Entries<'a> = k
             .bias
@@ -39,12 +42,13 @@ impl<'a> Builder<'a> {
                     .collect()
             })
             .collect();
-        self.function(vec![Self::plain("b", (k.positions.len(), 2), entries)])
+        let b = Self::plain("b", (k.positions.len(), 2), entries);
+        self.function(vec![b]).map(Built::from)
     }
 
     /// `T` and `V`: the bodies' velocities as entries of one program, then
     /// `T = ½ Σ (m (ṗx² + ṗy²) + I θ̇²)` on them, with `m` and `I` as lumped coefficients.
-    pub(crate) fn energy(&mut self) -> Program {
+    pub(crate) fn energy(&mut self) -> Result<Built, OpError> {
         let k = self.kinematics;
         let rates: Entries<'a> = k
             .rates
@@ -57,7 +61,7 @@ impl<'a> Builder<'a> {
         let mut prog = self.function_of_operands(vec![
             Self::plain("rates", (n, 1), rates),
             Self::plain("V", (1, 1), v),
-        ]);
+        ])?;
         let values = prog.outputs[0].values.clone();
         let mut parts = Vec::new();
         for (r, v) in k.rates.iter().zip(values.chunks(3)) {
@@ -126,7 +130,7 @@ impl<'a> Builder<'a> {
                 values: v.values,
             },
         ];
-        prog
+        Ok(prog.into())
     }
 }
 

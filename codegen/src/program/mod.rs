@@ -36,7 +36,7 @@ pub use functions::{Dim, FUNCTIONS, FunctionSpec, OutputSpec, Shape};
 use crate::algebra::normal::{OpError, Poly};
 use crate::mechanics::Dynamics;
 use basis_form::BasisForm;
-use builder::Builder;
+use builder::{Builder, Built};
 use functions::{BuildFn, Recipe};
 
 /// One emitted function's entry in [`FUNCTIONS`] and its program.
@@ -120,7 +120,8 @@ pub fn recursive_passes(d: &Dynamics) -> Option<RecursivePasses> {
     };
     let mut b = Builder::new(d, None, &forms, &kinematics);
     let inverse_dynamics = b.newton_euler_inverse_dynamics()?;
-    let forward_dynamics = b.articulated_forward_dynamics()?;
+    // The pass differentiates nothing, which is all that can fail.
+    let forward_dynamics = b.articulated_forward_dynamics().ok()??;
     Some(RecursivePasses {
         coeffs: b.coeffs(),
         inverse_dynamics,
@@ -136,6 +137,7 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
     let mut b = Builder::new(d, basis.as_ref(), &forms, &kinematics);
     b.chain_form = chain_form;
     let mut programs: Vec<Option<Program>> = vec![None; FUNCTIONS.len()];
+    let mut notes: Vec<Option<String>> = vec![None; FUNCTIONS.len()];
     let mut order: Vec<(u8, usize, BuildFn)> = FUNCTIONS
         .iter()
         .enumerate()
@@ -146,12 +148,10 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         .collect();
     order.sort_by_key(|&(rank, i, _)| (rank, i));
     for (_, i, build) in order {
-        let mut program = build(&mut b);
+        let Built { mut program, note } = build(&mut b)?;
         program.finish();
         programs[i] = Some(program);
-        if let Some(e) = b.error {
-            return Err(e);
-        }
+        notes[i] = note;
     }
     for (i, f) in FUNCTIONS.iter().enumerate() {
         if let Recipe::Cut(from) = f.recipe {
@@ -169,7 +169,8 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
     let functions = FUNCTIONS
         .iter()
         .zip(programs)
-        .map(|(spec, program)| {
+        .zip(notes)
+        .map(|((spec, program), note)| {
             let program = program.expect("every function has a recipe");
             debug_assert!(
                 spec.outputs
@@ -179,11 +180,6 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
                 "{}: the builder makes the outputs the table names",
                 spec.name
             );
-            let note = b
-                .notes
-                .iter()
-                .find(|(name, _)| *name == spec.name)
-                .map(|(_, n)| n.clone());
             Function {
                 spec,
                 program,

@@ -2,20 +2,23 @@
 //! base parameters found by [`super::regressor::reduce`].
 
 use super::arena::{Arg, Program};
-use super::builder::{Builder, Combination, Entries, RegressorTerm, State};
+use super::builder::{Builder, Built, Combination, Entries, RegressorTerm, State};
 use super::regressor::{Base, Column, reduce};
-use crate::algebra::normal::Poly;
+use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymbolKind;
 
 impl<'a> Builder<'a> {
     /// `tau`'s entries in the model's coordinates: `M q̈ + G a + H w²`.
-    fn tau_entries(&mut self) -> Entries<'a> {
+    fn tau_entries(&self) -> Result<Entries<'a>, OpError> {
         let d = self.d;
-        let Some((mass, centrifugal)) = self.joint() else {
-            return Vec::new();
-        };
-        Self::equation_entries(mass, &d.input_matrix, centrifugal, State::Qdd)
+        let (mass, centrifugal) = self.joint()?;
+        Ok(Self::equation_entries(
+            mass,
+            &d.input_matrix,
+            centrifugal,
+            State::Qdd,
+        ))
     }
 
     /// `Q`'s entries in the velocity basis, `M̃ α + G̃ a + H̃ w²`, with the map
@@ -37,15 +40,17 @@ impl<'a> Builder<'a> {
 
     /// The regressor's rows (`tau`'s, or `Q`'s with the map to `tau`), split once
     /// for the two functions that read them (each puts them back when done).
-    fn regressor_rows(&mut self) -> (Vec<Vec<RegressorTerm>>, Option<Combination>) {
+    fn regressor_rows(
+        &mut self,
+    ) -> Result<(Vec<Vec<RegressorTerm>>, Option<Combination>), OpError> {
         if let Some(rows) = self.regressor_rows.take() {
-            return rows;
+            return Ok(rows);
         }
         let (entries, combine) = match self.basis_entries() {
             Some((entries, combine)) => (entries, Some(combine)),
-            None => (self.tau_entries(), None),
+            None => (self.tau_entries()?, None),
         };
-        (self.regressor_terms(&entries), combine)
+        Ok((self.regressor_terms(&entries), combine))
     }
 
     /// A state variable as a polynomial.
@@ -160,8 +165,8 @@ impl<'a> Builder<'a> {
 
     /// `Y`, `NQ × NK`, and the base parameters (kept for the two functions after it).
     /// Built last but for those, so that `NK` is final.
-    pub(crate) fn regressor(&mut self) -> Program {
-        let (rows, combine) = self.regressor_rows();
+    pub(crate) fn regressor(&mut self) -> Result<Built, OpError> {
+        let (rows, combine) = self.regressor_rows()?;
         let nk = self.coefficients.polys.len();
         let all: Vec<usize> = (0..nk).collect();
         self.base = self
@@ -175,20 +180,20 @@ impl<'a> Builder<'a> {
         let program = self.regressor_program("Y", &rows, combine.as_deref(), &all);
         // Kept for base_regressor, which reads the same rows.
         self.regressor_rows = Some((rows, combine));
-        program
+        Ok(program.into())
     }
 
     /// `Y_b`, `NQ × NB`: the base columns.
-    pub(crate) fn base_regressor(&mut self) -> Program {
-        let (rows, combine) = self.regressor_rows();
+    pub(crate) fn base_regressor(&mut self) -> Result<Built, OpError> {
+        let (rows, combine) = self.regressor_rows()?;
         let columns = self.base.columns.clone();
         let program = self.regressor_program("Yb", &rows, combine.as_deref(), &columns);
         self.regressor_rows = Some((rows, combine));
-        program
+        Ok(program.into())
     }
 
     /// `β = base_parameters(k)`, `NB`.
-    pub(crate) fn base_parameters(&mut self) -> Program {
+    pub(crate) fn base_parameters(&mut self) -> Result<Built, OpError> {
         let mut prog = Program::default();
         let values = self
             .base
@@ -208,6 +213,6 @@ impl<'a> Builder<'a> {
             shape: (values.len(), 1),
             values,
         }];
-        prog
+        Ok(prog.into())
     }
 }
