@@ -58,7 +58,8 @@ impl Coefficients {
     }
 
     /// Where the table stands: what [`Coefficients::take_since`] goes back to
-    /// when a function is built in several forms and only one is kept.
+    /// when a function is built in several forms and only one is kept (see
+    /// `choice::Candidate`).
     pub(crate) fn mark(&self) -> usize {
         self.polys.len()
     }
@@ -79,9 +80,14 @@ impl Coefficients {
                 (p, indexed)
             })
             .collect();
-        // Remembered indices from the mark on no longer name these polynomials.
-        for slot in &mut self.by_number {
-            if slot.is_some_and(|i| i >= mark) {
+        // Remembered indices from the mark on no longer name these polynomials
+        // (until they are put back).
+        let mut numbered = Vec::new();
+        for (number, slot) in self.by_number.iter_mut().enumerate() {
+            if let Some(i) = *slot
+                && i >= mark
+            {
+                numbered.push((number, i));
                 *slot = None;
             }
         }
@@ -97,11 +103,13 @@ impl Coefficients {
             from: mark,
             polys,
             negations,
+            numbered,
         }
     }
 
     /// Puts back coefficients taken by [`Coefficients::take_since`] from the
-    /// table's present length.
+    /// table's present length, with every index they had and what the numbered
+    /// lumps remembered of them: the table is as if they had never been taken.
     pub(crate) fn put_back(&mut self, added: Added) {
         assert_eq!(
             self.polys.len(),
@@ -115,11 +123,10 @@ impl Coefficients {
             self.polys.push(p);
         }
         self.negations.extend(added.negations);
-    }
-
-    /// Drops the coefficients added since `mark`.
-    pub(crate) fn roll_back(&mut self, mark: usize) {
-        drop(self.take_since(mark));
+        // Every index from the mark was taken since, so these slots are empty.
+        for (number, i) in added.numbered {
+            self.by_number[number] = Some(i);
+        }
     }
 }
 
@@ -129,6 +136,8 @@ pub(crate) struct Added {
     from: usize,
     polys: Vec<(Poly, bool)>,
     negations: Vec<(usize, usize)>,
+    /// `(number, index)` of the numbered lumps that named them.
+    numbered: Vec<(usize, usize)>,
 }
 
 #[cfg(test)]
@@ -152,7 +161,7 @@ mod tests {
         assert_eq!(table.lump(&p(5)), 1);
         assert_eq!(table.lump(&p(3)), 2);
         assert_eq!(table.negated(0), 3);
-        table.roll_back(mark);
+        drop(table.take_since(mark));
         assert_eq!(table.polys, vec![p(2)]);
         table.put_back(taken);
         assert_eq!(table.polys, vec![p(2), p(3), p(-2)]);
@@ -176,7 +185,7 @@ mod tests {
         assert_eq!(table.lump(&p(7)), 1);
         assert_eq!(table.lump_numbered(0, &p(3)), 2);
         assert_eq!(table.lump_numbered(4, &p(2)), 0);
-        table.roll_back(mark);
+        drop(table.take_since(mark));
         table.put_back(taken);
         assert_eq!(table.lump_numbered(0, &p(3)), 1);
         assert_eq!(table.polys, vec![p(2), p(3)]);

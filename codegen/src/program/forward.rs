@@ -9,7 +9,7 @@
 //! entries, its diagonal blocks of at most 3×3 inverted as adjugate over
 //! determinant; the only divisions are one reciprocal per block, of its
 //! determinant. The block sizes (every composition of `NQ` into parts of at most
-//! three, for small `NQ`) and the form are chosen by [`cost`], which weighs the
+//! three, for small `NQ`) and the form are chosen by [`super::choice::cost`], which weighs the
 //! divisions by what they take, not by their number: one 3×3 block, one
 //! division, beats the scalar `LDLᵀ`'s three chained ones on the biped.
 //!
@@ -24,7 +24,8 @@
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
 use super::builder::{Along, Builder, Built, ChainForm, Entries, OutSpec, State};
-use super::forms::Form;
+use super::choice::{Candidate, cheapest, cost_text};
+use super::forms::{Form, Forms};
 use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::mechanics::Dynamics;
@@ -432,10 +433,10 @@ impl<'a> Builder<'a> {
         if self.chain_form == ChainForm::Cheaper
             && self.d.nq() > FORWARD_FACTORED_UP_TO
             && self.articulated_applies()
-            && let Some(recursive) = self.articulated_forward_dynamics()?
+            && let Some(recursive) = self.articulated_candidate()?
         {
             return Ok(Built {
-                program: recursive,
+                program: self.keep(recursive),
                 note: Some(format!(
                     "an unrolled articulated-body pass over the chain (the factorisation of M, not built beyond {FORWARD_FACTORED_UP_TO} links, would take more)"
                 )),
@@ -445,32 +446,39 @@ impl<'a> Builder<'a> {
         if self.chain_form == ChainForm::ClosedForm || !self.articulated_applies() {
             return Ok(closed);
         }
-        let closed = closed.program;
-        let mark = self.coefficients.mark();
-        let Some(recursive) = self.articulated_forward_dynamics()? else {
-            self.coefficients.roll_back(mark);
-            return Ok(closed.into());
+        let Some(recursive) = self.articulated_candidate()? else {
+            return Ok(closed);
         };
-        Ok(
-            if self.chain_form == ChainForm::Recursive || cost(&recursive) < cost(&closed) {
-                Built {
-                    note: Some(format!(
-                        "an unrolled articulated-body pass over the chain (the factorisation of M would take {})",
-                        cost_text(&closed)
-                    )),
-                    program: recursive,
-                }
-            } else {
-                self.coefficients.roll_back(mark);
-                Built {
-                    note: Some(format!(
-                        "a factorisation of M (an articulated-body pass over the chain would take {})",
-                        cost_text(&recursive)
-                    )),
-                    program: closed,
-                }
-            },
-        )
+        // The factorisation first: it is kept on a tie.
+        let chosen = match self.chain_form {
+            ChainForm::Recursive => 1,
+            _ => cheapest([&closed.program, &recursive.value]),
+        };
+        Ok(if chosen == 1 {
+            let note = format!(
+                "an unrolled articulated-body pass over the chain (the factorisation of M would take {})",
+                cost_text(&closed.program, true)
+            );
+            Built {
+                program: self.keep(recursive),
+                note: Some(note),
+            }
+        } else {
+            let note = format!(
+                "a factorisation of M (an articulated-body pass over the chain would take {})",
+                cost_text(&recursive.value, true)
+            );
+            Built {
+                program: closed.program,
+                note: Some(note),
+            }
+        })
+    }
+
+    /// The articulated-body `forward_dynamics` as a [`Candidate`], when the pass applies.
+    fn articulated_candidate(&mut self) -> Result<Option<Candidate<Program>>, OpError> {
+        let pass = self.candidate(|b| b.articulated_forward_dynamics());
+        Ok(pass.transpose()?.transpose())
     }
 
     /// `q̈`, `A = ∂f/∂x` and `Bx = ∂f/∂u` of `ẋ = f(x, u)`, `x = (q, q̇)`.
@@ -478,25 +486,17 @@ impl<'a> Builder<'a> {
         self.cheaper_form(true)
     }
 
-    /// Builds in every candidate form and keeps the one that costs less; a
-    /// rejected build leaves no coefficient behind.
+    /// Builds in every candidate form and keeps the cheapest (the first of
+    /// equals); the others leave no coefficient behind.
     fn cheaper_form(&mut self, linearize: bool) -> Result<Built, OpError> {
-        let before = self.coefficients.mark();
-        let mut best: Option<(Built, super::coefficients::Added)> = None;
-        for form in &self.forms.candidates {
-            let built = self.solve_program(form, linearize)?;
-            // A rejected build leaves no coefficient behind.
-            let added = self.coefficients.take_since(before);
-            if best
-                .as_ref()
-                .is_none_or(|(b, _)| cost(&built.program) < cost(&b.program))
-            {
-                best = Some((built, added));
-            }
+        let forms: &'a Forms<'a> = self.forms;
+        let mut candidates = Vec::with_capacity(forms.candidates.len());
+        for form in &forms.candidates {
+            let built = self.candidate(|b| b.solve_program(form, linearize));
+            candidates.push(built.transpose()?);
         }
-        let (built, added) = best.expect("a model has at least one form");
-        self.coefficients.put_back(added);
-        Ok(built)
+        let best = cheapest(candidates.iter().map(|c| &c.value.program));
+        Ok(self.keep(candidates.swap_remove(best)))
     }
 
     fn solve_program(&mut self, form: &'a Form<'a>, linearize: bool) -> Result<Built, OpError> {
@@ -583,55 +583,56 @@ impl<'a> Builder<'a> {
         // that grows with N (tests/chain_forms.rs checks it up to twelve), so the
         // three factorisations, each as costly to build as the pass, are skipped.
         // Its lumped coefficients stay in the table only if it is chosen.
-        let before = self.coefficients.mark();
         let articulated = (linearize && self.chain_form != ChainForm::ClosedForm)
             .then(|| {
-                let (mut prog, map) = built.copy_independent(Arg::Solved);
-                let solver = self.articulated_solve(&mut prog)?;
-                Some(assemble(
-                    d,
-                    form,
-                    &built,
-                    linearize,
-                    (prog, map),
-                    Solve::Articulated(&solver),
-                ))
+                self.candidate(|b| {
+                    let (mut prog, map) = built.copy_independent(Arg::Solved);
+                    let solver = b.articulated_solve(&mut prog)?;
+                    Some(assemble(
+                        d,
+                        form,
+                        &built,
+                        linearize,
+                        (prog, map),
+                        Solve::Articulated(&solver),
+                    ))
+                })
+                .transpose()
             })
             .flatten();
-        let with_articulated = self.coefficients.take_since(before);
         let factor_too = match self.chain_form {
             ChainForm::ClosedForm => true,
             ChainForm::Recursive => articulated.is_none(),
             ChainForm::Cheaper => articulated.is_none() || n < FACTORED_UP_TO + 1,
         };
+        // The factorisations add no coefficient: they only rearrange `built`'s.
         let factored = factor_too.then(|| {
-            partitions(n)
+            let mut by_blocks: Vec<Program> = partitions(n)
                 .into_iter()
                 .map(|sizes| {
                     let copy = built.copy_independent(Arg::Solved);
                     assemble(d, form, &built, linearize, copy, Solve::Blocks(&sizes))
                 })
-                .min_by_key(cost)
-                .expect("every n has a partition")
+                .collect();
+            by_blocks.swap_remove(cheapest(&by_blocks))
         });
+        // The factorisation first: it is kept on a tie.
         Ok(match (factored, articulated) {
-            (Some(f), Some(a)) if cost(&a) >= cost(&f) => Built {
-                program: f,
+            (Some(f), Some(a)) if cheapest([&f, &a.value]) == 0 => Built {
                 note: Some(format!(
                     "one factorisation of M solved for every column (the articulated-body pass would take {})",
-                    cost_text(&a)
+                    cost_text(&a.value, true)
                 )),
+                program: f,
             },
             (Some(f), None) => f.into(),
             (factored, Some(a)) => {
-                self.coefficients.roll_back(before);
-                self.coefficients.put_back(with_articulated);
                 let other = factored.as_ref().map_or(
                     format!("the factorisation of M, not built beyond {FACTORED_UP_TO} links, would take more"),
-                    |f| format!("the factorisation of M would take {}", cost_text(f)),
+                    |f| format!("the factorisation of M would take {}", cost_text(f, true)),
                 );
                 Built {
-                    program: a,
+                    program: self.keep(a),
                     note: Some(format!(
                         "the articulated-body pass solved for every column ({other})"
                     )),
@@ -640,30 +641,6 @@ impl<'a> Builder<'a> {
             (None, None) => unreachable!("the factorisation is built when the pass is not"),
         })
     }
-}
-
-/// A program's operations as the notes on a chosen form state them.
-fn cost_text(p: &Program) -> String {
-    let c = p.count();
-    format!(
-        "{} add, {} mul, {} div, {} sine/cosine pairs",
-        c.add + c.neg,
-        c.mul,
-        c.div,
-        c.sin
-    )
-}
-
-/// What a program is taken to cost, to choose between ways of building it: an
-/// operation each, a division or a sine or cosine as twenty. A division's
-/// latency is three to four multiplications' and it does not pipeline, so the
-/// pivots of a scalar `LDLᵀ`, each waiting for the one before, cost far more than
-/// their count: on the biped one 3×3 block (103 operations, one division) runs
-/// in 0.94 × the time of 1 + 2 blocks (88, two) and 0.87 × the scalar `LDLᵀ`
-/// (85, three), which a weight of twenty orders rightly (BENCHMARKS.md).
-fn cost(p: &Program) -> usize {
-    let c = p.count();
-    c.arithmetic() + 20 * (c.div + c.sin + c.cos)
 }
 
 /// The block sizes tried for the factorisation of an `n × n` `M̄`: every

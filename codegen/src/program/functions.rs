@@ -3,8 +3,9 @@
 //! how its program is made; the emitters, the operation-count listing and the tests
 //! iterate it. Adding a function is one entry and its builder (below).
 
-use super::arena::{Arg, FxMap, Id, Node, OpCount, Output, Program, Signed};
+use super::arena::{Arg, FxMap, Id, Node, Output, Program, Signed};
 use super::builder::{Builder, Built, ChainForm, Combine, Entries, OutSpec, State};
+use super::choice::{cheapest, cost_text};
 use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymId;
@@ -389,10 +390,10 @@ impl<'a> Builder<'a> {
     }
 
     /// Builds a function both with `M` from the basis form (`M = B_qᵀ M̃ B_q`) and
-    /// with `M`'s own entries, and keeps the one with fewer operations: for a few
-    /// joints the entries can share more with the rest of the function, for many
-    /// the basis form wins by far (so the entries are only tried up to four joints,
-    /// where building them is cheap).
+    /// with `M`'s own entries, and keeps the cheaper (the entries on a tie): for a
+    /// few joints the entries can share more with the rest of the function, for
+    /// many the basis form wins by far (so the entries are only tried up to four
+    /// joints, where building them is cheap).
     pub(crate) fn cheaper(
         &mut self,
         build: impl Fn(&mut Self, OutSpec<'a>) -> Result<Program, OpError>,
@@ -410,26 +411,21 @@ impl<'a> Builder<'a> {
             combine: Some(Combine::Congruence(b.bq.clone())),
             along: None,
         };
-        let before = self.coefficients.mark();
-        let via_basis = build(self, basis)?;
+        let via_basis = self.candidate(|b| build(b, basis)).transpose()?;
         if n > 4 {
-            return Ok(via_basis);
+            return Ok(self.keep(via_basis));
         }
         // M's own entries, when they could be mapped back (else the basis form).
         let d: &'a Dynamics = self.d;
         let Ok(mass) = d.mass_matrix() else {
-            return Ok(via_basis);
+            return Ok(self.keep(via_basis));
         };
-        // The rejected variant must not leave its coefficients in the table.
-        let after_basis = self.coefficients.take_since(before);
-        let direct = build(self, plain(mass))?;
-        if direct.count().arithmetic() <= via_basis.count().arithmetic() {
-            Ok(direct)
+        let direct = self.candidate(|b| build(b, plain(mass))).transpose()?;
+        Ok(if cheapest([&direct.value, &via_basis.value]) == 0 {
+            self.keep(direct)
         } else {
-            self.coefficients.roll_back(before);
-            self.coefficients.put_back(after_basis);
-            Ok(via_basis)
-        }
+            self.keep(via_basis)
+        })
     }
 
     /// `G` alone.
@@ -463,40 +459,34 @@ impl<'a> Builder<'a> {
         if self.chain_form == ChainForm::ClosedForm {
             return Ok(closed.into());
         }
-        let mark = self.coefficients.mark();
-        let Some(recursive) = self.newton_euler_inverse_dynamics() else {
+        let recursive = self.candidate(|b| b.newton_euler_inverse_dynamics());
+        let Some(recursive) = recursive.transpose() else {
             return Ok(closed.into());
         };
-        let (c, r) = (closed.count(), recursive.count());
-        let cost = |c: &OpCount| c.add + c.mul + c.neg + 20 * (c.sin + c.cos + c.div);
-        let text = |c: &OpCount| {
-            format!(
-                "{} add, {} mul, {} sine/cosine pairs",
-                c.add + c.neg,
-                c.mul,
-                c.sin
-            )
+        // The closed form first: it is kept on a tie.
+        let chosen = match self.chain_form {
+            ChainForm::Recursive => 1,
+            _ => cheapest([&closed, &recursive.value]),
         };
-        Ok(
-            if self.chain_form == ChainForm::Recursive || cost(&r) < cost(&c) {
-                Built {
-                    program: recursive,
-                    note: Some(format!(
-                        "an unrolled recursive Newton–Euler pass over the chain (the closed form M qdd + C + G a would take {})",
-                        text(&c)
-                    )),
-                }
-            } else {
-                self.coefficients.roll_back(mark);
-                Built {
-                    program: closed,
-                    note: Some(format!(
-                        "the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take {})",
-                        text(&r)
-                    )),
-                }
-            },
-        )
+        Ok(if chosen == 1 {
+            let note = format!(
+                "an unrolled recursive Newton–Euler pass over the chain (the closed form M qdd + C + G a would take {})",
+                cost_text(&closed, false)
+            );
+            Built {
+                program: self.keep(recursive),
+                note: Some(note),
+            }
+        } else {
+            let note = format!(
+                "the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take {})",
+                cost_text(&recursive.value, false)
+            );
+            Built {
+                program: closed,
+                note: Some(note),
+            }
+        })
     }
 
     /// `tau = M q̈ + C + G a`, through the basis form when there is one.

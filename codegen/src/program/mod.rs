@@ -16,6 +16,7 @@ mod arena;
 mod articulated;
 mod basis_form;
 mod builder;
+mod choice;
 mod coefficients;
 mod forms;
 mod forward;
