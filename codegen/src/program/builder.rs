@@ -7,13 +7,12 @@ use super::basis_form::BasisForm;
 use super::coefficients::Coefficients;
 use super::forms::Forms;
 use super::kinematics::Kinematics;
-use super::regressor::Base;
 use super::trig_plan::Trig;
+use crate::algebra::linear::ColumnBasis;
 use crate::algebra::normal::{Angle, Func, Key, Monomial, OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{SymId, SymbolKind};
 use crate::mechanics::Dynamics;
-use std::collections::BTreeMap;
 
 /// A configuration factor: a monomial in coordinates times `1`, `sin` or `cos`.
 pub(crate) type Config = (Monomial, Func, Angle);
@@ -80,13 +79,14 @@ pub(crate) struct ConfigGroup {
     pending: bool,
 }
 
-/// One term of a factored sum: `±k[coeff] · config · state`.
+/// One term of a factored sum, or of a regressor entry: `±k[coeff] · config ·
+/// state` (a regressor entry is `±config · state`, what multiplies `k[coeff]`).
 pub(crate) struct Term {
-    negative: bool,
-    coeff: usize,
+    pub(crate) negative: bool,
+    pub(crate) coeff: usize,
     /// Index into [`Builder::configs`].
-    config: u32,
-    state: State,
+    pub(crate) config: u32,
+    pub(crate) state: State,
 }
 
 /// Which form `inverse_dynamics` and `forward_dynamics` take for a chain.
@@ -114,8 +114,6 @@ pub(crate) struct Builder<'a> {
     pub(crate) forms: &'a Forms<'a>,
     /// The points, their derivatives and the energy.
     pub(crate) kinematics: &'a Kinematics,
-    /// The base parameters, found by [`Builder::regressor`].
-    pub(crate) base: Base,
     /// The lumped coefficients every function uses.
     pub(crate) coefficients: Coefficients,
     /// Each entry polynomial's split, by address: every function splits the
@@ -138,8 +136,19 @@ pub(crate) struct Builder<'a> {
     pub(crate) config_ids: FxMap<Config, u32>,
     /// Which forms `inverse_dynamics` and `forward_dynamics` take.
     pub(crate) chain_form: ChainForm,
-    /// The regressor's split rows, once made (see `Builder::regressor`).
-    pub(crate) regressor_rows: Option<(Vec<Vec<RegressorTerm>>, Option<Combination>)>,
+    /// The regressor's rows and the base parameters, made by the first function
+    /// that reads them (see `Builder::regression`).
+    pub(crate) regression: Option<Regression>,
+}
+
+/// The regressor's rows, split once for the three functions that read them,
+/// and the base parameters found from them.
+pub(crate) struct Regression {
+    /// `tau`'s terms by row, or `Q`'s with the map to `tau`.
+    pub(crate) rows: Vec<Vec<Term>>,
+    pub(crate) combine: Option<Combination>,
+    /// Which lumped coefficients the regressor can tell apart.
+    pub(crate) base: ColumnBasis,
 }
 
 /// `M` and `H` in the model's coordinates.
@@ -185,7 +194,6 @@ impl<'a> Builder<'a> {
             basis,
             forms,
             kinematics,
-            base: Base::default(),
             coefficients: Coefficients::default(),
             splits: FxMap::default(),
             parameter_polys: Vec::new(),
@@ -195,7 +203,7 @@ impl<'a> Builder<'a> {
             configs: Vec::new(),
             config_ids: FxMap::default(),
             chain_form: ChainForm::Cheaper,
-            regressor_rows: None,
+            regression: None,
         }
     }
 
@@ -375,7 +383,7 @@ impl<'a> Builder<'a> {
     /// The nonzero angles of some configurations, each once, in the angles'
     /// order: the distinct configurations are found first, as terms repeat
     /// them many times over.
-    fn distinct_angles(&self, configs: impl Iterator<Item = u32>) -> Vec<Angle> {
+    pub(crate) fn distinct_angles(&self, configs: impl Iterator<Item = u32>) -> Vec<Angle> {
         let mut ids: Vec<u32> = configs.collect();
         ids.sort_unstable();
         ids.dedup();
@@ -795,186 +803,6 @@ impl<'a> Builder<'a> {
             }
         }
     }
-}
-
-/// One term of a regressor entry: `±config · state`, to multiply `k[coeff]`.
-pub(crate) struct RegressorTerm {
-    pub(crate) negative: bool,
-    pub(crate) coeff: usize,
-    pub(crate) config: u32,
-    pub(crate) state: State,
-}
-
-impl<'a> Builder<'a> {
-    /// The terms of each entry as `Σ_j k_j Σ ±config · state`, every lumped
-    /// coefficient numbered (new ones added to the table).
-    pub(crate) fn regressor_terms(&mut self, entries: &Entries<'a>) -> Vec<Vec<RegressorTerm>> {
-        entries
-            .iter()
-            .map(|parts| {
-                let mut terms = Vec::new();
-                for &(p, state) in parts {
-                    self.split(p, state, &mut terms);
-                }
-                terms
-                    .into_iter()
-                    .map(|t| RegressorTerm {
-                        negative: t.negative,
-                        coeff: t.coeff,
-                        config: t.config,
-                        state: t.state,
-                    })
-                    .collect()
-            })
-            .collect()
-    }
-
-    /// The configuration of a term as a polynomial of the coordinates and velocities.
-    pub(crate) fn config_poly(&self, config: u32) -> Poly {
-        let (mono, func, angle) = &self.configs[config as usize];
-        Poly::from_terms([(
-            Key {
-                mono: mono.clone(),
-                func: *func,
-                angle: angle.clone(),
-            },
-            Rational::ONE,
-        )])
-        .expect("a single term is reduced")
-    }
-
-    /// A program with one output `name` of `rows × columns.len()`: entry `(i, c)` is
-    /// `Σ ±config · state` over the terms of row `i` whose coefficient is `columns[c]`
-    /// (the regressor: what multiplies each `k`); with `combine`, those are the
-    /// rows of `Q` and entry `(i, c)` is `Σ_(w, l) w · Ỹ[l][c]` instead.
-    pub(crate) fn regressor_program(
-        &mut self,
-        name: &'static str,
-        rows: &[Vec<RegressorTerm>],
-        combine: Option<&[Vec<(Rational, usize)>]>,
-        columns: &[usize],
-    ) -> Program {
-        let mut prog = Program::with_capacity(256);
-        self.states.clear();
-        let mut angles = self.distinct_angles(rows.iter().flatten().map(|t| t.config));
-        angles.sort_by(|a, b| a.0.len().cmp(&b.0.len()).then_with(|| a.cmp(b)));
-        let mut trig = Trig::default();
-        for a in &angles {
-            trig.plan(a);
-        }
-        let mut states: Vec<State> = rows.iter().flatten().map(|t| t.state).collect();
-        states.sort_unstable();
-        states.dedup();
-        for s in states {
-            self.state(&mut prog, s);
-        }
-        let mut values: Vec<Option<Signed>> = Vec::with_capacity(rows.len() * columns.len());
-        for row in rows {
-            // The row's terms by coefficient, so each entry reads only its own.
-            let mut by_coeff: BTreeMap<usize, Vec<&RegressorTerm>> = BTreeMap::new();
-            for t in row {
-                by_coeff.entry(t.coeff).or_default().push(t);
-            }
-            for &column in columns {
-                let mut parts = Vec::new();
-                for t in by_coeff.get(&column).into_iter().flatten() {
-                    let config = self.config(&mut prog, &mut trig, t.config);
-                    let state = self.state(&mut prog, t.state);
-                    let id = match (config, state) {
-                        (Some(c), Some(s)) => prog.add_node(Node::Mul(c, s)),
-                        (Some(x), None) | (None, Some(x)) => x,
-                        (None, None) => prog.constant(Rational::ONE),
-                    };
-                    parts.push(Signed {
-                        id,
-                        negative: t.negative,
-                    });
-                }
-                let value = (!parts.is_empty()).then(|| prog.sum(parts));
-                // Without a map the entries are the outputs, finished in order.
-                values.push(match (combine, value) {
-                    (None, Some(s)) => Some(Signed {
-                        id: prog.materialize(s),
-                        negative: false,
-                    }),
-                    (None, None) => Some(Signed {
-                        id: prog.constant(Rational::ZERO),
-                        negative: false,
-                    }),
-                    (Some(_), v) => v,
-                });
-            }
-        }
-        if let Some(combine) = combine {
-            values = combined(&mut prog, &values, combine, columns.len());
-        }
-        let out_rows = combine.map_or(rows.len(), <[_]>::len);
-        let values = values
-            .into_iter()
-            .map(|v| match v {
-                Some(s) => prog.materialize(s),
-                None => prog.constant(Rational::ZERO),
-            })
-            .collect::<Vec<_>>();
-        prog.outputs = vec![Output {
-            name,
-            shape: (out_rows, columns.len()),
-            values,
-        }];
-        prog
-    }
-}
-
-/// `value_(i, c) = Σ_(w, l) w · entry_(l, c)` over `combine[i]`, each sum folded
-/// from the highest `l` down: for a chain (`tau_i = Σ_(l ≥ i) Q_l`) row `i`'s sum is
-/// then row `i + 1`'s plus one term, which the arena shares, so `Y` costs one
-/// addition per nonzero entry of `Ỹ` rather than one per term of the sum.
-fn combined(
-    prog: &mut Program,
-    entries: &[Option<Signed>],
-    combine: &[Vec<(Rational, usize)>],
-    columns: usize,
-) -> Vec<Option<Signed>> {
-    let mut out = Vec::with_capacity(combine.len() * columns);
-    for terms in combine {
-        let mut terms = terms.clone();
-        terms.sort_by_key(|&(_, l)| std::cmp::Reverse(l));
-        for c in 0..columns {
-            let mut acc: Option<Signed> = None;
-            for &(w, l) in &terms {
-                let Some(x) = entries[l * columns + c] else {
-                    continue;
-                };
-                let mag = w.checked_abs().expect("small basis coefficients");
-                let x = Signed {
-                    id: if mag == Rational::ONE {
-                        x.id
-                    } else {
-                        let k = prog.constant(mag);
-                        prog.add_node(Node::Mul(k, x.id))
-                    },
-                    negative: x.negative != w.is_negative(),
-                };
-                acc = Some(match acc {
-                    None => x,
-                    Some(a) if a.negative == x.negative => Signed {
-                        id: prog.add_node(Node::Add(a.id, x.id)),
-                        negative: a.negative,
-                    },
-                    Some(a) if x.negative => Signed {
-                        id: prog.add_node(Node::Sub(a.id, x.id)),
-                        negative: false,
-                    },
-                    Some(a) => Signed {
-                        id: prog.add_node(Node::Sub(x.id, a.id)),
-                        negative: false,
-                    },
-                });
-            }
-            out.push(acc);
-        }
-    }
-    out
 }
 
 /// `value_i = lincomb(rows[i])` over signed entries, the smallest combinations

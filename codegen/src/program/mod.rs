@@ -28,7 +28,6 @@ mod pass_values;
 
 pub use builder::ChainForm;
 mod regressor;
-mod regressor_functions;
 mod trig_plan;
 
 pub use arena::{Arg, Id, Node, OpCount, Output, Program};
@@ -189,6 +188,10 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         })
         .collect();
     let coeffs = b.coeffs();
+    let base = b
+        .regression
+        .expect("the regressor is built, and finds the base parameters")
+        .base;
     let points = std::iter::once(crate::front::points::COM.to_string())
         .chain(d.model.points.iter().map(|p| p.name.clone()))
         .collect();
@@ -197,8 +200,8 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         functions,
         coefficients: b.coefficients.polys,
         points,
-        base: b.base.columns,
-        base_parameters: b.base.combination,
+        base: base.columns,
+        base_parameters: base.combination,
     })
 }
 

@@ -1,166 +1,398 @@
 //! The regressor: `tau = Y(q, q̇, q̈, r, ṙ, a) k`, exactly, with the lumped
-//! coefficients `k` as the regression parameters, and the base parameters.
-//!
-//! `tau`'s terms are `±k_j · config · state`, so `Y_ij` is the sum of `±config ·
-//! state` over the terms with `k_j`. Two columns of `Y` can be the same function
-//! (or one a combination of others), and then no data tells their `k` apart:
-//! the columns are reduced exactly, as vectors of normal-form polynomials (whose
-//! distinct terms are independent functions), keeping each column that is not a
-//! rational combination of the earlier kept ones. Those are the base columns
-//! `Y_b`, and `tau = Y_b β` with `β_b = k_b + Σ_j c_jb k_j` over the columns `j`
-//! that are combinations `Y_j = Σ_b c_jb Y_b`.
+//! coefficients `k` as the regression parameters; `Y_b`, the columns data can tell
+//! apart, and `β`, the base parameters they multiply (found by
+//! [`crate::algebra::linear::column_basis`]).
 
-use crate::algebra::normal::Key;
+use super::arena::{Arg, Node, Output, Program, Signed};
+use super::builder::{Builder, Built, Combination, Entries, Regression, State, Term};
+use super::trig_plan::Trig;
+use crate::algebra::linear::{Column, ColumnBasis, column_basis};
+use crate::algebra::normal::{Key, OpError, Poly};
 use crate::algebra::rational::Rational;
-use std::collections::{BTreeMap, BTreeSet};
+use crate::algebra::symbols::SymbolKind;
+use std::collections::BTreeMap;
 
-/// The identifiable combinations of `k`.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Base {
-    /// The base columns, as indices into `k`, in order.
-    pub(crate) columns: Vec<usize>,
-    /// For each base column, `β_b = Σ (j, c) c k_j`.
-    pub(crate) combination: Vec<Vec<(usize, Rational)>>,
-}
+impl<'a> Builder<'a> {
+    /// `tau`'s entries in the model's coordinates: `M q̈ + G a + H w²`.
+    fn tau_entries(&self) -> Result<Entries<'a>, OpError> {
+        let d = self.d;
+        let (mass, centrifugal) = self.joint()?;
+        Ok(Self::equation_entries(
+            mass,
+            &d.input_matrix,
+            centrifugal,
+            State::Qdd,
+        ))
+    }
 
-/// A column of `Y` as a sparse vector over independent functions: `(row, term)`
-/// of the expanded normal form, or any other key naming independent functions.
-pub(crate) type Column<K = (usize, Key)> = BTreeMap<K, Rational>;
+    /// `Q`'s entries in the velocity basis, `M̃ α + G̃ a + H̃ w²`, with the map
+    /// `tau = B_qᵀ Q`, when the regressor is better built from them: for more than
+    /// four joints (where every function reads the basis form, as
+    /// [`Builder::cheaper`] decides, so its coefficients are tau's already) and no
+    /// prescribed rates in the basis (so `α` is `B_q q̈` and independent of `a`).
+    /// A chain's `Q` has O(N²) terms where `tau`'s entries have O(N⁴), and since
+    /// `B_qᵀ` is invertible, `Y k = 0` exactly when `Ỹ k = 0`: the base
+    /// parameters of `Ỹ` are those of `Y`.
+    fn basis_entries(&self) -> Option<(Entries<'a>, Combination)> {
+        let b = self.basis?;
+        if self.d.nq() <= 4 || b.br.iter().flatten().any(|c| !c.is_zero()) {
+            return None;
+        }
+        let entries = Self::equation_entries(&b.mass, &b.input, &b.centrifugal, State::Alpha);
+        Some((entries, b.transpose_combination()))
+    }
 
-/// `a + c b`, `None` on overflow (for the tests' columns).
-#[cfg(test)]
-fn axpy<K: Ord + Clone>(a: &Column<K>, c: Rational, b: &Column<K>) -> Option<Column<K>> {
-    let mut out = a.clone();
-    for (k, &v) in b {
-        let e = out.entry(k.clone()).or_insert(Rational::ZERO);
-        *e = e.checked_add(c.checked_mul(v).ok()?).ok()?;
-        if e.is_zero() {
-            out.remove(k);
+    /// The regressor's rows (`tau`'s, or `Q`'s with the map to `tau`) and the
+    /// base parameters: every lumped coefficient is numbered by then (the rows'
+    /// own included), as `regressor` is built after every function but the two
+    /// that read the same rows.
+    fn regression(&mut self) -> Result<Regression, OpError> {
+        let (entries, combine) = match self.basis_entries() {
+            Some((entries, combine)) => (entries, Some(combine)),
+            None => (self.tau_entries()?, None),
+        };
+        let rows = self.regressor_terms(&entries);
+        let nk = self.coefficients.polys.len();
+        // On overflow (none seen), every column is kept: a regressor that can
+        // still be solved by least squares with a rank check.
+        let base = self.base_of(&rows, nk).unwrap_or_else(|| ColumnBasis {
+            columns: (0..nk).collect(),
+            combination: (0..nk).map(|j| vec![(j, Rational::ONE)]).collect(),
+        });
+        Ok(Regression {
+            rows,
+            combine,
+            base,
+        })
+    }
+
+    /// Runs `read` on the regression, made on first use and kept for the
+    /// functions after it.
+    fn with_regression<T>(
+        &mut self,
+        read: impl FnOnce(&mut Self, &Regression) -> T,
+    ) -> Result<T, OpError> {
+        let regression = match self.regression.take() {
+            Some(r) => r,
+            None => self.regression()?,
+        };
+        let out = read(self, &regression);
+        self.regression = Some(regression);
+        Ok(out)
+    }
+
+    /// A state variable as a polynomial.
+    fn state_poly(&self, s: State) -> Poly {
+        let m = &self.d.model;
+        match s {
+            State::One => Poly::constant(Rational::ONE),
+            State::Qdd(i) => Poly::symbol(m.symbols.acceleration(m.generalized[i])),
+            State::A(c) => Poly::symbol(m.inputs[c]),
+            State::W2(k) => m.velocity_basis[k]
+                .mul(&m.velocity_basis[k])
+                .expect("a velocity combination squares"),
+            State::Alpha(l) => {
+                // `α_l = Σ B_q[l][j] q̈_j` (no prescribed rates: see `basis_entries`).
+                let b = self.basis.expect("basis states only in the basis form");
+                Poly::sum(b.bq[l].iter().enumerate().map(|(j, &c)| {
+                    Poly::symbol(m.symbols.acceleration(m.generalized[j]))
+                        .scale(c)
+                        .expect("small basis coefficients")
+                }))
+                .expect("a sum of accelerations")
+            }
+            other => unreachable!("tau has no {other:?} terms"),
         }
     }
-    Some(out)
-}
 
-/// The base columns of `columns` and how every column is a combination of them;
-/// `None` when the exact reduction overflows. Sparse throughout: each echelon
-/// vector and each expression is a map, and a column is reduced only by the
-/// echelon vectors whose pivots it holds (in order of creation: an echelon vector
-/// holds no earlier one's pivot, so one pass in that order is exact).
-pub(crate) fn reduce<K: Ord + Clone>(columns: &[Column<K>]) -> Option<Base> {
-    type Sparse = BTreeMap<usize, Rational>;
-    // Echelon vectors e_t, their pivots, and e_t in the base columns (λ_t).
-    let mut echelon: Vec<(Column<K>, K, Sparse)> = Vec::new();
-    let mut pivot_of: BTreeMap<K, usize> = BTreeMap::new();
-    let mut base = Base::default();
-    let mut expressions: Vec<Sparse> = Vec::new();
-    for (j, column) in columns.iter().enumerate() {
-        let mut v = column.clone();
-        // v = column − Σ μ_t e_t; track −Σ μ_t λ_t as `minus`.
-        let mut minus = Sparse::new();
-        let mut pending: BTreeSet<usize> =
-            v.keys().filter_map(|k| pivot_of.get(k).copied()).collect();
-        while let Some(t) = pending.pop_first() {
-            let (e, pivot, lambda) = &echelon[t];
-            let Some(&x) = v.get(pivot) else {
-                continue;
-            };
-            let mu = x.checked_mul(e[pivot].recip().ok()?).ok()?;
-            for (k, &c) in e {
-                let entry = v.entry(k.clone()).or_insert(Rational::ZERO);
-                *entry = entry.checked_sub(mu.checked_mul(c).ok()?).ok()?;
-                if entry.is_zero() {
-                    v.remove(k);
-                } else if let Some(&s) = pivot_of.get(k)
-                    && s > t
-                {
-                    pending.insert(s);
+    /// The base parameters of the regressor terms. When every configuration
+    /// factor is free of velocities and accelerations and the squares `w_j²` are
+    /// independent quadratic forms, the functions `config · state` of distinct
+    /// `(config, state)` pairs are independent (products of independent functions
+    /// of the coordinates and of the rates), so a column is a sparse vector over
+    /// `(row, config, state)` and nothing is expanded; otherwise every product is
+    /// expanded in the normal form. `None` when the exact reduction overflows.
+    fn base_of(&self, rows: &[Vec<Term>], nk: usize) -> Option<ColumnBasis> {
+        if self.factored_keys_are_independent(rows) {
+            let mut columns: Vec<Column<(usize, u32, State)>> = vec![Column::new(); nk];
+            for (i, row) in rows.iter().enumerate() {
+                for t in row {
+                    let sign = if t.negative {
+                        Rational::ONE.checked_neg().ok()?
+                    } else {
+                        Rational::ONE
+                    };
+                    let key = (i, t.config, t.state);
+                    let e = columns[t.coeff].entry(key).or_insert(Rational::ZERO);
+                    *e = e.checked_add(sign).ok()?;
+                    if e.is_zero() {
+                        columns[t.coeff].remove(&key);
+                    }
                 }
             }
-            for (&b, &l) in lambda {
-                let m = minus.entry(b).or_insert(Rational::ZERO);
-                *m = m.checked_sub(mu.checked_mul(l).ok()?).ok()?;
-                if m.is_zero() {
-                    minus.remove(&b);
-                }
-            }
-        }
-        match v.keys().next().cloned() {
-            Some(pivot) => {
-                // Independent: a new base column; e = column − Σ μ e_t = Y_j − Σ (…) Y_b.
-                let b = base.columns.len();
-                let mut lambda = minus;
-                lambda.insert(b, Rational::ONE);
-                base.columns.push(j);
-                pivot_of.insert(pivot.clone(), echelon.len());
-                echelon.push((v, pivot, lambda));
-                expressions.push(Sparse::from([(b, Rational::ONE)]));
-            }
-            None => {
-                // Y_j = −minus · Y_b.
-                let mut own = Sparse::new();
-                for (b, m) in minus {
-                    own.insert(b, m.checked_neg().ok()?);
-                }
-                expressions.push(own);
-            }
+            column_basis(&columns)
+        } else {
+            column_basis(&self.columns(rows, nk)?)
         }
     }
-    // β_b = Σ_j (coefficient of Y_b in Y_j) k_j.
-    let mut combination = vec![Vec::new(); base.columns.len()];
-    for (j, x) in expressions.iter().enumerate() {
-        for (&b, &c) in x {
-            combination[b].push((j, c));
-        }
+
+    /// See [`Builder::base_of`]: configurations without rates, and `w²` independent.
+    fn factored_keys_are_independent(&self, rows: &[Vec<Term>]) -> bool {
+        let s = &self.d.model.symbols;
+        let rate_free = rows.iter().flatten().all(|t| {
+            self.configs[t.config as usize].0.0.iter().all(|&(x, _)| {
+                !matches!(
+                    s.get(x).kind,
+                    SymbolKind::Velocity(_) | SymbolKind::Acceleration(_)
+                )
+            })
+        });
+        let squares: Option<Vec<Column>> = self
+            .d
+            .model
+            .velocity_basis
+            .iter()
+            .map(|w| {
+                let w2 = w.mul(w).ok()?;
+                Some(w2.terms().map(|(k, c)| ((0, k.clone()), c)).collect())
+            })
+            .collect();
+        rate_free
+            && squares
+                .and_then(|sq| column_basis(&sq).map(|b| b.columns.len() == sq.len()))
+                .unwrap_or(false)
     }
-    base.combination = combination;
-    Some(base)
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::algebra::normal::Monomial;
+    /// The columns of `Y` as sparse vectors, from the regressor terms.
+    fn columns(&self, rows: &[Vec<Term>], nk: usize) -> Option<Vec<Column>> {
+        let mut columns = vec![Column::new(); nk];
+        for (i, row) in rows.iter().enumerate() {
+            for t in row {
+                let term = self
+                    .config_poly(t.config)
+                    .mul(&self.state_poly(t.state))
+                    .ok()?;
+                let sign = if t.negative {
+                    Rational::ONE.checked_neg().ok()?
+                } else {
+                    Rational::ONE
+                };
+                for (key, c) in term.terms() {
+                    let e = columns[t.coeff]
+                        .entry((i, key.clone()))
+                        .or_insert(Rational::ZERO);
+                    *e = e.checked_add(sign.checked_mul(c).ok()?).ok()?;
+                    if e.is_zero() {
+                        columns[t.coeff].remove(&(i, key.clone()));
+                    }
+                }
+            }
+        }
+        Some(columns)
+    }
 
-    fn column(entries: &[(usize, i128)]) -> Column {
+    /// `Y`, `NQ × NK`.
+    pub(crate) fn regressor(&mut self) -> Result<Built, OpError> {
+        self.with_regression(|b, r| {
+            let all: Vec<usize> = (0..b.coefficients.polys.len()).collect();
+            b.regressor_program("Y", &r.rows, r.combine.as_deref(), &all)
+                .into()
+        })
+    }
+
+    /// `Y_b`, `NQ × NB`: the base columns.
+    pub(crate) fn base_regressor(&mut self) -> Result<Built, OpError> {
+        self.with_regression(|b, r| {
+            b.regressor_program("Yb", &r.rows, r.combine.as_deref(), &r.base.columns)
+                .into()
+        })
+    }
+
+    /// `β = base_parameters(k)`, `NB`.
+    pub(crate) fn base_parameters(&mut self) -> Result<Built, OpError> {
+        self.with_regression(|_, r| {
+            let mut prog = Program::default();
+            let values = r
+                .base
+                .combination
+                .iter()
+                .map(|terms| {
+                    let terms = terms
+                        .iter()
+                        .map(|&(j, c)| (c, prog.input(Arg::Coeff, j)))
+                        .collect();
+                    let s = prog.lincomb(terms);
+                    prog.materialize(s)
+                })
+                .collect::<Vec<_>>();
+            prog.outputs = vec![Output {
+                name: "beta",
+                shape: (values.len(), 1),
+                values,
+            }];
+            prog.into()
+        })
+    }
+
+    /// The terms of each entry as `Σ_j k_j Σ ±config · state`, every lumped
+    /// coefficient numbered (new ones added to the table).
+    fn regressor_terms(&mut self, entries: &Entries<'a>) -> Vec<Vec<Term>> {
         entries
             .iter()
-            .map(|&(k, v)| {
-                (
-                    (
-                        0,
-                        Key {
-                            mono: Monomial(
-                                vec![(crate::algebra::symbols::SymId(k as u32), 1)].into(),
-                            ),
-                            func: crate::algebra::normal::Func::One,
-                            angle: Default::default(),
-                        },
-                    ),
-                    Rational::int(v),
-                )
+            .map(|parts| {
+                let mut terms = Vec::new();
+                for &(p, state) in parts {
+                    self.split(p, state, &mut terms);
+                }
+                terms
             })
             .collect()
     }
 
-    /// Columns a, b, a + 2b, 0, −b: two base columns, and β = (k0 + k2, k1 + 2 k2 − k4).
-    #[test]
-    fn dependent_columns_fold_into_the_base_parameters() {
-        let (a, b) = (column(&[(0, 1), (1, 3)]), column(&[(1, 1), (2, 1)]));
-        let a2b = axpy(&a, Rational::int(2), &b).unwrap();
-        let minus_b = axpy(&Column::new(), Rational::int(-1), &b).unwrap();
-        let base = reduce(&[a, b, a2b, Column::new(), minus_b]).unwrap();
-        assert_eq!(base.columns, vec![0, 1]);
-        assert_eq!(
-            base.combination[0],
-            vec![(0, Rational::ONE), (2, Rational::ONE)]
-        );
-        assert_eq!(
-            base.combination[1],
-            vec![
-                (1, Rational::ONE),
-                (2, Rational::int(2)),
-                (4, Rational::int(-1))
-            ]
-        );
+    /// The configuration of a term as a polynomial of the coordinates and velocities.
+    fn config_poly(&self, config: u32) -> Poly {
+        let (mono, func, angle) = &self.configs[config as usize];
+        Poly::from_terms([(
+            Key {
+                mono: mono.clone(),
+                func: *func,
+                angle: angle.clone(),
+            },
+            Rational::ONE,
+        )])
+        .expect("a single term is reduced")
     }
+
+    /// A program with one output `name` of `rows × columns.len()`: entry `(i, c)` is
+    /// `Σ ±config · state` over the terms of row `i` whose coefficient is `columns[c]`
+    /// (the regressor: what multiplies each `k`); with `combine`, those are the
+    /// rows of `Q` and entry `(i, c)` is `Σ_(w, l) w · Ỹ[l][c]` instead.
+    fn regressor_program(
+        &mut self,
+        name: &'static str,
+        rows: &[Vec<Term>],
+        combine: Option<&[Vec<(Rational, usize)>]>,
+        columns: &[usize],
+    ) -> Program {
+        let mut prog = Program::with_capacity(256);
+        self.states.clear();
+        let mut angles = self.distinct_angles(rows.iter().flatten().map(|t| t.config));
+        angles.sort_by(|a, b| a.0.len().cmp(&b.0.len()).then_with(|| a.cmp(b)));
+        let mut trig = Trig::default();
+        for a in &angles {
+            trig.plan(a);
+        }
+        let mut states: Vec<State> = rows.iter().flatten().map(|t| t.state).collect();
+        states.sort_unstable();
+        states.dedup();
+        for s in states {
+            self.state(&mut prog, s);
+        }
+        let mut values: Vec<Option<Signed>> = Vec::with_capacity(rows.len() * columns.len());
+        for row in rows {
+            // The row's terms by coefficient, so each entry reads only its own.
+            let mut by_coeff: BTreeMap<usize, Vec<&Term>> = BTreeMap::new();
+            for t in row {
+                by_coeff.entry(t.coeff).or_default().push(t);
+            }
+            for &column in columns {
+                let mut parts = Vec::new();
+                for t in by_coeff.get(&column).into_iter().flatten() {
+                    let config = self.config(&mut prog, &mut trig, t.config);
+                    let state = self.state(&mut prog, t.state);
+                    let id = match (config, state) {
+                        (Some(c), Some(s)) => prog.add_node(Node::Mul(c, s)),
+                        (Some(x), None) | (None, Some(x)) => x,
+                        (None, None) => prog.constant(Rational::ONE),
+                    };
+                    parts.push(Signed {
+                        id,
+                        negative: t.negative,
+                    });
+                }
+                let value = (!parts.is_empty()).then(|| prog.sum(parts));
+                // Without a map the entries are the outputs, finished in order.
+                values.push(match (combine, value) {
+                    (None, Some(s)) => Some(Signed {
+                        id: prog.materialize(s),
+                        negative: false,
+                    }),
+                    (None, None) => Some(Signed {
+                        id: prog.constant(Rational::ZERO),
+                        negative: false,
+                    }),
+                    (Some(_), v) => v,
+                });
+            }
+        }
+        if let Some(combine) = combine {
+            values = combined(&mut prog, &values, combine, columns.len());
+        }
+        let out_rows = combine.map_or(rows.len(), <[_]>::len);
+        let values = values
+            .into_iter()
+            .map(|v| match v {
+                Some(s) => prog.materialize(s),
+                None => prog.constant(Rational::ZERO),
+            })
+            .collect::<Vec<_>>();
+        prog.outputs = vec![Output {
+            name,
+            shape: (out_rows, columns.len()),
+            values,
+        }];
+        prog
+    }
+}
+
+/// `value_(i, c) = Σ_(w, l) w · entry_(l, c)` over `combine[i]`, each sum folded
+/// from the highest `l` down: for a chain (`tau_i = Σ_(l ≥ i) Q_l`) row `i`'s sum is
+/// then row `i + 1`'s plus one term, which the arena shares, so `Y` costs one
+/// addition per nonzero entry of `Ỹ` rather than one per term of the sum.
+fn combined(
+    prog: &mut Program,
+    entries: &[Option<Signed>],
+    combine: &[Vec<(Rational, usize)>],
+    columns: usize,
+) -> Vec<Option<Signed>> {
+    let mut out = Vec::with_capacity(combine.len() * columns);
+    for terms in combine {
+        let mut terms = terms.clone();
+        terms.sort_by_key(|&(_, l)| std::cmp::Reverse(l));
+        for c in 0..columns {
+            let mut acc: Option<Signed> = None;
+            for &(w, l) in &terms {
+                let Some(x) = entries[l * columns + c] else {
+                    continue;
+                };
+                let mag = w.checked_abs().expect("small basis coefficients");
+                let x = Signed {
+                    id: if mag == Rational::ONE {
+                        x.id
+                    } else {
+                        let k = prog.constant(mag);
+                        prog.add_node(Node::Mul(k, x.id))
+                    },
+                    negative: x.negative != w.is_negative(),
+                };
+                acc = Some(match acc {
+                    None => x,
+                    Some(a) if a.negative == x.negative => Signed {
+                        id: prog.add_node(Node::Add(a.id, x.id)),
+                        negative: a.negative,
+                    },
+                    Some(a) if x.negative => Signed {
+                        id: prog.add_node(Node::Sub(a.id, x.id)),
+                        negative: false,
+                    },
+                    Some(a) => Signed {
+                        id: prog.add_node(Node::Sub(x.id, a.id)),
+                        negative: false,
+                    },
+                });
+            }
+            out.push(acc);
+        }
+    }
+    out
 }
