@@ -2,11 +2,16 @@
 //! with `C = H(q) w²` in a velocity basis, every entry exact in the normal form.
 //! `lagrange` does Euler–Lagrange in any coordinates, `basis` the same in a
 //! chain's absolute angles (much cheaper) mapped back, and [`velocity_basis`]
-//! solves for `H` and chooses `w` when the model declares none.
+//! solves for `H` and chooses `w` when the model declares none. `kinematics`
+//! has the points' positions, Jacobians and bias accelerations and the energy,
+//! and `forms` the equations in the velocity basis and the forms the forward
+//! dynamics is solved in, for the programs that read them.
 
 pub(crate) mod basis;
 mod dynamics;
+pub(crate) mod forms;
 mod jacobian;
+pub(crate) mod kinematics;
 pub(crate) mod lagrange;
 pub mod velocity_basis;
 

@@ -3,16 +3,15 @@
 //! one program, sharing coefficients, configuration factors, sines and cosines.
 
 use super::arena::{Arg, FxMap, Id, Node, Output, Program, Signed};
-use super::basis_form::BasisForm;
 use super::coefficients::Coefficients;
-use super::forms::Forms;
-use super::kinematics::Kinematics;
 use super::trig_plan::Trig;
 use crate::algebra::linear::ColumnBasis;
 use crate::algebra::normal::{Angle, Func, Key, Monomial, OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{SymId, SymbolKind};
 use crate::mechanics::Dynamics;
+use crate::mechanics::forms::{BasisForm, Forms};
+use crate::mechanics::kinematics::Kinematics;
 
 /// A configuration factor: a monomial in coordinates times `1`, `sin` or `cos`.
 pub(crate) type Config = (Monomial, Func, Angle);

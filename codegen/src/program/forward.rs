@@ -25,10 +25,10 @@
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
 use super::builder::{Along, Builder, Built, ChainForm, Entries, OutSpec, State};
 use super::choice::{Candidate, cheapest, cost_text};
-use super::forms::{Form, Forms};
 use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::mechanics::Dynamics;
+use crate::mechanics::forms::{Form, Forms};
 
 /// A value while the solve is unrolled: an exact constant, folded at build time,
 /// or a node with a pending sign.

@@ -1,205 +1,140 @@
-//! Points, their Jacobians and bias accelerations, and the energy: exact in the
-//! normal form, computed once per model and built into programs like the rest.
-//!
-//! With `x = (q, r)` and `v = (q̇, ṙ)`, a point `p(x)` has `ṗ = J v` with
-//! `J = ∂p/∂x` and `p̈ = J v̇ + J̇ v`; the bias `J̇ v = Σ_ij ∂²p/∂x_i∂x_j v_i v_j` is
-//! the acceleration the point has when `q̈ = 0` and `r̈ = 0`. The energy is
-//! `T = Σ ½ (m |ṗ|² + I θ̇²)` over the bodies and `V = Σ m (a1 x + a2 y)`, the
-//! latter split by field component so that `a` enters as an argument.
+//! The programs of `points`, `point_jacobians`, `point_bias` and `energy`, from
+//! the normal forms in [`crate::mechanics::kinematics`].
 
-use super::arena::FxMap;
-use crate::algebra::normal::{Func, Key, OpError, Poly};
+use super::arena::{Arg, Id, Node, Output, Program, Signed};
+use super::builder::{Builder, Built, Entries, State};
+use crate::algebra::normal::OpError;
 use crate::algebra::rational::Rational;
-use crate::algebra::symbols::{SymId, Symbols};
-use crate::mechanics::Dynamics;
 
-/// Everything the kinematic functions read, in the normal form.
-pub(crate) struct Kinematics {
-    /// Each point's `[x, y]`, `com` first.
-    pub(crate) positions: Vec<[Poly; 2]>,
-    /// `∂p_c/∂x_j`, rows `2 i + c`, columns `q` then `r`.
-    pub(crate) jacobians: Vec<Vec<Poly>>,
-    /// `J̇ v`, rows `2 i + c`, each a sum of parts `P · w_j²` (`Some(j)`) over the
-    /// squares of the velocity basis where the row allows it (see
-    /// [`by_basis_squares`]), else one part `(P, None)`, the expansion in the velocities.
-    pub(crate) bias: Vec<BiasParts>,
-    /// Each body's mass, inertia, centre-of-mass velocity `ṗ` and angular velocity
-    /// `θ̇`: `T = Σ ½ (m |ṗ|² + I θ̇²)` is formed from them in the program rather
-    /// than expanded (the expansion has O(N³) terms for an N-link chain).
-    pub(crate) rates: Vec<BodyRates>,
-    /// `∂V/∂a_c = Σ m p_c` for each input `a_c` that is a field component.
-    pub(crate) potential: Vec<(usize, Poly)>,
-}
-
-/// One coordinate's `J̇ v` as parts `(P, Some(j))` = `P · w_j²`, or `(P, None)` = `P`.
-pub(crate) type BiasParts = Vec<(Poly, Option<usize>)>;
-
-/// One body's part of the kinetic energy.
-pub(crate) struct BodyRates {
-    pub(crate) mass: Poly,
-    pub(crate) inertia: Poly,
-    pub(crate) velocity: [Poly; 2],
-    pub(crate) angular: Poly,
-}
-
-impl Kinematics {
-    pub(crate) fn new(d: &Dynamics) -> Result<Kinematics, OpError> {
-        let m = &d.model;
-        let s = &m.symbols;
-        let coordinates: Vec<_> = m.generalized.iter().chain(&m.prescribed).copied().collect();
-        let positions: Vec<[Poly; 2]> = std::iter::once(m.com.clone())
-            .chain(m.points.iter().map(|p| p.position.clone()))
-            .collect();
-        // Which velocity-basis entry each rate is (either sign), for the bias.
-        let mut rates_of_basis: FxMap<Poly, usize> = FxMap::default();
-        for (j, w) in m.velocity_basis.iter().enumerate() {
-            rates_of_basis.entry(w.neg()?).or_insert(j);
-            rates_of_basis.entry(w.clone()).or_insert(j);
-        }
-        let mut jacobians = Vec::new();
-        let mut bias = Vec::new();
-        for p in &positions {
-            for axis in p {
-                let row: Vec<Poly> = coordinates
-                    .iter()
-                    .map(|&x| axis.diff(x))
-                    .collect::<Result<_, _>>()?;
-                let b = match by_basis_squares(axis, s, &rates_of_basis)? {
-                    Some(parts) => parts,
-                    None => vec![(expanded_bias(&row, &coordinates, s)?, None)],
-                };
-                jacobians.push(row);
-                bias.push(b);
-            }
-        }
-        let mut rates = Vec::new();
-        for b in &m.bodies {
-            rates.push(BodyRates {
-                mass: b.mass.clone(),
-                inertia: b.inertia.clone(),
-                velocity: [
-                    b.position[0].time_derivative(s)?,
-                    b.position[1].time_derivative(s)?,
-                ],
-                angular: b.angle.time_derivative(s)?,
-            });
-        }
-        let mut potential = Vec::new();
-        if let Some(field) = m.field {
-            for (axis, component) in field.into_iter().enumerate() {
-                if let Some(c) = m.inputs.iter().position(|&a| a == component) {
-                    let mut moment = Poly::zero();
-                    for b in &m.bodies {
-                        moment = moment.add(&b.mass.mul(&b.position[axis])?)?;
-                    }
-                    potential.push((c, moment));
-                }
-            }
-        }
-        Ok(Kinematics {
-            positions,
-            jacobians,
-            bias,
-            rates,
-            potential,
-        })
-    }
-}
-
-/// `J̇ v = Σ_i ∂(J v)/∂x_i v_i`, expanded in the velocities (`J v`'s velocities are
-/// constants in `x`): for a point of an N-link chain, O(N²) products of rates.
-fn expanded_bias(row: &[Poly], coordinates: &[SymId], s: &Symbols) -> Result<Poly, OpError> {
-    let mut rate = Poly::zero();
-    for (j, &x) in coordinates.iter().enumerate() {
-        rate = rate.add(&row[j].mul(&Poly::symbol(s.velocity(x)))?)?;
-    }
-    let mut b = Poly::zero();
-    for &x in coordinates {
-        b = b.add(&rate.diff(x)?.mul(&Poly::symbol(s.velocity(x)))?)?;
-    }
-    Ok(b)
-}
-
-/// `J̇ v` of one coordinate as `Σ_j P_j(x) w_j²`, when every term of the position is
-/// `c · f(θ)` with `c` free of coordinates and `θ̇ = ±w_j` an entry of the velocity
-/// basis (or, with no trigonometric factor, at most linear in the coordinates):
-/// then `d²/dt² c f(θ) = −c f(θ) θ̇²` once `ẍ = 0`. For a chain's points every
-/// angle is a body's, whose rate is a basis entry, and this has one part per body
-/// instead of the expansion's O(N²) products. `None` when a term does not allow it.
-fn by_basis_squares(
-    position: &Poly,
-    s: &Symbols,
-    rates_of_basis: &FxMap<Poly, usize>,
-) -> Result<Option<BiasParts>, OpError> {
-    let mut parts: Vec<Vec<(Key, Rational)>> = Vec::new();
-    for (key, c) in position.terms() {
-        let degree: u32 = key
-            .mono
-            .0
+impl<'a> Builder<'a> {
+    /// Every point's position, `NP × 2`.
+    pub(crate) fn points(&mut self) -> Result<Built, OpError> {
+        let k = self.kinematics;
+        let entries: Entries<'a> = k
+            .positions
             .iter()
-            .filter(|(x, _)| s.is_coordinate(*x))
-            .map(|&(_, e)| e)
-            .sum();
-        match (key.func, degree) {
-            // Constant or linear in the coordinates: no second derivative.
-            (Func::One, 0 | 1) => continue,
-            (Func::One, _) | (_, 1..) => return Ok(None),
-            _ => {}
-        }
-        let mut rate = Poly::zero();
-        for &(x, n) in key.angle.0.iter() {
-            rate = rate.add(&Poly::symbol(s.velocity(x)).scale(Rational::int(n.into()))?)?;
-        }
-        let Some(&j) = rates_of_basis.get(&rate) else {
-            return Ok(None);
-        };
-        if parts.len() <= j {
-            parts.resize_with(j + 1, Vec::new);
-        }
-        // The sign of the rate does not matter once squared.
-        parts[j].push((key.clone(), c.checked_neg()?));
+            .flatten()
+            .map(|p| vec![(p, State::One)])
+            .collect();
+        let pos = Self::plain("pos", (k.positions.len(), 2), entries);
+        self.function(vec![pos]).map(Built::from)
     }
-    parts
-        .into_iter()
-        .enumerate()
-        .filter(|(_, terms)| !terms.is_empty())
-        .map(|(j, terms)| Ok((Poly::from_terms(terms)?, Some(j))))
-        .collect::<Result<Vec<_>, OpError>>()
-        .map(Some)
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+    /// `J = ∂p/∂(q, r)`, `2 NP × (NQ + NR)`.
+    pub(crate) fn point_jacobians(&mut self) -> Result<Built, OpError> {
+        let k = self.kinematics;
+        let cols = k.jacobians.first().map_or(0, Vec::len);
+        let entries = Self::matrix(&k.jacobians);
+        let j = Self::plain("J", (k.jacobians.len(), cols), entries);
+        self.function(vec![j]).map(Built::from)
+    }
 
-    /// A chain's points (and the biped's, in its absolute angles) take the
-    /// route by the basis squares, with at most one part per body; a point whose
-    /// angle's rate is no basis entry is expanded instead.
-    #[test]
-    fn chain_points_take_the_basis_squares() {
-        for (text, bodies) in [
-            (crate::front::catalog::planar_chain(8).expect("a chain"), 8),
-            (
-                include_str!("../../../tests/fixtures/wheeled_biped.toml").to_string(),
-                4,
-            ),
-        ] {
-            let g = crate::generate("m.toml", text.as_bytes()).expect("derives");
-            let k = Kinematics::new(&g.dynamics).expect("kinematics");
-            for row in &k.bias {
-                assert!(row.len() <= bodies);
-                assert!(row.iter().all(|(_, s)| s.is_some()), "{row:?}");
+    /// `J̇ (q̇, ṙ)`, `NP × 2`.
+    pub(crate) fn point_bias(&mut self) -> Result<Built, OpError> {
+        let k = self.kinematics;
+        let entries: Entries<'a> = k
+            .bias
+            .iter()
+            .map(|parts| {
+                parts
+                    .iter()
+                    .map(|(p, square)| (p, square.map_or(State::One, State::W2)))
+                    .collect()
+            })
+            .collect();
+        let b = Self::plain("b", (k.positions.len(), 2), entries);
+        self.function(vec![b]).map(Built::from)
+    }
+
+    /// `T` and `V`: the bodies' velocities as entries of one program, then
+    /// `T = ½ Σ (m (ṗx² + ṗy²) + I θ̇²)` on them, with `m` and `I` as lumped coefficients.
+    pub(crate) fn energy(&mut self) -> Result<Built, OpError> {
+        let k = self.kinematics;
+        let rates: Entries<'a> = k
+            .rates
+            .iter()
+            .flat_map(|r| [&r.velocity[0], &r.velocity[1], &r.angular])
+            .map(|p| vec![(p, State::One)])
+            .collect();
+        let v: Entries<'a> = vec![k.potential.iter().map(|(c, p)| (p, State::A(*c))).collect()];
+        let n = rates.len();
+        let mut prog = self.function_of_operands(vec![
+            Self::plain("rates", (n, 1), rates),
+            Self::plain("V", (1, 1), v),
+        ])?;
+        let values = prog.outputs[0].values.clone();
+        let mut parts = Vec::new();
+        for (r, v) in k.rates.iter().zip(values.chunks(3)) {
+            for (factor, speeds) in [(&r.mass, &v[..2]), (&r.inertia, &v[2..])] {
+                if factor.is_zero() || speeds.iter().all(|&x| is_zero(&prog, x)) {
+                    continue;
+                }
+                // A square needs no sign: square the operand of a negation.
+                let nonzero: Vec<Id> = speeds
+                    .iter()
+                    .copied()
+                    .filter(|&x| !is_zero(&prog, x))
+                    .map(|x| match prog.nodes()[x.0 as usize] {
+                        Node::Neg(y) => y,
+                        _ => x,
+                    })
+                    .collect();
+                let squares: Vec<Signed> = nonzero
+                    .into_iter()
+                    .map(|x| Signed {
+                        id: prog.add_node(Node::Mul(x, x)),
+                        negative: false,
+                    })
+                    .collect();
+                let sum = prog.sum(squares);
+                let coefficient = match factor.as_constant() {
+                    Some(c) => prog.constant(c),
+                    None => {
+                        let index = self.coefficients.lump(factor);
+                        prog.input(Arg::Coeff, index)
+                    }
+                };
+                parts.push(prog.mul(
+                    Signed {
+                        id: coefficient,
+                        negative: false,
+                    },
+                    sum,
+                ));
             }
         }
-        // The cart-pole's basis is (x_dot, th_dot): the pole's angle th qualifies,
-        // and so does the cart's x (linear). A point at angle 2 th does not.
-        let text = include_str!("../../../tests/fixtures/cart_pole.toml").replace(
-            "[[body]]\nname = \"cart\"",
-            "[[point]]\nname = \"tip\"\nposition = [\"x + lc*sin(2*th)\", \"0\"]\n\n[[body]]\nname = \"cart\"",
-        );
-        let g = crate::generate("cart_pole.toml", text.as_bytes()).expect("derives");
-        let k = Kinematics::new(&g.dynamics).expect("kinematics");
-        assert!(k.bias[0].iter().all(|(_, s)| s.is_some()));
-        assert!(matches!(k.bias[2][..], [(_, None)]), "{:?}", k.bias[2]);
+        let t = if parts.is_empty() {
+            prog.constant(Rational::ZERO)
+        } else {
+            let sum = prog.sum(parts);
+            let half = prog.constant(Rational::new(1, 2).expect("one half"));
+            let t = prog.mul(
+                Signed {
+                    id: half,
+                    negative: false,
+                },
+                sum,
+            );
+            prog.materialize(t)
+        };
+        let v = prog.outputs[1].clone();
+        prog.outputs = vec![
+            Output {
+                name: "T",
+                shape: (1, 1),
+                values: vec![t],
+            },
+            Output {
+                name: "V",
+                shape: (1, 1),
+                values: v.values,
+            },
+        ];
+        Ok(prog.into())
     }
+}
+
+/// Whether a node is the constant 0.
+fn is_zero(prog: &Program, x: Id) -> bool {
+    prog.constant_at(x).is_some_and(|c| c.is_zero())
 }

@@ -14,14 +14,11 @@
 
 mod arena;
 mod articulated;
-mod basis_form;
 mod builder;
 mod choice;
 mod coefficients;
-mod forms;
 mod forward;
 mod functions;
-mod kinematic_functions;
 mod kinematics;
 mod newton_euler;
 mod pass_values;
@@ -35,7 +32,8 @@ pub use functions::{Dim, FUNCTIONS, FunctionSpec, OutputSpec, Shape};
 
 use crate::algebra::normal::{OpError, Poly};
 use crate::mechanics::Dynamics;
-use basis_form::BasisForm;
+use crate::mechanics::forms::{BasisForm, Forms};
+use crate::mechanics::kinematics::Kinematics;
 use builder::{Builder, Built};
 use functions::{BuildFn, Recipe};
 
@@ -108,10 +106,10 @@ pub struct RecursivePasses {
 /// closed forms of any function (`None` when the model is not a chain they apply
 /// to): what checks them on chains too long to build everything quickly.
 pub fn recursive_passes(d: &Dynamics) -> Option<RecursivePasses> {
-    let forms = forms::Forms {
+    let forms = Forms {
         candidates: Vec::new(),
     };
-    let kinematics = kinematics::Kinematics {
+    let kinematics = Kinematics {
         positions: Vec::new(),
         jacobians: Vec::new(),
         bias: Vec::new(),
@@ -132,8 +130,8 @@ pub fn recursive_passes(d: &Dynamics) -> Option<RecursivePasses> {
 /// [`build`] with the form of `inverse_dynamics` chosen (the tests compare both).
 pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpError> {
     let basis = BasisForm::new(d);
-    let forms = forms::Forms::new(d, basis.as_ref())?;
-    let kinematics = kinematics::Kinematics::new(d)?;
+    let forms = Forms::new(d, basis.as_ref())?;
+    let kinematics = Kinematics::new(d)?;
     let mut b = Builder::new(d, basis.as_ref(), &forms, &kinematics);
     b.chain_form = chain_form;
     let mut programs: Vec<Option<Program>> = vec![None; FUNCTIONS.len()];
