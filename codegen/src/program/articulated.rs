@@ -15,8 +15,10 @@
 //! The field is the base's acceleration, and the base turns with its angle.
 
 use super::arena::{Id, Node, Output, Program};
-use super::builder::{Builder, Entries, OutSpec, State};
+use super::builder::Builder;
+use super::factor::{Entries, OutSpec};
 use super::pass_values::{Val, add, mul, neg, node, sub, val};
+use super::terms::State;
 use crate::algebra::normal::OpError;
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{Role, SymbolKind};
@@ -48,7 +50,7 @@ impl Builder<'_> {
     /// builds: the Newton–Euler conditions, every generalized coordinate a chain
     /// joint, and a base angle of prescribed coordinates only.
     pub(crate) fn articulated_applies(&self) -> bool {
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         let Some(chain) = &m.chain else {
             return false;
         };
@@ -70,7 +72,7 @@ impl Builder<'_> {
         if !self.articulated_applies() {
             return Ok(None);
         }
-        let d = self.d;
+        let d = self.tables.d;
         let m = &d.model;
         let chain = m.chain.as_ref().expect("checked");
         let n = chain.links.len();
@@ -354,7 +356,7 @@ impl Builder<'_> {
         if !self.articulated_applies() {
             return None;
         }
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         let chain = m.chain.as_ref().expect("checked");
         let index = |x| m.generalized.iter().position(|&g| g == x).expect("a joint");
         // The links' sines and cosines by rotating the previous link's by the
@@ -414,7 +416,7 @@ impl Builder<'_> {
         }
         Some(ArticulatedSolve {
             links: links.into_iter().map(|l| l.expect("every link")).collect(),
-            nq: self.d.nq(),
+            nq: self.tables.d.nq(),
         })
     }
 }

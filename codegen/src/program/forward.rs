@@ -23,8 +23,10 @@
 //! is shared between the two halves.
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
-use super::builder::{Along, Builder, Built, ChainForm, Entries, OutSpec, State};
+use super::builder::{Builder, Built, ChainForm};
 use super::choice::{Candidate, cheapest, cost_text};
+use super::factor::{Entries, OutSpec};
+use super::terms::{Along, State};
 use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::mechanics::Dynamics;
@@ -405,7 +407,7 @@ fn cumulative(m: &[Vec<Rational>]) -> bool {
 impl<'a> Builder<'a> {
     /// `B(q, r)`, `nq × nu` row-major: the actuators' columns, or the identity.
     pub(crate) fn actuation(&mut self) -> Result<Built, OpError> {
-        let d = self.d;
+        let d = self.tables.d;
         let (n, nu) = (d.nq(), d.nu());
         if d.model.actuators.is_empty() {
             // The identity, as literals: no coefficient needed.
@@ -431,7 +433,7 @@ impl<'a> Builder<'a> {
         // linearisation: it costs less there (tests/chain_forms.rs compares both
         // up to twelve links).
         if self.chain_form == ChainForm::Cheaper
-            && self.d.nq() > FORWARD_FACTORED_UP_TO
+            && self.tables.d.nq() > FORWARD_FACTORED_UP_TO
             && self.articulated_applies()
             && let Some(recursive) = self.articulated_candidate()?
         {
@@ -489,7 +491,7 @@ impl<'a> Builder<'a> {
     /// Builds in every candidate form and keeps the cheapest (the first of
     /// equals); the others leave no coefficient behind.
     fn cheaper_form(&mut self, linearize: bool) -> Result<Built, OpError> {
-        let forms: &'a Forms<'a> = self.forms;
+        let forms: &'a Forms<'a> = self.tables.forms;
         let mut candidates = Vec::with_capacity(forms.candidates.len());
         for form in &forms.candidates {
             let built = self.candidate(|b| b.solve_program(form, linearize));
@@ -500,7 +502,7 @@ impl<'a> Builder<'a> {
     }
 
     fn solve_program(&mut self, form: &'a Form<'a>, linearize: bool) -> Result<Built, OpError> {
-        let d = self.d;
+        let d = self.tables.d;
         let (n, nw) = (d.nq(), d.model.velocity_basis.len());
         let actuated = !d.model.actuators.is_empty();
         fn entry<'p>(name: &'static str, entries: Entries<'p>) -> OutSpec<'p> {

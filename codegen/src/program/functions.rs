@@ -4,8 +4,10 @@
 //! iterate it. Adding a function is one entry and its builder (below).
 
 use super::arena::{Arg, FxMap, Id, Node, Output, Program, Signed};
-use super::builder::{Builder, Built, ChainForm, Combine, Entries, OutSpec, State};
+use super::builder::{Builder, Built, ChainForm};
 use super::choice::{cheapest, cost_text};
+use super::factor::{Combine, Entries, OutSpec};
+use super::terms::State;
 use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymId;
@@ -325,48 +327,9 @@ pub const FUNCTIONS: &[FunctionSpec] = {
 };
 
 impl<'a> Builder<'a> {
-    pub(crate) fn matrix(m: &[Vec<Poly>]) -> Entries<'_> {
-        m.iter().flatten().map(|p| vec![(p, State::One)]).collect()
-    }
-
-    /// The rows of `X ẍ + G a + H w²`: `mass[i][j]` times `acc(j)` (`q̈`, `α` or
-    /// the solved accelerations), `input[i][c]` times `a_c`, `centrifugal[i][k]`
-    /// times `w_k²`, zero entries left out (`tau`, `Q` in the basis, the
-    /// linearisation's `M̄ α + h̄`).
-    pub(crate) fn equation_entries<'p>(
-        mass: &'p [Vec<Poly>],
-        input: &'p [Vec<Poly>],
-        centrifugal: &'p [Vec<Poly>],
-        acc: fn(usize) -> State,
-    ) -> Entries<'p> {
-        (0..mass.len())
-            .map(|i| {
-                let m = mass[i].iter().enumerate().map(|(j, p)| (p, acc(j)));
-                let g = input[i].iter().enumerate().map(|(c, p)| (p, State::A(c)));
-                let h = centrifugal[i].iter().enumerate();
-                let h = h.map(|(k, p)| (p, State::W2(k)));
-                m.chain(g).chain(h).filter(|(p, _)| !p.is_zero()).collect()
-            })
-            .collect()
-    }
-
-    pub(crate) fn plain<'p>(
-        name: &'static str,
-        shape: (usize, usize),
-        entries: Entries<'p>,
-    ) -> OutSpec<'p> {
-        OutSpec {
-            name,
-            shape,
-            entries,
-            combine: None,
-            along: None,
-        }
-    }
-
     /// `C = H · w²`: through the basis form (`C = B_qᵀ H̃ w²`) when there is one.
     pub(crate) fn coriolis_spec(&mut self) -> Result<OutSpec<'a>, OpError> {
-        let n = self.d.nq();
+        let n = self.tables.d.nq();
         let rows = |h: &'a [Vec<Poly>]| -> Entries<'a> {
             h.iter()
                 .map(|row| {
@@ -377,7 +340,7 @@ impl<'a> Builder<'a> {
                 })
                 .collect()
         };
-        Ok(match self.basis {
+        Ok(match self.tables.basis {
             Some(b) => OutSpec {
                 name: "C",
                 shape: (n, 1),
@@ -398,9 +361,9 @@ impl<'a> Builder<'a> {
         &mut self,
         build: impl Fn(&mut Self, OutSpec<'a>) -> Result<Program, OpError>,
     ) -> Result<Program, OpError> {
-        let n = self.d.nq();
+        let n = self.tables.d.nq();
         let plain = |m: &'a [Vec<Poly>]| Self::plain("M", (n, n), Self::matrix(m));
-        let Some(b) = self.basis else {
+        let Some(b) = self.tables.basis else {
             let (mass, _) = self.joint()?;
             return build(self, plain(mass));
         };
@@ -416,7 +379,7 @@ impl<'a> Builder<'a> {
             return Ok(self.keep(via_basis));
         }
         // M's own entries, when they could be mapped back (else the basis form).
-        let d: &'a Dynamics = self.d;
+        let d: &'a Dynamics = self.tables.d;
         let Ok(mass) = d.mass_matrix() else {
             return Ok(self.keep(via_basis));
         };
@@ -430,7 +393,7 @@ impl<'a> Builder<'a> {
 
     /// `G` alone.
     pub(crate) fn gravity(&mut self) -> Result<Built, OpError> {
-        let d = self.d;
+        let d = self.tables.d;
         let (n, na) = (d.nq(), d.model.inputs.len());
         let g = Self::plain("G", (n, na), Self::matrix(&d.input_matrix));
         self.function(vec![g]).map(Built::from)
@@ -438,7 +401,7 @@ impl<'a> Builder<'a> {
 
     /// `M`, `C` and `G` together, sharing the trigonometry.
     pub(crate) fn dynamics(&mut self) -> Result<Built, OpError> {
-        let d = self.d;
+        let d = self.tables.d;
         let (n, na) = (d.nq(), d.model.inputs.len());
         self.cheaper(|b, m| {
             let c = b.coriolis_spec()?;
@@ -491,10 +454,10 @@ impl<'a> Builder<'a> {
 
     /// `tau = M q̈ + C + G a`, through the basis form when there is one.
     pub(crate) fn closed_form_inverse_dynamics(&mut self) -> Result<Program, OpError> {
-        let d = self.d;
+        let d = self.tables.d;
         let n = d.nq();
         let rows = Self::equation_entries;
-        let spec = match self.basis {
+        let spec = match self.tables.basis {
             Some(b) => OutSpec {
                 name: "tau",
                 shape: (n, 1),
@@ -518,14 +481,14 @@ impl<'a> Builder<'a> {
     /// Call it after building the hot functions, which define the coefficients.
     pub(crate) fn coeffs(&self) -> Program {
         let mut prog = Program::default();
-        let params = &self.d.model.parameters;
+        let params = &self.tables.d.model.parameters;
         let index: FxMap<SymId, usize> = params
             .iter()
             .enumerate()
             .map(|(i, p)| (p.symbol, i))
             .collect();
         // 1 / Σ m, for the centre of mass: the one division, once per parameter set.
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         let mut inverse_mass = None;
         let mut values = Vec::new();
         for poly in &self.coefficients.polys {

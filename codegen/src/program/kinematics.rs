@@ -2,14 +2,16 @@
 //! the normal forms in [`crate::mechanics::kinematics`].
 
 use super::arena::{Arg, Id, Node, Output, Program, Signed};
-use super::builder::{Builder, Built, Entries, State};
+use super::builder::{Builder, Built};
+use super::factor::Entries;
+use super::terms::State;
 use crate::algebra::normal::OpError;
 use crate::algebra::rational::Rational;
 
 impl<'a> Builder<'a> {
     /// Every point's position, `NP × 2`.
     pub(crate) fn points(&mut self) -> Result<Built, OpError> {
-        let k = self.kinematics;
+        let k = self.tables.kinematics;
         let entries: Entries<'a> = k
             .positions
             .iter()
@@ -22,7 +24,7 @@ impl<'a> Builder<'a> {
 
     /// `J = ∂p/∂(q, r)`, `2 NP × (NQ + NR)`.
     pub(crate) fn point_jacobians(&mut self) -> Result<Built, OpError> {
-        let k = self.kinematics;
+        let k = self.tables.kinematics;
         let cols = k.jacobians.first().map_or(0, Vec::len);
         let entries = Self::matrix(&k.jacobians);
         let j = Self::plain("J", (k.jacobians.len(), cols), entries);
@@ -31,7 +33,7 @@ impl<'a> Builder<'a> {
 
     /// `J̇ (q̇, ṙ)`, `NP × 2`.
     pub(crate) fn point_bias(&mut self) -> Result<Built, OpError> {
-        let k = self.kinematics;
+        let k = self.tables.kinematics;
         let entries: Entries<'a> = k
             .bias
             .iter()
@@ -49,7 +51,7 @@ impl<'a> Builder<'a> {
     /// `T` and `V`: the bodies' velocities as entries of one program, then
     /// `T = ½ Σ (m (ṗx² + ṗy²) + I θ̇²)` on them, with `m` and `I` as lumped coefficients.
     pub(crate) fn energy(&mut self) -> Result<Built, OpError> {
-        let k = self.kinematics;
+        let k = self.tables.kinematics;
         let rates: Entries<'a> = k
             .rates
             .iter()

@@ -17,24 +17,25 @@ mod articulated;
 mod builder;
 mod choice;
 mod coefficients;
+mod factor;
 mod forward;
 mod functions;
 mod kinematics;
 mod newton_euler;
 mod pass_values;
-
-pub use builder::ChainForm;
 mod regressor;
+mod terms;
 mod trig_plan;
 
 pub use arena::{Arg, Id, Node, OpCount, Output, Program};
+pub use builder::ChainForm;
 pub use functions::{Dim, FUNCTIONS, FunctionSpec, OutputSpec, Shape};
 
 use crate::algebra::normal::{OpError, Poly};
 use crate::mechanics::Dynamics;
 use crate::mechanics::forms::{BasisForm, Forms};
 use crate::mechanics::kinematics::Kinematics;
-use builder::{Builder, Built};
+use builder::{Builder, Built, ModelTables};
 use functions::{BuildFn, Recipe};
 
 /// One emitted function's entry in [`FUNCTIONS`] and its program.
@@ -116,7 +117,13 @@ pub fn recursive_passes(d: &Dynamics) -> Option<RecursivePasses> {
         rates: Vec::new(),
         potential: Vec::new(),
     };
-    let mut b = Builder::new(d, None, &forms, &kinematics);
+    let tables = ModelTables {
+        d,
+        basis: None,
+        forms: &forms,
+        kinematics: &kinematics,
+    };
+    let mut b = Builder::new(tables, ChainForm::Recursive);
     let inverse_dynamics = b.newton_euler_inverse_dynamics()?;
     // The pass differentiates nothing, which is all that can fail.
     let forward_dynamics = b.articulated_forward_dynamics().ok()??;
@@ -132,8 +139,13 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
     let basis = BasisForm::new(d);
     let forms = Forms::new(d, basis.as_ref())?;
     let kinematics = Kinematics::new(d)?;
-    let mut b = Builder::new(d, basis.as_ref(), &forms, &kinematics);
-    b.chain_form = chain_form;
+    let tables = ModelTables {
+        d,
+        basis: basis.as_ref(),
+        forms: &forms,
+        kinematics: &kinematics,
+    };
+    let mut b = Builder::new(tables, chain_form);
     let mut programs: Vec<Option<Program>> = vec![None; FUNCTIONS.len()];
     let mut notes: Vec<Option<String>> = vec![None; FUNCTIONS.len()];
     let mut order: Vec<(u8, usize, BuildFn)> = FUNCTIONS

@@ -15,6 +15,7 @@
 use super::arena::{Id, Output, Program, Signed};
 use super::builder::Builder;
 use super::pass_values::{Val, add, mul, neg, node, sub};
+use super::terms::is_parameter;
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
 use crate::front::model::Chain;
@@ -30,11 +31,15 @@ impl Builder<'_> {
     /// Whether the model is one chain whose Newton–Euler pass this module can
     /// build: constant base position, lengths and distances free of coordinates.
     pub(crate) fn newton_euler_applies(&self) -> bool {
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         let Some(chain) = &m.chain else {
             return false;
         };
-        let constant = |p: &Poly| p.symbols().iter().all(|&s| self.is_param(s));
+        let constant = |p: &Poly| {
+            p.symbols()
+                .iter()
+                .all(|&s| is_parameter(&self.tables.d.model, s))
+        };
         chain.base_position.iter().all(constant)
             && chain.links.iter().all(|l| {
                 constant(&l.length) && constant(&l.com) && constant(&l.mass) && constant(&l.inertia)
@@ -47,7 +52,7 @@ impl Builder<'_> {
         if !self.newton_euler_applies() {
             return None;
         }
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         let chain: &Chain = m.chain.as_ref().expect("checked");
         let mut prog = Program::with_capacity(64 * chain.links.len() + 64);
         let base = self.chain_base(&mut prog, chain);

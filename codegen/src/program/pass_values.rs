@@ -111,7 +111,7 @@ impl Builder<'_> {
 
     /// A coordinate's value as a program input.
     pub(crate) fn coordinate_of(&self, prog: &mut Program, x: SymId) -> Id {
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         match m.symbols.get(x).kind {
             SymbolKind::Coordinate(Role::Generalized) => prog.input(
                 Arg::Q,
@@ -129,7 +129,7 @@ impl Builder<'_> {
 
     /// A coordinate's velocity.
     pub(crate) fn velocity_of(&self, prog: &mut Program, x: SymId) -> Val {
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         match m.symbols.get(x).kind {
             SymbolKind::Coordinate(Role::Generalized) => val(prog.input(
                 Arg::Qd,
@@ -148,7 +148,7 @@ impl Builder<'_> {
     /// A coordinate's acceleration: `qdd` for a generalized one, its input in `a`
     /// for a prescribed one (zero when the model declares none).
     pub(crate) fn acceleration_of(&self, prog: &mut Program, x: SymId) -> Val {
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         match m.symbols.get(x).kind {
             SymbolKind::Coordinate(Role::Generalized) => val(prog.input(
                 Arg::Qdd,
@@ -169,7 +169,7 @@ impl Builder<'_> {
 
     /// The base angle's terms and rates, and the field.
     pub(crate) fn chain_base(&self, prog: &mut Program, chain: &Chain) -> ChainBase {
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         let mut angle_terms = Vec::new();
         let (mut omega, mut alpha) = (Val::Zero, Val::Zero);
         for &(x, c) in chain.base_angle.0.iter() {

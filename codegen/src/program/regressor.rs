@@ -4,10 +4,12 @@
 //! [`crate::algebra::linear::column_basis`]).
 
 use super::arena::{Arg, Node, Output, Program, Signed};
-use super::builder::{Builder, Built, Combination, Entries, Regression, State, Term};
+use super::builder::{Builder, Built, Combination, Regression};
+use super::factor::{Entries, StateNodes};
+use super::terms::{State, Term};
 use super::trig_plan::Trig;
 use crate::algebra::linear::{Column, ColumnBasis, column_basis};
-use crate::algebra::normal::{Key, OpError, Poly};
+use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::SymbolKind;
 use std::collections::BTreeMap;
@@ -15,7 +17,7 @@ use std::collections::BTreeMap;
 impl<'a> Builder<'a> {
     /// `tau`'s entries in the model's coordinates: `M q̈ + G a + H w²`.
     fn tau_entries(&self) -> Result<Entries<'a>, OpError> {
-        let d = self.d;
+        let d = self.tables.d;
         let (mass, centrifugal) = self.joint()?;
         Ok(Self::equation_entries(
             mass,
@@ -34,8 +36,8 @@ impl<'a> Builder<'a> {
     /// `B_qᵀ` is invertible, `Y k = 0` exactly when `Ỹ k = 0`: the base
     /// parameters of `Ỹ` are those of `Y`.
     fn basis_entries(&self) -> Option<(Entries<'a>, Combination)> {
-        let b = self.basis?;
-        if self.d.nq() <= 4 || b.br.iter().flatten().any(|c| !c.is_zero()) {
+        let b = self.tables.basis?;
+        if self.tables.d.nq() <= 4 || b.br.iter().flatten().any(|c| !c.is_zero()) {
             return None;
         }
         let entries = Self::equation_entries(&b.mass, &b.input, &b.centrifugal, State::Alpha);
@@ -46,7 +48,7 @@ impl<'a> Builder<'a> {
     /// base parameters: every lumped coefficient is numbered by then (the rows'
     /// own included), as `regressor` is built after every function but the two
     /// that read the same rows.
-    fn regression(&mut self) -> Result<Regression, OpError> {
+    fn make_regression(&mut self) -> Result<Regression, OpError> {
         let (entries, combine) = match self.basis_entries() {
             Some((entries, combine)) => (entries, Some(combine)),
             None => (self.tau_entries()?, None),
@@ -70,20 +72,18 @@ impl<'a> Builder<'a> {
     /// functions after it.
     fn with_regression<T>(
         &mut self,
-        read: impl FnOnce(&mut Self, &Regression) -> T,
+        read: impl FnOnce(&Self, &Regression) -> T,
     ) -> Result<T, OpError> {
-        let regression = match self.regression.take() {
-            Some(r) => r,
-            None => self.regression()?,
-        };
-        let out = read(self, &regression);
-        self.regression = Some(regression);
-        Ok(out)
+        if self.regression.is_none() {
+            self.regression = Some(self.make_regression()?);
+        }
+        let regression = self.regression.as_ref().expect("made above");
+        Ok(read(self, regression))
     }
 
     /// A state variable as a polynomial.
     fn state_poly(&self, s: State) -> Poly {
-        let m = &self.d.model;
+        let m = &self.tables.d.model;
         match s {
             State::One => Poly::constant(Rational::ONE),
             State::Qdd(i) => Poly::symbol(m.symbols.acceleration(m.generalized[i])),
@@ -93,7 +93,10 @@ impl<'a> Builder<'a> {
                 .expect("a velocity combination squares"),
             State::Alpha(l) => {
                 // `α_l = Σ B_q[l][j] q̈_j` (no prescribed rates: see `basis_entries`).
-                let b = self.basis.expect("basis states only in the basis form");
+                let b = self
+                    .tables
+                    .basis
+                    .expect("basis states only in the basis form");
                 Poly::sum(b.bq[l].iter().enumerate().map(|(j, &c)| {
                     Poly::symbol(m.symbols.acceleration(m.generalized[j]))
                         .scale(c)
@@ -138,16 +141,21 @@ impl<'a> Builder<'a> {
 
     /// See [`Builder::base_of`]: configurations without rates, and `w²` independent.
     fn factored_keys_are_independent(&self, rows: &[Vec<Term>]) -> bool {
-        let s = &self.d.model.symbols;
+        let s = &self.tables.d.model.symbols;
         let rate_free = rows.iter().flatten().all(|t| {
-            self.configs[t.config as usize].0.0.iter().all(|&(x, _)| {
-                !matches!(
-                    s.get(x).kind,
-                    SymbolKind::Velocity(_) | SymbolKind::Acceleration(_)
-                )
-            })
+            self.terms.configs[t.config as usize]
+                .0
+                .0
+                .iter()
+                .all(|&(x, _)| {
+                    !matches!(
+                        s.get(x).kind,
+                        SymbolKind::Velocity(_) | SymbolKind::Acceleration(_)
+                    )
+                })
         });
         let squares: Option<Vec<Column>> = self
+            .tables
             .d
             .model
             .velocity_basis
@@ -169,6 +177,7 @@ impl<'a> Builder<'a> {
         for (i, row) in rows.iter().enumerate() {
             for t in row {
                 let term = self
+                    .terms
                     .config_poly(t.config)
                     .mul(&self.state_poly(t.state))
                     .ok()?;
@@ -249,34 +258,22 @@ impl<'a> Builder<'a> {
             .collect()
     }
 
-    /// The configuration of a term as a polynomial of the coordinates and velocities.
-    fn config_poly(&self, config: u32) -> Poly {
-        let (mono, func, angle) = &self.configs[config as usize];
-        Poly::from_terms([(
-            Key {
-                mono: mono.clone(),
-                func: *func,
-                angle: angle.clone(),
-            },
-            Rational::ONE,
-        )])
-        .expect("a single term is reduced")
-    }
-
     /// A program with one output `name` of `rows × columns.len()`: entry `(i, c)` is
     /// `Σ ±config · state` over the terms of row `i` whose coefficient is `columns[c]`
     /// (the regressor: what multiplies each `k`); with `combine`, those are the
     /// rows of `Q` and entry `(i, c)` is `Σ_(w, l) w · Ỹ[l][c]` instead.
     fn regressor_program(
-        &mut self,
+        &self,
         name: &'static str,
         rows: &[Vec<Term>],
         combine: Option<&[Vec<(Rational, usize)>]>,
         columns: &[usize],
     ) -> Program {
         let mut prog = Program::with_capacity(256);
-        self.states.clear();
-        let mut angles = self.distinct_angles(rows.iter().flatten().map(|t| t.config));
+        let mut state_nodes = StateNodes::default();
+        let mut angles = self
+            .terms
+            .distinct_angles(rows.iter().flatten().map(|t| t.config));
         angles.sort_by(|a, b| a.0.len().cmp(&b.0.len()).then_with(|| a.cmp(b)));
         let mut trig = Trig::default();
         for a in &angles {
@@ -286,7 +283,7 @@ impl<'a> Builder<'a> {
         states.sort_unstable();
         states.dedup();
         for s in states {
-            self.state(&mut prog, s);
+            self.state(&mut state_nodes, &mut prog, s);
         }
         let mut values: Vec<Option<Signed>> = Vec::with_capacity(rows.len() * columns.len());
         for row in rows {
@@ -299,7 +296,7 @@ impl<'a> Builder<'a> {
                 let mut parts = Vec::new();
                 for t in by_coeff.get(&column).into_iter().flatten() {
                     let config = self.config(&mut prog, &mut trig, t.config);
-                    let state = self.state(&mut prog, t.state);
+                    let state = self.state(&mut state_nodes, &mut prog, t.state);
                     let id = match (config, state) {
                         (Some(c), Some(s)) => prog.add_node(Node::Mul(c, s)),
                         (Some(x), None) | (None, Some(x)) => x,
