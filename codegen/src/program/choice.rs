@@ -23,10 +23,16 @@ fn weighted(c: &OpCount) -> usize {
 }
 
 /// The index of the cheapest program by [`cost`], the first of equals: callers
-/// list their candidates in the order they prefer on a tie.
+/// list their candidates in the order they prefer on a tie. One candidate is
+/// not costed (counting a long chain's linearisation takes a pass over it).
 pub(crate) fn cheapest<'p>(programs: impl IntoIterator<Item = &'p Program>) -> usize {
-    programs
-        .into_iter()
+    let mut programs = programs.into_iter().peekable();
+    let first = programs.next().expect("at least one candidate");
+    if programs.peek().is_none() {
+        return 0;
+    }
+    std::iter::once(first)
+        .chain(programs)
         .map(cost)
         .enumerate()
         .min_by_key(|&(_, c)| c)

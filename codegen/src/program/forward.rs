@@ -435,10 +435,10 @@ impl<'a> Builder<'a> {
         if self.chain_form == ChainForm::Cheaper
             && self.tables.d.nq() > FORWARD_FACTORED_UP_TO
             && self.articulated_applies()
-            && let Some(recursive) = self.articulated_candidate()?
+            && let Some(recursive) = self.articulated_forward_dynamics()?
         {
             return Ok(Built {
-                program: self.keep(recursive),
+                program: recursive,
                 note: Some(format!(
                     "an unrolled articulated-body pass over the chain (the factorisation of M, not built beyond {FORWARD_FACTORED_UP_TO} links, would take more)"
                 )),

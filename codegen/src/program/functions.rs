@@ -374,10 +374,11 @@ impl<'a> Builder<'a> {
             combine: Some(Combine::Congruence(b.bq.clone())),
             along: None,
         };
-        let via_basis = self.candidate(|b| build(b, basis)).transpose()?;
+        // Beyond four joints the basis form alone: there is nothing to choose.
         if n > 4 {
-            return Ok(self.keep(via_basis));
+            return build(self, basis);
         }
+        let via_basis = self.candidate(|b| build(b, basis)).transpose()?;
         // M's own entries, when they could be mapped back (else the basis form).
         let d: &'a Dynamics = self.tables.d;
         let Ok(mass) = d.mass_matrix() else {
