@@ -1,8 +1,12 @@
 //! The lumped coefficients `k`: the parameter polynomials the hot functions
-//! multiply by, computed once per parameter set by `coeffs(params)`.
+//! multiply by, and the program of `coeffs(params)` that computes them once per
+//! parameter set.
 
-use super::arena::FxMap;
+use super::arena::{Arg, FxMap, Id, Node, Output, Program, Signed};
 use crate::algebra::normal::Poly;
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::SymId;
+use crate::front::model::Model;
 
 /// The lumped coefficients: parameter polynomials, each with a canonical sign
 /// (first term positive), numbered in order of first use.
@@ -128,6 +132,82 @@ impl Coefficients {
             self.by_number[number] = Some(i);
         }
     }
+}
+
+impl Coefficients {
+    /// `k = coeffs(params)`: every lumped coefficient from the physical parameters.
+    /// Call it after building the hot functions, which define the coefficients.
+    pub(crate) fn program(&self, m: &Model) -> Program {
+        let mut prog = Program::default();
+        let params = &m.parameters;
+        let index: FxMap<SymId, usize> = params
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (p.symbol, i))
+            .collect();
+        // 1 / Σ m, for the centre of mass: the one division, once per parameter set.
+        let mut inverse_mass = None;
+        let mut values = Vec::new();
+        for poly in &self.polys {
+            let mut parts = Vec::new();
+            for (k, c) in poly.terms() {
+                let mut factors: Vec<Id> = Vec::new();
+                for &(s, e) in &k.mono.0 {
+                    let x = if s == m.inverse_mass {
+                        *inverse_mass
+                            .get_or_insert_with(|| total_mass_reciprocal(&mut prog, m, &index))
+                    } else {
+                        prog.input(Arg::Param, index[&s])
+                    };
+                    factors.extend(std::iter::repeat_n(x, e as usize));
+                }
+                parts.push(product(&mut prog, factors, c));
+            }
+            let s = prog.sum(parts);
+            values.push(prog.materialize(s));
+        }
+        prog.outputs = vec![Output {
+            name: "k",
+            shape: (values.len(), 1),
+            values,
+        }];
+        prog
+    }
+}
+
+/// `±c · Π factors` of one term of a parameter polynomial.
+fn product(prog: &mut Program, mut factors: Vec<Id>, c: Rational) -> Signed {
+    let mag = c.checked_abs().expect("reduced coefficients");
+    if mag != Rational::ONE || factors.is_empty() {
+        factors.insert(0, prog.constant(mag));
+    }
+    let id = factors
+        .into_iter()
+        .reduce(|a, b| prog.add_node(Node::Mul(a, b)))
+        .expect("at least one factor");
+    Signed {
+        id,
+        negative: c.is_negative(),
+    }
+}
+
+/// `1 / Σ m` over the bodies, each mass a parameter polynomial.
+fn total_mass_reciprocal(prog: &mut Program, m: &Model, index: &FxMap<SymId, usize>) -> Id {
+    let mut parts = Vec::new();
+    for body in &m.bodies {
+        for (k, c) in body.mass.terms() {
+            let mut factors: Vec<Id> = Vec::new();
+            for &(s, e) in &k.mono.0 {
+                let x = prog.input(Arg::Param, index[&s]);
+                factors.extend(std::iter::repeat_n(x, e as usize));
+            }
+            parts.push(product(prog, factors, c));
+        }
+    }
+    let s = prog.sum(parts);
+    let total = prog.materialize(s);
+    let one = prog.constant(Rational::ONE);
+    prog.add_node(Node::Div(one, total))
 }
 
 /// Coefficients taken out of the table, to be put back if their form is kept.

@@ -11,19 +11,33 @@
 //! - `sin`/`cos` are computed once per needed angle, and angles that are sums or
 //!   differences of cheaper ones come from addition formulas;
 //! - only what the outputs use is emitted, and every operation is counted.
+//!
+//! [`FUNCTIONS`] (`functions`) names each function's builder, a file named for
+//! what it builds: `closed_form` (`M`, `C`, `G`, `B`, `tau`), `rnea` and `aba`
+//! (the recursive Newton–Euler and articulated-body passes, on `pass_values`),
+//! `forward_dynamics` with `ldlt` (the factorisation of `M`) and
+//! `linearisation`, `kinematics` and `regressor`. They share `builder` (the
+//! model's tables, its split `terms` and lumped `coefficients`), `factor` (one
+//! program from a function's entries) and `choice` (one cost model, the cheapest
+//! of several ways); `arena`, `folded` and `trig_plan` are the programs' nodes,
+//! the solves' exact constants and the sines and cosines.
 
+mod aba;
 mod arena;
-mod articulated;
 mod builder;
 mod choice;
+mod closed_form;
 mod coefficients;
 mod factor;
-mod forward;
+mod folded;
+mod forward_dynamics;
 mod functions;
 mod kinematics;
-mod newton_euler;
+mod ldlt;
+mod linearisation;
 mod pass_values;
 mod regressor;
+mod rnea;
 mod terms;
 mod trig_plan;
 
@@ -128,7 +142,7 @@ pub fn recursive_passes(d: &Dynamics) -> Option<RecursivePasses> {
     // The pass differentiates nothing, which is all that can fail.
     let forward_dynamics = b.articulated_forward_dynamics().ok()??;
     Some(RecursivePasses {
-        coeffs: b.coeffs(),
+        coeffs: b.coefficients.program(&d.model),
         inverse_dynamics,
         forward_dynamics,
     })
@@ -197,7 +211,7 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
             }
         })
         .collect();
-    let coeffs = b.coeffs();
+    let coeffs = b.coefficients.program(&d.model);
     let base = b
         .regression
         .expect("the regressor is built, and finds the base parameters")

@@ -1,4 +1,4 @@
-//! Values of the recursive passes (`newton_euler`, `articulated`): exactly zero or
+//! Values of the recursive passes (`rnea`, `aba`): exactly zero or
 //! a signed node, with arithmetic that folds zeros, signs and unit constants, and
 //! parameter polynomials as constants or lumped coefficients.
 

@@ -1,0 +1,242 @@
+//! `forward_dynamics` and `linearize`: `q̈ = M⁻¹ (B u − C − G a)` and its exact
+//! derivatives, in whichever form costs least. The forms are the model's
+//! coordinates (`T = I`, `M̄ = M`, `h̄ = G a + H w²`) or a chain's velocity basis
+//! (`α` the absolute angular accelerations, `M̄ = M̃` with one cosine per pair of
+//! links); the solve is the factorisation of `M̄` or, on a chain, the
+//! articulated-body pass; every way is built and the cheapest kept
+//! (`choice::cheapest`), up to the chain lengths where one always wins.
+
+use super::arena::{Arg, Program};
+use super::builder::{Builder, Built, ChainForm};
+use super::choice::{Candidate, cheapest, cost_text};
+use super::factor::{Entries, OutSpec};
+use super::ldlt::partitions;
+use super::linearisation::{Solve, assemble};
+use super::terms::{Along, State};
+use crate::algebra::normal::{OpError, Poly};
+use crate::mechanics::forms::{Form, Forms};
+
+impl<'a> Builder<'a> {
+    /// `q̈ = M⁻¹ (B u − C − G a)`, in the cheaper form.
+    pub(crate) fn forward_dynamics(&mut self) -> Result<Built, OpError> {
+        // Beyond seven links only the articulated-body pass is built, as for the
+        // linearisation: it costs less there (tests/chain_forms.rs compares both
+        // up to twelve links).
+        if self.chain_form == ChainForm::Cheaper
+            && self.tables.d.nq() > FORWARD_FACTORED_UP_TO
+            && self.articulated_applies()
+            && let Some(recursive) = self.articulated_forward_dynamics()?
+        {
+            return Ok(Built {
+                program: recursive,
+                note: Some(format!(
+                    "an unrolled articulated-body pass over the chain (the factorisation of M, not built beyond {FORWARD_FACTORED_UP_TO} links, would take more)"
+                )),
+            });
+        }
+        let closed = self.cheaper_form(false)?;
+        if self.chain_form == ChainForm::ClosedForm || !self.articulated_applies() {
+            return Ok(closed);
+        }
+        let Some(recursive) = self.articulated_candidate()? else {
+            return Ok(closed);
+        };
+        // The factorisation first: it is kept on a tie.
+        let chosen = match self.chain_form {
+            ChainForm::Recursive => 1,
+            _ => cheapest([&closed.program, &recursive.value]),
+        };
+        Ok(if chosen == 1 {
+            let note = format!(
+                "an unrolled articulated-body pass over the chain (the factorisation of M would take {})",
+                cost_text(&closed.program, true)
+            );
+            Built {
+                program: self.keep(recursive),
+                note: Some(note),
+            }
+        } else {
+            let note = format!(
+                "a factorisation of M (an articulated-body pass over the chain would take {})",
+                cost_text(&recursive.value, true)
+            );
+            Built {
+                program: closed.program,
+                note: Some(note),
+            }
+        })
+    }
+
+    /// The articulated-body `forward_dynamics` as a [`Candidate`], when the pass applies.
+    fn articulated_candidate(&mut self) -> Result<Option<Candidate<Program>>, OpError> {
+        let pass = self.candidate(|b| b.articulated_forward_dynamics());
+        Ok(pass.transpose()?.transpose())
+    }
+
+    /// `q̈`, `A = ∂f/∂x` and `Bx = ∂f/∂u` of `ẋ = f(x, u)`, `x = (q, q̇)`.
+    pub(crate) fn linearize(&mut self) -> Result<Built, OpError> {
+        self.cheaper_form(true)
+    }
+
+    /// Builds in every candidate form and keeps the cheapest (the first of
+    /// equals); the others leave no coefficient behind.
+    fn cheaper_form(&mut self, linearize: bool) -> Result<Built, OpError> {
+        let forms: &'a Forms<'a> = self.tables.forms;
+        let mut candidates = Vec::with_capacity(forms.candidates.len());
+        for form in &forms.candidates {
+            let built = self.candidate(|b| b.solve_program(form, linearize));
+            candidates.push(built.transpose()?);
+        }
+        let best = cheapest(candidates.iter().map(|c| &c.value.program));
+        Ok(self.keep(candidates.swap_remove(best)))
+    }
+
+    fn solve_program(&mut self, form: &'a Form<'a>, linearize: bool) -> Result<Built, OpError> {
+        let d = self.tables.d;
+        let (n, nw) = (d.nq(), d.model.velocity_basis.len());
+        let actuated = !d.model.actuators.is_empty();
+        fn entry<'p>(name: &'static str, entries: Entries<'p>) -> OutSpec<'p> {
+            OutSpec {
+                name,
+                shape: (entries.len(), 1),
+                entries,
+                combine: None,
+                along: None,
+            }
+        }
+        let h_entries: Entries<'a> = (0..n)
+            .map(|a| {
+                let g = form.input[a]
+                    .iter()
+                    .enumerate()
+                    .map(|(c, p)| (p, State::A(c)));
+                let w = form.centrifugal[a]
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| (p, State::W2(k)));
+                g.chain(w).filter(|(p, _)| !p.is_zero()).collect()
+            })
+            .collect();
+        fn by_u(b: &[Vec<Poly>]) -> Entries<'_> {
+            b.iter()
+                .map(|row| {
+                    row.iter()
+                        .enumerate()
+                        .map(|(j, p)| (p, State::U(j)))
+                        .filter(|(p, _)| !p.is_zero())
+                        .collect()
+                })
+                .collect()
+        }
+        let mut specs = vec![entry("M", Self::matrix(form.mass)), entry("h", h_entries)];
+        if actuated {
+            specs.push(entry("Bu", by_u(&d.actuation)));
+        }
+        if linearize {
+            for k in 0..nw {
+                specs.push(entry(
+                    "g",
+                    (0..n)
+                        .map(|a| vec![(&form.two_h[a][k], State::W(k))])
+                        .collect(),
+                ));
+            }
+            if actuated {
+                specs.push(entry("B", Self::matrix(&d.actuation)));
+            }
+            // ∂M̄/∂φ_i α + ∂h̄/∂φ_i: the entries of M̄ α + h̄, each
+            // differentiated along φ_i.
+            let m_alpha_h =
+                Self::equation_entries(form.mass, form.input, form.centrifugal, State::Solved);
+            for i in 0..n {
+                let along = Some(Along {
+                    direction: i,
+                    weights: &form.tinv,
+                });
+                specs.push(OutSpec {
+                    along,
+                    ..entry("v", m_alpha_h.clone())
+                });
+                if actuated {
+                    specs.push(OutSpec {
+                        along,
+                        ..entry("dBu", by_u(&d.actuation))
+                    });
+                }
+            }
+        }
+        let mut built = self.function_of_operands(specs)?;
+        // Only copied from now on: its hash-consing tables can go.
+        built.finish();
+        // A chain's linearisation also solves through the articulated-body pass:
+        // O(N) per right-hand side where the factorisation's solves take O(N²).
+        // Up to nine links both are built and the cheaper kept (the
+        // factorisation, there); from ten on the pass costs less, by a margin
+        // that grows with N (tests/chain_forms.rs checks it up to twelve), so the
+        // three factorisations, each as costly to build as the pass, are skipped.
+        // Its lumped coefficients stay in the table only if it is chosen.
+        let articulated = (linearize && self.chain_form != ChainForm::ClosedForm)
+            .then(|| {
+                self.candidate(|b| {
+                    let (mut prog, map) = built.copy_independent(Arg::Solved);
+                    let solver = b.articulated_solve(&mut prog)?;
+                    Some(assemble(
+                        d,
+                        form,
+                        &built,
+                        linearize,
+                        (prog, map),
+                        Solve::Articulated(&solver),
+                    ))
+                })
+                .transpose()
+            })
+            .flatten();
+        let factor_too = match self.chain_form {
+            ChainForm::ClosedForm => true,
+            ChainForm::Recursive => articulated.is_none(),
+            ChainForm::Cheaper => articulated.is_none() || n < FACTORED_UP_TO + 1,
+        };
+        // The factorisations add no coefficient: they only rearrange `built`'s.
+        let factored = factor_too.then(|| {
+            let mut by_blocks: Vec<Program> = partitions(n)
+                .into_iter()
+                .map(|sizes| {
+                    let copy = built.copy_independent(Arg::Solved);
+                    assemble(d, form, &built, linearize, copy, Solve::Blocks(&sizes))
+                })
+                .collect();
+            by_blocks.swap_remove(cheapest(&by_blocks))
+        });
+        // The factorisation first: it is kept on a tie.
+        Ok(match (factored, articulated) {
+            (Some(f), Some(a)) if cheapest([&f, &a.value]) == 0 => Built {
+                note: Some(format!(
+                    "one factorisation of M solved for every column (the articulated-body pass would take {})",
+                    cost_text(&a.value, true)
+                )),
+                program: f,
+            },
+            (Some(f), None) => f.into(),
+            (factored, Some(a)) => {
+                let other = factored.as_ref().map_or(
+                    format!("the factorisation of M, not built beyond {FACTORED_UP_TO} links, would take more"),
+                    |f| format!("the factorisation of M would take {}", cost_text(f, true)),
+                );
+                Built {
+                    program: self.keep(a),
+                    note: Some(format!(
+                        "the articulated-body pass solved for every column ({other})"
+                    )),
+                }
+            }
+            (None, None) => unreachable!("the factorisation is built when the pass is not"),
+        })
+    }
+}
+
+/// The longest chain whose linearisation is also built with the factorisation.
+const FACTORED_UP_TO: usize = 9;
+
+/// The longest chain whose forward dynamics is also built with the factorisation.
+const FORWARD_FACTORED_UP_TO: usize = 7;
