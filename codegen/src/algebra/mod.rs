@@ -1,8 +1,9 @@
 //! The algebra every later stage computes in: exact rationals, the symbols of a
 //! model, the trigonometric-polynomial normal form (products of sines and cosines
-//! turned into sums, so equal expressions have equal forms) and small exact linear
-//! algebra. It depends on no other stage.
+//! turned into sums, so equal expressions have equal forms), differentiation in
+//! that form, and small exact linear algebra. It depends on no other stage.
 
+pub mod calculus;
 pub mod linear;
 pub mod normal;
 pub mod rational;

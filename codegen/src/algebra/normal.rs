@@ -5,11 +5,12 @@
 //! `nᵢ` over coordinates. Products of trigonometric factors are turned into sums,
 //! angles get a canonical sign (first coefficient positive, `sin(−x) = −sin x`), and
 //! like terms are merged, so two equal expressions have equal normal forms and
-//! `sin² + cos² = 1` holds by construction. Differentiation stays in the form.
+//! `sin² + cos² = 1` holds by construction. Differentiation stays in the form
+//! (`super::calculus`).
 
 use crate::algebra::rational::{Overflow, Rational};
 use crate::algebra::short::Short;
-use crate::algebra::symbols::{Rate, SymId, Symbols};
+use crate::algebra::symbols::{SymId, Symbols};
 
 /// Polynomials with more terms than this are rejected as a [`OpError::TooLarge`],
 /// so a hostile model cannot exhaust memory.
@@ -76,7 +77,7 @@ impl Monomial {
         Monomial(Short::new())
     }
 
-    fn mul(&self, other: &Monomial) -> Result<Monomial, OpError> {
+    pub(super) fn mul(&self, other: &Monomial) -> Result<Monomial, OpError> {
         let (a, b) = (&self.0, &other.0);
         // Built in place: most monomials fit the inline storage, and this is
         // the innermost loop of every product.
@@ -108,22 +109,6 @@ impl Monomial {
     /// The exponent of a symbol (0 if absent).
     pub fn degree(&self, s: SymId) -> u32 {
         self.0.iter().find(|(x, _)| *x == s).map_or(0, |&(_, e)| e)
-    }
-
-    /// The monomial with one power of `s` removed; `None` if `s` is absent.
-    fn without_one(&self, s: SymId) -> Option<(u32, Monomial)> {
-        let pos = self.0.iter().position(|(x, _)| *x == s)?;
-        let e = self.0[pos].1;
-        let out = self
-            .0
-            .iter()
-            .enumerate()
-            .filter_map(|(i, &(x, n))| match i == pos {
-                true if n == 1 => None,
-                true => Some((x, n - 1)),
-                false => Some((x, n)),
-            });
-        Some((e, Monomial(out.collect())))
     }
 }
 
@@ -284,7 +269,7 @@ impl Poly {
     }
 
     /// Sorts terms by key, merges like terms and drops zeros: the normal form.
-    fn normalize(mut terms: Vec<(Key, Rational)>) -> Result<Poly, OpError> {
+    pub(super) fn normalize(mut terms: Vec<(Key, Rational)>) -> Result<Poly, OpError> {
         terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
         // Merged in place: `terms[..kept]` is the result so far.
         let mut kept = 0;
@@ -440,109 +425,6 @@ impl Poly {
             out = out.mul(self)?;
         }
         Ok(out)
-    }
-
-    /// The terms of `∂self/∂s` times `factor`, unsorted.
-    fn diff_terms(
-        &self,
-        s: SymId,
-        factor: Option<SymId>,
-        out: &mut Vec<(Key, Rational)>,
-    ) -> Result<(), OpError> {
-        let factor = factor.map(|f| Monomial(std::iter::once((f, 1)).collect()));
-        let times = |mono: Monomial| -> Result<Monomial, OpError> {
-            match &factor {
-                Some(f) => mono.mul(f),
-                None => Ok(mono),
-            }
-        };
-        for (k, c) in &self.terms {
-            if let Some((e, mono)) = k.mono.without_one(s) {
-                out.push((
-                    Key {
-                        mono: times(mono)?,
-                        func: k.func,
-                        angle: k.angle.clone(),
-                    },
-                    c.checked_mul(Rational::int(e.into()))?,
-                ));
-            }
-            let n = k.angle.coefficient(s);
-            if n != 0 {
-                // d sin(θ)/ds = n cos θ, d cos(θ)/ds = −n sin θ; the angle stays canonical.
-                let (func, f) = match k.func {
-                    Func::Sin => (Func::Cos, Rational::int(n.into())),
-                    Func::Cos => (
-                        Func::Sin,
-                        Rational::int(i128::from(n).checked_neg().ok_or(Overflow)?),
-                    ),
-                    Func::One => unreachable!("a term without trigonometry has an empty angle"),
-                };
-                out.push((
-                    Key {
-                        mono: times(k.mono.clone())?,
-                        func,
-                        angle: k.angle.clone(),
-                    },
-                    c.checked_mul(f)?,
-                ));
-            }
-        }
-        Ok(())
-    }
-
-    /// `∂self/∂φ_i = Σ_j w[j][i] ∂self/∂x_j` for every `i` (a linear change of
-    /// the coordinates `x`), term by term: each term is differentiated once per
-    /// coordinate it reads, and its parts go to the `i` that weigh that coordinate.
-    pub fn directional_diffs(
-        &self,
-        x: &[SymId],
-        w: &[Vec<Rational>],
-    ) -> Result<Vec<Poly>, OpError> {
-        let n = w.first().map_or(0, Vec::len);
-        let mut out: Vec<Vec<(Key, Rational)>> = vec![Vec::new(); n];
-        let mut parts = Vec::new();
-        for (j, &s) in x.iter().enumerate() {
-            if w[j].iter().all(|c| c.is_zero()) {
-                continue;
-            }
-            let reads = |k: &Key| k.angle.coefficient(s) != 0 || k.mono.degree(s) > 0;
-            if !self.terms.iter().any(|(k, _)| reads(k)) {
-                continue;
-            }
-            parts.clear();
-            self.diff_terms(s, None, &mut parts)?;
-            for (i, &c) in w[j].iter().enumerate() {
-                if c.is_zero() {
-                    continue;
-                }
-                for (key, d) in &parts {
-                    out[i].push((key.clone(), d.checked_mul(c)?));
-                }
-            }
-        }
-        out.into_iter().map(Poly::normalize).collect()
-    }
-
-    /// `∂self/∂s`, through monomials and through the angles of `sin`/`cos`.
-    pub fn diff(&self, s: SymId) -> Result<Poly, OpError> {
-        let mut out = Vec::with_capacity(self.terms.len());
-        self.diff_terms(s, None, &mut out)?;
-        Poly::normalize(out)
-    }
-
-    /// The total time derivative: the chain rule through every symbol, with each
-    /// symbol's derivative taken from the table (`th1 → th1_dot → th1_ddot`).
-    pub fn time_derivative(&self, symbols: &Symbols) -> Result<Poly, OpError> {
-        let mut out = Vec::new();
-        for s in self.symbols() {
-            match symbols.rate(s) {
-                Rate::Zero => {}
-                Rate::Symbol(ds) => self.diff_terms(s, Some(ds), &mut out)?,
-                Rate::Unknown => return Err(OpError::NoRate(s)),
-            }
-        }
-        Poly::normalize(out)
     }
 
     /// Maps every angle through `f` (a linear change of coordinates), keeping the
