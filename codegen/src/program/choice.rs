@@ -3,7 +3,7 @@
 //! and candidates whose lumped coefficients stay in the table only if they are
 //! chosen ([`Candidate`]).
 
-use super::arena::{OpCount, Program};
+use super::arena::OpCount;
 use super::builder::Builder;
 use super::coefficients::Added;
 
@@ -14,37 +14,33 @@ use super::coefficients::Added;
 /// their count: on the biped one 3×3 block (103 operations, one division) runs
 /// in 0.94 × the time of 1 + 2 blocks (88, two) and 0.87 × the scalar `LDLᵀ`
 /// (85, three), which a weight of twenty orders rightly (BENCHMARKS.md).
-pub(crate) fn cost(p: &Program) -> usize {
-    weighted(&p.count())
-}
-
-fn weighted(c: &OpCount) -> usize {
+pub(crate) fn cost(c: &OpCount) -> usize {
     c.arithmetic() + 20 * (c.div + c.sin + c.cos)
 }
 
-/// The index of the cheapest program by [`cost`], the first of equals: callers
-/// list their candidates in the order they prefer on a tie. One candidate is
-/// not costed (counting a long chain's linearisation takes a pass over it).
-pub(crate) fn cheapest<'p>(programs: impl IntoIterator<Item = &'p Program>) -> usize {
-    let mut programs = programs.into_iter().peekable();
-    let first = programs.next().expect("at least one candidate");
-    if programs.peek().is_none() {
+/// The index of the cheapest of some programs' operation counts by [`cost`],
+/// the first of equals: callers list their candidates in the order they prefer
+/// on a tie. A lone candidate's count is not asked for (counting a long chain's
+/// linearisation takes a pass over it), so callers pass the counts lazily.
+pub(crate) fn cheapest(counts: impl IntoIterator<Item = OpCount>) -> usize {
+    let mut counts = counts.into_iter().peekable();
+    let first = counts.next().expect("at least one candidate");
+    if counts.peek().is_none() {
         return 0;
     }
     std::iter::once(first)
-        .chain(programs)
-        .map(cost)
+        .chain(counts)
+        .map(|c| cost(&c))
         .enumerate()
         .min_by_key(|&(_, c)| c)
         .map(|(i, _)| i)
         .expect("at least one candidate")
 }
 
-/// A program's operations as the notes on a chosen form state them. Divisions
-/// are named only where the forms compared can have any (the solves), so that
-/// the notes on `inverse_dynamics`, whose forms have none, read as they always have.
-pub(crate) fn cost_text(p: &Program, divisions: bool) -> String {
-    let c = p.count();
+/// Operations as the notes on a chosen form state them. Divisions are named
+/// only where the forms compared can have any (the solves), so that the notes
+/// on `inverse_dynamics`, whose forms have none, read as they always have.
+pub(crate) fn cost_text(c: &OpCount, divisions: bool) -> String {
     let div = if divisions {
         format!("{} div, ", c.div)
     } else {

@@ -72,11 +72,13 @@ impl<'a> Builder<'a> {
             return Ok(self.keep(via_basis));
         };
         let direct = self.candidate(|b| build(b, plain(mass))).transpose()?;
-        Ok(if cheapest([&direct.value, &via_basis.value]) == 0 {
-            self.keep(direct)
-        } else {
-            self.keep(via_basis)
-        })
+        Ok(
+            if cheapest([direct.value.count(), via_basis.value.count()]) == 0 {
+                self.keep(direct)
+            } else {
+                self.keep(via_basis)
+            },
+        )
     }
 
     /// `G` alone.
@@ -115,14 +117,15 @@ impl<'a> Builder<'a> {
             return Ok(closed.into());
         };
         // The closed form first: it is kept on a tie.
+        let counts = [closed.count(), recursive.value.count()];
         let chosen = match self.chain_form {
             ChainForm::Recursive => 1,
-            _ => cheapest([&closed, &recursive.value]),
+            _ => cheapest(counts),
         };
         Ok(if chosen == 1 {
             let note = format!(
                 "an unrolled recursive Newton–Euler pass over the chain (the closed form M qdd + C + G a would take {})",
-                cost_text(&closed, false)
+                cost_text(&counts[0], false)
             );
             Built {
                 program: self.keep(recursive),
@@ -131,7 +134,7 @@ impl<'a> Builder<'a> {
         } else {
             let note = format!(
                 "the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take {})",
-                cost_text(&recursive.value, false)
+                cost_text(&counts[1], false)
             );
             Built {
                 program: closed,

@@ -42,14 +42,15 @@ impl<'a> Builder<'a> {
             return Ok(closed);
         };
         // The factorisation first: it is kept on a tie.
+        let counts = [closed.program.count(), recursive.value.count()];
         let chosen = match self.chain_form {
             ChainForm::Recursive => 1,
-            _ => cheapest([&closed.program, &recursive.value]),
+            _ => cheapest(counts),
         };
         Ok(if chosen == 1 {
             let note = format!(
                 "an unrolled articulated-body pass over the chain (the factorisation of M would take {})",
-                cost_text(&closed.program, true)
+                cost_text(&counts[0], true)
             );
             Built {
                 program: self.keep(recursive),
@@ -58,7 +59,7 @@ impl<'a> Builder<'a> {
         } else {
             let note = format!(
                 "a factorisation of M (an articulated-body pass over the chain would take {})",
-                cost_text(&recursive.value, true)
+                cost_text(&counts[1], true)
             );
             Built {
                 program: closed.program,
@@ -87,7 +88,7 @@ impl<'a> Builder<'a> {
             let built = self.candidate(|b| b.solve_program(form, linearize));
             candidates.push(built.transpose()?);
         }
-        let best = cheapest(candidates.iter().map(|c| &c.value.program));
+        let best = cheapest(candidates.iter().map(|c| c.value.program.count()));
         Ok(self.keep(candidates.swap_remove(best)))
     }
 
@@ -206,30 +207,44 @@ impl<'a> Builder<'a> {
                     assemble(d, form, &built, linearize, copy, Solve::Blocks(&sizes))
                 })
                 .collect();
-            by_blocks.swap_remove(cheapest(&by_blocks))
+            by_blocks.swap_remove(cheapest(by_blocks.iter().map(Program::count)))
         });
-        // The factorisation first: it is kept on a tie.
+        let pass = |other: String| {
+            Some(format!(
+                "the articulated-body pass solved for every column ({other})"
+            ))
+        };
         Ok(match (factored, articulated) {
-            (Some(f), Some(a)) if cheapest([&f, &a.value]) == 0 => Built {
-                note: Some(format!(
-                    "one factorisation of M solved for every column (the articulated-body pass would take {})",
-                    cost_text(&a.value, true)
-                )),
-                program: f,
-            },
-            (Some(f), None) => f.into(),
-            (factored, Some(a)) => {
-                let other = factored.as_ref().map_or(
-                    format!("the factorisation of M, not built beyond {FACTORED_UP_TO} links, would take more"),
-                    |f| format!("the factorisation of M would take {}", cost_text(f, true)),
-                );
-                Built {
-                    program: self.keep(a),
-                    note: Some(format!(
-                        "the articulated-body pass solved for every column ({other})"
-                    )),
+            (Some(f), Some(a)) => {
+                // The factorisation first: it is kept on a tie.
+                let counts = [f.count(), a.value.count()];
+                if cheapest(counts) == 0 {
+                    let note = format!(
+                        "one factorisation of M solved for every column (the articulated-body pass would take {})",
+                        cost_text(&counts[1], true)
+                    );
+                    Built {
+                        program: f,
+                        note: Some(note),
+                    }
+                } else {
+                    let other = format!(
+                        "the factorisation of M would take {}",
+                        cost_text(&counts[0], true)
+                    );
+                    Built {
+                        program: self.keep(a),
+                        note: pass(other),
+                    }
                 }
             }
+            (Some(f), None) => f.into(),
+            (None, Some(a)) => Built {
+                program: self.keep(a),
+                note: pass(format!(
+                    "the factorisation of M, not built beyond {FACTORED_UP_TO} links, would take more"
+                )),
+            },
             (None, None) => unreachable!("the factorisation is built when the pass is not"),
         })
     }

@@ -298,7 +298,9 @@ impl<'a> Terms<'a> {
         angles
     }
 
-    /// Orders interned configurations as the configurations themselves.
+    /// Orders interned configurations as the configurations themselves
+    /// (`#[inline]`: it is the comparison of the builders' sorts).
+    #[inline]
     pub(crate) fn config_order(&self, a: u32, b: u32) -> std::cmp::Ordering {
         self.configs[a as usize].cmp(&self.configs[b as usize])
     }
