@@ -15,13 +15,10 @@
 //! The field is the base's acceleration, and the base turns with its angle.
 
 use super::arena::{Id, Node, Output, Program};
-use super::builder::Builder;
-use super::factor::{Entries, OutSpec};
-use super::pass_values::{Val, add, mul, neg, node, sub, val};
-use super::terms::State;
-use crate::algebra::normal::OpError;
+use super::pass_values::{ChainPass, Val, add, mul, neg, node, sub, val};
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{Role, SymbolKind};
+use crate::front::model::{ChainLink, Model};
 
 /// `x × y = x_x y_y − x_y y_x`.
 fn cross(p: &mut Program, x: [Val; 2], y: [Val; 2]) -> Val {
@@ -45,55 +42,36 @@ struct Inertia {
     g: Val,
 }
 
-impl Builder<'_> {
-    /// Whether the model is a chain whose articulated-body pass this module
-    /// builds: the Newton–Euler conditions, every generalized coordinate a chain
-    /// joint, and a base angle of prescribed coordinates only.
-    pub(crate) fn articulated_applies(&self) -> bool {
-        let m = &self.tables.d.model;
-        let Some(chain) = &m.chain else {
-            return false;
-        };
-        self.newton_euler_applies()
-            && m.generalized.len() == chain.links.len()
-            && chain.links.iter().all(|l| m.generalized.contains(&l.joint))
-            && chain.base_angle.0.iter().all(|&(x, _)| {
-                matches!(
-                    m.symbols.get(x).kind,
-                    SymbolKind::Coordinate(Role::Prescribed)
-                )
-            })
-    }
+/// Whether the model is a chain whose articulated-body pass this module
+/// builds: the Newton–Euler conditions, every generalized coordinate a chain
+/// joint, and a base angle of prescribed coordinates only.
+pub(crate) fn applies(m: &Model) -> bool {
+    let Some(chain) = &m.chain else {
+        return false;
+    };
+    super::rnea::applies(m)
+        && m.generalized.len() == chain.links.len()
+        && chain.links.iter().all(|l| m.generalized.contains(&l.joint))
+        && chain.base_angle.0.iter().all(|&(x, _)| {
+            matches!(
+                m.symbols.get(x).kind,
+                SymbolKind::Coordinate(Role::Prescribed)
+            )
+        })
+}
 
-    /// The unrolled articulated-body `forward_dynamics`; `None` unless
-    /// [`Builder::articulated_applies`] and every link has an inertia about its
-    /// joint.
-    pub(crate) fn articulated_forward_dynamics(&mut self) -> Result<Option<Program>, OpError> {
-        if !self.articulated_applies() {
-            return Ok(None);
+impl ChainPass<'_> {
+    /// The unrolled articulated-body `forward_dynamics`, continuing `prog`,
+    /// whose first output is the applied generalized forces `B u`; `None` unless
+    /// the pass [`applies`] and every link has an inertia about its joint.
+    pub(crate) fn articulated_forward_dynamics(&mut self, mut prog: Program) -> Option<Program> {
+        let m = self.model;
+        if !applies(m) {
+            return None;
         }
-        let d = self.tables.d;
-        let m = &d.model;
         let chain = m.chain.as_ref().expect("checked");
         let n = chain.links.len();
-        // The applied generalized forces B u, as the first outputs of the program.
-        let entries: Entries<'_> = (0..d.nq())
-            .map(|i| {
-                d.actuation[i]
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, p)| !p.is_zero())
-                    .map(|(j, p)| (p, State::U(j)))
-                    .collect()
-            })
-            .collect();
-        let mut prog = self.function_of_operands(vec![OutSpec {
-            name: "Bu",
-            shape: (d.nq(), 1),
-            entries,
-            combine: None,
-            along: None,
-        }])?;
+        let nq = m.generalized.len();
         let applied: Vec<Val> = prog.outputs[0]
             .values
             .iter()
@@ -170,9 +148,7 @@ impl Builder<'_> {
                 ];
             }
             // U = (a, b, c), D = a, u = τ − p_0.
-            let Some((inv, [w1, w2])) = pivot(&mut prog, &inertia) else {
-                return Ok(None);
-            };
+            let (inv, [w1, w2]) = pivot(&mut prog, &inertia)?;
             let torque = sub(&mut prog, l.applied, force[0]);
             if k > 0 {
                 let block = passed_block(&mut prog, &inertia, [w1, w2]);
@@ -205,7 +181,7 @@ impl Builder<'_> {
         }
 
         // Outward: accelerations and q̈.
-        let mut qdd = vec![Val::Zero; d.nq()];
+        let mut qdd = vec![Val::Zero; nq];
         let mut acc = (alpha, base_acc);
         for k in 0..n {
             let l = &links[k];
@@ -239,17 +215,17 @@ impl Builder<'_> {
             shape: (values.len(), 1),
             values,
         }];
-        Ok(Some(prog))
+        Some(prog)
     }
 }
 
-impl Builder<'_> {
+impl ChainPass<'_> {
     /// A link's rigid inertia at its joint (see the module's documentation), and
     /// `m d` for its bias force.
     fn rigid_inertia(
         &mut self,
         prog: &mut Program,
-        link: &crate::front::model::ChainLink,
+        link: &ChainLink,
         s: Val,
         c: Val,
     ) -> (Inertia, Val) {
@@ -348,15 +324,15 @@ struct SolveLink {
     joint: usize,
 }
 
-impl Builder<'_> {
+impl ChainPass<'_> {
     /// The articulated inertias of the chain in `prog` (sharing its sines,
-    /// cosines and coefficients); `None` unless [`Builder::articulated_applies`]
-    /// and every link has an inertia about its joint.
+    /// cosines and coefficients); `None` unless the pass [`applies`] and every
+    /// link has an inertia about its joint.
     pub(crate) fn articulated_solve(&mut self, prog: &mut Program) -> Option<ArticulatedSolve> {
-        if !self.articulated_applies() {
+        let m = self.model;
+        if !applies(m) {
             return None;
         }
-        let m = &self.tables.d.model;
         let chain = m.chain.as_ref().expect("checked");
         let index = |x| m.generalized.iter().position(|&g| g == x).expect("a joint");
         // The links' sines and cosines by rotating the previous link's by the
@@ -416,7 +392,7 @@ impl Builder<'_> {
         }
         Some(ArticulatedSolve {
             links: links.into_iter().map(|l| l.expect("every link")).collect(),
-            nq: self.tables.d.nq(),
+            nq: m.generalized.len(),
         })
     }
 }

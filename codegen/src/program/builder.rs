@@ -7,6 +7,7 @@
 
 use super::arena::Program;
 use super::coefficients::Coefficients;
+use super::pass_values::ChainPass;
 use super::terms::{Term, Terms};
 use crate::algebra::linear::ColumnBasis;
 use crate::algebra::normal::{OpError, Poly};
@@ -97,6 +98,15 @@ impl<'a> Builder<'a> {
             coefficients: Coefficients::default(),
             chain_form,
             regression: None,
+        }
+    }
+
+    /// The model and the coefficient table, as a recursive pass reads and adds
+    /// to them.
+    pub(crate) fn pass(&mut self) -> ChainPass<'_> {
+        ChainPass {
+            model: &self.tables.d.model,
+            coefficients: &mut self.coefficients,
         }
     }
 

@@ -112,7 +112,7 @@ impl<'a> Builder<'a> {
         if self.chain_form == ChainForm::ClosedForm {
             return Ok(closed.into());
         }
-        let recursive = self.candidate(|b| b.newton_euler_inverse_dynamics());
+        let recursive = self.candidate(|b| b.pass().newton_euler_inverse_dynamics());
         let Some(recursive) = recursive.transpose() else {
             return Ok(closed.into());
         };

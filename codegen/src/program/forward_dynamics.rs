@@ -6,6 +6,7 @@
 //! articulated-body pass; every way is built and the cheapest kept
 //! (`choice::cheapest`), up to the chain lengths where one always wins.
 
+use super::aba;
 use super::arena::{Arg, Program};
 use super::builder::{Builder, Built, ChainForm};
 use super::choice::{Candidate, cheapest, cost_text};
@@ -24,7 +25,7 @@ impl<'a> Builder<'a> {
         // up to twelve links).
         if self.chain_form == ChainForm::Cheaper
             && self.tables.d.nq() > FORWARD_FACTORED_UP_TO
-            && self.articulated_applies()
+            && aba::applies(&self.tables.d.model)
             && let Some(recursive) = self.articulated_forward_dynamics()?
         {
             return Ok(Built {
@@ -35,7 +36,7 @@ impl<'a> Builder<'a> {
             });
         }
         let closed = self.cheaper_form(false)?;
-        if self.chain_form == ChainForm::ClosedForm || !self.articulated_applies() {
+        if self.chain_form == ChainForm::ClosedForm || !aba::applies(&self.tables.d.model) {
             return Ok(closed);
         }
         let Some(recursive) = self.articulated_candidate()? else {
@@ -66,6 +67,34 @@ impl<'a> Builder<'a> {
                 note: Some(note),
             }
         })
+    }
+
+    /// The unrolled articulated-body `forward_dynamics` (see [`super::aba`]) on
+    /// the program of the applied forces `B u`; `None` unless the pass applies
+    /// and every link has an inertia about its joint.
+    pub(crate) fn articulated_forward_dynamics(&mut self) -> Result<Option<Program>, OpError> {
+        let d = self.tables.d;
+        if !aba::applies(&d.model) {
+            return Ok(None);
+        }
+        let entries: Entries<'_> = (0..d.nq())
+            .map(|i| {
+                d.actuation[i]
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| !p.is_zero())
+                    .map(|(j, p)| (p, State::U(j)))
+                    .collect()
+            })
+            .collect();
+        let applied = self.function_of_operands(vec![OutSpec {
+            name: "Bu",
+            shape: (d.nq(), 1),
+            entries,
+            combine: None,
+            along: None,
+        }])?;
+        Ok(self.pass().articulated_forward_dynamics(applied))
     }
 
     /// The articulated-body `forward_dynamics` as a [`Candidate`], when the pass applies.
@@ -180,7 +209,7 @@ impl<'a> Builder<'a> {
             .then(|| {
                 self.candidate(|b| {
                     let (mut prog, map) = built.copy_independent(Arg::Solved);
-                    let solver = b.articulated_solve(&mut prog)?;
+                    let solver = b.pass().articulated_solve(&mut prog)?;
                     Some(assemble(
                         d,
                         form,

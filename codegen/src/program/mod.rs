@@ -138,7 +138,7 @@ pub fn recursive_passes(d: &Dynamics) -> Option<RecursivePasses> {
         kinematics: &kinematics,
     };
     let mut b = Builder::new(tables, ChainForm::Recursive);
-    let inverse_dynamics = b.newton_euler_inverse_dynamics()?;
+    let inverse_dynamics = b.pass().newton_euler_inverse_dynamics()?;
     // The pass differentiates nothing, which is all that can fail.
     let forward_dynamics = b.articulated_forward_dynamics().ok()??;
     Some(RecursivePasses {

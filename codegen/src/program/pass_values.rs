@@ -1,13 +1,14 @@
-//! Values of the recursive passes (`rnea`, `aba`): exactly zero or
-//! a signed node, with arithmetic that folds zeros, signs and unit constants, and
-//! parameter polynomials as constants or lumped coefficients.
+//! What the recursive passes (`rnea`, `aba`) share: their values, exactly zero or
+//! a signed node, with arithmetic that folds zeros, signs and unit constants;
+//! parameter polynomials as constants or lumped coefficients; and the chain's
+//! coordinates, rates and base ([`ChainPass`]).
 
 use super::arena::{Arg, Id, Node, Program, Signed};
-use super::builder::Builder;
+use super::coefficients::Coefficients;
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
 use crate::algebra::symbols::{Role, SymId, SymbolKind};
-use crate::front::model::Chain;
+use crate::front::model::{Chain, Model};
 
 /// A chain's base as both passes start from it: the base angle's terms (to which
 /// each link adds its joint), its rates, and the field as the base's acceleration.
@@ -82,7 +83,15 @@ pub(crate) fn node(p: &mut Program, v: Val) -> Id {
     }
 }
 
-impl Builder<'_> {
+/// What a recursive pass reads and adds to: the model, whose chain it walks,
+/// and the lumped coefficients, which its parameters join. The passes need
+/// nothing else of a build, so they take this rather than the builder.
+pub(crate) struct ChainPass<'p> {
+    pub(crate) model: &'p Model,
+    pub(crate) coefficients: &'p mut Coefficients,
+}
+
+impl ChainPass<'_> {
     /// A parameter polynomial as a value: a constant, or a lumped coefficient
     /// (with its sign made canonical).
     pub(crate) fn parameter_value(&mut self, prog: &mut Program, p: &Poly) -> Val {
@@ -111,7 +120,7 @@ impl Builder<'_> {
 
     /// A coordinate's value as a program input.
     pub(crate) fn coordinate_of(&self, prog: &mut Program, x: SymId) -> Id {
-        let m = &self.tables.d.model;
+        let m = self.model;
         match m.symbols.get(x).kind {
             SymbolKind::Coordinate(Role::Generalized) => prog.input(
                 Arg::Q,
@@ -129,7 +138,7 @@ impl Builder<'_> {
 
     /// A coordinate's velocity.
     pub(crate) fn velocity_of(&self, prog: &mut Program, x: SymId) -> Val {
-        let m = &self.tables.d.model;
+        let m = self.model;
         match m.symbols.get(x).kind {
             SymbolKind::Coordinate(Role::Generalized) => val(prog.input(
                 Arg::Qd,
@@ -148,7 +157,7 @@ impl Builder<'_> {
     /// A coordinate's acceleration: `qdd` for a generalized one, its input in `a`
     /// for a prescribed one (zero when the model declares none).
     pub(crate) fn acceleration_of(&self, prog: &mut Program, x: SymId) -> Val {
-        let m = &self.tables.d.model;
+        let m = self.model;
         match m.symbols.get(x).kind {
             SymbolKind::Coordinate(Role::Generalized) => val(prog.input(
                 Arg::Qdd,
@@ -169,7 +178,7 @@ impl Builder<'_> {
 
     /// The base angle's terms and rates, and the field.
     pub(crate) fn chain_base(&self, prog: &mut Program, chain: &Chain) -> ChainBase {
-        let m = &self.tables.d.model;
+        let m = self.model;
         let mut angle_terms = Vec::new();
         let (mut omega, mut alpha) = (Val::Zero, Val::Zero);
         for &(x, c) in chain.base_angle.0.iter() {

@@ -13,12 +13,11 @@
 //! its coefficient times `τ_1`. Zero and constant parameters fold away.
 
 use super::arena::{Id, Output, Program, Signed};
-use super::builder::Builder;
-use super::pass_values::{Val, add, mul, neg, node, sub};
+use super::pass_values::{ChainPass, Val, add, mul, neg, node, sub};
 use super::terms::is_parameter;
 use crate::algebra::normal::Poly;
 use crate::algebra::rational::Rational;
-use crate::front::model::Chain;
+use crate::front::model::{Chain, Model};
 
 /// `e × v = −sin φ · v_y − cos φ · v_x` (the planar cross product with the axis).
 fn cross_axis(p: &mut Program, s: Val, c: Val, v: [Val; 2]) -> Val {
@@ -27,32 +26,27 @@ fn cross_axis(p: &mut Program, s: Val, c: Val, v: [Val; 2]) -> Val {
     neg(add(p, a, b))
 }
 
-impl Builder<'_> {
-    /// Whether the model is one chain whose Newton–Euler pass this module can
-    /// build: constant base position, lengths and distances free of coordinates.
-    pub(crate) fn newton_euler_applies(&self) -> bool {
-        let m = &self.tables.d.model;
-        let Some(chain) = &m.chain else {
-            return false;
-        };
-        let constant = |p: &Poly| {
-            p.symbols()
-                .iter()
-                .all(|&s| is_parameter(&self.tables.d.model, s))
-        };
-        chain.base_position.iter().all(constant)
-            && chain.links.iter().all(|l| {
-                constant(&l.length) && constant(&l.com) && constant(&l.mass) && constant(&l.inertia)
-            })
-    }
+/// Whether the model is one chain whose Newton–Euler pass this module can
+/// build: constant base position, lengths and distances free of coordinates.
+pub(crate) fn applies(m: &Model) -> bool {
+    let Some(chain) = &m.chain else {
+        return false;
+    };
+    let constant = |p: &Poly| p.symbols().iter().all(|&s| is_parameter(m, s));
+    chain.base_position.iter().all(constant)
+        && chain.links.iter().all(|l| {
+            constant(&l.length) && constant(&l.com) && constant(&l.mass) && constant(&l.inertia)
+        })
+}
 
+impl ChainPass<'_> {
     /// The unrolled recursive Newton–Euler `inverse_dynamics`; `None` unless
-    /// [`Builder::newton_euler_applies`].
+    /// the pass [`applies`].
     pub(crate) fn newton_euler_inverse_dynamics(&mut self) -> Option<Program> {
-        if !self.newton_euler_applies() {
+        let m = self.model;
+        if !applies(m) {
             return None;
         }
-        let m = &self.tables.d.model;
         let chain: &Chain = m.chain.as_ref().expect("checked");
         let mut prog = Program::with_capacity(64 * chain.links.len() + 64);
         let base = self.chain_base(&mut prog, chain);
