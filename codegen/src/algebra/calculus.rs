@@ -36,7 +36,7 @@ impl Poly {
                 None => Ok(mono),
             }
         };
-        for (k, c) in self.terms() {
+        for (k, c) in &self.terms {
             if let Some((e, mono)) = without_one(&k.mono, s) {
                 out.push((
                     Key {
@@ -87,7 +87,7 @@ impl Poly {
                 continue;
             }
             let reads = |k: &Key| k.angle.coefficient(s) != 0 || k.mono.degree(s) > 0;
-            if !self.terms().any(|(k, _)| reads(k)) {
+            if !self.terms.iter().any(|(k, _)| reads(k)) {
                 continue;
             }
             parts.clear();
@@ -106,7 +106,7 @@ impl Poly {
 
     /// `∂self/∂s`, through monomials and through the angles of `sin`/`cos`.
     pub fn diff(&self, s: SymId) -> Result<Poly, OpError> {
-        let mut out = Vec::with_capacity(self.term_count());
+        let mut out = Vec::with_capacity(self.terms.len());
         self.diff_terms(s, None, &mut out)?;
         Poly::normalize(out)
     }

@@ -50,8 +50,9 @@ pub struct Key {
 /// An expression in normal form: a sum of `coefficient × key` with no zero coefficients.
 #[derive(Clone, PartialEq, Eq, Hash, Debug, Default)]
 pub struct Poly {
-    /// Sorted by key, no two equal keys, no zero coefficients.
-    terms: Vec<(Key, Rational)>,
+    /// Sorted by key, no two equal keys, no zero coefficients (read by
+    /// `calculus` too, whose derivatives walk the terms).
+    pub(super) terms: Vec<(Key, Rational)>,
 }
 
 /// Why an operation on the normal form failed.

@@ -18,19 +18,17 @@ pub(crate) fn cost(c: &OpCount) -> usize {
     c.arithmetic() + 20 * (c.div + c.sin + c.cos)
 }
 
-/// The index of the cheapest of some programs' operation counts by [`cost`],
-/// the first of equals: callers list their candidates in the order they prefer
-/// on a tie. A lone candidate's count is not asked for (counting a long chain's
-/// linearisation takes a pass over it), so callers pass the counts lazily.
-pub(crate) fn cheapest(counts: impl IntoIterator<Item = OpCount>) -> usize {
-    let mut counts = counts.into_iter().peekable();
-    let first = counts.next().expect("at least one candidate");
-    if counts.peek().is_none() {
+/// The index of the cheapest candidate by [`cost`] of its operations, the
+/// first of equals: callers list their candidates in the order they prefer on a
+/// tie. A lone candidate is not counted (counting a long chain's linearisation
+/// takes a pass over it).
+pub(crate) fn cheapest<T>(candidates: &[T], count: impl Fn(&T) -> OpCount) -> usize {
+    if candidates.len() == 1 {
         return 0;
     }
-    std::iter::once(first)
-        .chain(counts)
-        .map(|c| cost(&c))
+    candidates
+        .iter()
+        .map(|c| cost(&count(c)))
         .enumerate()
         .min_by_key(|&(_, c)| c)
         .map(|(i, _)| i)

@@ -73,7 +73,7 @@ impl<'a> Builder<'a> {
         };
         let direct = self.candidate(|b| build(b, plain(mass))).transpose()?;
         Ok(
-            if cheapest([direct.value.count(), via_basis.value.count()]) == 0 {
+            if cheapest(&[&direct.value, &via_basis.value], |p| p.count()) == 0 {
                 self.keep(direct)
             } else {
                 self.keep(via_basis)
@@ -120,7 +120,7 @@ impl<'a> Builder<'a> {
         let counts = [closed.count(), recursive.value.count()];
         let chosen = match self.chain_form {
             ChainForm::Recursive => 1,
-            _ => cheapest(counts),
+            _ => cheapest(&counts, |&c| c),
         };
         Ok(if chosen == 1 {
             let note = format!(

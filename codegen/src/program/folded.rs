@@ -20,7 +20,6 @@ impl Folded {
     pub(crate) const ZERO: Folded = Folded::Const(Rational::ZERO);
 
     /// A node as a positive value.
-    #[inline]
     pub(crate) fn node(id: Id) -> Folded {
         Folded::Node(Signed {
             id,
@@ -30,15 +29,11 @@ impl Folded {
 }
 
 /// Arithmetic on [`Folded`]s that emits no operation for a zero, a one or a sign.
-/// The small operations are `#[inline]`: every unrolled solve calls them per
-/// entry, from the files that unroll solves, and they inline as they did when
-/// the solves were one file.
 pub(crate) struct Ops<'p> {
     pub(crate) prog: &'p mut Program,
 }
 
 impl Ops<'_> {
-    #[inline]
     pub(crate) fn of(&self, id: Id) -> Folded {
         match self.prog.nodes[id.0 as usize] {
             Node::Const(c) => Folded::Const(self.prog.constant_value(c)),
@@ -52,7 +47,6 @@ impl Ops<'_> {
     }
 
     /// A constant as a node with a sign, its magnitude the node.
-    #[inline]
     pub(crate) fn signed_constant(&mut self, c: Rational) -> Signed {
         let mag = c.checked_abs().expect("a reduced rational has a magnitude");
         Signed {
@@ -61,7 +55,6 @@ impl Ops<'_> {
         }
     }
 
-    #[inline]
     pub(crate) fn neg(&mut self, a: Folded) -> Folded {
         match a {
             Folded::Const(c) => c.checked_neg().map_or_else(
@@ -81,7 +74,6 @@ impl Ops<'_> {
         }
     }
 
-    #[inline]
     pub(crate) fn add(&mut self, a: Folded, b: Folded) -> Folded {
         match (a, b) {
             (Folded::Const(x), Folded::Const(y)) => match x.checked_add(y) {
@@ -108,13 +100,11 @@ impl Ops<'_> {
         }
     }
 
-    #[inline]
     pub(crate) fn sub(&mut self, a: Folded, b: Folded) -> Folded {
         let b = self.neg(b);
         self.add(a, b)
     }
 
-    #[inline]
     pub(crate) fn mul(&mut self, a: Folded, b: Folded) -> Folded {
         match (a, b) {
             (Folded::Const(x), Folded::Const(y)) => match x.checked_mul(y) {
@@ -192,7 +182,6 @@ impl Ops<'_> {
     }
 
     /// The value as a node, for an output.
-    #[inline]
     pub(crate) fn id(&mut self, v: Folded) -> Id {
         match v {
             Folded::Const(c) => {

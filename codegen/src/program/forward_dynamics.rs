@@ -46,7 +46,7 @@ impl<'a> Builder<'a> {
         let counts = [closed.program.count(), recursive.value.count()];
         let chosen = match self.chain_form {
             ChainForm::Recursive => 1,
-            _ => cheapest(counts),
+            _ => cheapest(&counts, |&c| c),
         };
         Ok(if chosen == 1 {
             let note = format!(
@@ -117,7 +117,7 @@ impl<'a> Builder<'a> {
             let built = self.candidate(|b| b.solve_program(form, linearize));
             candidates.push(built.transpose()?);
         }
-        let best = cheapest(candidates.iter().map(|c| c.value.program.count()));
+        let best = cheapest(&candidates, |c| c.value.program.count());
         Ok(self.keep(candidates.swap_remove(best)))
     }
 
@@ -236,7 +236,7 @@ impl<'a> Builder<'a> {
                     assemble(d, form, &built, linearize, copy, Solve::Blocks(&sizes))
                 })
                 .collect();
-            by_blocks.swap_remove(cheapest(by_blocks.iter().map(Program::count)))
+            by_blocks.swap_remove(cheapest(&by_blocks, Program::count))
         });
         let pass = |other: String| {
             Some(format!(
@@ -247,7 +247,7 @@ impl<'a> Builder<'a> {
             (Some(f), Some(a)) => {
                 // The factorisation first: it is kept on a tie.
                 let counts = [f.count(), a.value.count()];
-                if cheapest(counts) == 0 {
+                if cheapest(&counts, |&c| c) == 0 {
                     let note = format!(
                         "one factorisation of M solved for every column (the articulated-body pass would take {})",
                         cost_text(&counts[1], true)

@@ -298,9 +298,7 @@ impl<'a> Terms<'a> {
         angles
     }
 
-    /// Orders interned configurations as the configurations themselves
-    /// (`#[inline]`: it is the comparison of the builders' sorts).
-    #[inline]
+    /// Orders interned configurations as the configurations themselves.
     pub(crate) fn config_order(&self, a: u32, b: u32) -> std::cmp::Ordering {
         self.configs[a as usize].cmp(&self.configs[b as usize])
     }
