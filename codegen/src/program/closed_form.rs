@@ -44,7 +44,7 @@ impl<'a> Builder<'a> {
     /// few joints the entries can share more with the rest of the function, for
     /// many the basis form wins by far (so the entries are only tried up to four
     /// joints, where building them is cheap).
-    pub(crate) fn cheaper(
+    pub(crate) fn with_cheaper_mass_matrix(
         &mut self,
         build: impl Fn(&mut Self, OutSpec<'a>) -> Result<Program, OpError>,
     ) -> Result<Program, OpError> {
@@ -93,7 +93,7 @@ impl<'a> Builder<'a> {
     pub(crate) fn dynamics(&mut self) -> Result<Built, OpError> {
         let d = self.tables.d;
         let (n, na) = (d.nq(), d.model.inputs.len());
-        self.cheaper(|b, m| {
+        self.with_cheaper_mass_matrix(|b, m| {
             let c = b.coriolis_spec()?;
             b.function(vec![
                 m,

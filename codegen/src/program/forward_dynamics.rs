@@ -35,7 +35,7 @@ impl<'a> Builder<'a> {
                 )),
             });
         }
-        let closed = self.cheaper_form(false)?;
+        let closed = self.in_cheapest_form(false)?;
         if self.chain_form == ChainForm::ClosedForm || !aba::applies(&self.tables.d.model) {
             return Ok(closed);
         }
@@ -105,12 +105,12 @@ impl<'a> Builder<'a> {
 
     /// `q̈`, `A = ∂f/∂x` and `Bx = ∂f/∂u` of `ẋ = f(x, u)`, `x = (q, q̇)`.
     pub(crate) fn linearize(&mut self) -> Result<Built, OpError> {
-        self.cheaper_form(true)
+        self.in_cheapest_form(true)
     }
 
     /// Builds in every candidate form and keeps the cheapest (the first of
     /// equals); the others leave no coefficient behind.
-    fn cheaper_form(&mut self, linearize: bool) -> Result<Built, OpError> {
+    fn in_cheapest_form(&mut self, linearize: bool) -> Result<Built, OpError> {
         let forms: &'a Forms<'a> = self.tables.forms;
         let mut candidates = Vec::with_capacity(forms.candidates.len());
         for form in &forms.candidates {
@@ -121,6 +121,9 @@ impl<'a> Builder<'a> {
         Ok(self.keep(candidates.swap_remove(best)))
     }
 
+    /// `q̈` (and, to linearise, its derivatives) in one form: the right-hand
+    /// sides as one program, assembled around each solve of `M̄ α = b` worth
+    /// building, and the cheapest kept with a note on the other.
     fn solve_program(&mut self, form: &'a Form<'a>, linearize: bool) -> Result<Built, OpError> {
         let d = self.tables.d;
         let (n, nw) = (d.nq(), d.model.velocity_basis.len());

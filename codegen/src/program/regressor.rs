@@ -30,8 +30,9 @@ impl<'a> Builder<'a> {
     /// `Q`'s entries in the velocity basis, `M̃ α + G̃ a + H̃ w²`, with the map
     /// `tau = B_qᵀ Q`, when the regressor is better built from them: for more than
     /// four joints (where every function reads the basis form, as
-    /// [`Builder::cheaper`] decides, so its coefficients are tau's already) and no
-    /// prescribed rates in the basis (so `α` is `B_q q̈` and independent of `a`).
+    /// [`Builder::with_cheaper_mass_matrix`] decides, so its coefficients are
+    /// tau's already) and no prescribed rates in the basis (so `α` is `B_q q̈`
+    /// and independent of `a`).
     /// A chain's `Q` has O(N²) terms where `tau`'s entries have O(N⁴), and since
     /// `B_qᵀ` is invertible, `Y k = 0` exactly when `Ỹ k = 0`: the base
     /// parameters of `Ỹ` are those of `Y`.
