@@ -270,4 +270,26 @@ mod tests {
         assert_eq!(table.lump_numbered(0, &p(3)), 1);
         assert_eq!(table.polys, vec![p(2), p(3)]);
     }
+
+    /// Taking coefficients out and putting them back (a candidate kept) leaves
+    /// the table as it was built, the numbered lumps' answers included, even
+    /// after another candidate was built and taken out in between.
+    #[test]
+    fn a_kept_candidate_leaves_the_table_as_built() {
+        let p = |n: i128| Poly::constant(Rational::int(n));
+        let mut table = Coefficients::default();
+        table.lump_numbered(0, &p(2));
+        let mark = table.mark();
+        table.lump_numbered(1, &p(3));
+        table.negated(1);
+        table.lump_numbered(2, &p(5));
+        let built = (table.polys.clone(), table.by_number.clone());
+        let first = table.take_since(mark);
+        table.lump_numbered(2, &p(7));
+        drop(table.take_since(mark));
+        table.put_back(first);
+        assert_eq!((table.polys.clone(), table.by_number.clone()), built);
+        assert_eq!(table.negated(1), 2);
+        assert_eq!(table.lump(&p(5)), 3);
+    }
 }
