@@ -99,6 +99,7 @@ impl<'a> Builder<'a> {
         self.terms.split(&mut self.coefficients, p, state, out);
     }
 
+    /// The argument element a coordinate or velocity is read from.
     pub(crate) fn symbol_input(&self, s: SymId) -> (Arg, usize) {
         Arg::of_symbol(&self.tables.d.model, s)
     }

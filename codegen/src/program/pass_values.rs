@@ -19,7 +19,10 @@ pub(crate) struct ChainBase {
     pub(crate) field: [Val; 2],
 }
 
-/// A value of the program: exactly zero, or a signed node.
+/// A value of a pass: exactly zero, or a signed node. The passes' constants
+/// are nodes, and only zeros and unit factors fold (the solves' values,
+/// `folded::Folded`, keep every constant exact, as the factorisation folds
+/// whole products of `M̄`'s constant entries).
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Val {
     Zero,
