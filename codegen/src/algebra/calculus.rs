@@ -6,7 +6,10 @@ use crate::algebra::normal::{Func, Key, Monomial, OpError, Poly};
 use crate::algebra::rational::{Overflow, Rational};
 use crate::algebra::symbols::{Rate, SymId, Symbols};
 
-/// The monomial with one power of `s` removed; `None` if `s` is absent.
+/// The monomial with one power of `s` removed; `None` if `s` is absent
+/// (`#[inline]`: once a method beside `Monomial::mul`, it was inlined into
+/// every derivative; called, it cost the derivation of a 10-link chain about 1%).
+#[inline]
 fn without_one(m: &Monomial, s: SymId) -> Option<(u32, Monomial)> {
     let pos = m.0.iter().position(|(x, _)| *x == s)?;
     let e = m.0[pos].1;
