@@ -1,8 +1,12 @@
 //! The lumped coefficients `k`: the parameter polynomials the hot functions
-//! multiply by, computed once per parameter set by `coeffs(params)`.
+//! multiply by, and the program of `coeffs(params)` that computes them once per
+//! parameter set.
 
-use super::arena::FxMap;
+use super::arena::{Arg, FxMap, Id, Node, Output, Program, Signed};
 use crate::algebra::normal::Poly;
+use crate::algebra::rational::Rational;
+use crate::algebra::symbols::SymId;
+use crate::front::model::Model;
 
 /// The lumped coefficients: parameter polynomials, each with a canonical sign
 /// (first term positive), numbered in order of first use.
@@ -58,7 +62,8 @@ impl Coefficients {
     }
 
     /// Where the table stands: what [`Coefficients::take_since`] goes back to
-    /// when a function is built in several forms and only one is kept.
+    /// when a function is built in several forms and only one is kept (see
+    /// `choice::Candidate`).
     pub(crate) fn mark(&self) -> usize {
         self.polys.len()
     }
@@ -79,9 +84,14 @@ impl Coefficients {
                 (p, indexed)
             })
             .collect();
-        // Remembered indices from the mark on no longer name these polynomials.
-        for slot in &mut self.by_number {
-            if slot.is_some_and(|i| i >= mark) {
+        // Remembered indices from the mark on no longer name these polynomials
+        // (until they are put back).
+        let mut numbered = Vec::new();
+        for (number, slot) in self.by_number.iter_mut().enumerate() {
+            if let Some(i) = *slot
+                && i >= mark
+            {
+                numbered.push((number, i));
                 *slot = None;
             }
         }
@@ -97,11 +107,13 @@ impl Coefficients {
             from: mark,
             polys,
             negations,
+            numbered,
         }
     }
 
     /// Puts back coefficients taken by [`Coefficients::take_since`] from the
-    /// table's present length.
+    /// table's present length, with every index they had and what the numbered
+    /// lumps remembered of them: the table is as if they had never been taken.
     pub(crate) fn put_back(&mut self, added: Added) {
         assert_eq!(
             self.polys.len(),
@@ -115,12 +127,87 @@ impl Coefficients {
             self.polys.push(p);
         }
         self.negations.extend(added.negations);
+        // Every index from the mark was taken since, so these slots are empty.
+        for (number, i) in added.numbered {
+            self.by_number[number] = Some(i);
+        }
     }
+}
 
-    /// Drops the coefficients added since `mark`.
-    pub(crate) fn roll_back(&mut self, mark: usize) {
-        drop(self.take_since(mark));
+impl Coefficients {
+    /// `k = coeffs(params)`: every lumped coefficient from the physical parameters.
+    /// Call it after building the hot functions, which define the coefficients.
+    pub(crate) fn program(&self, m: &Model) -> Program {
+        let mut prog = Program::default();
+        let params = &m.parameters;
+        let index: FxMap<SymId, usize> = params
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (p.symbol, i))
+            .collect();
+        // 1 / Σ m, for the centre of mass: the one division, once per parameter set.
+        let mut inverse_mass = None;
+        let mut values = Vec::new();
+        for poly in &self.polys {
+            let mut parts = Vec::new();
+            for (k, c) in poly.terms() {
+                let mut factors: Vec<Id> = Vec::new();
+                for &(s, e) in &k.mono.0 {
+                    let x = if s == m.inverse_mass {
+                        *inverse_mass
+                            .get_or_insert_with(|| total_mass_reciprocal(&mut prog, m, &index))
+                    } else {
+                        prog.input(Arg::Param, index[&s])
+                    };
+                    factors.extend(std::iter::repeat_n(x, e as usize));
+                }
+                parts.push(product(&mut prog, factors, c));
+            }
+            let s = prog.sum(parts);
+            values.push(prog.materialize(s));
+        }
+        prog.outputs = vec![Output {
+            name: "k",
+            shape: (values.len(), 1),
+            values,
+        }];
+        prog
     }
+}
+
+/// `±c · Π factors` of one term of a parameter polynomial.
+fn product(prog: &mut Program, mut factors: Vec<Id>, c: Rational) -> Signed {
+    let mag = c.checked_abs().expect("reduced coefficients");
+    if mag != Rational::ONE || factors.is_empty() {
+        factors.insert(0, prog.constant(mag));
+    }
+    let id = factors
+        .into_iter()
+        .reduce(|a, b| prog.add_node(Node::Mul(a, b)))
+        .expect("at least one factor");
+    Signed {
+        id,
+        negative: c.is_negative(),
+    }
+}
+
+/// `1 / Σ m` over the bodies, each mass a parameter polynomial.
+fn total_mass_reciprocal(prog: &mut Program, m: &Model, index: &FxMap<SymId, usize>) -> Id {
+    let mut parts = Vec::new();
+    for body in &m.bodies {
+        for (k, c) in body.mass.terms() {
+            let mut factors: Vec<Id> = Vec::new();
+            for &(s, e) in &k.mono.0 {
+                let x = prog.input(Arg::Param, index[&s]);
+                factors.extend(std::iter::repeat_n(x, e as usize));
+            }
+            parts.push(product(prog, factors, c));
+        }
+    }
+    let s = prog.sum(parts);
+    let total = prog.materialize(s);
+    let one = prog.constant(Rational::ONE);
+    prog.add_node(Node::Div(one, total))
 }
 
 /// Coefficients taken out of the table, to be put back if their form is kept.
@@ -129,6 +216,8 @@ pub(crate) struct Added {
     from: usize,
     polys: Vec<(Poly, bool)>,
     negations: Vec<(usize, usize)>,
+    /// `(number, index)` of the numbered lumps that named them.
+    numbered: Vec<(usize, usize)>,
 }
 
 #[cfg(test)]
@@ -152,7 +241,7 @@ mod tests {
         assert_eq!(table.lump(&p(5)), 1);
         assert_eq!(table.lump(&p(3)), 2);
         assert_eq!(table.negated(0), 3);
-        table.roll_back(mark);
+        drop(table.take_since(mark));
         assert_eq!(table.polys, vec![p(2)]);
         table.put_back(taken);
         assert_eq!(table.polys, vec![p(2), p(3), p(-2)]);
@@ -176,9 +265,31 @@ mod tests {
         assert_eq!(table.lump(&p(7)), 1);
         assert_eq!(table.lump_numbered(0, &p(3)), 2);
         assert_eq!(table.lump_numbered(4, &p(2)), 0);
-        table.roll_back(mark);
+        drop(table.take_since(mark));
         table.put_back(taken);
         assert_eq!(table.lump_numbered(0, &p(3)), 1);
         assert_eq!(table.polys, vec![p(2), p(3)]);
+    }
+
+    /// Taking coefficients out and putting them back (a candidate kept) leaves
+    /// the table as it was built, the numbered lumps' answers included, even
+    /// after another candidate was built and taken out in between.
+    #[test]
+    fn a_kept_candidate_leaves_the_table_as_built() {
+        let p = |n: i128| Poly::constant(Rational::int(n));
+        let mut table = Coefficients::default();
+        table.lump_numbered(0, &p(2));
+        let mark = table.mark();
+        table.lump_numbered(1, &p(3));
+        table.negated(1);
+        table.lump_numbered(2, &p(5));
+        let built = (table.polys.clone(), table.by_number.clone());
+        let first = table.take_since(mark);
+        table.lump_numbered(2, &p(7));
+        drop(table.take_since(mark));
+        table.put_back(first);
+        assert_eq!((table.polys.clone(), table.by_number.clone()), built);
+        assert_eq!(table.negated(1), 2);
+        assert_eq!(table.lump(&p(5)), 3);
     }
 }

@@ -11,32 +11,45 @@
 //! - `sin`/`cos` are computed once per needed angle, and angles that are sums or
 //!   differences of cheaper ones come from addition formulas;
 //! - only what the outputs use is emitted, and every operation is counted.
+//!
+//! [`FUNCTIONS`] (`functions`) names each function's builder, a file named for
+//! what it builds: `closed_form` (`M`, `C`, `G`, `B`, `tau`), `rnea` and `aba`
+//! (the recursive Newton–Euler and articulated-body passes, on `pass_values`),
+//! `forward_dynamics` with `ldlt` (the factorisation of `M`) and
+//! `linearisation`, `kinematics` and `regressor`. They share `builder` (the
+//! model's tables, its split `terms` and lumped `coefficients`), `factor` (one
+//! program from a function's entries) and `choice` (one cost model, the cheapest
+//! of several ways); `arena`, `folded` and `trig_plan` are the programs' nodes,
+//! the solves' exact constants and the sines and cosines.
 
+mod aba;
 mod arena;
-mod articulated;
-mod basis_form;
 mod builder;
+mod choice;
+mod closed_form;
 mod coefficients;
-mod forms;
-mod forward;
+mod factor;
+mod folded;
+mod forward_dynamics;
 mod functions;
-mod kinematic_functions;
 mod kinematics;
-mod newton_euler;
+mod ldlt;
+mod linearisation;
 mod pass_values;
-
-pub use builder::ChainForm;
 mod regressor;
-mod regressor_functions;
+mod rnea;
+mod terms;
 mod trig_plan;
 
 pub use arena::{Arg, Id, Node, OpCount, Output, Program};
+pub use builder::ChainForm;
 pub use functions::{Dim, FUNCTIONS, FunctionSpec, OutputSpec, Shape};
 
 use crate::algebra::normal::{OpError, Poly};
 use crate::mechanics::Dynamics;
-use basis_form::BasisForm;
-use builder::Builder;
+use crate::mechanics::forms::{BasisForm, Forms};
+use crate::mechanics::kinematics::Kinematics;
+use builder::{Builder, Built, ModelTables};
 use functions::{BuildFn, Recipe};
 
 /// One emitted function's entry in [`FUNCTIONS`] and its program.
@@ -108,21 +121,28 @@ pub struct RecursivePasses {
 /// closed forms of any function (`None` when the model is not a chain they apply
 /// to): what checks them on chains too long to build everything quickly.
 pub fn recursive_passes(d: &Dynamics) -> Option<RecursivePasses> {
-    let forms = forms::Forms {
+    let forms = Forms {
         candidates: Vec::new(),
     };
-    let kinematics = kinematics::Kinematics {
+    let kinematics = Kinematics {
         positions: Vec::new(),
         jacobians: Vec::new(),
         bias: Vec::new(),
         rates: Vec::new(),
         potential: Vec::new(),
     };
-    let mut b = Builder::new(d, None, &forms, &kinematics);
-    let inverse_dynamics = b.newton_euler_inverse_dynamics()?;
-    let forward_dynamics = b.articulated_forward_dynamics()?;
+    let tables = ModelTables {
+        d,
+        basis: None,
+        forms: &forms,
+        kinematics: &kinematics,
+    };
+    let mut b = Builder::new(tables, ChainForm::Recursive);
+    let inverse_dynamics = b.pass().newton_euler_inverse_dynamics()?;
+    // The pass differentiates nothing, which is all that can fail.
+    let forward_dynamics = b.articulated_forward_dynamics().ok()??;
     Some(RecursivePasses {
-        coeffs: b.coeffs(),
+        coeffs: b.coefficients.program(&d.model),
         inverse_dynamics,
         forward_dynamics,
     })
@@ -131,11 +151,17 @@ pub fn recursive_passes(d: &Dynamics) -> Option<RecursivePasses> {
 /// [`build`] with the form of `inverse_dynamics` chosen (the tests compare both).
 pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpError> {
     let basis = BasisForm::new(d);
-    let forms = forms::Forms::new(d, basis.as_ref())?;
-    let kinematics = kinematics::Kinematics::new(d)?;
-    let mut b = Builder::new(d, basis.as_ref(), &forms, &kinematics);
-    b.chain_form = chain_form;
+    let forms = Forms::new(d, basis.as_ref())?;
+    let kinematics = Kinematics::new(d)?;
+    let tables = ModelTables {
+        d,
+        basis: basis.as_ref(),
+        forms: &forms,
+        kinematics: &kinematics,
+    };
+    let mut b = Builder::new(tables, chain_form);
     let mut programs: Vec<Option<Program>> = vec![None; FUNCTIONS.len()];
+    let mut notes: Vec<Option<String>> = vec![None; FUNCTIONS.len()];
     let mut order: Vec<(u8, usize, BuildFn)> = FUNCTIONS
         .iter()
         .enumerate()
@@ -146,12 +172,10 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         .collect();
     order.sort_by_key(|&(rank, i, _)| (rank, i));
     for (_, i, build) in order {
-        let mut program = build(&mut b);
+        let Built { mut program, note } = build(&mut b)?;
         program.finish();
         programs[i] = Some(program);
-        if let Some(e) = b.error {
-            return Err(e);
-        }
+        notes[i] = note;
     }
     for (i, f) in FUNCTIONS.iter().enumerate() {
         if let Recipe::Cut(from) = f.recipe {
@@ -169,7 +193,8 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
     let functions = FUNCTIONS
         .iter()
         .zip(programs)
-        .map(|(spec, program)| {
+        .zip(notes)
+        .map(|((spec, program), note)| {
             let program = program.expect("every function has a recipe");
             debug_assert!(
                 spec.outputs
@@ -179,11 +204,6 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
                 "{}: the builder makes the outputs the table names",
                 spec.name
             );
-            let note = b
-                .notes
-                .iter()
-                .find(|(name, _)| *name == spec.name)
-                .map(|(_, n)| n.clone());
             Function {
                 spec,
                 program,
@@ -191,7 +211,11 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
             }
         })
         .collect();
-    let coeffs = b.coeffs();
+    let coeffs = b.coefficients.program(&d.model);
+    let base = b
+        .regression
+        .expect("the regressor is built, and finds the base parameters")
+        .base;
     let points = std::iter::once(crate::front::points::COM.to_string())
         .chain(d.model.points.iter().map(|p| p.name.clone()))
         .collect();
@@ -200,8 +224,8 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         functions,
         coefficients: b.coefficients.polys,
         points,
-        base: b.base.columns,
-        base_parameters: b.base.combination,
+        base: base.columns,
+        base_parameters: base.combination,
     })
 }
 
