@@ -281,3 +281,25 @@ fn the_check_finds_a_backward_import_and_a_cycle() {
         "{v:#?}"
     );
 }
+
+/// A file that grows past a few hundred lines is doing more than one job: none in the
+/// library may pass this many (split it by what it does, as `emit/picture/` is).
+const MAX_FILE_LINES: usize = 700;
+
+#[test]
+fn no_library_file_is_over_700_lines() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    sources(&root, &root, &mut files);
+    let long: Vec<String> = files
+        .iter()
+        .map(|(rel, text)| (rel, text.lines().count()))
+        .filter(|&(_, n)| n > MAX_FILE_LINES)
+        .map(|(rel, n)| format!("codegen/src/{rel}: {n} lines"))
+        .collect();
+    assert!(
+        long.is_empty(),
+        "over {MAX_FILE_LINES} lines:\n  {}",
+        long.join("\n  ")
+    );
+}
