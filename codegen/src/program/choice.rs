@@ -3,8 +3,9 @@
 //! and candidates whose lumped coefficients stay in the table only if they are
 //! chosen ([`Candidate`]).
 
-use super::arena::OpCount;
-use super::builder::Builder;
+use super::arena::{OpCount, Program};
+use super::builder::Built;
+use super::builder::{Builder, ChainForm};
 use super::coefficients::Added;
 
 /// What a program is taken to cost, to choose between ways of building it: an
@@ -93,4 +94,42 @@ impl Builder<'_> {
         self.coefficients.put_back(chosen.added);
         chosen.value
     }
+
+    /// A chain's function in its closed form or as its recursive pass, the
+    /// cheaper (the closed form on a tie) unless the build asks for the pass,
+    /// with the note that says which was taken and what the other costs.
+    pub(crate) fn closed_or_recursive(
+        &mut self,
+        closed: Program,
+        recursive: Candidate<Program>,
+        names: &FormNames,
+    ) -> Built {
+        let counts = [closed.count(), recursive.value.count()];
+        let chosen = match self.chain_form {
+            ChainForm::Recursive => 1,
+            _ => cheapest(&counts, |&c| c),
+        };
+        let (program, taken, other, other_count) = if chosen == 1 {
+            let program = self.keep(recursive);
+            (program, names.recursive.0, names.closed.1, &counts[0])
+        } else {
+            (closed, names.closed.0, names.recursive.1, &counts[1])
+        };
+        let note = format!(
+            "{taken} ({other} would take {})",
+            cost_text(other_count, names.divisions)
+        );
+        Built {
+            program,
+            note: Some(note),
+        }
+    }
+}
+
+/// How a note names a function's two forms: each as the form taken, then as the
+/// other one; and whether the count it states names divisions ([`cost_text`]).
+pub(crate) struct FormNames {
+    pub(crate) closed: (&'static str, &'static str),
+    pub(crate) recursive: (&'static str, &'static str),
+    pub(crate) divisions: bool,
 }

@@ -6,7 +6,7 @@
 
 use super::arena::{Output, Program};
 use super::builder::{Builder, Built, ChainForm};
-use super::choice::{cheapest, cost_text};
+use super::choice::{FormNames, cheapest};
 use super::factor::{Combine, Entries, OutSpec};
 use super::terms::State;
 use crate::algebra::normal::{OpError, Poly};
@@ -116,31 +116,18 @@ impl<'a> Builder<'a> {
         let Some(recursive) = recursive.transpose() else {
             return Ok(closed.into());
         };
-        // The closed form first: it is kept on a tie.
-        let counts = [closed.count(), recursive.value.count()];
-        let chosen = match self.chain_form {
-            ChainForm::Recursive => 1,
-            _ => cheapest(&counts, |&c| c),
+        const NAMES: FormNames = FormNames {
+            closed: (
+                "the closed form M qdd + C + G a",
+                "the closed form M qdd + C + G a",
+            ),
+            recursive: (
+                "an unrolled recursive Newton–Euler pass over the chain",
+                "a recursive Newton–Euler pass over the chain",
+            ),
+            divisions: false,
         };
-        Ok(if chosen == 1 {
-            let note = format!(
-                "an unrolled recursive Newton–Euler pass over the chain (the closed form M qdd + C + G a would take {})",
-                cost_text(&counts[0], false)
-            );
-            Built {
-                program: self.keep(recursive),
-                note: Some(note),
-            }
-        } else {
-            let note = format!(
-                "the closed form M qdd + C + G a (a recursive Newton–Euler pass over the chain would take {})",
-                cost_text(&counts[1], false)
-            );
-            Built {
-                program: closed,
-                note: Some(note),
-            }
-        })
+        Ok(self.closed_or_recursive(closed, recursive, &NAMES))
     }
 
     /// `tau = M q̈ + C + G a`, through the basis form when there is one.

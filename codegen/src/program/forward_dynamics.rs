@@ -9,7 +9,7 @@
 use super::aba;
 use super::arena::{Arg, Program};
 use super::builder::{Builder, Built, ChainForm};
-use super::choice::{Candidate, cheapest, cost_text};
+use super::choice::{Candidate, FormNames, cheapest, cost_text};
 use super::factor::{Entries, OutSpec};
 use super::ldlt::partitions;
 use super::linearisation::{Solve, assemble};
@@ -42,31 +42,15 @@ impl<'a> Builder<'a> {
         let Some(recursive) = self.articulated_candidate()? else {
             return Ok(closed);
         };
-        // The factorisation first: it is kept on a tie.
-        let counts = [closed.program.count(), recursive.value.count()];
-        let chosen = match self.chain_form {
-            ChainForm::Recursive => 1,
-            _ => cheapest(&counts, |&c| c),
+        const NAMES: FormNames = FormNames {
+            closed: ("a factorisation of M", "the factorisation of M"),
+            recursive: (
+                "an unrolled articulated-body pass over the chain",
+                "an articulated-body pass over the chain",
+            ),
+            divisions: true,
         };
-        Ok(if chosen == 1 {
-            let note = format!(
-                "an unrolled articulated-body pass over the chain (the factorisation of M would take {})",
-                cost_text(&counts[0], true)
-            );
-            Built {
-                program: self.keep(recursive),
-                note: Some(note),
-            }
-        } else {
-            let note = format!(
-                "a factorisation of M (an articulated-body pass over the chain would take {})",
-                cost_text(&counts[1], true)
-            );
-            Built {
-                program: closed.program,
-                note: Some(note),
-            }
-        })
+        Ok(self.closed_or_recursive(closed.program, recursive, &NAMES))
     }
 
     /// The unrolled articulated-body `forward_dynamics` (see [`super::aba`]) on
