@@ -1,6 +1,6 @@
 //! A robot as the design needs it: its forward dynamics, linearisation,
 //! actuation and field force at given values, over `DVector`s, implemented for a
-//! generated module by [`robot!`](crate::robot).
+//! generated module by [`robot!`](crate::robot!).
 
 use nalgebra::{DMatrix, DVector};
 

@@ -109,7 +109,7 @@ pub struct Design {
     pub settings: Settings,
     /// The model the design was made from, named in every file it writes.
     pub provenance: Provenance,
-    /// The wheel's radius `R` [m], for the wheel's travel.
+    /// The wheel's radius `R` in metres, for the wheel's travel.
     pub wheel_radius: f64,
     pub points: Vec<Scheduled>,
     /// For each gain `K[i][j]`, row-major, its polynomial in the leg length.
