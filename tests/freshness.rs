@@ -43,7 +43,7 @@ fn stale_outputs_and_orphans_are_reported() {
     // The balance design's files are checked like the model's own.
     let gains = copy.join("generated/control/wheel_legged_lqr.h");
     let text = std::fs::read_to_string(&gains).unwrap();
-    std::fs::write(&gains, text.replacen("{-", "{ -", 1)).unwrap();
+    std::fs::write(&gains, text.replacen("\n", "\n// edited\n", 1)).unwrap();
     std::fs::copy(
         copy.join("generated/control/wheel_legged_push.svg"),
         copy.join("generated/control/old_design.svg"),
@@ -60,7 +60,7 @@ fn stale_outputs_and_orphans_are_reported() {
             },
             project::Stale::Differs {
                 path: "generated/control/wheel_legged_lqr.h".into(),
-                line: line_of(&text, "{-"),
+                line: 2,
             },
             project::Stale::Orphan {
                 path: "generated/control/old_design.svg".into(),
@@ -70,14 +70,6 @@ fn stale_outputs_and_orphans_are_reported() {
             },
         ]
     );
-}
-
-/// The 1-based line of the first occurrence of `needle`.
-fn line_of(text: &str, needle: &str) -> usize {
-    text[..text.find(needle).expect("the text holds it")]
-        .matches('\n')
-        .count()
-        + 1
 }
 
 fn copy_dir(from: &Path, to: &Path) {

@@ -53,7 +53,10 @@ pub struct Generated {
     pub programs: Programs,
     /// Each stage's name and wall time, in order.
     pub timings: Vec<(&'static str, Duration)>,
-    provenance: Provenance,
+    /// The model file as named, and the hash of its bytes (the provenance
+    /// lines without the command, which comes from the options).
+    model_path: String,
+    model_hash: u64,
     options: EmitOptions,
 }
 
@@ -61,7 +64,6 @@ impl Generated {
     /// The same derivation, emitted with other options (no second derivation:
     /// the tests emit one model in every trig mode and C set).
     pub fn with_options(mut self, options: EmitOptions) -> Generated {
-        self.provenance.regenerate = options.regenerate;
         self.options = options;
         self
     }
@@ -72,8 +74,12 @@ impl Generated {
     }
 
     /// Where the outputs come from: the lines every generated file starts with.
-    pub fn provenance(&self) -> &Provenance {
-        &self.provenance
+    pub fn provenance(&self) -> Provenance {
+        Provenance {
+            model_path: self.model_path.clone(),
+            hash: self.model_hash,
+            regenerate: self.options.regenerate,
+        }
     }
 
     /// How the emitted code computes sines and cosines: the options' choice, else
@@ -93,13 +99,13 @@ impl Generated {
     /// relative to the Markdown file: `generated/<model>.md` links `<model>.svg`.
     #[cfg(feature = "markdown")]
     pub fn markdown_with_picture(&self, link: Option<&str>) -> String {
-        crate::emit::markdown::render(&self.dynamics, &self.provenance.markdown(), link)
+        crate::emit::markdown::render(&self.dynamics, &self.provenance().markdown(), link)
     }
 
     /// `generated/<model>.svg`: the model drawn at its `[picture] pose`.
     #[cfg(feature = "markdown")]
     pub fn svg(&self) -> String {
-        crate::emit::picture::render(&self.dynamics.model, &self.provenance)
+        crate::emit::picture::render(&self.dynamics.model, &self.provenance())
     }
 
     /// The C header: the `double` and the `float` set, or only the `float` set
@@ -109,7 +115,7 @@ impl Generated {
         crate::emit::c::render(
             &self.dynamics,
             &self.programs,
-            &self.provenance,
+            &self.provenance(),
             self.options.float_only,
             self.trig(),
         )
@@ -139,7 +145,7 @@ impl Generated {
         crate::emit::rust::render(
             &self.dynamics,
             &self.programs,
-            &self.provenance,
+            &self.provenance(),
             self.trig(),
         )
     }
@@ -176,16 +182,12 @@ pub fn generate_with(
         )
     })?;
     lap("program", &mut timings);
-    let provenance = Provenance {
-        model_path: model_path.to_string(),
-        hash: model_hash(bytes),
-        regenerate: options.regenerate,
-    };
     Ok(Generated {
         dynamics,
         programs,
         timings,
-        provenance,
+        model_path: model_path.to_string(),
+        model_hash: model_hash(bytes),
         options,
     })
 }

@@ -6,7 +6,7 @@
 
 use lagrangen_control::Robot;
 use lagrangen_control::nalgebra::{DMatrix, DVector};
-use lagrangen_control::wheel_legged::{Design, Settings, design, robot};
+use lagrangen_control::wheel_legged::{Design, Settings, design_with, robot};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -24,8 +24,9 @@ fn main() -> ExitCode {
         .map_err(|e| format!("{path}: {e}"))
         .and_then(|bytes| lagrangen::generate(path, &bytes).map_err(|e| e.to_string()));
     let result = generated.and_then(|g| {
-        let d = design(&g, Settings::default()).map_err(|e| format!("{path}: {e}"))?;
         let r = robot(&g).map_err(|e| format!("{path}: {e}"))?;
+        let d = design_with(&r, g.provenance(), Settings::default())
+            .map_err(|e| format!("{path}: {e}"))?;
         Ok((d, r))
     });
     let (d, r) = match result {

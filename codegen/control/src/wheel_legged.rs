@@ -197,7 +197,7 @@ pub const STAGE: Extra<'static> = Extra {
 
 /// Runs the design on the model file's values.
 pub fn design(g: &Generated, settings: Settings) -> Result<Design, BalanceError> {
-    design_with(&robot(g)?, g.provenance().clone(), settings)
+    design_with(&robot(g)?, g.provenance(), settings)
 }
 
 /// Runs the design on a robot (the model at any parameter values).
@@ -206,14 +206,13 @@ pub fn design_with(
     provenance: Provenance,
     settings: Settings,
 ) -> Result<Design, BalanceError> {
-    let robot = robot.clone();
     let mut points = Vec::new();
     for &knee in &settings.knees {
-        let equilibrium = equilibrium_at(&robot, knee)?;
-        let gain = gain_at(&robot, &equilibrium, &settings.q_weight, &settings.r_weight)?;
+        let equilibrium = equilibrium_at(robot, knee)?;
+        let gain = gain_at(robot, &equilibrium, &settings.q_weight, &settings.r_weight)?;
         points.push(Scheduled {
             knee,
-            leg_length: leg_length(&robot, knee)?,
+            leg_length: leg_length(robot, knee)?,
             equilibrium,
             gain,
         });
@@ -242,7 +241,7 @@ pub fn design_with(
         .iter()
         .map(|s| {
             push_response(
-                &robot,
+                robot,
                 &s.equilibrium,
                 &s.gain,
                 settings.push_degrees,
@@ -254,7 +253,7 @@ pub fn design_with(
     Ok(Design {
         settings,
         provenance,
-        wheel_radius: parameter(&robot, "R")?,
+        wheel_radius: parameter(robot, "R")?,
         points,
         fits,
         fit_error,

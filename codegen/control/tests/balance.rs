@@ -8,6 +8,8 @@
 //! That `generated/control/` is what the design gives is the freshness test's.
 
 use lagrangen::Generated;
+use lagrangen_control::balance::BalanceError;
+use lagrangen_control::evaluated::EvaluationError;
 use lagrangen_control::wheel_legged::{
     self, Settings, design, equilibrium_at, leg_length, pitch, push_response,
 };
@@ -266,18 +268,28 @@ fn the_c_header_of_the_fit_compiles_cleanly_and_computes_the_fit() {
 
 #[test]
 fn a_model_without_the_designs_parameters_is_an_error_not_a_panic() {
-    // The cart-pole has no `l1`, `l2` or `R`: the design says which is missing.
-    let path = "model/cart_pole.toml";
-    let bytes = std::fs::read(root().join(path)).unwrap();
-    let g = lagrangen::generate(path, &bytes).unwrap();
-    let r = ModelRobot::new(&g, &[0.0, 9.81]);
-    match r {
-        Ok(r) => assert!(leg_length(&r, 0.5).is_err()),
-        Err(e) => panic!("the cart-pole evaluates: {e}"),
-    }
+    // A two-link chain from the catalogue: `l1`, but no `l2` (its last link has no
+    // length), no `R` and no actuators.
+    let text = lagrangen::planar_chain(2).unwrap();
+    let g = lagrangen::generate("model/planar_chain_2.toml", text.as_bytes()).unwrap();
+    let r = ModelRobot::new(&g, &[0.0, 9.81]).unwrap_or_else(|e| panic!("it evaluates: {e}"));
+    assert!(r.param("l1").is_ok());
+    assert_eq!(
+        leg_length(&r, 0.5).map(|_| ()),
+        Err(BalanceError::Model(EvaluationError::UnknownParameter(
+            "l2".into()
+        )))
+    );
     assert!(
         ModelRobot::new(&g, &[0.0]).is_err(),
         "a field vector of the wrong length"
+    );
+    // The stage's diagnostic names the model file instead of panicking.
+    let e = wheel_legged::outputs(&g).map(|_| ()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("model/planar_chain_2.toml: the balance design"),
+        "{e}"
     );
     assert_eq!(wheel_legged::STATE.len(), 2 * robot().nq());
 }

@@ -380,7 +380,7 @@ pub fn render_model_with(
         timings.push((stage.stage, start.elapsed()));
     }
     let module_doc = generated.rust_module_doc();
-    let provenance = generated.provenance().clone();
+    let provenance = generated.provenance();
     let dynamics = generated.dynamics;
     let reference = appendix_path(&name);
     if root.join(&reference).exists() {
