@@ -7,5 +7,6 @@ pub mod calculus;
 pub mod linear;
 pub mod normal;
 pub mod rational;
+pub mod rotation;
 pub mod short;
 pub mod symbols;

@@ -253,6 +253,8 @@ fn body(
         constant: &|x| literal(x, prec),
         sin: (if f64 { "sin(" } else { "sinf(" }, ")"),
         cos: (if f64 { "cos(" } else { "cosf(" }, ")"),
+        sqrt: (if f64 { "sqrt(" } else { "sqrtf(" }, ")"),
+        atan2: (if f64 { "atan2(" } else { "atan2f(" }, ", ", ")"),
         unused: &|out, a| writeln!(out, "    (void){a};").unwrap(),
         sincos: &|out, x, s, c, _| {
             writeln!(

@@ -239,6 +239,10 @@ pub struct Syntax<'a> {
     pub sin: (&'a str, &'a str),
     /// Around the argument of `cos`.
     pub cos: (&'a str, &'a str),
+    /// Around the argument of `sqrt`.
+    pub sqrt: (&'a str, &'a str),
+    /// `atan2(y, x)` as `(before y, between, after x)`.
+    pub atan2: (&'a str, &'a str, &'a str),
     /// Marks an input array as deliberately unused.
     pub unused: &'a dyn Fn(&mut String, &str),
     /// With inline trigonometry: defines temporaries `s` and `c` as the sine and
@@ -376,6 +380,18 @@ pub fn statements<'a>(
                 out.push_str(open);
                 names[a.0 as usize].push_to(out);
                 out.push_str(close);
+            }
+            Node::Sqrt(a) => {
+                out.push_str(syntax.sqrt.0);
+                names[a.0 as usize].push_to(out);
+                out.push_str(syntax.sqrt.1);
+            }
+            Node::Atan2(y, x) => {
+                out.push_str(syntax.atan2.0);
+                names[y.0 as usize].push_to(out);
+                out.push_str(syntax.atan2.1);
+                names[x.0 as usize].push_to(out);
+                out.push_str(syntax.atan2.2);
             }
             Node::Input(..) | Node::Const(_) => unreachable!("named above"),
         }

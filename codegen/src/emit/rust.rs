@@ -310,6 +310,8 @@ fn body<'a>(
         constant: &|x| format!("::nalgebra::convert::<f64, T>({x}f64)"),
         sin: ("", ".sin()"),
         cos: ("", ".cos()"),
+        sqrt: ("", ".sqrt()"),
+        atan2: ("", ".atan2(", ")"),
         unused: &|out, a| writeln!(out, "let _ = {a};").unwrap(),
         sincos: &|out, x, s, c, [read_s, read_c]| {
             let name = |t: usize, read: bool| if read { format!("t{t}") } else { "_".into() };

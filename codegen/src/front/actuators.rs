@@ -18,12 +18,15 @@ use toml::Spanned;
 const PROBES: usize = 4;
 
 impl Validator<'_> {
-    /// Validates the `[[actuator]]` tables; `generalized` are the model's `q`.
+    /// Validates the `[[actuator]]` tables; `generalized` are the open tree's
+    /// coordinates, of which `dependent` are fixed by loops (no motor drives those).
     pub(super) fn actuators(
         &mut self,
         raw: &[Spanned<RawActuator>],
         generalized: &[SymId],
+        dependent: &[SymId],
     ) -> Vec<Actuator> {
+        let independent = &generalized[..generalized.len() - dependent.len()];
         let mut out: Vec<(Actuator, std::ops::Range<usize>)> = Vec::new();
         let mut names: Vec<String> = Vec::new();
         for (i, a) in raw.iter().enumerate() {
@@ -40,13 +43,13 @@ impl Validator<'_> {
             }
             names.push(name.clone());
             let span = self.content_span(&a.drives);
-            if i == generalized.len() {
+            if i == independent.len() {
                 self.error(
                     ErrorKind::Model,
                     format!(
                         "the model has {} actuators but {} generalized coordinates: at most one actuator per coordinate",
                         raw.len(),
-                        generalized.len()
+                        independent.len()
                     ),
                     span.clone(),
                 );
@@ -65,6 +68,17 @@ impl Validator<'_> {
                     ErrorKind::Model,
                     format!(
                         "the quantity actuator `{name}` drives depends on `{bad}`; it may only use coordinates and parameters"
+                    ),
+                    span,
+                );
+                continue;
+            }
+            if let Some(&q) = dependent.iter().find(|&&q| drives.contains(q)) {
+                let q = self.symbols.name(q).to_string();
+                self.error(
+                    ErrorKind::Model,
+                    format!(
+                        "actuator `{name}` drives a quantity of `{q}`, a dependent coordinate that a loop fixes; motors drive independent coordinates (list `{q}` under `generalized` and make another coordinate dependent)"
                     ),
                     span,
                 );
@@ -118,7 +132,7 @@ impl Validator<'_> {
                 span,
             ));
         }
-        self.check_independent(&out, generalized);
+        self.check_independent(&out, independent);
         out.into_iter().map(|(a, _)| a).collect()
     }
 

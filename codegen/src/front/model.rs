@@ -19,8 +19,17 @@ pub struct Model {
     pub source: SourceFile,
     /// Every symbol.
     pub symbols: Symbols,
-    /// Generalized coordinates `q`, in order.
+    /// Generalized coordinates, in order: the independent `q` first, then the
+    /// [`Model::dependent`] ones that the loops fix (the open tree's coordinates,
+    /// in which the mechanics derives; the emitted functions take only `q`, see
+    /// [`Model::independent`]).
     pub generalized: Vec<SymId>,
+    /// How many of the last [`Model::generalized`] coordinates are dependent.
+    pub dependent: usize,
+    /// The closed loops, in file order.
+    pub loops: Vec<Loop>,
+    /// The virtual legs (`[[leg]]`), in file order.
+    pub legs: Vec<Leg>,
     /// Prescribed coordinates `r`, in order.
     pub prescribed: Vec<SymId>,
     /// Parameters in declaration order.
@@ -59,6 +68,26 @@ pub struct Model {
 }
 
 impl Model {
+    /// The independent coordinates `q`: what every emitted function takes.
+    pub fn independent(&self) -> &[SymId] {
+        &self.generalized[..self.generalized.len() - self.dependent]
+    }
+
+    /// The coordinates the loops fix, in `[coordinates] dependent` order.
+    pub fn dependent_coordinates(&self) -> &[SymId] {
+        &self.generalized[self.generalized.len() - self.dependent..]
+    }
+
+    /// The open tree: every coordinate independent, no loops (what the
+    /// mechanics derives; the loops then reduce it to [`Model::independent`]).
+    pub fn open_tree(&self) -> Model {
+        Model {
+            dependent: 0,
+            loops: Vec::new(),
+            ..self.clone()
+        }
+    }
+
     /// The model file's parameter values, in the order of [`Model::parameters`]
     /// (what `coeffs` reads as `p`).
     pub fn parameter_values(&self) -> Vec<f64> {
@@ -175,6 +204,49 @@ pub struct ChainLink {
     pub length: Poly,
     /// Joint to the centre of mass, along the link.
     pub com: Poly,
+}
+
+/// A closed loop: a point of one body that coincides with a point of another,
+/// closed by a dyad (two links, each turned by one dependent coordinate about a
+/// pivot that the independent coordinates place).
+#[derive(Clone, Debug)]
+pub struct Loop {
+    /// Its name.
+    pub name: String,
+    /// The sides `a` and `b`.
+    pub sides: [DyadSide; 2],
+    /// The assembly mode, `+1` or `−1`: the sign of `(O_b − O_a) × (P − O_a)`,
+    /// with `O` the pivots and `P` the loop point, kept at every configuration.
+    pub mode: i8,
+}
+
+/// One side of a loop's dyad: `point = pivot + R(turn · φ) arm`, `φ` its
+/// dependent coordinate.
+#[derive(Clone, Debug)]
+pub struct DyadSide {
+    /// The dependent coordinate that turns this side.
+    pub coordinate: SymId,
+    /// The side's point in the base frame (a function of every coordinate).
+    pub point: [Poly; 2],
+    /// What `φ` turns the point about: a function of the independent coordinates.
+    pub pivot: [Poly; 2],
+    /// `point − pivot` at `φ = 0`.
+    pub arm: [Poly; 2],
+    /// `+1` when `φ` turns the arm counter-clockwise, `−1` when clockwise.
+    pub turn: i8,
+    /// `|arm|²`, a function of the parameters only.
+    pub reach: Poly,
+}
+
+/// A virtual leg: the distance and the angle from one point to another.
+#[derive(Clone, Debug)]
+pub struct Leg {
+    /// Its name.
+    pub name: String,
+    /// The rows of its two points in `points` (`com` is row 0).
+    pub from: usize,
+    /// The point it reaches to.
+    pub to: usize,
 }
 
 /// A named point of the model, for kinematics (`P_points`, its Jacobians).

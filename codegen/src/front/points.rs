@@ -101,7 +101,7 @@ impl Validator<'_> {
     }
 
     /// `origin + R(θ) offset` of the named body.
-    fn attached(
+    pub(super) fn attached(
         &mut self,
         name: &str,
         body: &Spanned<String>,
@@ -190,7 +190,11 @@ impl Validator<'_> {
     }
 
     /// `[picture] pose`: each key a coordinate, each value finite.
-    pub(super) fn picture_pose(&mut self, raw: Option<&RawPicture>) -> Vec<(SymId, f64)> {
+    pub(super) fn picture_pose(
+        &mut self,
+        raw: Option<&RawPicture>,
+        dependent: &[SymId],
+    ) -> Vec<(SymId, f64)> {
         let mut out: Vec<(SymId, f64)> = Vec::new();
         for (key, value) in raw.map(|p| p.pose.as_slice()).unwrap_or_default() {
             let span = key.span();
@@ -203,6 +207,14 @@ impl Validator<'_> {
                     ErrorKind::Model,
                     format!(
                         "`{}` in [picture] pose is not a coordinate of the model",
+                        key.get_ref()
+                    ),
+                    span,
+                ),
+                Some(s) if dependent.contains(&s) => self.error(
+                    ErrorKind::Model,
+                    format!(
+                        "`{}` in [picture] pose is a dependent coordinate, which its loop fixes: pose the independent coordinates only",
                         key.get_ref()
                     ),
                     span,

@@ -24,7 +24,7 @@ pub(crate) struct SchemaError {
 }
 
 /// Every problem found, in document order (at least one).
-type Result<T> = std::result::Result<T, Vec<SchemaError>>;
+pub(super) type Result<T> = std::result::Result<T, Vec<SchemaError>>;
 
 fn error<T>(message: String, span: Range<usize>) -> Result<T> {
     Err(vec![SchemaError { message, span }])
@@ -61,6 +61,8 @@ pub(crate) struct RawModel {
     pub(crate) body: Vec<Spanned<RawBody>>,
     pub(crate) actuator: Vec<Spanned<RawActuator>>,
     pub(crate) point: Vec<Spanned<RawPoint>>,
+    pub(crate) loops: Vec<Spanned<super::loops::RawLoop>>,
+    pub(crate) legs: Vec<Spanned<super::loops::RawLeg>>,
     pub(crate) picture: Option<RawPicture>,
     pub(crate) emit: Option<RawEmit>,
 }
@@ -94,6 +96,8 @@ pub(crate) struct RawEmit {
 pub(crate) struct RawCoordinates {
     pub(crate) generalized: Spanned<Vec<Spanned<String>>>,
     pub(crate) prescribed: Vec<Spanned<String>>,
+    /// Fixed by the loops (`[[loop]]`).
+    pub(crate) dependent: Vec<Spanned<String>>,
 }
 
 pub(crate) struct RawParameter {
@@ -137,7 +141,7 @@ pub(crate) struct RawBody {
 }
 
 /// What a struct is expected to be in "invalid type" messages.
-const TABLE: &str = "a table";
+pub(super) const TABLE: &str = "a table";
 
 /// A TOML value as serde's `Unexpected` names it in "invalid type" messages (a
 /// datetime by its own name, which serde would not show).
@@ -153,7 +157,7 @@ fn unexpected(v: &DeValue<'_>) -> String {
     }
 }
 
-fn invalid<T>(v: &Spanned<DeValue<'_>>, expected: &str) -> Result<T> {
+pub(super) fn invalid<T>(v: &Spanned<DeValue<'_>>, expected: &str) -> Result<T> {
     error(
         format!(
             "invalid type: {}, expected {expected}",
@@ -163,14 +167,14 @@ fn invalid<T>(v: &Spanned<DeValue<'_>>, expected: &str) -> Result<T> {
     )
 }
 
-fn string(v: &Spanned<DeValue<'_>>) -> Result<Spanned<String>> {
+pub(super) fn string(v: &Spanned<DeValue<'_>>) -> Result<Spanned<String>> {
     match v.get_ref() {
         DeValue::String(s) => Ok(Spanned::new(v.span(), s.to_string())),
         _ => invalid(v, "a string"),
     }
 }
 
-fn strings(v: &Spanned<DeValue<'_>>) -> Result<Spanned<Vec<Spanned<String>>>> {
+pub(super) fn strings(v: &Spanned<DeValue<'_>>) -> Result<Spanned<Vec<Spanned<String>>>> {
     match v.get_ref() {
         DeValue::Array(items) => {
             let out = all_or_problems(items.iter().map(string))?;
@@ -182,7 +186,7 @@ fn strings(v: &Spanned<DeValue<'_>>) -> Result<Spanned<Vec<Spanned<String>>>> {
 
 /// A number: an integer or a float, as serde's `f64` takes either. Out of range is
 /// `toml`'s own message.
-fn number(v: &Spanned<DeValue<'_>>) -> Result<Spanned<f64>> {
+pub(super) fn number(v: &Spanned<DeValue<'_>>) -> Result<Spanned<f64>> {
     let overflow = |what: &str| error(format!("{what} number overflowed"), v.span());
     let x = match v.get_ref() {
         DeValue::Integer(i) => {
@@ -212,7 +216,7 @@ fn number(v: &Spanned<DeValue<'_>>) -> Result<Spanned<f64>> {
 /// The entries of a table as a struct with these `fields` sees them: each key must
 /// be one of them (serde's `deny_unknown_fields`); `read` takes each known entry in
 /// document order.
-struct Fields<'t, 'i> {
+pub(super) struct Fields<'t, 'i> {
     table: &'t DeTable<'i>,
     span: Range<usize>,
     names: &'static [&'static str],
@@ -220,7 +224,7 @@ struct Fields<'t, 'i> {
 
 impl<'t, 'i> Fields<'t, 'i> {
     /// A table value with these fields, or serde's "invalid type" for another value.
-    fn of(v: &'t Spanned<DeValue<'i>>, names: &'static [&'static str], what: &str) -> Result<Self> {
+    pub(super) fn of(v: &'t Spanned<DeValue<'i>>, names: &'static [&'static str], what: &str) -> Result<Self> {
         match v.get_ref() {
             DeValue::Table(table) => Fields::new(table, v.span(), names),
             _ => invalid(v, what),
@@ -235,7 +239,7 @@ impl<'t, 'i> Fields<'t, 'i> {
         Ok(Fields { table, span, names })
     }
 
-    fn get(&self, name: &str) -> Option<&'t Spanned<DeValue<'i>>> {
+    pub(super) fn get(&self, name: &str) -> Option<&'t Spanned<DeValue<'i>>> {
         debug_assert!(self.names.contains(&name), "`{name}` is a field");
         self.table
             .iter()
@@ -243,7 +247,7 @@ impl<'t, 'i> Fields<'t, 'i> {
             .map(|(_, v)| v)
     }
 
-    fn optional<T>(
+    pub(super) fn optional<T>(
         &self,
         name: &str,
         read: impl Fn(&'t Spanned<DeValue<'i>>) -> Result<T>,
@@ -251,7 +255,7 @@ impl<'t, 'i> Fields<'t, 'i> {
         self.get(name).map(read).transpose()
     }
 
-    fn required<T>(
+    pub(super) fn required<T>(
         &self,
         name: &str,
         read: impl Fn(&'t Spanned<DeValue<'i>>) -> Result<T>,
@@ -284,7 +288,7 @@ fn one_of(names: &[&str]) -> String {
 /// in that order: each key that is no field (serde's `deny_unknown_fields`) and
 /// each field's value that `each` rejects. Only when there is none does the caller
 /// go on to report the first missing field, in the order of its fields.
-fn in_order<'t, 'i>(f: &Fields<'t, 'i>, mut each: impl FnMut(&str) -> Result<()>) -> Result<()> {
+pub(super) fn in_order<'t, 'i>(f: &Fields<'t, 'i>, mut each: impl FnMut(&str) -> Result<()>) -> Result<()> {
     let mut problems = Vec::new();
     for (key, _) in f.table.iter() {
         let name: &str = key.get_ref();
@@ -318,6 +322,8 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
         "body",
         "actuator",
         "point",
+        "loop",
+        "leg",
         "picture",
         "emit",
     ];
@@ -335,6 +341,8 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
     let mut body = None;
     let mut actuator = None;
     let mut point = None;
+    let mut loops = None;
+    let mut legs = None;
     let mut picture = None;
     let mut emit = None;
     in_order(&f, |key| {
@@ -351,6 +359,8 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
             "body" => body = Some(read_bodies(v)?),
             "actuator" => actuator = Some(read_array(v, read_actuator)?),
             "point" => point = Some(read_array(v, read_point)?),
+            "loop" => loops = Some(read_array(v, super::loops::read_loop)?),
+            "leg" => legs = Some(read_array(v, super::loops::read_leg)?),
             "picture" => picture = Some(read_picture(v)?),
             _ => emit = Some(read_emit(v)?),
         }
@@ -374,18 +384,22 @@ pub(crate) fn read(doc: &Spanned<DeTable<'_>>) -> Result<RawModel> {
         body: body.unwrap_or_default(),
         actuator: actuator.unwrap_or_default(),
         point: point.unwrap_or_default(),
+        loops: loops.unwrap_or_default(),
+        legs: legs.unwrap_or_default(),
         picture,
         emit,
     })
 }
 
 fn read_coordinates(v: &Spanned<DeValue<'_>>) -> Result<RawCoordinates> {
-    let f = Fields::of(v, &["generalized", "prescribed"], TABLE)?;
+    let f = Fields::of(v, &["generalized", "prescribed", "dependent"], TABLE)?;
     let mut prescribed = Vec::new();
+    let mut dependent = Vec::new();
     let mut generalized = None;
     in_order(&f, |key| {
         match key {
             "generalized" => generalized = Some(f.required("generalized", strings)?),
+            "dependent" => dependent = f.required("dependent", strings)?.into_inner(),
             _ => prescribed = f.required("prescribed", strings)?.into_inner(),
         }
         Ok(())
@@ -396,6 +410,7 @@ fn read_coordinates(v: &Spanned<DeValue<'_>>) -> Result<RawCoordinates> {
             None => f.required("generalized", strings)?,
         },
         prescribed,
+        dependent,
     })
 }
 
@@ -497,7 +512,7 @@ fn read_chain(v: &Spanned<DeValue<'_>>) -> Result<Spanned<RawChain>> {
 }
 
 /// An array of tables (`[[chain.link]]`, `[[body]]`), each read by `read`.
-fn read_array<T>(
+pub(super) fn read_array<T>(
     v: &Spanned<DeValue<'_>>,
     read: impl Fn(&Spanned<DeValue<'_>>) -> Result<T>,
 ) -> Result<Vec<Spanned<T>>> {

@@ -245,11 +245,14 @@ impl Validator<'_> {
             out
         };
         let prescribed = coordinate(&mut self, &raw.coordinates.prescribed, Role::Prescribed);
-        let generalized = coordinate(
+        let mut generalized = coordinate(
             &mut self,
             raw.coordinates.generalized.get_ref(),
             Role::Generalized,
         );
+        // The dependent coordinates are the open tree's last generalized ones.
+        let dependent = coordinate(&mut self, &raw.coordinates.dependent, Role::Generalized);
+        generalized.extend(&dependent);
         if raw.coordinates.generalized.get_ref().is_empty() {
             let span = raw.coordinates.generalized.span();
             self.error(
@@ -411,7 +414,7 @@ impl Validator<'_> {
             }
         }
 
-        let actuators = self.actuators(&raw.actuator, &generalized);
+        let actuators = self.actuators(&raw.actuator, &generalized, &dependent);
         // Every body the file declares, valid or not: a point on a body whose own
         // table had an error is not reported again (that body is not in `bodies`).
         let declared: Vec<String> = raw
@@ -429,7 +432,26 @@ impl Validator<'_> {
             .collect();
         let points = self.points(&raw.point, &bodies, &declared);
         let com = self.centre_of_mass(&bodies);
-        let picture_pose = self.picture_pose(raw.picture.as_ref());
+        let picture_pose = self.picture_pose(raw.picture.as_ref(), &dependent);
+        let dependent_span = raw
+            .coordinates
+            .dependent
+            .first()
+            .zip(raw.coordinates.dependent.last())
+            .map_or(raw.coordinates.generalized.span(), |(a, b)| {
+                a.span().start..b.span().end
+            });
+        let loops = self.loops(
+            &raw.loops,
+            &bodies,
+            &declared,
+            &dependent,
+            &picture_pose,
+            dependent_span,
+        );
+        let declared_points: Vec<String> =
+            raw.point.iter().map(|p| p.get_ref().name.get_ref().clone()).collect();
+        let legs = self.legs(&raw.legs, &points, &declared_points);
 
         let (Some((com, inverse_mass)), true) = (com, self.errors.is_empty()) else {
             return Err(Error {
@@ -457,6 +479,9 @@ impl Validator<'_> {
             source,
             symbols: self.symbols,
             generalized,
+            dependent: dependent.len(),
+            loops,
+            legs,
             prescribed,
             parameters,
             field,

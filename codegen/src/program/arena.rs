@@ -92,6 +92,10 @@ pub enum Node {
     Sin(Id),
     /// `cos(a)`.
     Cos(Id),
+    /// `sqrt(a)` (only where a loop's dyad closes, of a positive value).
+    Sqrt(Id),
+    /// `atan2(y, x)`, in `(−π, π]` (a loop's dependent angles, a leg's angle).
+    Atan2(Id, Id),
 }
 
 /// How many operations of each kind a function performs.
@@ -109,6 +113,10 @@ pub struct OpCount {
     pub sin: usize,
     /// Cosine calls.
     pub cos: usize,
+    /// Square roots.
+    pub sqrt: usize,
+    /// `atan2` calls.
+    pub atan2: usize,
 }
 
 impl OpCount {
@@ -127,7 +135,16 @@ impl std::fmt::Display for OpCount {
         if self.div > 0 {
             write!(f, "{} div, ", self.div)?;
         }
-        write!(f, "{} sin, {} cos", self.sin, self.cos)
+        write!(f, "{} sin, {} cos", self.sin, self.cos)?;
+        // Square roots and `atan2` only close loops and measure legs: named
+        // where there are any, like divisions.
+        if self.sqrt > 0 {
+            write!(f, ", {} sqrt", self.sqrt)?;
+        }
+        if self.atan2 > 0 {
+            write!(f, ", {} atan2", self.atan2)?;
+        }
+        Ok(())
     }
 }
 
@@ -267,11 +284,17 @@ impl Program {
                 continue;
             }
             match self.nodes[i] {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+                Node::Add(a, b)
+                | Node::Sub(a, b)
+                | Node::Mul(a, b)
+                | Node::Div(a, b)
+                | Node::Atan2(a, b) => {
                     live[a.0 as usize] = true;
                     live[b.0 as usize] = true;
                 }
-                Node::Neg(a) | Node::Sin(a) | Node::Cos(a) => live[a.0 as usize] = true,
+                Node::Neg(a) | Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) => {
+                    live[a.0 as usize] = true
+                }
                 Node::Input(..) | Node::Const(..) => {}
             }
         }
@@ -362,6 +385,8 @@ impl Program {
                 Node::Neg(..) => c.neg += 1,
                 Node::Sin(..) => c.sin += 1,
                 Node::Cos(..) => c.cos += 1,
+                Node::Sqrt(..) => c.sqrt += 1,
+                Node::Atan2(..) => c.atan2 += 1,
                 Node::Input(..) | Node::Const(..) => {}
             }
         }
@@ -385,6 +410,8 @@ impl Program {
                 Node::Neg(a) => -x(a),
                 Node::Sin(a) => x(a).sin(),
                 Node::Cos(a) => x(a).cos(),
+                Node::Sqrt(a) => x(a).sqrt(),
+                Node::Atan2(a, b) => x(a).atan2(x(b)),
             };
         }
         self.outputs
@@ -523,6 +550,8 @@ fn remap(node: Node, map: &[Option<Id>]) -> Option<Node> {
         Node::Neg(a) => Node::Neg(m(a)?),
         Node::Sin(a) => Node::Sin(m(a)?),
         Node::Cos(a) => Node::Cos(m(a)?),
+        Node::Sqrt(a) => Node::Sqrt(m(a)?),
+        Node::Atan2(a, b) => Node::Atan2(m(a)?, m(b)?),
         n @ (Node::Input(..) | Node::Const(..)) => n,
     })
 }

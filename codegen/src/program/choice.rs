@@ -16,7 +16,7 @@ use super::coefficients::Added;
 /// in 0.94 × the time of 1 + 2 blocks (88, two) and 0.87 × the scalar `LDLᵀ`
 /// (85, three), which a weight of twenty orders rightly (BENCHMARKS.md).
 pub(crate) fn cost(c: &OpCount) -> usize {
-    c.arithmetic() + 20 * (c.div + c.sin + c.cos)
+    c.arithmetic() + 20 * (c.div + c.sin + c.cos + c.sqrt + c.atan2)
 }
 
 /// The index of the cheapest candidate by [`cost`] of its operations, the
