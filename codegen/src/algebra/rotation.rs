@@ -108,18 +108,35 @@ mod tests {
             out
         };
         let p = Poly::symbol(x)
-            .add(&Poly::symbol(l).mul(&Poly::trig(Func::Cos, angle(&[(a, 1), (s, 1)]))).unwrap())
+            .add(
+                &Poly::symbol(l)
+                    .mul(&Poly::trig(Func::Cos, angle(&[(a, 1), (s, 1)])))
+                    .unwrap(),
+            )
             .unwrap()
-            .add(&Poly::trig(Func::Sin, angle(&[(s, 1), (a, -1)])).scale(Rational::int(3)).unwrap())
+            .add(
+                &Poly::trig(Func::Sin, angle(&[(s, 1), (a, -1)]))
+                    .scale(Rational::int(3))
+                    .unwrap(),
+            )
             .unwrap();
         let split = p.split_by_angle(s).unwrap();
         assert_eq!(split.free, Poly::symbol(x));
         // cos(a + s) = cos s cos a − sin s sin a; sin(s − a) = sin s cos a − cos s sin a.
-        let (ca, sa) = (Poly::trig(Func::Cos, Angle::of(a)), Poly::trig(Func::Sin, Angle::of(a)));
+        let (ca, sa) = (
+            Poly::trig(Func::Cos, Angle::of(a)),
+            Poly::trig(Func::Sin, Angle::of(a)),
+        );
         let three = Rational::int(3);
         let lp = Poly::symbol(l);
-        assert_eq!(split.cos, lp.mul(&ca).unwrap().sub(&sa.scale(three).unwrap()).unwrap());
-        assert_eq!(split.sin, ca.scale(three).unwrap().sub(&lp.mul(&sa).unwrap()).unwrap());
+        assert_eq!(
+            split.cos,
+            lp.mul(&ca).unwrap().sub(&sa.scale(three).unwrap()).unwrap()
+        );
+        assert_eq!(
+            split.sin,
+            ca.scale(three).unwrap().sub(&lp.mul(&sa).unwrap()).unwrap()
+        );
         let rebuilt = split
             .free
             .add(&split.cos.mul(&Poly::trig(Func::Cos, Angle::of(s))).unwrap())
@@ -134,7 +151,13 @@ mod tests {
         let mut symbols = Symbols::new();
         let s = symbols.add_coordinate("s", Role::Generalized).unwrap();
         let twice = Angle::default().combine(&Angle::of(s), 2).unwrap();
-        assert_eq!(Poly::symbol(s).split_by_angle(s), Err(SplitError::Polynomial));
-        assert_eq!(Poly::trig(Func::Sin, twice).split_by_angle(s), Err(SplitError::Multiple));
+        assert_eq!(
+            Poly::symbol(s).split_by_angle(s),
+            Err(SplitError::Polynomial)
+        );
+        assert_eq!(
+            Poly::trig(Func::Sin, twice).split_by_angle(s),
+            Err(SplitError::Multiple)
+        );
     }
 }

@@ -81,7 +81,7 @@ pub fn render(
         TrigMode::Inline => "#include <stdint.h>\n#include <string.h>\n",
     };
     writeln!(out, "#ifndef {guard}\n#define {guard}\n\n{includes}\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n").unwrap();
-    writeln!(out, "#define {name}_NQ {}", m.generalized.len()).unwrap();
+    writeln!(out, "#define {name}_NQ {}", m.independent().len()).unwrap();
     writeln!(out, "#define {name}_NR {}", m.prescribed.len()).unwrap();
     writeln!(out, "#define {name}_NA {}", m.inputs.len()).unwrap();
     writeln!(out, "#define {name}_NU {}", d.nu()).unwrap();
@@ -90,6 +90,20 @@ pub fn render(
     writeln!(out, "#define {name}_NP {}", p.points.len()).unwrap();
     for (i, point) in p.points.iter().enumerate() {
         writeln!(out, "#define {name}_POINT_{} {i}", point.to_uppercase()).unwrap();
+    }
+    // Only models with loops or legs have these (no zero-length arrays).
+    if m.dependent > 0 {
+        writeln!(out, "#define {name}_NDEP {}", m.dependent).unwrap();
+        for (i, &q) in m.dependent_coordinates().iter().enumerate() {
+            let q = m.symbols.name(q).to_uppercase();
+            writeln!(out, "#define {name}_DEP_{q} {i}").unwrap();
+        }
+    }
+    if !m.legs.is_empty() {
+        writeln!(out, "#define {name}_NL {}", m.legs.len()).unwrap();
+        for (i, leg) in m.legs.iter().enumerate() {
+            writeln!(out, "#define {name}_LEG_{} {i}", leg.name.to_uppercase()).unwrap();
+        }
     }
     let precisions: &[Precision] = if f32_only {
         &[Precision::F32]
@@ -343,6 +357,10 @@ fn c_length(name: &str, shape: Shape) -> String {
             Dim::Np2 => {
                 factor *= 2;
                 names.push(format!("{name}_NP"));
+            }
+            Dim::Nl2 => {
+                factor *= 2;
+                names.push(format!("{name}_NL"));
             }
             Dim::Two => factor *= 2,
             Dim::Nv => names.push(format!("({name}_NQ + {name}_NR)")),

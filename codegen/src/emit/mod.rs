@@ -44,14 +44,17 @@ pub fn arg_name(a: Arg) -> &'static str {
 pub fn dim_len(d: &Dynamics, p: &Programs, dim: Dim) -> usize {
     let m = &d.model;
     match dim {
-        Dim::Nq => m.generalized.len(),
+        Dim::Nq => m.independent().len(),
         Dim::Nr => m.prescribed.len(),
         Dim::Na => m.inputs.len(),
         Dim::Nu => d.nu(),
-        Dim::Nx => 2 * m.generalized.len(),
+        Dim::Nx => 2 * m.independent().len(),
         Dim::Np => p.points.len(),
         Dim::Np2 => 2 * p.points.len(),
-        Dim::Nv => m.generalized.len() + m.prescribed.len(),
+        Dim::Nv => m.independent().len() + m.prescribed.len(),
+        Dim::Ndep => m.dependent,
+        Dim::Nl => m.legs.len(),
+        Dim::Nl2 => 2 * m.legs.len(),
         Dim::Nk => p.coefficients.len(),
         Dim::Nb => p.base.len(),
         Dim::Two => 2,
@@ -99,7 +102,7 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         String::new(),
         "tau = M(q, r) qdd + C(q, qd, r, rd) + G(q, r) a".to_string(),
         String::new(),
-        format!("q = ({}): generalized coordinates; tau has one entry per q", names(&m.generalized)),
+        format!("q = ({}): generalized coordinates; tau has one entry per q", names(m.independent())),
         if m.prescribed.is_empty() {
             "r = (): the model has no prescribed coordinates (r and rd are unused)".to_string()
         } else {
@@ -118,7 +121,11 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         format!("params = ({})", m.parameters.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(", ")),
         "M is row-major NQ x NQ; G is row-major NQ x NA (joints x field components, so tau = M qdd + C + G a).".to_string(),
         "forward_dynamics gives qdd = M^-1 (B u - C - G a); linearize gives it with A = df/dx (NX x NX) and Bx = df/du (NX x NU), row-major, for xdot = f(x, u), x = (q, qd).".to_string(),
-        format!("C = H(q, r) w^2 with w = ({}), squared entry by entry.", m.velocity_basis.iter().map(|w| w.linear_text(s)).collect::<Vec<_>>().join(", ")),
+        if m.loops.is_empty() {
+            format!("C = H(q, r) w^2 with w = ({}), squared entry by entry.", m.velocity_basis.iter().map(|w| w.linear_text(s)).collect::<Vec<_>>().join(", "))
+        } else {
+            loops_line(m)
+        },
         format!(
             "points gives pos (NP x 2) of the NP = {} points ({}: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.",
             p.points.len(),
@@ -126,8 +133,17 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         ),
         "energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.".to_string(),
         identifiability(p),
-        "k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.".to_string(),
     ];
+    if !m.legs.is_empty() {
+        out.push(format!(
+            "leg gives each leg's (L, phi) (NL x 2, NL = {}: {}): the distance from its first point to its second and that direction's angle from the upward vertical, counter-clockwise, in (-pi, pi]; leg_jacobian gives J = d(L, phi)/dq (2 NL x NQ), so that virtual model control is tau = J^T (F, Tp).",
+            m.legs.len(),
+            m.legs.iter().map(|l| format!("{} from {} to {}", l.name, p.points[l.from], p.points[l.to])).collect::<Vec<_>>().join(", ")
+        ));
+    }
+    out.extend([
+        "k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.".to_string(),
+    ]);
     if let Some(why) = d.basis_choice.explanation(m, &|x| x.to_string()) {
         out.insert(out.len() - 1, why);
     }
@@ -144,6 +160,33 @@ pub fn description(d: &Dynamics, p: &Programs) -> Vec<String> {
         out.push(format!("  {name:<18} {count}"));
     }
     out
+}
+
+/// How a loop model's functions are made, in place of `C = H w²`.
+fn loops_line(m: &crate::front::model::Model) -> String {
+    let s = &m.symbols;
+    let dep: Vec<&str> = m
+        .dependent_coordinates()
+        .iter()
+        .map(|&q| s.name(q))
+        .collect();
+    let loops: Vec<String> = m
+        .loops
+        .iter()
+        .map(|l| {
+            format!(
+                "{} ({} and {})",
+                l.name,
+                s.name(l.sides[0].coordinate),
+                s.name(l.sides[1].coordinate)
+            )
+        })
+        .collect();
+    format!(
+        "Loops: {} fix the dependent coordinates qdep = ({}) in closed form (a dyad each: one sqrt, two atan2), which closure gives (NDEP). Every function here is the open tree's in (q, qdep), reduced by S = d(q, qdep)/dq (qdep_dot = S_dep qd, from a 2 x 2 solve per loop): M = S^T M_tree S, C = S^T (M_tree sigma + C_tree(q, qdep, S qd)) with sigma the tree's accelerations when qdd = 0 (C is not a trigonometric polynomial, so it is not written as H w^2), G = S^T G_tree, B = S^T B_tree, J = J_tree S. regressor, base_regressor and base_parameters hold at the model file's lengths: S depends on them, so tau = Y k holds for other inertial values but not for other lengths.",
+        loops.join(", "),
+        dep.join(", ")
+    )
 }
 
 /// What the regressor's columns can tell apart: `NB` of the `NK` lumped

@@ -47,7 +47,7 @@ fn source_with(d: &Dynamics, p: &Programs, trig: TrigMode, bodies: &mut Bodies) 
     // through `include!`; the module's documentation is [`module_doc`], for whoever
     // declares the module.
     for (name, what, n) in [
-        ("NQ", "generalized coordinates `q`", m.generalized.len()),
+        ("NQ", "generalized coordinates `q`", m.independent().len()),
         ("NR", "prescribed coordinates `r`", m.prescribed.len()),
         (
             "NA",
@@ -58,7 +58,7 @@ fn source_with(d: &Dynamics, p: &Programs, trig: TrigMode, bodies: &mut Bodies) 
         (
             "NX",
             "states `x = (q, qd)` of the linearisation",
-            2 * m.generalized.len(),
+            2 * m.independent().len(),
         ),
         ("NK", "lumped coefficients `k`", p.coefficients.len()),
         (
@@ -71,9 +71,23 @@ fn source_with(d: &Dynamics, p: &Programs, trig: TrigMode, bodies: &mut Bodies) 
         (
             "NV",
             "velocities `(qd, rd)`, `NQ + NR`",
-            m.generalized.len() + m.prescribed.len(),
+            m.independent().len() + m.prescribed.len(),
         ),
-    ] {
+    ]
+    .into_iter()
+    .chain((m.dependent > 0).then_some((
+        "NDEP",
+        "dependent coordinates `qdep` that the loops fix",
+        m.dependent,
+    )))
+    .chain(
+        [
+            ("NL", "legs", m.legs.len()),
+            ("NL2", "legs' lengths and angles, `2 NL`", 2 * m.legs.len()),
+        ]
+        .into_iter()
+        .filter(|_| !m.legs.is_empty()),
+    ) {
         writeln!(
             out,
             "#[doc = \" Number of {what}.\"]\npub const {name}: usize = {n};"
@@ -85,6 +99,24 @@ fn source_with(d: &Dynamics, p: &Programs, trig: TrigMode, bodies: &mut Bodies) 
             out,
             "#[doc = \" The row of point `{point}` in `points`.\"]\npub const POINT_{}: usize = {i};",
             point.to_uppercase()
+        )
+        .unwrap();
+    }
+    for (i, &q) in m.dependent_coordinates().iter().enumerate() {
+        let q = m.symbols.name(q);
+        writeln!(
+            out,
+            "#[doc = \" The entry of `{q}` in `closure`'s `qdep`.\"]\npub const DEP_{}: usize = {i};",
+            q.to_uppercase()
+        )
+        .unwrap();
+    }
+    for (i, leg) in m.legs.iter().enumerate() {
+        writeln!(
+            out,
+            "#[doc = \" The row of leg `{}` in `leg` (and rows `2 LEG_{1}`, `2 LEG_{1} + 1` of `leg_jacobian`).\"]\npub const LEG_{1}: usize = {i};",
+            leg.name,
+            leg.name.to_uppercase()
         )
         .unwrap();
     }

@@ -13,16 +13,14 @@
 use super::diag::{ErrorKind, nearest};
 use super::model::{Body, DyadSide, Leg, Loop, Point};
 use super::points::COM;
-use super::schema::{
-    Fields, Result, TABLE, in_order, invalid, number, string, strings,
-};
+use super::schema::{Fields, Result, TABLE, in_order, invalid, number, string, strings};
 use super::validate::Validator;
 use crate::algebra::normal::{OpError, Poly};
 use crate::algebra::rotation::SplitError;
 use crate::algebra::symbols::{SymId, SymbolKind};
 use std::f64::consts::PI;
 use toml::Spanned;
-use toml::de::{DeValue};
+use toml::de::DeValue;
 
 pub(crate) struct RawLoop {
     pub(crate) name: Spanned<String>,
@@ -141,7 +139,10 @@ fn solve(n: &Numbers, turn: [i8; 2], s: f64) -> Option<[f64; 2]> {
     }
     let root = h2.sqrt();
     // (P − O_a)·d², and (P − O_b)·d² = that − d²·D.
-    let wa = [alpha * d[0] - s * root * d[1], alpha * d[1] + s * root * d[0]];
+    let wa = [
+        alpha * d[0] - s * root * d[1],
+        alpha * d[1] + s * root * d[0],
+    ];
     let wb = [wa[0] - d2 * d[0], wa[1] - d2 * d[1]];
     let angle = |arm: [f64; 2], w: [f64; 2], turn: i8| {
         let cross = arm[0] * w[1] - arm[1] * w[0];
@@ -190,20 +191,26 @@ impl Validator<'_> {
             self.check_name(&r.name, "loop");
             if names.contains(&name) {
                 let span = self.content_span(&r.name);
-                self.error(ErrorKind::Duplicate, format!("loop `{name}` is declared twice"), span);
+                self.error(
+                    ErrorKind::Duplicate,
+                    format!("loop `{name}` is declared twice"),
+                    span,
+                );
                 continue;
             }
             names.push(name.clone());
-            let sides = [("a", &r.a), ("b", &r.b)].map(|(which, p)| {
-                self.side(&name, which, p, bodies, declared, dependent)
-            });
+            let sides = [("a", &r.a), ("b", &r.b)]
+                .map(|(which, p)| self.side(&name, which, p, bodies, declared, dependent));
             let [Some(a), Some(b)] = sides else { continue };
             if a.coordinate == b.coordinate {
                 let q = self.symbols.name(a.coordinate).to_string();
                 self.error(ErrorKind::Model, format!("loop `{name}`: both of its points are turned by `{q}`; a dyad has two links, each turned by its own dependent coordinate"), l.span());
                 continue;
             }
-            if let Some(&q) = [a.coordinate, b.coordinate].iter().find(|q| used.contains(q)) {
+            if let Some(&q) = [a.coordinate, b.coordinate]
+                .iter()
+                .find(|q| used.contains(q))
+            {
                 let q = self.symbols.name(q).to_string();
                 self.error(ErrorKind::Model, format!("loop `{name}` is closed by `{q}`, which an earlier loop fixes already: each dependent coordinate belongs to one loop"), l.span());
                 continue;
@@ -234,8 +241,11 @@ impl Validator<'_> {
         let label = format!("{name}.{which}");
         let point: Point = self.attached(&label, &r.body, &r.offset, bodies, declared)?;
         let span = p.span();
-        let turning: Vec<SymId> =
-            dependent.iter().copied().filter(|&q| point.position.iter().any(|x| x.contains(q))).collect();
+        let turning: Vec<SymId> = dependent
+            .iter()
+            .copied()
+            .filter(|&q| point.position.iter().any(|x| x.contains(q)))
+            .collect();
         let body = &r.body.get_ref();
         let [coordinate] = turning[..] else {
             let what = if turning.is_empty() {
@@ -254,12 +264,18 @@ impl Validator<'_> {
         let refuse = |this: &mut Self, why: &str| {
             this.error(ErrorKind::Model, format!("loop `{name}`: point `{which}` (on `{body}`) is not turned by `{q}` about a fixed pivot ({why}), so the loop is not a dyad that lagrangen solves in closed form (two links, three revolute joints, meeting at the loop point)"), span.clone());
         };
-        let split: std::result::Result<Vec<_>, SplitError> =
-            point.position.iter().map(|x| x.split_by_angle(coordinate)).collect();
+        let split: std::result::Result<Vec<_>, SplitError> = point
+            .position
+            .iter()
+            .map(|x| x.split_by_angle(coordinate))
+            .collect();
         let split = match split {
             Ok(s) => s,
             Err(SplitError::Polynomial) => {
-                refuse(self, &format!("its distance from the pivot changes with `{q}`"));
+                refuse(
+                    self,
+                    &format!("its distance from the pivot changes with `{q}`"),
+                );
                 return None;
             }
             Err(SplitError::Multiple) => {
@@ -267,7 +283,11 @@ impl Validator<'_> {
                 return None;
             }
             Err(SplitError::Op(_)) => {
-                self.error(ErrorKind::Overflow, format!("rational overflow while reading loop `{name}`"), span);
+                self.error(
+                    ErrorKind::Overflow,
+                    format!("rational overflow while reading loop `{name}`"),
+                    span,
+                );
                 return None;
             }
         };
@@ -295,18 +315,35 @@ impl Validator<'_> {
             .find(|&&d| pivot.iter().chain(&arm).any(|p| p.contains(d)))
         {
             let other = self.symbols.name(*other).to_string();
-            refuse(self, &format!("its pivot moves with `{other}`, another dependent coordinate"));
+            refuse(
+                self,
+                &format!("its pivot moves with `{other}`, another dependent coordinate"),
+            );
             return None;
         }
-        let reach = match arm[0].mul(&arm[0]).and_then(|xx| xx.add(&arm[1].mul(&arm[1])?)) {
+        let reach = match arm[0]
+            .mul(&arm[0])
+            .and_then(|xx| xx.add(&arm[1].mul(&arm[1])?))
+        {
             Ok(r) => r,
             Err(_) => {
-                self.error(ErrorKind::Overflow, format!("rational overflow while reading loop `{name}`"), span);
+                self.error(
+                    ErrorKind::Overflow,
+                    format!("rational overflow while reading loop `{name}`"),
+                    span,
+                );
                 return None;
             }
         };
-        if reach.symbols().iter().any(|&s| self.symbols.get(s).kind != SymbolKind::Parameter) {
-            refuse(self, "its distance from the pivot changes with the configuration");
+        if reach
+            .symbols()
+            .iter()
+            .any(|&s| self.symbols.get(s).kind != SymbolKind::Parameter)
+        {
+            refuse(
+                self,
+                "its distance from the pivot changes with the configuration",
+            );
             return None;
         }
         Some(DyadSide {
@@ -320,7 +357,10 @@ impl Validator<'_> {
     }
 
     fn names(&self, ids: &[SymId]) -> String {
-        ids.iter().map(|&q| format!("`{}`", self.symbols.name(q))).collect::<Vec<_>>().join(", ")
+        ids.iter()
+            .map(|&q| format!("`{}`", self.symbols.name(q)))
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 
     /// The mode whose solution at the picture's pose is nearest `near`, after
@@ -340,19 +380,30 @@ impl Validator<'_> {
             let found = self.symbols.lookup(key.get_ref());
             match coordinates.iter().position(|&q| Some(q) == found) {
                 Some(i) if wanted[i].is_some() => {
-                    self.error(ErrorKind::Duplicate, format!("`{}` is given twice in `near`", key.get_ref()), span);
+                    self.error(
+                        ErrorKind::Duplicate,
+                        format!("`{}` is given twice in `near`", key.get_ref()),
+                        span,
+                    );
                     ok = false;
                 }
                 Some(i) if value.get_ref().is_finite() => wanted[i] = Some(*value.get_ref()),
                 Some(_) => {
-                    self.error(ErrorKind::InvalidValue, format!("`near` of `{}` must be a finite number", key.get_ref()), value.span());
+                    self.error(
+                        ErrorKind::InvalidValue,
+                        format!("`near` of `{}` must be a finite number", key.get_ref()),
+                        value.span(),
+                    );
                     ok = false;
                 }
                 None => {
                     let own = self.names(&coordinates);
-                    let hint = nearest(key.get_ref(), coordinates.iter().map(|&q| self.symbols.name(q)))
-                        .map(|g| format!(" (did you mean `{g}`?)"))
-                        .unwrap_or_default();
+                    let hint = nearest(
+                        key.get_ref(),
+                        coordinates.iter().map(|&q| self.symbols.name(q)),
+                    )
+                    .map(|g| format!(" (did you mean `{g}`?)"))
+                    .unwrap_or_default();
                     self.error(ErrorKind::Model, format!("`near` of loop `{name}` names `{}`, which is not one of the loop's dependent coordinates ({own}){hint}", key.get_ref()), span);
                     ok = false;
                 }
@@ -380,32 +431,53 @@ impl Validator<'_> {
         } else {
             "at the [picture] pose".to_string()
         };
-        let d = (numbers.pivot[1][0] - numbers.pivot[0][0]).hypot(numbers.pivot[1][1] - numbers.pivot[0][1]);
+        let d = (numbers.pivot[1][0] - numbers.pivot[0][0])
+            .hypot(numbers.pivot[1][1] - numbers.pivot[0][1]);
         let [ra, rb] = numbers.reach.map(f64::sqrt);
         let turn = sides.map(|s| s.turn);
-        let (Some(plus), Some(minus)) = (solve(&numbers, turn, 1.0), solve(&numbers, turn, -1.0)) else {
+        let (Some(plus), Some(minus)) = (solve(&numbers, turn, 1.0), solve(&numbers, turn, -1.0))
+        else {
             let why = if d > ra + rb {
-                format!("the pivots are {d:.6} apart, more than the links reach together ({ra:.6} + {rb:.6})")
+                format!(
+                    "the pivots are {d:.6} apart, more than the links reach together ({ra:.6} + {rb:.6})"
+                )
             } else {
-                format!("the pivots are {d:.6} apart, less than the difference of the links ({ra:.6} and {rb:.6})")
+                format!(
+                    "the pivots are {d:.6} apart, less than the difference of the links ({ra:.6} and {rb:.6})"
+                )
             };
-            self.error(ErrorKind::Model, format!("loop `{name}` cannot close {at} with the model's parameter values: {why}"), raw.a.span().start..raw.b.span().end);
+            self.error(
+                ErrorKind::Model,
+                format!("loop `{name}` cannot close {at} with the model's parameter values: {why}"),
+                raw.a.span().start..raw.b.span().end,
+            );
             return None;
         };
         // The dyad stretched straight (or folded flat): the two modes meet and
         // the closure's Jacobian is singular.
-        let spread = [0, 1].map(|i| wrap_angle(plus[i] - minus[i]).abs()).into_iter().fold(0.0, f64::max);
+        let spread = [0, 1]
+            .map(|i| wrap_angle(plus[i] - minus[i]).abs())
+            .into_iter()
+            .fold(0.0, f64::max);
         if spread < 1e-6 {
             self.error(ErrorKind::Model, format!("loop `{name}` is singular {at}: its two links are in line (the pivots are {d:.6} apart, the links {ra:.6} and {rb:.6}), so the two assembly modes coincide and the closure has no unique derivative; pose the model where the links make an angle"), raw.a.span().start..raw.b.span().end);
             return None;
         }
         let distance = |sol: [f64; 2]| -> f64 {
-            (0..2).filter_map(|i| wanted[i].map(|w| wrap_angle(sol[i] - w).powi(2))).sum()
+            (0..2)
+                .filter_map(|i| wanted[i].map(|w| wrap_angle(sol[i] - w).powi(2)))
+                .sum()
         };
         let (dp, dm) = (distance(plus), distance(minus));
         if (dp - dm).abs() <= 1e-9 * dp.max(dm).max(1e-12) {
             let show = |sol: [f64; 2]| {
-                format!("{} = {:.4}, {} = {:.4}", self.symbols.name(coordinates[0]), sol[0], self.symbols.name(coordinates[1]), sol[1])
+                format!(
+                    "{} = {:.4}, {} = {:.4}",
+                    self.symbols.name(coordinates[0]),
+                    sol[0],
+                    self.symbols.name(coordinates[1]),
+                    sol[1]
+                )
             };
             self.error(ErrorKind::Model, format!("`near` of loop `{name}` is equally far from its two assembly modes {at} ({} and {}): move it towards the one you mean", show(plus), show(minus)), raw.near.span());
             return None;
@@ -414,7 +486,12 @@ impl Validator<'_> {
     }
 
     /// Validates the `[[leg]]` tables against the points (`com` is row 0).
-    pub(super) fn legs(&mut self, raw: &[Spanned<RawLeg>], points: &[Point], declared: &[String]) -> Vec<Leg> {
+    pub(super) fn legs(
+        &mut self,
+        raw: &[Spanned<RawLeg>],
+        points: &[Point],
+        declared: &[String],
+    ) -> Vec<Leg> {
         let mut out: Vec<Leg> = Vec::new();
         let mut names: Vec<String> = Vec::new();
         for l in raw {
@@ -439,7 +516,9 @@ impl Validator<'_> {
                     return None; // a point with an error of its own, reported already
                 }
                 let span = this.content_span(end);
-                let all: Vec<&str> = std::iter::once(COM).chain(points.iter().map(|p| p.name.as_str())).collect();
+                let all: Vec<&str> = std::iter::once(COM)
+                    .chain(points.iter().map(|p| p.name.as_str()))
+                    .collect();
                 let hint = match nearest(n, all.iter().copied()) {
                     Some(g) => format!(" (did you mean `{g}`?)"),
                     None => format!(" (its points: {})", all.join(", ")),
@@ -448,7 +527,9 @@ impl Validator<'_> {
                 None
             };
             let (from, to) = (row(self, &r.from), row(self, &r.to));
-            let (Some(from), Some(to)) = (from, to) else { continue };
+            let (Some(from), Some(to)) = (from, to) else {
+                continue;
+            };
             if from == to {
                 self.error(ErrorKind::Model, format!("leg `{name}` goes from `{}` to itself: a leg is the line between two points", r.from.get_ref()), l.span());
                 continue;
@@ -486,7 +567,10 @@ mod tests {
         let [a, b] = solve(&n, [1, -1], -1.0).unwrap();
         assert!((a + PI / 3.0).abs() < 1e-15, "{a}");
         assert!((b - 2.0 * PI / 3.0).abs() < 1e-15, "{b}");
-        let far = Numbers { pivot: [[0.0, 0.0], [3.0, 0.0]], ..n };
+        let far = Numbers {
+            pivot: [[0.0, 0.0], [3.0, 0.0]],
+            ..n
+        };
         assert!(solve(&far, [1, 1], 1.0).is_none());
     }
 }

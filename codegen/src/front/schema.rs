@@ -224,7 +224,11 @@ pub(super) struct Fields<'t, 'i> {
 
 impl<'t, 'i> Fields<'t, 'i> {
     /// A table value with these fields, or serde's "invalid type" for another value.
-    pub(super) fn of(v: &'t Spanned<DeValue<'i>>, names: &'static [&'static str], what: &str) -> Result<Self> {
+    pub(super) fn of(
+        v: &'t Spanned<DeValue<'i>>,
+        names: &'static [&'static str],
+        what: &str,
+    ) -> Result<Self> {
         match v.get_ref() {
             DeValue::Table(table) => Fields::new(table, v.span(), names),
             _ => invalid(v, what),
@@ -288,7 +292,10 @@ fn one_of(names: &[&str]) -> String {
 /// in that order: each key that is no field (serde's `deny_unknown_fields`) and
 /// each field's value that `each` rejects. Only when there is none does the caller
 /// go on to report the first missing field, in the order of its fields.
-pub(super) fn in_order<'t, 'i>(f: &Fields<'t, 'i>, mut each: impl FnMut(&str) -> Result<()>) -> Result<()> {
+pub(super) fn in_order<'t, 'i>(
+    f: &Fields<'t, 'i>,
+    mut each: impl FnMut(&str) -> Result<()>,
+) -> Result<()> {
     let mut problems = Vec::new();
     for (key, _) in f.table.iter() {
         let name: &str = key.get_ref();

@@ -449,8 +449,11 @@ impl Validator<'_> {
             &picture_pose,
             dependent_span,
         );
-        let declared_points: Vec<String> =
-            raw.point.iter().map(|p| p.get_ref().name.get_ref().clone()).collect();
+        let declared_points: Vec<String> = raw
+            .point
+            .iter()
+            .map(|p| p.get_ref().name.get_ref().clone())
+            .collect();
         let legs = self.legs(&raw.legs, &points, &declared_points);
 
         let (Some((com, inverse_mass)), true) = (com, self.errors.is_empty()) else {

@@ -50,8 +50,16 @@ impl Kinematics {
         let m = &d.model;
         let s = &m.symbols;
         let coordinates: Vec<_> = m.generalized.iter().chain(&m.prescribed).copied().collect();
+        // A loop's rows follow the model's points: what its closure reads
+        // (`program::closure`), never emitted as points of their own.
+        let loop_rows = m.loops.iter().flat_map(|l| {
+            l.sides
+                .iter()
+                .flat_map(|s| [s.pivot.clone(), s.arm.clone(), s.point.clone()])
+        });
         let positions: Vec<[Poly; 2]> = std::iter::once(m.com.clone())
             .chain(m.points.iter().map(|p| p.position.clone()))
+            .chain(loop_rows)
             .collect();
         // Which velocity-basis entry each rate is (either sign), for the bias.
         let mut rates_of_basis: FxMap<Poly, usize> = FxMap::default();

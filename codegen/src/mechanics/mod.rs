@@ -202,7 +202,8 @@ pub fn derive_in_model_coordinates(model: Model) -> Result<Dynamics, Error> {
     })
 }
 
-/// `B` (`nq × nu`): each actuator's column `∂d/∂q`, or the identity without actuators.
+/// `B` (`nq × nu`): each actuator's column `∂d/∂q`, or without actuators the
+/// identity on the independent coordinates (every coordinate but a loop's).
 fn actuation(m: &Model) -> Vec<Vec<crate::algebra::normal::Poly>> {
     use crate::algebra::normal::Poly;
     use crate::algebra::rational::Rational;
@@ -210,7 +211,7 @@ fn actuation(m: &Model) -> Vec<Vec<crate::algebra::normal::Poly>> {
     if m.actuators.is_empty() {
         return (0..nq)
             .map(|i| {
-                (0..nq)
+                (0..m.independent().len())
                     .map(|j| {
                         if i == j {
                             Poly::constant(Rational::ONE)

@@ -33,6 +33,12 @@ pub enum Dim {
     Nb,
     /// A point's two coordinates, `x` and `y`.
     Two,
+    /// The dependent coordinates that the loops fix, `NDEP`.
+    Ndep,
+    /// The virtual legs, `NL`.
+    Nl,
+    /// The legs' lengths and angles, `2 NL` (`NL2` in Rust).
+    Nl2,
 }
 
 impl Dim {
@@ -50,6 +56,9 @@ impl Dim {
             Dim::Nk => "NK",
             Dim::Nb => "NB",
             Dim::Two => "2",
+            Dim::Ndep => "NDEP",
+            Dim::Nl => "NL",
+            Dim::Nl2 => "NL2",
         }
     }
 }
@@ -99,6 +108,20 @@ pub(crate) enum Recipe {
     /// Cut out of another function's program ([`Program::restrict`]): built alone
     /// it would cost the same, and the sharing found there carries over.
     Cut(&'static str),
+    /// Made of the other functions' programs once they are built, and only
+    /// for the models it applies to: `P_closure` for a model with loops (whose
+    /// every function is composed so, from the open tree's: `super::reduced`),
+    /// the legs' functions for a model with legs (`super::legs`).
+    Composed(Presence),
+}
+
+/// Which models a composed function is emitted for.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Presence {
+    /// Models with loops.
+    Loops,
+    /// Models with legs.
+    Legs,
 }
 
 impl std::fmt::Debug for Recipe {
@@ -106,6 +129,7 @@ impl std::fmt::Debug for Recipe {
         match self {
             Recipe::Build(rank, _) => write!(f, "Build({rank})"),
             Recipe::Cut(from) => write!(f, "Cut({from:?})"),
+            Recipe::Composed(p) => write!(f, "Composed({p:?})"),
         }
     }
 }
@@ -190,6 +214,18 @@ const BASE_REGRESSOR: OutputSpec = OutputSpec {
 const BETA: OutputSpec = OutputSpec {
     name: "beta",
     shape: Shape::Vector(Dim::Nb),
+};
+const QDEP: OutputSpec = OutputSpec {
+    name: "qdep",
+    shape: Shape::Vector(Dim::Ndep),
+};
+const LEG: OutputSpec = OutputSpec {
+    name: "leg",
+    shape: Shape::Matrix(Dim::Nl, Dim::Two),
+};
+const LEG_JACOBIAN: OutputSpec = OutputSpec {
+    name: "J",
+    shape: Shape::Matrix(Dim::Nl2, Dim::Nq),
 };
 
 /// The hot functions, in the order of the contract (DESIGN.md).
@@ -317,6 +353,30 @@ pub const FUNCTIONS: &[FunctionSpec] = {
             outputs: &[BETA],
             doc: "beta, NB: the base parameters, the combinations of k that base_regressor multiplies",
             recipe: Recipe::Build(12, |b| b.base_parameters()),
+        },
+        FunctionSpec {
+            takes_coeffs: true,
+            name: "closure",
+            inputs: &[Q, R],
+            outputs: &[QDEP],
+            doc: "the dependent coordinates qdep (NDEP) that the loops fix at (q, r), in (-pi, pi], in the assembly mode of the model file",
+            recipe: Recipe::Composed(Presence::Loops),
+        },
+        FunctionSpec {
+            takes_coeffs: true,
+            name: "leg",
+            inputs: &[Q, R],
+            outputs: &[LEG],
+            doc: "each leg's (L, phi), NL x 2: the distance from its first point to its second and that direction's angle from the upward vertical, counter-clockwise, in (-pi, pi]",
+            recipe: Recipe::Composed(Presence::Legs),
+        },
+        FunctionSpec {
+            takes_coeffs: true,
+            name: "leg_jacobian",
+            inputs: &[Q, R],
+            outputs: &[LEG_JACOBIAN],
+            doc: "J = d(L, phi)/dq, 2 NL x NQ, row-major: virtual model control is tau = J^T (F, Tp)",
+            recipe: Recipe::Composed(Presence::Legs),
         },
     ]
 };

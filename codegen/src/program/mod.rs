@@ -27,15 +27,19 @@ mod arena;
 mod builder;
 mod choice;
 mod closed_form;
+mod closure;
 mod coefficients;
+mod compose;
 mod factor;
 mod folded;
 mod forward_dynamics;
 mod functions;
 mod kinematics;
 mod ldlt;
+mod legs;
 mod linearisation;
 mod pass_values;
+mod reduced;
 mod regressor;
 mod rnea;
 mod terms;
@@ -43,7 +47,7 @@ mod trig_plan;
 
 pub use arena::{Arg, Id, Node, OpCount, Output, Program};
 pub use builder::ChainForm;
-pub use functions::{Dim, FUNCTIONS, FunctionSpec, OutputSpec, Shape};
+pub use functions::{Dim, FUNCTIONS, FunctionSpec, OutputSpec, Presence, Shape};
 
 use crate::algebra::normal::{OpError, Poly};
 use crate::mechanics::Dynamics;
@@ -167,7 +171,7 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         .enumerate()
         .filter_map(|(i, f)| match f.recipe {
             Recipe::Build(rank, build) => Some((rank, i, build)),
-            Recipe::Cut(_) => None,
+            Recipe::Cut(_) | Recipe::Composed(_) => None,
         })
         .collect();
     order.sort_by_key(|&(rank, i, _)| (rank, i));
@@ -190,10 +194,20 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
             programs[i] = Some(cut);
         }
     }
+    let coeffs = b.coefficients.program(&d.model);
+    if !d.model.loops.is_empty() {
+        (programs, notes) = close_loops(d, &coeffs, &programs);
+    }
+    compose_legs(d, &mut programs);
     let functions = FUNCTIONS
         .iter()
         .zip(programs)
         .zip(notes)
+        .filter(|((spec, _), _)| match spec.recipe {
+            Recipe::Composed(Presence::Loops) => !d.model.loops.is_empty(),
+            Recipe::Composed(Presence::Legs) => !d.model.legs.is_empty(),
+            _ => true,
+        })
         .map(|((spec, program), note)| {
             let program = program.expect("every function has a recipe");
             debug_assert!(
@@ -211,7 +225,6 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
             }
         })
         .collect();
-    let coeffs = b.coefficients.program(&d.model);
     let base = b
         .regression
         .expect("the regressor is built, and finds the base parameters")
@@ -227,6 +240,95 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         base: base.columns,
         base_parameters: base.combination,
     })
+}
+
+/// A loop model's functions, made of its open tree's (`programs`, built as
+/// for any model on every coordinate): see [`reduced`].
+fn close_loops(
+    d: &Dynamics,
+    coeffs: &Program,
+    programs: &[Option<Program>],
+) -> (Vec<Option<Program>>, Vec<Option<String>>) {
+    let params = d.model.parameter_values();
+    let values = coeffs.eval(|_, i| params[i]);
+    let fixed = reduced::coefficient_values(&values[0]);
+    let tree = closure::Tree {
+        model: &d.model,
+        programs,
+        coefficients: closure::Coefficients::Argument,
+    };
+    let at_file_geometry = closure::Tree {
+        coefficients: closure::Coefficients::Values(&fixed),
+        ..closure::Tree {
+            model: &d.model,
+            programs,
+            coefficients: closure::Coefficients::Argument,
+        }
+    };
+    let dynamics = tree.dynamics();
+    let (forward, sizes) = tree.forward_dynamics();
+    let note =
+        "the open tree's, reduced to the independent coordinates by the loops' closure".to_string();
+    let mut out: Vec<Option<Program>> = Vec::with_capacity(FUNCTIONS.len());
+    let mut notes = Vec::with_capacity(FUNCTIONS.len());
+    for f in FUNCTIONS {
+        let names: Vec<&str> = f.outputs.iter().map(|o| o.name).collect();
+        let program = match f.name {
+            "mass_matrix" | "coriolis" | "gravity" => Some(dynamics.restrict(&names)),
+            "dynamics" => Some(dynamics.clone()),
+            "inverse_dynamics" => Some(tree.inverse_dynamics()),
+            "actuation" => Some(tree.actuation()),
+            "forward_dynamics" => Some(forward.clone()),
+            "linearize" => Some(tree.linearize(&sizes)),
+            "points" => Some(tree.points()),
+            "point_jacobians" => Some(tree.point_jacobians()),
+            "point_bias" => Some(tree.point_bias()),
+            "energy" => Some(tree.energy()),
+            "regressor" => Some(at_file_geometry.regressor("regressor", "Y")),
+            "base_regressor" => Some(at_file_geometry.regressor("base_regressor", "Yb")),
+            "closure" => Some(tree.closure()),
+            // The same combinations of `k`, and the legs, made from the points below.
+            _ => programs[out.len()].clone(),
+        };
+        let program = program.map(|mut p| {
+            // Only what the outputs need, in order: the splices leave the rest.
+            let names: Vec<&str> = p.outputs.iter().map(|o| o.name).collect();
+            p = p.restrict(&names);
+            p.finish();
+            p
+        });
+        notes.push(match f.name {
+            "base_parameters" | "closure" | "leg" | "leg_jacobian" => None,
+            _ => Some(note.clone()),
+        });
+        out.push(program);
+    }
+    (out, notes)
+}
+
+/// The legs' functions, from the model's (or the reduced) points.
+fn compose_legs(d: &Dynamics, programs: &mut [Option<Program>]) {
+    if d.model.legs.is_empty() {
+        return;
+    }
+    let find = |name: &str| {
+        FUNCTIONS
+            .iter()
+            .position(|f| f.name == name)
+            .expect("a function")
+    };
+    let points = programs[find("points")].as_ref().expect("built");
+    let jacobians = programs[find("point_jacobians")].as_ref().expect("built");
+    let nq = d.model.independent().len();
+    let mut leg = legs::lengths_and_angles(points, &d.model.legs);
+    let mut jacobian = legs::jacobian(points, jacobians, &d.model.legs, nq);
+    for p in [&mut leg, &mut jacobian] {
+        let names: Vec<&str> = p.outputs.iter().map(|o| o.name).collect();
+        *p = p.restrict(&names);
+        p.finish();
+    }
+    programs[find("leg")] = Some(leg);
+    programs[find("leg_jacobian")] = Some(jacobian);
 }
 
 #[cfg(test)]
