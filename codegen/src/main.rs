@@ -184,7 +184,11 @@ fn check(model: &Path) -> ExitCode {
     };
     let d = &g.dynamics;
     let m = &d.model;
-    let (nq, na, nw) = (m.generalized.len(), m.inputs.len(), m.velocity_basis.len());
+    let (nq, na, nw) = (
+        m.independent().len(),
+        m.inputs.len(),
+        m.velocity_basis.len(),
+    );
     let mut r = String::new();
     writeln!(r, "{}: model `{}`, {}", model.display(), m.name, m.title).unwrap();
     writeln!(
@@ -201,12 +205,48 @@ fn check(model: &Path) -> ExitCode {
         g.programs.coefficients.len()
     )
     .unwrap();
-    writeln!(
-        r,
-        "  M {nq}×{nq}, C {nq} (= H·w², H {nq}×{nw}), G {nq}×{na} (joints × field components), B {nq}×{}",
-        d.nu()
-    )
-    .unwrap();
+    if m.loops.is_empty() {
+        writeln!(
+            r,
+            "  M {nq}×{nq}, C {nq} (= H·w², H {nq}×{nw}), G {nq}×{na} (joints × field components), B {nq}×{}",
+            d.nu()
+        )
+        .unwrap();
+    } else {
+        let names = |ids: &[lagrangen::SymId]| {
+            ids.iter()
+                .map(|&q| m.symbols.name(q))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        writeln!(
+            r,
+            "  {} loop{} ({}) fix {} dependent coordinates ({}); M {nq}×{nq}, C {nq}, G {nq}×{na}, B {nq}×{}, reduced from the open tree's {n}×{n} by S = d(q, qdep)/dq",
+            m.loops.len(),
+            if m.loops.len() == 1 { "" } else { "s" },
+            m.loops.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", "),
+            m.dependent,
+            names(m.dependent_coordinates()),
+            d.nu(),
+            n = m.generalized.len(),
+        )
+        .unwrap();
+    }
+    if !m.legs.is_empty() {
+        writeln!(
+            r,
+            "  legs: {}",
+            m.legs
+                .iter()
+                .map(|l| format!(
+                    "{} ({} to {})",
+                    l.name, g.programs.points[l.from], g.programs.points[l.to]
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+        .unwrap();
+    }
     if let Some(why) = d.basis_choice.explanation(m, &|x| x.to_string()) {
         writeln!(r, "  {why}").unwrap();
     }

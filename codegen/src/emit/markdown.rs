@@ -36,9 +36,17 @@ pub fn render(d: &Dynamics, header: &str, picture: Option<&str>) -> String {
     writeln!(
         out,
         "- generalized coordinates $q = ({})$; their torques are the outputs $\\tau$",
-        list(&m.generalized)
+        list(m.independent())
     )
     .unwrap();
+    if !m.loops.is_empty() {
+        writeln!(
+            out,
+            "- dependent coordinates $q_{{dep}} = ({})$, fixed by the loops (see [Loops](#loops)); the matrices below are the open tree's, in $(q, q_{{dep}})$",
+            list(m.dependent_coordinates())
+        )
+        .unwrap();
+    }
     if !m.prescribed.is_empty() {
         writeln!(
             out,
@@ -124,16 +132,24 @@ pub fn render(d: &Dynamics, header: &str, picture: Option<&str>) -> String {
     }
 
     geometry.write(&mut out, m, &n, picture);
+    if !m.loops.is_empty() {
+        loops(&mut out, m, &n);
+    }
 
+    let tree = if m.loops.is_empty() {
+        ""
+    } else {
+        " of the open tree"
+    };
     for (title, letter, matrix) in [
-        ("Mass matrix $M$", "M", mass),
+        (format!("Mass matrix $M${tree}"), "M", mass),
         (
-            "Coriolis and centrifugal term $C = H w^2$",
+            format!("Coriolis and centrifugal term $C = H w^2${tree}"),
             "H",
             centrifugal,
         ),
         (
-            "Field matrix $G$ (joints × field components)",
+            format!("Field matrix $G${tree} (joints × field components)"),
             "G",
             &d.input_matrix[..],
         ),
@@ -164,6 +180,40 @@ pub fn render(d: &Dynamics, header: &str, picture: Option<&str>) -> String {
     out.truncate(out.trim_end().len());
     out.push('\n');
     out
+}
+
+/// The loops' closure in the appendix's notation, and how the functions are
+/// reduced by it.
+fn loops(out: &mut String, m: &Model, n: &Notation) {
+    out.push_str("\n## Loops\n\n");
+    out.push_str("Each loop is a dyad: side $a$ is the point $O_a + R(\\pm\\varphi_a)\\, v_a$ of a body that the dependent coordinate $\\varphi_a$ turns about the pivot $O_a$, likewise side $b$, and the two points coincide. With $D = O_b - O_a$, $\\alpha = \\tfrac12 (|D|^2 + |v_a|^2 - |v_b|^2)$ and $h^2 = |v_a|^2 |D|^2 - \\alpha^2$, they meet at\n\n");
+    out.push_str("$$(P - O_a)\\,|D|^2 = \\alpha D + s \\sqrt{h^2}\\, D^\\perp, \\qquad (P - O_b)\\,|D|^2 = (P - O_a)\\,|D|^2 - |D|^2 D, \\qquad D^\\perp = (-D_y, D_x)$$\n\n");
+    out.push_str("with $s = \\pm 1$ the assembly mode, and each dependent angle is the angle from its arm to that direction, $\\varphi = \\operatorname{atan2}(\\pm\\, v \\times w,\\ v \\cdot w)$ in $(-\\pi, \\pi]$ (the sign is the side's sense of turning). The velocities follow from $\\Phi = a - b = 0$: $J_{dep}\\, \\dot q_{dep} + J_q\\, \\dot q = 0$ gives $S = \\partial (q, q_{dep}) / \\partial q$ with $S_{dep} = -J_{dep}^{-1} J_q$, and its derivative the accelerations $\\sigma = -J_{dep}^{-1} \\dot J \\dot q_{all}$ when $\\ddot q = 0$. Every emitted function is the open tree's reduced by them:\n\n");
+    out.push_str("$$M = S^T M_{tree} S, \\quad C = S^T (M_{tree}\\, \\sigma + C_{tree}), \\quad G = S^T G_{tree}, \\quad B = S^T B_{tree}, \\quad J = J_{tree} S$$\n\n");
+    out.push_str("$C$ is not a trigonometric polynomial of $q$, so it is not written as $H w^2$; the $H$ below is the open tree's. The regressor holds at the model file's lengths, which enter $S$.\n");
+    for l in &m.loops {
+        writeln!(out, "\n### Loop `{}`\n", l.name).unwrap();
+        for (side, name) in l.sides.iter().zip(["a", "b"]) {
+            let q = n.render(side.coordinate);
+            let turn = if side.turn > 0 { "+" } else { "-" };
+            writeln!(
+                out,
+                "- side ${name}$, turned by ${q}$ (${turn}{q}$ counter-clockwise): $O_{name} = ({},\\ {})$, $v_{name} = ({},\\ {})$, $|v_{name}|^2 = {}$",
+                n.poly(&side.pivot[0]),
+                n.poly(&side.pivot[1]),
+                n.poly(&side.arm[0]),
+                n.poly(&side.arm[1]),
+                n.poly(&side.reach),
+            )
+            .unwrap();
+        }
+        writeln!(
+            out,
+            "- assembly mode $s = {}$ (the sign of $D \\times (P - O_a)$), the one nearest the model file's `near` at the picture's pose",
+            if l.mode > 0 { "+1" } else { "-1" }
+        )
+        .unwrap();
+    }
 }
 
 /// The model's geometry as the Markdown prints it: the bodies, then `com` (its

@@ -22,12 +22,14 @@ use std::f64::consts::PI;
 use toml::Spanned;
 use toml::de::DeValue;
 
+/// `near = { phi2 = -2.65, … }`: dependent coordinates and their values.
+pub(crate) type Near = Spanned<Vec<(Spanned<String>, Spanned<f64>)>>;
+
 pub(crate) struct RawLoop {
     pub(crate) name: Spanned<String>,
     pub(crate) a: Spanned<RawLoopPoint>,
     pub(crate) b: Spanned<RawLoopPoint>,
-    /// `near = { phi2 = -2.65, … }`: dependent coordinates' values.
-    pub(crate) near: Spanned<Vec<(Spanned<String>, Spanned<f64>)>>,
+    pub(crate) near: Near,
 }
 
 pub(crate) struct RawLoopPoint {
@@ -89,7 +91,7 @@ fn read_loop_point(v: &Spanned<DeValue<'_>>) -> Result<Spanned<RawLoopPoint>> {
     ))
 }
 
-fn read_near(v: &Spanned<DeValue<'_>>) -> Result<Spanned<Vec<(Spanned<String>, Spanned<f64>)>>> {
+fn read_near(v: &Spanned<DeValue<'_>>) -> Result<Near> {
     let DeValue::Table(table) = v.get_ref() else {
         return invalid(v, "a table of dependent coordinates' values");
     };
@@ -150,6 +152,35 @@ fn solve(n: &Numbers, turn: [i8; 2], s: f64) -> Option<[f64; 2]> {
         (f64::from(turn) * cross).atan2(dot)
     };
     Some([angle(n.arm[0], wa, turn[0]), angle(n.arm[1], wb, turn[1])])
+}
+
+/// Sets the dependent coordinates in `values` (by symbol id, the others set)
+/// to the loops' closure there, in each loop's assembly mode: the emitted
+/// `closure` in `f64`, for the picture and the documentation. `false` when a
+/// loop does not close at these values.
+pub fn close_loops(m: &super::model::Model, values: &mut [f64]) -> bool {
+    for l in &m.loops {
+        let eval = |p: &[Poly; 2], values: &[f64]| [p[0].eval(values), p[1].eval(values)];
+        let numbers = Numbers {
+            pivot: [
+                eval(&l.sides[0].pivot, values),
+                eval(&l.sides[1].pivot, values),
+            ],
+            arm: [eval(&l.sides[0].arm, values), eval(&l.sides[1].arm, values)],
+            reach: [l.sides[0].reach.eval(values), l.sides[1].reach.eval(values)],
+        };
+        let Some(angles) = solve(
+            &numbers,
+            [l.sides[0].turn, l.sides[1].turn],
+            f64::from(l.mode),
+        ) else {
+            return false;
+        };
+        for (side, angle) in l.sides.iter().zip(angles) {
+            values[side.coordinate.index()] = angle;
+        }
+    }
+    true
 }
 
 impl Validator<'_> {
@@ -347,6 +378,7 @@ impl Validator<'_> {
             return None;
         }
         Some(DyadSide {
+            body: point.body.expect("a loop's point is on a body"),
             coordinate,
             point: point.position,
             pivot,

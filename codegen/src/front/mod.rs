@@ -10,7 +10,7 @@ pub mod catalog;
 pub mod convert;
 pub mod diag;
 pub mod load;
-mod loops;
+pub mod loops;
 pub mod model;
 pub mod names;
 pub mod parse;

@@ -224,6 +224,8 @@ pub struct Loop {
 /// dependent coordinate.
 #[derive(Clone, Debug)]
 pub struct DyadSide {
+    /// The body the side's point is on, by index in the model's bodies.
+    pub body: usize,
     /// The dependent coordinate that turns this side.
     pub coordinate: SymId,
     /// The side's point in the base frame (a function of every coordinate).

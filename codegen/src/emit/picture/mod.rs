@@ -72,6 +72,8 @@ pub fn pose_values(m: &Model) -> Vec<f64> {
     for &(s, v) in &m.picture_pose {
         values[s.index()] = v;
     }
+    // The front end checked that the loops close at the pose.
+    crate::front::loops::close_loops(m, &mut values);
     let total: f64 = m.bodies.iter().map(|b| b.mass.eval(&values)).sum();
     values[m.inverse_mass.index()] = 1.0 / total;
     values
@@ -200,10 +202,23 @@ impl<'m> Picture<'m> {
                     .flatten()
                     .find(|n| along_axis(base, n, a, &self.values))
             });
-            let end = match next.map(|n| self.page(n)) {
+            let mut end = match next.map(|n| self.page(n)) {
                 Some(n) if n.sub(o).len() > c.sub(o).len() => n,
                 _ => c,
             };
+            // A loop's link reaches to the loop point, where the two sides meet.
+            for side in self
+                .m
+                .loops
+                .iter()
+                .flat_map(|l| &l.sides)
+                .filter(|s| s.body == i)
+            {
+                let p = self.page(&side.point);
+                if p.sub(o).len() > end.sub(o).len() {
+                    end = p;
+                }
+            }
             self.lengths.push(end.sub(o).len());
             self.scene.line(2, Style::Link.paint(), o, end, 5.0);
             self.scene.circle(4, Style::Joint.paint(), o, 3.5);
@@ -413,7 +428,12 @@ impl<'m> Picture<'m> {
     /// The pose and the conventions, under the drawing.
     fn caption(&mut self) {
         let m = self.m;
-        let coordinates: Vec<SymId> = m.generalized.iter().chain(&m.prescribed).copied().collect();
+        let coordinates: Vec<SymId> = m
+            .independent()
+            .iter()
+            .chain(&m.prescribed)
+            .copied()
+            .collect();
         let mut pose: Vec<String> = coordinates
             .iter()
             .filter(|s| self.values[s.index()] != 0.0)
@@ -424,8 +444,17 @@ impl<'m> Picture<'m> {
         } else if pose.len() < coordinates.len() {
             pose.push("the others 0".to_string());
         }
+        let mut pose = pose.join(", ");
+        if !m.loops.is_empty() {
+            let closed: Vec<String> = m
+                .dependent_coordinates()
+                .iter()
+                .map(|&s| format!("{} = {}", m.symbols.name(s), num(self.values[s.index()])))
+                .collect();
+            pose = format!("{pose}; closed by the loops: {}", closed.join(", "));
+        }
         let lines = [
-            format!("pose: {}", pose.join(", ")),
+            format!("pose: {pose}"),
             "angles from the upward vertical or the body they are measured from,".to_string(),
             "counter-clockwise positive; arrowheads show each coordinate's positive sense"
                 .to_string(),
