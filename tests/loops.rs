@@ -358,3 +358,30 @@ fn the_unactuated_robot_conserves_energy() {
         assert_close(e1, e0, 1e-6, &format!("{}: T + V after 0.2 s", s.rel));
     }
 }
+
+/// The base is minimal and complete at the file's geometry: over random states
+/// the stacked `Yb` has full column rank `NB`, and the stacked `Y` has rank `NB`
+/// too (every combination of `k` that `tau` sees is among them).
+#[test]
+fn the_base_regressor_has_the_rank_of_the_regressor() {
+    for s in subjects() {
+        let nq = s.nq();
+        let states = s.states(7, 40);
+        let stack = |name: &str| {
+            let rows: Vec<Vec<f64>> = states.iter().map(|st| s.run(name, st).remove(0)).collect();
+            let cols = rows[0].len() / nq;
+            nalgebra::DMatrix::from_fn(states.len() * nq, cols, |r, c| {
+                rows[r / nq][(r % nq) * cols + c]
+            })
+        };
+        let rank = |m: nalgebra::DMatrix<f64>| {
+            let sv = m.singular_values();
+            let top = sv.max();
+            sv.iter().filter(|&&x| x > 1e-9 * top).count()
+        };
+        let yb = stack("base_regressor");
+        let nb = yb.ncols();
+        assert_eq!(rank(yb), nb, "{}: Yb has full column rank", s.rel);
+        assert_eq!(rank(stack("regressor")), nb, "{}: Y has rank NB", s.rel);
+    }
+}

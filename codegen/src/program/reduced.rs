@@ -438,22 +438,13 @@ impl Tree<'_> {
     }
 }
 
-/// The regressor's coefficients fixed at the model file's values: `k` as exact
-/// rationals of their `f64` values (the nearest to 40 binary digits past the
-/// largest, which the values need to be read back exactly).
+/// The regressor's coefficients fixed at the model file's values, as exact
+/// rationals of their `f64` values.
 pub(crate) fn coefficient_values(values: &[f64]) -> Vec<Rational> {
-    values.iter().map(|&x| nearest_rational(x)).collect()
-}
-
-/// The rational `n / 2^e` nearest `x` with `n` in 100 bits.
-fn nearest_rational(x: f64) -> Rational {
-    if x == 0.0 || !x.is_finite() {
-        return Rational::ZERO;
-    }
-    // x = n · 2^-e with |n| < 2^100; e bounded so that 2^e fits too.
-    let e = (100 - x.abs().log2().ceil() as i32).clamp(0, 120);
-    let n = (x * 2f64.powi(e)).round() as i128;
-    Rational::new(n, 1i128 << e).unwrap_or(Rational::ZERO)
+    values
+        .iter()
+        .map(|&x| super::base_reduction::nearest_rational(x))
+        .collect()
 }
 
 fn ids(ops: &mut Ops, v: &[Folded]) -> Vec<Id> {

@@ -1,0 +1,112 @@
+//! A loop model's base parameters. The open tree's base columns (found exactly,
+//! `super::regressor`) stay independent as functions of the tree's state, but
+//! projected by `Sᵀ` onto fewer coordinates more of them can become
+//! combinations of the others. `S` is not a polynomial, so they are told apart
+//! here numerically, at the model file's geometry as the reduced regressor is:
+//! the reduced `Yb` is evaluated at states near the picture's pose, its columns
+//! are reduced in order by Gram–Schmidt, and a column left with less than
+//! [`DEPENDENT`] of its norm is a combination of the earlier ones, whose
+//! coefficients (least squares on those) fold its parameter into theirs:
+//! `Yb β = Σ_kept y_i (β_i + Σ_d c_di β_d)`.
+
+use super::arena::{Arg, Program};
+use crate::algebra::rational::Rational;
+
+/// A column that keeps less than this fraction of its norm after the earlier
+/// columns are projected out is a combination of them.
+const DEPENDENT: f64 = 1e-8;
+
+/// Which of the tree's base columns the reduced regressor keeps, and how the
+/// others fold into them.
+pub(crate) struct Reduction {
+    /// Indices into the tree's base columns, in order.
+    pub(crate) kept: Vec<usize>,
+    /// For each tree base column, `(kept index, c)`: column `j` is `Σ c y_kept`
+    /// (a kept column is itself with `c = 1`).
+    pub(crate) fold: Vec<Vec<(usize, Rational)>>,
+}
+
+/// The reduction of a reduced `Yb` program (`nq × nb` output) sampled at
+/// `samples` states, each a function from an argument element to its value.
+pub(crate) fn reduce(
+    yb: &Program,
+    nq: usize,
+    samples: &[Box<dyn Fn(Arg, usize) -> f64 + '_>],
+) -> Reduction {
+    let nb = yb.outputs[0].shape.1;
+    // Stacked rows: one column per base parameter.
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); nb];
+    for sample in samples {
+        let y = &yb.eval(sample)[0];
+        if y.iter().any(|x| !x.is_finite()) {
+            continue;
+        }
+        for i in 0..nq {
+            for (j, column) in columns.iter_mut().enumerate() {
+                column.push(y[i * nb + j]);
+            }
+        }
+    }
+    let mut q: Vec<Vec<f64>> = Vec::new(); // orthonormal, one per kept column
+    let mut r: Vec<Vec<f64>> = Vec::new(); // r[k][i] = q_i · kept column k
+    let mut kept = Vec::new();
+    let mut fold = Vec::with_capacity(nb);
+    for (j, column) in columns.iter().enumerate() {
+        let norm = dot(column, column).sqrt();
+        let mut rest = column.clone();
+        let mut coefficients = vec![0.0; q.len()];
+        // Twice, for orthogonality to working precision.
+        for _ in 0..2 {
+            for (i, qi) in q.iter().enumerate() {
+                let c = dot(qi, &rest);
+                coefficients[i] += c;
+                for (x, y) in rest.iter_mut().zip(qi) {
+                    *x -= c * y;
+                }
+            }
+        }
+        let left = dot(&rest, &rest).sqrt();
+        if norm == 0.0 {
+            fold.push(Vec::new());
+        } else if left > DEPENDENT * norm {
+            let index = kept.len();
+            kept.push(j);
+            let mut own = coefficients.clone();
+            own.push(left);
+            r.push(own);
+            q.push(rest.iter().map(|x| x / left).collect());
+            fold.push(vec![(index, Rational::ONE)]);
+        } else {
+            // column = Σ_i coefficients_i q_i = Σ_k c_k kept_k with R c = coefficients.
+            let n = q.len();
+            let mut c = vec![0.0; n];
+            for k in (0..n).rev() {
+                let s: f64 = (k + 1..n).map(|m| r[m][k] * c[m]).sum();
+                c[k] = (coefficients[k] - s) / r[k][k];
+            }
+            fold.push(
+                c.into_iter()
+                    .enumerate()
+                    .filter(|&(_, x)| x.abs() > 1e-12)
+                    .map(|(k, x)| (k, nearest_rational(x)))
+                    .collect(),
+            );
+        }
+    }
+    Reduction { kept, fold }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The rational `n / 2^e` nearest `x`, with `n` of at most 100 bits: the
+/// closest an exact coefficient comes to a value known in `f64`.
+pub(crate) fn nearest_rational(x: f64) -> Rational {
+    if x == 0.0 || !x.is_finite() {
+        return Rational::ZERO;
+    }
+    let e = (100 - x.abs().log2().ceil() as i32).clamp(0, 120);
+    let n = (x * 2f64.powi(e)).round() as i128;
+    Rational::new(n, 1i128 << e).unwrap_or(Rational::ZERO)
+}
