@@ -1,387 +1,51 @@
-//! Models with closed loops: every emitted function of a five-bar leg and of
-//! the whole five-bar wheel-legged robot against references that lagrangen's
-//! reduction does not share. The closure oracle (`support/closure_oracle.rs`)
-//! solves the loop by Newton iteration with continuation and derives the
-//! reduced dynamics by Kane's method on the open tree; the rest are identities
-//! any correct set of functions satisfies: `inverse_dynamics(forward_dynamics(u))
-//! = B u`, `A` and `Bx` as central differences, `tau = M q̈ + C + G a`, `M` the
-//! velocity Hessian of `T`, Jacobians and biases as differences of the points,
-//! `tau = Y k` at the file's geometry, energy conserved by the unactuated robot
-//! (RK4), and the leg against the closed-form five-bar formulas of firmware.
+//! Models with closed loops: every emitted function of the five-bar leg and of
+//! the whole five-bar wheel-legged robot (fixtures, copies of `model/`'s)
+//! against references that lagrangen's reduction does not share: the checks of
+//! `support/loop_checks.rs` and the C header.
 
+#[path = "support/loop_checks.rs"]
+mod loop_checks;
 #[path = "support/newton_euler.rs"]
 mod newton_euler;
 
-use lagrangen::{Arg, Generated};
-use newton_euler::SplitMix64;
+use loop_checks::Subject;
 
 /// The loop models under test (copies of `model/`'s, so that editing a value
 /// there does not change what is tested).
 const MODELS: &[&str] = &["tests/fixtures/scratch_five_bar.toml"];
 
-fn root() -> std::path::PathBuf {
-    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A loop model, derived, with its coefficients at the file's values.
-struct Subject {
-    rel: String,
-    g: Generated,
-    k: Vec<f64>,
-    pose: Vec<f64>,
-}
-
-/// A state: `q`, `qd`, `qdd`, `u`, `a`.
-#[derive(Clone, Debug)]
-struct State {
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    qdd: Vec<f64>,
-    u: Vec<f64>,
-    a: Vec<f64>,
-}
-
-impl Subject {
-    fn load(rel: &str) -> Subject {
-        let text =
-            std::fs::read_to_string(root().join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
-        Subject::from_text(rel, &text)
-    }
-
-    fn from_text(rel: &str, text: &str) -> Subject {
-        let g = lagrangen::generate(rel, text.as_bytes())
-            .unwrap_or_else(|e| panic!("{rel} must derive:\n{e}"));
-        let m = &g.dynamics.model;
-        let params = m.parameter_values();
-        let k = g.programs.coeffs.eval(|_, i| params[i]).remove(0);
-        let mut pose = vec![0.0; m.independent().len()];
-        for &(s, v) in &m.picture_pose {
-            if let Some(i) = m.independent().iter().position(|&q| q == s) {
-                pose[i] = v;
-            }
-        }
-        Subject {
-            rel: rel.to_string(),
-            g,
-            k,
-            pose,
-        }
-    }
-
-    fn nq(&self) -> usize {
-        self.g.dynamics.model.independent().len()
-    }
-
-    fn nu(&self) -> usize {
-        self.g.dynamics.nu()
-    }
-
-    /// Seeded states near the picture's pose, where the loops close.
-    fn states(&self, seed: u64, n: usize) -> Vec<State> {
-        let mut rng = SplitMix64::new(seed);
-        let (nq, nu, na) = (self.nq(), self.nu(), self.g.dynamics.model.inputs.len());
-        (0..n)
-            .map(|_| {
-                let mut v =
-                    |n: usize, s: f64| -> Vec<f64> { (0..n).map(|_| rng.uniform(-s, s)).collect() };
-                let offset = v(nq, 0.25);
-                State {
-                    q: self.pose.iter().zip(offset).map(|(p, o)| p + o).collect(),
-                    qd: v(nq, 2.0),
-                    qdd: v(nq, 5.0),
-                    u: v(nu, 1.0),
-                    a: v(na, 10.0),
-                }
-            })
-            .collect()
-    }
-
-    /// Runs function `name` at a state; one vector per output.
-    fn run(&self, name: &str, s: &State) -> Vec<Vec<f64>> {
-        let p = self
-            .g
-            .programs
-            .program(name)
-            .unwrap_or_else(|| panic!("{}: no `{name}`", self.rel));
-        p.eval(|arg, i| match arg {
-            Arg::Coeff => self.k[i],
-            Arg::Q => s.q[i],
-            Arg::Qd => s.qd[i],
-            Arg::Qdd => s.qdd[i],
-            Arg::U => s.u[i],
-            Arg::A => s.a[i],
-            Arg::R | Arg::Rd => panic!("the loop models have no prescribed coordinates"),
-            Arg::Param | Arg::Solved => unreachable!(),
-        })
-    }
-}
-
-#[track_caller]
-fn assert_close(a: f64, b: f64, tol: f64, what: &str) {
-    assert!(
-        (a - b).abs() <= tol * a.abs().max(b.abs()).max(1.0),
-        "{what}: {a:e} vs {b:e} (difference {:e})",
-        (a - b).abs()
-    );
+fn root() -> &'static std::path::Path {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
 fn subjects() -> Vec<Subject> {
-    MODELS.iter().map(|rel| Subject::load(rel)).collect()
+    MODELS
+        .iter()
+        .map(|rel| Subject::load(root(), rel))
+        .collect()
 }
 
-/// `tau = M q̈ + C + G a` with the functions of `dynamics`, and
-/// `inverse_dynamics(forward_dynamics(u)) = B u`.
 #[test]
-fn the_functions_agree_with_each_other() {
+fn every_loop_fixture_passes_the_loop_checks() {
     for s in subjects() {
-        let (nq, nu) = (s.nq(), s.nu());
-        for st in s.states(1, 10) {
-            let tau = s.run("inverse_dynamics", &st).remove(0);
-            let [m, c, g] = <[Vec<f64>; 3]>::try_from(s.run("dynamics", &st)).unwrap();
-            let na = st.a.len();
-            for i in 0..nq {
-                let sum: f64 = (0..nq).map(|j| m[i * nq + j] * st.qdd[j]).sum::<f64>()
-                    + c[i]
-                    + (0..na).map(|j| g[i * na + j] * st.a[j]).sum::<f64>();
-                assert_close(tau[i], sum, 1e-10, &format!("{}: tau[{i}]", s.rel));
-            }
-            let qdd = s.run("forward_dynamics", &st).remove(0);
-            let back = s
-                .run("inverse_dynamics", &State { qdd, ..st.clone() })
-                .remove(0);
-            let b = s.run("actuation", &st).remove(0);
-            for i in 0..nq {
-                let bu: f64 = (0..nu).map(|j| b[i * nu + j] * st.u[j]).sum();
-                assert_close(
-                    back[i],
-                    bu,
-                    1e-9,
-                    &format!("{}: inverse(forward(u))[{i}] = (B u)[{i}]", s.rel),
-                );
-            }
-        }
+        s.check_all();
     }
 }
 
-/// `A` and `Bx` of `linearize` against central differences of `forward_dynamics`.
+/// Each fixture's header, generated afresh, compiled and run in `double` and
+/// `float` against the programs.
 #[test]
-fn the_linearisation_is_the_derivative_of_the_forward_dynamics() {
+fn every_loop_fixtures_header_computes_what_its_programs_do() {
+    let scratch = std::env::temp_dir().join(format!("lagrangen-loops-{}", std::process::id()));
     for s in subjects() {
-        let (nq, nu) = (s.nq(), s.nu());
-        let nx = 2 * nq;
-        for st in s.states(2, 5) {
-            let out = s.run("linearize", &st);
-            let qdd = s.run("forward_dynamics", &st).remove(0);
-            for i in 0..nq {
-                assert_close(
-                    out[0][i],
-                    qdd[i],
-                    1e-12,
-                    &format!("{}: linearize's qdd[{i}]", s.rel),
-                );
-            }
-            let h = 1e-6;
-            for col in 0..nx + nu {
-                let shifted = |sign: f64| {
-                    let mut x = st.clone();
-                    match col {
-                        c if c < nq => x.q[c] += sign * h,
-                        c if c < nx => x.qd[c - nq] += sign * h,
-                        c => x.u[c - nx] += sign * h,
-                    }
-                    s.run("forward_dynamics", &x).remove(0)
-                };
-                let (plus, minus) = (shifted(1.0), shifted(-1.0));
-                for i in 0..nq {
-                    let fd = (plus[i] - minus[i]) / (2.0 * h);
-                    let exact = if col < nx {
-                        out[1][(nq + i) * nx + col]
-                    } else {
-                        out[2][(nq + i) * nu + col - nx]
-                    };
-                    assert_close(
-                        exact,
-                        fd,
-                        1e-5,
-                        &format!("{}: d qdd[{i}] / d x[{col}]", s.rel),
-                    );
-                }
-            }
-            // The upper half of A is [0 I].
-            for i in 0..nq {
-                for j in 0..nx {
-                    assert_eq!(out[1][i * nx + j], if j == nq + i { 1.0 } else { 0.0 });
-                }
-            }
-        }
+        let dir = scratch.join(&s.g.dynamics.model.name);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join(format!("{}.h", s.g.dynamics.model.name)),
+            s.g.c_header(),
+        )
+        .unwrap();
+        s.check_header(&dir, &scratch);
     }
-}
-
-/// `M` is the velocity Hessian of `T`: `T(q̇) = ½ q̇ᵀ M q̇`, so
-/// `T(q̇ + e_i + e_j) − T(q̇ + e_i) − T(q̇ + e_j) + T(q̇) = M_ij` exactly for a quadratic.
-#[test]
-fn the_mass_matrix_is_the_hessian_of_the_kinetic_energy() {
-    for s in subjects() {
-        let nq = s.nq();
-        for st in s.states(3, 5) {
-            let m = s.run("mass_matrix", &st).remove(0);
-            let t = |qd: Vec<f64>| s.run("energy", &State { qd, ..st.clone() })[0][0];
-            let zero = vec![0.0; nq];
-            for i in 0..nq {
-                for j in 0..nq {
-                    let mut ei = zero.clone();
-                    ei[i] += 1.0;
-                    let mut ej = zero.clone();
-                    ej[j] += 1.0;
-                    let mut eij = ei.clone();
-                    eij[j] += 1.0;
-                    let h = t(eij) - t(ei) - t(ej) + t(zero.clone());
-                    assert_close(m[i * nq + j], h, 1e-10, &format!("{}: M[{i}][{j}]", s.rel));
-                }
-            }
-        }
-    }
-}
-
-/// The points' Jacobians and biases as central differences of the points
-/// (`ṗ = J q̇`, `b = J̇ q̇`), and the legs' Jacobian as differences of the legs.
-#[test]
-fn jacobians_and_biases_are_derivatives_of_the_points() {
-    for s in subjects() {
-        let nq = s.nq();
-        let h = 1e-6;
-        for st in s.states(4, 5) {
-            let along = |name: &str, dir: &[f64], t: f64| {
-                let q = st.q.iter().zip(dir).map(|(q, d)| q + t * d).collect();
-                s.run(name, &State { q, ..st.clone() }).remove(0)
-            };
-            let j = s.run("point_jacobians", &st).remove(0);
-            let rows = j.len() / nq;
-            let (plus, minus) = (along("points", &st.qd, h), along("points", &st.qd, -h));
-            for r in 0..rows {
-                let jqd: f64 = (0..nq).map(|c| j[r * nq + c] * st.qd[c]).sum();
-                assert_close(
-                    jqd,
-                    (plus[r] - minus[r]) / (2.0 * h),
-                    1e-6,
-                    &format!("{}: J qd, row {r}", s.rel),
-                );
-            }
-            let b = s.run("point_bias", &st).remove(0);
-            let (jp, jm) = (
-                along("point_jacobians", &st.qd, h),
-                along("point_jacobians", &st.qd, -h),
-            );
-            for r in 0..rows {
-                let d: f64 = (0..nq)
-                    .map(|c| (jp[r * nq + c] - jm[r * nq + c]) / (2.0 * h) * st.qd[c])
-                    .sum();
-                assert_close(b[r], d, 1e-6, &format!("{}: Jdot qd, row {r}", s.rel));
-            }
-            let jl = s.run("leg_jacobian", &st).remove(0);
-            for c in 0..nq {
-                let mut e = vec![0.0; nq];
-                e[c] = 1.0;
-                let (p, m) = (along("leg", &e, h), along("leg", &e, -h));
-                for r in 0..p.len() {
-                    assert_close(
-                        jl[r * nq + c],
-                        (p[r] - m[r]) / (2.0 * h),
-                        1e-6,
-                        &format!("{}: d leg[{r}] / dq[{c}]", s.rel),
-                    );
-                }
-            }
-        }
-    }
-}
-
-/// `tau = Y k` and `tau = Yb beta` at the model file's values.
-#[test]
-fn the_regressors_give_the_torques_at_the_file_geometry() {
-    for s in subjects() {
-        let nq = s.nq();
-        let beta = s.run("base_parameters", &s.states(0, 1)[0]).remove(0);
-        for st in s.states(5, 5) {
-            let tau = s.run("inverse_dynamics", &st).remove(0);
-            let y = s.run("regressor", &st).remove(0);
-            let yb = s.run("base_regressor", &st).remove(0);
-            let (nk, nb) = (s.k.len(), beta.len());
-            for i in 0..nq {
-                let yk: f64 = (0..nk).map(|j| y[i * nk + j] * s.k[j]).sum();
-                assert_close(yk, tau[i], 1e-9, &format!("{}: (Y k)[{i}]", s.rel));
-                let ybb: f64 = (0..nb).map(|j| yb[i * nb + j] * beta[j]).sum();
-                assert_close(ybb, tau[i], 1e-9, &format!("{}: (Yb beta)[{i}]", s.rel));
-            }
-        }
-    }
-}
-
-/// The unactuated robot under gravity keeps `T + V` (RK4 at 1 kHz, for 0.2 s:
-/// the fixed-hip leg falls straight, where the loop is singular, soon after).
-#[test]
-fn the_unactuated_robot_conserves_energy() {
-    for s in subjects() {
-        let nq = s.nq();
-        let mut st = s.states(6, 1).remove(0);
-        st.u.iter_mut().for_each(|u| *u = 0.0);
-        st.qd.iter_mut().for_each(|v| *v *= 0.5);
-        if let Some(a2) = st.a.get_mut(1) {
-            *a2 = 9.81;
-        }
-        st.a[0] = 0.0;
-        let energy = |x: &State| {
-            let e = s.run("energy", x);
-            e[0][0] + e[1][0]
-        };
-        let f = |x: &State| -> (Vec<f64>, Vec<f64>) {
-            (x.qd.clone(), s.run("forward_dynamics", x).remove(0))
-        };
-        let e0 = energy(&st);
-        let dt = 1e-3;
-        for _ in 0..200 {
-            let step = |x: &State, (dq, dv): &(Vec<f64>, Vec<f64>), h: f64| State {
-                q: (0..nq).map(|i| x.q[i] + h * dq[i]).collect(),
-                qd: (0..nq).map(|i| x.qd[i] + h * dv[i]).collect(),
-                ..x.clone()
-            };
-            let k1 = f(&st);
-            let k2 = f(&step(&st, &k1, dt / 2.0));
-            let k3 = f(&step(&st, &k2, dt / 2.0));
-            let k4 = f(&step(&st, &k3, dt));
-            for i in 0..nq {
-                st.q[i] += dt / 6.0 * (k1.0[i] + 2.0 * k2.0[i] + 2.0 * k3.0[i] + k4.0[i]);
-                st.qd[i] += dt / 6.0 * (k1.1[i] + 2.0 * k2.1[i] + 2.0 * k3.1[i] + k4.1[i]);
-            }
-        }
-        let e1 = energy(&st);
-        assert_close(e1, e0, 1e-6, &format!("{}: T + V after 0.2 s", s.rel));
-    }
-}
-
-/// The base is minimal and complete at the file's geometry: over random states
-/// the stacked `Yb` has full column rank `NB`, and the stacked `Y` has rank `NB`
-/// too (every combination of `k` that `tau` sees is among them).
-#[test]
-fn the_base_regressor_has_the_rank_of_the_regressor() {
-    for s in subjects() {
-        let nq = s.nq();
-        let states = s.states(7, 40);
-        let stack = |name: &str| {
-            let rows: Vec<Vec<f64>> = states.iter().map(|st| s.run(name, st).remove(0)).collect();
-            let cols = rows[0].len() / nq;
-            nalgebra::DMatrix::from_fn(states.len() * nq, cols, |r, c| {
-                rows[r / nq][(r % nq) * cols + c]
-            })
-        };
-        let rank = |m: nalgebra::DMatrix<f64>| {
-            let sv = m.singular_values();
-            let top = sv.max();
-            sv.iter().filter(|&&x| x > 1e-9 * top).count()
-        };
-        let yb = stack("base_regressor");
-        let nb = yb.ncols();
-        assert_eq!(rank(yb), nb, "{}: Yb has full column rank", s.rel);
-        assert_eq!(rank(stack("regressor")), nb, "{}: Y has rank NB", s.rel);
-    }
+    let _ = std::fs::remove_dir_all(&scratch);
 }
