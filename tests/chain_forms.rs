@@ -15,7 +15,7 @@ mod model_checks;
 
 use lagrangen::internal::program::{Arg, ChainForm, Programs, build_with};
 use model_checks::oracle::State;
-use model_checks::{Subject, model_files};
+use model_checks::{Subject, serial_model_files};
 use std::path::Path;
 
 fn root() -> &'static Path {
@@ -181,7 +181,7 @@ fn check(subject: &Subject) -> bool {
 /// Whatever a user put in `model/`: both forms agree with the oracle.
 #[test]
 fn both_forms_agree_with_the_oracle_for_every_model() {
-    for rel in model_files(root()) {
+    for rel in serial_model_files(root()) {
         check(&Subject::load(root(), &rel));
     }
 }

@@ -5,21 +5,53 @@
 //! (That `generated/` is fresh is `tests/freshness.rs`.) No test here pins a value or
 //! a text of a file in `model/`: those are pinned on the fixtures in `tests/fixtures/`.
 
+#[path = "support/loop_checks.rs"]
+mod loop_checks;
 #[path = "support/model_checks.rs"]
 mod model_checks;
+#[path = "support/newton_euler.rs"]
+mod newton_euler;
 
-use model_checks::{Subject, model_files};
+use model_checks::{Subject, loop_model_files, model_files, serial_model_files};
 use std::path::Path;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The models without loops (those with loops are checked below by the loop checks).
 fn subjects() -> Vec<Subject> {
-    model_files(root())
+    serial_model_files(root())
         .iter()
         .map(|rel| Subject::load(root(), rel))
         .collect()
+}
+
+/// The models with loops: their functions agree with each other, with central
+/// differences and the Hessian of `T`, the regressors with `tau` at full rank,
+/// the unactuated robot conserves energy (`support/loop_checks.rs`).
+#[test]
+fn every_loop_model_passes_the_loop_checks() {
+    for rel in loop_model_files(root()) {
+        loop_checks::Subject::load(root(), &rel).check_all();
+    }
+}
+
+/// Each loop model's committed header: compiled with strict warnings as C99 and
+/// C++17 and run against the programs in `double` and `float`; and its other
+/// variants compiled.
+#[test]
+fn every_committed_loop_header_compiles_and_computes_what_the_programs_do() {
+    let scratch = Path::new(env!("CARGO_TARGET_TMPDIR")).join("every_loop_model");
+    for rel in loop_model_files(root()) {
+        let s = loop_checks::Subject::load(root(), &rel);
+        if !s.check_header(&root().join("generated/include"), &scratch) {
+            return;
+        }
+        if !Subject::load(root(), &rel).check_header_variants(&scratch) {
+            return;
+        }
+    }
 }
 
 #[test]
@@ -149,7 +181,12 @@ fn a_users_edited_values_and_own_models_keep_every_check_green() {
     let scratch = copy.join("build");
     let files = model_files(&copy);
     assert_eq!(files.len(), model_files(root()).len() + USER_MODELS.len());
-    for rel in files {
+    for rel in loop_model_files(&copy) {
+        let s = loop_checks::Subject::load(&copy, &rel);
+        s.check_all();
+        s.check_header(&copy.join("generated/include"), &scratch);
+    }
+    for rel in serial_model_files(&copy) {
         let s = Subject::load(&copy, &rel);
         s.check_against_the_oracle();
         s.check_mass_matrix_is_the_hessian_of_t();

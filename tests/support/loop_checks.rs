@@ -52,6 +52,7 @@ impl Subject {
         self.check_kinematics();
         self.check_regressors();
         self.check_energy_conservation();
+        self.check_potential();
         self.check_base_rank();
     }
 
@@ -160,6 +161,32 @@ impl Subject {
                     bu,
                     1e-9,
                     &format!("{}: inverse(forward(u))[{i}] = (B u)[{i}]", s.rel),
+                );
+            }
+        }
+    }
+
+    /// `G a = ∂V/∂q`: the field's generalized force is the gradient of the
+    /// potential (central differences of `energy`'s `V`).
+    pub fn check_potential(&self) {
+        let s = self;
+        let nq = s.nq();
+        let h = 1e-6;
+        for st in s.states(8, 5) {
+            let g = s.run("gravity", &st).remove(0);
+            let na = st.a.len();
+            for i in 0..nq {
+                let v = |t: f64| {
+                    let mut x = st.clone();
+                    x.q[i] += t;
+                    s.run("energy", &x)[1][0]
+                };
+                let ga: f64 = (0..na).map(|j| g[i * na + j] * st.a[j]).sum();
+                assert_close(
+                    ga,
+                    (v(h) - v(-h)) / (2.0 * h),
+                    1e-6,
+                    &format!("{}: (G a)[{i}] = dV/dq[{i}]", s.rel),
                 );
             }
         }
@@ -311,18 +338,17 @@ impl Subject {
         }
     }
 
-    /// The unactuated robot under gravity keeps `T + V` (RK4 at 1 kHz, for 0.2 s:
-    /// the fixed-hip leg falls straight, where the loop is singular, soon after).
+    /// The unactuated robot without a field keeps its kinetic energy `T` (RK4
+    /// at 4 kHz, for 0.2 s from a slow start near the pose: under gravity a
+    /// leg of a model one did not write may fall into a singular pose within
+    /// that time). `G` against `V` is [`Subject::check_potential`].
     pub fn check_energy_conservation(&self) {
         let s = self;
         let nq = s.nq();
         let mut st = s.states(6, 1).remove(0);
         st.u.iter_mut().for_each(|u| *u = 0.0);
-        st.qd.iter_mut().for_each(|v| *v *= 0.5);
-        if let Some(a2) = st.a.get_mut(1) {
-            *a2 = 9.81;
-        }
-        st.a[0] = 0.0;
+        st.qd.iter_mut().for_each(|v| *v *= 0.3);
+        st.a.iter_mut().for_each(|a| *a = 0.0);
         let energy = |x: &State| {
             let e = s.run("energy", x);
             e[0][0] + e[1][0]
@@ -331,8 +357,8 @@ impl Subject {
             (x.qd.clone(), s.run("forward_dynamics", x).remove(0))
         };
         let e0 = energy(&st);
-        let dt = 1e-3;
-        for _ in 0..200 {
+        let dt = 2.5e-4;
+        for _ in 0..800 {
             let step = |x: &State, (dq, dv): &(Vec<f64>, Vec<f64>), h: f64| State {
                 q: (0..nq).map(|i| x.q[i] + h * dq[i]).collect(),
                 qd: (0..nq).map(|i| x.qd[i] + h * dv[i]).collect(),
@@ -348,7 +374,7 @@ impl Subject {
             }
         }
         let e1 = energy(&st);
-        assert_close(e1, e0, 1e-6, &format!("{}: T + V after 0.2 s", s.rel));
+        assert_close(e1, e0, 1e-8, &format!("{}: T after 0.2 s", s.rel));
     }
 
     /// The base is minimal and complete at the file's geometry: over random states

@@ -974,6 +974,30 @@ int main(void) {{
 }
 
 /// The model files of a workspace (`model/*.toml`), relative to its root.
+/// The model files of `root/model/` without loops: what [`Subject`]'s checks
+/// apply to (a loop model's are in `loop_checks.rs`).
+pub fn serial_model_files(root: &Path) -> Vec<String> {
+    model_files(root)
+        .into_iter()
+        .filter(|rel| !has_loops(root, rel))
+        .collect()
+}
+
+/// The model files of `root/model/` with loops.
+pub fn loop_model_files(root: &Path) -> Vec<String> {
+    model_files(root)
+        .into_iter()
+        .filter(|rel| has_loops(root, rel))
+        .collect()
+}
+
+/// Whether a model file declares `[[loop]]` tables.
+fn has_loops(root: &Path, rel: &str) -> bool {
+    let text = std::fs::read_to_string(root.join(rel)).unwrap();
+    let doc: toml::Table = text.parse().unwrap_or_else(|e| panic!("{rel}: {e}"));
+    doc.contains_key("loop")
+}
+
 pub fn model_files(root: &Path) -> Vec<String> {
     lagrangen::internal::files::project::model_files(root)
         .unwrap()

@@ -39,7 +39,7 @@ pub(crate) enum Coefficients<'v> {
 /// The open tree's programs, which a loop model's functions are made of.
 pub(crate) struct Tree<'t> {
     pub(crate) model: &'t Model,
-    /// By index in [`super::FUNCTIONS`].
+    /// By index in [`super::functions::FUNCTIONS`].
     pub(crate) programs: &'t [Option<Program>],
     pub(crate) coefficients: Coefficients<'t>,
 }
@@ -65,7 +65,7 @@ pub(crate) struct Closed {
 
 impl<'t> Tree<'t> {
     pub(crate) fn program(&self, name: &str) -> &'t Program {
-        let i = super::FUNCTIONS
+        let i = super::functions::FUNCTIONS
             .iter()
             .position(|f| f.name == name)
             .expect("a function of the table");
