@@ -15,6 +15,8 @@
 //! The C sources are in `tests/c/`; every build artifact goes to a directory under
 //! `CARGO_TARGET_TMPDIR`.
 
+#[path = "support/closure_oracle.rs"]
+mod closure_oracle;
 #[path = "support/cortex_m4.rs"]
 mod cortex_m4;
 #[path = "support/markdown.rs"]
@@ -748,6 +750,79 @@ fn readme_model_file_and_c_call_compile_run_and_agree_with_the_oracle() {
              here are the README's)\n--- example ---\n{example}---"
         );
     }
+}
+
+/// The README's parallel-leg control tick, compiled warning-free against the committed
+/// `five_bar_leg.h` and run in `float`: the closure, the leg and the motor torques it
+/// prints are the closure oracle's (Newton on the open tree, not the closed form) for
+/// `model/five_bar_leg.toml` at the tick's encoder angles.
+#[test]
+fn readme_parallel_leg_tick_compiles_runs_and_agrees_with_the_closure_oracle() {
+    let example = markdown::example("README.md", "parallel legs", "c");
+    let dir = scratch("readme_parallel_leg");
+    let source = dir.join("tick.c");
+    std::fs::write(&source, &example).unwrap();
+    let program = exe(&dir, "tick");
+    run(
+        &format!("compiling the README's parallel-leg tick\n--- example ---\n{example}---"),
+        Command::new("cc")
+            .args(["-std=c99"])
+            .args(STRICT)
+            .arg("-I")
+            .arg(root().join("generated/include"))
+            .arg(&source)
+            .arg("-o")
+            .arg(&program)
+            .arg("-lm"),
+    );
+    let output = run(
+        "running the README's parallel-leg tick",
+        &mut Command::new(&program),
+    );
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let numbers = |prefix: &str| -> Vec<f64> {
+        stdout
+            .lines()
+            .find_map(|l| l.strip_prefix(prefix))
+            .unwrap_or_else(|| panic!("no `{prefix}` line in:\n{stdout}"))
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect()
+    };
+    let (qdep, leg, u) = (numbers("qdep = "), numbers("leg = "), numbers("u = "));
+    let text = std::fs::read_to_string(root().join("model/five_bar_leg.toml")).unwrap();
+    let o = closure_oracle::ClosureOracle::new(&text);
+    // The tick's inputs, from its text.
+    let (q, a) = ([1.85, -1.75], [0.0, 9.81]);
+    let s = closure_oracle::State {
+        params: o.values(),
+        q: q.to_vec(),
+        qd: vec![0.0; 2],
+        qdd: vec![0.0; 2],
+        r: vec![],
+        rd: vec![],
+        a: a.to_vec(),
+    };
+    let want_dep: Vec<f64> = o.closure(&s.params, &q, &[]);
+    let [[l, phi]] = <[[f64; 2]; 1]>::try_from(o.legs(&s.params, &q, &[])).unwrap();
+    let j = o.leg_jacobians_exact(&s.params, &q, &[]);
+    let (_, _, g) = o.parts(&s);
+    let (f, tp) = (200.0 * (0.22 - l), -5.0 * phi);
+    let want_u: Vec<f64> = (0..2)
+        .map(|i| j[i] * f + j[2 + i] * tp + g[i * 2] * a[0] + g[i * 2 + 1] * a[1])
+        .collect();
+    let close = |got: &[f64], want: &[f64], what: &str| {
+        assert_eq!(got.len(), want.len(), "{what}: {stdout}");
+        for (g, w) in got.iter().zip(want) {
+            assert!(
+                (g - w).abs() <= 1e-4 * w.abs().max(1.0),
+                "the README's parallel-leg tick printed {what} = {got:?}, the closure oracle gives {want:?}"
+            );
+        }
+    };
+    close(&qdep, &want_dep, "qdep");
+    close(&leg, &[l, phi], "leg");
+    close(&u, &want_u, "u");
 }
 
 /// docs/firmware.md's first call, on the biped fixture's header: it compiles warning-free and

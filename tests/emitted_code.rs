@@ -68,12 +68,27 @@ fn divisions_allowed(name: &str) -> usize {
 
 #[test]
 fn rust_has_no_branch_loop_or_division_but_the_pivots() {
-    let functions = rust_functions(tokens(&generate(&model_text())));
+    let g = generate(&model_text());
+    let functions = rust_functions(tokens(&g));
     let names: Vec<&str> = functions.iter().map(|(n, _)| n.as_str()).collect();
-    // `coeffs`, then every function of the table, in its order.
+    // `coeffs`, then every function of the table that the model has (the biped has
+    // no loops and no legs), in its order.
     let expected: Vec<&str> = std::iter::once("coeffs")
-        .chain(lagrangen::FUNCTIONS.iter().map(|f| f.name))
+        .chain(
+            lagrangen::FUNCTIONS
+                .iter()
+                .filter(|f| !["closure", "leg", "leg_jacobian"].contains(&f.name))
+                .map(|f| f.name),
+        )
         .collect();
+    assert_eq!(
+        g.programs
+            .functions
+            .iter()
+            .map(|f| f.spec.name)
+            .collect::<Vec<_>>(),
+        expected[1..]
+    );
     assert_eq!(names, expected);
     for (name, body) in functions {
         let mut tokens = Vec::new();
@@ -123,8 +138,8 @@ fn c_has_no_branch_loop_or_division_but_the_pivots() {
     let functions = c_functions(&generate(&model_text()).c_header());
     assert_eq!(
         functions.len(),
-        2 * (2 + lagrangen::FUNCTIONS.len()),
-        "params, coeffs and every hot function, in double and float"
+        2 * (2 + lagrangen::FUNCTIONS.len() - 3),
+        "params, coeffs and every hot function but the loops' and legs', in double and float"
     );
     for (name, body) in &functions {
         let words: Vec<&str> = body
@@ -294,6 +309,40 @@ fn every_rust_temporary_is_read() {
                     );
                 }
             }
+        }
+    }
+}
+
+/// A loop model's functions are straight-line code too: no branch, no loop, no
+/// conditional expression in C or Rust (the closure's square root and `atan2` are
+/// calls, the reduction's solves are unrolled).
+#[test]
+fn a_loop_models_functions_have_no_branch_or_loop() {
+    let rel = "tests/fixtures/five_bar_leg.toml";
+    let text = std::fs::read_to_string(format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let g = lagrangen::generate(rel, text.as_bytes()).unwrap_or_else(|e| panic!("{e}"));
+    let c = c_functions(&g.c_header());
+    assert_eq!(c.len(), 2 * (2 + g.programs.functions.len()));
+    for (name, body) in &c {
+        let words: Vec<&str> = body
+            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .collect();
+        for bad in ["if", "else", "switch", "case", "for", "while", "do", "goto"] {
+            assert!(!words.contains(&bad), "`{name}` contains `{bad}`");
+        }
+        assert!(
+            !body.contains('?'),
+            "`{name}` contains a conditional expression"
+        );
+    }
+    for (name, body) in rust_functions(tokens(&g)) {
+        let mut tokens = Vec::new();
+        walk(body, &mut tokens);
+        for bad in ["if", "match", "while", "for", "loop"] {
+            assert!(
+                !tokens.iter().any(|t| t == bad),
+                "`{name}` contains `{bad}`"
+            );
         }
     }
 }
