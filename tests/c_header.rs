@@ -21,10 +21,11 @@ mod closure_oracle;
 mod cortex_m4;
 #[path = "support/markdown.rs"]
 mod markdown;
-#[path = "support/oracle.rs"]
-mod model_oracle;
 #[path = "support/newton_euler.rs"]
 mod newton_euler;
+
+// The closure oracle brings the open-tree oracle with it.
+use closure_oracle::oracle as model_oracle;
 
 lagrangen_macros::model!("tests/fixtures/wheeled_biped.toml");
 

@@ -9,8 +9,6 @@
 mod loop_checks;
 #[path = "support/model_checks.rs"]
 mod model_checks;
-#[path = "support/newton_euler.rs"]
-mod newton_euler;
 
 use model_checks::{Subject, loop_model_files, model_files, serial_model_files};
 use std::path::Path;

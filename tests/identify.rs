@@ -61,13 +61,28 @@ fn beta_at(g: &Generated, params: &[f64]) -> (Vec<f64>, Vec<f64>) {
     (beta, k)
 }
 
-/// The model's parameters, each scaled by a factor in [0.75, 1.25].
+/// The model's parameters, each scaled by a factor in [0.75, 1.25], but a
+/// loop's lengths (what its pivots and arms read): a loop model's regressor
+/// holds at the file's geometry only.
 fn perturbed(g: &Generated, rng: &mut Rng) -> Vec<f64> {
-    g.dynamics
-        .model
-        .parameters
+    let m = &g.dynamics.model;
+    let geometry: Vec<lagrangen::SymId> = m
+        .loops
         .iter()
-        .map(|p| p.value * rng.uniform(0.75, 1.25))
+        .flat_map(|l| &l.sides)
+        .flat_map(|s| s.pivot.iter().chain(&s.arm))
+        .flat_map(|p| p.symbols())
+        .collect();
+    m.parameters
+        .iter()
+        .map(|p| {
+            let f = rng.uniform(0.75, 1.25);
+            if geometry.contains(&p.symbol) {
+                p.value
+            } else {
+                p.value * f
+            }
+        })
         .collect()
 }
 
@@ -93,8 +108,18 @@ fn simulate(
         m.name,
         layout.header(forces).join(",")
     );
+    // A loop model's configurations near its picture's pose, where its loops close.
+    let mut pose = vec![0.0; nq];
+    for &(s, v) in &m.picture_pose {
+        if let Some(i) = m.independent().iter().position(|&q| q == s) {
+            pose[i] = v;
+        }
+    }
+    let spread = if m.loops.is_empty() { 3.1 } else { 0.25 };
     for n in 0..rows {
-        let mut q: Vec<f64> = (0..nq).map(|_| rng.uniform(-3.1, 3.1)).collect();
+        let mut q: Vec<f64> = (0..nq)
+            .map(|i| pose[i] + rng.uniform(-spread, spread))
+            .collect();
         let mut qd: Vec<f64> = (0..nq).map(|_| rng.uniform(-2.0, 2.0)).collect();
         let mut qdd: Vec<f64> = (0..nq).map(|_| rng.uniform(-5.0, 5.0)).collect();
         let r: Vec<f64> = (0..nr).map(|_| rng.uniform(-0.5, 0.5)).collect();

@@ -13,8 +13,8 @@ mod closure_oracle;
 mod five_bar;
 #[path = "support/loop_checks.rs"]
 mod loop_checks;
-#[path = "support/newton_euler.rs"]
-mod newton_euler;
+
+lagrangen_macros::model!("tests/fixtures/five_bar_leg.toml");
 
 use closure_oracle::{ClosureOracle, State as OracleState, wrap};
 use loop_checks::{Subject, assert_close};
@@ -75,7 +75,7 @@ fn both_modes(rel: &str) -> [(String, String); 2] {
     }
     assert_ne!(text, other, "{rel}: the other mode's text differs");
     [
-        (format!("{rel}"), text),
+        (rel.to_string(), text),
         (format!("{rel} (other mode)"), other),
     ]
 }
@@ -204,4 +204,52 @@ fn every_loop_fixtures_header_computes_what_its_programs_do() {
         s.check_header(&dir, &scratch);
     }
     let _ = std::fs::remove_dir_all(&scratch);
+}
+
+/// The proc-macro's module of the five-bar leg computes what the programs do
+/// (the same straight-line code: to rounding), for the loop's own functions
+/// and the reduced ones.
+#[test]
+fn the_proc_macros_loop_module_computes_what_the_programs_do() {
+    use nalgebra::SVector;
+    let s = Subject::load(root(), MODELS[0]);
+    let k = five_bar_leg::coeffs(&five_bar_leg::PARAMS);
+    assert_eq!(k.k.to_vec(), s.k);
+    let r = SVector::<f64, 0>::zeros();
+    for st in s.states(51, 10) {
+        let q = SVector::<f64, { five_bar_leg::NQ }>::from_column_slice(&st.q);
+        let qd = SVector::<f64, { five_bar_leg::NQ }>::from_column_slice(&st.qd);
+        let u = SVector::<f64, { five_bar_leg::NU }>::from_column_slice(&st.u);
+        let a = SVector::<f64, { five_bar_leg::NA }>::from_column_slice(&st.a);
+        let row_major = |m: &dyn Fn(usize, usize) -> f64, rows: usize, cols: usize| -> Vec<f64> {
+            (0..rows)
+                .flat_map(|i| (0..cols).map(move |j| m(i, j)))
+                .collect()
+        };
+        let closure = five_bar_leg::closure(&k, &q, &r);
+        let leg = five_bar_leg::leg(&k, &q, &r);
+        let j = five_bar_leg::leg_jacobian(&k, &q, &r);
+        let m = five_bar_leg::mass_matrix(&k, &q, &r);
+        let fd = five_bar_leg::forward_dynamics(&k, &q, &qd, &u, &r, &r, &a);
+        let got: Vec<(&str, Vec<f64>)> = vec![
+            ("closure", closure.iter().copied().collect()),
+            ("leg", row_major(&|i, c| leg[(i, c)], five_bar_leg::NL, 2)),
+            (
+                "leg_jacobian",
+                row_major(&|i, c| j[(i, c)], 2 * five_bar_leg::NL, five_bar_leg::NQ),
+            ),
+            (
+                "mass_matrix",
+                row_major(&|i, c| m[(i, c)], five_bar_leg::NQ, five_bar_leg::NQ),
+            ),
+            ("forward_dynamics", fd.iter().copied().collect()),
+        ];
+        for (name, got) in got {
+            let want: Vec<f64> = s.run(name, &st).into_iter().flatten().collect();
+            assert_eq!(got.len(), want.len(), "{name}");
+            for (g, w) in got.iter().zip(&want) {
+                assert_close(*g, *w, 1e-13, &format!("the macro's {name}"));
+            }
+        }
+    }
 }

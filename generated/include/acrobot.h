@@ -342,7 +342,7 @@ static inline void acrobot_forward_dynamics(const acrobot_coeffs_t *k, const dou
     qdd[1] = t40;
 }
 
-/* qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. Computed as one factorisation of M solved for every column (the articulated-body pass would take 73 add, 99 mul, 2 div, 2 sine/cosine pairs). */
+/* qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. Computed as one factorisation of M solved for every column (the articulated-body pass would take 72 add, 99 mul, 2 div, 2 sine/cosine pairs). */
 static inline void acrobot_linearize(const acrobot_coeffs_t *k, const double q[acrobot_NQ], const double qd[acrobot_NQ], const double u[acrobot_NU], const double *r, const double *rd, const double a[acrobot_NA], double qdd[acrobot_NQ], double A[4 * acrobot_NQ * acrobot_NQ], double Bx[2 * acrobot_NQ * acrobot_NU]) {
     (void)r;
     (void)rd;
@@ -996,7 +996,7 @@ static inline void acrobot_forward_dynamics_f32(const acrobot_coeffs_f32_t *k, c
     qdd[1] = t40;
 }
 
-/* qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. Computed as one factorisation of M solved for every column (the articulated-body pass would take 73 add, 99 mul, 2 div, 2 sine/cosine pairs). */
+/* qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. Computed as one factorisation of M solved for every column (the articulated-body pass would take 72 add, 99 mul, 2 div, 2 sine/cosine pairs). */
 static inline void acrobot_linearize_f32(const acrobot_coeffs_f32_t *k, const float q[acrobot_NQ], const float qd[acrobot_NQ], const float u[acrobot_NU], const float *r, const float *rd, const float a[acrobot_NA], float qdd[acrobot_NQ], float A[4 * acrobot_NQ * acrobot_NQ], float Bx[2 * acrobot_NQ * acrobot_NU]) {
     (void)r;
     (void)rd;

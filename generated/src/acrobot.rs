@@ -390,7 +390,7 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t40 = t39 - t36;
     ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t36, t40])
 }
-/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. Computed as one factorisation of M solved for every column (the articulated-body pass would take 73 add, 99 mul, 2 div, 2 sine/cosine pairs).
+/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. Computed as one factorisation of M solved for every column (the articulated-body pass would take 72 add, 99 mul, 2 div, 2 sine/cosine pairs).
 pub fn linearize<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,

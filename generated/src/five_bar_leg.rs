@@ -36,24 +36,24 @@
 //
 // Floating-point operations per call:
 //   coeffs             31 add, 56 mul, 13 neg, 1 div, 0 sin, 0 cos
-//   mass_matrix        31 add, 64 mul, 2 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   coriolis           39 add, 93 mul, 2 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   gravity            25 add, 58 mul, 2 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   dynamics           59 add, 125 mul, 2 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   inverse_dynamics   55 add, 113 mul, 2 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
+//   mass_matrix        31 add, 72 mul, 0 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   coriolis           39 add, 101 mul, 0 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   gravity            25 add, 66 mul, 0 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   dynamics           59 add, 133 mul, 0 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   inverse_dynamics   55 add, 121 mul, 0 neg, 2 div, 2 sin, 2 cos, 1 sqrt
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
-//   forward_dynamics   66 add, 137 mul, 2 neg, 2 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   linearize          347 add, 582 mul, 4 neg, 5 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   points             21 add, 31 mul, 2 neg, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   point_jacobians    27 add, 62 mul, 4 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   point_bias         39 add, 90 mul, 2 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   energy             46 add, 109 mul, 2 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   regressor          45 add, 102 mul, 6 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   base_regressor     44 add, 96 mul, 6 neg, 1 div, 4 sin, 4 cos, 1 sqrt, 2 atan2
-//   base_parameters    8 add, 5 mul, 0 neg, 0 sin, 0 cos
+//   forward_dynamics   66 add, 145 mul, 0 neg, 3 div, 2 sin, 2 cos, 1 sqrt
+//   linearize          349 add, 592 mul, 2 neg, 4 div, 2 sin, 2 cos, 1 sqrt
+//   points             21 add, 39 mul, 0 neg, 1 div, 2 sin, 2 cos, 1 sqrt
+//   point_jacobians    27 add, 70 mul, 1 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   point_bias         39 add, 98 mul, 0 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   energy             46 add, 117 mul, 0 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   regressor          45 add, 109 mul, 7 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   base_regressor     44 add, 103 mul, 5 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   base_parameters    8 add, 6 mul, 0 neg, 0 sin, 0 cos
 //   closure            12 add, 21 mul, 2 neg, 2 sin, 2 cos, 1 sqrt, 2 atan2
-//   leg                13 add, 21 mul, 2 neg, 3 sin, 3 cos, 2 sqrt, 2 atan2
-//   leg_jacobian       24 add, 56 mul, 3 neg, 2 div, 4 sin, 4 cos, 2 sqrt, 2 atan2
+//   leg                13 add, 26 mul, 1 neg, 1 div, 2 sin, 2 cos, 2 sqrt, 1 atan2
+//   leg_jacobian       24 add, 64 mul, 1 neg, 3 div, 2 sin, 2 cos, 2 sqrt
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 2;
@@ -294,62 +294,63 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t98 = t69 + t97;
     let t99 = t65 + t67;
     let t100 = t98 - t99;
-    Coeffs { k: [
-        t7,
-        t12,
-        t18,
-        t20,
-        t26,
-        t29,
-        t34,
-        t37,
-        t40,
-        t41,
-        t42,
-        t43,
-        t44,
-        t45,
-        ::nalgebra::convert::<f64,
-        T>(1f64),
-        t51,
-        t54,
-        t74,
-        t79,
-        t82,
-        t85,
-        t86,
-        t60,
-        p.l1,
-        p.l2,
-        p.l4,
-        p.l3,
-        t87,
-        t88,
-        t89,
-        t90,
-        t91,
-        t92,
-        t93,
-        t94,
-        t95,
-        t96,
-        p.x1c,
-        p.x2c,
-        p.x3c,
-        p.x4c,
-        t100,
-        p.m1,
-        p.I1,
-        p.m2,
-        p.I2,
-        p.m3,
-        p.I3,
-        p.m4,
-        p.I4,
-        p.mw,
-    ] }
+    Coeffs {
+        k: [
+            t7,
+            t12,
+            t18,
+            t20,
+            t26,
+            t29,
+            t34,
+            t37,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            ::nalgebra::convert::<f64, T>(1f64),
+            t51,
+            t54,
+            t74,
+            t79,
+            t82,
+            t85,
+            t86,
+            t60,
+            p.l1,
+            p.l2,
+            p.l4,
+            p.l3,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            p.x1c,
+            p.x2c,
+            p.x3c,
+            p.x4c,
+            t100,
+            p.m1,
+            p.I1,
+            p.m2,
+            p.I2,
+            p.m3,
+            p.I3,
+            p.m4,
+            p.I4,
+            p.mw,
+        ],
+    }
 }
-/// M(q, r), row-major. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// M(q, r), row-major.
 pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -390,84 +391,85 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t2 * t42;
-    let t74 = t0 * t44;
-    let t75 = t73 + t74;
-    let t76 = k.k[1] * t75;
-    let t77 = t3 * t43;
-    let t78 = t1 * t45;
-    let t79 = t77 + t78;
-    let t80 = k.k[3] * t79;
-    let t81 = t63 * t76;
-    let t82 = k.k[0] - t81;
-    let t83 = t69 * t76;
-    let t84 = t66 * t80;
-    let t85 = t72 * t80;
-    let t86 = k.k[2] - t85;
-    let t87 = t63 * k.k[4];
-    let t88 = t76 - t87;
-    let t89 = t69 * k.k[4];
-    let t90 = t66 * k.k[5];
-    let t91 = t72 * k.k[5];
-    let t92 = t80 - t91;
-    let t93 = t63 * t88;
-    let t94 = t82 - t93;
-    let t95 = t66 * t90;
-    let t96 = t94 + t95;
-    let t97 = t63 * t89;
-    let t98 = t97 - t83;
-    let t99 = t66 * t92;
-    let t100 = t98 - t99;
-    let t101 = t69 * t88;
-    let t102 = t84 + t101;
-    let t103 = t72 * t90;
-    let t104 = t103 - t102;
-    let t105 = t69 * t89;
-    let t106 = t86 + t105;
-    let t107 = t72 * t92;
-    let t108 = t106 - t107;
-    ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[t96, t100, t104, t108])
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t2 * t41;
+    let t75 = t0 * t40;
+    let t76 = t74 - t75;
+    let t77 = k.k[1] * t76;
+    let t78 = t3 * t46;
+    let t79 = t1 * t45;
+    let t80 = t78 - t79;
+    let t81 = k.k[3] * t80;
+    let t82 = t64 * t77;
+    let t83 = k.k[0] - t82;
+    let t84 = t70 * t77;
+    let t85 = t67 * t81;
+    let t86 = t73 * t81;
+    let t87 = k.k[2] + t86;
+    let t88 = t64 * k.k[4];
+    let t89 = t77 - t88;
+    let t90 = t70 * k.k[4];
+    let t91 = t67 * k.k[5];
+    let t92 = t73 * k.k[5];
+    let t93 = t81 + t92;
+    let t94 = t64 * t89;
+    let t95 = t83 - t94;
+    let t96 = t67 * t91;
+    let t97 = t95 + t96;
+    let t98 = t64 * t90;
+    let t99 = t84 - t98;
+    let t100 = t67 * t93;
+    let t101 = t99 - t100;
+    let t102 = t70 * t89;
+    let t103 = t102 - t85;
+    let t104 = t73 * t91;
+    let t105 = t103 - t104;
+    let t106 = t70 * t90;
+    let t107 = t87 + t106;
+    let t108 = t73 * t93;
+    let t109 = t107 + t108;
+    ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[t97, t101, t105, t109])
 }
-/// C(q, qd, r, rd) = H(q, r) w^2. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// C(q, qd, r, rd) = H(q, r) w^2.
 pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -511,121 +513,122 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t63 * qd[0];
-    let t74 = t69 * qd[1];
-    let t75 = t73 + t74;
-    let t76 = t66 * qd[0];
-    let t77 = t72 * qd[1];
-    let t78 = t76 + t77;
-    let t79 = qd[0] * qd[0];
-    let t80 = t75 * t75;
-    let t81 = t78 * t78;
-    let t82 = qd[1] * qd[1];
-    let t83 = t45 * t81;
-    let t84 = t2 * t79;
-    let t85 = t3 * t82;
-    let t86 = t42 * t80;
-    let t87 = t43 * t81;
-    let t88 = t0 * k.k[23];
-    let t89 = t79 * t88;
-    let t90 = k.k[24] * t44;
-    let t91 = t80 * t90;
-    let t92 = t89 + t91;
-    let t93 = k.k[33] * t84;
-    let t94 = k.k[34] * t86;
-    let t95 = t93 + t94;
-    let t96 = t7 * t82;
-    let t97 = k.k[35] * t85;
-    let t98 = k.k[26] * t83;
-    let t99 = t96 + t98;
-    let t100 = k.k[36] * t87;
-    let t101 = t97 + t100;
-    let t102 = t92 - t99;
-    let t103 = t95 - t101;
-    let t104 = t57 * t102;
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t64 * qd[0];
+    let t75 = t70 * qd[1];
+    let t76 = t75 - t74;
+    let t77 = t67 * qd[0];
+    let t78 = t73 * qd[1];
+    let t79 = t78 - t77;
+    let t80 = qd[0] * qd[0];
+    let t81 = t76 * t76;
+    let t82 = t79 * t79;
+    let t83 = qd[1] * qd[1];
+    let t84 = t45 * t82;
+    let t85 = t2 * t80;
+    let t86 = t3 * t83;
+    let t87 = t41 * t81;
+    let t88 = t46 * t82;
+    let t89 = t0 * k.k[23];
+    let t90 = t80 * t89;
+    let t91 = k.k[24] * t40;
+    let t92 = t81 * t91;
+    let t93 = t90 - t92;
+    let t94 = k.k[33] * t85;
+    let t95 = k.k[34] * t87;
+    let t96 = t94 + t95;
+    let t97 = t7 * t83;
+    let t98 = k.k[35] * t86;
+    let t99 = k.k[26] * t84;
+    let t100 = t97 - t99;
+    let t101 = k.k[36] * t88;
+    let t102 = t98 + t101;
+    let t103 = t93 - t100;
+    let t104 = t96 - t102;
     let t105 = t58 * t103;
-    let t106 = t105 - t104;
-    let t107 = t59 * t102;
+    let t106 = t59 * t104;
+    let t107 = t105 + t106;
     let t108 = t60 * t103;
-    let t109 = t108 - t107;
-    let t110 = t2 * t42;
-    let t111 = t0 * t44;
-    let t112 = t110 + t111;
-    let t113 = k.k[1] * t112;
-    let t114 = t3 * t43;
-    let t115 = t1 * t45;
-    let t116 = t114 + t115;
-    let t117 = k.k[3] * t116;
-    let t118 = t0 * t42;
-    let t119 = t2 * t44;
-    let t120 = t118 - t119;
-    let t121 = k.k[1] * t120;
-    let t122 = t80 * t121;
-    let t123 = t79 * t121;
-    let t124 = t1 * t43;
-    let t125 = t3 * t45;
-    let t126 = t124 - t125;
-    let t127 = k.k[3] * t126;
-    let t128 = t82 * t127;
-    let t129 = t81 * t127;
-    let t130 = t106 * t113;
-    let t131 = t122 - t130;
-    let t132 = t109 * t117;
-    let t133 = t129 - t132;
-    let t134 = t106 * k.k[4];
-    let t135 = t123 + t134;
-    let t136 = t109 * k.k[5];
-    let t137 = t128 + t136;
-    let t138 = t63 * t135;
-    let t139 = t131 + t138;
-    let t140 = t66 * t137;
-    let t141 = t139 + t140;
-    let t142 = t69 * t135;
-    let t143 = t133 + t142;
-    let t144 = t72 * t137;
-    let t145 = t143 + t144;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t141, t145])
+    let t109 = t61 * t104;
+    let t110 = t108 + t109;
+    let t111 = t2 * t41;
+    let t112 = t0 * t40;
+    let t113 = t111 - t112;
+    let t114 = k.k[1] * t113;
+    let t115 = t3 * t46;
+    let t116 = t1 * t45;
+    let t117 = t115 - t116;
+    let t118 = k.k[3] * t117;
+    let t119 = t0 * t41;
+    let t120 = t2 * t40;
+    let t121 = t119 + t120;
+    let t122 = k.k[1] * t121;
+    let t123 = t81 * t122;
+    let t124 = t80 * t122;
+    let t125 = t1 * t46;
+    let t126 = t3 * t45;
+    let t127 = t125 + t126;
+    let t128 = k.k[3] * t127;
+    let t129 = t83 * t128;
+    let t130 = t82 * t128;
+    let t131 = t107 * t114;
+    let t132 = t123 - t131;
+    let t133 = t110 * t118;
+    let t134 = t130 - t133;
+    let t135 = t107 * k.k[4];
+    let t136 = t124 + t135;
+    let t137 = t110 * k.k[5];
+    let t138 = t129 + t137;
+    let t139 = t64 * t136;
+    let t140 = t132 + t139;
+    let t141 = t67 * t138;
+    let t142 = t140 + t141;
+    let t143 = t70 * t136;
+    let t144 = t134 - t143;
+    let t145 = t73 * t138;
+    let t146 = t144 - t145;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t142, t146])
 }
-/// G(q, r), row-major, joints x inputs. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// G(q, r), row-major, joints x inputs.
 pub fn gravity<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -666,72 +669,73 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t2 * k.k[10];
-    let t74 = t0 * k.k[10];
-    let t75 = t3 * k.k[11];
-    let t76 = t1 * k.k[11];
-    let t77 = t42 * k.k[12];
-    let t78 = t44 * k.k[12];
-    let t79 = t43 * k.k[13];
-    let t80 = t45 * k.k[13];
-    let t81 = t63 * t77;
-    let t82 = t73 - t81;
-    let t83 = t66 * t79;
-    let t84 = t82 - t83;
-    let t85 = t69 * t77;
-    let t86 = t75 - t85;
-    let t87 = t72 * t79;
-    let t88 = t86 - t87;
-    let t89 = t63 * t78;
-    let t90 = t74 - t89;
-    let t91 = t66 * t80;
-    let t92 = t90 - t91;
-    let t93 = t69 * t78;
-    let t94 = t76 - t93;
-    let t95 = t72 * t80;
-    let t96 = t94 - t95;
-    ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t84, t92, t88, t96])
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t2 * k.k[10];
+    let t75 = t0 * k.k[10];
+    let t76 = t3 * k.k[11];
+    let t77 = t1 * k.k[11];
+    let t78 = t41 * k.k[12];
+    let t79 = t40 * k.k[12];
+    let t80 = t46 * k.k[13];
+    let t81 = t45 * k.k[13];
+    let t82 = t64 * t78;
+    let t83 = t74 - t82;
+    let t84 = t67 * t80;
+    let t85 = t83 - t84;
+    let t86 = t70 * t78;
+    let t87 = t76 + t86;
+    let t88 = t73 * t80;
+    let t89 = t87 + t88;
+    let t90 = t64 * t79;
+    let t91 = t75 + t90;
+    let t92 = t67 * t81;
+    let t93 = t91 + t92;
+    let t94 = t70 * t79;
+    let t95 = t77 - t94;
+    let t96 = t73 * t81;
+    let t97 = t95 - t96;
+    ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t85, t93, t89, t97])
 }
-/// M, C and G at once, sharing the trigonometry. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// M, C and G at once, sharing the trigonometry.
 pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -779,177 +783,178 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t63 * qd[0];
-    let t74 = t69 * qd[1];
-    let t75 = t73 + t74;
-    let t76 = t66 * qd[0];
-    let t77 = t72 * qd[1];
-    let t78 = t76 + t77;
-    let t79 = qd[0] * qd[0];
-    let t80 = t75 * t75;
-    let t81 = t78 * t78;
-    let t82 = qd[1] * qd[1];
-    let t83 = t45 * t81;
-    let t84 = t2 * t79;
-    let t85 = t3 * t82;
-    let t86 = t42 * t80;
-    let t87 = t43 * t81;
-    let t88 = t0 * k.k[23];
-    let t89 = t79 * t88;
-    let t90 = k.k[24] * t44;
-    let t91 = t80 * t90;
-    let t92 = t89 + t91;
-    let t93 = k.k[33] * t84;
-    let t94 = k.k[34] * t86;
-    let t95 = t93 + t94;
-    let t96 = t7 * t82;
-    let t97 = k.k[35] * t85;
-    let t98 = k.k[26] * t83;
-    let t99 = t96 + t98;
-    let t100 = k.k[36] * t87;
-    let t101 = t97 + t100;
-    let t102 = t92 - t99;
-    let t103 = t95 - t101;
-    let t104 = t57 * t102;
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t64 * qd[0];
+    let t75 = t70 * qd[1];
+    let t76 = t75 - t74;
+    let t77 = t67 * qd[0];
+    let t78 = t73 * qd[1];
+    let t79 = t78 - t77;
+    let t80 = qd[0] * qd[0];
+    let t81 = t76 * t76;
+    let t82 = t79 * t79;
+    let t83 = qd[1] * qd[1];
+    let t84 = t45 * t82;
+    let t85 = t2 * t80;
+    let t86 = t3 * t83;
+    let t87 = t41 * t81;
+    let t88 = t46 * t82;
+    let t89 = t0 * k.k[23];
+    let t90 = t80 * t89;
+    let t91 = k.k[24] * t40;
+    let t92 = t81 * t91;
+    let t93 = t90 - t92;
+    let t94 = k.k[33] * t85;
+    let t95 = k.k[34] * t87;
+    let t96 = t94 + t95;
+    let t97 = t7 * t83;
+    let t98 = k.k[35] * t86;
+    let t99 = k.k[26] * t84;
+    let t100 = t97 - t99;
+    let t101 = k.k[36] * t88;
+    let t102 = t98 + t101;
+    let t103 = t93 - t100;
+    let t104 = t96 - t102;
     let t105 = t58 * t103;
-    let t106 = t105 - t104;
-    let t107 = t59 * t102;
+    let t106 = t59 * t104;
+    let t107 = t105 + t106;
     let t108 = t60 * t103;
-    let t109 = t108 - t107;
-    let t110 = t2 * t42;
-    let t111 = t0 * t44;
-    let t112 = t110 + t111;
-    let t113 = k.k[1] * t112;
-    let t114 = t3 * t43;
-    let t115 = t1 * t45;
-    let t116 = t114 + t115;
-    let t117 = k.k[3] * t116;
-    let t118 = t0 * t42;
-    let t119 = t2 * t44;
-    let t120 = t118 - t119;
-    let t121 = k.k[1] * t120;
-    let t122 = t80 * t121;
-    let t123 = t79 * t121;
-    let t124 = t1 * t43;
-    let t125 = t3 * t45;
-    let t126 = t124 - t125;
-    let t127 = k.k[3] * t126;
-    let t128 = t82 * t127;
-    let t129 = t81 * t127;
-    let t130 = t2 * k.k[10];
-    let t131 = t0 * k.k[10];
-    let t132 = t3 * k.k[11];
-    let t133 = t1 * k.k[11];
-    let t134 = t42 * k.k[12];
-    let t135 = t44 * k.k[12];
-    let t136 = t43 * k.k[13];
-    let t137 = t45 * k.k[13];
-    let t138 = t63 * t113;
-    let t139 = k.k[0] - t138;
-    let t140 = t69 * t113;
-    let t141 = t66 * t117;
-    let t142 = t72 * t117;
-    let t143 = k.k[2] - t142;
-    let t144 = t63 * k.k[4];
-    let t145 = t113 - t144;
-    let t146 = t69 * k.k[4];
-    let t147 = t66 * k.k[5];
-    let t148 = t72 * k.k[5];
-    let t149 = t117 - t148;
-    let t150 = t63 * t145;
-    let t151 = t139 - t150;
-    let t152 = t66 * t147;
-    let t153 = t151 + t152;
-    let t154 = t63 * t146;
-    let t155 = t154 - t140;
-    let t156 = t66 * t149;
-    let t157 = t155 - t156;
-    let t158 = t69 * t145;
-    let t159 = t141 + t158;
-    let t160 = t72 * t147;
-    let t161 = t160 - t159;
-    let t162 = t69 * t146;
-    let t163 = t143 + t162;
-    let t164 = t72 * t149;
-    let t165 = t163 - t164;
-    let t166 = t63 * t134;
-    let t167 = t130 - t166;
-    let t168 = t66 * t136;
-    let t169 = t167 - t168;
-    let t170 = t69 * t134;
-    let t171 = t132 - t170;
-    let t172 = t72 * t136;
-    let t173 = t171 - t172;
-    let t174 = t63 * t135;
-    let t175 = t131 - t174;
-    let t176 = t66 * t137;
-    let t177 = t175 - t176;
-    let t178 = t69 * t135;
-    let t179 = t133 - t178;
-    let t180 = t72 * t137;
-    let t181 = t179 - t180;
-    let t182 = t106 * t113;
-    let t183 = t122 - t182;
-    let t184 = t109 * t117;
-    let t185 = t129 - t184;
-    let t186 = t106 * k.k[4];
-    let t187 = t123 + t186;
-    let t188 = t109 * k.k[5];
-    let t189 = t128 + t188;
-    let t190 = t63 * t187;
-    let t191 = t183 + t190;
-    let t192 = t66 * t189;
-    let t193 = t191 + t192;
-    let t194 = t69 * t187;
-    let t195 = t185 + t194;
-    let t196 = t72 * t189;
-    let t197 = t195 + t196;
+    let t109 = t61 * t104;
+    let t110 = t108 + t109;
+    let t111 = t2 * t41;
+    let t112 = t0 * t40;
+    let t113 = t111 - t112;
+    let t114 = k.k[1] * t113;
+    let t115 = t3 * t46;
+    let t116 = t1 * t45;
+    let t117 = t115 - t116;
+    let t118 = k.k[3] * t117;
+    let t119 = t0 * t41;
+    let t120 = t2 * t40;
+    let t121 = t119 + t120;
+    let t122 = k.k[1] * t121;
+    let t123 = t81 * t122;
+    let t124 = t80 * t122;
+    let t125 = t1 * t46;
+    let t126 = t3 * t45;
+    let t127 = t125 + t126;
+    let t128 = k.k[3] * t127;
+    let t129 = t83 * t128;
+    let t130 = t82 * t128;
+    let t131 = t2 * k.k[10];
+    let t132 = t0 * k.k[10];
+    let t133 = t3 * k.k[11];
+    let t134 = t1 * k.k[11];
+    let t135 = t41 * k.k[12];
+    let t136 = t40 * k.k[12];
+    let t137 = t46 * k.k[13];
+    let t138 = t45 * k.k[13];
+    let t139 = t64 * t114;
+    let t140 = k.k[0] - t139;
+    let t141 = t70 * t114;
+    let t142 = t67 * t118;
+    let t143 = t73 * t118;
+    let t144 = k.k[2] + t143;
+    let t145 = t64 * k.k[4];
+    let t146 = t114 - t145;
+    let t147 = t70 * k.k[4];
+    let t148 = t67 * k.k[5];
+    let t149 = t73 * k.k[5];
+    let t150 = t118 + t149;
+    let t151 = t64 * t146;
+    let t152 = t140 - t151;
+    let t153 = t67 * t148;
+    let t154 = t152 + t153;
+    let t155 = t64 * t147;
+    let t156 = t141 - t155;
+    let t157 = t67 * t150;
+    let t158 = t156 - t157;
+    let t159 = t70 * t146;
+    let t160 = t159 - t142;
+    let t161 = t73 * t148;
+    let t162 = t160 - t161;
+    let t163 = t70 * t147;
+    let t164 = t144 + t163;
+    let t165 = t73 * t150;
+    let t166 = t164 + t165;
+    let t167 = t64 * t135;
+    let t168 = t131 - t167;
+    let t169 = t67 * t137;
+    let t170 = t168 - t169;
+    let t171 = t70 * t135;
+    let t172 = t133 + t171;
+    let t173 = t73 * t137;
+    let t174 = t172 + t173;
+    let t175 = t64 * t136;
+    let t176 = t132 + t175;
+    let t177 = t67 * t138;
+    let t178 = t176 + t177;
+    let t179 = t70 * t136;
+    let t180 = t134 - t179;
+    let t181 = t73 * t138;
+    let t182 = t180 - t181;
+    let t183 = t107 * t114;
+    let t184 = t123 - t183;
+    let t185 = t110 * t118;
+    let t186 = t130 - t185;
+    let t187 = t107 * k.k[4];
+    let t188 = t124 + t187;
+    let t189 = t110 * k.k[5];
+    let t190 = t129 + t189;
+    let t191 = t64 * t188;
+    let t192 = t184 + t191;
+    let t193 = t67 * t190;
+    let t194 = t192 + t193;
+    let t195 = t70 * t188;
+    let t196 = t186 - t195;
+    let t197 = t73 * t190;
+    let t198 = t196 - t197;
     (
-        ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[t153, t157, t161, t165]),
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t193, t197]),
-        ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t169, t177, t173, t181]),
+        ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[t154, t158, t162, t166]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t194, t198]),
+        ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[t170, t178, t174, t182]),
     )
 }
-/// tau = M qdd + C + G a. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// tau = M qdd + C + G a.
 pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -995,157 +1000,158 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t63 * qd[0];
-    let t74 = t69 * qd[1];
-    let t75 = t73 + t74;
-    let t76 = t66 * qd[0];
-    let t77 = t72 * qd[1];
-    let t78 = t76 + t77;
-    let t79 = qd[0] * qd[0];
-    let t80 = t75 * t75;
-    let t81 = t78 * t78;
-    let t82 = qd[1] * qd[1];
-    let t83 = t45 * t81;
-    let t84 = t2 * t79;
-    let t85 = t3 * t82;
-    let t86 = t42 * t80;
-    let t87 = t43 * t81;
-    let t88 = t0 * k.k[23];
-    let t89 = t79 * t88;
-    let t90 = k.k[24] * t44;
-    let t91 = t80 * t90;
-    let t92 = t89 + t91;
-    let t93 = k.k[33] * t84;
-    let t94 = k.k[34] * t86;
-    let t95 = t93 + t94;
-    let t96 = t7 * t82;
-    let t97 = k.k[35] * t85;
-    let t98 = k.k[26] * t83;
-    let t99 = t96 + t98;
-    let t100 = k.k[36] * t87;
-    let t101 = t97 + t100;
-    let t102 = t92 - t99;
-    let t103 = t95 - t101;
-    let t104 = t57 * t102;
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t64 * qd[0];
+    let t75 = t70 * qd[1];
+    let t76 = t75 - t74;
+    let t77 = t67 * qd[0];
+    let t78 = t73 * qd[1];
+    let t79 = t78 - t77;
+    let t80 = qd[0] * qd[0];
+    let t81 = t76 * t76;
+    let t82 = t79 * t79;
+    let t83 = qd[1] * qd[1];
+    let t84 = t45 * t82;
+    let t85 = t2 * t80;
+    let t86 = t3 * t83;
+    let t87 = t41 * t81;
+    let t88 = t46 * t82;
+    let t89 = t0 * k.k[23];
+    let t90 = t80 * t89;
+    let t91 = k.k[24] * t40;
+    let t92 = t81 * t91;
+    let t93 = t90 - t92;
+    let t94 = k.k[33] * t85;
+    let t95 = k.k[34] * t87;
+    let t96 = t94 + t95;
+    let t97 = t7 * t83;
+    let t98 = k.k[35] * t86;
+    let t99 = k.k[26] * t84;
+    let t100 = t97 - t99;
+    let t101 = k.k[36] * t88;
+    let t102 = t98 + t101;
+    let t103 = t93 - t100;
+    let t104 = t96 - t102;
     let t105 = t58 * t103;
-    let t106 = t105 - t104;
-    let t107 = t59 * t102;
+    let t106 = t59 * t104;
+    let t107 = t105 + t106;
     let t108 = t60 * t103;
-    let t109 = t108 - t107;
-    let t110 = t63 * qdd[0];
-    let t111 = t69 * qdd[1];
-    let t112 = t110 + t111;
-    let t113 = t106 + t112;
-    let t114 = t66 * qdd[0];
-    let t115 = t72 * qdd[1];
-    let t116 = t114 + t115;
-    let t117 = t109 + t116;
-    let t118 = qdd[0] * k.k[0];
-    let t119 = t2 * t42;
-    let t120 = t0 * t44;
-    let t121 = t119 + t120;
-    let t122 = k.k[1] * t121;
-    let t123 = t113 * t122;
-    let t124 = t0 * t42;
-    let t125 = t2 * t44;
-    let t126 = t124 - t125;
-    let t127 = k.k[1] * t126;
-    let t128 = t80 * t127;
-    let t129 = t2 * a[0];
-    let t130 = t0 * a[1];
-    let t131 = t129 + t130;
-    let t132 = k.k[6] * t131;
-    let t133 = t118 - t123;
-    let t134 = t128 + t133;
-    let t135 = t134 - t132;
-    let t136 = qdd[0] * t122;
-    let t137 = t79 * t127;
-    let t138 = t113 * k.k[4];
-    let t139 = t42 * a[0];
-    let t140 = t44 * a[1];
-    let t141 = t139 + t140;
-    let t142 = k.k[8] * t141;
-    let t143 = t136 - t138;
-    let t144 = t137 + t142;
-    let t145 = t143 - t144;
-    let t146 = t3 * t43;
-    let t147 = t1 * t45;
-    let t148 = t146 + t147;
-    let t149 = k.k[3] * t148;
-    let t150 = qdd[1] * t149;
-    let t151 = t1 * t43;
-    let t152 = t3 * t45;
-    let t153 = t151 - t152;
-    let t154 = k.k[3] * t153;
-    let t155 = t82 * t154;
-    let t156 = t117 * k.k[5];
-    let t157 = t43 * a[0];
-    let t158 = t45 * a[1];
-    let t159 = t157 + t158;
-    let t160 = k.k[9] * t159;
-    let t161 = t150 - t156;
-    let t162 = t155 + t160;
-    let t163 = t161 - t162;
-    let t164 = qdd[1] * k.k[2];
-    let t165 = t117 * t149;
-    let t166 = t81 * t154;
-    let t167 = t3 * a[0];
-    let t168 = t1 * a[1];
-    let t169 = t167 + t168;
-    let t170 = k.k[7] * t169;
-    let t171 = t164 - t165;
-    let t172 = t166 + t171;
-    let t173 = t172 - t170;
-    let t174 = t63 * t145;
-    let t175 = t135 - t174;
-    let t176 = t66 * t163;
-    let t177 = t175 - t176;
-    let t178 = t69 * t145;
-    let t179 = t173 - t178;
-    let t180 = t72 * t163;
-    let t181 = t179 - t180;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t177, t181])
+    let t109 = t61 * t104;
+    let t110 = t108 + t109;
+    let t111 = t64 * qdd[0];
+    let t112 = t70 * qdd[1];
+    let t113 = t112 - t111;
+    let t114 = t113 - t107;
+    let t115 = t67 * qdd[0];
+    let t116 = t73 * qdd[1];
+    let t117 = t116 - t115;
+    let t118 = t117 - t110;
+    let t119 = qdd[0] * k.k[0];
+    let t120 = t2 * t41;
+    let t121 = t0 * t40;
+    let t122 = t120 - t121;
+    let t123 = k.k[1] * t122;
+    let t124 = t114 * t123;
+    let t125 = t0 * t41;
+    let t126 = t2 * t40;
+    let t127 = t125 + t126;
+    let t128 = k.k[1] * t127;
+    let t129 = t81 * t128;
+    let t130 = t2 * a[0];
+    let t131 = t0 * a[1];
+    let t132 = t130 + t131;
+    let t133 = k.k[6] * t132;
+    let t134 = t119 + t124;
+    let t135 = t129 + t134;
+    let t136 = t135 - t133;
+    let t137 = qdd[0] * t123;
+    let t138 = t80 * t128;
+    let t139 = t114 * k.k[4];
+    let t140 = t41 * a[0];
+    let t141 = t40 * a[1];
+    let t142 = t140 - t141;
+    let t143 = k.k[8] * t142;
+    let t144 = t137 + t139;
+    let t145 = t138 + t143;
+    let t146 = t144 - t145;
+    let t147 = t3 * t46;
+    let t148 = t1 * t45;
+    let t149 = t147 - t148;
+    let t150 = k.k[3] * t149;
+    let t151 = qdd[1] * t150;
+    let t152 = t1 * t46;
+    let t153 = t3 * t45;
+    let t154 = t152 + t153;
+    let t155 = k.k[3] * t154;
+    let t156 = t83 * t155;
+    let t157 = t118 * k.k[5];
+    let t158 = t46 * a[0];
+    let t159 = t45 * a[1];
+    let t160 = t158 - t159;
+    let t161 = k.k[9] * t160;
+    let t162 = t151 + t157;
+    let t163 = t156 + t161;
+    let t164 = t162 - t163;
+    let t165 = qdd[1] * k.k[2];
+    let t166 = t118 * t150;
+    let t167 = t82 * t155;
+    let t168 = t3 * a[0];
+    let t169 = t1 * a[1];
+    let t170 = t168 + t169;
+    let t171 = k.k[7] * t170;
+    let t172 = t165 + t166;
+    let t173 = t167 + t172;
+    let t174 = t173 - t171;
+    let t175 = t64 * t146;
+    let t176 = t136 - t175;
+    let t177 = t67 * t164;
+    let t178 = t176 - t177;
+    let t179 = t70 * t146;
+    let t180 = t174 + t179;
+    let t181 = t73 * t164;
+    let t182 = t180 + t181;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t178, t182])
 }
-/// B(q, r) with the generalized force Q = B u, row-major (NQ x NU). Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// B(q, r) with the generalized force Q = B u, row-major (NQ x NU).
 pub fn actuation<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -1153,16 +1159,20 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NU> {
     let _ = q;
     let _ = r;
-    ::nalgebra::SMatrix::<T, NQ, NU>::from_row_slice(&[
-        k.k[14],
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        k.k[14],
-    ])
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NU,
+    >::from_row_slice(
+        &[
+            k.k[14],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            k.k[14],
+        ],
+    )
 }
-/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -1208,193 +1218,194 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t63 * qd[0];
-    let t74 = t69 * qd[1];
-    let t75 = t73 + t74;
-    let t76 = t66 * qd[0];
-    let t77 = t72 * qd[1];
-    let t78 = t76 + t77;
-    let t79 = qd[0] * qd[0];
-    let t80 = t75 * t75;
-    let t81 = t78 * t78;
-    let t82 = qd[1] * qd[1];
-    let t83 = t45 * t81;
-    let t84 = t2 * t79;
-    let t85 = t3 * t82;
-    let t86 = t42 * t80;
-    let t87 = t43 * t81;
-    let t88 = t0 * k.k[23];
-    let t89 = t79 * t88;
-    let t90 = k.k[24] * t44;
-    let t91 = t80 * t90;
-    let t92 = t89 + t91;
-    let t93 = k.k[33] * t84;
-    let t94 = k.k[34] * t86;
-    let t95 = t93 + t94;
-    let t96 = t7 * t82;
-    let t97 = k.k[35] * t85;
-    let t98 = k.k[26] * t83;
-    let t99 = t96 + t98;
-    let t100 = k.k[36] * t87;
-    let t101 = t97 + t100;
-    let t102 = t92 - t99;
-    let t103 = t95 - t101;
-    let t104 = t57 * t102;
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t64 * qd[0];
+    let t75 = t70 * qd[1];
+    let t76 = t75 - t74;
+    let t77 = t67 * qd[0];
+    let t78 = t73 * qd[1];
+    let t79 = t78 - t77;
+    let t80 = qd[0] * qd[0];
+    let t81 = t76 * t76;
+    let t82 = t79 * t79;
+    let t83 = qd[1] * qd[1];
+    let t84 = t45 * t82;
+    let t85 = t2 * t80;
+    let t86 = t3 * t83;
+    let t87 = t41 * t81;
+    let t88 = t46 * t82;
+    let t89 = t0 * k.k[23];
+    let t90 = t80 * t89;
+    let t91 = k.k[24] * t40;
+    let t92 = t81 * t91;
+    let t93 = t90 - t92;
+    let t94 = k.k[33] * t85;
+    let t95 = k.k[34] * t87;
+    let t96 = t94 + t95;
+    let t97 = t7 * t83;
+    let t98 = k.k[35] * t86;
+    let t99 = k.k[26] * t84;
+    let t100 = t97 - t99;
+    let t101 = k.k[36] * t88;
+    let t102 = t98 + t101;
+    let t103 = t93 - t100;
+    let t104 = t96 - t102;
     let t105 = t58 * t103;
-    let t106 = t105 - t104;
-    let t107 = t59 * t102;
+    let t106 = t59 * t104;
+    let t107 = t105 + t106;
     let t108 = t60 * t103;
-    let t109 = t108 - t107;
-    let t110 = t2 * t42;
-    let t111 = t0 * t44;
-    let t112 = t110 + t111;
-    let t113 = k.k[1] * t112;
-    let t114 = t3 * t43;
-    let t115 = t1 * t45;
-    let t116 = t114 + t115;
-    let t117 = k.k[3] * t116;
-    let t118 = t0 * t42;
-    let t119 = t2 * t44;
-    let t120 = t118 - t119;
-    let t121 = k.k[1] * t120;
-    let t122 = t80 * t121;
-    let t123 = t79 * t121;
-    let t124 = t1 * t43;
-    let t125 = t3 * t45;
-    let t126 = t124 - t125;
-    let t127 = k.k[3] * t126;
-    let t128 = t82 * t127;
-    let t129 = t81 * t127;
-    let t130 = t2 * k.k[10];
-    let t131 = t0 * k.k[10];
-    let t132 = t3 * k.k[11];
-    let t133 = t1 * k.k[11];
-    let t134 = t42 * k.k[12];
-    let t135 = t44 * k.k[12];
-    let t136 = t43 * k.k[13];
-    let t137 = t45 * k.k[13];
-    let t138 = t63 * t113;
-    let t139 = k.k[0] - t138;
-    let t140 = t66 * t117;
-    let t141 = t72 * t117;
-    let t142 = k.k[2] - t141;
-    let t143 = t63 * k.k[4];
-    let t144 = t113 - t143;
-    let t145 = t69 * k.k[4];
-    let t146 = t66 * k.k[5];
-    let t147 = t72 * k.k[5];
-    let t148 = t117 - t147;
-    let t149 = t63 * t144;
-    let t150 = t139 - t149;
-    let t151 = t66 * t146;
-    let t152 = t150 + t151;
-    let t153 = t69 * t144;
-    let t154 = t140 + t153;
-    let t155 = t72 * t146;
-    let t156 = t155 - t154;
-    let t157 = t69 * t145;
-    let t158 = t142 + t157;
-    let t159 = t72 * t148;
-    let t160 = t158 - t159;
-    let t161 = t63 * t134;
-    let t162 = t130 - t161;
-    let t163 = t66 * t136;
-    let t164 = t162 - t163;
-    let t165 = t69 * t134;
-    let t166 = t132 - t165;
-    let t167 = t72 * t136;
-    let t168 = t166 - t167;
-    let t169 = t63 * t135;
-    let t170 = t131 - t169;
-    let t171 = t66 * t137;
-    let t172 = t170 - t171;
-    let t173 = t69 * t135;
-    let t174 = t133 - t173;
-    let t175 = t72 * t137;
-    let t176 = t174 - t175;
-    let t177 = t106 * t113;
-    let t178 = t122 - t177;
-    let t179 = t109 * t117;
-    let t180 = t129 - t179;
-    let t181 = t106 * k.k[4];
-    let t182 = t123 + t181;
-    let t183 = t109 * k.k[5];
-    let t184 = t128 + t183;
-    let t185 = t63 * t182;
-    let t186 = t178 + t185;
-    let t187 = t66 * t184;
-    let t188 = t186 + t187;
-    let t189 = t69 * t182;
-    let t190 = t180 + t189;
-    let t191 = t72 * t184;
-    let t192 = t190 + t191;
-    let t193 = k.k[14] * u[0];
-    let t194 = k.k[14] * u[1];
-    let t195 = t164 * a[0];
-    let t196 = t172 * a[1];
-    let t197 = t195 + t196;
-    let t198 = t193 - t188;
-    let t199 = t198 - t197;
-    let t200 = t168 * a[0];
-    let t201 = t176 * a[1];
-    let t202 = t200 + t201;
-    let t203 = t194 - t192;
-    let t204 = t203 - t202;
-    let t205 = t152 * t160;
-    let t206 = t156 * t156;
-    let t207 = t205 - t206;
-    let t208 = ::nalgebra::convert::<f64, T>(1f64) / t207;
-    let t209 = t160 * t208;
-    let t210 = t156 * t208;
-    let t211 = t152 * t208;
-    let t212 = t199 * t209;
-    let t213 = t204 * t210;
-    let t214 = t212 - t213;
-    let t215 = t199 * t210;
-    let t216 = t204 * t211;
-    let t217 = t216 - t215;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t214, t217])
+    let t109 = t61 * t104;
+    let t110 = t108 + t109;
+    let t111 = t2 * t41;
+    let t112 = t0 * t40;
+    let t113 = t111 - t112;
+    let t114 = k.k[1] * t113;
+    let t115 = t3 * t46;
+    let t116 = t1 * t45;
+    let t117 = t115 - t116;
+    let t118 = k.k[3] * t117;
+    let t119 = t0 * t41;
+    let t120 = t2 * t40;
+    let t121 = t119 + t120;
+    let t122 = k.k[1] * t121;
+    let t123 = t81 * t122;
+    let t124 = t80 * t122;
+    let t125 = t1 * t46;
+    let t126 = t3 * t45;
+    let t127 = t125 + t126;
+    let t128 = k.k[3] * t127;
+    let t129 = t83 * t128;
+    let t130 = t82 * t128;
+    let t131 = t2 * k.k[10];
+    let t132 = t0 * k.k[10];
+    let t133 = t3 * k.k[11];
+    let t134 = t1 * k.k[11];
+    let t135 = t41 * k.k[12];
+    let t136 = t40 * k.k[12];
+    let t137 = t46 * k.k[13];
+    let t138 = t45 * k.k[13];
+    let t139 = t64 * t114;
+    let t140 = k.k[0] - t139;
+    let t141 = t67 * t118;
+    let t142 = t73 * t118;
+    let t143 = k.k[2] + t142;
+    let t144 = t64 * k.k[4];
+    let t145 = t114 - t144;
+    let t146 = t70 * k.k[4];
+    let t147 = t67 * k.k[5];
+    let t148 = t73 * k.k[5];
+    let t149 = t118 + t148;
+    let t150 = t64 * t145;
+    let t151 = t140 - t150;
+    let t152 = t67 * t147;
+    let t153 = t151 + t152;
+    let t154 = t70 * t145;
+    let t155 = t154 - t141;
+    let t156 = t73 * t147;
+    let t157 = t155 - t156;
+    let t158 = t70 * t146;
+    let t159 = t143 + t158;
+    let t160 = t73 * t149;
+    let t161 = t159 + t160;
+    let t162 = t64 * t135;
+    let t163 = t131 - t162;
+    let t164 = t67 * t137;
+    let t165 = t163 - t164;
+    let t166 = t70 * t135;
+    let t167 = t133 + t166;
+    let t168 = t73 * t137;
+    let t169 = t167 + t168;
+    let t170 = t64 * t136;
+    let t171 = t132 + t170;
+    let t172 = t67 * t138;
+    let t173 = t171 + t172;
+    let t174 = t70 * t136;
+    let t175 = t134 - t174;
+    let t176 = t73 * t138;
+    let t177 = t175 - t176;
+    let t178 = t107 * t114;
+    let t179 = t123 - t178;
+    let t180 = t110 * t118;
+    let t181 = t130 - t180;
+    let t182 = t107 * k.k[4];
+    let t183 = t124 + t182;
+    let t184 = t110 * k.k[5];
+    let t185 = t129 + t184;
+    let t186 = t64 * t183;
+    let t187 = t179 + t186;
+    let t188 = t67 * t185;
+    let t189 = t187 + t188;
+    let t190 = t70 * t183;
+    let t191 = t181 - t190;
+    let t192 = t73 * t185;
+    let t193 = t191 - t192;
+    let t194 = k.k[14] * u[0];
+    let t195 = k.k[14] * u[1];
+    let t196 = t165 * a[0];
+    let t197 = t173 * a[1];
+    let t198 = t196 + t197;
+    let t199 = t194 - t189;
+    let t200 = t199 - t198;
+    let t201 = t169 * a[0];
+    let t202 = t177 * a[1];
+    let t203 = t201 + t202;
+    let t204 = t195 - t193;
+    let t205 = t204 - t203;
+    let t206 = t153 * t161;
+    let t207 = t157 * t157;
+    let t208 = t206 - t207;
+    let t209 = ::nalgebra::convert::<f64, T>(1f64) / t208;
+    let t210 = t161 * t209;
+    let t211 = t157 * t209;
+    let t212 = t153 * t209;
+    let t213 = t200 * t210;
+    let t214 = t205 * t211;
+    let t215 = t213 - t214;
+    let t216 = t200 * t211;
+    let t217 = t205 * t212;
+    let t218 = t217 - t216;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t215, t218])
 }
-/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
 pub fn linearize<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -1444,966 +1455,969 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t63 * qd[0];
-    let t74 = t69 * qd[1];
-    let t75 = t73 + t74;
-    let t76 = t66 * qd[0];
-    let t77 = t72 * qd[1];
-    let t78 = t76 + t77;
-    let t79 = qd[0] * qd[0];
-    let t80 = t75 * t75;
-    let t81 = t78 * t78;
-    let t82 = qd[1] * qd[1];
-    let t83 = t45 * t81;
-    let t84 = t2 * t79;
-    let t85 = t3 * t82;
-    let t86 = t42 * t80;
-    let t87 = t43 * t81;
-    let t88 = t0 * k.k[23];
-    let t89 = t79 * t88;
-    let t90 = k.k[24] * t44;
-    let t91 = t80 * t90;
-    let t92 = t89 + t91;
-    let t93 = k.k[33] * t84;
-    let t94 = k.k[34] * t86;
-    let t95 = t93 + t94;
-    let t96 = t7 * t82;
-    let t97 = k.k[35] * t85;
-    let t98 = k.k[26] * t83;
-    let t99 = t96 + t98;
-    let t100 = k.k[36] * t87;
-    let t101 = t97 + t100;
-    let t102 = t92 - t99;
-    let t103 = t95 - t101;
-    let t104 = t57 * t102;
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t64 * qd[0];
+    let t75 = t70 * qd[1];
+    let t76 = t75 - t74;
+    let t77 = t67 * qd[0];
+    let t78 = t73 * qd[1];
+    let t79 = t78 - t77;
+    let t80 = qd[0] * qd[0];
+    let t81 = t76 * t76;
+    let t82 = t79 * t79;
+    let t83 = qd[1] * qd[1];
+    let t84 = t45 * t82;
+    let t85 = t2 * t80;
+    let t86 = t3 * t83;
+    let t87 = t41 * t81;
+    let t88 = t46 * t82;
+    let t89 = t0 * k.k[23];
+    let t90 = t80 * t89;
+    let t91 = k.k[24] * t40;
+    let t92 = t81 * t91;
+    let t93 = t90 - t92;
+    let t94 = k.k[33] * t85;
+    let t95 = k.k[34] * t87;
+    let t96 = t94 + t95;
+    let t97 = t7 * t83;
+    let t98 = k.k[35] * t86;
+    let t99 = k.k[26] * t84;
+    let t100 = t97 - t99;
+    let t101 = k.k[36] * t88;
+    let t102 = t98 + t101;
+    let t103 = t93 - t100;
+    let t104 = t96 - t102;
     let t105 = t58 * t103;
-    let t106 = t105 - t104;
-    let t107 = t59 * t102;
+    let t106 = t59 * t104;
+    let t107 = t105 + t106;
     let t108 = t60 * t103;
-    let t109 = t108 - t107;
-    let t110 = t2 * t42;
-    let t111 = t0 * t44;
-    let t112 = t110 + t111;
-    let t113 = k.k[1] * t112;
-    let t114 = t3 * t43;
-    let t115 = t1 * t45;
-    let t116 = t114 + t115;
-    let t117 = k.k[3] * t116;
-    let t118 = t0 * t42;
-    let t119 = t2 * t44;
-    let t120 = t118 - t119;
-    let t121 = k.k[1] * t120;
-    let t122 = t80 * t121;
-    let t123 = t79 * t121;
-    let t124 = t1 * t43;
-    let t125 = t3 * t45;
-    let t126 = t124 - t125;
-    let t127 = k.k[3] * t126;
-    let t128 = t82 * t127;
-    let t129 = t81 * t127;
-    let t130 = t2 * k.k[10];
-    let t131 = t0 * k.k[10];
-    let t132 = t3 * k.k[11];
-    let t133 = t1 * k.k[11];
-    let t134 = t42 * k.k[12];
-    let t135 = t44 * k.k[12];
-    let t136 = t43 * k.k[13];
-    let t137 = t45 * k.k[13];
-    let t138 = t63 * t113;
-    let t139 = k.k[0] - t138;
-    let t140 = t66 * t117;
-    let t141 = t72 * t117;
-    let t142 = k.k[2] - t141;
-    let t143 = t63 * k.k[4];
-    let t144 = t113 - t143;
-    let t145 = t69 * k.k[4];
-    let t146 = t66 * k.k[5];
-    let t147 = t72 * k.k[5];
-    let t148 = t117 - t147;
-    let t149 = t63 * t144;
-    let t150 = t139 - t149;
-    let t151 = t66 * t146;
-    let t152 = t150 + t151;
-    let t153 = t69 * t144;
-    let t154 = t140 + t153;
-    let t155 = t72 * t146;
-    let t156 = t155 - t154;
-    let t157 = t69 * t145;
-    let t158 = t142 + t157;
-    let t159 = t72 * t148;
-    let t160 = t158 - t159;
-    let t161 = t63 * t134;
-    let t162 = t130 - t161;
-    let t163 = t66 * t136;
-    let t164 = t162 - t163;
-    let t165 = t69 * t134;
-    let t166 = t132 - t165;
-    let t167 = t72 * t136;
-    let t168 = t166 - t167;
-    let t169 = t63 * t135;
-    let t170 = t131 - t169;
-    let t171 = t66 * t137;
-    let t172 = t170 - t171;
-    let t173 = t69 * t135;
-    let t174 = t133 - t173;
-    let t175 = t72 * t137;
-    let t176 = t174 - t175;
-    let t177 = t106 * t113;
-    let t178 = t122 - t177;
-    let t179 = t109 * t117;
-    let t180 = t129 - t179;
-    let t181 = t106 * k.k[4];
-    let t182 = t123 + t181;
-    let t183 = t109 * k.k[5];
-    let t184 = t128 + t183;
-    let t185 = t63 * t182;
-    let t186 = t178 + t185;
-    let t187 = t66 * t184;
-    let t188 = t186 + t187;
-    let t189 = t69 * t182;
-    let t190 = t180 + t189;
-    let t191 = t72 * t184;
-    let t192 = t190 + t191;
-    let t193 = k.k[14] * u[0];
-    let t194 = k.k[14] * u[1];
-    let t195 = t164 * a[0];
-    let t196 = t172 * a[1];
-    let t197 = t195 + t196;
-    let t198 = t193 - t188;
-    let t199 = t198 - t197;
-    let t200 = t168 * a[0];
-    let t201 = t176 * a[1];
-    let t202 = t200 + t201;
-    let t203 = t194 - t192;
-    let t204 = t203 - t202;
-    let t205 = t152 * t160;
-    let t206 = t156 * t156;
-    let t207 = t205 - t206;
-    let t208 = ::nalgebra::convert::<f64, T>(1f64) / t207;
-    let t209 = t160 * t208;
-    let t210 = t156 * t208;
-    let t211 = t152 * t208;
-    let t212 = t199 * t209;
-    let t213 = t204 * t210;
-    let t214 = t212 - t213;
-    let t215 = t199 * t210;
-    let t216 = t204 * t211;
-    let t217 = t216 - t215;
-    let t218 = t10 * t46;
-    let t219 = t218 + t218;
-    let t220 = t11 * t88;
-    let t221 = t220 + t220;
-    let t222 = t221 - t219;
-    let t223 = ::nalgebra::convert::<f64, T>(0.5f64) * t222;
-    let t224 = t15 * t222;
-    let t225 = t19 * t223;
-    let t226 = t225 + t225;
-    let t227 = t224 - t226;
-    let t228 = t23 + t23;
-    let t229 = ::nalgebra::convert::<f64, T>(1f64) / t228;
-    let t230 = t227 * t229;
-    let t231 = t19 * t46;
-    let t232 = t10 * t223;
-    let t233 = t232 - t231;
-    let t234 = t19 * t88;
-    let t235 = t11 * t223;
-    let t236 = t234 + t235;
-    let t237 = t23 * t88;
-    let t238 = t11 * t230;
-    let t239 = t237 + t238;
-    let t240 = t23 * t46;
-    let t241 = t10 * t230;
-    let t242 = t241 - t240;
-    let t243 = t233 + t239;
-    let t244 = t236 - t242;
-    let t245 = t14 * t46;
-    let t246 = t10 * t222;
-    let t247 = t246 - t245;
-    let t248 = t14 * t88;
-    let t249 = t11 * t222;
-    let t250 = t248 + t249;
-    let t251 = t243 - t247;
-    let t252 = t244 - t250;
-    let t253 = k.k[24] * t243;
-    let t254 = k.k[24] * t244;
-    let t255 = t35 * t35;
-    let t256 = t36 * t36;
-    let t257 = t255 + t256;
-    let t258 = ::nalgebra::convert::<f64, T>(1f64) / t257;
-    let t259 = t35 * t253;
-    let t260 = t36 * t254;
-    let t261 = t259 + t260;
-    let t262 = t258 * t261;
-    let t263 = k.k[26] * t251;
-    let t264 = k.k[26] * t252;
-    let t265 = t39 * t39;
-    let t266 = t40 * t40;
-    let t267 = t265 + t266;
-    let t268 = ::nalgebra::convert::<f64, T>(1f64) / t267;
-    let t269 = t39 * t263;
-    let t270 = t40 * t264;
-    let t271 = t269 + t270;
-    let t272 = t268 * t271;
-    let t273 = t44 * t262;
-    let t274 = t45 * t272;
-    let t275 = t42 * t262;
-    let t276 = t43 * t272;
-    let t277 = k.k[34] * t273;
-    let t278 = k.k[34] * t275;
-    let t279 = k.k[36] * t274;
-    let t280 = k.k[36] * t276;
-    let t281 = t52 * t277;
-    let t282 = t47 * t280;
-    let t283 = t281 - t282;
-    let t284 = t51 * t278;
-    let t285 = t48 * t279;
-    let t286 = t285 - t284;
-    let t287 = t286 - t283;
-    let t288 = t56 * t287;
-    let t289 = t56 * t288;
-    let t290 = t56 * t280;
-    let t291 = t52 * t289;
-    let t292 = t290 + t291;
-    let t293 = t56 * t279;
-    let t294 = t51 * t289;
-    let t295 = t293 - t294;
-    let t296 = t56 * t278;
-    let t297 = t48 * t289;
-    let t298 = t296 + t297;
-    let t299 = t56 * t277;
-    let t300 = t47 * t289;
-    let t301 = t299 - t300;
-    let t302 = t4 * t57;
-    let t303 = t46 * t292;
-    let t304 = t302 + t303;
-    let t305 = t46 * t58;
-    let t306 = t4 * t295;
-    let t307 = t305 + t306;
-    let t308 = t304 + t307;
-    let t309 = t4 * t59;
-    let t310 = t46 * t298;
-    let t311 = t309 + t310;
-    let t312 = t46 * t60;
-    let t313 = t4 * t301;
-    let t314 = t312 + t313;
-    let t315 = t311 + t314;
-    let t316 = t49 * t292;
-    let t317 = t50 * t295;
-    let t318 = t316 + t317;
-    let t319 = t49 * t298;
-    let t320 = t50 * t301;
-    let t321 = t319 + t320;
-    let t322 = qd[0] * t308;
-    let t323 = qd[1] * t318;
-    let t324 = t322 - t323;
-    let t325 = qd[0] * t315;
-    let t326 = qd[1] * t321;
-    let t327 = t325 - t326;
-    let t328 = t75 * t324;
+    let t109 = t61 * t104;
+    let t110 = t108 + t109;
+    let t111 = t2 * t41;
+    let t112 = t0 * t40;
+    let t113 = t111 - t112;
+    let t114 = k.k[1] * t113;
+    let t115 = t3 * t46;
+    let t116 = t1 * t45;
+    let t117 = t115 - t116;
+    let t118 = k.k[3] * t117;
+    let t119 = t0 * t41;
+    let t120 = t2 * t40;
+    let t121 = t119 + t120;
+    let t122 = k.k[1] * t121;
+    let t123 = t81 * t122;
+    let t124 = t80 * t122;
+    let t125 = t1 * t46;
+    let t126 = t3 * t45;
+    let t127 = t125 + t126;
+    let t128 = k.k[3] * t127;
+    let t129 = t83 * t128;
+    let t130 = t82 * t128;
+    let t131 = t2 * k.k[10];
+    let t132 = t0 * k.k[10];
+    let t133 = t3 * k.k[11];
+    let t134 = t1 * k.k[11];
+    let t135 = t41 * k.k[12];
+    let t136 = t40 * k.k[12];
+    let t137 = t46 * k.k[13];
+    let t138 = t45 * k.k[13];
+    let t139 = t64 * t114;
+    let t140 = k.k[0] - t139;
+    let t141 = t67 * t118;
+    let t142 = t73 * t118;
+    let t143 = k.k[2] + t142;
+    let t144 = t64 * k.k[4];
+    let t145 = t114 - t144;
+    let t146 = t70 * k.k[4];
+    let t147 = t67 * k.k[5];
+    let t148 = t73 * k.k[5];
+    let t149 = t118 + t148;
+    let t150 = t64 * t145;
+    let t151 = t140 - t150;
+    let t152 = t67 * t147;
+    let t153 = t151 + t152;
+    let t154 = t70 * t145;
+    let t155 = t154 - t141;
+    let t156 = t73 * t147;
+    let t157 = t155 - t156;
+    let t158 = t70 * t146;
+    let t159 = t143 + t158;
+    let t160 = t73 * t149;
+    let t161 = t159 + t160;
+    let t162 = t64 * t135;
+    let t163 = t131 - t162;
+    let t164 = t67 * t137;
+    let t165 = t163 - t164;
+    let t166 = t70 * t135;
+    let t167 = t133 + t166;
+    let t168 = t73 * t137;
+    let t169 = t167 + t168;
+    let t170 = t64 * t136;
+    let t171 = t132 + t170;
+    let t172 = t67 * t138;
+    let t173 = t171 + t172;
+    let t174 = t70 * t136;
+    let t175 = t134 - t174;
+    let t176 = t73 * t138;
+    let t177 = t175 - t176;
+    let t178 = t107 * t114;
+    let t179 = t123 - t178;
+    let t180 = t110 * t118;
+    let t181 = t130 - t180;
+    let t182 = t107 * k.k[4];
+    let t183 = t124 + t182;
+    let t184 = t110 * k.k[5];
+    let t185 = t129 + t184;
+    let t186 = t64 * t183;
+    let t187 = t179 + t186;
+    let t188 = t67 * t185;
+    let t189 = t187 + t188;
+    let t190 = t70 * t183;
+    let t191 = t181 - t190;
+    let t192 = t73 * t185;
+    let t193 = t191 - t192;
+    let t194 = k.k[14] * u[0];
+    let t195 = k.k[14] * u[1];
+    let t196 = t165 * a[0];
+    let t197 = t173 * a[1];
+    let t198 = t196 + t197;
+    let t199 = t194 - t189;
+    let t200 = t199 - t198;
+    let t201 = t169 * a[0];
+    let t202 = t177 * a[1];
+    let t203 = t201 + t202;
+    let t204 = t195 - t193;
+    let t205 = t204 - t203;
+    let t206 = t153 * t161;
+    let t207 = t157 * t157;
+    let t208 = t206 - t207;
+    let t209 = ::nalgebra::convert::<f64, T>(1f64) / t208;
+    let t210 = t161 * t209;
+    let t211 = t157 * t209;
+    let t212 = t153 * t209;
+    let t213 = t200 * t210;
+    let t214 = t205 * t211;
+    let t215 = t213 - t214;
+    let t216 = t200 * t211;
+    let t217 = t205 * t212;
+    let t218 = t217 - t216;
+    let t219 = t10 * t47;
+    let t220 = t219 + t219;
+    let t221 = t11 * t89;
+    let t222 = t221 + t221;
+    let t223 = t222 - t220;
+    let t224 = ::nalgebra::convert::<f64, T>(0.5f64) * t223;
+    let t225 = t15 * t223;
+    let t226 = t19 * t224;
+    let t227 = t226 + t226;
+    let t228 = t225 - t227;
+    let t229 = t23 + t23;
+    let t230 = ::nalgebra::convert::<f64, T>(1f64) / t229;
+    let t231 = t228 * t230;
+    let t232 = t19 * t47;
+    let t233 = t10 * t224;
+    let t234 = t233 - t232;
+    let t235 = t19 * t89;
+    let t236 = t11 * t224;
+    let t237 = t235 + t236;
+    let t238 = t23 * t89;
+    let t239 = t11 * t231;
+    let t240 = t238 + t239;
+    let t241 = t23 * t47;
+    let t242 = t10 * t231;
+    let t243 = t242 - t241;
+    let t244 = t234 + t240;
+    let t245 = t237 - t243;
+    let t246 = t14 * t47;
+    let t247 = t10 * t223;
+    let t248 = t247 - t246;
+    let t249 = t14 * t89;
+    let t250 = t11 * t223;
+    let t251 = t249 + t250;
+    let t252 = t244 - t248;
+    let t253 = t245 - t251;
+    let t254 = t34 * t223;
+    let t255 = t36 * t254;
+    let t256 = t36 * t255;
+    let t257 = k.k[24] * t244;
+    let t258 = k.k[24] * t245;
+    let t259 = t16 * t256;
+    let t260 = t39 * t257;
+    let t261 = t37 * t259;
+    let t262 = t260 - t261;
+    let t263 = t39 * t258;
+    let t264 = t38 * t259;
+    let t265 = t263 - t264;
+    let t266 = k.k[26] * t252;
+    let t267 = k.k[26] * t253;
+    let t268 = t15 * t256;
+    let t269 = t44 * t266;
+    let t270 = t42 * t268;
+    let t271 = t269 - t270;
+    let t272 = t44 * t267;
+    let t273 = t43 * t268;
+    let t274 = t272 - t273;
+    let t275 = k.k[34] * t265;
+    let t276 = k.k[34] * t262;
+    let t277 = k.k[36] * t274;
+    let t278 = k.k[36] * t271;
+    let t279 = t53 * t275;
+    let t280 = t48 * t278;
+    let t281 = t279 + t280;
+    let t282 = t52 * t276;
+    let t283 = t49 * t277;
+    let t284 = t282 + t283;
+    let t285 = t281 - t284;
+    let t286 = t57 * t285;
+    let t287 = t57 * t286;
+    let t288 = t57 * t278;
+    let t289 = t53 * t287;
+    let t290 = t288 - t289;
+    let t291 = t57 * t277;
+    let t292 = t52 * t287;
+    let t293 = t291 - t292;
+    let t294 = t57 * t276;
+    let t295 = t49 * t287;
+    let t296 = t294 - t295;
+    let t297 = t57 * t275;
+    let t298 = t48 * t287;
+    let t299 = t297 - t298;
+    let t300 = t4 * t58;
+    let t301 = t47 * t290;
+    let t302 = t301 - t300;
+    let t303 = t47 * t59;
+    let t304 = t4 * t293;
+    let t305 = t303 + t304;
+    let t306 = t302 + t305;
+    let t307 = t4 * t60;
+    let t308 = t47 * t296;
+    let t309 = t308 - t307;
+    let t310 = t47 * t61;
+    let t311 = t4 * t299;
+    let t312 = t310 + t311;
+    let t313 = t309 + t312;
+    let t314 = t50 * t290;
+    let t315 = t51 * t293;
+    let t316 = t314 + t315;
+    let t317 = t50 * t296;
+    let t318 = t51 * t299;
+    let t319 = t317 + t318;
+    let t320 = qd[0] * t306;
+    let t321 = qd[1] * t316;
+    let t322 = t321 - t320;
+    let t323 = qd[0] * t313;
+    let t324 = qd[1] * t319;
+    let t325 = t324 - t323;
+    let t326 = t76 * t322;
+    let t327 = t326 + t326;
+    let t328 = t79 * t325;
     let t329 = t328 + t328;
-    let t330 = t78 * t327;
-    let t331 = t330 + t330;
-    let t332 = t81 * t276;
-    let t333 = t45 * t331;
-    let t334 = t333 - t332;
-    let t335 = t0 * t79;
-    let t336 = t80 * t273;
-    let t337 = t42 * t329;
-    let t338 = t336 + t337;
-    let t339 = t81 * t274;
-    let t340 = t43 * t331;
-    let t341 = t339 + t340;
-    let t342 = t6 * t79;
-    let t343 = k.k[24] * t275;
-    let t344 = t90 * t329;
-    let t345 = t80 * t343;
-    let t346 = t344 - t345;
-    let t347 = t342 + t346;
-    let t348 = k.k[33] * t335;
-    let t349 = k.k[34] * t338;
-    let t350 = t349 - t348;
-    let t351 = k.k[26] * t334;
-    let t352 = k.k[36] * t341;
-    let t353 = t347 - t351;
-    let t354 = t350 - t352;
-    let t355 = t102 * t292;
-    let t356 = t57 * t353;
-    let t357 = t356 - t355;
-    let t358 = t103 * t295;
-    let t359 = t58 * t354;
-    let t360 = t358 + t359;
-    let t361 = t360 - t357;
-    let t362 = t102 * t298;
-    let t363 = t59 * t353;
-    let t364 = t363 - t362;
-    let t365 = t103 * t301;
-    let t366 = t60 * t354;
-    let t367 = t365 + t366;
-    let t368 = t367 - t364;
-    let t369 = t2 * t273;
-    let t370 = t369 - t118;
-    let t371 = t0 * t275;
-    let t372 = t119 - t371;
-    let t373 = t370 + t372;
-    let t374 = k.k[1] * t373;
-    let t375 = t3 * t274;
-    let t376 = t1 * t276;
-    let t377 = t375 - t376;
-    let t378 = k.k[3] * t377;
-    let t379 = t0 * t273;
-    let t380 = t110 + t379;
-    let t381 = t2 * t275;
-    let t382 = t111 + t381;
-    let t383 = t380 + t382;
-    let t384 = k.k[1] * t383;
-    let t385 = t121 * t329;
-    let t386 = t80 * t384;
-    let t387 = t385 + t386;
-    let t388 = t79 * t384;
-    let t389 = t1 * t274;
-    let t390 = t3 * t276;
-    let t391 = t389 + t390;
-    let t392 = k.k[3] * t391;
-    let t393 = t82 * t392;
-    let t394 = t127 * t331;
-    let t395 = t81 * t392;
-    let t396 = t394 + t395;
-    let t397 = k.k[12] * t273;
-    let t398 = k.k[12] * t275;
-    let t399 = k.k[13] * t274;
-    let t400 = k.k[13] * t276;
-    let t401 = t113 * t308;
-    let t402 = t63 * t374;
-    let t403 = t401 + t402;
-    let t404 = t117 * t315;
-    let t405 = t66 * t378;
-    let t406 = t404 + t405;
-    let t407 = t117 * t321;
-    let t408 = t72 * t378;
-    let t409 = t408 - t407;
-    let t410 = k.k[4] * t308;
-    let t411 = t374 - t410;
-    let t412 = k.k[4] * t318;
-    let t413 = k.k[5] * t315;
-    let t414 = k.k[5] * t321;
-    let t415 = t378 + t414;
-    let t416 = t144 * t308;
-    let t417 = t63 * t411;
-    let t418 = t416 + t417;
-    let t419 = t403 + t418;
-    let t420 = t146 * t315;
-    let t421 = t66 * t413;
-    let t422 = t420 + t421;
-    let t423 = t422 - t419;
-    let t424 = t144 * t318;
-    let t425 = t69 * t411;
-    let t426 = t425 - t424;
-    let t427 = t406 + t426;
-    let t428 = t146 * t321;
-    let t429 = t72 * t413;
-    let t430 = t429 - t428;
-    let t431 = t430 - t427;
-    let t432 = t145 * t318;
-    let t433 = t69 * t412;
-    let t434 = t432 + t433;
-    let t435 = t409 + t434;
-    let t436 = t148 * t321;
-    let t437 = t72 * t415;
-    let t438 = t437 - t436;
-    let t439 = t435 + t438;
-    let t440 = t134 * t308;
-    let t441 = t63 * t397;
-    let t442 = t440 + t441;
-    let t443 = t131 + t442;
-    let t444 = t136 * t315;
-    let t445 = t66 * t399;
-    let t446 = t444 + t445;
-    let t447 = t443 + t446;
-    let t448 = t134 * t318;
-    let t449 = t69 * t397;
-    let t450 = t449 - t448;
-    let t451 = t136 * t321;
-    let t452 = t72 * t399;
-    let t453 = t452 - t451;
-    let t454 = t450 + t453;
-    let t455 = t135 * t308;
-    let t456 = t63 * t398;
-    let t457 = t455 - t456;
-    let t458 = t130 - t457;
-    let t459 = t137 * t315;
-    let t460 = t66 * t400;
-    let t461 = t459 - t460;
-    let t462 = t458 - t461;
-    let t463 = t135 * t318;
-    let t464 = t69 * t398;
-    let t465 = t463 + t464;
-    let t466 = t137 * t321;
-    let t467 = t72 * t400;
-    let t468 = t466 + t467;
-    let t469 = t465 + t468;
-    let t470 = t113 * t361;
-    let t471 = t106 * t374;
-    let t472 = t470 + t471;
-    let t473 = t387 - t472;
-    let t474 = t117 * t368;
-    let t475 = t109 * t378;
-    let t476 = t474 + t475;
-    let t477 = t396 - t476;
-    let t478 = k.k[4] * t361;
-    let t479 = t388 + t478;
-    let t480 = k.k[5] * t368;
-    let t481 = t393 + t480;
-    let t482 = t182 * t308;
-    let t483 = t63 * t479;
-    let t484 = t482 + t483;
-    let t485 = t473 + t484;
-    let t486 = t184 * t315;
-    let t487 = t66 * t481;
-    let t488 = t486 + t487;
-    let t489 = t485 + t488;
-    let t490 = t182 * t318;
-    let t491 = t69 * t479;
-    let t492 = t491 - t490;
-    let t493 = t477 + t492;
-    let t494 = t184 * t321;
-    let t495 = t72 * t481;
-    let t496 = t495 - t494;
-    let t497 = t493 + t496;
-    let t498 = a[0] * t447;
-    let t499 = a[1] * t462;
-    let t500 = t499 - t498;
-    let t501 = t489 + t500;
-    let t502 = a[0] * t454;
-    let t503 = a[1] * t469;
-    let t504 = t503 - t502;
-    let t505 = t497 + t504;
-    let t506 = t160 * t423;
-    let t507 = t152 * t439;
-    let t508 = t506 - t507;
-    let t509 = t156 * t431;
-    let t510 = t509 + t509;
-    let t511 = t508 - t510;
-    let t512 = t208 * t511;
-    let t513 = t208 * t512;
-    let t514 = t208 * t439;
-    let t515 = t160 * t513;
-    let t516 = t514 + t515;
-    let t517 = t208 * t431;
-    let t518 = t156 * t513;
-    let t519 = t517 - t518;
-    let t520 = t208 * t423;
-    let t521 = t152 * t513;
-    let t522 = t520 - t521;
-    let t523 = t209 * t501;
-    let t524 = t199 * t516;
-    let t525 = t523 + t524;
-    let t526 = t210 * t505;
-    let t527 = t204 * t519;
-    let t528 = t527 - t526;
-    let t529 = t525 + t528;
-    let t530 = t210 * t501;
-    let t531 = t199 * t519;
-    let t532 = t531 - t530;
-    let t533 = t211 * t505;
-    let t534 = t204 * t522;
-    let t535 = t534 - t533;
-    let t536 = t535 - t532;
-    let t537 = t9 * t10;
+    let t330 = t82 * t271;
+    let t331 = t45 * t329;
+    let t332 = t330 + t331;
+    let t333 = t0 * t80;
+    let t334 = t81 * t265;
+    let t335 = t41 * t327;
+    let t336 = t334 + t335;
+    let t337 = t82 * t274;
+    let t338 = t46 * t329;
+    let t339 = t337 + t338;
+    let t340 = t6 * t80;
+    let t341 = k.k[24] * t262;
+    let t342 = t91 * t327;
+    let t343 = t81 * t341;
+    let t344 = t342 + t343;
+    let t345 = t340 - t344;
+    let t346 = k.k[33] * t333;
+    let t347 = k.k[34] * t336;
+    let t348 = t347 - t346;
+    let t349 = k.k[26] * t332;
+    let t350 = k.k[36] * t339;
+    let t351 = t345 + t349;
+    let t352 = t348 - t350;
+    let t353 = t103 * t290;
+    let t354 = t58 * t351;
+    let t355 = t353 + t354;
+    let t356 = t104 * t293;
+    let t357 = t59 * t352;
+    let t358 = t356 + t357;
+    let t359 = t355 + t358;
+    let t360 = t103 * t296;
+    let t361 = t60 * t351;
+    let t362 = t360 + t361;
+    let t363 = t104 * t299;
+    let t364 = t61 * t352;
+    let t365 = t363 + t364;
+    let t366 = t362 + t365;
+    let t367 = t2 * t265;
+    let t368 = t367 - t119;
+    let t369 = t0 * t262;
+    let t370 = t120 + t369;
+    let t371 = t368 - t370;
+    let t372 = k.k[1] * t371;
+    let t373 = t3 * t274;
+    let t374 = t1 * t271;
+    let t375 = t373 - t374;
+    let t376 = k.k[3] * t375;
+    let t377 = t0 * t265;
+    let t378 = t111 + t377;
+    let t379 = t2 * t262;
+    let t380 = t379 - t112;
+    let t381 = t378 + t380;
+    let t382 = k.k[1] * t381;
+    let t383 = t122 * t327;
+    let t384 = t81 * t382;
+    let t385 = t383 + t384;
+    let t386 = t80 * t382;
+    let t387 = t1 * t274;
+    let t388 = t3 * t271;
+    let t389 = t387 + t388;
+    let t390 = k.k[3] * t389;
+    let t391 = t83 * t390;
+    let t392 = t128 * t329;
+    let t393 = t82 * t390;
+    let t394 = t392 + t393;
+    let t395 = k.k[12] * t265;
+    let t396 = k.k[12] * t262;
+    let t397 = k.k[13] * t274;
+    let t398 = k.k[13] * t271;
+    let t399 = t114 * t306;
+    let t400 = t64 * t372;
+    let t401 = t399 + t400;
+    let t402 = t118 * t313;
+    let t403 = t67 * t376;
+    let t404 = t402 + t403;
+    let t405 = t118 * t319;
+    let t406 = t73 * t376;
+    let t407 = t405 + t406;
+    let t408 = k.k[4] * t306;
+    let t409 = t372 - t408;
+    let t410 = k.k[4] * t316;
+    let t411 = k.k[5] * t313;
+    let t412 = k.k[5] * t319;
+    let t413 = t376 + t412;
+    let t414 = t145 * t306;
+    let t415 = t64 * t409;
+    let t416 = t414 + t415;
+    let t417 = t401 + t416;
+    let t418 = t147 * t313;
+    let t419 = t67 * t411;
+    let t420 = t418 + t419;
+    let t421 = t420 - t417;
+    let t422 = t145 * t316;
+    let t423 = t70 * t409;
+    let t424 = t422 + t423;
+    let t425 = t424 - t404;
+    let t426 = t147 * t319;
+    let t427 = t73 * t411;
+    let t428 = t426 + t427;
+    let t429 = t425 - t428;
+    let t430 = t146 * t316;
+    let t431 = t70 * t410;
+    let t432 = t430 + t431;
+    let t433 = t407 + t432;
+    let t434 = t149 * t319;
+    let t435 = t73 * t413;
+    let t436 = t434 + t435;
+    let t437 = t433 + t436;
+    let t438 = t135 * t306;
+    let t439 = t64 * t395;
+    let t440 = t438 + t439;
+    let t441 = t132 + t440;
+    let t442 = t137 * t313;
+    let t443 = t67 * t397;
+    let t444 = t442 + t443;
+    let t445 = t441 + t444;
+    let t446 = t135 * t316;
+    let t447 = t70 * t395;
+    let t448 = t446 + t447;
+    let t449 = t137 * t319;
+    let t450 = t73 * t397;
+    let t451 = t449 + t450;
+    let t452 = t448 + t451;
+    let t453 = t136 * t306;
+    let t454 = t64 * t396;
+    let t455 = t453 + t454;
+    let t456 = t131 + t455;
+    let t457 = t138 * t313;
+    let t458 = t67 * t398;
+    let t459 = t457 + t458;
+    let t460 = t456 + t459;
+    let t461 = t136 * t316;
+    let t462 = t70 * t396;
+    let t463 = t461 + t462;
+    let t464 = t138 * t319;
+    let t465 = t73 * t398;
+    let t466 = t464 + t465;
+    let t467 = t463 + t466;
+    let t468 = t114 * t359;
+    let t469 = t107 * t372;
+    let t470 = t468 + t469;
+    let t471 = t385 - t470;
+    let t472 = t118 * t366;
+    let t473 = t110 * t376;
+    let t474 = t472 + t473;
+    let t475 = t394 - t474;
+    let t476 = k.k[4] * t359;
+    let t477 = t386 + t476;
+    let t478 = k.k[5] * t366;
+    let t479 = t391 + t478;
+    let t480 = t183 * t306;
+    let t481 = t64 * t477;
+    let t482 = t480 + t481;
+    let t483 = t471 + t482;
+    let t484 = t185 * t313;
+    let t485 = t67 * t479;
+    let t486 = t484 + t485;
+    let t487 = t483 + t486;
+    let t488 = t183 * t316;
+    let t489 = t70 * t477;
+    let t490 = t488 + t489;
+    let t491 = t475 - t490;
+    let t492 = t185 * t319;
+    let t493 = t73 * t479;
+    let t494 = t492 + t493;
+    let t495 = t491 - t494;
+    let t496 = a[0] * t445;
+    let t497 = a[1] * t460;
+    let t498 = t497 - t496;
+    let t499 = t487 + t498;
+    let t500 = a[0] * t452;
+    let t501 = a[1] * t467;
+    let t502 = t500 - t501;
+    let t503 = t495 + t502;
+    let t504 = t161 * t421;
+    let t505 = t153 * t437;
+    let t506 = t504 + t505;
+    let t507 = t157 * t429;
+    let t508 = t507 + t507;
+    let t509 = t506 - t508;
+    let t510 = t209 * t509;
+    let t511 = t209 * t510;
+    let t512 = t209 * t437;
+    let t513 = t161 * t511;
+    let t514 = t512 - t513;
+    let t515 = t209 * t429;
+    let t516 = t157 * t511;
+    let t517 = t515 - t516;
+    let t518 = t209 * t421;
+    let t519 = t153 * t511;
+    let t520 = t518 - t519;
+    let t521 = t210 * t499;
+    let t522 = t200 * t514;
+    let t523 = t522 - t521;
+    let t524 = t211 * t503;
+    let t525 = t205 * t517;
+    let t526 = t525 - t524;
+    let t527 = t523 - t526;
+    let t528 = t211 * t499;
+    let t529 = t200 * t517;
+    let t530 = t529 - t528;
+    let t531 = t212 * t503;
+    let t532 = t205 * t520;
+    let t533 = t532 - t531;
+    let t534 = t533 - t530;
+    let t535 = t9 * t10;
+    let t536 = t535 + t535;
+    let t537 = t7 * t11;
     let t538 = t537 + t537;
-    let t539 = t7 * t11;
-    let t540 = t539 + t539;
-    let t541 = t538 + t540;
-    let t542 = ::nalgebra::convert::<f64, T>(0.5f64) * t541;
-    let t543 = t15 * t541;
-    let t544 = t19 * t542;
-    let t545 = t544 + t544;
-    let t546 = t545 - t543;
-    let t547 = t229 * t546;
-    let t548 = t9 * t19;
-    let t549 = t10 * t542;
-    let t550 = t548 + t549;
-    let t551 = t7 * t19;
-    let t552 = t11 * t542;
-    let t553 = t551 + t552;
-    let t554 = t7 * t23;
-    let t555 = t11 * t547;
-    let t556 = t555 - t554;
-    let t557 = t9 * t23;
-    let t558 = t10 * t547;
-    let t559 = t558 - t557;
-    let t560 = t556 - t550;
-    let t561 = t553 + t559;
-    let t562 = t9 * t14;
-    let t563 = t10 * t541;
-    let t564 = t562 + t563;
-    let t565 = t7 * t14;
-    let t566 = t11 * t541;
-    let t567 = t565 + t566;
-    let t568 = t560 + t564;
-    let t569 = t567 - t561;
-    let t570 = k.k[24] * t560;
-    let t571 = k.k[24] * t561;
-    let t572 = t35 * t570;
-    let t573 = t36 * t571;
-    let t574 = t573 - t572;
-    let t575 = t258 * t574;
-    let t576 = k.k[26] * t568;
-    let t577 = k.k[26] * t569;
-    let t578 = t39 * t576;
-    let t579 = t40 * t577;
-    let t580 = t578 + t579;
-    let t581 = t268 * t580;
-    let t582 = t44 * t575;
-    let t583 = t45 * t581;
-    let t584 = t42 * t575;
-    let t585 = t43 * t581;
-    let t586 = k.k[34] * t582;
-    let t587 = k.k[34] * t584;
-    let t588 = k.k[36] * t583;
-    let t589 = k.k[36] * t585;
-    let t590 = t52 * t586;
-    let t591 = t47 * t589;
-    let t592 = t590 + t591;
-    let t593 = t51 * t587;
-    let t594 = t48 * t588;
+    let t539 = t536 + t538;
+    let t540 = ::nalgebra::convert::<f64, T>(0.5f64) * t539;
+    let t541 = t15 * t539;
+    let t542 = t19 * t540;
+    let t543 = t542 + t542;
+    let t544 = t543 - t541;
+    let t545 = t230 * t544;
+    let t546 = t9 * t19;
+    let t547 = t10 * t540;
+    let t548 = t546 + t547;
+    let t549 = t7 * t19;
+    let t550 = t11 * t540;
+    let t551 = t549 + t550;
+    let t552 = t7 * t23;
+    let t553 = t11 * t545;
+    let t554 = t553 - t552;
+    let t555 = t9 * t23;
+    let t556 = t10 * t545;
+    let t557 = t556 - t555;
+    let t558 = t554 - t548;
+    let t559 = t551 + t557;
+    let t560 = t9 * t14;
+    let t561 = t10 * t539;
+    let t562 = t560 + t561;
+    let t563 = t7 * t14;
+    let t564 = t11 * t539;
+    let t565 = t563 + t564;
+    let t566 = t558 + t562;
+    let t567 = t565 - t559;
+    let t568 = t34 * t539;
+    let t569 = t36 * t568;
+    let t570 = t36 * t569;
+    let t571 = k.k[24] * t558;
+    let t572 = k.k[24] * t559;
+    let t573 = t16 * t570;
+    let t574 = t39 * t571;
+    let t575 = t37 * t573;
+    let t576 = t574 + t575;
+    let t577 = t39 * t572;
+    let t578 = t38 * t573;
+    let t579 = t578 - t577;
+    let t580 = k.k[26] * t566;
+    let t581 = k.k[26] * t567;
+    let t582 = t15 * t570;
+    let t583 = t44 * t580;
+    let t584 = t42 * t582;
+    let t585 = t583 + t584;
+    let t586 = t44 * t581;
+    let t587 = t43 * t582;
+    let t588 = t586 + t587;
+    let t589 = k.k[34] * t579;
+    let t590 = k.k[34] * t576;
+    let t591 = k.k[36] * t588;
+    let t592 = k.k[36] * t585;
+    let t593 = t53 * t589;
+    let t594 = t48 * t592;
     let t595 = t593 + t594;
-    let t596 = t592 + t595;
-    let t597 = t56 * t596;
-    let t598 = t56 * t597;
-    let t599 = t56 * t589;
-    let t600 = t52 * t598;
-    let t601 = t599 + t600;
-    let t602 = t56 * t588;
-    let t603 = t51 * t598;
+    let t596 = t52 * t590;
+    let t597 = t49 * t591;
+    let t598 = t596 + t597;
+    let t599 = t595 - t598;
+    let t600 = t57 * t599;
+    let t601 = t57 * t600;
+    let t602 = t57 * t592;
+    let t603 = t53 * t601;
     let t604 = t602 - t603;
-    let t605 = t56 * t587;
-    let t606 = t48 * t598;
+    let t605 = t57 * t591;
+    let t606 = t52 * t601;
     let t607 = t605 - t606;
-    let t608 = t56 * t586;
-    let t609 = t47 * t598;
-    let t610 = t608 + t609;
-    let t611 = t46 * t601;
-    let t612 = t4 * t604;
-    let t613 = t611 + t612;
-    let t614 = t46 * t607;
-    let t615 = t4 * t610;
+    let t608 = t57 * t590;
+    let t609 = t49 * t601;
+    let t610 = t608 - t609;
+    let t611 = t57 * t589;
+    let t612 = t48 * t601;
+    let t613 = t611 - t612;
+    let t614 = t47 * t604;
+    let t615 = t4 * t607;
     let t616 = t614 + t615;
-    let t617 = t50 * t57;
-    let t618 = t49 * t601;
+    let t617 = t47 * t610;
+    let t618 = t4 * t613;
     let t619 = t617 + t618;
-    let t620 = t49 * t58;
+    let t620 = t51 * t58;
     let t621 = t50 * t604;
-    let t622 = t620 + t621;
-    let t623 = t619 + t622;
-    let t624 = t50 * t59;
-    let t625 = t49 * t607;
-    let t626 = t625 - t624;
-    let t627 = t49 * t60;
+    let t622 = t621 - t620;
+    let t623 = t50 * t59;
+    let t624 = t51 * t607;
+    let t625 = t623 + t624;
+    let t626 = t622 + t625;
+    let t627 = t51 * t60;
     let t628 = t50 * t610;
-    let t629 = t627 - t628;
-    let t630 = t626 - t629;
-    let t631 = qd[0] * t613;
-    let t632 = qd[1] * t623;
-    let t633 = t631 - t632;
+    let t629 = t628 - t627;
+    let t630 = t50 * t61;
+    let t631 = t51 * t613;
+    let t632 = t630 + t631;
+    let t633 = t629 + t632;
     let t634 = qd[0] * t616;
-    let t635 = qd[1] * t630;
+    let t635 = qd[1] * t626;
     let t636 = t635 - t634;
-    let t637 = t75 * t633;
-    let t638 = t637 + t637;
-    let t639 = t78 * t636;
-    let t640 = t639 + t639;
-    let t641 = t81 * t585;
-    let t642 = t45 * t640;
-    let t643 = t642 - t641;
-    let t644 = t1 * t82;
-    let t645 = t80 * t582;
-    let t646 = t42 * t638;
-    let t647 = t646 - t645;
-    let t648 = t81 * t583;
-    let t649 = t43 * t640;
+    let t637 = qd[0] * t619;
+    let t638 = qd[1] * t633;
+    let t639 = t638 - t637;
+    let t640 = t76 * t636;
+    let t641 = t640 + t640;
+    let t642 = t79 * t639;
+    let t643 = t642 + t642;
+    let t644 = t82 * t585;
+    let t645 = t45 * t643;
+    let t646 = t644 + t645;
+    let t647 = t1 * t83;
+    let t648 = t81 * t579;
+    let t649 = t41 * t641;
     let t650 = t648 + t649;
-    let t651 = k.k[24] * t584;
-    let t652 = t90 * t638;
-    let t653 = t80 * t651;
-    let t654 = t652 + t653;
-    let t655 = k.k[34] * t647;
-    let t656 = t9 * t82;
-    let t657 = k.k[35] * t644;
-    let t658 = k.k[26] * t643;
-    let t659 = t656 + t658;
-    let t660 = k.k[36] * t650;
-    let t661 = t660 - t657;
-    let t662 = t654 - t659;
-    let t663 = t655 - t661;
-    let t664 = t102 * t601;
-    let t665 = t57 * t662;
-    let t666 = t665 - t664;
+    let t651 = t82 * t588;
+    let t652 = t46 * t643;
+    let t653 = t651 + t652;
+    let t654 = k.k[24] * t576;
+    let t655 = t91 * t641;
+    let t656 = t81 * t654;
+    let t657 = t655 + t656;
+    let t658 = k.k[34] * t650;
+    let t659 = t9 * t83;
+    let t660 = k.k[35] * t647;
+    let t661 = k.k[26] * t646;
+    let t662 = t659 - t661;
+    let t663 = k.k[36] * t653;
+    let t664 = t663 - t660;
+    let t665 = t657 + t662;
+    let t666 = t658 - t664;
     let t667 = t103 * t604;
-    let t668 = t58 * t663;
-    let t669 = t667 + t668;
-    let t670 = t669 - t666;
-    let t671 = t102 * t607;
-    let t672 = t59 * t662;
-    let t673 = t671 + t672;
+    let t668 = t58 * t665;
+    let t669 = t667 - t668;
+    let t670 = t104 * t607;
+    let t671 = t59 * t666;
+    let t672 = t670 + t671;
+    let t673 = t669 + t672;
     let t674 = t103 * t610;
-    let t675 = t60 * t663;
-    let t676 = t675 - t674;
-    let t677 = t676 - t673;
-    let t678 = t2 * t582;
-    let t679 = t0 * t584;
-    let t680 = t679 - t678;
-    let t681 = k.k[1] * t680;
-    let t682 = t3 * t583;
-    let t683 = t682 - t124;
-    let t684 = t1 * t585;
-    let t685 = t125 - t684;
-    let t686 = t683 + t685;
-    let t687 = k.k[3] * t686;
-    let t688 = t0 * t582;
-    let t689 = t2 * t584;
-    let t690 = t688 + t689;
-    let t691 = k.k[1] * t690;
-    let t692 = t121 * t638;
-    let t693 = t80 * t691;
-    let t694 = t692 - t693;
-    let t695 = t79 * t691;
-    let t696 = t1 * t583;
-    let t697 = t114 + t696;
-    let t698 = t3 * t585;
-    let t699 = t115 + t698;
-    let t700 = t697 + t699;
-    let t701 = k.k[3] * t700;
-    let t702 = t82 * t701;
-    let t703 = t127 * t640;
-    let t704 = t81 * t701;
-    let t705 = t703 + t704;
-    let t706 = k.k[12] * t582;
-    let t707 = k.k[12] * t584;
-    let t708 = k.k[13] * t583;
-    let t709 = k.k[13] * t585;
-    let t710 = t113 * t613;
-    let t711 = t63 * t681;
-    let t712 = t710 + t711;
-    let t713 = t117 * t616;
-    let t714 = t66 * t687;
-    let t715 = t714 - t713;
-    let t716 = t117 * t630;
-    let t717 = t72 * t687;
+    let t675 = t60 * t665;
+    let t676 = t674 - t675;
+    let t677 = t104 * t613;
+    let t678 = t61 * t666;
+    let t679 = t677 + t678;
+    let t680 = t676 + t679;
+    let t681 = t2 * t579;
+    let t682 = t0 * t576;
+    let t683 = t681 - t682;
+    let t684 = k.k[1] * t683;
+    let t685 = t3 * t588;
+    let t686 = t685 - t125;
+    let t687 = t1 * t585;
+    let t688 = t126 + t687;
+    let t689 = t686 - t688;
+    let t690 = k.k[3] * t689;
+    let t691 = t0 * t579;
+    let t692 = t2 * t576;
+    let t693 = t691 + t692;
+    let t694 = k.k[1] * t693;
+    let t695 = t122 * t641;
+    let t696 = t81 * t694;
+    let t697 = t695 + t696;
+    let t698 = t80 * t694;
+    let t699 = t1 * t588;
+    let t700 = t115 + t699;
+    let t701 = t3 * t585;
+    let t702 = t701 - t116;
+    let t703 = t700 + t702;
+    let t704 = k.k[3] * t703;
+    let t705 = t83 * t704;
+    let t706 = t128 * t643;
+    let t707 = t82 * t704;
+    let t708 = t706 + t707;
+    let t709 = k.k[12] * t579;
+    let t710 = k.k[12] * t576;
+    let t711 = k.k[13] * t588;
+    let t712 = k.k[13] * t585;
+    let t713 = t114 * t616;
+    let t714 = t64 * t684;
+    let t715 = t713 + t714;
+    let t716 = t118 * t619;
+    let t717 = t67 * t690;
     let t718 = t716 + t717;
-    let t719 = k.k[4] * t613;
-    let t720 = t681 - t719;
-    let t721 = k.k[4] * t623;
-    let t722 = k.k[5] * t616;
-    let t723 = k.k[5] * t630;
-    let t724 = t687 - t723;
-    let t725 = t144 * t613;
-    let t726 = t63 * t720;
-    let t727 = t725 + t726;
-    let t728 = t712 + t727;
-    let t729 = t146 * t616;
-    let t730 = t66 * t722;
-    let t731 = t729 + t730;
-    let t732 = t728 + t731;
-    let t733 = t144 * t623;
-    let t734 = t69 * t720;
-    let t735 = t734 - t733;
-    let t736 = t715 + t735;
-    let t737 = t146 * t630;
-    let t738 = t72 * t722;
-    let t739 = t737 - t738;
-    let t740 = t739 - t736;
-    let t741 = t145 * t623;
-    let t742 = t69 * t721;
-    let t743 = t741 + t742;
-    let t744 = t718 + t743;
-    let t745 = t148 * t630;
-    let t746 = t72 * t724;
-    let t747 = t745 + t746;
-    let t748 = t744 + t747;
-    let t749 = t134 * t613;
-    let t750 = t63 * t706;
-    let t751 = t749 - t750;
-    let t752 = t136 * t616;
-    let t753 = t66 * t708;
-    let t754 = t753 - t752;
-    let t755 = t751 + t754;
-    let t756 = t134 * t623;
-    let t757 = t69 * t706;
-    let t758 = t756 + t757;
-    let t759 = t758 - t133;
-    let t760 = t136 * t630;
-    let t761 = t72 * t708;
-    let t762 = t760 + t761;
-    let t763 = t759 - t762;
-    let t764 = t135 * t613;
-    let t765 = t63 * t707;
-    let t766 = t764 + t765;
-    let t767 = t137 * t616;
-    let t768 = t66 * t709;
+    let t719 = t118 * t633;
+    let t720 = t73 * t690;
+    let t721 = t719 + t720;
+    let t722 = k.k[4] * t616;
+    let t723 = t684 - t722;
+    let t724 = k.k[4] * t626;
+    let t725 = k.k[5] * t619;
+    let t726 = k.k[5] * t633;
+    let t727 = t690 + t726;
+    let t728 = t145 * t616;
+    let t729 = t64 * t723;
+    let t730 = t728 + t729;
+    let t731 = t715 + t730;
+    let t732 = t147 * t619;
+    let t733 = t67 * t725;
+    let t734 = t732 + t733;
+    let t735 = t734 - t731;
+    let t736 = t145 * t626;
+    let t737 = t70 * t723;
+    let t738 = t736 + t737;
+    let t739 = t738 - t718;
+    let t740 = t147 * t633;
+    let t741 = t73 * t725;
+    let t742 = t740 + t741;
+    let t743 = t739 - t742;
+    let t744 = t146 * t626;
+    let t745 = t70 * t724;
+    let t746 = t744 + t745;
+    let t747 = t721 + t746;
+    let t748 = t149 * t633;
+    let t749 = t73 * t727;
+    let t750 = t748 + t749;
+    let t751 = t747 + t750;
+    let t752 = t135 * t616;
+    let t753 = t64 * t709;
+    let t754 = t752 + t753;
+    let t755 = t137 * t619;
+    let t756 = t67 * t711;
+    let t757 = t755 + t756;
+    let t758 = t754 + t757;
+    let t759 = t135 * t626;
+    let t760 = t70 * t709;
+    let t761 = t759 + t760;
+    let t762 = t761 - t134;
+    let t763 = t137 * t633;
+    let t764 = t73 * t711;
+    let t765 = t763 + t764;
+    let t766 = t762 + t765;
+    let t767 = t136 * t616;
+    let t768 = t64 * t710;
     let t769 = t767 + t768;
-    let t770 = t769 - t766;
-    let t771 = t135 * t623;
-    let t772 = t69 * t707;
-    let t773 = t772 - t771;
-    let t774 = t132 - t773;
-    let t775 = t137 * t630;
-    let t776 = t72 * t709;
-    let t777 = t775 - t776;
-    let t778 = t774 - t777;
-    let t779 = t113 * t670;
-    let t780 = t106 * t681;
-    let t781 = t779 + t780;
-    let t782 = t694 - t781;
-    let t783 = t117 * t677;
-    let t784 = t109 * t687;
-    let t785 = t783 + t784;
-    let t786 = t705 - t785;
-    let t787 = k.k[4] * t670;
-    let t788 = t787 - t695;
-    let t789 = k.k[5] * t677;
-    let t790 = t702 + t789;
-    let t791 = t182 * t613;
-    let t792 = t63 * t788;
-    let t793 = t791 + t792;
-    let t794 = t782 + t793;
-    let t795 = t184 * t616;
-    let t796 = t66 * t790;
-    let t797 = t796 - t795;
-    let t798 = t794 + t797;
-    let t799 = t182 * t623;
-    let t800 = t69 * t788;
-    let t801 = t800 - t799;
-    let t802 = t786 + t801;
-    let t803 = t184 * t630;
-    let t804 = t72 * t790;
-    let t805 = t803 + t804;
-    let t806 = t802 + t805;
-    let t807 = a[0] * t755;
-    let t808 = a[1] * t770;
-    let t809 = t808 - t807;
-    let t810 = t798 + t809;
-    let t811 = a[0] * t763;
-    let t812 = a[1] * t778;
-    let t813 = t811 + t812;
-    let t814 = t806 + t813;
-    let t815 = t160 * t732;
-    let t816 = t152 * t748;
-    let t817 = t815 + t816;
-    let t818 = t156 * t740;
-    let t819 = t818 + t818;
-    let t820 = t817 + t819;
-    let t821 = t208 * t820;
-    let t822 = t208 * t821;
-    let t823 = t208 * t748;
-    let t824 = t160 * t822;
-    let t825 = t824 - t823;
-    let t826 = t208 * t740;
-    let t827 = t156 * t822;
-    let t828 = t826 + t827;
-    let t829 = t208 * t732;
-    let t830 = t152 * t822;
-    let t831 = t830 - t829;
-    let t832 = t209 * t810;
-    let t833 = t199 * t825;
-    let t834 = t833 - t832;
-    let t835 = t210 * t814;
-    let t836 = t204 * t828;
+    let t770 = t138 * t619;
+    let t771 = t67 * t712;
+    let t772 = t770 + t771;
+    let t773 = t769 + t772;
+    let t774 = t136 * t626;
+    let t775 = t70 * t710;
+    let t776 = t774 + t775;
+    let t777 = t133 - t776;
+    let t778 = t138 * t633;
+    let t779 = t73 * t712;
+    let t780 = t778 + t779;
+    let t781 = t777 - t780;
+    let t782 = t114 * t673;
+    let t783 = t107 * t684;
+    let t784 = t782 + t783;
+    let t785 = t697 - t784;
+    let t786 = t118 * t680;
+    let t787 = t110 * t690;
+    let t788 = t786 + t787;
+    let t789 = t708 - t788;
+    let t790 = k.k[4] * t673;
+    let t791 = t698 + t790;
+    let t792 = k.k[5] * t680;
+    let t793 = t705 + t792;
+    let t794 = t183 * t616;
+    let t795 = t64 * t791;
+    let t796 = t794 + t795;
+    let t797 = t785 + t796;
+    let t798 = t185 * t619;
+    let t799 = t67 * t793;
+    let t800 = t798 + t799;
+    let t801 = t797 + t800;
+    let t802 = t183 * t626;
+    let t803 = t70 * t791;
+    let t804 = t802 + t803;
+    let t805 = t789 - t804;
+    let t806 = t185 * t633;
+    let t807 = t73 * t793;
+    let t808 = t806 + t807;
+    let t809 = t805 - t808;
+    let t810 = a[0] * t758;
+    let t811 = a[1] * t773;
+    let t812 = t811 - t810;
+    let t813 = t801 + t812;
+    let t814 = a[0] * t766;
+    let t815 = a[1] * t781;
+    let t816 = t814 + t815;
+    let t817 = t809 + t816;
+    let t818 = t161 * t735;
+    let t819 = t153 * t751;
+    let t820 = t818 + t819;
+    let t821 = t157 * t743;
+    let t822 = t821 + t821;
+    let t823 = t820 - t822;
+    let t824 = t209 * t823;
+    let t825 = t209 * t824;
+    let t826 = t209 * t751;
+    let t827 = t161 * t825;
+    let t828 = t826 - t827;
+    let t829 = t209 * t743;
+    let t830 = t157 * t825;
+    let t831 = t829 - t830;
+    let t832 = t209 * t735;
+    let t833 = t153 * t825;
+    let t834 = t832 - t833;
+    let t835 = t210 * t813;
+    let t836 = t200 * t828;
     let t837 = t836 - t835;
-    let t838 = t834 - t837;
-    let t839 = t210 * t810;
-    let t840 = t199 * t828;
-    let t841 = t840 - t839;
-    let t842 = t211 * t814;
-    let t843 = t204 * t831;
+    let t838 = t211 * t817;
+    let t839 = t205 * t831;
+    let t840 = t839 - t838;
+    let t841 = t837 - t840;
+    let t842 = t211 * t813;
+    let t843 = t200 * t831;
     let t844 = t843 - t842;
-    let t845 = t844 - t841;
-    let t846 = qd[0] + qd[0];
-    let t847 = t63 * t75;
-    let t848 = t847 + t847;
-    let t849 = t66 * t78;
-    let t850 = t849 + t849;
-    let t851 = t45 * t850;
-    let t852 = t2 * t846;
-    let t853 = t42 * t848;
-    let t854 = t43 * t850;
-    let t855 = t88 * t846;
-    let t856 = t90 * t848;
-    let t857 = t855 + t856;
-    let t858 = k.k[33] * t852;
-    let t859 = k.k[34] * t853;
+    let t845 = t212 * t817;
+    let t846 = t205 * t834;
+    let t847 = t846 - t845;
+    let t848 = t847 - t844;
+    let t849 = qd[0] + qd[0];
+    let t850 = t64 * t76;
+    let t851 = t850 + t850;
+    let t852 = t67 * t79;
+    let t853 = t852 + t852;
+    let t854 = t45 * t853;
+    let t855 = t2 * t849;
+    let t856 = t41 * t851;
+    let t857 = t46 * t853;
+    let t858 = t89 * t849;
+    let t859 = t91 * t851;
     let t860 = t858 + t859;
-    let t861 = k.k[26] * t851;
-    let t862 = k.k[36] * t854;
-    let t863 = t857 - t861;
-    let t864 = t860 - t862;
-    let t865 = t57 * t863;
-    let t866 = t58 * t864;
-    let t867 = t866 - t865;
-    let t868 = t59 * t863;
-    let t869 = t60 * t864;
-    let t870 = t869 - t868;
-    let t871 = t121 * t848;
-    let t872 = t121 * t846;
-    let t873 = t127 * t850;
-    let t874 = t113 * t867;
-    let t875 = t871 - t874;
-    let t876 = t117 * t870;
-    let t877 = t873 - t876;
-    let t878 = k.k[4] * t867;
-    let t879 = t872 + t878;
-    let t880 = k.k[5] * t870;
-    let t881 = t63 * t879;
+    let t861 = k.k[33] * t855;
+    let t862 = k.k[34] * t856;
+    let t863 = t861 - t862;
+    let t864 = k.k[26] * t854;
+    let t865 = k.k[36] * t857;
+    let t866 = t860 - t864;
+    let t867 = t863 + t865;
+    let t868 = t58 * t866;
+    let t869 = t59 * t867;
+    let t870 = t868 + t869;
+    let t871 = t60 * t866;
+    let t872 = t61 * t867;
+    let t873 = t871 + t872;
+    let t874 = t122 * t851;
+    let t875 = t122 * t849;
+    let t876 = t128 * t853;
+    let t877 = t114 * t870;
+    let t878 = t874 + t877;
+    let t879 = t118 * t873;
+    let t880 = t876 + t879;
+    let t881 = k.k[4] * t870;
     let t882 = t875 + t881;
-    let t883 = t66 * t880;
-    let t884 = t882 + t883;
-    let t885 = t69 * t879;
-    let t886 = t877 + t885;
-    let t887 = t72 * t880;
-    let t888 = t886 + t887;
-    let t889 = t209 * t884;
-    let t890 = t210 * t888;
-    let t891 = t890 - t889;
-    let t892 = t210 * t884;
-    let t893 = t211 * t888;
-    let t894 = t892 - t893;
-    let t895 = t69 * t75;
-    let t896 = t895 + t895;
-    let t897 = t72 * t78;
-    let t898 = t897 + t897;
-    let t899 = qd[1] + qd[1];
-    let t900 = t45 * t898;
-    let t901 = t3 * t899;
-    let t902 = t42 * t896;
-    let t903 = t43 * t898;
-    let t904 = t90 * t896;
-    let t905 = k.k[34] * t902;
-    let t906 = t7 * t899;
-    let t907 = k.k[35] * t901;
-    let t908 = k.k[26] * t900;
-    let t909 = t906 + t908;
-    let t910 = k.k[36] * t903;
-    let t911 = t907 + t910;
-    let t912 = t904 - t909;
-    let t913 = t905 - t911;
-    let t914 = t57 * t912;
-    let t915 = t58 * t913;
-    let t916 = t915 - t914;
-    let t917 = t59 * t912;
-    let t918 = t60 * t913;
+    let t883 = k.k[5] * t873;
+    let t884 = t64 * t882;
+    let t885 = t884 - t878;
+    let t886 = t67 * t883;
+    let t887 = t885 + t886;
+    let t888 = t70 * t882;
+    let t889 = t880 + t888;
+    let t890 = t73 * t883;
+    let t891 = t889 + t890;
+    let t892 = t210 * t887;
+    let t893 = t211 * t891;
+    let t894 = t892 + t893;
+    let t895 = t211 * t887;
+    let t896 = t212 * t891;
+    let t897 = t895 + t896;
+    let t898 = t70 * t76;
+    let t899 = t898 + t898;
+    let t900 = t73 * t79;
+    let t901 = t900 + t900;
+    let t902 = qd[1] + qd[1];
+    let t903 = t45 * t901;
+    let t904 = t3 * t902;
+    let t905 = t41 * t899;
+    let t906 = t46 * t901;
+    let t907 = t91 * t899;
+    let t908 = k.k[34] * t905;
+    let t909 = t7 * t902;
+    let t910 = k.k[35] * t904;
+    let t911 = k.k[26] * t903;
+    let t912 = t909 - t911;
+    let t913 = k.k[36] * t906;
+    let t914 = t910 + t913;
+    let t915 = t907 + t912;
+    let t916 = t908 - t914;
+    let t917 = t58 * t915;
+    let t918 = t59 * t916;
     let t919 = t918 - t917;
-    let t920 = t121 * t896;
-    let t921 = t127 * t899;
-    let t922 = t127 * t898;
-    let t923 = t113 * t916;
-    let t924 = t920 - t923;
-    let t925 = t117 * t919;
-    let t926 = t922 - t925;
-    let t927 = k.k[4] * t916;
-    let t928 = k.k[5] * t919;
-    let t929 = t921 + t928;
-    let t930 = t63 * t927;
-    let t931 = t924 + t930;
-    let t932 = t66 * t929;
-    let t933 = t931 + t932;
-    let t934 = t69 * t927;
-    let t935 = t926 + t934;
-    let t936 = t72 * t929;
-    let t937 = t935 + t936;
-    let t938 = t209 * t933;
-    let t939 = t210 * t937;
-    let t940 = t939 - t938;
-    let t941 = t210 * t933;
-    let t942 = t211 * t937;
-    let t943 = t941 - t942;
-    let t944 = k.k[14] * t209;
-    let t945 = k.k[14] * t210;
-    let t946 = k.k[14] * t211;
-    let t947 = -t529;
-    let t948 = -t945;
+    let t920 = t60 * t915;
+    let t921 = t61 * t916;
+    let t922 = t921 - t920;
+    let t923 = t122 * t899;
+    let t924 = t128 * t902;
+    let t925 = t128 * t901;
+    let t926 = t114 * t919;
+    let t927 = t923 - t926;
+    let t928 = t118 * t922;
+    let t929 = t925 - t928;
+    let t930 = k.k[4] * t919;
+    let t931 = k.k[5] * t922;
+    let t932 = t924 + t931;
+    let t933 = t64 * t930;
+    let t934 = t927 + t933;
+    let t935 = t67 * t932;
+    let t936 = t934 + t935;
+    let t937 = t70 * t930;
+    let t938 = t929 - t937;
+    let t939 = t73 * t932;
+    let t940 = t938 - t939;
+    let t941 = t210 * t936;
+    let t942 = t211 * t940;
+    let t943 = t942 - t941;
+    let t944 = t211 * t936;
+    let t945 = t212 * t940;
+    let t946 = t944 - t945;
+    let t947 = k.k[14] * t210;
+    let t948 = k.k[14] * t211;
+    let t949 = k.k[14] * t212;
+    let t950 = -t894;
+    let t951 = -t948;
     (
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t214, t217]),
-        ::nalgebra::SMatrix::<T, NX, NX>::from_row_slice(&[
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(1f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(1f64),
-            t947,
-            t838,
-            t891,
-            t940,
-            t536,
-            t845,
-            t894,
-            t943,
-        ]),
-        ::nalgebra::SMatrix::<T, NX, NU>::from_row_slice(&[
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            t944,
-            t948,
-            t948,
-            t946,
-        ]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t215, t218]),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NX,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                t527,
+                t841,
+                t950,
+                t943,
+                t534,
+                t848,
+                t897,
+                t946,
+            ],
+        ),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NU,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                t947,
+                t951,
+                t951,
+                t949,
+            ],
+        ),
     )
 }
-/// every point's position in the base frame, NP x 2, row-major: com first, then the model's points. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
 pub fn points<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -2444,49 +2458,54 @@ pub fn points<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t44 * k.k[34];
-    let t47 = t0 * k.k[28];
-    let t48 = t1 * k.k[29];
-    let t49 = t44 * k.k[30];
-    let t50 = t45 * k.k[31];
-    let t51 = k.k[27] + t47;
-    let t52 = t48 + t51;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t40 * k.k[34];
+    let t48 = t0 * k.k[28];
+    let t49 = t1 * k.k[29];
+    let t50 = t40 * k.k[30];
+    let t51 = t45 * k.k[31];
+    let t52 = k.k[27] + t48;
     let t53 = t49 + t52;
-    let t54 = t50 + t53;
-    let t55 = t2 * k.k[18];
-    let t56 = t3 * k.k[19];
-    let t57 = t42 * k.k[20];
-    let t58 = t43 * k.k[21];
-    let t59 = t55 + t56;
-    let t60 = t57 + t59;
+    let t54 = t53 - t50;
+    let t55 = t54 - t51;
+    let t56 = t2 * k.k[18];
+    let t57 = t3 * k.k[19];
+    let t58 = t41 * k.k[20];
+    let t59 = t46 * k.k[21];
+    let t60 = t56 + t57;
     let t61 = t58 + t60;
-    let t62 = t5 + t46;
-    let t63 = k.k[24] * t42;
-    let t64 = t6 + t63;
-    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[
-        t54,
-        t61,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t62,
-        t64,
-    ])
+    let t62 = t59 + t61;
+    let t63 = t5 - t47;
+    let t64 = k.k[24] * t41;
+    let t65 = t6 + t64;
+    ::nalgebra::SMatrix::<
+        T,
+        NP,
+        2,
+    >::from_row_slice(
+        &[
+            t55,
+            t62,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t63,
+            t65,
+        ],
+    )
 }
-/// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd). Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd).
 pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -2527,97 +2546,99 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t2 * k.k[28];
-    let t74 = t3 * k.k[29];
-    let t75 = t42 * k.k[30];
-    let t76 = t43 * k.k[31];
-    let t77 = t0 * k.k[28];
-    let t78 = t1 * k.k[29];
-    let t79 = t44 * k.k[30];
-    let t80 = t45 * k.k[31];
-    let t81 = t63 * t75;
-    let t82 = t73 - t81;
-    let t83 = t66 * t76;
-    let t84 = t82 - t83;
-    let t85 = t69 * t75;
-    let t86 = t74 - t85;
-    let t87 = t72 * t76;
-    let t88 = t86 - t87;
-    let t89 = t63 * t79;
-    let t90 = t77 - t89;
-    let t91 = t66 * t80;
-    let t92 = t90 - t91;
-    let t93 = t69 * t79;
-    let t94 = t78 - t93;
-    let t95 = t72 * t80;
-    let t96 = t94 - t95;
-    let t97 = t47 * t63;
-    let t98 = t46 - t97;
-    let t99 = t47 * t69;
-    let t100 = t48 * t63;
-    let t101 = t4 - t100;
-    let t102 = t48 * t69;
-    let t103 = -t99;
-    let t104 = -t102;
-    ::nalgebra::SMatrix::<T, NP2, NV>::from_row_slice(&[
-        t84,
-        t88,
-        t92,
-        t96,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t98,
-        t103,
-        t101,
-        t104,
-    ])
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t2 * k.k[28];
+    let t75 = t3 * k.k[29];
+    let t76 = t41 * k.k[30];
+    let t77 = t46 * k.k[31];
+    let t78 = t0 * k.k[28];
+    let t79 = t1 * k.k[29];
+    let t80 = t40 * k.k[30];
+    let t81 = t45 * k.k[31];
+    let t82 = t64 * t76;
+    let t83 = t74 - t82;
+    let t84 = t67 * t77;
+    let t85 = t83 - t84;
+    let t86 = t70 * t76;
+    let t87 = t75 + t86;
+    let t88 = t73 * t77;
+    let t89 = t87 + t88;
+    let t90 = t64 * t80;
+    let t91 = t78 + t90;
+    let t92 = t67 * t81;
+    let t93 = t91 + t92;
+    let t94 = t70 * t80;
+    let t95 = t79 - t94;
+    let t96 = t73 * t81;
+    let t97 = t95 - t96;
+    let t98 = t48 * t64;
+    let t99 = t47 - t98;
+    let t100 = t48 * t70;
+    let t101 = t49 * t64;
+    let t102 = t4 + t101;
+    let t103 = t49 * t70;
+    let t104 = -t103;
+    ::nalgebra::SMatrix::<
+        T,
+        NP2,
+        NV,
+    >::from_row_slice(
+        &[
+            t85,
+            t89,
+            t93,
+            t97,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t99,
+            t100,
+            t102,
+            t104,
+        ],
+    )
 }
-/// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0.
 pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -2661,127 +2682,132 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t63 * qd[0];
-    let t74 = t69 * qd[1];
-    let t75 = t73 + t74;
-    let t76 = t66 * qd[0];
-    let t77 = t72 * qd[1];
-    let t78 = t76 + t77;
-    let t79 = qd[0] * qd[0];
-    let t80 = t75 * t75;
-    let t81 = t78 * t78;
-    let t82 = qd[1] * qd[1];
-    let t83 = t45 * t81;
-    let t84 = t2 * t79;
-    let t85 = t3 * t82;
-    let t86 = t42 * t80;
-    let t87 = t43 * t81;
-    let t88 = t0 * k.k[23];
-    let t89 = t79 * t88;
-    let t90 = k.k[24] * t44;
-    let t91 = t80 * t90;
-    let t92 = t89 + t91;
-    let t93 = k.k[33] * t84;
-    let t94 = k.k[34] * t86;
-    let t95 = t93 + t94;
-    let t96 = t7 * t82;
-    let t97 = k.k[35] * t85;
-    let t98 = k.k[26] * t83;
-    let t99 = t96 + t98;
-    let t100 = k.k[36] * t87;
-    let t101 = t97 + t100;
-    let t102 = t92 - t99;
-    let t103 = t95 - t101;
-    let t104 = t57 * t102;
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t64 * qd[0];
+    let t75 = t70 * qd[1];
+    let t76 = t75 - t74;
+    let t77 = t67 * qd[0];
+    let t78 = t73 * qd[1];
+    let t79 = t78 - t77;
+    let t80 = qd[0] * qd[0];
+    let t81 = t76 * t76;
+    let t82 = t79 * t79;
+    let t83 = qd[1] * qd[1];
+    let t84 = t45 * t82;
+    let t85 = t2 * t80;
+    let t86 = t3 * t83;
+    let t87 = t41 * t81;
+    let t88 = t46 * t82;
+    let t89 = t0 * k.k[23];
+    let t90 = t80 * t89;
+    let t91 = k.k[24] * t40;
+    let t92 = t81 * t91;
+    let t93 = t90 - t92;
+    let t94 = k.k[33] * t85;
+    let t95 = k.k[34] * t87;
+    let t96 = t94 + t95;
+    let t97 = t7 * t83;
+    let t98 = k.k[35] * t86;
+    let t99 = k.k[26] * t84;
+    let t100 = t97 - t99;
+    let t101 = k.k[36] * t88;
+    let t102 = t98 + t101;
+    let t103 = t93 - t100;
+    let t104 = t96 - t102;
     let t105 = t58 * t103;
-    let t106 = t105 - t104;
-    let t107 = t59 * t102;
+    let t106 = t59 * t104;
+    let t107 = t105 + t106;
     let t108 = t60 * t103;
-    let t109 = t108 - t107;
-    let t110 = t0 * t79;
-    let t111 = k.k[18] * t110;
-    let t112 = t1 * t82;
-    let t113 = k.k[19] * t112;
-    let t114 = t44 * t80;
-    let t115 = k.k[20] * t114;
-    let t116 = t83 * k.k[21];
-    let t117 = t111 + t113;
-    let t118 = t115 + t117;
-    let t119 = t116 + t118;
-    let t120 = t84 * k.k[28];
-    let t121 = t85 * k.k[29];
-    let t122 = t86 * k.k[30];
-    let t123 = t87 * k.k[31];
-    let t124 = t120 + t121;
-    let t125 = t122 + t124;
+    let t109 = t61 * t104;
+    let t110 = t108 + t109;
+    let t111 = t0 * t80;
+    let t112 = k.k[18] * t111;
+    let t113 = t1 * t83;
+    let t114 = k.k[19] * t113;
+    let t115 = t40 * t81;
+    let t116 = k.k[20] * t115;
+    let t117 = t84 * k.k[21];
+    let t118 = t112 + t114;
+    let t119 = t118 - t116;
+    let t120 = t119 - t117;
+    let t121 = t85 * k.k[28];
+    let t122 = t86 * k.k[29];
+    let t123 = t87 * k.k[30];
+    let t124 = t88 * k.k[31];
+    let t125 = t121 + t122;
     let t126 = t123 + t125;
-    let t127 = t42 * k.k[30];
-    let t128 = t43 * k.k[31];
-    let t129 = t44 * k.k[30];
-    let t130 = t45 * k.k[31];
-    let t131 = t106 * t127;
-    let t132 = t109 * t128;
-    let t133 = t131 + t132;
-    let t134 = t119 - t133;
-    let t135 = t106 * t129;
-    let t136 = t109 * t130;
-    let t137 = t135 + t136;
-    let t138 = t126 - t137;
-    let t139 = t47 * t106;
-    let t140 = t92 - t139;
-    let t141 = t48 * t106;
-    let t142 = t95 - t141;
-    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[
-        t134,
-        t138,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t140,
-        t142,
-    ])
+    let t127 = t124 + t126;
+    let t128 = t41 * k.k[30];
+    let t129 = t46 * k.k[31];
+    let t130 = t40 * k.k[30];
+    let t131 = t45 * k.k[31];
+    let t132 = t107 * t128;
+    let t133 = t110 * t129;
+    let t134 = t132 + t133;
+    let t135 = t120 - t134;
+    let t136 = t107 * t130;
+    let t137 = t110 * t131;
+    let t138 = t136 + t137;
+    let t139 = t127 + t138;
+    let t140 = t48 * t107;
+    let t141 = t93 - t140;
+    let t142 = t49 * t107;
+    let t143 = t96 + t142;
+    ::nalgebra::SMatrix::<
+        T,
+        NP,
+        2,
+    >::from_row_slice(
+        &[
+            t135,
+            t139,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t141,
+            t143,
+        ],
+    )
 }
-/// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
 pub fn energy<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -2826,144 +2852,145 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t31 = t11 * t14;
     let t32 = t28 - t30;
     let t33 = t29 - t31;
-    let t34 = k.k[24] * t28;
-    let t35 = k.k[24] * t29;
-    let t36 = -t34;
-    let t37 = t36.atan2(t35);
-    let t38 = k.k[26] * t32;
-    let t39 = k.k[26] * t33;
-    let t40 = -t38;
-    let t41 = t40.atan2(t39);
-    let t42 = t37.cos();
-    let t43 = t41.cos();
-    let t44 = t37.sin();
-    let t45 = t41.sin();
-    let t46 = t2 * k.k[33];
-    let t47 = t42 * k.k[34];
-    let t48 = t44 * k.k[34];
-    let t49 = t3 * k.k[35];
-    let t50 = t1 * k.k[35];
-    let t51 = t43 * k.k[36];
-    let t52 = t45 * k.k[36];
-    let t53 = t47 * t52;
-    let t54 = t48 * t51;
-    let t55 = t54 - t53;
-    let t56 = ::nalgebra::convert::<f64, T>(1f64) / t55;
-    let t57 = t52 * t56;
-    let t58 = t51 * t56;
-    let t59 = t48 * t56;
-    let t60 = t47 * t56;
-    let t61 = t46 * t57;
-    let t62 = t4 * t58;
-    let t63 = t62 - t61;
-    let t64 = t46 * t59;
-    let t65 = t4 * t60;
-    let t66 = t65 - t64;
-    let t67 = t49 * t57;
+    let t34 = t15 * t16;
+    let t35 = t14 * t34;
+    let t36 = ::nalgebra::convert::<f64, T>(1f64) / t35;
+    let t37 = k.k[24] * t28;
+    let t38 = k.k[24] * t29;
+    let t39 = t16 * t36;
+    let t40 = t37 * t39;
+    let t41 = t38 * t39;
+    let t42 = k.k[26] * t32;
+    let t43 = k.k[26] * t33;
+    let t44 = t15 * t36;
+    let t45 = t42 * t44;
+    let t46 = t43 * t44;
+    let t47 = t2 * k.k[33];
+    let t48 = t41 * k.k[34];
+    let t49 = t40 * k.k[34];
+    let t50 = t3 * k.k[35];
+    let t51 = t1 * k.k[35];
+    let t52 = t46 * k.k[36];
+    let t53 = t45 * k.k[36];
+    let t54 = t48 * t53;
+    let t55 = t49 * t52;
+    let t56 = t54 - t55;
+    let t57 = ::nalgebra::convert::<f64, T>(1f64) / t56;
+    let t58 = t53 * t57;
+    let t59 = t52 * t57;
+    let t60 = t49 * t57;
+    let t61 = t48 * t57;
+    let t62 = t47 * t58;
+    let t63 = t4 * t59;
+    let t64 = t62 + t63;
+    let t65 = t47 * t60;
+    let t66 = t4 * t61;
+    let t67 = t65 + t66;
     let t68 = t50 * t58;
-    let t69 = t67 - t68;
-    let t70 = t49 * t59;
+    let t69 = t51 * t59;
+    let t70 = t68 + t69;
     let t71 = t50 * t60;
-    let t72 = t70 - t71;
-    let t73 = t63 * qd[0];
-    let t74 = t69 * qd[1];
-    let t75 = t73 + t74;
-    let t76 = t66 * qd[0];
-    let t77 = t72 * qd[1];
-    let t78 = t76 + t77;
-    let t79 = t2 * qd[0];
-    let t80 = k.k[37] * t79;
-    let t81 = t0 * qd[0];
-    let t82 = k.k[37] * t81;
-    let t83 = qd[0] * k.k[14];
-    let t84 = k.k[23] * t79;
-    let t85 = t42 * t75;
-    let t86 = k.k[38] * t85;
-    let t87 = t84 - t86;
-    let t88 = k.k[23] * t81;
-    let t89 = t44 * t75;
-    let t90 = k.k[38] * t89;
-    let t91 = t88 - t90;
-    let t92 = t75 * k.k[14];
-    let t93 = t3 * qd[1];
-    let t94 = k.k[25] * t93;
-    let t95 = t43 * t78;
-    let t96 = k.k[39] * t95;
-    let t97 = t94 - t96;
-    let t98 = t1 * qd[1];
-    let t99 = k.k[25] * t98;
-    let t100 = t45 * t78;
-    let t101 = k.k[39] * t100;
-    let t102 = t99 - t101;
-    let t103 = t78 * k.k[14];
-    let t104 = t93 * k.k[40];
-    let t105 = t98 * k.k[40];
-    let t106 = qd[1] * k.k[14];
-    let t107 = k.k[24] * t85;
-    let t108 = t84 - t107;
-    let t109 = k.k[24] * t89;
-    let t110 = t88 - t109;
-    let t111 = t2 * a[1];
-    let t112 = t0 * a[0];
-    let t113 = t111 - t112;
-    let t114 = k.k[6] * t113;
-    let t115 = t3 * a[1];
-    let t116 = t1 * a[0];
-    let t117 = t115 - t116;
-    let t118 = k.k[7] * t117;
-    let t119 = t42 * a[1];
-    let t120 = t44 * a[0];
-    let t121 = t119 - t120;
-    let t122 = k.k[8] * t121;
-    let t123 = t43 * a[1];
-    let t124 = t45 * a[0];
-    let t125 = t123 - t124;
-    let t126 = k.k[9] * t125;
-    let t127 = a[0] * k.k[41];
-    let t128 = t114 + t118;
-    let t129 = t122 + t128;
-    let t130 = t126 + t129;
-    let t131 = t130 - t127;
-    let t132 = t80 * t80;
-    let t133 = t82 * t82;
-    let t134 = t132 + t133;
-    let t135 = t134 * k.k[42];
-    let t136 = t83 * t83;
-    let t137 = t136 * k.k[43];
-    let t138 = t87 * t87;
-    let t139 = t91 * t91;
-    let t140 = t138 + t139;
-    let t141 = t140 * k.k[44];
-    let t142 = t92 * t92;
-    let t143 = t142 * k.k[45];
-    let t144 = t97 * t97;
-    let t145 = t102 * t102;
-    let t146 = t144 + t145;
-    let t147 = t146 * k.k[46];
-    let t148 = t103 * t103;
-    let t149 = t148 * k.k[47];
-    let t150 = t104 * t104;
+    let t72 = t51 * t61;
+    let t73 = t71 + t72;
+    let t74 = t64 * qd[0];
+    let t75 = t70 * qd[1];
+    let t76 = t75 - t74;
+    let t77 = t67 * qd[0];
+    let t78 = t73 * qd[1];
+    let t79 = t78 - t77;
+    let t80 = t2 * qd[0];
+    let t81 = k.k[37] * t80;
+    let t82 = t0 * qd[0];
+    let t83 = k.k[37] * t82;
+    let t84 = qd[0] * k.k[14];
+    let t85 = k.k[23] * t80;
+    let t86 = t41 * t76;
+    let t87 = k.k[38] * t86;
+    let t88 = t85 + t87;
+    let t89 = k.k[23] * t82;
+    let t90 = t40 * t76;
+    let t91 = k.k[38] * t90;
+    let t92 = t89 - t91;
+    let t93 = t76 * k.k[14];
+    let t94 = t3 * qd[1];
+    let t95 = k.k[25] * t94;
+    let t96 = t46 * t79;
+    let t97 = k.k[39] * t96;
+    let t98 = t95 + t97;
+    let t99 = t1 * qd[1];
+    let t100 = k.k[25] * t99;
+    let t101 = t45 * t79;
+    let t102 = k.k[39] * t101;
+    let t103 = t100 - t102;
+    let t104 = t79 * k.k[14];
+    let t105 = t94 * k.k[40];
+    let t106 = t99 * k.k[40];
+    let t107 = qd[1] * k.k[14];
+    let t108 = k.k[24] * t86;
+    let t109 = t85 + t108;
+    let t110 = k.k[24] * t90;
+    let t111 = t89 - t110;
+    let t112 = t2 * a[1];
+    let t113 = t0 * a[0];
+    let t114 = t112 - t113;
+    let t115 = k.k[6] * t114;
+    let t116 = t3 * a[1];
+    let t117 = t1 * a[0];
+    let t118 = t116 - t117;
+    let t119 = k.k[7] * t118;
+    let t120 = t41 * a[1];
+    let t121 = t40 * a[0];
+    let t122 = t120 + t121;
+    let t123 = k.k[8] * t122;
+    let t124 = t46 * a[1];
+    let t125 = t45 * a[0];
+    let t126 = t124 + t125;
+    let t127 = k.k[9] * t126;
+    let t128 = a[0] * k.k[41];
+    let t129 = t115 + t119;
+    let t130 = t123 + t129;
+    let t131 = t127 + t130;
+    let t132 = t131 - t128;
+    let t133 = t81 * t81;
+    let t134 = t83 * t83;
+    let t135 = t133 + t134;
+    let t136 = t135 * k.k[42];
+    let t137 = t84 * t84;
+    let t138 = t137 * k.k[43];
+    let t139 = t88 * t88;
+    let t140 = t92 * t92;
+    let t141 = t139 + t140;
+    let t142 = t141 * k.k[44];
+    let t143 = t93 * t93;
+    let t144 = t143 * k.k[45];
+    let t145 = t98 * t98;
+    let t146 = t103 * t103;
+    let t147 = t145 + t146;
+    let t148 = t147 * k.k[46];
+    let t149 = t104 * t104;
+    let t150 = t149 * k.k[47];
     let t151 = t105 * t105;
-    let t152 = t150 + t151;
-    let t153 = t152 * k.k[48];
-    let t154 = t106 * t106;
-    let t155 = t154 * k.k[49];
-    let t156 = t108 * t108;
-    let t157 = t110 * t110;
-    let t158 = t156 + t157;
-    let t159 = t158 * k.k[50];
-    let t160 = t135 + t137;
-    let t161 = t141 + t160;
-    let t162 = t143 + t161;
-    let t163 = t147 + t162;
-    let t164 = t149 + t163;
-    let t165 = t153 + t164;
-    let t166 = t155 + t165;
-    let t167 = t159 + t166;
-    let t168 = ::nalgebra::convert::<f64, T>(0.5f64) * t167;
-    (t168, t131)
+    let t152 = t106 * t106;
+    let t153 = t151 + t152;
+    let t154 = t153 * k.k[48];
+    let t155 = t107 * t107;
+    let t156 = t155 * k.k[49];
+    let t157 = t109 * t109;
+    let t158 = t111 * t111;
+    let t159 = t157 + t158;
+    let t160 = t159 * k.k[50];
+    let t161 = t136 + t138;
+    let t162 = t142 + t161;
+    let t163 = t144 + t162;
+    let t164 = t148 + t163;
+    let t165 = t150 + t164;
+    let t166 = t154 + t165;
+    let t167 = t156 + t166;
+    let t168 = t160 + t167;
+    let t169 = ::nalgebra::convert::<f64, T>(0.5f64) * t168;
+    (t169, t132)
 }
-/// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
 pub fn regressor<T: ::nalgebra::RealField + Copy>(
     q: &::nalgebra::SVector<T, NQ>,
     qd: &::nalgebra::SVector<T, NQ>,
@@ -3006,25 +3033,26 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t29 = t11 * t14;
     let t30 = t26 - t28;
     let t31 = t27 - t29;
-    let t32 = t26 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t33 = t27 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t34 = -t32;
-    let t35 = t34.atan2(t33);
-    let t36 = t30 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t37 = t31 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t38 = -t36;
-    let t39 = t38.atan2(t37);
-    let t40 = t35.cos();
-    let t41 = t39.cos();
-    let t42 = t35.sin();
-    let t43 = t39.sin();
-    let t44 = ::nalgebra::convert::<f64, T>(0.27f64) * t40;
-    let t45 = ::nalgebra::convert::<f64, T>(0.27f64) * t42;
-    let t46 = ::nalgebra::convert::<f64, T>(0.27f64) * t41;
-    let t47 = ::nalgebra::convert::<f64, T>(0.27f64) * t43;
+    let t32 = ::nalgebra::convert::<f64, T>(0.0729f64)
+        * ::nalgebra::convert::<f64, T>(0.0729f64);
+    let t33 = t14 * t32;
+    let t34 = ::nalgebra::convert::<f64, T>(1f64) / t33;
+    let t35 = t26 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t36 = t27 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t37 = ::nalgebra::convert::<f64, T>(0.0729f64) * t34;
+    let t38 = t35 * t37;
+    let t39 = t36 * t37;
+    let t40 = t30 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t41 = t31 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t42 = t37 * t40;
+    let t43 = t37 * t41;
+    let t44 = ::nalgebra::convert::<f64, T>(0.27f64) * t39;
+    let t45 = ::nalgebra::convert::<f64, T>(0.27f64) * t38;
+    let t46 = ::nalgebra::convert::<f64, T>(0.27f64) * t43;
+    let t47 = ::nalgebra::convert::<f64, T>(0.27f64) * t42;
     let t48 = t44 * t47;
     let t49 = t45 * t46;
-    let t50 = t49 - t48;
+    let t50 = t48 - t49;
     let t51 = ::nalgebra::convert::<f64, T>(1f64) / t50;
     let t52 = t47 * t51;
     let t53 = t46 * t51;
@@ -3032,101 +3060,101 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t55 = t44 * t51;
     let t56 = t6 * t52;
     let t57 = t4 * t53;
-    let t58 = t57 - t56;
+    let t58 = t56 + t57;
     let t59 = t6 * t54;
     let t60 = t4 * t55;
-    let t61 = t60 - t59;
+    let t61 = t59 + t60;
     let t62 = t9 * t52;
     let t63 = t7 * t53;
-    let t64 = t62 - t63;
+    let t64 = t62 + t63;
     let t65 = t9 * t54;
     let t66 = t7 * t55;
-    let t67 = t65 - t66;
+    let t67 = t65 + t66;
     let t68 = t58 * qd[0];
     let t69 = t64 * qd[1];
-    let t70 = t68 + t69;
+    let t70 = t69 - t68;
     let t71 = t61 * qd[0];
     let t72 = t67 * qd[1];
-    let t73 = t71 + t72;
+    let t73 = t72 - t71;
     let t74 = qd[0] * qd[0];
     let t75 = t70 * t70;
     let t76 = t73 * t73;
     let t77 = qd[1] * qd[1];
-    let t78 = t43 * t76;
+    let t78 = t42 * t76;
     let t79 = t2 * t74;
     let t80 = t3 * t77;
-    let t81 = t40 * t75;
-    let t82 = t41 * t76;
+    let t81 = t39 * t75;
+    let t82 = t43 * t76;
     let t83 = t4 * t74;
     let t84 = t45 * t75;
-    let t85 = t83 + t84;
+    let t85 = t83 - t84;
     let t86 = ::nalgebra::convert::<f64, T>(0.15f64) * t79;
     let t87 = ::nalgebra::convert::<f64, T>(0.27f64) * t81;
     let t88 = t86 + t87;
     let t89 = t7 * t77;
     let t90 = ::nalgebra::convert::<f64, T>(0.15f64) * t80;
     let t91 = ::nalgebra::convert::<f64, T>(0.27f64) * t78;
-    let t92 = t89 + t91;
+    let t92 = t89 - t91;
     let t93 = ::nalgebra::convert::<f64, T>(0.27f64) * t82;
     let t94 = t90 + t93;
     let t95 = t85 - t92;
     let t96 = t94 - t88;
     let t97 = t52 * t95;
     let t98 = t53 * t96;
-    let t99 = t97 - t98;
+    let t99 = t97 + t98;
     let t100 = t54 * t95;
     let t101 = t55 * t96;
-    let t102 = t100 - t101;
+    let t102 = t100 + t101;
     let t103 = t58 * qdd[0];
     let t104 = t64 * qdd[1];
-    let t105 = t103 + t104;
+    let t105 = t104 - t103;
     let t106 = t99 + t105;
     let t107 = t61 * qdd[0];
     let t108 = t67 * qdd[1];
-    let t109 = t107 + t108;
+    let t109 = t108 - t107;
     let t110 = t102 + t109;
-    let t111 = t2 * t40;
-    let t112 = t0 * t42;
-    let t113 = t111 + t112;
+    let t111 = t2 * t39;
+    let t112 = t0 * t38;
+    let t113 = t111 - t112;
     let t114 = t106 * t113;
-    let t115 = t0 * t40;
-    let t116 = t2 * t42;
-    let t117 = t115 - t116;
+    let t115 = t0 * t39;
+    let t116 = t2 * t38;
+    let t117 = t115 + t116;
     let t118 = t75 * t117;
-    let t119 = t118 - t114;
+    let t119 = t114 + t118;
     let t120 = t2 * a[0];
     let t121 = t0 * a[1];
     let t122 = t120 + t121;
-    let t123 = t3 * t41;
-    let t124 = t1 * t43;
-    let t125 = t123 + t124;
+    let t123 = t3 * t43;
+    let t124 = t1 * t42;
+    let t125 = t123 - t124;
     let t126 = t110 * t125;
-    let t127 = t1 * t41;
-    let t128 = t3 * t43;
-    let t129 = t127 - t128;
+    let t127 = t1 * t43;
+    let t128 = t3 * t42;
+    let t129 = t127 + t128;
     let t130 = t76 * t129;
-    let t131 = t130 - t126;
+    let t131 = t126 + t130;
     let t132 = t3 * a[0];
     let t133 = t1 * a[1];
     let t134 = t132 + t133;
     let t135 = qdd[0] * t113;
     let t136 = t74 * t117;
     let t137 = t135 - t136;
-    let t138 = t40 * a[0];
-    let t139 = t42 * a[1];
-    let t140 = t138 + t139;
+    let t138 = t39 * a[0];
+    let t139 = t38 * a[1];
+    let t140 = t138 - t139;
     let t141 = qdd[1] * t125;
     let t142 = t77 * t129;
     let t143 = t141 - t142;
-    let t144 = t41 * a[0];
-    let t145 = t43 * a[1];
-    let t146 = t144 + t145;
+    let t144 = t43 * a[0];
+    let t145 = t42 * a[1];
+    let t146 = t144 - t145;
     let t147 = t58 * t137;
     let t148 = t119 - t147;
     let t149 = t64 * t137;
     let t150 = t61 * t143;
     let t151 = t67 * t143;
-    let t152 = t131 - t151;
+    let t152 = t131 + t151;
     let t153 = t58 * t106;
     let t154 = t64 * t106;
     let t155 = t61 * t110;
@@ -3136,201 +3164,124 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t159 = t61 * t146;
     let t160 = t67 * t146;
     let t161 = -t150;
-    let t162 = -t122;
-    let t163 = -t149;
-    let t164 = -t134;
-    ::nalgebra::SMatrix::<T, NQ, NK>::from_row_slice(&[
-        qdd[0],
-        t148,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t161,
-        t153,
-        t155,
-        t162,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t157,
-        t159,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t163,
-        qdd[1],
-        t152,
-        t154,
-        t156,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t164,
-        t158,
-        t160,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-    ])
+    let t162 = -t153;
+    let t163 = -t155;
+    let t164 = -t122;
+    let t165 = -t134;
+    let t166 = -t158;
+    let t167 = -t160;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NK,
+    >::from_row_slice(
+        &[
+            qdd[0],
+            t148,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t161,
+            t162,
+            t163,
+            t164,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t157,
+            t159,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t149,
+            qdd[1],
+            t152,
+            t154,
+            t156,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t165,
+            t166,
+            t167,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
 }
-/// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
 pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     q: &::nalgebra::SVector<T, NQ>,
     qd: &::nalgebra::SVector<T, NQ>,
@@ -3373,25 +3324,26 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t29 = t11 * t14;
     let t30 = t26 - t28;
     let t31 = t27 - t29;
-    let t32 = t26 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t33 = t27 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t34 = -t32;
-    let t35 = t34.atan2(t33);
-    let t36 = t30 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t37 = t31 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t38 = -t36;
-    let t39 = t38.atan2(t37);
-    let t40 = t35.cos();
-    let t41 = t39.cos();
-    let t42 = t35.sin();
-    let t43 = t39.sin();
-    let t44 = ::nalgebra::convert::<f64, T>(0.27f64) * t40;
-    let t45 = ::nalgebra::convert::<f64, T>(0.27f64) * t42;
-    let t46 = ::nalgebra::convert::<f64, T>(0.27f64) * t41;
-    let t47 = ::nalgebra::convert::<f64, T>(0.27f64) * t43;
+    let t32 = ::nalgebra::convert::<f64, T>(0.0729f64)
+        * ::nalgebra::convert::<f64, T>(0.0729f64);
+    let t33 = t14 * t32;
+    let t34 = ::nalgebra::convert::<f64, T>(1f64) / t33;
+    let t35 = t26 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t36 = t27 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t37 = ::nalgebra::convert::<f64, T>(0.0729f64) * t34;
+    let t38 = t35 * t37;
+    let t39 = t36 * t37;
+    let t40 = t30 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t41 = t31 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t42 = t37 * t40;
+    let t43 = t37 * t41;
+    let t44 = ::nalgebra::convert::<f64, T>(0.27f64) * t39;
+    let t45 = ::nalgebra::convert::<f64, T>(0.27f64) * t38;
+    let t46 = ::nalgebra::convert::<f64, T>(0.27f64) * t43;
+    let t47 = ::nalgebra::convert::<f64, T>(0.27f64) * t42;
     let t48 = t44 * t47;
     let t49 = t45 * t46;
-    let t50 = t49 - t48;
+    let t50 = t48 - t49;
     let t51 = ::nalgebra::convert::<f64, T>(1f64) / t50;
     let t52 = t47 * t51;
     let t53 = t46 * t51;
@@ -3399,89 +3351,89 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t55 = t44 * t51;
     let t56 = t6 * t52;
     let t57 = t4 * t53;
-    let t58 = t57 - t56;
+    let t58 = t56 + t57;
     let t59 = t6 * t54;
     let t60 = t4 * t55;
-    let t61 = t60 - t59;
+    let t61 = t59 + t60;
     let t62 = t9 * t52;
     let t63 = t7 * t53;
-    let t64 = t62 - t63;
+    let t64 = t62 + t63;
     let t65 = t9 * t54;
     let t66 = t7 * t55;
-    let t67 = t65 - t66;
+    let t67 = t65 + t66;
     let t68 = t58 * qd[0];
     let t69 = t64 * qd[1];
-    let t70 = t68 + t69;
+    let t70 = t69 - t68;
     let t71 = t61 * qd[0];
     let t72 = t67 * qd[1];
-    let t73 = t71 + t72;
+    let t73 = t72 - t71;
     let t74 = qd[0] * qd[0];
     let t75 = t70 * t70;
     let t76 = t73 * t73;
     let t77 = qd[1] * qd[1];
-    let t78 = t43 * t76;
+    let t78 = t42 * t76;
     let t79 = t2 * t74;
     let t80 = t3 * t77;
-    let t81 = t40 * t75;
-    let t82 = t41 * t76;
+    let t81 = t39 * t75;
+    let t82 = t43 * t76;
     let t83 = t4 * t74;
     let t84 = t45 * t75;
-    let t85 = t83 + t84;
+    let t85 = t83 - t84;
     let t86 = ::nalgebra::convert::<f64, T>(0.15f64) * t79;
     let t87 = ::nalgebra::convert::<f64, T>(0.27f64) * t81;
     let t88 = t86 + t87;
     let t89 = t7 * t77;
     let t90 = ::nalgebra::convert::<f64, T>(0.15f64) * t80;
     let t91 = ::nalgebra::convert::<f64, T>(0.27f64) * t78;
-    let t92 = t89 + t91;
+    let t92 = t89 - t91;
     let t93 = ::nalgebra::convert::<f64, T>(0.27f64) * t82;
     let t94 = t90 + t93;
     let t95 = t85 - t92;
     let t96 = t94 - t88;
     let t97 = t52 * t95;
     let t98 = t53 * t96;
-    let t99 = t97 - t98;
+    let t99 = t97 + t98;
     let t100 = t54 * t95;
     let t101 = t55 * t96;
-    let t102 = t100 - t101;
+    let t102 = t100 + t101;
     let t103 = t58 * qdd[0];
     let t104 = t64 * qdd[1];
-    let t105 = t103 + t104;
+    let t105 = t104 - t103;
     let t106 = t99 + t105;
     let t107 = t61 * qdd[0];
     let t108 = t67 * qdd[1];
-    let t109 = t107 + t108;
+    let t109 = t108 - t107;
     let t110 = t102 + t109;
-    let t111 = t2 * t40;
-    let t112 = t0 * t42;
-    let t113 = t111 + t112;
+    let t111 = t2 * t39;
+    let t112 = t0 * t38;
+    let t113 = t111 - t112;
     let t114 = t106 * t113;
-    let t115 = t0 * t40;
-    let t116 = t2 * t42;
-    let t117 = t115 - t116;
+    let t115 = t0 * t39;
+    let t116 = t2 * t38;
+    let t117 = t115 + t116;
     let t118 = t75 * t117;
-    let t119 = t118 - t114;
+    let t119 = t114 + t118;
     let t120 = t2 * a[0];
     let t121 = t0 * a[1];
     let t122 = t120 + t121;
-    let t123 = t3 * t41;
-    let t124 = t1 * t43;
-    let t125 = t123 + t124;
+    let t123 = t3 * t43;
+    let t124 = t1 * t42;
+    let t125 = t123 - t124;
     let t126 = t110 * t125;
-    let t127 = t1 * t41;
-    let t128 = t3 * t43;
-    let t129 = t127 - t128;
+    let t127 = t1 * t43;
+    let t128 = t3 * t42;
+    let t129 = t127 + t128;
     let t130 = t76 * t129;
-    let t131 = t130 - t126;
+    let t131 = t126 + t130;
     let t132 = t3 * a[0];
     let t133 = t1 * a[1];
     let t134 = t132 + t133;
     let t135 = qdd[0] * t113;
     let t136 = t74 * t117;
     let t137 = t135 - t136;
-    let t138 = t40 * a[0];
-    let t139 = t42 * a[1];
-    let t140 = t138 + t139;
+    let t138 = t39 * a[0];
+    let t139 = t38 * a[1];
+    let t140 = t138 - t139;
     let t141 = qdd[1] * t125;
     let t142 = t77 * t129;
     let t143 = t141 - t142;
@@ -3490,37 +3442,40 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t146 = t64 * t137;
     let t147 = t61 * t143;
     let t148 = t67 * t143;
-    let t149 = t131 - t148;
+    let t149 = t131 + t148;
     let t150 = t58 * t106;
     let t151 = t64 * t106;
     let t152 = t58 * t140;
     let t153 = t64 * t140;
     let t154 = -t147;
-    let t155 = -t122;
-    let t156 = -t146;
+    let t155 = -t150;
+    let t156 = -t122;
     let t157 = -t134;
-    ::nalgebra::SMatrix::<T, NQ, NB>::from_row_slice(&[
-        qdd[0],
-        t145,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t154,
-        t150,
-        t155,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t152,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t156,
-        qdd[1],
-        t149,
-        t151,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t157,
-        t153,
-    ])
+    let t158 = -t153;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NB,
+    >::from_row_slice(
+        &[
+            qdd[0],
+            t145,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t154,
+            t155,
+            t156,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t152,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t146,
+            qdd[1],
+            t149,
+            t151,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t157,
+            t158,
+        ],
+    )
 }
 /// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
 pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
@@ -3528,18 +3483,19 @@ pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SVector<T, NB> {
     let t0 = k.k[5] * ::nalgebra::convert::<f64, T>(0.30864197530864196f64);
     let t1 = k.k[0] + t0;
-    let t2 = k.k[5] * ::nalgebra::convert::<f64, T>(0.5555555555555556f64);
+    let t2 = k.k[5] * ::nalgebra::convert::<f64, T>(0.5555555555555554f64);
     let t3 = k.k[1] + t2;
-    let t4 = k.k[2] - t0;
-    let t5 = k.k[5] * ::nalgebra::convert::<f64, T>(0.5555555555555555f64);
-    let t6 = k.k[3] - t5;
-    let t7 = k.k[5] * ::nalgebra::convert::<f64, T>(1.0000000000000002f64);
+    let t4 = k.k[5] * ::nalgebra::convert::<f64, T>(0.30864197530864185f64);
+    let t5 = k.k[2] - t4;
+    let t6 = k.k[3] - t2;
+    let t7 = k.k[5] * ::nalgebra::convert::<f64, T>(0.9999999999999998f64);
     let t8 = k.k[4] + t7;
     let t9 = k.k[9] * ::nalgebra::convert::<f64, T>(0.5555555555555555f64);
     let t10 = k.k[6] + t9;
     let t11 = k.k[7] - t9;
-    let t12 = k.k[8] + k.k[9];
-    ::nalgebra::SVector::<T, NB>::from_column_slice(&[t1, t3, t4, t6, t8, t10, t11, t12])
+    let t12 = k.k[9] * ::nalgebra::convert::<f64, T>(0.9999999999999999f64);
+    let t13 = k.k[8] + t12;
+    ::nalgebra::SVector::<T, NB>::from_column_slice(&[t1, t3, t5, t6, t8, t10, t11, t13])
 }
 /// the dependent coordinates qdep (NDEP) that the loops fix at (q, r), in (-pi, pi], in the assembly mode of the model file.
 pub fn closure<T: ::nalgebra::RealField + Copy>(
@@ -3629,23 +3585,25 @@ pub fn leg<T: ::nalgebra::RealField + Copy>(
     let t27 = t10 * t23;
     let t28 = t24 + t26;
     let t29 = t25 - t27;
-    let t30 = k.k[24] * t28;
-    let t31 = k.k[24] * t29;
-    let t32 = -t30;
-    let t33 = t32.atan2(t31);
-    let t34 = t33.cos();
-    let t35 = t33.sin();
-    let t36 = t35 * k.k[34];
-    let t37 = t5 + t36;
-    let t38 = k.k[24] * t34;
-    let t39 = t6 + t38;
-    let t40 = t37 * t37;
-    let t41 = t39 * t39;
-    let t42 = t40 + t41;
-    let t43 = t42.sqrt();
-    let t44 = -t39;
-    let t45 = t37.atan2(t44);
-    ::nalgebra::SMatrix::<T, NL, 2>::from_row_slice(&[t43, t45])
+    let t30 = t15 * t16;
+    let t31 = t14 * t30;
+    let t32 = ::nalgebra::convert::<f64, T>(1f64) / t31;
+    let t33 = k.k[24] * t28;
+    let t34 = k.k[24] * t29;
+    let t35 = t16 * t32;
+    let t36 = t33 * t35;
+    let t37 = t34 * t35;
+    let t38 = t36 * k.k[34];
+    let t39 = t5 - t38;
+    let t40 = k.k[24] * t37;
+    let t41 = t6 + t40;
+    let t42 = t39 * t39;
+    let t43 = t41 * t41;
+    let t44 = t42 + t43;
+    let t45 = t44.sqrt();
+    let t46 = -t41;
+    let t47 = t39.atan2(t46);
+    ::nalgebra::SMatrix::<T, NL, 2>::from_row_slice(&[t45, t47])
 }
 /// J = d(L, phi)/dq, 2 NL x NQ, row-major: virtual model control is tau = J^T (F, Tp).
 pub fn leg_jacobian<T: ::nalgebra::RealField + Copy>(
@@ -3684,72 +3642,73 @@ pub fn leg_jacobian<T: ::nalgebra::RealField + Copy>(
     let t27 = t10 * t23;
     let t28 = t24 + t26;
     let t29 = t25 - t27;
-    let t30 = k.k[24] * t28;
-    let t31 = k.k[24] * t29;
-    let t32 = -t30;
-    let t33 = t32.atan2(t31);
-    let t34 = t33.cos();
-    let t35 = t33.sin();
-    let t36 = t35 * k.k[34];
-    let t37 = t5 + t36;
-    let t38 = k.k[24] * t34;
-    let t39 = t6 + t38;
-    let t40 = t10 * t14;
-    let t41 = t11 * t14;
-    let t42 = t28 - t40;
-    let t43 = t29 - t41;
-    let t44 = k.k[26] * t42;
-    let t45 = k.k[26] * t43;
-    let t46 = -t44;
-    let t47 = t46.atan2(t45);
-    let t48 = t47.cos();
-    let t49 = t47.sin();
-    let t50 = t2 * k.k[33];
-    let t51 = t34 * k.k[34];
-    let t52 = t3 * k.k[35];
-    let t53 = t1 * k.k[35];
-    let t54 = t48 * k.k[36];
-    let t55 = t49 * k.k[36];
-    let t56 = t51 * t55;
-    let t57 = t36 * t54;
-    let t58 = t57 - t56;
-    let t59 = ::nalgebra::convert::<f64, T>(1f64) / t58;
-    let t60 = t55 * t59;
-    let t61 = t54 * t59;
-    let t62 = t50 * t60;
-    let t63 = t4 * t61;
-    let t64 = t63 - t62;
-    let t65 = t52 * t60;
+    let t30 = t15 * t16;
+    let t31 = t14 * t30;
+    let t32 = ::nalgebra::convert::<f64, T>(1f64) / t31;
+    let t33 = k.k[24] * t28;
+    let t34 = k.k[24] * t29;
+    let t35 = t16 * t32;
+    let t36 = t33 * t35;
+    let t37 = t34 * t35;
+    let t38 = t36 * k.k[34];
+    let t39 = t5 - t38;
+    let t40 = k.k[24] * t37;
+    let t41 = t6 + t40;
+    let t42 = t10 * t14;
+    let t43 = t11 * t14;
+    let t44 = t28 - t42;
+    let t45 = t29 - t43;
+    let t46 = k.k[26] * t44;
+    let t47 = k.k[26] * t45;
+    let t48 = t15 * t32;
+    let t49 = t46 * t48;
+    let t50 = t47 * t48;
+    let t51 = t2 * k.k[33];
+    let t52 = t37 * k.k[34];
+    let t53 = t3 * k.k[35];
+    let t54 = t1 * k.k[35];
+    let t55 = t50 * k.k[36];
+    let t56 = t49 * k.k[36];
+    let t57 = t52 * t56;
+    let t58 = t38 * t55;
+    let t59 = t57 - t58;
+    let t60 = ::nalgebra::convert::<f64, T>(1f64) / t59;
+    let t61 = t56 * t60;
+    let t62 = t55 * t60;
+    let t63 = t51 * t61;
+    let t64 = t4 * t62;
+    let t65 = t63 + t64;
     let t66 = t53 * t61;
-    let t67 = t65 - t66;
-    let t68 = t51 * t64;
-    let t69 = t50 - t68;
-    let t70 = t51 * t67;
-    let t71 = t36 * t64;
-    let t72 = t4 - t71;
-    let t73 = t36 * t67;
-    let t74 = t37 * t37;
+    let t67 = t54 * t62;
+    let t68 = t66 + t67;
+    let t69 = t52 * t65;
+    let t70 = t51 - t69;
+    let t71 = t52 * t68;
+    let t72 = t38 * t65;
+    let t73 = t4 + t72;
+    let t74 = t38 * t68;
     let t75 = t39 * t39;
-    let t76 = t74 + t75;
-    let t77 = t76.sqrt();
-    let t78 = ::nalgebra::convert::<f64, T>(1f64) / t77;
-    let t79 = t78 * t78;
-    let t80 = t37 * t69;
-    let t81 = t39 * t72;
-    let t82 = t80 + t81;
-    let t83 = t78 * t82;
-    let t84 = t37 * t70;
-    let t85 = t39 * t73;
-    let t86 = t84 + t85;
-    let t87 = t78 * t86;
-    let t88 = -t87;
-    let t89 = t37 * t72;
-    let t90 = t39 * t69;
+    let t76 = t41 * t41;
+    let t77 = t75 + t76;
+    let t78 = t77.sqrt();
+    let t79 = ::nalgebra::convert::<f64, T>(1f64) / t78;
+    let t80 = t79 * t79;
+    let t81 = t39 * t70;
+    let t82 = t41 * t73;
+    let t83 = t81 + t82;
+    let t84 = t79 * t83;
+    let t85 = t39 * t71;
+    let t86 = t41 * t74;
+    let t87 = t85 - t86;
+    let t88 = t79 * t87;
+    let t89 = t39 * t73;
+    let t90 = t41 * t70;
     let t91 = t89 - t90;
-    let t92 = t79 * t91;
-    let t93 = t37 * t73;
-    let t94 = t39 * t70;
-    let t95 = t94 - t93;
-    let t96 = t79 * t95;
-    ::nalgebra::SMatrix::<T, NL2, NQ>::from_row_slice(&[t83, t88, t92, t96])
+    let t92 = t80 * t91;
+    let t93 = t39 * t74;
+    let t94 = t41 * t71;
+    let t95 = t93 + t94;
+    let t96 = t80 * t95;
+    let t97 = -t96;
+    ::nalgebra::SMatrix::<T, NL2, NQ>::from_row_slice(&[t84, t88, t92, t97])
 }

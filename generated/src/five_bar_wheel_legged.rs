@@ -44,24 +44,24 @@
 //
 // Floating-point operations per call:
 //   coeffs             88 add, 178 mul, 11 neg, 1 div, 0 sin, 0 cos
-//   mass_matrix        108 add, 139 mul, 4 neg, 1 div, 7 sin, 7 cos, 1 sqrt, 2 atan2
-//   coriolis           92 add, 154 mul, 2 neg, 1 div, 7 sin, 7 cos, 1 sqrt, 2 atan2
-//   gravity            54 add, 89 mul, 2 neg, 1 div, 7 sin, 7 cos, 1 sqrt, 2 atan2
-//   dynamics           185 add, 258 mul, 4 neg, 1 div, 7 sin, 7 cos, 1 sqrt, 2 atan2
-//   inverse_dynamics   142 add, 222 mul, 2 neg, 1 div, 7 sin, 7 cos, 1 sqrt, 2 atan2
+//   mass_matrix        86 add, 124 mul, 2 neg, 2 div, 5 sin, 5 cos, 1 sqrt
+//   coriolis           87 add, 156 mul, 0 neg, 2 div, 5 sin, 5 cos, 1 sqrt
+//   gravity            50 add, 91 mul, 0 neg, 2 div, 5 sin, 5 cos, 1 sqrt
+//   dynamics           156 add, 235 mul, 2 neg, 2 div, 5 sin, 5 cos, 1 sqrt
+//   inverse_dynamics   135 add, 222 mul, 0 neg, 2 div, 5 sin, 5 cos, 1 sqrt
 //   actuation          0 add, 0 mul, 0 neg, 0 sin, 0 cos
-//   forward_dynamics   200 add, 289 mul, 2 neg, 3 div, 7 sin, 7 cos, 1 sqrt, 2 atan2
-//   linearize          1508 add, 1993 mul, 7 neg, 6 div, 7 sin, 7 cos, 1 sqrt, 2 atan2
-//   points             36 add, 42 mul, 2 neg, 5 sin, 5 cos, 1 sqrt, 2 atan2
-//   point_jacobians    57 add, 91 mul, 4 neg, 1 div, 5 sin, 5 cos, 1 sqrt, 2 atan2
-//   point_bias         66 add, 114 mul, 2 neg, 1 div, 5 sin, 5 cos, 1 sqrt, 2 atan2
-//   energy             91 add, 150 mul, 2 neg, 1 div, 5 sin, 5 cos, 1 sqrt, 2 atan2
-//   regressor          102 add, 192 mul, 28 neg, 1 div, 7 sin, 7 cos, 1 sqrt, 2 atan2
-//   base_regressor     96 add, 174 mul, 22 neg, 1 div, 7 sin, 7 cos, 1 sqrt, 2 atan2
-//   base_parameters    18 add, 16 mul, 0 neg, 0 sin, 0 cos
+//   forward_dynamics   182 add, 277 mul, 0 neg, 4 div, 5 sin, 5 cos, 1 sqrt
+//   linearize          1331 add, 1789 mul, 5 neg, 5 div, 5 sin, 5 cos, 1 sqrt
+//   points             36 add, 50 mul, 0 neg, 1 div, 3 sin, 3 cos, 1 sqrt
+//   point_jacobians    52 add, 91 mul, 1 neg, 2 div, 3 sin, 3 cos, 1 sqrt
+//   point_bias         63 add, 118 mul, 0 neg, 2 div, 3 sin, 3 cos, 1 sqrt
+//   energy             88 add, 154 mul, 0 neg, 2 div, 3 sin, 3 cos, 1 sqrt
+//   regressor          102 add, 199 mul, 20 neg, 2 div, 5 sin, 5 cos, 1 sqrt
+//   base_regressor     96 add, 181 mul, 16 neg, 2 div, 5 sin, 5 cos, 1 sqrt
+//   base_parameters    18 add, 13 mul, 0 neg, 0 sin, 0 cos
 //   closure            18 add, 25 mul, 2 neg, 3 sin, 3 cos, 1 sqrt, 2 atan2
-//   leg                26 add, 27 mul, 1 neg, 4 sin, 4 cos, 2 sqrt, 2 atan2
-//   leg_jacobian       50 add, 79 mul, 3 neg, 2 div, 5 sin, 5 cos, 2 sqrt, 2 atan2
+//   leg                26 add, 32 mul, 0 neg, 1 div, 3 sin, 3 cos, 2 sqrt, 1 atan2
+//   leg_jacobian       45 add, 78 mul, 0 neg, 3 div, 3 sin, 3 cos, 2 sqrt
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 4;
@@ -501,95 +501,96 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t275 = p.l2 - p.x2c;
     let t276 = p.l1 - p.x1c;
     let t277 = p.l3 - p.x3c;
-    Coeffs { k: [
-        t17,
-        t31,
-        t42,
-        t44,
-        t50,
-        t52,
-        t57,
-        t73,
-        t82,
-        t83,
-        t89,
-        t91,
-        t105,
-        t106,
-        t112,
-        t114,
-        t123,
-        t125,
-        t128,
-        t138,
-        t143,
-        t43,
-        t146,
-        t51,
-        t147,
-        t151,
-        t152,
-        t153,
-        t154,
-        ::nalgebra::convert::<f64,
-        T>(1f64),
-        t155,
-        t170,
-        t179,
-        t183,
-        t184,
-        t186,
-        t198,
-        t202,
-        t203,
-        t205,
-        t211,
-        t214,
-        t216,
-        t219,
-        t225,
-        t234,
-        t235,
-        t242,
-        t243,
-        t252,
-        t255,
-        t266,
-        t47,
-        p.l1,
-        p.l2,
-        p.R,
-        p.l5,
-        p.l4,
-        p.l3,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        p.lb,
-        p.x4c,
-        t277,
-        p.mw,
-        p.Iw,
-        p.m2,
-        p.I2,
-        p.m1,
-        p.I1,
-        p.mb,
-        p.Ib,
-        p.m4,
-        p.I4,
-        p.m3,
-        p.I3,
-    ] }
+    Coeffs {
+        k: [
+            t17,
+            t31,
+            t42,
+            t44,
+            t50,
+            t52,
+            t57,
+            t73,
+            t82,
+            t83,
+            t89,
+            t91,
+            t105,
+            t106,
+            t112,
+            t114,
+            t123,
+            t125,
+            t128,
+            t138,
+            t143,
+            t43,
+            t146,
+            t51,
+            t147,
+            t151,
+            t152,
+            t153,
+            t154,
+            ::nalgebra::convert::<f64, T>(1f64),
+            t155,
+            t170,
+            t179,
+            t183,
+            t184,
+            t186,
+            t198,
+            t202,
+            t203,
+            t205,
+            t211,
+            t214,
+            t216,
+            t219,
+            t225,
+            t234,
+            t235,
+            t242,
+            t243,
+            t252,
+            t255,
+            t266,
+            t47,
+            p.l1,
+            p.l2,
+            p.R,
+            p.l5,
+            p.l4,
+            p.l3,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            p.lb,
+            p.x4c,
+            t277,
+            p.mw,
+            p.Iw,
+            p.m2,
+            p.I2,
+            p.m1,
+            p.I1,
+            p.mb,
+            p.Ib,
+            p.m4,
+            p.I4,
+            p.m3,
+            p.I3,
+        ],
+    }
 }
-/// M(q, r), row-major. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// M(q, r), row-major.
 pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -642,249 +643,211 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = t54 * k.k[1];
-    let t97 = q[2].sin();
-    let t98 = q[2].cos();
-    let t99 = t0 * t98;
-    let t100 = t1 * t97;
-    let t101 = t99 - t100;
-    let t102 = k.k[2] * t101;
-    let t103 = t0 * k.k[3];
-    let t104 = t1 * k.k[4];
-    let t105 = t103 + t104;
-    let t106 = q[3].sin();
-    let t107 = q[3].cos();
-    let t108 = t0 * t107;
-    let t109 = t1 * t106;
-    let t110 = t108 - t109;
-    let t111 = k.k[5] * t110;
-    let t112 = t55 * k.k[6];
-    let t113 = t1 * t54;
-    let t114 = t0 * t56;
-    let t115 = t113 - t114;
-    let t116 = t0 * t54;
-    let t117 = t1 * t56;
-    let t118 = t116 + t117;
-    let t119 = t98 * t118;
-    let t120 = t97 * t115;
-    let t121 = t119 - t120;
-    let t122 = k.k[8] * t121;
-    let t123 = t118 * k.k[9];
-    let t124 = t115 * k.k[10];
-    let t125 = t123 + t124;
-    let t126 = t107 * t118;
-    let t127 = t106 * t115;
-    let t128 = t126 - t127;
-    let t129 = k.k[11] * t128;
-    let t130 = t98 * k.k[13];
-    let t131 = t97 * k.k[14];
-    let t132 = t131 - t130;
-    let t133 = t98 * t107;
-    let t134 = t97 * t106;
-    let t135 = t133 + t134;
-    let t136 = k.k[15] * t135;
-    let t137 = t106 * k.k[17];
-    let t138 = t105 + t111;
-    let t139 = t125 + t129;
-    let t140 = t122 - t139;
-    let t141 = k.k[12] + t136;
-    let t142 = t132 - t141;
-    let t143 = t132 + k.k[16];
-    let t144 = t143 - t137;
-    let t145 = t136 + t137;
-    let t146 = k.k[18] - t145;
-    let t147 = t138 - t102;
-    let t148 = t142 + t144;
-    let t149 = t146 + t148;
-    let t150 = t76 * t96;
-    let t151 = k.k[0] - t150;
-    let t152 = t77 * t112;
-    let t153 = t151 - t152;
-    let t154 = t80 * t96;
-    let t155 = t147 + t154;
-    let t156 = t83 * t112;
-    let t157 = t155 + t156;
-    let t158 = t86 * t96;
-    let t159 = t158 - t102;
-    let t160 = t89 * t112;
-    let t161 = t159 + t160;
-    let t162 = t92 * t96;
-    let t163 = t111 + t162;
-    let t164 = t95 * t112;
-    let t165 = t163 + t164;
-    let t166 = t76 * t140;
-    let t167 = t147 + t166;
-    let t168 = t80 * t140;
-    let t169 = t149 - t168;
-    let t170 = t86 * t140;
-    let t171 = t142 - t170;
-    let t172 = t92 * t140;
-    let t173 = t146 - t172;
-    let t174 = t76 * t122;
-    let t175 = t174 - t102;
-    let t176 = t80 * t122;
-    let t177 = t142 - t176;
-    let t178 = t86 * t122;
-    let t179 = k.k[12] + t178;
-    let t180 = t92 * t122;
-    let t181 = t136 + t180;
-    let t182 = t76 * t129;
-    let t183 = t111 - t182;
-    let t184 = t80 * t129;
-    let t185 = t146 + t184;
-    let t186 = t86 * t129;
-    let t187 = t186 - t136;
-    let t188 = t92 * t129;
-    let t189 = k.k[18] + t188;
-    let t190 = t76 * k.k[7];
-    let t191 = t96 + t190;
-    let t192 = t80 * k.k[7];
-    let t193 = t140 + t192;
-    let t194 = t86 * k.k[7];
-    let t195 = t122 + t194;
-    let t196 = t92 * k.k[7];
-    let t197 = t196 - t129;
-    let t198 = t77 * k.k[19];
-    let t199 = t112 + t198;
-    let t200 = t83 * k.k[19];
-    let t201 = t89 * k.k[19];
-    let t202 = t95 * k.k[19];
-    let t203 = t76 * t191;
-    let t204 = t153 - t203;
-    let t205 = t77 * t199;
-    let t206 = t204 - t205;
-    let t207 = t76 * t193;
-    let t208 = t157 + t207;
-    let t209 = t77 * t200;
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = t53 * k.k[1];
+    let t95 = q[2].sin();
+    let t96 = q[2].cos();
+    let t97 = t0 * t96;
+    let t98 = t1 * t95;
+    let t99 = t97 - t98;
+    let t100 = k.k[2] * t99;
+    let t101 = t0 * k.k[3];
+    let t102 = t1 * k.k[4];
+    let t103 = t101 + t102;
+    let t104 = q[3].sin();
+    let t105 = q[3].cos();
+    let t106 = t0 * t105;
+    let t107 = t1 * t104;
+    let t108 = t106 - t107;
+    let t109 = k.k[5] * t108;
+    let t110 = t58 * k.k[6];
+    let t111 = t1 * t53;
+    let t112 = t0 * t52;
+    let t113 = t111 + t112;
+    let t114 = t0 * t53;
+    let t115 = t1 * t52;
+    let t116 = t114 - t115;
+    let t117 = t96 * t116;
+    let t118 = t95 * t113;
+    let t119 = t117 - t118;
+    let t120 = k.k[8] * t119;
+    let t121 = t116 * k.k[9];
+    let t122 = t113 * k.k[10];
+    let t123 = t121 + t122;
+    let t124 = t105 * t116;
+    let t125 = t104 * t113;
+    let t126 = t124 - t125;
+    let t127 = k.k[11] * t126;
+    let t128 = t96 * k.k[13];
+    let t129 = t95 * k.k[14];
+    let t130 = t129 - t128;
+    let t131 = t96 * t105;
+    let t132 = t95 * t104;
+    let t133 = t131 + t132;
+    let t134 = k.k[15] * t133;
+    let t135 = t104 * k.k[17];
+    let t136 = t103 + t109;
+    let t137 = t123 + t127;
+    let t138 = t120 - t137;
+    let t139 = k.k[12] + t134;
+    let t140 = t130 - t139;
+    let t141 = t130 + k.k[16];
+    let t142 = t141 - t135;
+    let t143 = t134 + t135;
+    let t144 = k.k[18] - t143;
+    let t145 = t136 - t100;
+    let t146 = t140 + t142;
+    let t147 = t144 + t146;
+    let t148 = t78 * t94;
+    let t149 = t145 + t148;
+    let t150 = t81 * t110;
+    let t151 = t149 + t150;
+    let t152 = t84 * t94;
+    let t153 = t152 - t100;
+    let t154 = t87 * t110;
+    let t155 = t153 + t154;
+    let t156 = t90 * t94;
+    let t157 = t109 + t156;
+    let t158 = t93 * t110;
+    let t159 = t157 + t158;
+    let t160 = t78 * t138;
+    let t161 = t147 - t160;
+    let t162 = t84 * t138;
+    let t163 = t140 - t162;
+    let t164 = t90 * t138;
+    let t165 = t144 - t164;
+    let t166 = t78 * t120;
+    let t167 = t140 - t166;
+    let t168 = t84 * t120;
+    let t169 = k.k[12] + t168;
+    let t170 = t90 * t120;
+    let t171 = t134 + t170;
+    let t172 = t78 * t127;
+    let t173 = t144 + t172;
+    let t174 = t84 * t127;
+    let t175 = t174 - t134;
+    let t176 = t90 * t127;
+    let t177 = k.k[18] + t176;
+    let t178 = t78 * k.k[7];
+    let t179 = t138 + t178;
+    let t180 = t84 * k.k[7];
+    let t181 = t120 + t180;
+    let t182 = t90 * k.k[7];
+    let t183 = t182 - t127;
+    let t184 = t81 * k.k[19];
+    let t185 = t87 * k.k[19];
+    let t186 = t93 * k.k[19];
+    let t187 = t78 * t179;
+    let t188 = t161 - t187;
+    let t189 = t81 * t184;
+    let t190 = t188 - t189;
+    let t191 = t78 * t181;
+    let t192 = t163 - t191;
+    let t193 = t81 * t185;
+    let t194 = t192 - t193;
+    let t195 = t78 * t183;
+    let t196 = t165 - t195;
+    let t197 = t81 * t186;
+    let t198 = t196 - t197;
+    let t199 = t84 * t179;
+    let t200 = t167 - t199;
+    let t201 = t87 * t184;
+    let t202 = t200 - t201;
+    let t203 = t84 * t181;
+    let t204 = t169 + t203;
+    let t205 = t87 * t185;
+    let t206 = t204 + t205;
+    let t207 = t84 * t183;
+    let t208 = t171 + t207;
+    let t209 = t87 * t186;
     let t210 = t208 + t209;
-    let t211 = t76 * t195;
-    let t212 = t161 + t211;
-    let t213 = t77 * t201;
-    let t214 = t212 + t213;
-    let t215 = t76 * t197;
-    let t216 = t165 + t215;
-    let t217 = t77 * t202;
-    let t218 = t216 + t217;
-    let t219 = t80 * t191;
-    let t220 = t167 + t219;
-    let t221 = t83 * t199;
-    let t222 = t220 + t221;
-    let t223 = t80 * t193;
-    let t224 = t169 - t223;
-    let t225 = t83 * t200;
-    let t226 = t224 - t225;
-    let t227 = t80 * t195;
-    let t228 = t171 - t227;
-    let t229 = t83 * t201;
-    let t230 = t228 - t229;
-    let t231 = t80 * t197;
-    let t232 = t173 - t231;
-    let t233 = t83 * t202;
-    let t234 = t232 - t233;
-    let t235 = t86 * t191;
-    let t236 = t175 + t235;
-    let t237 = t89 * t199;
-    let t238 = t236 + t237;
-    let t239 = t86 * t193;
-    let t240 = t177 - t239;
-    let t241 = t89 * t200;
-    let t242 = t240 - t241;
-    let t243 = t86 * t195;
-    let t244 = t179 + t243;
-    let t245 = t89 * t201;
-    let t246 = t244 + t245;
-    let t247 = t86 * t197;
-    let t248 = t181 + t247;
-    let t249 = t89 * t202;
-    let t250 = t248 + t249;
-    let t251 = t92 * t191;
-    let t252 = t183 + t251;
-    let t253 = t95 * t199;
-    let t254 = t252 + t253;
-    let t255 = t92 * t193;
-    let t256 = t185 - t255;
-    let t257 = t95 * t200;
-    let t258 = t256 - t257;
-    let t259 = t92 * t195;
-    let t260 = t187 - t259;
-    let t261 = t95 * t201;
-    let t262 = t260 - t261;
-    let t263 = t92 * t197;
-    let t264 = t189 - t263;
-    let t265 = t95 * t202;
-    let t266 = t264 - t265;
-    let t267 = -t246;
-    let t268 = -t250;
-    ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[
-        t206,
-        t210,
-        t214,
-        t218,
-        t222,
-        t226,
-        t230,
-        t234,
-        t238,
-        t242,
-        t267,
-        t268,
-        t254,
-        t258,
-        t262,
-        t266,
-    ])
+    let t211 = t90 * t179;
+    let t212 = t173 - t211;
+    let t213 = t93 * t184;
+    let t214 = t212 - t213;
+    let t215 = t90 * t181;
+    let t216 = t175 - t215;
+    let t217 = t93 * t185;
+    let t218 = t216 - t217;
+    let t219 = t90 * t183;
+    let t220 = t177 - t219;
+    let t221 = t93 * t186;
+    let t222 = t220 - t221;
+    let t223 = -t206;
+    let t224 = -t210;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NQ,
+    >::from_row_slice(
+        &[
+            k.k[0],
+            t151,
+            t155,
+            t159,
+            t151,
+            t190,
+            t194,
+            t198,
+            t155,
+            t202,
+            t223,
+            t224,
+            t159,
+            t214,
+            t218,
+            t222,
+        ],
+    )
 }
-/// C(q, qd, r, rd) = H(q, r) w^2. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// C(q, qd, r, rd) = H(q, r) w^2.
 pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -940,229 +903,219 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = t76 * qd[0];
-    let t97 = t80 * qd[1];
-    let t98 = t96 - t97;
-    let t99 = t86 * qd[2];
-    let t100 = t98 - t99;
-    let t101 = t92 * qd[3];
-    let t102 = t100 - t101;
-    let t103 = t77 * qd[0];
-    let t104 = t83 * qd[1];
-    let t105 = t103 - t104;
-    let t106 = t89 * qd[2];
-    let t107 = t105 - t106;
-    let t108 = t95 * qd[3];
-    let t109 = t107 - t108;
-    let t110 = t102 * t102;
-    let t111 = qd[1] + qd[2];
-    let t112 = t111 * t111;
-    let t113 = qd[1] * qd[1];
-    let t114 = qd[1] + qd[3];
-    let t115 = t114 * t114;
-    let t116 = t109 * t109;
-    let t117 = t57 * t116;
-    let t118 = t55 * t116;
-    let t119 = t10 * t112;
-    let t120 = t58 * t110;
-    let t121 = t119 + t120;
-    let t122 = t8 * t112;
-    let t123 = t12 * t113;
-    let t124 = t13 * t115;
-    let t125 = t122 + t123;
-    let t126 = t17 * t113;
-    let t127 = t18 * t115;
-    let t128 = t126 + t127;
-    let t129 = t59 * t110;
-    let t130 = t125 + t129;
-    let t131 = t124 - t130;
-    let t132 = t121 - t128;
-    let t133 = k.k[61] * t117;
-    let t134 = k.k[58] * t118;
-    let t135 = t131 - t133;
-    let t136 = t132 - t134;
-    let t137 = t71 * t135;
-    let t138 = t72 * t136;
-    let t139 = t138 - t137;
-    let t140 = t73 * t135;
-    let t141 = t74 * t136;
-    let t142 = t141 - t140;
-    let t143 = t54 * k.k[1];
-    let t144 = q[2].sin();
-    let t145 = q[2].cos();
-    let t146 = q[3].sin();
-    let t147 = q[3].cos();
-    let t148 = t55 * k.k[6];
-    let t149 = t1 * t54;
-    let t150 = t0 * t56;
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = t78 * qd[1];
+    let t95 = t84 * qd[2];
+    let t96 = t94 + t95;
+    let t97 = t90 * qd[3];
+    let t98 = t96 + t97;
+    let t99 = t81 * qd[1];
+    let t100 = t87 * qd[2];
+    let t101 = t99 + t100;
+    let t102 = t93 * qd[3];
+    let t103 = t101 + t102;
+    let t104 = t98 * t98;
+    let t105 = qd[1] + qd[2];
+    let t106 = t105 * t105;
+    let t107 = qd[1] * qd[1];
+    let t108 = qd[1] + qd[3];
+    let t109 = t108 * t108;
+    let t110 = t103 * t103;
+    let t111 = t57 * t110;
+    let t112 = t58 * t110;
+    let t113 = t10 * t106;
+    let t114 = t59 * t104;
+    let t115 = t113 + t114;
+    let t116 = t8 * t106;
+    let t117 = t12 * t107;
+    let t118 = t13 * t109;
+    let t119 = t116 + t117;
+    let t120 = t17 * t107;
+    let t121 = t18 * t109;
+    let t122 = t120 + t121;
+    let t123 = t60 * t104;
+    let t124 = t119 - t123;
+    let t125 = t118 - t124;
+    let t126 = t115 - t122;
+    let t127 = k.k[61] * t111;
+    let t128 = k.k[58] * t112;
+    let t129 = t125 + t127;
+    let t130 = t126 - t128;
+    let t131 = t72 * t129;
+    let t132 = t73 * t130;
+    let t133 = t131 + t132;
+    let t134 = t74 * t129;
+    let t135 = t75 * t130;
+    let t136 = t134 + t135;
+    let t137 = t53 * k.k[1];
+    let t138 = q[2].sin();
+    let t139 = q[2].cos();
+    let t140 = q[3].sin();
+    let t141 = q[3].cos();
+    let t142 = t58 * k.k[6];
+    let t143 = t1 * t53;
+    let t144 = t0 * t52;
+    let t145 = t143 + t144;
+    let t146 = t0 * t53;
+    let t147 = t1 * t52;
+    let t148 = t146 - t147;
+    let t149 = t139 * t148;
+    let t150 = t138 * t145;
     let t151 = t149 - t150;
-    let t152 = t0 * t54;
-    let t153 = t1 * t56;
-    let t154 = t152 + t153;
-    let t155 = t145 * t154;
-    let t156 = t144 * t151;
-    let t157 = t155 - t156;
-    let t158 = k.k[8] * t157;
-    let t159 = t154 * k.k[9];
-    let t160 = t151 * k.k[10];
-    let t161 = t159 + t160;
-    let t162 = t147 * t154;
-    let t163 = t146 * t151;
-    let t164 = t162 - t163;
-    let t165 = k.k[11] * t164;
-    let t166 = t161 + t165;
-    let t167 = t158 - t166;
-    let t168 = t56 * t110;
-    let t169 = k.k[1] * t168;
-    let t170 = t1 * t145;
-    let t171 = t0 * t144;
-    let t172 = t170 + t171;
-    let t173 = t112 * t172;
-    let t174 = k.k[2] * t173;
-    let t175 = t1 * t113;
-    let t176 = k.k[3] * t175;
-    let t177 = t0 * t113;
-    let t178 = k.k[4] * t177;
-    let t179 = t1 * t147;
-    let t180 = t0 * t146;
-    let t181 = t179 + t180;
-    let t182 = t115 * t181;
-    let t183 = k.k[5] * t182;
-    let t184 = t117 * k.k[6];
-    let t185 = t169 + t174;
-    let t186 = t178 + t185;
-    let t187 = t184 + t186;
-    let t188 = t176 + t183;
-    let t189 = t187 - t188;
-    let t190 = t144 * t154;
-    let t191 = t145 * t151;
-    let t192 = t190 + t191;
-    let t193 = k.k[8] * t192;
-    let t194 = t112 * t193;
-    let t195 = t151 * k.k[9];
-    let t196 = t113 * t195;
-    let t197 = t154 * k.k[10];
-    let t198 = t113 * t197;
-    let t199 = t146 * t154;
-    let t200 = t147 * t151;
-    let t201 = t199 + t200;
-    let t202 = k.k[11] * t201;
-    let t203 = t115 * t202;
-    let t204 = t196 + t203;
-    let t205 = t194 + t198;
-    let t206 = t204 - t205;
-    let t207 = t110 * t193;
-    let t208 = t144 * k.k[13];
-    let t209 = t113 * t208;
-    let t210 = t145 * k.k[14];
-    let t211 = t113 * t210;
-    let t212 = t144 * t147;
-    let t213 = t145 * t146;
-    let t214 = t212 - t213;
-    let t215 = k.k[15] * t214;
-    let t216 = t115 * t215;
-    let t217 = t209 + t211;
-    let t218 = t216 + t217;
-    let t219 = t207 - t218;
-    let t220 = t110 * t195;
-    let t221 = t110 * t197;
-    let t222 = t112 * t208;
-    let t223 = t112 * t210;
-    let t224 = t147 * k.k[17];
-    let t225 = t115 * t224;
-    let t226 = t221 + t222;
-    let t227 = t223 + t226;
-    let t228 = t220 + t225;
-    let t229 = t227 - t228;
-    let t230 = t110 * t202;
-    let t231 = t112 * t215;
-    let t232 = t113 * t224;
+    let t152 = k.k[8] * t151;
+    let t153 = t148 * k.k[9];
+    let t154 = t145 * k.k[10];
+    let t155 = t153 + t154;
+    let t156 = t141 * t148;
+    let t157 = t140 * t145;
+    let t158 = t156 - t157;
+    let t159 = k.k[11] * t158;
+    let t160 = t155 + t159;
+    let t161 = t152 - t160;
+    let t162 = t52 * t104;
+    let t163 = k.k[1] * t162;
+    let t164 = t1 * t139;
+    let t165 = t0 * t138;
+    let t166 = t164 + t165;
+    let t167 = t106 * t166;
+    let t168 = k.k[2] * t167;
+    let t169 = t1 * t107;
+    let t170 = k.k[3] * t169;
+    let t171 = t0 * t107;
+    let t172 = k.k[4] * t171;
+    let t173 = t1 * t141;
+    let t174 = t0 * t140;
+    let t175 = t173 + t174;
+    let t176 = t109 * t175;
+    let t177 = k.k[5] * t176;
+    let t178 = t111 * k.k[6];
+    let t179 = t168 - t163;
+    let t180 = t172 + t179;
+    let t181 = t180 - t178;
+    let t182 = t170 + t177;
+    let t183 = t181 - t182;
+    let t184 = t138 * t148;
+    let t185 = t139 * t145;
+    let t186 = t184 + t185;
+    let t187 = k.k[8] * t186;
+    let t188 = t106 * t187;
+    let t189 = t145 * k.k[9];
+    let t190 = t107 * t189;
+    let t191 = t148 * k.k[10];
+    let t192 = t107 * t191;
+    let t193 = t140 * t148;
+    let t194 = t141 * t145;
+    let t195 = t193 + t194;
+    let t196 = k.k[11] * t195;
+    let t197 = t109 * t196;
+    let t198 = t190 + t197;
+    let t199 = t188 + t192;
+    let t200 = t198 - t199;
+    let t201 = t104 * t187;
+    let t202 = t138 * k.k[13];
+    let t203 = t107 * t202;
+    let t204 = t139 * k.k[14];
+    let t205 = t107 * t204;
+    let t206 = t138 * t141;
+    let t207 = t139 * t140;
+    let t208 = t206 - t207;
+    let t209 = k.k[15] * t208;
+    let t210 = t109 * t209;
+    let t211 = t203 + t205;
+    let t212 = t210 + t211;
+    let t213 = t201 - t212;
+    let t214 = t104 * t189;
+    let t215 = t104 * t191;
+    let t216 = t106 * t202;
+    let t217 = t106 * t204;
+    let t218 = t141 * k.k[17];
+    let t219 = t109 * t218;
+    let t220 = t215 + t216;
+    let t221 = t217 + t220;
+    let t222 = t214 + t219;
+    let t223 = t221 - t222;
+    let t224 = t104 * t196;
+    let t225 = t106 * t209;
+    let t226 = t107 * t218;
+    let t227 = t225 + t226;
+    let t228 = t227 - t224;
+    let t229 = t213 + t223;
+    let t230 = t228 + t229;
+    let t231 = t133 * t137;
+    let t232 = t136 * t142;
     let t233 = t231 + t232;
-    let t234 = t233 - t230;
-    let t235 = t219 + t229;
-    let t236 = t234 + t235;
-    let t237 = t139 * t143;
-    let t238 = t142 * t148;
-    let t239 = t237 + t238;
-    let t240 = t189 + t239;
-    let t241 = t139 * t167;
-    let t242 = t236 - t241;
-    let t243 = t139 * t158;
-    let t244 = t219 - t243;
-    let t245 = t139 * t165;
-    let t246 = t234 + t245;
-    let t247 = t139 * k.k[7];
-    let t248 = t206 + t247;
-    let t249 = t142 * k.k[19];
-    let t250 = t76 * t248;
-    let t251 = t240 + t250;
-    let t252 = t77 * t249;
-    let t253 = t251 + t252;
-    let t254 = t80 * t248;
-    let t255 = t242 - t254;
-    let t256 = t83 * t249;
-    let t257 = t255 - t256;
-    let t258 = t86 * t248;
-    let t259 = t244 - t258;
-    let t260 = t89 * t249;
-    let t261 = t259 - t260;
-    let t262 = t92 * t248;
-    let t263 = t246 - t262;
-    let t264 = t95 * t249;
-    let t265 = t263 - t264;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t253, t257, t261, t265])
+    let t234 = t183 + t233;
+    let t235 = t133 * t161;
+    let t236 = t230 - t235;
+    let t237 = t133 * t152;
+    let t238 = t213 - t237;
+    let t239 = t133 * t159;
+    let t240 = t228 + t239;
+    let t241 = t133 * k.k[7];
+    let t242 = t200 + t241;
+    let t243 = t136 * k.k[19];
+    let t244 = t78 * t242;
+    let t245 = t236 - t244;
+    let t246 = t81 * t243;
+    let t247 = t245 - t246;
+    let t248 = t84 * t242;
+    let t249 = t238 - t248;
+    let t250 = t87 * t243;
+    let t251 = t249 - t250;
+    let t252 = t90 * t242;
+    let t253 = t240 - t252;
+    let t254 = t93 * t243;
+    let t255 = t253 - t254;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t234, t247, t251, t255])
 }
-/// G(q, r), row-major, joints x inputs. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// G(q, r), row-major, joints x inputs.
 pub fn gravity<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -1215,130 +1168,132 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = q[2].sin();
-    let t97 = q[2].cos();
-    let t98 = t0 * t97;
-    let t99 = t1 * t96;
-    let t100 = t98 - t99;
-    let t101 = q[3].sin();
-    let t102 = q[3].cos();
-    let t103 = t0 * t102;
-    let t104 = t1 * t101;
-    let t105 = t103 - t104;
-    let t106 = t1 * t97;
-    let t107 = t0 * t96;
-    let t108 = t106 + t107;
-    let t109 = t1 * t102;
-    let t110 = t0 * t101;
-    let t111 = t109 + t110;
-    let t112 = t0 * k.k[21];
-    let t113 = t100 * k.k[22];
-    let t114 = t105 * k.k[23];
-    let t115 = t1 * k.k[24];
-    let t116 = t112 + t114;
-    let t117 = t115 + t116;
-    let t118 = t113 - t117;
-    let t119 = t1 * k.k[21];
-    let t120 = t108 * k.k[22];
-    let t121 = t111 * k.k[23];
-    let t122 = t0 * k.k[24];
-    let t123 = t120 + t122;
-    let t124 = t119 + t121;
-    let t125 = t123 - t124;
-    let t126 = t105 * k.k[28];
-    let t127 = t111 * k.k[28];
-    let t128 = t54 * k.k[25];
-    let t129 = t56 * k.k[25];
-    let t130 = t55 * k.k[26];
-    let t131 = t57 * k.k[26];
-    let t132 = t76 * t128;
-    let t133 = k.k[27] + t132;
-    let t134 = t77 * t130;
-    let t135 = t133 + t134;
-    let t136 = t80 * t128;
-    let t137 = t118 - t136;
-    let t138 = t83 * t130;
-    let t139 = t137 - t138;
-    let t140 = t86 * t128;
-    let t141 = t113 - t140;
-    let t142 = t89 * t130;
-    let t143 = t141 - t142;
-    let t144 = t92 * t128;
-    let t145 = t126 - t144;
-    let t146 = t95 * t130;
-    let t147 = t145 - t146;
-    let t148 = t76 * t129;
-    let t149 = t77 * t131;
-    let t150 = t148 + t149;
-    let t151 = t80 * t129;
-    let t152 = t125 - t151;
-    let t153 = t83 * t131;
-    let t154 = t152 - t153;
-    let t155 = t86 * t129;
-    let t156 = t120 - t155;
-    let t157 = t89 * t131;
-    let t158 = t156 - t157;
-    let t159 = t92 * t129;
-    let t160 = t127 - t159;
-    let t161 = t95 * t131;
-    let t162 = t160 - t161;
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = q[2].sin();
+    let t95 = q[2].cos();
+    let t96 = t0 * t95;
+    let t97 = t1 * t94;
+    let t98 = t96 - t97;
+    let t99 = q[3].sin();
+    let t100 = q[3].cos();
+    let t101 = t0 * t100;
+    let t102 = t1 * t99;
+    let t103 = t101 - t102;
+    let t104 = t1 * t95;
+    let t105 = t0 * t94;
+    let t106 = t104 + t105;
+    let t107 = t1 * t100;
+    let t108 = t0 * t99;
+    let t109 = t107 + t108;
+    let t110 = t0 * k.k[21];
+    let t111 = t98 * k.k[22];
+    let t112 = t103 * k.k[23];
+    let t113 = t1 * k.k[24];
+    let t114 = t110 + t112;
+    let t115 = t113 + t114;
+    let t116 = t111 - t115;
+    let t117 = t1 * k.k[21];
+    let t118 = t106 * k.k[22];
+    let t119 = t109 * k.k[23];
+    let t120 = t0 * k.k[24];
+    let t121 = t118 + t120;
+    let t122 = t117 + t119;
+    let t123 = t121 - t122;
+    let t124 = t103 * k.k[28];
+    let t125 = t109 * k.k[28];
+    let t126 = t53 * k.k[25];
+    let t127 = t52 * k.k[25];
+    let t128 = t58 * k.k[26];
+    let t129 = t57 * k.k[26];
+    let t130 = t78 * t126;
+    let t131 = t116 - t130;
+    let t132 = t81 * t128;
+    let t133 = t131 - t132;
+    let t134 = t84 * t126;
+    let t135 = t111 - t134;
+    let t136 = t87 * t128;
+    let t137 = t135 - t136;
+    let t138 = t90 * t126;
+    let t139 = t124 - t138;
+    let t140 = t93 * t128;
+    let t141 = t139 - t140;
+    let t142 = t78 * t127;
+    let t143 = t123 + t142;
+    let t144 = t81 * t129;
+    let t145 = t143 + t144;
+    let t146 = t84 * t127;
+    let t147 = t118 + t146;
+    let t148 = t87 * t129;
+    let t149 = t147 + t148;
+    let t150 = t90 * t127;
+    let t151 = t125 + t150;
+    let t152 = t93 * t129;
+    let t153 = t151 + t152;
     ::nalgebra::SMatrix::<
         T,
         NQ,
         NA,
-    >::from_row_slice(&[t135, t150, t139, t154, t143, t158, t147, t162])
+    >::from_row_slice(
+        &[
+            k.k[27],
+            ::nalgebra::convert::<f64, T>(0f64),
+            t133,
+            t145,
+            t137,
+            t149,
+            t141,
+            t153,
+        ],
+    )
 }
-/// M, C and G at once, sharing the trigonometry. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// M, C and G at once, sharing the trigonometry.
 pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -1398,453 +1353,411 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = t76 * qd[0];
-    let t97 = t80 * qd[1];
-    let t98 = t96 - t97;
-    let t99 = t86 * qd[2];
-    let t100 = t98 - t99;
-    let t101 = t92 * qd[3];
-    let t102 = t100 - t101;
-    let t103 = t77 * qd[0];
-    let t104 = t83 * qd[1];
-    let t105 = t103 - t104;
-    let t106 = t89 * qd[2];
-    let t107 = t105 - t106;
-    let t108 = t95 * qd[3];
-    let t109 = t107 - t108;
-    let t110 = t102 * t102;
-    let t111 = qd[1] + qd[2];
-    let t112 = t111 * t111;
-    let t113 = qd[1] * qd[1];
-    let t114 = qd[1] + qd[3];
-    let t115 = t114 * t114;
-    let t116 = t109 * t109;
-    let t117 = t57 * t116;
-    let t118 = t55 * t116;
-    let t119 = t10 * t112;
-    let t120 = t58 * t110;
-    let t121 = t119 + t120;
-    let t122 = t8 * t112;
-    let t123 = t12 * t113;
-    let t124 = t13 * t115;
-    let t125 = t122 + t123;
-    let t126 = t17 * t113;
-    let t127 = t18 * t115;
-    let t128 = t126 + t127;
-    let t129 = t59 * t110;
-    let t130 = t125 + t129;
-    let t131 = t124 - t130;
-    let t132 = t121 - t128;
-    let t133 = k.k[61] * t117;
-    let t134 = k.k[58] * t118;
-    let t135 = t131 - t133;
-    let t136 = t132 - t134;
-    let t137 = t71 * t135;
-    let t138 = t72 * t136;
-    let t139 = t138 - t137;
-    let t140 = t73 * t135;
-    let t141 = t74 * t136;
-    let t142 = t141 - t140;
-    let t143 = t54 * k.k[1];
-    let t144 = q[2].sin();
-    let t145 = q[2].cos();
-    let t146 = t0 * t145;
-    let t147 = t1 * t144;
-    let t148 = t146 - t147;
-    let t149 = k.k[2] * t148;
-    let t150 = t0 * k.k[3];
-    let t151 = t1 * k.k[4];
-    let t152 = t150 + t151;
-    let t153 = q[3].sin();
-    let t154 = q[3].cos();
-    let t155 = t0 * t154;
-    let t156 = t1 * t153;
-    let t157 = t155 - t156;
-    let t158 = k.k[5] * t157;
-    let t159 = t55 * k.k[6];
-    let t160 = t1 * t54;
-    let t161 = t0 * t56;
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = t78 * qd[1];
+    let t95 = t84 * qd[2];
+    let t96 = t94 + t95;
+    let t97 = t90 * qd[3];
+    let t98 = t96 + t97;
+    let t99 = t81 * qd[1];
+    let t100 = t87 * qd[2];
+    let t101 = t99 + t100;
+    let t102 = t93 * qd[3];
+    let t103 = t101 + t102;
+    let t104 = t98 * t98;
+    let t105 = qd[1] + qd[2];
+    let t106 = t105 * t105;
+    let t107 = qd[1] * qd[1];
+    let t108 = qd[1] + qd[3];
+    let t109 = t108 * t108;
+    let t110 = t103 * t103;
+    let t111 = t57 * t110;
+    let t112 = t58 * t110;
+    let t113 = t10 * t106;
+    let t114 = t59 * t104;
+    let t115 = t113 + t114;
+    let t116 = t8 * t106;
+    let t117 = t12 * t107;
+    let t118 = t13 * t109;
+    let t119 = t116 + t117;
+    let t120 = t17 * t107;
+    let t121 = t18 * t109;
+    let t122 = t120 + t121;
+    let t123 = t60 * t104;
+    let t124 = t119 - t123;
+    let t125 = t118 - t124;
+    let t126 = t115 - t122;
+    let t127 = k.k[61] * t111;
+    let t128 = k.k[58] * t112;
+    let t129 = t125 + t127;
+    let t130 = t126 - t128;
+    let t131 = t72 * t129;
+    let t132 = t73 * t130;
+    let t133 = t131 + t132;
+    let t134 = t74 * t129;
+    let t135 = t75 * t130;
+    let t136 = t134 + t135;
+    let t137 = t53 * k.k[1];
+    let t138 = q[2].sin();
+    let t139 = q[2].cos();
+    let t140 = t0 * t139;
+    let t141 = t1 * t138;
+    let t142 = t140 - t141;
+    let t143 = k.k[2] * t142;
+    let t144 = t0 * k.k[3];
+    let t145 = t1 * k.k[4];
+    let t146 = t144 + t145;
+    let t147 = q[3].sin();
+    let t148 = q[3].cos();
+    let t149 = t0 * t148;
+    let t150 = t1 * t147;
+    let t151 = t149 - t150;
+    let t152 = k.k[5] * t151;
+    let t153 = t58 * k.k[6];
+    let t154 = t1 * t53;
+    let t155 = t0 * t52;
+    let t156 = t154 + t155;
+    let t157 = t0 * t53;
+    let t158 = t1 * t52;
+    let t159 = t157 - t158;
+    let t160 = t139 * t159;
+    let t161 = t138 * t156;
     let t162 = t160 - t161;
-    let t163 = t0 * t54;
-    let t164 = t1 * t56;
-    let t165 = t163 + t164;
-    let t166 = t145 * t165;
-    let t167 = t144 * t162;
-    let t168 = t166 - t167;
-    let t169 = k.k[8] * t168;
-    let t170 = t165 * k.k[9];
-    let t171 = t162 * k.k[10];
-    let t172 = t170 + t171;
-    let t173 = t154 * t165;
-    let t174 = t153 * t162;
-    let t175 = t173 - t174;
-    let t176 = k.k[11] * t175;
-    let t177 = t145 * k.k[13];
-    let t178 = t144 * k.k[14];
-    let t179 = t178 - t177;
-    let t180 = t145 * t154;
-    let t181 = t144 * t153;
-    let t182 = t180 + t181;
-    let t183 = k.k[15] * t182;
-    let t184 = t153 * k.k[17];
-    let t185 = t152 + t158;
-    let t186 = t172 + t176;
-    let t187 = t169 - t186;
-    let t188 = k.k[12] + t183;
-    let t189 = t179 - t188;
-    let t190 = t179 + k.k[16];
-    let t191 = t190 - t184;
-    let t192 = t183 + t184;
-    let t193 = k.k[18] - t192;
-    let t194 = t185 - t149;
-    let t195 = t189 + t191;
-    let t196 = t193 + t195;
-    let t197 = t56 * t110;
-    let t198 = k.k[1] * t197;
-    let t199 = t1 * t145;
-    let t200 = t0 * t144;
-    let t201 = t199 + t200;
-    let t202 = t112 * t201;
-    let t203 = k.k[2] * t202;
-    let t204 = t1 * t113;
-    let t205 = k.k[3] * t204;
-    let t206 = t0 * t113;
-    let t207 = k.k[4] * t206;
-    let t208 = t1 * t154;
-    let t209 = t0 * t153;
-    let t210 = t208 + t209;
-    let t211 = t115 * t210;
-    let t212 = k.k[5] * t211;
-    let t213 = t117 * k.k[6];
-    let t214 = t198 + t203;
-    let t215 = t207 + t214;
-    let t216 = t213 + t215;
-    let t217 = t205 + t212;
-    let t218 = t216 - t217;
-    let t219 = t144 * t165;
-    let t220 = t145 * t162;
-    let t221 = t219 + t220;
-    let t222 = k.k[8] * t221;
-    let t223 = t112 * t222;
-    let t224 = t162 * k.k[9];
-    let t225 = t113 * t224;
-    let t226 = t165 * k.k[10];
-    let t227 = t113 * t226;
-    let t228 = t153 * t165;
-    let t229 = t154 * t162;
-    let t230 = t228 + t229;
-    let t231 = k.k[11] * t230;
-    let t232 = t115 * t231;
-    let t233 = t225 + t232;
-    let t234 = t223 + t227;
-    let t235 = t233 - t234;
-    let t236 = t110 * t222;
-    let t237 = t144 * k.k[13];
-    let t238 = t113 * t237;
-    let t239 = t145 * k.k[14];
-    let t240 = t113 * t239;
-    let t241 = t144 * t154;
-    let t242 = t145 * t153;
-    let t243 = t241 - t242;
-    let t244 = k.k[15] * t243;
-    let t245 = t115 * t244;
-    let t246 = t238 + t240;
-    let t247 = t245 + t246;
-    let t248 = t236 - t247;
-    let t249 = t110 * t224;
-    let t250 = t110 * t226;
-    let t251 = t112 * t237;
-    let t252 = t112 * t239;
-    let t253 = t154 * k.k[17];
-    let t254 = t115 * t253;
-    let t255 = t250 + t251;
-    let t256 = t252 + t255;
-    let t257 = t249 + t254;
-    let t258 = t256 - t257;
-    let t259 = t110 * t231;
-    let t260 = t112 * t244;
-    let t261 = t113 * t253;
-    let t262 = t260 + t261;
-    let t263 = t262 - t259;
-    let t264 = t248 + t258;
+    let t163 = k.k[8] * t162;
+    let t164 = t159 * k.k[9];
+    let t165 = t156 * k.k[10];
+    let t166 = t164 + t165;
+    let t167 = t148 * t159;
+    let t168 = t147 * t156;
+    let t169 = t167 - t168;
+    let t170 = k.k[11] * t169;
+    let t171 = t139 * k.k[13];
+    let t172 = t138 * k.k[14];
+    let t173 = t172 - t171;
+    let t174 = t139 * t148;
+    let t175 = t138 * t147;
+    let t176 = t174 + t175;
+    let t177 = k.k[15] * t176;
+    let t178 = t147 * k.k[17];
+    let t179 = t146 + t152;
+    let t180 = t166 + t170;
+    let t181 = t163 - t180;
+    let t182 = k.k[12] + t177;
+    let t183 = t173 - t182;
+    let t184 = t173 + k.k[16];
+    let t185 = t184 - t178;
+    let t186 = t177 + t178;
+    let t187 = k.k[18] - t186;
+    let t188 = t179 - t143;
+    let t189 = t183 + t185;
+    let t190 = t187 + t189;
+    let t191 = t52 * t104;
+    let t192 = k.k[1] * t191;
+    let t193 = t1 * t139;
+    let t194 = t0 * t138;
+    let t195 = t193 + t194;
+    let t196 = t106 * t195;
+    let t197 = k.k[2] * t196;
+    let t198 = t1 * t107;
+    let t199 = k.k[3] * t198;
+    let t200 = t0 * t107;
+    let t201 = k.k[4] * t200;
+    let t202 = t1 * t148;
+    let t203 = t0 * t147;
+    let t204 = t202 + t203;
+    let t205 = t109 * t204;
+    let t206 = k.k[5] * t205;
+    let t207 = t111 * k.k[6];
+    let t208 = t197 - t192;
+    let t209 = t201 + t208;
+    let t210 = t209 - t207;
+    let t211 = t199 + t206;
+    let t212 = t210 - t211;
+    let t213 = t138 * t159;
+    let t214 = t139 * t156;
+    let t215 = t213 + t214;
+    let t216 = k.k[8] * t215;
+    let t217 = t106 * t216;
+    let t218 = t156 * k.k[9];
+    let t219 = t107 * t218;
+    let t220 = t159 * k.k[10];
+    let t221 = t107 * t220;
+    let t222 = t147 * t159;
+    let t223 = t148 * t156;
+    let t224 = t222 + t223;
+    let t225 = k.k[11] * t224;
+    let t226 = t109 * t225;
+    let t227 = t219 + t226;
+    let t228 = t217 + t221;
+    let t229 = t227 - t228;
+    let t230 = t104 * t216;
+    let t231 = t138 * k.k[13];
+    let t232 = t107 * t231;
+    let t233 = t139 * k.k[14];
+    let t234 = t107 * t233;
+    let t235 = t138 * t148;
+    let t236 = t139 * t147;
+    let t237 = t235 - t236;
+    let t238 = k.k[15] * t237;
+    let t239 = t109 * t238;
+    let t240 = t232 + t234;
+    let t241 = t239 + t240;
+    let t242 = t230 - t241;
+    let t243 = t104 * t218;
+    let t244 = t104 * t220;
+    let t245 = t106 * t231;
+    let t246 = t106 * t233;
+    let t247 = t148 * k.k[17];
+    let t248 = t109 * t247;
+    let t249 = t244 + t245;
+    let t250 = t246 + t249;
+    let t251 = t243 + t248;
+    let t252 = t250 - t251;
+    let t253 = t104 * t225;
+    let t254 = t106 * t238;
+    let t255 = t107 * t247;
+    let t256 = t254 + t255;
+    let t257 = t256 - t253;
+    let t258 = t242 + t252;
+    let t259 = t257 + t258;
+    let t260 = t0 * k.k[21];
+    let t261 = t142 * k.k[22];
+    let t262 = t151 * k.k[23];
+    let t263 = t1 * k.k[24];
+    let t264 = t260 + t262;
     let t265 = t263 + t264;
-    let t266 = t0 * k.k[21];
-    let t267 = t148 * k.k[22];
-    let t268 = t157 * k.k[23];
-    let t269 = t1 * k.k[24];
-    let t270 = t266 + t268;
-    let t271 = t269 + t270;
-    let t272 = t267 - t271;
-    let t273 = t1 * k.k[21];
-    let t274 = t201 * k.k[22];
-    let t275 = t210 * k.k[23];
-    let t276 = t0 * k.k[24];
-    let t277 = t274 + t276;
-    let t278 = t273 + t275;
-    let t279 = t277 - t278;
-    let t280 = t157 * k.k[28];
-    let t281 = t210 * k.k[28];
-    let t282 = t54 * k.k[25];
-    let t283 = t56 * k.k[25];
-    let t284 = t55 * k.k[26];
-    let t285 = t57 * k.k[26];
-    let t286 = t76 * t143;
-    let t287 = k.k[0] - t286;
-    let t288 = t77 * t159;
-    let t289 = t287 - t288;
-    let t290 = t80 * t143;
-    let t291 = t194 + t290;
-    let t292 = t83 * t159;
-    let t293 = t291 + t292;
-    let t294 = t86 * t143;
-    let t295 = t294 - t149;
-    let t296 = t89 * t159;
-    let t297 = t295 + t296;
-    let t298 = t92 * t143;
-    let t299 = t158 + t298;
-    let t300 = t95 * t159;
-    let t301 = t299 + t300;
-    let t302 = t76 * t187;
-    let t303 = t194 + t302;
-    let t304 = t80 * t187;
-    let t305 = t196 - t304;
-    let t306 = t86 * t187;
-    let t307 = t189 - t306;
-    let t308 = t92 * t187;
-    let t309 = t193 - t308;
-    let t310 = t76 * t169;
-    let t311 = t310 - t149;
-    let t312 = t80 * t169;
-    let t313 = t189 - t312;
-    let t314 = t86 * t169;
-    let t315 = k.k[12] + t314;
-    let t316 = t92 * t169;
-    let t317 = t183 + t316;
-    let t318 = t76 * t176;
-    let t319 = t158 - t318;
-    let t320 = t80 * t176;
-    let t321 = t193 + t320;
-    let t322 = t86 * t176;
-    let t323 = t322 - t183;
-    let t324 = t92 * t176;
-    let t325 = k.k[18] + t324;
-    let t326 = t76 * k.k[7];
-    let t327 = t143 + t326;
-    let t328 = t80 * k.k[7];
-    let t329 = t187 + t328;
-    let t330 = t86 * k.k[7];
-    let t331 = t169 + t330;
-    let t332 = t92 * k.k[7];
-    let t333 = t332 - t176;
-    let t334 = t77 * k.k[19];
-    let t335 = t159 + t334;
-    let t336 = t83 * k.k[19];
-    let t337 = t89 * k.k[19];
-    let t338 = t95 * k.k[19];
-    let t339 = t76 * t327;
-    let t340 = t289 - t339;
-    let t341 = t77 * t335;
-    let t342 = t340 - t341;
-    let t343 = t76 * t329;
-    let t344 = t293 + t343;
-    let t345 = t77 * t336;
-    let t346 = t344 + t345;
-    let t347 = t76 * t331;
-    let t348 = t297 + t347;
-    let t349 = t77 * t337;
-    let t350 = t348 + t349;
-    let t351 = t76 * t333;
-    let t352 = t301 + t351;
-    let t353 = t77 * t338;
-    let t354 = t352 + t353;
-    let t355 = t80 * t327;
-    let t356 = t303 + t355;
-    let t357 = t83 * t335;
-    let t358 = t356 + t357;
-    let t359 = t80 * t329;
-    let t360 = t305 - t359;
-    let t361 = t83 * t336;
+    let t266 = t261 - t265;
+    let t267 = t1 * k.k[21];
+    let t268 = t195 * k.k[22];
+    let t269 = t204 * k.k[23];
+    let t270 = t0 * k.k[24];
+    let t271 = t268 + t270;
+    let t272 = t267 + t269;
+    let t273 = t271 - t272;
+    let t274 = t151 * k.k[28];
+    let t275 = t204 * k.k[28];
+    let t276 = t53 * k.k[25];
+    let t277 = t52 * k.k[25];
+    let t278 = t58 * k.k[26];
+    let t279 = t57 * k.k[26];
+    let t280 = t78 * t137;
+    let t281 = t188 + t280;
+    let t282 = t81 * t153;
+    let t283 = t281 + t282;
+    let t284 = t84 * t137;
+    let t285 = t284 - t143;
+    let t286 = t87 * t153;
+    let t287 = t285 + t286;
+    let t288 = t90 * t137;
+    let t289 = t152 + t288;
+    let t290 = t93 * t153;
+    let t291 = t289 + t290;
+    let t292 = t78 * t181;
+    let t293 = t190 - t292;
+    let t294 = t84 * t181;
+    let t295 = t183 - t294;
+    let t296 = t90 * t181;
+    let t297 = t187 - t296;
+    let t298 = t78 * t163;
+    let t299 = t183 - t298;
+    let t300 = t84 * t163;
+    let t301 = k.k[12] + t300;
+    let t302 = t90 * t163;
+    let t303 = t177 + t302;
+    let t304 = t78 * t170;
+    let t305 = t187 + t304;
+    let t306 = t84 * t170;
+    let t307 = t306 - t177;
+    let t308 = t90 * t170;
+    let t309 = k.k[18] + t308;
+    let t310 = t78 * k.k[7];
+    let t311 = t181 + t310;
+    let t312 = t84 * k.k[7];
+    let t313 = t163 + t312;
+    let t314 = t90 * k.k[7];
+    let t315 = t314 - t170;
+    let t316 = t81 * k.k[19];
+    let t317 = t87 * k.k[19];
+    let t318 = t93 * k.k[19];
+    let t319 = t78 * t311;
+    let t320 = t293 - t319;
+    let t321 = t81 * t316;
+    let t322 = t320 - t321;
+    let t323 = t78 * t313;
+    let t324 = t295 - t323;
+    let t325 = t81 * t317;
+    let t326 = t324 - t325;
+    let t327 = t78 * t315;
+    let t328 = t297 - t327;
+    let t329 = t81 * t318;
+    let t330 = t328 - t329;
+    let t331 = t84 * t311;
+    let t332 = t299 - t331;
+    let t333 = t87 * t316;
+    let t334 = t332 - t333;
+    let t335 = t84 * t313;
+    let t336 = t301 + t335;
+    let t337 = t87 * t317;
+    let t338 = t336 + t337;
+    let t339 = t84 * t315;
+    let t340 = t303 + t339;
+    let t341 = t87 * t318;
+    let t342 = t340 + t341;
+    let t343 = t90 * t311;
+    let t344 = t305 - t343;
+    let t345 = t93 * t316;
+    let t346 = t344 - t345;
+    let t347 = t90 * t313;
+    let t348 = t307 - t347;
+    let t349 = t93 * t317;
+    let t350 = t348 - t349;
+    let t351 = t90 * t315;
+    let t352 = t309 - t351;
+    let t353 = t93 * t318;
+    let t354 = t352 - t353;
+    let t355 = t78 * t276;
+    let t356 = t266 - t355;
+    let t357 = t81 * t278;
+    let t358 = t356 - t357;
+    let t359 = t84 * t276;
+    let t360 = t261 - t359;
+    let t361 = t87 * t278;
     let t362 = t360 - t361;
-    let t363 = t80 * t331;
-    let t364 = t307 - t363;
-    let t365 = t83 * t337;
+    let t363 = t90 * t276;
+    let t364 = t274 - t363;
+    let t365 = t93 * t278;
     let t366 = t364 - t365;
-    let t367 = t80 * t333;
-    let t368 = t309 - t367;
-    let t369 = t83 * t338;
-    let t370 = t368 - t369;
-    let t371 = t86 * t327;
-    let t372 = t311 + t371;
-    let t373 = t89 * t335;
+    let t367 = t78 * t277;
+    let t368 = t273 + t367;
+    let t369 = t81 * t279;
+    let t370 = t368 + t369;
+    let t371 = t84 * t277;
+    let t372 = t268 + t371;
+    let t373 = t87 * t279;
     let t374 = t372 + t373;
-    let t375 = t86 * t329;
-    let t376 = t313 - t375;
-    let t377 = t89 * t336;
-    let t378 = t376 - t377;
-    let t379 = t86 * t331;
-    let t380 = t315 + t379;
-    let t381 = t89 * t337;
-    let t382 = t380 + t381;
-    let t383 = t86 * t333;
-    let t384 = t317 + t383;
-    let t385 = t89 * t338;
-    let t386 = t384 + t385;
-    let t387 = t92 * t327;
-    let t388 = t319 + t387;
-    let t389 = t95 * t335;
-    let t390 = t388 + t389;
-    let t391 = t92 * t329;
-    let t392 = t321 - t391;
-    let t393 = t95 * t336;
-    let t394 = t392 - t393;
-    let t395 = t92 * t331;
-    let t396 = t323 - t395;
-    let t397 = t95 * t337;
-    let t398 = t396 - t397;
-    let t399 = t92 * t333;
-    let t400 = t325 - t399;
-    let t401 = t95 * t338;
-    let t402 = t400 - t401;
-    let t403 = t76 * t282;
-    let t404 = k.k[27] + t403;
-    let t405 = t77 * t284;
-    let t406 = t404 + t405;
-    let t407 = t80 * t282;
-    let t408 = t272 - t407;
-    let t409 = t83 * t284;
-    let t410 = t408 - t409;
-    let t411 = t86 * t282;
-    let t412 = t267 - t411;
-    let t413 = t89 * t284;
-    let t414 = t412 - t413;
-    let t415 = t92 * t282;
-    let t416 = t280 - t415;
-    let t417 = t95 * t284;
-    let t418 = t416 - t417;
-    let t419 = t76 * t283;
-    let t420 = t77 * t285;
-    let t421 = t419 + t420;
-    let t422 = t80 * t283;
-    let t423 = t279 - t422;
-    let t424 = t83 * t285;
-    let t425 = t423 - t424;
-    let t426 = t86 * t283;
-    let t427 = t274 - t426;
-    let t428 = t89 * t285;
-    let t429 = t427 - t428;
-    let t430 = t92 * t283;
-    let t431 = t281 - t430;
-    let t432 = t95 * t285;
-    let t433 = t431 - t432;
-    let t434 = t139 * t143;
-    let t435 = t142 * t159;
-    let t436 = t434 + t435;
-    let t437 = t218 + t436;
-    let t438 = t139 * t187;
-    let t439 = t265 - t438;
-    let t440 = t139 * t169;
-    let t441 = t248 - t440;
-    let t442 = t139 * t176;
-    let t443 = t263 + t442;
-    let t444 = t139 * k.k[7];
-    let t445 = t235 + t444;
-    let t446 = t142 * k.k[19];
-    let t447 = t76 * t445;
-    let t448 = t437 + t447;
-    let t449 = t77 * t446;
-    let t450 = t448 + t449;
-    let t451 = t80 * t445;
-    let t452 = t439 - t451;
-    let t453 = t83 * t446;
-    let t454 = t452 - t453;
-    let t455 = t86 * t445;
-    let t456 = t441 - t455;
-    let t457 = t89 * t446;
-    let t458 = t456 - t457;
-    let t459 = t92 * t445;
-    let t460 = t443 - t459;
-    let t461 = t95 * t446;
-    let t462 = t460 - t461;
-    let t463 = -t382;
-    let t464 = -t386;
+    let t375 = t90 * t277;
+    let t376 = t275 + t375;
+    let t377 = t93 * t279;
+    let t378 = t376 + t377;
+    let t379 = t133 * t137;
+    let t380 = t136 * t153;
+    let t381 = t379 + t380;
+    let t382 = t212 + t381;
+    let t383 = t133 * t181;
+    let t384 = t259 - t383;
+    let t385 = t133 * t163;
+    let t386 = t242 - t385;
+    let t387 = t133 * t170;
+    let t388 = t257 + t387;
+    let t389 = t133 * k.k[7];
+    let t390 = t229 + t389;
+    let t391 = t136 * k.k[19];
+    let t392 = t78 * t390;
+    let t393 = t384 - t392;
+    let t394 = t81 * t391;
+    let t395 = t393 - t394;
+    let t396 = t84 * t390;
+    let t397 = t386 - t396;
+    let t398 = t87 * t391;
+    let t399 = t397 - t398;
+    let t400 = t90 * t390;
+    let t401 = t388 - t400;
+    let t402 = t93 * t391;
+    let t403 = t401 - t402;
+    let t404 = -t338;
+    let t405 = -t342;
     (
-        ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[
-            t342,
-            t346,
-            t350,
-            t354,
-            t358,
-            t362,
-            t366,
-            t370,
-            t374,
-            t378,
-            t463,
-            t464,
-            t390,
-            t394,
-            t398,
-            t402,
-        ]),
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t450, t454, t458, t462]),
+        ::nalgebra::SMatrix::<
+            T,
+            NQ,
+            NQ,
+        >::from_row_slice(
+            &[
+                k.k[0],
+                t283,
+                t287,
+                t291,
+                t283,
+                t322,
+                t326,
+                t330,
+                t287,
+                t334,
+                t404,
+                t405,
+                t291,
+                t346,
+                t350,
+                t354,
+            ],
+        ),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t382, t395, t399, t403]),
         ::nalgebra::SMatrix::<
             T,
             NQ,
             NA,
-        >::from_row_slice(&[t406, t421, t410, t425, t414, t429, t418, t433]),
+        >::from_row_slice(
+            &[
+                k.k[27],
+                ::nalgebra::convert::<f64, T>(0f64),
+                t358,
+                t370,
+                t362,
+                t374,
+                t366,
+                t378,
+            ],
+        ),
     )
 }
-/// tau = M qdd + C + G a. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// tau = M qdd + C + G a.
 pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -1902,347 +1815,333 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = t76 * qd[0];
-    let t97 = t80 * qd[1];
-    let t98 = t96 - t97;
-    let t99 = t86 * qd[2];
-    let t100 = t98 - t99;
-    let t101 = t92 * qd[3];
-    let t102 = t100 - t101;
-    let t103 = t77 * qd[0];
-    let t104 = t83 * qd[1];
-    let t105 = t103 - t104;
-    let t106 = t89 * qd[2];
-    let t107 = t105 - t106;
-    let t108 = t95 * qd[3];
-    let t109 = t107 - t108;
-    let t110 = t102 * t102;
-    let t111 = qd[1] + qd[2];
-    let t112 = t111 * t111;
-    let t113 = qd[1] * qd[1];
-    let t114 = qd[1] + qd[3];
-    let t115 = t114 * t114;
-    let t116 = t109 * t109;
-    let t117 = t57 * t116;
-    let t118 = t55 * t116;
-    let t119 = t10 * t112;
-    let t120 = t58 * t110;
-    let t121 = t119 + t120;
-    let t122 = t8 * t112;
-    let t123 = t12 * t113;
-    let t124 = t13 * t115;
-    let t125 = t122 + t123;
-    let t126 = t17 * t113;
-    let t127 = t18 * t115;
-    let t128 = t126 + t127;
-    let t129 = t59 * t110;
-    let t130 = t125 + t129;
-    let t131 = t124 - t130;
-    let t132 = t121 - t128;
-    let t133 = k.k[61] * t117;
-    let t134 = k.k[58] * t118;
-    let t135 = t131 - t133;
-    let t136 = t132 - t134;
-    let t137 = t71 * t135;
-    let t138 = t72 * t136;
-    let t139 = t138 - t137;
-    let t140 = t73 * t135;
-    let t141 = t74 * t136;
-    let t142 = t141 - t140;
-    let t143 = t76 * qdd[0];
-    let t144 = t80 * qdd[1];
-    let t145 = t143 - t144;
-    let t146 = t86 * qdd[2];
-    let t147 = t145 - t146;
-    let t148 = t92 * qdd[3];
-    let t149 = t147 - t148;
-    let t150 = t149 - t139;
-    let t151 = t77 * qdd[0];
-    let t152 = t83 * qdd[1];
-    let t153 = t151 - t152;
-    let t154 = t89 * qdd[2];
-    let t155 = t153 - t154;
-    let t156 = t95 * qdd[3];
-    let t157 = t155 - t156;
-    let t158 = t157 - t142;
-    let t159 = qdd[1] + qdd[2];
-    let t160 = qdd[1] + qdd[3];
-    let t161 = qdd[0] * k.k[0];
-    let t162 = t54 * k.k[1];
-    let t163 = t150 * t162;
-    let t164 = t56 * t110;
-    let t165 = k.k[1] * t164;
-    let t166 = q[2].sin();
-    let t167 = q[2].cos();
-    let t168 = t0 * t167;
-    let t169 = t1 * t166;
-    let t170 = t168 - t169;
-    let t171 = k.k[2] * t170;
-    let t172 = t159 * t171;
-    let t173 = t1 * t167;
-    let t174 = t0 * t166;
-    let t175 = t173 + t174;
-    let t176 = t112 * t175;
-    let t177 = k.k[2] * t176;
-    let t178 = t0 * k.k[3];
-    let t179 = qdd[1] * t178;
-    let t180 = t1 * t113;
-    let t181 = k.k[3] * t180;
-    let t182 = t0 * t113;
-    let t183 = t1 * k.k[4];
-    let t184 = qdd[1] * t183;
-    let t185 = k.k[4] * t182;
-    let t186 = q[3].sin();
-    let t187 = q[3].cos();
-    let t188 = t0 * t187;
-    let t189 = t1 * t186;
-    let t190 = t188 - t189;
-    let t191 = k.k[5] * t190;
-    let t192 = t160 * t191;
-    let t193 = t1 * t187;
-    let t194 = t0 * t186;
-    let t195 = t193 + t194;
-    let t196 = t115 * t195;
-    let t197 = k.k[5] * t196;
-    let t198 = t55 * k.k[6];
-    let t199 = t158 * t198;
-    let t200 = t117 * k.k[6];
-    let t201 = a[0] * k.k[20];
-    let t202 = t161 + t165;
-    let t203 = t177 + t202;
-    let t204 = t179 + t203;
-    let t205 = t184 + t204;
-    let t206 = t185 + t205;
-    let t207 = t192 + t206;
-    let t208 = t200 + t207;
-    let t209 = t163 + t172;
-    let t210 = t181 + t209;
-    let t211 = t197 + t210;
-    let t212 = t199 + t211;
-    let t213 = t201 + t212;
-    let t214 = t208 - t213;
-    let t215 = qdd[0] * t162;
-    let t216 = t150 * k.k[7];
-    let t217 = t1 * t54;
-    let t218 = t0 * t56;
-    let t219 = t217 - t218;
-    let t220 = t0 * t54;
-    let t221 = t1 * t56;
-    let t222 = t220 + t221;
-    let t223 = t167 * t222;
-    let t224 = t166 * t219;
-    let t225 = t223 - t224;
-    let t226 = k.k[8] * t225;
-    let t227 = t159 * t226;
-    let t228 = t166 * t222;
-    let t229 = t167 * t219;
-    let t230 = t228 + t229;
-    let t231 = k.k[8] * t230;
-    let t232 = t112 * t231;
-    let t233 = t222 * k.k[9];
-    let t234 = qdd[1] * t233;
-    let t235 = t219 * k.k[9];
-    let t236 = t113 * t235;
-    let t237 = t222 * k.k[10];
-    let t238 = t113 * t237;
-    let t239 = t219 * k.k[10];
-    let t240 = qdd[1] * t239;
-    let t241 = t187 * t222;
-    let t242 = t186 * t219;
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = t78 * qd[1];
+    let t95 = t84 * qd[2];
+    let t96 = t94 + t95;
+    let t97 = t90 * qd[3];
+    let t98 = t96 + t97;
+    let t99 = t81 * qd[1];
+    let t100 = t87 * qd[2];
+    let t101 = t99 + t100;
+    let t102 = t93 * qd[3];
+    let t103 = t101 + t102;
+    let t104 = t98 * t98;
+    let t105 = qd[1] + qd[2];
+    let t106 = t105 * t105;
+    let t107 = qd[1] * qd[1];
+    let t108 = qd[1] + qd[3];
+    let t109 = t108 * t108;
+    let t110 = t103 * t103;
+    let t111 = t57 * t110;
+    let t112 = t58 * t110;
+    let t113 = t10 * t106;
+    let t114 = t59 * t104;
+    let t115 = t113 + t114;
+    let t116 = t8 * t106;
+    let t117 = t12 * t107;
+    let t118 = t13 * t109;
+    let t119 = t116 + t117;
+    let t120 = t17 * t107;
+    let t121 = t18 * t109;
+    let t122 = t120 + t121;
+    let t123 = t60 * t104;
+    let t124 = t119 - t123;
+    let t125 = t118 - t124;
+    let t126 = t115 - t122;
+    let t127 = k.k[61] * t111;
+    let t128 = k.k[58] * t112;
+    let t129 = t125 + t127;
+    let t130 = t126 - t128;
+    let t131 = t72 * t129;
+    let t132 = t73 * t130;
+    let t133 = t131 + t132;
+    let t134 = t74 * t129;
+    let t135 = t75 * t130;
+    let t136 = t134 + t135;
+    let t137 = t78 * qdd[1];
+    let t138 = t84 * qdd[2];
+    let t139 = t137 + t138;
+    let t140 = t90 * qdd[3];
+    let t141 = t139 + t140;
+    let t142 = t133 + t141;
+    let t143 = t81 * qdd[1];
+    let t144 = t87 * qdd[2];
+    let t145 = t143 + t144;
+    let t146 = t93 * qdd[3];
+    let t147 = t145 + t146;
+    let t148 = t136 + t147;
+    let t149 = qdd[1] + qdd[2];
+    let t150 = qdd[1] + qdd[3];
+    let t151 = qdd[0] * k.k[0];
+    let t152 = t53 * k.k[1];
+    let t153 = t142 * t152;
+    let t154 = t52 * t104;
+    let t155 = k.k[1] * t154;
+    let t156 = q[2].sin();
+    let t157 = q[2].cos();
+    let t158 = t0 * t157;
+    let t159 = t1 * t156;
+    let t160 = t158 - t159;
+    let t161 = k.k[2] * t160;
+    let t162 = t149 * t161;
+    let t163 = t1 * t157;
+    let t164 = t0 * t156;
+    let t165 = t163 + t164;
+    let t166 = t106 * t165;
+    let t167 = k.k[2] * t166;
+    let t168 = t0 * k.k[3];
+    let t169 = qdd[1] * t168;
+    let t170 = t1 * t107;
+    let t171 = k.k[3] * t170;
+    let t172 = t0 * t107;
+    let t173 = t1 * k.k[4];
+    let t174 = qdd[1] * t173;
+    let t175 = k.k[4] * t172;
+    let t176 = q[3].sin();
+    let t177 = q[3].cos();
+    let t178 = t0 * t177;
+    let t179 = t1 * t176;
+    let t180 = t178 - t179;
+    let t181 = k.k[5] * t180;
+    let t182 = t150 * t181;
+    let t183 = t1 * t177;
+    let t184 = t0 * t176;
+    let t185 = t183 + t184;
+    let t186 = t109 * t185;
+    let t187 = k.k[5] * t186;
+    let t188 = t58 * k.k[6];
+    let t189 = t148 * t188;
+    let t190 = t111 * k.k[6];
+    let t191 = a[0] * k.k[20];
+    let t192 = t151 - t155;
+    let t193 = t167 + t192;
+    let t194 = t169 + t193;
+    let t195 = t174 + t194;
+    let t196 = t175 + t195;
+    let t197 = t182 + t196;
+    let t198 = t197 - t190;
+    let t199 = t162 - t153;
+    let t200 = t171 + t199;
+    let t201 = t187 + t200;
+    let t202 = t201 - t189;
+    let t203 = t191 + t202;
+    let t204 = t198 - t203;
+    let t205 = qdd[0] * t152;
+    let t206 = t142 * k.k[7];
+    let t207 = t1 * t53;
+    let t208 = t0 * t52;
+    let t209 = t207 + t208;
+    let t210 = t0 * t53;
+    let t211 = t1 * t52;
+    let t212 = t210 - t211;
+    let t213 = t157 * t212;
+    let t214 = t156 * t209;
+    let t215 = t213 - t214;
+    let t216 = k.k[8] * t215;
+    let t217 = t149 * t216;
+    let t218 = t156 * t212;
+    let t219 = t157 * t209;
+    let t220 = t218 + t219;
+    let t221 = k.k[8] * t220;
+    let t222 = t106 * t221;
+    let t223 = t212 * k.k[9];
+    let t224 = qdd[1] * t223;
+    let t225 = t209 * k.k[9];
+    let t226 = t107 * t225;
+    let t227 = t212 * k.k[10];
+    let t228 = t107 * t227;
+    let t229 = t209 * k.k[10];
+    let t230 = qdd[1] * t229;
+    let t231 = t177 * t212;
+    let t232 = t176 * t209;
+    let t233 = t231 - t232;
+    let t234 = k.k[11] * t233;
+    let t235 = t150 * t234;
+    let t236 = t176 * t212;
+    let t237 = t177 * t209;
+    let t238 = t236 + t237;
+    let t239 = k.k[11] * t238;
+    let t240 = t109 * t239;
+    let t241 = t53 * a[0];
+    let t242 = t52 * a[1];
     let t243 = t241 - t242;
-    let t244 = k.k[11] * t243;
-    let t245 = t160 * t244;
-    let t246 = t186 * t222;
-    let t247 = t187 * t219;
-    let t248 = t246 + t247;
-    let t249 = k.k[11] * t248;
-    let t250 = t115 * t249;
-    let t251 = t54 * a[0];
-    let t252 = t56 * a[1];
-    let t253 = t251 + t252;
-    let t254 = k.k[25] * t253;
-    let t255 = t227 + t236;
-    let t256 = t250 + t255;
-    let t257 = t254 + t256;
-    let t258 = t215 + t216;
-    let t259 = t232 + t258;
-    let t260 = t234 + t259;
-    let t261 = t238 + t260;
-    let t262 = t240 + t261;
-    let t263 = t245 + t262;
-    let t264 = t257 - t263;
-    let t265 = qdd[0] * t171;
-    let t266 = t150 * t226;
-    let t267 = t110 * t231;
-    let t268 = t159 * k.k[12];
-    let t269 = t167 * k.k[13];
-    let t270 = qdd[1] * t269;
-    let t271 = t166 * k.k[13];
-    let t272 = t113 * t271;
-    let t273 = t167 * k.k[14];
-    let t274 = t113 * t273;
-    let t275 = t166 * k.k[14];
-    let t276 = qdd[1] * t275;
-    let t277 = t167 * t187;
-    let t278 = t166 * t186;
+    let t244 = k.k[25] * t243;
+    let t245 = t217 + t226;
+    let t246 = t240 + t245;
+    let t247 = t244 + t246;
+    let t248 = t205 - t206;
+    let t249 = t222 + t248;
+    let t250 = t224 + t249;
+    let t251 = t228 + t250;
+    let t252 = t230 + t251;
+    let t253 = t235 + t252;
+    let t254 = t247 - t253;
+    let t255 = qdd[0] * t161;
+    let t256 = t142 * t216;
+    let t257 = t104 * t221;
+    let t258 = t149 * k.k[12];
+    let t259 = t157 * k.k[13];
+    let t260 = qdd[1] * t259;
+    let t261 = t156 * k.k[13];
+    let t262 = t107 * t261;
+    let t263 = t157 * k.k[14];
+    let t264 = t107 * t263;
+    let t265 = t156 * k.k[14];
+    let t266 = qdd[1] * t265;
+    let t267 = t157 * t177;
+    let t268 = t156 * t176;
+    let t269 = t267 + t268;
+    let t270 = k.k[15] * t269;
+    let t271 = t150 * t270;
+    let t272 = t156 * t177;
+    let t273 = t157 * t176;
+    let t274 = t272 - t273;
+    let t275 = k.k[15] * t274;
+    let t276 = t109 * t275;
+    let t277 = a[0] * t160;
+    let t278 = a[1] * t165;
     let t279 = t277 + t278;
-    let t280 = k.k[15] * t279;
-    let t281 = t160 * t280;
-    let t282 = t166 * t187;
-    let t283 = t167 * t186;
-    let t284 = t282 - t283;
-    let t285 = k.k[15] * t284;
-    let t286 = t115 * t285;
-    let t287 = a[0] * t170;
-    let t288 = a[1] * t175;
-    let t289 = t287 + t288;
-    let t290 = k.k[22] * t289;
-    let t291 = t266 + t267;
-    let t292 = t276 + t291;
-    let t293 = t290 + t292;
-    let t294 = t265 + t268;
-    let t295 = t270 + t294;
-    let t296 = t272 + t295;
-    let t297 = t274 + t296;
-    let t298 = t281 + t297;
-    let t299 = t286 + t298;
-    let t300 = t293 - t299;
-    let t301 = qdd[0] * t178;
-    let t302 = qdd[0] * t183;
-    let t303 = t150 * t233;
-    let t304 = t110 * t235;
-    let t305 = t110 * t237;
-    let t306 = t150 * t239;
-    let t307 = t159 * t269;
-    let t308 = t112 * t271;
-    let t309 = t112 * t273;
-    let t310 = t159 * t275;
-    let t311 = qdd[1] * k.k[16];
-    let t312 = t187 * k.k[17];
-    let t313 = t115 * t312;
-    let t314 = t186 * k.k[17];
-    let t315 = t160 * t314;
-    let t316 = t0 * a[0];
-    let t317 = t1 * a[1];
-    let t318 = t0 * a[1];
-    let t319 = t1 * a[0];
-    let t320 = t316 + t317;
-    let t321 = t318 - t319;
-    let t322 = k.k[21] * t320;
-    let t323 = t321 * k.k[24];
-    let t324 = t301 + t302;
+    let t280 = k.k[22] * t279;
+    let t281 = t257 - t256;
+    let t282 = t266 + t281;
+    let t283 = t280 + t282;
+    let t284 = t255 + t258;
+    let t285 = t260 + t284;
+    let t286 = t262 + t285;
+    let t287 = t264 + t286;
+    let t288 = t271 + t287;
+    let t289 = t276 + t288;
+    let t290 = t283 - t289;
+    let t291 = qdd[0] * t168;
+    let t292 = qdd[0] * t173;
+    let t293 = t142 * t223;
+    let t294 = t104 * t225;
+    let t295 = t104 * t227;
+    let t296 = t142 * t229;
+    let t297 = t149 * t259;
+    let t298 = t106 * t261;
+    let t299 = t106 * t263;
+    let t300 = t149 * t265;
+    let t301 = qdd[1] * k.k[16];
+    let t302 = t177 * k.k[17];
+    let t303 = t109 * t302;
+    let t304 = t176 * k.k[17];
+    let t305 = t150 * t304;
+    let t306 = t0 * a[0];
+    let t307 = t1 * a[1];
+    let t308 = t0 * a[1];
+    let t309 = t1 * a[0];
+    let t310 = t306 + t307;
+    let t311 = t308 - t309;
+    let t312 = k.k[21] * t310;
+    let t313 = t311 * k.k[24];
+    let t314 = t291 + t292;
+    let t315 = t295 + t314;
+    let t316 = t298 + t315;
+    let t317 = t299 + t316;
+    let t318 = t300 + t317;
+    let t319 = t301 + t318;
+    let t320 = t313 + t319;
+    let t321 = t294 - t293;
+    let t322 = t321 - t296;
+    let t323 = t297 + t322;
+    let t324 = t303 + t323;
     let t325 = t305 + t324;
-    let t326 = t308 + t325;
-    let t327 = t309 + t326;
-    let t328 = t310 + t327;
-    let t329 = t311 + t328;
-    let t330 = t323 + t329;
-    let t331 = t303 + t304;
-    let t332 = t306 + t331;
-    let t333 = t307 + t332;
-    let t334 = t313 + t333;
-    let t335 = t315 + t334;
-    let t336 = t322 + t335;
-    let t337 = t330 - t336;
-    let t338 = qdd[0] * t191;
-    let t339 = t150 * t244;
-    let t340 = t110 * t249;
-    let t341 = t159 * t280;
-    let t342 = t112 * t285;
-    let t343 = t113 * t312;
-    let t344 = qdd[1] * t314;
-    let t345 = t160 * k.k[18];
-    let t346 = a[0] * t190;
-    let t347 = a[1] * t195;
-    let t348 = t346 + t347;
-    let t349 = k.k[23] * t348;
-    let t350 = t338 + t342;
-    let t351 = t343 + t350;
-    let t352 = t345 + t351;
-    let t353 = t339 + t340;
-    let t354 = t341 + t353;
-    let t355 = t344 + t354;
-    let t356 = t349 + t355;
-    let t357 = t352 - t356;
-    let t358 = qdd[0] * t198;
-    let t359 = t158 * k.k[19];
-    let t360 = t55 * a[0];
-    let t361 = t57 * a[1];
-    let t362 = t360 + t361;
-    let t363 = k.k[26] * t362;
-    let t364 = t358 + t359;
+    let t326 = t312 + t325;
+    let t327 = t320 - t326;
+    let t328 = qdd[0] * t181;
+    let t329 = t142 * t234;
+    let t330 = t104 * t239;
+    let t331 = t149 * t270;
+    let t332 = t106 * t275;
+    let t333 = t107 * t302;
+    let t334 = qdd[1] * t304;
+    let t335 = t150 * k.k[18];
+    let t336 = a[0] * t180;
+    let t337 = a[1] * t185;
+    let t338 = t336 + t337;
+    let t339 = k.k[23] * t338;
+    let t340 = t328 + t332;
+    let t341 = t333 + t340;
+    let t342 = t335 + t341;
+    let t343 = t330 - t329;
+    let t344 = t331 + t343;
+    let t345 = t334 + t344;
+    let t346 = t339 + t345;
+    let t347 = t342 - t346;
+    let t348 = qdd[0] * t188;
+    let t349 = t148 * k.k[19];
+    let t350 = t58 * a[0];
+    let t351 = t57 * a[1];
+    let t352 = t350 - t351;
+    let t353 = k.k[26] * t352;
+    let t354 = t348 - t349;
+    let t355 = t353 - t354;
+    let t356 = t290 + t327;
+    let t357 = t347 + t356;
+    let t358 = t78 * t254;
+    let t359 = t357 - t358;
+    let t360 = t81 * t355;
+    let t361 = t359 - t360;
+    let t362 = t84 * t254;
+    let t363 = t290 - t362;
+    let t364 = t87 * t355;
     let t365 = t363 - t364;
-    let t366 = t300 + t337;
-    let t367 = t357 + t366;
-    let t368 = t76 * t264;
-    let t369 = t214 + t368;
-    let t370 = t77 * t365;
-    let t371 = t369 + t370;
-    let t372 = t80 * t264;
-    let t373 = t367 - t372;
-    let t374 = t83 * t365;
-    let t375 = t373 - t374;
-    let t376 = t86 * t264;
-    let t377 = t300 - t376;
-    let t378 = t89 * t365;
-    let t379 = t377 - t378;
-    let t380 = t92 * t264;
-    let t381 = t357 - t380;
-    let t382 = t95 * t365;
-    let t383 = t381 - t382;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t371, t375, t379, t383])
+    let t366 = t90 * t254;
+    let t367 = t347 - t366;
+    let t368 = t93 * t355;
+    let t369 = t367 - t368;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t204, t361, t365, t369])
 }
-/// B(q, r) with the generalized force Q = B u, row-major (NQ x NU). Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// B(q, r) with the generalized force Q = B u, row-major (NQ x NU).
 pub fn actuation<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -2250,30 +2149,28 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NU> {
     let _ = q;
     let _ = r;
-    ::nalgebra::SMatrix::<T, NQ, NU>::from_row_slice(&[
-        k.k[29],
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        k.k[30],
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        k.k[29],
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        k.k[29],
-    ])
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NU,
+    >::from_row_slice(
+        &[
+            k.k[29],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            k.k[30],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            k.k[29],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            k.k[29],
+        ],
+    )
 }
-/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -2331,474 +2228,437 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = t76 * qd[0];
-    let t97 = t80 * qd[1];
-    let t98 = t96 - t97;
-    let t99 = t86 * qd[2];
-    let t100 = t98 - t99;
-    let t101 = t92 * qd[3];
-    let t102 = t100 - t101;
-    let t103 = t77 * qd[0];
-    let t104 = t83 * qd[1];
-    let t105 = t103 - t104;
-    let t106 = t89 * qd[2];
-    let t107 = t105 - t106;
-    let t108 = t95 * qd[3];
-    let t109 = t107 - t108;
-    let t110 = t102 * t102;
-    let t111 = qd[1] + qd[2];
-    let t112 = t111 * t111;
-    let t113 = qd[1] * qd[1];
-    let t114 = qd[1] + qd[3];
-    let t115 = t114 * t114;
-    let t116 = t109 * t109;
-    let t117 = t57 * t116;
-    let t118 = t55 * t116;
-    let t119 = t10 * t112;
-    let t120 = t58 * t110;
-    let t121 = t119 + t120;
-    let t122 = t8 * t112;
-    let t123 = t12 * t113;
-    let t124 = t13 * t115;
-    let t125 = t122 + t123;
-    let t126 = t17 * t113;
-    let t127 = t18 * t115;
-    let t128 = t126 + t127;
-    let t129 = t59 * t110;
-    let t130 = t125 + t129;
-    let t131 = t124 - t130;
-    let t132 = t121 - t128;
-    let t133 = k.k[61] * t117;
-    let t134 = k.k[58] * t118;
-    let t135 = t131 - t133;
-    let t136 = t132 - t134;
-    let t137 = t71 * t135;
-    let t138 = t72 * t136;
-    let t139 = t138 - t137;
-    let t140 = t73 * t135;
-    let t141 = t74 * t136;
-    let t142 = t141 - t140;
-    let t143 = t54 * k.k[1];
-    let t144 = q[2].sin();
-    let t145 = q[2].cos();
-    let t146 = t0 * t145;
-    let t147 = t1 * t144;
-    let t148 = t146 - t147;
-    let t149 = k.k[2] * t148;
-    let t150 = t0 * k.k[3];
-    let t151 = t1 * k.k[4];
-    let t152 = t150 + t151;
-    let t153 = q[3].sin();
-    let t154 = q[3].cos();
-    let t155 = t0 * t154;
-    let t156 = t1 * t153;
-    let t157 = t155 - t156;
-    let t158 = k.k[5] * t157;
-    let t159 = t55 * k.k[6];
-    let t160 = t1 * t54;
-    let t161 = t0 * t56;
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = t78 * qd[1];
+    let t95 = t84 * qd[2];
+    let t96 = t94 + t95;
+    let t97 = t90 * qd[3];
+    let t98 = t96 + t97;
+    let t99 = t81 * qd[1];
+    let t100 = t87 * qd[2];
+    let t101 = t99 + t100;
+    let t102 = t93 * qd[3];
+    let t103 = t101 + t102;
+    let t104 = t98 * t98;
+    let t105 = qd[1] + qd[2];
+    let t106 = t105 * t105;
+    let t107 = qd[1] * qd[1];
+    let t108 = qd[1] + qd[3];
+    let t109 = t108 * t108;
+    let t110 = t103 * t103;
+    let t111 = t57 * t110;
+    let t112 = t58 * t110;
+    let t113 = t10 * t106;
+    let t114 = t59 * t104;
+    let t115 = t113 + t114;
+    let t116 = t8 * t106;
+    let t117 = t12 * t107;
+    let t118 = t13 * t109;
+    let t119 = t116 + t117;
+    let t120 = t17 * t107;
+    let t121 = t18 * t109;
+    let t122 = t120 + t121;
+    let t123 = t60 * t104;
+    let t124 = t119 - t123;
+    let t125 = t118 - t124;
+    let t126 = t115 - t122;
+    let t127 = k.k[61] * t111;
+    let t128 = k.k[58] * t112;
+    let t129 = t125 + t127;
+    let t130 = t126 - t128;
+    let t131 = t72 * t129;
+    let t132 = t73 * t130;
+    let t133 = t131 + t132;
+    let t134 = t74 * t129;
+    let t135 = t75 * t130;
+    let t136 = t134 + t135;
+    let t137 = t53 * k.k[1];
+    let t138 = q[2].sin();
+    let t139 = q[2].cos();
+    let t140 = t0 * t139;
+    let t141 = t1 * t138;
+    let t142 = t140 - t141;
+    let t143 = k.k[2] * t142;
+    let t144 = t0 * k.k[3];
+    let t145 = t1 * k.k[4];
+    let t146 = t144 + t145;
+    let t147 = q[3].sin();
+    let t148 = q[3].cos();
+    let t149 = t0 * t148;
+    let t150 = t1 * t147;
+    let t151 = t149 - t150;
+    let t152 = k.k[5] * t151;
+    let t153 = t58 * k.k[6];
+    let t154 = t1 * t53;
+    let t155 = t0 * t52;
+    let t156 = t154 + t155;
+    let t157 = t0 * t53;
+    let t158 = t1 * t52;
+    let t159 = t157 - t158;
+    let t160 = t139 * t159;
+    let t161 = t138 * t156;
     let t162 = t160 - t161;
-    let t163 = t0 * t54;
-    let t164 = t1 * t56;
-    let t165 = t163 + t164;
-    let t166 = t145 * t165;
-    let t167 = t144 * t162;
-    let t168 = t166 - t167;
-    let t169 = k.k[8] * t168;
-    let t170 = t165 * k.k[9];
-    let t171 = t162 * k.k[10];
-    let t172 = t170 + t171;
-    let t173 = t154 * t165;
-    let t174 = t153 * t162;
-    let t175 = t173 - t174;
-    let t176 = k.k[11] * t175;
-    let t177 = t145 * k.k[13];
-    let t178 = t144 * k.k[14];
-    let t179 = t178 - t177;
-    let t180 = t145 * t154;
-    let t181 = t144 * t153;
-    let t182 = t180 + t181;
-    let t183 = k.k[15] * t182;
-    let t184 = t153 * k.k[17];
-    let t185 = t152 + t158;
-    let t186 = t172 + t176;
-    let t187 = t169 - t186;
-    let t188 = k.k[12] + t183;
-    let t189 = t179 - t188;
-    let t190 = t179 + k.k[16];
-    let t191 = t190 - t184;
-    let t192 = t183 + t184;
-    let t193 = k.k[18] - t192;
-    let t194 = t185 - t149;
-    let t195 = t189 + t191;
-    let t196 = t193 + t195;
-    let t197 = t56 * t110;
-    let t198 = k.k[1] * t197;
-    let t199 = t1 * t145;
-    let t200 = t0 * t144;
-    let t201 = t199 + t200;
-    let t202 = t112 * t201;
-    let t203 = k.k[2] * t202;
-    let t204 = t1 * t113;
-    let t205 = k.k[3] * t204;
-    let t206 = t0 * t113;
-    let t207 = k.k[4] * t206;
-    let t208 = t1 * t154;
-    let t209 = t0 * t153;
-    let t210 = t208 + t209;
-    let t211 = t115 * t210;
-    let t212 = k.k[5] * t211;
-    let t213 = t117 * k.k[6];
-    let t214 = t198 + t203;
-    let t215 = t207 + t214;
-    let t216 = t213 + t215;
-    let t217 = t205 + t212;
-    let t218 = t216 - t217;
-    let t219 = t144 * t165;
-    let t220 = t145 * t162;
-    let t221 = t219 + t220;
-    let t222 = k.k[8] * t221;
-    let t223 = t112 * t222;
-    let t224 = t162 * k.k[9];
-    let t225 = t113 * t224;
-    let t226 = t165 * k.k[10];
-    let t227 = t113 * t226;
-    let t228 = t153 * t165;
-    let t229 = t154 * t162;
-    let t230 = t228 + t229;
-    let t231 = k.k[11] * t230;
-    let t232 = t115 * t231;
-    let t233 = t225 + t232;
-    let t234 = t223 + t227;
-    let t235 = t233 - t234;
-    let t236 = t110 * t222;
-    let t237 = t144 * k.k[13];
-    let t238 = t113 * t237;
-    let t239 = t145 * k.k[14];
-    let t240 = t113 * t239;
-    let t241 = t144 * t154;
-    let t242 = t145 * t153;
-    let t243 = t241 - t242;
-    let t244 = k.k[15] * t243;
-    let t245 = t115 * t244;
-    let t246 = t238 + t240;
-    let t247 = t245 + t246;
-    let t248 = t236 - t247;
-    let t249 = t110 * t224;
-    let t250 = t110 * t226;
-    let t251 = t112 * t237;
-    let t252 = t112 * t239;
-    let t253 = t154 * k.k[17];
-    let t254 = t115 * t253;
-    let t255 = t250 + t251;
-    let t256 = t252 + t255;
-    let t257 = t249 + t254;
-    let t258 = t256 - t257;
-    let t259 = t110 * t231;
-    let t260 = t112 * t244;
-    let t261 = t113 * t253;
-    let t262 = t260 + t261;
-    let t263 = t262 - t259;
-    let t264 = t248 + t258;
+    let t163 = k.k[8] * t162;
+    let t164 = t159 * k.k[9];
+    let t165 = t156 * k.k[10];
+    let t166 = t164 + t165;
+    let t167 = t148 * t159;
+    let t168 = t147 * t156;
+    let t169 = t167 - t168;
+    let t170 = k.k[11] * t169;
+    let t171 = t139 * k.k[13];
+    let t172 = t138 * k.k[14];
+    let t173 = t172 - t171;
+    let t174 = t139 * t148;
+    let t175 = t138 * t147;
+    let t176 = t174 + t175;
+    let t177 = k.k[15] * t176;
+    let t178 = t147 * k.k[17];
+    let t179 = t146 + t152;
+    let t180 = t166 + t170;
+    let t181 = t163 - t180;
+    let t182 = k.k[12] + t177;
+    let t183 = t173 - t182;
+    let t184 = t173 + k.k[16];
+    let t185 = t184 - t178;
+    let t186 = t177 + t178;
+    let t187 = k.k[18] - t186;
+    let t188 = t179 - t143;
+    let t189 = t183 + t185;
+    let t190 = t187 + t189;
+    let t191 = t52 * t104;
+    let t192 = k.k[1] * t191;
+    let t193 = t1 * t139;
+    let t194 = t0 * t138;
+    let t195 = t193 + t194;
+    let t196 = t106 * t195;
+    let t197 = k.k[2] * t196;
+    let t198 = t1 * t107;
+    let t199 = k.k[3] * t198;
+    let t200 = t0 * t107;
+    let t201 = k.k[4] * t200;
+    let t202 = t1 * t148;
+    let t203 = t0 * t147;
+    let t204 = t202 + t203;
+    let t205 = t109 * t204;
+    let t206 = k.k[5] * t205;
+    let t207 = t111 * k.k[6];
+    let t208 = t197 - t192;
+    let t209 = t201 + t208;
+    let t210 = t209 - t207;
+    let t211 = t199 + t206;
+    let t212 = t210 - t211;
+    let t213 = t138 * t159;
+    let t214 = t139 * t156;
+    let t215 = t213 + t214;
+    let t216 = k.k[8] * t215;
+    let t217 = t106 * t216;
+    let t218 = t156 * k.k[9];
+    let t219 = t107 * t218;
+    let t220 = t159 * k.k[10];
+    let t221 = t107 * t220;
+    let t222 = t147 * t159;
+    let t223 = t148 * t156;
+    let t224 = t222 + t223;
+    let t225 = k.k[11] * t224;
+    let t226 = t109 * t225;
+    let t227 = t219 + t226;
+    let t228 = t217 + t221;
+    let t229 = t227 - t228;
+    let t230 = t104 * t216;
+    let t231 = t138 * k.k[13];
+    let t232 = t107 * t231;
+    let t233 = t139 * k.k[14];
+    let t234 = t107 * t233;
+    let t235 = t138 * t148;
+    let t236 = t139 * t147;
+    let t237 = t235 - t236;
+    let t238 = k.k[15] * t237;
+    let t239 = t109 * t238;
+    let t240 = t232 + t234;
+    let t241 = t239 + t240;
+    let t242 = t230 - t241;
+    let t243 = t104 * t218;
+    let t244 = t104 * t220;
+    let t245 = t106 * t231;
+    let t246 = t106 * t233;
+    let t247 = t148 * k.k[17];
+    let t248 = t109 * t247;
+    let t249 = t244 + t245;
+    let t250 = t246 + t249;
+    let t251 = t243 + t248;
+    let t252 = t250 - t251;
+    let t253 = t104 * t225;
+    let t254 = t106 * t238;
+    let t255 = t107 * t247;
+    let t256 = t254 + t255;
+    let t257 = t256 - t253;
+    let t258 = t242 + t252;
+    let t259 = t257 + t258;
+    let t260 = t0 * k.k[21];
+    let t261 = t142 * k.k[22];
+    let t262 = t151 * k.k[23];
+    let t263 = t1 * k.k[24];
+    let t264 = t260 + t262;
     let t265 = t263 + t264;
-    let t266 = t0 * k.k[21];
-    let t267 = t148 * k.k[22];
-    let t268 = t157 * k.k[23];
-    let t269 = t1 * k.k[24];
-    let t270 = t266 + t268;
-    let t271 = t269 + t270;
-    let t272 = t267 - t271;
-    let t273 = t1 * k.k[21];
-    let t274 = t201 * k.k[22];
-    let t275 = t210 * k.k[23];
-    let t276 = t0 * k.k[24];
-    let t277 = t274 + t276;
-    let t278 = t273 + t275;
-    let t279 = t277 - t278;
-    let t280 = t157 * k.k[28];
-    let t281 = t210 * k.k[28];
-    let t282 = t54 * k.k[25];
-    let t283 = t56 * k.k[25];
-    let t284 = t55 * k.k[26];
-    let t285 = t57 * k.k[26];
-    let t286 = t76 * t143;
-    let t287 = k.k[0] - t286;
-    let t288 = t77 * t159;
-    let t289 = t287 - t288;
-    let t290 = t76 * t187;
-    let t291 = t194 + t290;
-    let t292 = t80 * t187;
-    let t293 = t196 - t292;
-    let t294 = t76 * t169;
-    let t295 = t294 - t149;
-    let t296 = t80 * t169;
-    let t297 = t189 - t296;
-    let t298 = t86 * t169;
-    let t299 = k.k[12] + t298;
-    let t300 = t76 * t176;
-    let t301 = t158 - t300;
-    let t302 = t80 * t176;
-    let t303 = t193 + t302;
-    let t304 = t86 * t176;
-    let t305 = t304 - t183;
-    let t306 = t92 * t176;
-    let t307 = k.k[18] + t306;
-    let t308 = t76 * k.k[7];
-    let t309 = t143 + t308;
-    let t310 = t80 * k.k[7];
-    let t311 = t187 + t310;
-    let t312 = t86 * k.k[7];
-    let t313 = t169 + t312;
-    let t314 = t92 * k.k[7];
-    let t315 = t314 - t176;
-    let t316 = t77 * k.k[19];
-    let t317 = t159 + t316;
-    let t318 = t83 * k.k[19];
-    let t319 = t89 * k.k[19];
-    let t320 = t95 * k.k[19];
-    let t321 = t76 * t309;
-    let t322 = t289 - t321;
-    let t323 = t77 * t317;
-    let t324 = t322 - t323;
-    let t325 = t80 * t309;
-    let t326 = t291 + t325;
-    let t327 = t83 * t317;
-    let t328 = t326 + t327;
-    let t329 = t80 * t311;
-    let t330 = t293 - t329;
-    let t331 = t83 * t318;
+    let t266 = t261 - t265;
+    let t267 = t1 * k.k[21];
+    let t268 = t195 * k.k[22];
+    let t269 = t204 * k.k[23];
+    let t270 = t0 * k.k[24];
+    let t271 = t268 + t270;
+    let t272 = t267 + t269;
+    let t273 = t271 - t272;
+    let t274 = t151 * k.k[28];
+    let t275 = t204 * k.k[28];
+    let t276 = t53 * k.k[25];
+    let t277 = t52 * k.k[25];
+    let t278 = t58 * k.k[26];
+    let t279 = t57 * k.k[26];
+    let t280 = t78 * t137;
+    let t281 = t188 + t280;
+    let t282 = t81 * t153;
+    let t283 = t281 + t282;
+    let t284 = t84 * t137;
+    let t285 = t284 - t143;
+    let t286 = t87 * t153;
+    let t287 = t285 + t286;
+    let t288 = t90 * t137;
+    let t289 = t152 + t288;
+    let t290 = t93 * t153;
+    let t291 = t289 + t290;
+    let t292 = t78 * t181;
+    let t293 = t190 - t292;
+    let t294 = t78 * t163;
+    let t295 = t183 - t294;
+    let t296 = t84 * t163;
+    let t297 = k.k[12] + t296;
+    let t298 = t78 * t170;
+    let t299 = t187 + t298;
+    let t300 = t84 * t170;
+    let t301 = t300 - t177;
+    let t302 = t90 * t170;
+    let t303 = k.k[18] + t302;
+    let t304 = t78 * k.k[7];
+    let t305 = t181 + t304;
+    let t306 = t84 * k.k[7];
+    let t307 = t163 + t306;
+    let t308 = t90 * k.k[7];
+    let t309 = t308 - t170;
+    let t310 = t81 * k.k[19];
+    let t311 = t87 * k.k[19];
+    let t312 = t93 * k.k[19];
+    let t313 = t78 * t305;
+    let t314 = t293 - t313;
+    let t315 = t81 * t310;
+    let t316 = t314 - t315;
+    let t317 = t84 * t305;
+    let t318 = t295 - t317;
+    let t319 = t87 * t310;
+    let t320 = t318 - t319;
+    let t321 = t84 * t307;
+    let t322 = t297 + t321;
+    let t323 = t87 * t311;
+    let t324 = t322 + t323;
+    let t325 = t90 * t305;
+    let t326 = t299 - t325;
+    let t327 = t93 * t310;
+    let t328 = t326 - t327;
+    let t329 = t90 * t307;
+    let t330 = t301 - t329;
+    let t331 = t93 * t311;
     let t332 = t330 - t331;
-    let t333 = t86 * t309;
-    let t334 = t295 + t333;
-    let t335 = t89 * t317;
-    let t336 = t334 + t335;
-    let t337 = t86 * t311;
-    let t338 = t297 - t337;
-    let t339 = t89 * t318;
+    let t333 = t90 * t309;
+    let t334 = t303 - t333;
+    let t335 = t93 * t312;
+    let t336 = t334 - t335;
+    let t337 = t78 * t276;
+    let t338 = t266 - t337;
+    let t339 = t81 * t278;
     let t340 = t338 - t339;
-    let t341 = t86 * t313;
-    let t342 = t299 + t341;
-    let t343 = t89 * t319;
-    let t344 = t342 + t343;
-    let t345 = t92 * t309;
-    let t346 = t301 + t345;
-    let t347 = t95 * t317;
-    let t348 = t346 + t347;
-    let t349 = t92 * t311;
-    let t350 = t303 - t349;
-    let t351 = t95 * t318;
-    let t352 = t350 - t351;
-    let t353 = t92 * t313;
-    let t354 = t305 - t353;
-    let t355 = t95 * t319;
-    let t356 = t354 - t355;
-    let t357 = t92 * t315;
-    let t358 = t307 - t357;
-    let t359 = t95 * t320;
-    let t360 = t358 - t359;
-    let t361 = t76 * t282;
-    let t362 = k.k[27] + t361;
-    let t363 = t77 * t284;
-    let t364 = t362 + t363;
-    let t365 = t80 * t282;
-    let t366 = t272 - t365;
-    let t367 = t83 * t284;
-    let t368 = t366 - t367;
-    let t369 = t86 * t282;
-    let t370 = t267 - t369;
-    let t371 = t89 * t284;
-    let t372 = t370 - t371;
-    let t373 = t92 * t282;
-    let t374 = t280 - t373;
-    let t375 = t95 * t284;
-    let t376 = t374 - t375;
-    let t377 = t76 * t283;
-    let t378 = t77 * t285;
-    let t379 = t377 + t378;
-    let t380 = t80 * t283;
-    let t381 = t279 - t380;
-    let t382 = t83 * t285;
-    let t383 = t381 - t382;
-    let t384 = t86 * t283;
-    let t385 = t274 - t384;
-    let t386 = t89 * t285;
-    let t387 = t385 - t386;
-    let t388 = t92 * t283;
-    let t389 = t281 - t388;
-    let t390 = t95 * t285;
-    let t391 = t389 - t390;
-    let t392 = t139 * t143;
-    let t393 = t142 * t159;
-    let t394 = t392 + t393;
-    let t395 = t218 + t394;
-    let t396 = t139 * t187;
-    let t397 = t265 - t396;
-    let t398 = t139 * t169;
-    let t399 = t248 - t398;
-    let t400 = t139 * t176;
-    let t401 = t263 + t400;
-    let t402 = t139 * k.k[7];
-    let t403 = t235 + t402;
-    let t404 = t142 * k.k[19];
-    let t405 = t76 * t403;
-    let t406 = t395 + t405;
-    let t407 = t77 * t404;
-    let t408 = t406 + t407;
-    let t409 = t80 * t403;
-    let t410 = t397 - t409;
-    let t411 = t83 * t404;
-    let t412 = t410 - t411;
-    let t413 = t86 * t403;
-    let t414 = t399 - t413;
-    let t415 = t89 * t404;
-    let t416 = t414 - t415;
-    let t417 = t92 * t403;
-    let t418 = t401 - t417;
-    let t419 = t95 * t404;
-    let t420 = t418 - t419;
-    let t421 = k.k[29] * u[0];
-    let t422 = k.k[30] * u[0];
-    let t423 = k.k[29] * u[1];
-    let t424 = k.k[29] * u[2];
-    let t425 = t364 * a[0];
-    let t426 = t379 * a[1];
-    let t427 = t425 + t426;
-    let t428 = t421 - t408;
-    let t429 = t428 - t427;
-    let t430 = t368 * a[0];
-    let t431 = t383 * a[1];
-    let t432 = t430 + t431;
-    let t433 = t422 - t412;
-    let t434 = t433 - t432;
-    let t435 = t372 * a[0];
-    let t436 = t387 * a[1];
-    let t437 = t435 + t436;
-    let t438 = t423 - t416;
-    let t439 = t438 - t437;
-    let t440 = t376 * a[0];
-    let t441 = t391 * a[1];
-    let t442 = t440 + t441;
-    let t443 = t424 - t420;
-    let t444 = t443 - t442;
-    let t445 = t324 * t332;
-    let t446 = t328 * t328;
-    let t447 = t445 - t446;
-    let t448 = ::nalgebra::convert::<f64, T>(1f64) / t447;
-    let t449 = t332 * t448;
-    let t450 = t328 * t448;
-    let t451 = t324 * t448;
-    let t452 = t336 * t449;
-    let t453 = t340 * t450;
-    let t454 = t452 - t453;
-    let t455 = t336 * t450;
-    let t456 = t340 * t451;
-    let t457 = t456 - t455;
-    let t458 = t348 * t449;
-    let t459 = t352 * t450;
-    let t460 = t458 - t459;
-    let t461 = t348 * t450;
-    let t462 = t352 * t451;
-    let t463 = t462 - t461;
-    let t464 = t336 * t454;
-    let t465 = t344 + t464;
-    let t466 = t340 * t457;
-    let t467 = t465 + t466;
-    let t468 = t348 * t454;
-    let t469 = t356 - t468;
-    let t470 = t352 * t457;
-    let t471 = t469 - t470;
-    let t472 = t348 * t460;
-    let t473 = t360 - t472;
-    let t474 = t352 * t463;
-    let t475 = t473 - t474;
-    let t476 = t467 * t475;
-    let t477 = t471 * t471;
-    let t478 = t476 + t477;
-    let t479 = ::nalgebra::convert::<f64, T>(1f64) / t478;
-    let t480 = t475 * t479;
-    let t481 = t471 * t479;
-    let t482 = t467 * t479;
-    let t483 = t429 * t454;
-    let t484 = t439 - t483;
-    let t485 = t434 * t457;
-    let t486 = t484 - t485;
-    let t487 = t429 * t460;
-    let t488 = t444 - t487;
-    let t489 = t434 * t463;
-    let t490 = t488 - t489;
-    let t491 = t429 * t449;
-    let t492 = t434 * t450;
-    let t493 = t491 - t492;
-    let t494 = t429 * t450;
-    let t495 = t434 * t451;
-    let t496 = t495 - t494;
-    let t497 = t480 * t486;
-    let t498 = t481 * t490;
-    let t499 = t498 - t497;
-    let t500 = t481 * t486;
-    let t501 = t482 * t490;
-    let t502 = t500 + t501;
-    let t503 = t454 * t499;
-    let t504 = t493 - t503;
-    let t505 = t460 * t502;
-    let t506 = t504 - t505;
-    let t507 = t457 * t499;
-    let t508 = t496 - t507;
-    let t509 = t463 * t502;
-    let t510 = t508 - t509;
-    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t506, t510, t499, t502])
+    let t341 = t84 * t276;
+    let t342 = t261 - t341;
+    let t343 = t87 * t278;
+    let t344 = t342 - t343;
+    let t345 = t90 * t276;
+    let t346 = t274 - t345;
+    let t347 = t93 * t278;
+    let t348 = t346 - t347;
+    let t349 = t78 * t277;
+    let t350 = t273 + t349;
+    let t351 = t81 * t279;
+    let t352 = t350 + t351;
+    let t353 = t84 * t277;
+    let t354 = t268 + t353;
+    let t355 = t87 * t279;
+    let t356 = t354 + t355;
+    let t357 = t90 * t277;
+    let t358 = t275 + t357;
+    let t359 = t93 * t279;
+    let t360 = t358 + t359;
+    let t361 = t133 * t137;
+    let t362 = t136 * t153;
+    let t363 = t361 + t362;
+    let t364 = t212 + t363;
+    let t365 = t133 * t181;
+    let t366 = t259 - t365;
+    let t367 = t133 * t163;
+    let t368 = t242 - t367;
+    let t369 = t133 * t170;
+    let t370 = t257 + t369;
+    let t371 = t133 * k.k[7];
+    let t372 = t229 + t371;
+    let t373 = t136 * k.k[19];
+    let t374 = t78 * t372;
+    let t375 = t366 - t374;
+    let t376 = t81 * t373;
+    let t377 = t375 - t376;
+    let t378 = t84 * t372;
+    let t379 = t368 - t378;
+    let t380 = t87 * t373;
+    let t381 = t379 - t380;
+    let t382 = t90 * t372;
+    let t383 = t370 - t382;
+    let t384 = t93 * t373;
+    let t385 = t383 - t384;
+    let t386 = k.k[29] * u[0];
+    let t387 = k.k[30] * u[0];
+    let t388 = k.k[29] * u[1];
+    let t389 = k.k[29] * u[2];
+    let t390 = k.k[27] * a[0];
+    let t391 = t386 - t364;
+    let t392 = t391 - t390;
+    let t393 = t340 * a[0];
+    let t394 = t352 * a[1];
+    let t395 = t393 + t394;
+    let t396 = t387 - t377;
+    let t397 = t396 - t395;
+    let t398 = t344 * a[0];
+    let t399 = t356 * a[1];
+    let t400 = t398 + t399;
+    let t401 = t388 - t381;
+    let t402 = t401 - t400;
+    let t403 = t348 * a[0];
+    let t404 = t360 * a[1];
+    let t405 = t403 + t404;
+    let t406 = t389 - t385;
+    let t407 = t406 - t405;
+    let t408 = k.k[0] * t316;
+    let t409 = t283 * t283;
+    let t410 = t408 - t409;
+    let t411 = ::nalgebra::convert::<f64, T>(1f64) / t410;
+    let t412 = t316 * t411;
+    let t413 = t283 * t411;
+    let t414 = k.k[0] * t411;
+    let t415 = t287 * t412;
+    let t416 = t320 * t413;
+    let t417 = t415 - t416;
+    let t418 = t287 * t413;
+    let t419 = t320 * t414;
+    let t420 = t419 - t418;
+    let t421 = t291 * t412;
+    let t422 = t328 * t413;
+    let t423 = t421 - t422;
+    let t424 = t291 * t413;
+    let t425 = t328 * t414;
+    let t426 = t425 - t424;
+    let t427 = t287 * t417;
+    let t428 = t324 + t427;
+    let t429 = t320 * t420;
+    let t430 = t428 + t429;
+    let t431 = t291 * t417;
+    let t432 = t332 - t431;
+    let t433 = t328 * t420;
+    let t434 = t432 - t433;
+    let t435 = t291 * t423;
+    let t436 = t336 - t435;
+    let t437 = t328 * t426;
+    let t438 = t436 - t437;
+    let t439 = t430 * t438;
+    let t440 = t434 * t434;
+    let t441 = t439 + t440;
+    let t442 = ::nalgebra::convert::<f64, T>(1f64) / t441;
+    let t443 = t438 * t442;
+    let t444 = t434 * t442;
+    let t445 = t430 * t442;
+    let t446 = t392 * t417;
+    let t447 = t402 - t446;
+    let t448 = t397 * t420;
+    let t449 = t447 - t448;
+    let t450 = t392 * t423;
+    let t451 = t407 - t450;
+    let t452 = t397 * t426;
+    let t453 = t451 - t452;
+    let t454 = t392 * t412;
+    let t455 = t397 * t413;
+    let t456 = t454 - t455;
+    let t457 = t392 * t413;
+    let t458 = t397 * t414;
+    let t459 = t458 - t457;
+    let t460 = t443 * t449;
+    let t461 = t444 * t453;
+    let t462 = t461 - t460;
+    let t463 = t444 * t449;
+    let t464 = t445 * t453;
+    let t465 = t463 + t464;
+    let t466 = t417 * t462;
+    let t467 = t456 - t466;
+    let t468 = t423 * t465;
+    let t469 = t467 - t468;
+    let t470 = t420 * t462;
+    let t471 = t459 - t470;
+    let t472 = t426 * t465;
+    let t473 = t471 - t472;
+    ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t469, t473, t462, t465])
 }
-/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// qdd, A = df/dx and Bx = df/du of xd = f(x, u) with x = (q, qd), row-major, exact.
 pub fn linearize<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -2860,3632 +2720,3210 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = t76 * qd[0];
-    let t97 = t80 * qd[1];
-    let t98 = t96 - t97;
-    let t99 = t86 * qd[2];
-    let t100 = t98 - t99;
-    let t101 = t92 * qd[3];
-    let t102 = t100 - t101;
-    let t103 = t77 * qd[0];
-    let t104 = t83 * qd[1];
-    let t105 = t103 - t104;
-    let t106 = t89 * qd[2];
-    let t107 = t105 - t106;
-    let t108 = t95 * qd[3];
-    let t109 = t107 - t108;
-    let t110 = t102 * t102;
-    let t111 = qd[1] + qd[2];
-    let t112 = t111 * t111;
-    let t113 = qd[1] * qd[1];
-    let t114 = qd[1] + qd[3];
-    let t115 = t114 * t114;
-    let t116 = t109 * t109;
-    let t117 = t57 * t116;
-    let t118 = t55 * t116;
-    let t119 = t10 * t112;
-    let t120 = t58 * t110;
-    let t121 = t119 + t120;
-    let t122 = t8 * t112;
-    let t123 = t12 * t113;
-    let t124 = t13 * t115;
-    let t125 = t122 + t123;
-    let t126 = t17 * t113;
-    let t127 = t18 * t115;
-    let t128 = t126 + t127;
-    let t129 = t59 * t110;
-    let t130 = t125 + t129;
-    let t131 = t124 - t130;
-    let t132 = t121 - t128;
-    let t133 = k.k[61] * t117;
-    let t134 = k.k[58] * t118;
-    let t135 = t131 - t133;
-    let t136 = t132 - t134;
-    let t137 = t71 * t135;
-    let t138 = t72 * t136;
-    let t139 = t138 - t137;
-    let t140 = t73 * t135;
-    let t141 = t74 * t136;
-    let t142 = t141 - t140;
-    let t143 = t54 * k.k[1];
-    let t144 = q[2].sin();
-    let t145 = q[2].cos();
-    let t146 = t0 * t145;
-    let t147 = t1 * t144;
-    let t148 = t146 - t147;
-    let t149 = k.k[2] * t148;
-    let t150 = t0 * k.k[3];
-    let t151 = t1 * k.k[4];
-    let t152 = t150 + t151;
-    let t153 = q[3].sin();
-    let t154 = q[3].cos();
-    let t155 = t0 * t154;
-    let t156 = t1 * t153;
-    let t157 = t155 - t156;
-    let t158 = k.k[5] * t157;
-    let t159 = t55 * k.k[6];
-    let t160 = t1 * t54;
-    let t161 = t0 * t56;
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = t78 * qd[1];
+    let t95 = t84 * qd[2];
+    let t96 = t94 + t95;
+    let t97 = t90 * qd[3];
+    let t98 = t96 + t97;
+    let t99 = t81 * qd[1];
+    let t100 = t87 * qd[2];
+    let t101 = t99 + t100;
+    let t102 = t93 * qd[3];
+    let t103 = t101 + t102;
+    let t104 = t98 * t98;
+    let t105 = qd[1] + qd[2];
+    let t106 = t105 * t105;
+    let t107 = qd[1] * qd[1];
+    let t108 = qd[1] + qd[3];
+    let t109 = t108 * t108;
+    let t110 = t103 * t103;
+    let t111 = t57 * t110;
+    let t112 = t58 * t110;
+    let t113 = t10 * t106;
+    let t114 = t59 * t104;
+    let t115 = t113 + t114;
+    let t116 = t8 * t106;
+    let t117 = t12 * t107;
+    let t118 = t13 * t109;
+    let t119 = t116 + t117;
+    let t120 = t17 * t107;
+    let t121 = t18 * t109;
+    let t122 = t120 + t121;
+    let t123 = t60 * t104;
+    let t124 = t119 - t123;
+    let t125 = t118 - t124;
+    let t126 = t115 - t122;
+    let t127 = k.k[61] * t111;
+    let t128 = k.k[58] * t112;
+    let t129 = t125 + t127;
+    let t130 = t126 - t128;
+    let t131 = t72 * t129;
+    let t132 = t73 * t130;
+    let t133 = t131 + t132;
+    let t134 = t74 * t129;
+    let t135 = t75 * t130;
+    let t136 = t134 + t135;
+    let t137 = t53 * k.k[1];
+    let t138 = q[2].sin();
+    let t139 = q[2].cos();
+    let t140 = t0 * t139;
+    let t141 = t1 * t138;
+    let t142 = t140 - t141;
+    let t143 = k.k[2] * t142;
+    let t144 = t0 * k.k[3];
+    let t145 = t1 * k.k[4];
+    let t146 = t144 + t145;
+    let t147 = q[3].sin();
+    let t148 = q[3].cos();
+    let t149 = t0 * t148;
+    let t150 = t1 * t147;
+    let t151 = t149 - t150;
+    let t152 = k.k[5] * t151;
+    let t153 = t58 * k.k[6];
+    let t154 = t1 * t53;
+    let t155 = t0 * t52;
+    let t156 = t154 + t155;
+    let t157 = t0 * t53;
+    let t158 = t1 * t52;
+    let t159 = t157 - t158;
+    let t160 = t139 * t159;
+    let t161 = t138 * t156;
     let t162 = t160 - t161;
-    let t163 = t0 * t54;
-    let t164 = t1 * t56;
-    let t165 = t163 + t164;
-    let t166 = t145 * t165;
-    let t167 = t144 * t162;
-    let t168 = t166 - t167;
-    let t169 = k.k[8] * t168;
-    let t170 = t165 * k.k[9];
-    let t171 = t162 * k.k[10];
-    let t172 = t170 + t171;
-    let t173 = t154 * t165;
-    let t174 = t153 * t162;
-    let t175 = t173 - t174;
-    let t176 = k.k[11] * t175;
-    let t177 = t145 * k.k[13];
-    let t178 = t144 * k.k[14];
-    let t179 = t178 - t177;
-    let t180 = t145 * t154;
-    let t181 = t144 * t153;
-    let t182 = t180 + t181;
-    let t183 = k.k[15] * t182;
-    let t184 = t153 * k.k[17];
-    let t185 = t152 + t158;
-    let t186 = t172 + t176;
-    let t187 = t169 - t186;
-    let t188 = k.k[12] + t183;
-    let t189 = t179 - t188;
-    let t190 = t179 + k.k[16];
-    let t191 = t190 - t184;
-    let t192 = t183 + t184;
-    let t193 = k.k[18] - t192;
-    let t194 = t185 - t149;
-    let t195 = t189 + t191;
-    let t196 = t193 + t195;
-    let t197 = t56 * t110;
-    let t198 = k.k[1] * t197;
-    let t199 = t1 * t145;
-    let t200 = t0 * t144;
-    let t201 = t199 + t200;
-    let t202 = t112 * t201;
-    let t203 = k.k[2] * t202;
-    let t204 = t1 * t113;
-    let t205 = k.k[3] * t204;
-    let t206 = t0 * t113;
-    let t207 = k.k[4] * t206;
-    let t208 = t1 * t154;
-    let t209 = t0 * t153;
-    let t210 = t208 + t209;
-    let t211 = t115 * t210;
-    let t212 = k.k[5] * t211;
-    let t213 = t117 * k.k[6];
-    let t214 = t198 + t203;
-    let t215 = t207 + t214;
-    let t216 = t213 + t215;
-    let t217 = t205 + t212;
-    let t218 = t216 - t217;
-    let t219 = t144 * t165;
-    let t220 = t145 * t162;
-    let t221 = t219 + t220;
-    let t222 = k.k[8] * t221;
-    let t223 = t112 * t222;
-    let t224 = t162 * k.k[9];
-    let t225 = t113 * t224;
-    let t226 = t165 * k.k[10];
-    let t227 = t113 * t226;
-    let t228 = t153 * t165;
-    let t229 = t154 * t162;
-    let t230 = t228 + t229;
-    let t231 = k.k[11] * t230;
-    let t232 = t115 * t231;
-    let t233 = t225 + t232;
-    let t234 = t223 + t227;
-    let t235 = t233 - t234;
-    let t236 = t110 * t222;
-    let t237 = t144 * k.k[13];
-    let t238 = t113 * t237;
-    let t239 = t145 * k.k[14];
-    let t240 = t113 * t239;
-    let t241 = t144 * t154;
-    let t242 = t145 * t153;
-    let t243 = t241 - t242;
-    let t244 = k.k[15] * t243;
-    let t245 = t115 * t244;
-    let t246 = t238 + t240;
-    let t247 = t245 + t246;
-    let t248 = t236 - t247;
-    let t249 = t110 * t224;
-    let t250 = t110 * t226;
-    let t251 = t112 * t237;
-    let t252 = t112 * t239;
-    let t253 = t154 * k.k[17];
-    let t254 = t115 * t253;
-    let t255 = t250 + t251;
-    let t256 = t252 + t255;
-    let t257 = t249 + t254;
-    let t258 = t256 - t257;
-    let t259 = t110 * t231;
-    let t260 = t112 * t244;
-    let t261 = t113 * t253;
-    let t262 = t260 + t261;
-    let t263 = t262 - t259;
-    let t264 = t248 + t258;
+    let t163 = k.k[8] * t162;
+    let t164 = t159 * k.k[9];
+    let t165 = t156 * k.k[10];
+    let t166 = t164 + t165;
+    let t167 = t148 * t159;
+    let t168 = t147 * t156;
+    let t169 = t167 - t168;
+    let t170 = k.k[11] * t169;
+    let t171 = t139 * k.k[13];
+    let t172 = t138 * k.k[14];
+    let t173 = t172 - t171;
+    let t174 = t139 * t148;
+    let t175 = t138 * t147;
+    let t176 = t174 + t175;
+    let t177 = k.k[15] * t176;
+    let t178 = t147 * k.k[17];
+    let t179 = t146 + t152;
+    let t180 = t166 + t170;
+    let t181 = t163 - t180;
+    let t182 = k.k[12] + t177;
+    let t183 = t173 - t182;
+    let t184 = t173 + k.k[16];
+    let t185 = t184 - t178;
+    let t186 = t177 + t178;
+    let t187 = k.k[18] - t186;
+    let t188 = t179 - t143;
+    let t189 = t183 + t185;
+    let t190 = t187 + t189;
+    let t191 = t52 * t104;
+    let t192 = k.k[1] * t191;
+    let t193 = t1 * t139;
+    let t194 = t0 * t138;
+    let t195 = t193 + t194;
+    let t196 = t106 * t195;
+    let t197 = k.k[2] * t196;
+    let t198 = t1 * t107;
+    let t199 = k.k[3] * t198;
+    let t200 = t0 * t107;
+    let t201 = k.k[4] * t200;
+    let t202 = t1 * t148;
+    let t203 = t0 * t147;
+    let t204 = t202 + t203;
+    let t205 = t109 * t204;
+    let t206 = k.k[5] * t205;
+    let t207 = t111 * k.k[6];
+    let t208 = t197 - t192;
+    let t209 = t201 + t208;
+    let t210 = t209 - t207;
+    let t211 = t199 + t206;
+    let t212 = t210 - t211;
+    let t213 = t138 * t159;
+    let t214 = t139 * t156;
+    let t215 = t213 + t214;
+    let t216 = k.k[8] * t215;
+    let t217 = t106 * t216;
+    let t218 = t156 * k.k[9];
+    let t219 = t107 * t218;
+    let t220 = t159 * k.k[10];
+    let t221 = t107 * t220;
+    let t222 = t147 * t159;
+    let t223 = t148 * t156;
+    let t224 = t222 + t223;
+    let t225 = k.k[11] * t224;
+    let t226 = t109 * t225;
+    let t227 = t219 + t226;
+    let t228 = t217 + t221;
+    let t229 = t227 - t228;
+    let t230 = t104 * t216;
+    let t231 = t138 * k.k[13];
+    let t232 = t107 * t231;
+    let t233 = t139 * k.k[14];
+    let t234 = t107 * t233;
+    let t235 = t138 * t148;
+    let t236 = t139 * t147;
+    let t237 = t235 - t236;
+    let t238 = k.k[15] * t237;
+    let t239 = t109 * t238;
+    let t240 = t232 + t234;
+    let t241 = t239 + t240;
+    let t242 = t230 - t241;
+    let t243 = t104 * t218;
+    let t244 = t104 * t220;
+    let t245 = t106 * t231;
+    let t246 = t106 * t233;
+    let t247 = t148 * k.k[17];
+    let t248 = t109 * t247;
+    let t249 = t244 + t245;
+    let t250 = t246 + t249;
+    let t251 = t243 + t248;
+    let t252 = t250 - t251;
+    let t253 = t104 * t225;
+    let t254 = t106 * t238;
+    let t255 = t107 * t247;
+    let t256 = t254 + t255;
+    let t257 = t256 - t253;
+    let t258 = t242 + t252;
+    let t259 = t257 + t258;
+    let t260 = t0 * k.k[21];
+    let t261 = t142 * k.k[22];
+    let t262 = t151 * k.k[23];
+    let t263 = t1 * k.k[24];
+    let t264 = t260 + t262;
     let t265 = t263 + t264;
-    let t266 = t0 * k.k[21];
-    let t267 = t148 * k.k[22];
-    let t268 = t157 * k.k[23];
-    let t269 = t1 * k.k[24];
-    let t270 = t266 + t268;
-    let t271 = t269 + t270;
-    let t272 = t267 - t271;
-    let t273 = t1 * k.k[21];
-    let t274 = t201 * k.k[22];
-    let t275 = t210 * k.k[23];
-    let t276 = t0 * k.k[24];
-    let t277 = t274 + t276;
-    let t278 = t273 + t275;
-    let t279 = t277 - t278;
-    let t280 = t157 * k.k[28];
-    let t281 = t210 * k.k[28];
-    let t282 = t54 * k.k[25];
-    let t283 = t56 * k.k[25];
-    let t284 = t55 * k.k[26];
-    let t285 = t57 * k.k[26];
-    let t286 = t76 * t143;
-    let t287 = k.k[0] - t286;
-    let t288 = t77 * t159;
-    let t289 = t287 - t288;
-    let t290 = t76 * t187;
-    let t291 = t194 + t290;
-    let t292 = t80 * t187;
-    let t293 = t196 - t292;
-    let t294 = t76 * t169;
-    let t295 = t294 - t149;
-    let t296 = t80 * t169;
-    let t297 = t189 - t296;
-    let t298 = t86 * t169;
-    let t299 = k.k[12] + t298;
-    let t300 = t76 * t176;
-    let t301 = t158 - t300;
-    let t302 = t80 * t176;
-    let t303 = t193 + t302;
-    let t304 = t86 * t176;
-    let t305 = t304 - t183;
-    let t306 = t92 * t176;
-    let t307 = k.k[18] + t306;
-    let t308 = t76 * k.k[7];
-    let t309 = t143 + t308;
-    let t310 = t80 * k.k[7];
-    let t311 = t187 + t310;
-    let t312 = t86 * k.k[7];
-    let t313 = t169 + t312;
-    let t314 = t92 * k.k[7];
-    let t315 = t314 - t176;
-    let t316 = t77 * k.k[19];
-    let t317 = t159 + t316;
-    let t318 = t83 * k.k[19];
-    let t319 = t89 * k.k[19];
-    let t320 = t95 * k.k[19];
-    let t321 = t76 * t309;
-    let t322 = t289 - t321;
-    let t323 = t77 * t317;
-    let t324 = t322 - t323;
-    let t325 = t80 * t309;
-    let t326 = t291 + t325;
-    let t327 = t83 * t317;
-    let t328 = t326 + t327;
-    let t329 = t80 * t311;
-    let t330 = t293 - t329;
-    let t331 = t83 * t318;
+    let t266 = t261 - t265;
+    let t267 = t1 * k.k[21];
+    let t268 = t195 * k.k[22];
+    let t269 = t204 * k.k[23];
+    let t270 = t0 * k.k[24];
+    let t271 = t268 + t270;
+    let t272 = t267 + t269;
+    let t273 = t271 - t272;
+    let t274 = t151 * k.k[28];
+    let t275 = t204 * k.k[28];
+    let t276 = t53 * k.k[25];
+    let t277 = t52 * k.k[25];
+    let t278 = t58 * k.k[26];
+    let t279 = t57 * k.k[26];
+    let t280 = t78 * t137;
+    let t281 = t188 + t280;
+    let t282 = t81 * t153;
+    let t283 = t281 + t282;
+    let t284 = t84 * t137;
+    let t285 = t284 - t143;
+    let t286 = t87 * t153;
+    let t287 = t285 + t286;
+    let t288 = t90 * t137;
+    let t289 = t152 + t288;
+    let t290 = t93 * t153;
+    let t291 = t289 + t290;
+    let t292 = t78 * t181;
+    let t293 = t190 - t292;
+    let t294 = t78 * t163;
+    let t295 = t183 - t294;
+    let t296 = t84 * t163;
+    let t297 = k.k[12] + t296;
+    let t298 = t78 * t170;
+    let t299 = t187 + t298;
+    let t300 = t84 * t170;
+    let t301 = t300 - t177;
+    let t302 = t90 * t170;
+    let t303 = k.k[18] + t302;
+    let t304 = t78 * k.k[7];
+    let t305 = t181 + t304;
+    let t306 = t84 * k.k[7];
+    let t307 = t163 + t306;
+    let t308 = t90 * k.k[7];
+    let t309 = t308 - t170;
+    let t310 = t81 * k.k[19];
+    let t311 = t87 * k.k[19];
+    let t312 = t93 * k.k[19];
+    let t313 = t78 * t305;
+    let t314 = t293 - t313;
+    let t315 = t81 * t310;
+    let t316 = t314 - t315;
+    let t317 = t84 * t305;
+    let t318 = t295 - t317;
+    let t319 = t87 * t310;
+    let t320 = t318 - t319;
+    let t321 = t84 * t307;
+    let t322 = t297 + t321;
+    let t323 = t87 * t311;
+    let t324 = t322 + t323;
+    let t325 = t90 * t305;
+    let t326 = t299 - t325;
+    let t327 = t93 * t310;
+    let t328 = t326 - t327;
+    let t329 = t90 * t307;
+    let t330 = t301 - t329;
+    let t331 = t93 * t311;
     let t332 = t330 - t331;
-    let t333 = t86 * t309;
-    let t334 = t295 + t333;
-    let t335 = t89 * t317;
-    let t336 = t334 + t335;
-    let t337 = t86 * t311;
-    let t338 = t297 - t337;
-    let t339 = t89 * t318;
+    let t333 = t90 * t309;
+    let t334 = t303 - t333;
+    let t335 = t93 * t312;
+    let t336 = t334 - t335;
+    let t337 = t78 * t276;
+    let t338 = t266 - t337;
+    let t339 = t81 * t278;
     let t340 = t338 - t339;
-    let t341 = t86 * t313;
-    let t342 = t299 + t341;
-    let t343 = t89 * t319;
-    let t344 = t342 + t343;
-    let t345 = t92 * t309;
-    let t346 = t301 + t345;
-    let t347 = t95 * t317;
-    let t348 = t346 + t347;
-    let t349 = t92 * t311;
-    let t350 = t303 - t349;
-    let t351 = t95 * t318;
-    let t352 = t350 - t351;
-    let t353 = t92 * t313;
-    let t354 = t305 - t353;
-    let t355 = t95 * t319;
-    let t356 = t354 - t355;
-    let t357 = t92 * t315;
-    let t358 = t307 - t357;
-    let t359 = t95 * t320;
-    let t360 = t358 - t359;
-    let t361 = t76 * t282;
-    let t362 = k.k[27] + t361;
-    let t363 = t77 * t284;
-    let t364 = t362 + t363;
-    let t365 = t80 * t282;
-    let t366 = t272 - t365;
-    let t367 = t83 * t284;
-    let t368 = t366 - t367;
-    let t369 = t86 * t282;
-    let t370 = t267 - t369;
-    let t371 = t89 * t284;
-    let t372 = t370 - t371;
-    let t373 = t92 * t282;
-    let t374 = t280 - t373;
-    let t375 = t95 * t284;
-    let t376 = t374 - t375;
-    let t377 = t76 * t283;
-    let t378 = t77 * t285;
-    let t379 = t377 + t378;
-    let t380 = t80 * t283;
-    let t381 = t279 - t380;
-    let t382 = t83 * t285;
-    let t383 = t381 - t382;
-    let t384 = t86 * t283;
-    let t385 = t274 - t384;
-    let t386 = t89 * t285;
-    let t387 = t385 - t386;
-    let t388 = t92 * t283;
-    let t389 = t281 - t388;
-    let t390 = t95 * t285;
-    let t391 = t389 - t390;
-    let t392 = t139 * t143;
-    let t393 = t142 * t159;
-    let t394 = t392 + t393;
-    let t395 = t218 + t394;
-    let t396 = t139 * t187;
-    let t397 = t265 - t396;
-    let t398 = t139 * t169;
-    let t399 = t248 - t398;
-    let t400 = t139 * t176;
-    let t401 = t263 + t400;
-    let t402 = t139 * k.k[7];
-    let t403 = t235 + t402;
-    let t404 = t142 * k.k[19];
-    let t405 = t76 * t403;
-    let t406 = t395 + t405;
-    let t407 = t77 * t404;
-    let t408 = t406 + t407;
-    let t409 = t80 * t403;
-    let t410 = t397 - t409;
-    let t411 = t83 * t404;
-    let t412 = t410 - t411;
-    let t413 = t86 * t403;
-    let t414 = t399 - t413;
-    let t415 = t89 * t404;
-    let t416 = t414 - t415;
-    let t417 = t92 * t403;
-    let t418 = t401 - t417;
-    let t419 = t95 * t404;
-    let t420 = t418 - t419;
-    let t421 = k.k[29] * u[0];
-    let t422 = k.k[30] * u[0];
-    let t423 = k.k[29] * u[1];
-    let t424 = k.k[29] * u[2];
-    let t425 = t364 * a[0];
-    let t426 = t379 * a[1];
-    let t427 = t425 + t426;
-    let t428 = t421 - t408;
-    let t429 = t428 - t427;
-    let t430 = t368 * a[0];
-    let t431 = t383 * a[1];
-    let t432 = t430 + t431;
-    let t433 = t422 - t412;
-    let t434 = t433 - t432;
-    let t435 = t372 * a[0];
-    let t436 = t387 * a[1];
-    let t437 = t435 + t436;
-    let t438 = t423 - t416;
-    let t439 = t438 - t437;
-    let t440 = t376 * a[0];
-    let t441 = t391 * a[1];
-    let t442 = t440 + t441;
-    let t443 = t424 - t420;
-    let t444 = t443 - t442;
-    let t445 = t324 * t332;
-    let t446 = t328 * t328;
-    let t447 = t445 - t446;
-    let t448 = ::nalgebra::convert::<f64, T>(1f64) / t447;
-    let t449 = t332 * t448;
-    let t450 = t328 * t448;
-    let t451 = t324 * t448;
-    let t452 = t336 * t449;
-    let t453 = t340 * t450;
-    let t454 = t452 - t453;
-    let t455 = t336 * t450;
-    let t456 = t340 * t451;
-    let t457 = t456 - t455;
-    let t458 = t348 * t449;
-    let t459 = t352 * t450;
-    let t460 = t458 - t459;
-    let t461 = t348 * t450;
-    let t462 = t352 * t451;
-    let t463 = t462 - t461;
-    let t464 = t336 * t454;
-    let t465 = t344 + t464;
-    let t466 = t340 * t457;
-    let t467 = t465 + t466;
-    let t468 = t348 * t454;
-    let t469 = t356 - t468;
-    let t470 = t352 * t457;
-    let t471 = t469 - t470;
-    let t472 = t348 * t460;
-    let t473 = t360 - t472;
-    let t474 = t352 * t463;
-    let t475 = t473 - t474;
-    let t476 = t467 * t475;
-    let t477 = t471 * t471;
-    let t478 = t476 + t477;
-    let t479 = ::nalgebra::convert::<f64, T>(1f64) / t478;
-    let t480 = t475 * t479;
-    let t481 = t471 * t479;
-    let t482 = t467 * t479;
-    let t483 = t429 * t454;
-    let t484 = t439 - t483;
-    let t485 = t434 * t457;
-    let t486 = t484 - t485;
-    let t487 = t429 * t460;
-    let t488 = t444 - t487;
-    let t489 = t434 * t463;
-    let t490 = t488 - t489;
-    let t491 = t429 * t449;
-    let t492 = t434 * t450;
-    let t493 = t491 - t492;
-    let t494 = t429 * t450;
-    let t495 = t434 * t451;
-    let t496 = t495 - t494;
-    let t497 = t480 * t486;
-    let t498 = t481 * t490;
-    let t499 = t498 - t497;
-    let t500 = t481 * t486;
-    let t501 = t482 * t490;
-    let t502 = t500 + t501;
-    let t503 = t454 * t499;
-    let t504 = t493 - t503;
-    let t505 = t460 * t502;
-    let t506 = t504 - t505;
-    let t507 = t457 * t499;
-    let t508 = t496 - t507;
-    let t509 = t463 * t502;
-    let t510 = t508 - t509;
-    let t511 = k.k[55] + k.k[59];
-    let t512 = t22 * t511;
-    let t513 = t512 + t512;
-    let t514 = ::nalgebra::convert::<f64, T>(0.5f64) * t513;
-    let t515 = t27 * t513;
-    let t516 = t31 * t514;
-    let t517 = t516 + t516;
-    let t518 = t515 - t517;
-    let t519 = t35 + t35;
-    let t520 = ::nalgebra::convert::<f64, T>(1f64) / t519;
-    let t521 = t518 * t520;
-    let t522 = t31 * t511;
-    let t523 = t22 * t514;
-    let t524 = t522 + t523;
-    let t525 = t23 * t514;
-    let t526 = t23 * t521;
-    let t527 = t35 * t511;
-    let t528 = t22 * t521;
-    let t529 = t527 + t528;
-    let t530 = t524 + t526;
-    let t531 = t525 - t529;
-    let t532 = t26 * t511;
-    let t533 = t22 * t513;
-    let t534 = t532 + t533;
-    let t535 = t23 * t513;
-    let t536 = t530 - t534;
-    let t537 = t531 - t535;
-    let t538 = k.k[60] * t530;
-    let t539 = k.k[60] * t531;
-    let t540 = t47 * t47;
-    let t541 = t48 * t48;
-    let t542 = t540 + t541;
-    let t543 = ::nalgebra::convert::<f64, T>(1f64) / t542;
-    let t544 = t47 * t538;
-    let t545 = t48 * t539;
-    let t546 = t544 + t545;
-    let t547 = t543 * t546;
-    let t548 = k.k[61] * t536;
-    let t549 = k.k[61] * t537;
-    let t550 = t51 * t51;
-    let t551 = t52 * t52;
+    let t341 = t84 * t276;
+    let t342 = t261 - t341;
+    let t343 = t87 * t278;
+    let t344 = t342 - t343;
+    let t345 = t90 * t276;
+    let t346 = t274 - t345;
+    let t347 = t93 * t278;
+    let t348 = t346 - t347;
+    let t349 = t78 * t277;
+    let t350 = t273 + t349;
+    let t351 = t81 * t279;
+    let t352 = t350 + t351;
+    let t353 = t84 * t277;
+    let t354 = t268 + t353;
+    let t355 = t87 * t279;
+    let t356 = t354 + t355;
+    let t357 = t90 * t277;
+    let t358 = t275 + t357;
+    let t359 = t93 * t279;
+    let t360 = t358 + t359;
+    let t361 = t133 * t137;
+    let t362 = t136 * t153;
+    let t363 = t361 + t362;
+    let t364 = t212 + t363;
+    let t365 = t133 * t181;
+    let t366 = t259 - t365;
+    let t367 = t133 * t163;
+    let t368 = t242 - t367;
+    let t369 = t133 * t170;
+    let t370 = t257 + t369;
+    let t371 = t133 * k.k[7];
+    let t372 = t229 + t371;
+    let t373 = t136 * k.k[19];
+    let t374 = t78 * t372;
+    let t375 = t366 - t374;
+    let t376 = t81 * t373;
+    let t377 = t375 - t376;
+    let t378 = t84 * t372;
+    let t379 = t368 - t378;
+    let t380 = t87 * t373;
+    let t381 = t379 - t380;
+    let t382 = t90 * t372;
+    let t383 = t370 - t382;
+    let t384 = t93 * t373;
+    let t385 = t383 - t384;
+    let t386 = k.k[29] * u[0];
+    let t387 = k.k[30] * u[0];
+    let t388 = k.k[29] * u[1];
+    let t389 = k.k[29] * u[2];
+    let t390 = k.k[27] * a[0];
+    let t391 = t386 - t364;
+    let t392 = t391 - t390;
+    let t393 = t340 * a[0];
+    let t394 = t352 * a[1];
+    let t395 = t393 + t394;
+    let t396 = t387 - t377;
+    let t397 = t396 - t395;
+    let t398 = t344 * a[0];
+    let t399 = t356 * a[1];
+    let t400 = t398 + t399;
+    let t401 = t388 - t381;
+    let t402 = t401 - t400;
+    let t403 = t348 * a[0];
+    let t404 = t360 * a[1];
+    let t405 = t403 + t404;
+    let t406 = t389 - t385;
+    let t407 = t406 - t405;
+    let t408 = k.k[0] * t316;
+    let t409 = t283 * t283;
+    let t410 = t408 - t409;
+    let t411 = ::nalgebra::convert::<f64, T>(1f64) / t410;
+    let t412 = t316 * t411;
+    let t413 = t283 * t411;
+    let t414 = k.k[0] * t411;
+    let t415 = t287 * t412;
+    let t416 = t320 * t413;
+    let t417 = t415 - t416;
+    let t418 = t287 * t413;
+    let t419 = t320 * t414;
+    let t420 = t419 - t418;
+    let t421 = t291 * t412;
+    let t422 = t328 * t413;
+    let t423 = t421 - t422;
+    let t424 = t291 * t413;
+    let t425 = t328 * t414;
+    let t426 = t425 - t424;
+    let t427 = t287 * t417;
+    let t428 = t324 + t427;
+    let t429 = t320 * t420;
+    let t430 = t428 + t429;
+    let t431 = t291 * t417;
+    let t432 = t332 - t431;
+    let t433 = t328 * t420;
+    let t434 = t432 - t433;
+    let t435 = t291 * t423;
+    let t436 = t336 - t435;
+    let t437 = t328 * t426;
+    let t438 = t436 - t437;
+    let t439 = t430 * t438;
+    let t440 = t434 * t434;
+    let t441 = t439 + t440;
+    let t442 = ::nalgebra::convert::<f64, T>(1f64) / t441;
+    let t443 = t438 * t442;
+    let t444 = t434 * t442;
+    let t445 = t430 * t442;
+    let t446 = t392 * t417;
+    let t447 = t402 - t446;
+    let t448 = t397 * t420;
+    let t449 = t447 - t448;
+    let t450 = t392 * t423;
+    let t451 = t407 - t450;
+    let t452 = t397 * t426;
+    let t453 = t451 - t452;
+    let t454 = t392 * t412;
+    let t455 = t397 * t413;
+    let t456 = t454 - t455;
+    let t457 = t392 * t413;
+    let t458 = t397 * t414;
+    let t459 = t458 - t457;
+    let t460 = t443 * t449;
+    let t461 = t444 * t453;
+    let t462 = t461 - t460;
+    let t463 = t444 * t449;
+    let t464 = t445 * t453;
+    let t465 = t463 + t464;
+    let t466 = t417 * t462;
+    let t467 = t456 - t466;
+    let t468 = t423 * t465;
+    let t469 = t467 - t468;
+    let t470 = t420 * t462;
+    let t471 = t459 - t470;
+    let t472 = t426 * t465;
+    let t473 = t471 - t472;
+    let t474 = k.k[55] + k.k[59];
+    let t475 = t22 * t474;
+    let t476 = t475 + t475;
+    let t477 = ::nalgebra::convert::<f64, T>(0.5f64) * t476;
+    let t478 = t27 * t476;
+    let t479 = t31 * t477;
+    let t480 = t479 + t479;
+    let t481 = t478 - t480;
+    let t482 = t35 + t35;
+    let t483 = ::nalgebra::convert::<f64, T>(1f64) / t482;
+    let t484 = t481 * t483;
+    let t485 = t31 * t474;
+    let t486 = t22 * t477;
+    let t487 = t485 + t486;
+    let t488 = t23 * t477;
+    let t489 = t23 * t484;
+    let t490 = t35 * t474;
+    let t491 = t22 * t484;
+    let t492 = t490 + t491;
+    let t493 = t487 + t489;
+    let t494 = t488 - t492;
+    let t495 = t26 * t474;
+    let t496 = t22 * t476;
+    let t497 = t495 + t496;
+    let t498 = t23 * t476;
+    let t499 = t493 - t497;
+    let t500 = t494 - t498;
+    let t501 = t46 * t476;
+    let t502 = t48 * t501;
+    let t503 = t48 * t502;
+    let t504 = k.k[60] * t493;
+    let t505 = k.k[60] * t494;
+    let t506 = t28 * t503;
+    let t507 = t51 * t504;
+    let t508 = t49 * t506;
+    let t509 = t507 - t508;
+    let t510 = t51 * t505;
+    let t511 = t50 * t506;
+    let t512 = t510 - t511;
+    let t513 = k.k[61] * t499;
+    let t514 = k.k[61] * t500;
+    let t515 = t27 * t503;
+    let t516 = t56 * t513;
+    let t517 = t54 * t515;
+    let t518 = t516 - t517;
+    let t519 = t56 * t514;
+    let t520 = t55 * t515;
+    let t521 = t519 - t520;
+    let t522 = k.k[54] * t512;
+    let t523 = k.k[54] * t509;
+    let t524 = k.k[58] * t521;
+    let t525 = k.k[58] * t518;
+    let t526 = t67 * t522;
+    let t527 = t59 * t525;
+    let t528 = t526 + t527;
+    let t529 = t66 * t523;
+    let t530 = t60 * t524;
+    let t531 = t529 + t530;
+    let t532 = t528 - t531;
+    let t533 = t71 * t532;
+    let t534 = t71 * t533;
+    let t535 = t71 * t525;
+    let t536 = t67 * t534;
+    let t537 = t535 - t536;
+    let t538 = t71 * t524;
+    let t539 = t66 * t534;
+    let t540 = t538 - t539;
+    let t541 = t71 * t523;
+    let t542 = t60 * t534;
+    let t543 = t541 - t542;
+    let t544 = t71 * t522;
+    let t545 = t59 * t534;
+    let t546 = t544 - t545;
+    let t547 = t62 * t537;
+    let t548 = t64 * t540;
+    let t549 = t547 + t548;
+    let t550 = t62 * t543;
+    let t551 = t64 * t546;
     let t552 = t550 + t551;
-    let t553 = ::nalgebra::convert::<f64, T>(1f64) / t552;
-    let t554 = t51 * t548;
-    let t555 = t52 * t549;
-    let t556 = t554 + t555;
-    let t557 = t553 * t556;
-    let t558 = t56 * t547;
-    let t559 = t57 * t557;
-    let t560 = t54 * t547;
-    let t561 = t55 * t557;
-    let t562 = k.k[54] * t558;
-    let t563 = k.k[54] * t560;
-    let t564 = k.k[58] * t559;
-    let t565 = k.k[58] * t561;
-    let t566 = t66 * t562;
-    let t567 = t58 * t565;
-    let t568 = t566 - t567;
-    let t569 = t65 * t563;
-    let t570 = t59 * t564;
-    let t571 = t570 - t569;
-    let t572 = t571 - t568;
-    let t573 = t70 * t572;
-    let t574 = t70 * t573;
-    let t575 = t70 * t565;
-    let t576 = t66 * t574;
-    let t577 = t575 + t576;
-    let t578 = t70 * t564;
-    let t579 = t65 * t574;
-    let t580 = t578 - t579;
-    let t581 = t70 * t563;
-    let t582 = t59 * t574;
-    let t583 = t581 + t582;
-    let t584 = t70 * t562;
-    let t585 = t58 * t574;
-    let t586 = t584 - t585;
-    let t587 = t75 * t577;
-    let t588 = t75 * t583;
-    let t589 = t61 * t577;
-    let t590 = t63 * t580;
-    let t591 = t589 + t590;
-    let t592 = t61 * t583;
-    let t593 = t63 * t586;
-    let t594 = t592 + t593;
-    let t595 = t10 * t577;
-    let t596 = t8 * t580;
+    let t553 = t10 * t537;
+    let t554 = t8 * t540;
+    let t555 = t553 + t554;
+    let t556 = t10 * t543;
+    let t557 = t8 * t546;
+    let t558 = t556 + t557;
+    let t559 = t63 * t537;
+    let t560 = t65 * t540;
+    let t561 = t559 + t560;
+    let t562 = t63 * t543;
+    let t563 = t65 * t546;
+    let t564 = t562 + t563;
+    let t565 = qd[1] * t549;
+    let t566 = qd[2] * t555;
+    let t567 = t565 + t566;
+    let t568 = qd[3] * t561;
+    let t569 = t567 + t568;
+    let t570 = qd[1] * t552;
+    let t571 = qd[2] * t558;
+    let t572 = t570 + t571;
+    let t573 = qd[3] * t564;
+    let t574 = t572 + t573;
+    let t575 = t98 * t569;
+    let t576 = t575 + t575;
+    let t577 = t103 * t574;
+    let t578 = t577 + t577;
+    let t579 = t110 * t518;
+    let t580 = t57 * t578;
+    let t581 = t579 + t580;
+    let t582 = t110 * t521;
+    let t583 = t58 * t578;
+    let t584 = t582 + t583;
+    let t585 = t104 * t522;
+    let t586 = t59 * t576;
+    let t587 = t585 + t586;
+    let t588 = t104 * t523;
+    let t589 = t60 * t576;
+    let t590 = t588 + t589;
+    let t591 = k.k[61] * t581;
+    let t592 = k.k[58] * t584;
+    let t593 = t590 + t591;
+    let t594 = t587 - t592;
+    let t595 = t129 * t537;
+    let t596 = t72 * t593;
     let t597 = t595 + t596;
-    let t598 = t10 * t583;
-    let t599 = t8 * t586;
+    let t598 = t130 * t540;
+    let t599 = t73 * t594;
     let t600 = t598 + t599;
-    let t601 = t62 * t577;
-    let t602 = t64 * t580;
-    let t603 = t601 + t602;
-    let t604 = t62 * t583;
-    let t605 = t64 * t586;
-    let t606 = t604 + t605;
-    let t607 = qd[0] * t587;
-    let t608 = qd[1] * t591;
-    let t609 = t607 + t608;
-    let t610 = qd[2] * t597;
-    let t611 = t609 + t610;
-    let t612 = qd[3] * t603;
+    let t601 = t597 + t600;
+    let t602 = t129 * t543;
+    let t603 = t74 * t593;
+    let t604 = t602 + t603;
+    let t605 = t130 * t546;
+    let t606 = t75 * t594;
+    let t607 = t605 + t606;
+    let t608 = t604 + t607;
+    let t609 = k.k[1] * t512;
+    let t610 = k.k[6] * t521;
+    let t611 = t1 * t512;
+    let t612 = t0 * t509;
     let t613 = t611 + t612;
-    let t614 = qd[0] * t588;
-    let t615 = qd[1] * t594;
-    let t616 = t614 + t615;
-    let t617 = qd[2] * t600;
-    let t618 = t616 + t617;
-    let t619 = qd[3] * t606;
-    let t620 = t618 + t619;
-    let t621 = t102 * t613;
-    let t622 = t621 + t621;
-    let t623 = t109 * t620;
-    let t624 = t623 + t623;
-    let t625 = t116 * t561;
-    let t626 = t57 * t624;
-    let t627 = t625 + t626;
-    let t628 = t116 * t559;
-    let t629 = t55 * t624;
-    let t630 = t628 - t629;
-    let t631 = t110 * t562;
-    let t632 = t58 * t622;
-    let t633 = t631 - t632;
-    let t634 = t110 * t563;
-    let t635 = t59 * t622;
-    let t636 = t634 + t635;
-    let t637 = k.k[61] * t627;
-    let t638 = k.k[58] * t630;
-    let t639 = t636 + t637;
-    let t640 = t633 - t638;
-    let t641 = t135 * t577;
-    let t642 = t71 * t639;
-    let t643 = t642 - t641;
-    let t644 = t136 * t580;
-    let t645 = t72 * t640;
-    let t646 = t644 + t645;
-    let t647 = t646 - t643;
-    let t648 = t135 * t583;
-    let t649 = t73 * t639;
-    let t650 = t649 - t648;
-    let t651 = t136 * t586;
-    let t652 = t74 * t640;
-    let t653 = t651 + t652;
-    let t654 = t653 - t650;
-    let t655 = k.k[1] * t558;
-    let t656 = k.k[6] * t559;
-    let t657 = t1 * t558;
-    let t658 = t0 * t560;
-    let t659 = t657 + t658;
-    let t660 = t0 * t558;
-    let t661 = t1 * t560;
-    let t662 = t660 - t661;
-    let t663 = t145 * t662;
-    let t664 = t144 * t659;
-    let t665 = t663 - t664;
-    let t666 = k.k[8] * t665;
-    let t667 = k.k[9] * t662;
-    let t668 = k.k[10] * t659;
-    let t669 = t667 + t668;
-    let t670 = t154 * t662;
-    let t671 = t153 * t659;
-    let t672 = t670 - t671;
-    let t673 = k.k[11] * t672;
-    let t674 = t669 + t673;
-    let t675 = t666 - t674;
-    let t676 = t110 * t560;
-    let t677 = t56 * t622;
-    let t678 = t676 + t677;
-    let t679 = k.k[1] * t678;
-    let t680 = k.k[6] * t627;
+    let t614 = t0 * t512;
+    let t615 = t1 * t509;
+    let t616 = t614 - t615;
+    let t617 = t139 * t616;
+    let t618 = t138 * t613;
+    let t619 = t617 - t618;
+    let t620 = k.k[8] * t619;
+    let t621 = k.k[9] * t616;
+    let t622 = k.k[10] * t613;
+    let t623 = t621 + t622;
+    let t624 = t148 * t616;
+    let t625 = t147 * t613;
+    let t626 = t624 - t625;
+    let t627 = k.k[11] * t626;
+    let t628 = t623 + t627;
+    let t629 = t620 - t628;
+    let t630 = t104 * t509;
+    let t631 = t52 * t576;
+    let t632 = t630 + t631;
+    let t633 = k.k[1] * t632;
+    let t634 = k.k[6] * t581;
+    let t635 = t633 + t634;
+    let t636 = t138 * t616;
+    let t637 = t139 * t613;
+    let t638 = t636 + t637;
+    let t639 = k.k[8] * t638;
+    let t640 = t106 * t639;
+    let t641 = k.k[9] * t613;
+    let t642 = t107 * t641;
+    let t643 = k.k[10] * t616;
+    let t644 = t107 * t643;
+    let t645 = t147 * t616;
+    let t646 = t148 * t613;
+    let t647 = t645 + t646;
+    let t648 = k.k[11] * t647;
+    let t649 = t109 * t648;
+    let t650 = t642 + t649;
+    let t651 = t640 + t644;
+    let t652 = t650 - t651;
+    let t653 = t216 * t576;
+    let t654 = t104 * t639;
+    let t655 = t653 + t654;
+    let t656 = t218 * t576;
+    let t657 = t104 * t641;
+    let t658 = t656 + t657;
+    let t659 = t220 * t576;
+    let t660 = t104 * t643;
+    let t661 = t659 + t660;
+    let t662 = t661 - t658;
+    let t663 = t225 * t576;
+    let t664 = t104 * t648;
+    let t665 = t663 + t664;
+    let t666 = t655 + t662;
+    let t667 = t666 - t665;
+    let t668 = k.k[25] * t512;
+    let t669 = k.k[25] * t509;
+    let t670 = k.k[26] * t521;
+    let t671 = k.k[26] * t518;
+    let t672 = t137 * t549;
+    let t673 = t78 * t609;
+    let t674 = t672 + t673;
+    let t675 = t153 * t552;
+    let t676 = t81 * t610;
+    let t677 = t675 + t676;
+    let t678 = t674 + t677;
+    let t679 = t137 * t555;
+    let t680 = t84 * t609;
     let t681 = t679 + t680;
-    let t682 = t144 * t662;
-    let t683 = t145 * t659;
+    let t682 = t153 * t558;
+    let t683 = t87 * t610;
     let t684 = t682 + t683;
-    let t685 = k.k[8] * t684;
-    let t686 = t112 * t685;
-    let t687 = k.k[9] * t659;
-    let t688 = t113 * t687;
-    let t689 = k.k[10] * t662;
-    let t690 = t113 * t689;
-    let t691 = t153 * t662;
-    let t692 = t154 * t659;
-    let t693 = t691 + t692;
-    let t694 = k.k[11] * t693;
-    let t695 = t115 * t694;
-    let t696 = t688 + t695;
-    let t697 = t686 + t690;
-    let t698 = t696 - t697;
-    let t699 = t222 * t622;
-    let t700 = t110 * t685;
-    let t701 = t700 - t699;
-    let t702 = t224 * t622;
-    let t703 = t110 * t687;
-    let t704 = t703 - t702;
-    let t705 = t226 * t622;
-    let t706 = t110 * t689;
-    let t707 = t706 - t705;
-    let t708 = t707 - t704;
-    let t709 = t231 * t622;
-    let t710 = t110 * t694;
-    let t711 = t710 - t709;
-    let t712 = t701 + t708;
-    let t713 = t712 - t711;
-    let t714 = k.k[25] * t558;
-    let t715 = k.k[25] * t560;
-    let t716 = k.k[26] * t559;
-    let t717 = k.k[26] * t561;
-    let t718 = t143 * t587;
-    let t719 = t76 * t655;
-    let t720 = t719 - t718;
-    let t721 = t159 * t588;
-    let t722 = t77 * t656;
-    let t723 = t722 - t721;
-    let t724 = t720 + t723;
-    let t725 = t187 * t587;
-    let t726 = t76 * t675;
-    let t727 = t726 - t725;
-    let t728 = t187 * t591;
-    let t729 = t80 * t675;
+    let t685 = t681 + t684;
+    let t686 = t137 * t561;
+    let t687 = t90 * t609;
+    let t688 = t686 + t687;
+    let t689 = t153 * t564;
+    let t690 = t93 * t610;
+    let t691 = t689 + t690;
+    let t692 = t688 + t691;
+    let t693 = t181 * t549;
+    let t694 = t78 * t629;
+    let t695 = t693 + t694;
+    let t696 = t163 * t549;
+    let t697 = t78 * t620;
+    let t698 = t696 + t697;
+    let t699 = t163 * t555;
+    let t700 = t84 * t620;
+    let t701 = t699 + t700;
+    let t702 = t170 * t549;
+    let t703 = t78 * t627;
+    let t704 = t702 + t703;
+    let t705 = t170 * t555;
+    let t706 = t84 * t627;
+    let t707 = t705 + t706;
+    let t708 = t170 * t561;
+    let t709 = t90 * t627;
+    let t710 = t708 + t709;
+    let t711 = k.k[7] * t549;
+    let t712 = t629 + t711;
+    let t713 = k.k[7] * t555;
+    let t714 = t620 + t713;
+    let t715 = k.k[7] * t561;
+    let t716 = t715 - t627;
+    let t717 = k.k[19] * t552;
+    let t718 = k.k[19] * t558;
+    let t719 = k.k[19] * t564;
+    let t720 = t305 * t549;
+    let t721 = t78 * t712;
+    let t722 = t720 + t721;
+    let t723 = t695 + t722;
+    let t724 = t310 * t552;
+    let t725 = t81 * t717;
+    let t726 = t724 + t725;
+    let t727 = t723 + t726;
+    let t728 = t305 * t555;
+    let t729 = t84 * t712;
     let t730 = t728 + t729;
-    let t731 = t169 * t587;
-    let t732 = t76 * t666;
-    let t733 = t732 - t731;
-    let t734 = t169 * t591;
-    let t735 = t80 * t666;
-    let t736 = t734 + t735;
-    let t737 = t169 * t597;
-    let t738 = t86 * t666;
-    let t739 = t737 + t738;
-    let t740 = t176 * t587;
-    let t741 = t76 * t673;
-    let t742 = t741 - t740;
-    let t743 = t176 * t591;
-    let t744 = t80 * t673;
-    let t745 = t743 + t744;
-    let t746 = t176 * t597;
-    let t747 = t86 * t673;
-    let t748 = t746 + t747;
-    let t749 = t176 * t603;
-    let t750 = t92 * t673;
-    let t751 = t749 + t750;
-    let t752 = k.k[7] * t587;
-    let t753 = t655 - t752;
-    let t754 = k.k[7] * t591;
-    let t755 = t675 + t754;
-    let t756 = k.k[7] * t597;
-    let t757 = t666 + t756;
-    let t758 = k.k[7] * t603;
-    let t759 = t758 - t673;
-    let t760 = k.k[19] * t588;
-    let t761 = t656 - t760;
-    let t762 = k.k[19] * t594;
-    let t763 = k.k[19] * t600;
-    let t764 = k.k[19] * t606;
-    let t765 = t309 * t587;
-    let t766 = t76 * t753;
-    let t767 = t766 - t765;
-    let t768 = t724 + t767;
-    let t769 = t317 * t588;
-    let t770 = t77 * t761;
-    let t771 = t770 - t769;
-    let t772 = t768 + t771;
-    let t773 = t309 * t591;
-    let t774 = t80 * t753;
-    let t775 = t773 + t774;
-    let t776 = t727 + t775;
-    let t777 = t317 * t594;
-    let t778 = t83 * t761;
-    let t779 = t777 + t778;
-    let t780 = t776 + t779;
-    let t781 = t311 * t591;
-    let t782 = t80 * t755;
-    let t783 = t781 + t782;
-    let t784 = t730 + t783;
-    let t785 = t318 * t594;
-    let t786 = t83 * t762;
+    let t731 = t698 + t730;
+    let t732 = t310 * t558;
+    let t733 = t87 * t717;
+    let t734 = t732 + t733;
+    let t735 = t731 + t734;
+    let t736 = t307 * t555;
+    let t737 = t84 * t714;
+    let t738 = t736 + t737;
+    let t739 = t701 + t738;
+    let t740 = t311 * t558;
+    let t741 = t87 * t718;
+    let t742 = t740 + t741;
+    let t743 = t739 + t742;
+    let t744 = t305 * t561;
+    let t745 = t90 * t712;
+    let t746 = t744 + t745;
+    let t747 = t704 - t746;
+    let t748 = t310 * t564;
+    let t749 = t93 * t717;
+    let t750 = t748 + t749;
+    let t751 = t747 - t750;
+    let t752 = t307 * t561;
+    let t753 = t90 * t714;
+    let t754 = t752 + t753;
+    let t755 = t707 - t754;
+    let t756 = t311 * t564;
+    let t757 = t93 * t718;
+    let t758 = t756 + t757;
+    let t759 = t755 - t758;
+    let t760 = t309 * t561;
+    let t761 = t90 * t716;
+    let t762 = t760 + t761;
+    let t763 = t710 - t762;
+    let t764 = t312 * t564;
+    let t765 = t93 * t719;
+    let t766 = t764 + t765;
+    let t767 = t763 - t766;
+    let t768 = t276 * t549;
+    let t769 = t78 * t668;
+    let t770 = t768 + t769;
+    let t771 = t278 * t552;
+    let t772 = t81 * t670;
+    let t773 = t771 + t772;
+    let t774 = t770 + t773;
+    let t775 = t276 * t555;
+    let t776 = t84 * t668;
+    let t777 = t775 + t776;
+    let t778 = t278 * t558;
+    let t779 = t87 * t670;
+    let t780 = t778 + t779;
+    let t781 = t777 + t780;
+    let t782 = t276 * t561;
+    let t783 = t90 * t668;
+    let t784 = t782 + t783;
+    let t785 = t278 * t564;
+    let t786 = t93 * t670;
     let t787 = t785 + t786;
     let t788 = t784 + t787;
-    let t789 = t309 * t597;
-    let t790 = t86 * t753;
+    let t789 = t277 * t549;
+    let t790 = t78 * t669;
     let t791 = t789 + t790;
-    let t792 = t733 + t791;
-    let t793 = t317 * t600;
-    let t794 = t89 * t761;
-    let t795 = t793 + t794;
-    let t796 = t792 + t795;
-    let t797 = t311 * t597;
-    let t798 = t86 * t755;
-    let t799 = t797 + t798;
-    let t800 = t736 + t799;
-    let t801 = t318 * t600;
-    let t802 = t89 * t762;
-    let t803 = t801 + t802;
-    let t804 = t800 + t803;
-    let t805 = t313 * t597;
-    let t806 = t86 * t757;
-    let t807 = t805 + t806;
-    let t808 = t739 + t807;
-    let t809 = t319 * t600;
-    let t810 = t89 * t763;
-    let t811 = t809 + t810;
-    let t812 = t808 + t811;
-    let t813 = t309 * t603;
-    let t814 = t92 * t753;
+    let t792 = t279 * t552;
+    let t793 = t81 * t671;
+    let t794 = t792 + t793;
+    let t795 = t791 + t794;
+    let t796 = t277 * t555;
+    let t797 = t84 * t669;
+    let t798 = t796 + t797;
+    let t799 = t279 * t558;
+    let t800 = t87 * t671;
+    let t801 = t799 + t800;
+    let t802 = t798 + t801;
+    let t803 = t277 * t561;
+    let t804 = t90 * t669;
+    let t805 = t803 + t804;
+    let t806 = t279 * t564;
+    let t807 = t93 * t671;
+    let t808 = t806 + t807;
+    let t809 = t805 + t808;
+    let t810 = t137 * t601;
+    let t811 = t133 * t609;
+    let t812 = t810 + t811;
+    let t813 = t153 * t608;
+    let t814 = t136 * t610;
     let t815 = t813 + t814;
-    let t816 = t815 - t742;
-    let t817 = t317 * t606;
-    let t818 = t95 * t761;
-    let t819 = t817 + t818;
-    let t820 = t816 + t819;
-    let t821 = t311 * t603;
-    let t822 = t92 * t755;
-    let t823 = t821 + t822;
-    let t824 = t745 - t823;
-    let t825 = t318 * t606;
-    let t826 = t95 * t762;
-    let t827 = t825 + t826;
-    let t828 = t824 - t827;
-    let t829 = t313 * t603;
-    let t830 = t92 * t757;
-    let t831 = t829 + t830;
-    let t832 = t748 - t831;
-    let t833 = t319 * t606;
-    let t834 = t95 * t763;
+    let t816 = t812 + t815;
+    let t817 = t816 - t635;
+    let t818 = t181 * t601;
+    let t819 = t133 * t629;
+    let t820 = t818 + t819;
+    let t821 = t667 - t820;
+    let t822 = t163 * t601;
+    let t823 = t133 * t620;
+    let t824 = t822 + t823;
+    let t825 = t655 - t824;
+    let t826 = t170 * t601;
+    let t827 = t133 * t627;
+    let t828 = t826 + t827;
+    let t829 = t828 - t665;
+    let t830 = k.k[7] * t601;
+    let t831 = t652 + t830;
+    let t832 = k.k[19] * t608;
+    let t833 = t372 * t549;
+    let t834 = t78 * t831;
     let t835 = t833 + t834;
-    let t836 = t832 - t835;
-    let t837 = t315 * t603;
-    let t838 = t92 * t759;
+    let t836 = t821 - t835;
+    let t837 = t373 * t552;
+    let t838 = t81 * t832;
     let t839 = t837 + t838;
-    let t840 = t751 - t839;
-    let t841 = t320 * t606;
-    let t842 = t95 * t764;
+    let t840 = t836 - t839;
+    let t841 = t372 * t555;
+    let t842 = t84 * t831;
     let t843 = t841 + t842;
-    let t844 = t840 - t843;
-    let t845 = t282 * t587;
-    let t846 = t76 * t714;
-    let t847 = t846 - t845;
-    let t848 = t284 * t588;
-    let t849 = t77 * t716;
-    let t850 = t849 - t848;
-    let t851 = t847 + t850;
-    let t852 = t282 * t591;
-    let t853 = t80 * t714;
-    let t854 = t852 + t853;
-    let t855 = t284 * t594;
-    let t856 = t83 * t716;
-    let t857 = t855 + t856;
-    let t858 = t854 + t857;
-    let t859 = t282 * t597;
-    let t860 = t86 * t714;
-    let t861 = t859 + t860;
-    let t862 = t284 * t600;
-    let t863 = t89 * t716;
-    let t864 = t862 + t863;
-    let t865 = t861 + t864;
-    let t866 = t282 * t603;
-    let t867 = t92 * t714;
-    let t868 = t866 + t867;
-    let t869 = t284 * t606;
-    let t870 = t95 * t716;
-    let t871 = t869 + t870;
-    let t872 = t868 + t871;
-    let t873 = t283 * t587;
-    let t874 = t76 * t715;
-    let t875 = t873 + t874;
-    let t876 = t285 * t588;
-    let t877 = t77 * t717;
-    let t878 = t876 + t877;
-    let t879 = t875 + t878;
-    let t880 = t283 * t591;
-    let t881 = t80 * t715;
-    let t882 = t880 - t881;
-    let t883 = t285 * t594;
-    let t884 = t83 * t717;
-    let t885 = t883 - t884;
-    let t886 = t882 + t885;
-    let t887 = t283 * t597;
-    let t888 = t86 * t715;
-    let t889 = t887 - t888;
-    let t890 = t285 * t600;
-    let t891 = t89 * t717;
-    let t892 = t890 - t891;
-    let t893 = t889 + t892;
-    let t894 = t283 * t603;
-    let t895 = t92 * t715;
-    let t896 = t894 - t895;
-    let t897 = t285 * t606;
-    let t898 = t95 * t717;
-    let t899 = t897 - t898;
-    let t900 = t896 + t899;
-    let t901 = t143 * t647;
-    let t902 = t139 * t655;
-    let t903 = t901 + t902;
-    let t904 = t159 * t654;
-    let t905 = t142 * t656;
-    let t906 = t904 + t905;
-    let t907 = t903 + t906;
-    let t908 = t907 - t681;
-    let t909 = t187 * t647;
-    let t910 = t139 * t675;
-    let t911 = t909 + t910;
-    let t912 = t713 - t911;
-    let t913 = t169 * t647;
-    let t914 = t139 * t666;
-    let t915 = t913 + t914;
-    let t916 = t701 - t915;
-    let t917 = t176 * t647;
-    let t918 = t139 * t673;
-    let t919 = t917 + t918;
-    let t920 = t919 - t711;
-    let t921 = k.k[7] * t647;
-    let t922 = t698 + t921;
-    let t923 = k.k[19] * t654;
-    let t924 = t403 * t587;
-    let t925 = t76 * t922;
-    let t926 = t925 - t924;
-    let t927 = t908 + t926;
-    let t928 = t404 * t588;
-    let t929 = t77 * t923;
-    let t930 = t929 - t928;
-    let t931 = t927 + t930;
-    let t932 = t403 * t591;
-    let t933 = t80 * t922;
-    let t934 = t932 + t933;
-    let t935 = t912 - t934;
-    let t936 = t404 * t594;
-    let t937 = t83 * t923;
-    let t938 = t936 + t937;
-    let t939 = t935 - t938;
-    let t940 = t403 * t597;
-    let t941 = t86 * t922;
-    let t942 = t940 + t941;
-    let t943 = t916 - t942;
-    let t944 = t404 * t600;
-    let t945 = t89 * t923;
-    let t946 = t944 + t945;
-    let t947 = t943 - t946;
-    let t948 = t403 * t603;
-    let t949 = t92 * t922;
-    let t950 = t948 + t949;
-    let t951 = t920 - t950;
-    let t952 = t404 * t606;
-    let t953 = t95 * t923;
-    let t954 = t952 + t953;
-    let t955 = t951 - t954;
-    let t956 = a[0] * t851;
-    let t957 = a[1] * t879;
-    let t958 = t956 - t957;
-    let t959 = t931 + t958;
-    let t960 = a[0] * t858;
-    let t961 = a[1] * t886;
-    let t962 = t960 + t961;
-    let t963 = t962 - t939;
-    let t964 = a[0] * t865;
-    let t965 = a[1] * t893;
-    let t966 = t964 + t965;
-    let t967 = t966 - t947;
-    let t968 = a[0] * t872;
-    let t969 = a[1] * t900;
-    let t970 = t968 + t969;
-    let t971 = t970 - t955;
-    let t972 = t332 * t772;
-    let t973 = t324 * t788;
-    let t974 = t972 + t973;
-    let t975 = t328 * t780;
-    let t976 = t975 + t975;
-    let t977 = t974 + t976;
-    let t978 = t448 * t977;
-    let t979 = t448 * t978;
-    let t980 = t448 * t788;
-    let t981 = t332 * t979;
-    let t982 = t981 - t980;
-    let t983 = t448 * t780;
-    let t984 = t328 * t979;
-    let t985 = t983 + t984;
-    let t986 = t448 * t772;
-    let t987 = t324 * t979;
-    let t988 = t987 - t986;
-    let t989 = t449 * t796;
-    let t990 = t336 * t982;
-    let t991 = t989 + t990;
-    let t992 = t450 * t804;
-    let t993 = t340 * t985;
-    let t994 = t993 - t992;
-    let t995 = t991 - t994;
-    let t996 = t450 * t796;
-    let t997 = t336 * t985;
-    let t998 = t996 + t997;
-    let t999 = t451 * t804;
-    let t1000 = t340 * t988;
-    let t1001 = t1000 - t999;
-    let t1002 = t1001 - t998;
-    let t1003 = t449 * t820;
-    let t1004 = t348 * t982;
+    let t844 = t825 - t843;
+    let t845 = t373 * t558;
+    let t846 = t87 * t832;
+    let t847 = t845 + t846;
+    let t848 = t844 - t847;
+    let t849 = t372 * t561;
+    let t850 = t90 * t831;
+    let t851 = t849 + t850;
+    let t852 = t829 - t851;
+    let t853 = t373 * t564;
+    let t854 = t93 * t832;
+    let t855 = t853 + t854;
+    let t856 = t852 - t855;
+    let t857 = a[0] * t774;
+    let t858 = a[1] * t795;
+    let t859 = t858 - t857;
+    let t860 = t840 + t859;
+    let t861 = a[0] * t781;
+    let t862 = a[1] * t802;
+    let t863 = t862 - t861;
+    let t864 = t848 + t863;
+    let t865 = a[0] * t788;
+    let t866 = a[1] * t809;
+    let t867 = t866 - t865;
+    let t868 = t856 + t867;
+    let t869 = k.k[0] * t727;
+    let t870 = t283 * t678;
+    let t871 = t870 + t870;
+    let t872 = t869 + t871;
+    let t873 = t411 * t872;
+    let t874 = t411 * t873;
+    let t875 = t411 * t727;
+    let t876 = t316 * t874;
+    let t877 = t876 - t875;
+    let t878 = t411 * t678;
+    let t879 = t283 * t874;
+    let t880 = t878 + t879;
+    let t881 = k.k[0] * t874;
+    let t882 = t412 * t685;
+    let t883 = t287 * t877;
+    let t884 = t882 + t883;
+    let t885 = t413 * t735;
+    let t886 = t320 * t880;
+    let t887 = t886 - t885;
+    let t888 = t884 - t887;
+    let t889 = t413 * t685;
+    let t890 = t287 * t880;
+    let t891 = t889 + t890;
+    let t892 = t414 * t735;
+    let t893 = t320 * t881;
+    let t894 = t893 - t892;
+    let t895 = t894 - t891;
+    let t896 = t412 * t692;
+    let t897 = t291 * t877;
+    let t898 = t896 + t897;
+    let t899 = t413 * t751;
+    let t900 = t328 * t880;
+    let t901 = t899 + t900;
+    let t902 = t898 - t901;
+    let t903 = t413 * t692;
+    let t904 = t291 * t880;
+    let t905 = t903 + t904;
+    let t906 = t414 * t751;
+    let t907 = t328 * t881;
+    let t908 = t906 + t907;
+    let t909 = t908 - t905;
+    let t910 = t417 * t685;
+    let t911 = t287 * t888;
+    let t912 = t910 + t911;
+    let t913 = t743 + t912;
+    let t914 = t420 * t735;
+    let t915 = t320 * t895;
+    let t916 = t915 - t914;
+    let t917 = t913 + t916;
+    let t918 = t417 * t692;
+    let t919 = t291 * t888;
+    let t920 = t918 + t919;
+    let t921 = t759 - t920;
+    let t922 = t420 * t751;
+    let t923 = t328 * t895;
+    let t924 = t922 + t923;
+    let t925 = t921 - t924;
+    let t926 = t423 * t692;
+    let t927 = t291 * t902;
+    let t928 = t926 + t927;
+    let t929 = t767 - t928;
+    let t930 = t426 * t751;
+    let t931 = t328 * t909;
+    let t932 = t930 + t931;
+    let t933 = t929 - t932;
+    let t934 = t438 * t917;
+    let t935 = t430 * t933;
+    let t936 = t934 + t935;
+    let t937 = t434 * t925;
+    let t938 = t937 + t937;
+    let t939 = t936 + t938;
+    let t940 = t442 * t939;
+    let t941 = t442 * t940;
+    let t942 = t442 * t933;
+    let t943 = t438 * t941;
+    let t944 = t942 - t943;
+    let t945 = t442 * t925;
+    let t946 = t434 * t941;
+    let t947 = t945 - t946;
+    let t948 = t442 * t917;
+    let t949 = t430 * t941;
+    let t950 = t948 - t949;
+    let t951 = t417 * t817;
+    let t952 = t392 * t888;
+    let t953 = t952 - t951;
+    let t954 = t864 + t953;
+    let t955 = t420 * t860;
+    let t956 = t397 * t895;
+    let t957 = t956 - t955;
+    let t958 = t954 + t957;
+    let t959 = t423 * t817;
+    let t960 = t392 * t902;
+    let t961 = t960 - t959;
+    let t962 = t868 + t961;
+    let t963 = t426 * t860;
+    let t964 = t397 * t909;
+    let t965 = t964 - t963;
+    let t966 = t962 + t965;
+    let t967 = t412 * t817;
+    let t968 = t392 * t877;
+    let t969 = t968 - t967;
+    let t970 = t413 * t860;
+    let t971 = t397 * t880;
+    let t972 = t971 - t970;
+    let t973 = t969 - t972;
+    let t974 = t413 * t817;
+    let t975 = t392 * t880;
+    let t976 = t975 - t974;
+    let t977 = t414 * t860;
+    let t978 = t397 * t881;
+    let t979 = t978 - t977;
+    let t980 = t979 - t976;
+    let t981 = t449 * t944;
+    let t982 = t443 * t958;
+    let t983 = t981 - t982;
+    let t984 = t453 * t947;
+    let t985 = t444 * t966;
+    let t986 = t984 - t985;
+    let t987 = t986 - t983;
+    let t988 = t449 * t947;
+    let t989 = t444 * t958;
+    let t990 = t988 - t989;
+    let t991 = t453 * t950;
+    let t992 = t445 * t966;
+    let t993 = t991 - t992;
+    let t994 = t990 + t993;
+    let t995 = t462 * t888;
+    let t996 = t417 * t987;
+    let t997 = t995 + t996;
+    let t998 = t973 - t997;
+    let t999 = t465 * t902;
+    let t1000 = t423 * t994;
+    let t1001 = t999 + t1000;
+    let t1002 = t998 - t1001;
+    let t1003 = t462 * t895;
+    let t1004 = t420 * t987;
     let t1005 = t1003 + t1004;
-    let t1006 = t450 * t828;
-    let t1007 = t352 * t985;
-    let t1008 = t1006 + t1007;
-    let t1009 = t1005 - t1008;
-    let t1010 = t450 * t820;
-    let t1011 = t348 * t985;
-    let t1012 = t1010 + t1011;
-    let t1013 = t451 * t828;
-    let t1014 = t352 * t988;
-    let t1015 = t1013 + t1014;
-    let t1016 = t1015 - t1012;
-    let t1017 = t454 * t796;
-    let t1018 = t336 * t995;
-    let t1019 = t1017 + t1018;
-    let t1020 = t812 + t1019;
-    let t1021 = t457 * t804;
-    let t1022 = t340 * t1002;
-    let t1023 = t1022 - t1021;
-    let t1024 = t1020 + t1023;
-    let t1025 = t454 * t820;
-    let t1026 = t348 * t995;
-    let t1027 = t1025 + t1026;
-    let t1028 = t836 - t1027;
-    let t1029 = t457 * t828;
-    let t1030 = t352 * t1002;
+    let t1006 = t980 - t1005;
+    let t1007 = t465 * t909;
+    let t1008 = t426 * t994;
+    let t1009 = t1007 + t1008;
+    let t1010 = t1006 - t1009;
+    let t1011 = t10 - t17;
+    let t1012 = t1011 - t18;
+    let t1013 = t12 - t13;
+    let t1014 = t8 + t1013;
+    let t1015 = t22 * t1012;
+    let t1016 = t1015 + t1015;
+    let t1017 = t23 * t1014;
+    let t1018 = t1017 + t1017;
+    let t1019 = t1016 + t1018;
+    let t1020 = ::nalgebra::convert::<f64, T>(0.5f64) * t1019;
+    let t1021 = t27 * t1019;
+    let t1022 = t31 * t1020;
+    let t1023 = t1022 + t1022;
+    let t1024 = t1023 - t1021;
+    let t1025 = t483 * t1024;
+    let t1026 = t31 * t1012;
+    let t1027 = t22 * t1020;
+    let t1028 = t1026 + t1027;
+    let t1029 = t31 * t1014;
+    let t1030 = t23 * t1020;
     let t1031 = t1029 + t1030;
-    let t1032 = t1028 - t1031;
-    let t1033 = t460 * t820;
-    let t1034 = t348 * t1009;
-    let t1035 = t1033 + t1034;
-    let t1036 = t844 - t1035;
-    let t1037 = t463 * t828;
-    let t1038 = t352 * t1016;
-    let t1039 = t1037 + t1038;
-    let t1040 = t1036 - t1039;
-    let t1041 = t475 * t1024;
-    let t1042 = t467 * t1040;
-    let t1043 = t1041 + t1042;
-    let t1044 = t471 * t1032;
-    let t1045 = t1044 + t1044;
-    let t1046 = t1043 + t1045;
-    let t1047 = t479 * t1046;
-    let t1048 = t479 * t1047;
-    let t1049 = t479 * t1040;
-    let t1050 = t475 * t1048;
-    let t1051 = t1049 - t1050;
-    let t1052 = t479 * t1032;
-    let t1053 = t471 * t1048;
-    let t1054 = t1052 - t1053;
-    let t1055 = t479 * t1024;
-    let t1056 = t467 * t1048;
-    let t1057 = t1055 - t1056;
-    let t1058 = t454 * t959;
-    let t1059 = t429 * t995;
-    let t1060 = t1059 - t1058;
-    let t1061 = t967 - t1060;
-    let t1062 = t457 * t963;
-    let t1063 = t434 * t1002;
-    let t1064 = t1062 + t1063;
-    let t1065 = t1061 - t1064;
-    let t1066 = t460 * t959;
-    let t1067 = t429 * t1009;
-    let t1068 = t1067 - t1066;
-    let t1069 = t971 - t1068;
-    let t1070 = t463 * t963;
-    let t1071 = t434 * t1016;
-    let t1072 = t1070 + t1071;
-    let t1073 = t1069 - t1072;
-    let t1074 = t449 * t959;
-    let t1075 = t429 * t982;
-    let t1076 = t1075 - t1074;
-    let t1077 = t450 * t963;
-    let t1078 = t434 * t985;
-    let t1079 = t1077 + t1078;
-    let t1080 = t1076 - t1079;
-    let t1081 = t450 * t959;
-    let t1082 = t429 * t985;
-    let t1083 = t1082 - t1081;
-    let t1084 = t451 * t963;
-    let t1085 = t434 * t988;
-    let t1086 = t1084 + t1085;
-    let t1087 = t1086 - t1083;
-    let t1088 = t486 * t1051;
-    let t1089 = t480 * t1065;
-    let t1090 = t1088 + t1089;
-    let t1091 = t490 * t1054;
-    let t1092 = t481 * t1073;
-    let t1093 = t1091 + t1092;
-    let t1094 = t1093 - t1090;
-    let t1095 = t486 * t1054;
-    let t1096 = t481 * t1065;
-    let t1097 = t1095 + t1096;
-    let t1098 = t490 * t1057;
-    let t1099 = t482 * t1073;
-    let t1100 = t1098 + t1099;
-    let t1101 = t1097 + t1100;
-    let t1102 = t499 * t995;
-    let t1103 = t454 * t1094;
-    let t1104 = t1102 + t1103;
-    let t1105 = t1080 - t1104;
-    let t1106 = t502 * t1009;
-    let t1107 = t460 * t1101;
-    let t1108 = t1106 + t1107;
-    let t1109 = t1105 - t1108;
-    let t1110 = t499 * t1002;
-    let t1111 = t457 * t1094;
-    let t1112 = t1110 + t1111;
-    let t1113 = t1087 - t1112;
-    let t1114 = t502 * t1016;
-    let t1115 = t463 * t1101;
-    let t1116 = t1114 + t1115;
-    let t1117 = t1113 - t1116;
-    let t1118 = t10 - t17;
-    let t1119 = t1118 - t18;
-    let t1120 = t12 - t13;
-    let t1121 = t8 + t1120;
-    let t1122 = t22 * t1119;
-    let t1123 = t1122 + t1122;
-    let t1124 = t23 * t1121;
-    let t1125 = t1124 + t1124;
-    let t1126 = t1123 + t1125;
-    let t1127 = ::nalgebra::convert::<f64, T>(0.5f64) * t1126;
-    let t1128 = t27 * t1126;
-    let t1129 = t31 * t1127;
-    let t1130 = t1129 + t1129;
-    let t1131 = t1130 - t1128;
-    let t1132 = t520 * t1131;
-    let t1133 = t31 * t1119;
-    let t1134 = t22 * t1127;
-    let t1135 = t1133 + t1134;
-    let t1136 = t31 * t1121;
-    let t1137 = t23 * t1127;
+    let t1032 = t35 * t1014;
+    let t1033 = t23 * t1025;
+    let t1034 = t1033 - t1032;
+    let t1035 = t35 * t1012;
+    let t1036 = t22 * t1025;
+    let t1037 = t1036 - t1035;
+    let t1038 = t1034 - t1028;
+    let t1039 = t1031 + t1037;
+    let t1040 = t26 * t1012;
+    let t1041 = t22 * t1019;
+    let t1042 = t1040 + t1041;
+    let t1043 = t26 * t1014;
+    let t1044 = t23 * t1019;
+    let t1045 = t1043 + t1044;
+    let t1046 = t1038 + t1042;
+    let t1047 = t1045 - t1039;
+    let t1048 = t46 * t1019;
+    let t1049 = t48 * t1048;
+    let t1050 = t48 * t1049;
+    let t1051 = k.k[60] * t1038;
+    let t1052 = k.k[60] * t1039;
+    let t1053 = t28 * t1050;
+    let t1054 = t51 * t1051;
+    let t1055 = t49 * t1053;
+    let t1056 = t1054 + t1055;
+    let t1057 = t51 * t1052;
+    let t1058 = t50 * t1053;
+    let t1059 = t1058 - t1057;
+    let t1060 = k.k[61] * t1046;
+    let t1061 = k.k[61] * t1047;
+    let t1062 = t27 * t1050;
+    let t1063 = t56 * t1060;
+    let t1064 = t54 * t1062;
+    let t1065 = t1063 + t1064;
+    let t1066 = t56 * t1061;
+    let t1067 = t55 * t1062;
+    let t1068 = t1066 + t1067;
+    let t1069 = k.k[54] * t1059;
+    let t1070 = k.k[54] * t1056;
+    let t1071 = k.k[58] * t1068;
+    let t1072 = k.k[58] * t1065;
+    let t1073 = t67 * t1069;
+    let t1074 = t59 * t1072;
+    let t1075 = t1073 + t1074;
+    let t1076 = t66 * t1070;
+    let t1077 = t60 * t1071;
+    let t1078 = t1076 + t1077;
+    let t1079 = t1075 - t1078;
+    let t1080 = t71 * t1079;
+    let t1081 = t71 * t1080;
+    let t1082 = t71 * t1072;
+    let t1083 = t67 * t1081;
+    let t1084 = t1082 - t1083;
+    let t1085 = t71 * t1071;
+    let t1086 = t66 * t1081;
+    let t1087 = t1085 - t1086;
+    let t1088 = t71 * t1070;
+    let t1089 = t60 * t1081;
+    let t1090 = t1088 - t1089;
+    let t1091 = t71 * t1069;
+    let t1092 = t59 * t1081;
+    let t1093 = t1091 - t1092;
+    let t1094 = t72 * t1014;
+    let t1095 = t62 * t1084;
+    let t1096 = t1095 - t1094;
+    let t1097 = t73 * t1012;
+    let t1098 = t64 * t1087;
+    let t1099 = t1097 + t1098;
+    let t1100 = t1096 + t1099;
+    let t1101 = t74 * t1014;
+    let t1102 = t62 * t1090;
+    let t1103 = t1102 - t1101;
+    let t1104 = t75 * t1012;
+    let t1105 = t64 * t1093;
+    let t1106 = t1104 + t1105;
+    let t1107 = t1103 + t1106;
+    let t1108 = t8 * t72;
+    let t1109 = t10 * t1084;
+    let t1110 = t1109 - t1108;
+    let t1111 = t10 * t73;
+    let t1112 = t8 * t1087;
+    let t1113 = t1111 + t1112;
+    let t1114 = t1110 + t1113;
+    let t1115 = t8 * t74;
+    let t1116 = t10 * t1090;
+    let t1117 = t1116 - t1115;
+    let t1118 = t10 * t75;
+    let t1119 = t8 * t1093;
+    let t1120 = t1118 + t1119;
+    let t1121 = t1117 + t1120;
+    let t1122 = t65 * t72;
+    let t1123 = t63 * t1084;
+    let t1124 = t1123 - t1122;
+    let t1125 = t63 * t73;
+    let t1126 = t65 * t1087;
+    let t1127 = t1125 + t1126;
+    let t1128 = t1124 + t1127;
+    let t1129 = t65 * t74;
+    let t1130 = t63 * t1090;
+    let t1131 = t1130 - t1129;
+    let t1132 = t63 * t75;
+    let t1133 = t65 * t1093;
+    let t1134 = t1132 + t1133;
+    let t1135 = t1131 + t1134;
+    let t1136 = qd[1] * t1100;
+    let t1137 = qd[2] * t1114;
     let t1138 = t1136 + t1137;
-    let t1139 = t35 * t1121;
-    let t1140 = t23 * t1132;
-    let t1141 = t1140 - t1139;
-    let t1142 = t35 * t1119;
-    let t1143 = t22 * t1132;
-    let t1144 = t1143 - t1142;
-    let t1145 = t1141 - t1135;
-    let t1146 = t1138 + t1144;
-    let t1147 = t26 * t1119;
-    let t1148 = t22 * t1126;
-    let t1149 = t1147 + t1148;
-    let t1150 = t26 * t1121;
-    let t1151 = t23 * t1126;
+    let t1139 = qd[3] * t1128;
+    let t1140 = t1138 + t1139;
+    let t1141 = qd[1] * t1107;
+    let t1142 = qd[2] * t1121;
+    let t1143 = t1141 + t1142;
+    let t1144 = qd[3] * t1135;
+    let t1145 = t1143 + t1144;
+    let t1146 = t98 * t1140;
+    let t1147 = t1146 + t1146;
+    let t1148 = t103 * t1145;
+    let t1149 = t1148 + t1148;
+    let t1150 = t110 * t1065;
+    let t1151 = t57 * t1149;
     let t1152 = t1150 + t1151;
-    let t1153 = t1145 + t1149;
-    let t1154 = t1152 - t1146;
-    let t1155 = k.k[60] * t1145;
-    let t1156 = k.k[60] * t1146;
-    let t1157 = t47 * t1155;
-    let t1158 = t48 * t1156;
-    let t1159 = t1158 - t1157;
-    let t1160 = t543 * t1159;
-    let t1161 = k.k[61] * t1153;
-    let t1162 = k.k[61] * t1154;
-    let t1163 = t51 * t1161;
-    let t1164 = t52 * t1162;
-    let t1165 = t1163 + t1164;
-    let t1166 = t553 * t1165;
-    let t1167 = t56 * t1160;
-    let t1168 = t57 * t1166;
-    let t1169 = t54 * t1160;
-    let t1170 = t55 * t1166;
-    let t1171 = k.k[54] * t1167;
-    let t1172 = k.k[54] * t1169;
-    let t1173 = k.k[58] * t1168;
-    let t1174 = k.k[58] * t1170;
-    let t1175 = t66 * t1171;
-    let t1176 = t58 * t1174;
+    let t1153 = t110 * t1068;
+    let t1154 = t58 * t1149;
+    let t1155 = t1153 + t1154;
+    let t1156 = t104 * t1069;
+    let t1157 = t59 * t1147;
+    let t1158 = t1156 + t1157;
+    let t1159 = t1158 - t116;
+    let t1160 = t113 - t120;
+    let t1161 = t117 - t118;
+    let t1162 = t104 * t1070;
+    let t1163 = t60 * t1147;
+    let t1164 = t1162 + t1163;
+    let t1165 = t1160 - t1164;
+    let t1166 = t121 - t1165;
+    let t1167 = t1159 - t1161;
+    let t1168 = k.k[61] * t1152;
+    let t1169 = k.k[58] * t1155;
+    let t1170 = t1166 + t1168;
+    let t1171 = t1167 - t1169;
+    let t1172 = t129 * t1084;
+    let t1173 = t72 * t1170;
+    let t1174 = t1172 + t1173;
+    let t1175 = t130 * t1087;
+    let t1176 = t73 * t1171;
     let t1177 = t1175 + t1176;
-    let t1178 = t65 * t1172;
-    let t1179 = t59 * t1173;
-    let t1180 = t1178 + t1179;
-    let t1181 = t1177 + t1180;
-    let t1182 = t70 * t1181;
-    let t1183 = t70 * t1182;
-    let t1184 = t70 * t1174;
-    let t1185 = t66 * t1183;
-    let t1186 = t1184 + t1185;
-    let t1187 = t70 * t1173;
-    let t1188 = t65 * t1183;
-    let t1189 = t1187 - t1188;
-    let t1190 = t70 * t1172;
-    let t1191 = t59 * t1183;
-    let t1192 = t1190 - t1191;
-    let t1193 = t70 * t1171;
-    let t1194 = t58 * t1183;
-    let t1195 = t1193 + t1194;
-    let t1196 = t75 * t1186;
-    let t1197 = t75 * t1192;
-    let t1198 = t71 * t1121;
-    let t1199 = t61 * t1186;
-    let t1200 = t1198 + t1199;
-    let t1201 = t72 * t1119;
-    let t1202 = t63 * t1189;
-    let t1203 = t1201 + t1202;
-    let t1204 = t1200 + t1203;
-    let t1205 = t73 * t1121;
-    let t1206 = t61 * t1192;
-    let t1207 = t1206 - t1205;
-    let t1208 = t74 * t1119;
-    let t1209 = t63 * t1195;
-    let t1210 = t1208 - t1209;
-    let t1211 = t1210 - t1207;
-    let t1212 = t8 * t71;
-    let t1213 = t10 * t1186;
-    let t1214 = t1212 + t1213;
-    let t1215 = t10 * t72;
-    let t1216 = t8 * t1189;
-    let t1217 = t1215 + t1216;
-    let t1218 = t1214 + t1217;
-    let t1219 = t8 * t73;
-    let t1220 = t10 * t1192;
-    let t1221 = t1220 - t1219;
-    let t1222 = t10 * t74;
-    let t1223 = t8 * t1195;
-    let t1224 = t1222 - t1223;
-    let t1225 = t1224 - t1221;
-    let t1226 = t64 * t71;
-    let t1227 = t62 * t1186;
-    let t1228 = t1226 + t1227;
-    let t1229 = t62 * t72;
-    let t1230 = t64 * t1189;
-    let t1231 = t1229 + t1230;
-    let t1232 = t1228 + t1231;
-    let t1233 = t64 * t73;
-    let t1234 = t62 * t1192;
-    let t1235 = t1234 - t1233;
-    let t1236 = t62 * t74;
-    let t1237 = t64 * t1195;
-    let t1238 = t1236 - t1237;
-    let t1239 = t1238 - t1235;
-    let t1240 = qd[0] * t1196;
-    let t1241 = qd[1] * t1204;
-    let t1242 = t1240 + t1241;
-    let t1243 = qd[2] * t1218;
-    let t1244 = t1242 + t1243;
-    let t1245 = qd[3] * t1232;
-    let t1246 = t1244 + t1245;
-    let t1247 = qd[0] * t1197;
-    let t1248 = qd[1] * t1211;
-    let t1249 = t1247 - t1248;
-    let t1250 = qd[2] * t1225;
-    let t1251 = t1249 - t1250;
-    let t1252 = qd[3] * t1239;
-    let t1253 = t1251 - t1252;
-    let t1254 = t102 * t1246;
-    let t1255 = t1254 + t1254;
-    let t1256 = t109 * t1253;
-    let t1257 = t1256 + t1256;
-    let t1258 = t116 * t1170;
-    let t1259 = t57 * t1257;
-    let t1260 = t1259 - t1258;
-    let t1261 = t116 * t1168;
-    let t1262 = t55 * t1257;
+    let t1178 = t1174 + t1177;
+    let t1179 = t129 * t1090;
+    let t1180 = t74 * t1170;
+    let t1181 = t1179 + t1180;
+    let t1182 = t130 * t1093;
+    let t1183 = t75 * t1171;
+    let t1184 = t1182 + t1183;
+    let t1185 = t1181 + t1184;
+    let t1186 = k.k[1] * t1059;
+    let t1187 = k.k[2] * t195;
+    let t1188 = t1 * k.k[3];
+    let t1189 = t0 * k.k[4];
+    let t1190 = t1189 - t1188;
+    let t1191 = k.k[5] * t204;
+    let t1192 = k.k[6] * t1068;
+    let t1193 = t1 * t1059;
+    let t1194 = t157 + t1193;
+    let t1195 = t0 * t1056;
+    let t1196 = t1195 - t158;
+    let t1197 = t1194 + t1196;
+    let t1198 = t0 * t1059;
+    let t1199 = t1198 - t154;
+    let t1200 = t1 * t1056;
+    let t1201 = t155 + t1200;
+    let t1202 = t1199 - t1201;
+    let t1203 = t139 * t1202;
+    let t1204 = t138 * t1197;
+    let t1205 = t1203 - t1204;
+    let t1206 = k.k[8] * t1205;
+    let t1207 = k.k[9] * t1202;
+    let t1208 = k.k[10] * t1197;
+    let t1209 = t1207 + t1208;
+    let t1210 = t148 * t1202;
+    let t1211 = t147 * t1197;
+    let t1212 = t1210 - t1211;
+    let t1213 = k.k[11] * t1212;
+    let t1214 = t1190 - t1191;
+    let t1215 = t1209 + t1213;
+    let t1216 = t1206 - t1215;
+    let t1217 = t1187 + t1214;
+    let t1218 = t104 * t1056;
+    let t1219 = t52 * t1147;
+    let t1220 = t1218 + t1219;
+    let t1221 = k.k[1] * t1220;
+    let t1222 = t106 * t142;
+    let t1223 = k.k[2] * t1222;
+    let t1224 = k.k[3] * t200;
+    let t1225 = k.k[4] * t198;
+    let t1226 = t109 * t151;
+    let t1227 = k.k[5] * t1226;
+    let t1228 = k.k[6] * t1152;
+    let t1229 = t1223 - t1221;
+    let t1230 = t1229 - t1225;
+    let t1231 = t1230 - t1228;
+    let t1232 = t1224 + t1227;
+    let t1233 = t1231 - t1232;
+    let t1234 = t138 * t1202;
+    let t1235 = t139 * t1197;
+    let t1236 = t1234 + t1235;
+    let t1237 = k.k[8] * t1236;
+    let t1238 = t106 * t1237;
+    let t1239 = k.k[9] * t1197;
+    let t1240 = t107 * t1239;
+    let t1241 = k.k[10] * t1202;
+    let t1242 = t107 * t1241;
+    let t1243 = t147 * t1202;
+    let t1244 = t148 * t1197;
+    let t1245 = t1243 + t1244;
+    let t1246 = k.k[11] * t1245;
+    let t1247 = t109 * t1246;
+    let t1248 = t1240 + t1247;
+    let t1249 = t1238 + t1242;
+    let t1250 = t1248 - t1249;
+    let t1251 = t216 * t1147;
+    let t1252 = t104 * t1237;
+    let t1253 = t1251 + t1252;
+    let t1254 = t218 * t1147;
+    let t1255 = t104 * t1239;
+    let t1256 = t1254 + t1255;
+    let t1257 = t220 * t1147;
+    let t1258 = t104 * t1241;
+    let t1259 = t1257 + t1258;
+    let t1260 = t1259 - t1256;
+    let t1261 = t225 * t1147;
+    let t1262 = t104 * t1246;
     let t1263 = t1261 + t1262;
-    let t1264 = t110 * t1171;
-    let t1265 = t58 * t1255;
-    let t1266 = t1264 + t1265;
-    let t1267 = t122 + t1266;
-    let t1268 = t119 - t126;
-    let t1269 = t123 - t124;
-    let t1270 = t110 * t1172;
-    let t1271 = t59 * t1255;
-    let t1272 = t1270 - t1271;
-    let t1273 = t1268 + t1272;
-    let t1274 = t127 - t1273;
-    let t1275 = t1267 + t1269;
-    let t1276 = k.k[61] * t1260;
-    let t1277 = k.k[58] * t1263;
-    let t1278 = t1274 - t1276;
-    let t1279 = t1275 + t1277;
-    let t1280 = t135 * t1186;
-    let t1281 = t71 * t1278;
-    let t1282 = t1281 - t1280;
-    let t1283 = t136 * t1189;
-    let t1284 = t72 * t1279;
-    let t1285 = t1283 - t1284;
-    let t1286 = t1285 - t1282;
-    let t1287 = t135 * t1192;
-    let t1288 = t73 * t1278;
-    let t1289 = t1287 + t1288;
-    let t1290 = t136 * t1195;
-    let t1291 = t74 * t1279;
+    let t1264 = t1253 + t1260;
+    let t1265 = t1264 - t1263;
+    let t1266 = t270 - t272;
+    let t1267 = t268 + t1266;
+    let t1268 = t261 - t263;
+    let t1269 = t1268 - t264;
+    let t1270 = k.k[25] * t1059;
+    let t1271 = k.k[25] * t1056;
+    let t1272 = k.k[26] * t1068;
+    let t1273 = k.k[26] * t1065;
+    let t1274 = t137 * t1100;
+    let t1275 = t78 * t1186;
+    let t1276 = t1274 + t1275;
+    let t1277 = t1217 + t1276;
+    let t1278 = t153 * t1107;
+    let t1279 = t81 * t1192;
+    let t1280 = t1278 + t1279;
+    let t1281 = t1277 + t1280;
+    let t1282 = t137 * t1114;
+    let t1283 = t84 * t1186;
+    let t1284 = t1282 + t1283;
+    let t1285 = t1187 + t1284;
+    let t1286 = t153 * t1121;
+    let t1287 = t87 * t1192;
+    let t1288 = t1286 + t1287;
+    let t1289 = t1285 + t1288;
+    let t1290 = t137 * t1128;
+    let t1291 = t90 * t1186;
     let t1292 = t1290 + t1291;
-    let t1293 = t1289 + t1292;
-    let t1294 = k.k[1] * t1167;
-    let t1295 = k.k[2] * t201;
-    let t1296 = t1 * k.k[3];
-    let t1297 = t0 * k.k[4];
-    let t1298 = t1297 - t1296;
-    let t1299 = k.k[5] * t210;
-    let t1300 = k.k[6] * t1168;
-    let t1301 = t1 * t1167;
-    let t1302 = t163 - t1301;
-    let t1303 = t0 * t1169;
-    let t1304 = t1303 - t164;
-    let t1305 = t1302 - t1304;
-    let t1306 = t0 * t1167;
-    let t1307 = t160 + t1306;
-    let t1308 = t1 * t1169;
-    let t1309 = t161 + t1308;
-    let t1310 = t1309 - t1307;
-    let t1311 = t145 * t1310;
-    let t1312 = t144 * t1305;
-    let t1313 = t1311 - t1312;
-    let t1314 = k.k[8] * t1313;
-    let t1315 = k.k[9] * t1310;
-    let t1316 = k.k[10] * t1305;
-    let t1317 = t1315 + t1316;
-    let t1318 = t154 * t1310;
-    let t1319 = t153 * t1305;
-    let t1320 = t1318 - t1319;
-    let t1321 = k.k[11] * t1320;
-    let t1322 = t1298 - t1299;
-    let t1323 = t1317 + t1321;
-    let t1324 = t1314 - t1323;
-    let t1325 = t1295 + t1322;
-    let t1326 = t110 * t1169;
-    let t1327 = t56 * t1255;
-    let t1328 = t1326 - t1327;
-    let t1329 = k.k[1] * t1328;
-    let t1330 = t112 * t148;
-    let t1331 = k.k[2] * t1330;
-    let t1332 = k.k[3] * t206;
-    let t1333 = k.k[4] * t204;
-    let t1334 = t115 * t157;
-    let t1335 = k.k[5] * t1334;
-    let t1336 = k.k[6] * t1260;
-    let t1337 = t1329 + t1331;
-    let t1338 = t1337 - t1333;
-    let t1339 = t1336 + t1338;
-    let t1340 = t1332 + t1335;
-    let t1341 = t1339 - t1340;
-    let t1342 = t144 * t1310;
-    let t1343 = t145 * t1305;
-    let t1344 = t1342 + t1343;
-    let t1345 = k.k[8] * t1344;
-    let t1346 = t112 * t1345;
-    let t1347 = k.k[9] * t1305;
-    let t1348 = t113 * t1347;
-    let t1349 = k.k[10] * t1310;
-    let t1350 = t113 * t1349;
-    let t1351 = t153 * t1310;
-    let t1352 = t154 * t1305;
-    let t1353 = t1351 + t1352;
-    let t1354 = k.k[11] * t1353;
-    let t1355 = t115 * t1354;
-    let t1356 = t1348 + t1355;
-    let t1357 = t1346 + t1350;
-    let t1358 = t1356 - t1357;
-    let t1359 = t222 * t1255;
-    let t1360 = t110 * t1345;
-    let t1361 = t1360 - t1359;
-    let t1362 = t224 * t1255;
-    let t1363 = t110 * t1347;
-    let t1364 = t1363 - t1362;
-    let t1365 = t226 * t1255;
-    let t1366 = t110 * t1349;
-    let t1367 = t1366 - t1365;
-    let t1368 = t1367 - t1364;
-    let t1369 = t231 * t1255;
-    let t1370 = t110 * t1354;
-    let t1371 = t1370 - t1369;
-    let t1372 = t1361 + t1368;
-    let t1373 = t1372 - t1371;
-    let t1374 = t276 - t278;
-    let t1375 = t274 + t1374;
-    let t1376 = t267 - t269;
-    let t1377 = t1376 - t270;
-    let t1378 = k.k[25] * t1167;
-    let t1379 = k.k[25] * t1169;
-    let t1380 = k.k[26] * t1168;
-    let t1381 = k.k[26] * t1170;
-    let t1382 = t143 * t1196;
-    let t1383 = t76 * t1294;
-    let t1384 = t1382 + t1383;
-    let t1385 = t159 * t1197;
-    let t1386 = t77 * t1300;
+    let t1293 = t1292 - t1191;
+    let t1294 = t153 * t1135;
+    let t1295 = t93 * t1192;
+    let t1296 = t1294 + t1295;
+    let t1297 = t1293 + t1296;
+    let t1298 = t181 * t1100;
+    let t1299 = t78 * t1216;
+    let t1300 = t1298 + t1299;
+    let t1301 = t163 * t1100;
+    let t1302 = t78 * t1206;
+    let t1303 = t1301 + t1302;
+    let t1304 = t163 * t1114;
+    let t1305 = t84 * t1206;
+    let t1306 = t1304 + t1305;
+    let t1307 = t170 * t1100;
+    let t1308 = t78 * t1213;
+    let t1309 = t1307 + t1308;
+    let t1310 = t170 * t1114;
+    let t1311 = t84 * t1213;
+    let t1312 = t1310 + t1311;
+    let t1313 = t170 * t1128;
+    let t1314 = t90 * t1213;
+    let t1315 = t1313 + t1314;
+    let t1316 = k.k[7] * t1100;
+    let t1317 = t1216 + t1316;
+    let t1318 = k.k[7] * t1114;
+    let t1319 = t1206 + t1318;
+    let t1320 = k.k[7] * t1128;
+    let t1321 = t1320 - t1213;
+    let t1322 = k.k[19] * t1107;
+    let t1323 = k.k[19] * t1121;
+    let t1324 = k.k[19] * t1135;
+    let t1325 = t305 * t1100;
+    let t1326 = t78 * t1317;
+    let t1327 = t1325 + t1326;
+    let t1328 = t1300 + t1327;
+    let t1329 = t310 * t1107;
+    let t1330 = t81 * t1322;
+    let t1331 = t1329 + t1330;
+    let t1332 = t1328 + t1331;
+    let t1333 = t305 * t1114;
+    let t1334 = t84 * t1317;
+    let t1335 = t1333 + t1334;
+    let t1336 = t1303 + t1335;
+    let t1337 = t310 * t1121;
+    let t1338 = t87 * t1322;
+    let t1339 = t1337 + t1338;
+    let t1340 = t1336 + t1339;
+    let t1341 = t307 * t1114;
+    let t1342 = t84 * t1319;
+    let t1343 = t1341 + t1342;
+    let t1344 = t1306 + t1343;
+    let t1345 = t311 * t1121;
+    let t1346 = t87 * t1323;
+    let t1347 = t1345 + t1346;
+    let t1348 = t1344 + t1347;
+    let t1349 = t305 * t1128;
+    let t1350 = t90 * t1317;
+    let t1351 = t1349 + t1350;
+    let t1352 = t1309 - t1351;
+    let t1353 = t310 * t1135;
+    let t1354 = t93 * t1322;
+    let t1355 = t1353 + t1354;
+    let t1356 = t1352 - t1355;
+    let t1357 = t307 * t1128;
+    let t1358 = t90 * t1319;
+    let t1359 = t1357 + t1358;
+    let t1360 = t1312 - t1359;
+    let t1361 = t311 * t1135;
+    let t1362 = t93 * t1323;
+    let t1363 = t1361 + t1362;
+    let t1364 = t1360 - t1363;
+    let t1365 = t309 * t1128;
+    let t1366 = t90 * t1321;
+    let t1367 = t1365 + t1366;
+    let t1368 = t1315 - t1367;
+    let t1369 = t312 * t1135;
+    let t1370 = t93 * t1324;
+    let t1371 = t1369 + t1370;
+    let t1372 = t1368 - t1371;
+    let t1373 = t276 * t1100;
+    let t1374 = t78 * t1270;
+    let t1375 = t1373 + t1374;
+    let t1376 = t1267 + t1375;
+    let t1377 = t278 * t1107;
+    let t1378 = t81 * t1272;
+    let t1379 = t1377 + t1378;
+    let t1380 = t1376 + t1379;
+    let t1381 = t276 * t1114;
+    let t1382 = t84 * t1270;
+    let t1383 = t1381 + t1382;
+    let t1384 = t268 + t1383;
+    let t1385 = t278 * t1121;
+    let t1386 = t87 * t1272;
     let t1387 = t1385 + t1386;
-    let t1388 = t1384 - t1387;
-    let t1389 = t187 * t1196;
-    let t1390 = t76 * t1324;
-    let t1391 = t1390 - t1389;
-    let t1392 = t1325 + t1391;
-    let t1393 = t187 * t1204;
-    let t1394 = t80 * t1324;
+    let t1388 = t1384 + t1387;
+    let t1389 = t276 * t1128;
+    let t1390 = t90 * t1270;
+    let t1391 = t1389 + t1390;
+    let t1392 = t275 + t1391;
+    let t1393 = t278 * t1135;
+    let t1394 = t93 * t1272;
     let t1395 = t1393 + t1394;
-    let t1396 = t169 * t1196;
-    let t1397 = t76 * t1314;
-    let t1398 = t1397 - t1396;
-    let t1399 = t1295 + t1398;
-    let t1400 = t169 * t1204;
-    let t1401 = t80 * t1314;
-    let t1402 = t1400 + t1401;
-    let t1403 = t169 * t1218;
-    let t1404 = t86 * t1314;
-    let t1405 = t1403 + t1404;
-    let t1406 = t176 * t1196;
-    let t1407 = t76 * t1321;
-    let t1408 = t1407 - t1406;
-    let t1409 = t1299 + t1408;
-    let t1410 = t176 * t1204;
-    let t1411 = t80 * t1321;
-    let t1412 = t1410 + t1411;
-    let t1413 = t176 * t1218;
-    let t1414 = t86 * t1321;
+    let t1396 = t1392 + t1395;
+    let t1397 = t277 * t1100;
+    let t1398 = t78 * t1271;
+    let t1399 = t1397 + t1398;
+    let t1400 = t1269 + t1399;
+    let t1401 = t279 * t1107;
+    let t1402 = t81 * t1273;
+    let t1403 = t1401 + t1402;
+    let t1404 = t1400 + t1403;
+    let t1405 = t277 * t1114;
+    let t1406 = t84 * t1271;
+    let t1407 = t1405 + t1406;
+    let t1408 = t261 + t1407;
+    let t1409 = t279 * t1121;
+    let t1410 = t87 * t1273;
+    let t1411 = t1409 + t1410;
+    let t1412 = t1408 + t1411;
+    let t1413 = t277 * t1128;
+    let t1414 = t90 * t1271;
     let t1415 = t1413 + t1414;
-    let t1416 = t176 * t1232;
-    let t1417 = t92 * t1321;
-    let t1418 = t1416 + t1417;
-    let t1419 = k.k[7] * t1196;
-    let t1420 = t1294 + t1419;
-    let t1421 = k.k[7] * t1204;
-    let t1422 = t1324 + t1421;
-    let t1423 = k.k[7] * t1218;
-    let t1424 = t1314 + t1423;
-    let t1425 = k.k[7] * t1232;
-    let t1426 = t1425 - t1321;
-    let t1427 = k.k[19] * t1197;
-    let t1428 = t1300 + t1427;
-    let t1429 = k.k[19] * t1211;
-    let t1430 = k.k[19] * t1225;
-    let t1431 = k.k[19] * t1239;
-    let t1432 = t309 * t1196;
-    let t1433 = t76 * t1420;
-    let t1434 = t1432 + t1433;
-    let t1435 = t1388 + t1434;
-    let t1436 = t317 * t1197;
-    let t1437 = t77 * t1428;
-    let t1438 = t1436 + t1437;
-    let t1439 = t1435 - t1438;
-    let t1440 = t309 * t1204;
-    let t1441 = t80 * t1420;
-    let t1442 = t1440 - t1441;
-    let t1443 = t1392 + t1442;
-    let t1444 = t317 * t1211;
-    let t1445 = t83 * t1428;
+    let t1416 = t274 + t1415;
+    let t1417 = t279 * t1135;
+    let t1418 = t93 * t1273;
+    let t1419 = t1417 + t1418;
+    let t1420 = t1416 + t1419;
+    let t1421 = t137 * t1178;
+    let t1422 = t133 * t1186;
+    let t1423 = t1421 + t1422;
+    let t1424 = t153 * t1185;
+    let t1425 = t136 * t1192;
+    let t1426 = t1424 + t1425;
+    let t1427 = t1423 + t1426;
+    let t1428 = t1233 + t1427;
+    let t1429 = t181 * t1178;
+    let t1430 = t133 * t1216;
+    let t1431 = t1429 + t1430;
+    let t1432 = t1265 - t1431;
+    let t1433 = t163 * t1178;
+    let t1434 = t133 * t1206;
+    let t1435 = t1433 + t1434;
+    let t1436 = t1253 - t1435;
+    let t1437 = t170 * t1178;
+    let t1438 = t133 * t1213;
+    let t1439 = t1437 + t1438;
+    let t1440 = t1439 - t1263;
+    let t1441 = k.k[7] * t1178;
+    let t1442 = t1250 + t1441;
+    let t1443 = k.k[19] * t1185;
+    let t1444 = t372 * t1100;
+    let t1445 = t78 * t1442;
     let t1446 = t1444 + t1445;
-    let t1447 = t1443 + t1446;
-    let t1448 = t311 * t1204;
-    let t1449 = t80 * t1422;
+    let t1447 = t1432 - t1446;
+    let t1448 = t373 * t1107;
+    let t1449 = t81 * t1443;
     let t1450 = t1448 + t1449;
-    let t1451 = t1395 + t1450;
-    let t1452 = t318 * t1211;
-    let t1453 = t83 * t1429;
+    let t1451 = t1447 - t1450;
+    let t1452 = t372 * t1114;
+    let t1453 = t84 * t1442;
     let t1454 = t1452 + t1453;
-    let t1455 = t1451 + t1454;
-    let t1456 = t309 * t1218;
-    let t1457 = t86 * t1420;
-    let t1458 = t1456 - t1457;
-    let t1459 = t1399 + t1458;
-    let t1460 = t317 * t1225;
-    let t1461 = t89 * t1428;
+    let t1455 = t1436 - t1454;
+    let t1456 = t373 * t1121;
+    let t1457 = t87 * t1443;
+    let t1458 = t1456 + t1457;
+    let t1459 = t1455 - t1458;
+    let t1460 = t372 * t1128;
+    let t1461 = t90 * t1442;
     let t1462 = t1460 + t1461;
-    let t1463 = t1459 + t1462;
-    let t1464 = t311 * t1218;
-    let t1465 = t86 * t1422;
+    let t1463 = t1440 - t1462;
+    let t1464 = t373 * t1135;
+    let t1465 = t93 * t1443;
     let t1466 = t1464 + t1465;
-    let t1467 = t1402 + t1466;
-    let t1468 = t318 * t1225;
-    let t1469 = t89 * t1429;
-    let t1470 = t1468 + t1469;
-    let t1471 = t1467 + t1470;
-    let t1472 = t313 * t1218;
-    let t1473 = t86 * t1424;
-    let t1474 = t1472 + t1473;
-    let t1475 = t1405 + t1474;
-    let t1476 = t319 * t1225;
-    let t1477 = t89 * t1430;
-    let t1478 = t1476 + t1477;
-    let t1479 = t1475 + t1478;
-    let t1480 = t309 * t1232;
-    let t1481 = t92 * t1420;
-    let t1482 = t1480 - t1481;
-    let t1483 = t1482 - t1409;
-    let t1484 = t317 * t1239;
-    let t1485 = t95 * t1428;
-    let t1486 = t1484 + t1485;
-    let t1487 = t1483 + t1486;
-    let t1488 = t311 * t1232;
-    let t1489 = t92 * t1422;
-    let t1490 = t1488 + t1489;
-    let t1491 = t1412 - t1490;
-    let t1492 = t318 * t1239;
-    let t1493 = t95 * t1429;
-    let t1494 = t1492 + t1493;
-    let t1495 = t1491 - t1494;
-    let t1496 = t313 * t1232;
-    let t1497 = t92 * t1424;
-    let t1498 = t1496 + t1497;
-    let t1499 = t1415 - t1498;
-    let t1500 = t319 * t1239;
-    let t1501 = t95 * t1430;
+    let t1467 = t1463 - t1466;
+    let t1468 = a[0] * t1380;
+    let t1469 = a[1] * t1404;
+    let t1470 = t1469 - t1468;
+    let t1471 = t1451 + t1470;
+    let t1472 = a[0] * t1388;
+    let t1473 = a[1] * t1412;
+    let t1474 = t1473 - t1472;
+    let t1475 = t1459 + t1474;
+    let t1476 = a[0] * t1396;
+    let t1477 = a[1] * t1420;
+    let t1478 = t1477 - t1476;
+    let t1479 = t1467 + t1478;
+    let t1480 = k.k[0] * t1332;
+    let t1481 = t283 * t1281;
+    let t1482 = t1481 + t1481;
+    let t1483 = t1480 + t1482;
+    let t1484 = t411 * t1483;
+    let t1485 = t411 * t1484;
+    let t1486 = t411 * t1332;
+    let t1487 = t316 * t1485;
+    let t1488 = t1487 - t1486;
+    let t1489 = t411 * t1281;
+    let t1490 = t283 * t1485;
+    let t1491 = t1489 + t1490;
+    let t1492 = k.k[0] * t1485;
+    let t1493 = t412 * t1289;
+    let t1494 = t287 * t1488;
+    let t1495 = t1493 + t1494;
+    let t1496 = t413 * t1340;
+    let t1497 = t320 * t1491;
+    let t1498 = t1497 - t1496;
+    let t1499 = t1495 - t1498;
+    let t1500 = t413 * t1289;
+    let t1501 = t287 * t1491;
     let t1502 = t1500 + t1501;
-    let t1503 = t1499 - t1502;
-    let t1504 = t315 * t1232;
-    let t1505 = t92 * t1426;
-    let t1506 = t1504 + t1505;
-    let t1507 = t1418 - t1506;
-    let t1508 = t320 * t1239;
-    let t1509 = t95 * t1431;
-    let t1510 = t1508 + t1509;
-    let t1511 = t1507 - t1510;
-    let t1512 = t282 * t1196;
-    let t1513 = t76 * t1378;
-    let t1514 = t1512 + t1513;
-    let t1515 = t284 * t1197;
-    let t1516 = t77 * t1380;
-    let t1517 = t1515 + t1516;
-    let t1518 = t1517 - t1514;
-    let t1519 = t282 * t1204;
-    let t1520 = t80 * t1378;
-    let t1521 = t1519 - t1520;
-    let t1522 = t1375 + t1521;
-    let t1523 = t284 * t1211;
-    let t1524 = t83 * t1380;
-    let t1525 = t1523 + t1524;
-    let t1526 = t1522 + t1525;
-    let t1527 = t282 * t1218;
-    let t1528 = t86 * t1378;
-    let t1529 = t1527 - t1528;
-    let t1530 = t274 + t1529;
-    let t1531 = t284 * t1225;
-    let t1532 = t89 * t1380;
-    let t1533 = t1531 + t1532;
-    let t1534 = t1530 + t1533;
-    let t1535 = t282 * t1232;
-    let t1536 = t92 * t1378;
-    let t1537 = t1535 - t1536;
-    let t1538 = t281 + t1537;
-    let t1539 = t284 * t1239;
-    let t1540 = t95 * t1380;
-    let t1541 = t1539 + t1540;
-    let t1542 = t1538 + t1541;
-    let t1543 = t283 * t1196;
-    let t1544 = t76 * t1379;
-    let t1545 = t1544 - t1543;
-    let t1546 = t285 * t1197;
-    let t1547 = t77 * t1381;
-    let t1548 = t1546 - t1547;
-    let t1549 = t1545 + t1548;
-    let t1550 = t283 * t1204;
-    let t1551 = t80 * t1379;
-    let t1552 = t1550 + t1551;
-    let t1553 = t1377 - t1552;
-    let t1554 = t285 * t1211;
-    let t1555 = t83 * t1381;
-    let t1556 = t1554 - t1555;
-    let t1557 = t1553 - t1556;
-    let t1558 = t283 * t1218;
-    let t1559 = t86 * t1379;
-    let t1560 = t1558 + t1559;
-    let t1561 = t267 - t1560;
-    let t1562 = t285 * t1225;
-    let t1563 = t89 * t1381;
-    let t1564 = t1562 - t1563;
-    let t1565 = t1561 - t1564;
-    let t1566 = t283 * t1232;
-    let t1567 = t92 * t1379;
-    let t1568 = t1566 + t1567;
-    let t1569 = t280 - t1568;
-    let t1570 = t285 * t1239;
-    let t1571 = t95 * t1381;
-    let t1572 = t1570 - t1571;
-    let t1573 = t1569 - t1572;
-    let t1574 = t143 * t1286;
-    let t1575 = t139 * t1294;
-    let t1576 = t1574 - t1575;
-    let t1577 = t159 * t1293;
-    let t1578 = t142 * t1300;
-    let t1579 = t1578 - t1577;
-    let t1580 = t1576 + t1579;
-    let t1581 = t1341 + t1580;
-    let t1582 = t187 * t1286;
-    let t1583 = t139 * t1324;
-    let t1584 = t1582 + t1583;
-    let t1585 = t1373 - t1584;
-    let t1586 = t169 * t1286;
-    let t1587 = t139 * t1314;
-    let t1588 = t1586 + t1587;
-    let t1589 = t1361 - t1588;
-    let t1590 = t176 * t1286;
-    let t1591 = t139 * t1321;
-    let t1592 = t1590 + t1591;
-    let t1593 = t1592 - t1371;
-    let t1594 = k.k[7] * t1286;
-    let t1595 = t1358 + t1594;
-    let t1596 = k.k[19] * t1293;
-    let t1597 = t403 * t1196;
-    let t1598 = t76 * t1595;
-    let t1599 = t1598 - t1597;
-    let t1600 = t1581 + t1599;
-    let t1601 = t404 * t1197;
-    let t1602 = t77 * t1596;
-    let t1603 = t1601 - t1602;
-    let t1604 = t1600 + t1603;
-    let t1605 = t403 * t1204;
-    let t1606 = t80 * t1595;
-    let t1607 = t1605 + t1606;
-    let t1608 = t1585 - t1607;
-    let t1609 = t404 * t1211;
-    let t1610 = t83 * t1596;
-    let t1611 = t1609 - t1610;
-    let t1612 = t1608 - t1611;
-    let t1613 = t403 * t1218;
-    let t1614 = t86 * t1595;
-    let t1615 = t1613 + t1614;
-    let t1616 = t1589 - t1615;
-    let t1617 = t404 * t1225;
-    let t1618 = t89 * t1596;
-    let t1619 = t1617 - t1618;
-    let t1620 = t1616 - t1619;
-    let t1621 = t403 * t1232;
-    let t1622 = t92 * t1595;
-    let t1623 = t1621 + t1622;
-    let t1624 = t1593 - t1623;
-    let t1625 = t404 * t1239;
-    let t1626 = t95 * t1596;
-    let t1627 = t1625 - t1626;
-    let t1628 = t1624 - t1627;
-    let t1629 = a[0] * t1518;
-    let t1630 = a[1] * t1549;
-    let t1631 = t1629 + t1630;
-    let t1632 = t1604 + t1631;
-    let t1633 = a[0] * t1526;
-    let t1634 = a[1] * t1557;
-    let t1635 = t1634 - t1633;
-    let t1636 = t1612 + t1635;
-    let t1637 = a[0] * t1534;
-    let t1638 = a[1] * t1565;
-    let t1639 = t1638 - t1637;
-    let t1640 = t1620 + t1639;
-    let t1641 = a[0] * t1542;
-    let t1642 = a[1] * t1573;
-    let t1643 = t1642 - t1641;
-    let t1644 = t1628 + t1643;
-    let t1645 = t332 * t1439;
-    let t1646 = t324 * t1455;
-    let t1647 = t1645 - t1646;
-    let t1648 = t328 * t1447;
-    let t1649 = t1648 + t1648;
-    let t1650 = t1647 - t1649;
-    let t1651 = t448 * t1650;
-    let t1652 = t448 * t1651;
-    let t1653 = t448 * t1455;
-    let t1654 = t332 * t1652;
-    let t1655 = t1653 + t1654;
-    let t1656 = t448 * t1447;
-    let t1657 = t328 * t1652;
-    let t1658 = t1656 - t1657;
-    let t1659 = t448 * t1439;
-    let t1660 = t324 * t1652;
-    let t1661 = t1659 - t1660;
-    let t1662 = t449 * t1463;
-    let t1663 = t336 * t1655;
-    let t1664 = t1662 - t1663;
-    let t1665 = t450 * t1471;
-    let t1666 = t340 * t1658;
-    let t1667 = t1666 - t1665;
-    let t1668 = t1664 - t1667;
-    let t1669 = t450 * t1463;
-    let t1670 = t336 * t1658;
-    let t1671 = t1669 + t1670;
-    let t1672 = t451 * t1471;
-    let t1673 = t340 * t1661;
-    let t1674 = t1673 - t1672;
-    let t1675 = t1674 - t1671;
-    let t1676 = t449 * t1487;
-    let t1677 = t348 * t1655;
-    let t1678 = t1676 - t1677;
-    let t1679 = t450 * t1495;
-    let t1680 = t352 * t1658;
-    let t1681 = t1679 + t1680;
-    let t1682 = t1678 - t1681;
-    let t1683 = t450 * t1487;
-    let t1684 = t348 * t1658;
+    let t1503 = t414 * t1340;
+    let t1504 = t320 * t1492;
+    let t1505 = t1504 - t1503;
+    let t1506 = t1505 - t1502;
+    let t1507 = t412 * t1297;
+    let t1508 = t291 * t1488;
+    let t1509 = t1507 + t1508;
+    let t1510 = t413 * t1356;
+    let t1511 = t328 * t1491;
+    let t1512 = t1510 + t1511;
+    let t1513 = t1509 - t1512;
+    let t1514 = t413 * t1297;
+    let t1515 = t291 * t1491;
+    let t1516 = t1514 + t1515;
+    let t1517 = t414 * t1356;
+    let t1518 = t328 * t1492;
+    let t1519 = t1517 + t1518;
+    let t1520 = t1519 - t1516;
+    let t1521 = t417 * t1289;
+    let t1522 = t287 * t1499;
+    let t1523 = t1521 + t1522;
+    let t1524 = t1348 + t1523;
+    let t1525 = t420 * t1340;
+    let t1526 = t320 * t1506;
+    let t1527 = t1526 - t1525;
+    let t1528 = t1524 + t1527;
+    let t1529 = t417 * t1297;
+    let t1530 = t291 * t1499;
+    let t1531 = t1529 + t1530;
+    let t1532 = t1364 - t1531;
+    let t1533 = t420 * t1356;
+    let t1534 = t328 * t1506;
+    let t1535 = t1533 + t1534;
+    let t1536 = t1532 - t1535;
+    let t1537 = t423 * t1297;
+    let t1538 = t291 * t1513;
+    let t1539 = t1537 + t1538;
+    let t1540 = t1372 - t1539;
+    let t1541 = t426 * t1356;
+    let t1542 = t328 * t1520;
+    let t1543 = t1541 + t1542;
+    let t1544 = t1540 - t1543;
+    let t1545 = t438 * t1528;
+    let t1546 = t430 * t1544;
+    let t1547 = t1545 + t1546;
+    let t1548 = t434 * t1536;
+    let t1549 = t1548 + t1548;
+    let t1550 = t1547 + t1549;
+    let t1551 = t442 * t1550;
+    let t1552 = t442 * t1551;
+    let t1553 = t442 * t1544;
+    let t1554 = t438 * t1552;
+    let t1555 = t1553 - t1554;
+    let t1556 = t442 * t1536;
+    let t1557 = t434 * t1552;
+    let t1558 = t1556 - t1557;
+    let t1559 = t442 * t1528;
+    let t1560 = t430 * t1552;
+    let t1561 = t1559 - t1560;
+    let t1562 = t417 * t1428;
+    let t1563 = t392 * t1499;
+    let t1564 = t1563 - t1562;
+    let t1565 = t1475 + t1564;
+    let t1566 = t420 * t1471;
+    let t1567 = t397 * t1506;
+    let t1568 = t1567 - t1566;
+    let t1569 = t1565 + t1568;
+    let t1570 = t423 * t1428;
+    let t1571 = t392 * t1513;
+    let t1572 = t1571 - t1570;
+    let t1573 = t1479 + t1572;
+    let t1574 = t426 * t1471;
+    let t1575 = t397 * t1520;
+    let t1576 = t1575 - t1574;
+    let t1577 = t1573 + t1576;
+    let t1578 = t412 * t1428;
+    let t1579 = t392 * t1488;
+    let t1580 = t1579 - t1578;
+    let t1581 = t413 * t1471;
+    let t1582 = t397 * t1491;
+    let t1583 = t1582 - t1581;
+    let t1584 = t1580 - t1583;
+    let t1585 = t413 * t1428;
+    let t1586 = t392 * t1491;
+    let t1587 = t1586 - t1585;
+    let t1588 = t414 * t1471;
+    let t1589 = t397 * t1492;
+    let t1590 = t1589 - t1588;
+    let t1591 = t1590 - t1587;
+    let t1592 = t449 * t1555;
+    let t1593 = t443 * t1569;
+    let t1594 = t1592 - t1593;
+    let t1595 = t453 * t1558;
+    let t1596 = t444 * t1577;
+    let t1597 = t1595 - t1596;
+    let t1598 = t1597 - t1594;
+    let t1599 = t449 * t1558;
+    let t1600 = t444 * t1569;
+    let t1601 = t1599 - t1600;
+    let t1602 = t453 * t1561;
+    let t1603 = t445 * t1577;
+    let t1604 = t1602 - t1603;
+    let t1605 = t1601 + t1604;
+    let t1606 = t462 * t1499;
+    let t1607 = t417 * t1598;
+    let t1608 = t1606 + t1607;
+    let t1609 = t1584 - t1608;
+    let t1610 = t465 * t1513;
+    let t1611 = t423 * t1605;
+    let t1612 = t1610 + t1611;
+    let t1613 = t1609 - t1612;
+    let t1614 = t462 * t1506;
+    let t1615 = t420 * t1598;
+    let t1616 = t1614 + t1615;
+    let t1617 = t1591 - t1616;
+    let t1618 = t465 * t1520;
+    let t1619 = t426 * t1605;
+    let t1620 = t1618 + t1619;
+    let t1621 = t1617 - t1620;
+    let t1622 = t10 * t22;
+    let t1623 = t1622 + t1622;
+    let t1624 = t8 * t23;
+    let t1625 = t1624 + t1624;
+    let t1626 = t1623 + t1625;
+    let t1627 = ::nalgebra::convert::<f64, T>(0.5f64) * t1626;
+    let t1628 = t27 * t1626;
+    let t1629 = t31 * t1627;
+    let t1630 = t1629 + t1629;
+    let t1631 = t1630 - t1628;
+    let t1632 = t483 * t1631;
+    let t1633 = t10 * t31;
+    let t1634 = t22 * t1627;
+    let t1635 = t1633 + t1634;
+    let t1636 = t8 * t31;
+    let t1637 = t23 * t1627;
+    let t1638 = t1636 + t1637;
+    let t1639 = t8 * t35;
+    let t1640 = t23 * t1632;
+    let t1641 = t1640 - t1639;
+    let t1642 = t10 * t35;
+    let t1643 = t22 * t1632;
+    let t1644 = t1643 - t1642;
+    let t1645 = t1641 - t1635;
+    let t1646 = t1638 + t1644;
+    let t1647 = t10 * t26;
+    let t1648 = t22 * t1626;
+    let t1649 = t1647 + t1648;
+    let t1650 = t8 * t26;
+    let t1651 = t23 * t1626;
+    let t1652 = t1650 + t1651;
+    let t1653 = t1645 + t1649;
+    let t1654 = t1652 - t1646;
+    let t1655 = t46 * t1626;
+    let t1656 = t48 * t1655;
+    let t1657 = t48 * t1656;
+    let t1658 = k.k[60] * t1645;
+    let t1659 = k.k[60] * t1646;
+    let t1660 = t28 * t1657;
+    let t1661 = t51 * t1658;
+    let t1662 = t49 * t1660;
+    let t1663 = t1661 + t1662;
+    let t1664 = t51 * t1659;
+    let t1665 = t50 * t1660;
+    let t1666 = t1665 - t1664;
+    let t1667 = k.k[61] * t1653;
+    let t1668 = k.k[61] * t1654;
+    let t1669 = t27 * t1657;
+    let t1670 = t56 * t1667;
+    let t1671 = t54 * t1669;
+    let t1672 = t1670 + t1671;
+    let t1673 = t56 * t1668;
+    let t1674 = t55 * t1669;
+    let t1675 = t1673 + t1674;
+    let t1676 = k.k[54] * t1666;
+    let t1677 = k.k[54] * t1663;
+    let t1678 = k.k[58] * t1675;
+    let t1679 = k.k[58] * t1672;
+    let t1680 = t67 * t1676;
+    let t1681 = t59 * t1679;
+    let t1682 = t1680 + t1681;
+    let t1683 = t66 * t1677;
+    let t1684 = t60 * t1678;
     let t1685 = t1683 + t1684;
-    let t1686 = t451 * t1495;
-    let t1687 = t352 * t1661;
-    let t1688 = t1686 + t1687;
-    let t1689 = t1688 - t1685;
-    let t1690 = t454 * t1463;
-    let t1691 = t336 * t1668;
-    let t1692 = t1690 + t1691;
-    let t1693 = t1479 + t1692;
-    let t1694 = t457 * t1471;
-    let t1695 = t340 * t1675;
-    let t1696 = t1695 - t1694;
-    let t1697 = t1693 + t1696;
-    let t1698 = t454 * t1487;
-    let t1699 = t348 * t1668;
-    let t1700 = t1698 + t1699;
-    let t1701 = t1503 - t1700;
-    let t1702 = t457 * t1495;
-    let t1703 = t352 * t1675;
-    let t1704 = t1702 + t1703;
-    let t1705 = t1701 - t1704;
-    let t1706 = t460 * t1487;
-    let t1707 = t348 * t1682;
-    let t1708 = t1706 + t1707;
-    let t1709 = t1511 - t1708;
-    let t1710 = t463 * t1495;
-    let t1711 = t352 * t1689;
-    let t1712 = t1710 + t1711;
-    let t1713 = t1709 - t1712;
-    let t1714 = t475 * t1697;
-    let t1715 = t467 * t1713;
-    let t1716 = t1714 + t1715;
-    let t1717 = t471 * t1705;
-    let t1718 = t1717 + t1717;
-    let t1719 = t1716 + t1718;
-    let t1720 = t479 * t1719;
-    let t1721 = t479 * t1720;
-    let t1722 = t479 * t1713;
-    let t1723 = t475 * t1721;
-    let t1724 = t1722 - t1723;
-    let t1725 = t479 * t1705;
-    let t1726 = t471 * t1721;
-    let t1727 = t1725 - t1726;
-    let t1728 = t479 * t1697;
-    let t1729 = t467 * t1721;
-    let t1730 = t1728 - t1729;
-    let t1731 = t454 * t1632;
-    let t1732 = t429 * t1668;
-    let t1733 = t1732 - t1731;
-    let t1734 = t1640 + t1733;
-    let t1735 = t457 * t1636;
-    let t1736 = t434 * t1675;
-    let t1737 = t1736 - t1735;
-    let t1738 = t1734 + t1737;
-    let t1739 = t460 * t1632;
-    let t1740 = t429 * t1682;
-    let t1741 = t1740 - t1739;
-    let t1742 = t1644 + t1741;
-    let t1743 = t463 * t1636;
-    let t1744 = t434 * t1689;
-    let t1745 = t1744 - t1743;
-    let t1746 = t1742 + t1745;
-    let t1747 = t449 * t1632;
-    let t1748 = t429 * t1655;
+    let t1686 = t1682 - t1685;
+    let t1687 = t71 * t1686;
+    let t1688 = t71 * t1687;
+    let t1689 = t71 * t1679;
+    let t1690 = t67 * t1688;
+    let t1691 = t1689 - t1690;
+    let t1692 = t71 * t1678;
+    let t1693 = t66 * t1688;
+    let t1694 = t1692 - t1693;
+    let t1695 = t71 * t1677;
+    let t1696 = t60 * t1688;
+    let t1697 = t1695 - t1696;
+    let t1698 = t71 * t1676;
+    let t1699 = t59 * t1688;
+    let t1700 = t1698 - t1699;
+    let t1701 = t62 * t1691;
+    let t1702 = t1701 - t1108;
+    let t1703 = t64 * t1694;
+    let t1704 = t1111 + t1703;
+    let t1705 = t1702 + t1704;
+    let t1706 = t62 * t1697;
+    let t1707 = t1706 - t1115;
+    let t1708 = t64 * t1700;
+    let t1709 = t1118 + t1708;
+    let t1710 = t1707 + t1709;
+    let t1711 = t10 * t1691;
+    let t1712 = t1711 - t1108;
+    let t1713 = t8 * t1694;
+    let t1714 = t1111 + t1713;
+    let t1715 = t1712 + t1714;
+    let t1716 = t10 * t1697;
+    let t1717 = t1716 - t1115;
+    let t1718 = t8 * t1700;
+    let t1719 = t1118 + t1718;
+    let t1720 = t1717 + t1719;
+    let t1721 = t63 * t1691;
+    let t1722 = t65 * t1694;
+    let t1723 = t1721 + t1722;
+    let t1724 = t63 * t1697;
+    let t1725 = t65 * t1700;
+    let t1726 = t1724 + t1725;
+    let t1727 = qd[1] * t1705;
+    let t1728 = qd[2] * t1715;
+    let t1729 = t1727 + t1728;
+    let t1730 = qd[3] * t1723;
+    let t1731 = t1729 + t1730;
+    let t1732 = qd[1] * t1710;
+    let t1733 = qd[2] * t1720;
+    let t1734 = t1732 + t1733;
+    let t1735 = qd[3] * t1726;
+    let t1736 = t1734 + t1735;
+    let t1737 = t98 * t1731;
+    let t1738 = t1737 + t1737;
+    let t1739 = t103 * t1736;
+    let t1740 = t1739 + t1739;
+    let t1741 = t110 * t1672;
+    let t1742 = t57 * t1740;
+    let t1743 = t1741 + t1742;
+    let t1744 = t110 * t1675;
+    let t1745 = t58 * t1740;
+    let t1746 = t1744 + t1745;
+    let t1747 = t104 * t1676;
+    let t1748 = t59 * t1738;
     let t1749 = t1747 + t1748;
-    let t1750 = t450 * t1636;
-    let t1751 = t434 * t1658;
-    let t1752 = t1751 - t1750;
-    let t1753 = t1749 + t1752;
-    let t1754 = t450 * t1632;
-    let t1755 = t429 * t1658;
-    let t1756 = t1755 - t1754;
-    let t1757 = t451 * t1636;
-    let t1758 = t434 * t1661;
-    let t1759 = t1758 - t1757;
-    let t1760 = t1759 - t1756;
-    let t1761 = t486 * t1724;
-    let t1762 = t480 * t1738;
-    let t1763 = t1761 - t1762;
-    let t1764 = t490 * t1727;
-    let t1765 = t481 * t1746;
-    let t1766 = t1764 - t1765;
-    let t1767 = t1766 - t1763;
-    let t1768 = t486 * t1727;
-    let t1769 = t481 * t1738;
-    let t1770 = t1768 - t1769;
-    let t1771 = t490 * t1730;
-    let t1772 = t482 * t1746;
-    let t1773 = t1771 - t1772;
-    let t1774 = t1770 + t1773;
-    let t1775 = t499 * t1668;
-    let t1776 = t454 * t1767;
+    let t1750 = t1749 - t116;
+    let t1751 = t104 * t1677;
+    let t1752 = t60 * t1738;
+    let t1753 = t1751 + t1752;
+    let t1754 = t113 - t1753;
+    let t1755 = k.k[61] * t1743;
+    let t1756 = k.k[58] * t1746;
+    let t1757 = t1755 - t1754;
+    let t1758 = t1750 - t1756;
+    let t1759 = t129 * t1691;
+    let t1760 = t72 * t1757;
+    let t1761 = t1759 + t1760;
+    let t1762 = t130 * t1694;
+    let t1763 = t73 * t1758;
+    let t1764 = t1762 + t1763;
+    let t1765 = t1761 + t1764;
+    let t1766 = t129 * t1697;
+    let t1767 = t74 * t1757;
+    let t1768 = t1766 + t1767;
+    let t1769 = t130 * t1700;
+    let t1770 = t75 * t1758;
+    let t1771 = t1769 + t1770;
+    let t1772 = t1768 + t1771;
+    let t1773 = k.k[1] * t1666;
+    let t1774 = k.k[6] * t1675;
+    let t1775 = t1 * t1666;
+    let t1776 = t0 * t1663;
     let t1777 = t1775 + t1776;
-    let t1778 = t1753 + t1777;
-    let t1779 = t502 * t1682;
-    let t1780 = t460 * t1774;
-    let t1781 = t1779 + t1780;
-    let t1782 = t1778 + t1781;
-    let t1783 = t499 * t1675;
-    let t1784 = t457 * t1767;
-    let t1785 = t1783 + t1784;
-    let t1786 = t1760 - t1785;
-    let t1787 = t502 * t1689;
-    let t1788 = t463 * t1774;
+    let t1778 = t0 * t1666;
+    let t1779 = t1 * t1663;
+    let t1780 = t1778 - t1779;
+    let t1781 = t139 * t1780;
+    let t1782 = t1781 - t213;
+    let t1783 = t138 * t1777;
+    let t1784 = t214 + t1783;
+    let t1785 = t1782 - t1784;
+    let t1786 = k.k[8] * t1785;
+    let t1787 = k.k[9] * t1780;
+    let t1788 = k.k[10] * t1777;
     let t1789 = t1787 + t1788;
-    let t1790 = t1786 - t1789;
-    let t1791 = t10 * t22;
-    let t1792 = t1791 + t1791;
-    let t1793 = t8 * t23;
-    let t1794 = t1793 + t1793;
-    let t1795 = t1792 + t1794;
-    let t1796 = ::nalgebra::convert::<f64, T>(0.5f64) * t1795;
-    let t1797 = t27 * t1795;
-    let t1798 = t31 * t1796;
-    let t1799 = t1798 + t1798;
-    let t1800 = t1799 - t1797;
-    let t1801 = t520 * t1800;
-    let t1802 = t10 * t31;
-    let t1803 = t22 * t1796;
+    let t1790 = t148 * t1780;
+    let t1791 = t147 * t1777;
+    let t1792 = t1790 - t1791;
+    let t1793 = k.k[11] * t1792;
+    let t1794 = t231 + t233;
+    let t1795 = t236 - t235;
+    let t1796 = k.k[15] * t1795;
+    let t1797 = t1789 + t1793;
+    let t1798 = t1786 - t1797;
+    let t1799 = t1794 - t1796;
+    let t1800 = t1794 + t1799;
+    let t1801 = t1800 - t1796;
+    let t1802 = t104 * t1663;
+    let t1803 = t52 * t1738;
     let t1804 = t1802 + t1803;
-    let t1805 = t8 * t31;
-    let t1806 = t23 * t1796;
-    let t1807 = t1805 + t1806;
-    let t1808 = t8 * t35;
-    let t1809 = t23 * t1801;
-    let t1810 = t1809 - t1808;
-    let t1811 = t10 * t35;
-    let t1812 = t22 * t1801;
-    let t1813 = t1812 - t1811;
-    let t1814 = t1810 - t1804;
-    let t1815 = t1807 + t1813;
-    let t1816 = t10 * t26;
-    let t1817 = t22 * t1795;
-    let t1818 = t1816 + t1817;
-    let t1819 = t8 * t26;
-    let t1820 = t23 * t1795;
-    let t1821 = t1819 + t1820;
-    let t1822 = t1814 + t1818;
-    let t1823 = t1821 - t1815;
-    let t1824 = k.k[60] * t1814;
-    let t1825 = k.k[60] * t1815;
-    let t1826 = t47 * t1824;
-    let t1827 = t48 * t1825;
-    let t1828 = t1827 - t1826;
-    let t1829 = t543 * t1828;
-    let t1830 = k.k[61] * t1822;
-    let t1831 = k.k[61] * t1823;
-    let t1832 = t51 * t1830;
-    let t1833 = t52 * t1831;
-    let t1834 = t1832 + t1833;
-    let t1835 = t553 * t1834;
-    let t1836 = t56 * t1829;
-    let t1837 = t57 * t1835;
-    let t1838 = t54 * t1829;
-    let t1839 = t55 * t1835;
-    let t1840 = k.k[54] * t1836;
-    let t1841 = k.k[54] * t1838;
-    let t1842 = k.k[58] * t1837;
-    let t1843 = k.k[58] * t1839;
-    let t1844 = t66 * t1840;
-    let t1845 = t58 * t1843;
-    let t1846 = t1844 + t1845;
-    let t1847 = t65 * t1841;
-    let t1848 = t59 * t1842;
-    let t1849 = t1847 + t1848;
-    let t1850 = t1846 + t1849;
-    let t1851 = t70 * t1850;
-    let t1852 = t70 * t1851;
-    let t1853 = t70 * t1843;
-    let t1854 = t66 * t1852;
-    let t1855 = t1853 + t1854;
-    let t1856 = t70 * t1842;
-    let t1857 = t65 * t1852;
-    let t1858 = t1856 - t1857;
-    let t1859 = t70 * t1841;
-    let t1860 = t59 * t1852;
-    let t1861 = t1859 - t1860;
-    let t1862 = t70 * t1840;
-    let t1863 = t58 * t1852;
-    let t1864 = t1862 + t1863;
-    let t1865 = t75 * t1855;
-    let t1866 = t75 * t1861;
-    let t1867 = t61 * t1855;
-    let t1868 = t1212 + t1867;
-    let t1869 = t63 * t1858;
-    let t1870 = t1215 + t1869;
-    let t1871 = t1868 + t1870;
-    let t1872 = t61 * t1861;
-    let t1873 = t1872 - t1219;
-    let t1874 = t63 * t1864;
-    let t1875 = t1222 - t1874;
-    let t1876 = t1875 - t1873;
-    let t1877 = t10 * t1855;
-    let t1878 = t1212 + t1877;
-    let t1879 = t8 * t1858;
-    let t1880 = t1215 + t1879;
-    let t1881 = t1878 + t1880;
-    let t1882 = t10 * t1861;
-    let t1883 = t1882 - t1219;
-    let t1884 = t8 * t1864;
-    let t1885 = t1222 - t1884;
-    let t1886 = t1885 - t1883;
-    let t1887 = t62 * t1855;
-    let t1888 = t64 * t1858;
-    let t1889 = t1887 + t1888;
-    let t1890 = t62 * t1861;
-    let t1891 = t64 * t1864;
+    let t1805 = k.k[1] * t1804;
+    let t1806 = k.k[6] * t1743;
+    let t1807 = t1223 - t1805;
+    let t1808 = t1807 - t1806;
+    let t1809 = t138 * t1780;
+    let t1810 = t160 + t1809;
+    let t1811 = t139 * t1777;
+    let t1812 = t1811 - t161;
+    let t1813 = t1810 + t1812;
+    let t1814 = k.k[8] * t1813;
+    let t1815 = t106 * t1814;
+    let t1816 = k.k[9] * t1777;
+    let t1817 = t107 * t1816;
+    let t1818 = k.k[10] * t1780;
+    let t1819 = t107 * t1818;
+    let t1820 = t147 * t1780;
+    let t1821 = t148 * t1777;
+    let t1822 = t1820 + t1821;
+    let t1823 = k.k[11] * t1822;
+    let t1824 = t109 * t1823;
+    let t1825 = t1817 + t1824;
+    let t1826 = t1815 + t1819;
+    let t1827 = t1825 - t1826;
+    let t1828 = t216 * t1738;
+    let t1829 = t104 * t1814;
+    let t1830 = t1828 + t1829;
+    let t1831 = t107 * t171;
+    let t1832 = t107 * t172;
+    let t1833 = t109 * t177;
+    let t1834 = t1831 - t1832;
+    let t1835 = t1833 + t1834;
+    let t1836 = t1830 - t1835;
+    let t1837 = t218 * t1738;
+    let t1838 = t104 * t1816;
+    let t1839 = t1837 + t1838;
+    let t1840 = t220 * t1738;
+    let t1841 = t104 * t1818;
+    let t1842 = t1840 + t1841;
+    let t1843 = t106 * t171;
+    let t1844 = t106 * t172;
+    let t1845 = t1842 + t1843;
+    let t1846 = t1845 - t1844;
+    let t1847 = t1846 - t1839;
+    let t1848 = t225 * t1738;
+    let t1849 = t104 * t1823;
+    let t1850 = t1848 + t1849;
+    let t1851 = t106 * t177;
+    let t1852 = t1851 - t1850;
+    let t1853 = t1836 + t1847;
+    let t1854 = t1852 + t1853;
+    let t1855 = k.k[25] * t1666;
+    let t1856 = k.k[25] * t1663;
+    let t1857 = k.k[26] * t1675;
+    let t1858 = k.k[26] * t1672;
+    let t1859 = t137 * t1705;
+    let t1860 = t78 * t1773;
+    let t1861 = t1859 + t1860;
+    let t1862 = t1187 + t1861;
+    let t1863 = t153 * t1710;
+    let t1864 = t81 * t1774;
+    let t1865 = t1863 + t1864;
+    let t1866 = t1862 + t1865;
+    let t1867 = t137 * t1715;
+    let t1868 = t84 * t1773;
+    let t1869 = t1867 + t1868;
+    let t1870 = t1187 + t1869;
+    let t1871 = t153 * t1720;
+    let t1872 = t87 * t1774;
+    let t1873 = t1871 + t1872;
+    let t1874 = t1870 + t1873;
+    let t1875 = t137 * t1723;
+    let t1876 = t90 * t1773;
+    let t1877 = t1875 + t1876;
+    let t1878 = t153 * t1726;
+    let t1879 = t93 * t1774;
+    let t1880 = t1878 + t1879;
+    let t1881 = t1877 + t1880;
+    let t1882 = t181 * t1705;
+    let t1883 = t78 * t1798;
+    let t1884 = t1882 + t1883;
+    let t1885 = t1801 - t1884;
+    let t1886 = t163 * t1705;
+    let t1887 = t78 * t1786;
+    let t1888 = t1886 + t1887;
+    let t1889 = t1799 - t1888;
+    let t1890 = t163 * t1715;
+    let t1891 = t84 * t1786;
     let t1892 = t1890 + t1891;
-    let t1893 = qd[0] * t1865;
-    let t1894 = qd[1] * t1871;
+    let t1893 = t170 * t1705;
+    let t1894 = t78 * t1793;
     let t1895 = t1893 + t1894;
-    let t1896 = qd[2] * t1881;
-    let t1897 = t1895 + t1896;
-    let t1898 = qd[3] * t1889;
+    let t1896 = t1895 - t1796;
+    let t1897 = t170 * t1715;
+    let t1898 = t84 * t1793;
     let t1899 = t1897 + t1898;
-    let t1900 = qd[0] * t1866;
-    let t1901 = qd[1] * t1876;
-    let t1902 = t1900 - t1901;
-    let t1903 = qd[2] * t1886;
-    let t1904 = t1902 - t1903;
-    let t1905 = qd[3] * t1892;
-    let t1906 = t1904 + t1905;
-    let t1907 = t102 * t1899;
-    let t1908 = t1907 + t1907;
-    let t1909 = t109 * t1906;
-    let t1910 = t1909 + t1909;
-    let t1911 = t116 * t1839;
-    let t1912 = t57 * t1910;
-    let t1913 = t1912 - t1911;
-    let t1914 = t116 * t1837;
-    let t1915 = t55 * t1910;
-    let t1916 = t1914 + t1915;
-    let t1917 = t110 * t1840;
-    let t1918 = t58 * t1908;
+    let t1900 = t1899 - t1796;
+    let t1901 = t170 * t1723;
+    let t1902 = t90 * t1793;
+    let t1903 = t1901 + t1902;
+    let t1904 = k.k[7] * t1705;
+    let t1905 = t1798 + t1904;
+    let t1906 = k.k[7] * t1715;
+    let t1907 = t1786 + t1906;
+    let t1908 = k.k[7] * t1723;
+    let t1909 = t1908 - t1793;
+    let t1910 = k.k[19] * t1710;
+    let t1911 = k.k[19] * t1720;
+    let t1912 = k.k[19] * t1726;
+    let t1913 = t305 * t1705;
+    let t1914 = t78 * t1905;
+    let t1915 = t1913 + t1914;
+    let t1916 = t1885 - t1915;
+    let t1917 = t310 * t1710;
+    let t1918 = t81 * t1910;
     let t1919 = t1917 + t1918;
-    let t1920 = t122 + t1919;
-    let t1921 = t110 * t1841;
-    let t1922 = t59 * t1908;
-    let t1923 = t1921 - t1922;
-    let t1924 = t119 + t1923;
-    let t1925 = k.k[61] * t1913;
-    let t1926 = k.k[58] * t1916;
-    let t1927 = t1924 + t1925;
-    let t1928 = t1920 + t1926;
-    let t1929 = t135 * t1855;
-    let t1930 = t71 * t1927;
+    let t1920 = t1916 - t1919;
+    let t1921 = t305 * t1715;
+    let t1922 = t84 * t1905;
+    let t1923 = t1921 + t1922;
+    let t1924 = t1889 - t1923;
+    let t1925 = t310 * t1720;
+    let t1926 = t87 * t1910;
+    let t1927 = t1925 + t1926;
+    let t1928 = t1924 - t1927;
+    let t1929 = t307 * t1715;
+    let t1930 = t84 * t1907;
     let t1931 = t1929 + t1930;
-    let t1932 = t136 * t1858;
-    let t1933 = t72 * t1928;
-    let t1934 = t1932 - t1933;
-    let t1935 = t1931 + t1934;
-    let t1936 = t135 * t1861;
-    let t1937 = t73 * t1927;
-    let t1938 = t1936 - t1937;
-    let t1939 = t136 * t1864;
-    let t1940 = t74 * t1928;
-    let t1941 = t1939 + t1940;
-    let t1942 = t1938 + t1941;
-    let t1943 = k.k[1] * t1836;
-    let t1944 = k.k[6] * t1837;
-    let t1945 = t1 * t1836;
-    let t1946 = t0 * t1838;
+    let t1932 = t1892 + t1931;
+    let t1933 = t311 * t1720;
+    let t1934 = t87 * t1911;
+    let t1935 = t1933 + t1934;
+    let t1936 = t1932 + t1935;
+    let t1937 = t305 * t1723;
+    let t1938 = t90 * t1905;
+    let t1939 = t1937 + t1938;
+    let t1940 = t1896 - t1939;
+    let t1941 = t310 * t1726;
+    let t1942 = t93 * t1910;
+    let t1943 = t1941 + t1942;
+    let t1944 = t1940 - t1943;
+    let t1945 = t307 * t1723;
+    let t1946 = t90 * t1907;
     let t1947 = t1945 + t1946;
-    let t1948 = t0 * t1836;
-    let t1949 = t1 * t1838;
-    let t1950 = t1949 - t1948;
-    let t1951 = t145 * t1950;
-    let t1952 = t1951 - t219;
-    let t1953 = t144 * t1947;
-    let t1954 = t220 - t1953;
-    let t1955 = t1952 - t1954;
-    let t1956 = k.k[8] * t1955;
-    let t1957 = k.k[9] * t1950;
-    let t1958 = k.k[10] * t1947;
-    let t1959 = t1957 - t1958;
-    let t1960 = t154 * t1950;
-    let t1961 = t153 * t1947;
-    let t1962 = t1960 + t1961;
-    let t1963 = k.k[11] * t1962;
-    let t1964 = t237 + t239;
-    let t1965 = t242 - t241;
-    let t1966 = k.k[15] * t1965;
-    let t1967 = t1959 + t1963;
-    let t1968 = t1956 - t1967;
-    let t1969 = t1964 - t1966;
-    let t1970 = t1964 + t1969;
-    let t1971 = t1970 - t1966;
-    let t1972 = t110 * t1838;
-    let t1973 = t56 * t1908;
-    let t1974 = t1972 - t1973;
-    let t1975 = k.k[1] * t1974;
-    let t1976 = k.k[6] * t1913;
-    let t1977 = t1331 + t1975;
-    let t1978 = t1976 + t1977;
-    let t1979 = t144 * t1950;
-    let t1980 = t166 + t1979;
-    let t1981 = t145 * t1947;
-    let t1982 = t167 + t1981;
-    let t1983 = t1980 - t1982;
-    let t1984 = k.k[8] * t1983;
-    let t1985 = t112 * t1984;
-    let t1986 = k.k[9] * t1947;
-    let t1987 = t113 * t1986;
-    let t1988 = k.k[10] * t1950;
-    let t1989 = t113 * t1988;
-    let t1990 = t153 * t1950;
-    let t1991 = t154 * t1947;
-    let t1992 = t1990 - t1991;
-    let t1993 = k.k[11] * t1992;
-    let t1994 = t115 * t1993;
-    let t1995 = t1994 - t1987;
-    let t1996 = t1985 + t1989;
-    let t1997 = t1995 - t1996;
-    let t1998 = t222 * t1908;
-    let t1999 = t110 * t1984;
-    let t2000 = t1999 - t1998;
-    let t2001 = t113 * t177;
-    let t2002 = t113 * t178;
-    let t2003 = t115 * t183;
-    let t2004 = t2001 - t2002;
+    let t1948 = t1900 - t1947;
+    let t1949 = t311 * t1726;
+    let t1950 = t93 * t1911;
+    let t1951 = t1949 + t1950;
+    let t1952 = t1948 - t1951;
+    let t1953 = t309 * t1723;
+    let t1954 = t90 * t1909;
+    let t1955 = t1953 + t1954;
+    let t1956 = t1903 - t1955;
+    let t1957 = t312 * t1726;
+    let t1958 = t93 * t1912;
+    let t1959 = t1957 + t1958;
+    let t1960 = t1956 - t1959;
+    let t1961 = t276 * t1705;
+    let t1962 = t78 * t1855;
+    let t1963 = t1961 + t1962;
+    let t1964 = t268 + t1963;
+    let t1965 = t278 * t1710;
+    let t1966 = t81 * t1857;
+    let t1967 = t1965 + t1966;
+    let t1968 = t1964 + t1967;
+    let t1969 = t276 * t1715;
+    let t1970 = t84 * t1855;
+    let t1971 = t1969 + t1970;
+    let t1972 = t268 + t1971;
+    let t1973 = t278 * t1720;
+    let t1974 = t87 * t1857;
+    let t1975 = t1973 + t1974;
+    let t1976 = t1972 + t1975;
+    let t1977 = t276 * t1723;
+    let t1978 = t90 * t1855;
+    let t1979 = t1977 + t1978;
+    let t1980 = t278 * t1726;
+    let t1981 = t93 * t1857;
+    let t1982 = t1980 + t1981;
+    let t1983 = t1979 + t1982;
+    let t1984 = t277 * t1705;
+    let t1985 = t78 * t1856;
+    let t1986 = t1984 + t1985;
+    let t1987 = t261 + t1986;
+    let t1988 = t279 * t1710;
+    let t1989 = t81 * t1858;
+    let t1990 = t1988 + t1989;
+    let t1991 = t1987 + t1990;
+    let t1992 = t277 * t1715;
+    let t1993 = t84 * t1856;
+    let t1994 = t1992 + t1993;
+    let t1995 = t261 + t1994;
+    let t1996 = t279 * t1720;
+    let t1997 = t87 * t1858;
+    let t1998 = t1996 + t1997;
+    let t1999 = t1995 + t1998;
+    let t2000 = t277 * t1723;
+    let t2001 = t90 * t1856;
+    let t2002 = t2000 + t2001;
+    let t2003 = t279 * t1726;
+    let t2004 = t93 * t1858;
     let t2005 = t2003 + t2004;
-    let t2006 = t2000 - t2005;
-    let t2007 = t224 * t1908;
-    let t2008 = t110 * t1986;
+    let t2006 = t2002 + t2005;
+    let t2007 = t137 * t1765;
+    let t2008 = t133 * t1773;
     let t2009 = t2007 + t2008;
-    let t2010 = t226 * t1908;
-    let t2011 = t110 * t1988;
-    let t2012 = t2011 - t2010;
-    let t2013 = t112 * t177;
-    let t2014 = t112 * t178;
-    let t2015 = t2012 + t2013;
-    let t2016 = t2015 - t2014;
-    let t2017 = t2009 + t2016;
-    let t2018 = t231 * t1908;
-    let t2019 = t110 * t1993;
-    let t2020 = t2019 - t2018;
-    let t2021 = t112 * t183;
-    let t2022 = t2021 - t2020;
-    let t2023 = t2006 + t2017;
-    let t2024 = t2022 + t2023;
-    let t2025 = k.k[25] * t1836;
-    let t2026 = k.k[25] * t1838;
-    let t2027 = k.k[26] * t1837;
-    let t2028 = k.k[26] * t1839;
-    let t2029 = t143 * t1865;
-    let t2030 = t76 * t1943;
-    let t2031 = t2029 + t2030;
-    let t2032 = t159 * t1866;
-    let t2033 = t77 * t1944;
-    let t2034 = t2032 + t2033;
-    let t2035 = t2031 - t2034;
-    let t2036 = t187 * t1865;
-    let t2037 = t76 * t1968;
-    let t2038 = t2037 - t2036;
-    let t2039 = t1295 + t2038;
-    let t2040 = t187 * t1871;
-    let t2041 = t80 * t1968;
-    let t2042 = t2040 + t2041;
-    let t2043 = t1971 - t2042;
-    let t2044 = t169 * t1865;
-    let t2045 = t76 * t1956;
-    let t2046 = t2045 - t2044;
-    let t2047 = t1295 + t2046;
-    let t2048 = t169 * t1871;
-    let t2049 = t80 * t1956;
-    let t2050 = t2048 + t2049;
-    let t2051 = t1969 - t2050;
-    let t2052 = t169 * t1881;
-    let t2053 = t86 * t1956;
-    let t2054 = t2052 + t2053;
-    let t2055 = t176 * t1865;
-    let t2056 = t76 * t1963;
-    let t2057 = t2056 - t2055;
-    let t2058 = t176 * t1871;
-    let t2059 = t80 * t1963;
-    let t2060 = t2058 + t2059;
-    let t2061 = t2060 - t1966;
-    let t2062 = t176 * t1881;
-    let t2063 = t86 * t1963;
-    let t2064 = t2062 + t2063;
-    let t2065 = t2064 - t1966;
-    let t2066 = t176 * t1889;
-    let t2067 = t92 * t1963;
-    let t2068 = t2066 + t2067;
-    let t2069 = k.k[7] * t1865;
-    let t2070 = t1943 + t2069;
-    let t2071 = k.k[7] * t1871;
-    let t2072 = t1968 + t2071;
-    let t2073 = k.k[7] * t1881;
-    let t2074 = t1956 + t2073;
-    let t2075 = k.k[7] * t1889;
-    let t2076 = t2075 - t1963;
-    let t2077 = k.k[19] * t1866;
-    let t2078 = t1944 + t2077;
-    let t2079 = k.k[19] * t1876;
-    let t2080 = k.k[19] * t1886;
-    let t2081 = k.k[19] * t1892;
-    let t2082 = t309 * t1865;
-    let t2083 = t76 * t2070;
+    let t2010 = t153 * t1772;
+    let t2011 = t136 * t1774;
+    let t2012 = t2010 + t2011;
+    let t2013 = t2009 + t2012;
+    let t2014 = t1808 + t2013;
+    let t2015 = t181 * t1765;
+    let t2016 = t133 * t1798;
+    let t2017 = t2015 + t2016;
+    let t2018 = t1854 - t2017;
+    let t2019 = t163 * t1765;
+    let t2020 = t133 * t1786;
+    let t2021 = t2019 + t2020;
+    let t2022 = t1836 - t2021;
+    let t2023 = t170 * t1765;
+    let t2024 = t133 * t1793;
+    let t2025 = t2023 + t2024;
+    let t2026 = t1852 + t2025;
+    let t2027 = k.k[7] * t1765;
+    let t2028 = t1827 + t2027;
+    let t2029 = k.k[19] * t1772;
+    let t2030 = t372 * t1705;
+    let t2031 = t78 * t2028;
+    let t2032 = t2030 + t2031;
+    let t2033 = t2018 - t2032;
+    let t2034 = t373 * t1710;
+    let t2035 = t81 * t2029;
+    let t2036 = t2034 + t2035;
+    let t2037 = t2033 - t2036;
+    let t2038 = t372 * t1715;
+    let t2039 = t84 * t2028;
+    let t2040 = t2038 + t2039;
+    let t2041 = t2022 - t2040;
+    let t2042 = t373 * t1720;
+    let t2043 = t87 * t2029;
+    let t2044 = t2042 + t2043;
+    let t2045 = t2041 - t2044;
+    let t2046 = t372 * t1723;
+    let t2047 = t90 * t2028;
+    let t2048 = t2046 + t2047;
+    let t2049 = t2026 - t2048;
+    let t2050 = t373 * t1726;
+    let t2051 = t93 * t2029;
+    let t2052 = t2050 + t2051;
+    let t2053 = t2049 - t2052;
+    let t2054 = a[0] * t1968;
+    let t2055 = a[1] * t1991;
+    let t2056 = t2055 - t2054;
+    let t2057 = t2037 + t2056;
+    let t2058 = a[0] * t1976;
+    let t2059 = a[1] * t1999;
+    let t2060 = t2059 - t2058;
+    let t2061 = t2045 + t2060;
+    let t2062 = a[0] * t1983;
+    let t2063 = a[1] * t2006;
+    let t2064 = t2063 - t2062;
+    let t2065 = t2053 + t2064;
+    let t2066 = k.k[0] * t1920;
+    let t2067 = t283 * t1866;
+    let t2068 = t2067 + t2067;
+    let t2069 = t2066 - t2068;
+    let t2070 = t411 * t2069;
+    let t2071 = t411 * t2070;
+    let t2072 = t411 * t1920;
+    let t2073 = t316 * t2071;
+    let t2074 = t2072 - t2073;
+    let t2075 = t411 * t1866;
+    let t2076 = t283 * t2071;
+    let t2077 = t2075 - t2076;
+    let t2078 = k.k[0] * t2071;
+    let t2079 = t412 * t1874;
+    let t2080 = t287 * t2074;
+    let t2081 = t2079 + t2080;
+    let t2082 = t413 * t1928;
+    let t2083 = t320 * t2077;
     let t2084 = t2082 + t2083;
-    let t2085 = t2035 + t2084;
-    let t2086 = t317 * t1866;
-    let t2087 = t77 * t2078;
+    let t2085 = t2081 - t2084;
+    let t2086 = t413 * t1874;
+    let t2087 = t287 * t2077;
     let t2088 = t2086 + t2087;
-    let t2089 = t2085 - t2088;
-    let t2090 = t309 * t1871;
-    let t2091 = t80 * t2070;
-    let t2092 = t2090 - t2091;
-    let t2093 = t2039 + t2092;
-    let t2094 = t317 * t1876;
-    let t2095 = t83 * t2078;
-    let t2096 = t2094 + t2095;
-    let t2097 = t2093 + t2096;
-    let t2098 = t311 * t1871;
-    let t2099 = t80 * t2072;
-    let t2100 = t2098 + t2099;
-    let t2101 = t2043 - t2100;
-    let t2102 = t318 * t1876;
-    let t2103 = t83 * t2079;
-    let t2104 = t2102 + t2103;
-    let t2105 = t2101 - t2104;
-    let t2106 = t309 * t1881;
-    let t2107 = t86 * t2070;
-    let t2108 = t2106 - t2107;
-    let t2109 = t2047 + t2108;
-    let t2110 = t317 * t1886;
-    let t2111 = t89 * t2078;
-    let t2112 = t2110 + t2111;
-    let t2113 = t2109 + t2112;
-    let t2114 = t311 * t1881;
-    let t2115 = t86 * t2072;
-    let t2116 = t2114 + t2115;
-    let t2117 = t2051 - t2116;
-    let t2118 = t318 * t1886;
-    let t2119 = t89 * t2079;
-    let t2120 = t2118 + t2119;
-    let t2121 = t2117 - t2120;
-    let t2122 = t313 * t1881;
-    let t2123 = t86 * t2074;
-    let t2124 = t2122 + t2123;
-    let t2125 = t2054 + t2124;
-    let t2126 = t319 * t1886;
-    let t2127 = t89 * t2080;
-    let t2128 = t2126 + t2127;
-    let t2129 = t2125 + t2128;
-    let t2130 = t309 * t1889;
-    let t2131 = t92 * t2070;
-    let t2132 = t2130 - t2131;
-    let t2133 = t2132 - t2057;
-    let t2134 = t317 * t1892;
-    let t2135 = t95 * t2078;
-    let t2136 = t2135 - t2134;
-    let t2137 = t2133 + t2136;
-    let t2138 = t311 * t1889;
-    let t2139 = t92 * t2072;
-    let t2140 = t2138 + t2139;
-    let t2141 = t2061 - t2140;
-    let t2142 = t318 * t1892;
-    let t2143 = t95 * t2079;
-    let t2144 = t2143 - t2142;
-    let t2145 = t2141 - t2144;
-    let t2146 = t313 * t1889;
-    let t2147 = t92 * t2074;
-    let t2148 = t2146 + t2147;
-    let t2149 = t2065 - t2148;
-    let t2150 = t319 * t1892;
-    let t2151 = t95 * t2080;
-    let t2152 = t2151 - t2150;
-    let t2153 = t2149 - t2152;
-    let t2154 = t315 * t1889;
-    let t2155 = t92 * t2076;
-    let t2156 = t2154 + t2155;
-    let t2157 = t2068 - t2156;
-    let t2158 = t320 * t1892;
-    let t2159 = t95 * t2081;
-    let t2160 = t2158 + t2159;
-    let t2161 = t2157 + t2160;
-    let t2162 = t282 * t1865;
-    let t2163 = t76 * t2025;
-    let t2164 = t2162 + t2163;
-    let t2165 = t284 * t1866;
-    let t2166 = t77 * t2027;
-    let t2167 = t2165 + t2166;
-    let t2168 = t2167 - t2164;
-    let t2169 = t282 * t1871;
-    let t2170 = t80 * t2025;
-    let t2171 = t2169 - t2170;
-    let t2172 = t274 + t2171;
-    let t2173 = t284 * t1876;
-    let t2174 = t83 * t2027;
-    let t2175 = t2173 + t2174;
-    let t2176 = t2172 + t2175;
-    let t2177 = t282 * t1881;
-    let t2178 = t86 * t2025;
-    let t2179 = t2177 - t2178;
-    let t2180 = t274 + t2179;
-    let t2181 = t284 * t1886;
-    let t2182 = t89 * t2027;
-    let t2183 = t2181 + t2182;
-    let t2184 = t2180 + t2183;
-    let t2185 = t282 * t1889;
-    let t2186 = t92 * t2025;
+    let t2089 = t414 * t1928;
+    let t2090 = t320 * t2078;
+    let t2091 = t2089 - t2090;
+    let t2092 = t2091 - t2088;
+    let t2093 = t412 * t1881;
+    let t2094 = t291 * t2074;
+    let t2095 = t2093 + t2094;
+    let t2096 = t413 * t1944;
+    let t2097 = t328 * t2077;
+    let t2098 = t2096 + t2097;
+    let t2099 = t2095 - t2098;
+    let t2100 = t413 * t1881;
+    let t2101 = t291 * t2077;
+    let t2102 = t2100 + t2101;
+    let t2103 = t414 * t1944;
+    let t2104 = t328 * t2078;
+    let t2105 = t2103 - t2104;
+    let t2106 = t2105 - t2102;
+    let t2107 = t417 * t1874;
+    let t2108 = t287 * t2085;
+    let t2109 = t2107 + t2108;
+    let t2110 = t1936 + t2109;
+    let t2111 = t420 * t1928;
+    let t2112 = t320 * t2092;
+    let t2113 = t2111 + t2112;
+    let t2114 = t2110 + t2113;
+    let t2115 = t417 * t1881;
+    let t2116 = t291 * t2085;
+    let t2117 = t2115 + t2116;
+    let t2118 = t1952 - t2117;
+    let t2119 = t420 * t1944;
+    let t2120 = t328 * t2092;
+    let t2121 = t2119 + t2120;
+    let t2122 = t2118 - t2121;
+    let t2123 = t423 * t1881;
+    let t2124 = t291 * t2099;
+    let t2125 = t2123 + t2124;
+    let t2126 = t1960 - t2125;
+    let t2127 = t426 * t1944;
+    let t2128 = t328 * t2106;
+    let t2129 = t2127 + t2128;
+    let t2130 = t2126 - t2129;
+    let t2131 = t438 * t2114;
+    let t2132 = t430 * t2130;
+    let t2133 = t2131 + t2132;
+    let t2134 = t434 * t2122;
+    let t2135 = t2134 + t2134;
+    let t2136 = t2133 + t2135;
+    let t2137 = t442 * t2136;
+    let t2138 = t442 * t2137;
+    let t2139 = t442 * t2130;
+    let t2140 = t438 * t2138;
+    let t2141 = t2139 - t2140;
+    let t2142 = t442 * t2122;
+    let t2143 = t434 * t2138;
+    let t2144 = t2142 - t2143;
+    let t2145 = t442 * t2114;
+    let t2146 = t430 * t2138;
+    let t2147 = t2145 - t2146;
+    let t2148 = t417 * t2014;
+    let t2149 = t392 * t2085;
+    let t2150 = t2149 - t2148;
+    let t2151 = t2061 + t2150;
+    let t2152 = t420 * t2057;
+    let t2153 = t397 * t2092;
+    let t2154 = t2153 - t2152;
+    let t2155 = t2151 + t2154;
+    let t2156 = t423 * t2014;
+    let t2157 = t392 * t2099;
+    let t2158 = t2157 - t2156;
+    let t2159 = t2065 + t2158;
+    let t2160 = t426 * t2057;
+    let t2161 = t397 * t2106;
+    let t2162 = t2161 - t2160;
+    let t2163 = t2159 + t2162;
+    let t2164 = t412 * t2014;
+    let t2165 = t392 * t2074;
+    let t2166 = t2165 - t2164;
+    let t2167 = t413 * t2057;
+    let t2168 = t397 * t2077;
+    let t2169 = t2168 - t2167;
+    let t2170 = t2166 - t2169;
+    let t2171 = t413 * t2014;
+    let t2172 = t392 * t2077;
+    let t2173 = t2172 - t2171;
+    let t2174 = t414 * t2057;
+    let t2175 = t397 * t2078;
+    let t2176 = t2174 + t2175;
+    let t2177 = t2173 + t2176;
+    let t2178 = t449 * t2141;
+    let t2179 = t443 * t2155;
+    let t2180 = t2178 - t2179;
+    let t2181 = t453 * t2144;
+    let t2182 = t444 * t2163;
+    let t2183 = t2181 - t2182;
+    let t2184 = t2183 - t2180;
+    let t2185 = t449 * t2144;
+    let t2186 = t444 * t2155;
     let t2187 = t2185 - t2186;
-    let t2188 = t284 * t1892;
-    let t2189 = t95 * t2027;
-    let t2190 = t2189 - t2188;
+    let t2188 = t453 * t2147;
+    let t2189 = t445 * t2163;
+    let t2190 = t2188 - t2189;
     let t2191 = t2187 + t2190;
-    let t2192 = t283 * t1865;
-    let t2193 = t76 * t2026;
-    let t2194 = t2193 - t2192;
-    let t2195 = t285 * t1866;
-    let t2196 = t77 * t2028;
-    let t2197 = t2195 - t2196;
-    let t2198 = t2194 + t2197;
-    let t2199 = t283 * t1871;
-    let t2200 = t80 * t2026;
-    let t2201 = t2199 + t2200;
-    let t2202 = t267 - t2201;
-    let t2203 = t285 * t1876;
-    let t2204 = t83 * t2028;
-    let t2205 = t2203 - t2204;
-    let t2206 = t2202 - t2205;
-    let t2207 = t283 * t1881;
-    let t2208 = t86 * t2026;
-    let t2209 = t2207 + t2208;
-    let t2210 = t267 - t2209;
-    let t2211 = t285 * t1886;
-    let t2212 = t89 * t2028;
-    let t2213 = t2211 - t2212;
-    let t2214 = t2210 - t2213;
-    let t2215 = t283 * t1889;
-    let t2216 = t92 * t2026;
-    let t2217 = t2215 + t2216;
-    let t2218 = t285 * t1892;
-    let t2219 = t95 * t2028;
-    let t2220 = t2218 + t2219;
-    let t2221 = t2220 - t2217;
-    let t2222 = t143 * t1935;
-    let t2223 = t139 * t1943;
-    let t2224 = t2222 - t2223;
-    let t2225 = t159 * t1942;
-    let t2226 = t142 * t1944;
-    let t2227 = t2226 - t2225;
-    let t2228 = t2224 + t2227;
-    let t2229 = t1978 + t2228;
-    let t2230 = t187 * t1935;
-    let t2231 = t139 * t1968;
-    let t2232 = t2230 + t2231;
-    let t2233 = t2024 - t2232;
-    let t2234 = t169 * t1935;
-    let t2235 = t139 * t1956;
-    let t2236 = t2234 + t2235;
-    let t2237 = t2006 - t2236;
-    let t2238 = t176 * t1935;
-    let t2239 = t139 * t1963;
-    let t2240 = t2238 + t2239;
-    let t2241 = t2022 + t2240;
-    let t2242 = k.k[7] * t1935;
-    let t2243 = t1997 + t2242;
-    let t2244 = k.k[19] * t1942;
-    let t2245 = t403 * t1865;
-    let t2246 = t76 * t2243;
-    let t2247 = t2246 - t2245;
-    let t2248 = t2229 + t2247;
-    let t2249 = t404 * t1866;
-    let t2250 = t77 * t2244;
-    let t2251 = t2249 - t2250;
-    let t2252 = t2248 + t2251;
-    let t2253 = t403 * t1871;
-    let t2254 = t80 * t2243;
-    let t2255 = t2253 + t2254;
-    let t2256 = t2233 - t2255;
-    let t2257 = t404 * t1876;
-    let t2258 = t83 * t2244;
-    let t2259 = t2257 - t2258;
-    let t2260 = t2256 - t2259;
-    let t2261 = t403 * t1881;
-    let t2262 = t86 * t2243;
-    let t2263 = t2261 + t2262;
-    let t2264 = t2237 - t2263;
-    let t2265 = t404 * t1886;
-    let t2266 = t89 * t2244;
-    let t2267 = t2265 - t2266;
-    let t2268 = t2264 - t2267;
-    let t2269 = t403 * t1889;
-    let t2270 = t92 * t2243;
+    let t2192 = t462 * t2085;
+    let t2193 = t417 * t2184;
+    let t2194 = t2192 + t2193;
+    let t2195 = t2170 - t2194;
+    let t2196 = t465 * t2099;
+    let t2197 = t423 * t2191;
+    let t2198 = t2196 + t2197;
+    let t2199 = t2195 - t2198;
+    let t2200 = t462 * t2092;
+    let t2201 = t420 * t2184;
+    let t2202 = t2200 + t2201;
+    let t2203 = t2177 + t2202;
+    let t2204 = t465 * t2106;
+    let t2205 = t426 * t2191;
+    let t2206 = t2204 + t2205;
+    let t2207 = t2203 + t2206;
+    let t2208 = t18 * t22;
+    let t2209 = t2208 + t2208;
+    let t2210 = t13 * t23;
+    let t2211 = t2210 + t2210;
+    let t2212 = t2209 + t2211;
+    let t2213 = ::nalgebra::convert::<f64, T>(0.5f64) * t2212;
+    let t2214 = t27 * t2212;
+    let t2215 = t31 * t2213;
+    let t2216 = t2215 + t2215;
+    let t2217 = t2214 - t2216;
+    let t2218 = t483 * t2217;
+    let t2219 = t18 * t31;
+    let t2220 = t22 * t2213;
+    let t2221 = t2219 + t2220;
+    let t2222 = t13 * t31;
+    let t2223 = t23 * t2213;
+    let t2224 = t2222 + t2223;
+    let t2225 = t13 * t35;
+    let t2226 = t23 * t2218;
+    let t2227 = t2225 + t2226;
+    let t2228 = t18 * t35;
+    let t2229 = t22 * t2218;
+    let t2230 = t2228 + t2229;
+    let t2231 = t2221 + t2227;
+    let t2232 = t2224 - t2230;
+    let t2233 = t18 * t26;
+    let t2234 = t22 * t2212;
+    let t2235 = t2233 + t2234;
+    let t2236 = t13 * t26;
+    let t2237 = t23 * t2212;
+    let t2238 = t2236 + t2237;
+    let t2239 = t2231 - t2235;
+    let t2240 = t2232 - t2238;
+    let t2241 = t46 * t2212;
+    let t2242 = t48 * t2241;
+    let t2243 = t48 * t2242;
+    let t2244 = k.k[60] * t2231;
+    let t2245 = k.k[60] * t2232;
+    let t2246 = t28 * t2243;
+    let t2247 = t51 * t2244;
+    let t2248 = t49 * t2246;
+    let t2249 = t2247 - t2248;
+    let t2250 = t51 * t2245;
+    let t2251 = t50 * t2246;
+    let t2252 = t2250 - t2251;
+    let t2253 = k.k[61] * t2239;
+    let t2254 = k.k[61] * t2240;
+    let t2255 = t27 * t2243;
+    let t2256 = t56 * t2253;
+    let t2257 = t54 * t2255;
+    let t2258 = t2256 - t2257;
+    let t2259 = t56 * t2254;
+    let t2260 = t55 * t2255;
+    let t2261 = t2259 - t2260;
+    let t2262 = k.k[54] * t2252;
+    let t2263 = k.k[54] * t2249;
+    let t2264 = k.k[58] * t2261;
+    let t2265 = k.k[58] * t2258;
+    let t2266 = t67 * t2262;
+    let t2267 = t59 * t2265;
+    let t2268 = t2266 + t2267;
+    let t2269 = t66 * t2263;
+    let t2270 = t60 * t2264;
     let t2271 = t2269 + t2270;
-    let t2272 = t2241 - t2271;
-    let t2273 = t404 * t1892;
-    let t2274 = t95 * t2244;
-    let t2275 = t2273 + t2274;
-    let t2276 = t2272 + t2275;
-    let t2277 = a[0] * t2168;
-    let t2278 = a[1] * t2198;
-    let t2279 = t2277 + t2278;
-    let t2280 = t2252 + t2279;
-    let t2281 = a[0] * t2176;
-    let t2282 = a[1] * t2206;
-    let t2283 = t2282 - t2281;
-    let t2284 = t2260 + t2283;
-    let t2285 = a[0] * t2184;
-    let t2286 = a[1] * t2214;
-    let t2287 = t2286 - t2285;
-    let t2288 = t2268 + t2287;
-    let t2289 = a[0] * t2191;
-    let t2290 = a[1] * t2221;
-    let t2291 = t2290 - t2289;
-    let t2292 = t2276 + t2291;
-    let t2293 = t332 * t2089;
-    let t2294 = t324 * t2105;
-    let t2295 = t2293 + t2294;
-    let t2296 = t328 * t2097;
-    let t2297 = t2296 + t2296;
-    let t2298 = t2295 - t2297;
-    let t2299 = t448 * t2298;
-    let t2300 = t448 * t2299;
-    let t2301 = t448 * t2105;
-    let t2302 = t332 * t2300;
-    let t2303 = t2301 - t2302;
-    let t2304 = t448 * t2097;
-    let t2305 = t328 * t2300;
-    let t2306 = t2304 - t2305;
-    let t2307 = t448 * t2089;
-    let t2308 = t324 * t2300;
-    let t2309 = t2307 - t2308;
-    let t2310 = t449 * t2113;
-    let t2311 = t336 * t2303;
-    let t2312 = t2310 + t2311;
-    let t2313 = t450 * t2121;
-    let t2314 = t340 * t2306;
-    let t2315 = t2313 + t2314;
-    let t2316 = t2312 - t2315;
-    let t2317 = t450 * t2113;
-    let t2318 = t336 * t2306;
+    let t2272 = t2268 - t2271;
+    let t2273 = t71 * t2272;
+    let t2274 = t71 * t2273;
+    let t2275 = t71 * t2265;
+    let t2276 = t67 * t2274;
+    let t2277 = t2275 - t2276;
+    let t2278 = t71 * t2264;
+    let t2279 = t66 * t2274;
+    let t2280 = t2278 - t2279;
+    let t2281 = t71 * t2263;
+    let t2282 = t60 * t2274;
+    let t2283 = t2281 - t2282;
+    let t2284 = t71 * t2262;
+    let t2285 = t59 * t2274;
+    let t2286 = t2284 - t2285;
+    let t2287 = t13 * t72;
+    let t2288 = t62 * t2277;
+    let t2289 = t2287 + t2288;
+    let t2290 = t18 * t73;
+    let t2291 = t64 * t2280;
+    let t2292 = t2291 - t2290;
+    let t2293 = t2289 + t2292;
+    let t2294 = t13 * t74;
+    let t2295 = t62 * t2283;
+    let t2296 = t2294 + t2295;
+    let t2297 = t18 * t75;
+    let t2298 = t64 * t2286;
+    let t2299 = t2298 - t2297;
+    let t2300 = t2296 + t2299;
+    let t2301 = t10 * t2277;
+    let t2302 = t8 * t2280;
+    let t2303 = t2301 + t2302;
+    let t2304 = t10 * t2283;
+    let t2305 = t8 * t2286;
+    let t2306 = t2304 + t2305;
+    let t2307 = t63 * t2277;
+    let t2308 = t2307 - t1122;
+    let t2309 = t65 * t2280;
+    let t2310 = t1125 + t2309;
+    let t2311 = t2308 + t2310;
+    let t2312 = t63 * t2283;
+    let t2313 = t2312 - t1129;
+    let t2314 = t65 * t2286;
+    let t2315 = t1132 + t2314;
+    let t2316 = t2313 + t2315;
+    let t2317 = qd[1] * t2293;
+    let t2318 = qd[2] * t2303;
     let t2319 = t2317 + t2318;
-    let t2320 = t451 * t2121;
-    let t2321 = t340 * t2309;
-    let t2322 = t2320 + t2321;
-    let t2323 = t2322 - t2319;
-    let t2324 = t449 * t2137;
-    let t2325 = t348 * t2303;
+    let t2320 = qd[3] * t2311;
+    let t2321 = t2319 + t2320;
+    let t2322 = qd[1] * t2300;
+    let t2323 = qd[2] * t2306;
+    let t2324 = t2322 + t2323;
+    let t2325 = qd[3] * t2316;
     let t2326 = t2324 + t2325;
-    let t2327 = t450 * t2145;
-    let t2328 = t352 * t2306;
-    let t2329 = t2327 + t2328;
-    let t2330 = t2326 - t2329;
-    let t2331 = t450 * t2137;
-    let t2332 = t348 * t2306;
+    let t2327 = t98 * t2321;
+    let t2328 = t2327 + t2327;
+    let t2329 = t103 * t2326;
+    let t2330 = t2329 + t2329;
+    let t2331 = t110 * t2258;
+    let t2332 = t57 * t2330;
     let t2333 = t2331 + t2332;
-    let t2334 = t451 * t2145;
-    let t2335 = t352 * t2309;
+    let t2334 = t110 * t2261;
+    let t2335 = t58 * t2330;
     let t2336 = t2334 + t2335;
-    let t2337 = t2336 - t2333;
-    let t2338 = t454 * t2113;
-    let t2339 = t336 * t2316;
-    let t2340 = t2338 + t2339;
-    let t2341 = t2129 + t2340;
-    let t2342 = t457 * t2121;
-    let t2343 = t340 * t2323;
-    let t2344 = t2342 + t2343;
-    let t2345 = t2341 + t2344;
-    let t2346 = t454 * t2137;
-    let t2347 = t348 * t2316;
-    let t2348 = t2346 + t2347;
-    let t2349 = t2153 - t2348;
-    let t2350 = t457 * t2145;
-    let t2351 = t352 * t2323;
-    let t2352 = t2350 + t2351;
-    let t2353 = t2349 - t2352;
-    let t2354 = t460 * t2137;
-    let t2355 = t348 * t2330;
-    let t2356 = t2354 + t2355;
-    let t2357 = t2161 - t2356;
-    let t2358 = t463 * t2145;
-    let t2359 = t352 * t2337;
-    let t2360 = t2358 + t2359;
-    let t2361 = t2357 - t2360;
-    let t2362 = t475 * t2345;
-    let t2363 = t467 * t2361;
-    let t2364 = t2362 + t2363;
-    let t2365 = t471 * t2353;
-    let t2366 = t2365 + t2365;
-    let t2367 = t2364 + t2366;
-    let t2368 = t479 * t2367;
-    let t2369 = t479 * t2368;
-    let t2370 = t479 * t2361;
-    let t2371 = t475 * t2369;
-    let t2372 = t2370 - t2371;
-    let t2373 = t479 * t2353;
-    let t2374 = t471 * t2369;
-    let t2375 = t2373 - t2374;
-    let t2376 = t479 * t2345;
-    let t2377 = t467 * t2369;
-    let t2378 = t2376 - t2377;
-    let t2379 = t454 * t2280;
-    let t2380 = t429 * t2316;
-    let t2381 = t2380 - t2379;
-    let t2382 = t2288 + t2381;
-    let t2383 = t457 * t2284;
-    let t2384 = t434 * t2323;
-    let t2385 = t2384 - t2383;
-    let t2386 = t2382 + t2385;
-    let t2387 = t460 * t2280;
-    let t2388 = t429 * t2330;
-    let t2389 = t2388 - t2387;
-    let t2390 = t2292 + t2389;
-    let t2391 = t463 * t2284;
-    let t2392 = t434 * t2337;
-    let t2393 = t2392 - t2391;
-    let t2394 = t2390 + t2393;
-    let t2395 = t449 * t2280;
-    let t2396 = t429 * t2303;
-    let t2397 = t2396 - t2395;
-    let t2398 = t450 * t2284;
-    let t2399 = t434 * t2306;
-    let t2400 = t2399 - t2398;
-    let t2401 = t2397 - t2400;
-    let t2402 = t450 * t2280;
-    let t2403 = t429 * t2306;
-    let t2404 = t2403 - t2402;
-    let t2405 = t451 * t2284;
-    let t2406 = t434 * t2309;
-    let t2407 = t2406 - t2405;
-    let t2408 = t2407 - t2404;
-    let t2409 = t486 * t2372;
-    let t2410 = t480 * t2386;
-    let t2411 = t2409 - t2410;
-    let t2412 = t490 * t2375;
-    let t2413 = t481 * t2394;
-    let t2414 = t2412 - t2413;
-    let t2415 = t2414 - t2411;
-    let t2416 = t486 * t2375;
-    let t2417 = t481 * t2386;
-    let t2418 = t2416 - t2417;
-    let t2419 = t490 * t2378;
-    let t2420 = t482 * t2394;
-    let t2421 = t2419 - t2420;
-    let t2422 = t2418 + t2421;
-    let t2423 = t499 * t2316;
-    let t2424 = t454 * t2415;
-    let t2425 = t2423 + t2424;
-    let t2426 = t2401 - t2425;
-    let t2427 = t502 * t2330;
-    let t2428 = t460 * t2422;
+    let t2337 = t104 * t2262;
+    let t2338 = t59 * t2328;
+    let t2339 = t2337 + t2338;
+    let t2340 = t104 * t2263;
+    let t2341 = t60 * t2328;
+    let t2342 = t2340 + t2341;
+    let t2343 = t121 + t2342;
+    let t2344 = t118 + t2339;
+    let t2345 = k.k[61] * t2333;
+    let t2346 = k.k[58] * t2336;
+    let t2347 = t2343 + t2345;
+    let t2348 = t2344 - t2346;
+    let t2349 = t129 * t2277;
+    let t2350 = t72 * t2347;
+    let t2351 = t2349 + t2350;
+    let t2352 = t130 * t2280;
+    let t2353 = t73 * t2348;
+    let t2354 = t2352 + t2353;
+    let t2355 = t2351 + t2354;
+    let t2356 = t129 * t2283;
+    let t2357 = t74 * t2347;
+    let t2358 = t2356 + t2357;
+    let t2359 = t130 * t2286;
+    let t2360 = t75 * t2348;
+    let t2361 = t2359 + t2360;
+    let t2362 = t2358 + t2361;
+    let t2363 = k.k[1] * t2252;
+    let t2364 = k.k[6] * t2261;
+    let t2365 = t1 * t2252;
+    let t2366 = t0 * t2249;
+    let t2367 = t2365 + t2366;
+    let t2368 = t0 * t2252;
+    let t2369 = t1 * t2249;
+    let t2370 = t2368 - t2369;
+    let t2371 = t139 * t2370;
+    let t2372 = t138 * t2367;
+    let t2373 = t2371 - t2372;
+    let t2374 = k.k[8] * t2373;
+    let t2375 = k.k[9] * t2370;
+    let t2376 = k.k[10] * t2367;
+    let t2377 = t2375 + t2376;
+    let t2378 = t148 * t2370;
+    let t2379 = t2378 - t222;
+    let t2380 = t147 * t2367;
+    let t2381 = t223 + t2380;
+    let t2382 = t2379 - t2381;
+    let t2383 = k.k[11] * t2382;
+    let t2384 = t2377 + t2383;
+    let t2385 = t2374 - t2384;
+    let t2386 = t238 + t247;
+    let t2387 = t2386 + t2386;
+    let t2388 = t104 * t2249;
+    let t2389 = t52 * t2328;
+    let t2390 = t2388 + t2389;
+    let t2391 = k.k[1] * t2390;
+    let t2392 = k.k[6] * t2333;
+    let t2393 = t2391 + t2392;
+    let t2394 = t1227 + t2393;
+    let t2395 = t138 * t2370;
+    let t2396 = t139 * t2367;
+    let t2397 = t2395 + t2396;
+    let t2398 = k.k[8] * t2397;
+    let t2399 = t106 * t2398;
+    let t2400 = k.k[9] * t2367;
+    let t2401 = t107 * t2400;
+    let t2402 = k.k[10] * t2370;
+    let t2403 = t107 * t2402;
+    let t2404 = t147 * t2370;
+    let t2405 = t167 + t2404;
+    let t2406 = t148 * t2367;
+    let t2407 = t2406 - t168;
+    let t2408 = t2405 + t2407;
+    let t2409 = k.k[11] * t2408;
+    let t2410 = t109 * t2409;
+    let t2411 = t2401 + t2410;
+    let t2412 = t2399 + t2403;
+    let t2413 = t2411 - t2412;
+    let t2414 = t216 * t2328;
+    let t2415 = t104 * t2398;
+    let t2416 = t2414 + t2415;
+    let t2417 = t1833 + t2416;
+    let t2418 = t218 * t2328;
+    let t2419 = t104 * t2400;
+    let t2420 = t2418 + t2419;
+    let t2421 = t220 * t2328;
+    let t2422 = t104 * t2402;
+    let t2423 = t2421 + t2422;
+    let t2424 = t109 * t178;
+    let t2425 = t2420 - t2424;
+    let t2426 = t2423 - t2425;
+    let t2427 = t225 * t2328;
+    let t2428 = t104 * t2409;
     let t2429 = t2427 + t2428;
-    let t2430 = t2426 - t2429;
-    let t2431 = t499 * t2323;
-    let t2432 = t457 * t2415;
-    let t2433 = t2431 + t2432;
-    let t2434 = t2408 - t2433;
-    let t2435 = t502 * t2337;
-    let t2436 = t463 * t2422;
-    let t2437 = t2435 + t2436;
-    let t2438 = t2434 - t2437;
-    let t2439 = t18 * t22;
-    let t2440 = t2439 + t2439;
-    let t2441 = t13 * t23;
-    let t2442 = t2441 + t2441;
-    let t2443 = t2440 + t2442;
-    let t2444 = ::nalgebra::convert::<f64, T>(0.5f64) * t2443;
-    let t2445 = t27 * t2443;
-    let t2446 = t31 * t2444;
-    let t2447 = t2446 + t2446;
-    let t2448 = t2445 - t2447;
-    let t2449 = t520 * t2448;
-    let t2450 = t18 * t31;
-    let t2451 = t22 * t2444;
+    let t2430 = t107 * t178;
+    let t2431 = t1851 + t2430;
+    let t2432 = t2429 + t2431;
+    let t2433 = t2417 + t2426;
+    let t2434 = t2433 - t2432;
+    let t2435 = k.k[25] * t2252;
+    let t2436 = k.k[25] * t2249;
+    let t2437 = k.k[26] * t2261;
+    let t2438 = k.k[26] * t2258;
+    let t2439 = t137 * t2293;
+    let t2440 = t78 * t2363;
+    let t2441 = t2439 + t2440;
+    let t2442 = t2441 - t1191;
+    let t2443 = t153 * t2300;
+    let t2444 = t81 * t2364;
+    let t2445 = t2443 + t2444;
+    let t2446 = t2442 + t2445;
+    let t2447 = t137 * t2303;
+    let t2448 = t84 * t2363;
+    let t2449 = t2447 + t2448;
+    let t2450 = t153 * t2306;
+    let t2451 = t87 * t2364;
     let t2452 = t2450 + t2451;
-    let t2453 = t13 * t31;
-    let t2454 = t23 * t2444;
-    let t2455 = t2453 + t2454;
-    let t2456 = t13 * t35;
-    let t2457 = t23 * t2449;
-    let t2458 = t2456 + t2457;
-    let t2459 = t18 * t35;
-    let t2460 = t22 * t2449;
-    let t2461 = t2459 + t2460;
-    let t2462 = t2452 + t2458;
-    let t2463 = t2455 - t2461;
-    let t2464 = t18 * t26;
-    let t2465 = t22 * t2443;
-    let t2466 = t2464 + t2465;
-    let t2467 = t13 * t26;
-    let t2468 = t23 * t2443;
-    let t2469 = t2467 + t2468;
-    let t2470 = t2462 - t2466;
-    let t2471 = t2463 - t2469;
-    let t2472 = k.k[60] * t2462;
-    let t2473 = k.k[60] * t2463;
-    let t2474 = t47 * t2472;
-    let t2475 = t48 * t2473;
-    let t2476 = t2474 + t2475;
-    let t2477 = t543 * t2476;
-    let t2478 = k.k[61] * t2470;
-    let t2479 = k.k[61] * t2471;
-    let t2480 = t51 * t2478;
-    let t2481 = t52 * t2479;
-    let t2482 = t2480 + t2481;
-    let t2483 = t553 * t2482;
-    let t2484 = t56 * t2477;
-    let t2485 = t57 * t2483;
-    let t2486 = t54 * t2477;
-    let t2487 = t55 * t2483;
-    let t2488 = k.k[54] * t2484;
-    let t2489 = k.k[54] * t2486;
-    let t2490 = k.k[58] * t2485;
-    let t2491 = k.k[58] * t2487;
-    let t2492 = t66 * t2488;
-    let t2493 = t58 * t2491;
-    let t2494 = t2492 - t2493;
-    let t2495 = t65 * t2489;
-    let t2496 = t59 * t2490;
-    let t2497 = t2496 - t2495;
-    let t2498 = t2497 - t2494;
-    let t2499 = t70 * t2498;
-    let t2500 = t70 * t2499;
-    let t2501 = t70 * t2491;
-    let t2502 = t66 * t2500;
+    let t2453 = t2449 + t2452;
+    let t2454 = t137 * t2311;
+    let t2455 = t90 * t2363;
+    let t2456 = t2454 + t2455;
+    let t2457 = t2456 - t1191;
+    let t2458 = t153 * t2316;
+    let t2459 = t93 * t2364;
+    let t2460 = t2458 + t2459;
+    let t2461 = t2457 + t2460;
+    let t2462 = t181 * t2293;
+    let t2463 = t78 * t2385;
+    let t2464 = t2462 + t2463;
+    let t2465 = t2387 + t2464;
+    let t2466 = t163 * t2293;
+    let t2467 = t78 * t2374;
+    let t2468 = t2466 + t2467;
+    let t2469 = t238 + t2468;
+    let t2470 = t163 * t2303;
+    let t2471 = t84 * t2374;
+    let t2472 = t2470 + t2471;
+    let t2473 = t170 * t2293;
+    let t2474 = t78 * t2383;
+    let t2475 = t2473 + t2474;
+    let t2476 = t2475 - t2386;
+    let t2477 = t170 * t2303;
+    let t2478 = t84 * t2383;
+    let t2479 = t2477 + t2478;
+    let t2480 = t2479 - t238;
+    let t2481 = t170 * t2311;
+    let t2482 = t90 * t2383;
+    let t2483 = t2481 + t2482;
+    let t2484 = k.k[7] * t2293;
+    let t2485 = t2385 + t2484;
+    let t2486 = k.k[7] * t2303;
+    let t2487 = t2374 + t2486;
+    let t2488 = k.k[7] * t2311;
+    let t2489 = t2488 - t2383;
+    let t2490 = k.k[19] * t2300;
+    let t2491 = k.k[19] * t2306;
+    let t2492 = k.k[19] * t2316;
+    let t2493 = t305 * t2293;
+    let t2494 = t78 * t2485;
+    let t2495 = t2493 + t2494;
+    let t2496 = t2465 + t2495;
+    let t2497 = t310 * t2300;
+    let t2498 = t81 * t2490;
+    let t2499 = t2497 + t2498;
+    let t2500 = t2496 + t2499;
+    let t2501 = t305 * t2303;
+    let t2502 = t84 * t2485;
     let t2503 = t2501 + t2502;
-    let t2504 = t70 * t2490;
-    let t2505 = t65 * t2500;
-    let t2506 = t2504 - t2505;
-    let t2507 = t70 * t2489;
-    let t2508 = t59 * t2500;
-    let t2509 = t2507 + t2508;
-    let t2510 = t70 * t2488;
-    let t2511 = t58 * t2500;
-    let t2512 = t2510 - t2511;
-    let t2513 = t75 * t2503;
-    let t2514 = t75 * t2509;
-    let t2515 = t13 * t71;
-    let t2516 = t61 * t2503;
-    let t2517 = t2515 - t2516;
-    let t2518 = t18 * t72;
-    let t2519 = t63 * t2506;
-    let t2520 = t2519 - t2518;
-    let t2521 = t2520 - t2517;
-    let t2522 = t13 * t73;
-    let t2523 = t61 * t2509;
-    let t2524 = t2522 - t2523;
-    let t2525 = t18 * t74;
-    let t2526 = t63 * t2512;
-    let t2527 = t2526 - t2525;
-    let t2528 = t2527 - t2524;
-    let t2529 = t10 * t2503;
-    let t2530 = t8 * t2506;
+    let t2504 = t2469 + t2503;
+    let t2505 = t310 * t2306;
+    let t2506 = t87 * t2490;
+    let t2507 = t2505 + t2506;
+    let t2508 = t2504 + t2507;
+    let t2509 = t307 * t2303;
+    let t2510 = t84 * t2487;
+    let t2511 = t2509 + t2510;
+    let t2512 = t2472 + t2511;
+    let t2513 = t311 * t2306;
+    let t2514 = t87 * t2491;
+    let t2515 = t2513 + t2514;
+    let t2516 = t2512 + t2515;
+    let t2517 = t305 * t2311;
+    let t2518 = t90 * t2485;
+    let t2519 = t2517 + t2518;
+    let t2520 = t2476 - t2519;
+    let t2521 = t310 * t2316;
+    let t2522 = t93 * t2490;
+    let t2523 = t2521 + t2522;
+    let t2524 = t2520 - t2523;
+    let t2525 = t307 * t2311;
+    let t2526 = t90 * t2487;
+    let t2527 = t2525 + t2526;
+    let t2528 = t2480 - t2527;
+    let t2529 = t311 * t2316;
+    let t2530 = t93 * t2491;
     let t2531 = t2529 + t2530;
-    let t2532 = t10 * t2509;
-    let t2533 = t8 * t2512;
-    let t2534 = t2532 + t2533;
-    let t2535 = t62 * t2503;
-    let t2536 = t1226 + t2535;
-    let t2537 = t64 * t2506;
-    let t2538 = t1229 + t2537;
-    let t2539 = t2536 + t2538;
-    let t2540 = t62 * t2509;
-    let t2541 = t1233 + t2540;
-    let t2542 = t64 * t2512;
-    let t2543 = t1236 + t2542;
-    let t2544 = t2541 + t2543;
-    let t2545 = qd[0] * t2513;
-    let t2546 = qd[1] * t2521;
+    let t2532 = t2528 - t2531;
+    let t2533 = t309 * t2311;
+    let t2534 = t90 * t2489;
+    let t2535 = t2533 + t2534;
+    let t2536 = t2483 - t2535;
+    let t2537 = t312 * t2316;
+    let t2538 = t93 * t2492;
+    let t2539 = t2537 + t2538;
+    let t2540 = t2536 - t2539;
+    let t2541 = t276 * t2293;
+    let t2542 = t78 * t2435;
+    let t2543 = t2541 + t2542;
+    let t2544 = t269 - t2543;
+    let t2545 = t278 * t2300;
+    let t2546 = t81 * t2437;
     let t2547 = t2545 + t2546;
-    let t2548 = qd[2] * t2531;
-    let t2549 = t2547 + t2548;
-    let t2550 = qd[3] * t2539;
+    let t2548 = t2544 - t2547;
+    let t2549 = t276 * t2303;
+    let t2550 = t84 * t2435;
     let t2551 = t2549 + t2550;
-    let t2552 = qd[0] * t2514;
-    let t2553 = qd[1] * t2528;
+    let t2552 = t278 * t2306;
+    let t2553 = t87 * t2437;
     let t2554 = t2552 + t2553;
-    let t2555 = qd[2] * t2534;
-    let t2556 = t2554 + t2555;
-    let t2557 = qd[3] * t2544;
+    let t2555 = t2551 + t2554;
+    let t2556 = t276 * t2311;
+    let t2557 = t90 * t2435;
     let t2558 = t2556 + t2557;
-    let t2559 = t102 * t2551;
-    let t2560 = t2559 + t2559;
-    let t2561 = t109 * t2558;
-    let t2562 = t2561 + t2561;
-    let t2563 = t116 * t2487;
-    let t2564 = t57 * t2562;
-    let t2565 = t2563 + t2564;
-    let t2566 = t116 * t2485;
-    let t2567 = t55 * t2562;
-    let t2568 = t2566 - t2567;
-    let t2569 = t110 * t2488;
-    let t2570 = t58 * t2560;
-    let t2571 = t2569 - t2570;
-    let t2572 = t110 * t2489;
-    let t2573 = t59 * t2560;
+    let t2559 = t275 + t2558;
+    let t2560 = t278 * t2316;
+    let t2561 = t93 * t2437;
+    let t2562 = t2560 + t2561;
+    let t2563 = t2559 + t2562;
+    let t2564 = t277 * t2293;
+    let t2565 = t78 * t2436;
+    let t2566 = t2564 + t2565;
+    let t2567 = t2566 - t262;
+    let t2568 = t279 * t2300;
+    let t2569 = t81 * t2438;
+    let t2570 = t2568 + t2569;
+    let t2571 = t2567 + t2570;
+    let t2572 = t277 * t2303;
+    let t2573 = t84 * t2436;
     let t2574 = t2572 + t2573;
-    let t2575 = t127 + t2574;
-    let t2576 = t124 + t2571;
-    let t2577 = k.k[61] * t2565;
-    let t2578 = k.k[58] * t2568;
-    let t2579 = t2575 + t2577;
-    let t2580 = t2576 - t2578;
-    let t2581 = t135 * t2503;
-    let t2582 = t71 * t2579;
-    let t2583 = t2582 - t2581;
-    let t2584 = t136 * t2506;
-    let t2585 = t72 * t2580;
-    let t2586 = t2584 + t2585;
-    let t2587 = t2586 - t2583;
-    let t2588 = t135 * t2509;
-    let t2589 = t73 * t2579;
-    let t2590 = t2589 - t2588;
-    let t2591 = t136 * t2512;
-    let t2592 = t74 * t2580;
-    let t2593 = t2591 + t2592;
-    let t2594 = t2593 - t2590;
-    let t2595 = k.k[1] * t2484;
-    let t2596 = k.k[6] * t2485;
-    let t2597 = t1 * t2484;
-    let t2598 = t0 * t2486;
-    let t2599 = t2597 + t2598;
-    let t2600 = t0 * t2484;
-    let t2601 = t1 * t2486;
-    let t2602 = t2600 - t2601;
-    let t2603 = t145 * t2602;
-    let t2604 = t144 * t2599;
-    let t2605 = t2603 - t2604;
-    let t2606 = k.k[8] * t2605;
-    let t2607 = k.k[9] * t2602;
-    let t2608 = k.k[10] * t2599;
-    let t2609 = t2607 + t2608;
-    let t2610 = t154 * t2602;
-    let t2611 = t2610 - t228;
-    let t2612 = t153 * t2599;
-    let t2613 = t229 + t2612;
-    let t2614 = t2611 - t2613;
-    let t2615 = k.k[11] * t2614;
-    let t2616 = t2609 + t2615;
-    let t2617 = t2606 - t2616;
-    let t2618 = t244 + t253;
-    let t2619 = t2618 + t2618;
-    let t2620 = t110 * t2486;
-    let t2621 = t56 * t2560;
-    let t2622 = t2620 + t2621;
-    let t2623 = k.k[1] * t2622;
-    let t2624 = k.k[6] * t2565;
-    let t2625 = t2623 + t2624;
-    let t2626 = t1335 + t2625;
-    let t2627 = t144 * t2602;
-    let t2628 = t145 * t2599;
-    let t2629 = t2627 + t2628;
-    let t2630 = k.k[8] * t2629;
-    let t2631 = t112 * t2630;
-    let t2632 = k.k[9] * t2599;
-    let t2633 = t113 * t2632;
-    let t2634 = k.k[10] * t2602;
-    let t2635 = t113 * t2634;
-    let t2636 = t153 * t2602;
-    let t2637 = t173 + t2636;
-    let t2638 = t154 * t2599;
-    let t2639 = t2638 - t174;
-    let t2640 = t2637 + t2639;
-    let t2641 = k.k[11] * t2640;
-    let t2642 = t115 * t2641;
-    let t2643 = t2633 + t2642;
-    let t2644 = t2631 + t2635;
-    let t2645 = t2643 - t2644;
-    let t2646 = t222 * t2560;
-    let t2647 = t110 * t2630;
-    let t2648 = t2647 - t2646;
-    let t2649 = t2003 + t2648;
-    let t2650 = t224 * t2560;
-    let t2651 = t110 * t2632;
-    let t2652 = t2651 - t2650;
-    let t2653 = t226 * t2560;
-    let t2654 = t110 * t2634;
-    let t2655 = t2654 - t2653;
-    let t2656 = t115 * t184;
-    let t2657 = t2652 - t2656;
-    let t2658 = t2655 - t2657;
-    let t2659 = t231 * t2560;
-    let t2660 = t110 * t2641;
-    let t2661 = t2660 - t2659;
-    let t2662 = t113 * t184;
-    let t2663 = t2021 + t2662;
-    let t2664 = t2661 + t2663;
-    let t2665 = t2649 + t2658;
-    let t2666 = t2665 - t2664;
-    let t2667 = k.k[25] * t2484;
-    let t2668 = k.k[25] * t2486;
-    let t2669 = k.k[26] * t2485;
-    let t2670 = k.k[26] * t2487;
-    let t2671 = t143 * t2513;
-    let t2672 = t76 * t2595;
-    let t2673 = t2672 - t2671;
-    let t2674 = t159 * t2514;
-    let t2675 = t77 * t2596;
-    let t2676 = t2675 - t2674;
-    let t2677 = t2673 + t2676;
-    let t2678 = t187 * t2513;
-    let t2679 = t76 * t2617;
-    let t2680 = t2679 - t2678;
-    let t2681 = t2680 - t1299;
-    let t2682 = t187 * t2521;
-    let t2683 = t80 * t2617;
-    let t2684 = t2682 + t2683;
-    let t2685 = t2619 + t2684;
-    let t2686 = t169 * t2513;
-    let t2687 = t76 * t2606;
-    let t2688 = t2687 - t2686;
-    let t2689 = t169 * t2521;
-    let t2690 = t80 * t2606;
-    let t2691 = t2689 + t2690;
-    let t2692 = t244 + t2691;
-    let t2693 = t169 * t2531;
-    let t2694 = t86 * t2606;
-    let t2695 = t2693 + t2694;
-    let t2696 = t176 * t2513;
-    let t2697 = t76 * t2615;
-    let t2698 = t2697 - t2696;
-    let t2699 = t1299 + t2698;
-    let t2700 = t176 * t2521;
-    let t2701 = t80 * t2615;
-    let t2702 = t2700 + t2701;
-    let t2703 = t2702 - t2618;
-    let t2704 = t176 * t2531;
-    let t2705 = t86 * t2615;
-    let t2706 = t2704 + t2705;
-    let t2707 = t2706 - t244;
-    let t2708 = t176 * t2539;
-    let t2709 = t92 * t2615;
-    let t2710 = t2708 + t2709;
-    let t2711 = k.k[7] * t2513;
-    let t2712 = t2595 - t2711;
-    let t2713 = k.k[7] * t2521;
-    let t2714 = t2617 + t2713;
-    let t2715 = k.k[7] * t2531;
-    let t2716 = t2606 + t2715;
-    let t2717 = k.k[7] * t2539;
-    let t2718 = t2717 - t2615;
-    let t2719 = k.k[19] * t2514;
-    let t2720 = t2596 - t2719;
-    let t2721 = k.k[19] * t2528;
-    let t2722 = k.k[19] * t2534;
-    let t2723 = k.k[19] * t2544;
-    let t2724 = t309 * t2513;
-    let t2725 = t76 * t2712;
-    let t2726 = t2725 - t2724;
-    let t2727 = t2677 + t2726;
-    let t2728 = t317 * t2514;
-    let t2729 = t77 * t2720;
+    let t2575 = t279 * t2306;
+    let t2576 = t87 * t2438;
+    let t2577 = t2575 + t2576;
+    let t2578 = t2574 + t2577;
+    let t2579 = t277 * t2311;
+    let t2580 = t90 * t2436;
+    let t2581 = t2579 + t2580;
+    let t2582 = t274 + t2581;
+    let t2583 = t279 * t2316;
+    let t2584 = t93 * t2438;
+    let t2585 = t2583 + t2584;
+    let t2586 = t2582 + t2585;
+    let t2587 = t137 * t2355;
+    let t2588 = t133 * t2363;
+    let t2589 = t2587 + t2588;
+    let t2590 = t153 * t2362;
+    let t2591 = t136 * t2364;
+    let t2592 = t2590 + t2591;
+    let t2593 = t2589 + t2592;
+    let t2594 = t2593 - t2394;
+    let t2595 = t181 * t2355;
+    let t2596 = t133 * t2385;
+    let t2597 = t2595 + t2596;
+    let t2598 = t2434 - t2597;
+    let t2599 = t163 * t2355;
+    let t2600 = t133 * t2374;
+    let t2601 = t2599 + t2600;
+    let t2602 = t2417 - t2601;
+    let t2603 = t170 * t2355;
+    let t2604 = t133 * t2383;
+    let t2605 = t2603 + t2604;
+    let t2606 = t2605 - t2432;
+    let t2607 = k.k[7] * t2355;
+    let t2608 = t2413 + t2607;
+    let t2609 = k.k[19] * t2362;
+    let t2610 = t372 * t2293;
+    let t2611 = t78 * t2608;
+    let t2612 = t2610 + t2611;
+    let t2613 = t2598 - t2612;
+    let t2614 = t373 * t2300;
+    let t2615 = t81 * t2609;
+    let t2616 = t2614 + t2615;
+    let t2617 = t2613 - t2616;
+    let t2618 = t372 * t2303;
+    let t2619 = t84 * t2608;
+    let t2620 = t2618 + t2619;
+    let t2621 = t2602 - t2620;
+    let t2622 = t373 * t2306;
+    let t2623 = t87 * t2609;
+    let t2624 = t2622 + t2623;
+    let t2625 = t2621 - t2624;
+    let t2626 = t372 * t2311;
+    let t2627 = t90 * t2608;
+    let t2628 = t2626 + t2627;
+    let t2629 = t2606 - t2628;
+    let t2630 = t373 * t2316;
+    let t2631 = t93 * t2609;
+    let t2632 = t2630 + t2631;
+    let t2633 = t2629 - t2632;
+    let t2634 = a[0] * t2548;
+    let t2635 = a[1] * t2571;
+    let t2636 = t2634 + t2635;
+    let t2637 = t2617 + t2636;
+    let t2638 = a[0] * t2555;
+    let t2639 = a[1] * t2578;
+    let t2640 = t2639 - t2638;
+    let t2641 = t2625 + t2640;
+    let t2642 = a[0] * t2563;
+    let t2643 = a[1] * t2586;
+    let t2644 = t2643 - t2642;
+    let t2645 = t2633 + t2644;
+    let t2646 = k.k[0] * t2500;
+    let t2647 = t283 * t2446;
+    let t2648 = t2647 + t2647;
+    let t2649 = t2646 + t2648;
+    let t2650 = t411 * t2649;
+    let t2651 = t411 * t2650;
+    let t2652 = t411 * t2500;
+    let t2653 = t316 * t2651;
+    let t2654 = t2653 - t2652;
+    let t2655 = t411 * t2446;
+    let t2656 = t283 * t2651;
+    let t2657 = t2655 + t2656;
+    let t2658 = k.k[0] * t2651;
+    let t2659 = t412 * t2453;
+    let t2660 = t287 * t2654;
+    let t2661 = t2659 + t2660;
+    let t2662 = t413 * t2508;
+    let t2663 = t320 * t2657;
+    let t2664 = t2663 - t2662;
+    let t2665 = t2661 - t2664;
+    let t2666 = t413 * t2453;
+    let t2667 = t287 * t2657;
+    let t2668 = t2666 + t2667;
+    let t2669 = t414 * t2508;
+    let t2670 = t320 * t2658;
+    let t2671 = t2670 - t2669;
+    let t2672 = t2671 - t2668;
+    let t2673 = t412 * t2461;
+    let t2674 = t291 * t2654;
+    let t2675 = t2673 + t2674;
+    let t2676 = t413 * t2524;
+    let t2677 = t328 * t2657;
+    let t2678 = t2676 + t2677;
+    let t2679 = t2675 - t2678;
+    let t2680 = t413 * t2461;
+    let t2681 = t291 * t2657;
+    let t2682 = t2680 + t2681;
+    let t2683 = t414 * t2524;
+    let t2684 = t328 * t2658;
+    let t2685 = t2683 + t2684;
+    let t2686 = t2685 - t2682;
+    let t2687 = t417 * t2453;
+    let t2688 = t287 * t2665;
+    let t2689 = t2687 + t2688;
+    let t2690 = t2516 + t2689;
+    let t2691 = t420 * t2508;
+    let t2692 = t320 * t2672;
+    let t2693 = t2692 - t2691;
+    let t2694 = t2690 + t2693;
+    let t2695 = t417 * t2461;
+    let t2696 = t291 * t2665;
+    let t2697 = t2695 + t2696;
+    let t2698 = t2532 - t2697;
+    let t2699 = t420 * t2524;
+    let t2700 = t328 * t2672;
+    let t2701 = t2699 + t2700;
+    let t2702 = t2698 - t2701;
+    let t2703 = t423 * t2461;
+    let t2704 = t291 * t2679;
+    let t2705 = t2703 + t2704;
+    let t2706 = t2540 - t2705;
+    let t2707 = t426 * t2524;
+    let t2708 = t328 * t2686;
+    let t2709 = t2707 + t2708;
+    let t2710 = t2706 - t2709;
+    let t2711 = t438 * t2694;
+    let t2712 = t430 * t2710;
+    let t2713 = t2711 + t2712;
+    let t2714 = t434 * t2702;
+    let t2715 = t2714 + t2714;
+    let t2716 = t2713 + t2715;
+    let t2717 = t442 * t2716;
+    let t2718 = t442 * t2717;
+    let t2719 = t442 * t2710;
+    let t2720 = t438 * t2718;
+    let t2721 = t2719 - t2720;
+    let t2722 = t442 * t2702;
+    let t2723 = t434 * t2718;
+    let t2724 = t2722 - t2723;
+    let t2725 = t442 * t2694;
+    let t2726 = t430 * t2718;
+    let t2727 = t2725 - t2726;
+    let t2728 = t417 * t2594;
+    let t2729 = t392 * t2665;
     let t2730 = t2729 - t2728;
-    let t2731 = t2727 + t2730;
-    let t2732 = t309 * t2521;
-    let t2733 = t80 * t2712;
-    let t2734 = t2732 + t2733;
-    let t2735 = t2681 + t2734;
-    let t2736 = t317 * t2528;
-    let t2737 = t83 * t2720;
-    let t2738 = t2736 + t2737;
-    let t2739 = t2735 + t2738;
-    let t2740 = t311 * t2521;
-    let t2741 = t80 * t2714;
-    let t2742 = t2740 + t2741;
-    let t2743 = t2685 + t2742;
-    let t2744 = t318 * t2528;
-    let t2745 = t83 * t2721;
-    let t2746 = t2744 + t2745;
-    let t2747 = t2743 + t2746;
-    let t2748 = t309 * t2531;
-    let t2749 = t86 * t2712;
-    let t2750 = t2748 + t2749;
-    let t2751 = t2688 + t2750;
-    let t2752 = t317 * t2534;
-    let t2753 = t89 * t2720;
-    let t2754 = t2752 + t2753;
-    let t2755 = t2751 + t2754;
-    let t2756 = t311 * t2531;
-    let t2757 = t86 * t2714;
-    let t2758 = t2756 + t2757;
-    let t2759 = t2692 + t2758;
-    let t2760 = t318 * t2534;
-    let t2761 = t89 * t2721;
-    let t2762 = t2760 + t2761;
-    let t2763 = t2759 + t2762;
-    let t2764 = t313 * t2531;
-    let t2765 = t86 * t2716;
-    let t2766 = t2764 + t2765;
-    let t2767 = t2695 + t2766;
-    let t2768 = t319 * t2534;
-    let t2769 = t89 * t2722;
-    let t2770 = t2768 + t2769;
+    let t2731 = t2641 + t2730;
+    let t2732 = t420 * t2637;
+    let t2733 = t397 * t2672;
+    let t2734 = t2733 - t2732;
+    let t2735 = t2731 + t2734;
+    let t2736 = t423 * t2594;
+    let t2737 = t392 * t2679;
+    let t2738 = t2737 - t2736;
+    let t2739 = t2645 + t2738;
+    let t2740 = t426 * t2637;
+    let t2741 = t397 * t2686;
+    let t2742 = t2741 - t2740;
+    let t2743 = t2739 + t2742;
+    let t2744 = t412 * t2594;
+    let t2745 = t392 * t2654;
+    let t2746 = t2745 - t2744;
+    let t2747 = t413 * t2637;
+    let t2748 = t397 * t2657;
+    let t2749 = t2748 - t2747;
+    let t2750 = t2746 - t2749;
+    let t2751 = t413 * t2594;
+    let t2752 = t392 * t2657;
+    let t2753 = t2752 - t2751;
+    let t2754 = t414 * t2637;
+    let t2755 = t397 * t2658;
+    let t2756 = t2755 - t2754;
+    let t2757 = t2756 - t2753;
+    let t2758 = t449 * t2721;
+    let t2759 = t443 * t2735;
+    let t2760 = t2758 - t2759;
+    let t2761 = t453 * t2724;
+    let t2762 = t444 * t2743;
+    let t2763 = t2761 - t2762;
+    let t2764 = t2763 - t2760;
+    let t2765 = t449 * t2724;
+    let t2766 = t444 * t2735;
+    let t2767 = t2765 - t2766;
+    let t2768 = t453 * t2727;
+    let t2769 = t445 * t2743;
+    let t2770 = t2768 - t2769;
     let t2771 = t2767 + t2770;
-    let t2772 = t309 * t2539;
-    let t2773 = t92 * t2712;
+    let t2772 = t462 * t2665;
+    let t2773 = t417 * t2764;
     let t2774 = t2772 + t2773;
-    let t2775 = t2774 - t2699;
-    let t2776 = t317 * t2544;
-    let t2777 = t95 * t2720;
+    let t2775 = t2750 - t2774;
+    let t2776 = t465 * t2679;
+    let t2777 = t423 * t2771;
     let t2778 = t2776 + t2777;
-    let t2779 = t2775 + t2778;
-    let t2780 = t311 * t2539;
-    let t2781 = t92 * t2714;
+    let t2779 = t2775 - t2778;
+    let t2780 = t462 * t2672;
+    let t2781 = t420 * t2764;
     let t2782 = t2780 + t2781;
-    let t2783 = t2703 - t2782;
-    let t2784 = t318 * t2544;
-    let t2785 = t95 * t2721;
+    let t2783 = t2757 - t2782;
+    let t2784 = t465 * t2686;
+    let t2785 = t426 * t2771;
     let t2786 = t2784 + t2785;
     let t2787 = t2783 - t2786;
-    let t2788 = t313 * t2539;
-    let t2789 = t92 * t2716;
-    let t2790 = t2788 + t2789;
-    let t2791 = t2707 - t2790;
-    let t2792 = t319 * t2544;
-    let t2793 = t95 * t2722;
-    let t2794 = t2792 + t2793;
-    let t2795 = t2791 - t2794;
-    let t2796 = t315 * t2539;
-    let t2797 = t92 * t2718;
-    let t2798 = t2796 + t2797;
-    let t2799 = t2710 - t2798;
-    let t2800 = t320 * t2544;
-    let t2801 = t95 * t2723;
-    let t2802 = t2800 + t2801;
-    let t2803 = t2799 - t2802;
-    let t2804 = t282 * t2513;
-    let t2805 = t76 * t2667;
-    let t2806 = t2805 - t2804;
-    let t2807 = t284 * t2514;
-    let t2808 = t77 * t2669;
-    let t2809 = t2808 - t2807;
-    let t2810 = t2806 + t2809;
-    let t2811 = t282 * t2521;
-    let t2812 = t80 * t2667;
-    let t2813 = t2811 + t2812;
-    let t2814 = t275 - t2813;
-    let t2815 = t284 * t2528;
-    let t2816 = t83 * t2669;
+    let t2788 = t78 * t98;
+    let t2789 = t2788 + t2788;
+    let t2790 = t105 + t105;
+    let t2791 = qd[1] + qd[1];
+    let t2792 = t108 + t108;
+    let t2793 = t81 * t103;
+    let t2794 = t2793 + t2793;
+    let t2795 = t57 * t2794;
+    let t2796 = t58 * t2794;
+    let t2797 = t10 * t2790;
+    let t2798 = t59 * t2789;
+    let t2799 = t2797 + t2798;
+    let t2800 = t8 * t2790;
+    let t2801 = t12 * t2791;
+    let t2802 = t13 * t2792;
+    let t2803 = t2800 + t2801;
+    let t2804 = t17 * t2791;
+    let t2805 = t18 * t2792;
+    let t2806 = t2804 + t2805;
+    let t2807 = t60 * t2789;
+    let t2808 = t2803 - t2807;
+    let t2809 = t2802 - t2808;
+    let t2810 = t2799 - t2806;
+    let t2811 = k.k[61] * t2795;
+    let t2812 = k.k[58] * t2796;
+    let t2813 = t2809 + t2811;
+    let t2814 = t2810 - t2812;
+    let t2815 = t72 * t2813;
+    let t2816 = t73 * t2814;
     let t2817 = t2815 + t2816;
-    let t2818 = t2814 - t2817;
-    let t2819 = t282 * t2531;
-    let t2820 = t86 * t2667;
-    let t2821 = t2819 + t2820;
-    let t2822 = t284 * t2534;
-    let t2823 = t89 * t2669;
-    let t2824 = t2822 + t2823;
-    let t2825 = t2821 + t2824;
-    let t2826 = t282 * t2539;
-    let t2827 = t92 * t2667;
-    let t2828 = t2826 + t2827;
-    let t2829 = t281 + t2828;
-    let t2830 = t284 * t2544;
-    let t2831 = t95 * t2669;
-    let t2832 = t2830 + t2831;
-    let t2833 = t2829 + t2832;
-    let t2834 = t283 * t2513;
-    let t2835 = t76 * t2668;
-    let t2836 = t2834 + t2835;
-    let t2837 = t285 * t2514;
-    let t2838 = t77 * t2670;
-    let t2839 = t2837 + t2838;
-    let t2840 = t2836 + t2839;
-    let t2841 = t283 * t2521;
-    let t2842 = t80 * t2668;
+    let t2818 = t74 * t2813;
+    let t2819 = t75 * t2814;
+    let t2820 = t2818 + t2819;
+    let t2821 = t52 * t2789;
+    let t2822 = k.k[1] * t2821;
+    let t2823 = t195 * t2790;
+    let t2824 = k.k[2] * t2823;
+    let t2825 = t1 * t2791;
+    let t2826 = k.k[3] * t2825;
+    let t2827 = t0 * t2791;
+    let t2828 = k.k[4] * t2827;
+    let t2829 = t204 * t2792;
+    let t2830 = k.k[5] * t2829;
+    let t2831 = k.k[6] * t2795;
+    let t2832 = t2824 - t2822;
+    let t2833 = t2828 + t2832;
+    let t2834 = t2833 - t2831;
+    let t2835 = t2826 + t2830;
+    let t2836 = t2834 - t2835;
+    let t2837 = t216 * t2790;
+    let t2838 = t218 * t2791;
+    let t2839 = t220 * t2791;
+    let t2840 = t225 * t2792;
+    let t2841 = t2838 + t2840;
+    let t2842 = t2837 + t2839;
     let t2843 = t2841 - t2842;
-    let t2844 = t268 + t2843;
-    let t2845 = t285 * t2528;
-    let t2846 = t83 * t2670;
-    let t2847 = t2845 - t2846;
-    let t2848 = t2844 + t2847;
-    let t2849 = t283 * t2531;
-    let t2850 = t86 * t2668;
-    let t2851 = t2849 - t2850;
-    let t2852 = t285 * t2534;
-    let t2853 = t89 * t2670;
-    let t2854 = t2852 - t2853;
-    let t2855 = t2851 + t2854;
-    let t2856 = t283 * t2539;
-    let t2857 = t92 * t2668;
-    let t2858 = t2856 - t2857;
-    let t2859 = t280 - t2858;
-    let t2860 = t285 * t2544;
-    let t2861 = t95 * t2670;
-    let t2862 = t2860 - t2861;
-    let t2863 = t2859 - t2862;
-    let t2864 = t143 * t2587;
-    let t2865 = t139 * t2595;
+    let t2844 = t216 * t2789;
+    let t2845 = t231 * t2791;
+    let t2846 = t233 * t2791;
+    let t2847 = t238 * t2792;
+    let t2848 = t2845 + t2846;
+    let t2849 = t2847 + t2848;
+    let t2850 = t2844 - t2849;
+    let t2851 = t218 * t2789;
+    let t2852 = t220 * t2789;
+    let t2853 = t231 * t2790;
+    let t2854 = t233 * t2790;
+    let t2855 = t247 * t2792;
+    let t2856 = t2852 + t2853;
+    let t2857 = t2854 + t2856;
+    let t2858 = t2851 + t2855;
+    let t2859 = t2857 - t2858;
+    let t2860 = t225 * t2789;
+    let t2861 = t238 * t2790;
+    let t2862 = t247 * t2791;
+    let t2863 = t2861 + t2862;
+    let t2864 = t2863 - t2860;
+    let t2865 = t2850 + t2859;
     let t2866 = t2864 + t2865;
-    let t2867 = t159 * t2594;
-    let t2868 = t142 * t2596;
+    let t2867 = t137 * t2817;
+    let t2868 = t153 * t2820;
     let t2869 = t2867 + t2868;
-    let t2870 = t2866 + t2869;
-    let t2871 = t2870 - t2626;
-    let t2872 = t187 * t2587;
-    let t2873 = t139 * t2617;
-    let t2874 = t2872 + t2873;
-    let t2875 = t2666 - t2874;
-    let t2876 = t169 * t2587;
-    let t2877 = t139 * t2606;
-    let t2878 = t2876 + t2877;
-    let t2879 = t2649 - t2878;
-    let t2880 = t176 * t2587;
-    let t2881 = t139 * t2615;
-    let t2882 = t2880 + t2881;
-    let t2883 = t2882 - t2664;
-    let t2884 = k.k[7] * t2587;
-    let t2885 = t2645 + t2884;
-    let t2886 = k.k[19] * t2594;
-    let t2887 = t403 * t2513;
-    let t2888 = t76 * t2885;
-    let t2889 = t2888 - t2887;
-    let t2890 = t2871 + t2889;
-    let t2891 = t404 * t2514;
-    let t2892 = t77 * t2886;
-    let t2893 = t2892 - t2891;
-    let t2894 = t2890 + t2893;
-    let t2895 = t403 * t2521;
-    let t2896 = t80 * t2885;
-    let t2897 = t2895 + t2896;
-    let t2898 = t2875 - t2897;
-    let t2899 = t404 * t2528;
-    let t2900 = t83 * t2886;
-    let t2901 = t2899 + t2900;
-    let t2902 = t2898 - t2901;
-    let t2903 = t403 * t2531;
-    let t2904 = t86 * t2885;
-    let t2905 = t2903 + t2904;
-    let t2906 = t2879 - t2905;
-    let t2907 = t404 * t2534;
-    let t2908 = t89 * t2886;
-    let t2909 = t2907 + t2908;
-    let t2910 = t2906 - t2909;
-    let t2911 = t403 * t2539;
-    let t2912 = t92 * t2885;
-    let t2913 = t2911 + t2912;
-    let t2914 = t2883 - t2913;
-    let t2915 = t404 * t2544;
-    let t2916 = t95 * t2886;
-    let t2917 = t2915 + t2916;
-    let t2918 = t2914 - t2917;
-    let t2919 = a[0] * t2810;
-    let t2920 = a[1] * t2840;
-    let t2921 = t2919 - t2920;
-    let t2922 = t2894 + t2921;
-    let t2923 = a[0] * t2818;
-    let t2924 = a[1] * t2848;
-    let t2925 = t2923 - t2924;
-    let t2926 = t2902 + t2925;
-    let t2927 = a[0] * t2825;
-    let t2928 = a[1] * t2855;
-    let t2929 = t2927 + t2928;
-    let t2930 = t2929 - t2910;
-    let t2931 = a[0] * t2833;
-    let t2932 = a[1] * t2863;
-    let t2933 = t2932 - t2931;
-    let t2934 = t2918 + t2933;
-    let t2935 = t332 * t2731;
-    let t2936 = t324 * t2747;
-    let t2937 = t2935 + t2936;
-    let t2938 = t328 * t2739;
-    let t2939 = t2938 + t2938;
-    let t2940 = t2937 + t2939;
-    let t2941 = t448 * t2940;
-    let t2942 = t448 * t2941;
-    let t2943 = t448 * t2747;
-    let t2944 = t332 * t2942;
-    let t2945 = t2944 - t2943;
-    let t2946 = t448 * t2739;
-    let t2947 = t328 * t2942;
-    let t2948 = t2946 + t2947;
-    let t2949 = t448 * t2731;
-    let t2950 = t324 * t2942;
-    let t2951 = t2950 - t2949;
-    let t2952 = t449 * t2755;
-    let t2953 = t336 * t2945;
+    let t2870 = t2836 + t2869;
+    let t2871 = t181 * t2817;
+    let t2872 = t2866 - t2871;
+    let t2873 = t163 * t2817;
+    let t2874 = t2850 - t2873;
+    let t2875 = t170 * t2817;
+    let t2876 = t2864 + t2875;
+    let t2877 = k.k[7] * t2817;
+    let t2878 = t2843 + t2877;
+    let t2879 = k.k[19] * t2820;
+    let t2880 = t78 * t2878;
+    let t2881 = t2872 - t2880;
+    let t2882 = t81 * t2879;
+    let t2883 = t2881 - t2882;
+    let t2884 = t84 * t2878;
+    let t2885 = t2874 - t2884;
+    let t2886 = t87 * t2879;
+    let t2887 = t2885 - t2886;
+    let t2888 = t90 * t2878;
+    let t2889 = t2876 - t2888;
+    let t2890 = t93 * t2879;
+    let t2891 = t2889 - t2890;
+    let t2892 = t417 * t2870;
+    let t2893 = t2892 - t2887;
+    let t2894 = t420 * t2883;
+    let t2895 = t2893 + t2894;
+    let t2896 = t423 * t2870;
+    let t2897 = t2896 - t2891;
+    let t2898 = t426 * t2883;
+    let t2899 = t2897 + t2898;
+    let t2900 = t412 * t2870;
+    let t2901 = t413 * t2883;
+    let t2902 = t2901 - t2900;
+    let t2903 = t413 * t2870;
+    let t2904 = t414 * t2883;
+    let t2905 = t2903 - t2904;
+    let t2906 = t443 * t2895;
+    let t2907 = t444 * t2899;
+    let t2908 = t2907 - t2906;
+    let t2909 = t444 * t2895;
+    let t2910 = t445 * t2899;
+    let t2911 = t2909 + t2910;
+    let t2912 = t417 * t2908;
+    let t2913 = t2902 - t2912;
+    let t2914 = t423 * t2911;
+    let t2915 = t2913 - t2914;
+    let t2916 = t420 * t2908;
+    let t2917 = t2905 - t2916;
+    let t2918 = t426 * t2911;
+    let t2919 = t2917 - t2918;
+    let t2920 = t84 * t98;
+    let t2921 = t2920 + t2920;
+    let t2922 = t87 * t103;
+    let t2923 = t2922 + t2922;
+    let t2924 = t57 * t2923;
+    let t2925 = t58 * t2923;
+    let t2926 = t59 * t2921;
+    let t2927 = t2797 + t2926;
+    let t2928 = t60 * t2921;
+    let t2929 = t2800 - t2928;
+    let t2930 = k.k[61] * t2924;
+    let t2931 = k.k[58] * t2925;
+    let t2932 = t2930 - t2929;
+    let t2933 = t2927 - t2931;
+    let t2934 = t72 * t2932;
+    let t2935 = t73 * t2933;
+    let t2936 = t2934 + t2935;
+    let t2937 = t74 * t2932;
+    let t2938 = t75 * t2933;
+    let t2939 = t2937 + t2938;
+    let t2940 = t52 * t2921;
+    let t2941 = k.k[1] * t2940;
+    let t2942 = k.k[6] * t2924;
+    let t2943 = t2824 - t2941;
+    let t2944 = t2943 - t2942;
+    let t2945 = t216 * t2921;
+    let t2946 = t218 * t2921;
+    let t2947 = t220 * t2921;
+    let t2948 = t2853 + t2947;
+    let t2949 = t2854 + t2948;
+    let t2950 = t2949 - t2946;
+    let t2951 = t225 * t2921;
+    let t2952 = t2861 - t2951;
+    let t2953 = t2945 + t2950;
     let t2954 = t2952 + t2953;
-    let t2955 = t450 * t2763;
-    let t2956 = t340 * t2948;
-    let t2957 = t2956 - t2955;
-    let t2958 = t2954 - t2957;
-    let t2959 = t450 * t2755;
-    let t2960 = t336 * t2948;
-    let t2961 = t2959 + t2960;
-    let t2962 = t451 * t2763;
-    let t2963 = t340 * t2951;
-    let t2964 = t2963 - t2962;
-    let t2965 = t2964 - t2961;
-    let t2966 = t449 * t2779;
-    let t2967 = t348 * t2945;
-    let t2968 = t2966 + t2967;
-    let t2969 = t450 * t2787;
-    let t2970 = t352 * t2948;
-    let t2971 = t2969 + t2970;
-    let t2972 = t2968 - t2971;
-    let t2973 = t450 * t2779;
-    let t2974 = t348 * t2948;
-    let t2975 = t2973 + t2974;
-    let t2976 = t451 * t2787;
-    let t2977 = t352 * t2951;
-    let t2978 = t2976 + t2977;
-    let t2979 = t2978 - t2975;
-    let t2980 = t454 * t2755;
-    let t2981 = t336 * t2958;
-    let t2982 = t2980 + t2981;
-    let t2983 = t2771 + t2982;
-    let t2984 = t457 * t2763;
-    let t2985 = t340 * t2965;
-    let t2986 = t2985 - t2984;
-    let t2987 = t2983 + t2986;
-    let t2988 = t454 * t2779;
-    let t2989 = t348 * t2958;
-    let t2990 = t2988 + t2989;
-    let t2991 = t2795 - t2990;
-    let t2992 = t457 * t2787;
-    let t2993 = t352 * t2965;
-    let t2994 = t2992 + t2993;
-    let t2995 = t2991 - t2994;
-    let t2996 = t460 * t2779;
-    let t2997 = t348 * t2972;
-    let t2998 = t2996 + t2997;
-    let t2999 = t2803 - t2998;
-    let t3000 = t463 * t2787;
-    let t3001 = t352 * t2979;
-    let t3002 = t3000 + t3001;
-    let t3003 = t2999 - t3002;
-    let t3004 = t475 * t2987;
-    let t3005 = t467 * t3003;
-    let t3006 = t3004 + t3005;
-    let t3007 = t471 * t2995;
-    let t3008 = t3007 + t3007;
-    let t3009 = t3006 + t3008;
-    let t3010 = t479 * t3009;
-    let t3011 = t479 * t3010;
-    let t3012 = t479 * t3003;
-    let t3013 = t475 * t3011;
-    let t3014 = t3012 - t3013;
-    let t3015 = t479 * t2995;
-    let t3016 = t471 * t3011;
-    let t3017 = t3015 - t3016;
-    let t3018 = t479 * t2987;
-    let t3019 = t467 * t3011;
-    let t3020 = t3018 - t3019;
-    let t3021 = t454 * t2922;
-    let t3022 = t429 * t2958;
-    let t3023 = t3022 - t3021;
-    let t3024 = t2930 - t3023;
-    let t3025 = t457 * t2926;
-    let t3026 = t434 * t2965;
-    let t3027 = t3026 - t3025;
-    let t3028 = t3024 - t3027;
-    let t3029 = t460 * t2922;
-    let t3030 = t429 * t2972;
-    let t3031 = t3030 - t3029;
-    let t3032 = t2934 + t3031;
-    let t3033 = t463 * t2926;
-    let t3034 = t434 * t2979;
-    let t3035 = t3034 - t3033;
-    let t3036 = t3032 + t3035;
-    let t3037 = t449 * t2922;
-    let t3038 = t429 * t2945;
-    let t3039 = t3038 - t3037;
-    let t3040 = t450 * t2926;
-    let t3041 = t434 * t2948;
-    let t3042 = t3041 - t3040;
-    let t3043 = t3039 - t3042;
-    let t3044 = t450 * t2922;
-    let t3045 = t429 * t2948;
-    let t3046 = t3045 - t3044;
-    let t3047 = t451 * t2926;
-    let t3048 = t434 * t2951;
-    let t3049 = t3048 - t3047;
-    let t3050 = t3049 - t3046;
-    let t3051 = t486 * t3014;
-    let t3052 = t480 * t3028;
-    let t3053 = t3051 + t3052;
-    let t3054 = t490 * t3017;
-    let t3055 = t481 * t3036;
-    let t3056 = t3054 - t3055;
-    let t3057 = t3056 - t3053;
-    let t3058 = t486 * t3017;
-    let t3059 = t481 * t3028;
-    let t3060 = t3058 + t3059;
-    let t3061 = t490 * t3020;
-    let t3062 = t482 * t3036;
-    let t3063 = t3061 - t3062;
-    let t3064 = t3060 + t3063;
-    let t3065 = t499 * t2958;
-    let t3066 = t454 * t3057;
-    let t3067 = t3065 + t3066;
-    let t3068 = t3043 - t3067;
-    let t3069 = t502 * t2972;
-    let t3070 = t460 * t3064;
-    let t3071 = t3069 + t3070;
-    let t3072 = t3068 - t3071;
-    let t3073 = t499 * t2965;
-    let t3074 = t457 * t3057;
-    let t3075 = t3073 + t3074;
-    let t3076 = t3050 - t3075;
-    let t3077 = t502 * t2979;
-    let t3078 = t463 * t3064;
-    let t3079 = t3077 + t3078;
-    let t3080 = t3076 - t3079;
-    let t3081 = t76 * t102;
-    let t3082 = t3081 + t3081;
-    let t3083 = t77 * t109;
-    let t3084 = t3083 + t3083;
-    let t3085 = t57 * t3084;
-    let t3086 = t55 * t3084;
-    let t3087 = t58 * t3082;
-    let t3088 = t59 * t3082;
-    let t3089 = k.k[61] * t3085;
-    let t3090 = k.k[58] * t3086;
-    let t3091 = t3088 + t3089;
-    let t3092 = t3087 - t3090;
-    let t3093 = t71 * t3091;
-    let t3094 = t72 * t3092;
-    let t3095 = t3093 + t3094;
-    let t3096 = t73 * t3091;
-    let t3097 = t74 * t3092;
-    let t3098 = t3096 + t3097;
-    let t3099 = t56 * t3082;
-    let t3100 = k.k[1] * t3099;
-    let t3101 = k.k[6] * t3085;
-    let t3102 = t3100 + t3101;
-    let t3103 = t222 * t3082;
-    let t3104 = t224 * t3082;
-    let t3105 = t226 * t3082;
+    let t2955 = t137 * t2936;
+    let t2956 = t153 * t2939;
+    let t2957 = t2955 + t2956;
+    let t2958 = t2944 + t2957;
+    let t2959 = t181 * t2936;
+    let t2960 = t2954 - t2959;
+    let t2961 = t163 * t2936;
+    let t2962 = t2945 - t2961;
+    let t2963 = t170 * t2936;
+    let t2964 = t2952 + t2963;
+    let t2965 = k.k[7] * t2936;
+    let t2966 = t2965 - t2837;
+    let t2967 = k.k[19] * t2939;
+    let t2968 = t78 * t2966;
+    let t2969 = t2960 - t2968;
+    let t2970 = t81 * t2967;
+    let t2971 = t2969 - t2970;
+    let t2972 = t84 * t2966;
+    let t2973 = t2962 - t2972;
+    let t2974 = t87 * t2967;
+    let t2975 = t2973 - t2974;
+    let t2976 = t90 * t2966;
+    let t2977 = t2964 - t2976;
+    let t2978 = t93 * t2967;
+    let t2979 = t2977 - t2978;
+    let t2980 = t417 * t2958;
+    let t2981 = t2980 - t2975;
+    let t2982 = t420 * t2971;
+    let t2983 = t2981 + t2982;
+    let t2984 = t423 * t2958;
+    let t2985 = t2984 - t2979;
+    let t2986 = t426 * t2971;
+    let t2987 = t2985 + t2986;
+    let t2988 = t412 * t2958;
+    let t2989 = t413 * t2971;
+    let t2990 = t2989 - t2988;
+    let t2991 = t413 * t2958;
+    let t2992 = t414 * t2971;
+    let t2993 = t2991 - t2992;
+    let t2994 = t443 * t2983;
+    let t2995 = t444 * t2987;
+    let t2996 = t2995 - t2994;
+    let t2997 = t444 * t2983;
+    let t2998 = t445 * t2987;
+    let t2999 = t2997 + t2998;
+    let t3000 = t417 * t2996;
+    let t3001 = t2990 - t3000;
+    let t3002 = t423 * t2999;
+    let t3003 = t3001 - t3002;
+    let t3004 = t420 * t2996;
+    let t3005 = t2993 - t3004;
+    let t3006 = t426 * t2999;
+    let t3007 = t3005 - t3006;
+    let t3008 = t90 * t98;
+    let t3009 = t3008 + t3008;
+    let t3010 = t93 * t103;
+    let t3011 = t3010 + t3010;
+    let t3012 = t57 * t3011;
+    let t3013 = t58 * t3011;
+    let t3014 = t59 * t3009;
+    let t3015 = t60 * t3009;
+    let t3016 = t2802 + t3015;
+    let t3017 = t3014 - t2805;
+    let t3018 = k.k[61] * t3012;
+    let t3019 = k.k[58] * t3013;
+    let t3020 = t3016 + t3018;
+    let t3021 = t3017 - t3019;
+    let t3022 = t72 * t3020;
+    let t3023 = t73 * t3021;
+    let t3024 = t3022 + t3023;
+    let t3025 = t74 * t3020;
+    let t3026 = t75 * t3021;
+    let t3027 = t3025 + t3026;
+    let t3028 = t52 * t3009;
+    let t3029 = k.k[1] * t3028;
+    let t3030 = k.k[6] * t3012;
+    let t3031 = t3029 + t3030;
+    let t3032 = t2830 + t3031;
+    let t3033 = t216 * t3009;
+    let t3034 = t3033 - t2847;
+    let t3035 = t218 * t3009;
+    let t3036 = t220 * t3009;
+    let t3037 = t2855 + t3035;
+    let t3038 = t3036 - t3037;
+    let t3039 = t225 * t3009;
+    let t3040 = t3034 + t3038;
+    let t3041 = t3040 - t3039;
+    let t3042 = t137 * t3024;
+    let t3043 = t153 * t3027;
+    let t3044 = t3042 + t3043;
+    let t3045 = t3044 - t3032;
+    let t3046 = t181 * t3024;
+    let t3047 = t3041 - t3046;
+    let t3048 = t163 * t3024;
+    let t3049 = t3034 - t3048;
+    let t3050 = t170 * t3024;
+    let t3051 = t3050 - t3039;
+    let t3052 = k.k[7] * t3024;
+    let t3053 = t2840 + t3052;
+    let t3054 = k.k[19] * t3027;
+    let t3055 = t78 * t3053;
+    let t3056 = t3047 - t3055;
+    let t3057 = t81 * t3054;
+    let t3058 = t3056 - t3057;
+    let t3059 = t84 * t3053;
+    let t3060 = t3049 - t3059;
+    let t3061 = t87 * t3054;
+    let t3062 = t3060 - t3061;
+    let t3063 = t90 * t3053;
+    let t3064 = t3051 - t3063;
+    let t3065 = t93 * t3054;
+    let t3066 = t3064 - t3065;
+    let t3067 = t417 * t3045;
+    let t3068 = t3067 - t3062;
+    let t3069 = t420 * t3058;
+    let t3070 = t3068 + t3069;
+    let t3071 = t423 * t3045;
+    let t3072 = t3071 - t3066;
+    let t3073 = t426 * t3058;
+    let t3074 = t3072 + t3073;
+    let t3075 = t412 * t3045;
+    let t3076 = t413 * t3058;
+    let t3077 = t3076 - t3075;
+    let t3078 = t413 * t3045;
+    let t3079 = t414 * t3058;
+    let t3080 = t3078 - t3079;
+    let t3081 = t443 * t3070;
+    let t3082 = t444 * t3074;
+    let t3083 = t3082 - t3081;
+    let t3084 = t444 * t3070;
+    let t3085 = t445 * t3074;
+    let t3086 = t3084 + t3085;
+    let t3087 = t417 * t3083;
+    let t3088 = t3077 - t3087;
+    let t3089 = t423 * t3086;
+    let t3090 = t3088 - t3089;
+    let t3091 = t420 * t3083;
+    let t3092 = t3080 - t3091;
+    let t3093 = t426 * t3086;
+    let t3094 = t3092 - t3093;
+    let t3095 = k.k[29] * t417;
+    let t3096 = k.k[30] * t420;
+    let t3097 = t3095 + t3096;
+    let t3098 = k.k[29] * t423;
+    let t3099 = k.k[30] * t426;
+    let t3100 = t3098 + t3099;
+    let t3101 = k.k[29] * t412;
+    let t3102 = k.k[30] * t413;
+    let t3103 = t3101 - t3102;
+    let t3104 = k.k[29] * t413;
+    let t3105 = k.k[30] * t414;
     let t3106 = t3105 - t3104;
-    let t3107 = t231 * t3082;
-    let t3108 = t3103 + t3106;
-    let t3109 = t3108 - t3107;
-    let t3110 = t143 * t3095;
-    let t3111 = t159 * t3098;
+    let t3107 = t443 * t3097;
+    let t3108 = t444 * t3100;
+    let t3109 = t3107 - t3108;
+    let t3110 = t444 * t3097;
+    let t3111 = t445 * t3100;
     let t3112 = t3110 + t3111;
-    let t3113 = t3102 + t3112;
-    let t3114 = t187 * t3095;
-    let t3115 = t3109 - t3114;
-    let t3116 = t169 * t3095;
-    let t3117 = t3103 - t3116;
-    let t3118 = t176 * t3095;
-    let t3119 = t3118 - t3107;
-    let t3120 = k.k[7] * t3095;
-    let t3121 = k.k[19] * t3098;
-    let t3122 = t76 * t3120;
-    let t3123 = t3113 + t3122;
-    let t3124 = t77 * t3121;
-    let t3125 = t3123 + t3124;
-    let t3126 = t80 * t3120;
-    let t3127 = t3115 - t3126;
-    let t3128 = t83 * t3121;
-    let t3129 = t3127 - t3128;
-    let t3130 = t86 * t3120;
-    let t3131 = t3117 - t3130;
-    let t3132 = t89 * t3121;
-    let t3133 = t3131 - t3132;
-    let t3134 = t92 * t3120;
-    let t3135 = t3119 - t3134;
-    let t3136 = t95 * t3121;
-    let t3137 = t3135 - t3136;
-    let t3138 = t454 * t3125;
-    let t3139 = t3138 - t3133;
-    let t3140 = t457 * t3129;
-    let t3141 = t3139 + t3140;
-    let t3142 = t460 * t3125;
-    let t3143 = t3142 - t3137;
-    let t3144 = t463 * t3129;
-    let t3145 = t3143 + t3144;
-    let t3146 = t449 * t3125;
-    let t3147 = t450 * t3129;
-    let t3148 = t3147 - t3146;
-    let t3149 = t450 * t3125;
-    let t3150 = t451 * t3129;
-    let t3151 = t3149 - t3150;
-    let t3152 = t480 * t3141;
-    let t3153 = t481 * t3145;
-    let t3154 = t3153 - t3152;
-    let t3155 = t481 * t3141;
-    let t3156 = t482 * t3145;
-    let t3157 = t3155 + t3156;
-    let t3158 = t454 * t3154;
-    let t3159 = t3148 - t3158;
-    let t3160 = t460 * t3157;
-    let t3161 = t3159 - t3160;
-    let t3162 = t457 * t3154;
-    let t3163 = t3151 - t3162;
-    let t3164 = t463 * t3157;
-    let t3165 = t3163 - t3164;
-    let t3166 = t80 * t102;
-    let t3167 = t3166 + t3166;
-    let t3168 = t111 + t111;
-    let t3169 = qd[1] + qd[1];
-    let t3170 = t114 + t114;
-    let t3171 = t83 * t109;
-    let t3172 = t3171 + t3171;
-    let t3173 = t57 * t3172;
-    let t3174 = t55 * t3172;
-    let t3175 = t10 * t3168;
-    let t3176 = t58 * t3167;
-    let t3177 = t3175 - t3176;
-    let t3178 = t8 * t3168;
-    let t3179 = t12 * t3169;
-    let t3180 = t13 * t3170;
-    let t3181 = t3178 + t3179;
-    let t3182 = t17 * t3169;
-    let t3183 = t18 * t3170;
-    let t3184 = t3182 + t3183;
-    let t3185 = t59 * t3167;
-    let t3186 = t3181 - t3185;
-    let t3187 = t3180 - t3186;
-    let t3188 = t3177 - t3184;
-    let t3189 = k.k[61] * t3173;
-    let t3190 = k.k[58] * t3174;
-    let t3191 = t3187 + t3189;
-    let t3192 = t3188 + t3190;
-    let t3193 = t71 * t3191;
-    let t3194 = t72 * t3192;
-    let t3195 = t3194 - t3193;
-    let t3196 = t73 * t3191;
-    let t3197 = t74 * t3192;
-    let t3198 = t3197 - t3196;
-    let t3199 = t56 * t3167;
-    let t3200 = k.k[1] * t3199;
-    let t3201 = t201 * t3168;
-    let t3202 = k.k[2] * t3201;
-    let t3203 = t1 * t3169;
-    let t3204 = k.k[3] * t3203;
-    let t3205 = t0 * t3169;
-    let t3206 = k.k[4] * t3205;
-    let t3207 = t210 * t3170;
-    let t3208 = k.k[5] * t3207;
-    let t3209 = k.k[6] * t3173;
-    let t3210 = t3202 - t3200;
-    let t3211 = t3206 + t3210;
-    let t3212 = t3211 - t3209;
-    let t3213 = t3204 + t3208;
-    let t3214 = t3212 - t3213;
-    let t3215 = t222 * t3168;
-    let t3216 = t224 * t3169;
-    let t3217 = t226 * t3169;
-    let t3218 = t231 * t3170;
-    let t3219 = t3216 + t3218;
-    let t3220 = t3215 + t3217;
-    let t3221 = t3219 - t3220;
-    let t3222 = t222 * t3167;
-    let t3223 = t237 * t3169;
-    let t3224 = t239 * t3169;
-    let t3225 = t244 * t3170;
-    let t3226 = t3223 + t3224;
-    let t3227 = t3225 + t3226;
-    let t3228 = t3222 + t3227;
-    let t3229 = t224 * t3167;
-    let t3230 = t226 * t3167;
-    let t3231 = t237 * t3168;
-    let t3232 = t239 * t3168;
-    let t3233 = t253 * t3170;
-    let t3234 = t3231 - t3230;
-    let t3235 = t3232 + t3234;
-    let t3236 = t3233 - t3229;
-    let t3237 = t3235 - t3236;
-    let t3238 = t231 * t3167;
-    let t3239 = t244 * t3168;
-    let t3240 = t253 * t3169;
-    let t3241 = t3239 + t3240;
-    let t3242 = t3238 + t3241;
-    let t3243 = t3237 - t3228;
-    let t3244 = t3242 + t3243;
-    let t3245 = t143 * t3195;
-    let t3246 = t159 * t3198;
-    let t3247 = t3245 + t3246;
-    let t3248 = t3214 + t3247;
-    let t3249 = t187 * t3195;
-    let t3250 = t3244 - t3249;
-    let t3251 = t169 * t3195;
-    let t3252 = t3228 + t3251;
-    let t3253 = t176 * t3195;
-    let t3254 = t3242 + t3253;
-    let t3255 = k.k[7] * t3195;
-    let t3256 = t3221 + t3255;
-    let t3257 = k.k[19] * t3198;
-    let t3258 = t76 * t3256;
-    let t3259 = t3248 + t3258;
-    let t3260 = t77 * t3257;
-    let t3261 = t3259 + t3260;
-    let t3262 = t80 * t3256;
-    let t3263 = t3250 - t3262;
-    let t3264 = t83 * t3257;
-    let t3265 = t3263 - t3264;
-    let t3266 = t86 * t3256;
-    let t3267 = t3252 + t3266;
-    let t3268 = t89 * t3257;
-    let t3269 = t3267 + t3268;
-    let t3270 = t92 * t3256;
-    let t3271 = t3254 - t3270;
-    let t3272 = t95 * t3257;
-    let t3273 = t3271 - t3272;
-    let t3274 = t454 * t3261;
-    let t3275 = t3269 + t3274;
-    let t3276 = t457 * t3265;
-    let t3277 = t3275 + t3276;
-    let t3278 = t460 * t3261;
-    let t3279 = t3278 - t3273;
-    let t3280 = t463 * t3265;
-    let t3281 = t3279 + t3280;
-    let t3282 = t449 * t3261;
-    let t3283 = t450 * t3265;
-    let t3284 = t3283 - t3282;
-    let t3285 = t450 * t3261;
-    let t3286 = t451 * t3265;
-    let t3287 = t3285 - t3286;
-    let t3288 = t480 * t3277;
-    let t3289 = t481 * t3281;
-    let t3290 = t3289 - t3288;
-    let t3291 = t481 * t3277;
-    let t3292 = t482 * t3281;
-    let t3293 = t3291 + t3292;
-    let t3294 = t454 * t3290;
-    let t3295 = t3284 - t3294;
-    let t3296 = t460 * t3293;
-    let t3297 = t3295 - t3296;
-    let t3298 = t457 * t3290;
-    let t3299 = t3287 - t3298;
-    let t3300 = t463 * t3293;
-    let t3301 = t3299 - t3300;
-    let t3302 = t86 * t102;
-    let t3303 = t3302 + t3302;
-    let t3304 = t89 * t109;
-    let t3305 = t3304 + t3304;
-    let t3306 = t57 * t3305;
-    let t3307 = t55 * t3305;
-    let t3308 = t58 * t3303;
-    let t3309 = t3175 - t3308;
-    let t3310 = t59 * t3303;
-    let t3311 = t3178 - t3310;
-    let t3312 = k.k[61] * t3306;
-    let t3313 = k.k[58] * t3307;
-    let t3314 = t3312 - t3311;
-    let t3315 = t3309 + t3313;
-    let t3316 = t71 * t3314;
-    let t3317 = t72 * t3315;
-    let t3318 = t3317 - t3316;
-    let t3319 = t73 * t3314;
-    let t3320 = t74 * t3315;
-    let t3321 = t3320 - t3319;
-    let t3322 = t56 * t3303;
-    let t3323 = k.k[1] * t3322;
-    let t3324 = k.k[6] * t3306;
-    let t3325 = t3202 - t3323;
-    let t3326 = t3325 - t3324;
-    let t3327 = t222 * t3303;
-    let t3328 = t224 * t3303;
-    let t3329 = t226 * t3303;
-    let t3330 = t3231 - t3329;
-    let t3331 = t3232 + t3330;
-    let t3332 = t3328 + t3331;
-    let t3333 = t231 * t3303;
-    let t3334 = t3239 + t3333;
-    let t3335 = t3332 - t3327;
-    let t3336 = t3334 + t3335;
-    let t3337 = t143 * t3318;
-    let t3338 = t159 * t3321;
-    let t3339 = t3337 + t3338;
-    let t3340 = t3326 + t3339;
-    let t3341 = t187 * t3318;
-    let t3342 = t3336 - t3341;
-    let t3343 = t169 * t3318;
-    let t3344 = t3327 + t3343;
-    let t3345 = t176 * t3318;
-    let t3346 = t3334 + t3345;
-    let t3347 = k.k[7] * t3318;
-    let t3348 = t3347 - t3215;
-    let t3349 = k.k[19] * t3321;
-    let t3350 = t76 * t3348;
-    let t3351 = t3340 + t3350;
-    let t3352 = t77 * t3349;
-    let t3353 = t3351 + t3352;
-    let t3354 = t80 * t3348;
-    let t3355 = t3342 - t3354;
-    let t3356 = t83 * t3349;
-    let t3357 = t3355 - t3356;
-    let t3358 = t86 * t3348;
-    let t3359 = t3344 + t3358;
-    let t3360 = t89 * t3349;
-    let t3361 = t3359 + t3360;
-    let t3362 = t92 * t3348;
-    let t3363 = t3346 - t3362;
-    let t3364 = t95 * t3349;
-    let t3365 = t3363 - t3364;
-    let t3366 = t454 * t3353;
-    let t3367 = t3361 + t3366;
-    let t3368 = t457 * t3357;
-    let t3369 = t3367 + t3368;
-    let t3370 = t460 * t3353;
-    let t3371 = t3370 - t3365;
-    let t3372 = t463 * t3357;
-    let t3373 = t3371 + t3372;
-    let t3374 = t449 * t3353;
-    let t3375 = t450 * t3357;
-    let t3376 = t3375 - t3374;
-    let t3377 = t450 * t3353;
-    let t3378 = t451 * t3357;
-    let t3379 = t3377 - t3378;
-    let t3380 = t480 * t3369;
-    let t3381 = t481 * t3373;
-    let t3382 = t3381 - t3380;
-    let t3383 = t481 * t3369;
-    let t3384 = t482 * t3373;
-    let t3385 = t3383 + t3384;
-    let t3386 = t454 * t3382;
-    let t3387 = t3376 - t3386;
-    let t3388 = t460 * t3385;
-    let t3389 = t3387 - t3388;
-    let t3390 = t457 * t3382;
-    let t3391 = t3379 - t3390;
-    let t3392 = t463 * t3385;
-    let t3393 = t3391 - t3392;
-    let t3394 = t92 * t102;
-    let t3395 = t3394 + t3394;
-    let t3396 = t95 * t109;
-    let t3397 = t3396 + t3396;
-    let t3398 = t57 * t3397;
-    let t3399 = t55 * t3397;
-    let t3400 = t58 * t3395;
-    let t3401 = t59 * t3395;
-    let t3402 = t3180 + t3401;
-    let t3403 = t3183 + t3400;
-    let t3404 = k.k[61] * t3398;
-    let t3405 = k.k[58] * t3399;
-    let t3406 = t3402 + t3404;
-    let t3407 = t3405 - t3403;
-    let t3408 = t71 * t3406;
-    let t3409 = t72 * t3407;
-    let t3410 = t3409 - t3408;
-    let t3411 = t73 * t3406;
-    let t3412 = t74 * t3407;
-    let t3413 = t3412 - t3411;
-    let t3414 = t56 * t3395;
-    let t3415 = k.k[1] * t3414;
-    let t3416 = k.k[6] * t3398;
-    let t3417 = t3415 + t3416;
-    let t3418 = t3208 + t3417;
-    let t3419 = t222 * t3395;
-    let t3420 = t3225 + t3419;
-    let t3421 = t224 * t3395;
-    let t3422 = t226 * t3395;
-    let t3423 = t3233 - t3421;
-    let t3424 = t3422 + t3423;
-    let t3425 = t231 * t3395;
-    let t3426 = t3420 + t3424;
-    let t3427 = t3425 - t3426;
-    let t3428 = t143 * t3410;
-    let t3429 = t159 * t3413;
-    let t3430 = t3428 + t3429;
-    let t3431 = t3430 - t3418;
-    let t3432 = t187 * t3410;
-    let t3433 = t3427 - t3432;
-    let t3434 = t169 * t3410;
-    let t3435 = t3420 + t3434;
-    let t3436 = t176 * t3410;
-    let t3437 = t3425 + t3436;
-    let t3438 = k.k[7] * t3410;
-    let t3439 = t3218 + t3438;
-    let t3440 = k.k[19] * t3413;
-    let t3441 = t76 * t3439;
-    let t3442 = t3431 + t3441;
-    let t3443 = t77 * t3440;
-    let t3444 = t3442 + t3443;
-    let t3445 = t80 * t3439;
-    let t3446 = t3433 - t3445;
-    let t3447 = t83 * t3440;
-    let t3448 = t3446 - t3447;
-    let t3449 = t86 * t3439;
-    let t3450 = t3435 + t3449;
-    let t3451 = t89 * t3440;
-    let t3452 = t3450 + t3451;
-    let t3453 = t92 * t3439;
-    let t3454 = t3437 - t3453;
-    let t3455 = t95 * t3440;
-    let t3456 = t3454 - t3455;
-    let t3457 = t454 * t3444;
-    let t3458 = t3452 + t3457;
-    let t3459 = t457 * t3448;
-    let t3460 = t3458 + t3459;
-    let t3461 = t460 * t3444;
-    let t3462 = t3461 - t3456;
-    let t3463 = t463 * t3448;
-    let t3464 = t3462 + t3463;
-    let t3465 = t449 * t3444;
-    let t3466 = t450 * t3448;
-    let t3467 = t3466 - t3465;
-    let t3468 = t450 * t3444;
-    let t3469 = t451 * t3448;
-    let t3470 = t3468 - t3469;
-    let t3471 = t480 * t3460;
-    let t3472 = t481 * t3464;
-    let t3473 = t3472 - t3471;
-    let t3474 = t481 * t3460;
-    let t3475 = t482 * t3464;
-    let t3476 = t3474 + t3475;
-    let t3477 = t454 * t3473;
-    let t3478 = t3467 - t3477;
-    let t3479 = t460 * t3476;
-    let t3480 = t3478 - t3479;
-    let t3481 = t457 * t3473;
-    let t3482 = t3470 - t3481;
-    let t3483 = t463 * t3476;
-    let t3484 = t3482 - t3483;
-    let t3485 = k.k[29] * t454;
-    let t3486 = k.k[30] * t457;
-    let t3487 = t3485 + t3486;
-    let t3488 = k.k[29] * t460;
-    let t3489 = k.k[30] * t463;
-    let t3490 = t3488 + t3489;
-    let t3491 = k.k[29] * t449;
-    let t3492 = k.k[30] * t450;
-    let t3493 = t3491 - t3492;
-    let t3494 = k.k[29] * t450;
-    let t3495 = k.k[30] * t451;
-    let t3496 = t3495 - t3494;
-    let t3497 = t480 * t3487;
-    let t3498 = t481 * t3490;
-    let t3499 = t3497 - t3498;
-    let t3500 = t481 * t3487;
-    let t3501 = t482 * t3490;
-    let t3502 = t3500 + t3501;
-    let t3503 = t454 * t3499;
-    let t3504 = t3493 - t3503;
-    let t3505 = t460 * t3502;
-    let t3506 = t3504 + t3505;
-    let t3507 = t457 * t3499;
-    let t3508 = t3496 - t3507;
-    let t3509 = t463 * t3502;
-    let t3510 = t3508 + t3509;
-    let t3511 = k.k[29] * t480;
-    let t3512 = k.k[29] * t481;
-    let t3513 = t454 * t3511;
-    let t3514 = t460 * t3512;
-    let t3515 = t3513 - t3514;
-    let t3516 = t457 * t3511;
-    let t3517 = t463 * t3512;
-    let t3518 = t3516 - t3517;
-    let t3519 = k.k[29] * t482;
-    let t3520 = t454 * t3512;
-    let t3521 = t460 * t3519;
-    let t3522 = t3520 + t3521;
-    let t3523 = t457 * t3512;
-    let t3524 = t463 * t3519;
-    let t3525 = t3523 + t3524;
-    let t3526 = -t1782;
-    let t3527 = -t3522;
-    let t3528 = -t3525;
-    let t3529 = -t3511;
-    let t3530 = -t3502;
+    let t3113 = t417 * t3109;
+    let t3114 = t3103 - t3113;
+    let t3115 = t423 * t3112;
+    let t3116 = t3114 + t3115;
+    let t3117 = t420 * t3109;
+    let t3118 = t3106 - t3117;
+    let t3119 = t426 * t3112;
+    let t3120 = t3118 + t3119;
+    let t3121 = k.k[29] * t443;
+    let t3122 = k.k[29] * t444;
+    let t3123 = t417 * t3121;
+    let t3124 = t423 * t3122;
+    let t3125 = t3123 - t3124;
+    let t3126 = t420 * t3121;
+    let t3127 = t426 * t3122;
+    let t3128 = t3126 - t3127;
+    let t3129 = k.k[29] * t445;
+    let t3130 = t417 * t3122;
+    let t3131 = t423 * t3129;
+    let t3132 = t3130 + t3131;
+    let t3133 = t420 * t3122;
+    let t3134 = t426 * t3129;
+    let t3135 = t3133 + t3134;
+    let t3136 = -t2207;
+    let t3137 = -t3132;
+    let t3138 = -t3135;
+    let t3139 = -t3121;
+    let t3140 = -t3112;
     (
-        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t506, t510, t499, t502]),
-        ::nalgebra::SMatrix::<T, NX, NX>::from_row_slice(&[
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(1f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(1f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(1f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(1f64),
-            t1109,
-            t3526,
-            t2430,
-            t3072,
-            t3161,
-            t3297,
-            t3389,
-            t3480,
-            t1117,
-            t1790,
-            t2438,
-            t3080,
-            t3165,
-            t3301,
-            t3393,
-            t3484,
-            t1094,
-            t1767,
-            t2415,
-            t3057,
-            t3154,
-            t3290,
-            t3382,
-            t3473,
-            t1101,
-            t1774,
-            t2422,
-            t3064,
-            t3157,
-            t3293,
-            t3385,
-            t3476,
-        ]),
-        ::nalgebra::SMatrix::<T, NX, NU>::from_row_slice(&[
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            ::nalgebra::convert::<f64,
-            T>(0f64),
-            t3506,
-            t3515,
-            t3527,
-            t3510,
-            t3518,
-            t3528,
-            t3499,
-            t3529,
-            t3512,
-            t3530,
-            t3512,
-            t3519,
-        ]),
+        ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t469, t473, t462, t465]),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NX,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(1f64),
+                t1002,
+                t1613,
+                t2199,
+                t2779,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t2915,
+                t3003,
+                t3090,
+                t1010,
+                t1621,
+                t3136,
+                t2787,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t2919,
+                t3007,
+                t3094,
+                t987,
+                t1598,
+                t2184,
+                t2764,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t2908,
+                t2996,
+                t3083,
+                t994,
+                t1605,
+                t2191,
+                t2771,
+                ::nalgebra::convert::<f64, T>(0f64),
+                t2911,
+                t2999,
+                t3086,
+            ],
+        ),
+        ::nalgebra::SMatrix::<
+            T,
+            NX,
+            NU,
+        >::from_row_slice(
+            &[
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                ::nalgebra::convert::<f64, T>(0f64),
+                t3116,
+                t3125,
+                t3137,
+                t3120,
+                t3128,
+                t3138,
+                t3109,
+                t3139,
+                t3122,
+                t3140,
+                t3122,
+                t3129,
+            ],
+        ),
     )
 }
-/// every point's position in the base frame, NP x 2, row-major: com first, then the model's points. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
 pub fn points<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -6538,66 +5976,63 @@ pub fn points<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t0 * k.k[45];
-    let t61 = t1 * k.k[46];
-    let t62 = t3 * k.k[47];
-    let t63 = t5 * k.k[48];
-    let t64 = t56 * k.k[49];
-    let t65 = t57 * k.k[50];
-    let t66 = q[0] * k.k[51];
-    let t67 = t60 + t62;
-    let t68 = t64 + t67;
-    let t69 = t65 + t68;
-    let t70 = t61 + t63;
-    let t71 = t66 + t70;
-    let t72 = t69 - t71;
-    let t73 = t1 * k.k[45];
-    let t74 = t0 * k.k[46];
-    let t75 = t6 * k.k[47];
-    let t76 = t7 * k.k[48];
-    let t77 = t54 * k.k[49];
-    let t78 = t55 * k.k[50];
-    let t79 = k.k[51] + t73;
-    let t80 = t74 + t79;
-    let t81 = t76 + t80;
-    let t82 = t75 + t77;
-    let t83 = t78 + t82;
-    let t84 = t81 - t83;
-    let t85 = t0 * k.k[52];
-    let t86 = t8 + t85;
-    let t87 = t59 + t86;
-    let t88 = t87 - t9;
-    let t89 = t1 * k.k[52];
-    let t90 = k.k[55] + t89;
-    let t91 = t10 + t58;
-    let t92 = t90 - t91;
-    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[
-        t72,
-        t84,
-        t88,
-        t92,
-        t11,
-        k.k[55],
-        t11,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-    ])
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t0 * k.k[45];
+    let t62 = t1 * k.k[46];
+    let t63 = t3 * k.k[47];
+    let t64 = t5 * k.k[48];
+    let t65 = t52 * k.k[49];
+    let t66 = t57 * k.k[50];
+    let t67 = q[0] * k.k[51];
+    let t68 = t61 + t63;
+    let t69 = t68 - t65;
+    let t70 = t69 - t66;
+    let t71 = t62 + t64;
+    let t72 = t67 + t71;
+    let t73 = t70 - t72;
+    let t74 = t1 * k.k[45];
+    let t75 = t0 * k.k[46];
+    let t76 = t6 * k.k[47];
+    let t77 = t7 * k.k[48];
+    let t78 = t53 * k.k[49];
+    let t79 = t58 * k.k[50];
+    let t80 = k.k[51] + t74;
+    let t81 = t75 + t80;
+    let t82 = t77 + t81;
+    let t83 = t76 + t78;
+    let t84 = t79 + t83;
+    let t85 = t82 - t84;
+    let t86 = t0 * k.k[52];
+    let t87 = t8 + t86;
+    let t88 = t87 - t60;
+    let t89 = t88 - t9;
+    let t90 = t1 * k.k[52];
+    let t91 = k.k[55] + t90;
+    let t92 = t10 + t59;
+    let t93 = t91 - t92;
+    ::nalgebra::SMatrix::<
+        T,
+        NP,
+        2,
+    >::from_row_slice(
+        &[t73, t85, t89, t93, t11, k.k[55], t11, ::nalgebra::convert::<f64, T>(0f64)],
+    )
 }
-/// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd). Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd).
 pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -6650,176 +6085,155 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = t1 * k.k[45];
-    let t97 = t0 * k.k[46];
-    let t98 = t6 * k.k[47];
-    let t99 = t7 * k.k[48];
-    let t100 = t96 + t97;
-    let t101 = t99 + t100;
-    let t102 = t98 - t101;
-    let t103 = t7 * k.k[63];
-    let t104 = t54 * k.k[49];
-    let t105 = t55 * k.k[50];
-    let t106 = t0 * k.k[45];
-    let t107 = t1 * k.k[46];
-    let t108 = t3 * k.k[47];
-    let t109 = t5 * k.k[48];
-    let t110 = t106 + t108;
-    let t111 = t107 + t109;
-    let t112 = t110 - t111;
-    let t113 = t5 * k.k[63];
-    let t114 = t56 * k.k[49];
-    let t115 = t57 * k.k[50];
-    let t116 = t1 * k.k[52];
-    let t117 = t10 - t116;
-    let t118 = t0 * k.k[52];
-    let t119 = t8 + t118;
-    let t120 = t76 * t104;
-    let t121 = k.k[62] + t120;
-    let t122 = t77 * t105;
-    let t123 = t121 + t122;
-    let t124 = t80 * t104;
-    let t125 = t102 - t124;
-    let t126 = t83 * t105;
-    let t127 = t125 - t126;
-    let t128 = t86 * t104;
-    let t129 = t98 - t128;
-    let t130 = t89 * t105;
-    let t131 = t129 - t130;
-    let t132 = t92 * t104;
-    let t133 = t103 - t132;
-    let t134 = t95 * t105;
-    let t135 = t133 - t134;
-    let t136 = t76 * t114;
-    let t137 = t77 * t115;
-    let t138 = t136 + t137;
-    let t139 = t80 * t114;
-    let t140 = t112 - t139;
-    let t141 = t83 * t115;
-    let t142 = t140 - t141;
-    let t143 = t86 * t114;
-    let t144 = t108 - t143;
-    let t145 = t89 * t115;
-    let t146 = t144 - t145;
-    let t147 = t92 * t114;
-    let t148 = t113 - t147;
-    let t149 = t95 * t115;
-    let t150 = t148 - t149;
-    let t151 = t58 * t76;
-    let t152 = k.k[59] + t151;
-    let t153 = t58 * t80;
-    let t154 = t117 - t153;
-    let t155 = t58 * t86;
-    let t156 = t10 - t155;
-    let t157 = t58 * t92;
-    let t158 = t59 * t76;
-    let t159 = t59 * t80;
-    let t160 = t119 - t159;
-    let t161 = t59 * t86;
-    let t162 = t8 - t161;
-    let t163 = t59 * t92;
-    let t164 = -t157;
-    let t165 = -t163;
-    ::nalgebra::SMatrix::<T, NP2, NV>::from_row_slice(&[
-        t123,
-        t127,
-        t131,
-        t135,
-        t138,
-        t142,
-        t146,
-        t150,
-        t152,
-        t154,
-        t156,
-        t164,
-        t158,
-        t160,
-        t162,
-        t165,
-        k.k[59],
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        k.k[59],
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-    ])
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = t1 * k.k[45];
+    let t95 = t0 * k.k[46];
+    let t96 = t6 * k.k[47];
+    let t97 = t7 * k.k[48];
+    let t98 = t94 + t95;
+    let t99 = t97 + t98;
+    let t100 = t96 - t99;
+    let t101 = t7 * k.k[63];
+    let t102 = t53 * k.k[49];
+    let t103 = t58 * k.k[50];
+    let t104 = t0 * k.k[45];
+    let t105 = t1 * k.k[46];
+    let t106 = t3 * k.k[47];
+    let t107 = t5 * k.k[48];
+    let t108 = t104 + t106;
+    let t109 = t105 + t107;
+    let t110 = t108 - t109;
+    let t111 = t5 * k.k[63];
+    let t112 = t52 * k.k[49];
+    let t113 = t57 * k.k[50];
+    let t114 = t1 * k.k[52];
+    let t115 = t10 - t114;
+    let t116 = t0 * k.k[52];
+    let t117 = t8 + t116;
+    let t118 = t78 * t102;
+    let t119 = t100 - t118;
+    let t120 = t81 * t103;
+    let t121 = t119 - t120;
+    let t122 = t84 * t102;
+    let t123 = t96 - t122;
+    let t124 = t87 * t103;
+    let t125 = t123 - t124;
+    let t126 = t90 * t102;
+    let t127 = t101 - t126;
+    let t128 = t93 * t103;
+    let t129 = t127 - t128;
+    let t130 = t78 * t112;
+    let t131 = t110 + t130;
+    let t132 = t81 * t113;
+    let t133 = t131 + t132;
+    let t134 = t84 * t112;
+    let t135 = t106 + t134;
+    let t136 = t87 * t113;
+    let t137 = t135 + t136;
+    let t138 = t90 * t112;
+    let t139 = t111 + t138;
+    let t140 = t93 * t113;
+    let t141 = t139 + t140;
+    let t142 = t59 * t78;
+    let t143 = t115 - t142;
+    let t144 = t59 * t84;
+    let t145 = t10 - t144;
+    let t146 = t59 * t90;
+    let t147 = t60 * t78;
+    let t148 = t117 + t147;
+    let t149 = t60 * t84;
+    let t150 = t8 + t149;
+    let t151 = t60 * t90;
+    let t152 = -t146;
+    ::nalgebra::SMatrix::<
+        T,
+        NP2,
+        NV,
+    >::from_row_slice(
+        &[
+            k.k[62],
+            t121,
+            t125,
+            t129,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t133,
+            t137,
+            t141,
+            k.k[59],
+            t143,
+            t145,
+            t152,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t148,
+            t150,
+            t151,
+            k.k[59],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            k.k[59],
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
 }
-/// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0.
 pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -6875,172 +6289,168 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = t76 * qd[0];
-    let t97 = t80 * qd[1];
-    let t98 = t96 - t97;
-    let t99 = t86 * qd[2];
-    let t100 = t98 - t99;
-    let t101 = t92 * qd[3];
-    let t102 = t100 - t101;
-    let t103 = t77 * qd[0];
-    let t104 = t83 * qd[1];
-    let t105 = t103 - t104;
-    let t106 = t89 * qd[2];
-    let t107 = t105 - t106;
-    let t108 = t95 * qd[3];
-    let t109 = t107 - t108;
-    let t110 = t102 * t102;
-    let t111 = qd[1] + qd[2];
-    let t112 = t111 * t111;
-    let t113 = qd[1] * qd[1];
-    let t114 = qd[1] + qd[3];
-    let t115 = t114 * t114;
-    let t116 = t109 * t109;
-    let t117 = t57 * t116;
-    let t118 = t55 * t116;
-    let t119 = t10 * t112;
-    let t120 = t58 * t110;
-    let t121 = t119 + t120;
-    let t122 = t8 * t112;
-    let t123 = t12 * t113;
-    let t124 = t13 * t115;
-    let t125 = t122 + t123;
-    let t126 = t17 * t113;
-    let t127 = t18 * t115;
-    let t128 = t126 + t127;
-    let t129 = t59 * t110;
-    let t130 = t125 + t129;
-    let t131 = t124 - t130;
-    let t132 = t121 - t128;
-    let t133 = k.k[61] * t117;
-    let t134 = k.k[58] * t118;
-    let t135 = t131 - t133;
-    let t136 = t132 - t134;
-    let t137 = t71 * t135;
-    let t138 = t72 * t136;
-    let t139 = t138 - t137;
-    let t140 = t73 * t135;
-    let t141 = t74 * t136;
-    let t142 = t141 - t140;
-    let t143 = t0 * t113;
-    let t144 = k.k[45] * t143;
-    let t145 = t1 * t113;
-    let t146 = k.k[46] * t145;
-    let t147 = t3 * t112;
-    let t148 = k.k[47] * t147;
-    let t149 = t5 * t115;
-    let t150 = k.k[48] * t149;
-    let t151 = t56 * t110;
-    let t152 = k.k[49] * t151;
-    let t153 = t117 * k.k[50];
-    let t154 = t146 + t150;
-    let t155 = t144 + t148;
-    let t156 = t152 + t155;
-    let t157 = t153 + t156;
-    let t158 = t154 - t157;
-    let t159 = k.k[45] * t145;
-    let t160 = t143 * k.k[46];
-    let t161 = t6 * t112;
-    let t162 = k.k[47] * t161;
-    let t163 = t7 * t115;
-    let t164 = k.k[48] * t163;
-    let t165 = t54 * t110;
-    let t166 = k.k[49] * t165;
-    let t167 = t118 * k.k[50];
-    let t168 = t162 + t166;
-    let t169 = t167 + t168;
-    let t170 = t159 + t160;
-    let t171 = t164 + t170;
-    let t172 = t169 - t171;
-    let t173 = k.k[60] * t151;
-    let t174 = t147 * k.k[65];
-    let t175 = t143 * k.k[66];
-    let t176 = t173 + t174;
-    let t177 = t175 + t176;
-    let t178 = t145 * k.k[52];
-    let t179 = t121 - t178;
-    let t180 = t54 * k.k[49];
-    let t181 = t55 * k.k[50];
-    let t182 = t56 * k.k[49];
-    let t183 = t57 * k.k[50];
-    let t184 = t139 * t180;
-    let t185 = t142 * t181;
-    let t186 = t184 + t185;
-    let t187 = t158 - t186;
-    let t188 = t139 * t182;
-    let t189 = t142 * t183;
-    let t190 = t188 + t189;
-    let t191 = t172 - t190;
-    let t192 = t58 * t139;
-    let t193 = t177 - t192;
-    let t194 = t59 * t139;
-    let t195 = t179 - t194;
-    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[
-        t187,
-        t191,
-        t193,
-        t195,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-    ])
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = t78 * qd[1];
+    let t95 = t84 * qd[2];
+    let t96 = t94 + t95;
+    let t97 = t90 * qd[3];
+    let t98 = t96 + t97;
+    let t99 = t81 * qd[1];
+    let t100 = t87 * qd[2];
+    let t101 = t99 + t100;
+    let t102 = t93 * qd[3];
+    let t103 = t101 + t102;
+    let t104 = t98 * t98;
+    let t105 = qd[1] + qd[2];
+    let t106 = t105 * t105;
+    let t107 = qd[1] * qd[1];
+    let t108 = qd[1] + qd[3];
+    let t109 = t108 * t108;
+    let t110 = t103 * t103;
+    let t111 = t57 * t110;
+    let t112 = t58 * t110;
+    let t113 = t10 * t106;
+    let t114 = t59 * t104;
+    let t115 = t113 + t114;
+    let t116 = t8 * t106;
+    let t117 = t12 * t107;
+    let t118 = t13 * t109;
+    let t119 = t116 + t117;
+    let t120 = t17 * t107;
+    let t121 = t18 * t109;
+    let t122 = t120 + t121;
+    let t123 = t60 * t104;
+    let t124 = t119 - t123;
+    let t125 = t118 - t124;
+    let t126 = t115 - t122;
+    let t127 = k.k[61] * t111;
+    let t128 = k.k[58] * t112;
+    let t129 = t125 + t127;
+    let t130 = t126 - t128;
+    let t131 = t72 * t129;
+    let t132 = t73 * t130;
+    let t133 = t131 + t132;
+    let t134 = t74 * t129;
+    let t135 = t75 * t130;
+    let t136 = t134 + t135;
+    let t137 = t0 * t107;
+    let t138 = k.k[45] * t137;
+    let t139 = t1 * t107;
+    let t140 = k.k[46] * t139;
+    let t141 = t3 * t106;
+    let t142 = k.k[47] * t141;
+    let t143 = t5 * t109;
+    let t144 = k.k[48] * t143;
+    let t145 = t52 * t104;
+    let t146 = k.k[49] * t145;
+    let t147 = t111 * k.k[50];
+    let t148 = t140 + t144;
+    let t149 = t138 + t142;
+    let t150 = t149 - t146;
+    let t151 = t150 - t147;
+    let t152 = t148 - t151;
+    let t153 = k.k[45] * t139;
+    let t154 = t137 * k.k[46];
+    let t155 = t6 * t106;
+    let t156 = k.k[47] * t155;
+    let t157 = t7 * t109;
+    let t158 = k.k[48] * t157;
+    let t159 = t53 * t104;
+    let t160 = k.k[49] * t159;
+    let t161 = t112 * k.k[50];
+    let t162 = t156 + t160;
+    let t163 = t161 + t162;
+    let t164 = t153 + t154;
+    let t165 = t158 + t164;
+    let t166 = t163 - t165;
+    let t167 = k.k[60] * t145;
+    let t168 = t141 * k.k[65];
+    let t169 = t137 * k.k[66];
+    let t170 = t168 - t167;
+    let t171 = t169 + t170;
+    let t172 = t139 * k.k[52];
+    let t173 = t115 - t172;
+    let t174 = t53 * k.k[49];
+    let t175 = t58 * k.k[50];
+    let t176 = t52 * k.k[49];
+    let t177 = t57 * k.k[50];
+    let t178 = t133 * t174;
+    let t179 = t136 * t175;
+    let t180 = t178 + t179;
+    let t181 = t152 - t180;
+    let t182 = t133 * t176;
+    let t183 = t136 * t177;
+    let t184 = t182 + t183;
+    let t185 = t166 + t184;
+    let t186 = t59 * t133;
+    let t187 = t171 - t186;
+    let t188 = t60 * t133;
+    let t189 = t173 + t188;
+    ::nalgebra::SMatrix::<
+        T,
+        NP,
+        2,
+    >::from_row_slice(
+        &[
+            t181,
+            t185,
+            t187,
+            t189,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
 }
-/// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
 pub fn energy<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
     q: &::nalgebra::SVector<T, NQ>,
@@ -7097,220 +6507,214 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
-    let t48 = -t46;
-    let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
-    let t52 = -t50;
-    let t53 = t52.atan2(t51);
-    let t54 = t49.cos();
-    let t55 = t53.cos();
-    let t56 = t49.sin();
-    let t57 = t53.sin();
-    let t58 = t54 * k.k[54];
-    let t59 = t56 * k.k[54];
-    let t60 = t17 + t18;
-    let t61 = t10 - t60;
-    let t62 = t7 * k.k[64];
-    let t63 = t14 - t13;
-    let t64 = t5 * k.k[64];
-    let t65 = t55 * k.k[58];
-    let t66 = t57 * k.k[58];
-    let t67 = t58 * t66;
-    let t68 = t59 * t65;
-    let t69 = t68 - t67;
-    let t70 = ::nalgebra::convert::<f64, T>(1f64) / t69;
-    let t71 = t66 * t70;
-    let t72 = t65 * t70;
-    let t73 = t59 * t70;
-    let t74 = t58 * t70;
-    let t75 = k.k[59] - k.k[59];
-    let t76 = t71 * t75;
-    let t77 = t73 * t75;
-    let t78 = t61 * t71;
-    let t79 = t63 * t72;
-    let t80 = t79 - t78;
-    let t81 = t61 * t73;
-    let t82 = t63 * t74;
-    let t83 = t82 - t81;
-    let t84 = t10 * t71;
-    let t85 = t8 * t72;
-    let t86 = t85 - t84;
-    let t87 = t10 * t73;
-    let t88 = t8 * t74;
-    let t89 = t88 - t87;
-    let t90 = t62 * t71;
-    let t91 = t64 * t72;
-    let t92 = t91 - t90;
-    let t93 = t62 * t73;
-    let t94 = t64 * t74;
-    let t95 = t94 - t93;
-    let t96 = t76 * qd[0];
-    let t97 = t80 * qd[1];
-    let t98 = t96 - t97;
-    let t99 = t86 * qd[2];
-    let t100 = t98 - t99;
-    let t101 = t92 * qd[3];
-    let t102 = t100 - t101;
-    let t103 = t77 * qd[0];
-    let t104 = t83 * qd[1];
-    let t105 = t103 - t104;
-    let t106 = t89 * qd[2];
-    let t107 = t105 - t106;
-    let t108 = t95 * qd[3];
-    let t109 = t107 - t108;
-    let t110 = k.k[55] * qd[0];
-    let t111 = qd[0] * k.k[29];
-    let t112 = t54 * t102;
-    let t113 = k.k[67] * t112;
-    let t114 = t113 - t110;
-    let t115 = t56 * t102;
-    let t116 = k.k[67] * t115;
-    let t117 = t102 * k.k[29];
-    let t118 = k.k[54] * t112;
-    let t119 = t6 * qd[1];
-    let t120 = t6 * qd[2];
-    let t121 = t119 + t120;
-    let t122 = k.k[68] * t121;
-    let t123 = t118 + t122;
-    let t124 = t123 - t110;
-    let t125 = k.k[54] * t115;
-    let t126 = t3 * qd[1];
-    let t127 = t3 * qd[2];
-    let t128 = t126 + t127;
-    let t129 = k.k[68] * t128;
-    let t130 = t125 + t129;
-    let t131 = qd[1] * k.k[29];
-    let t132 = qd[2] * k.k[29];
-    let t133 = t131 + t132;
-    let t134 = t1 * qd[1];
-    let t135 = k.k[52] * t134;
-    let t136 = k.k[53] * t119;
-    let t137 = k.k[53] * t120;
-    let t138 = t0 * qd[1];
-    let t139 = k.k[69] * t138;
-    let t140 = t118 + t136;
-    let t141 = t137 + t140;
-    let t142 = t110 + t135;
-    let t143 = t139 + t142;
-    let t144 = t141 - t143;
-    let t145 = k.k[52] * t138;
-    let t146 = k.k[53] * t126;
-    let t147 = k.k[53] * t127;
-    let t148 = t134 * k.k[69];
-    let t149 = t125 + t145;
-    let t150 = t146 + t149;
-    let t151 = t147 + t150;
-    let t152 = t151 - t148;
-    let t153 = k.k[56] * t134;
-    let t154 = t7 * qd[1];
-    let t155 = t7 * qd[3];
-    let t156 = t154 + t155;
-    let t157 = k.k[70] * t156;
-    let t158 = t110 + t153;
-    let t159 = t157 + t158;
-    let t160 = t141 - t159;
-    let t161 = k.k[56] * t138;
-    let t162 = t5 * qd[1];
-    let t163 = t5 * qd[3];
-    let t164 = t162 + t163;
-    let t165 = k.k[70] * t164;
-    let t166 = t125 + t146;
-    let t167 = t147 + t166;
-    let t168 = t161 + t167;
-    let t169 = t168 - t165;
-    let t170 = qd[3] * k.k[29];
-    let t171 = t131 + t170;
-    let t172 = t55 * t109;
-    let t173 = k.k[71] * t172;
-    let t174 = t173 - t110;
-    let t175 = t57 * t109;
-    let t176 = k.k[71] * t175;
-    let t177 = t109 * k.k[29];
-    let t178 = q[0] * a[0];
-    let t179 = a[1] - t178;
-    let t180 = k.k[20] * t179;
-    let t181 = t0 * a[1];
-    let t182 = t1 * a[0];
-    let t183 = t181 - t182;
-    let t184 = k.k[21] * t183;
-    let t185 = t6 * a[1];
-    let t186 = t3 * a[0];
-    let t187 = t186 - t185;
-    let t188 = k.k[22] * t187;
-    let t189 = t7 * a[1];
-    let t190 = t5 * a[0];
-    let t191 = t189 - t190;
-    let t192 = k.k[23] * t191;
-    let t193 = t0 * a[0];
-    let t194 = t1 * a[1];
-    let t195 = t193 + t194;
-    let t196 = k.k[24] * t195;
-    let t197 = t54 * a[1];
-    let t198 = t56 * a[0];
-    let t199 = t198 - t197;
-    let t200 = k.k[25] * t199;
-    let t201 = t55 * a[1];
-    let t202 = t57 * a[0];
-    let t203 = t202 - t201;
-    let t204 = k.k[26] * t203;
-    let t205 = t180 + t184;
-    let t206 = t188 + t205;
-    let t207 = t192 + t206;
-    let t208 = t196 + t207;
-    let t209 = t200 + t208;
-    let t210 = t204 + t209;
-    let t211 = t110 * t110;
-    let t212 = t211 * k.k[72];
+    let t46 = t27 * t28;
+    let t47 = t26 * t46;
+    let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
+    let t49 = k.k[60] * t40;
+    let t50 = k.k[60] * t41;
+    let t51 = t28 * t48;
+    let t52 = t49 * t51;
+    let t53 = t50 * t51;
+    let t54 = k.k[61] * t44;
+    let t55 = k.k[61] * t45;
+    let t56 = t27 * t48;
+    let t57 = t54 * t56;
+    let t58 = t55 * t56;
+    let t59 = t53 * k.k[54];
+    let t60 = t52 * k.k[54];
+    let t61 = t17 + t18;
+    let t62 = t10 - t61;
+    let t63 = t7 * k.k[64];
+    let t64 = t14 - t13;
+    let t65 = t5 * k.k[64];
+    let t66 = t58 * k.k[58];
+    let t67 = t57 * k.k[58];
+    let t68 = t59 * t67;
+    let t69 = t60 * t66;
+    let t70 = t68 - t69;
+    let t71 = ::nalgebra::convert::<f64, T>(1f64) / t70;
+    let t72 = t67 * t71;
+    let t73 = t66 * t71;
+    let t74 = t60 * t71;
+    let t75 = t59 * t71;
+    let t76 = t62 * t72;
+    let t77 = t64 * t73;
+    let t78 = t76 + t77;
+    let t79 = t62 * t74;
+    let t80 = t64 * t75;
+    let t81 = t79 + t80;
+    let t82 = t10 * t72;
+    let t83 = t8 * t73;
+    let t84 = t82 + t83;
+    let t85 = t10 * t74;
+    let t86 = t8 * t75;
+    let t87 = t85 + t86;
+    let t88 = t63 * t72;
+    let t89 = t65 * t73;
+    let t90 = t88 + t89;
+    let t91 = t63 * t74;
+    let t92 = t65 * t75;
+    let t93 = t91 + t92;
+    let t94 = t78 * qd[1];
+    let t95 = t84 * qd[2];
+    let t96 = t94 + t95;
+    let t97 = t90 * qd[3];
+    let t98 = t96 + t97;
+    let t99 = t81 * qd[1];
+    let t100 = t87 * qd[2];
+    let t101 = t99 + t100;
+    let t102 = t93 * qd[3];
+    let t103 = t101 + t102;
+    let t104 = k.k[55] * qd[0];
+    let t105 = qd[0] * k.k[29];
+    let t106 = t53 * t98;
+    let t107 = k.k[67] * t106;
+    let t108 = t104 + t107;
+    let t109 = t52 * t98;
+    let t110 = k.k[67] * t109;
+    let t111 = t98 * k.k[29];
+    let t112 = k.k[54] * t106;
+    let t113 = t6 * qd[1];
+    let t114 = t6 * qd[2];
+    let t115 = t113 + t114;
+    let t116 = k.k[68] * t115;
+    let t117 = t116 - t112;
+    let t118 = t117 - t104;
+    let t119 = k.k[54] * t109;
+    let t120 = t3 * qd[1];
+    let t121 = t3 * qd[2];
+    let t122 = t120 + t121;
+    let t123 = k.k[68] * t122;
+    let t124 = t119 + t123;
+    let t125 = qd[1] * k.k[29];
+    let t126 = qd[2] * k.k[29];
+    let t127 = t125 + t126;
+    let t128 = t1 * qd[1];
+    let t129 = k.k[52] * t128;
+    let t130 = k.k[53] * t113;
+    let t131 = k.k[53] * t114;
+    let t132 = t0 * qd[1];
+    let t133 = k.k[69] * t132;
+    let t134 = t130 - t112;
+    let t135 = t131 + t134;
+    let t136 = t104 + t129;
+    let t137 = t133 + t136;
+    let t138 = t135 - t137;
+    let t139 = k.k[52] * t132;
+    let t140 = k.k[53] * t120;
+    let t141 = k.k[53] * t121;
+    let t142 = t128 * k.k[69];
+    let t143 = t119 + t139;
+    let t144 = t140 + t143;
+    let t145 = t141 + t144;
+    let t146 = t145 - t142;
+    let t147 = k.k[56] * t128;
+    let t148 = t7 * qd[1];
+    let t149 = t7 * qd[3];
+    let t150 = t148 + t149;
+    let t151 = k.k[70] * t150;
+    let t152 = t104 + t147;
+    let t153 = t151 + t152;
+    let t154 = t135 - t153;
+    let t155 = k.k[56] * t132;
+    let t156 = t5 * qd[1];
+    let t157 = t5 * qd[3];
+    let t158 = t156 + t157;
+    let t159 = k.k[70] * t158;
+    let t160 = t119 + t140;
+    let t161 = t141 + t160;
+    let t162 = t155 + t161;
+    let t163 = t162 - t159;
+    let t164 = qd[3] * k.k[29];
+    let t165 = t125 + t164;
+    let t166 = t58 * t103;
+    let t167 = k.k[71] * t166;
+    let t168 = t104 + t167;
+    let t169 = t57 * t103;
+    let t170 = k.k[71] * t169;
+    let t171 = t103 * k.k[29];
+    let t172 = q[0] * a[0];
+    let t173 = a[1] - t172;
+    let t174 = k.k[20] * t173;
+    let t175 = t0 * a[1];
+    let t176 = t1 * a[0];
+    let t177 = t175 - t176;
+    let t178 = k.k[21] * t177;
+    let t179 = t6 * a[1];
+    let t180 = t3 * a[0];
+    let t181 = t180 - t179;
+    let t182 = k.k[22] * t181;
+    let t183 = t7 * a[1];
+    let t184 = t5 * a[0];
+    let t185 = t183 - t184;
+    let t186 = k.k[23] * t185;
+    let t187 = t0 * a[0];
+    let t188 = t1 * a[1];
+    let t189 = t187 + t188;
+    let t190 = k.k[24] * t189;
+    let t191 = t53 * a[1];
+    let t192 = t52 * a[0];
+    let t193 = t191 + t192;
+    let t194 = k.k[25] * t193;
+    let t195 = t58 * a[1];
+    let t196 = t57 * a[0];
+    let t197 = t195 + t196;
+    let t198 = k.k[26] * t197;
+    let t199 = t174 + t178;
+    let t200 = t182 + t199;
+    let t201 = t186 + t200;
+    let t202 = t190 + t201;
+    let t203 = t202 - t194;
+    let t204 = t203 - t198;
+    let t205 = t104 * t104;
+    let t206 = t205 * k.k[72];
+    let t207 = t105 * t105;
+    let t208 = t207 * k.k[73];
+    let t209 = t108 * t108;
+    let t210 = t110 * t110;
+    let t211 = t209 + t210;
+    let t212 = t211 * k.k[74];
     let t213 = t111 * t111;
-    let t214 = t213 * k.k[73];
-    let t215 = t114 * t114;
-    let t216 = t116 * t116;
+    let t214 = t213 * k.k[75];
+    let t215 = t118 * t118;
+    let t216 = t124 * t124;
     let t217 = t215 + t216;
-    let t218 = t217 * k.k[74];
-    let t219 = t117 * t117;
-    let t220 = t219 * k.k[75];
-    let t221 = t124 * t124;
-    let t222 = t130 * t130;
+    let t218 = t217 * k.k[76];
+    let t219 = t127 * t127;
+    let t220 = t219 * k.k[77];
+    let t221 = t138 * t138;
+    let t222 = t146 * t146;
     let t223 = t221 + t222;
-    let t224 = t223 * k.k[76];
-    let t225 = t133 * t133;
-    let t226 = t225 * k.k[77];
-    let t227 = t144 * t144;
-    let t228 = t152 * t152;
+    let t224 = t223 * k.k[78];
+    let t225 = t125 * t125;
+    let t226 = t225 * k.k[79];
+    let t227 = t154 * t154;
+    let t228 = t163 * t163;
     let t229 = t227 + t228;
-    let t230 = t229 * k.k[78];
-    let t231 = t131 * t131;
-    let t232 = t231 * k.k[79];
-    let t233 = t160 * t160;
-    let t234 = t169 * t169;
+    let t230 = t229 * k.k[80];
+    let t231 = t165 * t165;
+    let t232 = t231 * k.k[81];
+    let t233 = t168 * t168;
+    let t234 = t170 * t170;
     let t235 = t233 + t234;
-    let t236 = t235 * k.k[80];
+    let t236 = t235 * k.k[82];
     let t237 = t171 * t171;
-    let t238 = t237 * k.k[81];
-    let t239 = t174 * t174;
-    let t240 = t176 * t176;
-    let t241 = t239 + t240;
-    let t242 = t241 * k.k[82];
-    let t243 = t177 * t177;
-    let t244 = t243 * k.k[83];
-    let t245 = t212 + t214;
-    let t246 = t218 + t245;
-    let t247 = t220 + t246;
-    let t248 = t224 + t247;
-    let t249 = t226 + t248;
-    let t250 = t230 + t249;
-    let t251 = t232 + t250;
-    let t252 = t236 + t251;
-    let t253 = t238 + t252;
-    let t254 = t242 + t253;
-    let t255 = t244 + t254;
-    let t256 = ::nalgebra::convert::<f64, T>(0.5f64) * t255;
-    (t256, t210)
+    let t238 = t237 * k.k[83];
+    let t239 = t206 + t208;
+    let t240 = t212 + t239;
+    let t241 = t214 + t240;
+    let t242 = t218 + t241;
+    let t243 = t220 + t242;
+    let t244 = t224 + t243;
+    let t245 = t226 + t244;
+    let t246 = t230 + t245;
+    let t247 = t232 + t246;
+    let t248 = t236 + t247;
+    let t249 = t238 + t248;
+    let t250 = ::nalgebra::convert::<f64, T>(0.5f64) * t249;
+    (t250, t204)
 }
-/// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// Y with tau = Y k exactly, NQ x NK, row-major: the lumped coefficients are the regression parameters.
 pub fn regressor<T: ::nalgebra::RealField + Copy>(
     q: &::nalgebra::SVector<T, NQ>,
     qd: &::nalgebra::SVector<T, NQ>,
@@ -7364,28 +6768,29 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t40 = t22 * t25;
     let t41 = t37 + t39;
     let t42 = t38 - t40;
-    let t43 = t37 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t44 = t38 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t45 = -t44;
-    let t46 = t43.atan2(t45);
-    let t47 = t41 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t48 = t42 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t49 = -t48;
-    let t50 = t47.atan2(t49);
-    let t51 = t46.cos();
-    let t52 = t50.cos();
-    let t53 = t46.sin();
-    let t54 = t50.sin();
-    let t55 = ::nalgebra::convert::<f64, T>(0.27f64) * t51;
-    let t56 = ::nalgebra::convert::<f64, T>(0.27f64) * t53;
+    let t43 = ::nalgebra::convert::<f64, T>(0.0729f64)
+        * ::nalgebra::convert::<f64, T>(0.0729f64);
+    let t44 = t25 * t43;
+    let t45 = ::nalgebra::convert::<f64, T>(1f64) / t44;
+    let t46 = t37 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t47 = t38 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t48 = ::nalgebra::convert::<f64, T>(0.0729f64) * t45;
+    let t49 = t46 * t48;
+    let t50 = t47 * t48;
+    let t51 = t41 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t52 = t42 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t53 = t48 * t51;
+    let t54 = t48 * t52;
+    let t55 = ::nalgebra::convert::<f64, T>(0.27f64) * t50;
+    let t56 = ::nalgebra::convert::<f64, T>(0.27f64) * t49;
     let t57 = t16 + t17;
     let t58 = t10 - t57;
     let t59 = t13 - t12;
-    let t60 = ::nalgebra::convert::<f64, T>(0.27f64) * t52;
-    let t61 = ::nalgebra::convert::<f64, T>(0.27f64) * t54;
+    let t60 = ::nalgebra::convert::<f64, T>(0.27f64) * t54;
+    let t61 = ::nalgebra::convert::<f64, T>(0.27f64) * t53;
     let t62 = t55 * t61;
     let t63 = t56 * t60;
-    let t64 = t63 - t62;
+    let t64 = t62 - t63;
     let t65 = ::nalgebra::convert::<f64, T>(1f64) / t64;
     let t66 = t61 * t65;
     let t67 = t60 * t65;
@@ -7393,32 +6798,32 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t69 = t55 * t65;
     let t70 = t58 * t66;
     let t71 = t59 * t67;
-    let t72 = t71 - t70;
+    let t72 = t70 + t71;
     let t73 = t58 * t68;
     let t74 = t59 * t69;
-    let t75 = t74 - t73;
+    let t75 = t73 + t74;
     let t76 = t10 * t66;
     let t77 = t8 * t67;
-    let t78 = t77 - t76;
+    let t78 = t76 + t77;
     let t79 = t10 * t68;
     let t80 = t8 * t69;
-    let t81 = t80 - t79;
+    let t81 = t79 + t80;
     let t82 = t17 * t66;
     let t83 = t12 * t67;
-    let t84 = t82 - t83;
+    let t84 = t82 + t83;
     let t85 = t17 * t68;
     let t86 = t12 * t69;
-    let t87 = t85 - t86;
+    let t87 = t85 + t86;
     let t88 = t72 * qd[1];
     let t89 = t78 * qd[2];
     let t90 = t88 + t89;
     let t91 = t84 * qd[3];
-    let t92 = t90 + t91;
+    let t92 = t90 - t91;
     let t93 = t75 * qd[1];
     let t94 = t81 * qd[2];
     let t95 = t93 + t94;
     let t96 = t87 * qd[3];
-    let t97 = t95 + t96;
+    let t97 = t95 - t96;
     let t98 = t92 * t92;
     let t99 = qd[1] + qd[2];
     let t100 = t99 * t99;
@@ -7426,11 +6831,11 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t102 = qd[1] + qd[3];
     let t103 = t102 * t102;
     let t104 = t97 * t97;
-    let t105 = t54 * t104;
-    let t106 = t52 * t104;
+    let t105 = t53 * t104;
+    let t106 = t54 * t104;
     let t107 = t10 * t100;
     let t108 = t55 * t98;
-    let t109 = t107 + t108;
+    let t109 = t107 - t108;
     let t110 = t8 * t100;
     let t111 = t11 * t101;
     let t112 = t12 * t103;
@@ -7445,29 +6850,29 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t121 = ::nalgebra::convert::<f64, T>(0.27f64) * t105;
     let t122 = ::nalgebra::convert::<f64, T>(0.27f64) * t106;
     let t123 = t119 + t121;
-    let t124 = t120 - t122;
+    let t124 = t120 + t122;
     let t125 = t66 * t123;
     let t126 = t67 * t124;
-    let t127 = t126 - t125;
+    let t127 = t125 + t126;
     let t128 = t68 * t123;
     let t129 = t69 * t124;
-    let t130 = t129 - t128;
+    let t130 = t128 + t129;
     let t131 = t72 * qdd[1];
     let t132 = t78 * qdd[2];
     let t133 = t131 + t132;
     let t134 = t84 * qdd[3];
-    let t135 = t133 + t134;
+    let t135 = t133 - t134;
     let t136 = t127 + t135;
     let t137 = t75 * qdd[1];
     let t138 = t81 * qdd[2];
     let t139 = t137 + t138;
     let t140 = t87 * qdd[3];
-    let t141 = t139 + t140;
+    let t141 = t139 - t140;
     let t142 = t130 + t141;
     let t143 = qdd[1] + qdd[2];
     let t144 = qdd[1] + qdd[3];
-    let t145 = t51 * t136;
-    let t146 = t53 * t98;
+    let t145 = t50 * t136;
+    let t146 = t49 * t98;
     let t147 = t145 + t146;
     let t148 = q[2].sin();
     let t149 = q[2].cos();
@@ -7497,46 +6902,46 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t173 = t171 + t172;
     let t174 = t103 * t173;
     let t175 = t170 - t174;
-    let t176 = t52 * t142;
+    let t176 = t54 * t142;
     let t177 = t105 + t176;
-    let t178 = t51 * qdd[0];
-    let t179 = t1 * t51;
-    let t180 = t0 * t53;
-    let t181 = t179 - t180;
-    let t182 = t0 * t51;
-    let t183 = t1 * t53;
-    let t184 = t182 + t183;
+    let t178 = t50 * qdd[0];
+    let t179 = t1 * t50;
+    let t180 = t0 * t49;
+    let t181 = t179 + t180;
+    let t182 = t0 * t50;
+    let t183 = t1 * t49;
+    let t184 = t183 - t182;
     let t185 = t149 * t184;
     let t186 = t148 * t181;
-    let t187 = t185 - t186;
+    let t187 = t185 + t186;
     let t188 = t143 * t187;
     let t189 = t148 * t184;
     let t190 = t149 * t181;
-    let t191 = t189 + t190;
+    let t191 = t189 - t190;
     let t192 = t100 * t191;
     let t193 = t188 - t192;
     let t194 = qdd[1] * t184;
     let t195 = t101 * t181;
-    let t196 = t195 - t194;
+    let t196 = t194 + t195;
     let t197 = qdd[1] * t181;
     let t198 = t101 * t184;
-    let t199 = t197 + t198;
+    let t199 = t198 - t197;
     let t200 = t166 * t184;
     let t201 = t165 * t181;
-    let t202 = t200 - t201;
+    let t202 = t200 + t201;
     let t203 = t144 * t202;
     let t204 = t165 * t184;
     let t205 = t166 * t181;
-    let t206 = t204 + t205;
+    let t206 = t204 - t205;
     let t207 = t103 * t206;
     let t208 = t207 - t203;
-    let t209 = t51 * a[0];
-    let t210 = t53 * a[1];
-    let t211 = t209 + t210;
+    let t209 = t50 * a[0];
+    let t210 = t49 * a[1];
+    let t211 = t210 - t209;
     let t212 = qdd[0] * t152;
     let t213 = t136 * t187;
     let t214 = t98 * t191;
-    let t215 = t214 - t213;
+    let t215 = t213 + t214;
     let t216 = qdd[1] * t149;
     let t217 = t101 * t148;
     let t218 = t216 + t217;
@@ -7559,7 +6964,7 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t235 = t1 * qdd[0];
     let t236 = t136 * t184;
     let t237 = t98 * t181;
-    let t238 = t237 - t236;
+    let t238 = t236 - t237;
     let t239 = t136 * t181;
     let t240 = t98 * t184;
     let t241 = t239 + t240;
@@ -7581,7 +6986,7 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t257 = qdd[0] * t169;
     let t258 = t136 * t202;
     let t259 = t98 * t206;
-    let t260 = t259 - t258;
+    let t260 = t258 + t259;
     let t261 = t143 * t224;
     let t262 = t100 * t228;
     let t263 = t262 - t261;
@@ -7591,10 +6996,10 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t267 = a[0] * t169;
     let t268 = a[1] * t173;
     let t269 = t267 + t268;
-    let t270 = t52 * qdd[0];
-    let t271 = t52 * a[0];
-    let t272 = t54 * a[1];
-    let t273 = t271 + t272;
+    let t270 = t54 * qdd[0];
+    let t271 = t54 * a[0];
+    let t272 = t53 * a[1];
+    let t273 = t272 - t271;
     let t274 = t244 - t218;
     let t275 = t221 + t247;
     let t276 = t263 - t230;
@@ -7609,20 +7014,20 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t285 = t78 * t136;
     let t286 = t84 * t136;
     let t287 = t72 * t193;
-    let t288 = t215 - t287;
+    let t288 = t215 + t287;
     let t289 = t78 * t193;
-    let t290 = t215 - t289;
+    let t290 = t215 + t289;
     let t291 = t84 * t193;
     let t292 = t72 * t196;
     let t293 = t238 + t292;
     let t294 = t78 * t196;
     let t295 = t84 * t196;
     let t296 = t72 * t199;
-    let t297 = t241 + t296;
+    let t297 = t241 - t296;
     let t298 = t78 * t199;
     let t299 = t84 * t199;
     let t300 = t72 * t208;
-    let t301 = t260 + t300;
+    let t301 = t300 - t260;
     let t302 = t78 * t208;
     let t303 = t84 * t208;
     let t304 = t260 + t303;
@@ -7639,640 +7044,368 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t315 = -t212;
     let t316 = -t284;
     let t317 = -t293;
-    let t318 = -t301;
-    let t319 = -t143;
-    let t320 = -t305;
-    let t321 = -t253;
-    let t322 = -t269;
-    let t323 = -t308;
-    let t324 = -t311;
-    let t325 = -t285;
-    let t326 = -t294;
-    let t327 = -t302;
-    let t328 = -t218;
-    let t329 = -t230;
-    let t330 = -t306;
-    let t331 = -t309;
-    let t332 = -t312;
-    let t333 = -t286;
-    let t334 = -t291;
-    let t335 = -t295;
-    let t336 = -t304;
-    let t337 = -t307;
-    let t338 = -t310;
-    let t339 = -t313;
-    ::nalgebra::SMatrix::<T, NQ, NK>::from_row_slice(&[
-        qdd[0],
-        t147,
-        t158,
-        t161,
-        t164,
-        t175,
-        t177,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t314,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t278,
-        t315,
-        t234,
-        t235,
-        t257,
-        t281,
-        t316,
-        t288,
-        t317,
-        t297,
-        t318,
-        t319,
-        t274,
-        t275,
-        t276,
-        qdd[1],
-        t277,
-        t144,
-        t320,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t321,
-        t233,
-        t322,
-        t256,
-        t323,
-        t324,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t279,
-        t315,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t282,
-        t325,
-        t290,
-        t326,
-        t298,
-        t327,
-        t319,
-        t328,
-        t221,
-        t329,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t330,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t233,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t331,
-        t332,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t280,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t257,
-        t283,
-        t333,
-        t334,
-        t335,
-        t299,
-        t336,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t263,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t266,
-        t144,
-        t337,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t322,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t338,
-        t339,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-    ])
+    let t318 = -t143;
+    let t319 = -t305;
+    let t320 = -t253;
+    let t321 = -t269;
+    let t322 = -t285;
+    let t323 = -t294;
+    let t324 = -t298;
+    let t325 = -t218;
+    let t326 = -t230;
+    let t327 = -t306;
+    let t328 = -t280;
+    let t329 = -t283;
+    let t330 = -t291;
+    let t331 = -t304;
+    let t332 = -t310;
+    let t333 = -t313;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NK,
+    >::from_row_slice(
+        &[
+            qdd[0],
+            t147,
+            t158,
+            t161,
+            t164,
+            t175,
+            t177,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t314,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t278,
+            t315,
+            t234,
+            t235,
+            t257,
+            t281,
+            t316,
+            t288,
+            t317,
+            t297,
+            t301,
+            t318,
+            t274,
+            t275,
+            t276,
+            qdd[1],
+            t277,
+            t144,
+            t319,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t320,
+            t233,
+            t321,
+            t256,
+            t308,
+            t311,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t279,
+            t315,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t282,
+            t322,
+            t290,
+            t323,
+            t324,
+            t302,
+            t318,
+            t325,
+            t221,
+            t326,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t327,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t233,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t309,
+            t312,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t328,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t257,
+            t329,
+            t286,
+            t330,
+            t295,
+            t299,
+            t331,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t263,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t266,
+            t144,
+            t307,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t321,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t332,
+            t333,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+        ],
+    )
 }
-/// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart. Computed as the open tree's, reduced to the independent coordinates by the loops' closure.
+/// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
 pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     q: &::nalgebra::SVector<T, NQ>,
     qd: &::nalgebra::SVector<T, NQ>,
@@ -8326,28 +7459,29 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t40 = t22 * t25;
     let t41 = t37 + t39;
     let t42 = t38 - t40;
-    let t43 = t37 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t44 = t38 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t45 = -t44;
-    let t46 = t43.atan2(t45);
-    let t47 = t41 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t48 = t42 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t49 = -t48;
-    let t50 = t47.atan2(t49);
-    let t51 = t46.cos();
-    let t52 = t50.cos();
-    let t53 = t46.sin();
-    let t54 = t50.sin();
-    let t55 = ::nalgebra::convert::<f64, T>(0.27f64) * t51;
-    let t56 = ::nalgebra::convert::<f64, T>(0.27f64) * t53;
+    let t43 = ::nalgebra::convert::<f64, T>(0.0729f64)
+        * ::nalgebra::convert::<f64, T>(0.0729f64);
+    let t44 = t25 * t43;
+    let t45 = ::nalgebra::convert::<f64, T>(1f64) / t44;
+    let t46 = t37 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t47 = t38 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t48 = ::nalgebra::convert::<f64, T>(0.0729f64) * t45;
+    let t49 = t46 * t48;
+    let t50 = t47 * t48;
+    let t51 = t41 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t52 = t42 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t53 = t48 * t51;
+    let t54 = t48 * t52;
+    let t55 = ::nalgebra::convert::<f64, T>(0.27f64) * t50;
+    let t56 = ::nalgebra::convert::<f64, T>(0.27f64) * t49;
     let t57 = t16 + t17;
     let t58 = t10 - t57;
     let t59 = t13 - t12;
-    let t60 = ::nalgebra::convert::<f64, T>(0.27f64) * t52;
-    let t61 = ::nalgebra::convert::<f64, T>(0.27f64) * t54;
+    let t60 = ::nalgebra::convert::<f64, T>(0.27f64) * t54;
+    let t61 = ::nalgebra::convert::<f64, T>(0.27f64) * t53;
     let t62 = t55 * t61;
     let t63 = t56 * t60;
-    let t64 = t63 - t62;
+    let t64 = t62 - t63;
     let t65 = ::nalgebra::convert::<f64, T>(1f64) / t64;
     let t66 = t61 * t65;
     let t67 = t60 * t65;
@@ -8355,32 +7489,32 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t69 = t55 * t65;
     let t70 = t58 * t66;
     let t71 = t59 * t67;
-    let t72 = t71 - t70;
+    let t72 = t70 + t71;
     let t73 = t58 * t68;
     let t74 = t59 * t69;
-    let t75 = t74 - t73;
+    let t75 = t73 + t74;
     let t76 = t10 * t66;
     let t77 = t8 * t67;
-    let t78 = t77 - t76;
+    let t78 = t76 + t77;
     let t79 = t10 * t68;
     let t80 = t8 * t69;
-    let t81 = t80 - t79;
+    let t81 = t79 + t80;
     let t82 = t17 * t66;
     let t83 = t12 * t67;
-    let t84 = t82 - t83;
+    let t84 = t82 + t83;
     let t85 = t17 * t68;
     let t86 = t12 * t69;
-    let t87 = t85 - t86;
+    let t87 = t85 + t86;
     let t88 = t72 * qd[1];
     let t89 = t78 * qd[2];
     let t90 = t88 + t89;
     let t91 = t84 * qd[3];
-    let t92 = t90 + t91;
+    let t92 = t90 - t91;
     let t93 = t75 * qd[1];
     let t94 = t81 * qd[2];
     let t95 = t93 + t94;
     let t96 = t87 * qd[3];
-    let t97 = t95 + t96;
+    let t97 = t95 - t96;
     let t98 = t92 * t92;
     let t99 = qd[1] + qd[2];
     let t100 = t99 * t99;
@@ -8388,11 +7522,11 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t102 = qd[1] + qd[3];
     let t103 = t102 * t102;
     let t104 = t97 * t97;
-    let t105 = t54 * t104;
-    let t106 = t52 * t104;
+    let t105 = t53 * t104;
+    let t106 = t54 * t104;
     let t107 = t10 * t100;
     let t108 = t55 * t98;
-    let t109 = t107 + t108;
+    let t109 = t107 - t108;
     let t110 = t8 * t100;
     let t111 = t11 * t101;
     let t112 = t12 * t103;
@@ -8407,20 +7541,20 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t121 = ::nalgebra::convert::<f64, T>(0.27f64) * t105;
     let t122 = ::nalgebra::convert::<f64, T>(0.27f64) * t106;
     let t123 = t119 + t121;
-    let t124 = t120 - t122;
+    let t124 = t120 + t122;
     let t125 = t66 * t123;
     let t126 = t67 * t124;
-    let t127 = t126 - t125;
+    let t127 = t125 + t126;
     let t128 = t72 * qdd[1];
     let t129 = t78 * qdd[2];
     let t130 = t128 + t129;
     let t131 = t84 * qdd[3];
-    let t132 = t130 + t131;
+    let t132 = t130 - t131;
     let t133 = t127 + t132;
     let t134 = qdd[1] + qdd[2];
     let t135 = qdd[1] + qdd[3];
-    let t136 = t51 * t133;
-    let t137 = t53 * t98;
+    let t136 = t50 * t133;
+    let t137 = t49 * t98;
     let t138 = t136 + t137;
     let t139 = q[2].sin();
     let t140 = q[2].cos();
@@ -8450,44 +7584,44 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t164 = t162 + t163;
     let t165 = t103 * t164;
     let t166 = t161 - t165;
-    let t167 = t51 * qdd[0];
-    let t168 = t1 * t51;
-    let t169 = t0 * t53;
-    let t170 = t168 - t169;
-    let t171 = t0 * t51;
-    let t172 = t1 * t53;
-    let t173 = t171 + t172;
+    let t167 = t50 * qdd[0];
+    let t168 = t1 * t50;
+    let t169 = t0 * t49;
+    let t170 = t168 + t169;
+    let t171 = t0 * t50;
+    let t172 = t1 * t49;
+    let t173 = t172 - t171;
     let t174 = t140 * t173;
     let t175 = t139 * t170;
-    let t176 = t174 - t175;
+    let t176 = t174 + t175;
     let t177 = t134 * t176;
     let t178 = t139 * t173;
     let t179 = t140 * t170;
-    let t180 = t178 + t179;
+    let t180 = t178 - t179;
     let t181 = t100 * t180;
     let t182 = t177 - t181;
     let t183 = qdd[1] * t173;
     let t184 = t101 * t170;
-    let t185 = t184 - t183;
+    let t185 = t183 + t184;
     let t186 = qdd[1] * t170;
     let t187 = t101 * t173;
-    let t188 = t186 + t187;
+    let t188 = t187 - t186;
     let t189 = t157 * t173;
     let t190 = t156 * t170;
-    let t191 = t189 - t190;
+    let t191 = t189 + t190;
     let t192 = t135 * t191;
     let t193 = t156 * t173;
     let t194 = t157 * t170;
-    let t195 = t193 + t194;
+    let t195 = t193 - t194;
     let t196 = t103 * t195;
     let t197 = t196 - t192;
-    let t198 = t51 * a[0];
-    let t199 = t53 * a[1];
-    let t200 = t198 + t199;
+    let t198 = t50 * a[0];
+    let t199 = t49 * a[1];
+    let t200 = t199 - t198;
     let t201 = qdd[0] * t143;
     let t202 = t133 * t176;
     let t203 = t98 * t180;
-    let t204 = t203 - t202;
+    let t204 = t202 + t203;
     let t205 = qdd[1] * t140;
     let t206 = t101 * t139;
     let t207 = t205 + t206;
@@ -8510,7 +7644,7 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t224 = t1 * qdd[0];
     let t225 = t133 * t173;
     let t226 = t98 * t170;
-    let t227 = t226 - t225;
+    let t227 = t225 - t226;
     let t228 = t133 * t170;
     let t229 = t98 * t173;
     let t230 = t228 + t229;
@@ -8532,7 +7666,7 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t246 = qdd[0] * t160;
     let t247 = t133 * t191;
     let t248 = t98 * t195;
-    let t249 = t248 - t247;
+    let t249 = t247 + t248;
     let t250 = t134 * t213;
     let t251 = t100 * t217;
     let t252 = t251 - t250;
@@ -8553,20 +7687,20 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t267 = t78 * t133;
     let t268 = t84 * t133;
     let t269 = t72 * t182;
-    let t270 = t204 - t269;
+    let t270 = t204 + t269;
     let t271 = t78 * t182;
-    let t272 = t204 - t271;
+    let t272 = t204 + t271;
     let t273 = t84 * t182;
     let t274 = t72 * t185;
     let t275 = t227 + t274;
     let t276 = t78 * t185;
     let t277 = t84 * t185;
     let t278 = t72 * t188;
-    let t279 = t230 + t278;
+    let t279 = t230 - t278;
     let t280 = t78 * t188;
     let t281 = t84 * t188;
     let t282 = t72 * t197;
-    let t283 = t249 + t282;
+    let t283 = t282 - t249;
     let t284 = t78 * t197;
     let t285 = t84 * t197;
     let t286 = t249 + t285;
@@ -8577,227 +7711,189 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t291 = -t201;
     let t292 = -t266;
     let t293 = -t275;
-    let t294 = -t283;
-    let t295 = -t134;
-    let t296 = -t242;
-    let t297 = -t258;
-    let t298 = -t287;
-    let t299 = -t267;
-    let t300 = -t276;
-    let t301 = -t284;
-    let t302 = -t207;
-    let t303 = -t219;
-    let t304 = -t288;
-    let t305 = -t268;
-    let t306 = -t273;
-    let t307 = -t277;
-    let t308 = -t286;
-    let t309 = -t289;
-    ::nalgebra::SMatrix::<T, NQ, NB>::from_row_slice(&[
-        qdd[0],
-        t138,
-        t149,
-        t152,
-        t155,
-        t166,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t290,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t263,
-        t291,
-        t223,
-        t224,
-        t246,
-        t292,
-        t270,
-        t293,
-        t279,
-        t294,
-        t295,
-        t259,
-        t260,
-        t261,
-        qdd[1],
-        t262,
-        t135,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t296,
-        t222,
-        t297,
-        t245,
-        t298,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t264,
-        t291,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t299,
-        t272,
-        t300,
-        t280,
-        t301,
-        t295,
-        t302,
-        t210,
-        t303,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t222,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t304,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t265,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t246,
-        t305,
-        t306,
-        t307,
-        t281,
-        t308,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t252,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t255,
-        t135,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t297,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        t309,
-    ])
+    let t294 = -t134;
+    let t295 = -t242;
+    let t296 = -t258;
+    let t297 = -t267;
+    let t298 = -t276;
+    let t299 = -t280;
+    let t300 = -t207;
+    let t301 = -t219;
+    let t302 = -t265;
+    let t303 = -t273;
+    let t304 = -t286;
+    let t305 = -t289;
+    ::nalgebra::SMatrix::<
+        T,
+        NQ,
+        NB,
+    >::from_row_slice(
+        &[
+            qdd[0],
+            t138,
+            t149,
+            t152,
+            t155,
+            t166,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t290,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t263,
+            t291,
+            t223,
+            t224,
+            t246,
+            t292,
+            t270,
+            t293,
+            t279,
+            t283,
+            t294,
+            t259,
+            t260,
+            t261,
+            qdd[1],
+            t262,
+            t135,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t295,
+            t222,
+            t296,
+            t245,
+            t287,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t264,
+            t291,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t297,
+            t272,
+            t298,
+            t299,
+            t284,
+            t294,
+            t300,
+            t210,
+            t301,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t222,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t288,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t302,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t246,
+            t268,
+            t303,
+            t277,
+            t281,
+            t304,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t252,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t255,
+            t135,
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            ::nalgebra::convert::<f64, T>(0f64),
+            t296,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t305,
+        ],
+    )
 }
 /// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
 pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
 ) -> ::nalgebra::SVector<T, NB> {
-    let t0 = k.k[1] + k.k[6];
-    let t1 = k.k[6] * ::nalgebra::convert::<f64, T>(0.5555555555555554f64);
-    let t2 = k.k[2] + t1;
-    let t3 = k.k[6] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
-    let t4 = k.k[4] + t3;
-    let t5 = k.k[6] * ::nalgebra::convert::<f64, T>(0.5555555555555555f64);
-    let t6 = k.k[5] + t5;
-    let t7 = k.k[19] * ::nalgebra::convert::<f64, T>(0.9999999999999994f64);
-    let t8 = k.k[7] + t7;
-    let t9 = k.k[19] * ::nalgebra::convert::<f64, T>(0.5555555555555552f64);
-    let t10 = k.k[8] - t9;
-    let t11 = k.k[19] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
-    let t12 = k.k[10] - t11;
-    let t13 = k.k[19] * ::nalgebra::convert::<f64, T>(0.5555555555555554f64);
-    let t14 = k.k[11] - t13;
-    let t15 = k.k[19] * ::nalgebra::convert::<f64, T>(0.3086419753086418f64);
-    let t16 = k.k[12] + t15;
-    let t17 = k.k[19] * ::nalgebra::convert::<f64, T>(0.2057613168724281f64);
-    let t18 = k.k[14] - t17;
-    let t19 = k.k[15] - t15;
-    let t20 = k.k[19] * ::nalgebra::convert::<f64, T>(0.13717421124828508f64);
-    let t21 = k.k[16] - t20;
-    let t22 = k.k[19] * ::nalgebra::convert::<f64, T>(0.20576131687242807f64);
-    let t23 = k.k[17] - t22;
-    let t24 = k.k[19] * ::nalgebra::convert::<f64, T>(0.30864197530864185f64);
-    let t25 = k.k[18] - t24;
-    let t26 = k.k[26] * ::nalgebra::convert::<f64, T>(0.5555555555555557f64);
-    let t27 = k.k[22] + t26;
-    let t28 = k.k[26] * ::nalgebra::convert::<f64, T>(0.5555555555555556f64);
-    let t29 = k.k[23] + t28;
-    let t30 = k.k[26] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
-    let t31 = k.k[24] + t30;
-    let t32 = k.k[26] * ::nalgebra::convert::<f64, T>(1.0000000000000002f64);
-    let t33 = k.k[25] + t32;
-    ::nalgebra::SVector::<T, NB>::from_column_slice(&[
-        k.k[0],
-        t0,
-        t2,
-        k.k[3],
-        t4,
-        t6,
-        t8,
-        t10,
-        k.k[9],
-        t12,
-        t14,
-        t16,
-        k.k[13],
-        t18,
-        t19,
-        t21,
-        t23,
-        t25,
-        k.k[20],
-        k.k[21],
-        t27,
-        t29,
-        t31,
-        t33,
-    ])
+    let t0 = k.k[6] * ::nalgebra::convert::<f64, T>(1.0000000000000002f64);
+    let t1 = k.k[1] + t0;
+    let t2 = k.k[6] * ::nalgebra::convert::<f64, T>(0.5555555555555556f64);
+    let t3 = k.k[2] + t2;
+    let t4 = k.k[6] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
+    let t5 = k.k[4] + t4;
+    let t6 = k.k[6] * ::nalgebra::convert::<f64, T>(0.5555555555555555f64);
+    let t7 = k.k[5] + t6;
+    let t8 = k.k[19] * ::nalgebra::convert::<f64, T>(0.999999999999999f64);
+    let t9 = k.k[7] + t8;
+    let t10 = k.k[19] * ::nalgebra::convert::<f64, T>(0.5555555555555554f64);
+    let t11 = k.k[8] - t10;
+    let t12 = k.k[19] * ::nalgebra::convert::<f64, T>(0.37037037037036996f64);
+    let t13 = k.k[10] - t12;
+    let t14 = k.k[19] * ::nalgebra::convert::<f64, T>(0.5555555555555552f64);
+    let t15 = k.k[11] - t14;
+    let t16 = k.k[19] * ::nalgebra::convert::<f64, T>(0.30864197530864185f64);
+    let t17 = k.k[12] + t16;
+    let t18 = k.k[19] * ::nalgebra::convert::<f64, T>(0.20576131687242794f64);
+    let t19 = k.k[14] - t18;
+    let t20 = k.k[15] - t16;
+    let t21 = k.k[19] * ::nalgebra::convert::<f64, T>(0.137174211248285f64);
+    let t22 = k.k[16] - t21;
+    let t23 = k.k[17] - t18;
+    let t24 = k.k[18] - t16;
+    let t25 = k.k[26] * ::nalgebra::convert::<f64, T>(0.5555555555555555f64);
+    let t26 = k.k[22] + t25;
+    let t27 = k.k[23] + t25;
+    let t28 = k.k[26] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
+    let t29 = k.k[24] + t28;
+    let t30 = k.k[25] + k.k[26];
+    ::nalgebra::SVector::<
+        T,
+        NB,
+    >::from_column_slice(
+        &[
+            k.k[0],
+            t1,
+            t3,
+            k.k[3],
+            t5,
+            t7,
+            t9,
+            t11,
+            k.k[9],
+            t13,
+            t15,
+            t17,
+            k.k[13],
+            t19,
+            t20,
+            t22,
+            t23,
+            t24,
+            k.k[20],
+            k.k[21],
+            t26,
+            t27,
+            t29,
+            t30,
+        ],
+    )
 }
 /// the dependent coordinates qdep (NDEP) that the loops fix at (q, r), in (-pi, pi], in the assembly mode of the model file.
 pub fn closure<T: ::nalgebra::RealField + Copy>(
@@ -8911,31 +8007,33 @@ pub fn leg<T: ::nalgebra::RealField + Copy>(
     let t39 = t22 * t35;
     let t40 = t36 + t38;
     let t41 = t37 - t39;
-    let t42 = k.k[60] * t40;
-    let t43 = k.k[60] * t41;
-    let t44 = -t42;
-    let t45 = t44.atan2(t43);
-    let t46 = t45.cos();
-    let t47 = t45.sin();
-    let t48 = t46 * k.k[54];
-    let t49 = t47 * k.k[54];
-    let t50 = t0 * k.k[52];
-    let t51 = t8 + t50;
-    let t52 = t49 + t51;
-    let t53 = t52 - t9;
-    let t54 = t1 * k.k[52];
-    let t55 = k.k[55] + t54;
-    let t56 = t10 + t48;
-    let t57 = t55 - t56;
-    let t58 = t53 - t11;
-    let t59 = t57 - k.k[55];
-    let t60 = t11 - t53;
-    let t61 = t58 * t58;
-    let t62 = t59 * t59;
-    let t63 = t61 + t62;
-    let t64 = t63.sqrt();
-    let t65 = t60.atan2(t59);
-    ::nalgebra::SMatrix::<T, NL, 2>::from_row_slice(&[t64, t65])
+    let t42 = t27 * t28;
+    let t43 = t26 * t42;
+    let t44 = ::nalgebra::convert::<f64, T>(1f64) / t43;
+    let t45 = k.k[60] * t40;
+    let t46 = k.k[60] * t41;
+    let t47 = t28 * t44;
+    let t48 = t45 * t47;
+    let t49 = t46 * t47;
+    let t50 = t49 * k.k[54];
+    let t51 = t48 * k.k[54];
+    let t52 = t0 * k.k[52];
+    let t53 = t8 + t52;
+    let t54 = t53 - t51;
+    let t55 = t54 - t9;
+    let t56 = t1 * k.k[52];
+    let t57 = k.k[55] + t56;
+    let t58 = t10 + t50;
+    let t59 = t57 - t58;
+    let t60 = t55 - t11;
+    let t61 = t59 - k.k[55];
+    let t62 = t11 - t55;
+    let t63 = t60 * t60;
+    let t64 = t61 * t61;
+    let t65 = t63 + t64;
+    let t66 = t65.sqrt();
+    let t67 = t62.atan2(t61);
+    ::nalgebra::SMatrix::<T, NL, 2>::from_row_slice(&[t66, t67])
 }
 /// J = d(L, phi)/dq, 2 NL x NQ, row-major: virtual model control is tau = J^T (F, Tp).
 pub fn leg_jacobian<T: ::nalgebra::RealField + Copy>(
@@ -8986,115 +8084,112 @@ pub fn leg_jacobian<T: ::nalgebra::RealField + Copy>(
     let t39 = t22 * t35;
     let t40 = t36 + t38;
     let t41 = t37 - t39;
-    let t42 = k.k[60] * t40;
-    let t43 = k.k[60] * t41;
-    let t44 = -t42;
-    let t45 = t44.atan2(t43);
-    let t46 = t45.cos();
-    let t47 = t45.sin();
-    let t48 = t46 * k.k[54];
-    let t49 = t47 * k.k[54];
-    let t50 = t0 * k.k[52];
-    let t51 = t8 + t50;
-    let t52 = t49 + t51;
-    let t53 = t52 - t9;
-    let t54 = t1 * k.k[52];
-    let t55 = k.k[55] + t54;
-    let t56 = t10 + t48;
-    let t57 = t55 - t56;
-    let t58 = t53 - t11;
-    let t59 = t57 - k.k[55];
-    let t60 = t22 * t26;
-    let t61 = t23 * t26;
-    let t62 = t40 - t60;
-    let t63 = t41 - t61;
-    let t64 = k.k[61] * t62;
-    let t65 = k.k[61] * t63;
-    let t66 = -t64;
-    let t67 = t66.atan2(t65);
-    let t68 = t67.cos();
-    let t69 = t67.sin();
-    let t70 = t17 + t18;
-    let t71 = t10 - t70;
-    let t72 = t7 * k.k[64];
-    let t73 = t14 - t13;
-    let t74 = t5 * k.k[64];
-    let t75 = t68 * k.k[58];
-    let t76 = t69 * k.k[58];
-    let t77 = t48 * t76;
-    let t78 = t49 * t75;
-    let t79 = t78 - t77;
-    let t80 = ::nalgebra::convert::<f64, T>(1f64) / t79;
-    let t81 = t76 * t80;
-    let t82 = t75 * t80;
-    let t83 = k.k[59] - k.k[59];
-    let t84 = t81 * t83;
-    let t85 = t71 * t81;
-    let t86 = t73 * t82;
-    let t87 = t86 - t85;
-    let t88 = t10 * t81;
-    let t89 = t8 * t82;
-    let t90 = t89 - t88;
-    let t91 = t72 * t81;
-    let t92 = t74 * t82;
-    let t93 = t92 - t91;
-    let t94 = t10 - t54;
-    let t95 = t48 * t84;
-    let t96 = k.k[59] + t95;
-    let t97 = t48 * t87;
-    let t98 = t94 - t97;
-    let t99 = t48 * t90;
-    let t100 = t10 - t99;
-    let t101 = t48 * t93;
-    let t102 = t96 - k.k[59];
-    let t103 = t49 * t84;
-    let t104 = t49 * t87;
-    let t105 = t51 - t104;
-    let t106 = t49 * t90;
-    let t107 = t8 - t106;
-    let t108 = t49 * t93;
-    let t109 = t58 * t58;
-    let t110 = t59 * t59;
-    let t111 = t109 + t110;
-    let t112 = t111.sqrt();
-    let t113 = ::nalgebra::convert::<f64, T>(1f64) / t112;
-    let t114 = t113 * t113;
-    let t115 = t58 * t102;
-    let t116 = t59 * t103;
-    let t117 = t115 + t116;
-    let t118 = t113 * t117;
-    let t119 = t58 * t98;
-    let t120 = t59 * t105;
-    let t121 = t119 + t120;
-    let t122 = t113 * t121;
-    let t123 = t58 * t100;
-    let t124 = t59 * t107;
-    let t125 = t123 + t124;
-    let t126 = t113 * t125;
-    let t127 = t58 * t101;
-    let t128 = t59 * t108;
-    let t129 = t127 + t128;
-    let t130 = t113 * t129;
-    let t131 = -t130;
-    let t132 = t58 * t103;
-    let t133 = t59 * t102;
-    let t134 = t132 - t133;
-    let t135 = t114 * t134;
-    let t136 = t58 * t105;
-    let t137 = t59 * t98;
-    let t138 = t136 - t137;
-    let t139 = t114 * t138;
-    let t140 = t58 * t107;
-    let t141 = t59 * t100;
-    let t142 = t140 - t141;
-    let t143 = t114 * t142;
-    let t144 = t58 * t108;
-    let t145 = t59 * t101;
-    let t146 = t145 - t144;
-    let t147 = t114 * t146;
+    let t42 = t27 * t28;
+    let t43 = t26 * t42;
+    let t44 = ::nalgebra::convert::<f64, T>(1f64) / t43;
+    let t45 = k.k[60] * t40;
+    let t46 = k.k[60] * t41;
+    let t47 = t28 * t44;
+    let t48 = t45 * t47;
+    let t49 = t46 * t47;
+    let t50 = t49 * k.k[54];
+    let t51 = t48 * k.k[54];
+    let t52 = t0 * k.k[52];
+    let t53 = t8 + t52;
+    let t54 = t53 - t51;
+    let t55 = t54 - t9;
+    let t56 = t1 * k.k[52];
+    let t57 = k.k[55] + t56;
+    let t58 = t10 + t50;
+    let t59 = t57 - t58;
+    let t60 = t55 - t11;
+    let t61 = t59 - k.k[55];
+    let t62 = t22 * t26;
+    let t63 = t23 * t26;
+    let t64 = t40 - t62;
+    let t65 = t41 - t63;
+    let t66 = k.k[61] * t64;
+    let t67 = k.k[61] * t65;
+    let t68 = t27 * t44;
+    let t69 = t66 * t68;
+    let t70 = t67 * t68;
+    let t71 = t17 + t18;
+    let t72 = t10 - t71;
+    let t73 = t7 * k.k[64];
+    let t74 = t14 - t13;
+    let t75 = t5 * k.k[64];
+    let t76 = t70 * k.k[58];
+    let t77 = t69 * k.k[58];
+    let t78 = t50 * t77;
+    let t79 = t51 * t76;
+    let t80 = t78 - t79;
+    let t81 = ::nalgebra::convert::<f64, T>(1f64) / t80;
+    let t82 = t77 * t81;
+    let t83 = t76 * t81;
+    let t84 = t72 * t82;
+    let t85 = t74 * t83;
+    let t86 = t84 + t85;
+    let t87 = t10 * t82;
+    let t88 = t8 * t83;
+    let t89 = t87 + t88;
+    let t90 = t73 * t82;
+    let t91 = t75 * t83;
+    let t92 = t90 + t91;
+    let t93 = t10 - t56;
+    let t94 = t50 * t86;
+    let t95 = t93 - t94;
+    let t96 = t50 * t89;
+    let t97 = t10 - t96;
+    let t98 = t50 * t92;
+    let t99 = t51 * t86;
+    let t100 = t53 + t99;
+    let t101 = t51 * t89;
+    let t102 = t8 + t101;
+    let t103 = t51 * t92;
+    let t104 = t60 * t60;
+    let t105 = t61 * t61;
+    let t106 = t104 + t105;
+    let t107 = t106.sqrt();
+    let t108 = ::nalgebra::convert::<f64, T>(1f64) / t107;
+    let t109 = t108 * t108;
+    let t110 = t60 * t95;
+    let t111 = t61 * t100;
+    let t112 = t110 + t111;
+    let t113 = t108 * t112;
+    let t114 = t60 * t97;
+    let t115 = t61 * t102;
+    let t116 = t114 + t115;
+    let t117 = t108 * t116;
+    let t118 = t60 * t98;
+    let t119 = t61 * t103;
+    let t120 = t119 - t118;
+    let t121 = t108 * t120;
+    let t122 = t60 * t100;
+    let t123 = t61 * t95;
+    let t124 = t122 - t123;
+    let t125 = t109 * t124;
+    let t126 = t60 * t102;
+    let t127 = t61 * t97;
+    let t128 = t126 - t127;
+    let t129 = t109 * t128;
+    let t130 = t60 * t103;
+    let t131 = t61 * t98;
+    let t132 = t130 + t131;
+    let t133 = t109 * t132;
     ::nalgebra::SMatrix::<
         T,
         NL2,
         NQ,
-    >::from_row_slice(&[t118, t122, t126, t131, t135, t139, t143, t147])
+    >::from_row_slice(
+        &[
+            ::nalgebra::convert::<f64, T>(0f64),
+            t113,
+            t117,
+            t121,
+            ::nalgebra::convert::<f64, T>(0f64),
+            t125,
+            t129,
+            t133,
+        ],
+    )
 }

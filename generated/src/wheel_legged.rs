@@ -48,7 +48,7 @@
 //   base_regressor     31 add, 47 mul, 4 neg, 3 sin, 3 cos
 //   base_parameters    0 add, 0 mul, 0 neg, 0 sin, 0 cos
 //   leg                9 add, 7 mul, 0 neg, 2 sin, 2 cos, 1 sqrt, 1 atan2
-//   leg_jacobian       14 add, 26 mul, 1 neg, 1 div, 2 sin, 2 cos, 1 sqrt
+//   leg_jacobian       13 add, 22 mul, 0 neg, 1 div, 2 sin, 2 cos, 1 sqrt
 
 /// Number of generalized coordinates `q`.
 pub const NQ: usize = 4;
@@ -2653,43 +2653,39 @@ pub fn leg_jacobian<T: ::nalgebra::RealField + Copy>(
     let t16 = t3 * k.k[37];
     let t17 = t4 * k.k[38];
     let t18 = t16 + t17;
-    let t19 = k.k[39] - k.k[39];
-    let t20 = t14 * t14;
-    let t21 = t15 * t15;
-    let t22 = t20 + t21;
-    let t23 = t22.sqrt();
-    let t24 = ::nalgebra::convert::<f64, T>(1f64) / t23;
-    let t25 = t24 * t24;
-    let t26 = t14 * t19;
-    let t27 = t24 * t26;
-    let t28 = t14 * t18;
-    let t29 = t8 * t15;
-    let t30 = t28 + t29;
-    let t31 = t24 * t30;
-    let t32 = t14 * t17;
-    let t33 = t6 * t15;
-    let t34 = t32 + t33;
-    let t35 = t24 * t34;
-    let t36 = t15 * t19;
-    let t37 = t25 * t36;
-    let t38 = -t37;
-    let t39 = t8 * t14;
-    let t40 = t15 * t18;
-    let t41 = t39 - t40;
-    let t42 = t25 * t41;
-    let t43 = t6 * t14;
-    let t44 = t15 * t17;
-    let t45 = t43 - t44;
-    let t46 = t25 * t45;
+    let t19 = t14 * t14;
+    let t20 = t15 * t15;
+    let t21 = t19 + t20;
+    let t22 = t21.sqrt();
+    let t23 = ::nalgebra::convert::<f64, T>(1f64) / t22;
+    let t24 = t23 * t23;
+    let t25 = t14 * t18;
+    let t26 = t8 * t15;
+    let t27 = t25 + t26;
+    let t28 = t23 * t27;
+    let t29 = t14 * t17;
+    let t30 = t6 * t15;
+    let t31 = t29 + t30;
+    let t32 = t23 * t31;
+    let t33 = t8 * t14;
+    let t34 = t15 * t18;
+    let t35 = t33 - t34;
+    let t36 = t24 * t35;
+    let t37 = t6 * t14;
+    let t38 = t15 * t17;
+    let t39 = t37 - t38;
+    let t40 = t24 * t39;
     ::nalgebra::SMatrix::<T, NL2, NQ>::from_row_slice(&[
-        t27,
-        t31,
-        t35,
         ::nalgebra::convert::<f64,
         T>(0f64),
-        t38,
-        t42,
-        t46,
+        t28,
+        t32,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t36,
+        t40,
         ::nalgebra::convert::<f64,
         T>(0f64),
     ])

@@ -12,7 +12,6 @@
 // Each test binary that includes this module uses a different part of it.
 #![allow(dead_code)]
 
-use crate::newton_euler::SplitMix64;
 use lagrangen::{Arg, Generated};
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -400,6 +399,25 @@ impl Subject {
         let nb = yb.ncols();
         assert_eq!(rank(yb), nb, "{}: Yb has full column rank", s.rel);
         assert_eq!(rank(stack("regressor")), nb, "{}: Y has rank NB", s.rel);
+    }
+}
+
+/// SplitMix64 (Vigna), for seeded states: a copy of `newton_euler.rs`'s, so that
+/// a test binary may include this module beside `model_checks.rs`.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn new(seed: u64) -> SplitMix64 {
+        SplitMix64(seed)
+    }
+
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
     }
 }
 

@@ -21,7 +21,7 @@ model file's rule). Then S_dep = -solve(J_dep, J_ind), qd_all = S qd,
 sigma = (0, -solve(J_dep, Jdot qd_all)), M = S^T M_tree S, C = S^T (M_tree sigma + C_tree),
 G = S^T G_tree, B = S^T B_tree and qdd = solve(M, B u - C - G a), all SX; casadi.cse, then
 casadi.CodeGenerator (casadi_real double, casadi_int long long int) writes
-OUT_DIR/casadi_loops.{c,h} with
+OUT_DIR/loops/casadi_loops.{c,h} with
 
     casadi_five_bar_fd(p[18], q[2], qd[2], u[2], a[2]) -> qdd[2]
     casadi_five_bar_fd_const(q[2], qd[2], u[2], a[2]) -> qdd[2]
@@ -180,7 +180,7 @@ def main():
     cg = ca.CodeGenerator("casadi_loops.c", {"with_header": True, "casadi_real": "double", "casadi_int": "long long int"})
     cg.add(fd)
     cg.add(fdc)
-    cg.generate(os.path.join(out_dir, ""))
+    cg.generate(os.path.join(out_dir, "loops", ""))
     t3 = time.perf_counter()
 
     print(f"result version {ca.__version__}")

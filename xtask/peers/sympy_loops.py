@@ -37,7 +37,8 @@ Per model:
    its second and d(L, phi)/dq = d(L, phi)/dq_all S, and q_dep wrapped into (-pi, pi].
 4. Writes OUT_DIR/loops/states_MODEL.txt (one state per line: q, qd, qdd, u, a) and
    OUT_DIR/loops/sympy_MODEL_MODE.txt (per state and function `value STATE FUNCTION V...`,
-   the layout of xtask/peers/loops_harness.c's output, row-major as the header's), and
+   the layout of xtask/peers/loops_harness.c's output, row-major as the header's),
+   OUT_DIR/loops/states_MODEL_u0.txt (the same states with u = 0, for mujoco_loops.py), and
    for the timing harness OUT_DIR/loops/timing_NAME.txt, TIMING_STATES states (q, qd, u,
    a) near the picture pose of each MODEL and of wheel_legged (the serial robot).
 
@@ -411,6 +412,11 @@ def main():
         write(
             os.path.join(out, f"states_{name}.txt"),
             "".join(fmt(np.concatenate(s)) + "\n" for s in sts),
+        )
+        # The same states with u = 0, for mujoco_loops.py.
+        write(
+            os.path.join(out, f"states_{name}_u0.txt"),
+            "".join(fmt(np.concatenate([q, qd, qdd, 0 * u, a])) + "\n" for q, qd, qdd, u, a in sts),
         )
         t0 = time.perf_counter()
         worst_phi = 0.0

@@ -76,9 +76,15 @@ pub fn render(
         s = if f32_only { "_f32" } else { "" },
     )
     .unwrap();
-    let includes = match trig {
-        TrigMode::Libm => "#include <math.h>\n",
-        TrigMode::Inline => "#include <stdint.h>\n#include <string.h>\n",
+    // A loop's closure and a leg call sqrt and atan2 whatever the trigonometry.
+    let roots = p.functions.iter().any(|f| {
+        let c = f.program.count();
+        c.sqrt + c.atan2 > 0
+    });
+    let includes = match (trig, roots) {
+        (TrigMode::Libm, _) => "#include <math.h>\n",
+        (TrigMode::Inline, false) => "#include <stdint.h>\n#include <string.h>\n",
+        (TrigMode::Inline, true) => "#include <math.h>\n#include <stdint.h>\n#include <string.h>\n",
     };
     writeln!(out, "#ifndef {guard}\n#define {guard}\n\n{includes}\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n").unwrap();
     writeln!(out, "#define {name}_NQ {}", m.independent().len()).unwrap();

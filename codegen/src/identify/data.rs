@@ -58,17 +58,15 @@ impl Layout {
         let s = &m.symbols;
         let name = |id| s.name(id).to_string();
         let mut state = Vec::new();
-        state.extend(m.generalized.iter().map(|&q| name(q)));
-        state.extend(m.generalized.iter().map(|&q| name(s.velocity(q))));
-        state.extend(m.generalized.iter().map(|&q| name(s.acceleration(q))));
+        // The independent coordinates: a loop's dependent ones are not logged.
+        let q = m.independent();
+        state.extend(q.iter().map(|&q| name(q)));
+        state.extend(q.iter().map(|&q| name(s.velocity(q))));
+        state.extend(q.iter().map(|&q| name(s.acceleration(q))));
         state.extend(m.prescribed.iter().map(|&r| name(r)));
         state.extend(m.prescribed.iter().map(|&r| name(s.velocity(r))));
         state.extend(m.inputs.iter().map(|&a| name(a)));
-        let tau: Vec<String> = m
-            .generalized
-            .iter()
-            .map(|&q| format!("tau_{}", s.name(q)))
-            .collect();
+        let tau: Vec<String> = q.iter().map(|&q| format!("tau_{}", s.name(q))).collect();
         let mut actuators: Vec<String> = Vec::new();
         for a in &m.actuators {
             let mut col = a.name.clone();
@@ -81,7 +79,7 @@ impl Layout {
             state,
             tau,
             actuators,
-            nq: m.generalized.len(),
+            nq: q.len(),
             nr: m.prescribed.len(),
             na: m.inputs.len(),
         }

@@ -49,6 +49,8 @@ pub(crate) struct Tree<'t> {
 #[derive(Clone, Default)]
 pub(crate) struct Bound {
     pub(crate) q: Vec<Folded>,
+    /// The sine and cosine of the coordinates that have them without a call.
+    pub(crate) trig: Vec<Option<(Folded, Folded)>>,
     pub(crate) qd: Vec<Folded>,
     pub(crate) qdd: Vec<Folded>,
 }
@@ -57,10 +59,26 @@ pub(crate) struct Bound {
 pub(crate) struct Closed {
     /// `q_all`: the independent coordinates, then the dependent.
     pub(crate) q: Vec<Folded>,
+    /// The dependent angles' sines and cosines, from the dyad's cross and dot
+    /// products: `sin φ = ±(v × w) / (|v|² |D|²)`, `cos φ = (v · w) / (|v|² |D|²)`
+    /// (`|w| = |v| |D|²` as `P` is on the circle), one division per loop instead
+    /// of two sine and cosine calls.
+    pub(crate) trig: Vec<Option<(Folded, Folded)>>,
     /// `S = ∂q_all/∂(q, r)`, `n_all × (nq + nr)`.
     pub(crate) s: Vec<Vec<Folded>>,
     /// `J_dep⁻¹` of each loop, for the bias.
     inverses: Vec<[[Folded; 2]; 2]>,
+}
+
+impl Closed {
+    /// The tree's configuration as a splice reads it.
+    pub(crate) fn bound(&self) -> Bound {
+        Bound {
+            q: self.q.clone(),
+            trig: self.trig.clone(),
+            ..Bound::default()
+        }
+    }
 }
 
 impl<'t> Tree<'t> {
@@ -109,6 +127,10 @@ impl<'t> Tree<'t> {
         bound: &Bound,
     ) -> Vec<Folded> {
         let coefficients = self.coefficients;
+        let trig = |arg: Arg, i: usize| match arg {
+            Arg::Q => bound.trig.get(i).copied().flatten(),
+            _ => None,
+        };
         splice(
             self.program(function),
             values,
@@ -124,6 +146,7 @@ impl<'t> Tree<'t> {
                 Arg::R | Arg::Rd | Arg::A | Arg::U => Folded::node(ops.prog.input(arg, i)),
                 Arg::Param | Arg::Solved => unreachable!("a built function reads neither"),
             },
+            &trig,
         )
     }
 
@@ -165,6 +188,7 @@ impl<'t> Tree<'t> {
             })
             .collect();
         q.resize(n_all, Folded::ZERO);
+        let mut trig: Vec<Option<(Folded, Folded)>> = vec![None; n_all];
         let ids = self.rows("points", "pos", &rows, 1);
         let values = self.at(ops, "points", &ids, &independent);
         for (l, lp) in loops.iter().enumerate() {
@@ -206,6 +230,12 @@ impl<'t> Tree<'t> {
                 let (x, y) = (ops.mul(d2, d[0]), ops.mul(d2, d[1]));
                 [ops.sub(wa[0], x), ops.sub(wa[1], y)]
             };
+            // 1 / (|v_a|² |v_b|² |D|²), shared by both sides' sines and cosines.
+            let scale = {
+                let x = ops.mul(ra, rb);
+                let x = ops.mul(x, d2);
+                ops.recip(x)
+            };
             for (side, w, arm) in [(0, wa, 1), (1, wb, 3)] {
                 let arm = [v(arm, 0), v(arm, 1)];
                 // The angle from the arm to w, turned by the side's sense; the
@@ -221,13 +251,23 @@ impl<'t> Tree<'t> {
                     let (x, y) = (ops.mul(arm[0], w[0]), ops.mul(arm[1], w[1]));
                     ops.add(x, y)
                 };
+                let other = if side == 0 { rb } else { ra };
+                let per = ops.mul(other, scale);
+                let sin_cos = (ops.mul(cross, per), ops.mul(dot, per));
                 let (y, x) = (ops.id(cross), ops.id(dot));
                 let angle = Folded::node(ops.prog.add_node(super::arena::Node::Atan2(y, x)));
-                q[self.dependent_index(lp.sides[side].coordinate)] = angle;
+                let index = self.dependent_index(lp.sides[side].coordinate);
+                q[index] = angle;
+                trig[index] = Some(sin_cos);
             }
         }
-        let (s, inverses) = self.velocity_map(ops, &q);
-        Closed { q, s, inverses }
+        let (s, inverses) = self.velocity_map(ops, &q, &trig);
+        Closed {
+            q,
+            trig,
+            s,
+            inverses,
+        }
     }
 
     /// The index of a dependent coordinate among the tree's.
@@ -244,6 +284,7 @@ impl<'t> Tree<'t> {
         &self,
         ops: &mut Ops,
         q: &[Folded],
+        trig: &[Option<(Folded, Folded)>],
     ) -> (Vec<Vec<Folded>>, Vec<[[Folded; 2]; 2]>) {
         let (n_all, nq, nr) = (self.n_all(), self.nq(), self.nr());
         let cols = n_all + nr;
@@ -253,6 +294,7 @@ impl<'t> Tree<'t> {
         }
         let bound = Bound {
             q: q.to_vec(),
+            trig: trig.to_vec(),
             ..Bound::default()
         };
         let mut inverses = Vec::new();
@@ -319,9 +361,8 @@ impl<'t> Tree<'t> {
     pub(crate) fn bias(&self, ops: &mut Ops, closed: &Closed, qd: &[Folded]) -> Vec<Folded> {
         let mut sigma = vec![Folded::ZERO; self.n_all()];
         let bound = Bound {
-            q: closed.q.clone(),
             qd: qd.to_vec(),
-            ..Bound::default()
+            ..closed.bound()
         };
         for (l, lp) in self.model.loops.iter().enumerate() {
             let rows = [self.loop_row(l, 0, 2), self.loop_row(l, 1, 2)];

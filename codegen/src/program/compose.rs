@@ -10,12 +10,15 @@ use super::folded::{Folded, Ops};
 use crate::algebra::rational::Rational;
 
 /// The values `values` of `src`, computed in `ops`'s program with each input
-/// element `Input(arg, i)` of `src` read as `input(ops, arg, i)`.
+/// element `Input(arg, i)` of `src` read as `input(ops, arg, i)`, and the sine
+/// and cosine of an input element as `trig(arg, i)` where it gives them (a
+/// loop's angle, whose sine and cosine the closure has without a call).
 pub(crate) fn splice(
     src: &Program,
     values: &[Id],
     ops: &mut Ops,
     input: &mut dyn FnMut(&mut Ops, Arg, usize) -> Folded,
+    trig: &dyn Fn(Arg, usize) -> Option<(Folded, Folded)>,
 ) -> Vec<Folded> {
     let mut needed = vec![false; src.nodes.len()];
     for v in values {
@@ -42,6 +45,10 @@ pub(crate) fn splice(
             Node::Mul(a, b) => ops.mul(x(a), x(b)),
             Node::Neg(a) => ops.neg(x(a)),
             Node::Div(a, b) => divide(ops, x(a), x(b)),
+            Node::Sin(a) | Node::Cos(a) if known(src, a, trig).is_some() => {
+                let (s, c) = known(src, a, trig).expect("just seen");
+                if matches!(node, Node::Sin(_)) { s } else { c }
+            }
             Node::Sin(a) => unary(ops, x(a), Node::Sin),
             Node::Cos(a) => unary(ops, x(a), Node::Cos),
             Node::Sqrt(a) => unary(ops, x(a), Node::Sqrt),
@@ -52,6 +59,18 @@ pub(crate) fn splice(
         };
     }
     values.iter().map(|v| image[v.0 as usize]).collect()
+}
+
+/// The sine and cosine `trig` gives for node `a` of `src`, when it is an input.
+fn known(
+    src: &Program,
+    a: Id,
+    trig: &dyn Fn(Arg, usize) -> Option<(Folded, Folded)>,
+) -> Option<(Folded, Folded)> {
+    match src.nodes[a.0 as usize] {
+        Node::Input(arg, j) => trig(arg, j as usize),
+        _ => None,
+    }
 }
 
 /// `a / b`, folded when both are exact (a constant divisor `b` is exact).

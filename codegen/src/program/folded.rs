@@ -88,6 +88,10 @@ impl Ops<'_> {
                 let k = self.signed_constant(c);
                 self.add(Folded::Node(k), Folded::Node(s))
             }
+            // x − x: exactly zero for every finite x.
+            (Folded::Node(x), Folded::Node(y)) if x.id == y.id && x.negative != y.negative => {
+                Folded::ZERO
+            }
             (Folded::Node(x), Folded::Node(y)) => {
                 let (id, negative) = match (x.negative, y.negative) {
                     (false, false) => (self.prog.add_node(Node::Add(x.id, y.id)), false),

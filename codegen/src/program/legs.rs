@@ -47,8 +47,8 @@ pub(crate) fn jacobian(points: &Program, jacobians: &Program, legs: &[Leg], nq: 
             |p: usize, c: usize| j.values[(2 * p + c) * cols..(2 * p + c) * cols + nq].to_vec();
         let mut grad = |c: usize| -> Vec<Folded> {
             let (to, from) = (rows(leg.to, c), rows(leg.from, c));
-            let to = splice(jacobians, &to, &mut ops, &mut same);
-            let from = splice(jacobians, &from, &mut ops, &mut same);
+            let to = splice(jacobians, &to, &mut ops, &mut same, &|_, _| None);
+            let from = splice(jacobians, &from, &mut ops, &mut same, &|_, _| None);
             to.into_iter()
                 .zip(from)
                 .map(|(a, b)| ops.sub(a, b))
@@ -90,7 +90,7 @@ fn difference(ops: &mut Ops, points: &Program, leg: &Leg) -> [Folded; 3] {
     let ids: Vec<Id> = [2 * leg.to, 2 * leg.to + 1, 2 * leg.from, 2 * leg.from + 1]
         .map(|i| pos[i])
         .to_vec();
-    let v = splice(points, &ids, ops, &mut same);
+    let v = splice(points, &ids, ops, &mut same, &|_, _| None);
     [
         ops.sub(v[0], v[2]),
         ops.sub(v[1], v[3]),

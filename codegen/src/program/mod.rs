@@ -290,8 +290,6 @@ fn close_loops(
         &tree.program("base_parameters").clone(),
         &reduction,
     );
-    let note =
-        "the open tree's, reduced to the independent coordinates by the loops' closure".to_string();
     let mut out: Vec<Option<Program>> = Vec::with_capacity(FUNCTIONS.len());
     let mut notes = Vec::with_capacity(FUNCTIONS.len());
     for f in FUNCTIONS {
@@ -321,10 +319,9 @@ fn close_loops(
             p.finish();
             p
         });
-        notes.push(match f.name {
-            "base_parameters" | "closure" | "leg" | "leg_jacobian" => None,
-            _ => Some(note.clone()),
-        });
+        // How a loop model's functions are made is said once, in the header's
+        // description, not on every function.
+        notes.push(None);
         out.push(program);
     }
     (out, notes, reduction)
@@ -389,6 +386,7 @@ fn reduced_base(yb: &Program, beta: &Program, r: &base_reduction::Reduction) -> 
         &beta.outputs[0].values,
         &mut ops,
         &mut |ops, arg, i| folded::Folded::node(ops.prog.input(arg, i)),
+        &|_, _| None,
     );
     let mut sums = vec![Vec::new(); r.kept.len()];
     for (j, fold) in r.fold.iter().enumerate() {

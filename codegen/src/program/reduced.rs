@@ -44,10 +44,7 @@ impl Tree<'_> {
         let (n, nq) = (self.n_all(), self.nq());
         let na = self.model.inputs.len();
         let closed = self.close(ops);
-        let mut bound = Bound {
-            q: closed.q.clone(),
-            ..Bound::default()
-        };
+        let mut bound = closed.bound();
         let mut wanted: Vec<Id> = self.output("dynamics", "M").to_vec();
         wanted.extend(self.output("dynamics", "G"));
         let (mut c, mut sigma) = (Vec::new(), Vec::new());
@@ -157,9 +154,9 @@ impl Tree<'_> {
         let sigma = self.bias(&mut ops, &closed, &qd);
         let qdd = self.accelerations(&mut ops, &closed, &sigma);
         let bound = Bound {
-            q: closed.q.clone(),
             qd,
             qdd,
+            ..closed.bound()
         };
         let v = self.at(&mut ops, function, self.output(function, output), &bound);
         let mut out = vec![Folded::ZERO; nq * width];
@@ -187,10 +184,7 @@ impl Tree<'_> {
         let mut ops = Ops { prog: &mut prog };
         let (n, nq) = (self.n_all(), self.nq());
         let closed = self.close(&mut ops);
-        let bound = Bound {
-            q: closed.q.clone(),
-            ..Bound::default()
-        };
+        let bound = closed.bound();
         let tree = self.output("actuation", "B");
         let nu = tree.len() / n;
         let v = self.at(&mut ops, "actuation", tree, &bound);
@@ -217,10 +211,7 @@ impl Tree<'_> {
         let r = self.reduced(&mut ops, true);
         let nq = self.nq();
         let na = self.model.inputs.len();
-        let bound = Bound {
-            q: r.closed.q.clone(),
-            ..Bound::default()
-        };
+        let bound = r.closed.bound();
         let tree_b = self.output("actuation", "B");
         let nu = tree_b.len() / self.n_all();
         let bt = self.at(&mut ops, "actuation", tree_b, &bound);
@@ -325,10 +316,7 @@ impl Tree<'_> {
         let closed = self.close(&mut ops);
         let np = 1 + self.model.points.len();
         let wanted = &self.output("points", "pos")[..2 * np];
-        let bound = Bound {
-            q: closed.q.clone(),
-            ..Bound::default()
-        };
+        let bound = closed.bound();
         let v = self.at(&mut ops, "points", wanted, &bound);
         let values = ids(&mut ops, &v);
         prog.outputs = vec![output("pos", (np, 2), values)];
@@ -344,10 +332,7 @@ impl Tree<'_> {
         let np = 1 + self.model.points.len();
         let cols = n + nr;
         let wanted = &self.output("point_jacobians", "J")[..2 * np * cols];
-        let bound = Bound {
-            q: closed.q.clone(),
-            ..Bound::default()
-        };
+        let bound = closed.bound();
         let j = self.at(&mut ops, "point_jacobians", wanted, &bound);
         let width = nq + nr;
         let mut out = Vec::with_capacity(2 * np * width);
@@ -382,9 +367,8 @@ impl Tree<'_> {
         let np = 1 + self.model.points.len();
         let cols = n + nr;
         let bound = Bound {
-            q: closed.q.clone(),
             qd,
-            ..Bound::default()
+            ..closed.bound()
         };
         let b = self.at(
             &mut ops,
@@ -418,9 +402,8 @@ impl Tree<'_> {
         let closed = self.close(&mut ops);
         let qd = self.velocities(&mut ops, &closed);
         let bound = Bound {
-            q: closed.q.clone(),
             qd,
-            ..Bound::default()
+            ..closed.bound()
         };
         let tree = self.program("energy");
         let wanted: Vec<Id> = tree
