@@ -206,6 +206,28 @@ impl<'m> Picture<'m> {
                 Some(n) if n.sub(o).len() > c.sub(o).len() => n,
                 _ => c,
             };
+            // Without a chain's order (explicit bodies of a loop's tree), the link
+            // reaches to the farthest other base on its axis beyond its centre of mass.
+            if !self.m.loops.is_empty() {
+                for n in self
+                    .bases
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .filter_map(|(_, n)| n.as_ref())
+                {
+                    let p = self.page(n);
+                    let (to_c, to_p) = (c.sub(o), p.sub(o));
+                    let across = to_c.x * to_p.y - to_c.y * to_p.x;
+                    let beyond = to_c.x * to_p.x + to_c.y * to_p.y > 0.0;
+                    if beyond
+                        && across.abs() <= 1e-6 * to_c.len() * to_p.len()
+                        && to_p.len() > end.sub(o).len()
+                    {
+                        end = p;
+                    }
+                }
+            }
             // A loop's link reaches to the loop point, where the two sides meet.
             for side in self
                 .m
