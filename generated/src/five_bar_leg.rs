@@ -48,9 +48,9 @@
 //   point_jacobians    27 add, 70 mul, 1 neg, 2 div, 2 sin, 2 cos, 1 sqrt
 //   point_bias         39 add, 98 mul, 0 neg, 2 div, 2 sin, 2 cos, 1 sqrt
 //   energy             46 add, 117 mul, 0 neg, 2 div, 2 sin, 2 cos, 1 sqrt
-//   regressor          45 add, 109 mul, 7 neg, 2 div, 2 sin, 2 cos, 1 sqrt
-//   base_regressor     44 add, 103 mul, 5 neg, 2 div, 2 sin, 2 cos, 1 sqrt
-//   base_parameters    8 add, 6 mul, 0 neg, 0 sin, 0 cos
+//   regressor          45 add, 108 mul, 7 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   base_regressor     44 add, 102 mul, 5 neg, 2 div, 2 sin, 2 cos, 1 sqrt
+//   base_parameters    8 add, 4 mul, 0 neg, 0 sin, 0 cos
 //   closure            12 add, 21 mul, 2 neg, 2 sin, 2 cos, 1 sqrt, 2 atan2
 //   leg                13 add, 26 mul, 1 neg, 1 div, 2 sin, 2 cos, 2 sqrt, 1 atan2
 //   leg_jacobian       24 add, 64 mul, 1 neg, 3 div, 2 sin, 2 cos, 2 sqrt
@@ -294,61 +294,60 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t98 = t69 + t97;
     let t99 = t65 + t67;
     let t100 = t98 - t99;
-    Coeffs {
-        k: [
-            t7,
-            t12,
-            t18,
-            t20,
-            t26,
-            t29,
-            t34,
-            t37,
-            t40,
-            t41,
-            t42,
-            t43,
-            t44,
-            t45,
-            ::nalgebra::convert::<f64, T>(1f64),
-            t51,
-            t54,
-            t74,
-            t79,
-            t82,
-            t85,
-            t86,
-            t60,
-            p.l1,
-            p.l2,
-            p.l4,
-            p.l3,
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-            t92,
-            t93,
-            t94,
-            t95,
-            t96,
-            p.x1c,
-            p.x2c,
-            p.x3c,
-            p.x4c,
-            t100,
-            p.m1,
-            p.I1,
-            p.m2,
-            p.I2,
-            p.m3,
-            p.I3,
-            p.m4,
-            p.I4,
-            p.mw,
-        ],
-    }
+    Coeffs { k: [
+        t7,
+        t12,
+        t18,
+        t20,
+        t26,
+        t29,
+        t34,
+        t37,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        ::nalgebra::convert::<f64,
+        T>(1f64),
+        t51,
+        t54,
+        t74,
+        t79,
+        t82,
+        t85,
+        t86,
+        t60,
+        p.l1,
+        p.l2,
+        p.l4,
+        p.l3,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        p.x1c,
+        p.x2c,
+        p.x3c,
+        p.x4c,
+        t100,
+        p.m1,
+        p.I1,
+        p.m2,
+        p.I2,
+        p.m3,
+        p.I3,
+        p.m4,
+        p.I4,
+        p.mw,
+    ] }
 }
 /// M(q, r), row-major.
 pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
@@ -1159,18 +1158,14 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NU> {
     let _ = q;
     let _ = r;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NU,
-    >::from_row_slice(
-        &[
-            k.k[14],
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            k.k[14],
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NQ, NU>::from_row_slice(&[
+        k.k[14],
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        k.k[14],
+    ])
 }
 /// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
@@ -2375,46 +2370,46 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t951 = -t948;
     (
         ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t215, t218]),
-        ::nalgebra::SMatrix::<
-            T,
-            NX,
-            NX,
-        >::from_row_slice(
-            &[
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(1f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(1f64),
-                t527,
-                t841,
-                t950,
-                t943,
-                t534,
-                t848,
-                t897,
-                t946,
-            ],
-        ),
-        ::nalgebra::SMatrix::<
-            T,
-            NX,
-            NU,
-        >::from_row_slice(
-            &[
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                t947,
-                t951,
-                t951,
-                t949,
-            ],
-        ),
+        ::nalgebra::SMatrix::<T, NX, NX>::from_row_slice(&[
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(1f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(1f64),
+            t527,
+            t841,
+            t950,
+            t943,
+            t534,
+            t848,
+            t897,
+            t946,
+        ]),
+        ::nalgebra::SMatrix::<T, NX, NU>::from_row_slice(&[
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t947,
+            t951,
+            t951,
+            t949,
+        ]),
     )
 }
 /// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
@@ -2490,20 +2485,16 @@ pub fn points<T: ::nalgebra::RealField + Copy>(
     let t63 = t5 - t47;
     let t64 = k.k[24] * t41;
     let t65 = t6 + t64;
-    ::nalgebra::SMatrix::<
-        T,
-        NP,
-        2,
-    >::from_row_slice(
-        &[
-            t55,
-            t62,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t63,
-            t65,
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[
+        t55,
+        t62,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t63,
+        t65,
+    ])
 }
 /// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd).
 pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
@@ -2617,26 +2608,24 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     let t102 = t4 + t101;
     let t103 = t49 * t70;
     let t104 = -t103;
-    ::nalgebra::SMatrix::<
-        T,
-        NP2,
-        NV,
-    >::from_row_slice(
-        &[
-            t85,
-            t89,
-            t93,
-            t97,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t99,
-            t100,
-            t102,
-            t104,
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NP2, NV>::from_row_slice(&[
+        t85,
+        t89,
+        t93,
+        t97,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t99,
+        t100,
+        t102,
+        t104,
+    ])
 }
 /// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0.
 pub fn point_bias<T: ::nalgebra::RealField + Copy>(
@@ -2792,20 +2781,16 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     let t141 = t93 - t140;
     let t142 = t49 * t107;
     let t143 = t96 + t142;
-    ::nalgebra::SMatrix::<
-        T,
-        NP,
-        2,
-    >::from_row_slice(
-        &[
-            t135,
-            t139,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t141,
-            t143,
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[
+        t135,
+        t139,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t141,
+        t143,
+    ])
 }
 /// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
 pub fn energy<T: ::nalgebra::RealField + Copy>(
@@ -3033,253 +3018,331 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t29 = t11 * t14;
     let t30 = t26 - t28;
     let t31 = t27 - t29;
-    let t32 = ::nalgebra::convert::<f64, T>(0.0729f64)
-        * ::nalgebra::convert::<f64, T>(0.0729f64);
-    let t33 = t14 * t32;
-    let t34 = ::nalgebra::convert::<f64, T>(1f64) / t33;
-    let t35 = t26 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t36 = t27 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t37 = ::nalgebra::convert::<f64, T>(0.0729f64) * t34;
-    let t38 = t35 * t37;
-    let t39 = t36 * t37;
-    let t40 = t30 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t41 = t31 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t42 = t37 * t40;
-    let t43 = t37 * t41;
-    let t44 = ::nalgebra::convert::<f64, T>(0.27f64) * t39;
-    let t45 = ::nalgebra::convert::<f64, T>(0.27f64) * t38;
-    let t46 = ::nalgebra::convert::<f64, T>(0.27f64) * t43;
-    let t47 = ::nalgebra::convert::<f64, T>(0.27f64) * t42;
-    let t48 = t44 * t47;
-    let t49 = t45 * t46;
-    let t50 = t48 - t49;
-    let t51 = ::nalgebra::convert::<f64, T>(1f64) / t50;
-    let t52 = t47 * t51;
-    let t53 = t46 * t51;
-    let t54 = t45 * t51;
-    let t55 = t44 * t51;
-    let t56 = t6 * t52;
-    let t57 = t4 * t53;
-    let t58 = t56 + t57;
-    let t59 = t6 * t54;
-    let t60 = t4 * t55;
-    let t61 = t59 + t60;
-    let t62 = t9 * t52;
-    let t63 = t7 * t53;
-    let t64 = t62 + t63;
-    let t65 = t9 * t54;
-    let t66 = t7 * t55;
-    let t67 = t65 + t66;
-    let t68 = t58 * qd[0];
-    let t69 = t64 * qd[1];
-    let t70 = t69 - t68;
-    let t71 = t61 * qd[0];
-    let t72 = t67 * qd[1];
-    let t73 = t72 - t71;
-    let t74 = qd[0] * qd[0];
-    let t75 = t70 * t70;
-    let t76 = t73 * t73;
-    let t77 = qd[1] * qd[1];
-    let t78 = t42 * t76;
-    let t79 = t2 * t74;
-    let t80 = t3 * t77;
-    let t81 = t39 * t75;
-    let t82 = t43 * t76;
-    let t83 = t4 * t74;
-    let t84 = t45 * t75;
-    let t85 = t83 - t84;
-    let t86 = ::nalgebra::convert::<f64, T>(0.15f64) * t79;
-    let t87 = ::nalgebra::convert::<f64, T>(0.27f64) * t81;
-    let t88 = t86 + t87;
-    let t89 = t7 * t77;
-    let t90 = ::nalgebra::convert::<f64, T>(0.15f64) * t80;
-    let t91 = ::nalgebra::convert::<f64, T>(0.27f64) * t78;
-    let t92 = t89 - t91;
-    let t93 = ::nalgebra::convert::<f64, T>(0.27f64) * t82;
-    let t94 = t90 + t93;
-    let t95 = t85 - t92;
-    let t96 = t94 - t88;
+    let t32 = t14 * ::nalgebra::convert::<f64, T>(0.00531441f64);
+    let t33 = ::nalgebra::convert::<f64, T>(1f64) / t32;
+    let t34 = t26 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t35 = t27 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t36 = ::nalgebra::convert::<f64, T>(0.0729f64) * t33;
+    let t37 = t34 * t36;
+    let t38 = t35 * t36;
+    let t39 = t30 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t40 = t31 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t41 = t36 * t39;
+    let t42 = t36 * t40;
+    let t43 = ::nalgebra::convert::<f64, T>(0.27f64) * t38;
+    let t44 = ::nalgebra::convert::<f64, T>(0.27f64) * t37;
+    let t45 = ::nalgebra::convert::<f64, T>(0.27f64) * t42;
+    let t46 = ::nalgebra::convert::<f64, T>(0.27f64) * t41;
+    let t47 = t43 * t46;
+    let t48 = t44 * t45;
+    let t49 = t47 - t48;
+    let t50 = ::nalgebra::convert::<f64, T>(1f64) / t49;
+    let t51 = t46 * t50;
+    let t52 = t45 * t50;
+    let t53 = t44 * t50;
+    let t54 = t43 * t50;
+    let t55 = t6 * t51;
+    let t56 = t4 * t52;
+    let t57 = t55 + t56;
+    let t58 = t6 * t53;
+    let t59 = t4 * t54;
+    let t60 = t58 + t59;
+    let t61 = t9 * t51;
+    let t62 = t7 * t52;
+    let t63 = t61 + t62;
+    let t64 = t9 * t53;
+    let t65 = t7 * t54;
+    let t66 = t64 + t65;
+    let t67 = t57 * qd[0];
+    let t68 = t63 * qd[1];
+    let t69 = t68 - t67;
+    let t70 = t60 * qd[0];
+    let t71 = t66 * qd[1];
+    let t72 = t71 - t70;
+    let t73 = qd[0] * qd[0];
+    let t74 = t69 * t69;
+    let t75 = t72 * t72;
+    let t76 = qd[1] * qd[1];
+    let t77 = t41 * t75;
+    let t78 = t2 * t73;
+    let t79 = t3 * t76;
+    let t80 = t38 * t74;
+    let t81 = t42 * t75;
+    let t82 = t4 * t73;
+    let t83 = t44 * t74;
+    let t84 = t82 - t83;
+    let t85 = ::nalgebra::convert::<f64, T>(0.15f64) * t78;
+    let t86 = ::nalgebra::convert::<f64, T>(0.27f64) * t80;
+    let t87 = t85 + t86;
+    let t88 = t7 * t76;
+    let t89 = ::nalgebra::convert::<f64, T>(0.15f64) * t79;
+    let t90 = ::nalgebra::convert::<f64, T>(0.27f64) * t77;
+    let t91 = t88 - t90;
+    let t92 = ::nalgebra::convert::<f64, T>(0.27f64) * t81;
+    let t93 = t89 + t92;
+    let t94 = t84 - t91;
+    let t95 = t93 - t87;
+    let t96 = t51 * t94;
     let t97 = t52 * t95;
-    let t98 = t53 * t96;
-    let t99 = t97 + t98;
+    let t98 = t96 + t97;
+    let t99 = t53 * t94;
     let t100 = t54 * t95;
-    let t101 = t55 * t96;
-    let t102 = t100 + t101;
-    let t103 = t58 * qdd[0];
-    let t104 = t64 * qdd[1];
-    let t105 = t104 - t103;
-    let t106 = t99 + t105;
-    let t107 = t61 * qdd[0];
-    let t108 = t67 * qdd[1];
-    let t109 = t108 - t107;
-    let t110 = t102 + t109;
-    let t111 = t2 * t39;
-    let t112 = t0 * t38;
-    let t113 = t111 - t112;
-    let t114 = t106 * t113;
-    let t115 = t0 * t39;
-    let t116 = t2 * t38;
-    let t117 = t115 + t116;
-    let t118 = t75 * t117;
-    let t119 = t114 + t118;
-    let t120 = t2 * a[0];
-    let t121 = t0 * a[1];
-    let t122 = t120 + t121;
-    let t123 = t3 * t43;
-    let t124 = t1 * t42;
-    let t125 = t123 - t124;
-    let t126 = t110 * t125;
-    let t127 = t1 * t43;
-    let t128 = t3 * t42;
-    let t129 = t127 + t128;
-    let t130 = t76 * t129;
-    let t131 = t126 + t130;
-    let t132 = t3 * a[0];
-    let t133 = t1 * a[1];
-    let t134 = t132 + t133;
-    let t135 = qdd[0] * t113;
-    let t136 = t74 * t117;
-    let t137 = t135 - t136;
-    let t138 = t39 * a[0];
-    let t139 = t38 * a[1];
-    let t140 = t138 - t139;
-    let t141 = qdd[1] * t125;
-    let t142 = t77 * t129;
-    let t143 = t141 - t142;
-    let t144 = t43 * a[0];
-    let t145 = t42 * a[1];
-    let t146 = t144 - t145;
-    let t147 = t58 * t137;
-    let t148 = t119 - t147;
-    let t149 = t64 * t137;
-    let t150 = t61 * t143;
-    let t151 = t67 * t143;
-    let t152 = t131 + t151;
-    let t153 = t58 * t106;
-    let t154 = t64 * t106;
-    let t155 = t61 * t110;
-    let t156 = t67 * t110;
-    let t157 = t58 * t140;
-    let t158 = t64 * t140;
-    let t159 = t61 * t146;
-    let t160 = t67 * t146;
-    let t161 = -t150;
-    let t162 = -t153;
-    let t163 = -t155;
-    let t164 = -t122;
-    let t165 = -t134;
-    let t166 = -t158;
-    let t167 = -t160;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NK,
-    >::from_row_slice(
-        &[
-            qdd[0],
-            t148,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t161,
-            t162,
-            t163,
-            t164,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t157,
-            t159,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t149,
-            qdd[1],
-            t152,
-            t154,
-            t156,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t165,
-            t166,
-            t167,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-        ],
-    )
+    let t101 = t99 + t100;
+    let t102 = t57 * qdd[0];
+    let t103 = t63 * qdd[1];
+    let t104 = t103 - t102;
+    let t105 = t98 + t104;
+    let t106 = t60 * qdd[0];
+    let t107 = t66 * qdd[1];
+    let t108 = t107 - t106;
+    let t109 = t101 + t108;
+    let t110 = t2 * t38;
+    let t111 = t0 * t37;
+    let t112 = t110 - t111;
+    let t113 = t105 * t112;
+    let t114 = t0 * t38;
+    let t115 = t2 * t37;
+    let t116 = t114 + t115;
+    let t117 = t74 * t116;
+    let t118 = t113 + t117;
+    let t119 = t2 * a[0];
+    let t120 = t0 * a[1];
+    let t121 = t119 + t120;
+    let t122 = t3 * t42;
+    let t123 = t1 * t41;
+    let t124 = t122 - t123;
+    let t125 = t109 * t124;
+    let t126 = t1 * t42;
+    let t127 = t3 * t41;
+    let t128 = t126 + t127;
+    let t129 = t75 * t128;
+    let t130 = t125 + t129;
+    let t131 = t3 * a[0];
+    let t132 = t1 * a[1];
+    let t133 = t131 + t132;
+    let t134 = qdd[0] * t112;
+    let t135 = t73 * t116;
+    let t136 = t134 - t135;
+    let t137 = t38 * a[0];
+    let t138 = t37 * a[1];
+    let t139 = t137 - t138;
+    let t140 = qdd[1] * t124;
+    let t141 = t76 * t128;
+    let t142 = t140 - t141;
+    let t143 = t42 * a[0];
+    let t144 = t41 * a[1];
+    let t145 = t143 - t144;
+    let t146 = t57 * t136;
+    let t147 = t118 - t146;
+    let t148 = t63 * t136;
+    let t149 = t60 * t142;
+    let t150 = t66 * t142;
+    let t151 = t130 + t150;
+    let t152 = t57 * t105;
+    let t153 = t63 * t105;
+    let t154 = t60 * t109;
+    let t155 = t66 * t109;
+    let t156 = t57 * t139;
+    let t157 = t63 * t139;
+    let t158 = t60 * t145;
+    let t159 = t66 * t145;
+    let t160 = -t149;
+    let t161 = -t152;
+    let t162 = -t154;
+    let t163 = -t121;
+    let t164 = -t133;
+    let t165 = -t157;
+    let t166 = -t159;
+    ::nalgebra::SMatrix::<T, NQ, NK>::from_row_slice(&[
+        qdd[0],
+        t147,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t160,
+        t161,
+        t162,
+        t163,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t156,
+        t158,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t148,
+        qdd[1],
+        t151,
+        t153,
+        t155,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t164,
+        t165,
+        t166,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+    ])
 }
 /// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
 pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
@@ -3324,158 +3387,154 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t29 = t11 * t14;
     let t30 = t26 - t28;
     let t31 = t27 - t29;
-    let t32 = ::nalgebra::convert::<f64, T>(0.0729f64)
-        * ::nalgebra::convert::<f64, T>(0.0729f64);
-    let t33 = t14 * t32;
-    let t34 = ::nalgebra::convert::<f64, T>(1f64) / t33;
-    let t35 = t26 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t36 = t27 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t37 = ::nalgebra::convert::<f64, T>(0.0729f64) * t34;
-    let t38 = t35 * t37;
-    let t39 = t36 * t37;
-    let t40 = t30 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t41 = t31 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t42 = t37 * t40;
-    let t43 = t37 * t41;
-    let t44 = ::nalgebra::convert::<f64, T>(0.27f64) * t39;
-    let t45 = ::nalgebra::convert::<f64, T>(0.27f64) * t38;
-    let t46 = ::nalgebra::convert::<f64, T>(0.27f64) * t43;
-    let t47 = ::nalgebra::convert::<f64, T>(0.27f64) * t42;
-    let t48 = t44 * t47;
-    let t49 = t45 * t46;
-    let t50 = t48 - t49;
-    let t51 = ::nalgebra::convert::<f64, T>(1f64) / t50;
-    let t52 = t47 * t51;
-    let t53 = t46 * t51;
-    let t54 = t45 * t51;
-    let t55 = t44 * t51;
-    let t56 = t6 * t52;
-    let t57 = t4 * t53;
-    let t58 = t56 + t57;
-    let t59 = t6 * t54;
-    let t60 = t4 * t55;
-    let t61 = t59 + t60;
-    let t62 = t9 * t52;
-    let t63 = t7 * t53;
-    let t64 = t62 + t63;
-    let t65 = t9 * t54;
-    let t66 = t7 * t55;
-    let t67 = t65 + t66;
-    let t68 = t58 * qd[0];
-    let t69 = t64 * qd[1];
-    let t70 = t69 - t68;
-    let t71 = t61 * qd[0];
-    let t72 = t67 * qd[1];
-    let t73 = t72 - t71;
-    let t74 = qd[0] * qd[0];
-    let t75 = t70 * t70;
-    let t76 = t73 * t73;
-    let t77 = qd[1] * qd[1];
-    let t78 = t42 * t76;
-    let t79 = t2 * t74;
-    let t80 = t3 * t77;
-    let t81 = t39 * t75;
-    let t82 = t43 * t76;
-    let t83 = t4 * t74;
-    let t84 = t45 * t75;
-    let t85 = t83 - t84;
-    let t86 = ::nalgebra::convert::<f64, T>(0.15f64) * t79;
-    let t87 = ::nalgebra::convert::<f64, T>(0.27f64) * t81;
-    let t88 = t86 + t87;
-    let t89 = t7 * t77;
-    let t90 = ::nalgebra::convert::<f64, T>(0.15f64) * t80;
-    let t91 = ::nalgebra::convert::<f64, T>(0.27f64) * t78;
-    let t92 = t89 - t91;
-    let t93 = ::nalgebra::convert::<f64, T>(0.27f64) * t82;
-    let t94 = t90 + t93;
-    let t95 = t85 - t92;
-    let t96 = t94 - t88;
+    let t32 = t14 * ::nalgebra::convert::<f64, T>(0.00531441f64);
+    let t33 = ::nalgebra::convert::<f64, T>(1f64) / t32;
+    let t34 = t26 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t35 = t27 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t36 = ::nalgebra::convert::<f64, T>(0.0729f64) * t33;
+    let t37 = t34 * t36;
+    let t38 = t35 * t36;
+    let t39 = t30 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t40 = t31 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t41 = t36 * t39;
+    let t42 = t36 * t40;
+    let t43 = ::nalgebra::convert::<f64, T>(0.27f64) * t38;
+    let t44 = ::nalgebra::convert::<f64, T>(0.27f64) * t37;
+    let t45 = ::nalgebra::convert::<f64, T>(0.27f64) * t42;
+    let t46 = ::nalgebra::convert::<f64, T>(0.27f64) * t41;
+    let t47 = t43 * t46;
+    let t48 = t44 * t45;
+    let t49 = t47 - t48;
+    let t50 = ::nalgebra::convert::<f64, T>(1f64) / t49;
+    let t51 = t46 * t50;
+    let t52 = t45 * t50;
+    let t53 = t44 * t50;
+    let t54 = t43 * t50;
+    let t55 = t6 * t51;
+    let t56 = t4 * t52;
+    let t57 = t55 + t56;
+    let t58 = t6 * t53;
+    let t59 = t4 * t54;
+    let t60 = t58 + t59;
+    let t61 = t9 * t51;
+    let t62 = t7 * t52;
+    let t63 = t61 + t62;
+    let t64 = t9 * t53;
+    let t65 = t7 * t54;
+    let t66 = t64 + t65;
+    let t67 = t57 * qd[0];
+    let t68 = t63 * qd[1];
+    let t69 = t68 - t67;
+    let t70 = t60 * qd[0];
+    let t71 = t66 * qd[1];
+    let t72 = t71 - t70;
+    let t73 = qd[0] * qd[0];
+    let t74 = t69 * t69;
+    let t75 = t72 * t72;
+    let t76 = qd[1] * qd[1];
+    let t77 = t41 * t75;
+    let t78 = t2 * t73;
+    let t79 = t3 * t76;
+    let t80 = t38 * t74;
+    let t81 = t42 * t75;
+    let t82 = t4 * t73;
+    let t83 = t44 * t74;
+    let t84 = t82 - t83;
+    let t85 = ::nalgebra::convert::<f64, T>(0.15f64) * t78;
+    let t86 = ::nalgebra::convert::<f64, T>(0.27f64) * t80;
+    let t87 = t85 + t86;
+    let t88 = t7 * t76;
+    let t89 = ::nalgebra::convert::<f64, T>(0.15f64) * t79;
+    let t90 = ::nalgebra::convert::<f64, T>(0.27f64) * t77;
+    let t91 = t88 - t90;
+    let t92 = ::nalgebra::convert::<f64, T>(0.27f64) * t81;
+    let t93 = t89 + t92;
+    let t94 = t84 - t91;
+    let t95 = t93 - t87;
+    let t96 = t51 * t94;
     let t97 = t52 * t95;
-    let t98 = t53 * t96;
-    let t99 = t97 + t98;
+    let t98 = t96 + t97;
+    let t99 = t53 * t94;
     let t100 = t54 * t95;
-    let t101 = t55 * t96;
-    let t102 = t100 + t101;
-    let t103 = t58 * qdd[0];
-    let t104 = t64 * qdd[1];
-    let t105 = t104 - t103;
-    let t106 = t99 + t105;
-    let t107 = t61 * qdd[0];
-    let t108 = t67 * qdd[1];
-    let t109 = t108 - t107;
-    let t110 = t102 + t109;
-    let t111 = t2 * t39;
-    let t112 = t0 * t38;
-    let t113 = t111 - t112;
-    let t114 = t106 * t113;
-    let t115 = t0 * t39;
-    let t116 = t2 * t38;
-    let t117 = t115 + t116;
-    let t118 = t75 * t117;
-    let t119 = t114 + t118;
-    let t120 = t2 * a[0];
-    let t121 = t0 * a[1];
-    let t122 = t120 + t121;
-    let t123 = t3 * t43;
-    let t124 = t1 * t42;
-    let t125 = t123 - t124;
-    let t126 = t110 * t125;
-    let t127 = t1 * t43;
-    let t128 = t3 * t42;
-    let t129 = t127 + t128;
-    let t130 = t76 * t129;
-    let t131 = t126 + t130;
-    let t132 = t3 * a[0];
-    let t133 = t1 * a[1];
-    let t134 = t132 + t133;
-    let t135 = qdd[0] * t113;
-    let t136 = t74 * t117;
-    let t137 = t135 - t136;
-    let t138 = t39 * a[0];
-    let t139 = t38 * a[1];
-    let t140 = t138 - t139;
-    let t141 = qdd[1] * t125;
-    let t142 = t77 * t129;
-    let t143 = t141 - t142;
-    let t144 = t58 * t137;
-    let t145 = t119 - t144;
-    let t146 = t64 * t137;
-    let t147 = t61 * t143;
-    let t148 = t67 * t143;
-    let t149 = t131 + t148;
-    let t150 = t58 * t106;
-    let t151 = t64 * t106;
-    let t152 = t58 * t140;
-    let t153 = t64 * t140;
-    let t154 = -t147;
-    let t155 = -t150;
-    let t156 = -t122;
-    let t157 = -t134;
-    let t158 = -t153;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NB,
-    >::from_row_slice(
-        &[
-            qdd[0],
-            t145,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t154,
-            t155,
-            t156,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t152,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t146,
-            qdd[1],
-            t149,
-            t151,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t157,
-            t158,
-        ],
-    )
+    let t101 = t99 + t100;
+    let t102 = t57 * qdd[0];
+    let t103 = t63 * qdd[1];
+    let t104 = t103 - t102;
+    let t105 = t98 + t104;
+    let t106 = t60 * qdd[0];
+    let t107 = t66 * qdd[1];
+    let t108 = t107 - t106;
+    let t109 = t101 + t108;
+    let t110 = t2 * t38;
+    let t111 = t0 * t37;
+    let t112 = t110 - t111;
+    let t113 = t105 * t112;
+    let t114 = t0 * t38;
+    let t115 = t2 * t37;
+    let t116 = t114 + t115;
+    let t117 = t74 * t116;
+    let t118 = t113 + t117;
+    let t119 = t2 * a[0];
+    let t120 = t0 * a[1];
+    let t121 = t119 + t120;
+    let t122 = t3 * t42;
+    let t123 = t1 * t41;
+    let t124 = t122 - t123;
+    let t125 = t109 * t124;
+    let t126 = t1 * t42;
+    let t127 = t3 * t41;
+    let t128 = t126 + t127;
+    let t129 = t75 * t128;
+    let t130 = t125 + t129;
+    let t131 = t3 * a[0];
+    let t132 = t1 * a[1];
+    let t133 = t131 + t132;
+    let t134 = qdd[0] * t112;
+    let t135 = t73 * t116;
+    let t136 = t134 - t135;
+    let t137 = t38 * a[0];
+    let t138 = t37 * a[1];
+    let t139 = t137 - t138;
+    let t140 = qdd[1] * t124;
+    let t141 = t76 * t128;
+    let t142 = t140 - t141;
+    let t143 = t57 * t136;
+    let t144 = t118 - t143;
+    let t145 = t63 * t136;
+    let t146 = t60 * t142;
+    let t147 = t66 * t142;
+    let t148 = t130 + t147;
+    let t149 = t57 * t105;
+    let t150 = t63 * t105;
+    let t151 = t57 * t139;
+    let t152 = t63 * t139;
+    let t153 = -t146;
+    let t154 = -t149;
+    let t155 = -t121;
+    let t156 = -t133;
+    let t157 = -t152;
+    ::nalgebra::SMatrix::<T, NQ, NB>::from_row_slice(&[
+        qdd[0],
+        t144,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t153,
+        t154,
+        t155,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t151,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t145,
+        qdd[1],
+        t148,
+        t150,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t156,
+        t157,
+    ])
 }
 /// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
 pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
@@ -3483,19 +3542,17 @@ pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SVector<T, NB> {
     let t0 = k.k[5] * ::nalgebra::convert::<f64, T>(0.30864197530864196f64);
     let t1 = k.k[0] + t0;
-    let t2 = k.k[5] * ::nalgebra::convert::<f64, T>(0.5555555555555554f64);
+    let t2 = k.k[5] * ::nalgebra::convert::<f64, T>(0.555555555555555f64);
     let t3 = k.k[1] + t2;
-    let t4 = k.k[5] * ::nalgebra::convert::<f64, T>(0.30864197530864185f64);
+    let t4 = k.k[5] * ::nalgebra::convert::<f64, T>(0.3086419753086417f64);
     let t5 = k.k[2] - t4;
     let t6 = k.k[3] - t2;
-    let t7 = k.k[5] * ::nalgebra::convert::<f64, T>(0.9999999999999998f64);
-    let t8 = k.k[4] + t7;
-    let t9 = k.k[9] * ::nalgebra::convert::<f64, T>(0.5555555555555555f64);
-    let t10 = k.k[6] + t9;
-    let t11 = k.k[7] - t9;
-    let t12 = k.k[9] * ::nalgebra::convert::<f64, T>(0.9999999999999999f64);
-    let t13 = k.k[8] + t12;
-    ::nalgebra::SVector::<T, NB>::from_column_slice(&[t1, t3, t5, t6, t8, t10, t11, t13])
+    let t7 = k.k[4] + k.k[5];
+    let t8 = k.k[9] * ::nalgebra::convert::<f64, T>(0.5555555555555556f64);
+    let t9 = k.k[6] + t8;
+    let t10 = k.k[7] - t8;
+    let t11 = k.k[8] + k.k[9];
+    ::nalgebra::SVector::<T, NB>::from_column_slice(&[t1, t3, t5, t6, t7, t9, t10, t11])
 }
 /// the dependent coordinates qdep (NDEP) that the loops fix at (q, r), in (-pi, pi], in the assembly mode of the model file.
 pub fn closure<T: ::nalgebra::RealField + Copy>(

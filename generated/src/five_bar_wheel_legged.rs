@@ -56,9 +56,9 @@
 //   point_jacobians    52 add, 91 mul, 1 neg, 2 div, 3 sin, 3 cos, 1 sqrt
 //   point_bias         63 add, 118 mul, 0 neg, 2 div, 3 sin, 3 cos, 1 sqrt
 //   energy             88 add, 154 mul, 0 neg, 2 div, 3 sin, 3 cos, 1 sqrt
-//   regressor          102 add, 199 mul, 20 neg, 2 div, 5 sin, 5 cos, 1 sqrt
-//   base_regressor     96 add, 181 mul, 16 neg, 2 div, 5 sin, 5 cos, 1 sqrt
-//   base_parameters    18 add, 13 mul, 0 neg, 0 sin, 0 cos
+//   regressor          102 add, 198 mul, 20 neg, 2 div, 5 sin, 5 cos, 1 sqrt
+//   base_regressor     96 add, 180 mul, 16 neg, 2 div, 5 sin, 5 cos, 1 sqrt
+//   base_parameters    18 add, 11 mul, 0 neg, 0 sin, 0 cos
 //   closure            18 add, 25 mul, 2 neg, 3 sin, 3 cos, 1 sqrt, 2 atan2
 //   leg                26 add, 32 mul, 0 neg, 1 div, 3 sin, 3 cos, 2 sqrt, 1 atan2
 //   leg_jacobian       45 add, 78 mul, 0 neg, 3 div, 3 sin, 3 cos, 2 sqrt
@@ -501,94 +501,93 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t275 = p.l2 - p.x2c;
     let t276 = p.l1 - p.x1c;
     let t277 = p.l3 - p.x3c;
-    Coeffs {
-        k: [
-            t17,
-            t31,
-            t42,
-            t44,
-            t50,
-            t52,
-            t57,
-            t73,
-            t82,
-            t83,
-            t89,
-            t91,
-            t105,
-            t106,
-            t112,
-            t114,
-            t123,
-            t125,
-            t128,
-            t138,
-            t143,
-            t43,
-            t146,
-            t51,
-            t147,
-            t151,
-            t152,
-            t153,
-            t154,
-            ::nalgebra::convert::<f64, T>(1f64),
-            t155,
-            t170,
-            t179,
-            t183,
-            t184,
-            t186,
-            t198,
-            t202,
-            t203,
-            t205,
-            t211,
-            t214,
-            t216,
-            t219,
-            t225,
-            t234,
-            t235,
-            t242,
-            t243,
-            t252,
-            t255,
-            t266,
-            t47,
-            p.l1,
-            p.l2,
-            p.R,
-            p.l5,
-            p.l4,
-            p.l3,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            p.lb,
-            p.x4c,
-            t277,
-            p.mw,
-            p.Iw,
-            p.m2,
-            p.I2,
-            p.m1,
-            p.I1,
-            p.mb,
-            p.Ib,
-            p.m4,
-            p.I4,
-            p.m3,
-            p.I3,
-        ],
-    }
+    Coeffs { k: [
+        t17,
+        t31,
+        t42,
+        t44,
+        t50,
+        t52,
+        t57,
+        t73,
+        t82,
+        t83,
+        t89,
+        t91,
+        t105,
+        t106,
+        t112,
+        t114,
+        t123,
+        t125,
+        t128,
+        t138,
+        t143,
+        t43,
+        t146,
+        t51,
+        t147,
+        t151,
+        t152,
+        t153,
+        t154,
+        ::nalgebra::convert::<f64,
+        T>(1f64),
+        t155,
+        t170,
+        t179,
+        t183,
+        t184,
+        t186,
+        t198,
+        t202,
+        t203,
+        t205,
+        t211,
+        t214,
+        t216,
+        t219,
+        t225,
+        t234,
+        t235,
+        t242,
+        t243,
+        t252,
+        t255,
+        t266,
+        t47,
+        p.l1,
+        p.l2,
+        p.R,
+        p.l5,
+        p.l4,
+        p.l3,
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        p.lb,
+        p.x4c,
+        t277,
+        p.mw,
+        p.Iw,
+        p.m2,
+        p.I2,
+        p.m1,
+        p.I1,
+        p.mb,
+        p.Ib,
+        p.m4,
+        p.I4,
+        p.m3,
+        p.I3,
+    ] }
 }
 /// M(q, r), row-major.
 pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
@@ -822,30 +821,24 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     let t222 = t220 - t221;
     let t223 = -t206;
     let t224 = -t210;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NQ,
-    >::from_row_slice(
-        &[
-            k.k[0],
-            t151,
-            t155,
-            t159,
-            t151,
-            t190,
-            t194,
-            t198,
-            t155,
-            t202,
-            t223,
-            t224,
-            t159,
-            t214,
-            t218,
-            t222,
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[
+        k.k[0],
+        t151,
+        t155,
+        t159,
+        t151,
+        t190,
+        t194,
+        t198,
+        t155,
+        t202,
+        t223,
+        t224,
+        t159,
+        t214,
+        t218,
+        t222,
+    ])
 }
 /// C(q, qd, r, rd) = H(q, r) w^2.
 pub fn coriolis<T: ::nalgebra::RealField + Copy>(
@@ -1276,22 +1269,17 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
     let t151 = t125 + t150;
     let t152 = t93 * t129;
     let t153 = t151 + t152;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NA,
-    >::from_row_slice(
-        &[
-            k.k[27],
-            ::nalgebra::convert::<f64, T>(0f64),
-            t133,
-            t145,
-            t137,
-            t149,
-            t141,
-            t153,
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[
+        k.k[27],
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t133,
+        t145,
+        t137,
+        t149,
+        t141,
+        t153,
+    ])
 }
 /// M, C and G at once, sharing the trigonometry.
 pub fn dynamics<T: ::nalgebra::RealField + Copy>(
@@ -1714,47 +1702,36 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     let t404 = -t338;
     let t405 = -t342;
     (
-        ::nalgebra::SMatrix::<
-            T,
-            NQ,
-            NQ,
-        >::from_row_slice(
-            &[
-                k.k[0],
-                t283,
-                t287,
-                t291,
-                t283,
-                t322,
-                t326,
-                t330,
-                t287,
-                t334,
-                t404,
-                t405,
-                t291,
-                t346,
-                t350,
-                t354,
-            ],
-        ),
+        ::nalgebra::SMatrix::<T, NQ, NQ>::from_row_slice(&[
+            k.k[0],
+            t283,
+            t287,
+            t291,
+            t283,
+            t322,
+            t326,
+            t330,
+            t287,
+            t334,
+            t404,
+            t405,
+            t291,
+            t346,
+            t350,
+            t354,
+        ]),
         ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t382, t395, t399, t403]),
-        ::nalgebra::SMatrix::<
-            T,
-            NQ,
-            NA,
-        >::from_row_slice(
-            &[
-                k.k[27],
-                ::nalgebra::convert::<f64, T>(0f64),
-                t358,
-                t370,
-                t362,
-                t374,
-                t366,
-                t378,
-            ],
-        ),
+        ::nalgebra::SMatrix::<T, NQ, NA>::from_row_slice(&[
+            k.k[27],
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t358,
+            t370,
+            t362,
+            t374,
+            t366,
+            t378,
+        ]),
     )
 }
 /// tau = M qdd + C + G a.
@@ -2149,26 +2126,28 @@ pub fn actuation<T: ::nalgebra::RealField + Copy>(
 ) -> ::nalgebra::SMatrix<T, NQ, NU> {
     let _ = q;
     let _ = r;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NU,
-    >::from_row_slice(
-        &[
-            k.k[29],
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            k.k[30],
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            k.k[29],
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            k.k[29],
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NQ, NU>::from_row_slice(&[
+        k.k[29],
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        k.k[30],
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        k.k[29],
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        k.k[29],
+    ])
 }
 /// qdd = M^-1 (B u - C - G a), through an unrolled block LDL^T factorization of M.
 pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
@@ -5817,110 +5796,146 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t3140 = -t3112;
     (
         ::nalgebra::SVector::<T, NQ>::from_column_slice(&[t469, t473, t462, t465]),
-        ::nalgebra::SMatrix::<
-            T,
-            NX,
-            NX,
-        >::from_row_slice(
-            &[
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(1f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(1f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(1f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(1f64),
-                t1002,
-                t1613,
-                t2199,
-                t2779,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t2915,
-                t3003,
-                t3090,
-                t1010,
-                t1621,
-                t3136,
-                t2787,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t2919,
-                t3007,
-                t3094,
-                t987,
-                t1598,
-                t2184,
-                t2764,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t2908,
-                t2996,
-                t3083,
-                t994,
-                t1605,
-                t2191,
-                t2771,
-                ::nalgebra::convert::<f64, T>(0f64),
-                t2911,
-                t2999,
-                t3086,
-            ],
-        ),
-        ::nalgebra::SMatrix::<
-            T,
-            NX,
-            NU,
-        >::from_row_slice(
-            &[
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                ::nalgebra::convert::<f64, T>(0f64),
-                t3116,
-                t3125,
-                t3137,
-                t3120,
-                t3128,
-                t3138,
-                t3109,
-                t3139,
-                t3122,
-                t3140,
-                t3122,
-                t3129,
-            ],
-        ),
+        ::nalgebra::SMatrix::<T, NX, NX>::from_row_slice(&[
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(1f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(1f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(1f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(1f64),
+            t1002,
+            t1613,
+            t2199,
+            t2779,
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t2915,
+            t3003,
+            t3090,
+            t1010,
+            t1621,
+            t3136,
+            t2787,
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t2919,
+            t3007,
+            t3094,
+            t987,
+            t1598,
+            t2184,
+            t2764,
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t2908,
+            t2996,
+            t3083,
+            t994,
+            t1605,
+            t2191,
+            t2771,
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t2911,
+            t2999,
+            t3086,
+        ]),
+        ::nalgebra::SMatrix::<T, NX, NU>::from_row_slice(&[
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            ::nalgebra::convert::<f64,
+            T>(0f64),
+            t3116,
+            t3125,
+            t3137,
+            t3120,
+            t3128,
+            t3138,
+            t3109,
+            t3139,
+            t3122,
+            t3140,
+            t3122,
+            t3129,
+        ]),
     )
 }
 /// every point's position in the base frame, NP x 2, row-major: com first, then the model's points.
@@ -6024,13 +6039,17 @@ pub fn points<T: ::nalgebra::RealField + Copy>(
     let t91 = k.k[55] + t90;
     let t92 = t10 + t59;
     let t93 = t91 - t92;
-    ::nalgebra::SMatrix::<
-        T,
-        NP,
-        2,
-    >::from_row_slice(
-        &[t73, t85, t89, t93, t11, k.k[55], t11, ::nalgebra::convert::<f64, T>(0f64)],
-    )
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[
+        t73,
+        t85,
+        t89,
+        t93,
+        t11,
+        k.k[55],
+        t11,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+    ])
 }
 /// J = d(points)/d(q, r), 2 NP x (NQ + NR), row-major: row 2 i + c is coordinate c of point i, the q columns then the r columns, so that pd = J (qd, rd).
 pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
@@ -6192,46 +6211,56 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     let t150 = t8 + t149;
     let t151 = t60 * t90;
     let t152 = -t146;
-    ::nalgebra::SMatrix::<
-        T,
-        NP2,
-        NV,
-    >::from_row_slice(
-        &[
-            k.k[62],
-            t121,
-            t125,
-            t129,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t133,
-            t137,
-            t141,
-            k.k[59],
-            t143,
-            t145,
-            t152,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t148,
-            t150,
-            t151,
-            k.k[59],
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            k.k[59],
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NP2, NV>::from_row_slice(&[
+        k.k[62],
+        t121,
+        t125,
+        t129,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t133,
+        t137,
+        t141,
+        k.k[59],
+        t143,
+        t145,
+        t152,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t148,
+        t150,
+        t151,
+        k.k[59],
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        k.k[59],
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+    ])
 }
 /// Jdot (qd, rd), NP x 2: each point's acceleration when qdd = 0 and rdd = 0.
 pub fn point_bias<T: ::nalgebra::RealField + Copy>(
@@ -6433,22 +6462,20 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     let t187 = t171 - t186;
     let t188 = t60 * t133;
     let t189 = t173 + t188;
-    ::nalgebra::SMatrix::<
-        T,
-        NP,
-        2,
-    >::from_row_slice(
-        &[
-            t181,
-            t185,
-            t187,
-            t189,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[
+        t181,
+        t185,
+        t187,
+        t189,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+    ])
 }
 /// the kinetic energy T and the potential V = sum of m (a1 x + a2 y) in the field.
 pub fn energy<T: ::nalgebra::RealField + Copy>(
@@ -6768,642 +6795,906 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
     let t40 = t22 * t25;
     let t41 = t37 + t39;
     let t42 = t38 - t40;
-    let t43 = ::nalgebra::convert::<f64, T>(0.0729f64)
-        * ::nalgebra::convert::<f64, T>(0.0729f64);
-    let t44 = t25 * t43;
-    let t45 = ::nalgebra::convert::<f64, T>(1f64) / t44;
-    let t46 = t37 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t47 = t38 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t48 = ::nalgebra::convert::<f64, T>(0.0729f64) * t45;
-    let t49 = t46 * t48;
-    let t50 = t47 * t48;
-    let t51 = t41 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t52 = t42 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t53 = t48 * t51;
-    let t54 = t48 * t52;
-    let t55 = ::nalgebra::convert::<f64, T>(0.27f64) * t50;
-    let t56 = ::nalgebra::convert::<f64, T>(0.27f64) * t49;
-    let t57 = t16 + t17;
-    let t58 = t10 - t57;
-    let t59 = t13 - t12;
-    let t60 = ::nalgebra::convert::<f64, T>(0.27f64) * t54;
-    let t61 = ::nalgebra::convert::<f64, T>(0.27f64) * t53;
-    let t62 = t55 * t61;
-    let t63 = t56 * t60;
-    let t64 = t62 - t63;
-    let t65 = ::nalgebra::convert::<f64, T>(1f64) / t64;
-    let t66 = t61 * t65;
-    let t67 = t60 * t65;
-    let t68 = t56 * t65;
-    let t69 = t55 * t65;
+    let t43 = t25 * ::nalgebra::convert::<f64, T>(0.00531441f64);
+    let t44 = ::nalgebra::convert::<f64, T>(1f64) / t43;
+    let t45 = t37 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t46 = t38 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t47 = ::nalgebra::convert::<f64, T>(0.0729f64) * t44;
+    let t48 = t45 * t47;
+    let t49 = t46 * t47;
+    let t50 = t41 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t51 = t42 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t52 = t47 * t50;
+    let t53 = t47 * t51;
+    let t54 = ::nalgebra::convert::<f64, T>(0.27f64) * t49;
+    let t55 = ::nalgebra::convert::<f64, T>(0.27f64) * t48;
+    let t56 = t16 + t17;
+    let t57 = t10 - t56;
+    let t58 = t13 - t12;
+    let t59 = ::nalgebra::convert::<f64, T>(0.27f64) * t53;
+    let t60 = ::nalgebra::convert::<f64, T>(0.27f64) * t52;
+    let t61 = t54 * t60;
+    let t62 = t55 * t59;
+    let t63 = t61 - t62;
+    let t64 = ::nalgebra::convert::<f64, T>(1f64) / t63;
+    let t65 = t60 * t64;
+    let t66 = t59 * t64;
+    let t67 = t55 * t64;
+    let t68 = t54 * t64;
+    let t69 = t57 * t65;
     let t70 = t58 * t66;
-    let t71 = t59 * t67;
-    let t72 = t70 + t71;
+    let t71 = t69 + t70;
+    let t72 = t57 * t67;
     let t73 = t58 * t68;
-    let t74 = t59 * t69;
-    let t75 = t73 + t74;
-    let t76 = t10 * t66;
-    let t77 = t8 * t67;
-    let t78 = t76 + t77;
-    let t79 = t10 * t68;
-    let t80 = t8 * t69;
-    let t81 = t79 + t80;
-    let t82 = t17 * t66;
-    let t83 = t12 * t67;
-    let t84 = t82 + t83;
-    let t85 = t17 * t68;
-    let t86 = t12 * t69;
-    let t87 = t85 + t86;
-    let t88 = t72 * qd[1];
-    let t89 = t78 * qd[2];
-    let t90 = t88 + t89;
-    let t91 = t84 * qd[3];
-    let t92 = t90 - t91;
-    let t93 = t75 * qd[1];
-    let t94 = t81 * qd[2];
-    let t95 = t93 + t94;
-    let t96 = t87 * qd[3];
-    let t97 = t95 - t96;
-    let t98 = t92 * t92;
-    let t99 = qd[1] + qd[2];
-    let t100 = t99 * t99;
-    let t101 = qd[1] * qd[1];
-    let t102 = qd[1] + qd[3];
-    let t103 = t102 * t102;
-    let t104 = t97 * t97;
-    let t105 = t53 * t104;
-    let t106 = t54 * t104;
-    let t107 = t10 * t100;
-    let t108 = t55 * t98;
-    let t109 = t107 - t108;
-    let t110 = t8 * t100;
-    let t111 = t11 * t101;
-    let t112 = t12 * t103;
-    let t113 = t110 + t111;
-    let t114 = t16 * t101;
-    let t115 = t17 * t103;
-    let t116 = t114 + t115;
-    let t117 = t56 * t98;
-    let t118 = t113 + t117;
-    let t119 = t112 - t118;
-    let t120 = t109 - t116;
+    let t74 = t72 + t73;
+    let t75 = t10 * t65;
+    let t76 = t8 * t66;
+    let t77 = t75 + t76;
+    let t78 = t10 * t67;
+    let t79 = t8 * t68;
+    let t80 = t78 + t79;
+    let t81 = t17 * t65;
+    let t82 = t12 * t66;
+    let t83 = t81 + t82;
+    let t84 = t17 * t67;
+    let t85 = t12 * t68;
+    let t86 = t84 + t85;
+    let t87 = t71 * qd[1];
+    let t88 = t77 * qd[2];
+    let t89 = t87 + t88;
+    let t90 = t83 * qd[3];
+    let t91 = t89 - t90;
+    let t92 = t74 * qd[1];
+    let t93 = t80 * qd[2];
+    let t94 = t92 + t93;
+    let t95 = t86 * qd[3];
+    let t96 = t94 - t95;
+    let t97 = t91 * t91;
+    let t98 = qd[1] + qd[2];
+    let t99 = t98 * t98;
+    let t100 = qd[1] * qd[1];
+    let t101 = qd[1] + qd[3];
+    let t102 = t101 * t101;
+    let t103 = t96 * t96;
+    let t104 = t52 * t103;
+    let t105 = t53 * t103;
+    let t106 = t10 * t99;
+    let t107 = t54 * t97;
+    let t108 = t106 - t107;
+    let t109 = t8 * t99;
+    let t110 = t11 * t100;
+    let t111 = t12 * t102;
+    let t112 = t109 + t110;
+    let t113 = t16 * t100;
+    let t114 = t17 * t102;
+    let t115 = t113 + t114;
+    let t116 = t55 * t97;
+    let t117 = t112 + t116;
+    let t118 = t111 - t117;
+    let t119 = t108 - t115;
+    let t120 = ::nalgebra::convert::<f64, T>(0.27f64) * t104;
     let t121 = ::nalgebra::convert::<f64, T>(0.27f64) * t105;
-    let t122 = ::nalgebra::convert::<f64, T>(0.27f64) * t106;
+    let t122 = t118 + t120;
     let t123 = t119 + t121;
-    let t124 = t120 + t122;
+    let t124 = t65 * t122;
     let t125 = t66 * t123;
-    let t126 = t67 * t124;
-    let t127 = t125 + t126;
+    let t126 = t124 + t125;
+    let t127 = t67 * t122;
     let t128 = t68 * t123;
-    let t129 = t69 * t124;
-    let t130 = t128 + t129;
-    let t131 = t72 * qdd[1];
-    let t132 = t78 * qdd[2];
-    let t133 = t131 + t132;
-    let t134 = t84 * qdd[3];
-    let t135 = t133 - t134;
-    let t136 = t127 + t135;
-    let t137 = t75 * qdd[1];
-    let t138 = t81 * qdd[2];
-    let t139 = t137 + t138;
-    let t140 = t87 * qdd[3];
-    let t141 = t139 - t140;
-    let t142 = t130 + t141;
-    let t143 = qdd[1] + qdd[2];
-    let t144 = qdd[1] + qdd[3];
-    let t145 = t50 * t136;
-    let t146 = t49 * t98;
-    let t147 = t145 + t146;
-    let t148 = q[2].sin();
-    let t149 = q[2].cos();
-    let t150 = t0 * t149;
-    let t151 = t1 * t148;
-    let t152 = t150 - t151;
-    let t153 = t143 * t152;
-    let t154 = t1 * t149;
-    let t155 = t0 * t148;
-    let t156 = t154 + t155;
-    let t157 = t100 * t156;
-    let t158 = t157 - t153;
-    let t159 = t0 * qdd[1];
-    let t160 = t1 * t101;
-    let t161 = t159 - t160;
-    let t162 = t1 * qdd[1];
-    let t163 = t0 * t101;
-    let t164 = t162 + t163;
-    let t165 = q[3].sin();
-    let t166 = q[3].cos();
-    let t167 = t0 * t166;
-    let t168 = t1 * t165;
-    let t169 = t167 - t168;
-    let t170 = t144 * t169;
-    let t171 = t1 * t166;
-    let t172 = t0 * t165;
-    let t173 = t171 + t172;
-    let t174 = t103 * t173;
-    let t175 = t170 - t174;
-    let t176 = t54 * t142;
-    let t177 = t105 + t176;
-    let t178 = t50 * qdd[0];
-    let t179 = t1 * t50;
-    let t180 = t0 * t49;
-    let t181 = t179 + t180;
-    let t182 = t0 * t50;
-    let t183 = t1 * t49;
-    let t184 = t183 - t182;
-    let t185 = t149 * t184;
-    let t186 = t148 * t181;
-    let t187 = t185 + t186;
-    let t188 = t143 * t187;
-    let t189 = t148 * t184;
-    let t190 = t149 * t181;
-    let t191 = t189 - t190;
-    let t192 = t100 * t191;
-    let t193 = t188 - t192;
-    let t194 = qdd[1] * t184;
-    let t195 = t101 * t181;
-    let t196 = t194 + t195;
-    let t197 = qdd[1] * t181;
-    let t198 = t101 * t184;
-    let t199 = t198 - t197;
-    let t200 = t166 * t184;
-    let t201 = t165 * t181;
-    let t202 = t200 + t201;
-    let t203 = t144 * t202;
-    let t204 = t165 * t184;
-    let t205 = t166 * t181;
-    let t206 = t204 - t205;
-    let t207 = t103 * t206;
-    let t208 = t207 - t203;
-    let t209 = t50 * a[0];
-    let t210 = t49 * a[1];
-    let t211 = t210 - t209;
-    let t212 = qdd[0] * t152;
-    let t213 = t136 * t187;
-    let t214 = t98 * t191;
-    let t215 = t213 + t214;
-    let t216 = qdd[1] * t149;
-    let t217 = t101 * t148;
-    let t218 = t216 + t217;
-    let t219 = qdd[1] * t148;
-    let t220 = t101 * t149;
-    let t221 = t219 - t220;
-    let t222 = t149 * t166;
-    let t223 = t148 * t165;
-    let t224 = t222 + t223;
-    let t225 = t144 * t224;
-    let t226 = t148 * t166;
-    let t227 = t149 * t165;
-    let t228 = t226 - t227;
-    let t229 = t103 * t228;
-    let t230 = t225 + t229;
-    let t231 = a[0] * t152;
-    let t232 = a[1] * t156;
-    let t233 = t231 + t232;
-    let t234 = t0 * qdd[0];
-    let t235 = t1 * qdd[0];
-    let t236 = t136 * t184;
-    let t237 = t98 * t181;
-    let t238 = t236 - t237;
-    let t239 = t136 * t181;
-    let t240 = t98 * t184;
-    let t241 = t239 + t240;
-    let t242 = t143 * t149;
-    let t243 = t100 * t148;
-    let t244 = t243 - t242;
-    let t245 = t143 * t148;
-    let t246 = t100 * t149;
-    let t247 = t245 + t246;
-    let t248 = t144 * t165;
-    let t249 = t103 * t166;
-    let t250 = t248 + t249;
-    let t251 = t0 * a[0];
-    let t252 = t1 * a[1];
-    let t253 = t251 + t252;
-    let t254 = t1 * a[0];
-    let t255 = t0 * a[1];
-    let t256 = t255 - t254;
-    let t257 = qdd[0] * t169;
-    let t258 = t136 * t202;
-    let t259 = t98 * t206;
-    let t260 = t258 + t259;
-    let t261 = t143 * t224;
-    let t262 = t100 * t228;
-    let t263 = t262 - t261;
-    let t264 = qdd[1] * t165;
-    let t265 = t101 * t166;
-    let t266 = t265 - t264;
-    let t267 = a[0] * t169;
-    let t268 = a[1] * t173;
-    let t269 = t267 + t268;
-    let t270 = t54 * qdd[0];
-    let t271 = t54 * a[0];
-    let t272 = t53 * a[1];
-    let t273 = t272 - t271;
-    let t274 = t244 - t218;
-    let t275 = t221 + t247;
-    let t276 = t263 - t230;
-    let t277 = t266 - t250;
-    let t278 = t72 * t178;
-    let t279 = t78 * t178;
-    let t280 = t84 * t178;
-    let t281 = t75 * t270;
-    let t282 = t81 * t270;
-    let t283 = t87 * t270;
-    let t284 = t72 * t136;
-    let t285 = t78 * t136;
-    let t286 = t84 * t136;
-    let t287 = t72 * t193;
-    let t288 = t215 + t287;
-    let t289 = t78 * t193;
-    let t290 = t215 + t289;
-    let t291 = t84 * t193;
-    let t292 = t72 * t196;
-    let t293 = t238 + t292;
-    let t294 = t78 * t196;
-    let t295 = t84 * t196;
-    let t296 = t72 * t199;
-    let t297 = t241 - t296;
-    let t298 = t78 * t199;
-    let t299 = t84 * t199;
-    let t300 = t72 * t208;
-    let t301 = t300 - t260;
-    let t302 = t78 * t208;
-    let t303 = t84 * t208;
-    let t304 = t260 + t303;
-    let t305 = t75 * t142;
-    let t306 = t81 * t142;
-    let t307 = t87 * t142;
-    let t308 = t72 * t211;
-    let t309 = t78 * t211;
-    let t310 = t84 * t211;
-    let t311 = t75 * t273;
-    let t312 = t81 * t273;
-    let t313 = t87 * t273;
-    let t314 = -a[0];
-    let t315 = -t212;
-    let t316 = -t284;
-    let t317 = -t293;
-    let t318 = -t143;
-    let t319 = -t305;
-    let t320 = -t253;
-    let t321 = -t269;
-    let t322 = -t285;
-    let t323 = -t294;
-    let t324 = -t298;
-    let t325 = -t218;
-    let t326 = -t230;
-    let t327 = -t306;
-    let t328 = -t280;
-    let t329 = -t283;
-    let t330 = -t291;
-    let t331 = -t304;
-    let t332 = -t310;
-    let t333 = -t313;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NK,
-    >::from_row_slice(
-        &[
-            qdd[0],
-            t147,
-            t158,
-            t161,
-            t164,
-            t175,
-            t177,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t314,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t278,
-            t315,
-            t234,
-            t235,
-            t257,
-            t281,
-            t316,
-            t288,
-            t317,
-            t297,
-            t301,
-            t318,
-            t274,
-            t275,
-            t276,
-            qdd[1],
-            t277,
-            t144,
-            t319,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t320,
-            t233,
-            t321,
-            t256,
-            t308,
-            t311,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t279,
-            t315,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t282,
-            t322,
-            t290,
-            t323,
-            t324,
-            t302,
-            t318,
-            t325,
-            t221,
-            t326,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t327,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t233,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t309,
-            t312,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t328,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t257,
-            t329,
-            t286,
-            t330,
-            t295,
-            t299,
-            t331,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t263,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t266,
-            t144,
-            t307,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t321,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t332,
-            t333,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-        ],
-    )
+    let t129 = t127 + t128;
+    let t130 = t71 * qdd[1];
+    let t131 = t77 * qdd[2];
+    let t132 = t130 + t131;
+    let t133 = t83 * qdd[3];
+    let t134 = t132 - t133;
+    let t135 = t126 + t134;
+    let t136 = t74 * qdd[1];
+    let t137 = t80 * qdd[2];
+    let t138 = t136 + t137;
+    let t139 = t86 * qdd[3];
+    let t140 = t138 - t139;
+    let t141 = t129 + t140;
+    let t142 = qdd[1] + qdd[2];
+    let t143 = qdd[1] + qdd[3];
+    let t144 = t49 * t135;
+    let t145 = t48 * t97;
+    let t146 = t144 + t145;
+    let t147 = q[2].sin();
+    let t148 = q[2].cos();
+    let t149 = t0 * t148;
+    let t150 = t1 * t147;
+    let t151 = t149 - t150;
+    let t152 = t142 * t151;
+    let t153 = t1 * t148;
+    let t154 = t0 * t147;
+    let t155 = t153 + t154;
+    let t156 = t99 * t155;
+    let t157 = t156 - t152;
+    let t158 = t0 * qdd[1];
+    let t159 = t1 * t100;
+    let t160 = t158 - t159;
+    let t161 = t1 * qdd[1];
+    let t162 = t0 * t100;
+    let t163 = t161 + t162;
+    let t164 = q[3].sin();
+    let t165 = q[3].cos();
+    let t166 = t0 * t165;
+    let t167 = t1 * t164;
+    let t168 = t166 - t167;
+    let t169 = t143 * t168;
+    let t170 = t1 * t165;
+    let t171 = t0 * t164;
+    let t172 = t170 + t171;
+    let t173 = t102 * t172;
+    let t174 = t169 - t173;
+    let t175 = t53 * t141;
+    let t176 = t104 + t175;
+    let t177 = t49 * qdd[0];
+    let t178 = t1 * t49;
+    let t179 = t0 * t48;
+    let t180 = t178 + t179;
+    let t181 = t0 * t49;
+    let t182 = t1 * t48;
+    let t183 = t182 - t181;
+    let t184 = t148 * t183;
+    let t185 = t147 * t180;
+    let t186 = t184 + t185;
+    let t187 = t142 * t186;
+    let t188 = t147 * t183;
+    let t189 = t148 * t180;
+    let t190 = t188 - t189;
+    let t191 = t99 * t190;
+    let t192 = t187 - t191;
+    let t193 = qdd[1] * t183;
+    let t194 = t100 * t180;
+    let t195 = t193 + t194;
+    let t196 = qdd[1] * t180;
+    let t197 = t100 * t183;
+    let t198 = t197 - t196;
+    let t199 = t165 * t183;
+    let t200 = t164 * t180;
+    let t201 = t199 + t200;
+    let t202 = t143 * t201;
+    let t203 = t164 * t183;
+    let t204 = t165 * t180;
+    let t205 = t203 - t204;
+    let t206 = t102 * t205;
+    let t207 = t206 - t202;
+    let t208 = t49 * a[0];
+    let t209 = t48 * a[1];
+    let t210 = t209 - t208;
+    let t211 = qdd[0] * t151;
+    let t212 = t135 * t186;
+    let t213 = t97 * t190;
+    let t214 = t212 + t213;
+    let t215 = qdd[1] * t148;
+    let t216 = t100 * t147;
+    let t217 = t215 + t216;
+    let t218 = qdd[1] * t147;
+    let t219 = t100 * t148;
+    let t220 = t218 - t219;
+    let t221 = t148 * t165;
+    let t222 = t147 * t164;
+    let t223 = t221 + t222;
+    let t224 = t143 * t223;
+    let t225 = t147 * t165;
+    let t226 = t148 * t164;
+    let t227 = t225 - t226;
+    let t228 = t102 * t227;
+    let t229 = t224 + t228;
+    let t230 = a[0] * t151;
+    let t231 = a[1] * t155;
+    let t232 = t230 + t231;
+    let t233 = t0 * qdd[0];
+    let t234 = t1 * qdd[0];
+    let t235 = t135 * t183;
+    let t236 = t97 * t180;
+    let t237 = t235 - t236;
+    let t238 = t135 * t180;
+    let t239 = t97 * t183;
+    let t240 = t238 + t239;
+    let t241 = t142 * t148;
+    let t242 = t99 * t147;
+    let t243 = t242 - t241;
+    let t244 = t142 * t147;
+    let t245 = t99 * t148;
+    let t246 = t244 + t245;
+    let t247 = t143 * t164;
+    let t248 = t102 * t165;
+    let t249 = t247 + t248;
+    let t250 = t0 * a[0];
+    let t251 = t1 * a[1];
+    let t252 = t250 + t251;
+    let t253 = t1 * a[0];
+    let t254 = t0 * a[1];
+    let t255 = t254 - t253;
+    let t256 = qdd[0] * t168;
+    let t257 = t135 * t201;
+    let t258 = t97 * t205;
+    let t259 = t257 + t258;
+    let t260 = t142 * t223;
+    let t261 = t99 * t227;
+    let t262 = t261 - t260;
+    let t263 = qdd[1] * t164;
+    let t264 = t100 * t165;
+    let t265 = t264 - t263;
+    let t266 = a[0] * t168;
+    let t267 = a[1] * t172;
+    let t268 = t266 + t267;
+    let t269 = t53 * qdd[0];
+    let t270 = t53 * a[0];
+    let t271 = t52 * a[1];
+    let t272 = t271 - t270;
+    let t273 = t243 - t217;
+    let t274 = t220 + t246;
+    let t275 = t262 - t229;
+    let t276 = t265 - t249;
+    let t277 = t71 * t177;
+    let t278 = t77 * t177;
+    let t279 = t83 * t177;
+    let t280 = t74 * t269;
+    let t281 = t80 * t269;
+    let t282 = t86 * t269;
+    let t283 = t71 * t135;
+    let t284 = t77 * t135;
+    let t285 = t83 * t135;
+    let t286 = t71 * t192;
+    let t287 = t214 + t286;
+    let t288 = t77 * t192;
+    let t289 = t214 + t288;
+    let t290 = t83 * t192;
+    let t291 = t71 * t195;
+    let t292 = t237 + t291;
+    let t293 = t77 * t195;
+    let t294 = t83 * t195;
+    let t295 = t71 * t198;
+    let t296 = t240 - t295;
+    let t297 = t77 * t198;
+    let t298 = t83 * t198;
+    let t299 = t71 * t207;
+    let t300 = t299 - t259;
+    let t301 = t77 * t207;
+    let t302 = t83 * t207;
+    let t303 = t259 + t302;
+    let t304 = t74 * t141;
+    let t305 = t80 * t141;
+    let t306 = t86 * t141;
+    let t307 = t71 * t210;
+    let t308 = t77 * t210;
+    let t309 = t83 * t210;
+    let t310 = t74 * t272;
+    let t311 = t80 * t272;
+    let t312 = t86 * t272;
+    let t313 = -a[0];
+    let t314 = -t211;
+    let t315 = -t283;
+    let t316 = -t292;
+    let t317 = -t142;
+    let t318 = -t304;
+    let t319 = -t252;
+    let t320 = -t268;
+    let t321 = -t284;
+    let t322 = -t293;
+    let t323 = -t297;
+    let t324 = -t217;
+    let t325 = -t229;
+    let t326 = -t305;
+    let t327 = -t279;
+    let t328 = -t282;
+    let t329 = -t290;
+    let t330 = -t303;
+    let t331 = -t309;
+    let t332 = -t312;
+    ::nalgebra::SMatrix::<T, NQ, NK>::from_row_slice(&[
+        qdd[0],
+        t146,
+        t157,
+        t160,
+        t163,
+        t174,
+        t176,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t313,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t277,
+        t314,
+        t233,
+        t234,
+        t256,
+        t280,
+        t315,
+        t287,
+        t316,
+        t296,
+        t300,
+        t317,
+        t273,
+        t274,
+        t275,
+        qdd[1],
+        t276,
+        t143,
+        t318,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t319,
+        t232,
+        t320,
+        t255,
+        t307,
+        t310,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t278,
+        t314,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t281,
+        t321,
+        t289,
+        t322,
+        t323,
+        t301,
+        t317,
+        t324,
+        t220,
+        t325,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t326,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t232,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t308,
+        t311,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t327,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t256,
+        t328,
+        t285,
+        t329,
+        t294,
+        t298,
+        t330,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t262,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t265,
+        t143,
+        t306,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t320,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t331,
+        t332,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+    ])
 }
 /// Yb with tau = Yb beta, NQ x NB, row-major: the columns of Y that data can tell apart.
 pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
@@ -7459,441 +7750,468 @@ pub fn base_regressor<T: ::nalgebra::RealField + Copy>(
     let t40 = t22 * t25;
     let t41 = t37 + t39;
     let t42 = t38 - t40;
-    let t43 = ::nalgebra::convert::<f64, T>(0.0729f64)
-        * ::nalgebra::convert::<f64, T>(0.0729f64);
-    let t44 = t25 * t43;
-    let t45 = ::nalgebra::convert::<f64, T>(1f64) / t44;
-    let t46 = t37 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t47 = t38 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t48 = ::nalgebra::convert::<f64, T>(0.0729f64) * t45;
-    let t49 = t46 * t48;
-    let t50 = t47 * t48;
-    let t51 = t41 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t52 = t42 * ::nalgebra::convert::<f64, T>(0.27f64);
-    let t53 = t48 * t51;
-    let t54 = t48 * t52;
-    let t55 = ::nalgebra::convert::<f64, T>(0.27f64) * t50;
-    let t56 = ::nalgebra::convert::<f64, T>(0.27f64) * t49;
-    let t57 = t16 + t17;
-    let t58 = t10 - t57;
-    let t59 = t13 - t12;
-    let t60 = ::nalgebra::convert::<f64, T>(0.27f64) * t54;
-    let t61 = ::nalgebra::convert::<f64, T>(0.27f64) * t53;
-    let t62 = t55 * t61;
-    let t63 = t56 * t60;
-    let t64 = t62 - t63;
-    let t65 = ::nalgebra::convert::<f64, T>(1f64) / t64;
-    let t66 = t61 * t65;
-    let t67 = t60 * t65;
-    let t68 = t56 * t65;
-    let t69 = t55 * t65;
+    let t43 = t25 * ::nalgebra::convert::<f64, T>(0.00531441f64);
+    let t44 = ::nalgebra::convert::<f64, T>(1f64) / t43;
+    let t45 = t37 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t46 = t38 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t47 = ::nalgebra::convert::<f64, T>(0.0729f64) * t44;
+    let t48 = t45 * t47;
+    let t49 = t46 * t47;
+    let t50 = t41 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t51 = t42 * ::nalgebra::convert::<f64, T>(0.27f64);
+    let t52 = t47 * t50;
+    let t53 = t47 * t51;
+    let t54 = ::nalgebra::convert::<f64, T>(0.27f64) * t49;
+    let t55 = ::nalgebra::convert::<f64, T>(0.27f64) * t48;
+    let t56 = t16 + t17;
+    let t57 = t10 - t56;
+    let t58 = t13 - t12;
+    let t59 = ::nalgebra::convert::<f64, T>(0.27f64) * t53;
+    let t60 = ::nalgebra::convert::<f64, T>(0.27f64) * t52;
+    let t61 = t54 * t60;
+    let t62 = t55 * t59;
+    let t63 = t61 - t62;
+    let t64 = ::nalgebra::convert::<f64, T>(1f64) / t63;
+    let t65 = t60 * t64;
+    let t66 = t59 * t64;
+    let t67 = t55 * t64;
+    let t68 = t54 * t64;
+    let t69 = t57 * t65;
     let t70 = t58 * t66;
-    let t71 = t59 * t67;
-    let t72 = t70 + t71;
+    let t71 = t69 + t70;
+    let t72 = t57 * t67;
     let t73 = t58 * t68;
-    let t74 = t59 * t69;
-    let t75 = t73 + t74;
-    let t76 = t10 * t66;
-    let t77 = t8 * t67;
-    let t78 = t76 + t77;
-    let t79 = t10 * t68;
-    let t80 = t8 * t69;
-    let t81 = t79 + t80;
-    let t82 = t17 * t66;
-    let t83 = t12 * t67;
-    let t84 = t82 + t83;
-    let t85 = t17 * t68;
-    let t86 = t12 * t69;
-    let t87 = t85 + t86;
-    let t88 = t72 * qd[1];
-    let t89 = t78 * qd[2];
-    let t90 = t88 + t89;
-    let t91 = t84 * qd[3];
-    let t92 = t90 - t91;
-    let t93 = t75 * qd[1];
-    let t94 = t81 * qd[2];
-    let t95 = t93 + t94;
-    let t96 = t87 * qd[3];
-    let t97 = t95 - t96;
-    let t98 = t92 * t92;
-    let t99 = qd[1] + qd[2];
-    let t100 = t99 * t99;
-    let t101 = qd[1] * qd[1];
-    let t102 = qd[1] + qd[3];
-    let t103 = t102 * t102;
-    let t104 = t97 * t97;
-    let t105 = t53 * t104;
-    let t106 = t54 * t104;
-    let t107 = t10 * t100;
-    let t108 = t55 * t98;
-    let t109 = t107 - t108;
-    let t110 = t8 * t100;
-    let t111 = t11 * t101;
-    let t112 = t12 * t103;
-    let t113 = t110 + t111;
-    let t114 = t16 * t101;
-    let t115 = t17 * t103;
-    let t116 = t114 + t115;
-    let t117 = t56 * t98;
-    let t118 = t113 + t117;
-    let t119 = t112 - t118;
-    let t120 = t109 - t116;
+    let t74 = t72 + t73;
+    let t75 = t10 * t65;
+    let t76 = t8 * t66;
+    let t77 = t75 + t76;
+    let t78 = t10 * t67;
+    let t79 = t8 * t68;
+    let t80 = t78 + t79;
+    let t81 = t17 * t65;
+    let t82 = t12 * t66;
+    let t83 = t81 + t82;
+    let t84 = t17 * t67;
+    let t85 = t12 * t68;
+    let t86 = t84 + t85;
+    let t87 = t71 * qd[1];
+    let t88 = t77 * qd[2];
+    let t89 = t87 + t88;
+    let t90 = t83 * qd[3];
+    let t91 = t89 - t90;
+    let t92 = t74 * qd[1];
+    let t93 = t80 * qd[2];
+    let t94 = t92 + t93;
+    let t95 = t86 * qd[3];
+    let t96 = t94 - t95;
+    let t97 = t91 * t91;
+    let t98 = qd[1] + qd[2];
+    let t99 = t98 * t98;
+    let t100 = qd[1] * qd[1];
+    let t101 = qd[1] + qd[3];
+    let t102 = t101 * t101;
+    let t103 = t96 * t96;
+    let t104 = t52 * t103;
+    let t105 = t53 * t103;
+    let t106 = t10 * t99;
+    let t107 = t54 * t97;
+    let t108 = t106 - t107;
+    let t109 = t8 * t99;
+    let t110 = t11 * t100;
+    let t111 = t12 * t102;
+    let t112 = t109 + t110;
+    let t113 = t16 * t100;
+    let t114 = t17 * t102;
+    let t115 = t113 + t114;
+    let t116 = t55 * t97;
+    let t117 = t112 + t116;
+    let t118 = t111 - t117;
+    let t119 = t108 - t115;
+    let t120 = ::nalgebra::convert::<f64, T>(0.27f64) * t104;
     let t121 = ::nalgebra::convert::<f64, T>(0.27f64) * t105;
-    let t122 = ::nalgebra::convert::<f64, T>(0.27f64) * t106;
+    let t122 = t118 + t120;
     let t123 = t119 + t121;
-    let t124 = t120 + t122;
+    let t124 = t65 * t122;
     let t125 = t66 * t123;
-    let t126 = t67 * t124;
-    let t127 = t125 + t126;
-    let t128 = t72 * qdd[1];
-    let t129 = t78 * qdd[2];
-    let t130 = t128 + t129;
-    let t131 = t84 * qdd[3];
-    let t132 = t130 - t131;
-    let t133 = t127 + t132;
-    let t134 = qdd[1] + qdd[2];
-    let t135 = qdd[1] + qdd[3];
-    let t136 = t50 * t133;
-    let t137 = t49 * t98;
-    let t138 = t136 + t137;
-    let t139 = q[2].sin();
-    let t140 = q[2].cos();
-    let t141 = t0 * t140;
-    let t142 = t1 * t139;
-    let t143 = t141 - t142;
-    let t144 = t134 * t143;
-    let t145 = t1 * t140;
-    let t146 = t0 * t139;
-    let t147 = t145 + t146;
-    let t148 = t100 * t147;
-    let t149 = t148 - t144;
-    let t150 = t0 * qdd[1];
-    let t151 = t1 * t101;
-    let t152 = t150 - t151;
-    let t153 = t1 * qdd[1];
-    let t154 = t0 * t101;
-    let t155 = t153 + t154;
-    let t156 = q[3].sin();
-    let t157 = q[3].cos();
-    let t158 = t0 * t157;
-    let t159 = t1 * t156;
-    let t160 = t158 - t159;
-    let t161 = t135 * t160;
-    let t162 = t1 * t157;
-    let t163 = t0 * t156;
-    let t164 = t162 + t163;
-    let t165 = t103 * t164;
-    let t166 = t161 - t165;
-    let t167 = t50 * qdd[0];
-    let t168 = t1 * t50;
-    let t169 = t0 * t49;
-    let t170 = t168 + t169;
-    let t171 = t0 * t50;
-    let t172 = t1 * t49;
-    let t173 = t172 - t171;
-    let t174 = t140 * t173;
-    let t175 = t139 * t170;
-    let t176 = t174 + t175;
-    let t177 = t134 * t176;
-    let t178 = t139 * t173;
-    let t179 = t140 * t170;
-    let t180 = t178 - t179;
-    let t181 = t100 * t180;
-    let t182 = t177 - t181;
-    let t183 = qdd[1] * t173;
-    let t184 = t101 * t170;
-    let t185 = t183 + t184;
-    let t186 = qdd[1] * t170;
-    let t187 = t101 * t173;
-    let t188 = t187 - t186;
-    let t189 = t157 * t173;
-    let t190 = t156 * t170;
-    let t191 = t189 + t190;
-    let t192 = t135 * t191;
-    let t193 = t156 * t173;
-    let t194 = t157 * t170;
-    let t195 = t193 - t194;
-    let t196 = t103 * t195;
-    let t197 = t196 - t192;
-    let t198 = t50 * a[0];
-    let t199 = t49 * a[1];
-    let t200 = t199 - t198;
-    let t201 = qdd[0] * t143;
-    let t202 = t133 * t176;
-    let t203 = t98 * t180;
-    let t204 = t202 + t203;
-    let t205 = qdd[1] * t140;
-    let t206 = t101 * t139;
-    let t207 = t205 + t206;
-    let t208 = qdd[1] * t139;
-    let t209 = t101 * t140;
-    let t210 = t208 - t209;
-    let t211 = t140 * t157;
-    let t212 = t139 * t156;
-    let t213 = t211 + t212;
-    let t214 = t135 * t213;
-    let t215 = t139 * t157;
-    let t216 = t140 * t156;
-    let t217 = t215 - t216;
-    let t218 = t103 * t217;
-    let t219 = t214 + t218;
-    let t220 = a[0] * t143;
-    let t221 = a[1] * t147;
-    let t222 = t220 + t221;
-    let t223 = t0 * qdd[0];
-    let t224 = t1 * qdd[0];
-    let t225 = t133 * t173;
-    let t226 = t98 * t170;
-    let t227 = t225 - t226;
-    let t228 = t133 * t170;
-    let t229 = t98 * t173;
-    let t230 = t228 + t229;
-    let t231 = t134 * t140;
-    let t232 = t100 * t139;
-    let t233 = t232 - t231;
-    let t234 = t134 * t139;
-    let t235 = t100 * t140;
-    let t236 = t234 + t235;
-    let t237 = t135 * t156;
-    let t238 = t103 * t157;
-    let t239 = t237 + t238;
-    let t240 = t0 * a[0];
-    let t241 = t1 * a[1];
-    let t242 = t240 + t241;
-    let t243 = t1 * a[0];
-    let t244 = t0 * a[1];
-    let t245 = t244 - t243;
-    let t246 = qdd[0] * t160;
-    let t247 = t133 * t191;
-    let t248 = t98 * t195;
-    let t249 = t247 + t248;
-    let t250 = t134 * t213;
-    let t251 = t100 * t217;
-    let t252 = t251 - t250;
-    let t253 = qdd[1] * t156;
-    let t254 = t101 * t157;
-    let t255 = t254 - t253;
-    let t256 = a[0] * t160;
-    let t257 = a[1] * t164;
-    let t258 = t256 + t257;
-    let t259 = t233 - t207;
-    let t260 = t210 + t236;
-    let t261 = t252 - t219;
-    let t262 = t255 - t239;
-    let t263 = t72 * t167;
-    let t264 = t78 * t167;
-    let t265 = t84 * t167;
-    let t266 = t72 * t133;
-    let t267 = t78 * t133;
-    let t268 = t84 * t133;
-    let t269 = t72 * t182;
-    let t270 = t204 + t269;
-    let t271 = t78 * t182;
-    let t272 = t204 + t271;
-    let t273 = t84 * t182;
-    let t274 = t72 * t185;
-    let t275 = t227 + t274;
-    let t276 = t78 * t185;
-    let t277 = t84 * t185;
-    let t278 = t72 * t188;
-    let t279 = t230 - t278;
-    let t280 = t78 * t188;
-    let t281 = t84 * t188;
-    let t282 = t72 * t197;
-    let t283 = t282 - t249;
-    let t284 = t78 * t197;
-    let t285 = t84 * t197;
-    let t286 = t249 + t285;
-    let t287 = t72 * t200;
-    let t288 = t78 * t200;
-    let t289 = t84 * t200;
-    let t290 = -a[0];
-    let t291 = -t201;
-    let t292 = -t266;
-    let t293 = -t275;
-    let t294 = -t134;
-    let t295 = -t242;
-    let t296 = -t258;
-    let t297 = -t267;
-    let t298 = -t276;
-    let t299 = -t280;
-    let t300 = -t207;
-    let t301 = -t219;
-    let t302 = -t265;
-    let t303 = -t273;
-    let t304 = -t286;
-    let t305 = -t289;
-    ::nalgebra::SMatrix::<
-        T,
-        NQ,
-        NB,
-    >::from_row_slice(
-        &[
-            qdd[0],
-            t138,
-            t149,
-            t152,
-            t155,
-            t166,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t290,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t263,
-            t291,
-            t223,
-            t224,
-            t246,
-            t292,
-            t270,
-            t293,
-            t279,
-            t283,
-            t294,
-            t259,
-            t260,
-            t261,
-            qdd[1],
-            t262,
-            t135,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t295,
-            t222,
-            t296,
-            t245,
-            t287,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t264,
-            t291,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t297,
-            t272,
-            t298,
-            t299,
-            t284,
-            t294,
-            t300,
-            t210,
-            t301,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t222,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t288,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t302,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t246,
-            t268,
-            t303,
-            t277,
-            t281,
-            t304,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t252,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t255,
-            t135,
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            ::nalgebra::convert::<f64, T>(0f64),
-            t296,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t305,
-        ],
-    )
+    let t126 = t124 + t125;
+    let t127 = t71 * qdd[1];
+    let t128 = t77 * qdd[2];
+    let t129 = t127 + t128;
+    let t130 = t83 * qdd[3];
+    let t131 = t129 - t130;
+    let t132 = t126 + t131;
+    let t133 = qdd[1] + qdd[2];
+    let t134 = qdd[1] + qdd[3];
+    let t135 = t49 * t132;
+    let t136 = t48 * t97;
+    let t137 = t135 + t136;
+    let t138 = q[2].sin();
+    let t139 = q[2].cos();
+    let t140 = t0 * t139;
+    let t141 = t1 * t138;
+    let t142 = t140 - t141;
+    let t143 = t133 * t142;
+    let t144 = t1 * t139;
+    let t145 = t0 * t138;
+    let t146 = t144 + t145;
+    let t147 = t99 * t146;
+    let t148 = t147 - t143;
+    let t149 = t0 * qdd[1];
+    let t150 = t1 * t100;
+    let t151 = t149 - t150;
+    let t152 = t1 * qdd[1];
+    let t153 = t0 * t100;
+    let t154 = t152 + t153;
+    let t155 = q[3].sin();
+    let t156 = q[3].cos();
+    let t157 = t0 * t156;
+    let t158 = t1 * t155;
+    let t159 = t157 - t158;
+    let t160 = t134 * t159;
+    let t161 = t1 * t156;
+    let t162 = t0 * t155;
+    let t163 = t161 + t162;
+    let t164 = t102 * t163;
+    let t165 = t160 - t164;
+    let t166 = t49 * qdd[0];
+    let t167 = t1 * t49;
+    let t168 = t0 * t48;
+    let t169 = t167 + t168;
+    let t170 = t0 * t49;
+    let t171 = t1 * t48;
+    let t172 = t171 - t170;
+    let t173 = t139 * t172;
+    let t174 = t138 * t169;
+    let t175 = t173 + t174;
+    let t176 = t133 * t175;
+    let t177 = t138 * t172;
+    let t178 = t139 * t169;
+    let t179 = t177 - t178;
+    let t180 = t99 * t179;
+    let t181 = t176 - t180;
+    let t182 = qdd[1] * t172;
+    let t183 = t100 * t169;
+    let t184 = t182 + t183;
+    let t185 = qdd[1] * t169;
+    let t186 = t100 * t172;
+    let t187 = t186 - t185;
+    let t188 = t156 * t172;
+    let t189 = t155 * t169;
+    let t190 = t188 + t189;
+    let t191 = t134 * t190;
+    let t192 = t155 * t172;
+    let t193 = t156 * t169;
+    let t194 = t192 - t193;
+    let t195 = t102 * t194;
+    let t196 = t195 - t191;
+    let t197 = t49 * a[0];
+    let t198 = t48 * a[1];
+    let t199 = t198 - t197;
+    let t200 = qdd[0] * t142;
+    let t201 = t132 * t175;
+    let t202 = t97 * t179;
+    let t203 = t201 + t202;
+    let t204 = qdd[1] * t139;
+    let t205 = t100 * t138;
+    let t206 = t204 + t205;
+    let t207 = qdd[1] * t138;
+    let t208 = t100 * t139;
+    let t209 = t207 - t208;
+    let t210 = t139 * t156;
+    let t211 = t138 * t155;
+    let t212 = t210 + t211;
+    let t213 = t134 * t212;
+    let t214 = t138 * t156;
+    let t215 = t139 * t155;
+    let t216 = t214 - t215;
+    let t217 = t102 * t216;
+    let t218 = t213 + t217;
+    let t219 = a[0] * t142;
+    let t220 = a[1] * t146;
+    let t221 = t219 + t220;
+    let t222 = t0 * qdd[0];
+    let t223 = t1 * qdd[0];
+    let t224 = t132 * t172;
+    let t225 = t97 * t169;
+    let t226 = t224 - t225;
+    let t227 = t132 * t169;
+    let t228 = t97 * t172;
+    let t229 = t227 + t228;
+    let t230 = t133 * t139;
+    let t231 = t99 * t138;
+    let t232 = t231 - t230;
+    let t233 = t133 * t138;
+    let t234 = t99 * t139;
+    let t235 = t233 + t234;
+    let t236 = t134 * t155;
+    let t237 = t102 * t156;
+    let t238 = t236 + t237;
+    let t239 = t0 * a[0];
+    let t240 = t1 * a[1];
+    let t241 = t239 + t240;
+    let t242 = t1 * a[0];
+    let t243 = t0 * a[1];
+    let t244 = t243 - t242;
+    let t245 = qdd[0] * t159;
+    let t246 = t132 * t190;
+    let t247 = t97 * t194;
+    let t248 = t246 + t247;
+    let t249 = t133 * t212;
+    let t250 = t99 * t216;
+    let t251 = t250 - t249;
+    let t252 = qdd[1] * t155;
+    let t253 = t100 * t156;
+    let t254 = t253 - t252;
+    let t255 = a[0] * t159;
+    let t256 = a[1] * t163;
+    let t257 = t255 + t256;
+    let t258 = t232 - t206;
+    let t259 = t209 + t235;
+    let t260 = t251 - t218;
+    let t261 = t254 - t238;
+    let t262 = t71 * t166;
+    let t263 = t77 * t166;
+    let t264 = t83 * t166;
+    let t265 = t71 * t132;
+    let t266 = t77 * t132;
+    let t267 = t83 * t132;
+    let t268 = t71 * t181;
+    let t269 = t203 + t268;
+    let t270 = t77 * t181;
+    let t271 = t203 + t270;
+    let t272 = t83 * t181;
+    let t273 = t71 * t184;
+    let t274 = t226 + t273;
+    let t275 = t77 * t184;
+    let t276 = t83 * t184;
+    let t277 = t71 * t187;
+    let t278 = t229 - t277;
+    let t279 = t77 * t187;
+    let t280 = t83 * t187;
+    let t281 = t71 * t196;
+    let t282 = t281 - t248;
+    let t283 = t77 * t196;
+    let t284 = t83 * t196;
+    let t285 = t248 + t284;
+    let t286 = t71 * t199;
+    let t287 = t77 * t199;
+    let t288 = t83 * t199;
+    let t289 = -a[0];
+    let t290 = -t200;
+    let t291 = -t265;
+    let t292 = -t274;
+    let t293 = -t133;
+    let t294 = -t241;
+    let t295 = -t257;
+    let t296 = -t266;
+    let t297 = -t275;
+    let t298 = -t279;
+    let t299 = -t206;
+    let t300 = -t218;
+    let t301 = -t264;
+    let t302 = -t272;
+    let t303 = -t285;
+    let t304 = -t288;
+    ::nalgebra::SMatrix::<T, NQ, NB>::from_row_slice(&[
+        qdd[0],
+        t137,
+        t148,
+        t151,
+        t154,
+        t165,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t289,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t262,
+        t290,
+        t222,
+        t223,
+        t245,
+        t291,
+        t269,
+        t292,
+        t278,
+        t282,
+        t293,
+        t258,
+        t259,
+        t260,
+        qdd[1],
+        t261,
+        t134,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t294,
+        t221,
+        t295,
+        t244,
+        t286,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t263,
+        t290,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t296,
+        t271,
+        t297,
+        t298,
+        t283,
+        t293,
+        t299,
+        t209,
+        t300,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t221,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t287,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t301,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t245,
+        t267,
+        t302,
+        t276,
+        t280,
+        t303,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t251,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t254,
+        t134,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t295,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t304,
+    ])
 }
 /// beta, NB: the base parameters, the combinations of k that base_regressor multiplies.
 pub fn base_parameters<T: ::nalgebra::RealField + Copy>(
     k: &Coeffs<T>,
 ) -> ::nalgebra::SVector<T, NB> {
-    let t0 = k.k[6] * ::nalgebra::convert::<f64, T>(1.0000000000000002f64);
-    let t1 = k.k[1] + t0;
-    let t2 = k.k[6] * ::nalgebra::convert::<f64, T>(0.5555555555555556f64);
-    let t3 = k.k[2] + t2;
-    let t4 = k.k[6] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
-    let t5 = k.k[4] + t4;
-    let t6 = k.k[6] * ::nalgebra::convert::<f64, T>(0.5555555555555555f64);
-    let t7 = k.k[5] + t6;
-    let t8 = k.k[19] * ::nalgebra::convert::<f64, T>(0.999999999999999f64);
-    let t9 = k.k[7] + t8;
-    let t10 = k.k[19] * ::nalgebra::convert::<f64, T>(0.5555555555555554f64);
-    let t11 = k.k[8] - t10;
-    let t12 = k.k[19] * ::nalgebra::convert::<f64, T>(0.37037037037036996f64);
-    let t13 = k.k[10] - t12;
-    let t14 = k.k[19] * ::nalgebra::convert::<f64, T>(0.5555555555555552f64);
-    let t15 = k.k[11] - t14;
-    let t16 = k.k[19] * ::nalgebra::convert::<f64, T>(0.30864197530864185f64);
-    let t17 = k.k[12] + t16;
-    let t18 = k.k[19] * ::nalgebra::convert::<f64, T>(0.20576131687242794f64);
-    let t19 = k.k[14] - t18;
-    let t20 = k.k[15] - t16;
-    let t21 = k.k[19] * ::nalgebra::convert::<f64, T>(0.137174211248285f64);
-    let t22 = k.k[16] - t21;
-    let t23 = k.k[17] - t18;
-    let t24 = k.k[18] - t16;
-    let t25 = k.k[26] * ::nalgebra::convert::<f64, T>(0.5555555555555555f64);
-    let t26 = k.k[22] + t25;
-    let t27 = k.k[23] + t25;
-    let t28 = k.k[26] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
-    let t29 = k.k[24] + t28;
-    let t30 = k.k[25] + k.k[26];
-    ::nalgebra::SVector::<
-        T,
-        NB,
-    >::from_column_slice(
-        &[
-            k.k[0],
-            t1,
-            t3,
-            k.k[3],
-            t5,
-            t7,
-            t9,
-            t11,
-            k.k[9],
-            t13,
-            t15,
-            t17,
-            k.k[13],
-            t19,
-            t20,
-            t22,
-            t23,
-            t24,
-            k.k[20],
-            k.k[21],
-            t26,
-            t27,
-            t29,
-            t30,
-        ],
-    )
+    let t0 = k.k[1] + k.k[6];
+    let t1 = k.k[6] * ::nalgebra::convert::<f64, T>(0.5555555555555556f64);
+    let t2 = k.k[2] + t1;
+    let t3 = k.k[6] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
+    let t4 = k.k[4] + t3;
+    let t5 = k.k[5] + t1;
+    let t6 = k.k[19] * ::nalgebra::convert::<f64, T>(0.9999999999999991f64);
+    let t7 = k.k[7] + t6;
+    let t8 = k.k[19] * ::nalgebra::convert::<f64, T>(0.5555555555555549f64);
+    let t9 = k.k[8] - t8;
+    let t10 = k.k[19] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
+    let t11 = k.k[10] - t10;
+    let t12 = k.k[11] - t8;
+    let t13 = k.k[19] * ::nalgebra::convert::<f64, T>(0.30864197530864196f64);
+    let t14 = k.k[12] + t13;
+    let t15 = k.k[19] * ::nalgebra::convert::<f64, T>(0.205761316872428f64);
+    let t16 = k.k[14] - t15;
+    let t17 = k.k[19] * ::nalgebra::convert::<f64, T>(0.3086419753086417f64);
+    let t18 = k.k[15] - t17;
+    let t19 = k.k[19] * ::nalgebra::convert::<f64, T>(0.1371742112482851f64);
+    let t20 = k.k[16] - t19;
+    let t21 = k.k[17] - t15;
+    let t22 = k.k[18] - t13;
+    let t23 = k.k[26] * ::nalgebra::convert::<f64, T>(0.5555555555555556f64);
+    let t24 = k.k[22] + t23;
+    let t25 = k.k[23] + t23;
+    let t26 = k.k[26] * ::nalgebra::convert::<f64, T>(0.37037037037037035f64);
+    let t27 = k.k[24] + t26;
+    let t28 = k.k[25] + k.k[26];
+    ::nalgebra::SVector::<T, NB>::from_column_slice(&[
+        k.k[0],
+        t0,
+        t2,
+        k.k[3],
+        t4,
+        t5,
+        t7,
+        t9,
+        k.k[9],
+        t11,
+        t12,
+        t14,
+        k.k[13],
+        t16,
+        t18,
+        t20,
+        t21,
+        t22,
+        k.k[20],
+        k.k[21],
+        t24,
+        t25,
+        t27,
+        t28,
+    ])
 }
 /// the dependent coordinates qdep (NDEP) that the loops fix at (q, r), in (-pi, pi], in the assembly mode of the model file.
 pub fn closure<T: ::nalgebra::RealField + Copy>(
@@ -8176,20 +8494,16 @@ pub fn leg_jacobian<T: ::nalgebra::RealField + Copy>(
     let t131 = t61 * t98;
     let t132 = t130 + t131;
     let t133 = t109 * t132;
-    ::nalgebra::SMatrix::<
-        T,
-        NL2,
-        NQ,
-    >::from_row_slice(
-        &[
-            ::nalgebra::convert::<f64, T>(0f64),
-            t113,
-            t117,
-            t121,
-            ::nalgebra::convert::<f64, T>(0f64),
-            t125,
-            t129,
-            t133,
-        ],
-    )
+    ::nalgebra::SMatrix::<T, NL2, NQ>::from_row_slice(&[
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t113,
+        t117,
+        t121,
+        ::nalgebra::convert::<f64,
+        T>(0f64),
+        t125,
+        t129,
+        t133,
+    ])
 }

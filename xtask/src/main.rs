@@ -16,6 +16,7 @@ const USAGE: &str = "usage: cargo xtask <task>
   chain N             print the model file of a planar N-link chain (N = 1 … 30)
   bench-peers         time the wheeled biped against sympy and CasADi (needs PyPI; see xtask/src/bench/mod.rs)
   bench-peers urdf    only the URDF import against Pinocchio (see xtask/src/bench/urdf/mod.rs)
+  bench-peers loops   the five-bar models against sympy, CasADi and MuJoCo (needs PyPI; see xtask/src/bench/loops/mod.rs)
   bench-macro         time one model! expansion of the biped inside rustc (needs nightly; see xtask/src/bench/macro_expansion.rs)";
 
 fn main() -> ExitCode {
@@ -30,6 +31,7 @@ fn main() -> ExitCode {
         ["regenerate", "--check"] => regenerate(true),
         ["bench-peers"] => bench::run_peers(),
         ["bench-peers", "urdf"] => bench::urdf::run_alone(),
+        ["bench-peers", "loops"] => bench::loops::run_alone(),
         ["bench-macro"] => bench::macro_expansion::run(),
         ["chain", n] => match n.parse().ok().and_then(lagrangen::planar_chain) {
             Some(text) => {

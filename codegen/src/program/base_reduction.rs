@@ -100,13 +100,55 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// The rational `n / 2^e` nearest `x`, with `n` of at most 100 bits: the
-/// closest an exact coefficient comes to a value known in `f64`.
+/// The simplest rational within a few units in the last place of `x` (the
+/// continued fraction's first convergent that close): `0.0729` is `729/10000`, so
+/// products of such values stay exact and small; a value with no short fraction
+/// gets the convergent with a denominator under 2⁵³.
 pub(crate) fn nearest_rational(x: f64) -> Rational {
     if x == 0.0 || !x.is_finite() {
         return Rational::ZERO;
     }
-    let e = (100 - x.abs().log2().ceil() as i32).clamp(0, 120);
-    let n = (x * 2f64.powi(e)).round() as i128;
-    Rational::new(n, 1i128 << e).unwrap_or(Rational::ZERO)
+    let tol = 4.0 * f64::EPSILON * x.abs();
+    let (mut h0, mut h1, mut k0, mut k1): (i128, i128, i128, i128) = (0, 1, 1, 0);
+    let mut rest = x.abs();
+    let mut best = Rational::ZERO;
+    for _ in 0..64 {
+        let a = rest.floor();
+        if a > 1e18 {
+            break;
+        }
+        let a = a as i128;
+        let (h, k) = (a * h1 + h0, a * k1 + k0);
+        if k > 1 << 53 {
+            break;
+        }
+        (h0, h1, k0, k1) = (h1, h, k1, k);
+        best = Rational::new(if x < 0.0 { -h } else { h }, k).unwrap_or(best);
+        if (h as f64 / k as f64 - x.abs()).abs() <= tol {
+            break;
+        }
+        let frac = rest - a as f64;
+        if frac <= 0.0 {
+            break;
+        }
+        rest = 1.0 / frac;
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_decimals_come_back_as_their_fractions() {
+        assert_eq!(
+            nearest_rational(0.27 * 0.27),
+            Rational::new(729, 10000).unwrap()
+        );
+        assert_eq!(nearest_rational(-0.5), Rational::new(-1, 2).unwrap());
+        assert_eq!(nearest_rational(1.0 / 3.0), Rational::new(1, 3).unwrap());
+        let pi = nearest_rational(std::f64::consts::PI);
+        assert!((pi.to_f64() - std::f64::consts::PI).abs() < 1e-15);
+    }
 }

@@ -32,10 +32,14 @@
 //!     both timed in C++ ([`urdf`]; `cargo xtask bench-peers urdf` runs these alone).
 //! 11. `report`: Markdown tables on stdout and in `target/bench-peers/results.md`.
 //!
+//! `cargo xtask bench-peers loops` runs the closed-loop (five-bar) bench alone, against
+//! sympy, CasADi and MuJoCo ([`loops`]; not part of the run above).
+//!
 //! Not part of `.ci/run`: it needs PyPI. Progress goes to stderr, the table to stdout.
 
 mod forward;
 mod harness;
+pub(crate) mod loops;
 pub(crate) mod macro_expansion;
 mod peers;
 pub(crate) mod urdf;
