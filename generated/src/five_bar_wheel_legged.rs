@@ -15,7 +15,7 @@
 // Loops: front_knee (phi2 and phi3) fix the dependent coordinates qdep = (phi2, phi3) in closed form (a dyad each: one sqrt, two atan2), which closure gives (NDEP). Every function here is the open tree's in (q, qdep), reduced by S = d(q, qdep)/dq (qdep_dot = S_dep qd, from a 2 x 2 solve per loop): M = S^T M_tree S, C = S^T (M_tree sigma + C_tree(q, qdep, S qd)) with sigma the tree's accelerations when qdd = 0 (C is not a trigonometric polynomial, so it is not written as H w^2), G = S^T G_tree, B = S^T B_tree, J = J_tree S. regressor, base_regressor and base_parameters hold at the model file's lengths: S depends on them, so tau = Y k holds for other inertial values but not for other lengths.
 // points gives pos (NP x 2) of the NP = 4 points (com, hip, foot, contact: com is the whole robot's centre of mass); point_jacobians gives J = d pos / d(q, r) (2 NP x (NQ + NR), row 2i + c is coordinate c of point i, columns q then r, so that pos_dot = J (qd, rd)); point_bias gives b = Jdot (qd, rd) (2 NP), the points' accelerations when qdd = 0 and rdd = 0.
 // energy gives the kinetic energy T and the potential V = sum of m (a1 x + a2 y) of the field.
-// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 24 dimensions (the rank of Y over random states, checked by the tests): 57 of the NK = 84 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), 3 more enter only in combinations with the others, so only the NB base parameters are identifiable. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
+// regressor gives Y (NQ x NK) with tau = Y k exactly. Its columns span NB = 24 dimensions (the rank of Y over random states, checked by the tests): 43 of the NK = 70 coefficients do not enter tau (they serve the points, the energy or the velocity-basis form), 3 more enter only in combinations with the others, so only the NB base parameters are identifiable. base_regressor gives the NB base columns Yb (NQ x NB) and base_parameters the identifiable combinations beta (NB), with tau = Yb beta.
 // leg gives each leg's (L, phi) (NL x 2, NL = 1: leg from foot to hip): the distance from its first point to its second and that direction's angle from the upward vertical, counter-clockwise, in (-pi, pi]; leg_jacobian gives J = d(L, phi)/dq (2 NL x NQ), so that virtual model control is tau = J^T (F, Tp).
 // The field (a1, a2) enters as V = sum of m (a1 x + a2 y): it is the base frame's acceleration minus the gravity vector, so gravity g pointing down (-y) gives a2 = +g (+9.81, not -9.81), and a1 = a2 = 0 means no gravity.
 // k = coeffs(params) holds the lumped parameter coefficients; compute it once per parameter set.
@@ -43,7 +43,7 @@
 // ground's acceleration minus gravity: a2 = +9.81 at rest.
 //
 // Floating-point operations per call:
-//   coeffs             88 add, 178 mul, 11 neg, 1 div, 0 sin, 0 cos
+//   coeffs             74 add, 122 mul, 11 neg, 1 div, 0 sin, 0 cos
 //   mass_matrix        86 add, 124 mul, 2 neg, 2 div, 5 sin, 5 cos, 1 sqrt
 //   coriolis           87 add, 156 mul, 0 neg, 2 div, 5 sin, 5 cos, 1 sqrt
 //   gravity            50 add, 91 mul, 0 neg, 2 div, 5 sin, 5 cos, 1 sqrt
@@ -74,7 +74,7 @@ pub const NU: usize = 3;
 /// Number of states `x = (q, qd)` of the linearisation.
 pub const NX: usize = 8;
 /// Number of lumped coefficients `k`.
-pub const NK: usize = 84;
+pub const NK: usize = 70;
 /// Number of base parameters `beta`, the combinations of `k` the regressor tells apart.
 pub const NB: usize = 24;
 /// Number of points, `com` first.
@@ -379,128 +379,58 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
     let t153 = -t143;
     let t154 = -t51;
     let t155 = -::nalgebra::convert::<f64, T>(1f64);
-    let t156 = p.m1 * t58;
-    let t157 = p.R * t156;
-    let t158 = p.m2 * t58;
-    let t159 = p.R * t158;
-    let t160 = p.m4 * t58;
-    let t161 = p.R * t160;
-    let t162 = p.mb * t58;
-    let t163 = p.R * t162;
-    let t164 = p.x2c * ::nalgebra::convert::<f64, T>(2f64);
-    let t165 = p.m2 * t164;
-    let t166 = p.R * t165;
-    let t167 = t157 + t159;
-    let t168 = t161 + t167;
-    let t169 = t163 + t168;
-    let t170 = t169 - t166;
-    let t171 = p.l2 * t92;
-    let t172 = p.m1 * t171;
-    let t173 = p.m4 * t171;
-    let t174 = p.mb * t171;
-    let t175 = p.x1c * t58;
-    let t176 = p.m1 * t175;
-    let t177 = t172 + t173;
-    let t178 = t174 + t177;
-    let t179 = t178 - t176;
-    let t180 = p.l5 * t58;
-    let t181 = p.m4 * t180;
-    let t182 = p.mb * t84;
-    let t183 = t181 + t182;
-    let t184 = p.lb * t162;
-    let t185 = p.x4c * t58;
-    let t186 = p.m4 * t185;
-    let t187 = p.m1 * t92;
-    let t188 = p.R * t187;
-    let t189 = p.m4 * t92;
-    let t190 = p.R * t189;
-    let t191 = p.mb * t92;
-    let t192 = p.R * t191;
-    let t193 = p.x1c * ::nalgebra::convert::<f64, T>(2f64);
-    let t194 = p.m1 * t193;
-    let t195 = p.R * t194;
-    let t196 = t188 + t190;
-    let t197 = t192 + t196;
-    let t198 = t197 - t195;
-    let t199 = p.l5 * t92;
-    let t200 = p.m4 * t199;
-    let t201 = p.mb * t107;
-    let t202 = t200 + t201;
-    let t203 = p.lb * t191;
-    let t204 = p.x4c * t92;
-    let t205 = p.m4 * t204;
-    let t206 = p.l5 * ::nalgebra::convert::<f64, T>(2f64);
-    let t207 = p.m4 * t206;
-    let t208 = p.R * t207;
-    let t209 = p.mb * p.l5;
-    let t210 = p.R * t209;
-    let t211 = t208 + t210;
-    let t212 = p.mb * ::nalgebra::convert::<f64, T>(2f64);
-    let t213 = p.lb * t212;
-    let t214 = p.R * t213;
-    let t215 = p.x4c * t206;
-    let t216 = p.m4 * t215;
-    let t217 = p.x4c * ::nalgebra::convert::<f64, T>(2f64);
-    let t218 = p.m4 * t217;
-    let t219 = p.R * t218;
-    let t220 = p.m3 * t129;
-    let t221 = p.R * t220;
-    let t222 = p.x3c * ::nalgebra::convert::<f64, T>(2f64);
-    let t223 = p.m3 * t222;
-    let t224 = p.R * t223;
-    let t225 = t221 - t224;
-    let t226 = p.m1 + p.m2;
-    let t227 = p.m3 + t226;
-    let t228 = p.m4 + t227;
-    let t229 = p.mb + t228;
-    let t230 = p.mw + t229;
-    let t231 = ::nalgebra::convert::<f64, T>(1f64) / t230;
-    let t232 = t45 * t231;
-    let t233 = t48 * t231;
-    let t234 = t232 + t233;
-    let t235 = t43 * t231;
-    let t236 = t32 * t231;
-    let t237 = t34 * t231;
-    let t238 = t36 * t231;
-    let t239 = t38 * t231;
-    let t240 = t236 + t237;
-    let t241 = t238 + t240;
-    let t242 = t241 - t239;
-    let t243 = t51 * t231;
-    let t244 = t18 * t231;
-    let t245 = t20 * t231;
-    let t246 = t22 * t231;
-    let t247 = t24 * t231;
-    let t248 = t26 * t231;
-    let t249 = t244 + t245;
-    let t250 = t246 + t249;
-    let t251 = t247 + t250;
-    let t252 = t251 - t248;
-    let t253 = t53 * t231;
-    let t254 = t55 * t231;
-    let t255 = t253 - t254;
-    let t256 = t0 * t231;
-    let t257 = t2 * t231;
-    let t258 = t4 * t231;
-    let t259 = t6 * t231;
-    let t260 = t8 * t231;
-    let t261 = t10 * t231;
-    let t262 = t256 + t257;
-    let t263 = t258 + t262;
-    let t264 = t259 + t263;
-    let t265 = t260 + t264;
-    let t266 = t261 + t265;
-    let t267 = -p.R;
-    let t268 = -p.l2;
-    let t269 = -p.l3;
-    let t270 = -t266;
-    let t271 = -t243;
-    let t272 = -p.l4;
-    let t273 = -p.l1;
-    let t274 = -t47;
-    let t275 = p.l2 - p.x2c;
-    let t276 = p.l1 - p.x1c;
-    let t277 = p.l3 - p.x3c;
+    let t156 = p.m1 + p.m2;
+    let t157 = p.m3 + t156;
+    let t158 = p.m4 + t157;
+    let t159 = p.mb + t158;
+    let t160 = p.mw + t159;
+    let t161 = ::nalgebra::convert::<f64, T>(1f64) / t160;
+    let t162 = t45 * t161;
+    let t163 = t48 * t161;
+    let t164 = t162 + t163;
+    let t165 = t43 * t161;
+    let t166 = t32 * t161;
+    let t167 = t34 * t161;
+    let t168 = t36 * t161;
+    let t169 = t38 * t161;
+    let t170 = t166 + t167;
+    let t171 = t168 + t170;
+    let t172 = t171 - t169;
+    let t173 = t51 * t161;
+    let t174 = t18 * t161;
+    let t175 = t20 * t161;
+    let t176 = t22 * t161;
+    let t177 = t24 * t161;
+    let t178 = t26 * t161;
+    let t179 = t174 + t175;
+    let t180 = t176 + t179;
+    let t181 = t177 + t180;
+    let t182 = t181 - t178;
+    let t183 = t53 * t161;
+    let t184 = t55 * t161;
+    let t185 = t183 - t184;
+    let t186 = t0 * t161;
+    let t187 = t2 * t161;
+    let t188 = t4 * t161;
+    let t189 = t6 * t161;
+    let t190 = t8 * t161;
+    let t191 = t10 * t161;
+    let t192 = t186 + t187;
+    let t193 = t188 + t192;
+    let t194 = t189 + t193;
+    let t195 = t190 + t194;
+    let t196 = t191 + t195;
+    let t197 = -p.R;
+    let t198 = -p.l2;
+    let t199 = -p.l3;
+    let t200 = -t196;
+    let t201 = -t173;
+    let t202 = -p.l4;
+    let t203 = -p.l1;
+    let t204 = -t47;
+    let t205 = p.l2 - p.x2c;
+    let t206 = p.l1 - p.x1c;
+    let t207 = p.l3 - p.x3c;
     Coeffs { k: [
         t17,
         t31,
@@ -534,27 +464,13 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
         ::nalgebra::convert::<f64,
         T>(1f64),
         t155,
-        t170,
-        t179,
-        t183,
-        t184,
-        t186,
-        t198,
-        t202,
-        t203,
-        t205,
-        t211,
-        t214,
-        t216,
-        t219,
-        t225,
-        t234,
-        t235,
-        t242,
-        t243,
-        t252,
-        t255,
-        t266,
+        t164,
+        t165,
+        t172,
+        t173,
+        t182,
+        t185,
+        t196,
         t47,
         p.l1,
         p.l2,
@@ -562,19 +478,19 @@ pub fn coeffs<T: ::nalgebra::RealField + Copy>(p: &Params<T>) -> Coeffs<T> {
         p.l5,
         p.l4,
         p.l3,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
         p.lb,
         p.x4c,
-        t277,
+        t207,
         p.mw,
         p.Iw,
         p.m2,
@@ -604,27 +520,27 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -645,25 +561,25 @@ pub fn mass_matrix<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -858,27 +774,27 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -899,25 +815,25 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -977,8 +893,8 @@ pub fn coriolis<T: ::nalgebra::RealField + Copy>(
     let t124 = t119 - t123;
     let t125 = t118 - t124;
     let t126 = t115 - t122;
-    let t127 = k.k[61] * t111;
-    let t128 = k.k[58] * t112;
+    let t127 = k.k[47] * t111;
+    let t128 = k.k[44] * t112;
     let t129 = t125 + t127;
     let t130 = t126 - t128;
     let t131 = t72 * t129;
@@ -1123,27 +1039,27 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -1164,25 +1080,25 @@ pub fn gravity<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -1303,27 +1219,27 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -1344,25 +1260,25 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -1422,8 +1338,8 @@ pub fn dynamics<T: ::nalgebra::RealField + Copy>(
     let t124 = t119 - t123;
     let t125 = t118 - t124;
     let t126 = t115 - t122;
-    let t127 = k.k[61] * t111;
-    let t128 = k.k[58] * t112;
+    let t127 = k.k[47] * t111;
+    let t128 = k.k[44] * t112;
     let t129 = t125 + t127;
     let t130 = t126 - t128;
     let t131 = t72 * t129;
@@ -1754,27 +1670,27 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -1795,25 +1711,25 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -1873,8 +1789,8 @@ pub fn inverse_dynamics<T: ::nalgebra::RealField + Copy>(
     let t124 = t119 - t123;
     let t125 = t118 - t124;
     let t126 = t115 - t122;
-    let t127 = k.k[61] * t111;
-    let t128 = k.k[58] * t112;
+    let t127 = k.k[47] * t111;
+    let t128 = k.k[44] * t112;
     let t129 = t125 + t127;
     let t130 = t126 - t128;
     let t131 = t72 * t129;
@@ -2169,27 +2085,27 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -2210,25 +2126,25 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -2288,8 +2204,8 @@ pub fn forward_dynamics<T: ::nalgebra::RealField + Copy>(
     let t124 = t119 - t123;
     let t125 = t118 - t124;
     let t126 = t115 - t122;
-    let t127 = k.k[61] * t111;
-    let t128 = k.k[58] * t112;
+    let t127 = k.k[47] * t111;
+    let t128 = k.k[44] * t112;
     let t129 = t125 + t127;
     let t130 = t126 - t128;
     let t131 = t72 * t129;
@@ -2661,27 +2577,27 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -2702,25 +2618,25 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -2780,8 +2696,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t124 = t119 - t123;
     let t125 = t118 - t124;
     let t126 = t115 - t122;
-    let t127 = k.k[61] * t111;
-    let t128 = k.k[58] * t112;
+    let t127 = k.k[47] * t111;
+    let t128 = k.k[44] * t112;
     let t129 = t125 + t127;
     let t130 = t126 - t128;
     let t131 = t72 * t129;
@@ -3127,7 +3043,7 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t471 = t459 - t470;
     let t472 = t426 * t465;
     let t473 = t471 - t472;
-    let t474 = k.k[55] + k.k[59];
+    let t474 = k.k[41] + k.k[45];
     let t475 = t22 * t474;
     let t476 = t475 + t475;
     let t477 = ::nalgebra::convert::<f64, T>(0.5f64) * t476;
@@ -3157,8 +3073,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t501 = t46 * t476;
     let t502 = t48 * t501;
     let t503 = t48 * t502;
-    let t504 = k.k[60] * t493;
-    let t505 = k.k[60] * t494;
+    let t504 = k.k[46] * t493;
+    let t505 = k.k[46] * t494;
     let t506 = t28 * t503;
     let t507 = t51 * t504;
     let t508 = t49 * t506;
@@ -3166,8 +3082,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t510 = t51 * t505;
     let t511 = t50 * t506;
     let t512 = t510 - t511;
-    let t513 = k.k[61] * t499;
-    let t514 = k.k[61] * t500;
+    let t513 = k.k[47] * t499;
+    let t514 = k.k[47] * t500;
     let t515 = t27 * t503;
     let t516 = t56 * t513;
     let t517 = t54 * t515;
@@ -3175,10 +3091,10 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t519 = t56 * t514;
     let t520 = t55 * t515;
     let t521 = t519 - t520;
-    let t522 = k.k[54] * t512;
-    let t523 = k.k[54] * t509;
-    let t524 = k.k[58] * t521;
-    let t525 = k.k[58] * t518;
+    let t522 = k.k[40] * t512;
+    let t523 = k.k[40] * t509;
+    let t524 = k.k[44] * t521;
+    let t525 = k.k[44] * t518;
     let t526 = t67 * t522;
     let t527 = t59 * t525;
     let t528 = t526 + t527;
@@ -3244,8 +3160,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t588 = t104 * t523;
     let t589 = t60 * t576;
     let t590 = t588 + t589;
-    let t591 = k.k[61] * t581;
-    let t592 = k.k[58] * t584;
+    let t591 = k.k[47] * t581;
+    let t592 = k.k[44] * t584;
     let t593 = t590 + t591;
     let t594 = t587 - t592;
     let t595 = t129 * t537;
@@ -3704,8 +3620,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t1048 = t46 * t1019;
     let t1049 = t48 * t1048;
     let t1050 = t48 * t1049;
-    let t1051 = k.k[60] * t1038;
-    let t1052 = k.k[60] * t1039;
+    let t1051 = k.k[46] * t1038;
+    let t1052 = k.k[46] * t1039;
     let t1053 = t28 * t1050;
     let t1054 = t51 * t1051;
     let t1055 = t49 * t1053;
@@ -3713,8 +3629,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t1057 = t51 * t1052;
     let t1058 = t50 * t1053;
     let t1059 = t1058 - t1057;
-    let t1060 = k.k[61] * t1046;
-    let t1061 = k.k[61] * t1047;
+    let t1060 = k.k[47] * t1046;
+    let t1061 = k.k[47] * t1047;
     let t1062 = t27 * t1050;
     let t1063 = t56 * t1060;
     let t1064 = t54 * t1062;
@@ -3722,10 +3638,10 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t1066 = t56 * t1061;
     let t1067 = t55 * t1062;
     let t1068 = t1066 + t1067;
-    let t1069 = k.k[54] * t1059;
-    let t1070 = k.k[54] * t1056;
-    let t1071 = k.k[58] * t1068;
-    let t1072 = k.k[58] * t1065;
+    let t1069 = k.k[40] * t1059;
+    let t1070 = k.k[40] * t1056;
+    let t1071 = k.k[44] * t1068;
+    let t1072 = k.k[44] * t1065;
     let t1073 = t67 * t1069;
     let t1074 = t59 * t1072;
     let t1075 = t1073 + t1074;
@@ -3821,8 +3737,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t1165 = t1160 - t1164;
     let t1166 = t121 - t1165;
     let t1167 = t1159 - t1161;
-    let t1168 = k.k[61] * t1152;
-    let t1169 = k.k[58] * t1155;
+    let t1168 = k.k[47] * t1152;
+    let t1169 = k.k[44] * t1155;
     let t1170 = t1166 + t1168;
     let t1171 = t1167 - t1169;
     let t1172 = t129 * t1084;
@@ -4311,8 +4227,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t1655 = t46 * t1626;
     let t1656 = t48 * t1655;
     let t1657 = t48 * t1656;
-    let t1658 = k.k[60] * t1645;
-    let t1659 = k.k[60] * t1646;
+    let t1658 = k.k[46] * t1645;
+    let t1659 = k.k[46] * t1646;
     let t1660 = t28 * t1657;
     let t1661 = t51 * t1658;
     let t1662 = t49 * t1660;
@@ -4320,8 +4236,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t1664 = t51 * t1659;
     let t1665 = t50 * t1660;
     let t1666 = t1665 - t1664;
-    let t1667 = k.k[61] * t1653;
-    let t1668 = k.k[61] * t1654;
+    let t1667 = k.k[47] * t1653;
+    let t1668 = k.k[47] * t1654;
     let t1669 = t27 * t1657;
     let t1670 = t56 * t1667;
     let t1671 = t54 * t1669;
@@ -4329,10 +4245,10 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t1673 = t56 * t1668;
     let t1674 = t55 * t1669;
     let t1675 = t1673 + t1674;
-    let t1676 = k.k[54] * t1666;
-    let t1677 = k.k[54] * t1663;
-    let t1678 = k.k[58] * t1675;
-    let t1679 = k.k[58] * t1672;
+    let t1676 = k.k[40] * t1666;
+    let t1677 = k.k[40] * t1663;
+    let t1678 = k.k[44] * t1675;
+    let t1679 = k.k[44] * t1672;
     let t1680 = t67 * t1676;
     let t1681 = t59 * t1679;
     let t1682 = t1680 + t1681;
@@ -4408,8 +4324,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t1752 = t60 * t1738;
     let t1753 = t1751 + t1752;
     let t1754 = t113 - t1753;
-    let t1755 = k.k[61] * t1743;
-    let t1756 = k.k[58] * t1746;
+    let t1755 = k.k[47] * t1743;
+    let t1756 = k.k[44] * t1746;
     let t1757 = t1755 - t1754;
     let t1758 = t1750 - t1756;
     let t1759 = t129 * t1691;
@@ -4897,8 +4813,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t2241 = t46 * t2212;
     let t2242 = t48 * t2241;
     let t2243 = t48 * t2242;
-    let t2244 = k.k[60] * t2231;
-    let t2245 = k.k[60] * t2232;
+    let t2244 = k.k[46] * t2231;
+    let t2245 = k.k[46] * t2232;
     let t2246 = t28 * t2243;
     let t2247 = t51 * t2244;
     let t2248 = t49 * t2246;
@@ -4906,8 +4822,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t2250 = t51 * t2245;
     let t2251 = t50 * t2246;
     let t2252 = t2250 - t2251;
-    let t2253 = k.k[61] * t2239;
-    let t2254 = k.k[61] * t2240;
+    let t2253 = k.k[47] * t2239;
+    let t2254 = k.k[47] * t2240;
     let t2255 = t27 * t2243;
     let t2256 = t56 * t2253;
     let t2257 = t54 * t2255;
@@ -4915,10 +4831,10 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t2259 = t56 * t2254;
     let t2260 = t55 * t2255;
     let t2261 = t2259 - t2260;
-    let t2262 = k.k[54] * t2252;
-    let t2263 = k.k[54] * t2249;
-    let t2264 = k.k[58] * t2261;
-    let t2265 = k.k[58] * t2258;
+    let t2262 = k.k[40] * t2252;
+    let t2263 = k.k[40] * t2249;
+    let t2264 = k.k[44] * t2261;
+    let t2265 = k.k[44] * t2258;
     let t2266 = t67 * t2262;
     let t2267 = t59 * t2265;
     let t2268 = t2266 + t2267;
@@ -4998,8 +4914,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t2342 = t2340 + t2341;
     let t2343 = t121 + t2342;
     let t2344 = t118 + t2339;
-    let t2345 = k.k[61] * t2333;
-    let t2346 = k.k[58] * t2336;
+    let t2345 = k.k[47] * t2333;
+    let t2346 = k.k[44] * t2336;
     let t2347 = t2343 + t2345;
     let t2348 = t2344 - t2346;
     let t2349 = t129 * t2277;
@@ -5464,8 +5380,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t2808 = t2803 - t2807;
     let t2809 = t2802 - t2808;
     let t2810 = t2799 - t2806;
-    let t2811 = k.k[61] * t2795;
-    let t2812 = k.k[58] * t2796;
+    let t2811 = k.k[47] * t2795;
+    let t2812 = k.k[44] * t2796;
     let t2813 = t2809 + t2811;
     let t2814 = t2810 - t2812;
     let t2815 = t72 * t2813;
@@ -5583,8 +5499,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t2927 = t2797 + t2926;
     let t2928 = t60 * t2921;
     let t2929 = t2800 - t2928;
-    let t2930 = k.k[61] * t2924;
-    let t2931 = k.k[58] * t2925;
+    let t2930 = k.k[47] * t2924;
+    let t2931 = k.k[44] * t2925;
     let t2932 = t2930 - t2929;
     let t2933 = t2927 - t2931;
     let t2934 = t72 * t2932;
@@ -5671,8 +5587,8 @@ pub fn linearize<T: ::nalgebra::RealField + Copy>(
     let t3015 = t60 * t3009;
     let t3016 = t2802 + t3015;
     let t3017 = t3014 - t2805;
-    let t3018 = k.k[61] * t3012;
-    let t3019 = k.k[58] * t3013;
+    let t3018 = k.k[47] * t3012;
+    let t3019 = k.k[44] * t3013;
     let t3020 = t3016 + t3018;
     let t3021 = t3017 - t3019;
     let t3022 = t72 * t3020;
@@ -5953,27 +5869,27 @@ pub fn points<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -5994,49 +5910,49 @@ pub fn points<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
-    let t61 = t0 * k.k[45];
-    let t62 = t1 * k.k[46];
-    let t63 = t3 * k.k[47];
-    let t64 = t5 * k.k[48];
-    let t65 = t52 * k.k[49];
-    let t66 = t57 * k.k[50];
-    let t67 = q[0] * k.k[51];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
+    let t61 = t0 * k.k[31];
+    let t62 = t1 * k.k[32];
+    let t63 = t3 * k.k[33];
+    let t64 = t5 * k.k[34];
+    let t65 = t52 * k.k[35];
+    let t66 = t57 * k.k[36];
+    let t67 = q[0] * k.k[37];
     let t68 = t61 + t63;
     let t69 = t68 - t65;
     let t70 = t69 - t66;
     let t71 = t62 + t64;
     let t72 = t67 + t71;
     let t73 = t70 - t72;
-    let t74 = t1 * k.k[45];
-    let t75 = t0 * k.k[46];
-    let t76 = t6 * k.k[47];
-    let t77 = t7 * k.k[48];
-    let t78 = t53 * k.k[49];
-    let t79 = t58 * k.k[50];
-    let t80 = k.k[51] + t74;
+    let t74 = t1 * k.k[31];
+    let t75 = t0 * k.k[32];
+    let t76 = t6 * k.k[33];
+    let t77 = t7 * k.k[34];
+    let t78 = t53 * k.k[35];
+    let t79 = t58 * k.k[36];
+    let t80 = k.k[37] + t74;
     let t81 = t75 + t80;
     let t82 = t77 + t81;
     let t83 = t76 + t78;
     let t84 = t79 + t83;
     let t85 = t82 - t84;
-    let t86 = t0 * k.k[52];
+    let t86 = t0 * k.k[38];
     let t87 = t8 + t86;
     let t88 = t87 - t60;
     let t89 = t88 - t9;
-    let t90 = t1 * k.k[52];
-    let t91 = k.k[55] + t90;
+    let t90 = t1 * k.k[38];
+    let t91 = k.k[41] + t90;
     let t92 = t10 + t59;
     let t93 = t91 - t92;
     ::nalgebra::SMatrix::<T, NP, 2>::from_row_slice(&[
@@ -6045,7 +5961,7 @@ pub fn points<T: ::nalgebra::RealField + Copy>(
         t89,
         t93,
         t11,
-        k.k[55],
+        k.k[41],
         t11,
         ::nalgebra::convert::<f64,
         T>(0f64),
@@ -6066,27 +5982,27 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -6107,25 +6023,25 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -6152,29 +6068,29 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     let t91 = t63 * t74;
     let t92 = t65 * t75;
     let t93 = t91 + t92;
-    let t94 = t1 * k.k[45];
-    let t95 = t0 * k.k[46];
-    let t96 = t6 * k.k[47];
-    let t97 = t7 * k.k[48];
+    let t94 = t1 * k.k[31];
+    let t95 = t0 * k.k[32];
+    let t96 = t6 * k.k[33];
+    let t97 = t7 * k.k[34];
     let t98 = t94 + t95;
     let t99 = t97 + t98;
     let t100 = t96 - t99;
-    let t101 = t7 * k.k[63];
-    let t102 = t53 * k.k[49];
-    let t103 = t58 * k.k[50];
-    let t104 = t0 * k.k[45];
-    let t105 = t1 * k.k[46];
-    let t106 = t3 * k.k[47];
-    let t107 = t5 * k.k[48];
+    let t101 = t7 * k.k[49];
+    let t102 = t53 * k.k[35];
+    let t103 = t58 * k.k[36];
+    let t104 = t0 * k.k[31];
+    let t105 = t1 * k.k[32];
+    let t106 = t3 * k.k[33];
+    let t107 = t5 * k.k[34];
     let t108 = t104 + t106;
     let t109 = t105 + t107;
     let t110 = t108 - t109;
-    let t111 = t5 * k.k[63];
-    let t112 = t52 * k.k[49];
-    let t113 = t57 * k.k[50];
-    let t114 = t1 * k.k[52];
+    let t111 = t5 * k.k[49];
+    let t112 = t52 * k.k[35];
+    let t113 = t57 * k.k[36];
+    let t114 = t1 * k.k[38];
     let t115 = t10 - t114;
-    let t116 = t0 * k.k[52];
+    let t116 = t0 * k.k[38];
     let t117 = t8 + t116;
     let t118 = t78 * t102;
     let t119 = t100 - t118;
@@ -6212,7 +6128,7 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
     let t151 = t60 * t90;
     let t152 = -t146;
     ::nalgebra::SMatrix::<T, NP2, NV>::from_row_slice(&[
-        k.k[62],
+        k.k[48],
         t121,
         t125,
         t129,
@@ -6221,7 +6137,7 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
         t133,
         t137,
         t141,
-        k.k[59],
+        k.k[45],
         t143,
         t145,
         t152,
@@ -6230,7 +6146,7 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
         t148,
         t150,
         t151,
-        k.k[59],
+        k.k[45],
         ::nalgebra::convert::<f64,
         T>(0f64),
         ::nalgebra::convert::<f64,
@@ -6245,7 +6161,7 @@ pub fn point_jacobians<T: ::nalgebra::RealField + Copy>(
         T>(0f64),
         ::nalgebra::convert::<f64,
         T>(0f64),
-        k.k[59],
+        k.k[45],
         ::nalgebra::convert::<f64,
         T>(0f64),
         ::nalgebra::convert::<f64,
@@ -6280,27 +6196,27 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -6321,25 +6237,25 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -6399,8 +6315,8 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     let t124 = t119 - t123;
     let t125 = t118 - t124;
     let t126 = t115 - t122;
-    let t127 = k.k[61] * t111;
-    let t128 = k.k[58] * t112;
+    let t127 = k.k[47] * t111;
+    let t128 = k.k[44] * t112;
     let t129 = t125 + t127;
     let t130 = t126 - t128;
     let t131 = t72 * t129;
@@ -6410,46 +6326,46 @@ pub fn point_bias<T: ::nalgebra::RealField + Copy>(
     let t135 = t75 * t130;
     let t136 = t134 + t135;
     let t137 = t0 * t107;
-    let t138 = k.k[45] * t137;
+    let t138 = k.k[31] * t137;
     let t139 = t1 * t107;
-    let t140 = k.k[46] * t139;
+    let t140 = k.k[32] * t139;
     let t141 = t3 * t106;
-    let t142 = k.k[47] * t141;
+    let t142 = k.k[33] * t141;
     let t143 = t5 * t109;
-    let t144 = k.k[48] * t143;
+    let t144 = k.k[34] * t143;
     let t145 = t52 * t104;
-    let t146 = k.k[49] * t145;
-    let t147 = t111 * k.k[50];
+    let t146 = k.k[35] * t145;
+    let t147 = t111 * k.k[36];
     let t148 = t140 + t144;
     let t149 = t138 + t142;
     let t150 = t149 - t146;
     let t151 = t150 - t147;
     let t152 = t148 - t151;
-    let t153 = k.k[45] * t139;
-    let t154 = t137 * k.k[46];
+    let t153 = k.k[31] * t139;
+    let t154 = t137 * k.k[32];
     let t155 = t6 * t106;
-    let t156 = k.k[47] * t155;
+    let t156 = k.k[33] * t155;
     let t157 = t7 * t109;
-    let t158 = k.k[48] * t157;
+    let t158 = k.k[34] * t157;
     let t159 = t53 * t104;
-    let t160 = k.k[49] * t159;
-    let t161 = t112 * k.k[50];
+    let t160 = k.k[35] * t159;
+    let t161 = t112 * k.k[36];
     let t162 = t156 + t160;
     let t163 = t161 + t162;
     let t164 = t153 + t154;
     let t165 = t158 + t164;
     let t166 = t163 - t165;
-    let t167 = k.k[60] * t145;
-    let t168 = t141 * k.k[65];
-    let t169 = t137 * k.k[66];
+    let t167 = k.k[46] * t145;
+    let t168 = t141 * k.k[51];
+    let t169 = t137 * k.k[52];
     let t170 = t168 - t167;
     let t171 = t169 + t170;
-    let t172 = t139 * k.k[52];
+    let t172 = t139 * k.k[38];
     let t173 = t115 - t172;
-    let t174 = t53 * k.k[49];
-    let t175 = t58 * k.k[50];
-    let t176 = t52 * k.k[49];
-    let t177 = t57 * k.k[50];
+    let t174 = t53 * k.k[35];
+    let t175 = t58 * k.k[36];
+    let t176 = t52 * k.k[35];
+    let t177 = t57 * k.k[36];
     let t178 = t133 * t174;
     let t179 = t136 * t175;
     let t180 = t178 + t179;
@@ -6496,27 +6412,27 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -6537,25 +6453,25 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t46 = t27 * t28;
     let t47 = t26 * t46;
     let t48 = ::nalgebra::convert::<f64, T>(1f64) / t47;
-    let t49 = k.k[60] * t40;
-    let t50 = k.k[60] * t41;
+    let t49 = k.k[46] * t40;
+    let t50 = k.k[46] * t41;
     let t51 = t28 * t48;
     let t52 = t49 * t51;
     let t53 = t50 * t51;
-    let t54 = k.k[61] * t44;
-    let t55 = k.k[61] * t45;
+    let t54 = k.k[47] * t44;
+    let t55 = k.k[47] * t45;
     let t56 = t27 * t48;
     let t57 = t54 * t56;
     let t58 = t55 * t56;
-    let t59 = t53 * k.k[54];
-    let t60 = t52 * k.k[54];
+    let t59 = t53 * k.k[40];
+    let t60 = t52 * k.k[40];
     let t61 = t17 + t18;
     let t62 = t10 - t61;
-    let t63 = t7 * k.k[64];
+    let t63 = t7 * k.k[50];
     let t64 = t14 - t13;
-    let t65 = t5 * k.k[64];
-    let t66 = t58 * k.k[58];
-    let t67 = t57 * k.k[58];
+    let t65 = t5 * k.k[50];
+    let t66 = t58 * k.k[44];
+    let t67 = t57 * k.k[44];
     let t68 = t59 * t67;
     let t69 = t60 * t66;
     let t70 = t68 - t69;
@@ -6592,62 +6508,62 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t101 = t99 + t100;
     let t102 = t93 * qd[3];
     let t103 = t101 + t102;
-    let t104 = k.k[55] * qd[0];
+    let t104 = k.k[41] * qd[0];
     let t105 = qd[0] * k.k[29];
     let t106 = t53 * t98;
-    let t107 = k.k[67] * t106;
+    let t107 = k.k[53] * t106;
     let t108 = t104 + t107;
     let t109 = t52 * t98;
-    let t110 = k.k[67] * t109;
+    let t110 = k.k[53] * t109;
     let t111 = t98 * k.k[29];
-    let t112 = k.k[54] * t106;
+    let t112 = k.k[40] * t106;
     let t113 = t6 * qd[1];
     let t114 = t6 * qd[2];
     let t115 = t113 + t114;
-    let t116 = k.k[68] * t115;
+    let t116 = k.k[54] * t115;
     let t117 = t116 - t112;
     let t118 = t117 - t104;
-    let t119 = k.k[54] * t109;
+    let t119 = k.k[40] * t109;
     let t120 = t3 * qd[1];
     let t121 = t3 * qd[2];
     let t122 = t120 + t121;
-    let t123 = k.k[68] * t122;
+    let t123 = k.k[54] * t122;
     let t124 = t119 + t123;
     let t125 = qd[1] * k.k[29];
     let t126 = qd[2] * k.k[29];
     let t127 = t125 + t126;
     let t128 = t1 * qd[1];
-    let t129 = k.k[52] * t128;
-    let t130 = k.k[53] * t113;
-    let t131 = k.k[53] * t114;
+    let t129 = k.k[38] * t128;
+    let t130 = k.k[39] * t113;
+    let t131 = k.k[39] * t114;
     let t132 = t0 * qd[1];
-    let t133 = k.k[69] * t132;
+    let t133 = k.k[55] * t132;
     let t134 = t130 - t112;
     let t135 = t131 + t134;
     let t136 = t104 + t129;
     let t137 = t133 + t136;
     let t138 = t135 - t137;
-    let t139 = k.k[52] * t132;
-    let t140 = k.k[53] * t120;
-    let t141 = k.k[53] * t121;
-    let t142 = t128 * k.k[69];
+    let t139 = k.k[38] * t132;
+    let t140 = k.k[39] * t120;
+    let t141 = k.k[39] * t121;
+    let t142 = t128 * k.k[55];
     let t143 = t119 + t139;
     let t144 = t140 + t143;
     let t145 = t141 + t144;
     let t146 = t145 - t142;
-    let t147 = k.k[56] * t128;
+    let t147 = k.k[42] * t128;
     let t148 = t7 * qd[1];
     let t149 = t7 * qd[3];
     let t150 = t148 + t149;
-    let t151 = k.k[70] * t150;
+    let t151 = k.k[56] * t150;
     let t152 = t104 + t147;
     let t153 = t151 + t152;
     let t154 = t135 - t153;
-    let t155 = k.k[56] * t132;
+    let t155 = k.k[42] * t132;
     let t156 = t5 * qd[1];
     let t157 = t5 * qd[3];
     let t158 = t156 + t157;
-    let t159 = k.k[70] * t158;
+    let t159 = k.k[56] * t158;
     let t160 = t119 + t140;
     let t161 = t141 + t160;
     let t162 = t155 + t161;
@@ -6655,10 +6571,10 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t164 = qd[3] * k.k[29];
     let t165 = t125 + t164;
     let t166 = t58 * t103;
-    let t167 = k.k[71] * t166;
+    let t167 = k.k[57] * t166;
     let t168 = t104 + t167;
     let t169 = t57 * t103;
-    let t170 = k.k[71] * t169;
+    let t170 = k.k[57] * t169;
     let t171 = t103 * k.k[29];
     let t172 = q[0] * a[0];
     let t173 = a[1] - t172;
@@ -6694,39 +6610,39 @@ pub fn energy<T: ::nalgebra::RealField + Copy>(
     let t203 = t202 - t194;
     let t204 = t203 - t198;
     let t205 = t104 * t104;
-    let t206 = t205 * k.k[72];
+    let t206 = t205 * k.k[58];
     let t207 = t105 * t105;
-    let t208 = t207 * k.k[73];
+    let t208 = t207 * k.k[59];
     let t209 = t108 * t108;
     let t210 = t110 * t110;
     let t211 = t209 + t210;
-    let t212 = t211 * k.k[74];
+    let t212 = t211 * k.k[60];
     let t213 = t111 * t111;
-    let t214 = t213 * k.k[75];
+    let t214 = t213 * k.k[61];
     let t215 = t118 * t118;
     let t216 = t124 * t124;
     let t217 = t215 + t216;
-    let t218 = t217 * k.k[76];
+    let t218 = t217 * k.k[62];
     let t219 = t127 * t127;
-    let t220 = t219 * k.k[77];
+    let t220 = t219 * k.k[63];
     let t221 = t138 * t138;
     let t222 = t146 * t146;
     let t223 = t221 + t222;
-    let t224 = t223 * k.k[78];
+    let t224 = t223 * k.k[64];
     let t225 = t125 * t125;
-    let t226 = t225 * k.k[79];
+    let t226 = t225 * k.k[65];
     let t227 = t154 * t154;
     let t228 = t163 * t163;
     let t229 = t227 + t228;
-    let t230 = t229 * k.k[80];
+    let t230 = t229 * k.k[66];
     let t231 = t165 * t165;
-    let t232 = t231 * k.k[81];
+    let t232 = t231 * k.k[67];
     let t233 = t168 * t168;
     let t234 = t170 * t170;
     let t235 = t233 + t234;
-    let t236 = t235 * k.k[82];
+    let t236 = t235 * k.k[68];
     let t237 = t171 * t171;
-    let t238 = t237 * k.k[83];
+    let t238 = t237 * k.k[69];
     let t239 = t206 + t208;
     let t240 = t212 + t239;
     let t241 = t214 + t240;
@@ -7220,34 +7136,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
         T>(0f64),
         ::nalgebra::convert::<f64,
         T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
         t277,
         t314,
         t233,
@@ -7275,34 +7163,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
         t255,
         t307,
         t310,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
         ::nalgebra::convert::<f64,
         T>(0f64),
         ::nalgebra::convert::<f64,
@@ -7515,34 +7375,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
         T>(0f64),
         ::nalgebra::convert::<f64,
         T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
         t327,
         ::nalgebra::convert::<f64,
         T>(0f64),
@@ -7580,34 +7412,6 @@ pub fn regressor<T: ::nalgebra::RealField + Copy>(
         T>(0f64),
         t331,
         t332,
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
-        ::nalgebra::convert::<f64,
-        T>(0f64),
         ::nalgebra::convert::<f64,
         T>(0f64),
         ::nalgebra::convert::<f64,
@@ -8228,27 +8032,27 @@ pub fn closure<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -8266,12 +8070,12 @@ pub fn closure<T: ::nalgebra::RealField + Copy>(
     let t43 = t23 * t26;
     let t44 = t40 - t42;
     let t45 = t41 - t43;
-    let t46 = k.k[60] * t40;
-    let t47 = k.k[60] * t41;
+    let t46 = k.k[46] * t40;
+    let t47 = k.k[46] * t41;
     let t48 = -t46;
     let t49 = t48.atan2(t47);
-    let t50 = k.k[61] * t44;
-    let t51 = k.k[61] * t45;
+    let t50 = k.k[47] * t44;
+    let t51 = k.k[47] * t45;
     let t52 = -t50;
     let t53 = t52.atan2(t51);
     ::nalgebra::SVector::<T, NDEP>::from_column_slice(&[t49, t53])
@@ -8291,27 +8095,27 @@ pub fn leg<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -8328,23 +8132,23 @@ pub fn leg<T: ::nalgebra::RealField + Copy>(
     let t42 = t27 * t28;
     let t43 = t26 * t42;
     let t44 = ::nalgebra::convert::<f64, T>(1f64) / t43;
-    let t45 = k.k[60] * t40;
-    let t46 = k.k[60] * t41;
+    let t45 = k.k[46] * t40;
+    let t46 = k.k[46] * t41;
     let t47 = t28 * t44;
     let t48 = t45 * t47;
     let t49 = t46 * t47;
-    let t50 = t49 * k.k[54];
-    let t51 = t48 * k.k[54];
-    let t52 = t0 * k.k[52];
+    let t50 = t49 * k.k[40];
+    let t51 = t48 * k.k[40];
+    let t52 = t0 * k.k[38];
     let t53 = t8 + t52;
     let t54 = t53 - t51;
     let t55 = t54 - t9;
-    let t56 = t1 * k.k[52];
-    let t57 = k.k[55] + t56;
+    let t56 = t1 * k.k[38];
+    let t57 = k.k[41] + t56;
     let t58 = t10 + t50;
     let t59 = t57 - t58;
     let t60 = t55 - t11;
-    let t61 = t59 - k.k[55];
+    let t61 = t59 - k.k[41];
     let t62 = t11 - t55;
     let t63 = t60 * t60;
     let t64 = t61 * t61;
@@ -8368,27 +8172,27 @@ pub fn leg_jacobian<T: ::nalgebra::RealField + Copy>(
     let t5 = t4.sin();
     let t6 = t2.cos();
     let t7 = t4.cos();
-    let t8 = t3 * k.k[53];
-    let t9 = q[0] * k.k[55];
-    let t10 = t6 * k.k[53];
-    let t11 = q[0] * k.k[59];
-    let t12 = t0 * k.k[56];
-    let t13 = t5 * k.k[57];
+    let t8 = t3 * k.k[39];
+    let t9 = q[0] * k.k[41];
+    let t10 = t6 * k.k[39];
+    let t11 = q[0] * k.k[45];
+    let t12 = t0 * k.k[42];
+    let t13 = t5 * k.k[43];
     let t14 = t8 + t12;
     let t15 = t9 + t13;
     let t16 = t14 - t15;
-    let t17 = t1 * k.k[56];
-    let t18 = t7 * k.k[57];
-    let t19 = k.k[55] + t17;
+    let t17 = t1 * k.k[42];
+    let t18 = t7 * k.k[43];
+    let t19 = k.k[41] + t17;
     let t20 = t18 + t19;
     let t21 = t20 - t10;
     let t22 = t11 - t16;
-    let t23 = k.k[55] - t21;
+    let t23 = k.k[41] - t21;
     let t24 = t22 * t22;
     let t25 = t23 * t23;
     let t26 = t24 + t25;
-    let t27 = k.k[60] * k.k[60];
-    let t28 = k.k[61] * k.k[61];
+    let t27 = k.k[46] * k.k[46];
+    let t28 = k.k[47] * k.k[47];
     let t29 = t26 + t27;
     let t30 = t29 - t28;
     let t31 = t30 * ::nalgebra::convert::<f64, T>(0.5f64);
@@ -8405,39 +8209,39 @@ pub fn leg_jacobian<T: ::nalgebra::RealField + Copy>(
     let t42 = t27 * t28;
     let t43 = t26 * t42;
     let t44 = ::nalgebra::convert::<f64, T>(1f64) / t43;
-    let t45 = k.k[60] * t40;
-    let t46 = k.k[60] * t41;
+    let t45 = k.k[46] * t40;
+    let t46 = k.k[46] * t41;
     let t47 = t28 * t44;
     let t48 = t45 * t47;
     let t49 = t46 * t47;
-    let t50 = t49 * k.k[54];
-    let t51 = t48 * k.k[54];
-    let t52 = t0 * k.k[52];
+    let t50 = t49 * k.k[40];
+    let t51 = t48 * k.k[40];
+    let t52 = t0 * k.k[38];
     let t53 = t8 + t52;
     let t54 = t53 - t51;
     let t55 = t54 - t9;
-    let t56 = t1 * k.k[52];
-    let t57 = k.k[55] + t56;
+    let t56 = t1 * k.k[38];
+    let t57 = k.k[41] + t56;
     let t58 = t10 + t50;
     let t59 = t57 - t58;
     let t60 = t55 - t11;
-    let t61 = t59 - k.k[55];
+    let t61 = t59 - k.k[41];
     let t62 = t22 * t26;
     let t63 = t23 * t26;
     let t64 = t40 - t62;
     let t65 = t41 - t63;
-    let t66 = k.k[61] * t64;
-    let t67 = k.k[61] * t65;
+    let t66 = k.k[47] * t64;
+    let t67 = k.k[47] * t65;
     let t68 = t27 * t44;
     let t69 = t66 * t68;
     let t70 = t67 * t68;
     let t71 = t17 + t18;
     let t72 = t10 - t71;
-    let t73 = t7 * k.k[64];
+    let t73 = t7 * k.k[50];
     let t74 = t14 - t13;
-    let t75 = t5 * k.k[64];
-    let t76 = t70 * k.k[58];
-    let t77 = t69 * k.k[58];
+    let t75 = t5 * k.k[50];
+    let t76 = t70 * k.k[44];
+    let t77 = t69 * k.k[44];
     let t78 = t50 * t77;
     let t79 = t51 * t76;
     let t80 = t78 - t79;

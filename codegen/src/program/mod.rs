@@ -176,6 +176,13 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         })
         .collect();
     order.sort_by_key(|&(rank, i, _)| (rank, i));
+    // A loop model's open tree needs no forward dynamics, linearisation or
+    // gravity of its own: the reduction solves and differentiates the reduced
+    // equations (and these are the costliest programs to build).
+    if !d.model.loops.is_empty() {
+        const UNUSED: &[&str] = &["forward_dynamics", "linearize", "gravity"];
+        order.retain(|&(_, i, _)| !UNUSED.contains(&FUNCTIONS[i].name));
+    }
     for (_, i, build) in order {
         let Built { mut program, note } = build(&mut b)?;
         program.finish();
@@ -183,7 +190,9 @@ pub fn build_with(d: &Dynamics, chain_form: ChainForm) -> Result<Programs, OpErr
         notes[i] = note;
     }
     for (i, f) in FUNCTIONS.iter().enumerate() {
-        if let Recipe::Cut(from) = f.recipe {
+        if let Recipe::Cut(from) = f.recipe
+            && d.model.loops.is_empty()
+        {
             let source = FUNCTIONS
                 .iter()
                 .position(|g| g.name == from)
