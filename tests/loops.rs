@@ -24,6 +24,7 @@ use loop_checks::{Subject, assert_close};
 const MODELS: &[&str] = &[
     "tests/fixtures/five_bar_leg.toml",
     "tests/fixtures/five_bar_wheel_legged.toml",
+    "tests/fixtures/four_bar.toml",
 ];
 
 fn root() -> &'static std::path::Path {
@@ -251,5 +252,126 @@ fn the_proc_macros_loop_module_computes_what_the_programs_do() {
                 assert_close(*g, *w, 1e-13, &format!("the macro's {name}"));
             }
         }
+    }
+}
+
+/// The loops' mistakes, each refused with one diagnostic at its line: on the
+/// four-bar fixture, one edit at a time.
+#[test]
+fn loop_mistakes_are_refused_at_their_text() {
+    let rel = "tests/fixtures/four_bar.toml";
+    let text = std::fs::read_to_string(root().join(rel)).unwrap();
+    let line_of = |t: &str, needle: &str| t.lines().position(|l| l.contains(needle)).unwrap() + 1;
+    // The two assembly modes' angles at the pose, for a `near` halfway between them.
+    let g = lagrangen::generate(rel, text.as_bytes()).unwrap();
+    let mut m = g.dynamics.model.clone();
+    let mut modes = Vec::new();
+    for _ in 0..2 {
+        let mut v = lagrangen::internal::emit::picture::pose_values(&m);
+        assert!(lagrangen::internal::front::loops::close_loops(&m, &mut v));
+        let q3 = m.loops[0].sides[1].coordinate;
+        modes.push(v[q3.index()]);
+        m.loops[0].mode = -m.loops[0].mode;
+    }
+    let halfway = format!(
+        "near = {{ q3 = {:?} }}",
+        wrap(
+            (modes[0] + modes[1]) / 2.0
+                + if (modes[0] - modes[1]).abs() > std::f64::consts::PI {
+                    std::f64::consts::PI
+                } else {
+                    0.0
+                }
+        )
+    );
+    let cases: Vec<(&str, String, &str, &str)> = vec![
+        (
+            "d = { value = 0.14",
+            "d = { value = 0.45".into(),
+            "cannot close at the [picture] pose",
+            "a = { body",
+        ),
+        (
+            "near = { q2 = -1.3, q3 = 0.3 }",
+            "near = { q2x = -1.3 }".into(),
+            "names `q2x`, which is not one of the loop's dependent coordinates (`q2`, `q3`) (did you mean `q2`?)",
+            "near =",
+        ),
+        (
+            "near = { q2 = -1.3, q3 = 0.3 }",
+            halfway,
+            "equally far from its two assembly modes",
+            "near =",
+        ),
+        (
+            "dependent = [\"q2\", \"q3\"]",
+            "dependent = [\"q2\", \"q3\", \"q4\"]".into(),
+            "3 dependent coordinates and 1 loop",
+            "dependent =",
+        ),
+        (
+            "drives = \"q1\"",
+            "drives = \"q2\"".into(),
+            "a dependent coordinate that a loop fixes; motors drive independent coordinates",
+            "drives =",
+        ),
+        (
+            "position = [\"d - c/2*sin(q3)\", \"c/2*cos(q3)\"]",
+            "position = [\"d - c/2*sin(q3) + q2\", \"c/2*cos(q3)\"]".into(),
+            "point `b` (on `rocker`) cannot close a dyad: it moves with 2 dependent coordinates",
+            "b = { body",
+        ),
+        (
+            "position = [\"d - c/2*sin(q3)\", \"c/2*cos(q3)\"]",
+            "position = [\"d - c/2*sin(2*q3)\", \"c/2*cos(2*q3)\"]".into(),
+            "it turns by a multiple of `q3`",
+            "b = { body",
+        ),
+        (
+            "pose = { q1 = 0.5 }",
+            "pose = { q1 = 0.5, q2 = 0.1 }".into(),
+            "is a dependent coordinate, which its loop fixes",
+            "pose =",
+        ),
+        // Stretched straight at the pose: the crank's end (-a, 0) and the rocker's pivot
+        // (d, 0) are b + c apart.
+        (
+            "d = { value = 0.14",
+            "d = { value = 0.22".into(),
+            "is singular at the [picture] pose: its two links are in line",
+            "a = { body",
+        ),
+        (
+            "from = \"pivot\"",
+            "from = \"pivt\"".into(),
+            "leg `reach` reaches from or to `pivt`, which is not a point of the model (did you mean `pivot`?)",
+            "from =",
+        ),
+    ];
+    for (from, to, message, at) in cases {
+        assert!(text.contains(from), "the fixture has `{from}`");
+        let mut edited = text.replacen(from, &to, 1);
+        if message.contains("singular") {
+            edited = edited.replacen(
+                "pose = { q1 = 0.5 }",
+                "pose = { q1 = 1.5707963267948966 }",
+                1,
+            );
+        }
+        let err = match lagrangen::generate(rel, edited.as_bytes()) {
+            Ok(_) => panic!("`{to}` must be refused"),
+            Err(e) => e.to_string(),
+        };
+        assert!(err.contains(message), "`{to}`: {err}");
+        assert_eq!(
+            err.matches("error:").count(),
+            1,
+            "one diagnostic for `{to}`: {err}"
+        );
+        let line = line_of(&edited, at);
+        assert!(
+            err.contains(&format!("{rel}:{line}:")),
+            "`{to}` is reported at line {line}: {err}"
+        );
     }
 }

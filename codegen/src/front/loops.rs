@@ -373,8 +373,20 @@ impl Validator<'_> {
             .hypot(numbers.pivot[1][1] - numbers.pivot[0][1]);
         let [ra, rb] = numbers.reach.map(f64::sqrt);
         let turn = sides.map(|s| s.turn);
-        let (Some(plus), Some(minus)) = (solve(&numbers, turn, 1.0), solve(&numbers, turn, -1.0))
-        else {
+        // In line to within rounding (the links stretched straight or folded
+        // flat): singular, whichever side of zero the rounding put `h²`.
+        let in_line = (d - (ra + rb)).abs() <= 1e-9 * (ra + rb)
+            || (d - (ra - rb).abs()).abs() <= 1e-9 * (ra + rb);
+        let solutions = if in_line {
+            (None, None)
+        } else {
+            (solve(&numbers, turn, 1.0), solve(&numbers, turn, -1.0))
+        };
+        let (Some(plus), Some(minus)) = solutions else {
+            if in_line {
+                self.error(ErrorKind::Model, format!("loop `{name}` is singular {at}: its two links are in line (the pivots are {d:.6} apart, the links {ra:.6} and {rb:.6}), so the two assembly modes coincide and the closure has no unique derivative; pose the model where the links make an angle"), raw.a.span().start..raw.b.span().end);
+                return None;
+            }
             let why = if d > ra + rb {
                 format!(
                     "the pivots are {d:.6} apart, more than the links reach together ({ra:.6} + {rb:.6})"
