@@ -375,3 +375,62 @@ fn loop_mistakes_are_refused_at_their_text() {
         );
     }
 }
+
+/// The unactuated five-bar leg and robot under gravity keep `T + V` (RK4 at
+/// 1 ms for 1 s, lagrangen's `forward_dynamics` and `energy`), from about
+/// hanging with the legs straight, where they swing for real without reaching
+/// a singular pose (the closure oracle's energy test starts from the same).
+#[test]
+fn the_unactuated_five_bar_models_keep_their_energy_under_gravity() {
+    use std::f64::consts::PI;
+    for (rel, q, qd) in [
+        (MODELS[0], vec![PI + 0.02, -PI - 0.2], vec![0.6, -0.4]),
+        (
+            MODELS[1],
+            vec![0.1, PI - 0.05, PI + 0.2, -PI - 0.05],
+            vec![0.3, -0.2, 0.1, 0.4],
+        ),
+    ] {
+        let s = Subject::load(root(), rel);
+        let mut st = s.states(0, 1).remove(0);
+        st.u.iter_mut().for_each(|u| *u = 0.0);
+        st.a = vec![0.0, 9.81];
+        (st.q, st.qd) = (q, qd);
+        let nq = s.nq();
+        let energy = |x: &loop_checks::State| {
+            let e = s.run("energy", x);
+            (e[0][0] + e[1][0], e[0][0] + e[1][0].abs())
+        };
+        let f = |x: &loop_checks::State| (x.qd.clone(), s.run("forward_dynamics", x).remove(0));
+        let (e0, scale) = energy(&st);
+        let h = 1e-3;
+        let mut worst: f64 = 0.0;
+        for step in 1..=1000 {
+            let at = |x: &loop_checks::State, (dq, dv): &(Vec<f64>, Vec<f64>), t: f64| {
+                loop_checks::State {
+                    q: (0..nq).map(|i| x.q[i] + t * dq[i]).collect(),
+                    qd: (0..nq).map(|i| x.qd[i] + t * dv[i]).collect(),
+                    ..x.clone()
+                }
+            };
+            let k1 = f(&st);
+            let k2 = f(&at(&st, &k1, h / 2.0));
+            let k3 = f(&at(&st, &k2, h / 2.0));
+            let k4 = f(&at(&st, &k3, h));
+            for i in 0..nq {
+                st.q[i] += h / 6.0 * (k1.0[i] + 2.0 * k2.0[i] + 2.0 * k3.0[i] + k4.0[i]);
+                st.qd[i] += h / 6.0 * (k1.1[i] + 2.0 * k2.1[i] + 2.0 * k3.1[i] + k4.1[i]);
+            }
+            if step % 10 == 0 {
+                worst = worst.max((energy(&st).0 - e0).abs() / scale);
+            }
+        }
+        assert!(
+            worst < 1e-6,
+            "{rel}: T + V drifts by {worst:e} of its size in 1 s"
+        );
+        // It moved: the motion was not a rest.
+        let moved = s.run("energy", &st)[0][0];
+        assert!(moved > 1e-3 * scale, "{rel}: T = {moved:e} at the end");
+    }
+}

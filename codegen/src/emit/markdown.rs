@@ -81,9 +81,14 @@ pub fn render(d: &Dynamics, header: &str, picture: Option<&str>) -> String {
         writeln!(out, "- the actuator inputs $u$: {}; the generalized force is $B u$ with $B = \\partial(\\text{{driven}}) / \\partial q$", driven.join(", ")).unwrap();
     }
     let basis: Vec<String> = m.velocity_basis.iter().map(|w| n.poly(w)).collect();
+    let tree = if m.loops.is_empty() {
+        ""
+    } else {
+        " for the open tree (the emitted $C$ is reduced by the loops' closure, see [Loops](#loops))"
+    };
     writeln!(
         out,
-        "- $C = H(q, r)\\, w^2$ with $w = ({})$, squared entry by entry",
+        "- $C = H(q, r)\\, w^2$ with $w = ({})$, squared entry by entry{tree}",
         basis.join(",\\ ")
     )
     .unwrap();
