@@ -434,3 +434,37 @@ fn the_unactuated_five_bar_models_keep_their_energy_under_gravity() {
         assert!(moved > 1e-3 * scale, "{rel}: T = {moved:e} at the end");
     }
 }
+
+/// Several legs come in file order: the five-bar leg with a second leg from the
+/// hip to the foot has the first leg's length and its angle turned by π, and
+/// the Jacobian's rows `2 LEG + c` the first's, the angle's the same (a
+/// direction and its opposite turn together).
+#[test]
+fn several_legs_come_in_file_order() {
+    let rel = MODELS[0];
+    let text = std::fs::read_to_string(root().join(rel)).unwrap();
+    let two = format!("{text}\n[[leg]]\nname = \"back\"\nfrom = \"hip\"\nto = \"foot\"\n");
+    let s = Subject::from_text(rel, &two);
+    let header = s.g.c_header();
+    assert!(header.contains("#define five_bar_leg_NL 2"), "P_NL");
+    assert!(
+        header.contains("#define five_bar_leg_LEG_LEG 0")
+            && header.contains("#define five_bar_leg_LEG_BACK 1")
+    );
+    let nq = s.nq();
+    for st in s.states(61, 10) {
+        let leg = s.run("leg", &st).remove(0);
+        let j = s.run("leg_jacobian", &st).remove(0);
+        assert_close(leg[2], leg[0], 1e-14, "the lengths");
+        assert_close(
+            wrap(leg[3] - leg[1] - std::f64::consts::PI),
+            0.0,
+            1e-12,
+            "the angles, π apart",
+        );
+        for c in 0..nq {
+            assert_close(j[2 * nq + c], j[c], 1e-12, "dL/dq");
+            assert_close(j[3 * nq + c], j[nq + c], 1e-12, "dphi/dq");
+        }
+    }
+}

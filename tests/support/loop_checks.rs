@@ -137,6 +137,17 @@ impl Subject {
     /// `inverse_dynamics(forward_dynamics(u)) = B u`.
     pub fn check_consistency(&self) {
         let s = self;
+        // The closure's angles are in (−π, π].
+        for st in s.states(9, 10) {
+            for x in s.run("closure", &st).remove(0) {
+                let pi = std::f64::consts::PI;
+                assert!(
+                    x > -pi && x <= pi,
+                    "{}: closure gives {x}, outside (-pi, pi]",
+                    s.rel
+                );
+            }
+        }
         let (nq, nu) = (s.nq(), s.nu());
         for st in s.states(1, 10) {
             let tau = s.run("inverse_dynamics", &st).remove(0);
