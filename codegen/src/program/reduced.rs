@@ -38,6 +38,24 @@ fn project(s: &[Vec<Folded>], nq: usize, ops: &mut Ops, v: &[Folded]) -> Vec<Fol
         .collect()
 }
 
+/// `Sᵀ V` for `V` (`n_all × width`, row-major), `nq × width`.
+fn project_columns(
+    s: &[Vec<Folded>],
+    nq: usize,
+    ops: &mut Ops,
+    v: &[Folded],
+    width: usize,
+) -> Vec<Folded> {
+    let mut out = vec![Folded::ZERO; nq * width];
+    for j in 0..width {
+        let column: Vec<Folded> = (0..s.len()).map(|i| v[i * width + j]).collect();
+        for (i, x) in project(s, nq, ops, &column).into_iter().enumerate() {
+            out[i * width + j] = x;
+        }
+    }
+    out
+}
+
 impl Tree<'_> {
     /// `M`, `C` (with velocities) and `G` reduced.
     fn reduced(&self, ops: &mut Ops, with_velocities: bool) -> Reduced {
@@ -159,16 +177,7 @@ impl Tree<'_> {
             ..closed.bound()
         };
         let v = self.at(&mut ops, function, self.output(function, output), &bound);
-        let mut out = vec![Folded::ZERO; nq * width];
-        for j in 0..width {
-            let column: Vec<Folded> = (0..n).map(|i| v[i * width + j]).collect();
-            for (i, x) in project(&closed.s, nq, &mut ops, &column)
-                .into_iter()
-                .enumerate()
-            {
-                out[i * width + j] = x;
-            }
-        }
+        let out = project_columns(&closed.s, nq, &mut ops, &v, width);
         let values = ids(&mut ops, &out);
         prog.outputs = vec![Output {
             name: output,
@@ -188,16 +197,7 @@ impl Tree<'_> {
         let tree = self.output("actuation", "B");
         let nu = tree.len() / n;
         let v = self.at(&mut ops, "actuation", tree, &bound);
-        let mut b = vec![Folded::ZERO; nq * nu];
-        for j in 0..nu {
-            let column: Vec<Folded> = (0..n).map(|i| v[i * nu + j]).collect();
-            for (i, x) in project(&closed.s, nq, &mut ops, &column)
-                .into_iter()
-                .enumerate()
-            {
-                b[i * nu + j] = x;
-            }
-        }
+        let b = project_columns(&closed.s, nq, &mut ops, &v, nu);
         let values = ids(&mut ops, &b);
         prog.outputs = vec![output("B", (nq, nu), values)];
         prog
