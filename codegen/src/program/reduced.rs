@@ -166,7 +166,7 @@ impl Tree<'_> {
     fn torques(&self, function: &str, output: &'static str, width: usize) -> Program {
         let mut prog = Program::default();
         let mut ops = Ops { prog: &mut prog };
-        let (n, nq) = (self.n_all(), self.nq());
+        let nq = self.nq();
         let closed = self.close(&mut ops);
         let qd = self.velocities(&mut ops, &closed);
         let sigma = self.bias(&mut ops, &closed, &qd);
