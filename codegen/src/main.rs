@@ -68,13 +68,27 @@ enum Command {
     /// Fit the model's base parameters to logged data by least squares: estimates, standard
     /// errors, the model file's values, the condition number and the residual.
     #[command(
-        after_help = "The CSV's header names its columns after the model's symbols: q, q_dot, q_ddot per generalized\ncoordinate, r, r_dot per prescribed one, each entry of a, and tau_<q> per generalized coordinate\n(or one column per actuator, named after it). Other columns are ignored; # starts a comment.\n\nExample:\n  lagrangen identify model/wheeled_biped.toml log.csv"
+        after_help = "The CSV's header names its columns after the model's symbols: q, q_dot, q_ddot per generalized\ncoordinate, r, r_dot per prescribed one, each entry of a, and tau_<q> per generalized coordinate\n(or one column per actuator, named after it). Other columns are ignored; # starts a comment.\nA log of angles and forces only (no _dot, _ddot columns) needs a time column t in seconds (or\n--rate): the angles and forces are low-passed alike, forwards and backwards, and differentiated.\n\nExample:\n  lagrangen identify model/wheeled_biped.toml log.csv\n  lagrangen identify model/acrobot.toml encoders.csv --field 0,9.81"
     )]
     Identify {
         /// The model file (TOML).
         model: PathBuf,
         /// The logged data (CSV).
         data: PathBuf,
+        /// The sampling rate in Hz, for a log without a time column `t`.
+        #[arg(long, value_name = "HZ")]
+        rate: Option<f64>,
+        /// The low-pass cut-off in Hz for a log without velocities (else chosen from the data).
+        #[arg(long, value_name = "HZ")]
+        cutoff: Option<f64>,
+        /// Constant entries of `a`, in the model's order, for a log without them (`0,9.81`).
+        #[arg(
+            long,
+            value_name = "A1,A2,...",
+            value_delimiter = ',',
+            allow_hyphen_values = true
+        )]
+        field: Option<Vec<f64>>,
     },
     /// Write a planar model file from a URDF: the joints' coordinates, every mass, centre of mass,
     /// inertia about the plane's normal and joint offset as named parameters with the URDF's
@@ -111,7 +125,21 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Check { model } => check(&model),
-        Command::Identify { model, data } => identify(&model, &data),
+        Command::Identify {
+            model,
+            data,
+            rate,
+            cutoff,
+            field,
+        } => identify(
+            &model,
+            &data,
+            &lagrangen::identify::logs::Options {
+                rate,
+                cutoff,
+                field,
+            },
+        ),
         Command::Import {
             urdf,
             plane,
@@ -372,7 +400,7 @@ fn relative_link(from: &Path, target: &Path) -> String {
     link.join("/")
 }
 
-fn identify(model: &Path, data: &Path) -> ExitCode {
+fn identify(model: &Path, data: &Path, options: &lagrangen::identify::logs::Options) -> ExitCode {
     let g = match load(model, lagrangen::EmitOptions::default()) {
         Ok(g) => g,
         Err(code) => return code,
@@ -385,7 +413,7 @@ fn identify(model: &Path, data: &Path) -> ExitCode {
             return ExitCode::from(IO_ERROR);
         }
     };
-    match lagrangen::identify::from_csv(&g, &shown, &bytes) {
+    match lagrangen::identify::from_csv_with(&g, &shown, &bytes, options) {
         Ok(fit) => {
             if let Some(note) = fit.ignored_note() {
                 eprintln!("note: {note}");

@@ -20,9 +20,9 @@
 //! non-blank character is `#` and blank lines are skipped; `\r\n` line ends and a
 //! leading byte-order mark are accepted.
 
-use crate::front::diag::{Diagnostic, ErrorKind, SourceFile, nearest};
+pub use super::error::{DataError, DataErrorKind};
+use crate::front::diag::{SourceFile, nearest};
 use crate::pipeline::Generated;
-use std::fmt;
 use std::ops::Range;
 
 /// Where a data file's generalized forces come from.
@@ -85,6 +85,27 @@ impl Layout {
         }
     }
 
+    /// Whether state column `i` is a velocity or an acceleration (`q_dot`,
+    /// `q_ddot`, `r_dot`): what a timed log may leave out.
+    pub fn is_rate(&self, i: usize) -> bool {
+        let (nq, nr) = (self.nq, self.nr);
+        (nq..3 * nq).contains(&i) || (3 * nq + nr..3 * nq + 2 * nr).contains(&i)
+    }
+
+    /// Whether state column `i` is an entry of `a`.
+    pub fn is_field(&self, i: usize) -> bool {
+        let start = 3 * self.nq + 2 * self.nr;
+        (start..start + self.na).contains(&i)
+    }
+
+    /// The velocity and acceleration columns' names.
+    pub fn rate_names(&self) -> Vec<String> {
+        (0..self.state.len())
+            .filter(|&i| self.is_rate(i))
+            .map(|i| self.state[i].clone())
+            .collect()
+    }
+
     /// The force columns of one kind.
     pub fn forces(&self, forces: Forces) -> &[String] {
         match forces {
@@ -103,110 +124,6 @@ impl Layout {
     }
 }
 
-/// What is wrong with a data file.
-#[derive(Clone, PartialEq, Debug)]
-pub enum DataErrorKind {
-    /// The file is not UTF-8 text.
-    Encoding,
-    /// The file has no header row: it is empty, or holds only comments and blank lines.
-    Empty,
-    /// A column name appears twice in the header; `first` is the 1-based column
-    /// number of its first appearance.
-    DuplicateColumn {
-        /// The name.
-        name: String,
-        /// Where it appears first (1-based cell number).
-        first: usize,
-    },
-    /// Columns the model needs are not in the header.
-    MissingColumns {
-        /// The names missing, in the model's order.
-        missing: Vec<String>,
-        /// The names the header has.
-        header: Vec<String>,
-    },
-    /// A row has more or fewer cells than the header.
-    CellCount {
-        /// The header's number of cells.
-        expected: usize,
-        /// This row's.
-        found: usize,
-    },
-    /// A cell of a column the model needs is not a finite number.
-    NotANumber {
-        /// The column's name.
-        column: String,
-        /// The cell's text.
-        text: String,
-    },
-    /// Fewer equations (rows × generalized coordinates) than the fit needs: more
-    /// than one per base parameter, so that the noise can be estimated.
-    TooFewEquations {
-        /// Data rows read.
-        rows: usize,
-        /// Equations they give.
-        equations: usize,
-        /// Base parameters to fit.
-        parameters: usize,
-    },
-    /// A row's regressor or forces overflow (a number so large that a product of
-    /// two is not finite).
-    Overflow,
-    /// The least-squares solve did not converge (not seen; reported, not a panic).
-    Solve,
-}
-
-/// An error in a data file, at its line and column when it has one; renders like
-/// the model errors, with the line quoted and a caret under the offending text.
-#[derive(Clone, PartialEq, Debug)]
-pub struct DataError {
-    /// What is wrong.
-    pub kind: DataErrorKind,
-    /// The message, location and hint, rendered like a model diagnostic (boxed, so
-    /// that a `Result` stays small).
-    pub diagnostic: Box<Diagnostic>,
-}
-
-impl DataError {
-    /// An error at a byte range of the data file.
-    pub(crate) fn at(
-        kind: DataErrorKind,
-        message: String,
-        source: &SourceFile,
-        span: Range<usize>,
-    ) -> DataError {
-        let class = match kind {
-            DataErrorKind::Encoding => ErrorKind::Encoding,
-            DataErrorKind::DuplicateColumn { .. } => ErrorKind::Duplicate,
-            DataErrorKind::NotANumber { .. } | DataErrorKind::Overflow => ErrorKind::InvalidValue,
-            DataErrorKind::TooFewEquations { .. } | DataErrorKind::Solve => ErrorKind::Model,
-            _ => ErrorKind::Schema,
-        };
-        DataError {
-            kind,
-            diagnostic: Box::new(Diagnostic::at(class, message, source, span)),
-        }
-    }
-
-    fn help(mut self, help: String) -> DataError {
-        self.diagnostic.help = Some(help);
-        self
-    }
-
-    /// `path:line:column: message` on one line.
-    pub fn one_line(&self) -> String {
-        self.diagnostic.one_line()
-    }
-}
-
-impl fmt::Display for DataError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.diagnostic)
-    }
-}
-
-impl std::error::Error for DataError {}
-
 /// The rows of a data file, in the order of [`Layout::state`] then the forces.
 #[derive(Clone, Debug)]
 pub struct Data {
@@ -223,6 +140,13 @@ pub struct Data {
     pub(crate) values: Vec<f64>,
     /// Each row's line, as a byte range of the file.
     pub(crate) spans: Vec<Range<usize>>,
+    /// Which columns of a row the file gives (the others are made by
+    /// the logs module's `complete`).
+    pub(crate) given: Vec<bool>,
+    /// The time column, when rates are made from it.
+    pub(crate) times: Option<Vec<f64>>,
+    /// How the columns the file leaves out were made, if it leaves any out.
+    pub derived: Option<Derived>,
 }
 
 impl Data {
@@ -239,6 +163,54 @@ impl Data {
     /// The byte range of a row's line in the file.
     pub fn span(&self, i: usize) -> Range<usize> {
         self.spans[i].clone()
+    }
+}
+
+/// What was made, for the report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Derived {
+    /// The columns made by differentiation.
+    pub differentiated: Vec<String>,
+    /// The entries of `a` set to constants, with their values.
+    pub constants: Vec<(String, f64)>,
+    /// The sampling rate, Hz.
+    pub rate: f64,
+    /// The filter's cut-off, Hz, and whether it was chosen from the data.
+    pub cutoff: Option<(f64, bool)>,
+    /// Rows cut off at each end.
+    pub trimmed: usize,
+}
+
+impl std::fmt::Display for Derived {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some((cutoff, chosen)) = self.cutoff {
+            write!(
+                f,
+                "{} from the angles at {:.6} Hz: the angles low-passed at {:.3} Hz and differentiated by central differences, then every column of the regressor and the forces low-passed alike at {cutoff:.3} Hz ({}; Butterworth filters of order {} run forwards and backwards, no delay), {} rows cut off at each end where the filters have not settled",
+                list(&self.differentiated),
+                self.rate,
+                super::signal::DIFFERENTIATE * cutoff,
+                if chosen {
+                    "chosen from the angles' spectrum: three times the band of 99 % of their power; --cutoff HZ sets it"
+                } else {
+                    "as --cutoff says"
+                },
+                super::signal::ORDER,
+                self.trimmed
+            )?;
+        }
+        if !self.constants.is_empty() {
+            if self.cutoff.is_some() {
+                write!(f, "; ")?;
+            }
+            let c: Vec<String> = self
+                .constants
+                .iter()
+                .map(|(n, v)| format!("{n} = {v}"))
+                .collect();
+            write!(f, "constant {} (--field)", c.join(", "))?;
+        }
+        Ok(())
     }
 }
 
@@ -291,6 +263,32 @@ pub(crate) fn list(names: &[String]) -> String {
 
 /// Reads a data file for a model; `path` is only used in messages.
 pub fn read(g: &Generated, path: &str, bytes: &[u8]) -> Result<Data, DataError> {
+    read_with(g, path, bytes, LeftOut::default())
+}
+
+/// The name of the time column, in seconds.
+pub const TIME: &str = "t";
+
+/// What a file may leave out: with `rate` (a rate is given) the velocities and
+/// accelerations, with `field` (constants are given) the entries of `a`; they
+/// are made by the logs module's `complete`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LeftOut {
+    /// A rate is given: the velocities and accelerations may be left out
+    /// (with a time column they may be anyway).
+    pub rate: bool,
+    /// Constants of `a` are given: its entries may be left out.
+    pub field: bool,
+}
+
+/// [`read`] of a file that may leave out what `left_out` says (NaN in their
+/// cells until the logs module's `complete` makes them).
+pub fn read_with(
+    g: &Generated,
+    path: &str,
+    bytes: &[u8],
+    left_out: LeftOut,
+) -> Result<Data, DataError> {
     let (text, bad_byte) = match std::str::from_utf8(bytes) {
         Ok(t) => (t.to_string(), None),
         Err(e) => (
@@ -376,11 +374,29 @@ pub fn read(g: &Generated, path: &str, bytes: &[u8]) -> Result<Data, DataError> 
         Forces::Tau
     };
     let wanted = layout.header(forces);
+    // Velocities and accelerations may be left out when the rows are timed, and
+    // the field's entries when they are given as constants.
+    let time_column = find(TIME).filter(|_| !wanted.iter().any(|w| w == TIME));
+    let timed = time_column.is_some() || left_out.rate;
+    // A column is made only when nothing in the header looks like a misspelling of it.
+    let spare: Vec<&str> = names
+        .iter()
+        .filter(|n| !n.is_empty() && !wanted.contains(n) && n.as_str() != TIME)
+        .map(String::as_str)
+        .collect();
+    let fillable = |i: usize| {
+        let kind = (timed && layout.is_rate(i)) || (left_out.field && layout.is_field(i));
+        kind && nearest(&wanted[i], spare.iter().copied()).is_none()
+    };
     let missing: Vec<String> = wanted
         .iter()
-        .filter(|c| find(c).is_none())
-        .cloned()
+        .enumerate()
+        .filter(|&(i, c)| find(c).is_none() && !fillable(i))
+        .map(|(_, c)| c.clone())
         .collect();
+    // The time column is read only when rates are made from it; else it is ignored.
+    let time = time_column
+        .filter(|_| (0..wanted.len()).any(|i| find(&wanted[i]).is_none() && layout.is_rate(i)));
     if !missing.is_empty() {
         let unused: Vec<&str> = names
             .iter()
@@ -413,6 +429,12 @@ pub fn read(g: &Generated, path: &str, bytes: &[u8]) -> Result<Data, DataError> 
             })
             .collect();
         let mut help = format!("the header has {}", list(&shown));
+        if !timed && missing.iter().all(|m| layout.rate_names().contains(m)) {
+            help.push_str(&format!(
+                "; without velocity and acceleration columns, give a time column `{}` (seconds) or `--rate HZ`, and lagrangen derives them from the filtered angles",
+                TIME
+            ));
+        }
         if !near.is_empty() {
             help.push_str(&format!("; did you mean {}?", near.join(", ")));
         }
@@ -443,14 +465,11 @@ pub fn read(g: &Generated, path: &str, bytes: &[u8]) -> Result<Data, DataError> 
         )
         .help(help));
     }
-    let index: Vec<usize> = wanted
-        .iter()
-        .map(|c| find(c).expect("checked present"))
-        .collect();
+    let index: Vec<Option<usize>> = wanted.iter().map(|c| find(c)).collect();
     let ignored: Vec<String> = names
         .iter()
         .enumerate()
-        .filter(|(i, _)| !index.contains(i))
+        .filter(|(i, _)| !index.contains(&Some(*i)) && Some(*i) != time)
         .map(|(i, n)| {
             if n.is_empty() {
                 format!("(unnamed column {})", i + 1)
@@ -462,6 +481,7 @@ pub fn read(g: &Generated, path: &str, bytes: &[u8]) -> Result<Data, DataError> 
     let width = wanted.len();
     let mut values = Vec::new();
     let mut spans = Vec::new();
+    let mut times = Vec::new();
     let mut last = header_line_span.clone();
     for (at, line) in lines {
         let row = cells(line, at);
@@ -487,9 +507,16 @@ pub fn read(g: &Generated, path: &str, bytes: &[u8]) -> Result<Data, DataError> 
                 span,
             ));
         }
-        for (&i, name) in index.iter().zip(&wanted) {
+        let columns = index.iter().zip(&wanted).map(|(i, n)| (*i, n.as_str()));
+        for (i, name) in time.map(|t| (Some(t), TIME)).into_iter().chain(columns) {
+            let Some(i) = i else {
+                // Made from the other columns below.
+                values.push(f64::NAN);
+                continue;
+            };
             let cell = &row[i];
             match cell.text.parse::<f64>() {
+                Ok(x) if x.is_finite() && name == TIME && Some(i) == time => times.push(x),
                 Ok(x) if x.is_finite() => values.push(x),
                 _ => {
                     let what = if cell.text.is_empty() {
@@ -507,7 +534,7 @@ pub fn read(g: &Generated, path: &str, bytes: &[u8]) -> Result<Data, DataError> 
                     };
                     return Err(DataError::at(
                         DataErrorKind::NotANumber {
-                            column: name.clone(),
+                            column: name.to_string(),
                             text: cell.text.to_string(),
                         },
                         what,
@@ -519,6 +546,8 @@ pub fn read(g: &Generated, path: &str, bytes: &[u8]) -> Result<Data, DataError> 
         }
         spans.push(line_span);
     }
+    let given: Vec<bool> = index.iter().map(Option::is_some).collect();
+    let times = time.map(|_| times);
     let rows = spans.len();
     let nb = g.programs.base.len();
     let equations = rows.saturating_mul(layout.nq);
@@ -550,6 +579,9 @@ pub fn read(g: &Generated, path: &str, bytes: &[u8]) -> Result<Data, DataError> 
         width,
         values,
         spans,
+        given,
+        times,
+        derived: None,
     })
 }
 

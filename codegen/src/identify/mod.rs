@@ -10,8 +10,11 @@
 //! columns (`base_regressor`, `base_parameters`).
 
 pub mod data;
+pub mod error;
 pub mod formula;
+pub mod logs;
 pub mod report;
+pub mod signal;
 pub mod solve;
 
 pub use data::{DataError, DataErrorKind, Forces, Layout};
@@ -23,6 +26,24 @@ use crate::pipeline::Generated;
 /// Reads a data file (its bytes; `path` is only used in messages) and fits the
 /// model's base parameters to it.
 pub fn from_csv(g: &Generated, path: &str, bytes: &[u8]) -> Result<Identification, DataError> {
-    let d = data::read(g, path, bytes)?;
-    solve::solve(g, &d)
+    from_csv_with(g, path, bytes, &logs::Options::default())
+}
+
+/// [`from_csv`] for a log that may leave out velocities and accelerations (and
+/// entries of `a`), made as `options` say ([`logs`]).
+pub fn from_csv_with(
+    g: &Generated,
+    path: &str,
+    bytes: &[u8],
+    options: &logs::Options,
+) -> Result<Identification, DataError> {
+    let left_out = data::LeftOut {
+        rate: options.rate.is_some(),
+        field: options.field.is_some(),
+    };
+    let mut d = data::read_with(g, path, bytes, left_out)?;
+    logs::complete(&mut d, options)?;
+    let mut fit = solve::solve(g, &d)?;
+    fit.derived = d.derived.clone();
+    Ok(fit)
 }

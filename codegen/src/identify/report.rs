@@ -39,6 +39,9 @@ impl fmt::Display for Identification {
             self.equations,
             self.force_columns.join(", ")
         )?;
+        if let Some(d) = &self.derived {
+            writeln!(f, "  made from the log: {d}")?;
+        }
         writeln!(
             f,
             "  {nb} base parameters: the combinations of the {} lumped coefficients k that data can tell apart",

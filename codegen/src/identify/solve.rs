@@ -93,6 +93,8 @@ pub struct Identification {
     pub residual_rms: Vec<(String, f64)>,
     /// What the user should know: base parameters the data do not excite.
     pub warnings: Vec<String>,
+    /// How the columns the log left out were made, if it left any out.
+    pub derived: Option<super::logs::Derived>,
 }
 
 /// `(Y_b, tau)` of one row: `Y_b` row-major `NQ × NB`.
@@ -146,7 +148,46 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
         };
         (yb, tau)
     };
-    let rows = data.rows();
+    // A log whose rates were derived: every column of Y_b and tau through the
+    // same zero-phase low-pass, the unsettled ends cut off (`super::logs`).
+    let parallel = data.derived.as_ref().and_then(|d| {
+        let (cutoff, _) = d.cutoff?;
+        Some((
+            super::signal::LowPass::butterworth(cutoff, d.rate)?,
+            d.trimmed,
+        ))
+    });
+    let (first, table): (usize, Option<Vec<RowEquations>>) = match &parallel {
+        None => (0, None),
+        Some((filter, trim)) => {
+            let all: Vec<RowEquations> = (0..data.rows()).map(equations_of).collect();
+            let n = all.len();
+            let mut out: Vec<RowEquations> = all[*trim..n - trim].to_vec();
+            for j in 0..nq * nb {
+                let series: Vec<f64> = all.iter().map(|(y, _)| y[j]).collect();
+                let filtered = filter.zero_phase(&series);
+                for (e, v) in out.iter_mut().zip(&filtered[*trim..n - trim]) {
+                    e.0[j] = *v;
+                }
+            }
+            for q in 0..nq {
+                let series: Vec<f64> = all.iter().map(|(_, t)| t[q]).collect();
+                let filtered = filter.zero_phase(&series);
+                for (e, v) in out.iter_mut().zip(&filtered[*trim..n - trim]) {
+                    e.1[q] = *v;
+                }
+            }
+            (*trim, Some(out))
+        }
+    };
+    let equations_of = |i: usize| -> RowEquations {
+        match &table {
+            Some(t) => t[i].clone(),
+            None => equations_of(i),
+        }
+    };
+    let span_of = |i: usize| data.span(first + i);
+    let rows = table.as_ref().map_or(data.rows(), Vec::len);
     let n_eq = rows * nq;
 
     // Pass 1: every value finite, and each column's largest magnitude (the
@@ -160,7 +201,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
                 DataErrorKind::Overflow,
                 "the values of this row overflow the regressor or the forces (a product is not finite)".to_string(),
                 &data.source,
-                data.span(i).start..data.span(i).start,
+                span_of(i).start..span_of(i).start,
             ));
         }
         for (j, c) in col_max.iter_mut().enumerate() {
@@ -201,7 +242,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
             DataErrorKind::Solve,
             "the least-squares solve did not converge".to_string(),
             &data.source,
-            data.span(rows - 1).start..data.span(rows - 1).start,
+            span_of(rows - 1).start..span_of(rows - 1).start,
         )
     };
     if r.nrows() < nb + 1 {
@@ -401,6 +442,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
         noise,
         residual_rms,
         warnings,
+        derived: None,
     })
 }
 
