@@ -340,3 +340,77 @@ fn irregular_or_missing_time_is_refused() {
         "{e}"
     );
 }
+
+/// Logs that are not what the model reads: semicolons, another model's columns,
+/// angles in degrees, gravity's sign wrong.
+#[test]
+fn wrong_logs_are_refused_or_warned_about() {
+    let rel = "tests/fixtures/planar_chain_3.toml";
+    let g = load(rel);
+    let mut rng = Rng(11);
+    let log = prescribed(&g, 4.0, &mut rng);
+    let names: Vec<String> = identify::Layout::new(&g).tau.clone();
+    let text = csv(&g, &log, &names, &mut rng);
+    let options = Options {
+        field: Some(GRAVITY.to_vec()),
+        ..Options::default()
+    };
+    let fit = identify::from_csv_with(&g, "log.csv", text.as_bytes(), &options).unwrap();
+    assert!(
+        fit.warnings.is_empty(),
+        "a good log fits without warnings: {:?}",
+        fit.warnings
+    );
+    assert!(
+        fit.relative_residual.iter().all(|(_, r)| *r < 0.05),
+        "{:?}",
+        fit.relative_residual
+    );
+    // Semicolons.
+    let semi = text.replace(',', ";");
+    let e = identify::from_csv_with(&g, "log.csv", semi.as_bytes(), &options).unwrap_err();
+    assert_eq!(e.kind, DataErrorKind::Separator, "{e}");
+    assert!(e.to_string().contains("separated by semicolons"), "{e}");
+    // The arm's log given to the acrobot: `q3` and `tau_q3` are not its.
+    let acrobot = load("tests/fixtures/acrobot.toml");
+    let e = identify::from_csv_with(&acrobot, "log.csv", text.as_bytes(), &options).unwrap_err();
+    assert!(
+        matches!(&e.kind, DataErrorKind::ForeignColumn { column } if column == "q3"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("another model's log"), "{e}");
+    // Degrees.
+    let degrees: String = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                return format!("{l}\n");
+            }
+            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+            for c in &mut cells[1..4] {
+                *c = format!("{:?}", c.parse::<f64>().unwrap().to_degrees());
+            }
+            cells.join(",") + "\n"
+        })
+        .collect();
+    let fit = identify::from_csv_with(&g, "log.csv", degrees.as_bytes(), &options).unwrap();
+    assert!(
+        fit.warnings.iter().any(|w| w.contains("look like degrees")),
+        "{:?}",
+        fit.warnings
+    );
+    // Gravity's sign.
+    let flipped = Options {
+        field: Some(vec![0.0, -9.81]),
+        ..Options::default()
+    };
+    let fit = identify::from_csv_with(&g, "log.csv", text.as_bytes(), &flipped).unwrap();
+    assert!(
+        fit.warnings
+            .iter()
+            .any(|w| w.contains("opposite sign") && w.contains("the sign of a")),
+        "{:?}\n{fit}",
+        fit.warnings
+    );
+}

@@ -15,13 +15,15 @@ use std::time::Instant;
 const MODEL_ERROR: u8 = 1;
 /// Exit code for usage and I/O errors.
 const IO_ERROR: u8 = 2;
+/// `identify --strict` with warnings.
+const WARNED: u8 = 3;
 
 #[derive(Parser)]
 #[command(
     name = "lagrangen",
     version,
     about = "Equations of motion of planar robots, from the Lagrangian to branch-free C and Rust",
-    after_help = "Exit codes: 0 success, 1 the model or the data is wrong (diagnostics printed), 2 usage or I/O error."
+    after_help = "Exit codes: 0 success, 1 the model or the data is wrong (diagnostics printed), 2 usage or I/O error, 3 identify --strict with warnings."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -81,6 +83,10 @@ enum Command {
         /// The low-pass cut-off in Hz for a log without velocities (else chosen from the data).
         #[arg(long, value_name = "HZ")]
         cutoff: Option<f64>,
+        /// Exit with code 3 when the fit has warnings (a poor fit, parameters the data do not
+        /// excite, angles that look like degrees).
+        #[arg(long)]
+        strict: bool,
         /// Constant entries of `a`, in the model's order, for a log without them (`0,9.81`).
         #[arg(
             long,
@@ -131,6 +137,7 @@ fn main() -> ExitCode {
             rate,
             cutoff,
             field,
+            strict,
         } => identify(
             &model,
             &data,
@@ -139,6 +146,7 @@ fn main() -> ExitCode {
                 cutoff,
                 field,
             },
+            strict,
         ),
         Command::Import {
             urdf,
@@ -400,7 +408,12 @@ fn relative_link(from: &Path, target: &Path) -> String {
     link.join("/")
 }
 
-fn identify(model: &Path, data: &Path, options: &lagrangen::identify::logs::Options) -> ExitCode {
+fn identify(
+    model: &Path,
+    data: &Path,
+    options: &lagrangen::identify::logs::Options,
+    strict: bool,
+) -> ExitCode {
     let g = match load(model, lagrangen::EmitOptions::default()) {
         Ok(g) => g,
         Err(code) => return code,
@@ -421,7 +434,12 @@ fn identify(model: &Path, data: &Path, options: &lagrangen::identify::logs::Opti
             for w in &fit.warnings {
                 eprintln!("warning: {w}");
             }
-            print(&fit.to_string())
+            let code = print(&fit.to_string());
+            if strict && !fit.warnings.is_empty() {
+                eprintln!("error: --strict: {} warning(s)", fit.warnings.len());
+                return ExitCode::from(WARNED);
+            }
+            code
         }
         Err(e) => {
             eprint!("{e}");

@@ -156,3 +156,41 @@ fn identify_errors_exit_with_the_data_files_line_and_column() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("error: cannot read `absent.csv`"), "{err}");
 }
+
+/// `--strict` turns warnings into exit code 3: a log whose angles are in degrees
+/// (here the biped's, scaled) fits with a warning, exit 0 without `--strict`.
+#[test]
+fn strict_makes_warnings_exit_with_three() {
+    let dir = scratch("strict");
+    let text: String = log(100)
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i < 2 {
+                return format!("{l}\n");
+            }
+            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+            for c in &mut cells[1..4] {
+                *c = format!("{:?}", c.parse::<f64>().unwrap().to_degrees());
+            }
+            cells.join(",") + "\n"
+        })
+        .collect();
+    std::fs::write(dir.join("deg.csv"), text).unwrap();
+    let (code, _, err) = run(&dir, "deg.csv");
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("look like degrees"), "{err}");
+    let out = Command::new(BIN)
+        .args(["identify", "--strict"])
+        .arg(biped())
+        .arg("deg.csv")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

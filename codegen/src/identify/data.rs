@@ -147,6 +147,8 @@ pub struct Data {
     pub(crate) times: Option<Vec<f64>>,
     /// How the columns the file leaves out were made, if it leaves any out.
     pub derived: Option<Derived>,
+    /// What the reader found suspicious (angles that look like degrees).
+    pub warnings: Vec<String>,
 }
 
 impl Data {
@@ -324,6 +326,7 @@ pub fn read_with(
         )));
     };
     let header_line_span = header_at..header_at + header_line.len();
+    super::checks::separator(header_line, header_line_span.clone(), &source)?;
     let header: Vec<Cell> = cells(header_line, header_at)
         .into_iter()
         .map(|c| {
@@ -478,6 +481,18 @@ pub fn read_with(
             }
         })
         .collect();
+    let unused_cells: Vec<(String, Range<usize>)> = header
+        .iter()
+        .enumerate()
+        .filter(|&(i, c)| !c.text.is_empty() && !index.contains(&Some(i)) && Some(i) != time)
+        .map(|(_, c)| (c.text.to_string(), c.span.clone()))
+        .collect();
+    let coordinates: Vec<String> = layout.state[..layout.nq]
+        .iter()
+        .chain(&layout.state[3 * layout.nq..3 * layout.nq + layout.nr])
+        .cloned()
+        .collect();
+    super::checks::foreign_columns(&unused_cells, &coordinates, &g.dynamics.model.name, &source)?;
     let width = wanted.len();
     let mut values = Vec::new();
     let mut spans = Vec::new();
@@ -547,6 +562,10 @@ pub fn read_with(
         spans.push(line_span);
     }
     let given: Vec<bool> = index.iter().map(Option::is_some).collect();
+    let n = spans.len();
+    let warnings: Vec<String> = (0..layout.nq)
+        .filter_map(|j| super::checks::degrees(&wanted[j], (0..n).map(|i| values[i * width + j])))
+        .collect();
     let times = time.map(|_| times);
     let rows = spans.len();
     let nb = g.programs.base.len();
@@ -582,6 +601,7 @@ pub fn read_with(
         given,
         times,
         derived: None,
+        warnings,
     })
 }
 

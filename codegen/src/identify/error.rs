@@ -56,6 +56,13 @@ pub enum DataErrorKind {
     Overflow,
     /// The least-squares solve did not converge (not seen; reported, not a panic).
     Solve,
+    /// The file is separated by semicolons or tabs, not commas.
+    Separator,
+    /// A column is named for a coordinate the model does not have.
+    ForeignColumn {
+        /// The column's name.
+        column: String,
+    },
     /// The time column's steps are not regular, or it does not increase.
     IrregularTime,
     /// The options for a log without velocities do not fit it (`--rate`,

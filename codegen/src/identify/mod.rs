@@ -9,6 +9,7 @@
 //! combinations of the `NK` coefficients that data can identify, and `Y_b` their
 //! columns (`base_regressor`, `base_parameters`).
 
+mod checks;
 pub mod data;
 pub mod error;
 pub mod formula;

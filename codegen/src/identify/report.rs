@@ -60,6 +60,15 @@ impl fmt::Display for Identification {
         };
         writeln!(
             f,
+            "  fit: the residual's RMS is {} of the torque's",
+            self.relative_residual
+                .iter()
+                .map(|(name, r)| format!("{:.2} % ({name})", 100.0 * r))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )?;
+        writeln!(
+            f,
             "  residual RMS per coordinate: {}; noise sigma = sqrt(RSS / (N - rank)) = {:.3e}",
             per(&self.residual_rms),
             self.sigma,

@@ -91,11 +91,18 @@ pub struct Identification {
     pub noise: Vec<(String, f64)>,
     /// The residual's RMS for each generalized coordinate: `(tau_<q>, rms)`.
     pub residual_rms: Vec<(String, f64)>,
+    /// The residual's RMS over the torque's, per channel that has torque: above
+    /// [`POOR_FIT`], a warning.
+    pub relative_residual: Vec<(String, f64)>,
     /// What the user should know: base parameters the data do not excite.
     pub warnings: Vec<String>,
     /// How the columns the log left out were made, if it left any out.
     pub derived: Option<super::logs::Derived>,
 }
+
+/// A fit leaving more than this share of a channel's torque RMS unexplained is
+/// warned about.
+pub const POOR_FIT: f64 = 0.2;
 
 /// `(Y_b, tau)` of one row: `Y_b` row-major `NQ × NB`.
 type RowEquations = (Vec<f64>, Vec<f64>);
@@ -327,6 +334,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
         .map(|(k, j)| v_t[(k, j)] / (s[k] * pre[j] * norms[j]))
         .collect();
     let mut rss = vec![0.0f64; nq];
+    let mut power = vec![0.0f64; nq];
     let mut gram = vec![vec![0.0f64; nk * nk]; nq];
     let mut ue = vec![0.0f64; nk];
     for i in 0..rows {
@@ -335,6 +343,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
             let y = &yb[q * nb..(q + 1) * nb];
             let fit: f64 = y.iter().zip(&beta).map(|(a, b)| a * b).sum();
             rss[q] += (tau[q] - fit).powi(2);
+            power[q] += tau[q] * tau[q];
             for (slot, row) in ue.iter_mut().zip(p.chunks_exact(nb.max(1))) {
                 *slot = row.iter().zip(y).map(|(a, b)| a * b).sum();
             }
@@ -356,6 +365,14 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
         .iter()
         .zip(&rss)
         .map(|(name, &r)| (name.clone(), (r / rows as f64).sqrt()))
+        .collect();
+    // The share of each channel's torque the fit leaves unexplained.
+    let relative_residual: Vec<(String, f64)> = l
+        .tau
+        .iter()
+        .zip(rss.iter().zip(&power))
+        .filter(|(_, (_, p))| **p > 0.0)
+        .map(|(name, (&r, &p))| (name.clone(), (r / p).sqrt()))
         .collect();
     // Each coordinate's noise, with its share of the degrees of freedom.
     let noise_var: Vec<f64> = rss
@@ -407,7 +424,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
             }
         })
         .collect();
-    let mut warnings = Vec::new();
+    let mut warnings = data.warnings.clone();
     let not_excited: Vec<&BaseParameter> =
         parameters.iter().filter(|p| p.estimate.is_none()).collect();
     if !not_excited.is_empty() {
@@ -425,7 +442,41 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
             not_excited.len(),
         ));
     }
+    // Estimates of the opposite sign to the model file's value, far beyond their
+    // errors: a flipped convention (gravity's sign, an angle's sense) or units.
+    let flipped: Vec<String> = parameters
+        .iter()
+        .filter_map(|p| {
+            let (e, se) = (p.estimate?, p.standard_error?);
+            (e * p.model_value < 0.0 && (e - p.model_value).abs() > 10.0 * se).then(|| {
+                format!(
+                    "{} (`{}`: {e:.3e}, the file has {:.3e})",
+                    p.index, p.formula.in_parameters, p.model_value
+                )
+            })
+        })
+        .collect();
+    if !flipped.is_empty() {
+        warnings.push(format!(
+            "{} of the estimates have the opposite sign to the model file's value, far beyond their errors: {}; check the sign of a (gravity is a2 = +9.81, not -9.81), the angles' sense and zero, and the forces' sign",
+            flipped.len(),
+            flipped.join(", ")
+        ));
+    }
+    let poor: Vec<String> = relative_residual
+        .iter()
+        .filter(|(_, r)| *r > POOR_FIT)
+        .map(|(name, r)| format!("{name} {:.0} %", 100.0 * r))
+        .collect();
+    if !poor.is_empty() {
+        warnings.push(format!(
+            "the fit leaves more than {:.0} % of the torque unexplained ({}): the likely causes are the velocities and accelerations (give a time column `t` and leave them to lagrangen, or check their filter), the units (angles in radians, torques in N m), the sign of a (gravity is a2 = +9.81, not -9.81), or a log of another model",
+            100.0 * POOR_FIT,
+            poor.join(", ")
+        ));
+    }
     Ok(Identification {
+        relative_residual,
         model: m.name.clone(),
         data: data.source.path.clone(),
         forces: data.forces,
