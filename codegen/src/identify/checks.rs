@@ -88,7 +88,7 @@ pub(crate) fn foreign_columns(
                 },
                 format!(
                     "column `{name}` is named for a coordinate `{base}`, which model `{model}` does not have (its coordinates: {}): is this another model's log?",
-                    super::data::list(coordinates)
+                    super::error::list(coordinates)
                 ),
                 source,
                 span.clone(),

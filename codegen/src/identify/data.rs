@@ -20,6 +20,7 @@
 //! non-blank character is `#` and blank lines are skipped; `\r\n` line ends and a
 //! leading byte-order mark are accepted.
 
+pub(crate) use super::error::list;
 pub use super::error::{DataError, DataErrorKind};
 use crate::front::diag::{SourceFile, nearest};
 use crate::pipeline::Generated;
@@ -251,16 +252,6 @@ fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
         let body = line.trim_start();
         (!body.is_empty() && !body.starts_with('#')).then_some((start, line))
     })
-}
-
-/// A list of names as `` `a`, `b` and `c` ``.
-pub(crate) fn list(names: &[String]) -> String {
-    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
-    match quoted.len() {
-        0 => String::new(),
-        1 => quoted[0].clone(),
-        n => format!("{} and {}", quoted[..n - 1].join(", "), quoted[n - 1]),
-    }
 }
 
 /// Reads a data file for a model; `path` is only used in messages.
