@@ -414,3 +414,50 @@ fn wrong_logs_are_refused_or_warned_about() {
         fit.warnings
     );
 }
+
+/// On flat ground `a1` stays 0, so the wheel-legged robot's parameter that
+/// multiplies only `a1` is listed apart as not excited by this data, and the
+/// condition number is that of the others (finite), not infinity.
+#[test]
+fn what_the_data_cannot_excite_is_listed_apart() {
+    let rel = "tests/fixtures/wheel_legged.toml";
+    let g = load(rel);
+    let mut rng = Rng(13);
+    let log = prescribed(&g, 6.0, &mut rng);
+    let names: Vec<String> = identify::Layout::new(&g).tau.clone();
+    let text = csv(&g, &log, &names, &mut rng);
+    let options = Options {
+        field: Some(GRAVITY.to_vec()),
+        ..Options::default()
+    };
+    let fit = identify::from_csv_with(&g, "log.csv", text.as_bytes(), &options).unwrap();
+    assert!(
+        fit.condition.is_infinite(),
+        "a zero column: {}",
+        fit.condition
+    );
+    assert!(
+        fit.condition_excited.is_finite() && fit.condition_excited < 1e6,
+        "{}",
+        fit.condition_excited
+    );
+    let apart: Vec<&String> = fit
+        .warnings
+        .iter()
+        .filter(|w| w.starts_with("not excited by this data"))
+        .collect();
+    assert_eq!(apart.len(), 1, "{:?}", fit.warnings);
+    assert!(
+        !fit.warnings
+            .iter()
+            .any(|w| w.contains("vary every entry of a")),
+        "{:?}",
+        fit.warnings
+    );
+    let none = fit
+        .parameters
+        .iter()
+        .filter(|p| p.estimate.is_none())
+        .count();
+    assert!(none >= 1, "{fit}");
+}

@@ -52,6 +52,13 @@ impl fmt::Display for Identification {
             "  condition number of the stacked Yb: {:.2e} with its columns scaled to unit norm ({:.2e} unscaled); numerical rank {} of {nb}",
             self.condition, self.condition_unscaled, self.rank
         )?;
+        if self.condition_excited != self.condition {
+            writeln!(
+                f,
+                "  condition number over the columns this data excites (the others are zero in every row): {:.2e}",
+                self.condition_excited
+            )?;
+        }
         let per = |v: &[(String, f64)]| {
             v.iter()
                 .map(|(name, r)| format!("{name} {r:.3e}"))

@@ -82,6 +82,9 @@ pub struct Identification {
     /// The condition number of the stacked `Y_b` with its columns scaled to unit
     /// norm (infinite when a column is zero).
     pub condition: f64,
+    /// The condition number over the columns that are not zero in every row
+    /// (the same as [`Identification::condition`] when none is).
+    pub condition_excited: f64,
     /// The condition number of the stacked `Y_b` as it is.
     pub condition_unscaled: f64,
     /// The noise's estimated standard deviation over all equations, `√(RSS / (N − rank))`.
@@ -269,6 +272,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
     for (j, &n) in norms.iter().enumerate() {
         scaled.column_mut(j).unscale_mut(n);
     }
+    let scaled_copy = scaled.clone();
     let svd =
         SVD::try_new(scaled, true, true, f64::EPSILON, SVD_ITERATIONS).ok_or_else(solve_error)?;
     let (u, v_t) = match (&svd.u, &svd.v_t) {
@@ -285,6 +289,24 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
         s_max / s_min
     } else {
         f64::INFINITY
+    };
+    // Columns zero in every row (what they multiply is constant zero in this
+    // log: an entry of a held at 0) are not excited by this data whatever the
+    // motion; the condition number that matters is that of the others.
+    let zero_columns: Vec<usize> = (0..nb).filter(|&j| col_max[j] == 0.0).collect();
+    let condition_excited = if zero_columns.is_empty() || zero_columns.len() == nb {
+        condition
+    } else {
+        let others: Vec<usize> = (0..nb).filter(|j| !zero_columns.contains(j)).collect();
+        let sub = scaled_copy.select_columns(others.iter());
+        SVD::try_new(sub, false, false, f64::EPSILON, SVD_ITERATIONS).map_or(f64::INFINITY, |svd| {
+            let sv = &svd.singular_values;
+            let (hi, lo) = (
+                sv.iter().copied().fold(0.0, f64::max),
+                sv.iter().copied().fold(f64::INFINITY, f64::min),
+            );
+            if lo > 0.0 { hi / lo } else { f64::INFINITY }
+        })
     };
     let mut unscaled = rb.clone();
     for (j, &p) in pre.iter().enumerate() {
@@ -425,8 +447,21 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
         })
         .collect();
     let mut warnings = data.warnings.clone();
-    let not_excited: Vec<&BaseParameter> =
-        parameters.iter().filter(|p| p.estimate.is_none()).collect();
+    if !zero_columns.is_empty() {
+        let which: Vec<String> = zero_columns
+            .iter()
+            .map(|&j| format!("{j} (`{}`)", parameters[j].formula.in_parameters))
+            .collect();
+        warnings.push(format!(
+            "not excited by this data: {} (their columns of Yb are zero in every row: what they multiply, such as an entry of a held at 0, does not vary in this log), so they have no estimate; the condition number of the other {} is {condition_excited:.2e}",
+            which.join(", "),
+            nb - zero_columns.len()
+        ));
+    }
+    let not_excited: Vec<&BaseParameter> = parameters
+        .iter()
+        .filter(|p| p.estimate.is_none() && !zero_columns.contains(&p.index))
+        .collect();
     if !not_excited.is_empty() {
         let which: Vec<String> = not_excited
             .iter()
@@ -438,7 +473,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
             None => String::new(),
         };
         warnings.push(format!(
-            "the data do not excite {} of the {nb} base parameters (the stacked Yb has numerical rank {rank} of {nb}, condition number {condition:.1e} with its columns scaled): {which}; the data determine them only in combinations, so they have no estimate; log motions that move every coordinate and vary every entry of a",
+            "the data do not excite {} of the {nb} base parameters (the stacked Yb has numerical rank {rank} of {nb}, condition number {condition_excited:.1e} with its columns scaled, over the columns that are not zero): {which}; the data determine them only in combinations, so they have no estimate; log motions that move every coordinate",
             not_excited.len(),
         ));
     }
@@ -477,6 +512,7 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
     }
     Ok(Identification {
         relative_residual,
+        condition_excited,
         model: m.name.clone(),
         data: data.source.path.clone(),
         forces: data.forces,
