@@ -103,26 +103,14 @@ pub(crate) fn foreign_columns(
 /// where radians are read.
 pub(crate) fn degrees(name: &str, values: impl Iterator<Item = f64>) -> Option<String> {
     let x: Vec<f64> = values.collect();
-    let n = x.len();
-    if n < 2 {
+    if x.len() < 2 {
         return None;
     }
-    let mean_i = (n - 1) as f64 / 2.0;
-    let mean_x = x.iter().sum::<f64>() / n as f64;
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (i, v) in x.iter().enumerate() {
-        let di = i as f64 - mean_i;
-        sxy += di * (v - mean_x);
-        sxx += di * di;
-    }
-    let slope = sxy / sxx;
-    let (lo, hi) =
-        x.iter()
-            .enumerate()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (i, v)| {
-                let r = v - mean_x - slope * (i as f64 - mean_i);
-                (lo.min(r), hi.max(r))
-            });
+    let (lo, hi) = super::signal::detrended(&x)
+        .into_iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
+            (lo.min(r), hi.max(r))
+        });
     (hi - lo > SWING).then(|| {
         format!(
             "column `{name}` swings over {:.0} (its trend removed): angles are read in radians, and these look like degrees",

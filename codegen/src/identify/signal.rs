@@ -135,21 +135,7 @@ pub fn default_cutoff(columns: &[Vec<f64>], rate: f64) -> f64 {
         if n < 4 {
             continue;
         }
-        // Least-squares line through the samples, removed.
-        let mean_i = (n - 1) as f64 / 2.0;
-        let mean_x = x.iter().sum::<f64>() / n as f64;
-        let (mut sxy, mut sxx) = (0.0, 0.0);
-        for (i, v) in x.iter().enumerate() {
-            let di = i as f64 - mean_i;
-            sxy += di * (v - mean_x);
-            sxx += di * di;
-        }
-        let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
-        let detrended: Vec<f64> = x
-            .iter()
-            .enumerate()
-            .map(|(i, v)| v - mean_x - slope * (i as f64 - mean_i))
-            .collect();
+        let detrended = detrended(x);
         // Goertzel at each frequency (the sum over a long log is a fine spectrum).
         for (k, p) in power.iter_mut().enumerate() {
             let f = top * (k + 1) as f64 / BINS as f64;
@@ -178,6 +164,24 @@ pub fn default_cutoff(columns: &[Vec<f64>], rate: f64) -> f64 {
         }
     }
     (3.0 * band).clamp(rate / 1000.0, top)
+}
+
+/// `x` with its least-squares line removed.
+pub(crate) fn detrended(x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    let mean_i = (n.max(1) - 1) as f64 / 2.0;
+    let mean_x = x.iter().sum::<f64>() / n.max(1) as f64;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (i, v) in x.iter().enumerate() {
+        let di = i as f64 - mean_i;
+        sxy += di * (v - mean_x);
+        sxx += di * di;
+    }
+    let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    x.iter()
+        .enumerate()
+        .map(|(i, v)| v - mean_x - slope * (i as f64 - mean_i))
+        .collect()
 }
 
 #[cfg(test)]
