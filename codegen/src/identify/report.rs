@@ -95,19 +95,20 @@ impl fmt::Display for Identification {
             .unwrap_or(4);
         writeln!(
             f,
-            "{:>4}  {:>13}  {:>9}  {:>13}  {:<k_width$}  formula in the parameters",
+            "{:>4}  {:>17}  {:>9}  {:>17}  {:<k_width$}  formula in the parameters",
             "b", "estimate", "std error", "model value", "in k"
         )?;
         for p in &self.parameters {
             let (est, se) = match (p.estimate, p.standard_error) {
-                (Some(e), Some(s)) => (format!("{e:.6e}"), format!("{s:.2e}")),
+                // Ten digits: what the fit determines, for a tool reading the table.
+                (Some(e), Some(s)) => (format!("{e:.10e}"), format!("{s:.2e}")),
                 _ => ("not excited".to_string(), "-".to_string()),
             };
             writeln!(
                 f,
-                "{:>4}  {est:>13}  {se:>9}  {:>13}  {:<k_width$}  {}",
+                "{:>4}  {est:>17}  {se:>9}  {:>17}  {:<k_width$}  {}",
                 p.index,
-                format!("{:.6e}", p.model_value),
+                format!("{:.10e}", p.model_value),
                 p.formula.in_k,
                 p.formula.in_parameters
             )?;
