@@ -461,3 +461,13 @@ fn what_the_data_cannot_excite_is_listed_apart() {
         .count();
     assert!(none >= 1, "{fit}");
 }
+
+/// An empty file's help names the columns a log of this model has: for an
+/// actuated model, its actuators, not `tau_<q>`.
+#[test]
+fn the_empty_file_help_names_the_actuators() {
+    let g = load("tests/fixtures/acrobot.toml");
+    let e = identify::from_csv(&g, "log.csv", b"# nothing yet\n").unwrap_err();
+    let text = e.to_string();
+    assert!(text.contains("elbow") && !text.contains("tau_q1"), "{text}");
+}

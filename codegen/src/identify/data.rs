@@ -313,7 +313,13 @@ pub fn read_with(
         e.diagnostic.location = None;
         return Err(e.help(format!(
             "the first line that is not a comment names the columns: {}",
-            layout.header(Forces::Tau).join(",")
+            layout
+                .header(if layout.actuators.is_empty() {
+                    Forces::Tau
+                } else {
+                    Forces::Actuators
+                })
+                .join(",")
         )));
     };
     let header_line_span = header_at..header_at + header_line.len();
