@@ -83,6 +83,10 @@ enum Command {
         /// The low-pass cut-off in Hz for a log without velocities (else chosen from the data).
         #[arg(long, value_name = "HZ")]
         cutoff: Option<f64>,
+        /// Also write the result as JSON here (every base parameter with its expression,
+        /// estimate, standard error and model value; the fit's quality; the warnings).
+        #[arg(long, value_name = "OUT.json")]
+        json: Option<PathBuf>,
         /// Exit with code 3 when the fit has warnings (a poor fit, parameters the data do not
         /// excite, angles that look like degrees).
         #[arg(long)]
@@ -138,6 +142,7 @@ fn main() -> ExitCode {
             cutoff,
             field,
             strict,
+            json,
         } => identify(
             &model,
             &data,
@@ -147,6 +152,7 @@ fn main() -> ExitCode {
                 field,
             },
             strict,
+            json.as_deref(),
         ),
         Command::Import {
             urdf,
@@ -413,6 +419,7 @@ fn identify(
     data: &Path,
     options: &lagrangen::identify::logs::Options,
     strict: bool,
+    json: Option<&Path>,
 ) -> ExitCode {
     let g = match load(model, lagrangen::EmitOptions::default()) {
         Ok(g) => g,
@@ -433,6 +440,13 @@ fn identify(
             }
             for w in &fit.warnings {
                 eprintln!("warning: {w}");
+            }
+            if let Some(path) = json {
+                // Staged and renamed: a failure leaves no half-written file.
+                if let Err(e) = lagrangen::write_all(&[(path.to_path_buf(), fit.to_json())]) {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(IO_ERROR);
+                }
             }
             let code = print(&fit.to_string());
             if strict && !fit.warnings.is_empty() {

@@ -194,3 +194,49 @@ fn strict_makes_warnings_exit_with_three() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// `--json` writes every base parameter's estimate exactly (Rust's round-trip
+/// form) as the library computes it, with its expression and the fit's quality.
+#[test]
+fn json_has_every_estimate_exactly() {
+    let dir = scratch("json");
+    let text = log(100);
+    std::fs::write(dir.join("log.csv"), &text).unwrap();
+    let out = Command::new(BIN)
+        .args(["identify", "--json", "fit.json"])
+        .arg(biped())
+        .arg("log.csv")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json = std::fs::read_to_string(dir.join("fit.json")).unwrap();
+    let bytes = std::fs::read(biped()).unwrap();
+    let g = lagrangen::generate("wheeled_biped.toml", &bytes).unwrap();
+    let fit = lagrangen::identify::from_csv(&g, "log.csv", text.as_bytes()).unwrap();
+    let estimates: Vec<f64> = json
+        .match_indices("\"estimate\": ")
+        .map(|(at, key)| {
+            let rest = &json[at + key.len()..];
+            rest[..rest.find(',').unwrap()].parse().unwrap()
+        })
+        .collect();
+    let want: Vec<f64> = fit.parameters.iter().map(|p| p.estimate.unwrap()).collect();
+    assert_eq!(estimates, want);
+    for key in [
+        "\"relative_residual\": {",
+        "\"condition\": ",
+        "\"warnings\": [",
+        "\"formula\": \"m3*l3^2 + I3\"",
+    ] {
+        assert!(json.contains(key), "{key} in\n{json}");
+    }
+    // Balanced, as a JSON object is.
+    assert_eq!(json.matches('{').count(), json.matches('}').count());
+    assert!(json.trim_start().starts_with('{') && json.trim_end().ends_with('}'));
+}

@@ -13,6 +13,7 @@ mod checks;
 pub mod data;
 pub mod error;
 pub mod formula;
+mod json;
 pub mod logs;
 pub mod report;
 pub mod signal;
