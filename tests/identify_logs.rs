@@ -5,8 +5,9 @@
 //! a prescribed trajectory with its exact inverse dynamics (the 3-link arm, all
 //! joints driven), or the forward dynamics integrated by RK4 under sum-of-sines
 //! motor torques (the acrobot, only its elbow driven). The base parameters must
-//! come out with a median error of at most 5e-3 and a worst of 2e-2, and predict
-//! the torques of a held-out 20 s log within 1 % RMS.
+//! come out with a median error of at most 5e-3 and a worst of 2e-2, within four
+//! of their stated standard errors, and predict the torques of a held-out 20 s
+//! log within 1 % RMS.
 
 use lagrangen::identify::{self, DataErrorKind, logs::Options};
 use lagrangen::{Arg, Generated};
@@ -159,6 +160,19 @@ fn check(rel: &str, g: &Generated, log: &str, held_out: &Exact) {
         .collect();
     errors.sort_by(f64::total_cmp);
     let (median, worst) = (errors[errors.len() / 2], *errors.last().unwrap());
+    let z: Vec<f64> = fit
+        .parameters
+        .iter()
+        .zip(&beta)
+        .map(|(p, &b)| (p.estimate.unwrap() - b).abs() / p.standard_error.unwrap())
+        .collect();
+    // Honest errors: the filtered residual is correlated, and with the block
+    // estimate the truth lies within a few of them (the i.i.d. formula put it up to
+    // 27 of its errors away on these logs).
+    assert!(
+        z.iter().all(|&z| z < 4.0),
+        "{rel}: errors of the estimates in standard errors: {z:.2?}"
+    );
     assert!(
         median <= 5e-3 && worst <= 2e-2,
         "{rel}: median error {median:e}, worst {worst:e}\n{fit}"

@@ -357,6 +357,12 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
         .collect();
     let mut rss = vec![0.0f64; nq];
     let mut power = vec![0.0f64; nq];
+    // For a filtered log, whose residuals are correlated over the filter's
+    // length: the score u_e r_e summed over blocks of that length (a batch-means
+    // sandwich, `Σ_b g_b g_bᵀ`, in place of `Σ_q σ_q² U_qᵀ U_q`).
+    let block_rows = parallel.as_ref().map(|(f, _)| f.settling());
+    let mut blocks = DMatrix::<f64>::zeros(nk, nk);
+    let mut score = vec![0.0f64; nk];
     let mut gram = vec![vec![0.0f64; nk * nk]; nq];
     let mut ue = vec![0.0f64; nk];
     for i in 0..rows {
@@ -369,11 +375,23 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
             for (slot, row) in ue.iter_mut().zip(p.chunks_exact(nb.max(1))) {
                 *slot = row.iter().zip(y).map(|(a, b)| a * b).sum();
             }
+            if block_rows.is_some() {
+                for (g, &u) in score.iter_mut().zip(&ue) {
+                    *g += u * (tau[q] - fit);
+                }
+            }
             for (g_row, &ua) in gram[q].chunks_exact_mut(nk.max(1)).zip(&ue) {
                 for (g, &ub) in g_row.iter_mut().zip(&ue) {
                     *g += ua * ub;
                 }
             }
+        }
+        if let Some(len) = block_rows
+            && ((i + 1) % len == 0 || i + 1 == rows)
+        {
+            let g = nalgebra::DVector::from_column_slice(&score);
+            blocks += &g * g.transpose();
+            score.iter_mut().for_each(|x| *x = 0.0);
         }
     }
     let gram: Vec<DMatrix<f64>> = gram
@@ -416,6 +434,10 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
     let mut middle = DMatrix::<f64>::zeros(nk, nk);
     for (g, &v) in gram.iter().zip(&noise_var) {
         middle += g * v;
+    }
+    if block_rows.is_some() {
+        // Scaled by N / (N − rank), the residuals' lost degrees of freedom.
+        middle = blocks * (n_eq as f64 / (n_eq - rank).max(1) as f64);
     }
 
     let parameters: Vec<BaseParameter> = formulas
