@@ -87,6 +87,10 @@ enum Command {
         /// estimate, standard error and model value; the fit's quality; the warnings).
         #[arg(long, value_name = "OUT.json")]
         json: Option<PathBuf>,
+        /// Also write the model file with the parameters the fit determines on their own
+        /// set to their estimates, and the base parameters' estimates as a comment.
+        #[arg(long, value_name = "OUT.toml")]
+        write_model: Option<PathBuf>,
         /// Exit with code 3 when the fit has warnings (a poor fit, parameters the data do not
         /// excite, angles that look like degrees).
         #[arg(long)]
@@ -143,6 +147,7 @@ fn main() -> ExitCode {
             field,
             strict,
             json,
+            write_model,
         } => identify(
             &model,
             &data,
@@ -153,6 +158,7 @@ fn main() -> ExitCode {
             },
             strict,
             json.as_deref(),
+            write_model.as_deref(),
         ),
         Command::Import {
             urdf,
@@ -420,6 +426,7 @@ fn identify(
     options: &lagrangen::identify::logs::Options,
     strict: bool,
     json: Option<&Path>,
+    write_model: Option<&Path>,
 ) -> ExitCode {
     let g = match load(model, lagrangen::EmitOptions::default()) {
         Ok(g) => g,
@@ -441,12 +448,27 @@ fn identify(
             for w in &fit.warnings {
                 eprintln!("warning: {w}");
             }
+            let mut files = Vec::new();
             if let Some(path) = json {
-                // Staged and renamed: a failure leaves no half-written file.
-                if let Err(e) = lagrangen::write_all(&[(path.to_path_buf(), fit.to_json())]) {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(IO_ERROR);
-                }
+                files.push((path.to_path_buf(), fit.to_json()));
+            }
+            if let Some(path) = write_model {
+                let text =
+                    String::from_utf8_lossy(&lagrangen::read_model_file(model).unwrap_or_default())
+                        .into_owned();
+                let names: Vec<&str> = g
+                    .dynamics
+                    .model
+                    .parameters
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect();
+                files.push((path.to_path_buf(), fit.write_model(&text, &names)));
+            }
+            // Staged and renamed: a failure leaves no half-written file.
+            if let Err(e) = lagrangen::write_all(&files) {
+                eprintln!("error: {e}");
+                return ExitCode::from(IO_ERROR);
             }
             let code = print(&fit.to_string());
             if strict && !fit.warnings.is_empty() {

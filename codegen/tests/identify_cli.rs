@@ -240,3 +240,63 @@ fn json_has_every_estimate_exactly() {
     assert_eq!(json.matches('{').count(), json.matches('}').count());
     assert!(json.trim_start().starts_with('{') && json.trim_end().ends_with('}'));
 }
+
+/// `--write-model`: a cart and a flywheel, whose base parameters are the cart's
+/// mass and the wheel's inertia themselves; the log is simulated at other values
+/// than the file's, and the written model file has those, still derives, and
+/// lists every base parameter's estimate in a comment.
+#[test]
+fn write_model_sets_what_the_data_determine() {
+    let model = "name = \"cart_wheel\"\n\n[coordinates]\ngeneralized = [\"x\", \"th\"]\n\n[parameters]\nm = { value = 2.0, unit = \"kg\", description = \"cart\" }\nJ = { value = 0.5, unit = \"kg m^2\", description = \"wheel\" }\n\n[dynamics]\ninputs = []\n\n[[body]]\nname = \"cart\"\nmass = \"m\"\ninertia = \"0\"\nangle = \"0\"\nposition = [\"x\", \"0\"]\n\n[[body]]\nname = \"wheel\"\nmass = \"1\"\ninertia = \"J\"\nangle = \"th\"\nposition = [\"0\", \"1\"]\n";
+    let dir = scratch("write_model");
+    std::fs::write(dir.join("cart_wheel.toml"), model).unwrap();
+    let g = lagrangen::generate("cart_wheel.toml", model.as_bytes()).unwrap();
+    // The truth: m = 3, J = 0.8; tau = (m xdd, J thdd).
+    let mut csv = String::from("x,th,x_dot,th_dot,x_ddot,th_ddot,tau_x,tau_th\n");
+    for i in 0..50 {
+        let t = i as f64 * 0.1;
+        let (xdd, thdd) = ((1.3 * t).sin(), (0.7 * t).cos());
+        csv.push_str(&format!(
+            "{},{},0,0,{xdd},{thdd},{},{}\n",
+            t.sin(),
+            t.cos(),
+            3.0 * xdd,
+            0.8 * thdd
+        ));
+    }
+    std::fs::write(dir.join("log.csv"), csv).unwrap();
+    let out = Command::new(BIN)
+        .args([
+            "identify",
+            "--write-model",
+            "fitted.toml",
+            "cart_wheel.toml",
+            "log.csv",
+        ])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fitted = std::fs::read_to_string(dir.join("fitted.toml")).unwrap();
+    let g2 = lagrangen::generate("fitted.toml", fitted.as_bytes())
+        .unwrap_or_else(|e| panic!("{e}\n{fitted}"));
+    let values: Vec<(String, f64)> = g2
+        .dynamics
+        .model
+        .parameters
+        .iter()
+        .map(|p| (p.name.clone(), p.value))
+        .collect();
+    for (name, want) in [("m", 3.0), ("J", 0.8)] {
+        let got = values.iter().find(|(n, _)| n == name).unwrap().1;
+        assert!((got - want).abs() < 1e-9, "{name} = {got}\n{fitted}");
+    }
+    assert!(fitted.contains("# Set from the data: "), "{fitted}");
+    assert!(fitted.contains("#   beta0 = "), "{fitted}");
+    let _ = g;
+}

@@ -18,6 +18,7 @@ pub mod logs;
 pub mod report;
 pub mod signal;
 pub mod solve;
+mod write_model;
 
 pub use data::{DataError, DataErrorKind, Forces, Layout};
 pub use formula::BaseFormula;
