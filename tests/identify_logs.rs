@@ -414,6 +414,29 @@ fn wrong_logs_are_refused_or_warned_about() {
         "{:?}",
         fit.warnings
     );
+    // The torques' sign flipped: the inertias come out negative.
+    let negated: String = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                return format!("{l}\n");
+            }
+            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+            for c in &mut cells[4..7] {
+                *c = format!("{:?}", -c.parse::<f64>().unwrap());
+            }
+            cells.join(",") + "\n"
+        })
+        .collect();
+    let fit = identify::from_csv_with(&g, "log.csv", negated.as_bytes(), &options).unwrap();
+    assert!(
+        fit.warnings
+            .iter()
+            .any(|w| w.contains("negative mass or inertia")),
+        "{:?}",
+        fit.warnings
+    );
     // Gravity's sign.
     let flipped = Options {
         field: Some(vec![0.0, -9.81]),

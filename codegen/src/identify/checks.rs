@@ -146,3 +146,66 @@ mod tests {
         assert!(degrees("phi_w", wheel).is_none());
     }
 }
+
+/// Whether a base parameter's formula (`m1*x1c^2 + m2*l1^2 + I1`) is positive
+/// for every physical set of parameters, as far as their units show: a sum of
+/// terms with positive numbers, each a product of masses (`kg`) and inertias
+/// (`kg m^2`) and of other parameters to even powers. A negative estimate of
+/// such a parameter implies a negative mass or inertia.
+pub(crate) fn positive_by_units(formula: &str, units: &[(&str, &str)]) -> bool {
+    if formula.contains(" - ") || formula.trim_start().starts_with('-') {
+        return false;
+    }
+    let positive_unit = |u: &str| {
+        let u = u.trim();
+        u == "kg" || u == "kg m^2" || u == "kg*m^2" || u == "kg m2"
+    };
+    let mut any_mass = false;
+    for term in formula.split(" + ") {
+        let mut mass_like = false;
+        for factor in term.split('*') {
+            let factor = factor.trim();
+            if factor.parse::<f64>().is_ok_and(|c| c > 0.0) {
+                continue;
+            }
+            let (name, power) = match factor.split_once('^') {
+                Some((n, p)) => match p.parse::<u32>() {
+                    Ok(p) => (n, p),
+                    Err(_) => return false,
+                },
+                None => (factor, 1),
+            };
+            let Some(&(_, unit)) = units.iter().find(|(n, _)| *n == name) else {
+                return false;
+            };
+            if positive_unit(unit) {
+                mass_like = true;
+            } else if power % 2 == 1 {
+                return false;
+            }
+        }
+        if !mass_like {
+            return false;
+        }
+        any_mass = true;
+    }
+    any_mass
+}
+
+#[cfg(test)]
+mod positivity {
+    use super::positive_by_units;
+
+    #[test]
+    fn sums_of_masses_and_inertias_are_positive() {
+        let units = [("m1", "kg"), ("I1", "kg m^2"), ("l1", "m"), ("x1c", "m")];
+        assert!(positive_by_units("m1*x1c^2 + m1*l1^2 + I1", &units));
+        assert!(positive_by_units("I1", &units));
+        assert!(
+            !positive_by_units("m1*l1", &units),
+            "a length to an odd power"
+        );
+        assert!(!positive_by_units("m1*l1^2 - I1", &units));
+        assert!(!positive_by_units("q*m1", &units), "an unknown name");
+    }
+}

@@ -499,6 +499,28 @@ pub fn solve(g: &Generated, data: &Data) -> Result<Identification, DataError> {
             not_excited.len(),
         ));
     }
+    // Estimates that imply a negative mass or inertia: a parameter positive by
+    // its units (masses, inertias, lengths squared) estimated below zero beyond
+    // three of its errors.
+    let units: Vec<(&str, &str)> = m
+        .parameters
+        .iter()
+        .map(|p| (p.name.as_str(), p.unit.as_str()))
+        .collect();
+    let negative: Vec<String> = parameters
+        .iter()
+        .filter_map(|p| {
+            let (e, se) = (p.estimate?, p.standard_error?);
+            (e < -3.0 * se && super::checks::positive_by_units(&p.formula.in_parameters, &units))
+                .then(|| format!("{} (`{}` = {e:.3e})", p.index, p.formula.in_parameters))
+        })
+        .collect();
+    if !negative.is_empty() {
+        warnings.push(format!(
+            "estimates that imply a negative mass or inertia: {} (a sum of masses and inertias cannot be negative); check the forces' sign and units, the angles' sense, and the model",
+            negative.join(", ")
+        ));
+    }
     // Estimates of the opposite sign to the model file's value, far beyond their
     // errors: a flipped convention (gravity's sign, an angle's sense) or units.
     let flipped: Vec<String> = parameters
