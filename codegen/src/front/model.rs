@@ -78,16 +78,6 @@ impl Model {
         &self.generalized[self.generalized.len() - self.dependent..]
     }
 
-    /// The open tree: every coordinate independent, no loops (what the
-    /// mechanics derives; the loops then reduce it to [`Model::independent`]).
-    pub fn open_tree(&self) -> Model {
-        Model {
-            dependent: 0,
-            loops: Vec::new(),
-            ..self.clone()
-        }
-    }
-
     /// The model file's parameter values, in the order of [`Model::parameters`]
     /// (what `coeffs` reads as `p`).
     pub fn parameter_values(&self) -> Vec<f64> {
