@@ -102,7 +102,6 @@ fn every_loop_fixture_passes_the_loop_checks() {
 fn every_function_agrees_with_the_closure_oracle() {
     const TOL: f64 = 1e-9;
     for (s, o) in subjects() {
-        let (nq, nu) = (s.nq(), s.nu());
         for (n, st) in s.states(31, 8).into_iter().enumerate() {
             let os = OracleState {
                 params: o.values(),
@@ -159,7 +158,6 @@ fn every_function_agrees_with_the_closure_oracle() {
                     );
                 }
             }
-            let _ = (nq, nu);
         }
     }
 }

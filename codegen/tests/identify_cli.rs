@@ -250,7 +250,6 @@ fn write_model_sets_what_the_data_determine() {
     let model = "name = \"cart_wheel\"\n\n[coordinates]\ngeneralized = [\"x\", \"th\"]\n\n[parameters]\nm = { value = 2.0, unit = \"kg\", description = \"cart\" }\nJ = { value = 0.5, unit = \"kg m^2\", description = \"wheel\" }\n\n[dynamics]\ninputs = []\n\n[[body]]\nname = \"cart\"\nmass = \"m\"\ninertia = \"0\"\nangle = \"0\"\nposition = [\"x\", \"0\"]\n\n[[body]]\nname = \"wheel\"\nmass = \"1\"\ninertia = \"J\"\nangle = \"th\"\nposition = [\"0\", \"1\"]\n";
     let dir = scratch("write_model");
     std::fs::write(dir.join("cart_wheel.toml"), model).unwrap();
-    let g = lagrangen::generate("cart_wheel.toml", model.as_bytes()).unwrap();
     // The truth: m = 3, J = 0.8; tau = (m xdd, J thdd).
     let mut csv = String::from("x,th,x_dot,th_dot,x_ddot,th_ddot,tau_x,tau_th\n");
     for i in 0..50 {
@@ -298,5 +297,4 @@ fn write_model_sets_what_the_data_determine() {
     }
     assert!(fitted.contains("# Set from the data: "), "{fitted}");
     assert!(fitted.contains("#   beta0 = "), "{fitted}");
-    let _ = g;
 }

@@ -278,12 +278,9 @@ fn close_loops(
         coefficients: closure::Coefficients::Argument,
     };
     let at_file_geometry = closure::Tree {
+        model: &d.model,
+        programs,
         coefficients: closure::Coefficients::Values(&fixed),
-        ..closure::Tree {
-            model: &d.model,
-            programs,
-            coefficients: closure::Coefficients::Argument,
-        }
     };
     let dynamics = tree.dynamics();
     let (forward, sizes) = tree.forward_dynamics();

@@ -157,9 +157,7 @@ impl Tree<'_> {
     /// reduced state, row by row projected.
     pub(crate) fn regressor(&self, function: &str, output: &'static str) -> Program {
         let cols = self.output(function, output).len() / self.n_all();
-        let mut prog = self.torques(function, output, cols);
-        prog.outputs[0].name = output;
-        prog
+        self.torques(function, output, cols)
     }
 
     /// `Sᵀ f` for a tree function `f` of the whole state with `width` columns.
