@@ -9,8 +9,9 @@
 //! coefficients (least squares on those) fold its parameter into theirs:
 //! `Yb β = Σ_kept y_i (β_i + Σ_d c_di β_d)`.
 
-use super::arena::{Arg, Program};
+use super::arena::{Arg, Id, Program};
 use crate::algebra::rational::Rational;
+use crate::mechanics::Dynamics;
 
 /// A column that keeps less than this fraction of its norm after the earlier
 /// columns are projected out is a combination of them.
@@ -94,6 +95,120 @@ pub(crate) fn reduce(
         }
     }
     Reduction { kept, fold }
+}
+
+/// States near the picture's pose (where the loops close), from a fixed
+/// sequence: what the base reduction samples the reduced regressor at.
+#[allow(clippy::type_complexity)]
+pub(crate) fn sample_states(d: &Dynamics, n: usize) -> Vec<Box<dyn Fn(Arg, usize) -> f64 + '_>> {
+    let m = &d.model;
+    let mut pose = vec![0.0; m.independent().len()];
+    for &(s, v) in &m.picture_pose {
+        if let Some(i) = m.independent().iter().position(|&q| q == s) {
+            pose[i] = v;
+        }
+    }
+    // SplitMix64, seeded: the same states on every run, so the output is deterministic.
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = move |scale: f64| {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        scale * ((z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0)
+    };
+    let sizes = [m.independent().len(), m.prescribed.len(), m.inputs.len()];
+    (0..n)
+        .map(|_| {
+            let q: Vec<f64> = pose.iter().map(|p| p + next(0.3)).collect();
+            let [qd, qdd]: [Vec<f64>; 2] =
+                [0, 1].map(|_| (0..sizes[0]).map(|_| next(2.0)).collect());
+            let [r, rd]: [Vec<f64>; 2] = [0, 1].map(|_| (0..sizes[1]).map(|_| next(0.3)).collect());
+            let a: Vec<f64> = (0..sizes[2]).map(|_| next(10.0)).collect();
+            Box::new(move |arg: Arg, i: usize| match arg {
+                Arg::Q => q[i],
+                Arg::Qd => qd[i],
+                Arg::Qdd => qdd[i],
+                Arg::R => r[i],
+                Arg::Rd => rd[i],
+                Arg::A => a[i],
+                _ => 0.0,
+            }) as Box<dyn Fn(Arg, usize) -> f64>
+        })
+        .collect()
+}
+
+/// The reduced `Yb` with only the kept columns, and `β` with the others folded in.
+pub(crate) fn reduced_base(yb: &Program, beta: &Program, r: &Reduction) -> (Program, Program) {
+    let mut kept = yb.clone();
+    let nb = yb.outputs[0].shape.1;
+    let rows = yb.outputs[0].shape.0;
+    let values = &yb.outputs[0].values;
+    kept.outputs[0].values = (0..rows)
+        .flat_map(|i| r.kept.iter().map(move |&j| values[i * nb + j]))
+        .collect();
+    kept.outputs[0].shape = (rows, r.kept.len());
+    let mut prog = Program::default();
+    let mut ops = super::folded::Ops { prog: &mut prog };
+    let tree_beta = super::compose::splice(
+        beta,
+        &beta.outputs[0].values,
+        &mut ops,
+        &mut |ops, arg, i| super::folded::Folded::node(ops.prog.input(arg, i)),
+        &|_, _| None,
+    );
+    let mut sums = vec![Vec::new(); r.kept.len()];
+    for (j, fold) in r.fold.iter().enumerate() {
+        for &(k, c) in fold {
+            sums[k].push((super::folded::Folded::Const(c), tree_beta[j]));
+        }
+    }
+    let out: Vec<Id> = sums
+        .into_iter()
+        .map(|terms| {
+            let x = ops.dot(terms);
+            ops.id(x)
+        })
+        .collect();
+    prog.outputs = vec![super::arena::Output {
+        name: "beta",
+        shape: (out.len(), 1),
+        values: out,
+    }];
+    (kept, prog)
+}
+
+/// The base columns and combinations of `k` after the reduction.
+pub(crate) fn fold_base(
+    r: &Reduction,
+    columns: &[usize],
+    combination: &[Vec<(usize, crate::algebra::rational::Rational)>],
+) -> (
+    Vec<usize>,
+    Vec<Vec<(usize, crate::algebra::rational::Rational)>>,
+) {
+    use crate::algebra::rational::Rational;
+    let kept = r.kept.iter().map(|&j| columns[j]).collect();
+    let mut sums: Vec<std::collections::BTreeMap<usize, Rational>> =
+        vec![Default::default(); r.kept.len()];
+    for (j, fold) in r.fold.iter().enumerate() {
+        for &(k, c) in fold {
+            for &(coefficient, weight) in &combination[j] {
+                let e = sums[k].entry(coefficient).or_insert(Rational::ZERO);
+                // The folds are rounded to 100 bits: an overflow keeps the term as it was.
+                *e = c
+                    .checked_mul(weight)
+                    .and_then(|x| e.checked_add(x))
+                    .unwrap_or(*e);
+            }
+        }
+    }
+    let combination = sums
+        .into_iter()
+        .map(|s| s.into_iter().filter(|(_, c)| !c.is_zero()).collect())
+        .collect();
+    (kept, combination)
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
